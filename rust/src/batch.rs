@@ -1,0 +1,62 @@
+//! Batched evaluation over rows of a `(k, n)` array, in parallel with rayon.
+//!
+//! Each row is computed by the same code as a single call, so batched results are bitwise equal
+//! to one-at-a-time results whatever the number of threads. On failure the error of the
+//! lowest-numbered failing row is reported, with its row index.
+
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+
+/// Applies `f` to each of the `rows.len() / width` rows and concatenates the outputs, which must
+/// each have `out_len` entries.
+pub fn map_rows<F>(rows: &[f64], width: usize, out_len: usize, f: F) -> Result<Vec<f64>>
+where
+    F: Fn(&[f64]) -> Result<Vec<f64>> + Sync,
+{
+    let k = if width == 0 { 0 } else { rows.len() / width };
+    let mut out = vec![0.0; k * out_len];
+    let results: Vec<Result<()>> = out
+        .par_chunks_mut(out_len.max(1))
+        .enumerate()
+        .map(|(i, dst)| {
+            let v = f(&rows[i * width..(i + 1) * width])?;
+            dst.copy_from_slice(&v);
+            Ok(())
+        })
+        .collect();
+    for (i, r) in results.into_iter().enumerate() {
+        if let Err(e) = r {
+            return Err(with_row(e, i));
+        }
+    }
+    Ok(out)
+}
+
+fn with_row(e: Error, i: usize) -> Error {
+    match e {
+        Error::Shape(m) => Error::Shape(format!("row {i}: {m}")),
+        Error::Solver(m) => Error::Solver(format!("row {i}: {m}")),
+        Error::Input(m) => Error::Input(format!("row {i}: {m}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_in_order_and_first_error_reported() {
+        let rows = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let out = map_rows(&rows, 2, 1, |r| Ok(vec![r[0] * r[1]])).unwrap();
+        assert_eq!(out, vec![2.0, 12.0, 30.0]);
+        let e = map_rows(&rows, 2, 1, |r| {
+            if r[0] > 2.0 {
+                Err(Error::Shape("bad".into()))
+            } else {
+                Ok(vec![0.0])
+            }
+        })
+        .unwrap_err();
+        assert_eq!(e, Error::Shape("row 1: bad".into()));
+    }
+}

@@ -1,0 +1,260 @@
+//! Exterior Neumann problem on any smooth closed curve by a Nyström boundary integral method.
+//!
+//! With `Phi(x, y) = (1/2 pi) log(1/|x - y|)` and `n` the normal pointing out of the body, the
+//! potential of the fluid satisfies on the boundary (Green's representation, `psi -> 0` at
+//! infinity, zero net flux)
+//!
+//! `(1/2) psi(x) - \oint d_{n_y} Phi(x, y) psi(y) ds_y = - \oint Phi(x, y) g(y) ds_y`,
+//!
+//! a second-kind equation with a smooth double-layer kernel (its diagonal limit is the
+//! curvature term `x''.(-i x') / (4 pi |x'|^2)`). The trapezoid rule on an equispaced periodic
+//! parametrisation converges exponentially for the double layer; the logarithmic single layer
+//! uses Kress's splitting, `log|x(t) - x(tau)|^2 = log(4 sin^2((t - tau)/2)) + smooth`, with the
+//! exact quadrature weights for the first term. The dense system is solved by faer's LU.
+//!
+//! Net flux (area change) is split off with the equilibrium density `omega`: the null vector of
+//! `(1/2) I + K'` normalised to unit flux, whose potential is constant on the boundary. Data
+//! `g = g_perp + Q omega` has energy `E(g_perp) + infinity`; the finite part is the one the
+//! spectral solver keeps when it drops its `n = 0` term, so the two solvers agree.
+
+use super::dense::lu_solve_in_place;
+use crate::error::{require_finite_result, Result};
+use crate::scalar::Cx;
+use crate::shape::BoundarySamples;
+use faer::{Mat, Par};
+use std::f64::consts::PI;
+
+/// Solution of the exterior Neumann problems for a set of boundary velocity fields.
+#[derive(Clone, Debug)]
+pub struct BieSolution {
+    /// Boundary potential `psi[q][j]` of each field (its zero-flux part).
+    pub psi: Vec<Vec<f64>>,
+    /// Zero-flux Neumann data `g_perp[q][j]` (equal to `V.n` when the field has no flux).
+    pub g: Vec<Vec<f64>>,
+    /// Net flux `\oint V.n ds` of each field.
+    pub flux: Vec<f64>,
+    /// Fluid kinetic-energy form (row-major), density included.
+    pub form: Vec<f64>,
+}
+
+/// Node data shared by the kernels.
+struct Nodes<'a> {
+    b: &'a BoundarySamples,
+    speed: Vec<f64>,
+    normal: Vec<Cx<f64>>,
+    w: f64,
+}
+
+impl<'a> Nodes<'a> {
+    fn new(b: &'a BoundarySamples) -> Self {
+        let speed: Vec<f64> = b.dx.iter().map(|d| d.abs()).collect();
+        let normal = b
+            .dx
+            .iter()
+            .zip(&speed)
+            .map(|(d, s)| Cx::new(d.im / s, -d.re / s))
+            .collect();
+        Nodes {
+            b,
+            speed,
+            normal,
+            w: 2.0 * PI / b.len() as f64,
+        }
+    }
+
+    /// Diagonal limit of both double-layer kernels (times the speed), `x''.(-i x')/(4 pi |x'|^2)`.
+    fn diagonal(&self, i: usize) -> f64 {
+        let d = self.b.dx[i];
+        self.b.ddx[i].dot(Cx::new(d.im, -d.re)) / (4.0 * PI * d.norm_sqr())
+    }
+}
+
+/// Kress's weights `R_d`, `d = 0..N-1`, for `\int_0^{2pi} log(4 sin^2((t_i - tau)/2)) f(tau) dtau
+/// ~ sum_j R_{(i-j) mod N} f(t_j)` (N even).
+fn kress_weights(n: usize) -> Vec<f64> {
+    let h = n / 2;
+    (0..n)
+        .map(|d| {
+            let t = 2.0 * PI * d as f64 / n as f64;
+            let mut acc = 0.0;
+            for m in 1..h {
+                acc += (m as f64 * t).cos() / m as f64;
+            }
+            -(2.0 * PI / h as f64) * acc - PI / (h * h) as f64 * (h as f64 * t).cos()
+        })
+        .collect()
+}
+
+/// Single-layer matrix `S_ij` with `(S g)(x_i) ~ sum_j S_ij g_j` for `\oint Phi(x_i, y) g ds_y`.
+fn single_layer(nodes: &Nodes<'_>) -> Mat<f64> {
+    let n = nodes.b.len();
+    let r = kress_weights(n);
+    let x = &nodes.b.x;
+    Mat::from_fn(n, n, |i, j| {
+        let smooth = if i == j {
+            nodes.b.dx[i].norm_sqr().ln()
+        } else {
+            let half = PI * (i as f64 - j as f64) / n as f64;
+            let s = half.sin();
+            ((x[i] - x[j]).norm_sqr() / (4.0 * s * s)).ln()
+        };
+        -(r[(i + n - j) % n] + nodes.w * smooth) * nodes.speed[j] / (4.0 * PI)
+    })
+}
+
+/// Solves the exterior Neumann problem for each boundary velocity field `velocity[q][j]`.
+pub fn solve(
+    b: &BoundarySamples,
+    velocity: &[Vec<Cx<f64>>],
+    rho: f64,
+    allow_flux: bool,
+    par: Par,
+) -> Result<BieSolution> {
+    let n = b.len();
+    let nodes = Nodes::new(b);
+    let x = &b.x;
+    let nq = velocity.len();
+    let mut g: Vec<Vec<f64>> = velocity
+        .iter()
+        .map(|v| v.iter().zip(&nodes.normal).map(|(v, nn)| v.dot(*nn)).collect())
+        .collect();
+    let perimeter: f64 = nodes.speed.iter().sum::<f64>() * nodes.w;
+    let flux: Vec<f64> = g
+        .iter()
+        .map(|gq| nodes.w * gq.iter().zip(&nodes.speed).map(|(a, s)| a * s).sum::<f64>())
+        .collect();
+    let gmax = g.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    let tiny = 1e-13 * perimeter * gmax.max(1e-300);
+    if flux.iter().any(|f| f.abs() > tiny) {
+        if !allow_flux {
+            let worst = flux.iter().cloned().fold(0.0f64, |a, f| a.max(f.abs()));
+            return Err(crate::error::Error::Solver(format!(
+                "the shape velocity has net flux {worst:.3e} (the area changes), which has \
+                 infinite kinetic energy in 2-D; use monopole=\"drop\" or an area-preserving family"
+            )));
+        }
+        let omega = equilibrium_density(&nodes, par)?;
+        for (gq, fq) in g.iter_mut().zip(&flux) {
+            for (a, o) in gq.iter_mut().zip(&omega) {
+                *a -= fq * o;
+            }
+        }
+    }
+    // (1/2) I - K
+    let mut a = Mat::from_fn(n, n, |i, j| {
+        if i == j {
+            0.5 - nodes.w * nodes.diagonal(i)
+        } else {
+            let d = x[i] - x[j];
+            -nodes.w * d.dot(nodes.normal[j]) * nodes.speed[j] / (2.0 * PI * d.norm_sqr())
+        }
+    });
+    let s = single_layer(&nodes);
+    let gm = Mat::from_fn(n, nq, |i, q| g[q][i]);
+    let mut rhs = -(&s * &gm);
+    lu_solve_in_place(&mut a, &mut rhs, par, "boundary integral equation")?;
+    let psi: Vec<Vec<f64>> = (0..nq).map(|q| (0..n).map(|i| rhs[(i, q)]).collect()).collect();
+    let mut form = vec![0.0; nq * nq];
+    for p in 0..nq {
+        for q in 0..nq {
+            let e: f64 = (0..n).map(|j| psi[p][j] * g[q][j] * nodes.speed[j]).sum();
+            form[p * nq + q] = -rho * nodes.w * e;
+        }
+    }
+    for p in 0..nq {
+        for q in 0..p {
+            let m = 0.5 * (form[p * nq + q] + form[q * nq + p]);
+            form[p * nq + q] = m;
+            form[q * nq + p] = m;
+        }
+    }
+    require_finite_result("the boundary-integral mass matrix", &form)?;
+    Ok(BieSolution { psi, g, flux, form })
+}
+
+/// Equilibrium density: `((1/2) I + K') omega = 0`, `\oint omega ds = 1`, by a bordered system.
+fn equilibrium_density(nodes: &Nodes<'_>, par: Par) -> Result<Vec<f64>> {
+    let n = nodes.b.len();
+    let x = &nodes.b.x;
+    let mut a = Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
+        (true, true) if i == j => 0.5 + nodes.w * nodes.diagonal(i),
+        (true, true) => {
+            let d = x[i] - x[j];
+            -nodes.w * d.dot(nodes.normal[i]) * nodes.speed[j] / (2.0 * PI * d.norm_sqr())
+        }
+        (true, false) => 1.0,
+        (false, true) => nodes.w * nodes.speed[j],
+        (false, false) => 0.0,
+    });
+    let mut rhs = Mat::from_fn(n + 1, 1, |i, _| if i == n { 1.0 } else { 0.0 });
+    lu_solve_in_place(&mut a, &mut rhs, par, "equilibrium density")?;
+    Ok((0..n).map(|i| rhs[(i, 0)]).collect())
+}
+
+/// The potential `psi(x) = \oint [psi d_{n_y}Phi - Phi g] ds_y` at field points, from a solution's
+/// boundary potential and data; `NaN` at points inside the body (winding number test).
+pub fn potential_at(b: &BoundarySamples, psi: &[f64], g: &[f64], points: &[Cx<f64>]) -> Vec<f64> {
+    let nodes = Nodes::new(b);
+    points
+        .iter()
+        .map(|&p| {
+            let mut wind = 0.0;
+            let mut acc = 0.0;
+            for j in 0..b.len() {
+                let d = p - b.x[j];
+                let r2 = d.norm_sqr();
+                let dl = d.dot(nodes.normal[j]) / (2.0 * PI * r2) * nodes.speed[j];
+                wind += dl;
+                acc += psi[j] * dl + r2.ln() / (4.0 * PI) * g[j] * nodes.speed[j];
+            }
+            if nodes.w * wind < -0.5 {
+                f64::NAN
+            } else {
+                nodes.w * acc
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::{Conformal, Shape};
+
+    fn rigid_fields(b: &BoundarySamples) -> Vec<Vec<Cx<f64>>> {
+        vec![
+            vec![Cx::real(1.0); b.len()],
+            vec![Cx::i(); b.len()],
+            b.x.iter().map(|x| x.mul_i()).collect(),
+        ]
+    }
+
+    #[test]
+    fn ellipse_added_masses_converge_exponentially() {
+        let shape = Shape::Conformal(Conformal::new(1, false).unwrap());
+        let c = 0.5;
+        let (a, bb) = (1.0 + c, 1.0 - c);
+        let exact = [PI * bb * bb, PI * a * a, PI * (a * a - bb * bb).powi(2) / 8.0];
+        let err = |n: usize| {
+            let b = shape.samples(&[c, 0.0], n);
+            let sol = solve(&b, &rigid_fields(&b), 1.0, false, Par::Seq).unwrap();
+            (0..3).map(|i| (sol.form[4 * i] - exact[i]).abs() / exact[i]).fold(0.0, f64::max)
+        };
+        assert!(err(16) > 1e-6);
+        assert!(err(96) < 1e-12, "{}", err(96));
+    }
+
+    #[test]
+    fn circle_potential_at_field_points() {
+        // translation in x: psi = -cos(theta) / r outside the unit circle
+        let shape = Shape::Conformal(Conformal::new(1, false).unwrap());
+        let b = shape.samples(&[0.0, 0.0], 64);
+        let sol = solve(&b, &rigid_fields(&b), 1.0, false, Par::Seq).unwrap();
+        let pts = [Cx::new(2.0, 0.5), Cx::new(-1.5, -1.5), Cx::new(0.1, 0.2)];
+        let v = potential_at(&b, &sol.psi[0], &sol.g[0], &pts);
+        for (p, v) in pts.iter().zip(&v).take(2) {
+            assert!((v + p.re / p.norm_sqr()).abs() < 1e-12, "{v}");
+        }
+        assert!(v[2].is_nan());
+    }
+}

@@ -1,0 +1,383 @@
+//! The full swimmer model: a shape family, a body model and an exterior solver.
+//!
+//! [`Swimmer`] evaluates the mass matrices of eq. (kinetic_energy1) at any admissible shape, the
+//! local connection `A = M_r^-1 N` of eq. (Ham1), and the fluid potential. The paper's closed-form
+//! small-eps model will sit beside it behind the same interface (later issues).
+
+use crate::error::{require_finite, require_finite_result, require_len, Error, Result};
+use crate::fluid::{bie, spectral, Monopole, SolverKind};
+use crate::mass::{add_forms, MassMatrices};
+use crate::scalar::Cx;
+use crate::shape::conformal::ConformalMap;
+use crate::shape::{BoundarySamples, Shape};
+use faer::Par;
+
+/// The body's kinetic energy model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyModel {
+    /// The paper's: König decoupling, no rotation–deformation coupling (`L = 0`).
+    Paper,
+    /// The mass carried by `chi` keeps its angular momentum `L` (conformal family only).
+    Transported,
+}
+
+impl BodyModel {
+    /// Parses `"paper"` or `"transported"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "paper" => Ok(BodyModel::Paper),
+            "transported" => Ok(BodyModel::Transported),
+            _ => Err(Error::Input(format!(
+                "unknown body model {name:?}; expected \"paper\" or \"transported\""
+            ))),
+        }
+    }
+}
+
+/// Fewest boundary nodes of the boundary-integral solver.
+pub const MIN_BOUNDARY: usize = 16;
+/// Most boundary nodes of the boundary-integral solver.
+pub const MAX_BOUNDARY: usize = 8192;
+
+/// A swimmer: shape family, body mass `M`, fluid density `rho`, body model, exterior solver.
+#[derive(Clone, Debug)]
+pub struct Swimmer {
+    /// The shape family.
+    pub shape: Shape,
+    /// Body mass `M > 0`.
+    pub mass: f64,
+    /// Fluid density `rho >= 0`.
+    pub rho: f64,
+    /// Body model.
+    pub body: BodyModel,
+    /// Exterior solver in use.
+    pub solver: SolverKind,
+    /// Boundary nodes of the boundary-integral solver (even).
+    pub n_boundary: usize,
+    /// Net-flux policy for the shape rows.
+    pub monopole: Monopole,
+}
+
+impl Swimmer {
+    /// Checks every option; `n_boundary = None` picks a resolution from the shape's bandwidth.
+    pub fn new(
+        shape: Shape,
+        mass: f64,
+        rho: f64,
+        body: BodyModel,
+        solver: &str,
+        n_boundary: Option<usize>,
+        monopole: Monopole,
+    ) -> Result<Self> {
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err(Error::Input(format!("mass={mass} must be finite and > 0")));
+        }
+        if !(rho.is_finite() && rho >= 0.0) {
+            return Err(Error::Input(format!(
+                "fluid_density={rho} must be finite and >= 0"
+            )));
+        }
+        let conformal = matches!(shape, Shape::Conformal(_));
+        if body == BodyModel::Transported && !conformal {
+            return Err(Error::Input(
+                "body=\"transported\" is defined for the conformal family only (the radial family \
+                 and curves have L = 0); use body=\"paper\""
+                    .into(),
+            ));
+        }
+        let solver = SolverKind::parse(solver, conformal)?;
+        let n_boundary = match n_boundary {
+            Some(n) if !(MIN_BOUNDARY..=MAX_BOUNDARY).contains(&n) => {
+                return Err(Error::Input(format!(
+                    "n_boundary={n} must be between {MIN_BOUNDARY} and {MAX_BOUNDARY}"
+                )))
+            }
+            Some(n) => n + n % 2,
+            None => default_boundary(&shape),
+        };
+        Ok(Swimmer {
+            shape,
+            mass,
+            rho,
+            body,
+            solver,
+            n_boundary,
+            monopole,
+        })
+    }
+
+    /// Number of shape parameters.
+    pub fn n_params(&self) -> usize {
+        self.shape.n_params()
+    }
+
+    /// Body kinetic-energy form (row-major `(3 + n)^2`).
+    pub fn body_form(&self, s: &[f64]) -> Vec<f64> {
+        match &self.shape {
+            Shape::Conformal(f) => f.body_form(s, self.mass, self.body == BodyModel::Transported),
+            Shape::Radial(f) => f.body_form(s, self.mass),
+            Shape::Curve(f) => f.body_form(self.mass),
+        }
+    }
+
+    /// Boundary samples and the boundary velocity of each generalized velocity
+    /// `(x, y, rotation, s_1..s_n)`, for the boundary-integral solver.
+    fn boundary_fields(&self, s: &[f64]) -> (BoundarySamples, Vec<Vec<Cx<f64>>>) {
+        let b = self.shape.samples(s, self.n_boundary);
+        let mut v = vec![
+            vec![Cx::real(1.0); b.len()],
+            vec![Cx::i(); b.len()],
+            b.x.iter().map(|x| x.mul_i()).collect(),
+        ];
+        v.extend(b.shape_velocity.iter().cloned());
+        (b, v)
+    }
+
+    /// Fluid kinetic-energy form (density included) and the net flux of each field.
+    pub fn fluid_form(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+        self.shape.validate(s)?;
+        match (self.solver, &self.shape) {
+            (SolverKind::Spectral, Shape::Conformal(f)) => {
+                let map = ConformalMap::new(s, f.normalize_area);
+                let g = spectral::neumann_coefficients(&map);
+                let flux = spectral::flux(&g);
+                self.check_flux(&flux)?;
+                Ok((spectral::energy_form(&g, self.rho), flux))
+            }
+            _ => {
+                let (b, v) = self.boundary_fields(s);
+                let sol = bie::solve(&b, &v, self.rho, self.monopole == Monopole::Drop, Par::Seq)?;
+                Ok((sol.form, sol.flux))
+            }
+        }
+    }
+
+    fn check_flux(&self, flux: &[f64]) -> Result<()> {
+        if self.monopole == Monopole::Error {
+            if let Some(f) = flux.iter().find(|f| f.abs() > 1e-13) {
+                return Err(Error::Solver(format!(
+                    "the shape velocity has net flux {f:.3e} (the area changes), which has \
+                     infinite kinetic energy in 2-D; use monopole=\"drop\" or normalize_area=True"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The mass matrices at one shape (eq. kinetic_energy1).
+    pub fn mass_matrices(&self, s: &[f64]) -> Result<MassMatrices> {
+        let (fluid, _) = self.fluid_form(s)?;
+        let full = add_forms(&self.body_form(s), &fluid);
+        require_finite_result("the mass matrix", &full)?;
+        Ok(MassMatrices::new(self.n_params(), full))
+    }
+
+    /// The local connection `A(s) = M_r^-1 N` (3 x n, row-major).
+    pub fn connection(&self, s: &[f64]) -> Result<Vec<f64>> {
+        let a = self.mass_matrices(s)?.connection()?;
+        let n = self.n_params();
+        Ok((0..3 * n).map(|k| a[(k / n.max(1), k % n.max(1))]).collect())
+    }
+
+    /// The fluid potential on the boundary for the generalized velocity
+    /// `velocity = (d1*', d2*', theta', s')`: boundary points and potential values.
+    pub fn boundary_potential(&self, s: &[f64], velocity: &[f64]) -> Result<(Vec<Cx<f64>>, Vec<f64>)> {
+        self.check_velocity(s, velocity)?;
+        let n = self.n_boundary;
+        match (self.solver, &self.shape) {
+            (SolverKind::Spectral, Shape::Conformal(f)) => {
+                let g = self.spectral_data(f.normalize_area, s, velocity)?;
+                let b = self.shape.samples(s, n);
+                let psi = (0..n)
+                    .map(|j| spectral::potential_at(&g, Cx::cis(2.0 * std::f64::consts::PI * j as f64 / n as f64)))
+                    .collect();
+                Ok((b.x, psi))
+            }
+            _ => {
+                let (b, sol) = self.bie_solution(s)?;
+                let psi = (0..n)
+                    .map(|j| velocity.iter().zip(&sol.psi).map(|(u, p)| u * p[j]).sum())
+                    .collect();
+                Ok((b.x, psi))
+            }
+        }
+    }
+
+    /// The fluid potential at field points (body frame), `NaN` inside the body.
+    pub fn potential(&self, s: &[f64], velocity: &[f64], points: &[Cx<f64>]) -> Result<Vec<f64>> {
+        self.check_velocity(s, velocity)?;
+        for p in points {
+            require_finite("field point", &[p.re, p.im])?;
+        }
+        match (self.solver, &self.shape) {
+            (SolverKind::Spectral, Shape::Conformal(f)) => {
+                let g = self.spectral_data(f.normalize_area, s, velocity)?;
+                let map = ConformalMap::new(s, f.normalize_area);
+                let b = self.shape.samples(s, 512);
+                points
+                    .iter()
+                    .map(|&p| {
+                        if winding(&b.x, p) {
+                            return Ok(f64::NAN);
+                        }
+                        let z = invert_conformal(&map, p)?;
+                        Ok(spectral::potential_at(&g, z))
+                    })
+                    .collect()
+            }
+            _ => {
+                let (b, sol) = self.bie_solution(s)?;
+                let n = b.len();
+                let comb = |fields: &Vec<Vec<f64>>| -> Vec<f64> {
+                    (0..n)
+                        .map(|j| velocity.iter().zip(fields).map(|(u, p)| u * p[j]).sum())
+                        .collect()
+                };
+                Ok(bie::potential_at(&b, &comb(&sol.psi), &comb(&sol.g), points))
+            }
+        }
+    }
+
+    fn check_velocity(&self, s: &[f64], velocity: &[f64]) -> Result<()> {
+        self.shape.validate(s)?;
+        require_len("velocity (xi, s')", velocity, 3 + self.n_params())?;
+        require_finite("velocity (xi, s')", velocity)
+    }
+
+    fn spectral_data(&self, normalize: bool, s: &[f64], velocity: &[f64]) -> Result<Vec<Cx<f64>>> {
+        let map = ConformalMap::new(s, normalize);
+        let g = spectral::neumann_coefficients(&map);
+        self.check_flux(&spectral::flux(&g))?;
+        let len = g[0].len();
+        Ok((0..len)
+            .map(|k| {
+                let mut acc = Cx::zero();
+                for (u, gq) in velocity.iter().zip(&g) {
+                    acc += gq[k].scale(*u);
+                }
+                acc
+            })
+            .collect())
+    }
+
+    fn bie_solution(&self, s: &[f64]) -> Result<(BoundarySamples, bie::BieSolution)> {
+        let (b, v) = self.boundary_fields(s);
+        let sol = bie::solve(&b, &v, self.rho, self.monopole == Monopole::Drop, Par::Seq)?;
+        Ok((b, sol))
+    }
+}
+
+/// Default boundary resolution: 128 nodes, more for shapes with high wavenumbers.
+fn default_boundary(shape: &Shape) -> usize {
+    let n = match shape {
+        Shape::Conformal(f) => (32 * (f.m + 1)).max(128),
+        Shape::Radial(f) => (32 * (f.max_wavenumber() + 1)).max(128),
+        Shape::Curve(c) => c.len().max(MIN_BOUNDARY),
+    };
+    (n + n % 2).min(MAX_BOUNDARY)
+}
+
+/// True when `p` is inside the closed polygon `x` (winding number).
+fn winding(x: &[Cx<f64>], p: Cx<f64>) -> bool {
+    let mut angle = 0.0;
+    for j in 0..x.len() {
+        let a = x[j] - p;
+        let b = x[(j + 1) % x.len()] - p;
+        angle += (a.conj() * b).im.atan2((a.conj() * b).re);
+    }
+    angle.abs() > std::f64::consts::PI
+}
+
+/// Solves `phi(z) = p` for `|z| >= 1` by Newton's method.
+fn invert_conformal(map: &ConformalMap<f64>, p: Cx<f64>) -> Result<Cx<f64>> {
+    let eval = |z: Cx<f64>| -> (Cx<f64>, Cx<f64>) {
+        let zinv = Cx::real(1.0).div(z);
+        let mut f = z;
+        let mut df = Cx::real(1.0);
+        let mut zk = zinv;
+        for (k, &c) in map.c.iter().enumerate() {
+            let kk = (k + 1) as f64;
+            f += c * zk;
+            zk = zk * zinv;
+            df += -(c * zk).scale(kk);
+        }
+        (f.scale(map.lambda), df.scale(map.lambda))
+    };
+    let r = p.abs().max(1.0);
+    for start in 0..8 {
+        let mut z = if start == 0 {
+            p.scale(1.0 / map.lambda)
+        } else {
+            Cx::cis(start as f64 * 0.785).scale(r.max(1.1))
+        };
+        if z.abs() < 1.0 {
+            z = z.scale(1.05 / z.abs().max(1e-12));
+        }
+        for _ in 0..100 {
+            let (f, df) = eval(z);
+            let step = (f - p).div(df);
+            z = z - step;
+            if step.abs() < 1e-15 * z.abs().max(1.0) {
+                if z.abs() >= 1.0 - 1e-12 {
+                    return Ok(z);
+                }
+                break;
+            }
+        }
+    }
+    Err(Error::Solver(format!(
+        "could not invert the conformal map at the field point ({}, {})",
+        p.re, p.im
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::{Conformal, Radial};
+
+    fn swimmer(shape: Shape, solver: &str, n: Option<usize>) -> Swimmer {
+        Swimmer::new(shape, 1.3, 0.8, BodyModel::Paper, solver, n, Monopole::Drop).unwrap()
+    }
+
+    #[test]
+    fn spectral_and_boundary_integral_agree_on_every_block() {
+        let shape = Shape::Conformal(Conformal::new(2, false).unwrap());
+        let s = [0.12, -0.05, 0.08, 0.1];
+        let a = swimmer(shape.clone(), "spectral", None).mass_matrices(&s).unwrap();
+        let b = swimmer(shape, "bie", Some(128)).mass_matrices(&s).unwrap();
+        let err = a.full.iter().zip(&b.full).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(err < 1e-12, "max difference {err}");
+    }
+
+    #[test]
+    fn normalized_family_has_no_flux() {
+        let shape = Shape::Conformal(Conformal::new(2, true).unwrap());
+        let sw = Swimmer::new(shape, 1.0, 1.0, BodyModel::Paper, "auto", None, Monopole::Error).unwrap();
+        let (_, flux) = sw.fluid_form(&[0.1, 0.05, -0.07, 0.02]).unwrap();
+        assert!(flux.iter().all(|f| f.abs() < 1e-14), "{flux:?}");
+    }
+
+    #[test]
+    fn mason_burdick_translational_added_mass_to_first_order() {
+        let shape = Shape::Radial(Radial::mason_burdick(0.01).unwrap());
+        let sw = swimmer(shape, "auto", None);
+        let m = sw.mass_matrices(&[1.0, 0.0, 0.0]).unwrap().mr();
+        let pi = std::f64::consts::PI;
+        let want = 0.8 * pi * (1.0 - 2.0 * 0.01);
+        // second-order remainder: 2.25 eps^2 rho pi (measured)
+        assert!((m[(0, 0)] - 1.3 - want).abs() < 3.0 * 0.8 * pi * 1e-4);
+    }
+
+    #[test]
+    fn potential_of_a_translating_circle() {
+        let shape = Shape::Conformal(Conformal::new(1, false).unwrap());
+        for solver in ["spectral", "bie"] {
+            let sw = swimmer(shape.clone(), solver, Some(64));
+            let p = [Cx::new(1.5, -0.7), Cx::new(0.2, 0.1)];
+            let v = sw.potential(&[0.0, 0.0], &[0.0, 1.0, 0.0, 0.0, 0.0], &p).unwrap();
+            assert!((v[0] + p[0].im / p[0].norm_sqr()).abs() < 1e-12, "{solver} {}", v[0]);
+            assert!(v[1].is_nan());
+        }
+    }
+}

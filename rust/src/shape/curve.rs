@@ -1,0 +1,230 @@
+//! A static closed curve given by samples.
+//!
+//! The samples are taken as equispaced values of a smooth periodic parametrisation; the curve is
+//! their trigonometric interpolant, so boundary integrals on it converge spectrally. Clockwise
+//! samples are reversed (the body is on the left of the boundary). A curve used as a swimmer's
+//! body is recentred at its area centroid, which is the centre of mass of a uniform body.
+
+use super::BoundarySamples;
+use crate::error::{Error, Result};
+use crate::scalar::Cx;
+use std::f64::consts::PI;
+
+/// Fewest samples accepted.
+pub const MIN_POINTS: usize = 8;
+/// Most samples accepted (the interpolation is a direct DFT).
+pub const MAX_POINTS: usize = 8192;
+
+/// A closed curve with no shape parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    /// Trigonometric interpolation coefficients `X_k`, `k = -N/2 .. N/2` (index `k + N/2`);
+    /// for even `N` the Nyquist term is split evenly between `+-N/2`.
+    coef: Vec<Cx<f64>>,
+    n: usize,
+    centroid: Cx<f64>,
+    recentred: bool,
+}
+
+impl Curve {
+    /// The curve through `points` (counter- or clockwise). With `recentre`, boundary samples are
+    /// given relative to the area centroid.
+    pub fn new(points: &[Cx<f64>], recentre: bool) -> Result<Self> {
+        let n = points.len();
+        if !(MIN_POINTS..=MAX_POINTS).contains(&n) {
+            return Err(Error::Input(format!(
+                "a closed curve needs between {MIN_POINTS} and {MAX_POINTS} points, got {n}"
+            )));
+        }
+        if let Some(i) = points.iter().position(|p| !(p.re.is_finite() && p.im.is_finite())) {
+            return Err(Error::Input(format!(
+                "curve point {i} is not finite: {:?}",
+                (points[i].re, points[i].im)
+            )));
+        }
+        let signed: f64 = (0..n)
+            .map(|j| (points[j].conj() * points[(j + 1) % n]).im)
+            .sum::<f64>()
+            * 0.5;
+        let scale = points.iter().map(|p| p.abs()).fold(0.0, f64::max);
+        if !(signed.abs() > 1e-12 * scale * scale) {
+            return Err(Error::Shape(format!(
+                "the curve encloses no area (polygon area {signed:.3e}); give a closed curve"
+            )));
+        }
+        let mut pts: Vec<Cx<f64>> = points.to_vec();
+        if signed < 0.0 {
+            pts.reverse();
+        }
+        check_simple(&pts)?;
+        let coef = dft_coefficients(&pts);
+        let mut curve = Curve {
+            coef,
+            n,
+            centroid: Cx::zero(),
+            recentred: false,
+        };
+        curve.centroid = curve.samples(curve.quadrature_size()).centroid();
+        curve.recentred = recentre;
+        Ok(curve)
+    }
+
+    /// Number of samples the curve was given by.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True if the curve has no samples (never, after construction).
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    fn quadrature_size(&self) -> usize {
+        (2 * self.n).max(64)
+    }
+
+    /// Area centroid of the curve as given.
+    pub fn centroid(&self) -> Cx<f64> {
+        self.centroid
+    }
+
+    /// Curves have no shape parameters: `s` must be empty.
+    pub fn validate(&self, s: &[f64]) -> Result<()> {
+        if s.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Input(format!(
+                "a static curve has no shape parameters, got {} values",
+                s.len()
+            )))
+        }
+    }
+
+    /// The interpolant and its two derivatives at `n` equispaced parameter values.
+    pub fn samples(&self, n: usize) -> BoundarySamples {
+        let half = (self.n / 2) as i64;
+        let mut out = BoundarySamples {
+            x: Vec::with_capacity(n),
+            dx: Vec::with_capacity(n),
+            ddx: Vec::with_capacity(n),
+            shape_velocity: Vec::new(),
+        };
+        let shift = if self.recentred { self.centroid } else { Cx::zero() };
+        for j in 0..n {
+            let t = 2.0 * PI * j as f64 / n as f64;
+            let (mut x, mut dx, mut ddx) = (Cx::zero(), Cx::zero(), Cx::zero());
+            for (idx, &c) in self.coef.iter().enumerate() {
+                let k = idx as i64 - half;
+                let kf = k as f64;
+                let w = c * Cx::cis(kf * t);
+                x += w;
+                dx += w.mul_i().scale(kf);
+                ddx += w.scale(-kf * kf);
+            }
+            out.x.push(x - shift);
+            out.dx.push(dx);
+            out.ddx.push(ddx);
+        }
+        out
+    }
+
+    /// Kinetic-energy form of a uniform rigid body of mass `mass` bounded by the curve, about its
+    /// centroid: `diag(M, M, I)`.
+    pub fn body_form(&self, mass: f64) -> Vec<f64> {
+        let b = self.samples(self.quadrature_size());
+        let w = 2.0 * PI / b.len() as f64;
+        let c = b.centroid();
+        // \int |x - c|^2 dA = (1 / 4i) \oint (x - c) conj(x - c)^2 dx
+        let mut acc = Cx::zero();
+        for (x, d) in b.x.iter().zip(&b.dx) {
+            let y = *x - c;
+            acc += y * y.conj() * y.conj() * *d;
+        }
+        let polar = (acc.scale(w / 4.0)).im;
+        let density = mass / b.area();
+        vec![mass, 0.0, 0.0, 0.0, mass, 0.0, 0.0, 0.0, density * polar]
+    }
+}
+
+/// `X_k = (1/N) sum_j x_j e^{-i k t_j}` for `k = -N/2 .. N/2`, Nyquist split for even `N`.
+fn dft_coefficients(x: &[Cx<f64>]) -> Vec<Cx<f64>> {
+    let n = x.len();
+    let half = (n / 2) as i64;
+    let mut coef = Vec::with_capacity(2 * half as usize + 1);
+    for k in -half..=half {
+        let mut acc = Cx::zero();
+        for (j, &xj) in x.iter().enumerate() {
+            acc += xj * Cx::cis(-2.0 * PI * (k * j as i64) as f64 / n as f64);
+        }
+        let mut c = acc.scale(1.0 / n as f64);
+        if n % 2 == 0 && k.abs() == half {
+            c = c.scale(0.5);
+        }
+        coef.push(c);
+    }
+    coef
+}
+
+/// Fails if two non-adjacent polygon edges cross.
+fn check_simple(p: &[Cx<f64>]) -> Result<()> {
+    let n = p.len();
+    let cross = |a: Cx<f64>, b: Cx<f64>| a.re * b.im - a.im * b.re;
+    for i in 0..n {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            let (c, d) = (p[j], p[(j + 1) % n]);
+            let d1 = cross(b - a, c - a);
+            let d2 = cross(b - a, d - a);
+            let d3 = cross(d - c, a - c);
+            let d4 = cross(d - c, b - c);
+            if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+                return Err(Error::Shape(format!(
+                    "the curve crosses itself: edge {i} meets edge {j}"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ellipse(a: f64, b: f64, n: usize, clockwise: bool) -> Vec<Cx<f64>> {
+        (0..n)
+            .map(|j| {
+                let t = 2.0 * PI * j as f64 / n as f64 * if clockwise { -1.0 } else { 1.0 };
+                Cx::new(a * t.cos() + 0.3, b * t.sin() - 0.2)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn interpolant_has_exact_area_centroid_and_inertia() {
+        for cw in [false, true] {
+            let c = Curve::new(&ellipse(2.0, 0.5, 32, cw), true).unwrap();
+            let b = c.samples(64);
+            assert!((b.area() - PI).abs() < 1e-13);
+            assert!((c.centroid() - Cx::new(0.3, -0.2)).abs() < 1e-14);
+            assert!(b.centroid().abs() < 1e-14);
+            let f = c.body_form(1.0);
+            assert!((f[8] - (4.0 + 0.25) / 4.0).abs() < 1e-13, "{}", f[8]);
+        }
+    }
+
+    #[test]
+    fn rejects_bad_curves() {
+        assert!(Curve::new(&ellipse(1.0, 1.0, 4, false), false).is_err());
+        let eight: Vec<Cx<f64>> = (0..40)
+            .map(|j| {
+                let t = 2.0 * PI * j as f64 / 40.0;
+                Cx::new(t.sin(), (2.0 * t).sin() * 0.5 + 0.01 * t.cos())
+            })
+            .collect();
+        assert!(Curve::new(&eight, false).is_err());
+    }
+}

@@ -1,0 +1,218 @@
+//! Shape families: parameters `s` to the body's boundary in the body frame, and admissibility.
+//!
+//! Three families share one interface ([`Shape`]): the paper's conformal family
+//! ([`conformal`]), the Mason–Burdick radial family ([`radial`]) and static sampled curves
+//! ([`curve`]). Each gives, at `N` equispaced values of its boundary parameter `t`, the boundary
+//! point, its first two `t`-derivatives and the boundary velocity for a unit rate of each shape
+//! parameter ([`BoundarySamples`]) — all a boundary-integral solver needs.
+
+pub mod conformal;
+pub mod curve;
+pub mod radial;
+
+use crate::error::Result;
+use crate::scalar::Cx;
+use std::f64::consts::PI;
+
+pub use conformal::Conformal;
+pub use curve::Curve;
+pub use radial::Radial;
+
+/// A shape family of any kind.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// `phi(z) = z + sum c_k z^-k` (eqs. external_conformal_map, deformation).
+    Conformal(Conformal),
+    /// `r = 1 + eps sum s_j f_j(sigma)`, recentred at the centre of mass (eq. real_deformation).
+    Radial(Radial),
+    /// A fixed closed curve, no shape parameters.
+    Curve(Curve),
+}
+
+/// Boundary data at `N` equispaced parameter values `t_j = 2 pi j / N`, counter-clockwise.
+#[derive(Clone, Debug)]
+pub struct BoundarySamples {
+    /// Boundary points `x(t_j)` in the body frame.
+    pub x: Vec<Cx<f64>>,
+    /// `dx/dt`.
+    pub dx: Vec<Cx<f64>>,
+    /// `d^2x/dt^2`.
+    pub ddx: Vec<Cx<f64>>,
+    /// `shape_velocity[q][j]`: velocity of `x(t_j)` for a unit rate of shape parameter `q`.
+    pub shape_velocity: Vec<Vec<Cx<f64>>>,
+}
+
+impl BoundarySamples {
+    /// Number of samples `N`.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Enclosed area `(1/2i) \oint conj(x) dx` by the trapezoid rule (spectral for smooth curves).
+    pub fn area(&self) -> f64 {
+        let w = 2.0 * PI / self.len() as f64;
+        0.5 * w * self.x.iter().zip(&self.dx).map(|(x, d)| (x.conj() * *d).im).sum::<f64>()
+    }
+
+    /// Area centroid `(1/A) \int x dA = (1/(2iA)) \oint |x|^2 dx`.
+    pub fn centroid(&self) -> Cx<f64> {
+        let w = 2.0 * PI / self.len() as f64;
+        let mut acc = Cx::zero();
+        for (x, d) in self.x.iter().zip(&self.dx) {
+            acc += d.scale(x.norm_sqr());
+        }
+        // (1 / 2i) acc = -i acc / 2
+        let v = acc.scale(w / (2.0 * self.area()));
+        Cx::new(v.im, -v.re)
+    }
+}
+
+impl Shape {
+    /// Number of real shape parameters.
+    pub fn n_params(&self) -> usize {
+        match self {
+            Shape::Conformal(f) => f.n_params(),
+            Shape::Radial(f) => f.n_params(),
+            Shape::Curve(_) => 0,
+        }
+    }
+
+    /// Checks that `s` has the right length, is finite and admissible.
+    pub fn validate(&self, s: &[f64]) -> Result<()> {
+        match self {
+            Shape::Conformal(f) => f.validate(s),
+            Shape::Radial(f) => f.validate(s),
+            Shape::Curve(f) => f.validate(s),
+        }
+    }
+
+    /// Boundary data at `n` equispaced parameter values (the shape must be valid).
+    pub fn samples(&self, s: &[f64], n: usize) -> BoundarySamples {
+        match self {
+            Shape::Conformal(f) => {
+                let mut out = empty_samples(n, f.n_params());
+                for j in 0..n {
+                    let t = 2.0 * PI * j as f64 / n as f64;
+                    let [x, dx, ddx] = f.boundary_point(s, t);
+                    out.x[j] = x;
+                    out.dx[j] = dx;
+                    out.ddx[j] = ddx;
+                    for (q, v) in f.shape_velocities(s, t).into_iter().enumerate() {
+                        out.shape_velocity[q][j] = v;
+                    }
+                }
+                out
+            }
+            Shape::Radial(f) => f.samples(s, n),
+            Shape::Curve(f) => f.samples(n),
+        }
+    }
+
+    /// A sample count at which the trapezoid rule integrates the body's polynomial boundary
+    /// integrals (area, centroid) exactly, or is converged for a sampled curve.
+    pub fn exact_quadrature_size(&self) -> usize {
+        match self {
+            Shape::Conformal(f) => 4 * (f.m + 1) + 16,
+            Shape::Radial(f) => 4 * (f.max_wavenumber() + 1) + 16,
+            Shape::Curve(f) => f.len(),
+        }
+    }
+
+    /// Area of the body.
+    pub fn area(&self, s: &[f64]) -> Result<f64> {
+        self.validate(s)?;
+        Ok(match self {
+            Shape::Conformal(f) => f.area(s),
+            _ => self.samples(s, self.exact_quadrature_size()).area(),
+        })
+    }
+
+    /// Area centroid. For the radial family and for curves this is the centre of the region in
+    /// the coordinates the family is defined in (the offset the body frame removes); for the
+    /// conformal family it is the area centroid of `chi(D)`, which differs from the centre of
+    /// mass (at the origin) because `chi` does not preserve area.
+    pub fn centroid(&self, s: &[f64]) -> Result<Cx<f64>> {
+        self.validate(s)?;
+        Ok(match self {
+            Shape::Conformal(_) => self.samples(s, self.exact_quadrature_size()).centroid(),
+            Shape::Radial(f) => f.center_of_mass(s).0,
+            Shape::Curve(f) => f.centroid(),
+        })
+    }
+}
+
+fn empty_samples(n: usize, n_params: usize) -> BoundarySamples {
+    BoundarySamples {
+        x: vec![Cx::zero(); n],
+        dx: vec![Cx::zero(); n],
+        ddx: vec![Cx::zero(); n],
+        shape_velocity: vec![vec![Cx::zero(); n]; n_params],
+    }
+}
+
+/// Minimum over `[0, 2 pi)` of a smooth periodic function of bandwidth about `degree`: dense
+/// sampling, then golden-section refinement around the best sample.
+pub fn minimize_periodic(f: impl Fn(f64) -> f64, degree: usize) -> f64 {
+    let n = 64 * (degree + 1);
+    let h = 2.0 * PI / n as f64;
+    let (mut best_t, mut best) = (0.0, f(0.0));
+    for j in 1..n {
+        let t = j as f64 * h;
+        let v = f(t);
+        if v < best {
+            best = v;
+            best_t = t;
+        }
+    }
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (best_t - h, best_t + h);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..60 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    best.min(fc).min(fd)
+}
+
+/// `[a, b, c]` with short numbers, for error messages.
+pub fn fmt_vec(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:.6}")).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ellipse_area_and_centroid_from_samples() {
+        let f = Shape::Conformal(Conformal::new(1, false).unwrap());
+        let s = [0.3, 0.0];
+        let b = f.samples(&s, 32);
+        assert!((b.area() - PI * 1.3 * 0.7).abs() < 1e-13);
+        assert!(b.centroid().abs() < 1e-14);
+    }
+
+    #[test]
+    fn golden_section_finds_the_minimum_of_a_cosine() {
+        let m = minimize_periodic(|t| (3.0 * t - 0.4).cos(), 3);
+        assert!((m + 1.0).abs() < 1e-14);
+    }
+}

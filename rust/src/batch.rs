@@ -8,8 +8,14 @@ use crate::error::{Error, Result};
 use rayon::prelude::*;
 
 /// Applies `f` to each of the `rows.len() / width` rows and concatenates the outputs, which must
-/// each have `out_len` entries.
-pub fn map_rows<F>(rows: &[f64], width: usize, out_len: usize, f: F) -> Result<Vec<f64>>
+/// each have `out_len` entries. Error messages number rows from `first_row`.
+pub fn map_rows<F>(
+    rows: &[f64],
+    width: usize,
+    out_len: usize,
+    first_row: usize,
+    f: F,
+) -> Result<Vec<f64>>
 where
     F: Fn(&[f64]) -> Result<Vec<f64>> + Sync,
 {
@@ -26,7 +32,7 @@ where
         .collect();
     for (i, r) in results.into_iter().enumerate() {
         if let Err(e) = r {
-            return Err(with_row(e, i));
+            return Err(with_row(e, first_row + i));
         }
     }
     Ok(out)
@@ -47,9 +53,9 @@ mod tests {
     #[test]
     fn rows_in_order_and_first_error_reported() {
         let rows = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
-        let out = map_rows(&rows, 2, 1, |r| Ok(vec![r[0] * r[1]])).unwrap();
+        let out = map_rows(&rows, 2, 1, 0, |r| Ok(vec![r[0] * r[1]])).unwrap();
         assert_eq!(out, vec![2.0, 12.0, 30.0]);
-        let e = map_rows(&rows, 2, 1, |r| {
+        let e = map_rows(&rows, 2, 1, 10, |r| {
             if r[0] > 2.0 {
                 Err(Error::Shape("bad".into()))
             } else {
@@ -57,6 +63,6 @@ mod tests {
             }
         })
         .unwrap_err();
-        assert_eq!(e, Error::Shape("row 1: bad".into()));
+        assert_eq!(e, Error::Shape("row 11: bad".into()));
     }
 }

@@ -1,0 +1,191 @@
+"""Shape families: the paper's conformal family, the Mason–Burdick radial family, static curves.
+
+Every family maps real shape parameters ``s`` (shape ``(n_params,)``) to a closed boundary in the
+body frame and knows its admissible set; outside it, methods raise :class:`swimrs.ShapeError`
+with the measured norm (conformal) or the minimum radius (radial).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays, _core
+
+
+class Shape:
+    """Common interface of the shape families (do not instantiate directly)."""
+
+    _core: _core.Shape
+
+    @property
+    def n_params(self) -> int:
+        """Number of real shape parameters ``n``."""
+        return self._core.n_params
+
+    def _s(self, s: Any) -> NDArray[np.float64]:
+        if s is None and self.n_params == 0:
+            return np.zeros(0)
+        a, batched = _arrays.shape_params(s, self.n_params)
+        if batched:
+            raise _arrays.InputError(f"s must be one shape of shape ({self.n_params},)")
+        return a
+
+    def validate(self, s: Any) -> None:
+        """Raise :class:`swimrs.ShapeError` unless ``s`` (shape ``(n,)``) is admissible."""
+        self._core.validate(self._s(s))
+
+    def is_admissible(self, s: Any) -> bool:
+        """True when ``s`` lies in the admissible set (never raises for finite ``s``)."""
+        try:
+            self.validate(s)
+        except _core.ShapeError:
+            return False
+        return True
+
+    def boundary(self, s: Any = None, n: int = 256) -> NDArray[np.complex128]:
+        """Boundary of the body at shape ``s``.
+
+        Parameters
+        ----------
+        s : (n_params,) float array
+            Shape parameters (omit for a static curve).
+        n : int
+            Number of points, equispaced in the family's boundary parameter.
+
+        Returns
+        -------
+        (n,) complex array
+            Boundary points ``x + iy`` in the body frame, counter-clockwise.
+        """
+        return self._core.boundary(self._s(s), _arrays.integer(n, "n"))
+
+    def area(self, s: Any = None) -> float:
+        """Area of the body at shape ``s``."""
+        return self._core.area(self._s(s))
+
+    def centroid(self, s: Any = None) -> complex:
+        """Area centroid ``x + iy`` of the body region (see the family's notes)."""
+        x, y = self._core.centroid(self._s(s))
+        return complex(x, y)
+
+
+class ConformalShape(Shape):
+    """The paper's conformal family, eqs. (external_conformal_map) and (deformation).
+
+    ``phi(z) = lambda (z + sum_{k=1..m} c_k z^-k)`` maps the outside of the unit disk onto the
+    fluid, ``chi(z) = lambda (z + sum c_k conj(z)^k)`` the disk onto the body. Real parameters
+    ``s = (a_1, b_1, ..., a_m, b_m)`` with ``c_k = a_k + i b_k``; admissible while the T-norm
+    ``sup_sigma |sum_k k c_k e^{ik sigma}| < 1`` (the paper's set D).
+
+    Parameters
+    ----------
+    m : int
+        Number of complex coefficients (1 to 64).
+    normalize_area : bool
+        ``False`` (default) is the paper's map, ``lambda = 1``; the area is
+        ``pi (1 - sum k |c_k|^2)``. ``True`` scales by ``lambda = (1 - sum k|c_k|^2)^(-1/2)`` so
+        the area stays ``pi`` and shape changes carry no net flux.
+
+    Notes
+    -----
+    The centre of mass of the body (its mass carried from the uniform disk by ``chi``) is at the
+    origin; :meth:`centroid` is the area centroid of ``chi(D)``, which differs at ``O(|c|^2)``.
+    To leading order in ``c``, ``|chi(e^{i sigma})| = 1 + sum_k (a_k cos (k+1)sigma +
+    b_k sin (k+1)sigma)``: the Mason–Burdick shape with amplitude ``eps`` is
+    ``a_1 = eps s_1, a_2 = eps s_2, b_2 = eps s_3`` (the paper's ``2 eps`` is a slip).
+    """
+
+    def __init__(self, m: int, normalize_area: bool = False) -> None:
+        self.m = _arrays.integer(m, "m")
+        self.normalize_area = bool(normalize_area)
+        self._core = _core.Shape.conformal(self.m, self.normalize_area)
+
+    def t_norm(self, s: Any) -> float:
+        """The T-norm ``sup_sigma |sum_k k c_k e^{i k sigma}|`` of ``s`` (admissible below 1)."""
+        return self._core.t_norm(self._s(s))
+
+    def coefficients(self, s: Any) -> NDArray[np.complex128]:
+        """The complex coefficients ``c_k = a_k + i b_k``, shape ``(m,)``."""
+        a = self._s(s)
+        return a[0::2] + 1j * a[1::2]
+
+    @staticmethod
+    def from_mason_burdick(s: Any, eps: float) -> NDArray[np.float64]:
+        """Conformal parameters ``(a_1, b_1, a_2, b_2)`` with the Mason–Burdick boundary of
+        amplitude ``eps`` to first order: ``(eps s_1, 0, eps s_2, eps s_3)``; works on ``(3,)``
+        or ``(k, 3)``."""
+        a = _arrays.real_array(s, "s", (1, 2))
+        if a.shape[-1] != 3:
+            raise _arrays.InputError(f"s must have 3 entries per shape, got shape {a.shape}")
+        e = _arrays.real(eps, "eps")
+        out = np.zeros(a.shape[:-1] + (4,))
+        out[..., 0] = e * a[..., 0]
+        out[..., 2] = e * a[..., 1]
+        out[..., 3] = e * a[..., 2]
+        return out
+
+    def __repr__(self) -> str:
+        return f"ConformalShape(m={self.m}, normalize_area={self.normalize_area})"
+
+
+class RadialShape(Shape):
+    """Radial family ``r = F(sigma, s) = 1 + eps sum_j s_j f_j(sigma)`` (eq. real_deformation).
+
+    The body has uniform density in the current region and the body frame sits at its centre of
+    mass, so :meth:`boundary` returns ``F e^{i sigma} - x_cm(s)``; :meth:`centroid` returns
+    ``x_cm(s)``, the centre in the family's own polar coordinates. Admissible while ``min F > 0``.
+
+    Parameters
+    ----------
+    modes : sequence of (str, int)
+        One ``("cos", k)`` (``k >= 0``) or ``("sin", k)`` (``k >= 1``) per shape parameter.
+    eps : float
+        Amplitude scale, ``> 0``.
+    """
+
+    def __init__(self, modes: Sequence[tuple[str, int]], eps: float) -> None:
+        try:
+            parsed = [(str(kind), _arrays.integer(k, "mode wavenumber")) for kind, k in modes]
+        except (TypeError, ValueError) as e:
+            raise _arrays.InputError(f"modes must be (kind, k) pairs: {e}") from None
+        self.modes = parsed
+        self.eps = _arrays.real(eps, "eps")
+        self._core = _core.Shape.radial(self.modes, self.eps)
+
+    @classmethod
+    def mason_burdick(cls, eps: float = 0.1) -> RadialShape:
+        """The Mason–Burdick swimmer: modes ``(cos 2σ, cos 3σ, sin 3σ)``."""
+        return cls([("cos", 2), ("cos", 3), ("sin", 3)], eps)
+
+    def min_radius(self, s: Any) -> float:
+        """``min_sigma F(sigma, s)`` (admissible above 0)."""
+        return self._core.min_radius(self._s(s))
+
+    def __repr__(self) -> str:
+        return f"RadialShape(modes={self.modes!r}, eps={self.eps!r})"
+
+
+class CurveShape(Shape):
+    """A static closed curve (no shape parameters), given by samples.
+
+    The samples are read as equispaced values of a smooth periodic parametrisation and the curve
+    is their trigonometric interpolant, so the boundary integral solver converges spectrally for
+    smooth curves. Clockwise samples are reversed. As a swimmer's body the curve is recentred at
+    its area centroid (the centre of mass of a uniform body).
+
+    Parameters
+    ----------
+    points : (N,) complex array or (N, 2) float array
+        ``8 <= N <= 8192`` boundary samples.
+    """
+
+    def __init__(self, points: Any) -> None:
+        self.points = _arrays.points(points)
+        self._core = _core.Shape.curve(self.points, True)
+
+    def __repr__(self) -> str:
+        return f"CurveShape(<{len(self.points)} points>)"

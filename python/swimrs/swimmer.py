@@ -1,0 +1,254 @@
+"""The swimmer: shape family + body + fluid, its mass matrices and local connection."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays, _core
+from .shapes import Shape
+
+_BATCH_PROGRESS_MIN = 20_000
+
+
+def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Callable | None]:
+    """A tqdm bar and its callback, or ``(None, None)``; ``None`` means: show for big batches."""
+    show = (total >= _BATCH_PROGRESS_MIN and sys.stderr.isatty()) if progress is None else progress
+    if not show:
+        return None, None
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=total, desc=desc, unit="shape")
+
+    def update(done: int, _total: int) -> None:
+        bar.update(done - bar.n)
+
+    return bar, update
+
+
+class Swimmer:
+    """A deformable body in an unbounded 2-D ideal fluid.
+
+    The kinetic energy of body plus fluid is eq. (kinetic_energy1),
+    ``T = (1/2)(xi^T M_r xi + 2 xi^T N s' + s'^T M_d s')`` over the body-frame velocity
+    ``xi = (d1*', d2*', theta')`` and the shape velocity ``s'``.
+
+    Parameters
+    ----------
+    shape : ConformalShape, RadialShape or CurveShape
+        The shape family.
+    mass : float
+        Body mass ``M > 0``.
+    fluid_density : float
+        Fluid density ``rho >= 0``.
+    body : {"paper", "transported"}
+        ``"paper"`` (default): the paper's König decoupling, no rotation–deformation coupling
+        ``L``. ``"transported"``: the mass carried by ``chi`` keeps
+        ``L = rho_0 pi sum Im(conj(c_k) c_k') / (k+1)`` (conformal family only).
+    solver : {"auto", "spectral", "bie"}
+        Exterior Neumann solver. ``"spectral"``: exact Laurent arithmetic (conformal family).
+        ``"bie"``: Nyström boundary integral equation (any family). ``"auto"`` picks spectral
+        where it applies.
+    n_boundary : int, optional
+        Boundary nodes for ``"bie"`` (16 to 8192, rounded up to even). Default: 128, or
+        ``32 (k_max + 1)`` for shapes with wavenumbers above 3; for a curve, its sample count.
+    monopole : {"drop", "error"}
+        Net flux of area-changing shape velocities (infinite energy in 2-D): ``"drop"`` removes
+        the source part (data proportional to the equilibrium density, whose potential is
+        constant on the boundary) and keeps the finite rest — in the conformal variable, the
+        ``n = 0`` mode; ``"error"`` raises :class:`swimrs.SolverError`. Only ``M_d`` depends on
+        it; ``M_r`` and ``N``, which govern the motion, never carry flux.
+    """
+
+    def __init__(
+        self,
+        shape: Shape,
+        mass: float = 1.0,
+        fluid_density: float = 1.0,
+        body: str = "paper",
+        solver: str = "auto",
+        n_boundary: int | None = None,
+        monopole: str = "drop",
+    ) -> None:
+        if not isinstance(shape, Shape):
+            raise _arrays.InputError(
+                f"shape must be a ConformalShape, RadialShape or CurveShape, got {shape!r}"
+            )
+        nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
+        self.shape = shape
+        self.mass = _arrays.real(mass, "mass")
+        self.fluid_density = _arrays.real(fluid_density, "fluid_density")
+        self.body = str(body)
+        self.monopole = str(monopole)
+        self._core = _core.Swimmer(
+            shape._core,
+            self.mass,
+            self.fluid_density,
+            self.body,
+            str(solver),
+            nb,
+            self.monopole,
+        )
+
+    @property
+    def n_params(self) -> int:
+        """Number of shape parameters ``n``."""
+        return self._core.n_params
+
+    @property
+    def solver(self) -> str:
+        """The exterior solver in use, ``"spectral"`` or ``"bie"``."""
+        return self._core.solver
+
+    @property
+    def n_boundary(self) -> int:
+        """Boundary nodes of the boundary-integral solver."""
+        return self._core.n_boundary
+
+    def _params(self, s: Any) -> tuple[NDArray[np.float64], bool]:
+        if s is None and self.n_params == 0:
+            return np.zeros(0), False
+        return _arrays.shape_params(s, self.n_params)
+
+    def mass_matrices(
+        self, s: Any = None, progress: bool | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Mass matrices ``(M_r, N, M_d)`` of eq. (kinetic_energy1), body plus fluid.
+
+        Parameters
+        ----------
+        s : (n,) or (k, n) float array
+            One shape, or a batch (evaluated in parallel, GIL released; identical to
+            one-at-a-time calls). Omit for a static curve.
+        progress : bool, optional
+            Progress bar for batches (default: shown for large batches on a terminal).
+
+        Returns
+        -------
+        M_r : (3, 3) or (k, 3, 3)
+        N : (3, n) or (k, 3, n)
+        M_d : (n, n) or (k, n, n)
+        """
+        a, batched = self._params(s)
+        if not batched:
+            return self._core.mass_matrices(a)
+        bar, cb = _progress(a.shape[0], progress, "mass matrices")
+        try:
+            return self._core.mass_matrices_batch(a, cb)
+        finally:
+            if bar is not None:
+                bar.close()
+
+    def connection(self, s: Any, progress: bool | None = None) -> NDArray[np.float64]:
+        """Local connection ``A(s) = M_r^-1 N`` of eq. (Ham1): ``xi = M_r^-1 p - A s'``.
+
+        Parameters
+        ----------
+        s : (n,) or (k, n) float array
+        progress : bool, optional
+            Progress bar for batches.
+
+        Returns
+        -------
+        (3, n) or (k, 3, n) float array
+        """
+        a, batched = self._params(s)
+        if not batched:
+            return self._core.connection(a)
+        bar, cb = _progress(a.shape[0], progress, "connection")
+        try:
+            return self._core.connection_batch(a, cb)
+        finally:
+            if bar is not None:
+                bar.close()
+
+    def fluid_flux(self, s: Any = None) -> NDArray[np.float64]:
+        """Net flux ``oint V.n ds`` (rate of area change) of each unit generalized velocity
+        ``(x, y, rotation, s_1..s_n)``, shape ``(3 + n,)``; the rigid entries vanish."""
+        a, batched = self._params(s)
+        if batched:
+            raise _arrays.InputError("fluid_flux takes one shape of shape (n,)")
+        return self._core.fluid_flux(a)
+
+    def _velocity(self, velocity: Any) -> NDArray[np.float64]:
+        u = _arrays.real_array(velocity, "velocity", (1,))
+        if u.shape[0] != 3 + self.n_params:
+            raise _arrays.InputError(
+                f"velocity (d1*', d2*', theta', s') must have {3 + self.n_params} entries, "
+                f"got {u.shape[0]}"
+            )
+        return u
+
+    def boundary_potential(
+        self, s: Any, velocity: Any
+    ) -> tuple[NDArray[np.complex128], NDArray[np.float64]]:
+        """Fluid potential on the boundary.
+
+        Parameters
+        ----------
+        s : (n,) float array
+        velocity : (3 + n,) float array
+            Generalized velocity ``(d1*', d2*', theta', s')`` in the body frame.
+
+        Returns
+        -------
+        points : (n_boundary,) complex array
+        psi : (n_boundary,) float array
+        """
+        a, batched = self._params(s)
+        if batched:
+            raise _arrays.InputError("boundary_potential takes one shape of shape (n,)")
+        return self._core.boundary_potential(a, self._velocity(velocity))
+
+    def potential(self, s: Any, velocity: Any, points: Any) -> NDArray[np.float64]:
+        """Fluid potential at field points (body frame).
+
+        Parameters
+        ----------
+        s : (n,) float array
+        velocity : (3 + n,) float array
+            Generalized velocity ``(d1*', d2*', theta', s')``.
+        points : (P,) complex or (P, 2) float array
+
+        Returns
+        -------
+        (P,) float array
+            ``psi`` at each point; ``NaN`` marks points inside the body (not in the fluid).
+        """
+        a, batched = self._params(s)
+        if batched:
+            raise _arrays.InputError("potential takes one shape of shape (n,)")
+        return self._core.potential(a, self._velocity(velocity), _arrays.points(points))
+
+    def __repr__(self) -> str:
+        return (
+            f"Swimmer({self.shape!r}, mass={self.mass}, fluid_density={self.fluid_density}, "
+            f"body={self.body!r}, solver={self.solver!r})"
+        )
+
+
+def added_mass(
+    points: Any, fluid_density: float = 1.0, n_boundary: int | None = None
+) -> NDArray[np.float64]:
+    """Fluid added-mass matrix of a static closed curve, about the origin of its coordinates.
+
+    Parameters
+    ----------
+    points : (N,) complex or (N, 2) float array
+        Boundary samples, equispaced in a smooth periodic parameter (8 to 8192 points).
+    fluid_density : float
+        ``rho >= 0``.
+    n_boundary : int, optional
+        Resample to this many nodes (default: the number of points, rounded up to even).
+
+    Returns
+    -------
+    (3, 3) float array
+        Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``.
+    """
+    nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
+    return _core.added_mass(_arrays.points(points), _arrays.real(fluid_density, "fluid_density"), nb)

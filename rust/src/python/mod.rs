@@ -1,0 +1,22 @@
+//! Python bindings: the only module that knows about Python.
+//!
+//! Thin wrappers: borrow the arrays, copy the small inputs, release the GIL around real work,
+//! call the core, convert the result or map the error ([`errors`]).
+
+mod convert;
+mod errors;
+mod shape;
+mod swimmer;
+
+use pyo3::prelude::*;
+
+/// The compiled core of swimrs.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<shape::Shape>()?;
+    m.add_class::<swimmer::Swimmer>()?;
+    m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

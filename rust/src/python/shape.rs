@@ -1,0 +1,130 @@
+//! `_core.Shape`: one class for the three shape families.
+
+use super::convert::{complex_array, points, vec1};
+use crate::error::{Error, Result};
+use crate::shape::radial::Mode;
+use crate::shape::{self, Conformal, Curve, Radial};
+use numpy::{Complex64, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+
+/// A shape family (conformal, radial or a static curve).
+#[pyclass(module = "swimrs._core", frozen)]
+pub struct Shape {
+    pub inner: shape::Shape,
+}
+
+fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
+    if (lo..=hi).contains(&v) {
+        Ok(v as usize)
+    } else {
+        Err(Error::Input(format!("{what}={v} must be between {lo} and {hi}")))
+    }
+}
+
+#[pymethods]
+impl Shape {
+    /// The conformal family with `m` coefficients.
+    #[staticmethod]
+    fn conformal(m: i64, normalize_area: bool) -> PyResult<Self> {
+        let m = count("m", m, 1, 64)?;
+        Ok(Shape { inner: shape::Shape::Conformal(Conformal::new(m, normalize_area)?) })
+    }
+
+    /// The radial family with modes `[("cos"|"sin", k), ...]` and amplitude `eps`.
+    #[staticmethod]
+    fn radial(modes: Vec<(String, i64)>, eps: f64) -> PyResult<Self> {
+        let modes = modes
+            .into_iter()
+            .map(|(kind, k)| {
+                let cos = match kind.as_str() {
+                    "cos" => true,
+                    "sin" => false,
+                    _ => {
+                        return Err(Error::Input(format!(
+                            "radial mode kind {kind:?} must be \"cos\" or \"sin\""
+                        )))
+                    }
+                };
+                Ok(Mode { cos, k: count("mode wavenumber k", k, 0, 512)? as u32 })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Shape { inner: shape::Shape::Radial(Radial::new(modes, eps)?) })
+    }
+
+    /// A static closed curve through `points`; `recentre` puts its centroid at the origin.
+    #[staticmethod]
+    fn curve(points_: PyReadonlyArray1<'_, Complex64>, recentre: bool) -> PyResult<Self> {
+        Ok(Shape { inner: shape::Shape::Curve(Curve::new(&points(&points_), recentre)?) })
+    }
+
+    /// "conformal", "radial" or "curve".
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.inner {
+            shape::Shape::Conformal(_) => "conformal",
+            shape::Shape::Radial(_) => "radial",
+            shape::Shape::Curve(_) => "curve",
+        }
+    }
+
+    /// Number of real shape parameters.
+    #[getter]
+    fn n_params(&self) -> usize {
+        self.inner.n_params()
+    }
+
+    /// Raises unless `s` is admissible.
+    fn validate(&self, s: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        Ok(self.inner.validate(&vec1(&s))?)
+    }
+
+    /// `n` boundary points (complex), counter-clockwise, in the body frame.
+    fn boundary<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+        n: i64,
+    ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+        let s = vec1(&s);
+        self.inner.validate(&s)?;
+        let n = count("n", n, 3, 1 << 20)?;
+        Ok(complex_array(py, &self.inner.samples(&s, n).x))
+    }
+
+    /// Area of the body.
+    fn area(&self, s: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+        Ok(self.inner.area(&vec1(&s))?)
+    }
+
+    /// Area centroid `(x, y)`.
+    fn centroid(&self, s: PyReadonlyArray1<'_, f64>) -> PyResult<(f64, f64)> {
+        let c = self.inner.centroid(&vec1(&s))?;
+        Ok((c.re, c.im))
+    }
+
+    /// The conformal family's T-norm `sup |sum k c_k e^{ik sigma}|` (admissible below 1).
+    fn t_norm(&self, s: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+        let s = vec1(&s);
+        match &self.inner {
+            shape::Shape::Conformal(f) => {
+                crate::error::require_len("shape parameter s", &s, f.n_params())?;
+                crate::error::require_finite("shape parameter s", &s)?;
+                Ok(f.t_norm(&s))
+            }
+            _ => Err(Error::Input("t_norm is defined for the conformal family only".into()).into()),
+        }
+    }
+
+    /// The radial family's `min F` (admissible above 0).
+    fn min_radius(&self, s: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+        let s = vec1(&s);
+        match &self.inner {
+            shape::Shape::Radial(f) => {
+                crate::error::require_len("shape parameter s", &s, f.n_params())?;
+                crate::error::require_finite("shape parameter s", &s)?;
+                Ok(f.min_radius(&s))
+            }
+            _ => Err(Error::Input("min_radius is defined for the radial family only".into()).into()),
+        }
+    }
+}

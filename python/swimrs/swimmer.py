@@ -132,16 +132,19 @@ class Swimmer:
         M_r : (3, 3) or (k, 3, 3)
         N : (3, n) or (k, 3, n)
         M_d : (n, n) or (k, n, n)
+            For a batch, the three are views into one ``(k, 3 + n, 3 + n)`` array.
         """
         a, batched = self._params(s)
         if not batched:
             return self._core.mass_matrices(a)
         bar, cb = _progress(a.shape[0], progress, "mass matrices")
         try:
-            return self._core.mass_matrices_batch(a, cb)
+            full = self._core.mass_matrices_batch(a, cb)
         finally:
             if bar is not None:
                 bar.close()
+        # views into one (k, 3 + n, 3 + n) array, written in place by the core
+        return full[:, :3, :3], full[:, :3, 3:], full[:, 3:, 3:]
 
     def connection(self, s: Any, progress: bool | None = None) -> NDArray[np.float64]:
         """Local connection ``A(s) = M_r^-1 N`` of eq. (Ham1): ``xi = M_r^-1 p - A s'``.
@@ -251,4 +254,6 @@ def added_mass(
         Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``.
     """
     nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
-    return _core.added_mass(_arrays.points(points), _arrays.real(fluid_density, "fluid_density"), nb)
+    return _core.added_mass(
+        _arrays.points(points), _arrays.real(fluid_density, "fluid_density"), nb
+    )

@@ -7,8 +7,8 @@
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
-/// Applies `f` to each of the `rows.len() / width` rows and concatenates the outputs, which must
-/// each have `out_len` entries. Error messages number rows from `first_row`.
+/// Applies `f(row, out)` to each of the `rows.len() / width` rows; `f` writes the row's `out_len`
+/// outputs into `out`. Error messages number rows from `first_row`.
 pub fn map_rows<F>(
     rows: &[f64],
     width: usize,
@@ -17,18 +17,14 @@ pub fn map_rows<F>(
     f: F,
 ) -> Result<Vec<f64>>
 where
-    F: Fn(&[f64]) -> Result<Vec<f64>> + Sync,
+    F: Fn(&[f64], &mut [f64]) -> Result<()> + Sync,
 {
-    let k = if width == 0 { 0 } else { rows.len() / width };
+    let k = rows.len().checked_div(width).unwrap_or(0);
     let mut out = vec![0.0; k * out_len];
     let results: Vec<Result<()>> = out
         .par_chunks_mut(out_len.max(1))
         .enumerate()
-        .map(|(i, dst)| {
-            let v = f(&rows[i * width..(i + 1) * width])?;
-            dst.copy_from_slice(&v);
-            Ok(())
-        })
+        .map(|(i, dst)| f(&rows[i * width..(i + 1) * width], dst))
         .collect();
     for (i, r) in results.into_iter().enumerate() {
         if let Err(e) = r {
@@ -53,13 +49,17 @@ mod tests {
     #[test]
     fn rows_in_order_and_first_error_reported() {
         let rows = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
-        let out = map_rows(&rows, 2, 1, 0, |r| Ok(vec![r[0] * r[1]])).unwrap();
+        let out = map_rows(&rows, 2, 1, 0, |r, o| {
+            o[0] = r[0] * r[1];
+            Ok(())
+        })
+        .unwrap();
         assert_eq!(out, vec![2.0, 12.0, 30.0]);
-        let e = map_rows(&rows, 2, 1, 10, |r| {
+        let e = map_rows(&rows, 2, 1, 10, |r, _| {
             if r[0] > 2.0 {
                 Err(Error::Shape("bad".into()))
             } else {
-                Ok(vec![0.0])
+                Ok(())
             }
         })
         .unwrap_err();

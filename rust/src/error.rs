@@ -64,7 +64,10 @@ mod tests {
     #[test]
     fn finite_check_names_the_entry() {
         let e = require_finite("s", &[0.0, f64::NAN]).unwrap_err();
-        assert_eq!(e, Error::Input("s must be finite, but entry 1 is NaN".into()));
+        assert_eq!(
+            e,
+            Error::Input("s must be finite, but entry 1 is NaN".into())
+        );
         assert!(require_finite("s", &[1.0, 2.0]).is_ok());
     }
 

@@ -4,7 +4,6 @@
 //! `xi = (d1*', d2*', theta')` and the shape velocity `s'`: the sum of the body's and the fluid's
 //! kinetic-energy forms, split into blocks.
 
-use crate::error::{Error, Result};
 use nalgebra::{DMatrix, Matrix3};
 
 /// The full `(3 + n) x (3 + n)` mass matrix and its blocks.
@@ -41,24 +40,4 @@ impl MassMatrices {
     pub fn md(&self) -> DMatrix<f64> {
         DMatrix::from_fn(self.n, self.n, |i, j| self.at(3 + i, 3 + j))
     }
-
-    /// The local connection `A = M_r^-1 N` (3 x n), eq. (Ham1): `xi = M_r^-1 p - A s'`.
-    pub fn connection(&self) -> Result<DMatrix<f64>> {
-        let lu = self.mr().lu();
-        let n = self.coupling();
-        let mut a = DMatrix::zeros(3, self.n);
-        for j in 0..self.n {
-            let col = nalgebra::Vector3::new(n[(0, j)], n[(1, j)], n[(2, j)]);
-            let x = lu.solve(&col).ok_or_else(|| {
-                Error::Solver("M_r is singular; the connection is undefined".into())
-            })?;
-            a.set_column(j, &x);
-        }
-        Ok(a)
-    }
-}
-
-/// `a + b`, entrywise, for two forms of equal size.
-pub fn add_forms(a: &[f64], b: &[f64]) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x + y).collect()
 }

@@ -5,12 +5,12 @@
 //! small-eps model will sit beside it behind the same interface (later issues).
 
 use crate::error::{require_finite, require_finite_result, require_len, Error, Result};
+use crate::fluid::dense::parallelism;
 use crate::fluid::{bie, spectral, Monopole, SolverKind};
-use crate::mass::{add_forms, MassMatrices};
+use crate::mass::MassMatrices;
 use crate::scalar::Cx;
 use crate::shape::conformal::ConformalMap;
 use crate::shape::{BoundarySamples, Shape};
-use faer::Par;
 
 /// The body's kinetic energy model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,12 +111,14 @@ impl Swimmer {
         self.shape.n_params()
     }
 
-    /// Body kinetic-energy form (row-major `(3 + n)^2`).
-    pub fn body_form(&self, s: &[f64]) -> Vec<f64> {
+    /// Adds the body kinetic-energy form (row-major `(3 + n)^2`) to `out`.
+    pub fn add_body_form(&self, s: &[f64], out: &mut [f64]) {
         match &self.shape {
-            Shape::Conformal(f) => f.body_form(s, self.mass, self.body == BodyModel::Transported),
-            Shape::Radial(f) => f.body_form(s, self.mass),
-            Shape::Curve(f) => f.body_form(self.mass),
+            Shape::Conformal(f) => {
+                f.add_body_form(s, self.mass, self.body == BodyModel::Transported, out)
+            }
+            Shape::Radial(f) => add_into(out, &f.body_form(s, self.mass)),
+            Shape::Curve(f) => add_into(out, &f.body_form(self.mass)),
         }
     }
 
@@ -136,18 +138,27 @@ impl Swimmer {
     /// Fluid kinetic-energy form (density included) and the net flux of each field.
     pub fn fluid_form(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
         self.shape.validate(s)?;
+        let d = 3 + self.n_params();
+        let mut form = vec![0.0; d * d];
+        let flux = self.add_fluid_form(s, &mut form)?;
+        Ok((form, flux))
+    }
+
+    /// Adds the fluid form to `out` (the shape must be valid); returns the net fluxes.
+    fn add_fluid_form(&self, s: &[f64], out: &mut [f64]) -> Result<Vec<f64>> {
         match (self.solver, &self.shape) {
             (SolverKind::Spectral, Shape::Conformal(f)) => {
-                let map = ConformalMap::new(s, f.normalize_area);
-                let g = spectral::neumann_coefficients(&map);
-                let flux = spectral::flux(&g);
+                let g = spectral::neumann_coefficients(&ConformalMap::new(s, f.normalize_area));
+                let flux = g.flux();
                 self.check_flux(&flux)?;
-                Ok((spectral::energy_form(&g, self.rho), flux))
+                g.add_energy_form(self.rho, out);
+                Ok(flux)
             }
             _ => {
                 let (b, v) = self.boundary_fields(s);
-                let sol = bie::solve(&b, &v, self.rho, self.monopole == Monopole::Drop, Par::Seq)?;
-                Ok((sol.form, sol.flux))
+                let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), parallelism(b.len()))?;
+                add_into(out, &sol.form);
+                Ok(sol.flux)
             }
         }
     }
@@ -164,24 +175,57 @@ impl Swimmer {
         Ok(())
     }
 
+    /// Writes the full mass matrix (row-major `(3 + n)^2`, eq. kinetic_energy1) into `out`.
+    pub fn mass_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
+        self.shape.validate(s)?;
+        out.fill(0.0);
+        self.add_body_form(s, out);
+        self.add_fluid_form(s, out)?;
+        require_finite_result("the mass matrix", out)
+    }
+
     /// The mass matrices at one shape (eq. kinetic_energy1).
     pub fn mass_matrices(&self, s: &[f64]) -> Result<MassMatrices> {
-        let (fluid, _) = self.fluid_form(s)?;
-        let full = add_forms(&self.body_form(s), &fluid);
-        require_finite_result("the mass matrix", &full)?;
+        let d = 3 + self.n_params();
+        let mut full = vec![0.0; d * d];
+        self.mass_form_into(s, &mut full)?;
         Ok(MassMatrices::new(self.n_params(), full))
     }
 
     /// The local connection `A(s) = M_r^-1 N` (3 x n, row-major).
     pub fn connection(&self, s: &[f64]) -> Result<Vec<f64>> {
-        let a = self.mass_matrices(s)?.connection()?;
+        let mut a = vec![0.0; 3 * self.n_params()];
+        self.connection_into(s, &mut a)?;
+        Ok(a)
+    }
+
+    /// Writes the local connection `A(s) = M_r^-1 N` (3 x n, row-major) into `out`.
+    pub fn connection_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
         let n = self.n_params();
-        Ok((0..3 * n).map(|k| a[(k / n.max(1), k % n.max(1))]).collect())
+        let d = 3 + n;
+        let mut full = vec![0.0; d * d];
+        self.mass_form_into(s, &mut full)?;
+        let mr = nalgebra::Matrix3::from_fn(|i, j| full[i * d + j]);
+        let lu = mr.lu();
+        for j in 0..n {
+            let col = nalgebra::Vector3::new(full[3 + j], full[d + 3 + j], full[2 * d + 3 + j]);
+            let x = lu.solve(&col).ok_or_else(|| {
+                Error::Solver("M_r is singular; the connection is undefined".into())
+            })?;
+            for i in 0..3 {
+                out[i * n + j] = x[i];
+            }
+        }
+        require_finite_result("the connection", out)
     }
 
     /// The fluid potential on the boundary for the generalized velocity
     /// `velocity = (d1*', d2*', theta', s')`: boundary points and potential values.
-    pub fn boundary_potential(&self, s: &[f64], velocity: &[f64]) -> Result<(Vec<Cx<f64>>, Vec<f64>)> {
+    pub fn boundary_potential(
+        &self,
+        s: &[f64],
+        velocity: &[f64],
+    ) -> Result<(Vec<Cx<f64>>, Vec<f64>)> {
         self.check_velocity(s, velocity)?;
         let n = self.n_boundary;
         match (self.solver, &self.shape) {
@@ -189,7 +233,12 @@ impl Swimmer {
                 let g = self.spectral_data(f.normalize_area, s, velocity)?;
                 let b = self.shape.samples(s, n);
                 let psi = (0..n)
-                    .map(|j| spectral::potential_at(&g, Cx::cis(2.0 * std::f64::consts::PI * j as f64 / n as f64)))
+                    .map(|j| {
+                        spectral::potential_at(
+                            &g,
+                            Cx::cis(2.0 * std::f64::consts::PI * j as f64 / n as f64),
+                        )
+                    })
                     .collect();
                 Ok((b.x, psi))
             }
@@ -233,7 +282,12 @@ impl Swimmer {
                         .map(|j| velocity.iter().zip(fields).map(|(u, p)| u * p[j]).sum())
                         .collect()
                 };
-                Ok(bie::potential_at(&b, &comb(&sol.psi), &comb(&sol.g), points))
+                Ok(bie::potential_at(
+                    &b,
+                    &comb(&sol.psi),
+                    &comb(&sol.g),
+                    points,
+                ))
             }
         }
     }
@@ -245,25 +299,32 @@ impl Swimmer {
     }
 
     fn spectral_data(&self, normalize: bool, s: &[f64], velocity: &[f64]) -> Result<Vec<Cx<f64>>> {
-        let map = ConformalMap::new(s, normalize);
-        let g = spectral::neumann_coefficients(&map);
-        self.check_flux(&spectral::flux(&g))?;
-        let len = g[0].len();
-        Ok((0..len)
-            .map(|k| {
-                let mut acc = Cx::zero();
-                for (u, gq) in velocity.iter().zip(&g) {
-                    acc += gq[k].scale(*u);
-                }
-                acc
-            })
-            .collect())
+        let g = spectral::neumann_coefficients(&ConformalMap::new(s, normalize));
+        self.check_flux(&g.flux())?;
+        Ok(g.combine(velocity))
     }
 
     fn bie_solution(&self, s: &[f64]) -> Result<(BoundarySamples, bie::BieSolution)> {
         let (b, v) = self.boundary_fields(s);
-        let sol = bie::solve(&b, &v, self.rho, self.monopole == Monopole::Drop, Par::Seq)?;
+        let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), parallelism(b.len()))?;
         Ok((b, sol))
+    }
+
+    fn allow_flux(&self) -> bool {
+        self.monopole == Monopole::Drop
+    }
+
+    /// The assembled boundary-integral system at shape `s` (for inspection and benchmarks).
+    pub fn bie_system(&self, s: &[f64]) -> Result<bie::BieSystem> {
+        self.shape.validate(s)?;
+        let (b, v) = self.boundary_fields(s);
+        bie::assemble(&b, &v, self.allow_flux(), parallelism(b.len()))
+    }
+}
+
+fn add_into(out: &mut [f64], form: &[f64]) {
+    for (o, f) in out.iter_mut().zip(form) {
+        *o += f;
     }
 }
 
@@ -291,7 +352,7 @@ fn winding(x: &[Cx<f64>], p: Cx<f64>) -> bool {
 /// Solves `phi(z) = p` for `|z| >= 1` by Newton's method.
 fn invert_conformal(map: &ConformalMap<f64>, p: Cx<f64>) -> Result<Cx<f64>> {
     let eval = |z: Cx<f64>| -> (Cx<f64>, Cx<f64>) {
-        let zinv = Cx::real(1.0).div(z);
+        let zinv = Cx::real(1.0).quot(z);
         let mut f = z;
         let mut df = Cx::real(1.0);
         let mut zk = zinv;
@@ -315,7 +376,7 @@ fn invert_conformal(map: &ConformalMap<f64>, p: Cx<f64>) -> Result<Cx<f64>> {
         }
         for _ in 0..100 {
             let (f, df) = eval(z);
-            let step = (f - p).div(df);
+            let step = (f - p).quot(df);
             z = z - step;
             if step.abs() < 1e-15 * z.abs().max(1.0) {
                 if z.abs() >= 1.0 - 1e-12 {
@@ -344,16 +405,32 @@ mod tests {
     fn spectral_and_boundary_integral_agree_on_every_block() {
         let shape = Shape::Conformal(Conformal::new(2, false).unwrap());
         let s = [0.12, -0.05, 0.08, 0.1];
-        let a = swimmer(shape.clone(), "spectral", None).mass_matrices(&s).unwrap();
+        let a = swimmer(shape.clone(), "spectral", None)
+            .mass_matrices(&s)
+            .unwrap();
         let b = swimmer(shape, "bie", Some(128)).mass_matrices(&s).unwrap();
-        let err = a.full.iter().zip(&b.full).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let err = a
+            .full
+            .iter()
+            .zip(&b.full)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
         assert!(err < 1e-12, "max difference {err}");
     }
 
     #[test]
     fn normalized_family_has_no_flux() {
         let shape = Shape::Conformal(Conformal::new(2, true).unwrap());
-        let sw = Swimmer::new(shape, 1.0, 1.0, BodyModel::Paper, "auto", None, Monopole::Error).unwrap();
+        let sw = Swimmer::new(
+            shape,
+            1.0,
+            1.0,
+            BodyModel::Paper,
+            "auto",
+            None,
+            Monopole::Error,
+        )
+        .unwrap();
         let (_, flux) = sw.fluid_form(&[0.1, 0.05, -0.07, 0.02]).unwrap();
         assert!(flux.iter().all(|f| f.abs() < 1e-14), "{flux:?}");
     }
@@ -375,8 +452,14 @@ mod tests {
         for solver in ["spectral", "bie"] {
             let sw = swimmer(shape.clone(), solver, Some(64));
             let p = [Cx::new(1.5, -0.7), Cx::new(0.2, 0.1)];
-            let v = sw.potential(&[0.0, 0.0], &[0.0, 1.0, 0.0, 0.0, 0.0], &p).unwrap();
-            assert!((v[0] + p[0].im / p[0].norm_sqr()).abs() < 1e-12, "{solver} {}", v[0]);
+            let v = sw
+                .potential(&[0.0, 0.0], &[0.0, 1.0, 0.0, 0.0, 0.0], &p)
+                .unwrap();
+            assert!(
+                (v[0] + p[0].im / p[0].norm_sqr()).abs() < 1e-12,
+                "{solver} {}",
+                v[0]
+            );
             assert!(v[1].is_nan());
         }
     }

@@ -125,7 +125,7 @@ impl Cx<f64> {
     }
     /// `self / other`.
     #[inline]
-    pub fn div(self, other: Self) -> Self {
+    pub fn quot(self, other: Self) -> Self {
         let d = other.norm_sqr();
         Cx::new(
             (self.re * other.re + self.im * other.im) / d,
@@ -188,7 +188,7 @@ mod tests {
         assert_eq!(a * b, Cx::new(-4.0, -5.5));
         assert_eq!(a.mul_i(), Cx::new(-2.0, 1.0));
         assert_eq!(a.dot(b), -2.0);
-        let q = (a * b).div(b);
+        let q = (a * b).quot(b);
         assert!((q - a).norm_sqr() < 1e-30);
     }
 }

@@ -48,12 +48,11 @@ struct Nodes<'a> {
 impl<'a> Nodes<'a> {
     fn new(b: &'a BoundarySamples) -> Self {
         let speed: Vec<f64> = b.dx.iter().map(|d| d.abs()).collect();
-        let normal = b
-            .dx
-            .iter()
-            .zip(&speed)
-            .map(|(d, s)| Cx::new(d.im / s, -d.re / s))
-            .collect();
+        let normal =
+            b.dx.iter()
+                .zip(&speed)
+                .map(|(d, s)| Cx::new(d.im / s, -d.re / s))
+                .collect();
         Nodes {
             b,
             speed,
@@ -102,21 +101,41 @@ fn single_layer(nodes: &Nodes<'_>) -> Mat<f64> {
     })
 }
 
-/// Solves the exterior Neumann problem for each boundary velocity field `velocity[q][j]`.
-pub fn solve(
+/// The assembled Nyström system `((1/2) I - K) psi = -S g_perp`, one column per field.
+#[derive(Clone, Debug)]
+pub struct BieSystem {
+    /// The `N x N` matrix `(1/2) I - K`.
+    pub matrix: Mat<f64>,
+    /// Right-hand sides `-S g_perp` (`N x q`).
+    pub rhs: Mat<f64>,
+    /// Zero-flux Neumann data `g_perp[q][j]`.
+    pub g: Vec<Vec<f64>>,
+    /// Net flux of each field.
+    pub flux: Vec<f64>,
+    /// `|x'(t_j)|`.
+    pub speed: Vec<f64>,
+}
+
+/// Assembles the system for each boundary velocity field `velocity[q][j]`; with `allow_flux`,
+/// net flux is split off with the equilibrium density, otherwise it is an error.
+pub fn assemble(
     b: &BoundarySamples,
     velocity: &[Vec<Cx<f64>>],
-    rho: f64,
     allow_flux: bool,
     par: Par,
-) -> Result<BieSolution> {
+) -> Result<BieSystem> {
     let n = b.len();
     let nodes = Nodes::new(b);
     let x = &b.x;
     let nq = velocity.len();
     let mut g: Vec<Vec<f64>> = velocity
         .iter()
-        .map(|v| v.iter().zip(&nodes.normal).map(|(v, nn)| v.dot(*nn)).collect())
+        .map(|v| {
+            v.iter()
+                .zip(&nodes.normal)
+                .map(|(v, nn)| v.dot(*nn))
+                .collect()
+        })
         .collect();
     let perimeter: f64 = nodes.speed.iter().sum::<f64>() * nodes.w;
     let flux: Vec<f64> = g
@@ -140,8 +159,7 @@ pub fn solve(
             }
         }
     }
-    // (1/2) I - K
-    let mut a = Mat::from_fn(n, n, |i, j| {
+    let matrix = Mat::from_fn(n, n, |i, j| {
         if i == j {
             0.5 - nodes.w * nodes.diagonal(i)
         } else {
@@ -151,14 +169,44 @@ pub fn solve(
     });
     let s = single_layer(&nodes);
     let gm = Mat::from_fn(n, nq, |i, q| g[q][i]);
-    let mut rhs = -(&s * &gm);
-    lu_solve_in_place(&mut a, &mut rhs, par, "boundary integral equation")?;
-    let psi: Vec<Vec<f64>> = (0..nq).map(|q| (0..n).map(|i| rhs[(i, q)]).collect()).collect();
+    let rhs = -(&s * &gm);
+    Ok(BieSystem {
+        matrix,
+        rhs,
+        g,
+        flux,
+        speed: nodes.speed,
+    })
+}
+
+/// Solves the exterior Neumann problem for each boundary velocity field `velocity[q][j]` and
+/// forms the fluid kinetic energy `K_pq = -rho \oint psi_p g_q ds` (symmetrised).
+pub fn solve(
+    b: &BoundarySamples,
+    velocity: &[Vec<Cx<f64>>],
+    rho: f64,
+    allow_flux: bool,
+    par: Par,
+) -> Result<BieSolution> {
+    let n = b.len();
+    let nq = velocity.len();
+    let w = 2.0 * PI / n as f64;
+    let BieSystem {
+        mut matrix,
+        mut rhs,
+        g,
+        flux,
+        speed,
+    } = assemble(b, velocity, allow_flux, par)?;
+    lu_solve_in_place(&mut matrix, &mut rhs, par, "boundary integral equation")?;
+    let psi: Vec<Vec<f64>> = (0..nq)
+        .map(|q| (0..n).map(|i| rhs[(i, q)]).collect())
+        .collect();
     let mut form = vec![0.0; nq * nq];
     for p in 0..nq {
         for q in 0..nq {
-            let e: f64 = (0..n).map(|j| psi[p][j] * g[q][j] * nodes.speed[j]).sum();
-            form[p * nq + q] = -rho * nodes.w * e;
+            let e: f64 = (0..n).map(|j| psi[p][j] * g[q][j] * speed[j]).sum();
+            form[p * nq + q] = -rho * w * e;
         }
     }
     for p in 0..nq {
@@ -201,11 +249,12 @@ pub fn potential_at(b: &BoundarySamples, psi: &[f64], g: &[f64], points: &[Cx<f6
             let mut wind = 0.0;
             let mut acc = 0.0;
             for j in 0..b.len() {
+                // written with |d| (not |d|^2) so that far points neither overflow nor give inf * 0
                 let d = p - b.x[j];
-                let r2 = d.norm_sqr();
-                let dl = d.dot(nodes.normal[j]) / (2.0 * PI * r2) * nodes.speed[j];
+                let r = d.abs();
+                let dl = (d.dot(nodes.normal[j]) / r) / r / (2.0 * PI) * nodes.speed[j];
                 wind += dl;
-                acc += psi[j] * dl + r2.ln() / (4.0 * PI) * g[j] * nodes.speed[j];
+                acc += psi[j] * dl + r.ln() / (2.0 * PI) * g[j] * nodes.speed[j];
             }
             if nodes.w * wind < -0.5 {
                 f64::NAN
@@ -234,11 +283,17 @@ mod tests {
         let shape = Shape::Conformal(Conformal::new(1, false).unwrap());
         let c = 0.5;
         let (a, bb) = (1.0 + c, 1.0 - c);
-        let exact = [PI * bb * bb, PI * a * a, PI * (a * a - bb * bb).powi(2) / 8.0];
+        let exact = [
+            PI * bb * bb,
+            PI * a * a,
+            PI * (a * a - bb * bb).powi(2) / 8.0,
+        ];
         let err = |n: usize| {
             let b = shape.samples(&[c, 0.0], n);
             let sol = solve(&b, &rigid_fields(&b), 1.0, false, Par::Seq).unwrap();
-            (0..3).map(|i| (sol.form[4 * i] - exact[i]).abs() / exact[i]).fold(0.0, f64::max)
+            (0..3)
+                .map(|i| (sol.form[4 * i] - exact[i]).abs() / exact[i])
+                .fold(0.0, f64::max)
         };
         assert!(err(16) > 1e-6);
         assert!(err(96) < 1e-12, "{}", err(96));

@@ -8,14 +8,26 @@ use dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
 
+/// The parallelism of a dense solve of size `n`: sequential below 512 unknowns (batches are
+/// parallel over shapes instead), faer's rayon parallelism above. Batched and single calls use
+/// the same rule, so they run the same code.
+pub fn parallelism(n: usize) -> Par {
+    if n >= 512 {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    }
+}
+
 /// Solves `a x = rhs` in place (`rhs` becomes `x`) by LU with partial pivoting; `a` is
 /// overwritten by its factors. Fails with [`Error::Solver`] on a singular or non-finite system.
 pub fn lu_solve_in_place(a: &mut Mat<f64>, rhs: &mut Mat<f64>, par: Par, what: &str) -> Result<()> {
     let n = a.nrows();
     let mut perm = vec![0usize; n];
     let mut perm_inv = vec![0usize; n];
-    let req = factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default())
-        .or(solve::solve_in_place_scratch::<usize, f64>(n, rhs.ncols(), par));
+    let req = factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()).or(
+        solve::solve_in_place_scratch::<usize, f64>(n, rhs.ncols(), par),
+    );
     let mut buf = MemBuffer::new(req);
     let stack = MemStack::new(&mut buf);
     let (_, p) = factor::lu_in_place(
@@ -50,7 +62,13 @@ mod tests {
 
     #[test]
     fn solves_a_small_system_and_rejects_a_singular_one() {
-        let mut a = Mat::from_fn(3, 3, |i, j| if i == j { 4.0 } else { 1.0 + i as f64 - j as f64 });
+        let mut a = Mat::from_fn(3, 3, |i, j| {
+            if i == j {
+                4.0
+            } else {
+                1.0 + i as f64 - j as f64
+            }
+        });
         let a0 = a.clone();
         let mut b = Mat::from_fn(3, 2, |i, j| (i + 2 * j) as f64);
         let b0 = b.clone();

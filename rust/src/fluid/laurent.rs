@@ -18,12 +18,18 @@ pub struct Laurent<T> {
 impl<T: Scalar> Laurent<T> {
     /// The constant `a`.
     pub fn constant(a: Cx<T>) -> Self {
-        Laurent { lo: 0, coef: vec![a] }
+        Laurent {
+            lo: 0,
+            coef: vec![a],
+        }
     }
 
     /// The monomial `a z^n`.
     pub fn monomial(a: Cx<T>, n: i32) -> Self {
-        Laurent { lo: n, coef: vec![a] }
+        Laurent {
+            lo: n,
+            coef: vec![a],
+        }
     }
 
     /// Highest power stored.
@@ -107,7 +113,12 @@ mod tests {
     fn product_and_conjugate_agree_with_pointwise_values() {
         let p = Laurent {
             lo: -2,
-            coef: vec![Cx::new(0.3, -0.1), Cx::new(0.0, 0.2), Cx::new(1.0, 0.0), Cx::new(0.5, 0.5)],
+            coef: vec![
+                Cx::new(0.3, -0.1),
+                Cx::new(0.0, 0.2),
+                Cx::new(1.0, 0.0),
+                Cx::new(0.5, 0.5),
+            ],
         };
         let q = Laurent {
             lo: -1,

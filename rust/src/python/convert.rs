@@ -38,14 +38,15 @@ pub fn run_rows<F>(
     f: F,
 ) -> PyResult<Vec<f64>>
 where
-    F: Fn(&[f64]) -> Result<Vec<f64>> + Sync + Send,
+    F: Fn(&[f64], &mut [f64]) -> Result<()> + Sync + Send,
 {
-    let k = if width == 0 { 0 } else { rows.len() / width };
+    let k = rows.len().checked_div(width).unwrap_or(0);
     let mut out = Vec::with_capacity(k * out_len);
     let mut start = 0;
     while start < k {
         let end = (start + CHUNK_ROWS).min(k);
-        let part = py.detach(|| map_rows(&rows[start * width..end * width], width, out_len, start, &f))?;
+        let part =
+            py.detach(|| map_rows(&rows[start * width..end * width], width, out_len, start, &f))?;
         out.extend_from_slice(&part);
         py.check_signals()?;
         if let Some(cb) = progress {

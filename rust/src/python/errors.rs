@@ -5,11 +5,36 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-create_exception!(_core, SwimrsError, PyValueError, "Base class of every swimrs error (a ValueError).");
-create_exception!(_core, ShapeError, SwimrsError, "Shape parameters outside the admissible set.");
-create_exception!(_core, SolverError, SwimrsError, "A numerical solver failed.");
-create_exception!(_core, InputError, SwimrsError, "An argument is out of range, mis-shaped or not finite.");
-create_exception!(_core, IntegrationError, SwimrsError, "Time integration failed.");
+create_exception!(
+    _core,
+    SwimrsError,
+    PyValueError,
+    "Base class of every swimrs error (a ValueError)."
+);
+create_exception!(
+    _core,
+    ShapeError,
+    SwimrsError,
+    "Shape parameters outside the admissible set."
+);
+create_exception!(
+    _core,
+    SolverError,
+    SwimrsError,
+    "A numerical solver failed."
+);
+create_exception!(
+    _core,
+    InputError,
+    SwimrsError,
+    "An argument is out of range, mis-shaped or not finite."
+);
+create_exception!(
+    _core,
+    IntegrationError,
+    SwimrsError,
+    "Time integration failed."
+);
 
 impl From<Error> for PyErr {
     fn from(e: Error) -> PyErr {

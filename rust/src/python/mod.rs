@@ -17,6 +17,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<shape::Shape>()?;
     m.add_class::<swimmer::Swimmer>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
+    m.add_function(wrap_pyfunction!(swimmer::lu_solve, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

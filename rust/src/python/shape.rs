@@ -17,7 +17,9 @@ fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
     if (lo..=hi).contains(&v) {
         Ok(v as usize)
     } else {
-        Err(Error::Input(format!("{what}={v} must be between {lo} and {hi}")))
+        Err(Error::Input(format!(
+            "{what}={v} must be between {lo} and {hi}"
+        )))
     }
 }
 
@@ -27,7 +29,9 @@ impl Shape {
     #[staticmethod]
     fn conformal(m: i64, normalize_area: bool) -> PyResult<Self> {
         let m = count("m", m, 1, 64)?;
-        Ok(Shape { inner: shape::Shape::Conformal(Conformal::new(m, normalize_area)?) })
+        Ok(Shape {
+            inner: shape::Shape::Conformal(Conformal::new(m, normalize_area)?),
+        })
     }
 
     /// The radial family with modes `[("cos"|"sin", k), ...]` and amplitude `eps`.
@@ -45,16 +49,23 @@ impl Shape {
                         )))
                     }
                 };
-                Ok(Mode { cos, k: count("mode wavenumber k", k, 0, 512)? as u32 })
+                Ok(Mode {
+                    cos,
+                    k: count("mode wavenumber k", k, 0, 512)? as u32,
+                })
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(Shape { inner: shape::Shape::Radial(Radial::new(modes, eps)?) })
+        Ok(Shape {
+            inner: shape::Shape::Radial(Radial::new(modes, eps)?),
+        })
     }
 
     /// A static closed curve through `points`; `recentre` puts its centroid at the origin.
     #[staticmethod]
     fn curve(points_: PyReadonlyArray1<'_, Complex64>, recentre: bool) -> PyResult<Self> {
-        Ok(Shape { inner: shape::Shape::Curve(Curve::new(&points(&points_), recentre)?) })
+        Ok(Shape {
+            inner: shape::Shape::Curve(Curve::new(&points(&points_), recentre)?),
+        })
     }
 
     /// "conformal", "radial" or "curve".
@@ -124,7 +135,9 @@ impl Shape {
                 crate::error::require_finite("shape parameter s", &s)?;
                 Ok(f.min_radius(&s))
             }
-            _ => Err(Error::Input("min_radius is defined for the radial family only".into()).into()),
+            _ => {
+                Err(Error::Input("min_radius is defined for the radial family only".into()).into())
+            }
         }
     }
 }

@@ -3,10 +3,11 @@
 use super::convert::{complex_array, points, rows2, run_rows, vec1};
 use super::shape::Shape;
 use crate::error::{Error, Result};
+use crate::fluid::dense::{lu_solve_in_place, parallelism};
 use crate::fluid::{bie, Monopole};
 use crate::model::{self, BodyModel};
 use crate::shape::{self as core_shape, Curve};
-use faer::Par;
+use faer::Mat;
 use numpy::ndarray::{Array, Dimension, IntoDimension};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -17,23 +18,39 @@ type Blocks<'py> = (
     Bound<'py, PyArrayDyn<f64>>,
 );
 
+type Pair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
+type BoundaryValues<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>);
+
 /// A swimmer: shape family, body model, exterior solver.
 #[pyclass(module = "swimrs._core", frozen)]
 pub struct Swimmer {
     inner: model::Swimmer,
 }
 
-fn array<'py, D: IntoDimension>(py: Python<'py>, shape: D, v: Vec<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+fn array<'py, D: IntoDimension>(
+    py: Python<'py>,
+    shape: D,
+    v: Vec<f64>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let dim = shape.into_dimension().into_dyn();
-    let a = Array::from_shape_vec(dim.clone(), v)
-        .map_err(|_| Error::Solver(format!("internal: result does not fit shape {:?}", dim.slice())))?;
+    let a = Array::from_shape_vec(dim.clone(), v).map_err(|_| {
+        Error::Solver(format!(
+            "internal: result does not fit shape {:?}",
+            dim.slice()
+        ))
+    })?;
     Ok(a.into_pyarray(py))
 }
 
 /// Splits row-major full matrices of size `(3 + n)^2` into the blocks `M_r`, `N`, `M_d`.
 fn split(full: &[f64], k: usize, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let d = 3 + n;
-    let (mut mr, mut nn, mut md) = (Vec::with_capacity(9 * k), Vec::with_capacity(3 * n * k), Vec::with_capacity(n * n * k));
+    let (mut mr, mut nn, mut md) = (
+        Vec::with_capacity(9 * k),
+        Vec::with_capacity(3 * n * k),
+        Vec::with_capacity(n * n * k),
+    );
     for r in 0..k {
         let f = &full[r * d * d..(r + 1) * d * d];
         for i in 0..d {
@@ -110,33 +127,46 @@ impl Swimmer {
     }
 
     /// `(M_r, N, M_d)` at one shape `s` (n,).
-    fn mass_matrices<'py>(&self, py: Python<'py>, s: PyReadonlyArray1<'py, f64>) -> PyResult<Blocks<'py>> {
+    fn mass_matrices<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Blocks<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
         let full = py.detach(|| self.inner.mass_matrices(&s))?.full;
         let (mr, nn, md) = split(&full, 1, n);
-        Ok((array(py, (3, 3), mr)?, array(py, (3, n), nn)?, array(py, (n, n), md)?))
+        Ok((
+            array(py, (3, 3), mr)?,
+            array(py, (3, n), nn)?,
+            array(py, (n, n), md)?,
+        ))
     }
 
-    /// `(M_r, N, M_d)` for a batch `s` (k, n): arrays (k,3,3), (k,3,n), (k,n,n).
+    /// Full mass matrices (k, 3 + n, 3 + n) for a batch `s` (k, n), written in place.
     #[pyo3(signature = (s, progress=None))]
     fn mass_matrices_batch<'py>(
         &self,
         py: Python<'py>,
         s: PyReadonlyArray2<'py, f64>,
         progress: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Blocks<'py>> {
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let (rows, k, w) = rows2(&s);
         let n = self.inner.n_params();
         crate::error::require_len("each row of s", &vec![0.0; w], n)?;
         let d = 3 + n;
-        let full = run_rows(py, &rows, n, d * d, progress, |r| Ok(self.inner.mass_matrices(r)?.full))?;
-        let (mr, nn, md) = split(&full, k, n);
-        Ok((array(py, (k, 3, 3), mr)?, array(py, (k, 3, n), nn)?, array(py, (k, n, n), md)?))
+        let full = run_rows(py, &rows, n, d * d, progress, |r, out| {
+            self.inner.mass_form_into(r, out)
+        })?;
+        array(py, (k, d, d), full)
     }
 
     /// The local connection `A = M_r^-1 N` (3, n) at one shape.
-    fn connection<'py>(&self, py: Python<'py>, s: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn connection<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
         let a = py.detach(|| self.inner.connection(&s))?;
         array(py, (3, self.inner.n_params()), a)
@@ -153,16 +183,33 @@ impl Swimmer {
         let (rows, k, w) = rows2(&s);
         let n = self.inner.n_params();
         crate::error::require_len("each row of s", &vec![0.0; w], n)?;
-        let a = run_rows(py, &rows, n, 3 * n, progress, |r| self.inner.connection(r))?;
+        let a = run_rows(py, &rows, n, 3 * n, progress, |r, out| {
+            self.inner.connection_into(r, out)
+        })?;
         array(py, (k, 3, n), a)
     }
 
     /// Net flux `\oint V.n ds` of each unit generalized velocity (3 + n,).
-    fn fluid_flux<'py>(&self, py: Python<'py>, s: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn fluid_flux<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
         let (_, flux) = py.detach(|| self.inner.fluid_form(&s))?;
         let n = flux.len();
         array(py, n, flux)
+    }
+
+    /// The boundary-integral system at shape `s`: matrix (N, N) and right-hand sides (N, 3 + n).
+    fn bie_system<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Pair<'py>> {
+        let s = vec1(&s);
+        let sys = py.detach(|| self.inner.bie_system(&s))?;
+        Ok((mat_array(py, &sys.matrix)?, mat_array(py, &sys.rhs)?))
     }
 
     /// Boundary points (complex) and the fluid potential there, for `velocity = (xi, s')`.
@@ -171,7 +218,7 @@ impl Swimmer {
         py: Python<'py>,
         s: PyReadonlyArray1<'py, f64>,
         velocity: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<(Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<BoundaryValues<'py>> {
         let (s, u) = (vec1(&s), vec1(&velocity));
         let (x, psi) = py.detach(|| self.inner.boundary_potential(&s, &u))?;
         Ok((complex_array(py, &x), PyArray1::from_vec(py, psi)))
@@ -191,6 +238,38 @@ impl Swimmer {
     }
 }
 
+fn mat_array<'py>(py: Python<'py>, m: &Mat<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let (r, c) = (m.nrows(), m.ncols());
+    array(py, (r, c), (0..r * c).map(|k| m[(k / c, k % c)]).collect())
+}
+
+/// Solves the dense system `a x = b` with the LU used by the boundary-integral solver (faer,
+/// partial pivoting; parallel from 512 unknowns). Inputs (N, N) and (N, k); returns x (N, k).
+#[pyfunction]
+pub fn lu_solve<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray2<'py, f64>,
+    b: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let (av, n, n2) = rows2(&a);
+    let (bv, nb, k) = rows2(&b);
+    if n != n2 || nb != n || n == 0 {
+        return Err(Error::Input(format!(
+            "lu_solve needs a square (N, N) matrix and (N, k) right-hand sides, got ({n}, {n2}) and ({nb}, {k})"
+        ))
+        .into());
+    }
+    crate::error::require_finite("matrix a", &av)?;
+    crate::error::require_finite("right-hand side b", &bv)?;
+    let x = py.detach(|| -> Result<Mat<f64>> {
+        let mut m = Mat::from_fn(n, n, |i, j| av[i * n + j]);
+        let mut r = Mat::from_fn(n, k, |i, j| bv[i * k + j]);
+        lu_solve_in_place(&mut m, &mut r, parallelism(n), "lu_solve")?;
+        Ok(r)
+    })?;
+    mat_array(py, &x)
+}
+
 /// Fluid added-mass matrix (3, 3) of a static closed curve about the origin of its coordinates.
 #[pyfunction]
 #[pyo3(signature = (points_, fluid_density, n_boundary=None))]
@@ -201,20 +280,31 @@ pub fn added_mass<'py>(
     n_boundary: Option<i64>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if !(fluid_density.is_finite() && fluid_density >= 0.0) {
-        return Err(Error::Input(format!("fluid_density={fluid_density} must be finite and >= 0")).into());
+        return Err(Error::Input(format!(
+            "fluid_density={fluid_density} must be finite and >= 0"
+        ))
+        .into());
     }
     let pts = points(&points_);
     let form = py.detach(|| -> Result<Vec<f64>> {
         let curve = Curve::new(&pts, false)?;
         let shape = core_shape::Shape::Curve(curve);
-        let sw = model::Swimmer::new(shape, 1.0, fluid_density, BodyModel::Paper, "bie", nboundary(n_boundary)?, Monopole::Error)?;
+        let sw = model::Swimmer::new(
+            shape,
+            1.0,
+            fluid_density,
+            BodyModel::Paper,
+            "bie",
+            nboundary(n_boundary)?,
+            Monopole::Error,
+        )?;
         let b = sw.shape.samples(&[], sw.n_boundary);
         let v = vec![
             vec![crate::scalar::Cx::real(1.0); b.len()],
             vec![crate::scalar::Cx::i(); b.len()],
             b.x.iter().map(|x| x.mul_i()).collect(),
         ];
-        Ok(bie::solve(&b, &v, fluid_density, false, Par::Seq)?.form)
+        Ok(bie::solve(&b, &v, fluid_density, false, parallelism(b.len()))?.form)
     })?;
     array(py, (3, 3), form)
 }

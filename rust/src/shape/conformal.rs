@@ -75,22 +75,44 @@ impl Conformal {
 
     /// The T-norm `sup_sigma |sum_k k c_k e^{i k sigma}|` (the paper's norm of the space T).
     pub fn t_norm(&self, s: &[f64]) -> f64 {
-        let c: Vec<Cx<f64>> = (0..self.m).map(|k| Cx::new(s[2 * k], s[2 * k + 1])).collect();
-        let f = |sigma: f64| -> f64 {
+        let kc: Vec<Cx<f64>> = (0..self.m)
+            .map(|k| Cx::new(s[2 * k], s[2 * k + 1]).scale((k + 1) as f64))
+            .collect();
+        // p(sigma) = sum k c_k e^{ik sigma}; maximise |p|^2, a trigonometric polynomial of
+        // degree m - 1 (use m for the sample count). Samples by power recurrences, no trig calls.
+        let eval = |z: Cx<f64>| -> f64 {
+            let mut zk = z;
             let mut acc = Cx::zero();
-            for (k, &ck) in c.iter().enumerate() {
-                let kk = (k + 1) as f64;
-                acc += (ck * Cx::cis(kk * sigma)).scale(kk);
+            for &c in &kc {
+                acc += c * zk;
+                zk = zk * z;
             }
-            -acc.abs()
+            -acc.norm_sqr()
         };
-        -crate::shape::minimize_periodic(f, self.m)
+        let n = crate::shape::extremum_samples(self.m);
+        let step = Cx::cis(2.0 * PI / n as f64);
+        let mut z = Cx::real(1.0);
+        let samples: Vec<f64> = (0..n)
+            .map(|_| {
+                let v = eval(z);
+                z = z * step;
+                v
+            })
+            .collect();
+        (-crate::shape::minimize_trig(&samples, |t| eval(Cx::cis(t)))).sqrt()
     }
 
     /// Checks length, finiteness and admissibility of `s`.
     pub fn validate(&self, s: &[f64]) -> Result<()> {
         require_len("shape parameter s", s, self.n_params())?;
         require_finite("shape parameter s", s)?;
+        // ||c||_T <= sum k |c_k| (triangle inequality): most shapes are decided without the sup
+        let bound: f64 = (0..self.m)
+            .map(|k| (k + 1) as f64 * s[2 * k].hypot(s[2 * k + 1]))
+            .sum();
+        if bound < 1.0 {
+            return Ok(());
+        }
         let t = self.t_norm(s);
         if t >= 1.0 || !t.is_finite() {
             return Err(Error::Shape(format!(
@@ -154,67 +176,67 @@ impl Conformal {
 
     /// Kinetic-energy form of the body over the generalized velocity `(xi, s')`, row-major of
     /// size `(3 + 2m)^2`, for the body's mass carried from the uniform disk by `chi`
-    /// (density `rho_0 = M / pi` in the disk).
+    /// (density `rho_0 = M / pi` in the disk). Adds into `out`.
     ///
     /// Every material velocity is a combination of the disk functions `1`, `z`, `conj(z)^k`,
-    /// orthogonal in `L^2(D)` with squared norms `pi`, `pi/2`, `pi/(k+1)`; the form is their
-    /// Gram matrix. `transported = false` is the paper's body model (its Koenig argument): the
+    /// orthogonal in `L^2(D)` with squared norms `pi`, `pi/2`, `pi/(k+1)`: translations are `1`
+    /// and `i`, rotation `i lambda chi = i lambda (z + sum c_k conj z^k)`, shape `j`
+    /// `dlambda_j chi + own_j conj(z)^k` (`own = lambda` or `i lambda`). The form is their Gram
+    /// matrix. `transported = false` is the paper's body model (its König argument): the
     /// coupling `L` between rotation and deformation is set to zero.
-    pub fn body_form<T: Scalar>(&self, s: &[T], mass: f64, transported: bool) -> Vec<T> {
+    pub fn add_body_form<T: Scalar>(&self, s: &[T], mass: f64, transported: bool, out: &mut [T]) {
         let m = self.m;
         let map = ConformalMap::new(s, self.normalize_area);
         let dim = 3 + 2 * m;
-        // Coefficients of each velocity field on the basis (1, z, conj z^1, ..., conj z^m).
-        let nb = 2 + m;
-        let mut coef = vec![Cx::<T>::zero(); dim * nb];
-        coef[0] = Cx::real(T::one());
-        coef[nb] = Cx::i();
-        let il = Cx::new(T::zero(), map.lambda);
-        coef[2 * nb + 1] = il;
-        for k in 0..m {
-            coef[2 * nb + 2 + k] = il * map.c[k];
-        }
-        for j in 0..2 * m {
-            let row = (3 + j) * nb;
-            let dl = map.dlambda[j];
-            coef[row + 1] = Cx::real(dl);
-            for k in 0..m {
-                coef[row + 2 + k] = map.c[k].scale(dl);
-            }
-            let own = if j % 2 == 0 {
-                Cx::real(map.lambda)
-            } else {
-                Cx::new(T::zero(), map.lambda)
-            };
-            coef[row + 2 + j / 2] += own;
-        }
         let rho0 = mass / PI;
-        let weight: Vec<T> = (0..nb)
-            .map(|b| match b {
-                0 => T::from_f64(rho0 * PI),
-                1 => T::from_f64(rho0 * PI / 2.0),
-                _ => T::from_f64(rho0 * PI / b as f64),
-            })
-            .collect();
-        let mut form = vec![T::zero(); dim * dim];
-        for i in 0..dim {
+        let wz = T::from_f64(rho0 * PI / 2.0);
+        let wk = |k: usize| T::from_f64(rho0 * PI / (k + 1) as f64);
+        let l = map.lambda;
+        out[0] += T::from_f64(mass);
+        out[dim + 1] += T::from_f64(mass);
+        // |chi|^2 integral: pi/2 + sum |c_k|^2 pi/(k+1), times rho0
+        let mut chi2 = wz;
+        for (k, ck) in map.c.iter().enumerate() {
+            chi2 += wk(k + 1) * ck.norm_sqr();
+        }
+        out[2 * dim + 2] += l * l * chi2;
+        // <v_i, v_j> for shape fields i, j: dl_i dl_j |chi|^2 + cross terms with own_k conj z^k
+        for i in 0..2 * m {
+            let (ki, own_i) = own(&map, i);
             for j in 0..=i {
-                let mut acc = T::zero();
-                for b in 0..nb {
-                    acc += weight[b] * coef[i * nb + b].dot(coef[j * nb + b]);
+                let (kj, own_j) = own(&map, j);
+                let mut acc = map.dlambda[i] * map.dlambda[j] * chi2;
+                acc += map.dlambda[i] * wk(kj) * map.c[kj - 1].dot(own_j);
+                acc += map.dlambda[j] * wk(ki) * map.c[ki - 1].dot(own_i);
+                if ki == kj {
+                    acc += wk(ki) * own_i.dot(own_j);
                 }
-                form[i * dim + j] = acc;
-                form[j * dim + i] = acc;
+                out[(3 + i) * dim + 3 + j] += acc;
+                if i != j {
+                    out[(3 + j) * dim + 3 + i] += acc;
+                }
+            }
+            if transported {
+                // <i lambda chi, v_i> = dl_i Re(conj(i l chi) chi) (= 0) + <i l c_k, own_i> pi/(k+1)
+                let rot = Cx::new(T::zero(), l) * map.c[ki - 1];
+                let acc = wk(ki) * rot.dot(own_i);
+                out[2 * dim + 3 + i] += acc;
+                out[(3 + i) * dim + 2] += acc;
             }
         }
-        if !transported {
-            for j in 3..dim {
-                form[2 * dim + j] = T::zero();
-                form[j * dim + 2] = T::zero();
-            }
-        }
-        form
     }
+}
+
+/// Wavenumber `k` and the coefficient `own` of `conj(z)^k` in the velocity of shape parameter
+/// `j` (`lambda` for `a_k`, `i lambda` for `b_k`).
+fn own<T: Scalar>(map: &ConformalMap<T>, j: usize) -> (usize, Cx<T>) {
+    let k = j / 2 + 1;
+    let c = if j % 2 == 0 {
+        Cx::real(map.lambda)
+    } else {
+        Cx::new(T::zero(), map.lambda)
+    };
+    (k, c)
 }
 
 #[cfg(test)]
@@ -242,7 +264,8 @@ mod tests {
     fn body_inertia_matches_closed_form() {
         let f = Conformal::new(2, false).unwrap();
         let s = [0.2, -0.1, 0.05, 0.1];
-        let form = f.body_form(&s, 2.0, true);
+        let mut form = vec![0.0; 49];
+        f.add_body_form(&s, 2.0, true, &mut form);
         let rho0 = 2.0 / PI;
         let i = rho0 * (PI / 2.0 + PI * (0.05 / 2.0 + 0.0125 / 3.0));
         assert!((form[2 * 7 + 2] - i).abs() < 1e-14);

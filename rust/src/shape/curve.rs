@@ -36,7 +36,10 @@ impl Curve {
                 "a closed curve needs between {MIN_POINTS} and {MAX_POINTS} points, got {n}"
             )));
         }
-        if let Some(i) = points.iter().position(|p| !(p.re.is_finite() && p.im.is_finite())) {
+        if let Some(i) = points
+            .iter()
+            .position(|p| !(p.re.is_finite() && p.im.is_finite()))
+        {
             return Err(Error::Input(format!(
                 "curve point {i} is not finite: {:?}",
                 (points[i].re, points[i].im)
@@ -109,7 +112,11 @@ impl Curve {
             ddx: Vec::with_capacity(n),
             shape_velocity: Vec::new(),
         };
-        let shift = if self.recentred { self.centroid } else { Cx::zero() };
+        let shift = if self.recentred {
+            self.centroid
+        } else {
+            Cx::zero()
+        };
         for j in 0..n {
             let t = 2.0 * PI * j as f64 / n as f64;
             let (mut x, mut dx, mut ddx) = (Cx::zero(), Cx::zero(), Cx::zero());

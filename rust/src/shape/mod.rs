@@ -56,7 +56,13 @@ impl BoundarySamples {
     /// Enclosed area `(1/2i) \oint conj(x) dx` by the trapezoid rule (spectral for smooth curves).
     pub fn area(&self) -> f64 {
         let w = 2.0 * PI / self.len() as f64;
-        0.5 * w * self.x.iter().zip(&self.dx).map(|(x, d)| (x.conj() * *d).im).sum::<f64>()
+        0.5 * w
+            * self
+                .x
+                .iter()
+                .zip(&self.dx)
+                .map(|(x, d)| (x.conj() * *d).im)
+                .sum::<f64>()
     }
 
     /// Area centroid `(1/A) \int x dA = (1/(2iA)) \oint |x|^2 dx`.
@@ -155,40 +161,79 @@ fn empty_samples(n: usize, n_params: usize) -> BoundarySamples {
     }
 }
 
-/// Minimum over `[0, 2 pi)` of a smooth periodic function of bandwidth about `degree`: dense
-/// sampling, then golden-section refinement around the best sample.
-pub fn minimize_periodic(f: impl Fn(f64) -> f64, degree: usize) -> f64 {
-    let n = 64 * (degree + 1);
+/// Number of equispaced samples used to locate the extrema of a trigonometric polynomial of
+/// the given degree.
+pub fn extremum_samples(degree: usize) -> usize {
+    16 * (degree + 1)
+}
+
+/// Minimum over `[0, 2 pi)` of a trigonometric polynomial `f` of the given degree, from its
+/// values at `extremum_samples(degree)` equispaced points (`samples[j] = f(2 pi j / n)`).
+///
+/// Between samples a trigonometric polynomial of degree `D` with spacing `h` dips at most
+/// `|f''| h^2 / 8 <= D^2 |f - c| h^2 / 8 < 0.02 (max f - min f)` below the nearest sample
+/// (Bernstein's inequality, any constant `c`), so the local minima of the samples within
+/// `0.04 (max - min)` of the best — at most four of them, best first — are refined by safeguarded
+/// parabolic interpolation.
+pub fn minimize_trig(samples: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    let n = samples.len();
     let h = 2.0 * PI / n as f64;
-    let (mut best_t, mut best) = (0.0, f(0.0));
-    for j in 1..n {
-        let t = j as f64 * h;
-        let v = f(t);
-        if v < best {
-            best = v;
-            best_t = t;
-        }
+    let best = samples.iter().cloned().fold(f64::INFINITY, f64::min);
+    let worst = samples.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let threshold = best + 0.04 * (worst - best);
+    let mut candidates: Vec<(f64, usize)> = (0..n)
+        .filter(|&j| {
+            let v = samples[j];
+            v <= threshold && v <= samples[(j + n - 1) % n] && v < samples[(j + 1) % n]
+        })
+        .map(|j| (samples[j], j))
+        .collect();
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut result = best;
+    for &(_, j) in candidates.iter().take(4) {
+        let x = [j as f64 * h - h, j as f64 * h, j as f64 * h + h];
+        let y = [samples[(j + n - 1) % n], samples[j], samples[(j + 1) % n]];
+        result = result.min(parabolic_min(&f, x, y));
     }
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (best_t - h, best_t + h);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..60 {
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c);
+    result
+}
+
+/// Refines a bracketed minimum `y[1] <= y[0], y[2]` by successive parabolic interpolation.
+fn parabolic_min(f: &impl Fn(f64) -> f64, mut x: [f64; 3], mut y: [f64; 3]) -> f64 {
+    for _ in 0..12 {
+        let (d1, d2) = (x[1] - x[0], x[1] - x[2]);
+        let (e1, e2) = (y[1] - y[2], y[1] - y[0]);
+        let den = d1 * e1 - d2 * e2;
+        if den == 0.0 {
+            break;
+        }
+        let v = x[1] - 0.5 * (d1 * d1 * e1 - d2 * d2 * e2) / den;
+        if !(v > x[0] && v < x[2]) || (v - x[1]).abs() < 1e-12 {
+            break;
+        }
+        let fv = f(v);
+        if fv < y[1] {
+            // the new best point; keep the bracket around it
+            if v < x[1] {
+                (x[2], y[2]) = (x[1], y[1]);
+            } else {
+                (x[0], y[0]) = (x[1], y[1]);
+            }
+            (x[1], y[1]) = (v, fv);
+        } else if v < x[1] {
+            (x[0], y[0]) = (v, fv);
         } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d);
+            (x[2], y[2]) = (v, fv);
         }
     }
-    best.min(fc).min(fd)
+    y[1]
+}
+
+/// Minimum over `[0, 2 pi)` of a trigonometric polynomial of the given degree.
+pub fn minimize_periodic(f: impl Fn(f64) -> f64, degree: usize) -> f64 {
+    let n = extremum_samples(degree);
+    let samples: Vec<f64> = (0..n).map(|j| f(2.0 * PI * j as f64 / n as f64)).collect();
+    minimize_trig(&samples, f)
 }
 
 /// `[a, b, c]` with short numbers, for error messages.
@@ -213,6 +258,11 @@ mod tests {
     #[test]
     fn golden_section_finds_the_minimum_of_a_cosine() {
         let m = minimize_periodic(|t| (3.0 * t - 0.4).cos(), 3);
-        assert!((m + 1.0).abs() < 1e-14);
+        assert!((m + 1.0).abs() < 1e-14, "{m}");
+        // two nearly equal minima: the deeper one wins
+        let f = |t: f64| (2.0 * t).cos() + 0.01 * t.cos();
+        let m = minimize_periodic(f, 2);
+        assert!((m - f(PI / 2.0 + 0.0025)).abs() < 1e-6, "{m}");
+        assert_eq!(minimize_periodic(|_| 0.5, 4), 0.5);
     }
 }

@@ -212,8 +212,12 @@ impl Radial {
                 mean[q] += Cx::cis(t).scale(w * f_at[q] * f2 / 3.0);
             }
             for a in 0..np {
-                for b in 0..np {
-                    gram[a * np + b] += w * f_at[a] * f_at[b] * f2 / 4.0;
+                for b in 0..=a {
+                    let v = w * f_at[a] * f_at[b] * f2 / 4.0;
+                    gram[a * np + b] += v;
+                    if a != b {
+                        gram[b * np + a] += v;
+                    }
                 }
             }
         }

@@ -1,0 +1,39 @@
+"""Shared helpers for the test suite."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import swimrs
+
+
+def ellipse(a: float, b: float, n: int, center: complex = 0.0) -> np.ndarray:
+    """``n`` equispaced samples of the ellipse with semi-axes ``a`` (x), ``b`` (y)."""
+    t = 2 * np.pi * np.arange(n) / n
+    return a * np.cos(t) + 1j * b * np.sin(t) + center
+
+
+def ellipse_added_mass(a: float, b: float, rho: float = 1.0) -> np.ndarray:
+    """Closed-form added masses ``(m_x, m_y, m_theta)`` of an ellipse (Lamb, §72)."""
+    return rho * np.pi * np.array([b * b, a * a, (a * a - b * b) ** 2 / 8])
+
+
+def random_conformal(rng: np.random.Generator, m: int, t_max: float = 0.8) -> np.ndarray:
+    """A random admissible ``s`` of the conformal family, T-norm at most ``t_max``."""
+    c = rng.normal(size=m) + 1j * rng.normal(size=m)
+    k = np.arange(1, m + 1)
+    c *= t_max * rng.uniform(0.2, 1.0) / np.sum(k * np.abs(c))
+    s = np.empty(2 * m)
+    s[0::2], s[1::2] = c.real, c.imag
+    return s
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20261214)
+
+
+@pytest.fixture
+def mason_burdick() -> swimrs.Swimmer:
+    return swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1), mass=1.0, fluid_density=1.0)

@@ -4,6 +4,7 @@ After Zoppello & Cardin, "Swim-like motion of bodies immersed in an ideal fluid"
 live in the Rust extension ``swimrs._core``; this package is the typed, documented API.
 """
 
+from . import gaits
 from ._core import (
     InputError,
     IntegrationError,
@@ -14,6 +15,7 @@ from ._core import (
 )
 from .shapes import ConformalShape, CurveShape, RadialShape, Shape
 from .swimmer import Swimmer, added_mass
+from .trajectory import Trajectory
 
 __all__ = [
     "ConformalShape",
@@ -26,6 +28,19 @@ __all__ = [
     "SolverError",
     "Swimmer",
     "SwimrsError",
+    "Trajectory",
     "__version__",
     "added_mass",
+    "gaits",
+    "paper",
+    "plotting",
 ]
+
+
+def __getattr__(name: str):
+    # sympy and matplotlib load on first use
+    if name in ("paper", "plotting"):
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'swimrs' has no attribute {name!r}")

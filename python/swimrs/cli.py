@@ -1,24 +1,33 @@
-"""Command line: ``swimrs demo`` (the main job, from an embedded default configuration)."""
+"""Command line: ``swimrs demo`` (the main job) and ``swimrs simulate CONFIG.toml``."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+import tomllib
 
-from . import __version__
+from . import __version__, gaits
 from ._core import SwimrsError
-from .shapes import RadialShape
+from .shapes import ConformalShape, RadialShape, Shape
 from .swimmer import Swimmer
+from .trajectory import Trajectory
 
 #: The embedded default of ``swimrs demo``: the Mason–Burdick swimmer of the paper.
-DEMO_CONFIG = {
+DEMO_CONFIG: dict[str, Any] = {
     "eps": 0.1,
     "mass": 1.0,
     "fluid_density": 1.0,
     "shapes": [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.5, -0.5, 1.0)],
+    "strokes": [((0, 1), 1.0), ((1, 2), 1.0)],
+    "period": 2 * np.pi,
+    "periods": 2,
+    "impulses": [(0.0, 0.0, 0.0), (0.5, 0.0, 0.05)],
+    "rtol": 1e-10,
 }
 
 
@@ -28,8 +37,22 @@ def _matrix(name: str, a: np.ndarray) -> str:
     return f"{name} = " + f"\n{pad}".join(rows)
 
 
-def demo(out: Sequence[str] | None = None) -> int:
-    """Print the mass matrices and the local connection of the Mason–Burdick swimmer."""
+def _savefig(fig: Any, path: Path) -> None:
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
+def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
+    """Mass matrices and connection, then circular strokes of the Mason–Burdick swimmer with
+    zero and non-zero initial impulse, full model against the paper's closed-form model; a table
+    of net motion per stroke and PNG figures in ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from . import paper, plotting
+
     cfg = DEMO_CONFIG
     shape = RadialShape.mason_burdick(cfg["eps"])
     sw = Swimmer(shape, mass=cfg["mass"], fluid_density=cfg["fluid_density"])
@@ -44,7 +67,145 @@ def demo(out: Sequence[str] | None = None) -> int:
         print(_matrix("M_r", mr))
         print(_matrix("N  ", n))
         print(_matrix("A  ", a))
+
+    models = {
+        "full": sw,
+        "closed-form": paper.ClosedFormModel(cfg["mass"], cfg["fluid_density"], cfg["eps"]),
+        "printed": paper.ClosedFormModel(
+            cfg["mass"], cfg["fluid_density"], cfg["eps"], printed=True
+        ),
+    }
+    outdir = Path(out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    T = cfg["period"]
+    rows = []
+    full_runs: dict[tuple[Any, Any], Trajectory] = {}
+    jobs = [
+        (pl, r, p, name) for pl, r in cfg["strokes"] for p in cfg["impulses"] for name in models
+    ]
+    print(f"\nsimulating {len(jobs)} strokes ({cfg['periods']} periods each, rtol {cfg['rtol']})")
+    for k, (plane, radius, imp, name) in enumerate(jobs, 1):
+        g = gaits.Circle(plane, radius, T, 3)
+        tr = models[name].simulate(g, cfg["periods"] * T, impulse=imp, rtol=cfg["rtol"])
+        net = tr.net_motion()[0]
+        rows.append((plane, imp, name, net, tr.invariant_drift()))
+        if name == "full":
+            full_runs[(plane, imp)] = tr
+        if not quiet:
+            print(f"  [{k}/{len(jobs)}] {name:11s} plane s{plane[0] + 1}-s{plane[1] + 1} p0={imp}")
+    print("\nnet motion over the first stroke, body frame at its start")
+    head = f"{'stroke':8s} {'impulse p0':18s} {'model':11s} {'dx':>13s} {'dy':>13s} {'dtheta':>13s}"
+    print(head + f" {'invariant drift':>16s}")
+    for plane, imp, name, net, d in rows:
+        lab = f"s{plane[0] + 1}-s{plane[1] + 1}"
+        drift = max(d.values())
+        print(
+            f"{lab:8s} {str(imp):18s} {name:11s} {net[0]:13.6e} {net[1]:13.6e} {net[2]:13.6e} "
+            f"{drift:16.2e}"
+        )
+    print(
+        "\n'printed' keeps the paper's fields as printed; their impulse rows contradict the"
+        "\nequations of motion, so its invariants drift (see swimrs.paper)."
+    )
+
+    for (plane, imp), tr in full_runs.items():
+        tag = f"s{plane[0] + 1}s{plane[1] + 1}_{'p0' if not any(imp) else 'p'}"
+        title = f"stroke in (s{plane[0] + 1}, s{plane[1] + 1}), p(0) = {imp}"
+        _savefig(plotting.plot_path(tr, shape, title=title), outdir / f"path_{tag}.png")
+        _savefig(plotting.plot_stroke(tr, plane), outdir / f"stroke_{tag}.png")
+        if any(imp):
+            _savefig(plotting.plot_invariants(tr), outdir / f"invariants_{tag}.png")
+    print(f"figures written to {outdir}/")
     return 0
+
+
+def _shape_from(cfg: dict[str, Any]) -> Shape:
+    fam = cfg.get("family", "radial")
+    if fam == "radial":
+        if cfg.get("mason_burdick", "modes" not in cfg):
+            return RadialShape.mason_burdick(cfg.get("eps", 0.1))
+        return RadialShape([tuple(m) for m in cfg["modes"]], cfg.get("eps", 0.1))
+    if fam == "conformal":
+        return ConformalShape(cfg.get("m", 2), cfg.get("normalize_area", False))
+    raise SwimrsErrorInput(f'unknown family {fam!r}; expected "radial" or "conformal"')
+
+
+class SwimrsErrorInput(SwimrsError):
+    """A bad configuration file."""
+
+
+def _gait_from(cfg: dict[str, Any], n: int) -> gaits.Gait:
+    kind = cfg.get("type", "circle")
+    period = cfg.get("period", 2 * np.pi)
+    if kind == "circle":
+        return gaits.Circle(
+            cfg.get("plane", (0, 1)),
+            cfg.get("radius", 1.0),
+            period,
+            n,
+            cfg.get("center"),
+            cfg.get("phase", 0.0),
+        )
+    if kind == "ellipse":
+        return gaits.Ellipse(
+            cfg.get("plane", (0, 1)),
+            cfg["radii"],
+            period,
+            n,
+            cfg.get("center"),
+            cfg.get("phase", 0.0),
+        )
+    if kind == "fourier":
+        return gaits.Fourier(period, cfg["mean"], cfg["cos"], cfg["sin"])
+    if kind == "samples":
+        return gaits.Samples(cfg["t"], cfg["s"], cfg.get("kind", "cubic"))
+    raise SwimrsErrorInput(
+        f"unknown gait type {kind!r}; expected circle, ellipse, fourier, samples"
+    )
+
+
+def run_config(path: str, out: str | None = None) -> Trajectory:
+    """Run ``swimrs simulate`` on a TOML configuration (see ``examples/config.toml``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from . import plotting
+
+    try:
+        cfg = tomllib.loads(Path(path).read_text())
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise SwimrsErrorInput(f"cannot read the configuration {path}: {e}") from None
+    sc = cfg.get("swimmer", {})
+    shape = _shape_from(sc)
+    sw = Swimmer(
+        shape,
+        mass=sc.get("mass", 1.0),
+        fluid_density=sc.get("fluid_density", 1.0),
+        body=sc.get("body", "paper"),
+        solver=sc.get("solver", "auto"),
+    )
+    g = _gait_from(cfg.get("gait", {}), shape.n_params)
+    sim = cfg.get("simulation", {})
+    tr = sw.simulate(
+        g,
+        sim.get("t_end", g.period or 1.0),
+        impulse=sim.get("impulse", (0, 0, 0)),
+        pose=sim.get("pose", (0, 0, 0)),
+        rtol=sim.get("rtol", 1e-10),
+        atol=sim.get("atol", 1e-12),
+        method=sim.get("method", "dopri5"),
+    )
+    outdir = Path(out or cfg.get("output", {}).get("dir", "swimrs-out"))
+    outdir.mkdir(parents=True, exist_ok=True)
+    tr.save(outdir / "trajectory.npz")
+    tr.to_csv(outdir / "trajectory.csv")
+    _savefig(plotting.plot_path(tr, shape), outdir / "path.png")
+    _savefig(plotting.plot_invariants(tr), outdir / "invariants.png")
+    print(f"{len(tr)} output times, {tr.stats['steps']} steps; written to {outdir}/")
+    if g.period and tr.t[-1] >= g.period:
+        for k, net in enumerate(tr.net_motion()):
+            print(f"period {k}: dx={net[0]:.6e} dy={net[1]:.6e} dtheta={net[2]:.6e}")
+    return tr
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -52,11 +213,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="swimrs", description=__doc__)
     parser.add_argument("--version", action="version", version=f"swimrs {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("demo", help="mass matrices and connection of the Mason-Burdick swimmer")
+    d = sub.add_parser("demo", help="the Mason-Burdick swimmer: matrices, strokes, figures")
+    d.add_argument("--out", default="swimrs-demo", help="folder for the figures")
+    s = sub.add_parser("simulate", help="simulate the swimmer of a TOML configuration")
+    s.add_argument("config")
+    s.add_argument("--out", default=None, help="output folder (default: the config's)")
     args = parser.parse_args(argv)
     try:
         if args.command == "demo":
-            return demo()
+            return demo(args.out)
+        if args.command == "simulate":
+            run_config(args.config, args.out)
+            return 0
     except SwimrsError as e:
         print(f"swimrs: error: {e}", file=sys.stderr)
         return 2

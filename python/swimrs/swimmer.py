@@ -11,6 +11,9 @@ from numpy.typing import NDArray
 
 from . import _arrays, _core
 from .shapes import Shape
+from .trajectory import Trajectory
+from .trajectory import simulate as _simulate
+from .trajectory import simulate_many as _simulate_many
 
 _BATCH_PROGRESS_MIN = 20_000
 
@@ -226,6 +229,64 @@ class Swimmer:
         if batched:
             raise _arrays.InputError("potential takes one shape of shape (n,)")
         return self._core.potential(a, self._velocity(velocity), _arrays.points(points))
+
+    def simulate(self, gait: Any, t_end: float, **kwargs: Any) -> Trajectory:
+        """Self-propelled motion under a stroke (eqs. Ham_reconstr / real_motion_eq).
+
+        Parameters
+        ----------
+        gait : swimrs.gaits.Gait or callable ``t -> (s, s')``
+            The stroke; ``s(0)`` is the initial shape.
+        t_end : float
+            Final time, ``> 0``.
+        impulse : (3,) float array
+            Initial body-frame impulse ``(p1, p2, p3)`` (default 0: purely geometric motion).
+        pose : (3,) float array
+            Initial ``(d1, d2, theta)``.
+        rtol, atol : float
+            Tolerances of the adaptive methods (defaults 1e-10, 1e-12).
+        method : {"dopri5", "dop853", "rk4"}
+        t_eval : (k,) float array, optional
+            Output times (default: 100 per period, or 1001 if the gait has no period).
+        max_steps : int
+        step : float, optional
+            RK4's step (or the first step of the adaptive methods).
+        fixed_step : bool
+            Fixed steps with any method (convergence studies).
+
+        Returns
+        -------
+        Trajectory
+
+        Raises
+        ------
+        IntegrationError
+            With ``t_reached`` and the partial trajectory ``partial`` when the stroke leaves the
+            admissible set, the step size underflows or ``max_steps`` is exceeded.
+        """
+        return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
+
+    def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
+        """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial
+        :meth:`simulate` calls.
+
+        Parameters
+        ----------
+        gaits : Gait or list of Gait
+            One gait per item, or one for all (Python callables are not allowed here).
+        t_end : float
+        impulses, poses : list of (3,) arrays, optional
+            Initial impulse and pose per item (default zeros).
+        progress : bool, optional
+            tqdm bar (default: shown for 64+ items on a terminal).
+        **kwargs
+            As :meth:`simulate`.
+
+        Returns
+        -------
+        list of Trajectory
+        """
+        return _simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
 
     def __repr__(self) -> str:
         return (

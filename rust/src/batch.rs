@@ -39,6 +39,7 @@ fn with_row(e: Error, i: usize) -> Error {
         Error::Shape(m) => Error::Shape(format!("row {i}: {m}")),
         Error::Solver(m) => Error::Solver(format!("row {i}: {m}")),
         Error::Input(m) => Error::Input(format!("row {i}: {m}")),
+        Error::Integration(m) => Error::Integration(format!("row {i}: {m}")),
     }
 }
 

@@ -18,6 +18,9 @@ pub enum Error {
     /// An argument is outside its admissible range, has the wrong length, or is not finite.
     #[error("{0}")]
     Input(String),
+    /// Time integration failed (the message names the time reached).
+    #[error("{0}")]
+    Integration(String),
 }
 
 /// Result type of the core.

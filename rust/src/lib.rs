@@ -12,10 +12,14 @@
 //! `python` (behind the `python` feature) knows about Python.
 
 pub mod batch;
+pub mod dynamics;
 pub mod error;
 pub mod fluid;
+pub mod gait;
+pub mod integrate;
 pub mod mass;
 pub mod model;
+pub mod paper;
 pub mod scalar;
 pub mod shape;
 

@@ -42,6 +42,7 @@ impl From<Error> for PyErr {
             Error::Shape(m) => ShapeError::new_err(m),
             Error::Solver(m) => SolverError::new_err(m),
             Error::Input(m) => InputError::new_err(m),
+            Error::Integration(m) => IntegrationError::new_err(m),
         }
     }
 }

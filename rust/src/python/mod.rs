@@ -6,6 +6,7 @@
 mod convert;
 mod errors;
 mod shape;
+mod simulate;
 mod swimmer;
 
 use pyo3::prelude::*;
@@ -18,6 +19,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<swimmer::Swimmer>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
     m.add_function(wrap_pyfunction!(swimmer::lu_solve, m)?)?;
+    m.add_class::<simulate::Gait>()?;
+    m.add_class::<simulate::ClosedForm>()?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate_many, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -25,7 +25,7 @@ type BoundaryValues<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1
 /// A swimmer: shape family, body model, exterior solver.
 #[pyclass(module = "swimrs._core", frozen)]
 pub struct Swimmer {
-    inner: model::Swimmer,
+    pub(crate) inner: model::Swimmer,
 }
 
 fn array<'py, D: IntoDimension>(

@@ -1,0 +1,222 @@
+"""Gaits: shape strokes ``s(t)`` and their rates ``s'(t)``, the swimmer's controls.
+
+Circles and ellipses in a plane of shape space and general Fourier strokes are evaluated in Rust,
+as are interpolated samples. A Python callable ``t -> (s, s')`` also works, as the slow path
+(Python is called at every stage of every step).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays, _core
+
+_F = NDArray[np.float64]
+
+
+class Gait:
+    """Common interface: ``gait(t) -> (s, s_dot)``; ``period`` (None if not periodic)."""
+
+    _core: Any
+    n_params: int
+    period: float | None
+
+    def __call__(self, t: Any) -> tuple[_F, _F]:
+        """``(s(t), s'(t))``, each ``(k, n)`` for ``t`` of shape ``(k,)`` (``(n,)`` for a scalar)."""
+        tt = np.atleast_1d(_arrays.real_array(t, "t", (0, 1)))
+        s, ds = self._eval(tt)
+        if np.ndim(t) == 0:
+            return s[0], ds[0]
+        return s, ds
+
+    def _eval(self, t: _F) -> tuple[_F, _F]:
+        return self._core.eval(t)
+
+    @property
+    def _target(self) -> Any:
+        return self._core
+
+
+class Fourier(Gait):
+    """``s(t) = mean + sum_h cos[h] cos(h w t) + sin[h] sin(h w t)``, ``w = 2 pi / period``.
+
+    Parameters
+    ----------
+    period : float
+    mean : (n,) float array
+    cos, sin : (H, n) float arrays
+        Coefficients of the harmonics ``h = 1..H``.
+    """
+
+    def __init__(self, period: float, mean: Any, cos: Any, sin: Any) -> None:
+        self.mean = _arrays.real_array(mean, "mean", (1,))
+        self.cos = _arrays.real_array(cos, "cos", (2,))
+        self.sin = _arrays.real_array(sin, "sin", (2,))
+        self.period = _arrays.real(period, "period")
+        self.n_params = int(self.mean.shape[0])
+        self._core = _core.Gait.fourier(self.period, self.mean, self.cos, self.sin)
+
+    def reversed(self) -> Fourier:
+        """The same closed stroke traversed backwards from the same start, ``s(-t)``."""
+        return Fourier(self.period, self.mean, self.cos, -self.sin)
+
+    def __repr__(self) -> str:
+        return f"Fourier(period={self.period}, harmonics={self.cos.shape[0]}, n={self.n_params})"
+
+
+def _plane(plane: Sequence[int], n_params: int) -> tuple[int, int]:
+    try:
+        i, j = (_arrays.integer(v, "plane index") for v in plane)
+    except (TypeError, ValueError):
+        raise _arrays.InputError(f"plane must be two parameter indices, got {plane!r}") from None
+    if not (0 <= i < n_params and 0 <= j < n_params) or i == j:
+        raise _arrays.InputError(
+            f"plane={tuple(plane)} must be two different indices in 0..{n_params - 1}"
+        )
+    return i, j
+
+
+class Ellipse(Fourier):
+    """An ellipse in the plane ``(i, j)`` of shape space, counter-clockwise from ``phase``:
+    ``s_i = c_i + a cos(w t + phase)``, ``s_j = c_j + b sin(w t + phase)``.
+
+    Parameters
+    ----------
+    plane : (int, int)
+        Indices of the two shape parameters that move.
+    radii : (float, float)
+        Semi-axes ``a`` (along ``s_i``) and ``b`` (along ``s_j``).
+    period : float
+    n_params : int
+        Number of shape parameters of the swimmer.
+    center : (n,) float array, optional
+        Centre of the stroke (default: the origin).
+    phase : float
+        Starting angle.
+    """
+
+    def __init__(
+        self,
+        plane: Sequence[int],
+        radii: Sequence[float],
+        period: float,
+        n_params: int,
+        center: Any = None,
+        phase: float = 0.0,
+    ) -> None:
+        n = _arrays.integer(n_params, "n_params")
+        i, j = _plane(plane, n)
+        a, b = (_arrays.real(r, "radius") for r in radii)
+        if not (np.isfinite(a) and np.isfinite(b) and a > 0 and b > 0):
+            raise _arrays.InputError(f"radii=({a}, {b}) must be finite and > 0")
+        ph = _arrays.real(phase, "phase")
+        mean = np.zeros(n) if center is None else _arrays.real_array(center, "center", (1,))
+        if mean.shape != (n,):
+            raise _arrays.InputError(f"center must have {n} entries, got shape {mean.shape}")
+        cos, sin = np.zeros((1, n)), np.zeros((1, n))
+        cos[0, i], sin[0, i] = a * np.cos(ph), -a * np.sin(ph)
+        cos[0, j], sin[0, j] = b * np.sin(ph), b * np.cos(ph)
+        self.plane, self.radii = (i, j), (a, b)
+        super().__init__(period, mean, cos, sin)
+
+    def __repr__(self) -> str:
+        return f"Ellipse(plane={self.plane}, radii={self.radii}, period={self.period})"
+
+
+class Circle(Ellipse):
+    """A circle of radius ``radius`` in the plane ``(i, j)`` of shape space (see :class:`Ellipse`)."""
+
+    def __init__(
+        self,
+        plane: Sequence[int],
+        radius: float,
+        period: float,
+        n_params: int,
+        center: Any = None,
+        phase: float = 0.0,
+    ) -> None:
+        r = _arrays.real(radius, "radius")
+        super().__init__(plane, (r, r), period, n_params, center, phase)
+
+    def __repr__(self) -> str:
+        return f"Circle(plane={self.plane}, radius={self.radii[0]}, period={self.period})"
+
+
+class Samples(Gait):
+    """A stroke through samples ``(t_k, s_k)``.
+
+    Parameters
+    ----------
+    t : (k,) float array
+        Strictly increasing times.
+    s : (k, n) float array
+    kind : {"cubic", "periodic", "linear"}
+        Natural cubic spline, periodic cubic spline (``s[-1] == s[0]``; the stroke repeats with
+        period ``t[-1] - t[0]``), or piecewise linear. Outside ``[t_0, t_last]`` a non-periodic
+        stroke holds its end shape.
+    """
+
+    def __init__(self, t: Any, s: Any, kind: str = "cubic") -> None:
+        self.t = _arrays.real_array(t, "t", (1,))
+        self.s = _arrays.real_array(s, "s", (2,))
+        if self.s.shape[0] != self.t.shape[0]:
+            raise _arrays.InputError(
+                f"s must have one row per time: t has {self.t.shape[0]}, s shape {self.s.shape}"
+            )
+        self.kind = str(kind)
+        self._core = _core.Gait.samples(self.t, self.s, self.kind)
+        self.n_params = int(self.s.shape[1])
+        self.period = self._core.period
+
+    def __repr__(self) -> str:
+        return f"Samples({len(self.t)} samples, kind={self.kind!r}, n={self.n_params})"
+
+
+class FunctionGait(Gait):
+    """A Python callable ``f(t) -> (s, s')`` (the slow path: Python runs at every stage).
+
+    Parameters
+    ----------
+    f : callable
+        Returns two length-``n`` sequences.
+    n_params : int
+    period : float, optional
+    """
+
+    def __init__(self, f: Callable[[float], Any], n_params: int, period: float | None = None):
+        if not callable(f):
+            raise _arrays.InputError(f"f must be callable, got {f!r}")
+        self.f = f
+        self.n_params = _arrays.integer(n_params, "n_params")
+        self.period = None if period is None else _arrays.real(period, "period")
+
+    def _eval(self, t: _F) -> tuple[_F, _F]:
+        rows = [self.f(float(x)) for x in t]
+        s = np.array([r[0] for r in rows], dtype=float).reshape(len(t), self.n_params)
+        ds = np.array([r[1] for r in rows], dtype=float).reshape(len(t), self.n_params)
+        return s, ds
+
+    @property
+    def _target(self) -> Any:
+        return self.f
+
+    def __repr__(self) -> str:
+        return f"FunctionGait({self.f!r}, n_params={self.n_params})"
+
+
+def as_gait(g: Any, n_params: int) -> Gait:
+    """A :class:`Gait` from a gait or a callable; checks the number of parameters."""
+    if not isinstance(g, Gait):
+        if callable(g):
+            g = FunctionGait(g, n_params)
+        else:
+            raise _arrays.InputError(f"gait must be a swimrs gait or a callable, got {g!r}")
+    if g.n_params != n_params:
+        raise _arrays.InputError(
+            f"the gait has {g.n_params} shape parameters, the model {n_params}"
+        )
+    return g

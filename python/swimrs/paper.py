@@ -1,0 +1,274 @@
+"""The paper's closed-form small-eps model, derived symbolically and evaluated in Rust.
+
+Zoppello & Cardin print the control system of the Mason–Burdick swimmer (eqs. control_eq,
+control_eq2 for ``p* = 0``; control_eq_p, control_eq_p2 for ``p* != 0``) with
+``mu = 2 pi rho / (M + pi rho)``. :class:`ClosedFormModel` builds the same system from what the
+paper's equations of motion (Ham_reconstr) imply for the radial family
+``r = 1 + eps sum s_j f_j(sigma)`` (modes of wavenumber >= 2), body frame at the centre of mass:
+
+- ``M_r(s) = diag(M + pi rho, M + pi rho, M/2) + eps M_1(s) + O(eps^2)``,
+- ``N(s) = eps^2 N_2(s) + O(eps^3)`` and ``A = M_r^-1 N = eps^2 M_r(0)^-1 N_2(s) + O(eps^3)``,
+
+by a perturbation expansion of the exterior Neumann problem about the unit circle, done exactly
+in sympy with Laurent polynomials in ``z = e^{i sigma}`` (:func:`derive`). For the Mason–Burdick
+modes ``(cos 2σ, cos 3σ, sin 3σ)`` the result is
+
+``N_2 = pi rho [[-2 s2, 0, 0], [-2 s3, 0, 0], [0, -s3, s2]]``, so the body velocity
+``xi = -A s'`` is ``eps^2 (mu s2 s1', mu s3 s1', (2 pi rho / M)(s3 s2' - s2 s3'))``.
+
+Differences from the printed fields (``printed=True`` keeps them exactly as printed):
+
+1. Translation rows. Printed ``-(1-mu) s2, -(1-mu) s3`` for ``u1``, ``-s1`` (x) for ``u2`` and
+   ``-s1`` (y) for ``u3``; derived ``mu s2, mu s3`` and ``0, 0``. The difference is exactly
+   ``-eps^2 d x_cm / d s_j`` with ``x_cm = eps^2 (s1 s2 + i s1 s3)`` the centre of mass in the
+   polar coordinates of the family: the printed translations are those of the centre of the
+   reference circle, not of the centre of mass the paper says it uses. In vacuum (``rho = 0``)
+   the printed fields move the centre of mass, which momentum conservation forbids. Both are
+   related by the gauge change of eq. (gauge_equations), so closed strokes give the same net
+   motion to leading order.
+2. Rotation rows agree: ``+-(2 pi rho / M) s3, s2``.
+3. Impulse rows as printed contradict Ham_reconstr: in ``g_1`` the ``p3`` row should be
+   ``-(1-mu)(s3 p1 - s2 p2)`` (printed ``+``), in ``g_3`` ``-s1 p1`` (printed ``-s1 p2``), and
+   in the drift the ``p2`` row should be ``-(M^-1 p)_3 p1`` (printed ``+``).
+4. ``eps^2`` also multiplies the shape rows in the printed fields (``s_i' = eps^2 u_i``); read
+   literally the body would move at O(1) per unit shape rate. The printed model is simulated
+   with ``s' = u``, the only reading consistent with the paper's eps^2 scaling.
+5. The paper's map from ``s`` to the conformal coefficients (``a_1 = 2 eps s_1``, ...) has a
+   factor 2 too many: ``|chi|^2 = 1 + 2 sum(a_k cos (k+1)σ + b_k sin (k+1)σ) + ...``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import sympy as sp
+from numpy.typing import NDArray
+
+from . import _arrays, _core
+from .gaits import Gait
+from .shapes import RadialShape
+from .trajectory import Trajectory, simulate, simulate_many
+
+MASON_BURDICK = (("cos", 2), ("cos", 3), ("sin", 3))
+
+z = sp.Symbol("z")
+M, rho, eps = sp.symbols("M rho epsilon", positive=True)
+
+
+# --- Laurent polynomials in z = e^{i sigma}, as {power: coefficient} ---------------------------
+def _coeffs(expr: sp.Expr) -> dict[int, sp.Expr]:
+    out: dict[int, sp.Expr] = {}
+    for term in sp.Add.make_args(sp.expand(expr)):
+        power, coef = 0, sp.Integer(1)
+        for f in sp.Mul.make_args(term):
+            base, ex = f.as_base_exp()
+            if base == z:
+                power += int(ex)
+            else:
+                coef *= f
+        out[power] = out.get(power, 0) + coef
+    return {k: v for k, v in out.items() if sp.simplify(v) != 0}
+
+
+def _poly(c: dict[int, sp.Expr]) -> sp.Expr:
+    return sp.Add(*[v * z**k for k, v in c.items()])
+
+
+def _dsigma(expr: sp.Expr) -> sp.Expr:
+    return _poly({n: sp.I * n * v for n, v in _coeffs(expr).items()})
+
+
+def _integral(expr: sp.Expr) -> sp.Expr:
+    """``int_0^{2 pi} expr dsigma``."""
+    return 2 * sp.pi * _coeffs(expr).get(0, 0)
+
+
+def _re(expr: sp.Expr) -> sp.Expr:
+    c = _coeffs(expr)
+    out: dict[int, sp.Expr] = {}
+    for n, v in c.items():
+        out[n] = out.get(n, 0) + v / 2
+        out[-n] = out.get(-n, 0) + sp.conjugate(v) / 2
+    return _poly(out)
+
+
+def _potential(data: sp.Expr) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Decaying harmonic ``psi`` with ``d psi / dr = data`` on ``r = 1`` (``n = 0`` dropped):
+    ``psi``, ``d^2 psi / dr^2`` and ``d psi / d sigma`` on ``r = 1``."""
+    c = _coeffs(data)
+    psi = {n: -v / abs(n) for n, v in c.items() if n != 0}
+    prr = {n: -(abs(n) + 1) * v for n, v in c.items() if n != 0}
+    return _poly(psi), _poly(prr), _dsigma(_poly(psi))
+
+
+def _mode(kind: str, k: int) -> sp.Expr:
+    return (z**k + z**-k) / 2 if kind == "cos" else (z**k - z**-k) / (2 * sp.I)
+
+
+@lru_cache(maxsize=8)
+def derive(modes: tuple[tuple[str, int], ...] = MASON_BURDICK):
+    """Leading-order mass matrix and coupling of the radial family with these modes.
+
+    Returns
+    -------
+    s : tuple of sympy symbols
+    M1 : sympy 3x3 matrix
+        First-order fluid ``M_r``: ``M_r = diag(M + pi rho, M + pi rho, M/2) + eps M1``.
+    N2 : sympy 3xn matrix
+        ``N = eps^2 N2 + O(eps^3)``.
+    """
+    if any(k < 2 for _, k in modes):
+        raise _arrays.InputError("the closed form is derived for modes of wavenumber >= 2")
+    s = sp.symbols(f"s1:{len(modes) + 1}", real=True)
+    fj = [_mode(kind, k) for kind, k in modes]
+    f = sp.Add(*[si * fi for si, fi in zip(s, fj, strict=True)])
+    df = _dsigma(f)
+    cos1, sin1 = (z + 1 / z) / 2, (z - 1 / z) / (2 * sp.I)
+    # (V.n) ds / dsigma = zeroth + eps * first for x and y translation
+    flux_rigid = [(cos1, f * cos1 + df * sin1), (sin1, f * sin1 - df * cos1)]
+    # centre of mass x_cm = eps^2 X2 (modes k >= 2 have no first-order shift)
+    x2 = _integral(f**2 * z) / sp.pi
+    m1 = sp.zeros(3, 3)
+    for a, psi0 in enumerate([-cos1, -sin1]):
+        dr0, drr0, ds0 = -psi0, 2 * psi0, _dsigma(psi0)
+        a0, a1 = flux_rigid[a]
+        psi1 = _potential(a1 - (f * drr0 + f * dr0 - df * ds0))[0]
+        for b, (b0, b1) in enumerate(flux_rigid):
+            m1[a, b] = -rho * _integral(psi0 * b1 + (f * dr0 + psi1) * b0)
+    n2 = sp.zeros(3, len(modes))
+    for j, fjj in enumerate(fj):
+        psi1, prr1, psig1 = _potential(fjj)
+        shift = -_re(sp.conjugate(sp.diff(x2, s[j])) * z)
+        psi2 = _potential(shift - f * prr1 + df * psig1)[0]
+        trace2 = f * fjj + psi2
+        for a, (a0, a1) in enumerate(flux_rigid):
+            n2[a, j] = -rho * _integral(psi1 * a1 + trace2 * a0)
+        n2[2, j] = rho * _integral(psi1 * df)
+    return s, m1.applyfunc(sp.simplify), n2.applyfunc(sp.simplify)
+
+
+def _mu() -> sp.Expr:
+    return 2 * sp.pi * rho / (M + sp.pi * rho)
+
+
+def printed_fields() -> tuple[sp.Matrix, list[sp.Matrix]]:
+    """The Mason–Burdick fields exactly as printed in control_eq_p (body frame): drift ``f`` and
+    ``g_1, g_2, g_3`` over ``(d1*', d2*', theta', p1', p2', p3', s1', s2', s3')``, with the
+    printed ``eps^2`` on every row of ``g_i`` and ``Minv_p`` standing for ``M_r^-1 p``."""
+    s1, s2, s3 = sp.symbols("s1:4", real=True)
+    p1, p2, p3 = sp.symbols("p1:4", real=True)
+    v1, v2, v3 = sp.symbols("Minv_p1:4", real=True)
+    mu, k = _mu(), 2 * sp.pi * rho / M
+    f = sp.Matrix([v1, v2, v3, v3 * p2, v3 * p1, v2 * p1 - v1 * p2, 0, 0, 0])
+    g1 = sp.Matrix(
+        [-(1 - mu) * s2, -(1 - mu) * s3, 0, 0, 0, -(1 - mu) * (s3 * p1 + s2 * p2), 1, 0, 0]
+    )
+    g2 = sp.Matrix([-s1, 0, k * s3, k * s3 * p2, -k * s3 * p1, s1 * p2, 0, 1, 0])
+    g3 = sp.Matrix([0, -s1, -k * s2, -k * s2 * p2, k * s2 * p1, -s1 * p2, 0, 0, 1])
+    return f, [eps**2 * g for g in (g1, g2, g3)]
+
+
+class ClosedFormModel:
+    """The paper's closed-form small-eps model, simulated through the same API as
+    :class:`swimrs.Swimmer` (see the module notes for every difference from the printed fields).
+
+    Parameters
+    ----------
+    mass : float
+        Body mass ``M > 0``.
+    fluid_density : float
+        ``rho >= 0``.
+    eps : float
+        Amplitude scale of the radial family.
+    modes : sequence of (str, int)
+        Radial modes, wavenumbers >= 2 (default Mason–Burdick). The printed fields exist for the
+        Mason–Burdick modes only.
+    printed : bool
+        ``False`` (default): derived from the equations of motion. ``True``: the vector fields as
+        printed in the paper.
+    """
+
+    def __init__(
+        self,
+        mass: float = 1.0,
+        fluid_density: float = 1.0,
+        eps: float = 0.1,
+        modes: Sequence[tuple[str, int]] = MASON_BURDICK,
+        printed: bool = False,
+    ) -> None:
+        self.mass = _arrays.real(mass, "mass")
+        self.fluid_density = _arrays.real(fluid_density, "fluid_density")
+        self.eps = _arrays.real(eps, "eps")
+        if not (np.isfinite(self.mass) and self.mass > 0):
+            raise _arrays.InputError(f"mass={self.mass} must be finite and > 0")
+        if not (np.isfinite(self.fluid_density) and self.fluid_density >= 0):
+            raise _arrays.InputError(f"fluid_density={self.fluid_density} must be finite and >= 0")
+        self.shape = RadialShape(list(modes), self.eps)
+        self.modes = tuple((str(k), int(w)) for k, w in self.shape.modes)
+        self.printed = bool(printed)
+        if self.printed and self.modes != MASON_BURDICK:
+            raise _arrays.InputError("printed=True exists for the Mason-Burdick modes only")
+        self.n_params = len(self.modes)
+        sym, m1, n2 = derive(self.modes)
+        subs = {M: self.mass, rho: self.fluid_density}
+        n = self.n_params
+        m0 = np.diag([self.mass + np.pi * self.fluid_density] * 2 + [self.mass / 2])
+        m1_l = (
+            np.array(
+                [
+                    [
+                        [float(sp.diff(m1[i, j], sym[l]).subs(subs)) for j in range(3)]
+                        for i in range(3)
+                    ]
+                    for l in range(n)
+                ]
+            )
+            * self.eps
+        )
+        c = np.array(
+            [
+                [[float(sp.diff(n2[i, j], sym[l]).subs(subs)) for l in range(n)] for j in range(n)]
+                for i in range(3)
+            ]
+        )
+        c = np.einsum("ik,kjl->ijl", np.linalg.inv(m0), c) * self.eps**2
+        self._m0, self._m1, self._c = m0, m1_l, c
+        self._core = _core.ClosedForm(
+            m0.ravel(),
+            m1_l.reshape(-1),
+            c.reshape(-1),
+            self.shape._core,
+            (self.eps, self.mass, self.fluid_density) if self.printed else None,
+        )
+
+    def mass_matrix(self, s: Any) -> NDArray[np.float64]:
+        """``M_r(s)`` to first order in eps, (3, 3)."""
+        a = self.shape._s(s)
+        return self._m0 + np.einsum("l,lij->ij", a, self._m1)
+
+    def connection(self, s: Any) -> NDArray[np.float64]:
+        """The derived leading-order connection ``A(s)`` (3, n); ``xi = M_r^-1 p - A s'``."""
+        return self._core.connection(self.shape._s(s))
+
+    def connection_sympy(self) -> sp.Matrix:
+        """``A(s) = eps^2 M_r(0)^-1 N_2(s)`` as a sympy matrix in ``s``, ``M``, ``rho``, ``eps``."""
+        _, _, n2 = derive(self.modes)
+        m0 = sp.diag(M + sp.pi * rho, M + sp.pi * rho, M / 2)
+        return (eps**2 * m0.inv() * n2).applyfunc(sp.simplify)
+
+    def simulate(self, gait: Gait | Any, t_end: float, **kwargs: Any) -> Trajectory:
+        """As :meth:`swimrs.Swimmer.simulate`."""
+        return simulate(self._core, self.n_params, gait, t_end, **kwargs)
+
+    def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
+        """As :meth:`swimrs.Swimmer.simulate_many`."""
+        return simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
+
+    def __repr__(self) -> str:
+        return (
+            f"ClosedFormModel(mass={self.mass}, fluid_density={self.fluid_density}, "
+            f"eps={self.eps}, printed={self.printed})"
+        )

@@ -1,0 +1,104 @@
+//! Equations of motion (the paper's eqs. Ham_reconstr / real_motion_eq) and their invariants.
+//!
+//! State `q = (d1, d2, theta, p1, p2, p3, s)`, control `u = s'`. With the body-frame velocity
+//! `xi = M_r^-1 p - A(s) s'`:
+//!
+//! ```text
+//! (d1', d2') = R(theta) (xi_1, xi_2),  theta' = xi_3,
+//! p1' = xi_3 p2,  p2' = -xi_3 p1,  p3' = xi_2 p1 - xi_1 p2,  s' = u.
+//! ```
+//!
+//! The spatial impulse `R(theta)(p1, p2)` and the angular impulse `p3 + d x R(theta)(p1, p2)`
+//! are constant along every motion; with `p(0) = 0` the motion is purely geometric.
+
+use crate::error::{Error, Result};
+use crate::gait::Stroke;
+use crate::integrate::System;
+use crate::model::Swimmer;
+use nalgebra::{Matrix3, Vector3};
+
+/// A control-affine swimmer model: `q' = F(q, u)`.
+pub trait Dynamics: Sync {
+    /// Number of shape parameters `n` (the state has `6 + n` entries).
+    fn n_params(&self) -> usize;
+    /// Writes `q'` for the state `q` and the shape rate `u`.
+    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()>;
+}
+
+/// Eq. (Ham_reconstr) given the body-frame velocity `xi`.
+pub fn reconstruction(q: &[f64], xi: &Vector3<f64>, u: &[f64], dq: &mut [f64]) {
+    let (sn, cs) = q[2].sin_cos();
+    let (p1, p2) = (q[3], q[4]);
+    dq[0] = cs * xi[0] - sn * xi[1];
+    dq[1] = sn * xi[0] + cs * xi[1];
+    dq[2] = xi[2];
+    dq[3] = xi[2] * p2;
+    dq[4] = -xi[2] * p1;
+    dq[5] = xi[1] * p1 - xi[0] * p2;
+    dq[6..].copy_from_slice(u);
+}
+
+/// `xi = M_r^-1 (p - N u)` (eq. Ham1, `A = M_r^-1 N`).
+pub fn body_velocity(
+    mr: &Matrix3<f64>,
+    n_times_u: &Vector3<f64>,
+    p: &[f64],
+) -> Result<Vector3<f64>> {
+    let rhs = Vector3::new(p[0], p[1], p[2]) - n_times_u;
+    mr.lu()
+        .solve(&rhs)
+        .ok_or_else(|| Error::Solver("M_r is singular; the body velocity is undefined".into()))
+}
+
+impl Dynamics for Swimmer {
+    fn n_params(&self) -> usize {
+        Swimmer::n_params(self)
+    }
+
+    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+        let n = Swimmer::n_params(self);
+        let d = 3 + n;
+        let mut full = vec![0.0; d * d];
+        self.mass_form_into(&q[6..], &mut full)?;
+        let mr = Matrix3::from_fn(|i, j| full[i * d + j]);
+        let mut nu = Vector3::zeros();
+        for i in 0..3 {
+            for j in 0..n {
+                nu[i] += full[i * d + 3 + j] * u[j];
+            }
+        }
+        let xi = body_velocity(&mr, &nu, &q[3..6])?;
+        reconstruction(q, &xi, u, dq);
+        Ok(())
+    }
+}
+
+/// A swimmer model driven by a stroke, as a first-order system for the integrators.
+pub struct Driven<'a> {
+    /// The model.
+    pub model: &'a dyn Dynamics,
+    /// The stroke giving `u = s'(t)`.
+    pub stroke: &'a dyn Stroke,
+}
+
+impl System for Driven<'_> {
+    fn dim(&self) -> usize {
+        6 + self.model.n_params()
+    }
+
+    fn rhs(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
+        let n = self.model.n_params();
+        let mut s = vec![0.0; n];
+        let mut u = vec![0.0; n];
+        self.stroke.eval(t, &mut s, &mut u)?;
+        self.model.state_rhs(q, &u, dq)
+    }
+}
+
+/// Spatial impulse `R(theta)(p1, p2)` and angular impulse `p3 + d x R(theta)(p1, p2)` of a state.
+pub fn invariants(q: &[f64]) -> [f64; 3] {
+    let (sn, cs) = q[2].sin_cos();
+    let px = cs * q[3] - sn * q[4];
+    let py = sn * q[3] + cs * q[4];
+    [px, py, q[5] + q[0] * py - q[1] * px]
+}

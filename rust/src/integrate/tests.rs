@@ -1,0 +1,147 @@
+//! Convergence orders on a problem with a known solution, and the adaptive controller.
+
+use super::*;
+
+/// The harmonic oscillator `y'' = -y` with a time-dependent forcing-free phase: `y = (cos, -sin)`.
+struct Oscillator;
+
+impl System for Oscillator {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<()> {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+        Ok(())
+    }
+}
+
+/// `y' = -2 t y`, `y = exp(-t^2)`: non-autonomous, checks the nodes `c`.
+struct Gaussian;
+
+impl System for Gaussian {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<()> {
+        dy[0] = -2.0 * t * y[0];
+        Ok(())
+    }
+}
+
+fn fixed(method: Method, h: f64) -> Options {
+    Options {
+        method,
+        rtol: 1e-6,
+        atol: 1e-6,
+        max_steps: 1_000_000,
+        step: Some(h),
+        fixed_step: true,
+    }
+}
+
+fn slope(method: Method, hs: &[f64], sys: &dyn System, exact: f64) -> f64 {
+    let y0 = if sys.dim() == 2 {
+        vec![1.0, 0.0]
+    } else {
+        vec![1.0]
+    };
+    let errs: Vec<f64> = hs
+        .iter()
+        .map(|&h| {
+            let s = integrate(sys, 0.0, &y0, &[2.0], &fixed(method, h)).unwrap();
+            (s.y[0] - exact).abs()
+        })
+        .collect();
+    let n = hs.len() as f64;
+    let lx: Vec<f64> = hs.iter().map(|h| h.ln()).collect();
+    let ly: Vec<f64> = errs.iter().map(|e| e.ln()).collect();
+    let mx = lx.iter().sum::<f64>() / n;
+    let my = ly.iter().sum::<f64>() / n;
+    let num: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let den: f64 = lx.iter().map(|x| (x - mx).powi(2)).sum();
+    num / den
+}
+
+#[test]
+fn orders_of_the_three_tableaux() {
+    let e = 2f64.cos();
+    let g = (-4.0f64).exp();
+    for (method, hs, order) in [
+        (Method::Rk4, vec![0.2, 0.1, 0.05, 0.025], 4.0),
+        (Method::Dopri5, vec![0.4, 0.2, 0.1, 0.05], 5.0),
+        (Method::Dop853, vec![1.0, 0.5, 0.25], 8.0),
+    ] {
+        let p = slope(method, &hs, &Oscillator, e);
+        assert!((p - order).abs() < 0.3, "{method:?}: slope {p}");
+        let small: Vec<f64> = hs.iter().map(|h| h / 4.0).collect();
+        let p = slope(method, &small, &Gaussian, g);
+        assert!((p - order).abs() < 0.35, "{method:?} gaussian: slope {p}");
+    }
+}
+
+#[test]
+fn adaptive_methods_meet_the_tolerance_and_dense_output_is_accurate() {
+    let t_out: Vec<f64> = (0..=40).map(|k| 0.25 * k as f64).collect();
+    for method in [Method::Dopri5, Method::Dop853] {
+        let opts = Options {
+            method,
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 100_000,
+            step: None,
+            fixed_step: false,
+        };
+        let s = integrate(&Oscillator, 0.0, &[1.0, 0.0], &t_out, &opts).unwrap();
+        assert_eq!(s.t, t_out);
+        let worst = t_out
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| {
+                (s.y[2 * i] - t.cos())
+                    .abs()
+                    .max((s.y[2 * i + 1] + t.sin()).abs())
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-8, "{method:?}: {worst}");
+        assert!(s.steps < 2000, "{method:?}: {} steps", s.steps);
+    }
+}
+
+/// A right-hand side that fails beyond t = 1.
+struct Wall;
+
+impl System for Wall {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, _y: &[f64], dy: &mut [f64]) -> Result<()> {
+        if t > 1.0 {
+            return Err(Error::Shape("left the admissible set".into()));
+        }
+        dy[0] = 1.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn failure_carries_the_time_reached_and_the_partial_output() {
+    let opts = Options {
+        method: Method::Dopri5,
+        rtol: 1e-8,
+        atol: 1e-10,
+        max_steps: 10_000,
+        step: None,
+        fixed_step: false,
+    };
+    let f = integrate(&Wall, 0.0, &[0.0], &[0.5, 1.0, 2.0], &opts).unwrap_err();
+    assert!((f.t_reached - 1.0).abs() < 1e-6, "{}", f.t_reached);
+    assert_eq!(f.partial.t, vec![0.5]);
+    assert!(matches!(f.error, Error::Integration(ref m) if m.contains("admissible")));
+    let opts = Options {
+        max_steps: 3,
+        ..opts
+    };
+    let f = integrate(&Oscillator, 0.0, &[1.0, 0.0], &[100.0], &opts).unwrap_err();
+    assert!(f.error.to_string().contains("max_steps=3"));
+}

@@ -1,0 +1,442 @@
+//! `_core.Gait`, `_core.ClosedForm`, `_core.simulate` and `_core.simulate_many`.
+
+use super::convert::{rows2, vec1};
+use super::errors::IntegrationError;
+use super::shape::Shape;
+use super::swimmer::Swimmer;
+use crate::dynamics::{Driven, Dynamics};
+use crate::error::{Error, Result};
+use crate::gait::{self, Interpolation, Stroke};
+use crate::integrate::{self, check_times, Failure, Method, Options, Solution};
+use crate::paper::{self, Printed};
+use crate::shape;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+/// Items per chunk of an ensemble between Ctrl-C checks and progress updates.
+const ENSEMBLE_CHUNK: usize = 64;
+
+/// A gait evaluated in Rust.
+#[pyclass(module = "swimrs._core", frozen)]
+pub struct Gait {
+    inner: gait::Gait,
+}
+
+#[pymethods]
+impl Gait {
+    /// `s(t) = mean + sum_h cos[h] cos(h w t) + sin[h] sin(h w t)`; cos, sin of shape (H, n).
+    #[staticmethod]
+    fn fourier(
+        period: f64,
+        mean: PyReadonlyArray1<'_, f64>,
+        cos: PyReadonlyArray2<'_, f64>,
+        sin: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<Self> {
+        let (c, _, _) = rows2(&cos);
+        let (s, _, _) = rows2(&sin);
+        Ok(Gait {
+            inner: gait::Gait::fourier(period, vec1(&mean), c, s)?,
+        })
+    }
+
+    /// Interpolated samples: t (k,), s (k, n), kind "linear" | "cubic" | "periodic".
+    #[staticmethod]
+    fn samples(
+        t: PyReadonlyArray1<'_, f64>,
+        s: PyReadonlyArray2<'_, f64>,
+        kind: &str,
+    ) -> PyResult<Self> {
+        let kind = match kind {
+            "linear" => Interpolation::Linear,
+            "cubic" => Interpolation::Cubic,
+            "periodic" => Interpolation::Periodic,
+            _ => {
+                return Err(Error::Input(format!(
+                    "unknown interpolation {kind:?}; expected \"linear\", \"cubic\" or \"periodic\""
+                ))
+                .into())
+            }
+        };
+        let (sv, _, _) = rows2(&s);
+        Ok(Gait {
+            inner: gait::Gait::samples(vec1(&t), sv, kind)?,
+        })
+    }
+
+    /// Number of shape parameters.
+    #[getter]
+    fn n_params(&self) -> usize {
+        self.inner.n_params()
+    }
+
+    /// The period (None for a non-periodic gait).
+    #[getter]
+    fn period(&self) -> Option<f64> {
+        self.inner.period()
+    }
+
+    /// `(s(t), s'(t))` at each time of `t` (k,): two (k, n) arrays.
+    fn eval<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>) -> PyResult<Pair2<'py>> {
+        let ts = vec1(&t);
+        let n = self.inner.n_params();
+        let (mut s, mut ds) = (vec![0.0; ts.len() * n], vec![0.0; ts.len() * n]);
+        for (i, &ti) in ts.iter().enumerate() {
+            crate::error::require_finite("time t", &[ti])?;
+            self.inner
+                .eval(ti, &mut s[i * n..(i + 1) * n], &mut ds[i * n..(i + 1) * n])?;
+        }
+        Ok((to2(py, ts.len(), n, s)?, to2(py, ts.len(), n, ds)?))
+    }
+}
+
+type Pair2<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
+fn to2<'py>(
+    py: Python<'py>,
+    r: usize,
+    c: usize,
+    v: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let a = Array2::from_shape_vec((r, c), v)
+        .map_err(|_| Error::Solver("internal: bad result shape".into()))?;
+    Ok(a.into_pyarray(py))
+}
+
+/// The paper's closed-form model with coefficient data from `swimrs.paper`.
+#[pyclass(module = "swimrs._core", frozen)]
+pub struct ClosedForm {
+    inner: paper::ClosedForm,
+}
+
+#[pymethods]
+impl ClosedForm {
+    #[new]
+    #[pyo3(signature = (m0, m1, c, shape, printed=None))]
+    fn new(
+        m0: PyReadonlyArray1<'_, f64>,
+        m1: PyReadonlyArray1<'_, f64>,
+        c: PyReadonlyArray1<'_, f64>,
+        shape: &Shape,
+        printed: Option<(f64, f64, f64)>,
+    ) -> PyResult<Self> {
+        let radial = match &shape.inner {
+            shape::Shape::Radial(r) => r.clone(),
+            _ => {
+                return Err(Error::Input(
+                    "the closed-form model needs a radial shape family".into(),
+                )
+                .into())
+            }
+        };
+        let printed = printed.map(|(eps, mass, rho)| Printed { eps, mass, rho });
+        Ok(ClosedForm {
+            inner: paper::ClosedForm::new(vec1(&m0), vec1(&m1), vec1(&c), printed, radial)?,
+        })
+    }
+
+    /// The connection `A(s)` (3, n) of the derived model.
+    fn connection<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let s = vec1(&s);
+        crate::error::require_len("shape parameter s", &s, self.inner.n)?;
+        to2(py, 3, self.inner.n, self.inner.connection(&s))
+    }
+}
+
+/// A Python callable `t -> (s, s')`: the slow path.
+struct PyStroke {
+    f: Py<PyAny>,
+    n: usize,
+}
+
+impl Stroke for PyStroke {
+    fn n_params(&self) -> usize {
+        self.n
+    }
+
+    fn eval(&self, t: f64, s: &mut [f64], ds: &mut [f64]) -> Result<()> {
+        Python::attach(|py| -> Result<()> {
+            let bad = |m: String| Error::Input(format!("the gait callable at t={t}: {m}"));
+            let out = self.f.call1(py, (t,)).map_err(|e| bad(e.to_string()))?;
+            let (a, b): (Vec<f64>, Vec<f64>) = out.extract(py).map_err(|_| {
+                bad(format!(
+                    "must return two sequences of {} numbers (s, s')",
+                    self.n
+                ))
+            })?;
+            if a.len() != self.n || b.len() != self.n {
+                return Err(bad(format!(
+                    "returned {} and {} values, expected {}",
+                    a.len(),
+                    b.len(),
+                    self.n
+                )));
+            }
+            crate::error::require_finite("gait callable output", &a)?;
+            crate::error::require_finite("gait callable output", &b)?;
+            s.copy_from_slice(&a);
+            ds.copy_from_slice(&b);
+            Ok(())
+        })
+    }
+}
+
+/// The dynamics of a `_core.Swimmer` or `_core.ClosedForm` (a cheap copy).
+fn dynamics(model: &Bound<'_, PyAny>) -> PyResult<Model> {
+    if let Ok(sw) = model.cast::<Swimmer>() {
+        return Ok(Model::Full(sw.get().inner.clone()));
+    }
+    if let Ok(cf) = model.cast::<ClosedForm>() {
+        return Ok(Model::Closed(cf.get().inner.clone()));
+    }
+    Err(Error::Input("model must be a Swimmer or a paper.ClosedFormModel".into()).into())
+}
+
+enum Model {
+    Full(crate::model::Swimmer),
+    Closed(paper::ClosedForm),
+}
+
+impl Model {
+    fn get(&self) -> &dyn Dynamics {
+        match self {
+            Model::Full(s) => s,
+            Model::Closed(c) => c,
+        }
+    }
+}
+
+fn options(
+    method: &str,
+    rtol: f64,
+    atol: f64,
+    max_steps: i64,
+    step: Option<f64>,
+    fixed_step: bool,
+) -> Result<Options> {
+    if max_steps <= 0 {
+        return Err(Error::Input(format!("max_steps={max_steps} must be > 0")));
+    }
+    let o = Options {
+        method: Method::parse(method)?,
+        rtol,
+        atol,
+        max_steps: max_steps as usize,
+        step,
+        fixed_step,
+    };
+    o.validate()?;
+    Ok(o)
+}
+
+type Output<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    (usize, usize, usize),
+);
+
+fn output<'py>(py: Python<'py>, sol: Solution, dim: usize) -> PyResult<Output<'py>> {
+    let k = sol.t.len();
+    let stats = (sol.steps, sol.rejected, sol.evaluations);
+    Ok((
+        PyArray1::from_vec(py, sol.t),
+        to2(py, k, dim, sol.y)?,
+        stats,
+    ))
+}
+
+fn failure_to_py(py: Python<'_>, f: Failure, dim: usize, index: Option<usize>) -> PyErr {
+    let msg = match index {
+        Some(i) => format!("item {i}: {}", f.error),
+        None => f.error.to_string(),
+    };
+    let err = IntegrationError::new_err(msg);
+    let value = err.value(py);
+    let t_reached = f.t_reached;
+    let attach = || -> PyResult<()> {
+        let (t, y, _) = output(py, f.partial, dim)?;
+        value.setattr("t_reached", t_reached)?;
+        value.setattr("t", t)?;
+        value.setattr("y", y)?;
+        value.setattr("index", index)?;
+        Ok(())
+    };
+    match attach() {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+fn check_state(model: &dyn Dynamics, q0: &[f64]) -> Result<()> {
+    crate::error::require_len(
+        "initial state (pose, impulse, shape)",
+        q0,
+        6 + model.n_params(),
+    )?;
+    crate::error::require_finite("initial state (pose, impulse, shape)", q0)
+}
+
+/// Integrates a model driven by a gait (a `_core.Gait`, or a Python callable `t -> (s, s')`).
+#[pyfunction]
+#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false))]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    gait: &Bound<'py, PyAny>,
+    q0: PyReadonlyArray1<'py, f64>,
+    t_out: PyReadonlyArray1<'py, f64>,
+    method: &str,
+    rtol: f64,
+    atol: f64,
+    max_steps: i64,
+    step: Option<f64>,
+    fixed_step: bool,
+) -> PyResult<Output<'py>> {
+    let m = dynamics(model)?;
+    let dynm = m.get();
+    let (q0, t_out) = (vec1(&q0), vec1(&t_out));
+    let opts = options(method, rtol, atol, max_steps, step, fixed_step)?;
+    check_state(dynm, &q0)?;
+    check_times(0.0, &t_out)?;
+    let dim = 6 + dynm.n_params();
+    let result = if let Ok(g) = gait.cast::<Gait>() {
+        let stroke = &g.get().inner;
+        if stroke.n_params() != dynm.n_params() {
+            return Err(Error::Input(format!(
+                "the gait has {} shape parameters, the model {}",
+                stroke.n_params(),
+                dynm.n_params()
+            ))
+            .into());
+        }
+        py.detach(|| {
+            integrate::integrate(
+                &Driven {
+                    model: dynm,
+                    stroke,
+                },
+                0.0,
+                &q0,
+                &t_out,
+                &opts,
+            )
+        })
+    } else if gait.is_callable() {
+        let stroke = PyStroke {
+            f: gait.clone().unbind(),
+            n: dynm.n_params(),
+        };
+        py.detach(|| {
+            integrate::integrate(
+                &Driven {
+                    model: dynm,
+                    stroke: &stroke,
+                },
+                0.0,
+                &q0,
+                &t_out,
+                &opts,
+            )
+        })
+    } else {
+        return Err(
+            Error::Input("gait must be a swimrs gait or a callable t -> (s, s')".into()).into(),
+        );
+    };
+    match result {
+        Ok(sol) => output(py, sol, dim),
+        Err(f) => Err(failure_to_py(py, *f, dim, None)),
+    }
+}
+
+/// Integrates an ensemble in parallel: `gaits` (one per item, or one for all) and initial
+/// states `q0` (k, 6 + n). Results are identical to serial `simulate` calls.
+#[pyfunction]
+#[pyo3(signature = (model, gaits, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None))]
+pub fn simulate_many<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    gaits: Vec<Bound<'py, Gait>>,
+    q0: PyReadonlyArray2<'py, f64>,
+    t_out: PyReadonlyArray1<'py, f64>,
+    method: &str,
+    rtol: f64,
+    atol: f64,
+    max_steps: i64,
+    step: Option<f64>,
+    fixed_step: bool,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Vec<Output<'py>>> {
+    let m = dynamics(model)?;
+    let dynm = m.get();
+    let (q, k, w) = rows2(&q0);
+    let t_out = vec1(&t_out);
+    let opts = options(method, rtol, atol, max_steps, step, fixed_step)?;
+    check_times(0.0, &t_out)?;
+    let dim = 6 + dynm.n_params();
+    if w != dim {
+        return Err(
+            Error::Input(format!("initial states must have {dim} columns, got {w}")).into(),
+        );
+    }
+    if gaits.len() != k && gaits.len() != 1 {
+        return Err(
+            Error::Input(format!("give one gait or {k} gaits, got {}", gaits.len())).into(),
+        );
+    }
+    let strokes: Vec<gait::Gait> = gaits.iter().map(|g| g.get().inner.clone()).collect();
+    for (i, g) in strokes.iter().enumerate() {
+        if g.n_params() != dynm.n_params() {
+            return Err(Error::Input(format!(
+                "gait {i} has {} shape parameters, the model {}",
+                g.n_params(),
+                dynm.n_params()
+            ))
+            .into());
+        }
+    }
+    for i in 0..k {
+        check_state(dynm, &q[i * dim..(i + 1) * dim])
+            .map_err(|e| Error::Input(format!("item {i}: {e}")))?;
+    }
+    let mut out = Vec::with_capacity(k);
+    let mut start = 0;
+    while start < k {
+        let end = (start + ENSEMBLE_CHUNK).min(k);
+        let part: Vec<std::result::Result<Solution, Box<Failure>>> = py.detach(|| {
+            (start..end)
+                .into_par_iter()
+                .map(|i| {
+                    let stroke = &strokes[if strokes.len() == 1 { 0 } else { i }];
+                    integrate::integrate(
+                        &Driven {
+                            model: dynm,
+                            stroke,
+                        },
+                        0.0,
+                        &q[i * dim..(i + 1) * dim],
+                        &t_out,
+                        &opts,
+                    )
+                })
+                .collect()
+        });
+        for (j, r) in part.into_iter().enumerate() {
+            match r {
+                Ok(sol) => out.push(output(py, sol, dim)?),
+                Err(f) => return Err(failure_to_py(py, *f, dim, Some(start + j))),
+            }
+        }
+        py.check_signals()?;
+        if let Some(cb) = progress {
+            cb.call1((end, k))?;
+        }
+        start = end;
+    }
+    Ok(out)
+}

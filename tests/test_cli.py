@@ -1,4 +1,4 @@
-"""The command line: ``swimrs demo`` prints what the library computes."""
+"""The command line: ``swimrs demo`` and ``swimrs simulate``."""
 
 from __future__ import annotations
 
@@ -6,11 +6,15 @@ import re
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 
 import swimrs
-from swimrs.cli import DEMO_CONFIG, main
+from swimrs import gaits
+from swimrs.cli import DEMO_CONFIG, main, run_config
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "config.toml"
 
 
 def _block(text: str, name: str, start: int) -> np.ndarray:
@@ -20,8 +24,8 @@ def _block(text: str, name: str, start: int) -> np.ndarray:
     return np.array([r for r in nums if r])
 
 
-def test_demo_prints_the_mass_matrices_and_connection(capsys):
-    assert main(["demo"]) == 0
+def test_demo_prints_tables_and_writes_figures(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(DEMO_CONFIG["eps"]))
     for s in DEMO_CONFIG["shapes"]:
@@ -30,13 +34,45 @@ def test_demo_prints_the_mass_matrices_and_connection(capsys):
         np.testing.assert_allclose(_block(out, "M_r", at), mr, rtol=1e-6, atol=1e-12)
         np.testing.assert_allclose(_block(out, "N  ", at), n, rtol=1e-6, atol=1e-12)
         np.testing.assert_allclose(_block(out, "A  ", at), sw.connection(s), rtol=1e-6, atol=1e-12)
+    # the net-motion table: the full model's (s1, s2) stroke with p = 0
+    row = re.search(r"s1-s2\s+\(0\.0, 0\.0, 0\.0\)\s+full\s+(\S+)\s+(\S+)\s+(\S+)", out)
+    net = sw.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 2 * np.pi).net_motion()[0]
+    np.testing.assert_allclose([float(v) for v in row.groups()], net, rtol=1e-5, atol=1e-15)
+    import matplotlib.image as mpimg
+
+    pngs = sorted(tmp_path.glob("*.png"))
+    assert len(pngs) >= 6
+    for p in pngs:
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
+        img = mpimg.imread(p)
+        assert img.shape[0] > 200 and img.shape[1] > 200 and img[..., :3].std() > 0.05
 
 
-def test_console_script_and_module_entry_points():
+def test_simulate_round_trips_the_example_config(tmp_path):
+    tr = run_config(str(EXAMPLE), str(tmp_path))
+    back = swimrs.Trajectory.load(tmp_path / "trajectory.npz")
+    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
+    g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    direct = sw.simulate(g, 4 * np.pi, impulse=(0.2, 0.0, 0.0), rtol=1e-10)
+    np.testing.assert_array_equal(back.state, direct.state)
+    np.testing.assert_array_equal(tr.state, direct.state)
+    for f in ("trajectory.csv", "path.png", "invariants.png"):
+        assert (tmp_path / f).stat().st_size > 1000
+
+
+def test_bad_config_is_a_clear_error(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[gait]\ntype = "spiral"\n')
+    assert main(["simulate", str(bad), "--out", str(tmp_path)]) == 2
+    assert "unknown gait type 'spiral'" in capsys.readouterr().err
+    assert main(["simulate", str(tmp_path / "missing.toml")]) == 2
+
+
+def test_console_script_and_module_entry_points(tmp_path):
     exe = shutil.which("swimrs")
-    cmds = [[sys.executable, "-m", "swimrs", "demo"]] + ([[exe, "demo"]] if exe else [])
+    cmds = [[sys.executable, "-m", "swimrs", "--version"]] + ([[exe, "--version"]] if exe else [])
     for cmd in cmds:
         r = subprocess.run(cmd, capture_output=True, text=True, check=True)
-        assert "Mason-Burdick swimmer" in r.stdout and r.stdout.count("M_r =") == 4
+        assert r.stdout.startswith("swimrs ")
     r = subprocess.run([sys.executable, "-m", "swimrs", "nonsense"], capture_output=True)
     assert r.returncode == 2

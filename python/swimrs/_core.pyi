@@ -15,8 +15,12 @@ __all__ = [
     "Swimmer",
     "SwimrsError",
     "__version__",
+    "ClosedForm",
+    "Gait",
     "added_mass",
     "lu_solve",
+    "simulate",
+    "simulate_many",
 ]
 
 __version__: str
@@ -79,3 +83,55 @@ class Swimmer:
 
 def added_mass(points_: _C, fluid_density: float, n_boundary: int | None = None) -> _F: ...
 def lu_solve(a: _F, b: _F) -> _F: ...
+
+@final
+class Gait:
+    @staticmethod
+    def fourier(period: float, mean: _F, cos: _F, sin: _F) -> Gait: ...
+    @staticmethod
+    def samples(t: _F, s: _F, kind: str) -> Gait: ...
+    @property
+    def n_params(self) -> int: ...
+    @property
+    def period(self) -> float | None: ...
+    def eval(self, t: _F) -> tuple[_F, _F]: ...
+
+@final
+class ClosedForm:
+    def __new__(
+        cls,
+        m0: _F,
+        m1: _F,
+        c: _F,
+        shape: Shape,
+        printed: tuple[float, float, float] | None = None,
+    ) -> ClosedForm: ...
+    def connection(self, s: _F) -> _F: ...
+
+_Output = tuple[_F, _F, tuple[int, int, int]]
+
+def simulate(
+    model: Swimmer | ClosedForm,
+    gait: Gait | Callable[[float], object],
+    q0: _F,
+    t_out: _F,
+    method: str,
+    rtol: float,
+    atol: float,
+    max_steps: int,
+    step: float | None = None,
+    fixed_step: bool = False,
+) -> _Output: ...
+def simulate_many(
+    model: Swimmer | ClosedForm,
+    gaits: list[Gait],
+    q0: _F,
+    t_out: _F,
+    method: str,
+    rtol: float,
+    atol: float,
+    max_steps: int,
+    step: float | None = None,
+    fixed_step: bool = False,
+    progress: _Progress = None,
+) -> list[_Output]: ...

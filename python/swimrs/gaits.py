@@ -26,7 +26,7 @@ class Gait:
     period: float | None
 
     def __call__(self, t: Any) -> tuple[_F, _F]:
-        """``(s(t), s'(t))``, each ``(k, n)`` for ``t`` of shape ``(k,)`` (``(n,)`` for a scalar)."""
+        """``(s(t), s'(t))``: each ``(k, n)`` for ``t`` of shape ``(k,)``, ``(n,)`` for a scalar."""
         tt = np.atleast_1d(_arrays.real_array(t, "t", (0, 1)))
         s, ds = self._eval(tt)
         if np.ndim(t) == 0:
@@ -128,7 +128,8 @@ class Ellipse(Fourier):
 
 
 class Circle(Ellipse):
-    """A circle of radius ``radius`` in the plane ``(i, j)`` of shape space (see :class:`Ellipse`)."""
+    """A circle of radius ``radius`` in the plane ``(i, j)`` of shape space (see
+    :class:`Ellipse`)."""
 
     def __init__(
         self,
@@ -195,9 +196,21 @@ class FunctionGait(Gait):
         self.period = None if period is None else _arrays.real(period, "period")
 
     def _eval(self, t: _F) -> tuple[_F, _F]:
-        rows = [self.f(float(x)) for x in t]
-        s = np.array([r[0] for r in rows], dtype=float).reshape(len(t), self.n_params)
-        ds = np.array([r[1] for r in rows], dtype=float).reshape(len(t), self.n_params)
+        n = self.n_params
+        s, ds = np.empty((len(t), n)), np.empty((len(t), n))
+        for i, x in enumerate(t):
+            try:
+                a, b = self.f(float(x))
+                s[i], ds[i] = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+            except Exception as e:
+                raise _arrays.InputError(
+                    f"the gait callable at t={x}: must return two sequences of {n} numbers "
+                    f"(s, s'): {e}"
+                ) from None
+            if not (np.all(np.isfinite(s[i])) and np.all(np.isfinite(ds[i]))):
+                raise _arrays.InputError(
+                    f"the gait callable at t={x} returned values that are not finite"
+                )
         return s, ds
 
     @property

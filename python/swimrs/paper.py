@@ -220,17 +220,17 @@ class ClosedFormModel:
             np.array(
                 [
                     [
-                        [float(sp.diff(m1[i, j], sym[l]).subs(subs)) for j in range(3)]
+                        [float(sp.diff(m1[i, j], sym[q]).subs(subs)) for j in range(3)]
                         for i in range(3)
                     ]
-                    for l in range(n)
+                    for q in range(n)
                 ]
             )
             * self.eps
         )
         c = np.array(
             [
-                [[float(sp.diff(n2[i, j], sym[l]).subs(subs)) for l in range(n)] for j in range(n)]
+                [[float(sp.diff(n2[i, j], sym[q]).subs(subs)) for q in range(n)] for j in range(n)]
                 for i in range(3)
             ]
         )

@@ -69,6 +69,8 @@ pub fn run(
     };
     let mut just_rejected = false;
     let mut attempts = 0usize;
+    // why the right-hand side failed in the latest rejected trial step, if it did
+    let mut rhs_failure: Option<Error> = None;
     while t < t_end {
         attempts += 1;
         if attempts > opts.max_steps {
@@ -90,7 +92,15 @@ pub fn run(
         }
         let h_min = 10.0 * f64::EPSILON * t.abs().max(1.0);
         if step < h_min {
-            let e = Error::Integration(format!("step size underflow at t={t} (h={step:.3e})"));
+            let e = match rhs_failure.take() {
+                Some(cause) => Error::Integration(format!(
+                    "step size underflow at t={t} (h={step:.3e}); the last trial step failed: {cause}"
+                )),
+                None => Error::Integration(format!(
+                    "step size underflow at t={t} (h={step:.3e}): the right-hand side is \
+                     (nearly) singular there"
+                )),
+            };
             return Err(fail(e, t, &y, sol));
         }
         sol.evaluations += stages;
@@ -103,6 +113,7 @@ pub fn run(
                 sol.rejected += 1;
                 h = step * 0.25;
                 just_rejected = true;
+                rhs_failure = Some(e);
                 continue;
             }
         }
@@ -112,6 +123,7 @@ pub fn run(
             0.0
         };
         if err <= 1.0 {
+            rhs_failure = None;
             let t_new = if step == target - t { target } else { t + step };
             // outputs inside the step from the dense output, or the step end
             while next < t_out.len() && t_out[next] <= t_new {

@@ -59,7 +59,7 @@ impl Dynamics for Swimmer {
         let n = Swimmer::n_params(self);
         let d = 3 + n;
         let mut full = vec![0.0; d * d];
-        self.mass_form_into(&q[6..], &mut full)?;
+        self.rigid_form_into(&q[6..], &mut full)?;
         let mr = Matrix3::from_fn(|i, j| full[i * d + j]);
         let mut nu = Vector3::zeros();
         for i in 0..3 {

@@ -140,12 +140,13 @@ impl Swimmer {
         self.shape.validate(s)?;
         let d = 3 + self.n_params();
         let mut form = vec![0.0; d * d];
-        let flux = self.add_fluid_form(s, &mut form)?;
+        let flux = self.add_fluid_form(s, &mut form, false)?;
         Ok((form, flux))
     }
 
-    /// Adds the fluid form to `out` (the shape must be valid); returns the net fluxes.
-    fn add_fluid_form(&self, s: &[f64], out: &mut [f64]) -> Result<Vec<f64>> {
+    /// Adds the fluid form to `out` (the shape must be valid); returns the net fluxes. With
+    /// `rigid_only` the boundary-integral solver skips the shape block `M_d`.
+    fn add_fluid_form(&self, s: &[f64], out: &mut [f64], rigid_only: bool) -> Result<Vec<f64>> {
         match (self.solver, &self.shape) {
             (SolverKind::Spectral, Shape::Conformal(f)) => {
                 let g = spectral::neumann_coefficients(&ConformalMap::new(s, f.normalize_area));
@@ -156,7 +157,8 @@ impl Swimmer {
             }
             _ => {
                 let (b, v) = self.boundary_fields(s);
-                let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), parallelism(b.len()))?;
+                let par = parallelism(b.len());
+                let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), rigid_only, par)?;
                 add_into(out, &sol.form);
                 Ok(sol.flux)
             }
@@ -177,10 +179,21 @@ impl Swimmer {
 
     /// Writes the full mass matrix (row-major `(3 + n)^2`, eq. kinetic_energy1) into `out`.
     pub fn mass_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
+        self.form_into(s, out, false)
+    }
+
+    /// Writes `M_r` and `N` into the rows and columns of the rigid velocities of `out`, which is
+    /// all the motion needs; with the boundary-integral solver the shape block `M_d` is not
+    /// computed (left as the body's).
+    pub fn rigid_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
+        self.form_into(s, out, true)
+    }
+
+    fn form_into(&self, s: &[f64], out: &mut [f64], rigid_only: bool) -> Result<()> {
         self.shape.validate(s)?;
         out.fill(0.0);
         self.add_body_form(s, out);
-        self.add_fluid_form(s, out)?;
+        self.add_fluid_form(s, out, rigid_only)?;
         require_finite_result("the mass matrix", out)
     }
 
@@ -204,7 +217,7 @@ impl Swimmer {
         let n = self.n_params();
         let d = 3 + n;
         let mut full = vec![0.0; d * d];
-        self.mass_form_into(s, &mut full)?;
+        self.rigid_form_into(s, &mut full)?;
         let mr = nalgebra::Matrix3::from_fn(|i, j| full[i * d + j]);
         let lu = mr.lu();
         for j in 0..n {
@@ -306,7 +319,14 @@ impl Swimmer {
 
     fn bie_solution(&self, s: &[f64]) -> Result<(BoundarySamples, bie::BieSolution)> {
         let (b, v) = self.boundary_fields(s);
-        let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), parallelism(b.len()))?;
+        let sol = bie::solve(
+            &b,
+            &v,
+            self.rho,
+            self.allow_flux(),
+            false,
+            parallelism(b.len()),
+        )?;
         Ok((b, sol))
     }
 
@@ -318,7 +338,7 @@ impl Swimmer {
     pub fn bie_system(&self, s: &[f64]) -> Result<bie::BieSystem> {
         self.shape.validate(s)?;
         let (b, v) = self.boundary_fields(s);
-        bie::assemble(&b, &v, self.allow_flux(), parallelism(b.len()))
+        bie::assemble(&b, &v, self.allow_flux(), false, parallelism(b.len()))
     }
 }
 
@@ -416,6 +436,24 @@ mod tests {
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max);
         assert!(err < 1e-12, "max difference {err}");
+    }
+
+    #[test]
+    fn rigid_rows_alone_equal_the_full_solve() {
+        let shape = Shape::Radial(Radial::mason_burdick(0.2).unwrap());
+        let sw = swimmer(shape, "auto", Some(96));
+        let s = [0.6, -0.4, 0.9];
+        let mut full = vec![0.0; 36];
+        let mut rigid = vec![0.0; 36];
+        sw.mass_form_into(&s, &mut full).unwrap();
+        sw.rigid_form_into(&s, &mut rigid).unwrap();
+        for i in 0..6 {
+            for j in 0..6 {
+                if i < 3 || j < 3 {
+                    assert!((full[6 * i + j] - rigid[6 * i + j]).abs() < 1e-13, "{i} {j}");
+                }
+            }
+        }
     }
 
     #[test]

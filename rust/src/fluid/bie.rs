@@ -84,21 +84,66 @@ fn kress_weights(n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Single-layer matrix `S_ij` with `(S g)(x_i) ~ sum_j S_ij g_j` for `\oint Phi(x_i, y) g ds_y`.
-fn single_layer(nodes: &Nodes<'_>) -> Mat<f64> {
+/// The three discretised operators, built in one pass over the pairs `i < j` (one logarithm per
+/// pair: `log(4 sin^2((t_i - t_j)/2))` and Kress's weights depend on `i - j` only).
+struct Kernels {
+    /// `(1/2) I - K` (double layer).
+    dl: Mat<f64>,
+    /// `S`, with `(S g)(x_i) ~ sum_j S_ij g_j` for `\oint Phi(x_i, y) g ds_y`.
+    sl: Mat<f64>,
+    /// `(1/2) I + K'` (adjoint double layer), when asked for.
+    adj: Option<Mat<f64>>,
+}
+
+fn kernels(nodes: &Nodes<'_>, adjoint: bool) -> Kernels {
     let n = nodes.b.len();
+    let (x, sp, nr, w) = (&nodes.b.x, &nodes.speed, &nodes.normal, nodes.w);
     let r = kress_weights(n);
-    let x = &nodes.b.x;
-    Mat::from_fn(n, n, |i, j| {
-        let smooth = if i == j {
-            nodes.b.dx[i].norm_sqr().ln()
-        } else {
-            let half = PI * (i as f64 - j as f64) / n as f64;
-            let s = half.sin();
-            ((x[i] - x[j]).norm_sqr() / (4.0 * s * s)).ln()
-        };
-        -(r[(i + n - j) % n] + nodes.w * smooth) * nodes.speed[j] / (4.0 * PI)
-    })
+    let logsin: Vec<f64> = (0..n)
+        .map(|d| {
+            let s = (PI * d as f64 / n as f64).sin();
+            if d == 0 {
+                0.0
+            } else {
+                (4.0 * s * s).ln()
+            }
+        })
+        .collect();
+    let mut dl = Mat::zeros(n, n);
+    let mut sl = Mat::zeros(n, n);
+    let mut adj = if adjoint {
+        Some(Mat::zeros(n, n))
+    } else {
+        None
+    };
+    let c = 1.0 / (2.0 * PI);
+    for i in 0..n {
+        let diag = nodes.diagonal(i);
+        dl[(i, i)] = 0.5 - w * diag;
+        sl[(i, i)] = -(r[0] + w * 2.0 * sp[i].ln()) * sp[i] / (4.0 * PI);
+        if let Some(a) = adj.as_mut() {
+            a[(i, i)] = 0.5 + w * diag;
+        }
+        for j in i + 1..n {
+            let d = x[i] - x[j];
+            let r2 = d.norm_sqr();
+            let (dn_j, dn_i) = (d.dot(nr[j]), d.dot(nr[i]));
+            // double layer: K_ij = w (x_i - x_j).n_j |x_j'| / (2 pi r^2), K_ji with the sign flipped
+            dl[(i, j)] = -w * c * dn_j * sp[j] / r2;
+            dl[(j, i)] = w * c * dn_i * sp[i] / r2;
+            // single layer: -(R_d + w (log r^2 - log 4 sin^2)) |x'| / (4 pi); R and sin^2 even in d
+            let k = (j - i) % n;
+            let core = -(r[k] + w * (r2.ln() - logsin[k])) / (4.0 * PI);
+            sl[(i, j)] = core * sp[j];
+            sl[(j, i)] = core * sp[i];
+            if let Some(a) = adj.as_mut() {
+                // K'_ij = -w (x_i - x_j).n_i |x_j'| / (2 pi r^2)
+                a[(i, j)] = -w * c * dn_i * sp[j] / r2;
+                a[(j, i)] = w * c * dn_j * sp[i] / r2;
+            }
+        }
+    }
+    Kernels { dl, sl, adj }
 }
 
 /// The assembled Nyström system `((1/2) I - K) psi = -S g_perp`, one column per field.
@@ -116,18 +161,19 @@ pub struct BieSystem {
     pub speed: Vec<f64>,
 }
 
-/// Assembles the system for each boundary velocity field `velocity[q][j]`; with `allow_flux`,
-/// net flux is split off with the equilibrium density, otherwise it is an error.
+/// Assembles the system for the boundary velocity fields `velocity[q][j]` (the first three
+/// rigid). With `allow_flux`, net flux is split off with the equilibrium density, otherwise it is
+/// an error. With `rigid_only` only the three rigid fields get a right-hand side: their
+/// potentials determine `M_r` and `N` (which never depend on the flux policy), not `M_d`.
 pub fn assemble(
     b: &BoundarySamples,
     velocity: &[Vec<Cx<f64>>],
     allow_flux: bool,
+    rigid_only: bool,
     par: Par,
 ) -> Result<BieSystem> {
     let n = b.len();
     let nodes = Nodes::new(b);
-    let x = &b.x;
-    let nq = velocity.len();
     let mut g: Vec<Vec<f64>> = velocity
         .iter()
         .map(|v| {
@@ -144,34 +190,29 @@ pub fn assemble(
         .collect();
     let gmax = g.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
     let tiny = 1e-13 * perimeter * gmax.max(1e-300);
-    if flux.iter().any(|f| f.abs() > tiny) {
-        if !allow_flux {
-            let worst = flux.iter().cloned().fold(0.0f64, |a, f| a.max(f.abs()));
-            return Err(crate::error::Error::Solver(format!(
-                "the shape velocity has net flux {worst:.3e} (the area changes), which has \
-                 infinite kinetic energy in 2-D; use monopole=\"drop\" or an area-preserving family"
-            )));
-        }
-        let omega = equilibrium_density(&nodes, par)?;
+    let has_flux = flux.iter().any(|f| f.abs() > tiny);
+    if has_flux && !allow_flux {
+        let worst = flux.iter().cloned().fold(0.0f64, |a, f| a.max(f.abs()));
+        return Err(crate::error::Error::Solver(format!(
+            "the shape velocity has net flux {worst:.3e} (the area changes), which has \
+             infinite kinetic energy in 2-D; use monopole=\"drop\" or an area-preserving family"
+        )));
+    }
+    let project = has_flux && !rigid_only;
+    let Kernels { dl, sl, adj } = kernels(&nodes, project);
+    if let Some(adj) = adj {
+        let omega = equilibrium_density(adj, &nodes, par)?;
         for (gq, fq) in g.iter_mut().zip(&flux) {
             for (a, o) in gq.iter_mut().zip(&omega) {
                 *a -= fq * o;
             }
         }
     }
-    let matrix = Mat::from_fn(n, n, |i, j| {
-        if i == j {
-            0.5 - nodes.w * nodes.diagonal(i)
-        } else {
-            let d = x[i] - x[j];
-            -nodes.w * d.dot(nodes.normal[j]) * nodes.speed[j] / (2.0 * PI * d.norm_sqr())
-        }
-    });
-    let s = single_layer(&nodes);
-    let gm = Mat::from_fn(n, nq, |i, q| g[q][i]);
-    let rhs = -(&s * &gm);
+    let nsolve = if rigid_only { 3.min(g.len()) } else { g.len() };
+    let gm = Mat::from_fn(n, nsolve, |i, q| g[q][i]);
+    let rhs = -(&sl * &gm);
     Ok(BieSystem {
-        matrix,
+        matrix: dl,
         rhs,
         g,
         flux,
@@ -179,13 +220,16 @@ pub fn assemble(
     })
 }
 
-/// Solves the exterior Neumann problem for each boundary velocity field `velocity[q][j]` and
-/// forms the fluid kinetic energy `K_pq = -rho \oint psi_p g_q ds` (symmetrised).
+/// Solves the exterior Neumann problem for the boundary velocity fields `velocity[q][j]` and
+/// forms the fluid kinetic energy `K_pq = -rho \oint psi_p g_q ds` (symmetrised). With
+/// `rigid_only`, only the rows and columns of the three rigid fields are formed (`M_r` and `N`);
+/// the shape block is left zero.
 pub fn solve(
     b: &BoundarySamples,
     velocity: &[Vec<Cx<f64>>],
     rho: f64,
     allow_flux: bool,
+    rigid_only: bool,
     par: Par,
 ) -> Result<BieSolution> {
     let n = b.len();
@@ -197,13 +241,14 @@ pub fn solve(
         g,
         flux,
         speed,
-    } = assemble(b, velocity, allow_flux, par)?;
+    } = assemble(b, velocity, allow_flux, rigid_only, par)?;
     lu_solve_in_place(&mut matrix, &mut rhs, par, "boundary integral equation")?;
-    let psi: Vec<Vec<f64>> = (0..nq)
+    let nsolved = rhs.ncols();
+    let psi: Vec<Vec<f64>> = (0..nsolved)
         .map(|q| (0..n).map(|i| rhs[(i, q)]).collect())
         .collect();
     let mut form = vec![0.0; nq * nq];
-    for p in 0..nq {
+    for p in 0..nsolved {
         for q in 0..nq {
             let e: f64 = (0..n).map(|j| psi[p][j] * g[q][j] * speed[j]).sum();
             form[p * nq + q] = -rho * w * e;
@@ -211,7 +256,11 @@ pub fn solve(
     }
     for p in 0..nq {
         for q in 0..p {
-            let m = 0.5 * (form[p * nq + q] + form[q * nq + p]);
+            let m = if q < nsolved && p < nsolved {
+                0.5 * (form[p * nq + q] + form[q * nq + p])
+            } else {
+                form[q * nq + p]
+            };
             form[p * nq + q] = m;
             form[q * nq + p] = m;
         }
@@ -221,15 +270,10 @@ pub fn solve(
 }
 
 /// Equilibrium density: `((1/2) I + K') omega = 0`, `\oint omega ds = 1`, by a bordered system.
-fn equilibrium_density(nodes: &Nodes<'_>, par: Par) -> Result<Vec<f64>> {
+fn equilibrium_density(adj: Mat<f64>, nodes: &Nodes<'_>, par: Par) -> Result<Vec<f64>> {
     let n = nodes.b.len();
-    let x = &nodes.b.x;
     let mut a = Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
-        (true, true) if i == j => 0.5 + nodes.w * nodes.diagonal(i),
-        (true, true) => {
-            let d = x[i] - x[j];
-            -nodes.w * d.dot(nodes.normal[i]) * nodes.speed[j] / (2.0 * PI * d.norm_sqr())
-        }
+        (true, true) => adj[(i, j)],
         (true, false) => 1.0,
         (false, true) => nodes.w * nodes.speed[j],
         (false, false) => 0.0,
@@ -290,7 +334,7 @@ mod tests {
         ];
         let err = |n: usize| {
             let b = shape.samples(&[c, 0.0], n);
-            let sol = solve(&b, &rigid_fields(&b), 1.0, false, Par::Seq).unwrap();
+            let sol = solve(&b, &rigid_fields(&b), 1.0, false, false, Par::Seq).unwrap();
             (0..3)
                 .map(|i| (sol.form[4 * i] - exact[i]).abs() / exact[i])
                 .fold(0.0, f64::max)
@@ -304,7 +348,7 @@ mod tests {
         // translation in x: psi = -cos(theta) / r outside the unit circle
         let shape = Shape::Conformal(Conformal::new(1, false).unwrap());
         let b = shape.samples(&[0.0, 0.0], 64);
-        let sol = solve(&b, &rigid_fields(&b), 1.0, false, Par::Seq).unwrap();
+        let sol = solve(&b, &rigid_fields(&b), 1.0, false, false, Par::Seq).unwrap();
         let pts = [Cx::new(2.0, 0.5), Cx::new(-1.5, -1.5), Cx::new(0.1, 0.2)];
         let v = potential_at(&b, &sol.psi[0], &sol.g[0], &pts);
         for (p, v) in pts.iter().zip(&v).take(2) {

@@ -15,8 +15,9 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2}
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-/// Items per chunk of an ensemble between Ctrl-C checks and progress updates.
-const ENSEMBLE_CHUNK: usize = 64;
+/// Target wall time of one chunk of an ensemble between Ctrl-C checks and progress updates: the
+/// chunk size adapts (results never depend on it; every item is independent).
+const CHUNK_SECONDS: f64 = 0.25;
 
 /// A gait evaluated in Rust.
 #[pyclass(module = "swimrs._core", frozen)]
@@ -406,8 +407,11 @@ pub fn simulate_many<'py>(
     }
     let mut out = Vec::with_capacity(k);
     let mut start = 0;
+    let threads = rayon::current_num_threads().max(1);
+    let mut chunk = threads;
     while start < k {
-        let end = (start + ENSEMBLE_CHUNK).min(k);
+        let end = (start + chunk).min(k);
+        let clock = std::time::Instant::now();
         let part: Vec<std::result::Result<Solution, Box<Failure>>> = py.detach(|| {
             (start..end)
                 .into_par_iter()
@@ -435,6 +439,12 @@ pub fn simulate_many<'py>(
         py.check_signals()?;
         if let Some(cb) = progress {
             cb.call1((end, k))?;
+        }
+        let seconds = clock.elapsed().as_secs_f64();
+        if seconds < 0.5 * CHUNK_SECONDS {
+            chunk = (chunk * 2).min(4096);
+        } else if seconds > 2.0 * CHUNK_SECONDS {
+            chunk = (chunk / 2).max(threads);
         }
         start = end;
     }

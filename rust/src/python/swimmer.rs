@@ -304,7 +304,7 @@ pub fn added_mass<'py>(
             vec![crate::scalar::Cx::i(); b.len()],
             b.x.iter().map(|x| x.mul_i()).collect(),
         ];
-        Ok(bie::solve(&b, &v, fluid_density, false, parallelism(b.len()))?.form)
+        Ok(bie::solve(&b, &v, fluid_density, false, false, parallelism(b.len()))?.form)
     })?;
     array(py, (3, 3), form)
 }

@@ -18,6 +18,8 @@ print("ready", flush=True)
 try:
     if sys.argv[1] == "ensemble":
         sw.simulate_many([g] * 400, 2 * np.pi, progress=False)
+    elif sys.argv[1] == "single":
+        sw.simulate(g, 400 * np.pi, progress=False)
     else:
         sw.mass_matrices(np.zeros((200000, 3)), progress=False)
 except KeyboardInterrupt:
@@ -26,7 +28,7 @@ except KeyboardInterrupt:
 """
 
 
-@pytest.mark.parametrize("what", ["ensemble", "batch"])
+@pytest.mark.parametrize("what", ["ensemble", "batch", "single"])
 def test_ctrl_c_stops_within_a_second(what):
     p = subprocess.Popen([sys.executable, "-c", SCRIPT, what], stdout=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "ready"

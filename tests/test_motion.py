@@ -72,6 +72,18 @@ def test_reparametrisation_and_reversal(sw):
     np.testing.assert_allclose(_circle_net(sw, g.reversed()), se2_inverse(net), atol=1e-10)
 
 
+def test_invariants_of_a_static_curve_over_100_periods():
+    # the third family: a sampled non-convex curve, no shape parameters, tumbling freely
+    t = 2 * np.pi * np.arange(96) / 96
+    pts = (1 + 0.25 * np.cos(3 * t) + 0.1 * np.sin(2 * t)) * np.exp(1j * t)
+    sw = swimrs.Swimmer(swimrs.CurveShape(pts), mass=0.8, fluid_density=1.1)
+    still = gaits.Fourier(T, np.zeros(0), np.zeros((1, 0)), np.zeros((1, 0)))
+    tr = sw.simulate(still, 100 * T, impulse=(0.4, -0.2, 0.3), rtol=1e-12, atol=1e-14)
+    drift = tr.invariant_drift()
+    assert drift["spatial_impulse"] < 1e-10 and drift["angular_impulse"] < 1e-10, drift
+    assert np.ptp(tr.impulse[:, 0]) > 1e-2
+
+
 def test_frozen_circle_moves_on_a_straight_line():
     mass, rho = 1.3, 0.9
     still = gaits.Fourier(T, np.zeros(2), np.zeros((1, 2)), np.zeros((1, 2)))

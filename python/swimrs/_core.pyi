@@ -121,6 +121,7 @@ def simulate(
     max_steps: int,
     step: float | None = None,
     fixed_step: bool = False,
+    progress: Callable[[float, float], object] | None = None,
 ) -> _Output: ...
 def simulate_many(
     model: Swimmer | ClosedForm,

@@ -253,6 +253,9 @@ class Swimmer:
             RK4's step (or the first step of the adaptive methods).
         fixed_step : bool
             Fixed steps with any method (convergence studies).
+        progress : bool, optional
+            tqdm bar over simulated time (default: on a terminal, shown after two seconds).
+            Ctrl-C stops the run within a fraction of a second either way.
 
         Returns
         -------

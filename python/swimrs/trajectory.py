@@ -208,6 +208,7 @@ def simulate(
     max_steps: int = 1_000_000,
     step: float | None = None,
     fixed_step: bool = False,
+    progress: bool | None = None,
 ) -> Trajectory:
     """Shared driver of ``Swimmer.simulate`` and ``ClosedFormModel.simulate`` (see there)."""
     g = as_gait(gait, n)
@@ -216,14 +217,28 @@ def simulate(
     q0 = initial_state(n, g, pose, impulse)
     st = None if step is None else _arrays.real(step, "step")
     ms = _arrays.integer(max_steps, "max_steps")
+    bar = None
+    cb = None
+    if progress or (progress is None and sys.stderr.isatty()):
+        from tqdm.auto import tqdm
+
+        # appears only for runs longer than two seconds (unless progress=True)
+        bar = tqdm(total=t_out[-1], desc="t", delay=0.0 if progress else 2.0, unit="")
+
+        def cb(t_now: float, _t_end: float) -> None:
+            bar.update(t_now - bar.n)
+
     try:
         t, y, (steps, rej, nev) = _core.simulate(
-            core_model, g._target, q0, t_out, str(method), rt, at, ms, st, bool(fixed_step)
+            core_model, g._target, q0, t_out, str(method), rt, at, ms, st, bool(fixed_step), cb
         )
     except _core.IntegrationError as e:
         if hasattr(e, "t"):
             e.partial = Trajectory(e.t, e.y, g(e.t)[1] if len(e.t) else np.zeros((0, n)), g.period)
         raise
+    finally:
+        if bar is not None:
+            bar.close()
     stats = {"steps": steps, "rejected": rej, "evaluations": nev}
     return Trajectory(t, y, g(t)[1], g.period, stats)
 

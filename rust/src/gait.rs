@@ -63,7 +63,12 @@ impl Gait {
             )));
         }
         let n = mean.len();
-        if n == 0 || cos.len() != sin.len() || cos.len() % n != 0 {
+        let shapes_ok = if n == 0 {
+            cos.is_empty() && sin.is_empty()
+        } else {
+            cos.len() % n == 0
+        };
+        if cos.len() != sin.len() || !shapes_ok {
             return Err(Error::Input(format!(
                 "Fourier gait: mean has {n} entries, cos {} and sin {}; both must be harmonics x {n}",
                 cos.len(),
@@ -155,7 +160,7 @@ impl Stroke for Gait {
                 let w = 2.0 * PI / period;
                 s.copy_from_slice(mean);
                 ds.fill(0.0);
-                for h in 0..cos.len() / n {
+                for h in 0..cos.len().checked_div(n).unwrap_or(0) {
                     let hw = (h + 1) as f64 * w;
                     let (sn, cs) = (hw * t).sin_cos();
                     for j in 0..n {

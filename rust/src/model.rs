@@ -450,7 +450,10 @@ mod tests {
         for i in 0..6 {
             for j in 0..6 {
                 if i < 3 || j < 3 {
-                    assert!((full[6 * i + j] - rigid[6 * i + j]).abs() < 1e-13, "{i} {j}");
+                    assert!(
+                        (full[6 * i + j] - rigid[6 * i + j]).abs() < 1e-13,
+                        "{i} {j}"
+                    );
                 }
             }
         }

@@ -146,6 +146,10 @@ pub fn check_times(t0: f64, t_out: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// Called after every accepted step with the time reached; an error stops the integration
+/// (the bindings use it for progress and Ctrl-C). It never changes the steps taken.
+pub type Monitor<'a> = &'a dyn Fn(f64) -> Result<()>;
+
 /// Integrates `sys` from `(t0, y0)` and returns the states at `t_out` (non-decreasing, `>= t0`).
 pub fn integrate(
     sys: &dyn System,
@@ -154,7 +158,19 @@ pub fn integrate(
     t_out: &[f64],
     opts: &Options,
 ) -> std::result::Result<Solution, Box<Failure>> {
-    rk::run(sys, t0, y0, t_out, opts)
+    rk::run(sys, t0, y0, t_out, opts, None)
+}
+
+/// [`integrate`] with a [`Monitor`] called after every accepted step.
+pub fn integrate_monitored(
+    sys: &dyn System,
+    t0: f64,
+    y0: &[f64],
+    t_out: &[f64],
+    opts: &Options,
+    monitor: Monitor<'_>,
+) -> std::result::Result<Solution, Box<Failure>> {
+    rk::run(sys, t0, y0, t_out, opts, Some(monitor))
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! The explicit Runge–Kutta stepping routine shared by every tableau.
 
 use super::tableau::Tableau;
-use super::{Failure, Method, Options, Solution, System};
+use super::{Failure, Method, Monitor, Options, Solution, System};
 use crate::error::{Error, Result};
 
 /// Step-size safety factor.
@@ -27,6 +27,7 @@ pub fn run(
     y0: &[f64],
     t_out: &[f64],
     opts: &Options,
+    monitor: Option<Monitor<'_>>,
 ) -> std::result::Result<Solution, Box<Failure>> {
     let tab = opts.method.tableau();
     let n = sys.dim();
@@ -140,6 +141,11 @@ pub fn run(
             std::mem::swap(&mut y, &mut w.y_new);
             f.copy_from_slice(&w.k[stages]);
             sol.steps += 1;
+            if let Some(m) = monitor {
+                if let Err(e) = m(t) {
+                    return Err(fail(e, t, &y, sol));
+                }
+            }
             if adaptive {
                 let mut factor = if err == 0.0 {
                     MAX_FACTOR

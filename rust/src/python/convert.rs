@@ -19,6 +19,18 @@ pub fn rows2(a: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
     (a.as_array().iter().copied().collect(), shape[0], shape[1])
 }
 
+/// The rows of a `(k, n)` batch of shapes, checking `n`; returns the data and `k`.
+pub fn shape_rows(a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<(Vec<f64>, usize)> {
+    let (rows, k, w) = rows2(a);
+    if w != n {
+        return Err(crate::error::Error::Input(format!(
+            "each row of s must have {n} entries, got {w}"
+        ))
+        .into());
+    }
+    Ok((rows, k))
+}
+
 pub fn points(a: &PyReadonlyArray1<'_, Complex64>) -> Vec<Cx<f64>> {
     a.as_array().iter().map(|c| Cx::new(c.re, c.im)).collect()
 }

@@ -14,6 +14,8 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
+use std::sync::Mutex;
+use std::time::Instant;
 
 /// Target wall time of one chunk of an ensemble between Ctrl-C checks and progress updates: the
 /// chunk size adapts (results never depend on it; every item is independent).
@@ -283,8 +285,9 @@ fn check_state(model: &dyn Dynamics, q0: &[f64]) -> Result<()> {
 }
 
 /// Integrates a model driven by a gait (a `_core.Gait`, or a Python callable `t -> (s, s')`).
+/// Every 0.2 s of work it checks for Ctrl-C and calls `progress(t, t_end)`.
 #[pyfunction]
-#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false))]
+#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None))]
 pub fn simulate<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
@@ -297,6 +300,7 @@ pub fn simulate<'py>(
     max_steps: i64,
     step: Option<f64>,
     fixed_step: bool,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Output<'py>> {
     let m = dynamics(model)?;
     let dynm = m.get();
@@ -305,6 +309,39 @@ pub fn simulate<'py>(
     check_state(dynm, &q0)?;
     check_times(0.0, &t_out)?;
     let dim = 6 + dynm.n_params();
+    let t_end = t_out.last().copied().unwrap_or(0.0);
+    let pending: Mutex<Option<PyErr>> = Mutex::new(None);
+    let last = Mutex::new(Instant::now());
+    let monitor = |t: f64| -> Result<()> {
+        {
+            let mut l = last
+                .lock()
+                .map_err(|_| Error::Integration("monitor lock".into()))?;
+            if l.elapsed().as_secs_f64() < 0.2 {
+                return Ok(());
+            }
+            *l = Instant::now();
+        }
+        Python::attach(|py| {
+            let r = py.check_signals().and_then(|_| match &progress {
+                Some(cb) => cb.call1(py, (t, t_end)).map(|_| ()),
+                None => Ok(()),
+            });
+            r.map_err(|e| {
+                if let Ok(mut p) = pending.lock() {
+                    *p = Some(e);
+                }
+                Error::Integration(format!("interrupted at t={t}"))
+            })
+        })
+    };
+    let run = |stroke: &dyn Stroke| {
+        let sys = Driven {
+            model: dynm,
+            stroke,
+        };
+        integrate::integrate_monitored(&sys, 0.0, &q0, &t_out, &opts, &monitor)
+    };
     let result = if let Ok(g) = gait.cast::<Gait>() {
         let stroke = &g.get().inner;
         if stroke.n_params() != dynm.n_params() {
@@ -315,40 +352,21 @@ pub fn simulate<'py>(
             ))
             .into());
         }
-        py.detach(|| {
-            integrate::integrate(
-                &Driven {
-                    model: dynm,
-                    stroke,
-                },
-                0.0,
-                &q0,
-                &t_out,
-                &opts,
-            )
-        })
+        py.detach(|| run(stroke))
     } else if gait.is_callable() {
         let stroke = PyStroke {
             f: gait.clone().unbind(),
             n: dynm.n_params(),
         };
-        py.detach(|| {
-            integrate::integrate(
-                &Driven {
-                    model: dynm,
-                    stroke: &stroke,
-                },
-                0.0,
-                &q0,
-                &t_out,
-                &opts,
-            )
-        })
+        py.detach(|| run(&stroke))
     } else {
         return Err(
             Error::Input("gait must be a swimrs gait or a callable t -> (s, s')".into()).into(),
         );
     };
+    if let Some(e) = pending.lock().ok().and_then(|mut p| p.take()) {
+        return Err(e);
+    }
     match result {
         Ok(sol) => output(py, sol, dim),
         Err(f) => Err(failure_to_py(py, *f, dim, None)),

@@ -1,6 +1,6 @@
 //! `_core.Swimmer` and `_core.added_mass`.
 
-use super::convert::{complex_array, points, rows2, run_rows, vec1};
+use super::convert::{complex_array, points, rows2, run_rows, shape_rows, vec1};
 use super::shape::Shape;
 use crate::error::{Error, Result};
 use crate::fluid::dense::{lu_solve_in_place, parallelism};
@@ -151,9 +151,8 @@ impl Swimmer {
         s: PyReadonlyArray2<'py, f64>,
         progress: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let (rows, k, w) = rows2(&s);
         let n = self.inner.n_params();
-        crate::error::require_len("each row of s", &vec![0.0; w], n)?;
+        let (rows, k) = shape_rows(&s, n)?;
         let d = 3 + n;
         let full = run_rows(py, &rows, n, d * d, progress, |r, out| {
             self.inner.mass_form_into(r, out)
@@ -180,9 +179,8 @@ impl Swimmer {
         s: PyReadonlyArray2<'py, f64>,
         progress: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let (rows, k, w) = rows2(&s);
         let n = self.inner.n_params();
-        crate::error::require_len("each row of s", &vec![0.0; w], n)?;
+        let (rows, k) = shape_rows(&s, n)?;
         let a = run_rows(py, &rows, n, 3 * n, progress, |r, out| {
             self.inner.connection_into(r, out)
         })?;

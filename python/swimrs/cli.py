@@ -12,7 +12,7 @@ import numpy as np
 import tomllib
 
 from . import __version__, gaits
-from ._core import SwimrsError
+from ._core import InputError, SwimrsError
 from .shapes import ConformalShape, RadialShape, Shape
 from .swimmer import Swimmer
 from .trajectory import Trajectory
@@ -127,11 +127,7 @@ def _shape_from(cfg: dict[str, Any]) -> Shape:
         return RadialShape([tuple(m) for m in cfg["modes"]], cfg.get("eps", 0.1))
     if fam == "conformal":
         return ConformalShape(cfg.get("m", 2), cfg.get("normalize_area", False))
-    raise SwimrsErrorInput(f'unknown family {fam!r}; expected "radial" or "conformal"')
-
-
-class SwimrsErrorInput(SwimrsError):
-    """A bad configuration file."""
+    raise InputError(f'unknown family {fam!r}; expected "radial" or "conformal"')
 
 
 def _gait_from(cfg: dict[str, Any], n: int) -> gaits.Gait:
@@ -159,9 +155,7 @@ def _gait_from(cfg: dict[str, Any], n: int) -> gaits.Gait:
         return gaits.Fourier(period, cfg["mean"], cfg["cos"], cfg["sin"])
     if kind == "samples":
         return gaits.Samples(cfg["t"], cfg["s"], cfg.get("kind", "cubic"))
-    raise SwimrsErrorInput(
-        f"unknown gait type {kind!r}; expected circle, ellipse, fourier, samples"
-    )
+    raise InputError(f"unknown gait type {kind!r}; expected circle, ellipse, fourier, samples")
 
 
 def run_config(path: str, out: str | None = None) -> Trajectory:
@@ -174,7 +168,7 @@ def run_config(path: str, out: str | None = None) -> Trajectory:
     try:
         cfg = tomllib.loads(Path(path).read_text())
     except (OSError, tomllib.TOMLDecodeError) as e:
-        raise SwimrsErrorInput(f"cannot read the configuration {path}: {e}") from None
+        raise InputError(f"cannot read the configuration {path}: {e}") from None
     sc = cfg.get("swimmer", {})
     shape = _shape_from(sc)
     sw = Swimmer(

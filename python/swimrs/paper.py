@@ -259,6 +259,35 @@ class ClosedFormModel:
         m0 = sp.diag(M + sp.pi * rho, M + sp.pi * rho, M / 2)
         return (eps**2 * m0.inv() * n2).applyfunc(sp.simplify)
 
+    def curvature(self, s: Any) -> NDArray[np.float64]:
+        """Curvature ``F[c, i, j] = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) of the derived
+        connection, with the conventions of :meth:`swimrs.Swimmer.curvature`."""
+        a = self.shape._s(s)
+        conn = np.einsum("ijl,l->ij", self._c, a)
+        da = self._c  # d_l A[:, j] = C[:, j, l]
+        f = np.transpose(da, (0, 2, 1)) - da  # F[c, i, j] = C[c, j, i] - C[c, i, j]
+        v1, v2, w = conn
+        br = np.zeros_like(f)
+        br[0] = -np.outer(w, v2) + np.outer(v2, w)
+        br[1] = np.outer(w, v1) - np.outer(v1, w)
+        return f - br
+
+    def curvature_sympy(self) -> list[sp.Matrix]:
+        """The curvature of :meth:`connection_sympy` as three sympy n x n matrices."""
+        a = self.connection_sympy()
+        s = derive(self.modes)[0]
+        n = self.n_params
+        out = [sp.zeros(n, n) for _ in range(3)]
+        for i in range(n):
+            for j in range(n):
+                x, y = a[:, i], a[:, j]
+                br = [-x[2] * y[1] + y[2] * x[1], x[2] * y[0] - y[2] * x[0], 0]
+                for c in range(3):
+                    out[c][i, j] = sp.simplify(
+                        sp.diff(a[c, j], s[i]) - sp.diff(a[c, i], s[j]) - br[c]
+                    )
+        return out
+
     def simulate(self, gait: Gait | Any, t_end: float, **kwargs: Any) -> Trajectory:
         """As :meth:`swimrs.Swimmer.simulate`."""
         return simulate(self._core, self.n_params, gait, t_end, **kwargs)

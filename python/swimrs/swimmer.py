@@ -172,6 +172,61 @@ class Swimmer:
             if bar is not None:
                 bar.close()
 
+    def connection_derivatives(self, s: Any, order: int = 1) -> Any:
+        """Exact shape derivatives of the connection (dual numbers through the spectral solver).
+
+        Available for the conformal family with the spectral solver; the boundary-integral
+        derivatives (implicit differentiation) are not built yet and raise ``InputError``.
+
+        Parameters
+        ----------
+        s : (n,) float array
+        order : {1, 2}
+
+        Returns
+        -------
+        order 1: (n, 3, n) array ``dA[k] = dA/ds_k``
+        order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l``
+        """
+        a, batched = self._params(s)
+        if batched:
+            raise _arrays.InputError("connection_derivatives takes one shape of shape (n,)")
+        o = _arrays.integer(order, "order")
+        if o == 1:
+            return self._core.connection_derivatives(a)[1]
+        if o == 2:
+            return self._core.connection_second_derivatives(a)
+        raise _arrays.InputError(f"order={o} must be 1 or 2")
+
+    def curvature(self, s: Any, progress: bool | None = None) -> NDArray[np.float64]:
+        """Curvature of the connection, ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` (the paper's
+        section *Curvature of the connection*), exact.
+
+        Conventions: ``A_i`` is column ``i`` of ``A`` (``xi = M_r^-1 p - A s'``) read as
+        ``(v1, v2, w)`` in se(2); ``[(v, w), (v', w')] = (w J v' - w' J v, 0)`` with
+        ``J(v1, v2) = (-v2, v1)`` (the matrix commutator). For a small closed stroke with
+        ``p = 0`` the net motion is ``-(1/2) F_ij oint ds^i ds^j + O(r^3)``, e.g.
+        ``-F[:, i, j] * pi r^2`` for a counter-clockwise circle of radius ``r`` in the plane
+        ``(i, j)`` through the base point.
+
+        Parameters
+        ----------
+        s : (n,) or (k, n) float array
+
+        Returns
+        -------
+        (3, n, n) or (k, 3, n, n) array
+        """
+        a, batched = self._params(s)
+        if not batched:
+            return self._core.curvature(a)
+        bar, cb = _progress(a.shape[0], progress, "curvature")
+        try:
+            return self._core.curvature_batch(a, cb)
+        finally:
+            if bar is not None:
+                bar.close()
+
     def fluid_flux(self, s: Any = None) -> NDArray[np.float64]:
         """Net flux ``oint V.n ds`` (rate of area change) of each unit generalized velocity
         ``(x, y, rotation, s_1..s_n)``, shape ``(3 + n,)``; the rigid entries vanish."""

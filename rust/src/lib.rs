@@ -12,10 +12,12 @@
 //! `python` (behind the `python` feature) knows about Python.
 
 pub mod batch;
+pub mod dual;
 pub mod dynamics;
 pub mod error;
 pub mod fluid;
 pub mod gait;
+pub mod geometry;
 pub mod integrate;
 pub mod mass;
 pub mod model;

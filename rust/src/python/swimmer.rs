@@ -187,6 +187,71 @@ impl Swimmer {
         array(py, (k, 3, n), a)
     }
 
+    /// `A` (3, n) and its exact shape derivatives `dA[k] = d A / d s_k` (n, 3, n).
+    fn connection_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Pair<'py>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        crate::error::require_len("shape parameter s", &s, n)?;
+        let (a, da) = py.detach(|| self.inner.connection_derivatives(&s))?;
+        let flat_a = (0..3 * n).map(|k| a[(k / n, k % n)]).collect();
+        let flat_da = da
+            .iter()
+            .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
+            .collect();
+        Ok((array(py, (3, n), flat_a)?, array(py, (n, 3, n), flat_da)?))
+    }
+
+    /// Exact second derivatives `d2A[k, l] = d^2 A / d s_k d s_l` (n, n, 3, n).
+    fn connection_second_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        crate::error::require_len("shape parameter s", &s, n)?;
+        let d2 = py.detach(|| self.inner.connection_second_derivatives(&s))?;
+        let flat = d2
+            .iter()
+            .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
+            .collect();
+        array(py, (n, n, 3, n), flat)
+    }
+
+    /// Curvature for a batch (k, n): (k, 3, n, n).
+    #[pyo3(signature = (s, progress=None))]
+    fn curvature_batch<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray2<'py, f64>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.n_params();
+        let (rows, k) = shape_rows(&s, n)?;
+        let f = run_rows(py, &rows, n, 3 * n * n, progress, |r, out| {
+            out.copy_from_slice(&self.inner.curvature(r)?);
+            Ok(())
+        })?;
+        array(py, (k, 3, n, n), f)
+    }
+
+    /// The curvature `F[c, i, j] = d_i A_j - d_j A_i - [A_i, A_j]` (3, n, n).
+    fn curvature<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        crate::error::require_len("shape parameter s", &s, n)?;
+        let f = py.detach(|| self.inner.curvature(&s))?;
+        array(py, (3, n, n), f)
+    }
+
     /// Net flux `\oint V.n ds` of each unit generalized velocity (3 + n,).
     fn fluid_flux<'py>(
         &self,

@@ -126,6 +126,7 @@ def simulate(
     step: float | None = None,
     fixed_step: bool = False,
     progress: Callable[[float, float], object] | None = None,
+    phases: bool = False,
 ) -> _Output: ...
 def simulate_many(
     model: Swimmer | ClosedForm,

@@ -48,6 +48,7 @@ import sympy as sp
 from numpy.typing import NDArray
 
 from . import _arrays, _core
+from . import phases as _phases
 from .gaits import Gait
 from .shapes import RadialShape
 from .trajectory import Trajectory, simulate, simulate_many
@@ -291,6 +292,16 @@ class ClosedFormModel:
     def simulate(self, gait: Gait | Any, t_end: float, **kwargs: Any) -> Trajectory:
         """As :meth:`swimrs.Swimmer.simulate`."""
         return simulate(self._core, self.n_params, gait, t_end, **kwargs)
+
+    def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+        """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
+        frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
+        return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
+
+    def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+        """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
+        increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
+        return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)
 
     def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
         """As :meth:`swimrs.Swimmer.simulate_many`."""

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays, _core
+from . import phases as _phases
 from .shapes import Shape
 from .trajectory import Trajectory
 from .trajectory import simulate as _simulate
@@ -323,6 +324,16 @@ class Swimmer:
             admissible set, the step size underflows or ``max_steps`` is exceeded.
         """
         return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
+
+    def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+        """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
+        frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
+        return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
+
+    def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+        """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
+        increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
+        return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)
 
     def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
         """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial

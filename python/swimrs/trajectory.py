@@ -52,9 +52,13 @@ class Trajectory:
         shape_velocity: _F,
         period: float | None = None,
         stats: dict[str, int] | None = None,
+        phases: _F | None = None,
     ) -> None:
         self.t = np.asarray(t, dtype=float)
         self.state = np.asarray(state, dtype=float)
+        #: (k, 6) accumulated dynamic and geometric phases (fixed frame), when simulated with
+        #: ``phases=True``: ``(d1, d2, theta)`` of each, eqs. theta_dyn_phase / state_dyn_phase.
+        self.phases = None if phases is None else np.asarray(phases, dtype=float)
         self.shape_velocity = np.asarray(shape_velocity, dtype=float)
         self.period = period
         self.stats = dict(stats or {})
@@ -209,6 +213,7 @@ def simulate(
     step: float | None = None,
     fixed_step: bool = False,
     progress: bool | None = None,
+    phases: bool = False,
 ) -> Trajectory:
     """Shared driver of ``Swimmer.simulate`` and ``ClosedFormModel.simulate`` (see there)."""
     g = as_gait(gait, n)
@@ -230,17 +235,31 @@ def simulate(
 
     try:
         t, y, (steps, rej, nev) = _core.simulate(
-            core_model, g._target, q0, t_out, str(method), rt, at, ms, st, bool(fixed_step), cb
+            core_model,
+            g._target,
+            q0,
+            t_out,
+            str(method),
+            rt,
+            at,
+            ms,
+            st,
+            bool(fixed_step),
+            cb,
+            bool(phases),
         )
     except _core.IntegrationError as e:
         if hasattr(e, "t"):
-            e.partial = Trajectory(e.t, e.y, g(e.t)[1] if len(e.t) else np.zeros((0, n)), g.period)
+            sv = g(e.t)[1] if len(e.t) else np.zeros((0, n))
+            e.partial = Trajectory(e.t, e.y[:, : 6 + n], sv, g.period)
         raise
     finally:
         if bar is not None:
             bar.close()
     stats = {"steps": steps, "rejected": rej, "evaluations": nev}
-    return Trajectory(t, y, g(t)[1], g.period, stats)
+    dim = 6 + n
+    extra = y[:, dim:] if phases else None
+    return Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
 
 
 def simulate_many(

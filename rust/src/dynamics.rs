@@ -21,8 +21,16 @@ use nalgebra::{Matrix3, Vector3};
 pub trait Dynamics: Sync {
     /// Number of shape parameters `n` (the state has `6 + n` entries).
     fn n_params(&self) -> usize;
-    /// Writes `q'` for the state `q` and the shape rate `u`.
-    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()>;
+    /// The two parts of the body-frame velocity `xi`: the impulse-driven `M_r^-1 p` (whose
+    /// integral is the dynamic phase, eqs. theta_dyn_phase / state_dyn_phase) and the geometric
+    /// `-A(s) s'`.
+    fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)>;
+    /// Writes `q'` for the state `q` and the shape rate `u` (eq. Ham_reconstr).
+    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+        let (dynamic, geometric) = self.velocity_parts(q, u)?;
+        reconstruction(q, &(dynamic + geometric), u, dq);
+        Ok(())
+    }
 }
 
 /// Eq. (Ham_reconstr) given the body-frame velocity `xi`.
@@ -55,7 +63,7 @@ impl Dynamics for Swimmer {
         Swimmer::n_params(self)
     }
 
-    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+    fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)> {
         let n = Swimmer::n_params(self);
         let d = 3 + n;
         let mut full = vec![0.0; d * d];
@@ -67,9 +75,13 @@ impl Dynamics for Swimmer {
                 nu[i] += full[i * d + 3 + j] * u[j];
             }
         }
-        let xi = body_velocity(&mr, &nu, &q[3..6])?;
-        reconstruction(q, &xi, u, dq);
-        Ok(())
+        let lu = mr.lu();
+        let singular = || Error::Solver("M_r is singular; the body velocity is undefined".into());
+        let dynamic = lu
+            .solve(&Vector3::new(q[3], q[4], q[5]))
+            .ok_or_else(singular)?;
+        let geometric = -lu.solve(&nu).ok_or_else(singular)?;
+        Ok((dynamic, geometric))
     }
 }
 
@@ -92,6 +104,40 @@ impl System for Driven<'_> {
         let mut u = vec![0.0; n];
         self.stroke.eval(t, &mut s, &mut u)?;
         self.model.state_rhs(q, &u, dq)
+    }
+}
+
+/// The motion with the dynamic and geometric phases integrated beside it: the state is
+/// `q` followed by `(dynamic d1, d2, theta, geometric d1, d2, theta)`, fixed frame, whose rates
+/// are `R(theta) M_r^-1 p` and `-R(theta) A s'` (eqs. theta_dyn_phase, state_dyn_phase).
+pub struct PhaseSplit<'a> {
+    /// The model.
+    pub model: &'a dyn Dynamics,
+    /// The stroke.
+    pub stroke: &'a dyn Stroke,
+}
+
+impl System for PhaseSplit<'_> {
+    fn dim(&self) -> usize {
+        12 + self.model.n_params()
+    }
+
+    fn rhs(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
+        let n = self.model.n_params();
+        let mut s = vec![0.0; n];
+        let mut u = vec![0.0; n];
+        self.stroke.eval(t, &mut s, &mut u)?;
+        let core = 6 + n;
+        self.model.state_rhs(&q[..core], &u, &mut dq[..core])?;
+        let (dynamic, geometric) = self.model.velocity_parts(&q[..core], &u)?;
+        let (sn, cs) = q[2].sin_cos();
+        for (k, v) in [dynamic, geometric].iter().enumerate() {
+            let o = core + 3 * k;
+            dq[o] = cs * v[0] - sn * v[1];
+            dq[o + 1] = sn * v[0] + cs * v[1];
+            dq[o + 2] = v[2];
+        }
+        Ok(())
     }
 }
 

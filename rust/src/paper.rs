@@ -110,11 +110,11 @@ impl Dynamics for ClosedForm {
         self.n
     }
 
-    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+    fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)> {
         let s = &q[6..];
         self.shape.validate(s)?;
-        let mr = self.mr(s);
-        match self.printed {
+        let dynamic = body_velocity(&self.mr(s), &Vector3::zeros(), &q[3..6])?;
+        let geometric = match self.printed {
             None => {
                 let a = self.connection(s);
                 let mut au = Vector3::zeros();
@@ -123,29 +123,52 @@ impl Dynamics for ClosedForm {
                         au[i] += a[i * self.n + j] * u[j];
                     }
                 }
-                // xi = M_r^-1 p - A u
-                let xi = body_velocity(&mr, &Vector3::zeros(), &q[3..6])? - au;
-                reconstruction(q, &xi, u, dq);
+                -au
             }
-            Some(c) => printed_rhs(&c, &mr, q, u, dq)?,
+            Some(c) => printed_geometric(&c, s, u),
+        };
+        Ok((dynamic, geometric))
+    }
+
+    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+        let (dynamic, geometric) = self.velocity_parts(q, u)?;
+        match self.printed {
+            None => reconstruction(q, &(dynamic + geometric), u, dq),
+            Some(c) => printed_rhs(&c, &dynamic, &geometric, q, u, dq),
         }
         Ok(())
     }
 }
 
-/// Eqs. (control_eq_p2) with (control_eq_p) exactly as printed (see the module notes).
-fn printed_rhs(c: &Printed, mr: &Matrix3<f64>, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+/// The printed body-velocity part of the controls, `eps^2 sum_i (rows 1-3 of g_i) u_i`.
+fn printed_geometric(c: &Printed, s: &[f64], u: &[f64]) -> Vector3<f64> {
+    let (s1, s2, s3) = (s[0], s[1], s[2]);
+    let mu = 2.0 * PI * c.rho / (c.mass + PI * c.rho);
+    let k = 2.0 * PI * c.rho / c.mass;
+    let e2 = c.eps * c.eps;
+    Vector3::new(
+        e2 * (-(1.0 - mu) * s2 * u[0] - s1 * u[1]),
+        e2 * (-(1.0 - mu) * s3 * u[0] - s1 * u[2]),
+        e2 * (k * s3 * u[1] - k * s2 * u[2]),
+    )
+}
+
+/// Eqs. (control_eq_p2) with (control_eq_p) exactly as printed (see the module notes), given
+/// `v = M_r^-1 p` and the printed geometric velocity `w_g`.
+fn printed_rhs(
+    c: &Printed,
+    v: &Vector3<f64>,
+    wg: &Vector3<f64>,
+    q: &[f64],
+    u: &[f64],
+    dq: &mut [f64],
+) {
     let (s1, s2, s3) = (q[6], q[7], q[8]);
     let (p1, p2) = (q[3], q[4]);
     let mu = 2.0 * PI * c.rho / (c.mass + PI * c.rho);
     let k = 2.0 * PI * c.rho / c.mass;
     let e2 = c.eps * c.eps;
-    let v = body_velocity(mr, &Vector3::zeros(), &q[3..6])?;
-    let w = Vector3::new(
-        v[0] + e2 * (-(1.0 - mu) * s2 * u[0] - s1 * u[1]),
-        v[1] + e2 * (-(1.0 - mu) * s3 * u[0] - s1 * u[2]),
-        v[2] + e2 * (k * s3 * u[1] - k * s2 * u[2]),
-    );
+    let w = v + wg;
     let (sn, cs) = q[2].sin_cos();
     dq[0] = cs * w[0] - sn * w[1];
     dq[1] = sn * w[0] + cs * w[1];
@@ -156,5 +179,4 @@ fn printed_rhs(c: &Printed, mr: &Matrix3<f64>, q: &[f64], u: &[f64], dq: &mut [f
     dq[5] = v[1] * p1 - v[0] * p2
         + e2 * (-(1.0 - mu) * (s3 * p1 + s2 * p2) * u[0] + s1 * p2 * u[1] - s1 * p2 * u[2]);
     dq[6..9].copy_from_slice(&u[..3]);
-    Ok(())
 }

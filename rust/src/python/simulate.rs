@@ -4,7 +4,7 @@ use super::convert::{rows2, vec1};
 use super::errors::IntegrationError;
 use super::shape::Shape;
 use super::swimmer::Swimmer;
-use crate::dynamics::{Driven, Dynamics};
+use crate::dynamics::{Driven, Dynamics, PhaseSplit};
 use crate::error::{Error, Result};
 use crate::gait::{self, Interpolation, Stroke};
 use crate::integrate::{self, check_times, Failure, Method, Options, Solution};
@@ -285,9 +285,10 @@ fn check_state(model: &dyn Dynamics, q0: &[f64]) -> Result<()> {
 }
 
 /// Integrates a model driven by a gait (a `_core.Gait`, or a Python callable `t -> (s, s')`).
-/// Every 0.2 s of work it checks for Ctrl-C and calls `progress(t, t_end)`.
+/// Every 0.2 s of work it checks for Ctrl-C and calls `progress(t, t_end)`. With `phases`, the
+/// dynamic and geometric phases are integrated beside the state (6 more columns).
 #[pyfunction]
-#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None))]
+#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None, phases=false))]
 pub fn simulate<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
@@ -301,14 +302,18 @@ pub fn simulate<'py>(
     step: Option<f64>,
     fixed_step: bool,
     progress: Option<Py<PyAny>>,
+    phases: bool,
 ) -> PyResult<Output<'py>> {
     let m = dynamics(model)?;
     let dynm = m.get();
-    let (q0, t_out) = (vec1(&q0), vec1(&t_out));
+    let (mut q0, t_out) = (vec1(&q0), vec1(&t_out));
     let opts = options(method, rtol, atol, max_steps, step, fixed_step)?;
     check_state(dynm, &q0)?;
     check_times(0.0, &t_out)?;
-    let dim = 6 + dynm.n_params();
+    if phases {
+        q0.extend_from_slice(&[0.0; 6]);
+    }
+    let dim = q0.len();
     let t_end = t_out.last().copied().unwrap_or(0.0);
     let pending: Mutex<Option<PyErr>> = Mutex::new(None);
     let last = Mutex::new(Instant::now());
@@ -336,11 +341,14 @@ pub fn simulate<'py>(
         })
     };
     let run = |stroke: &dyn Stroke| {
-        let sys = Driven {
-            model: dynm,
-            stroke,
-        };
-        integrate::integrate_monitored(&sys, 0.0, &q0, &t_out, &opts, &monitor)
+        let model = dynm;
+        if phases {
+            let sys = PhaseSplit { model, stroke };
+            integrate::integrate_monitored(&sys, 0.0, &q0, &t_out, &opts, &monitor)
+        } else {
+            let sys = Driven { model, stroke };
+            integrate::integrate_monitored(&sys, 0.0, &q0, &t_out, &opts, &monitor)
+        }
     };
     let result = if let Ok(g) = gait.cast::<Gait>() {
         let stroke = &g.get().inner;

@@ -1,0 +1,71 @@
+"""Holonomy and the split of a stroke's motion into geometric and dynamic phase.
+
+For a closed stroke of period ``T`` the net motion ``g(0)^-1 g(T)`` is the holonomy (with
+``p = 0``, a purely geometric phase). With an initial impulse the body-frame velocity is
+``xi = M_r^-1 p - A(s) s'`` (eq. dynamic_phase); the paper calls the integral of the first part
+the dynamic phase (eqs. theta_dyn_phase, state_dyn_phase) and of the second the geometric one:
+
+``Delta theta = int (M_r^-1 p)_3 dt + int (-A s')_3 dt``,
+``Delta d = int R(theta) (M_r^-1 p)_{1,2} dt + int R(theta) (-A s')_{1,2} dt``.
+
+Both are integrated beside the motion, by the same steps; their sum is checked against the
+total on every call.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays, _core
+from .gaits import as_gait
+from .trajectory import simulate
+
+_F = NDArray[np.float64]
+
+
+def _closed_period(gait: Any, n: int) -> tuple[Any, float]:
+    g = as_gait(gait, n)
+    if g.period is None:
+        raise _arrays.InputError("the stroke has no period; holonomy needs a closed stroke")
+    s0, _ = g(0.0)
+    s1, _ = g(g.period)
+    gap = float(np.abs(np.asarray(s1) - np.asarray(s0)).max()) if n else 0.0
+    scale = max(1.0, float(np.abs(s0).max()) if n else 1.0)
+    if gap > 1e-12 * scale:
+        raise _arrays.InputError(
+            f"the stroke is not closed: |s(T) - s(0)| = {gap:.3e} over one period T={g.period}"
+        )
+    return g, g.period
+
+
+def holonomy(core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw: Any) -> _F:
+    """Net rigid motion over one period, ``(dx, dy, dtheta)`` in the body frame at the start."""
+    g, period = _closed_period(gait, n)
+    kw.setdefault("rtol", 1e-12)
+    kw.setdefault("atol", 1e-14)
+    tr = simulate(core, n, g, period, impulse=impulse, t_eval=[0.0, period], **kw)
+    return tr.net_motion(period)[0]
+
+
+def phase_split(
+    core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw: Any
+) -> dict[str, Any]:
+    """Total, dynamic and geometric phase of one period, as fixed-frame increments
+    ``(d1, d2, theta)``; ``residual`` is ``|dynamic + geometric - total|``."""
+    g, period = _closed_period(gait, n)
+    kw.setdefault("rtol", 1e-12)
+    kw.setdefault("atol", 1e-14)
+    tr = simulate(core, n, g, period, impulse=impulse, t_eval=[0.0, period], phases=True, **kw)
+    total = tr.pose[-1] - tr.pose[0]
+    dynamic, geometric = tr.phases[-1, :3], tr.phases[-1, 3:]
+    residual = float(np.abs(dynamic + geometric - total).max())
+    scale = 1.0 + float(np.abs(total).max()) + float(np.abs(dynamic).max())
+    if residual > 1e-9 * scale:
+        raise _core.SolverError(
+            f"geometric + dynamic phase differ from the total motion by {residual:.3e} "
+            f"(tolerance {1e-9 * scale:.1e}); tighten rtol"
+        )
+    return {"total": total, "dynamic": dynamic, "geometric": geometric, "residual": residual}

@@ -8,7 +8,7 @@ import sympy as sp
 
 import swimrs
 from swimrs import gaits, paper
-from swimrs.geometry_conventions import se2_bracket
+from swimrs.geometry import se2_bracket
 
 T = 2 * np.pi
 
@@ -37,6 +37,27 @@ def test_exact_derivatives_match_central_differences(rng, m, normalize, body):
             fd2 = (sw.connection_derivatives(s0 + e) - sw.connection_derivatives(s0 - e)) / (2 * h)
             assert np.abs(fd2 - d2a[k]).max() <= 1e-5 * np.abs(d2a).max()
         np.testing.assert_array_equal(d2a, np.transpose(d2a, (1, 0, 2, 3)))
+
+
+def test_radial_derivatives_by_implicit_differentiation():
+    for sw in (
+        swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.2), n_boundary=96),
+        swimrs.Swimmer(swimrs.RadialShape([("cos", 2), ("sin", 4)], 0.15), mass=2.0),
+    ):
+        for s0 in ([0.4, -0.3, 0.5], [-0.8, 0.2, 0.1]):
+            s0 = np.array(s0[: sw.n_params])
+            n = len(s0)
+            da = sw.connection_derivatives(s0)
+            d2a = sw.connection_derivatives(s0, order=2)
+            for k in range(n):
+                h = 1e-6
+                e = np.zeros(n)
+                e[k] = h
+                fd = (sw.connection(s0 + e) - sw.connection(s0 - e)) / (2 * h)
+                assert np.abs(fd - da[k]).max() <= 1e-7 * np.abs(da).max()
+                e[k] = 1e-4
+                fd2 = (sw.connection_derivatives(s0 + e) - sw.connection_derivatives(s0 - e)) / 2e-4
+                assert np.abs(fd2 - d2a[k]).max() <= 1e-5 * np.abs(d2a).max()
 
 
 def test_curvature_definition_and_batch(rng):
@@ -69,6 +90,16 @@ def _loop_residuals(sw, s0, plane, radii, bracket_sign=1.0):
         net = sw.simulate(g, T, rtol=1e-13, atol=1e-17).net_motion()[0]
         out.append(np.abs(net - (-f * np.pi * r * r)).max())
     return np.array(out)
+
+
+@pytest.mark.parametrize("plane", [(0, 1), (0, 2), (1, 2)])
+def test_small_loop_law_radial(plane):
+    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.2), n_boundary=96)
+    s0 = np.array([0.4, -0.3, 0.5])
+    radii = np.array([0.2, 0.1, 0.05, 0.02])
+    res = _loop_residuals(sw, s0, plane, radii)
+    slope = np.polyfit(np.log(radii), np.log(res), 1)[0]
+    assert slope >= 2.7, (slope, res)
 
 
 @pytest.mark.parametrize("plane", [(0, 1), (0, 2), (1, 3), (2, 3), (0, 3), (1, 2)])
@@ -124,10 +155,26 @@ def test_closed_form_curvature_against_the_conformal_model():
     np.testing.assert_allclose(got, cf.curvature(s), atol=1e-15)
 
 
-def test_derivatives_need_the_spectral_solver():
-    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
-    with pytest.raises(swimrs.InputError, match="not built yet"):
-        sw.curvature([0.1, 0.2, 0.3])
+def test_closed_form_curvature_against_the_full_radial_model():
+    # at s = 0, A(0) = 0 and d A(0) is exactly eps^2 times a constant (the eps^3 term of N is
+    # quadratic in s), so the two agree to rounding; away from 0 they agree to leading order
+    s = np.array([0.3, -0.2, 0.5])
+    diffs = []
+    for e in (0.1, 0.05, 0.025):
+        full = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(e), n_boundary=64)
+        cf = paper.ClosedFormModel(eps=e)
+        f0 = cf.curvature(np.zeros(3))
+        assert np.abs(full.curvature(np.zeros(3)) - f0).max() <= 1e-12 * np.abs(f0).max()
+        diffs.append(np.abs(full.curvature(s) - cf.curvature(s)).max() / np.abs(f0).max())
+    slope = np.polyfit(np.log([0.1, 0.05, 0.025]), np.log(diffs), 1)[0]
+    assert slope > 0.8, (slope, diffs)  # the relative difference vanishes with eps
+
+
+def test_derivatives_need_a_supported_solver():
+    with pytest.raises(swimrs.InputError, match="radial family"):
+        swimrs.Swimmer(swimrs.ConformalShape(1), solver="bie").curvature([0.1, 0.0])
+    curve = swimrs.Swimmer(swimrs.CurveShape(np.exp(2j * np.pi * np.arange(16) / 16)))
+    assert curve.curvature(np.zeros(0)).shape == (3, 0, 0)  # no shape parameters, no curvature
     with pytest.raises(swimrs.InputError, match="order=3"):
         swimrs.Swimmer(swimrs.ConformalShape(1)).connection_derivatives([0.1, 0.0], order=3)
     with pytest.raises(swimrs.ShapeError, match="T-norm"):
@@ -170,3 +217,51 @@ def test_holonomy_needs_a_closed_stroke():
     drifting = gaits.FunctionGait(lambda t: ([0.01 * t, 0.0], [0.01, 0.0]), 2, period=1.0)
     with pytest.raises(swimrs.InputError, match="not closed"):
         sw.phases(drifting)
+
+
+def _phase_slopes(sw, s0, plane, radii, **kw):
+    res = {2: [], 3: [], "printed": []}
+    for r in radii:
+        c = np.array(s0, dtype=float)
+        c[plane[0]] -= r  # the loop starts at s0 = alpha(0)
+        g = gaits.Circle(plane, r, T, len(s0), center=c)
+        net = sw.holonomy(g, rtol=1e-13, atol=1e-17)
+        res[2].append(np.abs(net - sw.geometric_phase(g, order=2)).max())
+        res[3].append(np.abs(net - sw.geometric_phase(g, order=3)).max())
+        res["printed"].append(np.abs(net - sw.geometric_phase(g, order=3, printed=True)).max())
+    return {k: np.polyfit(np.log(radii), np.log(v), 1)[0] for k, v in res.items()}
+
+
+CONF = swimrs.Swimmer(swimrs.ConformalShape(2))
+RAD = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.2), n_boundary=96)
+
+
+@pytest.mark.parametrize(
+    "sw,s0,plane,radii",
+    [
+        (CONF, [0.05, 0.02, 0.04, -0.03], pl, [0.02, 0.01, 0.005, 0.002])
+        for pl in [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+    ]
+    + [(RAD, [0.4, -0.3, 0.5], pl, [0.2, 0.1, 0.05, 0.02]) for pl in [(0, 1), (0, 2), (1, 2)]],
+)
+def test_second_and_third_order_phase_predictions(sw, s0, plane, radii):
+    slopes = _phase_slopes(sw, s0, plane, np.array(radii))
+    assert slopes[2] >= 2.7 and slopes[3] >= 3.7, slopes
+
+
+def test_the_printed_third_order_sign_leaves_an_order_r3_remainder():
+    s0 = [0.05, 0.02, 0.04, -0.03]
+    slopes = _phase_slopes(CONF, s0, (1, 3), np.array([0.02, 0.01, 0.005, 0.0025]))
+    assert slopes["printed"] < 3.3 < 3.7 <= slopes[3], slopes
+
+
+def test_iterated_integrals_of_a_circle():
+    from swimrs.geometry import iterated_integrals
+
+    r = 0.3
+    g = gaits.Circle((0, 1), r, T, 2, center=[-r, 0.0])  # starts at the origin
+    i2, i3 = iterated_integrals(g, T, 2)
+    np.testing.assert_allclose(i2, np.pi * r * r * np.array([[0, 1], [-1, 0]]), atol=1e-14)
+    # shuffle identity: I_ijk + I_ikj + I_kij = int u^i u^k ds^j ... checked via
+    # I_iij = (1/2) oint u_i^2 du_j; for this circle oint u_0^2 du_1 = -2 pi r^3
+    np.testing.assert_allclose(2 * i3[0, 0, 1], -2 * np.pi * r**3, atol=1e-14)

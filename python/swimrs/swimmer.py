@@ -174,10 +174,12 @@ class Swimmer:
                 bar.close()
 
     def connection_derivatives(self, s: Any, order: int = 1) -> Any:
-        """Exact shape derivatives of the connection (dual numbers through the spectral solver).
+        """Exact shape derivatives of the connection.
 
-        Available for the conformal family with the spectral solver; the boundary-integral
-        derivatives (implicit differentiation) are not built yet and raise ``InputError``.
+        Conformal family (spectral solver): dual and hyper-dual numbers through the exact
+        Laurent arithmetic, first and second order. Radial family (boundary-integral solver):
+        implicit differentiation of the discretised equations, ``A dpsi = db - dA psi`` with the
+        same LU, first order. Other combinations raise ``InputError``.
 
         Parameters
         ----------
@@ -329,6 +331,14 @@ class Swimmer:
         """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
         frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
         return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
+
+    def geometric_phase(self, gait: Any, order: int = 3, printed: bool = False) -> Any:
+        """Curvature prediction of the net motion of a small closed stroke with ``p = 0``,
+        ``exp(-(1/2) F_ij I_ij + (1/3)(F_ij,k + [A_i, F_jk]) I_ijk)`` about ``s(0)`` (see
+        :mod:`swimrs.geometry`; ``printed=True`` uses the paper's sign ``- [A_i, F_jk]``)."""
+        from . import geometry
+
+        return geometry.geometric_phase(self, gait, order, printed)
 
     def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
         """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``

@@ -121,6 +121,12 @@ impl Scalar for Dual {
             d: self.d / (2.0 * r),
         }
     }
+    fn ln(self) -> Self {
+        Dual {
+            v: self.v.ln(),
+            d: self.d / self.v,
+        }
+    }
 }
 
 impl Add for HyperDual {
@@ -208,6 +214,9 @@ impl Scalar for HyperDual {
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
         self.chain(r, 0.5 / r, -0.25 / (r * self.v))
+    }
+    fn ln(self) -> Self {
+        self.chain(self.v.ln(), 1.0 / self.v, -1.0 / (self.v * self.v))
     }
 }
 

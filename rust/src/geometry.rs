@@ -1,20 +1,22 @@
 //! Geometry of swimming: exact shape derivatives of the local connection and its curvature.
 //!
-//! The mass matrices of the conformal family are computed with dual numbers through the same
-//! generic spectral code, so `dA/ds` is exact: with `A = M_r^-1 N`,
-//! `d_k A = M_r^-1 (d_k N - d_k M_r A)`. The curvature is the paper's
+//! The mass matrices are computed on hyper-dual numbers — through the same generic spectral code
+//! for the conformal family, and through the boundary-integral solver by implicit
+//! differentiation for the radial family — so the derivatives of `A = M_r^-1 N` are exact:
+//! `d_k A = M_r^-1 (d_k N - d_k M_r A)`, and likewise to second order. The curvature is the paper's
 //! `F_ij = d_i A_j - d_j A_i - [A_i, A_j]` (section *Curvature of the connection*), with `A_i`
 //! the column `i` of `A` read as an element `(v1, v2, w)` of se(2) and the matrix commutator
 //! `[(v, w), (v', w')] = (w J v' - w' J v, 0)`, `J (v1, v2) = (-v2, v1)`.
 
-use crate::dual::{Dual, HyperDual};
+use crate::dual::HyperDual;
 use crate::error::{Error, Result};
-use crate::fluid::{spectral, SolverKind};
+use crate::fluid::dense::parallelism;
+use crate::fluid::{bie, spectral, SolverKind};
 use crate::model::{BodyModel, Swimmer};
-use crate::scalar::Scalar;
+use crate::scalar::{Cx, Scalar};
 use crate::shape::conformal::ConformalMap;
 use crate::shape::Shape;
-use nalgebra::{DMatrix, Matrix3};
+use nalgebra::DMatrix;
 
 impl Swimmer {
     /// The full mass form over any scalar (conformal family, spectral solver).
@@ -39,33 +41,74 @@ impl Swimmer {
         Ok(out)
     }
 
-    /// `A(s)` (3 x n) and its derivatives `d_k A` (n of them, each 3 x n), exact.
+    /// The rigid rows and columns of the mass form over hyper-dual numbers, through the
+    /// boundary-integral solver by implicit differentiation (radial family).
+    fn bie_form_hyper(&self, s: &[HyperDual]) -> Result<Vec<HyperDual>> {
+        let radial =
+            match &self.shape {
+                Shape::Radial(r) => r,
+                _ => return Err(Error::Input(
+                    "exact shape derivatives through the boundary-integral solver are built for \
+                     the radial family (use solver=\"spectral\" for the conformal family)"
+                        .into(),
+                )),
+            };
+        let values: Vec<f64> = s.iter().map(|v| v.v).collect();
+        self.shape.validate(&values)?;
+        let d = 3 + self.n_params();
+        let b = radial.samples_t(s, self.n_boundary);
+        let mut velocity = vec![
+            vec![Cx::real(HyperDual::one()); b.len()],
+            vec![Cx::i(); b.len()],
+            b.x.iter().map(|x| x.mul_i()).collect(),
+        ];
+        velocity.extend(b.shape_velocity.iter().cloned());
+        let rows = bie::rigid_rows_hyper(&b, &velocity, self.rho, parallelism(b.len()))?;
+        let mut out = vec![HyperDual::zero(); d * d];
+        for p in 0..3 {
+            for q in 0..d {
+                out[p * d + q] = rows[p * d + q];
+                out[q * d + p] = rows[p * d + q];
+            }
+        }
+        out[0] += HyperDual::from_f64(self.mass);
+        out[d + 1] += HyperDual::from_f64(self.mass);
+        out[2 * d + 2] += radial.inertia_t(s, self.mass);
+        Ok(out)
+    }
+
+    /// The mass form over hyper-dual numbers seeded with the directions `k` and `l`: spectral
+    /// for the conformal family, implicit differentiation of the boundary-integral solver
+    /// otherwise (rigid rows and columns only).
+    fn form_hyper(&self, s: &[f64], k: usize, l: Option<usize>) -> Result<Vec<HyperDual>> {
+        let sk: Vec<HyperDual> = (0..s.len())
+            .map(|j| HyperDual {
+                v: s[j],
+                a: if j == k { 1.0 } else { 0.0 },
+                b: if Some(j) == l { 1.0 } else { 0.0 },
+                c: 0.0,
+            })
+            .collect();
+        match self.solver {
+            SolverKind::Spectral => self.conformal_form(&sk),
+            SolverKind::Bie => self.bie_form_hyper(&sk),
+        }
+    }
+
+    /// `A(s)` (3 x n) and its derivatives `d_k A` (n of them, each 3 x n), exact:
+    /// `d_k A = M_r^-1 (d_k N - d_k M_r A)`.
     pub fn connection_derivatives(&self, s: &[f64]) -> Result<(DMatrix<f64>, Vec<DMatrix<f64>>)> {
         let n = self.n_params();
         let d = 3 + n;
         let mut a = DMatrix::zeros(3, n);
         let mut da = Vec::with_capacity(n);
         for k in 0..n {
-            let sk: Vec<Dual> = (0..n)
-                .map(|j| Dual {
-                    v: s[j],
-                    d: if j == k { 1.0 } else { 0.0 },
-                })
-                .collect();
-            let form = self.conformal_form(&sk)?;
-            let mr = Matrix3::from_fn(|i, j| form[i * d + j].v);
-            let dmr = Matrix3::from_fn(|i, j| form[i * d + j].d);
-            let nn = DMatrix::from_fn(3, n, |i, j| form[i * d + 3 + j].v);
-            let dn = DMatrix::from_fn(3, n, |i, j| form[i * d + 3 + j].d);
-            let inv = mr.try_inverse().ok_or_else(|| {
-                Error::Solver("M_r is singular; the connection is undefined".into())
-            })?;
-            let inv = DMatrix::from_fn(3, 3, |i, j| inv[(i, j)]);
-            let dmr = DMatrix::from_fn(3, 3, |i, j| dmr[(i, j)]);
+            let form = self.form_hyper(s, k, None)?;
+            let (inv, parts) = split(&form, d, n)?;
             if k == 0 {
-                a = &inv * &nn;
+                a = &inv * &parts.n;
             }
-            da.push(&inv * (dn - dmr * &a));
+            da.push(&inv * (&parts.dn_a - &parts.dm_a * &a));
         }
         Ok((a, da))
     }
@@ -79,29 +122,9 @@ impl Swimmer {
         let mut out = vec![DMatrix::zeros(3, n); n * n];
         for k in 0..n {
             for l in k..n {
-                let sk: Vec<HyperDual> = (0..n)
-                    .map(|j| HyperDual {
-                        v: s[j],
-                        a: if j == k { 1.0 } else { 0.0 },
-                        b: if j == l { 1.0 } else { 0.0 },
-                        c: 0.0,
-                    })
-                    .collect();
-                let form = self.conformal_form(&sk)?;
-                let m3 = |f: &dyn Fn(&HyperDual) -> f64| {
-                    DMatrix::from_fn(3, 3, |i, j| f(&form[i * d + j]))
-                };
-                let n3 = |f: &dyn Fn(&HyperDual) -> f64| {
-                    DMatrix::from_fn(3, n, |i, j| f(&form[i * d + 3 + j]))
-                };
-                let inv = m3(&|h| h.v)
-                    .try_inverse()
-                    .ok_or_else(|| Error::Solver("M_r is singular".into()))?;
-                let rhs = n3(&|h| h.c)
-                    - m3(&|h| h.c) * &a
-                    - m3(&|h| h.a) * &da[l]
-                    - m3(&|h| h.b) * &da[k];
-                let v = inv * rhs;
+                let form = self.form_hyper(s, k, Some(l))?;
+                let (inv, p) = split(&form, d, n)?;
+                let v = inv * (&p.dn_ab - &p.dm_ab * &a - &p.dm_a * &da[l] - &p.dm_b * &da[k]);
                 out[k * n + l] = v.clone();
                 out[l * n + k] = v;
             }
@@ -125,6 +148,34 @@ impl Swimmer {
         }
         Ok(f)
     }
+}
+
+/// The blocks of a hyper-dual mass form: `N` and the derivative parts of `M_r` and `N`.
+struct Parts {
+    n: DMatrix<f64>,
+    dm_a: DMatrix<f64>,
+    dm_b: DMatrix<f64>,
+    dm_ab: DMatrix<f64>,
+    dn_a: DMatrix<f64>,
+    dn_ab: DMatrix<f64>,
+}
+
+/// `M_r^-1` and the [`Parts`] of a hyper-dual form of size `d = 3 + n`.
+fn split(form: &[HyperDual], d: usize, n: usize) -> Result<(DMatrix<f64>, Parts)> {
+    let m = |f: fn(&HyperDual) -> f64| DMatrix::from_fn(3, 3, |i, j| f(&form[i * d + j]));
+    let nn = |f: fn(&HyperDual) -> f64| DMatrix::from_fn(3, n, |i, j| f(&form[i * d + 3 + j]));
+    let inv = m(|h| h.v)
+        .try_inverse()
+        .ok_or_else(|| Error::Solver("M_r is singular; the connection is undefined".into()))?;
+    let parts = Parts {
+        n: nn(|h| h.v),
+        dm_a: m(|h| h.a),
+        dm_b: m(|h| h.b),
+        dm_ab: m(|h| h.c),
+        dn_a: nn(|h| h.a),
+        dn_ab: nn(|h| h.c),
+    };
+    Ok((inv, parts))
 }
 
 fn col(a: &DMatrix<f64>, i: usize) -> [f64; 3] {

@@ -30,6 +30,8 @@ pub trait Scalar:
     fn value(self) -> f64;
     /// The square root.
     fn sqrt(self) -> Self;
+    /// The natural logarithm.
+    fn ln(self) -> Self;
     /// Zero.
     fn zero() -> Self {
         Self::from_f64(0.0)
@@ -52,6 +54,10 @@ impl Scalar for f64 {
     #[inline]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline]
+    fn ln(self) -> Self {
+        f64::ln(self)
     }
 }
 
@@ -109,6 +115,14 @@ impl<T: Scalar> Cx<T> {
     #[inline]
     pub fn dot(self, other: Self) -> T {
         self.re * other.re + self.im * other.im
+    }
+}
+
+impl<T: Scalar> Cx<T> {
+    /// `e^{i t}` for a constant angle `t`.
+    #[inline]
+    pub fn cis_const(t: f64) -> Self {
+        Cx::new(T::from_f64(t.cos()), T::from_f64(t.sin()))
     }
 }
 

@@ -17,9 +17,10 @@
 //! `g = g_perp + Q omega` has energy `E(g_perp) + infinity`; the finite part is the one the
 //! spectral solver keeps when it drops its `n = 0` term, so the two solvers agree.
 
-use super::dense::lu_solve_in_place;
+use super::dense::{lu_solve_in_place, Lu};
+use crate::dual::HyperDual;
 use crate::error::{require_finite_result, Result};
-use crate::scalar::Cx;
+use crate::scalar::{Cx, Scalar};
 use crate::shape::BoundarySamples;
 use faer::{Mat, Par};
 use std::f64::consts::PI;
@@ -37,21 +38,21 @@ pub struct BieSolution {
     pub form: Vec<f64>,
 }
 
-/// Node data shared by the kernels.
-struct Nodes<'a> {
-    b: &'a BoundarySamples,
-    speed: Vec<f64>,
-    normal: Vec<Cx<f64>>,
+/// Node data shared by the kernels, over any scalar.
+struct Nodes<'a, T = f64> {
+    b: &'a BoundarySamples<T>,
+    speed: Vec<T>,
+    normal: Vec<Cx<T>>,
     w: f64,
 }
 
-impl<'a> Nodes<'a> {
-    fn new(b: &'a BoundarySamples) -> Self {
-        let speed: Vec<f64> = b.dx.iter().map(|d| d.abs()).collect();
+impl<'a, T: Scalar> Nodes<'a, T> {
+    fn new(b: &'a BoundarySamples<T>) -> Self {
+        let speed: Vec<T> = b.dx.iter().map(|d| d.norm_sqr().sqrt()).collect();
         let normal =
             b.dx.iter()
                 .zip(&speed)
-                .map(|(d, s)| Cx::new(d.im / s, -d.re / s))
+                .map(|(d, s)| Cx::new(d.im / *s, -d.re / *s))
                 .collect();
         Nodes {
             b,
@@ -62,9 +63,9 @@ impl<'a> Nodes<'a> {
     }
 
     /// Diagonal limit of both double-layer kernels (times the speed), `x''.(-i x')/(4 pi |x'|^2)`.
-    fn diagonal(&self, i: usize) -> f64 {
+    fn diagonal(&self, i: usize) -> T {
         let d = self.b.dx[i];
-        self.b.ddx[i].dot(Cx::new(d.im, -d.re)) / (4.0 * PI * d.norm_sqr())
+        self.b.ddx[i].dot(Cx::new(d.im, -d.re)) / (T::from_f64(4.0 * PI) * d.norm_sqr())
     }
 }
 
@@ -84,20 +85,23 @@ fn kress_weights(n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The three discretised operators, built in one pass over the pairs `i < j` (one logarithm per
-/// pair: `log(4 sin^2((t_i - t_j)/2))` and Kress's weights depend on `i - j` only).
-struct Kernels {
+/// The three discretised operators (row-major `N x N`), built in one pass over the pairs
+/// `i < j` (one logarithm per pair: `log(4 sin^2((t_i - t_j)/2))` and Kress's weights depend on
+/// `i - j` only), over any scalar.
+struct Kernels<T> {
     /// `(1/2) I - K` (double layer).
-    dl: Mat<f64>,
+    dl: Vec<T>,
     /// `S`, with `(S g)(x_i) ~ sum_j S_ij g_j` for `\oint Phi(x_i, y) g ds_y`.
-    sl: Mat<f64>,
+    sl: Vec<T>,
     /// `(1/2) I + K'` (adjoint double layer), when asked for.
-    adj: Option<Mat<f64>>,
+    adj: Option<Vec<T>>,
 }
 
-fn kernels(nodes: &Nodes<'_>, adjoint: bool) -> Kernels {
+fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Kernels<T> {
     let n = nodes.b.len();
-    let (x, sp, nr, w) = (&nodes.b.x, &nodes.speed, &nodes.normal, nodes.w);
+    let (x, sp, nr) = (&nodes.b.x, &nodes.speed, &nodes.normal);
+    let k = |v: f64| T::from_f64(v);
+    let w = nodes.w;
     let r = kress_weights(n);
     let logsin: Vec<f64> = (0..n)
         .map(|d| {
@@ -109,41 +113,46 @@ fn kernels(nodes: &Nodes<'_>, adjoint: bool) -> Kernels {
             }
         })
         .collect();
-    let mut dl = Mat::zeros(n, n);
-    let mut sl = Mat::zeros(n, n);
+    let mut dl = vec![T::zero(); n * n];
+    let mut sl = vec![T::zero(); n * n];
     let mut adj = if adjoint {
-        Some(Mat::zeros(n, n))
+        Some(vec![T::zero(); n * n])
     } else {
         None
     };
-    let c = 1.0 / (2.0 * PI);
+    let c = k(w / (2.0 * PI));
+    let quarter = k(1.0 / (4.0 * PI));
     for i in 0..n {
         let diag = nodes.diagonal(i);
-        dl[(i, i)] = 0.5 - w * diag;
-        sl[(i, i)] = -(r[0] + w * 2.0 * sp[i].ln()) * sp[i] / (4.0 * PI);
+        dl[i * n + i] = k(0.5) - k(w) * diag;
+        sl[i * n + i] = -(k(r[0]) + k(2.0 * w) * sp[i].ln()) * sp[i] * quarter;
         if let Some(a) = adj.as_mut() {
-            a[(i, i)] = 0.5 + w * diag;
+            a[i * n + i] = k(0.5) + k(w) * diag;
         }
         for j in i + 1..n {
             let d = x[i] - x[j];
             let r2 = d.norm_sqr();
             let (dn_j, dn_i) = (d.dot(nr[j]), d.dot(nr[i]));
-            // double layer: K_ij = w (x_i - x_j).n_j |x_j'| / (2 pi r^2), K_ji with the sign flipped
-            dl[(i, j)] = -w * c * dn_j * sp[j] / r2;
-            dl[(j, i)] = w * c * dn_i * sp[i] / r2;
-            // single layer: -(R_d + w (log r^2 - log 4 sin^2)) |x'| / (4 pi); R and sin^2 even in d
-            let k = (j - i) % n;
-            let core = -(r[k] + w * (r2.ln() - logsin[k])) / (4.0 * PI);
-            sl[(i, j)] = core * sp[j];
-            sl[(j, i)] = core * sp[i];
+            // double layer: K_ij = w (x_i - x_j).n_j |x_j'| / (2 pi r^2); K_ji flips the sign
+            dl[i * n + j] = -c * dn_j * sp[j] / r2;
+            dl[j * n + i] = c * dn_i * sp[i] / r2;
+            // single layer: -(R_d + w (log r^2 - log 4 sin^2)) |x'| / (4 pi); both even in d
+            let m = j - i;
+            let core = -(k(r[m]) + k(w) * (r2.ln() - k(logsin[m]))) * quarter;
+            sl[i * n + j] = core * sp[j];
+            sl[j * n + i] = core * sp[i];
             if let Some(a) = adj.as_mut() {
                 // K'_ij = -w (x_i - x_j).n_i |x_j'| / (2 pi r^2)
-                a[(i, j)] = -w * c * dn_i * sp[j] / r2;
-                a[(j, i)] = w * c * dn_j * sp[i] / r2;
+                a[i * n + j] = -c * dn_i * sp[j] / r2;
+                a[j * n + i] = c * dn_j * sp[i] / r2;
             }
         }
     }
     Kernels { dl, sl, adj }
+}
+
+fn to_mat(v: &[f64], n: usize) -> Mat<f64> {
+    Mat::from_fn(n, n, |i, j| v[i * n + j])
 }
 
 /// The assembled Nyström system `((1/2) I - K) psi = -S g_perp`, one column per field.
@@ -201,7 +210,7 @@ pub fn assemble(
     let project = has_flux && !rigid_only;
     let Kernels { dl, sl, adj } = kernels(&nodes, project);
     if let Some(adj) = adj {
-        let omega = equilibrium_density(adj, &nodes, par)?;
+        let omega = equilibrium_density(to_mat(&adj, n), &nodes, par)?;
         for (gq, fq) in g.iter_mut().zip(&flux) {
             for (a, o) in gq.iter_mut().zip(&omega) {
                 *a -= fq * o;
@@ -210,9 +219,9 @@ pub fn assemble(
     }
     let nsolve = if rigid_only { 3.min(g.len()) } else { g.len() };
     let gm = Mat::from_fn(n, nsolve, |i, q| g[q][i]);
-    let rhs = -(&sl * &gm);
+    let rhs = -(&to_mat(&sl, n) * &gm);
     Ok(BieSystem {
-        matrix: dl,
+        matrix: to_mat(&dl, n),
         rhs,
         g,
         flux,
@@ -267,6 +276,93 @@ pub fn solve(
     }
     require_finite_result("the boundary-integral mass matrix", &form)?;
     Ok(BieSolution { psi, g, flux, form })
+}
+
+/// The rows of the rigid velocities of the fluid form (3 x q, row-major, density included) with
+/// their first and mixed second derivatives along the two directions carried by the hyper-dual
+/// parts of the boundary data: implicit differentiation of the Nyström system `A psi = b`,
+///
+/// `A psi_a = b_a - A_a psi`, `A psi_b = b_b - A_b psi`,
+/// `A psi_ab = b_ab - A_ab psi - A_a psi_b - A_b psi_a`,
+///
+/// all solved with one LU of `A`. Only the rigid potentials are needed (`M_r` and `N` do not
+/// depend on the flux policy), so the shape velocities may carry flux.
+pub fn rigid_rows_hyper(
+    b: &BoundarySamples<HyperDual>,
+    velocity: &[Vec<Cx<HyperDual>>],
+    rho: f64,
+    par: Par,
+) -> Result<Vec<HyperDual>> {
+    let n = b.len();
+    let nq = velocity.len();
+    let nodes = Nodes::new(b);
+    let g: Vec<Vec<HyperDual>> = velocity
+        .iter()
+        .map(|v| {
+            v.iter()
+                .zip(&nodes.normal)
+                .map(|(v, nn)| v.dot(*nn))
+                .collect()
+        })
+        .collect();
+    let Kernels { dl, sl, .. } = kernels(&nodes, false);
+    let part =
+        |m: &[HyperDual], f: fn(&HyperDual) -> f64| Mat::from_fn(n, n, |i, j| f(&m[i * n + j]));
+    let lu = Lu::new(part(&dl, |h| h.v), par, "boundary integral equation")?;
+    let (da, db, dab) = (part(&dl, |h| h.a), part(&dl, |h| h.b), part(&dl, |h| h.c));
+    // right-hand sides b = -S g of the three rigid fields, all four parts
+    let mut rhs = [
+        Mat::<f64>::zeros(n, 3),
+        Mat::zeros(n, 3),
+        Mat::zeros(n, 3),
+        Mat::zeros(n, 3),
+    ];
+    for i in 0..n {
+        for q in 0..3 {
+            let mut acc = HyperDual::zero();
+            for j in 0..n {
+                acc += sl[i * n + j] * g[q][j];
+            }
+            for (k, v) in [acc.v, acc.a, acc.b, acc.c].into_iter().enumerate() {
+                rhs[k][(i, q)] = -v;
+            }
+        }
+    }
+    let [mut psi, mut pa, mut pb, mut pc] = rhs;
+    lu.solve(&mut psi);
+    pa -= &da * &psi;
+    pb -= &db * &psi;
+    lu.solve(&mut pa);
+    lu.solve(&mut pb);
+    pc -= &dab * &psi + &da * &pb + &db * &pa;
+    lu.solve(&mut pc);
+    let w = HyperDual::from_f64(-rho * nodes.w);
+    let mut rows = vec![HyperDual::zero(); 3 * nq];
+    for p in 0..3 {
+        for q in 0..nq {
+            let mut acc = HyperDual::zero();
+            for j in 0..n {
+                let ps = HyperDual {
+                    v: psi[(j, p)],
+                    a: pa[(j, p)],
+                    b: pb[(j, p)],
+                    c: pc[(j, p)],
+                };
+                acc += ps * g[q][j] * nodes.speed[j];
+            }
+            rows[p * nq + q] = w * acc;
+        }
+    }
+    // the rigid block is symmetric: use its symmetric part, as the f64 solve does
+    let half = HyperDual::from_f64(0.5);
+    for p in 0..3 {
+        for q in 0..p {
+            let m = (rows[p * nq + q] + rows[q * nq + p]) * half;
+            rows[p * nq + q] = m;
+            rows[q * nq + p] = m;
+        }
+    }
+    Ok(rows)
 }
 
 /// Equilibrium density: `((1/2) I + K') omega = 0`, `\oint omega ds = 1`, by a bordered system.

@@ -29,20 +29,21 @@ pub enum Shape {
     Curve(Curve),
 }
 
-/// Boundary data at `N` equispaced parameter values `t_j = 2 pi j / N`, counter-clockwise.
+/// Boundary data at `N` equispaced parameter values `t_j = 2 pi j / N`, counter-clockwise,
+/// over any scalar (dual numbers carry shape derivatives).
 #[derive(Clone, Debug)]
-pub struct BoundarySamples {
+pub struct BoundarySamples<T = f64> {
     /// Boundary points `x(t_j)` in the body frame.
-    pub x: Vec<Cx<f64>>,
+    pub x: Vec<Cx<T>>,
     /// `dx/dt`.
-    pub dx: Vec<Cx<f64>>,
+    pub dx: Vec<Cx<T>>,
     /// `d^2x/dt^2`.
-    pub ddx: Vec<Cx<f64>>,
+    pub ddx: Vec<Cx<T>>,
     /// `shape_velocity[q][j]`: velocity of `x(t_j)` for a unit rate of shape parameter `q`.
-    pub shape_velocity: Vec<Vec<Cx<f64>>>,
+    pub shape_velocity: Vec<Vec<Cx<T>>>,
 }
 
-impl BoundarySamples {
+impl<T> BoundarySamples<T> {
     /// Number of samples `N`.
     pub fn len(&self) -> usize {
         self.x.len()
@@ -52,7 +53,9 @@ impl BoundarySamples {
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
     }
+}
 
+impl BoundarySamples<f64> {
     /// Enclosed area `(1/2i) \oint conj(x) dx` by the trapezoid rule (spectral for smooth curves).
     pub fn area(&self) -> f64 {
         let w = 2.0 * PI / self.len() as f64;

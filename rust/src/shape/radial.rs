@@ -8,7 +8,7 @@
 
 use super::{fmt_vec, minimize_periodic, BoundarySamples};
 use crate::error::{require_finite, require_len, Error, Result};
-use crate::scalar::Cx;
+use crate::scalar::{Cx, Scalar};
 use std::f64::consts::PI;
 
 /// One radial mode, `cos(k sigma)` or `sin(k sigma)`.
@@ -99,11 +99,17 @@ impl Radial {
     /// `F`, `F'`, `F''` at `sigma`.
     #[inline]
     pub fn radius(&self, s: &[f64], sigma: f64) -> [f64; 3] {
-        let mut out = [1.0, 0.0, 0.0];
+        self.radius_t(s, sigma)
+    }
+
+    /// [`Radial::radius`] over any scalar.
+    #[inline]
+    pub fn radius_t<T: Scalar>(&self, s: &[T], sigma: f64) -> [T; 3] {
+        let mut out = [T::one(), T::zero(), T::zero()];
         for (m, &sj) in self.modes.iter().zip(s) {
             let f = m.eval(sigma);
             for d in 0..3 {
-                out[d] += self.eps * sj * f[d];
+                out[d] += sj * T::from_f64(self.eps * f[d]);
             }
         }
         out
@@ -137,34 +143,46 @@ impl Radial {
 
     /// Centre of mass `x_cm` of the region `r <= F(sigma)` and its derivatives `d x_cm / d s_j`.
     pub fn center_of_mass(&self, s: &[f64]) -> (Cx<f64>, Vec<Cx<f64>>) {
+        self.center_of_mass_t(s)
+    }
+
+    /// [`Radial::center_of_mass`] over any scalar.
+    pub fn center_of_mass_t<T: Scalar>(&self, s: &[T]) -> (Cx<T>, Vec<Cx<T>>) {
         let (n, w) = self.quadrature();
         let np = self.n_params();
-        let mut area = 0.0;
+        let c = |v: f64| T::from_f64(v);
+        let mut area = T::zero();
         let mut moment = Cx::zero();
-        let mut darea = vec![0.0; np];
+        let mut darea = vec![T::zero(); np];
         let mut dmoment = vec![Cx::zero(); np];
         for j in 0..n {
             let t = j as f64 * w;
-            let f = self.radius(s, t)[0];
-            let e = Cx::cis(t);
-            area += 0.5 * w * f * f;
-            moment += e.scale(w * f * f * f / 3.0);
+            let f = self.radius_t(s, t)[0];
+            let e = Cx::<T>::cis_const(t);
+            area += c(0.5 * w) * f * f;
+            moment += e.scale(c(w / 3.0) * f * f * f);
             for (q, m) in self.modes.iter().enumerate() {
-                let fq = self.eps * m.eval(t)[0];
-                darea[q] += w * f * fq;
-                dmoment[q] += e.scale(w * f * f * fq);
+                let fq = c(self.eps * m.eval(t)[0]);
+                darea[q] += c(w) * f * fq;
+                dmoment[q] += e.scale(c(w) * f * f * fq);
             }
         }
-        let xcm = moment.scale(1.0 / area);
+        let inv = T::one() / area;
+        let xcm = moment.scale(inv);
         let dx = (0..np)
-            .map(|q| (dmoment[q] - xcm.scale(darea[q])).scale(1.0 / area))
+            .map(|q| (dmoment[q] - xcm.scale(darea[q])).scale(inv))
             .collect();
         (xcm, dx)
     }
 
     /// Boundary data at `n` equispaced `sigma`, body frame (centre of mass at the origin).
     pub fn samples(&self, s: &[f64], n: usize) -> BoundarySamples {
-        let (xcm, dxcm) = self.center_of_mass(s);
+        self.samples_t(s, n)
+    }
+
+    /// [`Radial::samples`] over any scalar.
+    pub fn samples_t<T: Scalar>(&self, s: &[T], n: usize) -> BoundarySamples<T> {
+        let (xcm, dxcm) = self.center_of_mass_t(s);
         let np = self.n_params();
         let mut out = BoundarySamples {
             x: Vec::with_capacity(n),
@@ -172,18 +190,35 @@ impl Radial {
             ddx: Vec::with_capacity(n),
             shape_velocity: vec![Vec::with_capacity(n); np],
         };
+        let two = T::from_f64(2.0);
         for j in 0..n {
             let t = 2.0 * PI * j as f64 / n as f64;
-            let [f, f1, f2] = self.radius(s, t);
-            let e = Cx::cis(t);
+            let [f, f1, f2] = self.radius_t(s, t);
+            let e = Cx::<T>::cis_const(t);
             out.x.push(e.scale(f) - xcm);
             out.dx.push(e * Cx::new(f1, f));
-            out.ddx.push(e * Cx::new(f2 - f, 2.0 * f1));
+            out.ddx.push(e * Cx::new(f2 - f, two * f1));
             for (q, m) in self.modes.iter().enumerate() {
-                out.shape_velocity[q].push(e.scale(self.eps * m.eval(t)[0]) - dxcm[q]);
+                let v = e.scale(T::from_f64(self.eps * m.eval(t)[0])) - dxcm[q];
+                out.shape_velocity[q].push(v);
             }
         }
         out
+    }
+
+    /// The body's moment of inertia about its centre of mass, `(M/A) \int |x - x_cm|^2 dA`.
+    pub fn inertia_t<T: Scalar>(&self, s: &[T], mass: f64) -> T {
+        let (n, w) = self.quadrature();
+        let (xcm, _) = self.center_of_mass_t(s);
+        let mut area = T::zero();
+        let mut polar = T::zero();
+        for j in 0..n {
+            let f = self.radius_t(s, j as f64 * w)[0];
+            let f2 = f * f;
+            area += T::from_f64(0.5 * w) * f2;
+            polar += T::from_f64(0.25 * w) * f2 * f2;
+        }
+        T::from_f64(mass) * (polar / area - xcm.norm_sqr())
     }
 
     /// Kinetic-energy form of the body (row-major, `(3 + n)^2`): `diag(M, M, I(s))` on the rigid

@@ -1,0 +1,143 @@
+"""Geometric phase: the curvature prediction of the net motion of small closed strokes.
+
+For a closed stroke ``alpha`` with ``p = 0`` the net motion is ``g_disp = exp(z(alpha))`` with
+(the paper's section *Curvature of the connection*, expanded about the start ``alpha(0)``)
+
+``z = -(1/2) F_ij I_ij + (1/3) (F_ij,k + [A_i, F_jk]) I_ijk + O(r^4)``,
+
+``I_ij = int_{t1<t2} ds^i(t1) ds^j(t2)`` and ``I_ijk`` the third iterated integral,
+``F_ij = d_i A_j - d_j A_i - [A_i, A_j]``, ``F_ij,k = d_k F_ij``, all at ``alpha(0)``.
+
+The paper prints the third-order coefficient with ``- [A_i, F_jk]``; with that sign the
+remainder is only O(r^3) (``printed=True`` reproduces it); with ``+`` it is O(r^4), in agreement
+with the Magnus expansion of ``g' = g (-A s')`` (tests check both).
+
+Conventions: ``A_i`` is column ``i`` of the connection (``xi = M_r^-1 p - A s'``) read as
+``(v1, v2, w)`` in se(2); ``[(v, w), (v', w')] = (w J v' - w' J v, 0)``, ``J(v1, v2) = (-v2, v1)``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.polynomial import chebyshev as cheb
+from numpy.typing import NDArray
+
+from . import _arrays
+from .gaits import as_gait
+
+_F = NDArray[np.float64]
+
+
+def se2_bracket(x: _F, y: _F) -> _F:
+    """``[(v, w), (v', w')] = (w J v' - w' J v, 0)``, ``J(v1, v2) = (-v2, v1)``: the matrix
+    commutator of se(2) in the coordinates ``(v1, v2, w)``; works on trailing axes of size 3."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    out = np.zeros(np.broadcast(x, y).shape)
+    out[..., 0] = -x[..., 2] * y[..., 1] + y[..., 2] * x[..., 1]
+    out[..., 1] = x[..., 2] * y[..., 0] - y[..., 2] * x[..., 0]
+    return out
+
+
+def se2_exp(z: _F) -> _F:
+    """``exp`` of ``z = (v1, v2, w)`` in se(2), as the net motion ``(dx, dy, dtheta)``."""
+    v, w = np.asarray(z[:2], dtype=float), float(z[2])
+    if abs(w) < 1e-8:
+        a, b = 1 - w * w / 6, w / 2 - w**3 / 24
+    else:
+        a, b = np.sin(w) / w, (1 - np.cos(w)) / w
+    return np.array([a * v[0] - b * v[1], b * v[0] + a * v[1], w])
+
+
+def iterated_integrals(gait: Any, period: float, n: int, panels: int = 64, nodes: int = 24):
+    """Iterated integrals of a stroke over one period, about its start ``s(0)``:
+    ``I2[i, j] = int u^i ds^j`` and ``I3[i, j, k] = int (int u^i ds^j) ds^k`` with
+    ``u = s - s(0)`` (Chebyshev spectral integration on ``panels`` panels).
+
+    Returns
+    -------
+    I2 : (n, n) array
+    I3 : (n, n, n) array
+    """
+    g = as_gait(gait, n)
+    x = np.cos(np.pi * np.arange(nodes) / (nodes - 1))[::-1]
+    s0 = np.asarray(g(0.0)[0], dtype=float)
+    i2 = np.zeros((n, n))
+    i3 = np.zeros((n, n, n))
+    for p in range(panels):
+        a, b = period * p / panels, period * (p + 1) / panels
+        t = a + (b - a) * (x + 1) / 2
+        s, ds = g(t)
+        u = s - s0
+
+        def cumulative(vals: _F, a: float = a, b: float = b) -> _F:
+            flat = vals.reshape(nodes, -1)
+            coef = cheb.chebint(cheb.chebfit(x, flat, nodes - 1), lbnd=-1) * (b - a) / 2
+            return cheb.chebval(x, coef).T.reshape(vals.shape)
+
+        j2 = i2 + cumulative(np.einsum("ti,tj->tij", u, ds))
+        j3 = i3 + cumulative(np.einsum("tij,tk->tijk", j2, ds))
+        i2, i3 = j2[-1], j3[-1]
+    return i2, i3
+
+
+def curvature_derivative(a: _F, da: _F, d2a: _F) -> _F:
+    """``dF[c, i, j, k] = d_k F_ij`` from ``A`` (3, n), ``dA`` (n, 3, n), ``d2A`` (n, n, 3, n)."""
+    n = a.shape[1]
+    ai = a.T  # (n, 3): A_i
+    dai = np.transpose(da, (0, 2, 1))  # [k, i, :] = d_k A_i
+    d2ai = np.transpose(d2a, (0, 1, 3, 2))  # [k, l, i, :] = d_k d_l A_i
+    out = np.zeros((3, n, n, n))
+    for k in range(n):
+        dd = d2ai[k]  # dd[i, j] = d_k d_i A_j (the second derivatives are symmetric)
+        for i in range(n):
+            for j in range(n):
+                out[:, i, j, k] = (
+                    dd[i, j]
+                    - dd[j, i]
+                    - se2_bracket(dai[k, i], ai[j])
+                    - se2_bracket(ai[i], dai[k, j])
+                )
+    return out
+
+
+def geometric_phase(model: Any, gait: Any, order: int = 3, printed: bool = False) -> _F:
+    """Curvature prediction of the net motion of one period of a closed stroke with ``p = 0``.
+
+    Parameters
+    ----------
+    model : Swimmer
+        With exact connection derivatives (conformal spectral or radial).
+    gait : closed Gait
+    order : {2, 3}
+        2: ``exp(-(1/2) F_ij I_ij)``; 3: with the third-order term.
+    printed : bool
+        Use the paper's printed third-order coefficient ``(F_ij,k - [A_i, F_jk]) / 3``.
+
+    Returns
+    -------
+    (3,) array
+        Predicted ``(dx, dy, dtheta)`` in the body frame at the start.
+    """
+    o = _arrays.integer(order, "order")
+    if o not in (2, 3):
+        raise _arrays.InputError(f"order={o} must be 2 or 3")
+    from .phases import _closed_period
+
+    n = model.n_params
+    g, period = _closed_period(gait, n)
+    s0 = np.asarray(g(0.0)[0], dtype=float)
+    a = model.connection(s0)
+    f = model.curvature(s0)
+    i2, i3 = iterated_integrals(g, period, n)
+    z = -0.5 * np.einsum("cij,ij->c", f, i2)
+    if o == 3:
+        da = model.connection_derivatives(s0)
+        d2a = model.connection_derivatives(s0, order=2)
+        df = curvature_derivative(a, da, d2a)
+        sign = -1.0 if printed else 1.0
+        br = se2_bracket(a.T[:, None, None, :], np.transpose(f, (1, 2, 0))[None, :, :, :])
+        coef = df + sign * np.transpose(br, (3, 0, 1, 2))  # [c, i, j, k]
+        z = z + np.einsum("cijk,ijk->c", coef, i3) / 3
+    return se2_exp(z)

@@ -173,7 +173,9 @@ class Swimmer:
             if bar is not None:
                 bar.close()
 
-    def connection_derivatives(self, s: Any, order: int = 1) -> Any:
+    def connection_derivatives(
+        self, s: Any, order: int = 1, progress: bool | None = None
+    ) -> NDArray[np.float64]:
         """Exact shape derivatives of the connection.
 
         Conformal family (spectral solver): dual and hyper-dual numbers through the exact
@@ -183,18 +185,25 @@ class Swimmer:
 
         Parameters
         ----------
-        s : (n,) float array
+        s : (n,) or (k, n) float array
         order : {1, 2}
+        progress : bool, optional
+            Progress bar for batches.
 
         Returns
         -------
-        order 1: (n, 3, n) array ``dA[k] = dA/ds_k``
-        order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l``
+        order 1: (n, 3, n) array ``dA[k] = dA/ds_k`` (batch: (k, n, 3, n))
+        order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l`` (batch: (k, n, n, 3, n))
         """
         a, batched = self._params(s)
-        if batched:
-            raise _arrays.InputError("connection_derivatives takes one shape of shape (n,)")
         o = _arrays.integer(order, "order")
+        if batched:
+            bar, cb = _progress(a.shape[0], progress, "connection derivatives")
+            try:
+                return self._core.connection_derivatives_batch(a, o, cb)
+            finally:
+                if bar is not None:
+                    bar.close()
         if o == 1:
             return self._core.connection_derivatives(a)[1]
         if o == 2:

@@ -222,6 +222,48 @@ impl Swimmer {
         array(py, (n, n, 3, n), flat)
     }
 
+    /// Exact connection derivatives for a batch (k, n): order 1 gives (k, n, 3, n), order 2
+    /// gives (k, n, n, 3, n).
+    #[pyo3(signature = (s, order, progress=None))]
+    fn connection_derivatives_batch<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray2<'py, f64>,
+        order: i64,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.n_params();
+        let (rows, k) = shape_rows(&s, n)?;
+        let flat = |m: &nalgebra::DMatrix<f64>, out: &mut [f64]| {
+            for i in 0..3 * n {
+                out[i] = m[(i / n, i % n)];
+            }
+        };
+        match order {
+            1 => {
+                let d = run_rows(py, &rows, n, 3 * n * n, progress, |r, out| {
+                    let (_, da) = self.inner.connection_derivatives(r)?;
+                    for (q, m) in da.iter().enumerate() {
+                        flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
+                    }
+                    Ok(())
+                })?;
+                array(py, vec![k, n, 3, n], d)
+            }
+            2 => {
+                let d = run_rows(py, &rows, n, 3 * n * n * n, progress, |r, out| {
+                    let d2 = self.inner.connection_second_derivatives(r)?;
+                    for (q, m) in d2.iter().enumerate() {
+                        flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
+                    }
+                    Ok(())
+                })?;
+                array(py, vec![k, n, n, 3, n], d)
+            }
+            _ => Err(Error::Input(format!("order={order} must be 1 or 2")).into()),
+        }
+    }
+
     /// Curvature for a batch (k, n): (k, 3, n, n).
     #[pyo3(signature = (s, progress=None))]
     fn curvature_batch<'py>(

@@ -115,6 +115,9 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
         _savefig(plotting.plot_stroke(tr, plane), outdir / f"stroke_{tag}.png")
         if any(imp):
             _savefig(plotting.plot_invariants(tr), outdir / f"invariants_{tag}.png")
+    stroke = gaits.Circle((0, 1), 1.0, T, 3)
+    fig = plotting.plot_curvature_map(sw, (0.0, 0.0, 0.0), (0, 1), extent=1.5, n=25, gait=stroke)
+    _savefig(fig, outdir / "curvature_s1s2.png")
     print(f"figures written to {outdir}/")
     return 0
 

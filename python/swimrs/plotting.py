@@ -95,3 +95,110 @@ def plot_invariants(traj: Trajectory, ax: Any = None) -> Any:
     a2.legend(fontsize=8)
     a1.set_title("impulse and conservation")
     return fig
+
+
+def _slice(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[Any, Any, Any]:
+    b = np.asarray(base, dtype=float)
+    u = np.linspace(-extent, extent, n)
+    uu, vv = np.meshgrid(u, u, indexing="xy")
+    pts = np.repeat(b[None, :], n * n, axis=0)
+    pts[:, plane[0]] += uu.ravel()
+    pts[:, plane[1]] += vv.ravel()
+    return uu + b[plane[0]], vv + b[plane[1]], pts
+
+
+_LABELS = ("$x$ (d1*)", "$y$ (d2*)", r"$\theta$")
+
+
+def plot_curvature_map(
+    model: Any,
+    base: Any,
+    plane: tuple[int, int] = (0, 1),
+    extent: float = 1.0,
+    n: int = 31,
+    gait: Any = None,
+) -> Any:
+    """Heat maps of the three components of ``F_ij`` (``(i, j) = plane``) over the slice of
+    shape space through ``base`` spanned by ``s_i`` and ``s_j`` (like the constraint-curvature
+    plots of geometric-mechanics toolkits). With ``gait``, the stroke is drawn on top and the
+    titles give its exact net motion and the curvature prediction."""
+    import matplotlib.pyplot as plt
+
+    i, j = plane
+    xx, yy, pts = _slice(base, plane, extent, n)
+    inside = np.array([model.shape.is_admissible(p) for p in pts])
+    f = np.full((len(pts), 3), np.nan)
+    if inside.any():
+        f[inside] = model.curvature(pts[inside])[:, :, i, j]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    exact = pred = None
+    if gait is not None:
+        exact = model.holonomy(gait)
+        pred = model.geometric_phase(gait, order=2)
+        ts = np.linspace(0, gait.period, 400)
+        stroke = gait(ts)[0]
+    scale = np.nanmax(np.abs(f)) if np.isfinite(f).any() else 1.0
+    for c, ax in enumerate(axes):
+        z = f[:, c].reshape(xx.shape)
+        lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
+        vanishes = lim <= 1e-12 * scale
+        if vanishes:  # zero up to rounding: do not paint the rounding noise
+            z = np.where(np.isfinite(z), 0.0, np.nan)
+            lim = scale
+        im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+        if vanishes:
+            ax.text(0.5, 0.5, "vanishes on this slice", transform=ax.transAxes, ha="center")
+        fig.colorbar(im, ax=ax, shrink=0.85)
+        ax.set_xlabel(f"$s_{i + 1}$")
+        ax.set_ylabel(f"$s_{j + 1}$")
+        ax.set_aspect("equal")
+        title = f"curvature $F_{{{i + 1}{j + 1}}}$, {_LABELS[c]}"
+        if gait is not None:
+            ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.2)
+            ax.plot(stroke[0, i], stroke[0, j], "ko", ms=3)
+            title += f"\nexact {exact[c]:.3e}, predicted {pred[c]:.3e}"
+        ax.set_title(title, fontsize=9)
+    return fig
+
+
+def plot_connection_field(
+    model: Any, base: Any, plane: tuple[int, int] = (0, 1), extent: float = 1.0, n: int = 17
+) -> Any:
+    """The connection as vector fields on the slice: for each body velocity component ``c``,
+    the arrows ``(A[c, i], A[c, j])`` of the one-form ``A_c`` restricted to the plane."""
+    import matplotlib.pyplot as plt
+
+    i, j = plane
+    xx, yy, pts = _slice(base, plane, extent, n)
+    inside = np.array([model.shape.is_admissible(p) for p in pts])
+    a = np.full((len(pts), 3, model.n_params), np.nan)
+    if inside.any():
+        a[inside] = model.connection(pts[inside])
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    for c, ax in enumerate(axes):
+        u, v = a[:, c, i].reshape(xx.shape), a[:, c, j].reshape(xx.shape)
+        mag = np.hypot(u, v)
+        q = ax.quiver(xx, yy, u, v, mag, cmap="viridis")
+        fig.colorbar(q, ax=ax, shrink=0.85)
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"$s_{i + 1}$")
+        ax.set_ylabel(f"$s_{j + 1}$")
+        ax.set_title(f"connection $A$, {_LABELS[c]} row", fontsize=9)
+    return fig
+
+
+def plot_gait_family(parameter: Any, net: Any, label: str = "stroke radius r", ax: Any = None):
+    """Net displacement and rotation per cycle over a family of strokes (log-log when the
+    family parameter and the motion are positive)."""
+    fig, ax = _axes(ax, figsize=(6, 4))
+    p = np.asarray(parameter, dtype=float)
+    net = np.asarray(net, dtype=float)
+    for c, name in enumerate(("dx", "dy", r"d$\theta$")):
+        y = np.abs(net[:, c])
+        if np.any(y > 0):
+            ax.loglog(p, np.maximum(y, np.finfo(float).tiny), "o-", label=f"|{name}|")
+    ax.set_xlabel(label)
+    ax.set_ylabel("net motion per cycle")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig

@@ -1,0 +1,66 @@
+"""Gait analysis: net motion per cycle over families of strokes, batched in Rust."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays
+from .gaits import Circle, Ellipse, Gait
+
+
+def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.pi) -> list[Gait]:
+    """Counter-clockwise circles of each radius in ``plane``, all starting at the shape ``base``."""
+    b = _arrays.real_array(base, "base", (1,))
+    out = []
+    for r in _arrays.real_array(radii, "radii", (1,)):
+        c = b.copy()
+        c[int(plane[0])] -= r
+        out.append(Circle(plane, r, period, len(b), center=c))
+    return out
+
+
+def ellipses_by_phase(
+    center: Any,
+    plane: Sequence[int],
+    radii: Sequence[float],
+    phases: Any,
+    period: float = 2 * np.pi,
+) -> list[Gait]:
+    """Ellipses about ``center`` started at each phase (same loop, different starting shape)."""
+    c = _arrays.real_array(center, "center", (1,))
+    return [
+        Ellipse(plane, radii, period, len(c), center=c, phase=float(p))
+        for p in _arrays.real_array(phases, "phases", (1,))
+    ]
+
+
+def net_motion_per_cycle(
+    model: Any, strokes: Sequence[Gait], impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any
+) -> NDArray[np.float64]:
+    """Net motion of one cycle of each stroke, ``(dx, dy, dtheta)`` in the body frame at its
+    start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``."""
+    strokes = list(strokes)
+    if not strokes:
+        raise _arrays.InputError("strokes must not be empty")
+    periods = {g.period for g in strokes}
+    if len(periods) != 1 or None in periods:
+        raise _arrays.InputError("the strokes of a family must share one period")
+    period = periods.pop()
+    kwargs.setdefault("rtol", 1e-11)
+    kwargs.setdefault("progress", False)
+    trs = model.simulate_many(
+        strokes, period, impulses=[impulse] * len(strokes), t_eval=[0.0, period], **kwargs
+    )
+    return np.array([tr.net_motion(period)[0] for tr in trs])
+
+
+def table(parameter: Any, net: Any, name: str = "r") -> str:
+    """A plain-text table of a family's net motion per cycle."""
+    lines = [f"{name:>10s} {'dx':>14s} {'dy':>14s} {'dtheta':>14s}"]
+    for p, row in zip(np.asarray(parameter, dtype=float), np.asarray(net), strict=True):
+        lines.append(f"{p:10.4g} {row[0]:14.6e} {row[1]:14.6e} {row[2]:14.6e}")
+    return "\n".join(lines)

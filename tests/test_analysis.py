@@ -1,0 +1,69 @@
+"""Gait families and the geometry pictures."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+
+import swimrs
+from swimrs import analysis, gaits, plotting
+
+T = 2 * np.pi
+SW = swimrs.Swimmer(swimrs.ConformalShape(2))
+BASE = np.array([0.05, 0.02, 0.04, -0.03])
+
+
+def test_circle_family_scales_with_the_curvature():
+    radii = np.array([0.004, 0.008, 0.016, 0.032])
+    fam = analysis.circles(BASE, (0, 2), radii)
+    net = analysis.net_motion_per_cycle(SW, fam)
+    for g, row in zip(fam, net, strict=True):
+        np.testing.assert_allclose(row, SW.holonomy(g), atol=1e-11)
+    slope = np.polyfit(np.log(radii), np.log(np.abs(net[:, 0])), 1)[0]
+    assert abs(slope - 2) < 0.1
+    f = SW.curvature(BASE)[:, 0, 2]
+    scale = np.abs(net[0]).max()
+    np.testing.assert_allclose(net[0], -f * np.pi * radii[0] ** 2, atol=0.05 * scale)
+    np.testing.assert_allclose(net[0], SW.geometric_phase(fam[0]), atol=1e-3 * scale)
+    text = analysis.table(radii, net)
+    assert text.count("\n") == len(radii) and "dtheta" in text
+
+
+def test_the_rotation_of_a_loop_does_not_depend_on_where_it_starts():
+    fam = analysis.ellipses_by_phase(BASE, (1, 3), (0.05, 0.03), np.linspace(0, 2 * np.pi, 5))
+    net = analysis.net_motion_per_cycle(SW, fam)
+    np.testing.assert_allclose(net[:, 2], net[0, 2], atol=1e-12)  # conjugation keeps the angle
+    assert np.ptp(net[:, 0]) > 1e-8  # but not the displacement
+
+
+def test_curvature_map_shows_the_curvature():
+    fig = plotting.plot_curvature_map(SW, BASE, (0, 1), extent=0.1, n=7)
+    mesh = fig.axes[0].collections[0]
+    u = np.linspace(-0.1, 0.1, 7)
+    s = BASE.copy()
+    s[0] += u[2]
+    s[1] += u[5]
+    assert mesh.get_array().reshape(7, 7)[5, 2] == pytest.approx(SW.curvature(s)[0, 0, 1])
+    g = analysis.circles(BASE, (0, 1), [0.03])[0]
+    fig = plotting.plot_curvature_map(SW, BASE, (0, 1), extent=0.1, n=7, gait=g)
+    assert "exact" in fig.axes[0].get_title()
+    fig = plotting.plot_connection_field(SW, BASE, (0, 1), extent=0.1, n=5)
+    q = fig.axes[0].collections[0]
+    assert q.U.shape == (5, 5) or q.U.size == 25
+    fig = plotting.plot_gait_family(
+        [1, 2, 4], np.array([[1e-3, 0, 1e-4], [4e-3, 0, 4e-4], [1.6e-2, 0, 1.6e-3]])
+    )
+    assert len(fig.axes[0].lines) == 2
+
+
+def test_bad_families():
+    with pytest.raises(swimrs.InputError, match="must not be empty"):
+        analysis.net_motion_per_cycle(SW, [])
+    g1 = gaits.Circle((0, 1), 0.01, T, 4)
+    g2 = gaits.Circle((0, 1), 0.01, 2 * T, 4)
+    with pytest.raises(swimrs.InputError, match="share one period"):
+        analysis.net_motion_per_cycle(SW, [g1, g2])

@@ -8,7 +8,7 @@
 //! the column `i` of `A` read as an element `(v1, v2, w)` of se(2) and the matrix commutator
 //! `[(v, w), (v', w')] = (w J v' - w' J v, 0)`, `J (v1, v2) = (-v2, v1)`.
 
-use crate::dual::HyperDual;
+use crate::dual::{Dual, HyperDual};
 use crate::error::{Error, Result};
 use crate::fluid::dense::parallelism;
 use crate::fluid::{bie, spectral, SolverKind};
@@ -95,6 +95,26 @@ impl Swimmer {
         }
     }
 
+    /// The conformal mass form on dual numbers seeded along `k`, widened to hyper-dual numbers.
+    fn conformal_dual(&self, s: &[f64], k: usize) -> Result<Vec<HyperDual>> {
+        let sk: Vec<Dual> = (0..s.len())
+            .map(|j| Dual {
+                v: s[j],
+                d: if j == k { 1.0 } else { 0.0 },
+            })
+            .collect();
+        Ok(self
+            .conformal_form(&sk)?
+            .into_iter()
+            .map(|x| HyperDual {
+                v: x.v,
+                a: x.d,
+                b: 0.0,
+                c: 0.0,
+            })
+            .collect())
+    }
+
     /// `A(s)` (3 x n) and its derivatives `d_k A` (n of them, each 3 x n), exact:
     /// `d_k A = M_r^-1 (d_k N - d_k M_r A)`.
     pub fn connection_derivatives(&self, s: &[f64]) -> Result<(DMatrix<f64>, Vec<DMatrix<f64>>)> {
@@ -103,7 +123,11 @@ impl Swimmer {
         let mut a = DMatrix::zeros(3, n);
         let mut da = Vec::with_capacity(n);
         for k in 0..n {
-            let form = self.form_hyper(s, k, None)?;
+            let form = match self.solver {
+                // first derivatives only: plain dual numbers cost half as much
+                SolverKind::Spectral => self.conformal_dual(s, k)?,
+                SolverKind::Bie => self.form_hyper(s, k, None)?,
+            };
             let (inv, parts) = split(&form, d, n)?;
             if k == 0 {
                 a = &inv * &parts.n;

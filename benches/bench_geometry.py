@@ -118,9 +118,8 @@ def main():
             np.abs(f_np[:ke] - ref).max() / scale,
         )
     )
-    print(
-        "| curvature | swimrs per shape | NumPy FD per shape | ratio | swimrs error | NumPy FD error |"
-    )
+    head = ["curvature", "swimrs per shape", "NumPy FD per shape", "ratio", "swimrs error"]
+    print("| " + " | ".join(head + ["NumPy FD error"]) + " |")
     print("|---|---|---|---|---|---|")
     for name, k1, t1, k2, t2, e1, e2 in rows:
         print(

@@ -62,6 +62,19 @@ impl<'a, T: Scalar> Nodes<'a, T> {
         }
     }
 
+    /// Neumann data `g_q(t_j) = V_q(t_j) . n(t_j)` of boundary velocity fields.
+    fn neumann_data(&self, velocity: &[Vec<Cx<T>>]) -> Vec<Vec<T>> {
+        velocity
+            .iter()
+            .map(|v| {
+                v.iter()
+                    .zip(&self.normal)
+                    .map(|(v, nn)| v.dot(*nn))
+                    .collect()
+            })
+            .collect()
+    }
+
     /// Diagonal limit of both double-layer kernels (times the speed), `x''.(-i x')/(4 pi |x'|^2)`.
     fn diagonal(&self, i: usize) -> T {
         let d = self.b.dx[i];
@@ -183,15 +196,7 @@ pub fn assemble(
 ) -> Result<BieSystem> {
     let n = b.len();
     let nodes = Nodes::new(b);
-    let mut g: Vec<Vec<f64>> = velocity
-        .iter()
-        .map(|v| {
-            v.iter()
-                .zip(&nodes.normal)
-                .map(|(v, nn)| v.dot(*nn))
-                .collect()
-        })
-        .collect();
+    let mut g = nodes.neumann_data(velocity);
     let perimeter: f64 = nodes.speed.iter().sum::<f64>() * nodes.w;
     let flux: Vec<f64> = g
         .iter()
@@ -296,15 +301,7 @@ pub fn rigid_rows_hyper(
     let n = b.len();
     let nq = velocity.len();
     let nodes = Nodes::new(b);
-    let g: Vec<Vec<HyperDual>> = velocity
-        .iter()
-        .map(|v| {
-            v.iter()
-                .zip(&nodes.normal)
-                .map(|(v, nn)| v.dot(*nn))
-                .collect()
-        })
-        .collect();
+    let g = nodes.neumann_data(velocity);
     let Kernels { dl, sl, .. } = kernels(&nodes, false);
     let part =
         |m: &[HyperDual], f: fn(&HyperDual) -> f64| Mat::from_fn(n, n, |i, j| f(&m[i * n + j]));

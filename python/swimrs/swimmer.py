@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -11,6 +9,7 @@ from numpy.typing import NDArray
 
 from . import _arrays, _core
 from . import phases as _phases
+from ._progress import progress_bar
 from .shapes import Shape
 from .trajectory import Trajectory
 from .trajectory import simulate as _simulate
@@ -19,19 +18,9 @@ from .trajectory import simulate_many as _simulate_many
 _BATCH_PROGRESS_MIN = 20_000
 
 
-def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Callable | None]:
-    """A tqdm bar and its callback, or ``(None, None)``; ``None`` means: show for big batches."""
-    show = (total >= _BATCH_PROGRESS_MIN and sys.stderr.isatty()) if progress is None else progress
-    if not show:
-        return None, None
-    from tqdm.auto import tqdm
-
-    bar = tqdm(total=total, desc=desc, unit="shape")
-
-    def update(done: int, _total: int) -> None:
-        bar.update(done - bar.n)
-
-    return bar, update
+def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Any]:
+    """A progress bar for a batch; by default shown for big batches on a terminal."""
+    return progress_bar(total, progress, total >= _BATCH_PROGRESS_MIN, desc, "shape")
 
 
 class Swimmer:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -11,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays, _core
+from ._progress import progress_bar
 from .gaits import Gait, as_gait
 
 _F = NDArray[np.float64]
@@ -222,17 +222,8 @@ def simulate(
     q0 = initial_state(n, g, pose, impulse)
     st = None if step is None else _arrays.real(step, "step")
     ms = _arrays.integer(max_steps, "max_steps")
-    bar = None
-    cb = None
-    if progress or (progress is None and sys.stderr.isatty()):
-        from tqdm.auto import tqdm
-
-        # appears only for runs longer than two seconds (unless progress=True)
-        bar = tqdm(total=t_out[-1], desc="t", delay=0.0 if progress else 2.0, unit="")
-
-        def cb(t_now: float, _t_end: float) -> None:
-            bar.update(t_now - bar.n)
-
+    # appears only for runs longer than two seconds (unless progress=True)
+    bar, cb = progress_bar(t_out[-1], progress, True, "t", "", delay=0.0 if progress else 2.0)
     try:
         t, y, (steps, rej, nev) = _core.simulate(
             core_model,
@@ -248,6 +239,8 @@ def simulate(
             cb,
             bool(phases),
         )
+        if cb is not None:
+            cb(t_out[-1], t_out[-1])  # the monitor reports at most every 0.2 s: finish the bar
     except _core.IntegrationError as e:
         if hasattr(e, "t"):
             sv = g(e.t)[1] if len(e.t) else np.zeros((0, n))
@@ -305,17 +298,7 @@ def simulate_many(
     q0 = np.array(
         [initial_state(n, glist[i if len(glist) > 1 else 0], pos[i], imps[i], i) for i in range(k)]
     )
-    bar = None
-    cb = None
-    show = (k >= 64 and sys.stderr.isatty()) if progress is None else bool(progress)
-    if show:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=k, desc="strokes", unit="stroke")
-
-        def cb(done: int, _total: int) -> None:
-            bar.update(done - bar.n)
-
+    bar, cb = progress_bar(k, progress, k >= 64, "strokes", "stroke")
     st = None if step is None else _arrays.real(step, "step")
     try:
         res = _core.simulate_many(

@@ -25,12 +25,32 @@ pub trait Dynamics: Sync {
     /// integral is the dynamic phase, eqs. theta_dyn_phase / state_dyn_phase) and the geometric
     /// `-A(s) s'`.
     fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)>;
-    /// Writes `q'` for the state `q` and the shape rate `u` (eq. Ham_reconstr).
+    /// Writes `q'` given the two velocity parts (eq. Ham_reconstr; a model whose impulse rows
+    /// differ, like the paper's printed fields, overrides this).
+    fn rhs_from_parts(
+        &self,
+        q: &[f64],
+        dynamic: &Vector3<f64>,
+        geometric: &Vector3<f64>,
+        u: &[f64],
+        dq: &mut [f64],
+    ) {
+        reconstruction(q, &(dynamic + geometric), u, dq);
+    }
+    /// Writes `q'` for the state `q` and the shape rate `u`.
     fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
         let (dynamic, geometric) = self.velocity_parts(q, u)?;
-        reconstruction(q, &(dynamic + geometric), u, dq);
+        self.rhs_from_parts(q, &dynamic, &geometric, u, dq);
         Ok(())
     }
+}
+
+/// The shape rate `u = s'(t)` of a stroke with `n` parameters.
+fn shape_rate(stroke: &dyn Stroke, n: usize, t: f64) -> Result<Vec<f64>> {
+    let mut s = vec![0.0; n];
+    let mut u = vec![0.0; n];
+    stroke.eval(t, &mut s, &mut u)?;
+    Ok(u)
 }
 
 /// Eq. (Ham_reconstr) given the body-frame velocity `xi`.
@@ -99,10 +119,7 @@ impl System for Driven<'_> {
     }
 
     fn rhs(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
-        let n = self.model.n_params();
-        let mut s = vec![0.0; n];
-        let mut u = vec![0.0; n];
-        self.stroke.eval(t, &mut s, &mut u)?;
+        let u = shape_rate(self.stroke, self.model.n_params(), t)?;
         self.model.state_rhs(q, &u, dq)
     }
 }
@@ -124,12 +141,12 @@ impl System for PhaseSplit<'_> {
 
     fn rhs(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
         let n = self.model.n_params();
-        let mut s = vec![0.0; n];
-        let mut u = vec![0.0; n];
-        self.stroke.eval(t, &mut s, &mut u)?;
+        let u = shape_rate(self.stroke, n, t)?;
         let core = 6 + n;
-        self.model.state_rhs(&q[..core], &u, &mut dq[..core])?;
+        // one evaluation of the mass matrices serves the motion and both phases
         let (dynamic, geometric) = self.model.velocity_parts(&q[..core], &u)?;
+        self.model
+            .rhs_from_parts(&q[..core], &dynamic, &geometric, &u, &mut dq[..core]);
         let (sn, cs) = q[2].sin_cos();
         for (k, v) in [dynamic, geometric].iter().enumerate() {
             let o = core + 3 * k;

@@ -28,6 +28,17 @@ pub struct Printed {
     pub rho: f64,
 }
 
+impl Printed {
+    /// `mu = 2 pi rho / (M + pi rho)`, `2 pi rho / M` and `eps^2`, the constants of the fields.
+    fn constants(&self) -> (f64, f64, f64) {
+        (
+            2.0 * PI * self.rho / (self.mass + PI * self.rho),
+            2.0 * PI * self.rho / self.mass,
+            self.eps * self.eps,
+        )
+    }
+}
+
 /// The closed-form model.
 #[derive(Clone, Debug)]
 pub struct ClosedForm {
@@ -130,22 +141,25 @@ impl Dynamics for ClosedForm {
         Ok((dynamic, geometric))
     }
 
-    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
-        let (dynamic, geometric) = self.velocity_parts(q, u)?;
+    fn rhs_from_parts(
+        &self,
+        q: &[f64],
+        dynamic: &Vector3<f64>,
+        geometric: &Vector3<f64>,
+        u: &[f64],
+        dq: &mut [f64],
+    ) {
         match self.printed {
             None => reconstruction(q, &(dynamic + geometric), u, dq),
-            Some(c) => printed_rhs(&c, &dynamic, &geometric, q, u, dq),
+            Some(c) => printed_rhs(&c, dynamic, geometric, q, u, dq),
         }
-        Ok(())
     }
 }
 
 /// The printed body-velocity part of the controls, `eps^2 sum_i (rows 1-3 of g_i) u_i`.
 fn printed_geometric(c: &Printed, s: &[f64], u: &[f64]) -> Vector3<f64> {
     let (s1, s2, s3) = (s[0], s[1], s[2]);
-    let mu = 2.0 * PI * c.rho / (c.mass + PI * c.rho);
-    let k = 2.0 * PI * c.rho / c.mass;
-    let e2 = c.eps * c.eps;
+    let (mu, k, e2) = c.constants();
     Vector3::new(
         e2 * (-(1.0 - mu) * s2 * u[0] - s1 * u[1]),
         e2 * (-(1.0 - mu) * s3 * u[0] - s1 * u[2]),
@@ -165,9 +179,7 @@ fn printed_rhs(
 ) {
     let (s1, s2, s3) = (q[6], q[7], q[8]);
     let (p1, p2) = (q[3], q[4]);
-    let mu = 2.0 * PI * c.rho / (c.mass + PI * c.rho);
-    let k = 2.0 * PI * c.rho / c.mass;
-    let e2 = c.eps * c.eps;
+    let (mu, k, e2) = c.constants();
     let w = v + wg;
     let (sn, cs) = q[2].sin_cos();
     dq[0] = cs * w[0] - sn * w[1];

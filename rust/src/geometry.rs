@@ -156,6 +156,68 @@ impl Swimmer {
         Ok(out)
     }
 
+    /// Taylor data of `A(s)` and `M_r(s)^-1` at `s` to order `order <= 2`, exact (dual and
+    /// hyper-dual numbers): what the control vector fields and their brackets need.
+    pub fn rigid_taylor(&self, s: &[f64], order: usize) -> Result<RigidTaylor> {
+        let n = self.n_params();
+        let d = 3 + n;
+        let mut t = RigidTaylor {
+            a: DMatrix::zeros(3, n),
+            minv: DMatrix::zeros(3, 3),
+            da: vec![],
+            dminv: vec![],
+            d2a: vec![],
+            d2minv: vec![],
+        };
+        if order == 0 {
+            let mut full = vec![0.0; d * d];
+            self.rigid_form_into(s, &mut full)?;
+            let mr = DMatrix::from_fn(3, 3, |i, j| full[i * d + j]);
+            let nn = DMatrix::from_fn(3, n, |i, j| full[i * d + 3 + j]);
+            t.minv = mr.try_inverse().ok_or_else(|| {
+                Error::Solver("M_r is singular; the connection is undefined".into())
+            })?;
+            t.a = &t.minv * nn;
+            return Ok(t);
+        }
+        let mut dm = Vec::with_capacity(n);
+        for k in 0..n {
+            let form = match self.solver {
+                SolverKind::Spectral => self.conformal_dual(s, k)?,
+                SolverKind::Bie => self.form_hyper(s, k, None)?,
+            };
+            let (inv, parts) = split(&form, d, n)?;
+            if k == 0 {
+                t.a = &inv * &parts.n;
+                t.minv = inv.clone();
+            }
+            t.da.push(&inv * (&parts.dn_a - &parts.dm_a * &t.a));
+            t.dminv.push(-(&inv * &parts.dm_a * &inv));
+            dm.push(parts.dm_a);
+        }
+        if order >= 2 {
+            t.d2a = vec![DMatrix::zeros(3, n); n * n];
+            t.d2minv = vec![DMatrix::zeros(3, 3); n * n];
+            for k in 0..n {
+                for l in k..n {
+                    let form = self.form_hyper(s, k, Some(l))?;
+                    let (inv, p) = split(&form, d, n)?;
+                    let v = &inv
+                        * (&p.dn_ab - &p.dm_ab * &t.a - &p.dm_a * &t.da[l] - &p.dm_b * &t.da[k]);
+                    // d_kl M^-1 = M^-1 (M_k M^-1 M_l + M_l M^-1 M_k - M_kl) M^-1
+                    let w = &inv
+                        * (&dm[k] * &inv * &dm[l] + &dm[l] * &inv * &dm[k] - &p.dm_ab)
+                        * &inv;
+                    t.d2a[k * n + l] = v.clone();
+                    t.d2a[l * n + k] = v;
+                    t.d2minv[k * n + l] = w.clone();
+                    t.d2minv[l * n + k] = w;
+                }
+            }
+        }
+        Ok(t)
+    }
+
     /// The curvature `F[c][i][j]` (3 x n x n, row-major) of eq. (Curvature of the connection).
     pub fn curvature(&self, s: &[f64]) -> Result<Vec<f64>> {
         let n = self.n_params();
@@ -172,6 +234,24 @@ impl Swimmer {
         }
         Ok(f)
     }
+}
+
+/// `A(s)`, `M_r(s)^-1` and their first and second shape derivatives (`d[k]`, `d2[k * n + l]`;
+/// empty beyond the order asked for).
+#[derive(Clone, Debug)]
+pub struct RigidTaylor {
+    /// `A` (3 x n).
+    pub a: DMatrix<f64>,
+    /// `M_r^-1` (3 x 3).
+    pub minv: DMatrix<f64>,
+    /// `d_k A`.
+    pub da: Vec<DMatrix<f64>>,
+    /// `d_k M_r^-1`.
+    pub dminv: Vec<DMatrix<f64>>,
+    /// `d_k d_l A`.
+    pub d2a: Vec<DMatrix<f64>>,
+    /// `d_k d_l M_r^-1`.
+    pub d2minv: Vec<DMatrix<f64>>,
 }
 
 /// The blocks of a hyper-dual mass form: `N` and the derivative parts of `M_r` and `N`.

@@ -12,6 +12,7 @@
 //! `python` (behind the `python` feature) knows about Python.
 
 pub mod batch;
+pub mod control;
 pub mod dual;
 pub mod dynamics;
 pub mod error;

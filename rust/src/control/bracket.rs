@@ -1,0 +1,123 @@
+//! Lie brackets of vector fields on jets: `[X, Y] = DY X - DX Y` (the paper's convention,
+//! section *Swimmer controllability*, via `ad_f g = [f, g]`).
+//!
+//! Words are right-nested brackets `[X_k, [X_(k-1), ... [X_1, g_j]]]`, which span the Lie
+//! algebra the fields generate. Depth `d` means every word of length `<= d + 1`:
+//! - driftless (`impulse = "zero"`): level 0 is `g_1..g_n`, level `k` is `[g_i, w]` for every
+//!   word `w` of level `k - 1` (at level 1 only `i < j`, by antisymmetry);
+//! - with drift (`impulse = "free"`): the strong accessibility algebra (definition sad): level 0
+//!   is `g_1..g_n`, level `k` is `[X, w]` with `X` in `{f, g_1..g_n}`.
+//!
+//! Fields are jets of order `K = depth` about the state; a word of level `k` is exact to order
+//! `K - k`, so the top level gives exact values.
+
+use super::jet::JetSpace;
+use super::tape::Tape;
+
+/// A bracket word: a field, or `[field, word]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Word {
+    /// Field `k` of the tape.
+    Field(usize),
+    /// `[field, word]`.
+    Bracket(usize, usize),
+}
+
+/// The words of depth `depth` over the tape's fields; `drift`: field 0 is the drift.
+pub fn words(n_fields: usize, drift: bool, depth: usize) -> (Vec<Word>, Vec<usize>) {
+    let first = usize::from(drift);
+    let mut out: Vec<Word> = (first..n_fields).map(Word::Field).collect();
+    let mut level = vec![0; out.len()];
+    let mut start = 0;
+    for l in 1..=depth {
+        let end = out.len();
+        for w in start..end {
+            for x in 0..n_fields {
+                if let Word::Field(j) = out[w] {
+                    // [g_j, g_j] = 0 and [g_x, g_j] = -[g_j, g_x]
+                    if x == j || (x >= first && x > j) {
+                        continue;
+                    }
+                }
+                out.push(Word::Bracket(x, w));
+                level.push(l);
+            }
+        }
+        start = end;
+    }
+    (out, level)
+}
+
+/// The name of word `w`, e.g. `[g1,[g2,g3]]`, with fields named `names`.
+pub fn word_name(words: &[Word], w: usize, names: &[String]) -> String {
+    match words[w] {
+        Word::Field(k) => names[k].clone(),
+        Word::Bracket(x, v) => format!("[{},{}]", names[x], word_name(words, v, names)),
+    }
+}
+
+/// Jets of every word: `out[(w * dim + a) * nc..]` is component `a` of word `w`; `nonzero`
+/// flags components that are not identically zero. `regs` are the evaluated tape registers.
+pub fn evaluate(
+    tape: &Tape,
+    space: &JetSpace,
+    regs: &[f64],
+    words: &[Word],
+    level: &[usize],
+    out: &mut [f64],
+    nonzero: &mut [bool],
+    tmp: &mut [f64],
+) {
+    let nc = space.ncoef;
+    let dim = tape.dim;
+    let k_max = space.order;
+    let field = |k: usize, a: usize| tape.fields[k][a].map(|r| &regs[r as usize * nc..][..nc]);
+    for w in 0..words.len() {
+        let (done, rest) = out.split_at_mut(w * dim * nc);
+        let dst = &mut rest[..dim * nc];
+        let (nz_done, nz_rest) = nonzero.split_at_mut(w * dim);
+        match words[w] {
+            Word::Field(k) => {
+                for a in 0..dim {
+                    let o = &mut dst[a * nc..(a + 1) * nc];
+                    match field(k, a) {
+                        Some(j) => {
+                            o.copy_from_slice(j);
+                            nz_rest[a] = true;
+                        }
+                        None => {
+                            o.fill(0.0);
+                            nz_rest[a] = false;
+                        }
+                    }
+                }
+            }
+            Word::Bracket(x, v) => {
+                let r = k_max - level[w];
+                let len = space.len(r);
+                let y = |a: usize| &done[(v * dim + a) * nc..][..nc];
+                let ynz = |a: usize| nz_done[v * dim + a];
+                for a in 0..dim {
+                    let o = &mut dst[a * nc..(a + 1) * nc];
+                    o[..len].fill(0.0);
+                    let mut any = false;
+                    for (b, &sb) in tape.vars.iter().enumerate() {
+                        // DY X: (d_b Y_a) X_sb
+                        if let (true, Some(xs)) = (ynz(a), field(x, sb)) {
+                            space.deriv(y(a), b, tmp, r);
+                            space.mul_acc(tmp, xs, 1.0, o, r);
+                            any = true;
+                        }
+                        // - DX Y: (d_b X_a) Y_sb
+                        if let (Some(xa), true) = (field(x, a), ynz(sb)) {
+                            space.deriv(xa, b, tmp, r);
+                            space.mul_acc(tmp, y(sb), -1.0, o, r);
+                            any = true;
+                        }
+                    }
+                    nz_rest[a] = any;
+                }
+            }
+        }
+    }
+}

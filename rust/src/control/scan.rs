@@ -1,0 +1,95 @@
+//! Monte Carlo rank scans: states drawn uniformly in a box, the bracket rank at each.
+//!
+//! State `i` of a scan with seed `seed` is drawn from a counter-based generator (SplitMix64 at
+//! position `i * dim + k` of the stream keyed by the seed), so it depends on `(seed, i)` only:
+//! any chunking, thread count or cluster split gives bit-identical states, and each state's
+//! rank comes from the same sequential code.
+
+use super::{rank, Source, Workspace};
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+
+const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
+
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The `counter`-th uniform number in `[0, 1)` of the stream keyed by `seed`.
+pub fn uniform(seed: u64, counter: u64) -> f64 {
+    let z = mix(seed.wrapping_add(GOLDEN)).wrapping_add(counter.wrapping_add(1).wrapping_mul(GOLDEN));
+    (mix(z) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Checks a scan box: equal lengths `dim`, finite, `low <= high`.
+pub fn check_box(low: &[f64], high: &[f64], dim: usize) -> Result<()> {
+    for (what, v) in [("low", low), ("high", high)] {
+        crate::error::require_len(what, v, dim)?;
+        crate::error::require_finite(what, v)?;
+    }
+    if let Some(k) = (0..dim).find(|&k| low[k] > high[k]) {
+        return Err(Error::Input(format!(
+            "low[{k}]={} > high[{k}]={}: the box needs low <= high in every coordinate",
+            low[k], high[k]
+        )));
+    }
+    Ok(())
+}
+
+/// Per state: the state (`dim`), the rank (1) and the singular values (`dim`).
+pub fn row_width(dim: usize) -> usize {
+    2 * dim + 1
+}
+
+/// States `start..start + count` of the scan, in parallel (one workspace per rayon split).
+pub fn scan(
+    src: &dyn Source,
+    depth: usize,
+    low: &[f64],
+    high: &[f64],
+    seed: u64,
+    start: u64,
+    count: usize,
+    tol: f64,
+) -> Result<Vec<f64>> {
+    let dim = src.tape().dim;
+    let w = row_width(dim);
+    let mut out = vec![0.0; count * w];
+    let results: Vec<Result<()>> = out
+        .par_chunks_mut(w)
+        .enumerate()
+        .map_init(
+            || Workspace::new(src, depth),
+            |ws, (i, row)| {
+                let ws = ws.as_mut().map_err(|e| e.clone())?;
+                let idx = start + i as u64;
+                let (q, rest) = row.split_at_mut(dim);
+                for k in 0..dim {
+                    let u = uniform(seed, idx * dim as u64 + k as u64);
+                    q[k] = low[k] + (high[k] - low[k]) * u;
+                }
+                ws.brackets(src, q).map_err(|e| with_state(e, idx))?;
+                let r = rank(&ws.values, dim, ws.words.len(), tol);
+                rest[0] = r.rank as f64;
+                rest[1..].copy_from_slice(&r.singular_values);
+                Ok(())
+            },
+        )
+        .collect();
+    if let Some(e) = results.into_iter().find_map(|r| r.err()) {
+        return Err(e);
+    }
+    Ok(out)
+}
+
+fn with_state(e: Error, i: u64) -> Error {
+    let m = |s: String| format!("scan state {i}: {s}");
+    match e {
+        Error::Shape(s) => Error::Shape(m(s)),
+        Error::Solver(s) => Error::Solver(m(s)),
+        Error::Input(s) => Error::Input(m(s)),
+        Error::Integration(s) => Error::Integration(m(s)),
+    }
+}

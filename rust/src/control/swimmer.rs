@@ -1,0 +1,214 @@
+//! The control system of the full swimmer (eq. Ham_reconstr written as eq. sist_non_lin_affine).
+//!
+//! With `xi = M_r^-1 p - A(s) u`, the reconstruction `(d', theta') = (R(theta) xi_12, xi_3)` and
+//! the impulse rows `p' = (xi_3 p2, -xi_3 p1, xi_2 p1 - xi_1 p2)` are linear in `xi`, so
+//! - the drift `f` is those rows with `xi = M_r^-1 p` (and `s' = 0`);
+//! - the control field `g_i` is those rows with `xi = -A_i` (column `i` of `A`) and `s' = e_i`.
+//!
+//! With `impulse = "zero"` the invariant set `p = 0` has the driftless system on
+//! `(d1, d2, theta, s)`: the same `g_i` without the impulse rows. `A` and `M_r^-1` enter the
+//! tape as input jets built from their exact shape derivatives (`Swimmer::rigid_taylor`), so
+//! brackets to depth 2 are exact.
+
+use super::jet::JetSpace;
+use super::tape::{Op, Tape};
+use super::Source;
+use crate::error::Result;
+use crate::model::Swimmer;
+
+/// The full swimmer as a control system.
+#[derive(Clone, Debug)]
+pub struct SwimmerFields {
+    model: Swimmer,
+    tape: Tape,
+    free: bool,
+    offset: usize,
+}
+
+/// Appends operations and returns their registers.
+struct Builder(Vec<Op>);
+
+impl Builder {
+    fn op(&mut self, o: Op) -> u32 {
+        self.0.push(o);
+        (self.0.len() - 1) as u32
+    }
+    fn mul(&mut self, a: u32, b: u32) -> u32 {
+        self.op(Op::Mul(a, b))
+    }
+    fn add(&mut self, a: u32, b: u32) -> u32 {
+        self.op(Op::Add(a, b))
+    }
+    fn sub(&mut self, a: u32, b: u32) -> u32 {
+        self.op(Op::Sub(a, b))
+    }
+    /// The rows of `xi`: `R(theta) (xi1, xi2)`, `xi3` and, with `p`, the impulse rows.
+    fn rows(&mut self, xi: [u32; 3], c: u32, sn: u32, p: Option<[u32; 3]>) -> Vec<Option<u32>> {
+        let (a, b) = (self.mul(c, xi[0]), self.mul(sn, xi[1]));
+        let d1 = self.sub(a, b);
+        let (a, b) = (self.mul(sn, xi[0]), self.mul(c, xi[1]));
+        let d2 = self.add(a, b);
+        let mut out = vec![Some(d1), Some(d2), Some(xi[2])];
+        if let Some(p) = p {
+            let r1 = self.mul(xi[2], p[1]);
+            let t = self.mul(xi[2], p[0]);
+            let r2 = self.op(Op::Neg(t));
+            let (a, b) = (self.mul(xi[1], p[0]), self.mul(xi[0], p[1]));
+            let r3 = self.sub(a, b);
+            out.extend([Some(r1), Some(r2), Some(r3)]);
+        }
+        out
+    }
+}
+
+impl SwimmerFields {
+    /// The control system of `model`; `free`: the impulse is a state (drift), otherwise `p = 0`.
+    pub fn new(model: Swimmer, free: bool) -> Result<Self> {
+        let n = model.n_params();
+        if n == 0 {
+            return Err(crate::error::Error::Input(
+                "the shape family has no parameters (a static curve): there are no controls".into(),
+            ));
+        }
+        let offset = if free { 6 } else { 3 };
+        let dim = offset + n;
+        let mut b = Builder(Vec::new());
+        let th = b.op(Op::Var(2));
+        let c = b.op(Op::Cos(th));
+        let sn = b.op(Op::Sin(th));
+        let one = b.op(Op::Const(1.0));
+        let mut fields = Vec::new();
+        let p = if free {
+            let p: Vec<u32> = (0..3).map(|k| b.op(Op::Var(3 + k))).collect();
+            let p = [p[0], p[1], p[2]];
+            let mut v = [0u32; 3];
+            for (k, vk) in v.iter_mut().enumerate() {
+                let m: Vec<u32> = (0..3)
+                    .map(|l| {
+                        let e = b.op(Op::Input(3 * n + 3 * k + l));
+                        b.mul(e, p[l])
+                    })
+                    .collect();
+                let t = b.add(m[0], m[1]);
+                *vk = b.add(t, m[2]);
+            }
+            let mut f = b.rows(v, c, sn, Some(p));
+            f.resize(dim, None);
+            fields.push(f);
+            Some(p)
+        } else {
+            None
+        };
+        for i in 0..n {
+            let w: Vec<u32> = (0..3)
+                .map(|k| {
+                    let a = b.op(Op::Input(k * n + i));
+                    b.op(Op::Neg(a))
+                })
+                .collect();
+            let mut g = b.rows([w[0], w[1], w[2]], c, sn, p);
+            g.resize(dim, None);
+            g[offset + i] = Some(one);
+            fields.push(g);
+        }
+        let shape_vars: Vec<usize> = (offset..dim).collect();
+        let tape = Tape::new(b.0, dim, fields, &shape_vars)?;
+        Ok(SwimmerFields {
+            model,
+            tape,
+            free,
+            offset,
+        })
+    }
+}
+
+/// Writes the jet `v + sum_l d[l] x_l + (1/2) sum_lm d2[l m] x_l x_m` (over the jet variables
+/// `vars[l]`) into `out`.
+fn taylor_jet(
+    space: &JetSpace,
+    vars: &[usize],
+    v: f64,
+    d: &[f64],
+    d2: &[f64],
+    r: usize,
+    out: &mut [f64],
+) {
+    out[..space.len(r)].fill(0.0);
+    out[0] = v;
+    if r >= 1 {
+        for (l, &b) in vars.iter().enumerate() {
+            out[space.linear(b)] = d[l];
+        }
+    }
+    if r >= 2 {
+        let n = vars.len();
+        for l in 0..n {
+            for m in l..n {
+                let k = if l == m { 0.5 } else { 1.0 };
+                out[space.quadratic(vars[l], vars[m])] = k * d2[l * n + m];
+            }
+        }
+    }
+}
+
+impl Source for SwimmerFields {
+    fn tape(&self) -> &Tape {
+        &self.tape
+    }
+    fn drift(&self) -> bool {
+        self.free
+    }
+    fn max_depth(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        3 * self.model.n_params() + if self.free { 9 } else { 0 }
+    }
+    fn prepare(&self, q: &[f64], space: &JetSpace, r: usize, inputs: &mut [f64]) -> Result<()> {
+        let n = self.model.n_params();
+        let t = self.model.rigid_taylor(&q[self.offset..], r)?;
+        let nc = space.ncoef;
+        // jet-variable index of each shape parameter
+        let vars: Vec<usize> = (0..n)
+            .map(|l| self.tape.vars.binary_search(&(self.offset + l)).unwrap_or(0))
+            .collect();
+        let mut d = vec![0.0; n];
+        let mut d2 = vec![0.0; n * n];
+        let mut put = |slot: usize, v: f64, d: &[f64], d2: &[f64]| {
+            taylor_jet(space, &vars, v, d, d2, r, &mut inputs[slot * nc..(slot + 1) * nc]);
+        };
+        for i in 0..3 {
+            for j in 0..n {
+                if r >= 1 {
+                    for l in 0..n {
+                        d[l] = t.da[l][(i, j)];
+                    }
+                }
+                if r >= 2 {
+                    for lm in 0..n * n {
+                        d2[lm] = t.d2a[lm][(i, j)];
+                    }
+                }
+                put(i * n + j, t.a[(i, j)], &d, &d2);
+            }
+        }
+        if self.free {
+            for k in 0..3 {
+                for l in 0..3 {
+                    if r >= 1 {
+                        for m in 0..n {
+                            d[m] = t.dminv[m][(k, l)];
+                        }
+                    }
+                    if r >= 2 {
+                        for lm in 0..n * n {
+                            d2[lm] = t.d2minv[lm][(k, l)];
+                        }
+                    }
+                    put(3 * n + 3 * k + l, t.minv[(k, l)], &d, &d2);
+                }
+            }
+        }
+        Ok(())
+    }
+}

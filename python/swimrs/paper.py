@@ -289,6 +289,77 @@ class ClosedFormModel:
                     )
         return out
 
+    def control_system(self, impulse: str = "free", symbolic: bool = False) -> Any:
+        """The model as a :class:`swimrs.control.SymbolicSystem` (eqs. control_eq2 /
+        control_eq_p2: spatial-frame translations, state ``(d1, d2, theta, [p,] s)``).
+
+        Derived (default): drift ``xi = M_r(s)^-1 p`` and ``g_i`` from ``xi = -A_i`` through
+        Ham_reconstr. ``printed=True``: the printed rows (translation rows rotated by
+        ``R(theta)``), with ``s' = u`` as in :meth:`simulate`. ``symbolic=True`` keeps ``M``,
+        ``rho``, ``eps`` as symbols (for exact brackets; not compilable).
+        """
+        from .control import _impulse
+
+        free = _impulse(impulse)
+        key = (free, bool(symbolic))
+        cache = self.__dict__.setdefault("_control_cache", {})
+        if key not in cache:
+            cache[key] = self._control_system(free, bool(symbolic))
+        return cache[key]
+
+    def _control_system(self, free: bool, symbolic: bool) -> Any:
+        from ._symbolic import SymbolicSystem
+
+        s = list(derive(self.modes)[0])
+        th = sp.Symbol("theta", real=True)
+        d = list(sp.symbols("d1:3", real=True))
+        p = list(sp.symbols("p1:4", real=True)) if free else [sp.Integer(0)] * 3
+        _, m1, _ = derive(self.modes)
+        mr = sp.diag(M + sp.pi * rho, M + sp.pi * rho, M / 2) + eps * m1
+        v = mr.inv() * sp.Matrix(p) if free else sp.zeros(3, 1)
+        c, sn = sp.cos(th), sp.sin(th)
+        n = self.n_params
+
+        def rows(xi: Any) -> list[Any]:
+            out = [c * xi[0] - sn * xi[1], sn * xi[0] + c * xi[1], xi[2]]
+            if free:
+                out += [xi[2] * p[1], -xi[2] * p[0], xi[1] * p[0] - xi[0] * p[1]]
+            return out
+
+        if self.printed:
+            fb, gb = printed_fields()
+            minv = dict(zip(sp.symbols("Minv_p1:4", real=True), list(v), strict=True))
+            zero_p = {} if free else dict(zip(sp.symbols("p1:4", real=True), [0] * 3))
+            drift = rows(fb.subs(minv)[:3])[:3] + list(fb.subs(minv)[3:6]) + [0] * n
+            controls = []
+            for i, g in enumerate(gb):
+                g = g.subs(zero_p)
+                body = rows(g[:3])[:3] + (list(g[3:6]) if free else [])
+                controls.append(body + [int(j == i) for j in range(n)])
+        else:
+            a = self.connection_sympy()
+            drift = rows(v) + [0] * n
+            controls = [rows(-a[:, i]) + [int(j == i) for j in range(n)] for i in range(n)]
+        states = d + [th] + (p if free else []) + s
+        subs = {} if symbolic else {M: self.mass, rho: self.fluid_density, eps: self.eps}
+
+        def num(f: Any) -> sp.Matrix:
+            return sp.Matrix(f).subs(subs).applyfunc(sp.expand)
+
+        return SymbolicSystem(
+            states,
+            [num(g) for g in controls],
+            drift=num(drift) if free else None,
+            shape=None if symbolic else self.shape,
+            shape_offset=6 if free else 3,
+        )
+
+    def __reduce__(self) -> Any:
+        return (
+            ClosedFormModel,
+            (self.mass, self.fluid_density, self.eps, self.modes, self.printed),
+        )
+
     def simulate(self, gait: Gait | Any, t_end: float, **kwargs: Any) -> Trajectory:
         """As :meth:`swimrs.Swimmer.simulate`."""
         return simulate(self._core, self.n_params, gait, t_end, **kwargs)

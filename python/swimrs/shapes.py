@@ -104,6 +104,9 @@ class ConformalShape(Shape):
         self.normalize_area = bool(normalize_area)
         self._core = _core.Shape.conformal(self.m, self.normalize_area)
 
+    def __reduce__(self) -> Any:
+        return (ConformalShape, (self.m, self.normalize_area))
+
     def t_norm(self, s: Any) -> float:
         """The T-norm ``sup_sigma |sum_k k c_k e^{i k sigma}|`` of ``s`` (admissible below 1)."""
         return self._core.t_norm(self._s(s))
@@ -156,6 +159,9 @@ class RadialShape(Shape):
         self.eps = _arrays.real(eps, "eps")
         self._core = _core.Shape.radial(self.modes, self.eps)
 
+    def __reduce__(self) -> Any:
+        return (RadialShape, (self.modes, self.eps))
+
     @classmethod
     def mason_burdick(cls, eps: float = 0.1) -> RadialShape:
         """The Mason–Burdick swimmer: modes ``(cos 2σ, cos 3σ, sin 3σ)``."""
@@ -186,6 +192,9 @@ class CurveShape(Shape):
     def __init__(self, points: Any) -> None:
         self.points = _arrays.points(points)
         self._core = _core.Shape.curve(self.points, True)
+
+    def __reduce__(self) -> Any:
+        return (CurveShape, (self.points,))
 
     def __repr__(self) -> str:
         return f"CurveShape(<{len(self.points)} points>)"

@@ -77,6 +77,7 @@ class Swimmer:
         self.fluid_density = _arrays.real(fluid_density, "fluid_density")
         self.body = str(body)
         self.monopole = str(monopole)
+        self._args = (shape, mass, fluid_density, body, solver, n_boundary, monopole)
         self._core = _core.Swimmer(
             shape._core,
             self.mass,
@@ -86,6 +87,9 @@ class Swimmer:
             nb,
             self.monopole,
         )
+
+    def __reduce__(self) -> Any:
+        return (Swimmer, self._args)
 
     @property
     def n_params(self) -> int:

@@ -205,9 +205,8 @@ impl Swimmer {
                     let v = &inv
                         * (&p.dn_ab - &p.dm_ab * &t.a - &p.dm_a * &t.da[l] - &p.dm_b * &t.da[k]);
                     // d_kl M^-1 = M^-1 (M_k M^-1 M_l + M_l M^-1 M_k - M_kl) M^-1
-                    let w = &inv
-                        * (&dm[k] * &inv * &dm[l] + &dm[l] * &inv * &dm[k] - &p.dm_ab)
-                        * &inv;
+                    let w =
+                        &inv * (&dm[k] * &inv * &dm[l] + &dm[l] * &inv * &dm[k] - &p.dm_ab) * &inv;
                     t.d2a[k * n + l] = v.clone();
                     t.d2a[l * n + k] = v;
                     t.d2minv[k * n + l] = w.clone();

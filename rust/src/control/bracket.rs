@@ -56,8 +56,9 @@ pub fn word_name(words: &[Word], w: usize, names: &[String]) -> String {
     }
 }
 
-/// Jets of every word: `out[(w * dim + a) * nc..]` is component `a` of word `w`; `nonzero`
-/// flags components that are not identically zero. `regs` are the evaluated tape registers.
+/// Jets of every word: `out[(w * dim + a) * nc..]` is component `a` of word `w`; `deps`
+/// holds the jet variables each component depends on (as [`Tape::deps`]; 0: constant or zero),
+/// so vanishing derivatives are skipped. `regs` are the evaluated tape registers.
 pub fn evaluate(
     tape: &Tape,
     space: &JetSpace,
@@ -65,57 +66,91 @@ pub fn evaluate(
     words: &[Word],
     level: &[usize],
     out: &mut [f64],
-    nonzero: &mut [bool],
+    deps: &mut [u64],
     tmp: &mut [f64],
 ) {
     let nc = space.ncoef;
     let dim = tape.dim;
     let k_max = space.order;
     let field = |k: usize, a: usize| tape.fields[k][a].map(|r| &regs[r as usize * nc..][..nc]);
+    let fdeps = |k: usize, a: usize| tape.fields[k][a].map_or(0, |r| tape.deps[r as usize]);
+    let (mut xv, mut yv) = ([0.0; 64], [0.0; 64]);
     for w in 0..words.len() {
         let (done, rest) = out.split_at_mut(w * dim * nc);
         let dst = &mut rest[..dim * nc];
-        let (nz_done, nz_rest) = nonzero.split_at_mut(w * dim);
+        let (deps_done, deps_rest) = deps.split_at_mut(w * dim);
         match words[w] {
             Word::Field(k) => {
                 for a in 0..dim {
                     let o = &mut dst[a * nc..(a + 1) * nc];
                     match field(k, a) {
-                        Some(j) => {
-                            o.copy_from_slice(j);
-                            nz_rest[a] = true;
-                        }
-                        None => {
-                            o.fill(0.0);
-                            nz_rest[a] = false;
-                        }
+                        Some(j) => o.copy_from_slice(j),
+                        None => o.fill(0.0),
                     }
+                    deps_rest[a] = fdeps(k, a);
                 }
             }
             Word::Bracket(x, v) => {
                 let r = k_max - level[w];
                 let len = space.len(r);
                 let y = |a: usize| &done[(v * dim + a) * nc..][..nc];
-                let ynz = |a: usize| nz_done[v * dim + a];
+                let ydeps = |a: usize| deps_done[v * dim + a];
+                if r == 0 {
+                    // values only: dense dot products with the gradients (coefficients 1..=nv)
+                    let nv = tape.vars.len();
+                    for (b, &sb) in tape.vars.iter().enumerate() {
+                        xv[b] = field(x, sb).map_or(0.0, |j| j[0]);
+                        yv[b] = y(sb)[0];
+                    }
+                    for a in 0..dim {
+                        let (dya, dxa) = (ydeps(a), fdeps(x, a));
+                        let mut acc = 0.0;
+                        if dya != 0 {
+                            let g = &y(a)[1..=nv];
+                            acc += g.iter().zip(&xv[..nv]).map(|(p, q)| p * q).sum::<f64>();
+                        }
+                        if dxa != 0 {
+                            let g = &field(x, a).unwrap_or(&[])[1..=nv];
+                            acc -= g.iter().zip(&yv[..nv]).map(|(p, q)| p * q).sum::<f64>();
+                        }
+                        dst[a * nc] = acc;
+                        deps_rest[a] = u64::from(dya | dxa != 0);
+                    }
+                    continue;
+                }
                 for a in 0..dim {
                     let o = &mut dst[a * nc..(a + 1) * nc];
                     o[..len].fill(0.0);
-                    let mut any = false;
+                    let mut m = 0u64;
+                    let (dya, dxa) = (ydeps(a), fdeps(x, a));
                     for (b, &sb) in tape.vars.iter().enumerate() {
+                        let bit = 1u64 << b;
                         // DY X: (d_b Y_a) X_sb
-                        if let (true, Some(xs)) = (ynz(a), field(x, sb)) {
-                            space.deriv(y(a), b, tmp, r);
-                            space.mul_acc(tmp, xs, 1.0, o, r);
-                            any = true;
+                        if dya & bit != 0 {
+                            if let Some(xs) = field(x, sb) {
+                                if r == 0 {
+                                    o[0] += y(a)[space.linear(b)] * xs[0];
+                                } else {
+                                    space.deriv(y(a), b, tmp, r);
+                                    space.mul_acc(tmp, xs, 1.0, o, r);
+                                }
+                                m |= dya | fdeps(x, sb);
+                            }
                         }
                         // - DX Y: (d_b X_a) Y_sb
-                        if let (Some(xa), true) = (field(x, a), ynz(sb)) {
-                            space.deriv(xa, b, tmp, r);
-                            space.mul_acc(tmp, y(sb), -1.0, o, r);
-                            any = true;
+                        if dxa & bit != 0 && (ydeps(sb) != 0 || y(sb)[0] != 0.0) {
+                            let xa = field(x, a).unwrap_or(&[]);
+                            if r == 0 {
+                                o[0] -= xa[space.linear(b)] * y(sb)[0];
+                            } else {
+                                space.deriv(xa, b, tmp, r);
+                                space.mul_acc(tmp, y(sb), -1.0, o, r);
+                            }
+                            m |= dxa | ydeps(sb);
                         }
                     }
-                    nz_rest[a] = any;
+                    // a bracket that received no term is identically zero
+                    deps_rest[a] = m;
                 }
             }
         }

@@ -18,6 +18,8 @@ pub struct JetSpace {
     pub order: usize,
     /// Number of coefficients `C(nvars + order, order)`.
     pub ncoef: usize,
+    /// Per monomial, the variables it contains (bit `b` for variable `b`).
+    masks: Vec<u64>,
     /// `deg_end[r]`: number of monomials of degree `<= r`.
     deg_end: Vec<usize>,
     /// `(i, j, k)` with `x^i x^j = x^k`, sorted by the degree of `k`.
@@ -53,8 +55,12 @@ impl JetSpace {
     pub fn new(nvars: usize, order: usize) -> Self {
         let mons = monomials(nvars, order);
         let deg = |m: &[u8]| m.iter().map(|&e| e as usize).sum::<usize>();
-        let index: std::collections::HashMap<Vec<u8>, usize> =
-            mons.iter().cloned().enumerate().map(|(i, m)| (m, i)).collect();
+        let index: std::collections::HashMap<Vec<u8>, usize> = mons
+            .iter()
+            .cloned()
+            .enumerate()
+            .map(|(i, m)| (m, i))
+            .collect();
         let deg_end: Vec<usize> = (0..=order)
             .map(|r| mons.iter().filter(|m| deg(m) <= r).count())
             .collect();
@@ -85,14 +91,27 @@ impl JetSpace {
             list.sort_by_key(|&(_, k, _)| (deg(&mons[k as usize]), k));
             deriv_end.push(
                 (0..=order)
-                    .map(|r| list.iter().filter(|t| deg(&mons[t.1 as usize]) <= r).count())
+                    .map(|r| {
+                        list.iter()
+                            .filter(|t| deg(&mons[t.1 as usize]) <= r)
+                            .count()
+                    })
                     .collect(),
             );
             deriv.push(list);
         }
+        let masks = mons
+            .iter()
+            .map(|m| {
+                (0..nvars)
+                    .filter(|&v| m[v] > 0)
+                    .fold(0u64, |a, v| a | (1 << v))
+            })
+            .collect();
         JetSpace {
             nvars,
             order,
+            masks,
             ncoef: mons.len(),
             deg_end,
             mul,
@@ -120,6 +139,34 @@ impl JetSpace {
         1 + self.nvars + before + (c - b)
     }
 
+    /// The product table of a jet depending on the variables `ma` by one depending on `mb`
+    /// (bit masks): the full table without the terms that vanish.
+    pub fn table(&self, ma: u64, mb: u64) -> MulTable {
+        let sub = |i: u32, m: u64| self.masks[i as usize] & !m == 0;
+        let t: Vec<(u32, u32, u32)> = self
+            .mul
+            .iter()
+            .copied()
+            .filter(|&(i, j, _)| sub(i, ma) && sub(j, mb))
+            .collect();
+        let end = (0..=self.order)
+            .map(|r| {
+                t.iter()
+                    .filter(|x| (x.2 as usize) < self.deg_end[r])
+                    .count()
+            })
+            .collect();
+        MulTable { t, end }
+    }
+
+    /// `out = a * b` to order `r` with a restricted table.
+    pub fn mul_t(&self, t: &MulTable, a: &[f64], b: &[f64], out: &mut [f64], r: usize) {
+        out[..self.len(r)].fill(0.0);
+        for &(i, j, m) in &t.t[..t.end[r.min(self.order)]] {
+            out[m as usize] += a[i as usize] * b[j as usize];
+        }
+    }
+
     /// `out = a * b` to order `r`.
     pub fn mul(&self, a: &[f64], b: &[f64], out: &mut [f64], r: usize) {
         out[..self.len(r)].fill(0.0);
@@ -142,8 +189,17 @@ impl JetSpace {
     }
 
     /// `out = g(a)` to order `r`, given the Taylor coefficients `t[k] = g^(k)(a0) / k!` of `g`
-    /// at the value `a0 = a[0]` (`t.len() > r`); `work` holds two scratch jets.
-    pub fn compose(&self, a: &[f64], t: &[f64], out: &mut [f64], work: &mut [f64], r: usize) {
+    /// at the value `a0 = a[0]` (`t.len() > r`); `square` is the table of `a * a`, `work` holds
+    /// two scratch jets.
+    pub fn compose(
+        &self,
+        square: &MulTable,
+        a: &[f64],
+        t: &[f64],
+        out: &mut [f64],
+        work: &mut [f64],
+        r: usize,
+    ) {
         let len = self.len(r);
         let (pow, tmp) = work.split_at_mut(self.ncoef);
         // pow = delta^k, delta = a - a0
@@ -156,7 +212,7 @@ impl JetSpace {
                 out[i] += t[k] * pow[i];
             }
             if k < r {
-                self.mul(pow, a, tmp, r);
+                self.mul_t(square, pow, a, tmp, r);
                 // tmp = pow * a = pow * delta + a0 pow
                 for i in 0..len {
                     pow[i] = tmp[i] - a[0] * pow[i];
@@ -164,6 +220,13 @@ impl JetSpace {
             }
         }
     }
+}
+
+/// A product table restricted to the monomials two jets can have (see [`JetSpace::table`]).
+#[derive(Clone, Debug, Default)]
+pub struct MulTable {
+    t: Vec<(u32, u32, u32)>,
+    end: Vec<usize>,
 }
 
 #[cfg(test)]
@@ -202,7 +265,7 @@ mod tests {
         // 1 / a about a0 = 1: 1 - d + d^2, d = x + 2y
         let mut r = vec![0.0; 6];
         let mut w = vec![0.0; 12];
-        j.compose(&a, &[1.0, -1.0, 1.0], &mut r, &mut w, 2);
+        j.compose(&j.table(3, 3), &a, &[1.0, -1.0, 1.0], &mut r, &mut w, 2);
         assert_eq!(r[j.quadratic(0, 1)], 4.0);
         assert_eq!(r[j.quadratic(1, 1)], 4.0);
         // d/dy (a b) = 5 - x - 4y

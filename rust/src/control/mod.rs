@@ -15,6 +15,7 @@
 pub mod bracket;
 pub mod jet;
 pub mod scan;
+pub mod svd;
 pub mod swimmer;
 pub mod tape;
 
@@ -77,6 +78,7 @@ impl Source for TapeSource {
 }
 
 /// Buffers for the brackets of one source at one depth (one per thread).
+#[derive(Clone, Debug)]
 pub struct Workspace {
     /// Jet tables of order `depth` in the tape's variables.
     pub space: JetSpace,
@@ -84,11 +86,12 @@ pub struct Workspace {
     pub words: Vec<Word>,
     /// Level of each word.
     pub level: Vec<usize>,
+    tables: Vec<[jet::MulTable; 2]>,
     regs: Vec<f64>,
     inputs: Vec<f64>,
     work: Vec<f64>,
     jets: Vec<f64>,
-    nonzero: Vec<bool>,
+    deps: Vec<u64>,
     tmp: Vec<f64>,
     /// Values of the words at the last state, column-major `dim x words`.
     pub values: Vec<f64>,
@@ -118,11 +121,12 @@ impl Workspace {
         let nc = space.ncoef;
         let dim = tape.dim;
         Ok(Workspace {
+            tables: tape.tables(&space),
             regs: vec![0.0; tape.ops.len() * nc],
             inputs: vec![0.0; src.n_inputs() * nc],
             work: vec![0.0; 4 * nc],
             jets: vec![0.0; words.len() * dim * nc],
-            nonzero: vec![false; words.len() * dim],
+            deps: vec![0; words.len() * dim],
             tmp: vec![0.0; nc],
             values: vec![0.0; words.len() * dim],
             space,
@@ -138,7 +142,15 @@ impl Workspace {
         require_finite("state q", q)?;
         let r = self.space.order;
         src.prepare(q, &self.space, r, &mut self.inputs)?;
-        tape.eval(&self.space, q, &self.inputs, &mut self.regs, &mut self.work, r)
+        tape.eval(
+            &self.space,
+            &self.tables,
+            q,
+            &self.inputs,
+            &mut self.regs,
+            &mut self.work,
+            r,
+        )
     }
 
     /// The values of every word at `q` into [`Workspace::values`].
@@ -152,7 +164,7 @@ impl Workspace {
             &self.words,
             &self.level,
             &mut self.jets,
-            &mut self.nonzero,
+            &mut self.deps,
             &mut self.tmp,
         );
         let nc = self.space.ncoef;
@@ -201,39 +213,81 @@ pub struct Rank {
     pub column_norms: Vec<f64>,
 }
 
-/// The numerical rank of the columns of `values` (see the module notes for the scaling).
-pub fn rank(values: &[f64], dim: usize, m: usize, tol: f64) -> Rank {
-    let norms: Vec<f64> = (0..m)
-        .map(|j| values[j * dim..(j + 1) * dim].iter().map(|v| v * v).sum::<f64>().sqrt())
-        .collect();
-    let big = norms.iter().cloned().fold(0.0, f64::max);
-    let keep: Vec<usize> = (0..m)
-        .filter(|&j| big > 0.0 && norms[j] > ZERO_COLUMN * big)
-        .collect();
-    let mut sv = vec![0.0; dim];
-    if keep.is_empty() {
-        return Rank {
-            rank: 0,
-            singular_values: sv,
-            spanning: vec![],
-            column_norms: norms,
-        };
+/// Buffers for [`rank_into`] (one per thread).
+#[derive(Clone, Debug)]
+pub struct RankWork {
+    norms: Vec<f64>,
+    scaled: Vec<f64>,
+    keep: Vec<usize>,
+    svd: svd::SvdWork,
+}
+
+impl RankWork {
+    /// Buffers for `dim x m` matrices.
+    pub fn new(dim: usize, m: usize) -> Self {
+        RankWork {
+            norms: vec![0.0; m],
+            scaled: vec![0.0; dim * m],
+            keep: Vec::with_capacity(m),
+            svd: svd::SvdWork::new(dim, m),
+        }
     }
-    let a = DMatrix::from_fn(dim, keep.len(), |i, c| {
-        values[keep[c] * dim + i] / norms[keep[c]]
-    });
-    let mut s: Vec<f64> = a.singular_values().iter().copied().collect();
-    s.sort_by(|x, y| y.total_cmp(x));
-    for (d, v) in sv.iter_mut().zip(&s) {
-        *d = *v;
+}
+
+/// The rank of the columns of `values` (`dim x m`, column-major) and their singular values
+/// (`sv`, `dim` of them, descending, zero-padded), after the scaling of the module notes.
+pub fn rank_into(
+    values: &[f64],
+    dim: usize,
+    m: usize,
+    tol: f64,
+    w: &mut RankWork,
+    sv: &mut [f64],
+) -> usize {
+    let mut big: f64 = 0.0;
+    for j in 0..m {
+        let n = values[j * dim..(j + 1) * dim]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
+        w.norms[j] = n;
+        big = big.max(n);
     }
+    w.keep.clear();
+    for j in 0..m {
+        if big > 0.0 && w.norms[j] > ZERO_COLUMN * big {
+            let c = w.keep.len();
+            for i in 0..dim {
+                w.scaled[c * dim + i] = values[j * dim + i] / w.norms[j];
+            }
+            w.keep.push(j);
+        }
+    }
+    sv[..dim].fill(0.0);
+    let k = w.keep.len();
+    if k == 0 {
+        return 0;
+    }
+    let scaled = &w.scaled;
+    w.svd
+        .singular_values(dim, k, |c| &scaled[c * dim..(c + 1) * dim], sv);
     let cut = tol * sv[0];
-    let r = sv.iter().filter(|&&v| v > cut).count();
+    sv[..dim].iter().filter(|&&v| v > cut).count()
+}
+
+/// The numerical rank of the columns of `values` (see the module notes for the scaling), with
+/// a greedy spanning subset.
+pub fn rank(values: &[f64], dim: usize, m: usize, tol: f64) -> Rank {
+    let mut w = RankWork::new(dim, m);
+    let mut sv = vec![0.0; dim];
+    let r = rank_into(values, dim, m, tol, &mut w, &mut sv);
+    let a = DMatrix::from_fn(dim, w.keep.len(), |i, c| w.scaled[c * dim + i]);
     Rank {
         rank: r,
+        spanning: greedy(&a, &w.keep, tol * sv[0]),
         singular_values: sv,
-        spanning: greedy(&a, &keep, cut),
-        column_norms: norms,
+        column_norms: w.norms,
     }
 }
 

@@ -5,7 +5,7 @@
 //! any chunking, thread count or cluster split gives bit-identical states, and each state's
 //! rank comes from the same sequential code.
 
-use super::{rank, Source, Workspace};
+use super::{rank_into, RankWork, Source, Workspace};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
@@ -19,7 +19,8 @@ fn mix(mut z: u64) -> u64 {
 
 /// The `counter`-th uniform number in `[0, 1)` of the stream keyed by `seed`.
 pub fn uniform(seed: u64, counter: u64) -> f64 {
-    let z = mix(seed.wrapping_add(GOLDEN)).wrapping_add(counter.wrapping_add(1).wrapping_mul(GOLDEN));
+    let z =
+        mix(seed.wrapping_add(GOLDEN)).wrapping_add(counter.wrapping_add(1).wrapping_mul(GOLDEN));
     (mix(z) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
@@ -57,13 +58,17 @@ pub fn scan(
     let dim = src.tape().dim;
     let w = row_width(dim);
     let mut out = vec![0.0; count * w];
+    // one template, cloned per rayon split (building the jet tables costs more than a state)
+    let template = Workspace::new(src, depth)?;
+    let rank_work = RankWork::new(dim, template.words.len());
     let results: Vec<Result<()>> = out
         .par_chunks_mut(w)
+        .with_min_len(64)
         .enumerate()
         .map_init(
-            || Workspace::new(src, depth),
-            |ws, (i, row)| {
-                let ws = ws.as_mut().map_err(|e| e.clone())?;
+            || Ok((template.clone(), rank_work.clone())),
+            |state: &mut Result<(Workspace, RankWork)>, (i, row)| {
+                let (ws, rw) = state.as_mut().map_err(|e| e.clone())?;
                 let idx = start + i as u64;
                 let (q, rest) = row.split_at_mut(dim);
                 for k in 0..dim {
@@ -71,9 +76,8 @@ pub fn scan(
                     q[k] = low[k] + (high[k] - low[k]) * u;
                 }
                 ws.brackets(src, q).map_err(|e| with_state(e, idx))?;
-                let r = rank(&ws.values, dim, ws.words.len(), tol);
-                rest[0] = r.rank as f64;
-                rest[1..].copy_from_slice(&r.singular_values);
+                let (v, sv) = rest.split_at_mut(1);
+                v[0] = rank_into(&ws.values, dim, ws.words.len(), tol, rw, sv) as f64;
                 Ok(())
             },
         )

@@ -170,12 +170,25 @@ impl Source for SwimmerFields {
         let nc = space.ncoef;
         // jet-variable index of each shape parameter
         let vars: Vec<usize> = (0..n)
-            .map(|l| self.tape.vars.binary_search(&(self.offset + l)).unwrap_or(0))
+            .map(|l| {
+                self.tape
+                    .vars
+                    .binary_search(&(self.offset + l))
+                    .unwrap_or(0)
+            })
             .collect();
         let mut d = vec![0.0; n];
         let mut d2 = vec![0.0; n * n];
         let mut put = |slot: usize, v: f64, d: &[f64], d2: &[f64]| {
-            taylor_jet(space, &vars, v, d, d2, r, &mut inputs[slot * nc..(slot + 1) * nc]);
+            taylor_jet(
+                space,
+                &vars,
+                v,
+                d,
+                d2,
+                r,
+                &mut inputs[slot * nc..(slot + 1) * nc],
+            );
         };
         for i in 0..3 {
             for j in 0..n {

@@ -6,7 +6,7 @@
 //! compiled on the Python side) or are built here for the full swimmer, whose connection and
 //! `M_r^-1` enter as *input* jets filled from exact shape derivatives.
 
-use super::jet::JetSpace;
+use super::jet::{JetSpace, MulTable};
 use crate::error::{Error, Result};
 
 /// One tape operation; operands are earlier registers.
@@ -52,6 +52,10 @@ pub struct Tape {
     pub fields: Vec<Vec<Option<u32>>>,
     /// The state coordinates the fields depend on (the jet variables), ascending.
     pub vars: Vec<usize>,
+    /// Per register, the jet variables it depends on (bit `b` for `vars[b]`; 0: a constant).
+    pub deps: Vec<u64>,
+    /// The jet variables the input jets depend on.
+    pub input_deps: u64,
 }
 
 impl Tape {
@@ -118,19 +122,61 @@ impl Tape {
         }
         vars.sort_unstable();
         vars.dedup();
+        if vars.len() > 64 {
+            return Err(Error::Input(format!(
+                "the fields depend on {} state coordinates; at most 64 are supported",
+                vars.len()
+            )));
+        }
+        let bit = |k: usize| 1u64 << vars.binary_search(&k).unwrap_or(0);
+        let input_deps = extra_vars.iter().fold(0, |m, &k| m | bit(k));
+        let mut deps: Vec<u64> = Vec::with_capacity(ops.len());
+        for op in &ops {
+            let d = |a: u32| deps[a as usize];
+            let m = match *op {
+                Op::Const(_) => 0,
+                Op::Var(k) => bit(k),
+                Op::Input(_) => input_deps,
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => d(a) | d(b),
+                Op::Neg(a) | Op::Pow(a, _) | Op::Sin(a) | Op::Cos(a) | Op::Exp(a) | Op::Ln(a) => {
+                    d(a)
+                }
+            };
+            deps.push(m);
+        }
         Ok(Tape {
             ops,
             dim,
             fields,
             vars,
+            deps,
+            input_deps,
         })
     }
 
+    /// The product tables of each operation in `space`: `a * b` for a product or quotient,
+    /// `a * a` for a function of `a` (its series), restricted to the variables each depends on.
+    pub fn tables(&self, space: &JetSpace) -> Vec<[MulTable; 2]> {
+        let d = |a: u32| self.deps[a as usize];
+        self.ops
+            .iter()
+            .map(|op| match *op {
+                Op::Mul(a, b) => [space.table(d(a), d(b)), MulTable::default()],
+                Op::Div(a, b) => [space.table(d(a), d(b)), space.table(d(b), d(b))],
+                Op::Neg(a) | Op::Pow(a, _) | Op::Sin(a) | Op::Cos(a) | Op::Exp(a) | Op::Ln(a) => {
+                    [space.table(d(a), d(a)), MulTable::default()]
+                }
+                _ => [MulTable::default(), MulTable::default()],
+            })
+            .collect()
+    }
+
     /// Evaluates every register as a jet of order `r` about the state `q` into `regs`
-    /// (`ops.len() * space.ncoef`); `inputs` holds the input jets, `work` four scratch jets.
+    /// (`ops.len() * space.ncoef`) with the [`Tape::tables`] of `space`; `inputs` holds the input jets, `work` four scratch jets.
     pub fn eval(
         &self,
         space: &JetSpace,
+        tables: &[[MulTable; 2]],
         q: &[f64],
         inputs: &[f64],
         regs: &mut [f64],
@@ -177,14 +223,16 @@ impl Tape {
                         out[j] = -x[j];
                     }
                 }
-                Op::Mul(a, b) => space.mul(reg(a), reg(b), out, r),
+                Op::Mul(a, b) => space.mul_t(&tables[i][0], reg(a), reg(b), out, r),
                 Op::Div(a, b) => {
                     // a / b = a * (1/b)
                     let y = reg(b);
-                    series(&mut t, r, |k| (-1f64).powi(k as i32) / y[0].powi(k as i32 + 1));
+                    series(&mut t, r, |k| {
+                        (-1f64).powi(k as i32) / y[0].powi(k as i32 + 1)
+                    });
                     let (w1, w2) = work.split_at_mut(2 * nc);
-                    space.compose(y, &t, w1, w2, r);
-                    space.mul(reg(a), &w1[..nc], out, r);
+                    space.compose(&tables[i][1], y, &t, w1, w2, r);
+                    space.mul_t(&tables[i][0], reg(a), &w1[..nc], out, r);
                 }
                 Op::Pow(a, k) => {
                     let x = reg(a);
@@ -193,22 +241,22 @@ impl Tape {
                         0.0 => 0.0, // x^k, integer k >= 0, past degree k: avoids 0 * inf
                         c => c * pow_real(x0, k - j as f64),
                     });
-                    space.compose(x, &t, out, work, r);
+                    space.compose(&tables[i][0], x, &t, out, work, r);
                 }
                 Op::Sin(a) => {
                     let (sn, cs) = reg(a)[0].sin_cos();
                     series(&mut t, r, |k| cyc(sn, cs, k) / fact(k));
-                    space.compose(reg(a), &t, out, work, r);
+                    space.compose(&tables[i][0], reg(a), &t, out, work, r);
                 }
                 Op::Cos(a) => {
                     let (sn, cs) = reg(a)[0].sin_cos();
                     series(&mut t, r, |k| cyc(sn, cs, k + 1) / fact(k));
-                    space.compose(reg(a), &t, out, work, r);
+                    space.compose(&tables[i][0], reg(a), &t, out, work, r);
                 }
                 Op::Exp(a) => {
                     let e = reg(a)[0].exp();
                     series(&mut t, r, |k| e / fact(k));
-                    space.compose(reg(a), &t, out, work, r);
+                    space.compose(&tables[i][0], reg(a), &t, out, work, r);
                 }
                 Op::Ln(a) => {
                     let x0 = reg(a)[0];
@@ -216,7 +264,7 @@ impl Tape {
                         0 => x0.ln(),
                         _ => (-1f64).powi(k as i32 + 1) / (k as f64 * x0.powi(k as i32)),
                     });
-                    space.compose(reg(a), &t, out, work, r);
+                    space.compose(&tables[i][0], reg(a), &t, out, work, r);
                 }
             }
             if !out[0].is_finite() {

@@ -8,12 +8,7 @@ use crate::shape::{Conformal, Radial};
 
 /// The unicycle `x' = cos(th) u1, y' = sin(th) u1, th' = u2`.
 fn unicycle() -> TapeSource {
-    let ops = vec![
-        Op::Var(2),
-        Op::Cos(0),
-        Op::Sin(0),
-        Op::Const(1.0),
-    ];
+    let ops = vec![Op::Var(2), Op::Cos(0), Op::Sin(0), Op::Const(1.0)];
     let g1 = vec![Some(1), Some(2), None];
     let g2 = vec![None, None, Some(3)];
     TapeSource {
@@ -89,7 +84,9 @@ fn tape_derivatives_match_the_closed_form() {
     let mut regs = vec![0.0; 11 * space.ncoef];
     let mut work = vec![0.0; 4 * space.ncoef];
     let (a, b) = (0.7f64, -0.4f64);
-    tape.eval(&space, &[a, b], &[], &mut regs, &mut work, 2).unwrap();
+    let tables = tape.tables(&space);
+    tape.eval(&space, &tables, &[a, b], &[], &mut regs, &mut work, 2)
+        .unwrap();
     let y = &regs[10 * space.ncoef..];
     let d = 1.0 + b * b;
     let exact_ab = -2.0 * b * a.exp() / (d * d) + b.cos() / a;
@@ -101,7 +98,16 @@ fn tape_derivatives_match_the_closed_form() {
 
 fn conformal_swimmer(m: usize) -> Swimmer {
     let shape = crate::shape::Shape::Conformal(Conformal::new(m, false).unwrap());
-    Swimmer::new(shape, 1.3, 0.8, BodyModel::Paper, "spectral", None, Monopole::Drop).unwrap()
+    Swimmer::new(
+        shape,
+        1.3,
+        0.8,
+        BodyModel::Paper,
+        "spectral",
+        None,
+        Monopole::Drop,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -160,8 +166,16 @@ fn bad_inputs_are_errors() {
     assert!(ws.brackets(&src, &[0.0, f64::NAN, 0.0]).is_err());
     assert!(check_tol(0.0).is_err() && check_tol(1.5).is_err());
     let mb = crate::shape::Shape::Radial(Radial::mason_burdick(0.1).unwrap());
-    let sw = Swimmer::new(mb, 1.0, 1.0, BodyModel::Paper, "bie", Some(64), Monopole::Drop)
-        .unwrap();
+    let sw = Swimmer::new(
+        mb,
+        1.0,
+        1.0,
+        BodyModel::Paper,
+        "bie",
+        Some(64),
+        Monopole::Drop,
+    )
+    .unwrap();
     let src = SwimmerFields::new(sw, false).unwrap();
     let mut ws = Workspace::new(&src, 1).unwrap();
     // r = 1 + 0.1 * 20 cos 2 sigma < 0 somewhere: not admissible

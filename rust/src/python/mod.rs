@@ -3,6 +3,7 @@
 //! Thin wrappers: borrow the arrays, copy the small inputs, release the GIL around real work,
 //! call the core, convert the result or map the error ([`errors`]).
 
+mod control;
 mod convert;
 mod errors;
 mod shape;
@@ -21,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(swimmer::lu_solve, m)?)?;
     m.add_class::<simulate::Gait>()?;
     m.add_class::<simulate::ClosedForm>()?;
+    m.add_class::<control::ControlSystem>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate_many, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -124,6 +124,10 @@ impl Radial {
     pub fn validate(&self, s: &[f64]) -> Result<()> {
         require_len("shape parameter s", s, self.n_params())?;
         require_finite("shape parameter s", s)?;
+        // every mode is bounded by 1, so eps sum |s_j| < 1 is admissible without a search
+        if self.eps * s.iter().map(|v| v.abs()).sum::<f64>() < 1.0 {
+            return Ok(());
+        }
         let fmin = self.min_radius(s);
         if !(fmin > 0.0) {
             return Err(Error::Shape(format!(

@@ -1,0 +1,122 @@
+"""Benchmark: Monte Carlo rank scans, swimrs.control.rank_scan against the way a user would do
+it with sympy: bracket the closed-form fields symbolically, ``lambdify`` the bracket matrix to
+NumPy, evaluate it on the batch of states and take a batched ``numpy.linalg.svd``.
+
+Run:  python benches/bench_control.py [--n 200000] [--n-full 2000]
+
+Both sides draw their own states; the baseline is checked to give the same rank histogram and
+the same singular values on swimrs' states (max difference printed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numpy as np
+import sympy as sp
+
+from swimrs import ConformalShape, Swimmer, control, paper
+
+
+def baseline(model, impulse, depth):
+    """``f(states) -> singular values (n, dim)`` from sympy brackets lambdified to NumPy."""
+    sysm = model.control_system(impulse)
+    words = control.lie_brackets_sympy(sysm, depth)
+    mat = sp.Matrix.hstack(*words.values())
+    fn = sp.lambdify([list(sysm.states)], list(mat), "numpy")  # row-major entries
+    dim, m = mat.shape
+
+    def run(states):
+        entries = fn(list(states.T))  # arrays, or scalars for constant entries
+        a = np.empty((len(states), dim, m))
+        for i in range(dim):
+            for j in range(m):
+                a[:, i, j] = entries[i * m + j]
+        norms = np.linalg.norm(a, axis=1)
+        big = norms.max(axis=1, keepdims=True)
+        keep = norms > 1e-12 * big
+        a = np.where(keep[:, None, :], a / np.where(keep, norms, 1.0)[:, None, :], 0.0)
+        return np.linalg.svd(a, compute_uv=False)
+
+    return run
+
+
+def timed(f, *a, **k):
+    t = time.perf_counter()
+    out = f(*a, **k)
+    return out, time.perf_counter() - t
+
+
+def closed_form_case(label, impulse, depth, n, threads_note):
+    cf = paper.ClosedFormModel()
+    dim = 6 if impulse == "zero" else 9
+    lo, hi = -np.ones(dim), np.ones(dim)
+    lo[2], hi[2] = -np.pi, np.pi
+    control.rank_scan(cf, 1000, lo, hi, depth=depth, impulse=impulse, progress=False)  # compile
+    res, t_rs = timed(
+        control.rank_scan, cf, n, lo, hi, depth=depth, impulse=impulse, progress=False
+    )
+    run = baseline(cf, impulse, depth)
+    sv, t_np = timed(run, res.states)
+    diff = np.abs(sv[:, :dim] - res.singular_values).max()
+    ranks = (sv > res.tol * sv[:, :1]).sum(axis=1)
+    same = bool(np.all(ranks == res.ranks))
+    print(
+        f"| {label} | {n / t_rs:,.0f} | {n / t_np:,.0f} | {t_np / t_rs:.1f}x | "
+        f"{res.histogram} | {diff:.1e} | {same} |"
+    )
+
+
+def full_case(n):
+    sw = Swimmer(ConformalShape(2))
+    dim = 10
+    lo, hi = -0.1 * np.ones(dim), 0.1 * np.ones(dim)
+    lo[:6], hi[:6] = -1.0, 1.0
+    lo[2], hi[2] = -np.pi, np.pi
+    out = {}
+    for threads in (1, 2):
+        os.environ["RAYON_NUM_THREADS"] = str(threads)
+        code = (
+            "import numpy as np, time; from swimrs import ConformalShape, Swimmer, control;"
+            f"sw=Swimmer(ConformalShape(2)); lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
+            "control.rank_scan(sw, 50, lo, hi, depth=2, impulse='free', progress=False);"
+            "t=time.perf_counter();"
+            f"r=control.rank_scan(sw, {n}, lo, hi, depth=2, impulse='free', progress=False);"
+            "print(time.perf_counter()-t, r.histogram)"
+        )
+        import subprocess
+        import sys
+
+        txt = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout
+        t, hist = txt.split(" ", 1)
+        out[threads] = (float(t), hist.strip())
+    os.environ.pop("RAYON_NUM_THREADS", None)
+    (t1, h), (t2, _) = out[1], out[2]
+    print(
+        f"| full conformal m=2, free impulse, depth 2 | {n / t1:,.0f} (1 thread) | "
+        f"{n / t2:,.0f} (2 threads) | {t1 / t2:.2f}x | {h} |"
+    )
+    del sw
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, default=200_000)
+    ap.add_argument("--n-full", type=int, default=2000)
+    a = ap.parse_args()
+    print("rank_scan throughput (states/s, 2 cores) against sympy lambdify + batched numpy SVD")
+    print()
+    print("| case | swimrs | baseline | speed-up | ranks | max sv diff | same ranks |")
+    print("|---|---|---|---|---|---|---|")
+    closed_form_case("closed form, p = 0, depth 1 (6x6)", "zero", 1, a.n, "")
+    closed_form_case("closed form, free impulse, depth 2", "free", 2, a.n // 4, "")
+    print()
+    print("| case | 1 thread | 2 threads | scaling | ranks |")
+    print("|---|---|---|---|---|")
+    full_case(a.n_full)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,174 @@
+//! Singular values of small dense matrices, allocation-free: Householder QR down to a square
+//! triangle, then one-sided (Hestenes) Jacobi, which gets small singular values to high relative
+//! accuracy — what a rank decision at `tol = 1e-8` needs (the Gram matrix would square them).
+
+/// Scratch space for matrices with at most `rows` rows and `cols` columns.
+#[derive(Clone, Debug)]
+pub struct SvdWork {
+    b: Vec<f64>,
+}
+
+impl SvdWork {
+    /// Scratch for `rows x cols` matrices.
+    pub fn new(rows: usize, cols: usize) -> Self {
+        SvdWork {
+            b: vec![0.0; rows * cols.max(rows)],
+        }
+    }
+
+    /// Singular values, descending, of the `rows x cols` matrix whose column `j` is
+    /// `col(j)` (a slice of `rows`), written to `out` (`min(rows, cols)` of them).
+    pub fn singular_values<'a>(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        col: impl Fn(usize) -> &'a [f64],
+        out: &mut [f64],
+    ) {
+        // work on B = A^T (cols x rows, column-major: column i is row i of A) when A is wide
+        let (m, k) = if cols > rows {
+            (cols, rows)
+        } else {
+            (rows, cols)
+        };
+        let b = &mut self.b[..m * k];
+        let len = if cols > rows {
+            for j in 0..cols {
+                let c = col(j);
+                for i in 0..rows {
+                    b[i * m + j] = c[i];
+                }
+            }
+            // pivoted QR; only the k x k triangle R matters, and one-sided Jacobi on R^T (its
+            // rows) converges in fewer sweeps (Drmač–Veselić preconditioning)
+            householder_triangle(b, m, k);
+            for i in 0..k {
+                for j in i + 1..k {
+                    b[i * m + j] = b[j * m + i];
+                    b[j * m + i] = 0.0;
+                }
+            }
+            k
+        } else {
+            for j in 0..cols {
+                b[j * m..j * m + rows].copy_from_slice(col(j));
+            }
+            m
+        };
+        jacobi(b, m, len, k);
+        for j in 0..k {
+            let c = &b[j * m..j * m + len];
+            out[j] = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        }
+        out[..k].sort_by(|x, y| y.total_cmp(x));
+    }
+}
+
+/// In place: the `m x k` column-major `b` (`m >= k`) becomes `R` in its top `k x k` block.
+fn householder_triangle(b: &mut [f64], m: usize, k: usize) {
+    for j in 0..k {
+        // pivot: the remaining column of largest norm first
+        let norm2 =
+            |b: &[f64], c: usize| b[c * m + j..(c + 1) * m].iter().map(|x| x * x).sum::<f64>();
+        let p = (j..k)
+            .max_by(|&x, &y| norm2(b, x).total_cmp(&norm2(b, y)))
+            .unwrap_or(j);
+        if p != j {
+            for i in 0..m {
+                b.swap(j * m + i, p * m + i);
+            }
+        }
+        let norm = b[j * m + j..(j + 1) * m]
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        if norm == 0.0 {
+            continue;
+        }
+        let alpha = if b[j * m + j] > 0.0 { -norm } else { norm };
+        b[j * m + j] -= alpha;
+        let vnorm2: f64 = b[j * m + j..(j + 1) * m].iter().map(|x| x * x).sum();
+        if vnorm2 > 0.0 {
+            for c in j + 1..k {
+                let (head, tail) = b.split_at_mut(c * m);
+                let v = &head[j * m + j..(j + 1) * m];
+                let col = &mut tail[j..m];
+                let dot: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum();
+                let f = 2.0 * dot / vnorm2;
+                for (y, x) in col.iter_mut().zip(v) {
+                    *y -= f * x;
+                }
+            }
+        }
+        b[j * m + j] = alpha;
+        for i in j + 1..m {
+            b[j * m + i] = 0.0;
+        }
+    }
+}
+
+/// One-sided Jacobi on the first `len` rows of the `k` columns (stride `m`) of `b`.
+fn jacobi(b: &mut [f64], m: usize, len: usize, k: usize) {
+    for _sweep in 0..40 {
+        let mut rotated = false;
+        for p in 0..k {
+            for q in p + 1..k {
+                let (head, tail) = b.split_at_mut(q * m);
+                let bp = &mut head[p * m..p * m + len];
+                let bq = &mut tail[..len];
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for i in 0..len {
+                    alpha += bp[i] * bp[i];
+                    beta += bq[i] * bq[i];
+                    gamma += bp[i] * bq[i];
+                }
+                if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                for i in 0..len {
+                    let (x, y) = (bp[i], bq[i]);
+                    bp[i] = c * x - s * y;
+                    bq[i] = s * x + c * y;
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn agrees_with_nalgebra_on_tall_wide_and_deficient_matrices() {
+        for (r, c) in [(6, 6), (9, 33), (7, 3), (5, 12)] {
+            let mut a = DMatrix::from_fn(r, c, |i, j| ((i * 7 + j * 13) % 11) as f64 - 5.0);
+            // make one row a combination of two others (rank deficient)
+            let row = a.row(0) * 2.0 - a.row(1);
+            a.set_row(r - 1, &row);
+            let cols: Vec<Vec<f64>> = (0..c)
+                .map(|j| a.column(j).iter().copied().collect())
+                .collect();
+            let mut out = vec![0.0; r.min(c)];
+            SvdWork::new(r, c).singular_values(r, c, |j| &cols[j], &mut out);
+            let mut want: Vec<f64> = a.singular_values().iter().copied().collect();
+            want.sort_by(|x, y| y.total_cmp(x));
+            for (x, y) in out.iter().zip(&want) {
+                assert!(
+                    (x - y).abs() < 1e-12 * want[0],
+                    "{r}x{c}: {out:?} vs {want:?}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,260 @@
+//! `_core.ControlSystem`: a control-affine system (a compiled tape or the full swimmer) with its
+//! brackets, ranks and scans.
+
+use super::shape::Shape;
+use super::swimmer::Swimmer;
+use crate::control::swimmer::SwimmerFields;
+use crate::control::tape::{Op, Tape};
+use crate::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
+use crate::error::Error;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::prelude::*;
+use std::time::Instant;
+
+enum Src {
+    Tape(TapeSource),
+    Swimmer(SwimmerFields),
+}
+
+impl Src {
+    fn get(&self) -> &dyn Source {
+        match self {
+            Src::Tape(t) => t,
+            Src::Swimmer(s) => s,
+        }
+    }
+}
+
+/// A control-affine system `q' = f(q) + sum_i g_i(q) u_i`.
+#[pyclass(module = "swimrs._core", frozen)]
+pub struct ControlSystem {
+    src: Src,
+}
+
+fn op(code: &str, a: u32, b: u32, c: f64) -> PyResult<Op> {
+    Ok(match code {
+        "const" => Op::Const(c),
+        "var" => Op::Var(a as usize),
+        "add" => Op::Add(a, b),
+        "sub" => Op::Sub(a, b),
+        "mul" => Op::Mul(a, b),
+        "div" => Op::Div(a, b),
+        "neg" => Op::Neg(a),
+        "pow" => Op::Pow(a, c),
+        "sin" => Op::Sin(a),
+        "cos" => Op::Cos(a),
+        "exp" => Op::Exp(a),
+        "ln" => Op::Ln(a),
+        _ => return Err(Error::Input(format!("unknown tape operation {code:?}")).into()),
+    })
+}
+
+type Mat<'py> = Bound<'py, PyArray2<f64>>;
+/// Words as `(left field or -1, right word or field)` and their levels.
+type Words = (Vec<(i64, usize)>, Vec<usize>);
+/// Rank, singular values, spanning word indices, column norms.
+type RankOut<'py> = (usize, Bound<'py, PyArray1<f64>>, Vec<usize>, Vec<f64>);
+
+fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
+    let a = Array2::from_shape_vec((r, c), v)
+        .map_err(|_| Error::Solver("internal: bad result shape".into()))?;
+    Ok(a.into_pyarray(py))
+}
+
+impl ControlSystem {
+    fn workspace(&self, depth: usize) -> PyResult<Workspace> {
+        Ok(Workspace::new(self.src.get(), depth)?)
+    }
+}
+
+#[pymethods]
+impl ControlSystem {
+    /// A system from a tape: `ops` as `(code, a, b, c)`, `fields[k][i]` a register or `None`.
+    #[staticmethod]
+    #[pyo3(signature = (ops, dim, fields, drift, shape=None, shape_offset=0))]
+    fn from_tape(
+        ops: Vec<(String, u32, u32, f64)>,
+        dim: usize,
+        fields: Vec<Vec<Option<u32>>>,
+        drift: bool,
+        shape: Option<&Shape>,
+        shape_offset: usize,
+    ) -> PyResult<Self> {
+        let ops = ops
+            .iter()
+            .map(|(c, a, b, x)| op(c, *a, *b, *x))
+            .collect::<PyResult<Vec<_>>>()?;
+        if fields.len() < 1 + usize::from(drift) {
+            return Err(Error::Input("the system needs at least one control field".into()).into());
+        }
+        let shape = shape.map(|s| (s.inner.clone(), shape_offset));
+        if let Some((s, o)) = &shape {
+            if o + s.n_params() > dim {
+                return Err(Error::Input(format!(
+                    "shape parameters at {o}..{} exceed the state dimension {dim}",
+                    o + s.n_params()
+                ))
+                .into());
+            }
+        }
+        Ok(ControlSystem {
+            src: Src::Tape(TapeSource {
+                tape: Tape::new(ops, dim, fields, &[])?,
+                drift,
+                shape,
+            }),
+        })
+    }
+
+    /// The full swimmer; `free`: impulse in the state (drift), else `p = 0`.
+    #[staticmethod]
+    fn from_swimmer(model: &Swimmer, free: bool) -> PyResult<Self> {
+        Ok(ControlSystem {
+            src: Src::Swimmer(SwimmerFields::new(model.inner.clone(), free)?),
+        })
+    }
+
+    /// State dimension.
+    #[getter]
+    fn dim(&self) -> usize {
+        self.src.get().tape().dim
+    }
+
+    /// Whether field 0 is a drift.
+    #[getter]
+    fn drift(&self) -> bool {
+        self.src.get().drift()
+    }
+
+    /// Number of fields (drift included).
+    #[getter]
+    fn n_fields(&self) -> usize {
+        self.src.get().tape().fields.len()
+    }
+
+    /// The largest bracket depth.
+    #[getter]
+    fn max_depth(&self) -> usize {
+        self.src.get().max_depth()
+    }
+
+    /// The bracket words of `depth` as `(left field, right word)` (`left = -1`: a field).
+    fn words(&self, depth: usize) -> PyResult<Words> {
+        let ws = self.workspace(depth)?;
+        let w = ws
+            .words
+            .iter()
+            .map(|w| match *w {
+                crate::control::bracket::Word::Field(k) => (-1, k),
+                crate::control::bracket::Word::Bracket(x, v) => (x as i64, v),
+            })
+            .collect();
+        Ok((w, ws.level))
+    }
+
+    /// Values `(n_fields, dim)` and Jacobians `(n_fields, dim, dim)` of the fields at `q`.
+    fn fields<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(Mat<'py>, Bound<'py, numpy::PyArray3<f64>>)> {
+        let q = super::convert::vec1(&q);
+        let mut ws = self.workspace(1.min(self.src.get().max_depth()))?;
+        let (v, j) = py.detach(|| ws.jacobians(self.src.get(), &q))?;
+        let (nf, d) = (self.n_fields(), self.dim());
+        let jac = numpy::ndarray::Array3::from_shape_vec((nf, d, d), j)
+            .map_err(|_| Error::Solver("internal: bad result shape".into()))?;
+        Ok((mat(py, nf, d, v)?, jac.into_pyarray(py)))
+    }
+
+    /// Values `(n_words, dim)` of every bracket word of `depth` at `q`.
+    fn brackets<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'py, f64>,
+        depth: usize,
+    ) -> PyResult<Mat<'py>> {
+        let q = super::convert::vec1(&q);
+        let mut ws = self.workspace(depth)?;
+        py.detach(|| ws.brackets(self.src.get(), &q))?;
+        mat(py, ws.words.len(), self.dim(), ws.values)
+    }
+
+    /// `(rank, singular values, spanning word indices, column norms)` at `q`.
+    fn rank<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'py, f64>,
+        depth: usize,
+        tol: f64,
+    ) -> PyResult<RankOut<'py>> {
+        check_depth(depth, self.max_depth())?;
+        check_tol(tol)?;
+        let q = super::convert::vec1(&q);
+        let mut ws = self.workspace(depth)?;
+        let dim = self.dim();
+        let r = py.detach(|| -> crate::error::Result<_> {
+            ws.brackets(self.src.get(), &q)?;
+            Ok(rank(&ws.values, dim, ws.words.len(), tol))
+        })?;
+        Ok((
+            r.rank,
+            PyArray1::from_vec(py, r.singular_values),
+            r.spanning,
+            r.column_norms,
+        ))
+    }
+
+    /// Scan states `start..start + count` (rows `(state, rank, singular values)`), GIL released,
+    /// in chunks of under a second with Ctrl-C checks and `progress(done, total)` between them.
+    #[pyo3(signature = (depth, low, high, seed, start, count, tol, progress=None))]
+    fn scan<'py>(
+        &self,
+        py: Python<'py>,
+        depth: usize,
+        low: PyReadonlyArray1<'py, f64>,
+        high: PyReadonlyArray1<'py, f64>,
+        seed: u64,
+        start: u64,
+        count: usize,
+        tol: f64,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Mat<'py>> {
+        let (low, high) = (super::convert::vec1(&low), super::convert::vec1(&high));
+        let dim = self.dim();
+        check_depth(depth, self.max_depth())?;
+        check_tol(tol)?;
+        scan::check_box(&low, &high, dim)?;
+        let w = scan::row_width(dim);
+        let mut out = Vec::with_capacity(count * w);
+        let (mut done, mut chunk) = (0usize, 64usize);
+        while done < count {
+            let m = chunk.min(count - done);
+            let t0 = Instant::now();
+            let part = py.detach(|| {
+                scan::scan(
+                    self.src.get(),
+                    depth,
+                    &low,
+                    &high,
+                    seed,
+                    start + done as u64,
+                    m,
+                    tol,
+                )
+            })?;
+            out.extend_from_slice(&part);
+            done += m;
+            py.check_signals()?;
+            if let Some(cb) = progress {
+                cb.call1((done, count))?;
+            }
+            // aim at chunks of about a quarter of a second
+            if t0.elapsed().as_secs_f64() < 0.1 && chunk < 1 << 20 {
+                chunk *= 2;
+            }
+        }
+        mat(py, count, w, out)
+    }
+}

@@ -36,6 +36,9 @@ class SymbolicSystem:
     shape, shape_offset : optional
         A shape family (``swimrs.shapes.Shape``) whose admissible set the coordinates
         ``q[shape_offset:shape_offset + n]`` must respect (checked at every state).
+    parameters : sequence of sympy symbols
+        Symbols allowed besides the states (symbolic brackets only; a system with parameters
+        cannot be compiled — substitute numbers first).
     """
 
     def __init__(
@@ -46,6 +49,7 @@ class SymbolicSystem:
         invariants: dict[str, sp.Expr] | None = None,
         shape: Any = None,
         shape_offset: int = 0,
+        parameters: Sequence[sp.Symbol] = (),
     ) -> None:
         self.states = tuple(states)
         if not all(isinstance(s, sp.Symbol) for s in self.states):
@@ -59,7 +63,7 @@ class SymbolicSystem:
                 raise InputError(
                     f"field {k} has {f.shape[0]} components; the state has {dim} coordinates"
                 )
-            extra = f.free_symbols - set(self.states)
+            extra = f.free_symbols - set(self.states) - set(parameters)
             if extra:
                 raise InputError(
                     f"field {k} depends on {sorted(map(str, extra))}, which are not states; "
@@ -71,6 +75,7 @@ class SymbolicSystem:
         self.invariants = dict(invariants or {})
         self.shape = shape
         self.shape_offset = int(shape_offset)
+        self.parameters = tuple(parameters)
         self._compiled: Any = None
 
     @property
@@ -96,6 +101,12 @@ class SymbolicSystem:
     def core(self) -> Any:
         """The compiled Rust system (cached)."""
         if self._compiled is None:
+            used = set().union(*(f.free_symbols for f in self.fields)) & set(self.parameters)
+            if used:
+                raise InputError(
+                    f"the fields still contain the parameters {sorted(map(str, used))}; "
+                    "substitute numbers before evaluating them"
+                )
             ops, outs = compile_tape(self.fields, self.states)
             self._compiled = _core.ControlSystem.from_tape(
                 ops,

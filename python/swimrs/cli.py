@@ -1,4 +1,5 @@
-"""Command line: ``swimrs demo`` (the main job) and ``swimrs simulate CONFIG.toml``."""
+"""Command line: ``swimrs demo`` (the main job), ``swimrs simulate CONFIG.toml``,
+``swimrs scan CONFIG.toml`` (Monte Carlo rank scan) and ``swimrs paper-report``."""
 
 from __future__ import annotations
 
@@ -205,6 +206,71 @@ def run_config(path: str, out: str | None = None) -> Trajectory:
     return tr
 
 
+def _model_from(cfg: dict[str, Any]) -> Any:
+    sc = cfg.get("swimmer", {})
+    kind = cfg.get("model", {}).get("kind", "swimmer")
+    if kind == "closed_form":
+        from .paper import MASON_BURDICK, ClosedFormModel
+
+        return ClosedFormModel(
+            sc.get("mass", 1.0),
+            sc.get("fluid_density", 1.0),
+            sc.get("eps", 0.1),
+            [tuple(m) for m in sc.get("modes", MASON_BURDICK)],
+            printed=cfg.get("model", {}).get("printed", False),
+        )
+    if kind != "swimmer":
+        raise InputError(f'unknown model kind {kind!r}; expected "swimmer" or "closed_form"')
+    return Swimmer(
+        _shape_from(sc),
+        mass=sc.get("mass", 1.0),
+        fluid_density=sc.get("fluid_density", 1.0),
+        body=sc.get("body", "paper"),
+        solver=sc.get("solver", "auto"),
+    )
+
+
+def run_scan(path: str, out: str | None = None) -> Any:
+    """Run ``swimrs scan`` on a TOML configuration (see ``examples/scan.toml``): writes the
+    states, ranks and singular values (``.npz``) and a JSON summary."""
+    from . import control
+
+    try:
+        cfg = tomllib.loads(Path(path).read_text())
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise InputError(f"cannot read the configuration {path}: {e}") from None
+    model = _model_from(cfg)
+    sc = cfg.get("scan", {})
+    impulse = sc.get("impulse", "zero")
+    n = model.n_params
+    dim = n + (6 if impulse == "free" else 3)
+    low = np.array(sc.get("low", [-1.0] * dim), dtype=float)
+    high = np.array(sc.get("high", [1.0] * dim), dtype=float)
+    if "low" not in sc:
+        low[2], high[2] = -np.pi, np.pi
+    res = control.rank_scan(
+        model,
+        sc.get("n", 100_000),
+        low,
+        high,
+        depth=sc.get("depth", 1),
+        impulse=impulse,
+        seed=sc.get("seed", 0),
+        tol=sc.get("tol"),
+        algebra=sc.get("algebra", "strong"),
+    )
+    target = out or cfg.get("output", {}).get("file", "scan.npz")
+    Path(target).parent.mkdir(parents=True, exist_ok=True)
+    res.save(target)
+    summary = res.summary()
+    print(f"{summary['n']} states, dim {dim}, depth {res.depth} ({res.impulse} impulse, "
+          f"{res.algebra} algebra): rank histogram {summary['rank_histogram']}")
+    print(f"sigma_min/sigma_max quantiles: {summary['ratio_quantiles']}")
+    base = target[:-4] if target.endswith(".npz") else target
+    print(f"written to {base}.npz and {base}.json")
+    return res
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``swimrs`` command."""
     parser = argparse.ArgumentParser(prog="swimrs", description=__doc__)
@@ -215,12 +281,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     s = sub.add_parser("simulate", help="simulate the swimmer of a TOML configuration")
     s.add_argument("config")
     s.add_argument("--out", default=None, help="output folder (default: the config's)")
+    c = sub.add_parser("scan", help="Monte Carlo Lie-bracket rank scan of a TOML configuration")
+    c.add_argument("config")
+    c.add_argument("--out", default=None, help="output .npz (default: the config's)")
+    r = sub.add_parser("paper-report", help="check the paper's controllability claims")
+    r.add_argument("--out", default="report.md", help="Markdown file to write")
+    r.add_argument("--quick", action="store_true", help="fewer sampled states (a smoke run)")
     args = parser.parse_args(argv)
     try:
         if args.command == "demo":
             return demo(args.out)
         if args.command == "simulate":
             run_config(args.config, args.out)
+            return 0
+        if args.command == "scan":
+            run_scan(args.config, args.out)
+            return 0
+        if args.command == "paper-report":
+            from . import report
+
+            cfg = report.Settings(n_closed=2000, n_full=40) if args.quick else report.Settings()
+            claims = report.check_claims(settings=cfg)
+            Path(args.out).write_text(report.markdown(claims))
+            for cl in claims:
+                print(f"{cl.verdict:>15}  {cl.title}")
+            print(f"report written to {args.out}")
             return 0
     except SwimrsError as e:
         print(f"swimrs: error: {e}", file=sys.stderr)

@@ -55,6 +55,13 @@ __all__ = [
 
 DEFAULT_TOL = 1e-8
 IMPULSES = ("zero", "free")
+ALGEBRAS = ("strong", "controls")
+
+
+def _strong(algebra: str) -> bool:
+    if algebra not in ALGEBRAS:
+        raise _arrays.InputError(f"algebra={algebra!r} must be one of {ALGEBRAS}")
+    return algebra == "strong"
 
 
 def _impulse(impulse: str) -> bool:
@@ -204,8 +211,8 @@ def jacobians(model: Any, q: Any, impulse: str = "free") -> NDArray[np.float64]:
     return sysm.core.fields(_state(sysm, q))[1]
 
 
-def _word_names(sysm: _System, depth: int) -> tuple[list[str], list[int]]:
-    words, level = sysm.core.words(depth)
+def _word_names(sysm: _System, depth: int, strong: bool = True) -> tuple[list[str], list[int]]:
+    words, level = sysm.core.words(depth, strong)
     names: list[str] = []
     for left, right in words:
         if left < 0:
@@ -216,18 +223,22 @@ def _word_names(sysm: _System, depth: int) -> tuple[list[str], list[int]]:
 
 
 def lie_brackets(
-    model: Any, q: Any, depth: int = 1, impulse: str = "free"
+    model: Any, q: Any, depth: int = 1, impulse: str = "free", algebra: str = "strong"
 ) -> dict[str, NDArray[np.float64]]:
     """Every bracket word of depth ``<= depth`` at ``q``, by name (``"g1"``, ``"[g1,g2]"``,
-    ``"[f,[g1,g2]]"``), each a ``(dim,)`` array; exact Jacobians (see the module notes)."""
+    ``"[f,[g1,g2]]"``), each a ``(dim,)`` array; exact Jacobians (see the module notes).
+    ``algebra="controls"`` leaves the drift out (the Lie algebra of ``g_1..g_n`` alone, the
+    object of theorem drift_not_zero)."""
     sysm = system(model, impulse)
-    d = _depth(depth, sysm)
-    vals = sysm.core.brackets(_state(sysm, q), d)
-    names, _ = _word_names(sysm, d)
+    d, strong = _depth(depth, sysm), _strong(algebra)
+    vals = sysm.core.brackets(_state(sysm, q), d, strong)
+    names, _ = _word_names(sysm, d, strong)
     return dict(zip(names, vals, strict=True))
 
 
-def lie_brackets_sympy(model: Any, depth: int = 1, impulse: str = "free") -> dict[str, sp.Matrix]:
+def lie_brackets_sympy(
+    model: Any, depth: int = 1, impulse: str = "free", algebra: str = "strong"
+) -> dict[str, sp.Matrix]:
     """The same words as :func:`lie_brackets`, exactly in sympy (a :class:`SymbolicSystem`, or
     a :class:`swimrs.paper.ClosedFormModel` with ``M``, ``rho``, ``eps`` as symbols)."""
     from .paper import ClosedFormModel
@@ -241,6 +252,7 @@ def lie_brackets_sympy(model: Any, depth: int = 1, impulse: str = "free") -> dic
     d = _arrays.integer(depth, "depth")
     if d < 1:
         raise _arrays.InputError(f"depth={d} must be >= 1")
+    left = 1 if sysm.has_drift and not _strong(algebra) else 0
     fields = sysm.fields
     fn = (["f"] if sysm.has_drift else []) + [f"g{i + 1}" for i in range(sysm.n_controls)]
     out: dict[str, sp.Matrix] = {}
@@ -250,7 +262,7 @@ def lie_brackets_sympy(model: Any, depth: int = 1, impulse: str = "free") -> dic
     for lev in range(1, d + 1):
         nxt = []
         for wname, w in level:
-            for x in range(len(fields)):
+            for x in range(left, len(fields)):
                 if lev == 1 and x >= first and fn.index(wname) <= x:
                     continue
                 name = f"[{fn[x]},{wname}]"
@@ -268,6 +280,7 @@ class LieRank:
     dim: int
     depth: int
     impulse: str
+    algebra: str
     singular_values: NDArray[np.float64]
     tol: float
     spanning_words: list[str]
@@ -304,7 +317,12 @@ def _explain(sysm: _System, q: NDArray[np.float64], null: NDArray[np.float64]) -
 
 
 def lie_rank(
-    model: Any, q: Any, depth: int = 2, impulse: str = "zero", tol: float | None = None
+    model: Any,
+    q: Any,
+    depth: int = 2,
+    impulse: str = "zero",
+    tol: float | None = None,
+    algebra: str = "strong",
 ) -> LieRank:
     """Dimension of the bracket distribution at ``q`` (the Lie algebra rank condition,
     proposition driftless_controllability; the strong accessibility rank condition with
@@ -321,6 +339,9 @@ def lie_rank(
         Ignored for a :class:`SymbolicSystem`.
     tol : float, optional
         Relative singular-value threshold on the unit-column matrix (default ``1e-8``).
+    algebra : {"strong", "controls"}
+        With a drift: ``"strong"`` (default) includes brackets with ``f``; ``"controls"`` is the
+        Lie algebra of ``g_1..g_n`` alone (theorem drift_not_zero).
 
     Returns
     -------
@@ -331,11 +352,11 @@ def lie_rank(
         annihilate every bracket) and an ``explanation`` of any deficiency.
     """
     sysm = system(model, impulse)
-    d, t = _depth(depth, sysm), _tol(tol)
+    d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
     x = _state(sysm, q)
-    rank, sv, span, norms = sysm.core.rank(x, d, t)
-    names, _ = _word_names(sysm, d)
-    vals = sysm.core.brackets(x, d)
+    rank, sv, span, norms = sysm.core.rank(x, d, t, strong)
+    names, _ = _word_names(sysm, d, strong)
+    vals = sysm.core.brackets(x, d, strong)
     norms = np.asarray(norms)
     keep = norms > 1e-12 * norms.max() if norms.max() > 0 else norms > 0
     dim = len(sysm.names)
@@ -368,6 +389,7 @@ def lie_rank(
         dim=dim,
         depth=d,
         impulse=impulse,
+        algebra=algebra,
         singular_values=np.asarray(sv),
         tol=t,
         spanning_words=[names[i] for i in span],
@@ -389,6 +411,7 @@ class ScanResult:
     dim: int
     depth: int
     impulse: str
+    algebra: str
     seed: int
     tol: float
     low: NDArray[np.float64]
@@ -422,6 +445,7 @@ class ScanResult:
             "dim": self.dim,
             "depth": self.depth,
             "impulse": self.impulse,
+            "algebra": self.algebra,
             "seed": self.seed,
             "tol": self.tol,
             "state": self.names,
@@ -451,11 +475,21 @@ class ScanResult:
 
 
 def _scan_chunk(
-    model: Any, impulse: str, depth: int, low: Any, high: Any, seed: int, start: int, count: int,
+    model: Any,
+    impulse: str,
+    depth: int,
+    low: Any,
+    high: Any,
+    seed: int,
+    start: int,
+    count: int,
     tol: float,
+    strong: bool,
 ) -> NDArray[np.float64]:
     """One chunk of a scan (run on a Dask worker)."""
-    return system(model, impulse).core.scan(depth, low, high, seed, start, count, tol)
+    return system(model, impulse).core.scan(
+        depth, low, high, seed, start, count, tol, None, strong
+    )
 
 
 def rank_scan(
@@ -470,6 +504,7 @@ def rank_scan(
     progress: bool | None = True,
     tol: float | None = None,
     chunk: int = 100_000,
+    algebra: str = "strong",
 ) -> ScanResult:
     """Ranks at ``n`` states drawn uniformly in the box ``[low, high]``.
 
@@ -480,7 +515,7 @@ def rank_scan(
         Number of states, ``>= 1``.
     low, high : (dim,) float arrays
         The box, ``low <= high`` (equal entries fix a coordinate).
-    depth, impulse, tol
+    depth, impulse, tol, algebra
         As in :func:`lie_rank`.
     seed : int
         State ``i`` depends only on ``(seed, i)``: results are bit-identical for any thread
@@ -500,7 +535,7 @@ def rank_scan(
     count = _arrays.integer(n, "n")
     if count <= 0:
         raise _arrays.InputError(f"n={count} must be >= 1")
-    d, t = _depth(depth, sysm), _tol(tol)
+    d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
     dim = len(sysm.names)
     lo = _arrays.real_array(low, "low", (1,))
     hi = _arrays.real_array(high, "high", (1,))
@@ -520,11 +555,21 @@ def rank_scan(
     bar, update = progress_bar(count, progress, count >= 10_000, "rank scan", "state")
     try:
         if client is None:
-            rows = sysm.core.scan(d, lo, hi, s, 0, count, t, update)
+            rows = sysm.core.scan(d, lo, hi, s, 0, count, t, update, strong)
         else:
             futures = [
                 client.submit(
-                    _scan_chunk, model, impulse, d, lo, hi, s, a, min(size, count - a), t,
+                    _scan_chunk,
+                    model,
+                    impulse,
+                    d,
+                    lo,
+                    hi,
+                    s,
+                    a,
+                    min(size, count - a),
+                    t,
+                    strong,
                     pure=False,
                 )
                 for a in range(0, count, size)
@@ -545,6 +590,7 @@ def rank_scan(
         dim=dim,
         depth=d,
         impulse=impulse,
+        algebra=algebra,
         seed=s,
         tol=t,
         low=lo,

@@ -352,6 +352,7 @@ class ClosedFormModel:
             drift=num(drift) if free else None,
             shape=None if symbolic else self.shape,
             shape_offset=6 if free else 3,
+            parameters=(M, rho, eps) if symbolic else (),
         )
 
     def __reduce__(self) -> Any:

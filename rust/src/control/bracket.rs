@@ -23,16 +23,19 @@ pub enum Word {
     Bracket(usize, usize),
 }
 
-/// The words of depth `depth` over the tape's fields; `drift`: field 0 is the drift.
-pub fn words(n_fields: usize, drift: bool, depth: usize) -> (Vec<Word>, Vec<usize>) {
+/// The words of depth `depth` over the tape's fields; `drift`: field 0 is the drift, and
+/// `strong`: brackets with it are included (the strong accessibility algebra; otherwise the Lie
+/// algebra of the control fields alone, as in theorem drift_not_zero).
+pub fn words(n_fields: usize, drift: bool, depth: usize, strong: bool) -> (Vec<Word>, Vec<usize>) {
     let first = usize::from(drift);
+    let left = if drift && !strong { 1 } else { 0 };
     let mut out: Vec<Word> = (first..n_fields).map(Word::Field).collect();
     let mut level = vec![0; out.len()];
     let mut start = 0;
     for l in 1..=depth {
         let end = out.len();
         for w in start..end {
-            for x in 0..n_fields {
+            for x in left..n_fields {
                 if let Word::Field(j) = out[w] {
                     // [g_j, g_j] = 0 and [g_x, g_j] = -[g_j, g_x]
                     if x == j || (x >= first && x > j) {

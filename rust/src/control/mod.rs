@@ -110,14 +110,21 @@ pub fn check_depth(depth: usize, max: usize) -> Result<()> {
 }
 
 impl Workspace {
-    /// Buffers for `src` at bracket depth `depth` (0 gives the fields' values only).
+    /// Buffers for `src` at bracket depth `depth` (0 gives the fields' values only), the
+    /// strong accessibility algebra when `src` has a drift.
     pub fn new(src: &dyn Source, depth: usize) -> Result<Self> {
+        Self::with_algebra(src, depth, true)
+    }
+
+    /// As [`Workspace::new`]; `strong = false` leaves the drift out of the brackets (the Lie
+    /// algebra of the control fields alone).
+    pub fn with_algebra(src: &dyn Source, depth: usize, strong: bool) -> Result<Self> {
         if depth > src.max_depth() {
             check_depth(depth, src.max_depth())?;
         }
         let tape = src.tape();
         let space = JetSpace::new(tape.vars.len(), depth);
-        let (words, level) = bracket::words(tape.fields.len(), src.drift(), depth);
+        let (words, level) = bracket::words(tape.fields.len(), src.drift(), depth, strong);
         let nc = space.ncoef;
         let dim = tape.dim;
         Ok(Workspace {

@@ -48,6 +48,7 @@ pub fn row_width(dim: usize) -> usize {
 pub fn scan(
     src: &dyn Source,
     depth: usize,
+    strong: bool,
     low: &[f64],
     high: &[f64],
     seed: u64,
@@ -59,7 +60,7 @@ pub fn scan(
     let w = row_width(dim);
     let mut out = vec![0.0; count * w];
     // one template, cloned per rayon split (building the jet tables costs more than a state)
-    let template = Workspace::new(src, depth)?;
+    let template = Workspace::with_algebra(src, depth, strong)?;
     let rank_work = RankWork::new(dim, template.words.len());
     let results: Vec<Result<()>> = out
         .par_chunks_mut(w)

@@ -148,9 +148,9 @@ fn scans_do_not_depend_on_chunking() {
     let src = SwimmerFields::new(conformal_swimmer(2), false).unwrap();
     let low = [-1.0, -1.0, -3.0, -0.1, -0.1, -0.1, -0.1];
     let high = [1.0, 1.0, 3.0, 0.1, 0.1, 0.1, 0.1];
-    let all = scan::scan(&src, 1, &low, &high, 7, 0, 10, DEFAULT_TOL).unwrap();
-    let a = scan::scan(&src, 1, &low, &high, 7, 0, 4, DEFAULT_TOL).unwrap();
-    let b = scan::scan(&src, 1, &low, &high, 7, 4, 6, DEFAULT_TOL).unwrap();
+    let all = scan::scan(&src, 1, true, &low, &high, 7, 0, 10, DEFAULT_TOL).unwrap();
+    let a = scan::scan(&src, 1, true, &low, &high, 7, 0, 4, DEFAULT_TOL).unwrap();
+    let b = scan::scan(&src, 1, true, &low, &high, 7, 4, 6, DEFAULT_TOL).unwrap();
     assert_eq!(all, [a, b].concat());
     let w = scan::row_width(7);
     let ranks: Vec<f64> = (0..10).map(|i| all[i * w + 7]).collect();

@@ -63,8 +63,8 @@ fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
 }
 
 impl ControlSystem {
-    fn workspace(&self, depth: usize) -> PyResult<Workspace> {
-        Ok(Workspace::new(self.src.get(), depth)?)
+    fn workspace(&self, depth: usize, strong: bool) -> PyResult<Workspace> {
+        Ok(Workspace::with_algebra(self.src.get(), depth, strong)?)
     }
 }
 
@@ -139,9 +139,11 @@ impl ControlSystem {
         self.src.get().max_depth()
     }
 
-    /// The bracket words of `depth` as `(left field, right word)` (`left = -1`: a field).
-    fn words(&self, depth: usize) -> PyResult<Words> {
-        let ws = self.workspace(depth)?;
+    /// The bracket words of `depth` as `(left field, right word)` (`left = -1`: a field);
+    /// `strong = false` leaves the drift out of the brackets.
+    #[pyo3(signature = (depth, strong=true))]
+    fn words(&self, depth: usize, strong: bool) -> PyResult<Words> {
+        let ws = self.workspace(depth, strong)?;
         let w = ws
             .words
             .iter()
@@ -160,7 +162,7 @@ impl ControlSystem {
         q: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<(Mat<'py>, Bound<'py, numpy::PyArray3<f64>>)> {
         let q = super::convert::vec1(&q);
-        let mut ws = self.workspace(1.min(self.src.get().max_depth()))?;
+        let mut ws = self.workspace(1.min(self.src.get().max_depth()), true)?;
         let (v, j) = py.detach(|| ws.jacobians(self.src.get(), &q))?;
         let (nf, d) = (self.n_fields(), self.dim());
         let jac = numpy::ndarray::Array3::from_shape_vec((nf, d, d), j)
@@ -169,30 +171,34 @@ impl ControlSystem {
     }
 
     /// Values `(n_words, dim)` of every bracket word of `depth` at `q`.
+    #[pyo3(signature = (q, depth, strong=true))]
     fn brackets<'py>(
         &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'py, f64>,
         depth: usize,
+        strong: bool,
     ) -> PyResult<Mat<'py>> {
         let q = super::convert::vec1(&q);
-        let mut ws = self.workspace(depth)?;
+        let mut ws = self.workspace(depth, strong)?;
         py.detach(|| ws.brackets(self.src.get(), &q))?;
         mat(py, ws.words.len(), self.dim(), ws.values)
     }
 
     /// `(rank, singular values, spanning word indices, column norms)` at `q`.
+    #[pyo3(signature = (q, depth, tol, strong=true))]
     fn rank<'py>(
         &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'py, f64>,
         depth: usize,
         tol: f64,
+        strong: bool,
     ) -> PyResult<RankOut<'py>> {
         check_depth(depth, self.max_depth())?;
         check_tol(tol)?;
         let q = super::convert::vec1(&q);
-        let mut ws = self.workspace(depth)?;
+        let mut ws = self.workspace(depth, strong)?;
         let dim = self.dim();
         let r = py.detach(|| -> crate::error::Result<_> {
             ws.brackets(self.src.get(), &q)?;
@@ -208,7 +214,7 @@ impl ControlSystem {
 
     /// Scan states `start..start + count` (rows `(state, rank, singular values)`), GIL released,
     /// in chunks of under a second with Ctrl-C checks and `progress(done, total)` between them.
-    #[pyo3(signature = (depth, low, high, seed, start, count, tol, progress=None))]
+    #[pyo3(signature = (depth, low, high, seed, start, count, tol, progress=None, strong=true))]
     fn scan<'py>(
         &self,
         py: Python<'py>,
@@ -220,6 +226,7 @@ impl ControlSystem {
         count: usize,
         tol: f64,
         progress: Option<&Bound<'py, PyAny>>,
+        strong: bool,
     ) -> PyResult<Mat<'py>> {
         let (low, high) = (super::convert::vec1(&low), super::convert::vec1(&high));
         let dim = self.dim();
@@ -236,6 +243,7 @@ impl ControlSystem {
                 scan::scan(
                     self.src.get(),
                     depth,
+                    strong,
                     &low,
                     &high,
                     seed,

@@ -80,7 +80,8 @@ def full_case(n):
         os.environ["RAYON_NUM_THREADS"] = str(threads)
         code = (
             "import numpy as np, time; from swimrs import ConformalShape, Swimmer, control;"
-            f"sw=Swimmer(ConformalShape(2)); lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
+            "sw=Swimmer(ConformalShape(2));"
+            f"lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
             "control.rank_scan(sw, 50, lo, hi, depth=2, impulse='free', progress=False);"
             "t=time.perf_counter();"
             f"r=control.rank_scan(sw, {n}, lo, hi, depth=2, impulse='free', progress=False);"

@@ -16,6 +16,7 @@ __all__ = [
     "SwimrsError",
     "__version__",
     "ClosedForm",
+    "ControlSystem",
     "Gait",
     "added_mass",
     "lu_solve",
@@ -112,6 +113,46 @@ class ClosedForm:
         printed: tuple[float, float, float] | None = None,
     ) -> ClosedForm: ...
     def connection(self, s: _F) -> _F: ...
+
+@final
+class ControlSystem:
+    @staticmethod
+    def from_tape(
+        ops: list[tuple[str, int, int, float]],
+        dim: int,
+        fields: list[list[int | None]],
+        drift: bool,
+        shape: Shape | None = None,
+        shape_offset: int = 0,
+    ) -> ControlSystem: ...
+    @staticmethod
+    def from_swimmer(model: Swimmer, free: bool) -> ControlSystem: ...
+    @property
+    def dim(self) -> int: ...
+    @property
+    def drift(self) -> bool: ...
+    @property
+    def n_fields(self) -> int: ...
+    @property
+    def max_depth(self) -> int: ...
+    def words(self, depth: int, strong: bool = True) -> tuple[list[tuple[int, int]], list[int]]: ...
+    def fields(self, q: _F) -> tuple[_F, _F]: ...
+    def brackets(self, q: _F, depth: int, strong: bool = True) -> _F: ...
+    def rank(
+        self, q: _F, depth: int, tol: float, strong: bool = True
+    ) -> tuple[int, _F, list[int], list[float]]: ...
+    def scan(
+        self,
+        depth: int,
+        low: _F,
+        high: _F,
+        seed: int,
+        start: int,
+        count: int,
+        tol: float,
+        progress: _Progress = None,
+        strong: bool = True,
+    ) -> _F: ...
 
 _Output = tuple[_F, _F, tuple[int, int, int]]
 

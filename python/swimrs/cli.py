@@ -263,8 +263,10 @@ def run_scan(path: str, out: str | None = None) -> Any:
     Path(target).parent.mkdir(parents=True, exist_ok=True)
     res.save(target)
     summary = res.summary()
-    print(f"{summary['n']} states, dim {dim}, depth {res.depth} ({res.impulse} impulse, "
-          f"{res.algebra} algebra): rank histogram {summary['rank_histogram']}")
+    print(
+        f"{summary['n']} states, dim {dim}, depth {res.depth} ({res.impulse} impulse, "
+        f"{res.algebra} algebra): rank histogram {summary['rank_histogram']}"
+    )
     print(f"sigma_min/sigma_max quantiles: {summary['ratio_quantiles']}")
     base = target[:-4] if target.endswith(".npz") else target
     print(f"written to {base}.npz and {base}.json")

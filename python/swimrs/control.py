@@ -487,9 +487,7 @@ def _scan_chunk(
     strong: bool,
 ) -> NDArray[np.float64]:
     """One chunk of a scan (run on a Dask worker)."""
-    return system(model, impulse).core.scan(
-        depth, low, high, seed, start, count, tol, None, strong
-    )
+    return system(model, impulse).core.scan(depth, low, high, seed, start, count, tol, None, strong)
 
 
 def rank_scan(
@@ -545,9 +543,7 @@ def rank_scan(
     bad = np.flatnonzero(lo > hi)
     if bad.size:
         k = int(bad[0])
-        raise _arrays.InputError(
-            f"low[{k}]={lo[k]} > high[{k}]={hi[k]}: the box needs low <= high"
-        )
+        raise _arrays.InputError(f"low[{k}]={lo[k]} > high[{k}]={hi[k]}: the box needs low <= high")
     s = _arrays.integer(seed, "seed")
     if not 0 <= s < 2**64:
         raise _arrays.InputError(f"seed={s} must be in [0, 2**64)")

@@ -329,7 +329,7 @@ class ClosedFormModel:
         if self.printed:
             fb, gb = printed_fields()
             minv = dict(zip(sp.symbols("Minv_p1:4", real=True), list(v), strict=True))
-            zero_p = {} if free else dict(zip(sp.symbols("p1:4", real=True), [0] * 3))
+            zero_p = {} if free else dict(zip(sp.symbols("p1:4", real=True), [0] * 3, strict=True))
             drift = rows(fb.subs(minv)[:3])[:3] + list(fb.subs(minv)[3:6]) + [0] * n
             controls = []
             for i, g in enumerate(gb):

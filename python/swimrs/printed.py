@@ -67,16 +67,32 @@ def _brackets_p0() -> dict[str, sp.Matrix]:
         "[g1,g2]": _vec(
             e4,
             [
-                (2 * sp.pi * s2 * s3 * (mu - 1) * rho * s - c * (M * mu - 2 * sp.pi * s3**2 * (mu - 1) * rho)) / M,
-                (s * (2 * sp.pi * s3**2 * (mu - 1) * rho - M * mu) - 2 * sp.pi * s2 * s3 * (mu - 1) * rho * c) / M,
+                (
+                    2 * sp.pi * s2 * s3 * (mu - 1) * rho * s
+                    - c * (M * mu - 2 * sp.pi * s3**2 * (mu - 1) * rho)
+                )
+                / M,
+                (
+                    s * (2 * sp.pi * s3**2 * (mu - 1) * rho - M * mu)
+                    - 2 * sp.pi * s2 * s3 * (mu - 1) * rho * c
+                )
+                / M,
             ],
             4,
         ),
         "[g1,g3]": _vec(
             e4,
             [
-                (s * (M * mu - 2 * sp.pi * s2**2 * (mu - 1) * rho) - 2 * sp.pi * s2 * s3 * (mu - 1) * rho * c) / M,
-                -(c * (M * mu - 2 * sp.pi * s2**2 * (mu - 1) * rho) + 2 * sp.pi * s2 * s3 * (mu - 1) * rho * s) / M,
+                (
+                    s * (M * mu - 2 * sp.pi * s2**2 * (mu - 1) * rho)
+                    - 2 * sp.pi * s2 * s3 * (mu - 1) * rho * c
+                )
+                / M,
+                -(
+                    c * (M * mu - 2 * sp.pi * s2**2 * (mu - 1) * rho)
+                    + 2 * sp.pi * s2 * s3 * (mu - 1) * rho * s
+                )
+                / M,
             ],
             4,
         ),
@@ -139,8 +155,13 @@ def _brackets_p() -> dict[str, sp.Matrix]:
                 0,
                 0,
                 0,
-                2 * pi * rho
-                * (M * (p1 * (s2 + s3) + 2 * p2 * s3 * (mu - 1)) + 4 * pi * s2 * s3 * (mu - 1) * rho * (p2 * s2 - p1 * s3))
+                2
+                * pi
+                * rho
+                * (
+                    M * (p1 * (s2 + s3) + 2 * p2 * s3 * (mu - 1))
+                    + 4 * pi * s2 * s3 * (mu - 1) * rho * (p2 * s2 - p1 * s3)
+                )
                 / M**2,
             ],
             3,
@@ -148,7 +169,12 @@ def _brackets_p() -> dict[str, sp.Matrix]:
         "[g2,[g2,g3]]": _vec(
             e6,
             [
-                2 * pi * s1 * rho * (s * (3 * M - 2 * pi * s3**2 * rho) + 2 * pi * s2 * s3 * rho * c) / M**2,
+                2
+                * pi
+                * s1
+                * rho
+                * (s * (3 * M - 2 * pi * s3**2 * rho) + 2 * pi * s2 * s3 * rho * c)
+                / M**2,
                 2 * pi * s1 * rho * (2 * pi * s3 * rho * (s2 * s + s3 * c) - 3 * M * c) / M**2,
                 0,
                 16 * pi**2 * s3 * rho**2 * (M * p1 + 2 * pi * p2 * s2 * s3 * rho) / M**3,
@@ -160,7 +186,12 @@ def _brackets_p() -> dict[str, sp.Matrix]:
         "[g3,[g2,g3]]": _vec(
             e6,
             [
-                2 * pi * s1 * rho * (c * (3 * M - 2 * pi * s2**2 * rho) + 2 * pi * s2 * s3 * rho * s) / M**2,
+                2
+                * pi
+                * s1
+                * rho
+                * (c * (3 * M - 2 * pi * s2**2 * rho) + 2 * pi * s2 * s3 * rho * s)
+                / M**2,
                 2 * pi * s1 * rho * (3 * M * s - 2 * pi * s2 * rho * (s2 * s + s3 * c)) / M**2,
                 0,
                 16 * pi**2 * s2 * rho**2 * (M * p1 - 2 * pi * p2 * s2 * s3 * rho) / M**3,
@@ -175,7 +206,15 @@ def _brackets_p() -> dict[str, sp.Matrix]:
 def _det_p0() -> sp.Expr:
     s2, s3 = S[1], S[2]
     mu = MU
-    return 4 * sp.pi * mu * rho * eps**18 * (mu * M - 2 * sp.pi * (mu - 1) * rho * (s2**2 + s3**2)) / M**2
+    return (
+        4
+        * sp.pi
+        * mu
+        * rho
+        * eps**18
+        * (mu * M - 2 * sp.pi * (mu - 1) * rho * (s2**2 + s3**2))
+        / M**2
+    )
 
 
 def _det_drift() -> sp.Expr:
@@ -183,8 +222,16 @@ def _det_drift() -> sp.Expr:
     p1, p2, _ = P
     mu, pi = MU, sp.pi
     big = (
-        M**2 * (p1 * ((2 * (mu - 3) * mu + 3) * s2 - mu * s3) + p2 * ((2 * mu - 3) * s2 + ((9 - 4 * mu) * mu - 6) * s3))
-        - 2 * pi * (mu - 1) * M * rho
+        M**2
+        * (
+            p1 * ((2 * (mu - 3) * mu + 3) * s2 - mu * s3)
+            + p2 * ((2 * mu - 3) * s2 + ((9 - 4 * mu) * mu - 6) * s3)
+        )
+        - 2
+        * pi
+        * (mu - 1)
+        * M
+        * rho
         * (
             2 * mu * p1 * s2 * (s2**2 - 2 * s3**2)
             - p1 * (s2 + s3) * (4 * s2**2 - 3 * s2 * s3 + s3**2)
@@ -193,8 +240,17 @@ def _det_drift() -> sp.Expr:
         + 8 * pi**2 * (mu - 1) ** 2 * rho**2 * s2 * s3 * (s2**2 + s3**2) * (p2 * s2 - p1 * s3)
     )
     return (
-        8192 / M**10 * pi**7 * mu * p2 * rho**7 * s2**2 * s3**2 * eps**36
-        * (M * p2 - 2 * pi * p1 * rho * s2 * s3) * big
+        8192
+        / M**10
+        * pi**7
+        * mu
+        * p2
+        * rho**7
+        * s2**2
+        * s3**2
+        * eps**36
+        * (M * p2 - 2 * pi * p1 * rho * s2 * s3)
+        * big
     )
 
 
@@ -212,8 +268,15 @@ class PrintedPaper:
     det_p0_zero_set: str = "s2 = s3 = 0"
     det_drift: sp.Expr = field(default_factory=_det_drift)
     det_drift_words: tuple[str, ...] = (
-        "g1", "g2", "g3", "[g1,g2]", "[g1,g3]", "[g2,g3]",
-        "[g1,[g2,g3]]", "[g2,[g2,g3]]", "[g3,[g2,g3]]",
+        "g1",
+        "g2",
+        "g3",
+        "[g1,g2]",
+        "[g1,g3]",
+        "[g2,g3]",
+        "[g1,[g2,g3]]",
+        "[g2,[g2,g3]]",
+        "[g3,[g2,g3]]",
     )
     claimed_rank_p0: int = 6
     claimed_rank_p: int = 9

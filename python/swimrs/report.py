@@ -26,7 +26,7 @@ import sympy as sp
 from . import control, printed
 from .gaits import Fourier
 from .paper import ClosedFormModel, M, eps, rho
-from .printed import MU, MU_VALUE, P, S, TH, V, PrintedPaper
+from .printed import MU, MU_VALUE, TH, P, PrintedPaper, S, V
 from .shapes import RadialShape
 from .swimmer import Swimmer
 
@@ -97,7 +97,9 @@ def _printed_system(pp: PrintedPaper, with_p: bool) -> tuple[list[sp.Symbol], di
     return states, dict(pp.fields_p if with_p else pp.fields_p0)
 
 
-def _brackets(states: list[sp.Symbol], fields: dict[str, sp.Matrix], words: list[str]) -> dict[str, sp.Matrix]:
+def _brackets(
+    states: list[sp.Symbol], fields: dict[str, sp.Matrix], words: list[str]
+) -> dict[str, sp.Matrix]:
     """The named right-nested brackets of ``fields``, exactly."""
     out = dict(fields)
 
@@ -117,8 +119,12 @@ def _brackets(states: list[sp.Symbol], fields: dict[str, sp.Matrix], words: list
 def _fields_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
     derived = ClosedFormModel(cfg.mass, cfg.rho, cfg.eps).control_system("zero", symbolic=True)
     _, fields = _printed_system(pp, False)
-    c = Claim("fields_p0", "Vector fields of control_eq2 (p* = 0) against the equations of motion",
-              "eq. control_eq2, Appendix g_i", "")
+    c = Claim(
+        "fields_p0",
+        "Vector fields of control_eq2 (p* = 0) against the equations of motion",
+        "eq. control_eq2, Appendix g_i",
+        "",
+    )
     xcm = sp.Matrix([S[0] * S[1], S[0] * S[2]])  # x_cm / eps^2 of the radial family
     rot = sp.Matrix([[sp.cos(TH), -sp.sin(TH)], [sp.sin(TH), sp.cos(TH)]])
     rigid_ok, gauge_ok, rot_ok = True, True, True
@@ -132,30 +138,42 @@ def _fields_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
             rigid_ok &= eq
             if r == 2:
                 rot_ok &= eq
-            c.evidence.append(f"| {name} | {row} | `{_short(sp.simplify(pr[r]), 70)}` | "
-                              f"`{_short(sp.simplify(dv[r]), 70)}` | {eq} |")
-        shift = -eps**2 * rot * xcm.diff(S[i])
+            c.evidence.append(
+                f"| {name} | {row} | `{_short(sp.simplify(pr[r]), 70)}` | "
+                f"`{_short(sp.simplify(dv[r]), 70)}` | {eq} |"
+            )
+        shift = -(eps**2) * rot * xcm.diff(S[i])
         gauge_ok &= _same(pr[:2, 0], dv[:2, 0] + shift)
     s_rows = [fields[n][3:, 0] for n in ("g1", "g2", "g3")]
     literal = all(_same(s_rows[i], eps**2 * sp.eye(3)[:, i]) for i in range(3))
     c.verdict = _verdict(rigid_ok)
     c.evidence.append("")
-    c.evidence.append(f"Rotation rows agree: {rot_ok}. Printed translation rows minus derived equal "
-                      f"`-eps^2 R(theta) d x_cm/ds_j` with `x_cm = eps^2 (s1 s2, s1 s3)` (the centre of "
-                      f"mass in the family's polar coordinates): {gauge_ok}.")
-    c.evidence.append(f"The printed shape rows are `s_j' = eps^2 u_j`: {literal} (read as `s' = u` in "
-                      "the simulations; ranks do not depend on the reading).")
+    c.evidence.append(
+        f"Rotation rows agree: {rot_ok}. Printed translation rows minus derived equal "
+        f"`-eps^2 R(theta) d x_cm/ds_j` with `x_cm = eps^2 (s1 s2, s1 s3)` (the centre of "
+        f"mass in the family's polar coordinates): {gauge_ok}."
+    )
+    c.evidence.append(
+        f"The printed shape rows are `s_j' = eps^2 u_j`: {literal} (read as `s' = u` in "
+        "the simulations; ranks do not depend on the reading)."
+    )
     if not rigid_ok and gauge_ok:
-        c.instead = ("The printed translations are those of the centre of the reference circle, a "
-                     "gauge change (eq. gauge_equations) of the centre-of-mass frame the paper says it "
-                     "uses; they give the same net motion on closed strokes and the same ranks.")
+        c.instead = (
+            "The printed translations are those of the centre of the reference circle, a "
+            "gauge change (eq. gauge_equations) of the centre-of-mass frame the paper says it "
+            "uses; they give the same net motion on closed strokes and the same ranks."
+        )
     return c
 
 
 def _fields_p(pp: PrintedPaper, cfg: Settings) -> Claim:
     _, fields = _printed_system(pp, True)
-    c = Claim("fields_p", "Impulse rows of control_eq_p / control_eq_p2 against Ham_reconstr",
-              "eqs. control_eq_p, control_eq_p2, Appendix", "")
+    c = Claim(
+        "fields_p",
+        "Impulse rows of control_eq_p / control_eq_p2 against Ham_reconstr",
+        "eqs. control_eq_p, control_eq_p2, Appendix",
+        "",
+    )
     rotT = sp.Matrix([[sp.cos(TH), sp.sin(TH)], [-sp.sin(TH), sp.cos(TH)]])
     p1, p2, _ = P
     bad = []
@@ -167,17 +185,21 @@ def _fields_p(pp: PrintedPaper, cfg: Settings) -> Claim:
             if not _same(sp.expand(g[3 + r]), sp.expand(want[r])):
                 bad.append((name, row, g[3 + r], sp.simplify(want[r])))
     c.verdict = _verdict(not bad)
-    c.evidence.append("Each field's impulse rows must be `(xi3 p2, -xi3 p1, xi2 p1 - xi1 p2)` for its own "
-                      "body velocity `xi` (the printed rows 1-3, un-rotated):")
+    c.evidence.append(
+        "Each field's impulse rows must be `(xi3 p2, -xi3 p1, xi2 p1 - xi1 p2)` for its own "
+        "body velocity `xi` (the printed rows 1-3, un-rotated):"
+    )
     c.evidence.append("")
     if bad:
         c.evidence.append("| field | row | printed | implied by its own xi |")
         c.evidence.append("|---|---|---|---|")
         for name, row, got, want in bad:
             c.evidence.append(f"| {name} | {row} | `{_short(got, 60)}` | `{_short(want, 60)}` |")
-        c.instead = ("With the rows Ham_reconstr implies, the spatial impulse `R(theta)(p1, p2)` and "
-                     "the angular impulse `p3 + d x R(theta)(p1, p2)` are conserved by every field "
-                     "(see the rank claims below); with the printed rows they are not.")
+        c.instead = (
+            "With the rows Ham_reconstr implies, the spatial impulse `R(theta)(p1, p2)` and "
+            "the angular impulse `p3 + d x R(theta)(p1, p2)` are conserved by every field "
+            "(see the rank claims below); with the printed rows they are not."
+        )
     else:
         c.evidence.append("Every printed impulse row is consistent.")
     return c
@@ -188,10 +210,16 @@ def _bracket_claim(pp: PrintedPaper, with_p: bool) -> Claim:
     table = pp.brackets_p if with_p else pp.brackets_p0
     comp = _brackets(states, fields, list(table))
     key = "brackets_p" if with_p else "brackets_p0"
-    c = Claim(key, f"Appendix Lie brackets for {'p* != 0' if with_p else 'p* = 0'}, recomputed from the "
-              "printed fields", "Appendix (brackets of theorem " +
-              ("control_3_drift)" if with_p else "control_3_p0)"), "")
-    c.evidence.append("| bracket | rows that differ (state order) | computed (first differing row) |")
+    c = Claim(
+        key,
+        f"Appendix Lie brackets for {'p* != 0' if with_p else 'p* = 0'}, recomputed from the "
+        "printed fields",
+        "Appendix (brackets of theorem " + ("control_3_drift)" if with_p else "control_3_p0)"),
+        "",
+    )
+    c.evidence.append(
+        "| bracket | rows that differ (state order) | computed (first differing row) |"
+    )
     c.evidence.append("|---|---|---|")
     ok_all = True
     names = [str(s) for s in states]
@@ -199,7 +227,9 @@ def _bracket_claim(pp: PrintedPaper, with_p: bool) -> Claim:
         got = comp[w]
         rows = [names[r] for r in range(len(states)) if not _same(got[r], want[r])]
         ok_all &= not rows
-        first = "" if not rows else f"`{_short(sp.factor(sp.simplify(got[names.index(rows[0])])), 90)}`"
+        first = (
+            "" if not rows else f"`{_short(sp.factor(sp.simplify(got[names.index(rows[0])])), 90)}`"
+        )
         c.evidence.append(f"| {w} | {', '.join(rows) or 'none'} | {first} |")
     c.verdict = _verdict(ok_all)
     if not ok_all:
@@ -207,7 +237,9 @@ def _bracket_claim(pp: PrintedPaper, with_p: bool) -> Claim:
     return c
 
 
-def _det(fields: dict[str, sp.Matrix], states: list[sp.Symbol], words: tuple[str, ...]) -> sp.Matrix:
+def _det(
+    fields: dict[str, sp.Matrix], states: list[sp.Symbol], words: tuple[str, ...]
+) -> sp.Matrix:
     br = _brackets(states, fields, list(words))
     return sp.Matrix.hstack(*[br[w] for w in words])
 
@@ -248,10 +280,15 @@ def _det_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
     theta_free = _same(mat.det(), mat.subs(TH, 0).det())
     same = _same(det, pp.det_p0)
     opposite = _same(det, -pp.det_p0)
-    c = Claim("det_p0", "The determinant of theorem control_3_p0", "theorem control_3_p0",
-              _verdict(same or opposite))
+    c = Claim(
+        "det_p0",
+        "The determinant of theorem control_3_p0",
+        "theorem control_3_p0",
+        _verdict(same or opposite),
+    )
     c.evidence += [
-        f"Columns {', '.join(pp.det_p0_words)} of the printed fields (as printed, eps^2 on every row), "
+        f"Columns {', '.join(pp.det_p0_words)} of the printed fields (as printed, eps^2 on "
+        "every row), "
         "rows in state order (d1, d2, theta, s1, s2, s3).",
         f"- computed: `{_short(det, 200)}` (independent of theta: {theta_free})",
         f"- printed: `{_short(sp.factor(pp.det_p0), 200)}`",
@@ -261,11 +298,17 @@ def _det_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
 
 
 def _zero_set_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
-    c = Claim("zero_set_p0", "The p* = 0 determinant is non-zero except at s2 = s3 = 0",
-              "proof of theorem control_3_p0", "")
+    c = Claim(
+        "zero_set_p0",
+        "The p* = 0 determinant is non-zero except at s2 = s3 = 0",
+        "proof of theorem control_3_p0",
+        "",
+    )
     at_origin = []
     circles: list[str] = []
-    c.evidence.append("| reading | determinant | at s2 = s3 = 0 | zero set | rank on it (depth 1 / 2) |")
+    c.evidence.append(
+        "| reading | determinant | at s2 = s3 = 0 | zero set | rank on it (depth 1 / 2) |"
+    )
     c.evidence.append("|---|---|---|---|---|")
     r2 = sp.Symbol("r2", positive=True)
     for label, model, det in _p0_determinants(pp, cfg):
@@ -288,16 +331,22 @@ def _zero_set_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
                 circles.append(f"{label}: ranks {ranks}")
             else:
                 ranks = f"no real circle here ({value:.3f} < 0)"
-        c.evidence.append(f"| {label} | `{_short(det, 90)}` | `{_short(zero, 40)}` | {where} | {ranks} |")
+        c.evidence.append(
+            f"| {label} | `{_short(det, 90)}` | `{_short(zero, 40)}` | {where} | {ranks} |"
+        )
     ok = all(at_origin)
     c.verdict = _verdict(ok)
     c.evidence.append("")
-    c.evidence.append(f"M = {cfg.mass}, rho = {cfg.rho}, eps = {cfg.eps}; mu = "
-                      f"{float(MU_VALUE.subs({M: cfg.mass, rho: cfg.rho})):.4f}.")
+    c.evidence.append(
+        f"M = {cfg.mass}, rho = {cfg.rho}, eps = {cfg.eps}; mu = "
+        f"{float(MU_VALUE.subs({M: cfg.mass, rho: cfg.rho})):.4f}."
+    )
     if not ok:
         c.instead = (
-            "The determinant is non-zero at s2 = s3 = 0 in every reading; it vanishes on the circles "
-            "listed instead (when they are real). There the first brackets lose a direction and the "
+            "The determinant is non-zero at s2 = s3 = 0 in every reading; it vanishes on "
+            "the circles "
+            "listed instead (when they are real). There the first brackets lose a "
+            "direction and the "
             "depth-2 brackets give the ranks in the last column: "
             + "; ".join(circles)
             + ". Controllability does not rest on the paper's argument there, only on the depth-2 "
@@ -316,17 +365,27 @@ def _box(dim: int, impulse: str) -> tuple[np.ndarray, np.ndarray]:
 
 def _scan_line(label: str, res: control.ScanResult) -> str:
     q = res.quantiles((0.0, 0.5))
-    return (f"| {label} | {len(res.ranks)} | {res.depth} | {res.algebra} | {res.histogram} | "
-            f"{q[0.0]:.2e} | {q[0.5]:.2e} |")
+    return (
+        f"| {label} | {len(res.ranks)} | {res.depth} | {res.algebra} | {res.histogram} | "
+        f"{q[0.0]:.2e} | {q[0.5]:.2e} |"
+    )
 
 
-_SCAN_HEAD = ["| model | states | depth | algebra | rank histogram | min sigma_min/sigma_max | median |",
-              "|---|---|---|---|---|---|---|"]
+_SCAN_HEAD = [
+    "| model | states | depth | algebra | rank histogram | min sigma_min/sigma_max | median |",
+    "|---|---|---|---|---|---|---|",
+]
 
 
 def _models(cfg: Settings) -> list[tuple[str, Any, int]]:
-    out = [("closed form (derived)", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps), cfg.n_closed),
-           ("closed form (printed)", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps, printed=True), cfg.n_closed)]
+    out = [
+        ("closed form (derived)", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps), cfg.n_closed),
+        (
+            "closed form (printed)",
+            ClosedFormModel(cfg.mass, cfg.rho, cfg.eps, printed=True),
+            cfg.n_closed,
+        ),
+    ]
     if cfg.full:
         sw = Swimmer(RadialShape.mason_burdick(cfg.eps), cfg.mass, cfg.rho, solver="bie")
         out.append(("full Mason-Burdick (BIE)", sw, cfg.n_full))
@@ -334,25 +393,51 @@ def _models(cfg: Settings) -> list[tuple[str, Any, int]]:
 
 
 def _theorem_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
-    c = Claim("theorem_p0", "Theorem control_3_p0: with p* = 0 the Mason-Burdick swimmer is controllable "
-              "(rank 6 of g_i and their first brackets)", "theorem control_3_p0", "")
+    c = Claim(
+        "theorem_p0",
+        "Theorem control_3_p0: with p* = 0 the Mason-Burdick swimmer is controllable "
+        "(Lie algebra rank 6)",
+        "theorem control_3_p0",
+        "",
+    )
     c.evidence += _SCAN_HEAD
     ok = True
     for label, model, n in _models(cfg):
         lo, hi = _box(6, "zero")
-        res = control.rank_scan(model, n, lo, hi, depth=1, impulse="zero", seed=cfg.seed, progress=False)
+        res = control.rank_scan(
+            model, n, lo, hi, depth=1, impulse="zero", seed=cfg.seed, progress=False
+        )
         ok &= set(res.histogram) == {pp.claimed_rank_p0}
         c.evidence.append(_scan_line(label, res))
         # the printed singular set s2 = s3 = 0
         lo[4:], hi[4:] = 0.0, 0.0
-        res0 = control.rank_scan(model, max(n // 10, 10), lo, hi, depth=1, impulse="zero", seed=cfg.seed,
-                                 progress=False)
+        res0 = control.rank_scan(
+            model, max(n // 10, 10), lo, hi, depth=1, impulse="zero", seed=cfg.seed, progress=False
+        )
         ok &= set(res0.histogram) == {pp.claimed_rank_p0}
         c.evidence.append(_scan_line(label + ", on s2 = s3 = 0", res0))
+        # the circle where the derived closed form's first brackets degenerate (claim zero_set_p0)
+        rad = np.sqrt(cfg.mass / (2 * np.pi * cfg.eps**2 * cfg.rho))
+        ang = np.linspace(0, 2 * np.pi, 7)[:-1]
+        for depth in (1, 2):
+            ranks = {
+                control.lie_rank(
+                    model, np.r_[0.1, 0.2, 0.4, 0.5, rad * np.cos(a), rad * np.sin(a)], depth=depth
+                ).rank
+                for a in ang
+            }
+            if depth == 2:
+                ok &= ranks == {pp.claimed_rank_p0}
+            c.evidence.append(
+                f"| {label}, on s2^2 + s3^2 = M / (2 pi eps^2 rho) | {len(ang)} | {depth} | strong | "
+                f"ranks {sorted(ranks)} | | |"
+            )
     c.verdict = _verdict(ok)
     c.evidence.append("")
-    c.evidence.append("States uniform in d in [-1, 1]^2, theta in [-pi, pi], s in [-2, 2]^3 (eps = "
-                      f"{cfg.eps}, M = {cfg.mass}, rho = {cfg.rho}).")
+    c.evidence.append(
+        "States uniform in d in [-1, 1]^2, theta in [-pi, pi], s in [-2, 2]^3 (eps = "
+        f"{cfg.eps}, M = {cfg.mass}, rho = {cfg.rho})."
+    )
     return c
 
 
@@ -374,38 +459,69 @@ def _det_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
         rel = abs(got - want) / max(abs(got), abs(want))
         worst = max(worst, float(rel))
         largest = max(largest, float(abs(got)))
-        rows.append(f"| {', '.join(f'{float(x):+.3f}' for x in q[2:])} | {float(got):+.6e} | {float(want):+.6e} |")
+        rows.append(
+            f"| {', '.join(f'{float(x):+.3f}' for x in q[2:])} | {float(got):+.6e} | "
+            f"{float(want):+.6e} |"
+        )
     same = worst < 1e-20
-    c = Claim("det_drift", "The determinant of theorem control_3_drift (nine words of the printed fields)",
-              "theorem control_3_drift", _verdict(same))
+    c = Claim(
+        "det_drift",
+        "The determinant of theorem control_3_drift (nine words of the printed fields)",
+        "theorem control_3_drift",
+        _verdict(same),
+    )
     c.evidence += [
-        f"Columns {', '.join(pp.det_drift_words)}, computed exactly from the printed fields with eps = 1 "
-        f"(the determinant is eps^36 times this), M = {cfg.mass}, rho = {cfg.rho}, at six random states "
-        "(40-digit arithmetic):", "",
-        "| theta, p1, p2, p3, s1, s2, s3 | computed det | printed det |", "|---|---|---|", *rows, "",
+        f"Columns {', '.join(pp.det_drift_words)}, computed exactly from the printed fields "
+        "with eps = 1 "
+        f"(the determinant is eps^36 times this), M = {cfg.mass}, rho = {cfg.rho}, at six "
+        "random states "
+        "(40-digit arithmetic):",
+        "",
+        "| theta, p1, p2, p3, s1, s2, s3 | computed det | printed det |",
+        "|---|---|---|",
+        *rows,
+        "",
         f"Largest relative difference: {worst:.2e}.",
     ]
     if not same and largest == 0.0:
-        c.instead = ("The determinant of the nine printed words, computed from the printed fields "
-                     "themselves, is exactly zero at every sampled state: the nine brackets are "
-                     "linearly dependent, and the printed determinant is not theirs.")
+        c.instead = (
+            "The determinant of the nine printed words, computed from the printed fields "
+            "themselves, is exactly zero at every sampled state: the nine brackets are "
+            "linearly dependent, and the printed determinant is not theirs."
+        )
     elif not same:
-        c.instead = ("The printed determinant is not the determinant of the printed fields and "
-                     "brackets; the computed values are listed.")
+        c.instead = (
+            "The printed determinant is not the determinant of the printed fields and "
+            "brackets; the computed values are listed."
+        )
     return c
 
 
 def _theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
-    c = Claim("theorem_drift", "Theorem control_3_drift: with p* != 0 the Lie algebra of g_1, g_2, g_3 "
-              "has rank 9 (strong controllability) away from p1 = p2 = 0", "theorem control_3_drift", "")
+    c = Claim(
+        "theorem_drift",
+        "Theorem control_3_drift: with p* != 0 the Lie algebra of g_1, g_2, g_3 "
+        "has rank 9 (strong controllability) away from p1 = p2 = 0",
+        "theorem control_3_drift",
+        "",
+    )
     c.evidence += _SCAN_HEAD
     ok, derived_ranks, explained = True, set(), ""
     printed_ranks: dict[str, set[int]] = {}
     for label, model, n in _models(cfg):
         lo, hi = _box(9, "free")
         for algebra in ("controls", "strong"):
-            res = control.rank_scan(model, n, lo, hi, depth=2, impulse="free", algebra=algebra,
-                                    seed=cfg.seed, progress=False)
+            res = control.rank_scan(
+                model,
+                n,
+                lo,
+                hi,
+                depth=2,
+                impulse="free",
+                algebra=algebra,
+                seed=cfg.seed,
+                progress=False,
+            )
             c.evidence.append(_scan_line(label, res))
             if "printed" in label:
                 printed_ranks[algebra] = set(res.histogram)
@@ -420,12 +536,17 @@ def _theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
     c.evidence.append("Derived and full models: " + (explained or "full rank") + ".")
     if not ok:
         c.instead = (
-            f"With the equations of motion the rank is {sorted(derived_ranks)} = 9 - 3 at every sampled "
-            "state, for the Lie algebra of the g_i and for the strong accessibility algebra alike: the "
-            "spatial impulse (P_x, P_y) and the angular impulse L are first integrals of every field "
-            "(Ham_reconstr), so each motion stays on a 6-dimensional level set. On each level set the "
+            f"With the equations of motion the rank is {sorted(derived_ranks)} = 9 - 3 at "
+            "every sampled "
+            "state, for the Lie algebra of the g_i and for the strong accessibility "
+            "algebra alike: the "
+            "spatial impulse (P_x, P_y) and the angular impulse L are first integrals of "
+            "every field "
+            "(Ham_reconstr), so each motion stays on a 6-dimensional level set. On each "
+            "level set the "
             "rank is full (6), so the swimmer is strongly accessible within it. Even the printed "
-            f"fields give Lie{{g_i}} rank {sorted(printed_ranks.get('controls', set()))}, not 9; their "
+            f"fields give Lie{{g_i}} rank {sorted(printed_ranks.get('controls', set()))}, "
+            "not 9; their "
             f"strong accessibility algebra has rank {sorted(printed_ranks.get('strong', set()))}, "
             "reached only through the printed drift and impulse rows that break the conservation "
             "laws."
@@ -434,8 +555,13 @@ def _theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
 
 
 def _singular_sets(pp: PrintedPaper, cfg: Settings) -> Claim:
-    c = Claim("singular_sets_drift", "With p* != 0 the rank drops only on s2 = 0, s3 = 0, p2 = 0, "
-              "p2 = 2 pi p1 rho s2 s3 / M and p1 = p2 = 0", "proof of theorem control_3_drift", "")
+    c = Claim(
+        "singular_sets_drift",
+        "With p* != 0 the rank drops only on s2 = 0, s3 = 0, p2 = 0, "
+        "p2 = 2 pi p1 rho s2 s3 / M and p1 = p2 = 0",
+        "proof of theorem control_3_drift",
+        "",
+    )
     rng = np.random.default_rng(cfg.seed)
     k = 2 * np.pi * cfg.rho / cfg.mass
     sets: dict[str, Callable[[np.ndarray], None]] = {
@@ -459,7 +585,9 @@ def _singular_sets(pp: PrintedPaper, cfg: Settings) -> Claim:
                 for _ in range(3):
                     q = np.r_[rng.uniform(-1, 1, 6), rng.uniform(-2, 2, 3)]
                     put(q)
-                    got.add(control.lie_rank(model, q, depth=2, impulse="free", algebra=algebra).rank)
+                    got.add(
+                        control.lie_rank(model, q, depth=2, impulse="free", algebra=algebra).rank
+                    )
                 row.append(max(got))
         ranks[name] = row
         c.evidence.append(f"| {name} | " + " | ".join(str(r) for r in row) + " |")
@@ -467,21 +595,32 @@ def _singular_sets(pp: PrintedPaper, cfg: Settings) -> Claim:
     ok = all(all(r < g for r, g in zip(ranks[n], ranks["generic"], strict=True)) for n in claimed)
     c.verdict = _verdict(ok)
     c.evidence.append("")
-    c.evidence.append("Largest rank over three random states on each set (depth 2); 'controls' is the "
-                      "paper's algebra Lie{g_i}, 'strong' the strong accessibility algebra.")
+    c.evidence.append(
+        "Largest rank over three random states on each set (depth 2); 'controls' is the "
+        "paper's algebra Lie{g_i}, 'strong' the strong accessibility algebra."
+    )
     if not ok:
-        c.instead = ("Only p1 = p2 = 0 lowers the rank (of the printed fields); the other sets are "
-                     "not singular for any of the models, and with the equations of motion the rank "
-                     "is 6 = dim - 3 everywhere, by conservation of the spatial impulse.")
+        c.instead = (
+            "Only p1 = p2 = 0 lowers the rank (of the printed fields); the other sets are "
+            "not singular for any of the models, and with the equations of motion the rank "
+            "is 6 = dim - 3 everywhere, by conservation of the spatial impulse."
+        )
     return c
 
 
 def _invariant_sets(pp: PrintedPaper, cfg: Settings) -> Claim:
-    c = Claim("invariant_sets", "The sets p1 = p2 = 0, p3 = const are invariant, and the system restricted "
-              "to them is strongly controllable", "theorem control_3_drift", "")
+    c = Claim(
+        "invariant_sets",
+        "The sets p1 = p2 = 0, p3 = const are invariant, and the system restricted "
+        "to them is strongly controllable",
+        "theorem control_3_drift",
+        "",
+    )
     rng = np.random.default_rng(cfg.seed)
     ok = True
-    c.evidence.append("| model | largest impulse rate on the set | rank on the set (depth 2, strong) |")
+    c.evidence.append(
+        "| model | largest impulse rate on the set | rank on the set (depth 2, strong) |"
+    )
     c.evidence.append("|---|---|---|")
     for label, model, _ in _models(cfg):
         worst, ranks = 0.0, set()
@@ -495,22 +634,38 @@ def _invariant_sets(pp: PrintedPaper, cfg: Settings) -> Claim:
         c.evidence.append(f"| {label} | {worst:.1e} | {sorted(ranks)} |")
     c.verdict = _verdict(ok)
     c.evidence.append("")
-    c.evidence.append("On the set the impulse is (0, 0, p3) and every field leaves it unchanged; the "
-                      "6-dimensional set (d, theta, s) is then spanned (rank 6) by the brackets.")
+    c.evidence.append(
+        "On the set the impulse is (0, 0, p3) and every field leaves it unchanged; the "
+        "6-dimensional set (d, theta, s) is then spanned (rank 6) by the brackets."
+    )
     return c
 
 
 def _general(cfg: Settings, impulse: str) -> Claim:
     free = impulse == "free"
     claimed = "m + 6" if free else "m + 3"
-    c = Claim(f"general_{impulse}", f"General m > 3, p* {'!=' if free else '='} 0: the rank is {claimed}",
-              "theorem control_general" if not free else "theorem for eq. control_eqp2_gen", "")
+    c = Claim(
+        f"general_{impulse}",
+        f"General m > 3, p* {'!=' if free else '='} 0: the rank is {claimed}",
+        "theorem control_general" if not free else "theorem for eq. control_eqp2_gen",
+        "",
+    )
     modes = [("cos", 2), ("cos", 3), ("sin", 3), ("cos", 4), ("sin", 4)]
     models: list[tuple[str, Any, int]] = [
-        ("closed form, 5 modes", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps, modes=modes), cfg.n_closed // 4)]
+        (
+            "closed form, 5 modes",
+            ClosedFormModel(cfg.mass, cfg.rho, cfg.eps, modes=modes),
+            cfg.n_closed // 4,
+        )
+    ]
     if cfg.full:
-        models.append(("full radial, 5 modes (BIE)",
-                       Swimmer(RadialShape(modes, cfg.eps), cfg.mass, cfg.rho, solver="bie"), cfg.n_full // 2))
+        models.append(
+            (
+                "full radial, 5 modes (BIE)",
+                Swimmer(RadialShape(modes, cfg.eps), cfg.mass, cfg.rho, solver="bie"),
+                cfg.n_full // 2,
+            )
+        )
     c.evidence += _SCAN_HEAD
     ok, got = True, set()
     for label, model, n in models:
@@ -518,27 +673,39 @@ def _general(cfg: Settings, impulse: str) -> Claim:
         dim = m + (6 if free else 3)
         lo, hi = _box(dim, impulse)
         hi[-m:], lo[-m:] = 1.5, -1.5
-        res = control.rank_scan(model, n, lo, hi, depth=2 if free else 1, impulse=impulse, seed=cfg.seed,
-                                progress=False)
+        res = control.rank_scan(
+            model, n, lo, hi, depth=2 if free else 1, impulse=impulse, seed=cfg.seed, progress=False
+        )
         want = m + (6 if free else 3)
         ok &= set(res.histogram) == {want}
         got |= {r - m for r in res.histogram}
         c.evidence.append(_scan_line(label, res))
     c.verdict = _verdict(ok)
     if not ok:
-        c.instead = (f"The computed rank is m + {sorted(got)}: as for m = 3 the three components of the "
-                     "spatial impulse are conserved, so the rank is m + 3 = dim - 3.")
+        c.instead = (
+            f"The computed rank is m + {sorted(got)}: as for m = 3 the three components of the "
+            "spatial impulse are conserved, so the rank is m + 3 = dim - 3."
+        )
     return c
 
 
 def _scallop(cfg: Settings) -> Claim:
-    c = Claim("scallop", "Scallop theorem: one shape parameter and p* = 0 give no net motion",
-              "remark Scallop Theorem", "")
-    models: list[tuple[str, Any]] = [("closed form, mode cos 2", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps,
-                                                                              modes=[("cos", 2)]))]
+    c = Claim(
+        "scallop",
+        "Scallop theorem: one shape parameter and p* = 0 give no net motion",
+        "remark Scallop Theorem",
+        "",
+    )
+    models: list[tuple[str, Any]] = [
+        ("closed form, mode cos 2", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps, modes=[("cos", 2)]))
+    ]
     if cfg.full:
-        models.append(("full radial cos 2 (BIE)",
-                       Swimmer(RadialShape([("cos", 2)], cfg.eps), cfg.mass, cfg.rho, solver="bie")))
+        models.append(
+            (
+                "full radial cos 2 (BIE)",
+                Swimmer(RadialShape([("cos", 2)], cfg.eps), cfg.mass, cfg.rho, solver="bie"),
+            )
+        )
     c.evidence.append("| model | Lie rank (depth 2) / dim | net motion of a reciprocal stroke |")
     c.evidence.append("|---|---|---|")
     ok = True
@@ -553,27 +720,65 @@ def _scallop(cfg: Settings) -> Claim:
 
 
 CHECKS: list[Callable[..., Claim]] = [
-    _fields_p0, _fields_p, lambda pp, cfg: _bracket_claim(pp, False), lambda pp, cfg: _bracket_claim(pp, True),
-    _det_p0, _zero_set_p0, _theorem_p0, _det_drift, _theorem_drift, _singular_sets, _invariant_sets,
-    lambda pp, cfg: _general(cfg, "zero"), lambda pp, cfg: _general(cfg, "free"), lambda pp, cfg: _scallop(cfg),
+    _fields_p0,
+    _fields_p,
+    lambda pp, cfg: _bracket_claim(pp, False),
+    lambda pp, cfg: _bracket_claim(pp, True),
+    _det_p0,
+    _zero_set_p0,
+    _theorem_p0,
+    _det_drift,
+    _theorem_drift,
+    _singular_sets,
+    _invariant_sets,
+    lambda pp, cfg: _general(cfg, "zero"),
+    lambda pp, cfg: _general(cfg, "free"),
+    lambda pp, cfg: _scallop(cfg),
 ]
 
 
-def check_claims(paper: PrintedPaper | None = None, settings: Settings | None = None,
-                 only: list[str] | None = None) -> list[Claim]:
+def check_claims(
+    paper: PrintedPaper | None = None,
+    settings: Settings | None = None,
+    only: list[str] | None = None,
+) -> list[Claim]:
     """Every claim, decided by computation (``only``: the keys to run)."""
     pp = paper or PrintedPaper()
     cfg = settings or Settings()
-    keys = ["fields_p0", "fields_p", "brackets_p0", "brackets_p", "det_p0", "zero_set_p0", "theorem_p0", "det_drift",
-            "theorem_drift", "singular_sets_drift", "invariant_sets", "general_zero", "general_free", "scallop"]
-    return [check(pp, cfg) for key, check in zip(keys, CHECKS, strict=True) if only is None or key in only]
+    keys = [
+        "fields_p0",
+        "fields_p",
+        "brackets_p0",
+        "brackets_p",
+        "det_p0",
+        "zero_set_p0",
+        "theorem_p0",
+        "det_drift",
+        "theorem_drift",
+        "singular_sets_drift",
+        "invariant_sets",
+        "general_zero",
+        "general_free",
+        "scallop",
+    ]
+    return [
+        check(pp, cfg)
+        for key, check in zip(keys, CHECKS, strict=True)
+        if only is None or key in only
+    ]
 
 
 def markdown(claims: list[Claim]) -> str:
     """The claims as a Markdown report."""
-    lines = ["# Zoppello & Cardin, Section 4 and Appendix: the claims, checked by swimrs", "",
-             "Generated by `swimrs paper-report`; every verdict below is computed (see "
-             "`swimrs.report`).", "", "| claim | where | verdict |", "|---|---|---|"]
+    lines = [
+        "# Zoppello & Cardin, Section 4 and Appendix: the claims, checked by swimrs",
+        "",
+        "Generated by `swimrs paper-report`; every verdict below is computed (see "
+        "`swimrs.report`).",
+        "",
+        "| claim | where | verdict |",
+        "|---|---|---|",
+    ]
     lines += [f"| {c.title} | {c.where} | **{c.verdict}** |" for c in claims]
     for c in claims:
         lines += ["", f"## {c.title}", "", f"*{c.where}* — **{c.verdict}**", "", *c.evidence]

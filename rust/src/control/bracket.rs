@@ -133,6 +133,8 @@ pub fn evaluate(
                             if let Some(xs) = field(x, sb) {
                                 if r == 0 {
                                     o[0] += y(a)[space.linear(b)] * xs[0];
+                                } else if r == 1 {
+                                    space.deriv_mul_acc1(y(a), b, xs, 1.0, o);
                                 } else {
                                     space.deriv(y(a), b, tmp, r);
                                     space.mul_acc(tmp, xs, 1.0, o, r);
@@ -145,6 +147,8 @@ pub fn evaluate(
                             let xa = field(x, a).unwrap_or(&[]);
                             if r == 0 {
                                 o[0] -= xa[space.linear(b)] * y(sb)[0];
+                            } else if r == 1 {
+                                space.deriv_mul_acc1(xa, b, y(sb), -1.0, o);
                             } else {
                                 space.deriv(xa, b, tmp, r);
                                 space.mul_acc(tmp, y(sb), -1.0, o, r);

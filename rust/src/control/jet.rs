@@ -28,6 +28,8 @@ pub struct JetSpace {
     /// Per variable `b`: `(src, dst, factor)` with `d/dx_b (x^src) = factor x^dst`, by degree.
     deriv: Vec<Vec<(u32, u32, f64)>>,
     deriv_end: Vec<Vec<usize>>,
+    /// `quad[b nv + c] = (index of x_b x_c, d(x_b x_c)/dx_b / x_c)` (order >= 2).
+    quad: Vec<(u32, f64)>,
 }
 
 fn monomials(nvars: usize, order: usize) -> Vec<Vec<u8>> {
@@ -108,10 +110,22 @@ impl JetSpace {
                     .fold(0u64, |a, v| a | (1 << v))
             })
             .collect();
+        let mut quad = Vec::new();
+        if order >= 2 {
+            for b in 0..nvars {
+                for c in 0..nvars {
+                    let mut e = vec![0u8; nvars];
+                    e[b] += 1;
+                    e[c] += 1;
+                    quad.push((index[&e] as u32, if b == c { 2.0 } else { 1.0 }));
+                }
+            }
+        }
         JetSpace {
             nvars,
             order,
             masks,
+            quad,
             ncoef: mons.len(),
             deg_end,
             mul,
@@ -177,6 +191,20 @@ impl JetSpace {
     pub fn mul_acc(&self, a: &[f64], b: &[f64], k: f64, out: &mut [f64], r: usize) {
         for &(i, j, m) in &self.mul[..self.mul_end[r.min(self.order)]] {
             out[m as usize] += k * a[i as usize] * b[j as usize];
+        }
+    }
+
+    /// `out += k (d a / d x_b) x` to order 1, for `a` exact to order 2 (the common case of the
+    /// brackets one level below the top; no table lookups).
+    pub fn deriv_mul_acc1(&self, a: &[f64], b: usize, x: &[f64], k: f64, out: &mut [f64]) {
+        let nv = self.nvars;
+        let d0 = k * a[1 + b];
+        out[0] += d0 * x[0];
+        let row = &self.quad[b * nv..(b + 1) * nv];
+        let kx0 = k * x[0];
+        for c in 0..nv {
+            let (idx, f) = row[c];
+            out[1 + c] += d0 * x[1 + c] + f * kx0 * a[idx as usize];
         }
     }
 

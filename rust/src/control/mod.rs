@@ -265,8 +265,9 @@ pub fn rank_into(
     for j in 0..m {
         if big > 0.0 && w.norms[j] > ZERO_COLUMN * big {
             let c = w.keep.len();
+            let inv = 1.0 / w.norms[j];
             for i in 0..dim {
-                w.scaled[c * dim + i] = values[j * dim + i] / w.norms[j];
+                w.scaled[c * dim + i] = values[j * dim + i] * inv;
             }
             w.keep.push(j);
         }

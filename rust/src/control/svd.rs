@@ -6,6 +6,7 @@
 #[derive(Clone, Debug)]
 pub struct SvdWork {
     b: Vec<f64>,
+    norm2: Vec<f64>,
 }
 
 impl SvdWork {
@@ -13,6 +14,7 @@ impl SvdWork {
     pub fn new(rows: usize, cols: usize) -> Self {
         SvdWork {
             b: vec![0.0; rows * cols.max(rows)],
+            norm2: vec![0.0; rows.min(cols).max(1)],
         }
     }
 
@@ -55,7 +57,7 @@ impl SvdWork {
             }
             m
         };
-        jacobi(b, m, len, k);
+        jacobi(b, m, len, k, &mut self.norm2);
         for j in 0..k {
             let c = &b[j * m..j * m + len];
             out[j] = c.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -108,21 +110,23 @@ fn householder_triangle(b: &mut [f64], m: usize, k: usize) {
     }
 }
 
-/// One-sided Jacobi on the first `len` rows of the `k` columns (stride `m`) of `b`.
-fn jacobi(b: &mut [f64], m: usize, len: usize, k: usize) {
+/// One-sided Jacobi on the first `len` rows of the `k` columns (stride `m`) of `b`; `norm2`
+/// (`k` entries) keeps the squared column norms, recomputed each sweep and updated exactly by
+/// each rotation in between (`alpha - t gamma`, `beta + t gamma`), which saves two of the three
+/// dot products per pair.
+fn jacobi(b: &mut [f64], m: usize, len: usize, k: usize, norm2: &mut [f64]) {
     for _sweep in 0..40 {
+        for j in 0..k {
+            norm2[j] = b[j * m..j * m + len].iter().map(|x| x * x).sum();
+        }
         let mut rotated = false;
         for p in 0..k {
             for q in p + 1..k {
                 let (head, tail) = b.split_at_mut(q * m);
                 let bp = &mut head[p * m..p * m + len];
                 let bq = &mut tail[..len];
-                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                for i in 0..len {
-                    alpha += bp[i] * bp[i];
-                    beta += bq[i] * bq[i];
-                    gamma += bp[i] * bq[i];
-                }
+                let gamma: f64 = bp.iter().zip(bq.iter()).map(|(x, y)| x * y).sum();
+                let (alpha, beta) = (norm2[p], norm2[q]);
                 if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
                     continue;
                 }
@@ -136,6 +140,8 @@ fn jacobi(b: &mut [f64], m: usize, len: usize, k: usize) {
                     bp[i] = c * x - s * y;
                     bq[i] = s * x + c * y;
                 }
+                norm2[p] = alpha - t * gamma;
+                norm2[q] = beta + t * gamma;
             }
         }
         if !rotated {

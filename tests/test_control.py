@@ -1,0 +1,279 @@
+"""Controllability: brackets against independent sources (sympy, finite motions, textbook
+systems, conservation laws), ranks, scans and their determinism, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+import swimrs
+from swimrs import control, paper
+from swimrs.control import SymbolicSystem
+
+RNG = np.random.default_rng(5)
+
+
+@pytest.fixture(scope="module")
+def closed():
+    return paper.ClosedFormModel()
+
+
+@pytest.fixture(scope="module")
+def conformal():
+    return swimrs.Swimmer(swimrs.ConformalShape(2), mass=1.3, fluid_density=0.8)
+
+
+@pytest.fixture(scope="module")
+def radial():
+    return swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1), solver="bie", n_boundary=64)
+
+
+def state(n, impulse, scale=0.1):
+    rigid = RNG.uniform(-1, 1, 6 if impulse == "free" else 3)
+    return np.r_[rigid, RNG.uniform(-scale, scale, n)]
+
+
+def test_jacobi_identity_holds_for_every_model(closed, conformal, radial):
+    for model, scale in ((closed, 1.0), (conformal, 0.1), (radial, 1.0)):
+        for impulse in ("zero", "free"):
+            q = state(model.n_params, impulse, scale)
+            b = control.lie_brackets(model, q, depth=2, impulse=impulse)
+            big = max(np.abs(v).max() for v in b.values())
+            jac = b["[g1,[g2,g3]]"] - b["[g2,[g1,g3]]"] + b["[g3,[g1,g2]]"]
+            assert np.abs(jac).max() < 1e-9 * big
+            if impulse == "free":
+                jf = b["[f,[g1,g2]]"] - b["[g1,[f,g2]]"] + b["[g2,[f,g1]]"]
+                assert np.abs(jf).max() < 1e-9 * big
+
+
+def test_brackets_are_antisymmetric(closed):
+    sysm = closed.control_system("free")
+    swapped = SymbolicSystem(sysm.states, sysm.controls[::-1], drift=sysm.drift)
+    for _ in range(5):
+        q = state(3, "free", 1.0)
+        a = control.lie_brackets(sysm, q, depth=1)
+        b = control.lie_brackets(swapped, q, depth=1)
+        # swapped g1, g3 = g3, g1: [g1,g3] swapped is [g3,g1]; [g1,g2] swapped is [g3,g2]
+        assert np.allclose(b["[g1,g3]"], -a["[g1,g3]"], rtol=0, atol=1e-15)
+        assert np.allclose(b["[g1,g2]"], -a["[g2,g3]"], rtol=0, atol=1e-15)
+        assert np.allclose(b["[f,g1]"], a["[f,g3]"], rtol=0, atol=1e-15)
+
+
+def test_numeric_brackets_of_the_closed_form_equal_its_sympy_brackets(closed):
+    exact = control.lie_brackets_sympy(closed, depth=2, impulse="free")
+    sysm = closed.control_system("free", symbolic=True)
+    subs = {paper.M: closed.mass, paper.rho: closed.fluid_density, paper.eps: closed.eps}
+    funcs = {k: sp.lambdify([sysm.states], v.subs(subs), "numpy") for k, v in exact.items()}
+    for _ in range(4):
+        q = state(3, "free", 1.5)
+        num = control.lie_brackets(closed, q, depth=2, impulse="free")
+        assert set(num) == set(exact)
+        for k, v in num.items():
+            ref = np.asarray(funcs[k](q), dtype=float).ravel()
+            assert np.abs(v - ref).max() <= 1e-10 * max(1.0, np.abs(ref).max()), k
+
+
+def _flow(model, impulse, q, column, sign, h):
+    def rhs(_t, x):
+        f, g = control.vector_fields(model, x, impulse)
+        return sign * g[:, column]
+
+    return solve_ivp(rhs, (0, h), q, rtol=1e-13, atol=1e-15, method="DOP853").y[:, -1]
+
+
+@pytest.mark.parametrize("which", ["closed", "conformal"])
+def test_finite_motion_along_a_commutator_is_the_bracket(which, closed, conformal):
+    model = closed if which == "closed" else conformal
+    q0 = state(model.n_params, "zero", 0.5 if which == "closed" else 0.05)
+    br = control.lie_brackets(model, q0, depth=1, impulse="zero")["[g1,g2]"]
+    hs = np.array([0.2, 0.1, 0.05])
+    res = []
+    for h in hs:
+        q = q0
+        for col, sign in ((0, 1), (1, 1), (0, -1), (1, -1)):
+            q = _flow(model, "zero", q, col, sign, h)
+        res.append(np.linalg.norm(q - q0 - h**2 * br))
+    slope = np.polyfit(np.log(hs), np.log(res), 1)[0]
+    assert slope > 2.7, (slope, res)
+    assert res[-1] < 0.1 * hs[-1] ** 2 * np.linalg.norm(br)
+
+
+def unicycle():
+    x, y, th = sp.symbols("x y theta")
+    return SymbolicSystem([x, y, th], [[sp.cos(th), sp.sin(th), 0], [0, 0, 1]])
+
+
+def test_unicycle_has_rank_three_at_depth_one():
+    r = control.lie_rank(unicycle(), [0.3, -1.0, 0.7], depth=1)
+    assert r.rank == 3 and r.full
+    assert r.spanning_words == ["g1", "g2", "[g1,g2]"]
+    b = control.lie_brackets(unicycle(), [0, 0, 0.7], depth=1)["[g1,g2]"]
+    assert np.allclose(b, [np.sin(0.7), -np.cos(0.7), 0], atol=1e-15)
+
+
+def test_chained_form_needs_depth_three():
+    x = sp.symbols("x1:6")
+    g1 = [1, 0, x[1], x[2], x[3]]
+    g2 = [0, 1, 0, 0, 0]
+    sysm = SymbolicSystem(x, [g1, g2])
+    q = RNG.uniform(-1, 1, 5)
+    ranks = [control.lie_rank(sysm, q, depth=d).rank for d in (1, 2, 3)]
+    assert ranks == [3, 4, 5]
+
+
+def test_a_conserved_quantity_costs_one_rank_everywhere_and_is_named():
+    x, y, z = sp.symbols("x y z")
+    # rotations about the x and y axes preserve |q|^2
+    sysm = SymbolicSystem(
+        [x, y, z], [[0, -z, y], [z, 0, -x]], invariants={"r2": x**2 + y**2 + z**2}
+    )
+    for _ in range(20):
+        r = control.lie_rank(sysm, RNG.uniform(-2, 2, 3), depth=3)
+        assert r.rank == 2 and r.deficiency == 1
+        assert r.conserved == ["r2"]
+        assert "r2" in r.explanation
+
+
+def test_free_impulse_rank_is_dim_minus_three_by_conservation(closed, conformal):
+    for model in (closed, conformal):
+        q = state(model.n_params, "free", 0.1)
+        r = control.lie_rank(model, q, depth=2, impulse="free")
+        assert r.rank == r.dim - 3
+        assert sorted(r.conserved) == ["L", "P_x", "P_y"]
+        # the printed closed form breaks the conservation laws and reaches rank 9
+    printed = paper.ClosedFormModel(printed=True)
+    r = control.lie_rank(printed, state(3, "free", 1.0), depth=2, impulse="free")
+    assert r.rank == 9 and r.conserved == []
+
+
+def test_vector_fields_are_the_equations_of_motion(conformal):
+    # f + G u is the motion's right-hand side: compare with a one-step change of the simulation
+    q = state(conformal.n_params, "free", 0.05)
+    f, g = control.vector_fields(conformal, q, "free")
+    assert f.shape == (10,) and g.shape == (10, 4)
+    assert np.allclose(g[6:], np.eye(4))
+    mr, n, _ = conformal.mass_matrices(q[6:])
+    xi = np.linalg.solve(mr, q[3:6])
+    c, s = np.cos(q[2]), np.sin(q[2])
+    assert np.allclose(f[:3], [c * xi[0] - s * xi[1], s * xi[0] + c * xi[1], xi[2]], atol=1e-13)
+    a = conformal.connection(q[6:])
+    assert np.allclose(g[2], -a[2], atol=1e-13)
+    jac = control.jacobians(conformal, q, "free")
+    h = 1e-6
+    for k in (2, 3, 7):
+        e = np.zeros(10)
+        e[k] = h
+        fd = control.vector_fields(conformal, q + e)[1] - control.vector_fields(conformal, q - e)[1]
+        assert np.abs(fd / (2 * h) - jac[1:, :, k].T).max() < 1e-7
+
+
+def _box(dim, theta=True):
+    lo, hi = -np.ones(dim), np.ones(dim)
+    if theta:
+        lo[2], hi[2] = -np.pi, np.pi
+    return lo, hi
+
+
+def test_scan_is_deterministic_across_chunks(closed):
+    lo, hi = _box(6)
+    a = control.rank_scan(closed, 5000, lo, hi, depth=1, seed=3, progress=False)
+    core = control.system(closed, "zero").core
+    parts = [core.scan(1, lo, hi, 3, s, c, 1e-8) for s, c in ((0, 1234), (1234, 3766))]
+    joined = np.concatenate(parts)
+    assert np.array_equal(a.states, joined[:, :6])
+    assert np.array_equal(a.singular_values, joined[:, 7:])
+    b = control.rank_scan(closed, 5000, lo, hi, depth=1, seed=4, progress=False)
+    assert not np.array_equal(a.states, b.states)
+    assert np.all((a.states >= lo) & (a.states <= hi))
+    assert a.histogram == {6: 5000}
+    assert a.most_singular(3).shape == (3, 6)
+
+
+def test_scan_is_identical_with_one_thread(closed, tmp_path):
+    import subprocess
+    import sys
+
+    lo, hi = _box(9)
+    a = control.rank_scan(closed, 3000, lo, hi, depth=2, impulse="free", seed=9, progress=False)
+    code = (
+        "import numpy as np; from swimrs import control, paper;"
+        f"lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
+        "r=control.rank_scan(paper.ClosedFormModel(), 3000, lo, hi, depth=2, impulse='free',"
+        f" seed=9, progress=False); np.save({str(tmp_path / 'one.npy')!r}, r.singular_values)"
+    )
+    env = {**__import__("os").environ, "RAYON_NUM_THREADS": "1"}
+    subprocess.run([sys.executable, "-c", code], check=True, env=env)
+    assert np.array_equal(np.load(tmp_path / "one.npy"), a.singular_values)
+
+
+def test_scan_on_a_dask_cluster_is_identical(closed, conformal):
+    distributed = pytest.importorskip("distributed")
+    lo, hi = _box(6)
+    ref = control.rank_scan(closed, 4000, lo, hi, depth=1, seed=11, progress=False)
+    lo7, hi7 = _box(7)
+    lo7[3:], hi7[3:] = -0.1, 0.1
+    ref_full = control.rank_scan(conformal, 60, lo7, hi7, depth=2, seed=2, progress=False)
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        got = control.rank_scan(
+            closed, 4000, lo, hi, depth=1, seed=11, client=client, chunk=900, progress=False
+        )
+        got_full = control.rank_scan(
+            conformal, 60, lo7, hi7, depth=2, seed=2, client=client, chunk=25, progress=False
+        )
+    assert np.array_equal(got.states, ref.states)
+    assert np.array_equal(got.singular_values, ref.singular_values)
+    assert np.array_equal(got_full.singular_values, ref_full.singular_values)
+
+
+def test_scan_summary_and_files(closed, tmp_path):
+    import json
+
+    lo, hi = _box(6)
+    res = control.rank_scan(closed, 500, lo, hi, depth=1, progress=False)
+    res.save(str(tmp_path / "scan.npz"))
+    data = np.load(tmp_path / "scan.npz")
+    assert np.array_equal(data["ranks"], res.ranks)
+    summary = json.loads((tmp_path / "scan.json").read_text())
+    assert summary["rank_histogram"] == {"6": 500}
+    assert summary["most_singular"][0]["ratio"] == pytest.approx(res.ratio.min())
+
+
+def test_bad_input_is_a_swimrs_error(closed, radial):
+    lo, hi = _box(6)
+    bad = [
+        lambda: control.rank_scan(closed, 10, hi, lo),
+        lambda: control.rank_scan(closed, 0, lo, hi),
+        lambda: control.rank_scan(closed, -3, lo, hi),
+        lambda: control.rank_scan(closed, 10, lo, hi, depth=0),
+        lambda: control.rank_scan(closed, 10, lo[:4], hi),
+        lambda: control.rank_scan(closed, 10, lo, hi, impulse="sometimes"),
+        lambda: control.lie_rank(closed, np.zeros(6), depth=0),
+        lambda: control.lie_rank(closed, np.zeros(6), impulse="none"),
+        lambda: control.lie_rank(closed, np.zeros(6), tol=2.0),
+        lambda: control.lie_rank(closed, np.zeros(6), algebra="weak"),
+        lambda: control.lie_rank(closed, np.zeros(5)),
+        lambda: control.lie_rank(closed, [0, 0, 0, np.nan, 0, 0]),
+        # shapes outside the admissible set (radius 1 + 0.1 * 30 cos 2 sigma < 0)
+        lambda: control.lie_rank(closed, [0, 0, 0, 30.0, 0, 0]),
+        lambda: control.lie_rank(radial, [0, 0, 0, 30.0, 0, 0], depth=1),
+        lambda: control.rank_scan(radial, 5, [0, 0, 0, 25, 0, 0], [0, 0, 0, 30, 0, 0], depth=1),
+        lambda: control.lie_rank(radial, np.zeros(6), depth=3),
+        lambda: control.vector_fields("a swimmer", np.zeros(6)),
+        lambda: SymbolicSystem(sp.symbols("x y"), [[sp.Symbol("k"), 0]]).core(),
+    ]
+    for f in bad:
+        with pytest.raises(swimrs.SwimrsError) as e:
+            f()
+        assert isinstance(e.value, ValueError)
+
+
+def test_admissibility_errors_name_the_state(closed):
+    with pytest.raises(swimrs.ShapeError, match="admissible"):
+        control.rank_scan(closed, 4, [0, 0, 0, 29, 0, 0], [0, 0, 0, 30, 0, 0], depth=1)

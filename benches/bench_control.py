@@ -4,8 +4,8 @@ NumPy, evaluate it on the batch of states and take a batched ``numpy.linalg.svd`
 
 Run:  python benches/bench_control.py [--n 200000] [--n-full 2000]
 
-Both sides draw their own states; the baseline is checked to give the same rank histogram and
-the same singular values on swimrs' states (max difference printed).
+Each side is timed best of three in the same run. The baseline runs on swimrs' states and is
+checked to give the same ranks and the same non-null singular values (max difference printed).
 """
 
 from __future__ import annotations
@@ -43,10 +43,14 @@ def baseline(model, impulse, depth):
     return run
 
 
-def timed(f, *a, **k):
-    t = time.perf_counter()
-    out = f(*a, **k)
-    return out, time.perf_counter() - t
+def timed(f, *a, repeat=3, **k):
+    """Result and best time of ``repeat`` calls (the machine is shared and noisy)."""
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = f(*a, **k)
+        best = min(best, time.perf_counter() - t)
+    return out, best
 
 
 def closed_form_case(label, impulse, depth, n, threads_note):
@@ -60,12 +64,15 @@ def closed_form_case(label, impulse, depth, n, threads_note):
     )
     run = baseline(cf, impulse, depth)
     sv, t_np = timed(run, res.states)
-    diff = np.abs(sv[:, :dim] - res.singular_values).max()
+    # non-null singular values agree to rounding; the null ones are both rounding noise
+    live = res.singular_values > res.tol * res.singular_values[:, :1]
+    diff = np.abs(sv[:, :dim] - res.singular_values)[live].max()
+    null = max(sv[:, :dim][~live].max(initial=0), res.singular_values[~live].max(initial=0))
     ranks = (sv > res.tol * sv[:, :1]).sum(axis=1)
     same = bool(np.all(ranks == res.ranks))
     print(
         f"| {label} | {n / t_rs:,.0f} | {n / t_np:,.0f} | {t_np / t_rs:.1f}x | "
-        f"{res.histogram} | {diff:.1e} | {same} |"
+        f"{res.histogram} | {diff:.1e} | {null:.1e} | {same} |"
     )
 
 
@@ -107,10 +114,11 @@ def main():
     ap.add_argument("--n", type=int, default=200_000)
     ap.add_argument("--n-full", type=int, default=2000)
     a = ap.parse_args()
-    print("rank_scan throughput (states/s, 2 cores) against sympy lambdify + batched numpy SVD")
+    print("rank_scan throughput (states/s, 2 cores, best of 3) against sympy lambdify + batched")
+    print("numpy SVD on the same states")
     print()
-    print("| case | swimrs | baseline | speed-up | ranks | max sv diff | same ranks |")
-    print("|---|---|---|---|---|---|---|")
+    print("| case | swimrs | baseline | speed-up | ranks | max sv diff | null sv | same ranks |")
+    print("|---|---|---|---|---|---|---|---|")
     closed_form_case("closed form, p = 0, depth 1 (6x6)", "zero", 1, a.n, "")
     closed_form_case("closed form, free impulse, depth 2", "free", 2, a.n // 4, "")
     print()

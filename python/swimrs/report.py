@@ -429,8 +429,8 @@ def _theorem_p0(pp: PrintedPaper, cfg: Settings) -> Claim:
             if depth == 2:
                 ok &= ranks == {pp.claimed_rank_p0}
             c.evidence.append(
-                f"| {label}, on s2^2 + s3^2 = M / (2 pi eps^2 rho) | {len(ang)} | {depth} | strong | "
-                f"ranks {sorted(ranks)} | | |"
+                f"| {label}, on s2^2 + s3^2 = M / (2 pi eps^2 rho) | {len(ang)} | {depth} | "
+                f"strong | ranks {sorted(ranks)} | | |"
             )
     c.verdict = _verdict(ok)
     c.evidence.append("")

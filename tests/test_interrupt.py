@@ -1,4 +1,4 @@
-"""Ctrl-C stops long ensembles and batches within a second."""
+"""Ctrl-C stops long ensembles, batches, simulations and rank scans within a second."""
 
 from __future__ import annotations
 
@@ -20,6 +20,10 @@ try:
         sw.simulate_many([g] * 400, 2 * np.pi, progress=False)
     elif sys.argv[1] == "single":
         sw.simulate(g, 400 * np.pi, progress=False)
+    elif sys.argv[1] == "scan":
+        from swimrs import control
+        lo, hi = -np.ones(9), np.ones(9)
+        control.rank_scan(sw, 10**6, lo, hi, depth=2, impulse="free", progress=False)
     else:
         sw.mass_matrices(np.zeros((200000, 3)), progress=False)
 except KeyboardInterrupt:
@@ -28,7 +32,7 @@ except KeyboardInterrupt:
 """
 
 
-@pytest.mark.parametrize("what", ["ensemble", "batch", "single"])
+@pytest.mark.parametrize("what", ["ensemble", "batch", "single", "scan"])
 def test_ctrl_c_stops_within_a_second(what):
     p = subprocess.Popen([sys.executable, "-c", SCRIPT, what], stdout=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "ready"

@@ -277,3 +277,22 @@ def test_bad_input_is_a_swimrs_error(closed, radial):
 def test_admissibility_errors_name_the_state(closed):
     with pytest.raises(swimrs.ShapeError, match="admissible"):
         control.rank_scan(closed, 4, [0, 0, 0, 29, 0, 0], [0, 0, 0, 30, 0, 0], depth=1)
+
+
+def test_batched_ranks_equal_single_ranks_and_find_the_singular_circle(closed):
+    # the derived closed form's first brackets degenerate on s2^2 + s3^2 = M / (2 pi eps^2 rho)
+    radius = np.sqrt(closed.mass / (2 * np.pi * closed.eps**2 * closed.fluid_density))
+    s2 = np.linspace(radius - 0.5, radius + 0.5, 1001)
+    states = np.zeros((len(s2), 6))
+    states[:, 2], states[:, 3], states[:, 4] = 0.4, 0.5, s2
+    ranks, sv = control.lie_ranks(closed, states, depth=1)
+    ratio = sv[:, -1] / sv[:, 0]
+    assert abs(s2[np.argmin(ratio)] - radius) <= 1e-3
+    for k in (0, 500, 1000):
+        one = control.lie_rank(closed, states[k], depth=1)
+        assert ranks[k] == one.rank and np.array_equal(sv[k], one.singular_values)
+    on = np.r_[0.0, 0.0, 0.4, 0.5, radius * np.cos(0.7), radius * np.sin(0.7)]
+    assert control.lie_rank(closed, on, depth=1).rank == 5
+    assert control.lie_rank(closed, on, depth=2).rank == 6
+    with pytest.raises(swimrs.InputError):
+        control.lie_ranks(closed, np.zeros((3, 5)))

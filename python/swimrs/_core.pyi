@@ -141,6 +141,14 @@ class ControlSystem:
     def rank(
         self, q: _F, depth: int, tol: float, strong: bool = True
     ) -> tuple[int, _F, list[int], list[float]]: ...
+    def ranks(
+        self,
+        states: _F,
+        depth: int,
+        tol: float,
+        progress: _Progress = None,
+        strong: bool = True,
+    ) -> _F: ...
     def scan(
         self,
         depth: int,

@@ -119,6 +119,28 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     stroke = gaits.Circle((0, 1), 1.0, T, 3)
     fig = plotting.plot_curvature_map(sw, (0.0, 0.0, 0.0), (0, 1), extent=1.5, n=25, gait=stroke)
     _savefig(fig, outdir / "curvature_s1s2.png")
+
+    from . import control
+
+    cf = paper.ClosedFormModel(cfg["mass"], cfg["fluid_density"], cfg["eps"])
+    q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])
+    print("\nControllability (swimrs.control; `swimrs paper-report` checks the paper's claims):")
+    for label, model in (("full", sw), ("closed form", cf)):
+        r0 = control.lie_rank(model, np.r_[q[:3], q[6:]], depth=1, impulse="zero")
+        r1 = control.lie_rank(model, q, depth=2, impulse="free")
+        kept = ", ".join(r1.conserved) or "none found"
+        print(
+            f"  {label:11s} p = 0: rank {r0.rank}/{r0.dim};  p != 0: rank {r1.rank}/{r1.dim} "
+            f"(conserved: {kept})"
+        )
+    fig = plotting.plot_rank_map(
+        [cf, sw],
+        (0.0, 0.0, 0.3, 0.5, 0.0, 0.0),
+        extent=5.0,
+        n=61,
+        labels=["closed form (derived), p = 0", "full model, p = 0"],
+    )
+    _savefig(fig, outdir / "rank_map_s2s3.png")
     print(f"figures written to {outdir}/")
     return 0
 

@@ -47,6 +47,7 @@ __all__ = [
     "lie_brackets",
     "lie_brackets_sympy",
     "lie_rank",
+    "lie_ranks",
     "rank_scan",
     "state_names",
     "system",
@@ -399,6 +400,44 @@ def lie_rank(
         conserved=conserved,
         explanation=why,
     )
+
+
+def lie_ranks(
+    model: Any,
+    states: Any,
+    depth: int = 2,
+    impulse: str = "zero",
+    tol: float | None = None,
+    algebra: str = "strong",
+    progress: bool | None = None,
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Ranks at many given states (a batch of :func:`lie_rank`, in Rust, GIL released).
+
+    Parameters
+    ----------
+    states : (k, dim) float array
+    depth, impulse, tol, algebra
+        As in :func:`lie_rank`.
+
+    Returns
+    -------
+    ranks : (k,) int array
+    singular_values : (k, dim) float array
+        Of the unit-column bracket matrix, descending.
+    """
+    sysm = system(model, impulse)
+    d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
+    q = _arrays.real_array(states, "states", (2,))
+    dim = len(sysm.names)
+    if q.shape[1] != dim:
+        raise _arrays.InputError(f"states must have {dim} columns, got shape {q.shape}")
+    bar, update = progress_bar(len(q), progress, len(q) >= 10_000, "ranks", "state")
+    try:
+        rows = sysm.core.ranks(q, d, t, update, strong)
+    finally:
+        if bar is not None:
+            bar.close()
+    return rows[:, dim].astype(np.int64), rows[:, dim + 1 :].copy()
 
 
 @dataclass

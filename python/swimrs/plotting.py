@@ -161,6 +161,50 @@ def plot_curvature_map(
     return fig
 
 
+def plot_rank_map(
+    models: Any,
+    base: Any,
+    plane: tuple[int, int] = (4, 5),
+    extent: float = 5.0,
+    n: int = 121,
+    depth: int = 1,
+    impulse: str = "zero",
+    labels: Any = None,
+) -> Any:
+    """``log10(sigma_min / sigma_max)`` of the bracket matrix (``swimrs.control``) over the
+    slice of state space through ``base`` spanned by the coordinates ``plane`` — one panel per
+    model, white contour where the rank drops below the dimension. Singular sets of the rank
+    condition show up as dark curves."""
+    import matplotlib.pyplot as plt
+
+    from . import control
+
+    models = list(models) if isinstance(models, (list, tuple)) else [models]
+    labels = labels or [type(m).__name__ for m in models]
+    b = np.asarray(base, dtype=float)
+    u = np.linspace(-extent, extent, n)
+    xx, yy = np.meshgrid(u + b[plane[0]], u + b[plane[1]], indexing="xy")
+    pts = np.repeat(b[None, :], n * n, axis=0)
+    pts[:, plane[0]] = xx.ravel()
+    pts[:, plane[1]] = yy.ravel()
+    fig, axes = plt.subplots(1, len(models), figsize=(5.2 * len(models), 4.4), squeeze=False)
+    names = control.state_names(len(b) - (6 if impulse == "free" else 3), impulse)
+    for ax, model, label in zip(axes[0], models, labels, strict=True):
+        ranks, sv = control.lie_ranks(model, pts, depth=depth, impulse=impulse)
+        ratio = np.log10(np.maximum(sv[:, -1] / sv[:, 0], 1e-17)).reshape(xx.shape)
+        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="auto", vmin=-4, vmax=0)
+        full = (ranks == len(b)).reshape(xx.shape).astype(float)
+        if full.min() < 1:
+            ax.contour(xx, yy, full, levels=[0.5], colors="w", linewidths=1.2)
+        fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\log_{10}\,\sigma_{min}/\sigma_{max}$")
+        ax.set_xlabel(names[plane[0]])
+        ax.set_ylabel(names[plane[1]])
+        ax.set_aspect("equal")
+        hist = {int(k): int(v) for k, v in zip(*np.unique(ranks, return_counts=True), strict=True)}
+        ax.set_title(f"{label}\ndepth {depth}, ranks {hist}", fontsize=9)
+    return fig
+
+
 def plot_connection_field(
     model: Any, base: Any, plane: tuple[int, int] = (0, 1), extent: float = 1.0, n: int = 17
 ) -> Any:

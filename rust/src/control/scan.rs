@@ -57,6 +57,44 @@ pub fn scan(
     tol: f64,
 ) -> Result<Vec<f64>> {
     let dim = src.tape().dim;
+    rows(src, depth, strong, count, tol, start, |idx, q| {
+        for k in 0..dim {
+            let u = uniform(seed, idx * dim as u64 + k as u64);
+            q[k] = low[k] + (high[k] - low[k]) * u;
+        }
+    })
+}
+
+/// The rank and singular values at given states (`states`: rows of `dim`), in parallel; rows
+/// as in [`scan`]. Errors number the states from `first`.
+pub fn ranks(
+    src: &dyn Source,
+    depth: usize,
+    strong: bool,
+    states: &[f64],
+    first: u64,
+    tol: f64,
+) -> Result<Vec<f64>> {
+    let dim = src.tape().dim;
+    let count = states.len() / dim.max(1);
+    rows(src, depth, strong, count, tol, first, |idx, q| {
+        let i = (idx - first) as usize;
+        q.copy_from_slice(&states[i * dim..(i + 1) * dim]);
+    })
+}
+
+/// `count` rows `(state, rank, singular values)`; `state(idx, q)` writes state `idx`
+/// (`first..first + count`).
+fn rows(
+    src: &dyn Source,
+    depth: usize,
+    strong: bool,
+    count: usize,
+    tol: f64,
+    first: u64,
+    state: impl Fn(u64, &mut [f64]) + Sync,
+) -> Result<Vec<f64>> {
+    let dim = src.tape().dim;
     let w = row_width(dim);
     let mut out = vec![0.0; count * w];
     // one template, cloned per rayon split (building the jet tables costs more than a state)
@@ -68,14 +106,11 @@ pub fn scan(
         .enumerate()
         .map_init(
             || Ok((template.clone(), rank_work.clone())),
-            |state: &mut Result<(Workspace, RankWork)>, (i, row)| {
-                let (ws, rw) = state.as_mut().map_err(|e| e.clone())?;
-                let idx = start + i as u64;
+            |buffers: &mut Result<(Workspace, RankWork)>, (i, row)| {
+                let (ws, rw) = buffers.as_mut().map_err(|e| e.clone())?;
+                let idx = first + i as u64;
                 let (q, rest) = row.split_at_mut(dim);
-                for k in 0..dim {
-                    let u = uniform(seed, idx * dim as u64 + k as u64);
-                    q[k] = low[k] + (high[k] - low[k]) * u;
-                }
+                state(idx, q);
                 ws.brackets(src, q).map_err(|e| with_state(e, idx))?;
                 let (v, sv) = rest.split_at_mut(1);
                 v[0] = rank_into(&ws.values, dim, ws.words.len(), tol, rw, sv) as f64;
@@ -90,7 +125,7 @@ pub fn scan(
 }
 
 fn with_state(e: Error, i: u64) -> Error {
-    let m = |s: String| format!("scan state {i}: {s}");
+    let m = |s: String| format!("state {i}: {s}");
     match e {
         Error::Shape(s) => Error::Shape(m(s)),
         Error::Solver(s) => Error::Solver(m(s)),

@@ -8,7 +8,7 @@ use crate::control::tape::{Op, Tape};
 use crate::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
 use crate::error::Error;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use std::time::Instant;
 
@@ -60,6 +60,36 @@ fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
     let a = Array2::from_shape_vec((r, c), v)
         .map_err(|_| Error::Solver("internal: bad result shape".into()))?;
     Ok(a.into_pyarray(py))
+}
+
+/// Runs `f(start, m)` over `0..count` in chunks of about a tenth of a second (doubling from 64),
+/// GIL released, with Ctrl-C checks and `progress(done, count)` between chunks.
+fn chunked<F>(
+    py: Python<'_>,
+    count: usize,
+    progress: Option<&Bound<'_, PyAny>>,
+    f: F,
+) -> PyResult<Vec<f64>>
+where
+    F: Fn(usize, usize) -> crate::error::Result<Vec<f64>> + Sync,
+{
+    let mut out = Vec::new();
+    let (mut done, mut chunk) = (0usize, 64usize);
+    while done < count {
+        let m = chunk.min(count - done);
+        let t0 = Instant::now();
+        let part = py.detach(|| f(done, m))?;
+        out.extend_from_slice(&part);
+        done += m;
+        py.check_signals()?;
+        if let Some(cb) = progress {
+            cb.call1((done, count))?;
+        }
+        if t0.elapsed().as_secs_f64() < 0.1 && chunk < 1 << 20 {
+            chunk *= 2;
+        }
+    }
+    Ok(out)
 }
 
 impl ControlSystem {
@@ -212,6 +242,41 @@ impl ControlSystem {
         ))
     }
 
+    /// Ranks and singular values at the rows of `states` (`(k, dim)`): rows
+    /// `(state, rank, singular values)`, GIL released, Ctrl-C and `progress` between chunks.
+    #[pyo3(signature = (states, depth, tol, progress=None, strong=true))]
+    fn ranks<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        depth: usize,
+        tol: f64,
+        progress: Option<&Bound<'py, PyAny>>,
+        strong: bool,
+    ) -> PyResult<Mat<'py>> {
+        let (rows, k, width) = super::convert::rows2(&states);
+        let dim = self.dim();
+        if width != dim {
+            return Err(
+                Error::Input(format!("each state must have {dim} entries, got {width}")).into(),
+            );
+        }
+        check_depth(depth, self.max_depth())?;
+        check_tol(tol)?;
+        let w = scan::row_width(dim);
+        let out = chunked(py, k, progress, |start, m| {
+            scan::ranks(
+                self.src.get(),
+                depth,
+                strong,
+                &rows[start * dim..(start + m) * dim],
+                start as u64,
+                tol,
+            )
+        })?;
+        mat(py, k, w, out)
+    }
+
     /// Scan states `start..start + count` (rows `(state, rank, singular values)`), GIL released,
     /// in chunks of under a second with Ctrl-C checks and `progress(done, total)` between them.
     #[pyo3(signature = (depth, low, high, seed, start, count, tol, progress=None, strong=true))]
@@ -234,35 +299,19 @@ impl ControlSystem {
         check_tol(tol)?;
         scan::check_box(&low, &high, dim)?;
         let w = scan::row_width(dim);
-        let mut out = Vec::with_capacity(count * w);
-        let (mut done, mut chunk) = (0usize, 64usize);
-        while done < count {
-            let m = chunk.min(count - done);
-            let t0 = Instant::now();
-            let part = py.detach(|| {
-                scan::scan(
-                    self.src.get(),
-                    depth,
-                    strong,
-                    &low,
-                    &high,
-                    seed,
-                    start + done as u64,
-                    m,
-                    tol,
-                )
-            })?;
-            out.extend_from_slice(&part);
-            done += m;
-            py.check_signals()?;
-            if let Some(cb) = progress {
-                cb.call1((done, count))?;
-            }
-            // aim at chunks of about a quarter of a second
-            if t0.elapsed().as_secs_f64() < 0.1 && chunk < 1 << 20 {
-                chunk *= 2;
-            }
-        }
+        let out = chunked(py, count, progress, |first, m| {
+            scan::scan(
+                self.src.get(),
+                depth,
+                strong,
+                &low,
+                &high,
+                seed,
+                start + first as u64,
+                m,
+                tol,
+            )
+        })?;
         mat(py, count, w, out)
     }
 }

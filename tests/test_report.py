@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import sympy as sp
 
@@ -88,6 +89,13 @@ def test_paper_report_command_writes_markdown(tmp_path, capsys):
     assert text.count("\n## ") == 14
     assert "**not reproduced**" in text and "**reproduced**" in text
     assert "reproduced" in capsys.readouterr().out
+    # the committed copy in docs/ has the verdicts the code computes
+    committed = (Path(__file__).parent.parent / "docs" / "paper-report.md").read_text()
+
+    def table(t: str) -> list[str]:
+        return [ln for ln in t.splitlines() if ln.startswith("| ") and "**" in ln]
+
+    assert table(committed) == table(text)
 
 
 def test_scan_command_writes_npz_and_json(tmp_path):

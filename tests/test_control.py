@@ -296,3 +296,56 @@ def test_batched_ranks_equal_single_ranks_and_find_the_singular_circle(closed):
     assert control.lie_rank(closed, on, depth=2).rank == 6
     with pytest.raises(swimrs.InputError):
         control.lie_ranks(closed, np.zeros((3, 5)))
+
+
+def test_any_bracket_word(closed, conformal):
+    q = state(3, "free", 1.0)
+    b = control.lie_brackets(closed, q, depth=2)
+    # antisymmetry through words, and right-nested words agree with the general evaluation
+    assert np.array_equal(control.lie_bracket(closed, q, "[g2,g1]"), -b["[g1,g2]"])
+    assert np.allclose(
+        control.lie_bracket(closed, q, "[g1,[g2,g3]]"), b["[g1,[g2,g3]]"], rtol=0, atol=1e-15
+    )
+    assert not np.any(control.lie_bracket(closed, q, "[[g1,g2],[g1,g2]]"))
+    # a word that is not right-nested, against sympy
+    word = "[[g1,g2],[f,g3]]"
+    sysm = closed.control_system("free", symbolic=True)
+    fields = dict(zip(["f", "g1", "g2", "g3"], sysm.fields, strict=True))
+
+    def exact(w):
+        if w in fields:
+            return fields[w]
+        inner = w[1:-1]
+        depth = 0
+        for i, ch in enumerate(inner):
+            depth += ch == "["
+            depth -= ch == "]"
+            if ch == "," and depth == 0:
+                return control.lie_bracket_sympy(
+                    exact(inner[:i]), exact(inner[i + 1 :]), sysm.states
+                )
+        raise AssertionError(w)
+
+    subs = {paper.M: closed.mass, paper.rho: closed.fluid_density, paper.eps: closed.eps}
+    scale = max(np.abs(v).max() for v in b.values())
+    nonzero = 0
+    for word in ("[[g1,g2],[f,g3]]", "[[f,g1],[g2,g3]]", "[[f,g2],[f,g3]]", "[[g1,g3],[f,g1]]"):
+        ref = sp.lambdify([sysm.states], exact(word).subs(subs), "numpy")(q)
+        ref = np.asarray(ref, dtype=float).ravel()
+        got = control.lie_bracket(closed, q, word)
+        assert np.abs(got - ref).max() <= 1e-10 * max(np.abs(ref).max(), scale), word
+        nonzero += np.abs(ref).max() > 1e-6 * scale
+    assert nonzero >= 2
+    # the full model: Jacobi identity in the form [[g1,g2],g3] + [[g2,g3],g1] + [[g3,g1],g2] = 0
+    qc = state(4, "free", 0.1)
+    terms = [
+        control.lie_bracket(conformal, qc, w)
+        for w in ("[[g1,g2],g3]", "[[g2,g3],g1]", "[[g3,g1],g2]")
+    ]
+    assert np.abs(sum(terms)).max() < 1e-9 * max(np.abs(t).max() for t in terms)
+    ab = control.lie_bracket(conformal, qc, "[[f,g1],g2]")
+    ba = control.lie_bracket(conformal, qc, "[g2,[f,g1]]")
+    assert np.abs(ab + ba).max() <= 1e-9 * np.abs(ab).max()
+    for bad in ("[g1,g9]", "[g1,g2", "g1]", "[g1;g2]", "[[g1,g2],[g1,[g2,[g1,g3]]]]"):
+        with pytest.raises(swimrs.InputError):
+            control.lie_bracket(conformal, qc, bad)

@@ -43,7 +43,9 @@ __all__ = [
     "LieRank",
     "ScanResult",
     "SymbolicSystem",
+    "lie_bracket",
     "lie_bracket_sympy",
+    "parse_word",
     "lie_brackets",
     "lie_brackets_sympy",
     "lie_rank",
@@ -221,6 +223,59 @@ def _word_names(sysm: _System, depth: int, strong: bool = True) -> tuple[list[st
         else:
             names.append(f"[{sysm.field_names[left]},{names[right]}]")
     return names, level
+
+
+def parse_word(word: str, names: list[str]) -> list[tuple[int, int]]:
+    """A bracket word such as ``"[[g1,g2],[f,g3]]"`` as a list of entries ``(-1, field)`` or
+    ``(a, b)`` (``[entry a, entry b]``), the word last, shared sub-words once."""
+    text = word.replace(" ", "")
+    entries: list[tuple[int, int]] = []
+    index: dict[str, int] = {}
+    pos = 0
+
+    def fail(why: str) -> _arrays.InputError:
+        return _arrays.InputError(
+            f"bad bracket word {word!r} ({why}); words are field names {names} or [word,word]"
+        )
+
+    def parse() -> tuple[int, str]:
+        nonlocal pos
+        if text.startswith("[", pos):
+            pos += 1
+            a, sa = parse()
+            if not text.startswith(",", pos):
+                raise fail(f"',' expected at {pos}")
+            pos += 1
+            b, sb = parse()
+            if not text.startswith("]", pos):
+                raise fail(f"']' expected at {pos}")
+            pos += 1
+            key, entry = f"[{sa},{sb}]", (a, b)
+        else:
+            end = pos
+            while end < len(text) and text[end] not in "[],":
+                end += 1
+            key = text[pos:end]
+            if key not in names:
+                raise fail(f"unknown field {key!r}")
+            pos, entry = end, (-1, names.index(key))
+        if key not in index:
+            index[key] = len(entries)
+            entries.append(entry)
+        return index[key], key
+
+    parse()
+    if pos != len(text):
+        raise fail(f"unexpected text at {pos}")
+    return entries
+
+
+def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray[np.float64]:
+    """The value at ``q`` of any bracket word over the fields, e.g. ``"[[g1,g2],[g1,g3]]"`` or
+    ``"[f,[g1,g2]]"``, with exact Jacobians; ``(dim,)``."""
+    sysm = system(model, impulse)
+    entries = parse_word(str(word), sysm.field_names)
+    return sysm.core.word_values(_state(sysm, q), entries)[-1]
 
 
 def lie_brackets(

@@ -14,13 +14,30 @@
 use super::jet::JetSpace;
 use super::tape::Tape;
 
-/// A bracket word: a field, or `[field, word]`.
+/// A bracket word: a field, `[field, word]`, or `[word, word]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Word {
     /// Field `k` of the tape.
     Field(usize),
-    /// `[field, word]`.
+    /// `[field, word]` (the right-nested words of [`words`]).
     Bracket(usize, usize),
+    /// `[word, word]`, both earlier in the list (any word, e.g. `[[g1,g2],[g1,g3]]`).
+    Pair(usize, usize),
+}
+
+/// Levels (number of brackets) of a word list whose `Bracket` and `Pair` entries name earlier
+/// words; `None` when a reference is not earlier or a field index is out of range.
+pub fn levels(words: &[Word], n_fields: usize) -> Option<Vec<usize>> {
+    let mut out: Vec<usize> = Vec::with_capacity(words.len());
+    for (i, w) in words.iter().enumerate() {
+        let l = match *w {
+            Word::Field(k) => (k < n_fields).then_some(0)?,
+            Word::Bracket(x, v) => (x < n_fields && v < i).then(|| out[v] + 1)?,
+            Word::Pair(a, b) => (a < i && b < i).then(|| out[a] + out[b] + 1)?,
+        };
+        out.push(l);
+    }
+    Some(out)
 }
 
 /// The words of depth `depth` over the tape's fields; `drift`: field 0 is the drift, and
@@ -56,6 +73,11 @@ pub fn word_name(words: &[Word], w: usize, names: &[String]) -> String {
     match words[w] {
         Word::Field(k) => names[k].clone(),
         Word::Bracket(x, v) => format!("[{},{}]", names[x], word_name(words, v, names)),
+        Word::Pair(a, b) => format!(
+            "[{},{}]",
+            word_name(words, a, names),
+            word_name(words, b, names)
+        ),
     }
 }
 
@@ -157,6 +179,30 @@ pub fn evaluate(
                         }
                     }
                     // a bracket that received no term is identically zero
+                    deps_rest[a] = m;
+                }
+            }
+            Word::Pair(u, v) => {
+                // [U, V] = DV U - DU V with both words' jets (exact to orders above r)
+                let r = k_max - level[w];
+                let len = space.len(r);
+                let jet = |w: usize, a: usize| &done[(w * dim + a) * nc..][..nc];
+                let dep = |w: usize, a: usize| deps_done[w * dim + a];
+                for a in 0..dim {
+                    let o = &mut dst[a * nc..(a + 1) * nc];
+                    o[..len].fill(0.0);
+                    let mut m = 0u64;
+                    for (b, &sb) in tape.vars.iter().enumerate() {
+                        let bit = 1u64 << b;
+                        for (x, y, sign) in [(u, v, 1.0), (v, u, -1.0)] {
+                            // sign (d_b Y_a) X_sb
+                            if dep(y, a) & bit != 0 && (dep(x, sb) != 0 || jet(x, sb)[0] != 0.0) {
+                                space.deriv(jet(y, a), b, tmp, r);
+                                space.mul_acc(tmp, jet(x, sb), sign, o, r);
+                                m |= dep(y, a) | dep(x, sb);
+                            }
+                        }
+                    }
                     deps_rest[a] = m;
                 }
             }

@@ -142,6 +142,30 @@ impl Workspace {
         })
     }
 
+    /// Buffers for a given list of words (see [`bracket::Word`]; references point to earlier
+    /// entries), at the order its deepest word needs.
+    pub fn with_words(src: &dyn Source, words: Vec<Word>) -> Result<Self> {
+        let tape = src.tape();
+        let level = bracket::levels(&words, tape.fields.len()).ok_or_else(|| {
+            Error::Input(
+                "a bracket word names a field that does not exist or a word that is not \
+                 earlier in the list"
+                    .into(),
+            )
+        })?;
+        let depth = level.iter().copied().max().unwrap_or(0);
+        check_depth(depth.max(1), src.max_depth())?;
+        let mut ws = Self::with_algebra(src, depth, true)?;
+        let dim = tape.dim;
+        let nc = ws.space.ncoef;
+        ws.jets = vec![0.0; words.len() * dim * nc];
+        ws.deps = vec![0; words.len() * dim];
+        ws.values = vec![0.0; words.len() * dim];
+        ws.words = words;
+        ws.level = level;
+        Ok(ws)
+    }
+
     /// Evaluates the tape's registers at `q` (order of the workspace).
     fn registers(&mut self, src: &dyn Source, q: &[f64]) -> Result<()> {
         let tape = src.tape();

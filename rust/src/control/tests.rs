@@ -56,6 +56,35 @@ fn unicycle_bracket_is_the_sideways_direction() {
 }
 
 #[test]
+fn brackets_of_words_follow_antisymmetry_and_jacobi() {
+    use bracket::Word::{Bracket, Field, Pair};
+    let src = chained(5);
+    let q = [0.3, -0.7, 0.2, 0.9, -0.4];
+    // 0: g1, 1: g2, 2: [g1,g2], 3: [g2,g1], 4: [g1,[g1,g2]], 5: [[g1,g2],g1], 6: [[g1,g2],[g1,g2]]
+    let words = vec![
+        Field(0),
+        Field(1),
+        Bracket(0, 1),
+        Pair(1, 0),
+        Bracket(0, 2),
+        Pair(2, 0),
+        Pair(2, 2),
+    ];
+    let mut ws = Workspace::with_words(&src, words).unwrap();
+    ws.brackets(&src, &q).unwrap();
+    let v = |w: usize| &ws.values[w * 5..(w + 1) * 5];
+    for k in 0..5 {
+        assert_eq!(v(2)[k], -v(3)[k]);
+        assert_eq!(v(4)[k], -v(5)[k]);
+        assert_eq!(v(6)[k], 0.0);
+    }
+    // [g1, [g1, g2]] of the chained form is (0, 0, 0, 1, 0)
+    assert_eq!(v(4), &[0.0, 0.0, 0.0, 1.0, 0.0]);
+    assert!(Workspace::with_words(&src, vec![Field(0), Pair(0, 3)]).is_err());
+    assert!(Workspace::with_words(&src, vec![Field(7)]).is_err());
+}
+
+#[test]
 fn chained_form_needs_depth_three() {
     let src = chained(5);
     let q = [0.1, 0.2, -0.3, 0.4, 0.5];

@@ -178,10 +178,13 @@ impl ControlSystem {
             .words
             .iter()
             .map(|w| match *w {
-                crate::control::bracket::Word::Field(k) => (-1, k),
-                crate::control::bracket::Word::Bracket(x, v) => (x as i64, v),
+                crate::control::bracket::Word::Field(k) => Ok((-1, k)),
+                crate::control::bracket::Word::Bracket(x, v) => Ok((x as i64, v)),
+                crate::control::bracket::Word::Pair(..) => Err(Error::Solver(
+                    "internal: a generated word list holds a pair".into(),
+                )),
             })
-            .collect();
+            .collect::<crate::error::Result<Vec<_>>>()?;
         Ok((w, ws.level))
     }
 
@@ -213,6 +216,32 @@ impl ControlSystem {
         let mut ws = self.workspace(depth, strong)?;
         py.detach(|| ws.brackets(self.src.get(), &q))?;
         mat(py, ws.words.len(), self.dim(), ws.values)
+    }
+
+    /// Values `(n_words, dim)` at `q` of a list of words, each `(-1, field)` or `(a, b)` for the
+    /// bracket `[word a, word b]` of earlier entries.
+    fn word_values<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'py, f64>,
+        words: Vec<(i64, usize)>,
+    ) -> PyResult<Mat<'py>> {
+        use crate::control::bracket::Word;
+        let q = super::convert::vec1(&q);
+        let list: Vec<Word> = words
+            .iter()
+            .map(|&(a, b)| {
+                if a < 0 {
+                    Word::Field(b)
+                } else {
+                    Word::Pair(a as usize, b)
+                }
+            })
+            .collect();
+        let n = list.len();
+        let mut ws = Workspace::with_words(self.src.get(), list)?;
+        py.detach(|| ws.brackets(self.src.get(), &q))?;
+        mat(py, n, self.dim(), ws.values)
     }
 
     /// `(rank, singular values, spanning word indices, column norms)` at `q`.

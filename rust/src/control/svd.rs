@@ -43,7 +43,7 @@ impl SvdWork {
             }
             // pivoted QR; only the k x k triangle R matters, and one-sided Jacobi on R^T (its
             // rows) converges in fewer sweeps (Drmač–Veselić preconditioning)
-            householder_triangle(b, m, k);
+            householder_triangle(b, m, k, &mut self.norm2);
             for i in 0..k {
                 for j in i + 1..k {
                     b[i * m + j] = b[j * m + i];
@@ -67,30 +67,36 @@ impl SvdWork {
 }
 
 /// In place: the `m x k` column-major `b` (`m >= k`) becomes `R` in its top `k x k` block.
-fn householder_triangle(b: &mut [f64], m: usize, k: usize) {
+fn householder_triangle(b: &mut [f64], m: usize, k: usize, norm2: &mut [f64]) {
+    let full = |b: &[f64], c: usize, j: usize| -> f64 {
+        b[c * m + j..(c + 1) * m].iter().map(|x| x * x).sum()
+    };
+    for c in 0..k {
+        norm2[c] = full(b, c, 0);
+    }
     for j in 0..k {
-        // pivot: the remaining column of largest norm first
-        let norm2 =
-            |b: &[f64], c: usize| b[c * m + j..(c + 1) * m].iter().map(|x| x * x).sum::<f64>();
-        let p = (j..k)
-            .max_by(|&x, &y| norm2(b, x).total_cmp(&norm2(b, y)))
-            .unwrap_or(j);
+        // pivot: the remaining column of largest (downdated) norm first
+        let mut p = j;
+        for c in j + 1..k {
+            if norm2[c] > norm2[p] {
+                p = c;
+            }
+        }
         if p != j {
             for i in 0..m {
                 b.swap(j * m + i, p * m + i);
             }
+            norm2.swap(j, p);
         }
-        let norm = b[j * m + j..(j + 1) * m]
-            .iter()
-            .map(|x| x * x)
-            .sum::<f64>()
-            .sqrt();
-        if norm == 0.0 {
+        let n2 = full(b, j, j);
+        if n2 == 0.0 {
             continue;
         }
-        let alpha = if b[j * m + j] > 0.0 { -norm } else { norm };
+        let x0 = b[j * m + j];
+        let alpha = if x0 > 0.0 { -n2.sqrt() } else { n2.sqrt() };
         b[j * m + j] -= alpha;
-        let vnorm2: f64 = b[j * m + j..(j + 1) * m].iter().map(|x| x * x).sum();
+        // |x - alpha e1|^2 = 2 alpha (alpha - x0)
+        let vnorm2 = 2.0 * alpha * (alpha - x0);
         if vnorm2 > 0.0 {
             for c in j + 1..k {
                 let (head, tail) = b.split_at_mut(c * m);
@@ -100,6 +106,12 @@ fn householder_triangle(b: &mut [f64], m: usize, k: usize) {
                 let f = 2.0 * dot / vnorm2;
                 for (y, x) in col.iter_mut().zip(v) {
                     *y -= f * x;
+                }
+                // downdate the remaining norm; recompute when cancellation has eaten it
+                let (before, r) = (norm2[c], tail[j]);
+                norm2[c] = before - r * r;
+                if norm2[c] < 1e-8 * before {
+                    norm2[c] = tail[j + 1..m].iter().map(|x| x * x).sum();
                 }
             }
         }

@@ -15,7 +15,7 @@ from ._arrays import InputError
 def lie_bracket_sympy(x: sp.Matrix, y: sp.Matrix, states: Sequence[sp.Symbol]) -> sp.Matrix:
     """``[X, Y] = DY X - DX Y`` (the paper's convention, via ``ad_f g = [f, g]``), exactly."""
     q = sp.Matrix(list(states))
-    return (y.jacobian(q) * x - x.jacobian(q) * y).applyfunc(sp.expand)
+    return y.jacobian(q) * x - x.jacobian(q) * y
 
 
 class SymbolicSystem:

@@ -313,18 +313,7 @@ def test_any_bracket_word(closed, conformal):
     fields = dict(zip(["f", "g1", "g2", "g3"], sysm.fields, strict=True))
 
     def exact(w):
-        if w in fields:
-            return fields[w]
-        inner = w[1:-1]
-        depth = 0
-        for i, ch in enumerate(inner):
-            depth += ch == "["
-            depth -= ch == "]"
-            if ch == "," and depth == 0:
-                return control.lie_bracket_sympy(
-                    exact(inner[:i]), exact(inner[i + 1 :]), sysm.states
-                )
-        raise AssertionError(w)
+        return control.lie_bracket_words_sympy(fields, sysm.states, [w])[w]
 
     subs = {paper.M: closed.mass, paper.rho: closed.fluid_density, paper.eps: closed.eps}
     scale = max(np.abs(v).max() for v in b.values())

@@ -45,6 +45,7 @@ __all__ = [
     "SymbolicSystem",
     "lie_bracket",
     "lie_bracket_sympy",
+    "lie_bracket_words_sympy",
     "parse_word",
     "lie_brackets",
     "lie_brackets_sympy",
@@ -270,6 +271,21 @@ def parse_word(word: str, names: list[str]) -> list[tuple[int, int]]:
     return entries
 
 
+def lie_bracket_words_sympy(
+    fields: dict[str, sp.Matrix], states: Any, words: list[str]
+) -> dict[str, sp.Matrix]:
+    """Exact brackets of any words over named sympy fields (``{"f": ..., "g1": ...}``), with
+    shared sub-words computed once."""
+    names = list(fields)
+    out: dict[str, sp.Matrix] = {}
+    for word in words:
+        vals: list[sp.Matrix] = []
+        for a, b in parse_word(word, names):
+            vals.append(fields[names[b]] if a < 0 else lie_bracket_sympy(vals[a], vals[b], states))
+        out[word] = vals[-1]
+    return out
+
+
 def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray[np.float64]:
     """The value at ``q`` of any bracket word over the fields, e.g. ``"[[g1,g2],[g1,g3]]"`` or
     ``"[f,[g1,g2]]"``, with exact Jacobians; ``(dim,)``."""
@@ -410,9 +426,8 @@ def lie_rank(
     sysm = system(model, impulse)
     d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
     x = _state(sysm, q)
-    rank, sv, span, norms = sysm.core.rank(x, d, t, strong)
+    rank, sv, span, norms, vals = sysm.core.rank(x, d, t, strong)
     names, _ = _word_names(sysm, d, strong)
-    vals = sysm.core.brackets(x, d, strong)
     norms = np.asarray(norms)
     keep = norms > 1e-12 * norms.max() if norms.max() > 0 else norms > 0
     dim = len(sysm.names)

@@ -100,19 +100,8 @@ def _printed_system(pp: PrintedPaper, with_p: bool) -> tuple[list[sp.Symbol], di
 def _brackets(
     states: list[sp.Symbol], fields: dict[str, sp.Matrix], words: list[str]
 ) -> dict[str, sp.Matrix]:
-    """The named right-nested brackets of ``fields``, exactly."""
-    out = dict(fields)
-
-    def get(w: str) -> sp.Matrix:
-        if w not in out:
-            inner = w[1:-1]
-            left, right = inner.split(",", 1)
-            out[w] = control.lie_bracket_sympy(get(left), get(right), states)
-        return out[w]
-
-    for w in words:
-        get(w)
-    return out
+    """The fields and the named brackets of ``fields``, exactly."""
+    return {**fields, **control.lie_bracket_words_sympy(fields, states, words)}
 
 
 # --- claims -----------------------------------------------------------------------------

@@ -53,8 +53,14 @@ fn op(code: &str, a: u32, b: u32, c: f64) -> PyResult<Op> {
 type Mat<'py> = Bound<'py, PyArray2<f64>>;
 /// Words as `(left field or -1, right word or field)` and their levels.
 type Words = (Vec<(i64, usize)>, Vec<usize>);
-/// Rank, singular values, spanning word indices, column norms.
-type RankOut<'py> = (usize, Bound<'py, PyArray1<f64>>, Vec<usize>, Vec<f64>);
+/// Rank, singular values, spanning word indices, column norms, word values `(n_words, dim)`.
+type RankOut<'py> = (
+    usize,
+    Bound<'py, PyArray1<f64>>,
+    Vec<usize>,
+    Vec<f64>,
+    Mat<'py>,
+);
 
 fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
     let a = Array2::from_shape_vec((r, c), v)
@@ -244,7 +250,7 @@ impl ControlSystem {
         mat(py, n, self.dim(), ws.values)
     }
 
-    /// `(rank, singular values, spanning word indices, column norms)` at `q`.
+    /// `(rank, singular values, spanning word indices, column norms, word values)` at `q`.
     #[pyo3(signature = (q, depth, tol, strong=true))]
     fn rank<'py>(
         &self,
@@ -263,11 +269,13 @@ impl ControlSystem {
             ws.brackets(self.src.get(), &q)?;
             Ok(rank(&ws.values, dim, ws.words.len(), tol))
         })?;
+        let n = ws.words.len();
         Ok((
             r.rank,
             PyArray1::from_vec(py, r.singular_values),
             r.spanning,
             r.column_norms,
+            mat(py, n, dim, ws.values)?,
         ))
     }
 

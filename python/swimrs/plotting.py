@@ -187,7 +187,9 @@ def plot_rank_map(
     pts = np.repeat(b[None, :], n * n, axis=0)
     pts[:, plane[0]] = xx.ravel()
     pts[:, plane[1]] = yy.ravel()
-    fig, axes = plt.subplots(1, len(models), figsize=(5.2 * len(models), 4.4), squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(models), figsize=(5.6 * len(models), 4.4), squeeze=False, constrained_layout=True
+    )
     names = control.state_names(len(b) - (6 if impulse == "free" else 3), impulse)
     for ax, model, label in zip(axes[0], models, labels, strict=True):
         ranks, sv = control.lie_ranks(model, pts, depth=depth, impulse=impulse)

@@ -121,6 +121,7 @@ class SymbolicSystem:
     def __getstate__(self) -> dict[str, Any]:
         d = dict(self.__dict__)
         d["_compiled"] = None
+        d.pop("_invariant_gradients", None)  # lambdified functions do not pickle
         return d
 
 

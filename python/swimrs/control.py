@@ -120,11 +120,16 @@ def _spatial_impulse_gradients() -> dict[str, Any]:
 
 
 def _symbolic_invariants(sysm: SymbolicSystem) -> dict[str, Any]:
+    """Numeric gradients of the declared invariants (lambdified once per system)."""
+    cached = sysm.__dict__.get("_invariant_gradients")
+    if cached is not None:
+        return cached
     q = sp.Matrix(sysm.states)
     out = {}
     for name, expr in sysm.invariants.items():
         grad = sp.lambdify([list(sysm.states)], sp.Matrix([expr]).jacobian(q), "numpy")
         out[name] = lambda x, g=grad: np.asarray(g(x), dtype=float).ravel()
+    sysm.__dict__["_invariant_gradients"] = out
     return out
 
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import random
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -45,7 +46,7 @@ class Claim:
     instead: str = ""
 
 
-@dataclass
+@dataclass(frozen=True)
 class Settings:
     """Model constants and sample sizes of the checks."""
 
@@ -366,7 +367,10 @@ _SCAN_HEAD = [
 ]
 
 
+@lru_cache(maxsize=4)
 def _models(cfg: Settings) -> list[tuple[str, Any, int]]:
+    """The models every rank claim samples, built once per settings (their compiled control
+    systems are cached on them)."""
     out = [
         ("closed form (derived)", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps), cfg.n_closed),
         (
@@ -525,20 +529,15 @@ def _theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
     c.evidence.append("Derived and full models: " + (explained or "full rank") + ".")
     if not ok:
         c.instead = (
-            f"With the equations of motion the rank is {sorted(derived_ranks)} = 9 - 3 at "
-            "every sampled "
-            "state, for the Lie algebra of the g_i and for the strong accessibility "
-            "algebra alike: the "
-            "spatial impulse (P_x, P_y) and the angular impulse L are first integrals of "
-            "every field "
-            "(Ham_reconstr), so each motion stays on a 6-dimensional level set. On each "
-            "level set the "
-            "rank is full (6), so the swimmer is strongly accessible within it. Even the printed "
-            f"fields give Lie{{g_i}} rank {sorted(printed_ranks.get('controls', set()))}, "
-            "not 9; their "
-            f"strong accessibility algebra has rank {sorted(printed_ranks.get('strong', set()))}, "
-            "reached only through the printed drift and impulse rows that break the conservation "
-            "laws."
+            f"With the equations of motion the rank is {sorted(derived_ranks)} = 9 - 3 at every "
+            "sampled state, for the Lie algebra of the g_i and for the strong accessibility "
+            "algebra alike: the spatial impulse (P_x, P_y) and the angular impulse L are first "
+            "integrals of every field (Ham_reconstr), so each motion stays on a 6-dimensional "
+            "level set. On each level set the rank is full (6), so the swimmer is strongly "
+            "accessible within it. Even the printed fields give Lie{g_i} rank "
+            f"{sorted(printed_ranks.get('controls', set()))}, not 9; their strong accessibility "
+            f"algebra has rank {sorted(printed_ranks.get('strong', set()))}, reached only through "
+            "the printed drift and impulse rows that break the conservation laws."
         )
     return c
 

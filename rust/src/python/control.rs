@@ -68,8 +68,10 @@ fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
     Ok(a.into_pyarray(py))
 }
 
-/// Runs `f(start, m)` over `0..count` in chunks of about a tenth of a second (doubling from 64),
-/// GIL released, with Ctrl-C checks and `progress(done, count)` between chunks.
+/// Runs `f(start, m)` over `0..count` in chunks sized to take about a tenth of a second, GIL
+/// released, with Ctrl-C checks and `progress(done, count)` between chunks. The first chunk is one
+/// item per thread (a full-model state at depth 2 costs tens of milliseconds); each next chunk is
+/// sized from the measured time per item, at most doubling.
 fn chunked<F>(
     py: Python<'_>,
     count: usize,
@@ -79,21 +81,27 @@ fn chunked<F>(
 where
     F: Fn(usize, usize) -> crate::error::Result<Vec<f64>> + Sync,
 {
+    const TARGET: f64 = 0.1;
+    let threads = rayon::current_num_threads().max(1);
     let mut out = Vec::new();
-    let (mut done, mut chunk) = (0usize, 64usize);
+    let (mut done, mut chunk) = (0usize, threads);
     while done < count {
         let m = chunk.min(count - done);
         let t0 = Instant::now();
         let part = py.detach(|| f(done, m))?;
+        let per_item = t0.elapsed().as_secs_f64() / m as f64;
         out.extend_from_slice(&part);
         done += m;
         py.check_signals()?;
         if let Some(cb) = progress {
             cb.call1((done, count))?;
         }
-        if t0.elapsed().as_secs_f64() < 0.1 && chunk < 1 << 20 {
-            chunk *= 2;
-        }
+        let fit = if per_item > 0.0 {
+            (TARGET / per_item) as usize
+        } else {
+            usize::MAX
+        };
+        chunk = fit.clamp(threads, (2 * m).max(threads)).min(1 << 20);
     }
     Ok(out)
 }

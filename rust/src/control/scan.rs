@@ -102,7 +102,9 @@ fn rows(
     let rank_work = RankWork::new(dim, template.words.len());
     let results: Vec<Result<()>> = out
         .par_chunks_mut(w)
-        .with_min_len(64)
+        // few states per split amortise the workspace clone; expensive (BIE) models come in
+        // small chunks and still use every thread
+        .with_min_len((count / (4 * rayon::current_num_threads())).clamp(1, 64))
         .enumerate()
         .map_init(
             || Ok((template.clone(), rank_work.clone())),

@@ -6,15 +6,22 @@
 #[derive(Clone, Debug)]
 pub struct SvdWork {
     b: Vec<f64>,
+    /// The Jacobi columns padded to a fixed length (8, 12 or 16) when they fit.
+    pad: Vec<[f64; 16]>,
     norm2: Vec<f64>,
+    /// Jacobi pair order for each column count `k` (`pairs[k]`), see [`tournament`].
+    pairs: Vec<Vec<(usize, usize)>>,
 }
 
 impl SvdWork {
     /// Scratch for `rows x cols` matrices.
     pub fn new(rows: usize, cols: usize) -> Self {
+        let k = rows.min(cols);
         SvdWork {
             b: vec![0.0; rows * cols.max(rows)],
-            norm2: vec![0.0; rows.min(cols).max(1)],
+            pad: vec![[0.0; 16]; k],
+            norm2: vec![0.0; k.max(1)],
+            pairs: (0..=k).map(tournament).collect(),
         }
     }
 
@@ -57,10 +64,19 @@ impl SvdWork {
             }
             m
         };
-        jacobi(b, m, len, k, &mut self.norm2);
-        for j in 0..k {
-            let c = &b[j * m..j * m + len];
-            out[j] = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (norm2, pairs) = (&mut self.norm2, &self.pairs[k]);
+        if len <= 8 {
+            fixed::<8>(b, m, len, k, &mut self.pad, norm2, pairs, out);
+        } else if len <= 12 {
+            fixed::<12>(b, m, len, k, &mut self.pad, norm2, pairs, out);
+        } else if len <= 16 {
+            fixed::<16>(b, m, len, k, &mut self.pad, norm2, pairs, out);
+        } else {
+            jacobi(b, m, len, k, norm2, pairs);
+            for j in 0..k {
+                let c = &b[j * m..j * m + len];
+                out[j] = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+            }
         }
         out[..k].sort_by(|x, y| y.total_cmp(x));
     }
@@ -122,39 +138,130 @@ fn householder_triangle(b: &mut [f64], m: usize, k: usize, norm2: &mut [f64]) {
     }
 }
 
+/// [`jacobi`] on the `k` columns (first `len` rows, stride `m`) of `b` copied, zero-padded, to
+/// length `L` (at most 16): fixed-length loops unroll and vectorise, and the zeros stay zero under
+/// rotations. Column norms go to `out`.
+#[allow(clippy::too_many_arguments)]
+fn fixed<const L: usize>(
+    b: &[f64],
+    m: usize,
+    len: usize,
+    k: usize,
+    pad: &mut [[f64; 16]],
+    norm2: &mut [f64],
+    pairs: &[(usize, usize)],
+    out: &mut [f64],
+) {
+    let cols = &mut pad[..k];
+    for (j, c) in cols.iter_mut().enumerate() {
+        c[..len].copy_from_slice(&b[j * m..j * m + len]);
+        c[len..L].fill(0.0);
+    }
+    // only the first L <= 16 entries are used: fixed-length loops
+    let dot = |x: &[f64; 16], y: &[f64; 16]| -> f64 {
+        let mut s = [0.0; 4];
+        for i in 0..L {
+            s[i % 4] += x[i] * y[i];
+        }
+        (s[0] + s[1]) + (s[2] + s[3])
+    };
+    for _sweep in 0..40 {
+        for (n, c) in norm2.iter_mut().zip(cols.iter()) {
+            *n = dot(c, c);
+        }
+        let mut rotated = false;
+        for &(p, q) in pairs {
+            let (head, tail) = cols.split_at_mut(q);
+            let (bp, bq) = (&mut head[p], &mut tail[0]);
+            let (alpha, beta, gamma) = (norm2[p], norm2[q], dot(bp, bq));
+            if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                continue;
+            }
+            rotated = true;
+            let zeta = (beta - alpha) / (2.0 * gamma);
+            let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+            let c = 1.0 / (1.0 + t * t).sqrt();
+            let s = c * t;
+            for i in 0..L {
+                let (x, y) = (bp[i], bq[i]);
+                bp[i] = c * x - s * y;
+                bq[i] = s * x + c * y;
+            }
+            norm2[p] = alpha - t * gamma;
+            norm2[q] = beta + t * gamma;
+        }
+        if !rotated {
+            break;
+        }
+    }
+    for (o, c) in out.iter_mut().zip(cols.iter()) {
+        *o = dot(c, c).sqrt();
+    }
+}
+
+/// All pairs `p < q` of `0..k` in round-robin (tournament) order: each round pairs disjoint
+/// columns, so consecutive rotations are independent and overlap in the pipeline (the cyclic
+/// row order chains every rotation on the one before through their shared column).
+fn tournament(k: usize) -> Vec<(usize, usize)> {
+    rounds(k).concat()
+}
+
+/// The rounds of [`tournament`]: the circle method, column `n - 1` fixed, the others turning.
+fn rounds(k: usize) -> Vec<Vec<(usize, usize)>> {
+    let n = k + k % 2; // a bye when k is odd
+    (0..n.saturating_sub(1))
+        .map(|r| {
+            let mut round = vec![(r, n - 1)];
+            for i in 1..n / 2 {
+                round.push(((r + i) % (n - 1), (r + n - 1 - i) % (n - 1)));
+            }
+            round
+                .into_iter()
+                .filter(|&(a, b)| a < k && b < k)
+                .map(|(a, b)| (a.min(b), a.max(b)))
+                .collect()
+        })
+        .collect()
+}
+
 /// One-sided Jacobi on the first `len` rows of the `k` columns (stride `m`) of `b`; `norm2`
 /// (`k` entries) keeps the squared column norms, recomputed each sweep and updated exactly by
 /// each rotation in between (`alpha - t gamma`, `beta + t gamma`), which saves two of the three
 /// dot products per pair.
-fn jacobi(b: &mut [f64], m: usize, len: usize, k: usize, norm2: &mut [f64]) {
+fn jacobi(
+    b: &mut [f64],
+    m: usize,
+    len: usize,
+    k: usize,
+    norm2: &mut [f64],
+    pairs: &[(usize, usize)],
+) {
     for _sweep in 0..40 {
         for j in 0..k {
             norm2[j] = b[j * m..j * m + len].iter().map(|x| x * x).sum();
         }
         let mut rotated = false;
-        for p in 0..k {
-            for q in p + 1..k {
-                let (head, tail) = b.split_at_mut(q * m);
-                let bp = &mut head[p * m..p * m + len];
-                let bq = &mut tail[..len];
-                let gamma: f64 = bp.iter().zip(bq.iter()).map(|(x, y)| x * y).sum();
-                let (alpha, beta) = (norm2[p], norm2[q]);
-                if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
-                    continue;
-                }
-                rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                let c = 1.0 / (1.0 + t * t).sqrt();
-                let s = c * t;
-                for i in 0..len {
-                    let (x, y) = (bp[i], bq[i]);
-                    bp[i] = c * x - s * y;
-                    bq[i] = s * x + c * y;
-                }
-                norm2[p] = alpha - t * gamma;
-                norm2[q] = beta + t * gamma;
+        for &(p, q) in pairs {
+            let (head, tail) = b.split_at_mut(q * m);
+            let bp = &mut head[p * m..p * m + len];
+            let bq = &mut tail[..len];
+            let gamma: f64 = bp.iter().zip(bq.iter()).map(|(x, y)| x * y).sum();
+            let (alpha, beta) = (norm2[p], norm2[q]);
+            if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                continue;
             }
+            rotated = true;
+            let zeta = (beta - alpha) / (2.0 * gamma);
+            let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+            let c = 1.0 / (1.0 + t * t).sqrt();
+            let s = c * t;
+            for i in 0..len {
+                let (x, y) = (bp[i], bq[i]);
+                bp[i] = c * x - s * y;
+                bq[i] = s * x + c * y;
+            }
+            norm2[p] = alpha - t * gamma;
+            norm2[q] = beta + t * gamma;
         }
         if !rotated {
             break;
@@ -168,8 +275,21 @@ mod tests {
     use nalgebra::DMatrix;
 
     #[test]
+    fn tournament_orders_every_pair_once() {
+        for k in 0..12 {
+            let mut got = tournament(k);
+            assert_eq!(got.len(), k * k.saturating_sub(1) / 2);
+            got.sort();
+            got.dedup();
+            assert_eq!(got.len(), k * k.saturating_sub(1) / 2);
+            assert!(got.iter().all(|&(p, q)| p < q && q < k));
+        }
+    }
+
+    #[test]
     fn agrees_with_nalgebra_on_tall_wide_and_deficient_matrices() {
-        for (r, c) in [(6, 6), (9, 33), (7, 3), (5, 12)] {
+        // every path: fixed lengths 8, 12 and 16, and the general one (tall, 20 rows)
+        for (r, c) in [(6, 6), (9, 33), (7, 3), (5, 12), (13, 4), (4, 14), (20, 5)] {
             let mut a = DMatrix::from_fn(r, c, |i, j| ((i * 7 + j * 13) % 11) as f64 - 5.0);
             // make one row a combination of two others (rank deficient)
             let row = a.row(0) * 2.0 - a.row(1);

@@ -138,6 +138,28 @@ fn householder_triangle(b: &mut [f64], m: usize, k: usize, norm2: &mut [f64]) {
     }
 }
 
+/// The Jacobi rotation `(c, s, t = tan θ)` that makes two columns with squared norms `alpha`,
+/// `beta` and inner product `gamma` orthogonal (Rutishauser: `ζ = (β − α) / 2γ`,
+/// `t = sign ζ / (|ζ| + sqrt(1 + ζ²))`, `c = 1 / sqrt(1 + t²)`), or `None` when they already are
+/// to 1e-15 (`|γ| <= 1e-15 sqrt(αβ)`, compared squared: the columns are of order one here).
+/// Late in the iteration `|ζ| > 1e8`: then `t = 1 / 2ζ` to a relative `1 / 4ζ² < 3e-17` and
+/// `fl(1 + t²) = 1`, so `c = 1` exactly, and the two square roots and two divisions are skipped.
+#[inline(always)]
+fn rotation(alpha: f64, beta: f64, gamma: f64) -> Option<(f64, f64, f64)> {
+    if gamma == 0.0 || gamma * gamma <= 1e-30 * (alpha * beta) {
+        return None;
+    }
+    let d = beta - alpha;
+    if d.abs() > 2e8 * gamma.abs() {
+        let t = gamma / d;
+        return Some((1.0, t, t));
+    }
+    let zeta = d / (2.0 * gamma);
+    let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+    let c = 1.0 / (1.0 + t * t).sqrt();
+    Some((c, c * t, t))
+}
+
 /// [`jacobi`] on the `k` columns (first `len` rows, stride `m`) of `b` copied, zero-padded, to
 /// length `L` (at most 16): fixed-length loops unroll and vectorise, and the zeros stay zero under
 /// rotations. Column norms go to `out`.
@@ -174,14 +196,10 @@ fn fixed<const L: usize>(
             let (head, tail) = cols.split_at_mut(q);
             let (bp, bq) = (&mut head[p], &mut tail[0]);
             let (alpha, beta, gamma) = (norm2[p], norm2[q], dot(bp, bq));
-            if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+            let Some((c, s, t)) = rotation(alpha, beta, gamma) else {
                 continue;
-            }
+            };
             rotated = true;
-            let zeta = (beta - alpha) / (2.0 * gamma);
-            let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-            let c = 1.0 / (1.0 + t * t).sqrt();
-            let s = c * t;
             for i in 0..L {
                 let (x, y) = (bp[i], bq[i]);
                 bp[i] = c * x - s * y;
@@ -247,14 +265,10 @@ fn jacobi(
             let bq = &mut tail[..len];
             let gamma: f64 = bp.iter().zip(bq.iter()).map(|(x, y)| x * y).sum();
             let (alpha, beta) = (norm2[p], norm2[q]);
-            if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+            let Some((c, s, t)) = rotation(alpha, beta, gamma) else {
                 continue;
-            }
+            };
             rotated = true;
-            let zeta = (beta - alpha) / (2.0 * gamma);
-            let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-            let c = 1.0 / (1.0 + t * t).sqrt();
-            let s = c * t;
             for i in 0..len {
                 let (x, y) = (bp[i], bq[i]);
                 bp[i] = c * x - s * y;
@@ -273,6 +287,24 @@ fn jacobi(
 mod tests {
     use super::*;
     use nalgebra::DMatrix;
+
+    #[test]
+    fn late_rotations_match_rutishauser() {
+        // |ζ| around the switch at 1e8: the shortcut against the full formula
+        for zeta in [3e7, 9.9e7, 1.01e8, 4e8, 1e10, 1e14, -2e8, -1e12] {
+            let (alpha, gamma) = (0.7, 0.01);
+            let beta = alpha + 2.0 * gamma * zeta;
+            let (c, s, t) = rotation(alpha, beta, gamma).unwrap();
+            let tf: f64 = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+            let cf = 1.0 / (1.0 + tf * tf).sqrt();
+            assert!(
+                (t - tf).abs() <= 2e-16 * tf.abs(),
+                "zeta={zeta}: {t} vs {tf}"
+            );
+            assert!((c - cf).abs() <= 2e-16 && (s - cf * tf).abs() <= 2e-16 * tf.abs());
+        }
+        assert!(rotation(1.0, 2.0, 1e-16).is_none() && rotation(1.0, 2.0, 0.0).is_none());
+    }
 
     #[test]
     fn tournament_orders_every_pair_once() {

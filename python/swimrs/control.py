@@ -695,9 +695,9 @@ def rank_scan(
         if bar is not None:
             bar.close()
     return ScanResult(
-        states=rows[:, :dim].copy(),
+        states=rows[:, :dim],  # views of the one output array (no second pass over memory)
         ranks=rows[:, dim].astype(np.int64),
-        singular_values=rows[:, dim + 1 :].copy(),
+        singular_values=rows[:, dim + 1 :],
         dim=dim,
         depth=d,
         impulse=impulse,

@@ -45,6 +45,7 @@ pub fn row_width(dim: usize) -> usize {
 }
 
 /// States `start..start + count` of the scan, in parallel (one workspace per rayon split).
+#[allow(clippy::too_many_arguments)]
 pub fn scan(
     src: &dyn Source,
     depth: usize,
@@ -56,8 +57,26 @@ pub fn scan(
     count: usize,
     tol: f64,
 ) -> Result<Vec<f64>> {
+    let mut out = vec![0.0; count * row_width(src.tape().dim)];
+    scan_into(src, depth, strong, low, high, seed, start, tol, &mut out)?;
+    Ok(out)
+}
+
+/// [`scan`] into `out` (`count` rows of [`row_width`], `count` given by its length).
+#[allow(clippy::too_many_arguments)]
+pub fn scan_into(
+    src: &dyn Source,
+    depth: usize,
+    strong: bool,
+    low: &[f64],
+    high: &[f64],
+    seed: u64,
+    start: u64,
+    tol: f64,
+    out: &mut [f64],
+) -> Result<()> {
     let dim = src.tape().dim;
-    rows(src, depth, strong, count, tol, start, |idx, q| {
+    rows(src, depth, strong, tol, start, out, |idx, q| {
         for k in 0..dim {
             let u = uniform(seed, idx * dim as u64 + k as u64);
             q[k] = low[k] + (high[k] - low[k]) * u;
@@ -65,38 +84,38 @@ pub fn scan(
     })
 }
 
-/// The rank and singular values at given states (`states`: rows of `dim`), in parallel; rows
-/// as in [`scan`]. Errors number the states from `first`.
-pub fn ranks(
+/// The rank and singular values at given states (`states`: rows of `dim`), in parallel, into
+/// `out` (rows as in [`scan`]). Errors number the states from `first`.
+pub fn ranks_into(
     src: &dyn Source,
     depth: usize,
     strong: bool,
     states: &[f64],
     first: u64,
     tol: f64,
-) -> Result<Vec<f64>> {
+    out: &mut [f64],
+) -> Result<()> {
     let dim = src.tape().dim;
-    let count = states.len() / dim.max(1);
-    rows(src, depth, strong, count, tol, first, |idx, q| {
+    rows(src, depth, strong, tol, first, out, |idx, q| {
         let i = (idx - first) as usize;
         q.copy_from_slice(&states[i * dim..(i + 1) * dim]);
     })
 }
 
-/// `count` rows `(state, rank, singular values)`; `state(idx, q)` writes state `idx`
-/// (`first..first + count`).
+/// The rows `(state, rank, singular values)` of `out` (`count` of them, by its length);
+/// `state(idx, q)` writes state `idx` (`first..first + count`).
 fn rows(
     src: &dyn Source,
     depth: usize,
     strong: bool,
-    count: usize,
     tol: f64,
     first: u64,
+    out: &mut [f64],
     state: impl Fn(u64, &mut [f64]) + Sync,
-) -> Result<Vec<f64>> {
+) -> Result<()> {
     let dim = src.tape().dim;
     let w = row_width(dim);
-    let mut out = vec![0.0; count * w];
+    let count = out.len() / w;
     // one template, cloned per rayon split (building the jet tables costs more than a state)
     let template = Workspace::with_algebra(src, depth, strong)?;
     let rank_work = RankWork::new(dim, template.words.len());
@@ -123,7 +142,7 @@ fn rows(
     if let Some(e) = results.into_iter().find_map(|r| r.err()) {
         return Err(e);
     }
-    Ok(out)
+    Ok(())
 }
 
 fn with_state(e: Error, i: u64) -> Error {

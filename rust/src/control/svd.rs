@@ -139,11 +139,16 @@ fn householder_triangle(b: &mut [f64], m: usize, k: usize, norm2: &mut [f64]) {
 }
 
 /// The Jacobi rotation `(c, s, t = tan θ)` that makes two columns with squared norms `alpha`,
-/// `beta` and inner product `gamma` orthogonal (Rutishauser: `ζ = (β − α) / 2γ`,
-/// `t = sign ζ / (|ζ| + sqrt(1 + ζ²))`, `c = 1 / sqrt(1 + t²)`), or `None` when they already are
-/// to 1e-15 (`|γ| <= 1e-15 sqrt(αβ)`, compared squared: the columns are of order one here).
-/// Late in the iteration `|ζ| > 1e8`: then `t = 1 / 2ζ` to a relative `1 / 4ζ² < 3e-17` and
-/// `fl(1 + t²) = 1`, so `c = 1` exactly, and the two square roots and two divisions are skipped.
+/// `beta` and inner product `gamma` orthogonal, or `None` when they already are to 1e-15
+/// (`|γ| <= 1e-15 sqrt(αβ)`, compared squared: the columns are of order one here).
+///
+/// Rutishauser's `t = sign ζ / (|ζ| + sqrt(1 + ζ²))`, `ζ = d / 2γ`, `d = β − α`, is
+/// `t = sign(d) 2γ / u` with `r = sqrt(d² + 4γ²)`, `u = |d| + r`; and since
+/// `u² + 4γ² = 2ru`, `c = 1 / sqrt(1 + t²) = u / w`, `s = c t = sign(d) 2γ / w`, `w = sqrt(2ru)`.
+/// Every operation acts on positive numbers (no cancellation), and the chain is two square
+/// roots and one division instead of three divisions and two square roots (the rotation is
+/// latency bound). Late in the iteration `|ζ| > 1e8`: then `t = γ / d` to a relative
+/// `1 / 4ζ² < 3e-17` and `fl(1 + t²) = 1`, so `c = 1` exactly, for one division.
 #[inline(always)]
 fn rotation(alpha: f64, beta: f64, gamma: f64) -> Option<(f64, f64, f64)> {
     if gamma == 0.0 || gamma * gamma <= 1e-30 * (alpha * beta) {
@@ -154,10 +159,15 @@ fn rotation(alpha: f64, beta: f64, gamma: f64) -> Option<(f64, f64, f64)> {
         let t = gamma / d;
         return Some((1.0, t, t));
     }
-    let zeta = d / (2.0 * gamma);
-    let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-    let c = 1.0 / (1.0 + t * t).sqrt();
-    Some((c, c * t, t))
+    let g2 = if d < 0.0 { -2.0 * gamma } else { 2.0 * gamma };
+    let r = (d * d + g2 * g2).sqrt();
+    let u = d.abs() + r;
+    let w = (2.0 * r * u).sqrt();
+    if !(w > 0.0 && w.is_finite()) {
+        return None; // d and γ below 1e-154: columns far below any rank tolerance
+    }
+    let iw = 1.0 / w;
+    Some((u * iw, g2 * iw, g2 / u))
 }
 
 /// [`jacobi`] on the `k` columns (first `len` rows, stride `m`) of `b` copied, zero-padded, to
@@ -289,19 +299,45 @@ mod tests {
     use nalgebra::DMatrix;
 
     #[test]
-    fn late_rotations_match_rutishauser() {
-        // |ζ| around the switch at 1e8: the shortcut against the full formula
-        for zeta in [3e7, 9.9e7, 1.01e8, 4e8, 1e10, 1e14, -2e8, -1e12] {
-            let (alpha, gamma) = (0.7, 0.01);
-            let beta = alpha + 2.0 * gamma * zeta;
+    fn rotations_match_rutishauser_and_orthogonalise() {
+        // ζ across both branches (the switch is at 1e8): t, c, s against Rutishauser's formula,
+        // and the rotated columns are orthogonal, with norms as updated
+        for zeta in [
+            0.0f64, 0.3, -2.0, 1e3, 3e7, 9.9e7, 1.01e8, 4e8, 1e10, 1e14, -2e8, -1e12,
+        ] {
+            let (x, g): ([f64; 3], f64) = ([0.6, 0.5, -0.2], (0.2 / zeta.abs()).min(1e-3));
+            // y with x·y = g and |y|² = |x|² + 2 g ζ
+            let alpha: f64 = x.iter().map(|v| v * v).sum();
+            let beta = alpha + 2.0 * g * zeta;
+            let e = [0.5, -0.6, 0.0]; // orthogonal to x
+            let e2: f64 = e.iter().map(|v| v * v).sum();
+            let k = ((beta - g * g / alpha) / e2).sqrt();
+            let y: Vec<f64> = (0..3).map(|i| g / alpha * x[i] + k * e[i]).collect();
+            let gamma: f64 = (0..3).map(|i| x[i] * y[i]).sum();
+            let beta: f64 = y.iter().map(|v| v * v).sum();
             let (c, s, t) = rotation(alpha, beta, gamma).unwrap();
-            let tf: f64 = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+            let z = (beta - alpha) / (2.0 * gamma);
+            let tf: f64 = z.signum() / (z.abs() + (1.0 + z * z).sqrt());
             let cf = 1.0 / (1.0 + tf * tf).sqrt();
+            let tol = 1e-15;
             assert!(
-                (t - tf).abs() <= 2e-16 * tf.abs(),
-                "zeta={zeta}: {t} vs {tf}"
+                (t - tf).abs() <= tol * tf.abs(),
+                "zeta={zeta}: t {t} vs {tf}"
             );
-            assert!((c - cf).abs() <= 2e-16 && (s - cf * tf).abs() <= 2e-16 * tf.abs());
+            assert!((c - cf).abs() <= tol && (s - cf * tf).abs() <= tol * tf.abs().max(1e-300));
+            let xr: Vec<f64> = (0..3).map(|i| c * x[i] - s * y[i]).collect();
+            let yr: Vec<f64> = (0..3).map(|i| s * x[i] + c * y[i]).collect();
+            let dot: f64 = (0..3).map(|i| xr[i] * yr[i]).sum();
+            let (nx, ny): (f64, f64) = (
+                xr.iter().map(|v| v * v).sum(),
+                yr.iter().map(|v| v * v).sum(),
+            );
+            assert!(
+                dot.abs() <= 4e-16 * (nx * ny).sqrt(),
+                "zeta={zeta}: x·y = {dot}"
+            );
+            assert!((nx - (alpha - t * gamma)).abs() <= 1e-15 * nx);
+            assert!((ny - (beta + t * gamma)).abs() <= 1e-15 * ny);
         }
         assert!(rotation(1.0, 2.0, 1e-16).is_none() && rotation(1.0, 2.0, 0.0).is_none());
     }

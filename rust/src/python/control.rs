@@ -68,29 +68,31 @@ fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
     Ok(a.into_pyarray(py))
 }
 
-/// Runs `f(start, m)` over `0..count` in chunks sized to take about a tenth of a second, GIL
-/// released, with Ctrl-C checks and `progress(done, count)` between chunks. The first chunk is one
-/// item per thread (a full-model state at depth 2 costs tens of milliseconds); each next chunk is
-/// sized from the measured time per item, at most doubling.
+/// Runs `f(start, m, rows)` over `0..count` in chunks sized to take about a tenth of a second,
+/// GIL released, with Ctrl-C checks and `progress(done, count)` between chunks; `f` fills the
+/// `m` rows of `width` of its chunk in the preallocated output. The first chunk is one item per
+/// thread (a full-model state at depth 2 costs tens of milliseconds); each next chunk is sized
+/// from the measured time per item, at most doubling.
 fn chunked<F>(
     py: Python<'_>,
     count: usize,
+    width: usize,
     progress: Option<&Bound<'_, PyAny>>,
     f: F,
 ) -> PyResult<Vec<f64>>
 where
-    F: Fn(usize, usize) -> crate::error::Result<Vec<f64>> + Sync,
+    F: Fn(usize, usize, &mut [f64]) -> crate::error::Result<()> + Sync,
 {
     const TARGET: f64 = 0.1;
     let threads = rayon::current_num_threads().max(1);
-    let mut out = Vec::new();
+    let mut out = vec![0.0; count * width];
     let (mut done, mut chunk) = (0usize, threads);
     while done < count {
         let m = chunk.min(count - done);
         let t0 = Instant::now();
-        let part = py.detach(|| f(done, m))?;
+        let rows = &mut out[done * width..(done + m) * width];
+        py.detach(|| f(done, m, rows))?;
         let per_item = t0.elapsed().as_secs_f64() / m as f64;
-        out.extend_from_slice(&part);
         done += m;
         py.check_signals()?;
         if let Some(cb) = progress {
@@ -309,14 +311,15 @@ impl ControlSystem {
         check_depth(depth, self.max_depth())?;
         check_tol(tol)?;
         let w = scan::row_width(dim);
-        let out = chunked(py, k, progress, |start, m| {
-            scan::ranks(
+        let out = chunked(py, k, w, progress, |start, m, out| {
+            scan::ranks_into(
                 self.src.get(),
                 depth,
                 strong,
                 &rows[start * dim..(start + m) * dim],
                 start as u64,
                 tol,
+                out,
             )
         })?;
         mat(py, k, w, out)
@@ -344,8 +347,8 @@ impl ControlSystem {
         check_tol(tol)?;
         scan::check_box(&low, &high, dim)?;
         let w = scan::row_width(dim);
-        let out = chunked(py, count, progress, |first, m| {
-            scan::scan(
+        let out = chunked(py, count, w, progress, |first, _, out| {
+            scan::scan_into(
                 self.src.get(),
                 depth,
                 strong,
@@ -353,8 +356,8 @@ impl ControlSystem {
                 &high,
                 seed,
                 start + first as u64,
-                m,
                 tol,
+                out,
             )
         })?;
         mat(py, count, w, out)

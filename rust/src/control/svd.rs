@@ -6,7 +6,7 @@
 #[derive(Clone, Debug)]
 pub struct SvdWork {
     b: Vec<f64>,
-    /// The Jacobi columns padded to a fixed length (8, 12 or 16) when they fit.
+    /// The Jacobi columns, as fixed-length arrays, when they have at most 16 rows.
     pad: Vec<[f64; 16]>,
     norm2: Vec<f64>,
     /// Jacobi pair order for each column count `k` (`pairs[k]`), see [`tournament`].
@@ -65,19 +65,23 @@ impl SvdWork {
             m
         };
         let (norm2, pairs) = (&mut self.norm2, &self.pairs[k]);
-        if len <= 8 {
-            fixed::<8>(b, m, len, k, &mut self.pad, norm2, pairs, out);
-        } else if len <= 12 {
-            fixed::<12>(b, m, len, k, &mut self.pad, norm2, pairs, out);
-        } else if len <= 16 {
-            fixed::<16>(b, m, len, k, &mut self.pad, norm2, pairs, out);
-        } else {
-            jacobi(b, m, len, k, norm2, pairs);
-            for j in 0..k {
-                let c = &b[j * m..j * m + len];
-                out[j] = c.iter().map(|x| x * x).sum::<f64>().sqrt();
-            }
+        // one instance per column length up to 16 (no padding work; zeros would add exactly
+        // nothing, so the results are those of any padded length), the general loop beyond
+        macro_rules! by_len {
+            ($($l:literal)*) => {
+                match len {
+                    $($l => fixed::<$l>(b, m, len, k, &mut self.pad, norm2, pairs, out),)*
+                    _ => {
+                        jacobi(b, m, len, k, norm2, pairs);
+                        for j in 0..k {
+                            let c = &b[j * m..j * m + len];
+                            out[j] = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+                        }
+                    }
+                }
+            };
         }
+        by_len!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
         out[..k].sort_by(|x, y| y.total_cmp(x));
     }
 }
@@ -170,9 +174,9 @@ fn rotation(alpha: f64, beta: f64, gamma: f64) -> Option<(f64, f64, f64)> {
     Some((u * iw, g2 * iw, g2 / u))
 }
 
-/// [`jacobi`] on the `k` columns (first `len` rows, stride `m`) of `b` copied, zero-padded, to
-/// length `L` (at most 16): fixed-length loops unroll and vectorise, and the zeros stay zero under
-/// rotations. Column norms go to `out`.
+/// [`jacobi`] on the `k` columns (first `len` rows, stride `m`) of `b` copied to arrays of
+/// length `L` (`len <= L <= 16`, zero-padded): fixed-length loops unroll and vectorise, and the
+/// zeros stay zero under rotations. Column norms go to `out`.
 #[allow(clippy::too_many_arguments)]
 fn fixed<const L: usize>(
     b: &[f64],
@@ -356,7 +360,7 @@ mod tests {
 
     #[test]
     fn agrees_with_nalgebra_on_tall_wide_and_deficient_matrices() {
-        // every path: fixed lengths 8, 12 and 16, and the general one (tall, 20 rows)
+        // fixed lengths 3 to 14, and the general path (tall, 20 rows)
         for (r, c) in [(6, 6), (9, 33), (7, 3), (5, 12), (13, 4), (4, 14), (20, 5)] {
             let mut a = DMatrix::from_fn(r, c, |i, j| ((i * 7 + j * 13) % 11) as f64 - 5.0);
             // make one row a combination of two others (rank deficient)

@@ -4,8 +4,9 @@ NumPy, evaluate it on the batch of states and take a batched ``numpy.linalg.svd`
 
 Run:  python benches/bench_control.py [--n 200000] [--n-full 2000]
 
-Each side is timed best of three in the same run. The baseline runs on swimrs' states and is
-checked to give the same ranks and the same non-null singular values (max difference printed).
+Each side is timed best of five in the same run, the two sides alternating. The baseline runs
+on swimrs' states and is checked to give the same ranks and the same non-null singular values
+(max difference printed).
 """
 
 from __future__ import annotations
@@ -43,6 +44,9 @@ def baseline(model, impulse, depth):
     return run
 
 
+REPEAT = 5
+
+
 def timed(f, *a, repeat=3, **k):
     """Result and best time of ``repeat`` calls (the machine is shared and noisy)."""
     best = np.inf
@@ -59,11 +63,16 @@ def closed_form_case(label, impulse, depth, n, threads_note):
     lo, hi = -np.ones(dim), np.ones(dim)
     lo[2], hi[2] = -np.pi, np.pi
     control.rank_scan(cf, 1000, lo, hi, depth=depth, impulse=impulse, progress=False)  # compile
-    res, t_rs = timed(
-        control.rank_scan, cf, n, lo, hi, depth=depth, impulse=impulse, progress=False
-    )
     run = baseline(cf, impulse, depth)
-    sv, t_np = timed(run, res.states)
+    # the two sides alternate, so that a slow spell of the machine hits both
+    t_rs = t_np = np.inf
+    for _ in range(REPEAT):
+        res, t = timed(
+            control.rank_scan, cf, n, lo, hi, depth=depth, impulse=impulse, progress=False, repeat=1
+        )
+        t_rs = min(t_rs, t)
+        sv, t = timed(run, res.states, repeat=1)
+        t_np = min(t_np, t)
     # non-null singular values agree to rounding; the null ones are both rounding noise
     live = res.singular_values > res.tol * res.singular_values[:, :1]
     diff = np.abs(sv[:, :dim] - res.singular_values)[live].max()
@@ -90,9 +99,12 @@ def full_case(n):
             "sw=Swimmer(ConformalShape(2));"
             f"lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
             "control.rank_scan(sw, 50, lo, hi, depth=2, impulse='free', progress=False);"
-            "t=time.perf_counter();"
-            f"r=control.rank_scan(sw, {n}, lo, hi, depth=2, impulse='free', progress=False);"
-            "print(time.perf_counter()-t, r.histogram)"
+            "best=1e9\n"
+            "for _ in range(3):\n"
+            "    t=time.perf_counter()\n"
+            f"    r=control.rank_scan(sw, {n}, lo, hi, depth=2, impulse='free', progress=False)\n"
+            "    best=min(best, time.perf_counter()-t)\n"
+            "print(best, r.histogram)"
         )
         import subprocess
         import sys
@@ -114,8 +126,8 @@ def main():
     ap.add_argument("--n", type=int, default=200_000)
     ap.add_argument("--n-full", type=int, default=2000)
     a = ap.parse_args()
-    print("rank_scan throughput (states/s, 2 cores, best of 3) against sympy lambdify + batched")
-    print("numpy SVD on the same states")
+    print("rank_scan throughput (states/s, 2 cores, best of 5, alternating) against sympy")
+    print("lambdify + batched numpy SVD on the same states")
     print()
     print("| case | swimrs | baseline | speed-up | ranks | max sv diff | null sv | same ranks |")
     print("|---|---|---|---|---|---|---|---|")

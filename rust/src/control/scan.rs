@@ -44,27 +44,10 @@ pub fn row_width(dim: usize) -> usize {
     2 * dim + 1
 }
 
-/// States `start..start + count` of the scan, in parallel (one workspace per rayon split).
+/// States `start..start + count` of the scan into `out` (`count` rows of [`row_width`], `count`
+/// given by its length), in parallel (one workspace per rayon split).
 #[allow(clippy::too_many_arguments)]
 pub fn scan(
-    src: &dyn Source,
-    depth: usize,
-    strong: bool,
-    low: &[f64],
-    high: &[f64],
-    seed: u64,
-    start: u64,
-    count: usize,
-    tol: f64,
-) -> Result<Vec<f64>> {
-    let mut out = vec![0.0; count * row_width(src.tape().dim)];
-    scan_into(src, depth, strong, low, high, seed, start, tol, &mut out)?;
-    Ok(out)
-}
-
-/// [`scan`] into `out` (`count` rows of [`row_width`], `count` given by its length).
-#[allow(clippy::too_many_arguments)]
-pub fn scan_into(
     src: &dyn Source,
     depth: usize,
     strong: bool,

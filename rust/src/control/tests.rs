@@ -177,11 +177,14 @@ fn scans_do_not_depend_on_chunking() {
     let src = SwimmerFields::new(conformal_swimmer(2), false).unwrap();
     let low = [-1.0, -1.0, -3.0, -0.1, -0.1, -0.1, -0.1];
     let high = [1.0, 1.0, 3.0, 0.1, 0.1, 0.1, 0.1];
-    let all = scan::scan(&src, 1, true, &low, &high, 7, 0, 10, DEFAULT_TOL).unwrap();
-    let a = scan::scan(&src, 1, true, &low, &high, 7, 0, 4, DEFAULT_TOL).unwrap();
-    let b = scan::scan(&src, 1, true, &low, &high, 7, 4, 6, DEFAULT_TOL).unwrap();
-    assert_eq!(all, [a, b].concat());
     let w = scan::row_width(7);
+    let rows = |start: u64, count: usize| {
+        let mut out = vec![0.0; count * w];
+        scan::scan(&src, 1, true, &low, &high, 7, start, DEFAULT_TOL, &mut out).unwrap();
+        out
+    };
+    let all = rows(0, 10);
+    assert_eq!(all, [rows(0, 4), rows(4, 6)].concat());
     let ranks: Vec<f64> = (0..10).map(|i| all[i * w + 7]).collect();
     assert!(ranks.iter().all(|&r| r == 7.0), "{ranks:?}");
 }

@@ -348,7 +348,7 @@ impl ControlSystem {
         scan::check_box(&low, &high, dim)?;
         let w = scan::row_width(dim);
         let out = chunked(py, count, w, progress, |first, _, out| {
-            scan::scan_into(
+            scan::scan(
                 self.src.get(),
                 depth,
                 strong,

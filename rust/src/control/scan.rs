@@ -69,7 +69,7 @@ pub fn scan(
 
 /// The rank and singular values at given states (`states`: rows of `dim`), in parallel, into
 /// `out` (rows as in [`scan`]). Errors number the states from `first`.
-pub fn ranks_into(
+pub fn ranks(
     src: &dyn Source,
     depth: usize,
     strong: bool,

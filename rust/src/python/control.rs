@@ -312,7 +312,7 @@ impl ControlSystem {
         check_tol(tol)?;
         let w = scan::row_width(dim);
         let out = chunked(py, k, w, progress, |start, m, out| {
-            scan::ranks_into(
+            scan::ranks(
                 self.src.get(),
                 depth,
                 strong,

@@ -4,7 +4,7 @@
 //! to one-at-a-time results whatever the number of threads. On failure the error of the
 //! lowest-numbered failing row is reported, with its row index.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use rayon::prelude::*;
 
 /// Applies `f(row, out)` to each of the `rows.len() / width` rows; `f` writes the row's `out_len`
@@ -28,24 +28,16 @@ where
         .collect();
     for (i, r) in results.into_iter().enumerate() {
         if let Err(e) = r {
-            return Err(with_row(e, first_row + i));
+            return Err(e.at(format_args!("row {}", first_row + i)));
         }
     }
     Ok(out)
 }
 
-fn with_row(e: Error, i: usize) -> Error {
-    match e {
-        Error::Shape(m) => Error::Shape(format!("row {i}: {m}")),
-        Error::Solver(m) => Error::Solver(format!("row {i}: {m}")),
-        Error::Input(m) => Error::Input(format!("row {i}: {m}")),
-        Error::Integration(m) => Error::Integration(format!("row {i}: {m}")),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::Error;
 
     #[test]
     fn rows_in_order_and_first_error_reported() {

@@ -23,6 +23,19 @@ pub enum Error {
     Integration(String),
 }
 
+impl Error {
+    /// The same error, its message prefixed by `what: ` (which row or state of a batch failed).
+    pub fn at(self, what: impl std::fmt::Display) -> Error {
+        let m = |s: String| format!("{what}: {s}");
+        match self {
+            Error::Shape(s) => Error::Shape(m(s)),
+            Error::Solver(s) => Error::Solver(m(s)),
+            Error::Input(s) => Error::Input(m(s)),
+            Error::Integration(s) => Error::Integration(m(s)),
+        }
+    }
+}
+
 /// Result type of the core.
 pub type Result<T> = std::result::Result<T, Error>;
 

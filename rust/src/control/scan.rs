@@ -115,7 +115,8 @@ fn rows(
                 let idx = first + i as u64;
                 let (q, rest) = row.split_at_mut(dim);
                 state(idx, q);
-                ws.brackets(src, q).map_err(|e| with_state(e, idx))?;
+                ws.brackets(src, q)
+                    .map_err(|e| e.at(format_args!("state {idx}")))?;
                 let (v, sv) = rest.split_at_mut(1);
                 v[0] = rank_into(&ws.values, dim, ws.words.len(), tol, rw, sv) as f64;
                 Ok(())
@@ -126,14 +127,4 @@ fn rows(
         return Err(e);
     }
     Ok(())
-}
-
-fn with_state(e: Error, i: u64) -> Error {
-    let m = |s: String| format!("state {i}: {s}");
-    match e {
-        Error::Shape(s) => Error::Shape(m(s)),
-        Error::Solver(s) => Error::Solver(m(s)),
-        Error::Input(s) => Error::Input(m(s)),
-        Error::Integration(s) => Error::Integration(m(s)),
-    }
 }

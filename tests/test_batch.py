@@ -52,4 +52,8 @@ def test_progress_callback_and_empty_batch():
     assert mr.shape == (0, 3, 3) and n.shape == (0, 3, 2) and md.shape == (0, 2, 2)
     calls = []
     sw._core.mass_matrices_batch(np.zeros((5000, 2)), lambda done, total: calls.append(done))
-    assert calls == [2048, 4096, 5000]
+    # chunks are sized from the measured time per row (about 0.1 s each): the first is one row
+    # per thread, each next at most doubles, and the calls count the rows done up to the total
+    steps = np.diff([0, *calls])
+    assert calls[-1] == 5000 and np.all(steps > 0), calls
+    assert np.all(steps[1:] <= np.maximum(2 * steps[:-1], steps[0])), calls

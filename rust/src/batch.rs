@@ -8,19 +8,19 @@ use crate::error::Result;
 use rayon::prelude::*;
 
 /// Applies `f(row, out)` to each of the `rows.len() / width` rows; `f` writes the row's `out_len`
-/// outputs into `out`. Error messages number rows from `first_row`.
+/// outputs into its slice of `out` (`out_len` per row). Error messages number rows from
+/// `first_row`.
 pub fn map_rows<F>(
     rows: &[f64],
     width: usize,
     out_len: usize,
     first_row: usize,
+    out: &mut [f64],
     f: F,
-) -> Result<Vec<f64>>
+) -> Result<()>
 where
     F: Fn(&[f64], &mut [f64]) -> Result<()> + Sync,
 {
-    let k = rows.len().checked_div(width).unwrap_or(0);
-    let mut out = vec![0.0; k * out_len];
     let results: Vec<Result<()>> = out
         .par_chunks_mut(out_len.max(1))
         .enumerate()
@@ -31,7 +31,7 @@ where
             return Err(e.at(format_args!("row {}", first_row + i)));
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]
@@ -42,13 +42,14 @@ mod tests {
     #[test]
     fn rows_in_order_and_first_error_reported() {
         let rows = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
-        let out = map_rows(&rows, 2, 1, 0, |r, o| {
+        let mut out = vec![0.0; 3];
+        map_rows(&rows, 2, 1, 0, &mut out, |r, o| {
             o[0] = r[0] * r[1];
             Ok(())
         })
         .unwrap();
         assert_eq!(out, vec![2.0, 12.0, 30.0]);
-        let e = map_rows(&rows, 2, 1, 10, |r, _| {
+        let e = map_rows(&rows, 2, 1, 10, &mut out, |r, _| {
             if r[0] > 2.0 {
                 Err(Error::Shape("bad".into()))
             } else {

@@ -1,6 +1,7 @@
 //! `_core.ControlSystem`: a control-affine system (a compiled tape or the full swimmer) with its
 //! brackets, ranks and scans.
 
+use super::convert::chunked;
 use super::shape::Shape;
 use super::swimmer::Swimmer;
 use crate::control::swimmer::SwimmerFields;
@@ -10,7 +11,6 @@ use crate::error::Error;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use std::time::Instant;
 
 enum Src {
     Tape(TapeSource),
@@ -66,46 +66,6 @@ fn mat(py: Python<'_>, r: usize, c: usize, v: Vec<f64>) -> PyResult<Mat<'_>> {
     let a = Array2::from_shape_vec((r, c), v)
         .map_err(|_| Error::Solver("internal: bad result shape".into()))?;
     Ok(a.into_pyarray(py))
-}
-
-/// Runs `f(start, m, rows)` over `0..count` in chunks sized to take about a tenth of a second,
-/// GIL released, with Ctrl-C checks and `progress(done, count)` between chunks; `f` fills the
-/// `m` rows of `width` of its chunk in the preallocated output. The first chunk is one item per
-/// thread (a full-model state at depth 2 costs tens of milliseconds); each next chunk is sized
-/// from the measured time per item, at most doubling.
-fn chunked<F>(
-    py: Python<'_>,
-    count: usize,
-    width: usize,
-    progress: Option<&Bound<'_, PyAny>>,
-    f: F,
-) -> PyResult<Vec<f64>>
-where
-    F: Fn(usize, usize, &mut [f64]) -> crate::error::Result<()> + Sync,
-{
-    const TARGET: f64 = 0.1;
-    let threads = rayon::current_num_threads().max(1);
-    let mut out = vec![0.0; count * width];
-    let (mut done, mut chunk) = (0usize, threads);
-    while done < count {
-        let m = chunk.min(count - done);
-        let t0 = Instant::now();
-        let rows = &mut out[done * width..(done + m) * width];
-        py.detach(|| f(done, m, rows))?;
-        let per_item = t0.elapsed().as_secs_f64() / m as f64;
-        done += m;
-        py.check_signals()?;
-        if let Some(cb) = progress {
-            cb.call1((done, count))?;
-        }
-        let fit = if per_item > 0.0 {
-            (TARGET / per_item) as usize
-        } else {
-            usize::MAX
-        };
-        chunk = fit.clamp(threads, (2 * m).max(threads)).min(1 << 20);
-    }
-    Ok(out)
 }
 
 impl ControlSystem {

@@ -174,6 +174,31 @@ fn rotation(alpha: f64, beta: f64, gamma: f64) -> Option<(f64, f64, f64)> {
     Some((u * iw, g2 * iw, g2 / u))
 }
 
+/// Rotates columns `bp`, `bq` (indices `p`, `q`, inner product `gamma`) by [`rotation`] and
+/// updates their squared norms exactly (`alpha - t gamma`, `beta + t gamma`); whether it rotated.
+#[inline(always)]
+fn rotate(
+    bp: &mut [f64],
+    bq: &mut [f64],
+    gamma: f64,
+    norm2: &mut [f64],
+    p: usize,
+    q: usize,
+) -> bool {
+    let (alpha, beta) = (norm2[p], norm2[q]);
+    let Some((c, s, t)) = rotation(alpha, beta, gamma) else {
+        return false;
+    };
+    for (x, y) in bp.iter_mut().zip(bq.iter_mut()) {
+        let (u, v) = (*x, *y);
+        *x = c * u - s * v;
+        *y = s * u + c * v;
+    }
+    norm2[p] = alpha - t * gamma;
+    norm2[q] = beta + t * gamma;
+    true
+}
+
 /// [`jacobi`] on the `k` columns (first `len` rows, stride `m`) of `b` copied to arrays of
 /// length `L` (`len <= L <= 16`, zero-padded): fixed-length loops unroll and vectorise, and the
 /// zeros stay zero under rotations. Column norms go to `out`.
@@ -209,18 +234,8 @@ fn fixed<const L: usize>(
         for &(p, q) in pairs {
             let (head, tail) = cols.split_at_mut(q);
             let (bp, bq) = (&mut head[p], &mut tail[0]);
-            let (alpha, beta, gamma) = (norm2[p], norm2[q], dot(bp, bq));
-            let Some((c, s, t)) = rotation(alpha, beta, gamma) else {
-                continue;
-            };
-            rotated = true;
-            for i in 0..L {
-                let (x, y) = (bp[i], bq[i]);
-                bp[i] = c * x - s * y;
-                bq[i] = s * x + c * y;
-            }
-            norm2[p] = alpha - t * gamma;
-            norm2[q] = beta + t * gamma;
+            let gamma = dot(bp, bq);
+            rotated |= rotate(&mut bp[..L], &mut bq[..L], gamma, norm2, p, q);
         }
         if !rotated {
             break;
@@ -278,18 +293,7 @@ fn jacobi(
             let bp = &mut head[p * m..p * m + len];
             let bq = &mut tail[..len];
             let gamma: f64 = bp.iter().zip(bq.iter()).map(|(x, y)| x * y).sum();
-            let (alpha, beta) = (norm2[p], norm2[q]);
-            let Some((c, s, t)) = rotation(alpha, beta, gamma) else {
-                continue;
-            };
-            rotated = true;
-            for i in 0..len {
-                let (x, y) = (bp[i], bq[i]);
-                bp[i] = c * x - s * y;
-                bq[i] = s * x + c * y;
-            }
-            norm2[p] = alpha - t * gamma;
-            norm2[q] = beta + t * gamma;
+            rotated |= rotate(bp, bq, gamma, norm2, p, q);
         }
         if !rotated {
             break;

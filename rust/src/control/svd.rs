@@ -250,25 +250,18 @@ fn fixed<const L: usize>(
 /// columns, so consecutive rotations are independent and overlap in the pipeline (the cyclic
 /// row order chains every rotation on the one before through their shared column).
 fn tournament(k: usize) -> Vec<(usize, usize)> {
-    rounds(k).concat()
-}
-
-/// The rounds of [`tournament`]: the circle method, column `n - 1` fixed, the others turning.
-fn rounds(k: usize) -> Vec<Vec<(usize, usize)>> {
-    let n = k + k % 2; // a bye when k is odd
-    (0..n.saturating_sub(1))
-        .map(|r| {
-            let mut round = vec![(r, n - 1)];
-            for i in 1..n / 2 {
-                round.push(((r + i) % (n - 1), (r + n - 1 - i) % (n - 1)));
+    // the circle method: column n - 1 fixed, the others turning; a bye when k is odd
+    let n = k + k % 2;
+    let mut out = Vec::with_capacity(k * k.saturating_sub(1) / 2);
+    for r in 0..n.saturating_sub(1) {
+        let round = (1..n / 2).map(|i| ((r + i) % (n - 1), (r + n - 1 - i) % (n - 1)));
+        for (a, b) in std::iter::once((r, n - 1)).chain(round) {
+            if a < k && b < k {
+                out.push((a.min(b), a.max(b)));
             }
-            round
-                .into_iter()
-                .filter(|&(a, b)| a < k && b < k)
-                .map(|(a, b)| (a.min(b), a.max(b)))
-                .collect()
-        })
-        .collect()
+        }
+    }
+    out
 }
 
 /// One-sided Jacobi on the first `len` rows of the `k` columns (stride `m`) of `b`; `norm2`

@@ -78,7 +78,7 @@ def main() -> None:
         )
 
     sw = swimrs.Swimmer(shape, n_boundary=1024)
-    mat, rhs = sw._core.bie_system(np.array([0.5, -0.3, 0.8]))
+    mat, rhs = sw._core.bie_system(np.array([0.5, -0.3, 0.8]), 1024)
     t_rs, x_rs = timed(swimrs._core.lu_solve, mat, rhs, repeat=7)
     t_np, x_np = timed(np.linalg.solve, mat, rhs, repeat=7)
     print()

@@ -170,9 +170,21 @@ def test_closed_form_curvature_against_the_full_radial_model():
     assert slope > 0.8, (slope, diffs)  # the relative difference vanishes with eps
 
 
-def test_derivatives_need_a_supported_solver():
-    with pytest.raises(swimrs.InputError, match="radial family"):
-        swimrs.Swimmer(swimrs.ConformalShape(1), solver="bie").curvature([0.1, 0.0])
+def test_derivatives_through_the_general_nystrom_solver_match_the_spectral_ones():
+    # implicit differentiation of the Nyström system against dual numbers through Laurent
+    # arithmetic: two independent ways to the same exact derivatives
+    shape = swimrs.ConformalShape(2)
+    s = [0.12, -0.05, 0.08, 0.1]
+    spec, bie = swimrs.Swimmer(shape), swimrs.Swimmer(shape, solver="bie")
+    np.testing.assert_allclose(bie.curvature(s), spec.curvature(s), rtol=0, atol=1e-12)
+    d2s = spec.connection_derivatives(s, order=2)
+    scale = np.abs(d2s).max()
+    np.testing.assert_allclose(
+        bie.connection_derivatives(s, order=2), d2s, rtol=0, atol=1e-12 * scale
+    )
+
+
+def test_derivative_errors():
     curve = swimrs.Swimmer(swimrs.CurveShape(np.exp(2j * np.pi * np.arange(16) / 16)))
     assert curve.curvature(np.zeros(0)).shape == (3, 0, 0)  # no shape parameters, no curvature
     with pytest.raises(swimrs.InputError, match="order=3"):

@@ -41,13 +41,21 @@ def test_boundary_integral_converges_exponentially_on_a_nonconvex_shape():
     assert curvature.min() < 0 < curvature.max()
 
     def blocks(n):
-        mr, nn, _ = swimrs.Swimmer(shape, solver="bie", n_boundary=n).mass_matrices(s)
-        return np.concatenate([mr.ravel(), nn.ravel()])
+        # a coarse fixed N is accepted only with a tolerance that admits its estimate
+        sw = swimrs.Swimmer(shape, solver="bie", n_boundary=n, solver_tol=0.5)
+        mr, nn, _ = sw.mass_matrices(s)
+        return np.concatenate([mr.ravel(), nn.ravel()]), sw.solver_info(s)["estimate"]
 
-    ref = blocks(512)
-    err = {n: np.abs(blocks(n) - ref).max() / np.abs(ref).max() for n in (32, 64, 128)}
+    ref, _ = blocks(512)
+    err, est = {}, {}
+    for n in (32, 64, 128):
+        b, est[n] = blocks(n)
+        err[n] = np.abs(b - ref).max() / np.abs(ref).max()
     assert err[128] <= 1e-3 * err[32], err
     assert err[128] < 1e-10, err
+    assert all(err[n] <= est[n] for n in err), (err, est)  # the estimates bound the errors
+    with pytest.raises(swimrs.SolverError, match="n_boundary=32"):
+        swimrs.Swimmer(shape, solver="bie", n_boundary=32).mass_matrices(s)
 
 
 def test_potentials_agree_between_solvers(rng):

@@ -59,12 +59,16 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     sw = Swimmer(shape, mass=cfg["mass"], fluid_density=cfg["fluid_density"])
     print(
         f"swimrs {__version__}: Mason-Burdick swimmer, eps={cfg['eps']}, M={cfg['mass']}, "
-        f"rho={cfg['fluid_density']} (solver={sw.solver}, N={sw.n_boundary} boundary nodes)"
+        f"rho={cfg['fluid_density']} (solver={sw.solver}, tolerance {sw.solver_tol:.0e})"
     )
     for s in cfg["shapes"]:
         mr, n, _ = sw.mass_matrices(s)
         a = sw.connection(s)
-        print(f"\ns = {s}  (area {shape.area(s):.6f}, min F {shape.min_radius(s):.4f})")
+        info = sw.solver_info(s)
+        print(
+            f"\ns = {s}  (area {shape.area(s):.6f}, min F {shape.min_radius(s):.4f}; "
+            f"{info['method']} N={info['n']}, estimated error {info['estimate']:.1e})"
+        )
         print(_matrix("M_r", mr))
         print(_matrix("N  ", n))
         print(_matrix("A  ", a))

@@ -42,13 +42,21 @@ class Swimmer:
         ``"paper"`` (default): the paper's König decoupling, no rotation–deformation coupling
         ``L``. ``"transported"``: the mass carried by ``chi`` keeps
         ``L = rho_0 pi sum Im(conj(c_k) c_k') / (k+1)`` (conformal family only).
-    solver : {"auto", "spectral", "bie"}
+    solver : {"auto", "spectral", "star", "bie"}
         Exterior Neumann solver. ``"spectral"``: exact Laurent arithmetic (conformal family).
-        ``"bie"``: Nyström boundary integral equation (any family). ``"auto"`` picks spectral
-        where it applies.
+        ``"star"``: the Nyström method in polar coordinates, the fast path of the radial family.
+        ``"bie"``: the general Nyström boundary integral equation (any family; graded at the
+        corners of polygons). ``"auto"`` picks spectral, star, bie in that order of preference.
     n_boundary : int, optional
-        Boundary nodes for ``"bie"`` (16 to 8192, rounded up to even). Default: 128, or
-        ``32 (k_max + 1)`` for shapes with wavenumbers above 3; for a curve, its sample count.
+        Fix the number of boundary nodes of the Nyström solvers (16 to 8192, rounded up to a
+        multiple of 4). Default: chosen per shape from the error estimate.
+    solver_tol : float
+        Relative tolerance of the exterior solves (default ``1e-12``, at least ``1e-14``): the
+        estimated error of the mass matrix in the max norm, relative to its largest entry. The
+        Nyström solvers compare each solve at ``N`` nodes with the solve on its even nodes and
+        refine until the estimate meets it; with a fixed ``n_boundary`` the estimate is checked
+        too. Either way :class:`swimrs.SolverError` is raised rather than a matrix that misses
+        the tolerance (see :meth:`solver_info`).
     monopole : {"drop", "error"}
         Net flux of area-changing shape velocities (infinite energy in 2-D): ``"drop"`` removes
         the source part (data proportional to the equilibrium density, whose potential is
@@ -66,6 +74,7 @@ class Swimmer:
         solver: str = "auto",
         n_boundary: int | None = None,
         monopole: str = "drop",
+        solver_tol: float = 1e-12,
     ) -> None:
         if not isinstance(shape, Shape):
             raise _arrays.InputError(
@@ -77,7 +86,7 @@ class Swimmer:
         self.fluid_density = _arrays.real(fluid_density, "fluid_density")
         self.body = str(body)
         self.monopole = str(monopole)
-        self._args = (shape, mass, fluid_density, body, solver, n_boundary, monopole)
+        self._args = (shape, mass, fluid_density, body, solver, n_boundary, monopole, solver_tol)
         self._core = _core.Swimmer(
             shape._core,
             self.mass,
@@ -86,6 +95,7 @@ class Swimmer:
             str(solver),
             nb,
             self.monopole,
+            _arrays.real(solver_tol, "solver_tol"),
         )
 
     def __reduce__(self) -> Any:
@@ -98,13 +108,48 @@ class Swimmer:
 
     @property
     def solver(self) -> str:
-        """The exterior solver in use, ``"spectral"`` or ``"bie"``."""
+        """The exterior solver in use, ``"spectral"``, ``"star"`` or ``"bie"``."""
         return self._core.solver
 
     @property
-    def n_boundary(self) -> int:
-        """Boundary nodes of the boundary-integral solver."""
+    def n_boundary(self) -> int | None:
+        """The fixed number of boundary nodes, or ``None`` when it is chosen per shape."""
         return self._core.n_boundary
+
+    @property
+    def solver_tol(self) -> float:
+        """Relative tolerance of the exterior solves."""
+        return self._core.solver_tol
+
+    def solver_info(self, s: Any = None) -> dict[str, Any]:
+        """What the exterior solve of the mass matrices at ``s`` does.
+
+        Parameters
+        ----------
+        s : (n,) float array
+            One shape (omit for a static curve).
+
+        Returns
+        -------
+        dict
+            ``method`` (``"spectral"``, ``"star"``, ``"bie"``), ``n`` (boundary nodes of the
+            accepted solve; Laurent terms for spectral), ``estimate`` (estimated relative error
+            of the mass matrix), ``tol``, ``strip`` (the half-width ``eta`` of the strip of
+            analyticity of the boundary parametrisation, which sets the convergence rate
+            ``exp(-2 eta N)``; ``None`` when unknown) and ``tried`` (``(N, estimate)`` of every
+            solve made).
+
+        Raises
+        ------
+        SolverError
+            When the tolerance cannot be met (the message names the shape's margin, the ``N``
+            tried and the estimates).
+        """
+        a, batched = self._params(s)
+        if batched:
+            raise _arrays.InputError("solver_info takes one shape of shape (n,)")
+        info: dict[str, Any] = self._core.solver_info(a)
+        return info
 
     def _params(self, s: Any) -> tuple[NDArray[np.float64], bool]:
         if s is None and self.n_params == 0:
@@ -171,10 +216,11 @@ class Swimmer:
     ) -> NDArray[np.float64]:
         """Exact shape derivatives of the connection.
 
-        Conformal family (spectral solver): dual and hyper-dual numbers through the exact
-        Laurent arithmetic, first and second order. Radial family (boundary-integral solver):
-        implicit differentiation of the discretised equations, ``A dpsi = db - dA psi`` with the
-        same LU, first order. Other combinations raise ``InputError``.
+        Spectral solver: dual and hyper-dual numbers through the exact Laurent arithmetic.
+        Nyström solvers (star, bie): implicit differentiation of the discretised equations,
+        ``A dpsi = db - dA psi`` (and the second-order analogue) with the one LU, at the
+        resolution the value's error estimate chose. First and second order for every family
+        with shape parameters.
 
         Parameters
         ----------
@@ -372,13 +418,17 @@ class Swimmer:
     def __repr__(self) -> str:
         return (
             f"Swimmer({self.shape!r}, mass={self.mass}, fluid_density={self.fluid_density}, "
-            f"body={self.body!r}, solver={self.solver!r})"
+            f"body={self.body!r}, solver={self.solver!r}, solver_tol={self.solver_tol!r})"
         )
 
 
 def added_mass(
-    points: Any, fluid_density: float = 1.0, n_boundary: int | None = None
-) -> NDArray[np.float64]:
+    points: Any,
+    fluid_density: float = 1.0,
+    n_boundary: int | None = None,
+    solver_tol: float = 1e-12,
+    return_info: bool = False,
+) -> Any:
     """Fluid added-mass matrix of a static closed curve, about the origin of its coordinates.
 
     Parameters
@@ -388,14 +438,24 @@ def added_mass(
     fluid_density : float
         ``rho >= 0``.
     n_boundary : int, optional
-        Resample to this many nodes (default: the number of points, rounded up to even).
+        Fix the number of nodes the curve is resampled to (default: chosen from the error
+        estimate, starting at the number of points).
+    solver_tol : float
+        Relative tolerance (see :class:`Swimmer`).
+    return_info : bool
+        Also return the solver's report (see :meth:`Swimmer.solver_info`).
 
     Returns
     -------
     (3, 3) float array
-        Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``.
+        Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``; with
+        ``return_info``, the pair ``(matrix, info)``.
     """
     nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
-    return _core.added_mass(
-        _arrays.points(points), _arrays.real(fluid_density, "fluid_density"), nb
+    m, info = _core.added_mass(
+        _arrays.points(points),
+        _arrays.real(fluid_density, "fluid_density"),
+        nb,
+        _arrays.real(solver_tol, "solver_tol"),
     )
+    return (m, info) if return_info else m

@@ -84,24 +84,7 @@ impl Dynamics for Swimmer {
     }
 
     fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)> {
-        let n = Swimmer::n_params(self);
-        let d = 3 + n;
-        let mut full = vec![0.0; d * d];
-        self.rigid_form_into(&q[6..], &mut full)?;
-        let mr = Matrix3::from_fn(|i, j| full[i * d + j]);
-        let mut nu = Vector3::zeros();
-        for i in 0..3 {
-            for j in 0..n {
-                nu[i] += full[i * d + 3 + j] * u[j];
-            }
-        }
-        let lu = mr.lu();
-        let singular = || Error::Solver("M_r is singular; the body velocity is undefined".into());
-        let dynamic = lu
-            .solve(&Vector3::new(q[3], q[4], q[5]))
-            .ok_or_else(singular)?;
-        let geometric = -lu.solve(&nu).ok_or_else(singular)?;
-        Ok((dynamic, geometric))
+        Ok(self.rigid(&q[6..])?.velocity_parts(&q[3..6], u))
     }
 }
 

@@ -7,9 +7,13 @@
 //! `T = (1/2)(xi^T M_r xi + 2 xi^T N s' + s'^T M_d s')`, and the motion follows from the local
 //! connection `A = M_r^-1 N` (eq. Ham_reconstr).
 //!
-//! Modules: [`shape`] (families and admissibility), [`fluid`] (exterior Neumann solvers),
-//! [`mass`] (mass matrices), [`model`] (the swimmer), [`batch`] (parallel batches). Only
-//! `python` (behind the `python` feature) knows about Python.
+//! A shape `s` walks through the rooms in order: [`shape`] (families and admissibility) gives the
+//! boundary, [`fluid`] solves the exterior Neumann problems (spectral, star-shaped and general
+//! Nyström solvers, each with its error estimate), [`mass`] adds the body and makes the mass
+//! matrices, the connection and their exact derivatives, [`dynamics`] and [`integrate`] move the
+//! swimmer, [`geometry`] and [`control`] analyse it; [`model`] holds a swimmer's options and
+//! [`batch`] runs rows in parallel. Only `python` (behind the `python` feature) knows about
+//! Python.
 
 pub mod batch;
 pub mod control;

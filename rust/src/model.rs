@@ -1,13 +1,12 @@
 //! The full swimmer model: a shape family, a body model and an exterior solver.
 //!
-//! [`Swimmer`] evaluates the mass matrices of eq. (kinetic_energy1) at any admissible shape, the
-//! local connection `A = M_r^-1 N` of eq. (Ham1), and the fluid potential. The paper's closed-form
-//! small-eps model will sit beside it behind the same interface (later issues).
+//! [`Swimmer`] holds the options; the mass stage ([`crate::mass`]) evaluates the mass matrices of
+//! eq. (kinetic_energy1), the local connection `A = M_r^-1 N` of eq. (Ham1) and their exact
+//! shape derivatives; this module adds the fluid potential on the boundary and in the field.
 
-use crate::error::{require_finite, require_finite_result, require_len, Error, Result};
-use crate::fluid::dense::parallelism;
-use crate::fluid::{bie, spectral, Monopole, SolverKind};
-use crate::mass::MassMatrices;
+use crate::error::{require_finite, require_len, Error, Result};
+use crate::fluid::resolution::{self, Resolution};
+use crate::fluid::{bie, spectral, Family, Monopole, SolverKind};
 use crate::scalar::Cx;
 use crate::shape::conformal::ConformalMap;
 use crate::shape::{BoundarySamples, Shape};
@@ -34,10 +33,10 @@ impl BodyModel {
     }
 }
 
-/// Fewest boundary nodes of the boundary-integral solver.
+/// Fewest boundary nodes of the Nyström solvers.
 pub const MIN_BOUNDARY: usize = 16;
-/// Most boundary nodes of the boundary-integral solver.
-pub const MAX_BOUNDARY: usize = 8192;
+/// Most boundary nodes of the Nyström solvers.
+pub const MAX_BOUNDARY: usize = crate::fluid::grid::MAX_NODES;
 
 /// A swimmer: shape family, body mass `M`, fluid density `rho`, body model, exterior solver.
 #[derive(Clone, Debug)]
@@ -52,22 +51,26 @@ pub struct Swimmer {
     pub body: BodyModel,
     /// Exterior solver in use.
     pub solver: SolverKind,
-    /// Boundary nodes of the boundary-integral solver (even).
-    pub n_boundary: usize,
+    /// How the Nyström solvers choose their number of nodes.
+    pub resolution: Resolution,
+    /// Relative tolerance of the exterior solves.
+    pub tol: f64,
     /// Net-flux policy for the shape rows.
     pub monopole: Monopole,
 }
 
 impl Swimmer {
-    /// Checks every option; `n_boundary = None` picks a resolution from the shape's bandwidth.
+    /// Checks every option. `Resolution::Fixed(n)` is rounded up to a multiple of 4 (the error
+    /// estimate compares with the solve on the even nodes).
     pub fn new(
         shape: Shape,
         mass: f64,
         rho: f64,
         body: BodyModel,
         solver: &str,
-        n_boundary: Option<usize>,
+        resolution: Resolution,
         monopole: Monopole,
+        tol: f64,
     ) -> Result<Self> {
         if !(mass.is_finite() && mass > 0.0) {
             return Err(Error::Input(format!("mass={mass} must be finite and > 0")));
@@ -77,31 +80,37 @@ impl Swimmer {
                 "fluid_density={rho} must be finite and >= 0"
             )));
         }
-        let conformal = matches!(shape, Shape::Conformal(_));
-        if body == BodyModel::Transported && !conformal {
+        let family = match shape {
+            Shape::Conformal(_) => Family::Conformal,
+            Shape::Radial(_) => Family::Radial,
+            Shape::Curve(_) => Family::Curve,
+        };
+        if body == BodyModel::Transported && family != Family::Conformal {
             return Err(Error::Input(
                 "body=\"transported\" is defined for the conformal family only (the radial family \
                  and curves have L = 0); use body=\"paper\""
                     .into(),
             ));
         }
-        let solver = SolverKind::parse(solver, conformal)?;
-        let n_boundary = match n_boundary {
-            Some(n) if !(MIN_BOUNDARY..=MAX_BOUNDARY).contains(&n) => {
+        let solver = SolverKind::parse(solver, family)?;
+        let resolution = match resolution {
+            Resolution::Fixed(n) if !(MIN_BOUNDARY..=MAX_BOUNDARY).contains(&n) => {
                 return Err(Error::Input(format!(
                     "n_boundary={n} must be between {MIN_BOUNDARY} and {MAX_BOUNDARY}"
                 )))
             }
-            Some(n) => n + n % 2,
-            None => default_boundary(&shape),
+            Resolution::Fixed(n) => Resolution::Fixed(n.div_ceil(4) * 4),
+            Resolution::Auto => Resolution::Auto,
         };
+        let tol = resolution::check_tol(tol)?;
         Ok(Swimmer {
             shape,
             mass,
             rho,
             body,
             solver,
-            n_boundary,
+            resolution,
+            tol,
             monopole,
         })
     }
@@ -111,28 +120,12 @@ impl Swimmer {
         self.shape.n_params()
     }
 
-    /// Adds the body kinetic-energy form (row-major `(3 + n)^2`) to `out`.
-    pub fn add_body_form(&self, s: &[f64], out: &mut [f64]) {
-        match &self.shape {
-            Shape::Conformal(f) => {
-                f.add_body_form(s, self.mass, self.body == BodyModel::Transported, out)
-            }
-            Shape::Radial(f) => add_into(out, &f.body_form(s, self.mass)),
-            Shape::Curve(f) => add_into(out, &f.body_form(self.mass)),
+    /// The fixed number of boundary nodes, if any.
+    pub fn n_boundary(&self) -> Option<usize> {
+        match self.resolution {
+            Resolution::Fixed(n) => Some(n),
+            Resolution::Auto => None,
         }
-    }
-
-    /// Boundary samples and the boundary velocity of each generalized velocity
-    /// `(x, y, rotation, s_1..s_n)`, for the boundary-integral solver.
-    fn boundary_fields(&self, s: &[f64]) -> (BoundarySamples, Vec<Vec<Cx<f64>>>) {
-        let b = self.shape.samples(s, self.n_boundary);
-        let mut v = vec![
-            vec![Cx::real(1.0); b.len()],
-            vec![Cx::i(); b.len()],
-            b.x.iter().map(|x| x.mul_i()).collect(),
-        ];
-        v.extend(b.shape_velocity.iter().cloned());
-        (b, v)
     }
 
     /// Fluid kinetic-energy form (density included) and the net flux of each field.
@@ -140,109 +133,22 @@ impl Swimmer {
         self.shape.validate(s)?;
         let d = 3 + self.n_params();
         let mut form = vec![0.0; d * d];
-        let flux = self.add_fluid_form(s, &mut form, false)?;
+        let (flux, _) = self.add_fluid_form(s, &mut form, false)?;
         Ok((form, flux))
     }
 
-    /// Adds the fluid form to `out` (the shape must be valid); returns the net fluxes. With
-    /// `rigid_only` the boundary-integral solver skips the shape block `M_d`.
-    fn add_fluid_form(&self, s: &[f64], out: &mut [f64], rigid_only: bool) -> Result<Vec<f64>> {
-        match (self.solver, &self.shape) {
-            (SolverKind::Spectral, Shape::Conformal(f)) => {
-                let g = spectral::neumann_coefficients(&ConformalMap::new(s, f.normalize_area));
-                let flux = g.flux();
-                self.check_flux(&flux)?;
-                g.add_energy_form(self.rho, out);
-                Ok(flux)
-            }
-            _ => {
-                let (b, v) = self.boundary_fields(s);
-                let par = parallelism(b.len());
-                let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), rigid_only, par)?;
-                add_into(out, &sol.form);
-                Ok(sol.flux)
-            }
-        }
-    }
-
-    fn check_flux(&self, flux: &[f64]) -> Result<()> {
-        if self.monopole == Monopole::Error {
-            if let Some(f) = flux.iter().find(|f| f.abs() > 1e-13) {
-                return Err(Error::Solver(format!(
-                    "the shape velocity has net flux {f:.3e} (the area changes), which has \
-                     infinite kinetic energy in 2-D; use monopole=\"drop\" or normalize_area=True"
-                )));
-            }
-        }
-        Ok(())
-    }
-
-    /// Writes the full mass matrix (row-major `(3 + n)^2`, eq. kinetic_energy1) into `out`.
-    pub fn mass_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
-        self.form_into(s, out, false)
-    }
-
-    /// Writes `M_r` and `N` into the rows and columns of the rigid velocities of `out`, which is
-    /// all the motion needs; with the boundary-integral solver the shape block `M_d` is not
-    /// computed (left as the body's).
-    pub fn rigid_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
-        self.form_into(s, out, true)
-    }
-
-    fn form_into(&self, s: &[f64], out: &mut [f64], rigid_only: bool) -> Result<()> {
-        self.shape.validate(s)?;
-        out.fill(0.0);
-        self.add_body_form(s, out);
-        self.add_fluid_form(s, out, rigid_only)?;
-        require_finite_result("the mass matrix", out)
-    }
-
-    /// The mass matrices at one shape (eq. kinetic_energy1).
-    pub fn mass_matrices(&self, s: &[f64]) -> Result<MassMatrices> {
-        let d = 3 + self.n_params();
-        let mut full = vec![0.0; d * d];
-        self.mass_form_into(s, &mut full)?;
-        Ok(MassMatrices::new(self.n_params(), full))
-    }
-
-    /// The local connection `A(s) = M_r^-1 N` (3 x n, row-major).
-    pub fn connection(&self, s: &[f64]) -> Result<Vec<f64>> {
-        let mut a = vec![0.0; 3 * self.n_params()];
-        self.connection_into(s, &mut a)?;
-        Ok(a)
-    }
-
-    /// Writes the local connection `A(s) = M_r^-1 N` (3 x n, row-major) into `out`.
-    pub fn connection_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
-        let n = self.n_params();
-        let d = 3 + n;
-        let mut full = vec![0.0; d * d];
-        self.rigid_form_into(s, &mut full)?;
-        let mr = nalgebra::Matrix3::from_fn(|i, j| full[i * d + j]);
-        let lu = mr.lu();
-        for j in 0..n {
-            let col = nalgebra::Vector3::new(full[3 + j], full[d + 3 + j], full[2 * d + 3 + j]);
-            let x = lu.solve(&col).ok_or_else(|| {
-                Error::Solver("M_r is singular; the connection is undefined".into())
-            })?;
-            for i in 0..3 {
-                out[i * n + j] = x[i];
-            }
-        }
-        require_finite_result("the connection", out)
-    }
-
     /// The fluid potential on the boundary for the generalized velocity
-    /// `velocity = (d1*', d2*', theta', s')`: boundary points and potential values.
+    /// `velocity = (d1*', d2*', theta', s')`: boundary points and potential values (at the
+    /// nodes the Nyström solve chooses; 128 points for the spectral solver).
     pub fn boundary_potential(
         &self,
         s: &[f64],
         velocity: &[f64],
     ) -> Result<(Vec<Cx<f64>>, Vec<f64>)> {
         self.check_velocity(s, velocity)?;
-        let n = self.n_boundary;
         match (self.solver, &self.shape) {
             (SolverKind::Spectral, Shape::Conformal(f)) => {
+                let n = self.n_boundary().unwrap_or(128);
                 let g = self.spectral_data(f.normalize_area, s, velocity)?;
                 let b = self.shape.samples(s, n);
                 let psi = (0..n)
@@ -257,7 +163,7 @@ impl Swimmer {
             }
             _ => {
                 let (b, sol) = self.bie_solution(s)?;
-                let psi = (0..n)
+                let psi = (0..b.len())
                     .map(|j| velocity.iter().zip(&sol.psi).map(|(u, p)| u * p[j]).sum())
                     .collect();
                 Ok((b.x, psi))
@@ -313,49 +219,35 @@ impl Swimmer {
 
     fn spectral_data(&self, normalize: bool, s: &[f64], velocity: &[f64]) -> Result<Vec<Cx<f64>>> {
         let g = spectral::neumann_coefficients(&ConformalMap::new(s, normalize));
-        self.check_flux(&g.flux())?;
+        if self.monopole == Monopole::Error {
+            if let Some(f) = g.flux().iter().find(|f| f.abs() > 1e-13) {
+                return Err(crate::fluid::flux_error(*f));
+            }
+        }
         Ok(g.combine(velocity))
     }
 
+    /// The general Nyström solution of every field at the resolution its estimate accepts.
     fn bie_solution(&self, s: &[f64]) -> Result<(BoundarySamples, bie::BieSolution)> {
-        let (b, v) = self.boundary_fields(s);
-        let sol = bie::solve(
+        let d = 3 + self.n_params();
+        let mut body = vec![0.0; d * d];
+        self.add_body_form(s, &mut body);
+        Ok(self.bie_level(s, &body, false)?.0)
+    }
+
+    /// The assembled boundary-integral system at shape `s` and `n` nodes (for inspection and
+    /// benchmarks).
+    pub fn bie_system(&self, s: &[f64], n: usize) -> Result<bie::BieSystem> {
+        self.shape.validate(s)?;
+        let (b, v) = self.boundary_fields(s, n);
+        bie::assemble(
             &b,
             &v,
-            self.rho,
-            self.allow_flux(),
+            self.monopole == Monopole::Drop,
             false,
-            parallelism(b.len()),
-        )?;
-        Ok((b, sol))
+            crate::fluid::dense::parallelism(n),
+        )
     }
-
-    fn allow_flux(&self) -> bool {
-        self.monopole == Monopole::Drop
-    }
-
-    /// The assembled boundary-integral system at shape `s` (for inspection and benchmarks).
-    pub fn bie_system(&self, s: &[f64]) -> Result<bie::BieSystem> {
-        self.shape.validate(s)?;
-        let (b, v) = self.boundary_fields(s);
-        bie::assemble(&b, &v, self.allow_flux(), false, parallelism(b.len()))
-    }
-}
-
-fn add_into(out: &mut [f64], form: &[f64]) {
-    for (o, f) in out.iter_mut().zip(form) {
-        *o += f;
-    }
-}
-
-/// Default boundary resolution: 128 nodes, more for shapes with high wavenumbers.
-fn default_boundary(shape: &Shape) -> usize {
-    let n = match shape {
-        Shape::Conformal(f) => (32 * (f.m + 1)).max(128),
-        Shape::Radial(f) => (32 * (f.max_wavenumber() + 1)).max(128),
-        Shape::Curve(c) => c.len().max(MIN_BOUNDARY),
-    };
-    (n + n % 2).min(MAX_BOUNDARY)
 }
 
 /// True when `p` is inside the closed polygon `x` (winding number).
@@ -418,7 +310,18 @@ mod tests {
     use crate::shape::{Conformal, Radial};
 
     fn swimmer(shape: Shape, solver: &str, n: Option<usize>) -> Swimmer {
-        Swimmer::new(shape, 1.3, 0.8, BodyModel::Paper, solver, n, Monopole::Drop).unwrap()
+        let res = n.map_or(Resolution::Auto, Resolution::Fixed);
+        Swimmer::new(
+            shape,
+            1.3,
+            0.8,
+            BodyModel::Paper,
+            solver,
+            res,
+            Monopole::Drop,
+            1e-12,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -468,8 +371,9 @@ mod tests {
             1.0,
             BodyModel::Paper,
             "auto",
-            None,
+            Resolution::Auto,
             Monopole::Error,
+            1e-12,
         )
         .unwrap();
         let (_, flux) = sw.fluid_form(&[0.1, 0.05, -0.07, 0.02]).unwrap();

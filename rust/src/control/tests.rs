@@ -2,6 +2,7 @@ use super::swimmer::SwimmerFields;
 use super::tape::{Op, Tape};
 use super::*;
 use crate::dynamics::invariants;
+use crate::fluid::resolution::Resolution;
 use crate::fluid::Monopole;
 use crate::model::{BodyModel, Swimmer};
 use crate::shape::{Conformal, Radial};
@@ -133,8 +134,9 @@ fn conformal_swimmer(m: usize) -> Swimmer {
         0.8,
         BodyModel::Paper,
         "spectral",
-        None,
+        Resolution::Auto,
         Monopole::Drop,
+        1e-12,
     )
     .unwrap()
 }
@@ -204,8 +206,9 @@ fn bad_inputs_are_errors() {
         1.0,
         BodyModel::Paper,
         "bie",
-        Some(64),
+        Resolution::Fixed(64),
         Monopole::Drop,
+        1e-12,
     )
     .unwrap();
     let src = SwimmerFields::new(sw, false).unwrap();

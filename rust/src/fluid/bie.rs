@@ -17,8 +17,9 @@
 //! `g = g_perp + Q omega` has energy `E(g_perp) + infinity`; the finite part is the one the
 //! spectral solver keeps when it drops its `n = 0` term, so the two solvers agree.
 
-use super::dense::{lu_solve_in_place, Lu};
-use crate::dual::HyperDual;
+use super::dense::lu_solve_in_place;
+use super::grid::grid;
+use super::implicit::System;
 use crate::error::{require_finite_result, Result};
 use crate::scalar::{Cx, Scalar};
 use crate::shape::BoundarySamples;
@@ -82,22 +83,6 @@ impl<'a, T: Scalar> Nodes<'a, T> {
     }
 }
 
-/// Kress's weights `R_d`, `d = 0..N-1`, for `\int_0^{2pi} log(4 sin^2((t_i - tau)/2)) f(tau) dtau
-/// ~ sum_j R_{(i-j) mod N} f(t_j)` (N even).
-fn kress_weights(n: usize) -> Vec<f64> {
-    let h = n / 2;
-    (0..n)
-        .map(|d| {
-            let t = 2.0 * PI * d as f64 / n as f64;
-            let mut acc = 0.0;
-            for m in 1..h {
-                acc += (m as f64 * t).cos() / m as f64;
-            }
-            -(2.0 * PI / h as f64) * acc - PI / (h * h) as f64 * (h as f64 * t).cos()
-        })
-        .collect()
-}
-
 /// The three discretised operators (row-major `N x N`), built in one pass over the pairs
 /// `i < j` (one logarithm per pair: `log(4 sin^2((t_i - t_j)/2))` and Kress's weights depend on
 /// `i - j` only), over any scalar.
@@ -110,22 +95,13 @@ struct Kernels<T> {
     adj: Option<Vec<T>>,
 }
 
-fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Kernels<T> {
+fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>> {
     let n = nodes.b.len();
     let (x, sp, nr) = (&nodes.b.x, &nodes.speed, &nodes.normal);
     let k = |v: f64| T::from_f64(v);
     let w = nodes.w;
-    let r = kress_weights(n);
-    let logsin: Vec<f64> = (0..n)
-        .map(|d| {
-            let s = (PI * d as f64 / n as f64).sin();
-            if d == 0 {
-                0.0
-            } else {
-                (4.0 * s * s).ln()
-            }
-        })
-        .collect();
+    let g = grid(n)?;
+    let (r, logsin) = (&g.kress, &g.log_q);
     let mut dl = vec![T::zero(); n * n];
     let mut sl = vec![T::zero(); n * n];
     let mut adj = if adjoint {
@@ -161,7 +137,7 @@ fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Kernels<T> {
             }
         }
     }
-    Kernels { dl, sl, adj }
+    Ok(Kernels { dl, sl, adj })
 }
 
 fn to_mat(v: &[f64], n: usize) -> Mat<f64> {
@@ -204,16 +180,15 @@ pub fn assemble(
         .collect();
     let gmax = g.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
     let tiny = 1e-13 * perimeter * gmax.max(1e-300);
-    let has_flux = flux.iter().any(|f| f.abs() > tiny);
+    // the rigid fields carry no flux (exactly, in the continuum): only shape fields are checked
+    let shape_flux = flux.get(3..).unwrap_or(&[]);
+    let has_flux = shape_flux.iter().any(|f| f.abs() > tiny);
     if has_flux && !allow_flux {
-        let worst = flux.iter().cloned().fold(0.0f64, |a, f| a.max(f.abs()));
-        return Err(crate::error::Error::Solver(format!(
-            "the shape velocity has net flux {worst:.3e} (the area changes), which has \
-             infinite kinetic energy in 2-D; use monopole=\"drop\" or an area-preserving family"
-        )));
+        let worst = shape_flux.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+        return Err(super::flux_error(worst));
     }
     let project = has_flux && !rigid_only;
-    let Kernels { dl, sl, adj } = kernels(&nodes, project);
+    let Kernels { dl, sl, adj } = kernels(&nodes, project)?;
     if let Some(adj) = adj {
         let omega = equilibrium_density(to_mat(&adj, n), &nodes, par)?;
         for (gq, fq) in g.iter_mut().zip(&flux) {
@@ -283,83 +258,43 @@ pub fn solve(
     Ok(BieSolution { psi, g, flux, form })
 }
 
-/// The rows of the rigid velocities of the fluid form (3 x q, row-major, density included) with
-/// their first and mixed second derivatives along the two directions carried by the hyper-dual
-/// parts of the boundary data: implicit differentiation of the Nyström system `A psi = b`,
-///
-/// `A psi_a = b_a - A_a psi`, `A psi_b = b_b - A_b psi`,
-/// `A psi_ab = b_ab - A_ab psi - A_a psi_b - A_b psi_a`,
-///
-/// all solved with one LU of `A`. Only the rigid potentials are needed (`M_r` and `N` do not
-/// depend on the flux policy), so the shape velocities may carry flux.
-pub fn rigid_rows_hyper(
-    b: &BoundarySamples<HyperDual>,
-    velocity: &[Vec<Cx<HyperDual>>],
-    rho: f64,
-    par: Par,
-) -> Result<Vec<HyperDual>> {
+/// The system `((1/2) I - K) psi = -S g` of the three rigid fields over any scalar (dual and
+/// hyper-dual numbers carry shape derivatives for [`super::implicit`]), with the Neumann data
+/// times the speed of every field. The shape velocities may carry flux: only the rigid potentials
+/// are solved for, and `M_r` and `N` do not depend on the flux policy.
+pub fn system<T: Scalar>(b: &BoundarySamples<T>, velocity: &[Vec<Cx<T>>]) -> Result<System<T>> {
     let n = b.len();
-    let nq = velocity.len();
     let nodes = Nodes::new(b);
     let g = nodes.neumann_data(velocity);
-    let Kernels { dl, sl, .. } = kernels(&nodes, false);
-    let part =
-        |m: &[HyperDual], f: fn(&HyperDual) -> f64| Mat::from_fn(n, n, |i, j| f(&m[i * n + j]));
-    let lu = Lu::new(part(&dl, |h| h.v), par, "boundary integral equation")?;
-    let (da, db, dab) = (part(&dl, |h| h.a), part(&dl, |h| h.b), part(&dl, |h| h.c));
-    // right-hand sides b = -S g of the three rigid fields, all four parts
-    let mut rhs = [
-        Mat::<f64>::zeros(n, 3),
-        Mat::zeros(n, 3),
-        Mat::zeros(n, 3),
-        Mat::zeros(n, 3),
-    ];
+    let Kernels { dl, sl, .. } = kernels(&nodes, false)?;
+    let mut matrix = vec![T::zero(); n * n];
     for i in 0..n {
-        for q in 0..3 {
-            let mut acc = HyperDual::zero();
+        for j in 0..n {
+            matrix[j * n + i] = dl[i * n + j];
+        }
+    }
+    let mut rhs = vec![T::zero(); 3 * n];
+    for q in 0..3 {
+        for i in 0..n {
+            let mut acc = T::zero();
             for j in 0..n {
                 acc += sl[i * n + j] * g[q][j];
             }
-            for (k, v) in [acc.v, acc.a, acc.b, acc.c].into_iter().enumerate() {
-                rhs[k][(i, q)] = -v;
-            }
+            rhs[q * n + i] = -acc;
         }
     }
-    let [mut psi, mut pa, mut pb, mut pc] = rhs;
-    lu.solve(&mut psi);
-    pa -= &da * &psi;
-    pb -= &db * &psi;
-    lu.solve(&mut pa);
-    lu.solve(&mut pb);
-    pc -= &dab * &psi + &da * &pb + &db * &pa;
-    lu.solve(&mut pc);
-    let w = HyperDual::from_f64(-rho * nodes.w);
-    let mut rows = vec![HyperDual::zero(); 3 * nq];
-    for p in 0..3 {
-        for q in 0..nq {
-            let mut acc = HyperDual::zero();
-            for j in 0..n {
-                let ps = HyperDual {
-                    v: psi[(j, p)],
-                    a: pa[(j, p)],
-                    b: pb[(j, p)],
-                    c: pc[(j, p)],
-                };
-                acc += ps * g[q][j] * nodes.speed[j];
-            }
-            rows[p * nq + q] = w * acc;
-        }
-    }
-    // the rigid block is symmetric: use its symmetric part, as the f64 solve does
-    let half = HyperDual::from_f64(0.5);
-    for p in 0..3 {
-        for q in 0..p {
-            let m = (rows[p * nq + q] + rows[q * nq + p]) * half;
-            rows[p * nq + q] = m;
-            rows[q * nq + p] = m;
-        }
-    }
-    Ok(rows)
+    let data = g
+        .iter()
+        .map(|gq| gq.iter().zip(&nodes.speed).map(|(a, s)| *a * *s).collect())
+        .collect();
+    Ok(System {
+        m: n,
+        w: nodes.w,
+        matrix,
+        rhs,
+        nrhs: 3,
+        data,
+    })
 }
 
 /// Equilibrium density: `((1/2) I + K') omega = 0`, `\oint omega ds = 1`, by a bordered system.

@@ -44,6 +44,7 @@ pub fn lu_solve_in_place(a: &mut Mat<f64>, rhs: &mut Mat<f64>, par: Par, what: &
 }
 
 /// An LU factorisation kept for several solves (implicit differentiation reuses it).
+#[derive(Clone, Debug)]
 pub struct Lu {
     factors: Mat<f64>,
     perm: Vec<usize>,
@@ -94,6 +95,191 @@ impl Lu {
     }
 }
 
+/// Largest system the column-major [`SmallLu`] factors itself; above it faer's blocked LU is
+/// faster.
+pub const SMALL_LU_MAX: usize = 56;
+
+/// LU with partial pivoting of a small dense matrix, column-major, written out so that the
+/// trailing updates vectorise (faer's blocked LU carries a fixed overhead that dominates below a
+/// few hundred unknowns). The factors and the row permutation are kept for repeated solves.
+#[derive(Clone, Debug, Default)]
+pub struct SmallLu {
+    n: usize,
+    /// Column-major factors: `L` (unit diagonal) below, `U` on and above the diagonal.
+    a: Vec<f64>,
+    /// Row `k` of the factored matrix was row `piv[k]` before step `k`'s swap.
+    piv: Vec<usize>,
+}
+
+impl SmallLu {
+    /// Factors the column-major `n x n` matrix `a` (taken over, so its buffer is reused). Fails
+    /// with [`Error::Solver`] on a singular or non-finite matrix, like [`lu_solve_in_place`].
+    pub fn factor(mut a: Vec<f64>, n: usize, what: &str) -> Result<Self> {
+        debug_assert_eq!(a.len(), n * n);
+        let mut piv = vec![0usize; n];
+        let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
+        for k in 0..n {
+            let col = k * n;
+            let mut p = k;
+            let mut best = a[col + k].abs();
+            for i in k + 1..n {
+                let v = a[col + i].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            piv[k] = p;
+            if p != k {
+                for j in 0..n {
+                    a.swap(j * n + k, j * n + p);
+                }
+            }
+            let d = a[col + k];
+            pmin = pmin.min(d.abs());
+            pmax = pmax.max(d.abs());
+            if d == 0.0 || !d.is_finite() {
+                return Err(singular(what, n, 0.0));
+            }
+            let inv = 1.0 / d;
+            for i in k + 1..n {
+                a[col + i] *= inv;
+            }
+            // trailing update two columns at a time (each load of column k serves both)
+            let (left, right) = a.split_at_mut((k + 1) * n);
+            let lk = &left[col + k + 1..col + n];
+            let mut pairs = right.chunks_exact_mut(2 * n);
+            for two in &mut pairs {
+                let (c0, c1) = two.split_at_mut(n);
+                let (u0, u1) = (c0[k], c1[k]);
+                for ((x0, x1), l) in c0[k + 1..].iter_mut().zip(&mut c1[k + 1..]).zip(lk) {
+                    *x0 -= u0 * l;
+                    *x1 -= u1 * l;
+                }
+            }
+            let last = pairs.into_remainder();
+            if !last.is_empty() {
+                let u = last[k];
+                for (x, l) in last[k + 1..].iter_mut().zip(lk) {
+                    *x -= u * l;
+                }
+            }
+        }
+        if !(pmin > 1e-14 * pmax) || !pmax.is_finite() {
+            return Err(singular(what, n, pmin / pmax));
+        }
+        Ok(SmallLu { n, a, piv })
+    }
+
+    /// Order of the factored matrix.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Solves `A x = b` in place for one right-hand side of length `n`.
+    pub fn solve(&self, b: &mut [f64]) {
+        let n = self.n;
+        for k in 0..n {
+            b.swap(k, self.piv[k]);
+        }
+        // L y = b (unit lower triangular, column oriented)
+        for k in 0..n {
+            let v = b[k];
+            if v != 0.0 {
+                let col = &self.a[k * n + k + 1..(k + 1) * n];
+                for (x, l) in b[k + 1..].iter_mut().zip(col) {
+                    *x -= v * l;
+                }
+            }
+        }
+        // U x = y
+        for k in (0..n).rev() {
+            let v = b[k] / self.a[k * n + k];
+            b[k] = v;
+            if v != 0.0 {
+                let col = &self.a[k * n..k * n + k];
+                for (x, u) in b[..k].iter_mut().zip(col) {
+                    *x -= v * u;
+                }
+            }
+        }
+    }
+
+    /// Solves for several right-hand sides stored one after another (`b.len()` a multiple of `n`).
+    pub fn solve_many(&self, b: &mut [f64]) {
+        for rhs in b.chunks_exact_mut(self.n.max(1)) {
+            self.solve(rhs);
+        }
+    }
+}
+
+/// An LU factorisation of a column-major matrix: [`SmallLu`] up to [`SMALL_LU_MAX`] unknowns,
+/// faer's blocked (and above 512 unknowns parallel) LU beyond.
+#[derive(Clone, Debug)]
+pub enum DenseLu {
+    /// The column-major LU of small systems.
+    Small(SmallLu),
+    /// faer's LU.
+    Large(LargeLu),
+}
+
+/// faer's LU of a large system, with its order.
+#[derive(Clone, Debug)]
+pub struct LargeLu {
+    n: usize,
+    lu: Lu,
+}
+
+impl DenseLu {
+    /// Factors the column-major `n x n` matrix `a`.
+    pub fn factor(a: Vec<f64>, n: usize, what: &str) -> Result<Self> {
+        if n <= SMALL_LU_MAX {
+            return Ok(DenseLu::Small(SmallLu::factor(a, n, what)?));
+        }
+        let m = Mat::from_fn(n, n, |i, j| a[j * n + i]);
+        let lu = Lu::new(m, parallelism(n), what)?;
+        Ok(DenseLu::Large(LargeLu { n, lu }))
+    }
+
+    /// Order of the system.
+    pub fn n(&self) -> usize {
+        match self {
+            DenseLu::Small(s) => s.n(),
+            DenseLu::Large(l) => l.n,
+        }
+    }
+
+    /// Solves in place for one right-hand side.
+    pub fn solve(&self, b: &mut [f64]) {
+        self.solve_many(b)
+    }
+
+    /// Solves in place for right-hand sides stored one after another.
+    pub fn solve_many(&self, b: &mut [f64]) {
+        match self {
+            DenseLu::Small(s) => s.solve_many(b),
+            DenseLu::Large(l) => {
+                let n = l.n;
+                let k = b.len() / n.max(1);
+                let mut m = Mat::from_fn(n, k, |i, j| b[j * n + i]);
+                l.lu.solve(&mut m);
+                for j in 0..k {
+                    for i in 0..n {
+                        b[j * n + i] = m[(i, j)];
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn singular(what: &str, n: usize, ratio: f64) -> Error {
+    Error::Solver(format!(
+        "{what}: the {n}x{n} system is singular or not finite (pivot ratio {ratio:.3e}); \
+         the boundary is degenerate or under-resolved"
+    ))
+}
+
 fn check_pivots(a: &Mat<f64>, what: &str) -> Result<()> {
     let n = a.nrows();
     let mut pivot_min = f64::INFINITY;
@@ -104,11 +290,7 @@ fn check_pivots(a: &Mat<f64>, what: &str) -> Result<()> {
         pivot_max = pivot_max.max(d);
     }
     if !(pivot_min > 1e-14 * pivot_max) || !pivot_max.is_finite() {
-        return Err(Error::Solver(format!(
-            "{what}: the {n}x{n} system is singular or not finite (pivot ratio {:.3e}); \
-             the boundary is degenerate or under-resolved",
-            pivot_min / pivot_max
-        )));
+        return Err(singular(what, n, pivot_min / pivot_max));
     }
     Ok(())
 }
@@ -136,6 +318,15 @@ mod tests {
         let mut c = b0.clone();
         lu.solve(&mut c);
         assert!((&a0 * &c - &b0).norm_max() < 1e-14);
+        // the small column-major LU gives the same solution
+        let col: Vec<f64> = (0..9).map(|k| a0[(k % 3, k / 3)]).collect();
+        let small = SmallLu::factor(col, 3, "test").unwrap();
+        let mut d: Vec<f64> = (0..6).map(|k| b0[(k % 3, k / 3)]).collect();
+        small.solve_many(&mut d);
+        for k in 0..6 {
+            assert!((d[k] - c[(k % 3, k / 3)]).abs() < 1e-14);
+        }
+        assert!(SmallLu::factor(vec![1.0; 4], 2, "test").is_err());
         let mut s = Mat::from_fn(2, 2, |_, _| 1.0);
         let mut rhs = Mat::from_fn(2, 1, |_, _| 1.0);
         assert!(lu_solve_in_place(&mut s, &mut rhs, Par::Seq, "test").is_err());

@@ -1,9 +1,13 @@
 //! Exterior potential flow around the body: the fluid's share of the kinetic energy.
 //!
-//! Two solvers for the exterior Neumann problem `Delta psi = 0`, `d psi/dn = V.n`, `psi -> 0`:
-//! [`spectral`] (exact, conformal family, generic over the scalar type) and [`bie`] (Nyström
-//! boundary integrals, any smooth closed curve). Both return the fluid kinetic-energy form over
-//! the generalized velocity `(d1*', d2*', theta', s')`.
+//! Three solvers for the exterior Neumann problem `Delta psi = 0`, `d psi/dn = V.n`, `psi -> 0`:
+//! [`spectral`] (exact, conformal family, generic over the scalar type), [`star`] (the Nyström
+//! method in polar coordinates, fast, for star-shaped bodies such as the radial family) and
+//! [`bie`] (Nyström boundary integrals on any closed curve, graded at corners). All return the
+//! fluid kinetic-energy form over the generalized velocity `(d1*', d2*', theta', s')`. The two
+//! Nyström solvers choose their number of nodes per shape from an error estimate
+//! ([`resolution`], with the convergence rate of [`strip`]) and give exact shape derivatives by
+//! implicit differentiation ([`implicit`]).
 //!
 //! **Net flux.** A shape change that alters the area is a net source; in 2-D its potential grows
 //! like `log r` and its kinetic energy is infinite. The rigid rows never carry flux, so `M_r` and
@@ -13,8 +17,13 @@
 
 pub mod bie;
 pub mod dense;
+pub mod grid;
+pub mod implicit;
 pub mod laurent;
+pub mod resolution;
 pub mod spectral;
+pub mod star;
+pub mod strip;
 
 use crate::error::{Error, Result};
 
@@ -42,28 +51,65 @@ impl Monopole {
     }
 }
 
+/// The error for a shape velocity with net flux under `monopole="error"`.
+pub fn flux_error(flux: f64) -> Error {
+    Error::Solver(format!(
+        "the shape velocity has net flux {flux:.3e} (the area changes), which has infinite \
+         kinetic energy in 2-D; use monopole=\"drop\" or an area-preserving family"
+    ))
+}
+
 /// Which exterior solver to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SolverKind {
     /// Exact Laurent arithmetic (conformal family only).
     Spectral,
-    /// Nyström boundary integral equation.
+    /// The Nyström method in polar coordinates (radial family).
+    Star,
+    /// The general Nyström boundary integral equation.
     Bie,
 }
 
+/// The kind of shape family, for the choice of a solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    /// The conformal family.
+    Conformal,
+    /// The radial family.
+    Radial,
+    /// A static curve.
+    Curve,
+}
+
 impl SolverKind {
-    /// Parses `"auto"`, `"spectral"` or `"bie"`; `auto` is spectral when `conformal`.
-    pub fn parse(name: &str, conformal: bool) -> Result<Self> {
-        match (name, conformal) {
-            ("auto", true) | ("spectral", true) => Ok(SolverKind::Spectral),
-            ("auto", false) | ("bie", _) => Ok(SolverKind::Bie),
-            ("spectral", false) => Err(Error::Input(
+    /// Parses `"auto"`, `"spectral"`, `"star"` or `"bie"`; `auto` is the fastest exact solver of
+    /// the family: spectral for the conformal family, star for the radial family, bie otherwise.
+    pub fn parse(name: &str, family: Family) -> Result<Self> {
+        match (name, family) {
+            ("auto", Family::Conformal) | ("spectral", Family::Conformal) => {
+                Ok(SolverKind::Spectral)
+            }
+            ("auto", Family::Radial) | ("star", Family::Radial) => Ok(SolverKind::Star),
+            ("auto", Family::Curve) | ("bie", _) => Ok(SolverKind::Bie),
+            ("spectral", _) => Err(Error::Input(
                 "solver=\"spectral\" applies to the conformal family only; use \"bie\" or \"auto\""
                     .into(),
             )),
+            ("star", _) => Err(Error::Input(
+                "solver=\"star\" applies to the radial family only; use \"bie\" or \"auto\"".into(),
+            )),
             _ => Err(Error::Input(format!(
-                "unknown solver {name:?}; expected \"auto\", \"spectral\" or \"bie\""
+                "unknown solver {name:?}; expected \"auto\", \"spectral\", \"star\" or \"bie\""
             ))),
+        }
+    }
+
+    /// The solver's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::Spectral => "spectral",
+            SolverKind::Star => "star",
+            SolverKind::Bie => "bie",
         }
     }
 }

@@ -4,13 +4,16 @@ use super::convert::{complex_array, points, rows2, run_rows, shape_rows, vec1};
 use super::shape::Shape;
 use crate::error::{Error, Result};
 use crate::fluid::dense::{lu_solve_in_place, parallelism};
-use crate::fluid::{bie, Monopole};
+use crate::fluid::resolution::{Resolution, SolverInfo};
+use crate::fluid::Monopole;
+use crate::mass;
 use crate::model::{self, BodyModel};
-use crate::shape::{self as core_shape, Curve};
+use crate::shape::Curve;
 use faer::Mat;
 use numpy::ndarray::{Array, Dimension, IntoDimension};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 type Blocks<'py> = (
     Bound<'py, PyArrayDyn<f64>>,
@@ -43,47 +46,34 @@ fn array<'py, D: IntoDimension>(
     Ok(a.into_pyarray(py))
 }
 
-/// Splits row-major full matrices of size `(3 + n)^2` into the blocks `M_r`, `N`, `M_d`.
-fn split(full: &[f64], k: usize, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let d = 3 + n;
-    let (mut mr, mut nn, mut md) = (
-        Vec::with_capacity(9 * k),
-        Vec::with_capacity(3 * n * k),
-        Vec::with_capacity(n * n * k),
-    );
-    for r in 0..k {
-        let f = &full[r * d * d..(r + 1) * d * d];
-        for i in 0..d {
-            for j in 0..d {
-                let v = f[i * d + j];
-                match (i < 3, j < 3) {
-                    (true, true) => mr.push(v),
-                    (true, false) => nn.push(v),
-                    (false, false) => md.push(v),
-                    (false, true) => {}
-                }
-            }
-        }
-    }
-    (mr, nn, md)
-}
-
-fn nboundary(n: Option<i64>) -> Result<Option<usize>> {
+fn resolution(n: Option<i64>) -> Result<Resolution> {
     match n {
-        None => Ok(None),
+        None => Ok(Resolution::Auto),
         Some(v) if v < 0 => Err(Error::Input(format!(
             "n_boundary={v} must be between {} and {}",
             model::MIN_BOUNDARY,
             model::MAX_BOUNDARY
         ))),
-        Some(v) => Ok(Some(v as usize)),
+        Some(v) => Ok(Resolution::Fixed(v as usize)),
     }
+}
+
+/// A [`SolverInfo`] as a dict: method, n, estimate, tol, strip, tried.
+pub fn info_dict<'py>(py: Python<'py>, info: &SolverInfo) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("method", info.method)?;
+    d.set_item("n", info.n)?;
+    d.set_item("estimate", info.estimate)?;
+    d.set_item("tol", info.tol)?;
+    d.set_item("strip", info.strip)?;
+    d.set_item("tried", info.tried.clone())?;
+    Ok(d)
 }
 
 #[pymethods]
 impl Swimmer {
     #[new]
-    #[pyo3(signature = (shape, mass, fluid_density, body, solver, n_boundary, monopole))]
+    #[pyo3(signature = (shape, mass, fluid_density, body, solver, n_boundary, monopole, solver_tol))]
     fn new(
         shape: &Shape,
         mass: f64,
@@ -92,6 +82,7 @@ impl Swimmer {
         solver: &str,
         n_boundary: Option<i64>,
         monopole: &str,
+        solver_tol: f64,
     ) -> PyResult<Self> {
         let inner = model::Swimmer::new(
             shape.inner.clone(),
@@ -99,10 +90,28 @@ impl Swimmer {
             fluid_density,
             BodyModel::parse(body)?,
             solver,
-            nboundary(n_boundary)?,
+            resolution(n_boundary)?,
             Monopole::parse(monopole)?,
+            solver_tol,
         )?;
         Ok(Swimmer { inner })
+    }
+
+    /// The relative tolerance of the exterior solves.
+    #[getter]
+    fn solver_tol(&self) -> f64 {
+        self.inner.tol
+    }
+
+    /// What the exterior solve of the mass matrices at `s` does (a dict).
+    fn solver_info<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let s = vec1(&s);
+        let info = py.detach(|| self.inner.solver_info(&s))?;
+        info_dict(py, &info)
     }
 
     /// Number of shape parameters.
@@ -111,19 +120,16 @@ impl Swimmer {
         self.inner.n_params()
     }
 
-    /// Boundary nodes used by the boundary-integral solver.
+    /// The fixed number of boundary nodes, or None (chosen per shape).
     #[getter]
-    fn n_boundary(&self) -> usize {
-        self.inner.n_boundary
+    fn n_boundary(&self) -> Option<usize> {
+        self.inner.n_boundary()
     }
 
-    /// The exterior solver in use: "spectral" or "bie".
+    /// The exterior solver in use: "spectral", "star" or "bie".
     #[getter]
     fn solver(&self) -> &'static str {
-        match self.inner.solver {
-            crate::fluid::SolverKind::Spectral => "spectral",
-            crate::fluid::SolverKind::Bie => "bie",
-        }
+        self.inner.solver.name()
     }
 
     /// `(M_r, N, M_d)` at one shape `s` (n,).
@@ -134,8 +140,7 @@ impl Swimmer {
     ) -> PyResult<Blocks<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
-        let full = py.detach(|| self.inner.mass_matrices(&s))?.full;
-        let (mr, nn, md) = split(&full, 1, n);
+        let (mr, nn, md) = py.detach(|| self.inner.mass_matrices(&s))?.blocks();
         Ok((
             array(py, (3, 3), mr)?,
             array(py, (3, n), nn)?,
@@ -155,7 +160,7 @@ impl Swimmer {
         let (rows, k) = shape_rows(&s, n)?;
         let d = 3 + n;
         let full = run_rows(py, &rows, n, d * d, progress, |r, out| {
-            self.inner.mass_form_into(r, out)
+            self.inner.mass_form_into(r, out).map(|_| ())
         })?;
         array(py, (k, d, d), full)
     }
@@ -196,7 +201,8 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::error::require_len("shape parameter s", &s, n)?;
-        let (a, da) = py.detach(|| self.inner.connection_derivatives(&s))?;
+        let t = py.detach(|| self.inner.rigid_taylor(&s, 1))?;
+        let (a, da) = (t.a, t.da);
         let flat_a = (0..3 * n).map(|k| a[(k / n, k % n)]).collect();
         let flat_da = da
             .iter()
@@ -214,7 +220,7 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::error::require_len("shape parameter s", &s, n)?;
-        let d2 = py.detach(|| self.inner.connection_second_derivatives(&s))?;
+        let d2 = py.detach(|| self.inner.rigid_taylor(&s, 2))?.d2a;
         let flat = d2
             .iter()
             .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
@@ -242,7 +248,7 @@ impl Swimmer {
         match order {
             1 => {
                 let d = run_rows(py, &rows, n, 3 * n * n, progress, |r, out| {
-                    let (_, da) = self.inner.connection_derivatives(r)?;
+                    let da = self.inner.rigid_taylor(r, 1)?.da;
                     for (q, m) in da.iter().enumerate() {
                         flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
                     }
@@ -252,7 +258,7 @@ impl Swimmer {
             }
             2 => {
                 let d = run_rows(py, &rows, n, 3 * n * n * n, progress, |r, out| {
-                    let d2 = self.inner.connection_second_derivatives(r)?;
+                    let d2 = self.inner.rigid_taylor(r, 2)?.d2a;
                     for (q, m) in d2.iter().enumerate() {
                         flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
                     }
@@ -306,14 +312,23 @@ impl Swimmer {
         array(py, n, flux)
     }
 
-    /// The boundary-integral system at shape `s`: matrix (N, N) and right-hand sides (N, 3 + n).
+    /// The boundary-integral system at shape `s` and `n` nodes: matrix (n, n) and right-hand
+    /// sides (n, 3 + n_params).
     fn bie_system<'py>(
         &self,
         py: Python<'py>,
         s: PyReadonlyArray1<'py, f64>,
+        n: i64,
     ) -> PyResult<Pair<'py>> {
         let s = vec1(&s);
-        let sys = py.detach(|| self.inner.bie_system(&s))?;
+        if !(4..=model::MAX_BOUNDARY as i64).contains(&n) || n % 2 != 0 {
+            return Err(Error::Input(format!(
+                "n={n} must be even and between 4 and {}",
+                model::MAX_BOUNDARY
+            ))
+            .into());
+        }
+        let sys = py.detach(|| self.inner.bie_system(&s, n as usize))?;
         Ok((mat_array(py, &sys.matrix)?, mat_array(py, &sys.rhs)?))
     }
 
@@ -375,15 +390,17 @@ pub fn lu_solve<'py>(
     mat_array(py, &x)
 }
 
-/// Fluid added-mass matrix (3, 3) of a static closed curve about the origin of its coordinates.
+/// Fluid added-mass matrix (3, 3) of a static closed curve about the origin of its coordinates,
+/// and what the solve did (a dict).
 #[pyfunction]
-#[pyo3(signature = (points_, fluid_density, n_boundary=None))]
+#[pyo3(signature = (points_, fluid_density, n_boundary=None, solver_tol=1e-12))]
 pub fn added_mass<'py>(
     py: Python<'py>,
     points_: PyReadonlyArray1<'py, Complex64>,
     fluid_density: f64,
     n_boundary: Option<i64>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    solver_tol: f64,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>)> {
     if !(fluid_density.is_finite() && fluid_density >= 0.0) {
         return Err(Error::Input(format!(
             "fluid_density={fluid_density} must be finite and >= 0"
@@ -391,25 +408,9 @@ pub fn added_mass<'py>(
         .into());
     }
     let pts = points(&points_);
-    let form = py.detach(|| -> Result<Vec<f64>> {
-        let curve = Curve::new(&pts, false)?;
-        let shape = core_shape::Shape::Curve(curve);
-        let sw = model::Swimmer::new(
-            shape,
-            1.0,
-            fluid_density,
-            BodyModel::Paper,
-            "bie",
-            nboundary(n_boundary)?,
-            Monopole::Error,
-        )?;
-        let b = sw.shape.samples(&[], sw.n_boundary);
-        let v = vec![
-            vec![crate::scalar::Cx::real(1.0); b.len()],
-            vec![crate::scalar::Cx::i(); b.len()],
-            b.x.iter().map(|x| x.mul_i()).collect(),
-        ];
-        Ok(bie::solve(&b, &v, fluid_density, false, false, parallelism(b.len()))?.form)
+    let res = resolution(n_boundary)?;
+    let (form, info) = py.detach(|| -> Result<(Vec<f64>, SolverInfo)> {
+        mass::added_mass(Curve::new(&pts, false)?, fluid_density, res, solver_tol)
     })?;
-    array(py, (3, 3), form)
+    Ok((array(py, (3, 3), form)?, info_dict(py, &info)?))
 }

@@ -7,6 +7,7 @@
 //! body's area at `pi`. Admissible shapes form the paper's set D: the T-norm
 //! `sup_sigma |sum_k k c_k e^{i k sigma}|` must stay below 1.
 
+use super::BoundarySamples;
 use crate::error::{require_finite, require_len, Error, Result};
 use crate::scalar::{Cx, Scalar};
 use std::f64::consts::PI;
@@ -160,6 +161,48 @@ impl Conformal {
                 p.scale(map.dlambda[j]) + own
             })
             .collect()
+    }
+
+    /// Boundary data at `n` equispaced `sigma` over any scalar: `phi(e^{i sigma})`, its first
+    /// two `sigma`-derivatives and the shape velocities (as [`Conformal::boundary_point`] and
+    /// [`Conformal::shape_velocities`]).
+    pub fn samples_t<T: Scalar>(&self, s: &[T], n: usize) -> BoundarySamples<T> {
+        let map = ConformalMap::new(s, self.normalize_area);
+        let np = self.n_params();
+        let mut out = BoundarySamples {
+            x: Vec::with_capacity(n),
+            dx: Vec::with_capacity(n),
+            ddx: Vec::with_capacity(n),
+            shape_velocity: vec![Vec::with_capacity(n); np],
+        };
+        let l = map.lambda;
+        for j in 0..n {
+            let sigma = 2.0 * PI * j as f64 / n as f64;
+            let z = Cx::<T>::cis_const(sigma);
+            let (mut p, mut dp, mut ddp) = (z, z.mul_i(), -z);
+            let mut own = Vec::with_capacity(self.m);
+            for (k, &ck) in map.c.iter().enumerate() {
+                let kk = (k + 1) as f64;
+                let zk = Cx::<T>::cis_const(-kk * sigma);
+                let w = ck * zk;
+                p += w;
+                dp += w.mul_i().scale(T::from_f64(-kk));
+                ddp += w.scale(T::from_f64(-kk * kk));
+                own.push(zk.scale(l));
+            }
+            out.x.push(p.scale(l));
+            out.dx.push(dp.scale(l));
+            out.ddx.push(ddp.scale(l));
+            for q in 0..np {
+                let o = if q % 2 == 0 {
+                    own[q / 2]
+                } else {
+                    own[q / 2].mul_i()
+                };
+                out.shape_velocity[q].push(p.scale(map.dlambda[q]) + o);
+            }
+        }
+        out
     }
 
     /// Area of the body, `pi lambda^2 (1 - sum k |c_k|^2)`.

@@ -8,6 +8,8 @@
 
 use super::{fmt_vec, minimize_periodic, BoundarySamples};
 use crate::error::{require_finite, require_len, Error, Result};
+use crate::fluid::grid::Grid;
+use crate::fluid::star::Polar;
 use crate::scalar::{Cx, Scalar};
 use std::f64::consts::PI;
 
@@ -41,6 +43,10 @@ pub struct Radial {
     pub modes: Vec<Mode>,
     /// Amplitude scale `eps`.
     pub eps: f64,
+    /// `e^{i sigma_j}` at the nodes of the body integrals' quadrature.
+    quad_cis: Vec<Cx<f64>>,
+    /// `eps f_q(sigma_j)` at those nodes, row `j`.
+    quad_modes: Vec<f64>,
 }
 
 impl Radial {
@@ -73,7 +79,21 @@ impl Radial {
         if !(eps.is_finite() && eps > 0.0) {
             return Err(Error::Input(format!("eps={eps} must be finite and > 0")));
         }
-        Ok(Radial { modes, eps })
+        let mut f = Radial {
+            modes,
+            eps,
+            quad_cis: vec![],
+            quad_modes: vec![],
+        };
+        let (n, w) = f.quadrature();
+        f.quad_cis = (0..n).map(|j| Cx::cis(j as f64 * w)).collect();
+        f.quad_modes = (0..n)
+            .flat_map(|j| {
+                let t = j as f64 * w;
+                f.modes.iter().map(move |m| eps * m.eval(t)[0])
+            })
+            .collect();
+        Ok(f)
     }
 
     /// The Mason–Burdick swimmer: modes `(cos 2σ, cos 3σ, sin 3σ)`.
@@ -150,25 +170,26 @@ impl Radial {
         self.center_of_mass_t(s)
     }
 
-    /// [`Radial::center_of_mass`] over any scalar.
+    /// [`Radial::center_of_mass`] over any scalar: `x_cm = (1/3 \oint F^3 e^{i sigma}) / A`,
+    /// `A = (1/2) \oint F^2` (the trapezoid rule is exact: `F` is a trigonometric polynomial).
     pub fn center_of_mass_t<T: Scalar>(&self, s: &[T]) -> (Cx<T>, Vec<Cx<T>>) {
-        let (n, w) = self.quadrature();
+        let (_, w) = self.quadrature();
         let np = self.n_params();
         let c = |v: f64| T::from_f64(v);
         let mut area = T::zero();
         let mut moment = Cx::zero();
         let mut darea = vec![T::zero(); np];
         let mut dmoment = vec![Cx::zero(); np];
-        for j in 0..n {
-            let t = j as f64 * w;
-            let f = self.radius_t(s, t)[0];
-            let e = Cx::<T>::cis_const(t);
-            area += c(0.5 * w) * f * f;
-            moment += e.scale(c(w / 3.0) * f * f * f);
-            for (q, m) in self.modes.iter().enumerate() {
-                let fq = c(self.eps * m.eval(t)[0]);
-                darea[q] += c(w) * f * fq;
-                dmoment[q] += e.scale(c(w) * f * f * fq);
+        for (j, e) in self.quad_cis.iter().enumerate() {
+            let fq = &self.quad_modes[j * np..(j + 1) * np];
+            let f = self.radius_at(s, fq);
+            let e = Cx::new(c(e.re), c(e.im));
+            let f2 = f * f;
+            area += c(0.5 * w) * f2;
+            moment += e.scale(c(w / 3.0) * f2 * f);
+            for q in 0..np {
+                darea[q] += c(w * fq[q]) * f;
+                dmoment[q] += e.scale(c(w * fq[q]) * f2);
             }
         }
         let inv = T::one() / area;
@@ -177,6 +198,58 @@ impl Radial {
             .map(|q| (dmoment[q] - xcm.scale(darea[q])).scale(inv))
             .collect();
         (xcm, dx)
+    }
+
+    /// `F = 1 + sum_q s_q (eps f_q)` from the mode values at one node.
+    #[inline]
+    fn radius_at<T: Scalar>(&self, s: &[T], fq: &[f64]) -> T {
+        let mut f = T::one();
+        for (&sq, &v) in s.iter().zip(fq) {
+            f += sq * T::from_f64(v);
+        }
+        f
+    }
+
+    /// The boundary in polar form at the nodes of `grid`, with the body-frame origin (centre of
+    /// mass) and the shape velocities `eps f_q e^{i sigma} - d x_cm / d s_q`, over any scalar:
+    /// the input of the star-shaped solver. Mode values come from the grid's tables.
+    pub fn polar_t<T: Scalar>(&self, s: &[T], grid: &Grid) -> Polar<T> {
+        let n = grid.n;
+        let np = self.n_params();
+        let (xcm, dxcm) = self.center_of_mass_t(s);
+        let mut p = Polar {
+            f: Vec::with_capacity(n),
+            df: Vec::with_capacity(n),
+            ddf: Vec::with_capacity(n),
+            origin: xcm,
+            shape_velocity: vec![Vec::with_capacity(n); np],
+        };
+        let mut phi = vec![0.0; np];
+        for j in 0..n {
+            let (mut f, mut df, mut ddf) = (T::one(), T::zero(), T::zero());
+            for (q, (m, &sq)) in self.modes.iter().zip(s).enumerate() {
+                let k = m.k as usize;
+                let (cs, sn) = grid.cis_k(k, j);
+                let (kf, e) = (m.k as f64, self.eps);
+                let v = if m.cos {
+                    [cs, -kf * sn, -kf * kf * cs]
+                } else {
+                    [sn, kf * cs, -kf * kf * sn]
+                };
+                phi[q] = e * v[0];
+                f += sq * T::from_f64(e * v[0]);
+                df += sq * T::from_f64(e * v[1]);
+                ddf += sq * T::from_f64(e * v[2]);
+            }
+            p.f.push(f);
+            p.df.push(df);
+            p.ddf.push(ddf);
+            let e = Cx::<T>::new(T::from_f64(grid.cos[j]), T::from_f64(grid.sin[j]));
+            for q in 0..np {
+                p.shape_velocity[q].push(e.scale(T::from_f64(phi[q])) - dxcm[q]);
+            }
+        }
+        p
     }
 
     /// Boundary data at `n` equispaced `sigma`, body frame (centre of mass at the origin).
@@ -212,12 +285,13 @@ impl Radial {
 
     /// The body's moment of inertia about its centre of mass, `(M/A) \int |x - x_cm|^2 dA`.
     pub fn inertia_t<T: Scalar>(&self, s: &[T], mass: f64) -> T {
-        let (n, w) = self.quadrature();
+        let (_, w) = self.quadrature();
+        let np = self.n_params();
         let (xcm, _) = self.center_of_mass_t(s);
         let mut area = T::zero();
         let mut polar = T::zero();
-        for j in 0..n {
-            let f = self.radius_t(s, j as f64 * w)[0];
+        for j in 0..self.quad_cis.len() {
+            let f = self.radius_at(s, &self.quad_modes[j * np..(j + 1) * np]);
             let f2 = f * f;
             area += T::from_f64(0.5 * w) * f2;
             polar += T::from_f64(0.25 * w) * f2 * f2;
@@ -231,7 +305,7 @@ impl Radial {
     /// with its mean removed, weighted by the uniform density `M / A(s)`. That last block is a
     /// convention: the motion depends only on `M_r` and `N` (the metric is bundle-like).
     pub fn body_form(&self, s: &[f64], mass: f64) -> Vec<f64> {
-        let (n, w) = self.quadrature();
+        let (_, w) = self.quadrature();
         let np = self.n_params();
         let dim = 3 + np;
         let (xcm, _) = self.center_of_mass(s);
@@ -239,16 +313,14 @@ impl Radial {
         let mut polar = 0.0;
         let mut gram = vec![0.0; np * np];
         let mut mean = vec![Cx::zero(); np];
-        let mut f_at = vec![0.0; np];
-        for j in 0..n {
-            let t = j as f64 * w;
-            let f = self.radius(s, t)[0];
+        for (j, e) in self.quad_cis.iter().enumerate() {
+            let f_at = &self.quad_modes[j * np..(j + 1) * np];
+            let f = self.radius_at(s, f_at);
             let f2 = f * f;
             area += 0.5 * w * f2;
             polar += w * f2 * f2 / 4.0;
-            for (q, m) in self.modes.iter().enumerate() {
-                f_at[q] = self.eps * m.eval(t)[0];
-                mean[q] += Cx::cis(t).scale(w * f_at[q] * f2 / 3.0);
+            for q in 0..np {
+                mean[q] += e.scale(w * f_at[q] * f2 / 3.0);
             }
             for a in 0..np {
                 for b in 0..=a {

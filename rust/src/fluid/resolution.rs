@@ -1,0 +1,245 @@
+//! Error-controlled resolution of the Nyström solvers.
+//!
+//! Every curve solve at `N` nodes also gives the solution on the even nodes (an `N/2` solve that
+//! costs an eighth of the factorisation). Their difference `e_half` (relative to the largest entry
+//! of the mass matrix) measures the error of the `N/2` solution. The error at `N` is then
+//! estimated in one of two ways:
+//!
+//! - **with a rate.** For the shape families the error decays like `C exp(-2 eta N)`, `eta` the
+//!   strip half-width of [`super::strip`]; measured over 2063 (shape, N) pairs of radial shapes
+//!   with 3 to 8 modes and `eps` from 0.02 to 0.3, the local rate never fell below 0.75 of `2 eta`
+//!   once `e_half <= 1e-4`. So when `e_half <= 1e-4` and `e_half <= 100 exp(-eta N)` (the
+//!   measurement agrees with the model), the estimate is `2 e_half exp(-0.75 eta N)`: the `N/2`
+//!   error carried over the last `N/2` nodes at three quarters of the model's rate.
+//! - **without** (general curves, or a measurement that contradicts the model), `e_half` itself:
+//!   the `N` solution is taken to be no worse than the `N/2` one.
+//!
+//! Rounding puts a floor of [`FLOOR`] under every estimate. With `Resolution::Auto` the first `N`
+//! comes from the rate (the `N` at which the model meets the tolerance, at 1.75 eta instead of
+//! 2 eta) or from the shape's bandwidth; a failed estimate moves to the `N` the measured `e_half`
+//! and the rate predict (at least 1.25 times more), or doubles. `N` depends on the shape only, so
+//! batches are bitwise equal to single calls. When the tolerance cannot be met below the largest
+//! `N`, the solve fails with [`Error::Solver`] naming the shape's margin, the `N` tried and the
+//! estimates — never a silently wrong matrix.
+
+use crate::error::{Error, Result};
+
+/// Default relative tolerance of the exterior solves.
+pub const DEFAULT_TOL: f64 = 1e-12;
+/// Smallest tolerance accepted (rounding bounds what can be verified).
+pub const MIN_TOL: f64 = 1e-14;
+/// Rounding floor of every estimate.
+pub const FLOOR: f64 = 5e-15;
+/// Largest `N` the adaptive resolution tries.
+pub const MAX_ADAPTIVE: usize = 4096;
+
+/// How the number of boundary nodes is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Resolution {
+    /// Per shape, from the error estimate.
+    Auto,
+    /// A fixed number of nodes (a multiple of 4); the estimate is still checked.
+    Fixed(usize),
+}
+
+/// What a solve did: the method, the resolution and the estimated error.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverInfo {
+    /// `"spectral"`, `"star"`, `"bie"` or `"bie-graded"`.
+    pub method: &'static str,
+    /// Boundary nodes of the accepted solve (Laurent coefficients of the data for spectral).
+    pub n: usize,
+    /// Estimated relative error of the mass matrix (max-norm, relative to its largest entry).
+    pub estimate: f64,
+    /// The tolerance it was held to.
+    pub tol: f64,
+    /// Strip half-width of the parametrisation (`None` without a rate).
+    pub strip: Option<f64>,
+    /// `(N, estimate)` of every solve made, in order.
+    pub tried: Vec<(usize, f64)>,
+}
+
+/// The estimated relative error at `n` nodes from the measured `e_half` (see the module docs).
+pub fn estimate(e_half: f64, n: usize, strip: Option<f64>) -> f64 {
+    let e = match strip {
+        Some(eta) if trusted(e_half, n, eta) => 2.0 * e_half * (-0.75 * eta * n as f64).exp(),
+        _ => e_half,
+    };
+    e.max(FLOOR)
+}
+
+fn trusted(e_half: f64, n: usize, eta: f64) -> bool {
+    eta.is_finite() && e_half <= 1e-4 && e_half <= 100.0 * (-eta * n as f64).exp()
+        || eta == f64::INFINITY && e_half <= 1e-4
+}
+
+/// Rounds up to a multiple of 4 within `[lo, hi]`.
+pub fn round4(n: f64, lo: usize, hi: usize) -> usize {
+    let n = if n.is_finite() {
+        n.clamp(0.0, 1e9)
+    } else {
+        1e9
+    };
+    let n = (n.ceil() as usize).div_ceil(4) * 4;
+    n.max(lo).min(hi)
+}
+
+/// The first `N`: where the model `exp(-1.75 eta N) = tol / 4` (or `n_min` without a rate).
+pub fn first(n_min: usize, strip: Option<f64>, tol: f64, max: usize) -> usize {
+    match strip {
+        Some(eta) if eta.is_finite() && eta > 0.0 => {
+            round4((4.0 / tol).ln() / (1.75 * eta), n_min, max)
+        }
+        _ => round4(n_min as f64, n_min, max),
+    }
+}
+
+/// The next `N` after an estimate above the tolerance.
+pub fn next(n: usize, e_half: f64, strip: Option<f64>, tol: f64, max: usize) -> usize {
+    let grow = match strip {
+        Some(eta) if trusted(e_half, n, eta) && eta.is_finite() => {
+            // e_half = C exp(-eta n); want 2 C exp(-1.75 eta N) <= tol / 4
+            let c = e_half * (eta * n as f64).exp();
+            ((8.0 * c / tol).ln() / (1.75 * eta)).max(1.25 * n as f64)
+        }
+        _ => 2.0 * n as f64,
+    };
+    round4(grow, n + 4, max)
+}
+
+/// Runs `solve(N) -> (output, e_half)` at the resolution the policy and the estimate choose.
+/// `margin()` describes how far the shape is from the edge of its admissible set (for the error
+/// message).
+pub fn adapt<O>(
+    resolution: Resolution,
+    tol: f64,
+    n_min: usize,
+    strip: Option<f64>,
+    method: &'static str,
+    margin: impl Fn() -> String,
+    mut solve: impl FnMut(usize) -> Result<(O, f64)>,
+) -> Result<(O, SolverInfo)> {
+    let mut tried = Vec::new();
+    let mut n = match resolution {
+        Resolution::Fixed(n) => n,
+        Resolution::Auto => first(n_min, strip, tol, MAX_ADAPTIVE),
+    };
+    loop {
+        let (out, e_half) = solve(n)?;
+        let est = estimate(e_half, n, strip);
+        tried.push((n, est));
+        if est <= tol {
+            let info = SolverInfo {
+                method,
+                n,
+                estimate: est,
+                tol,
+                strip,
+                tried,
+            };
+            return Ok((out, info));
+        }
+        let list = tried
+            .iter()
+            .map(|(n, e)| format!("N={n}: {e:.1e}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        match resolution {
+            Resolution::Fixed(_) => {
+                return Err(Error::Solver(format!(
+                    "n_boundary={n} gives an estimated relative error {est:.1e} above \
+                     solver_tol={tol:.1e} ({}); raise n_boundary, omit it (adaptive), or raise \
+                     solver_tol",
+                    margin()
+                )))
+            }
+            Resolution::Auto if n >= MAX_ADAPTIVE => {
+                return Err(Error::Solver(format!(
+                    "the exterior solve cannot reach solver_tol={tol:.1e} with at most \
+                     {MAX_ADAPTIVE} boundary nodes (estimated relative errors {list}); the shape \
+                     is too close to the edge of its admissible set ({})",
+                    margin()
+                )))
+            }
+            Resolution::Auto => n = next(n, e_half, strip, tol, MAX_ADAPTIVE),
+        }
+    }
+}
+
+/// Checks a user tolerance.
+pub fn check_tol(tol: f64) -> Result<f64> {
+    if tol.is_finite() && (MIN_TOL..1.0).contains(&tol) {
+        Ok(tol)
+    } else {
+        Err(Error::Input(format!(
+            "solver_tol={tol} must be in [{MIN_TOL:e}, 1) (relative error of the mass matrix)"
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn estimate_uses_the_rate_only_when_the_measurement_agrees() {
+        // e_half consistent with the model at eta = 0.5, N = 20: exp(-10) = 4.5e-5
+        let e = estimate(1e-9, 20, Some(0.5));
+        assert!((e - 2e-9 * (-7.5f64).exp()).abs() < 1e-24, "{e}");
+        // e_half far above the model: no extrapolation
+        assert_eq!(estimate(1e-6, 40, Some(0.5)), 1e-6);
+        assert_eq!(estimate(1e-6, 40, None), 1e-6);
+        assert_eq!(estimate(0.0, 40, None), FLOOR);
+    }
+
+    #[test]
+    fn adapt_refines_until_the_estimate_meets_the_tolerance() {
+        // a fake solver whose N/2 error is exp(-0.5 N) (eta = 0.5)
+        let (n, info) = adapt(
+            Resolution::Auto,
+            1e-12,
+            16,
+            Some(0.5),
+            "test",
+            String::new,
+            |n| Ok((n, (-0.5 * n as f64).exp())),
+        )
+        .unwrap();
+        assert_eq!(n, info.n);
+        assert!(info.estimate <= 1e-12);
+        // without a rate the N/2 error itself must meet the tolerance: N/2 >= 55.3
+        let (n, _) = adapt(
+            Resolution::Auto,
+            1e-12,
+            16,
+            None,
+            "test",
+            String::new,
+            |n| Ok((n, (-0.5 * n as f64).exp())),
+        )
+        .unwrap();
+        assert!(n >= 56 && (-0.5 * n as f64).exp() <= 1e-12, "{n}");
+        let e = adapt(
+            Resolution::Fixed(16),
+            1e-12,
+            16,
+            None,
+            "t",
+            || "m".into(),
+            |n| Ok((n, 1e-3)),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("n_boundary=16"), "{e}");
+        let e = adapt(
+            Resolution::Auto,
+            1e-12,
+            16,
+            None,
+            "t",
+            || "min F = 0.01".into(),
+            |n| Ok((n, 1e-3)),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("min F = 0.01"), "{e}");
+    }
+}

@@ -1,0 +1,321 @@
+//! The fluid's kinetic-energy form through the swimmer's exterior solver, at the resolution its
+//! error estimate chooses, and the exact shape derivatives of its rigid rows.
+//!
+//! - spectral (conformal family): exact Laurent arithmetic, generic over the scalar;
+//! - star (radial family): the polar Nyström of [`crate::fluid::star`];
+//! - bie (any family): the general Nyström of [`crate::fluid::bie`] on the family's boundary
+//!   samples (graded at the corners of a polygon).
+//!
+//! The Nyström paths run through [`resolution::adapt`]: each solve at `N` nodes is compared with
+//! the solve on its even nodes, relative to the largest entry of the whole mass matrix (body
+//! included), and `N` grows until the estimate meets the swimmer's tolerance. The derivative
+//! passes use the `N` of the value and its factorisation.
+
+use super::body::rows_by_passes;
+use super::Swimmer;
+use crate::dual::{Dual, HyperDual};
+use crate::error::{Error, Result};
+use crate::fluid::dense::DenseLu;
+use crate::fluid::grid::{grid, MAX_NODES};
+use crate::fluid::implicit::{self, RowJets, System};
+use crate::fluid::resolution::{self, SolverInfo};
+use crate::fluid::star::{self, LevelSolution};
+use crate::fluid::{bie, spectral, strip, Monopole, SolverKind};
+use crate::scalar::{Cx, Scalar};
+use crate::shape::conformal::ConformalMap;
+use crate::shape::{BoundarySamples, Radial, Shape};
+
+/// The estimate of the exact spectral solve: rounding in sums of `m + 2` Fourier terms.
+fn spectral_info(m: usize, tol: f64) -> SolverInfo {
+    SolverInfo {
+        method: "spectral",
+        n: m + 2,
+        estimate: 8.0 * f64::EPSILON * (m + 2) as f64,
+        tol,
+        strip: None,
+        tried: vec![],
+    }
+}
+
+/// `max |a - b| / max |body + a|` over the entries a solve computes (the rigid rows and columns,
+/// or everything).
+fn rel_diff(a: &[f64], b: &[f64], body: &[f64], d: usize, rigid_only: bool) -> f64 {
+    let (mut diff, mut scale) = (0.0f64, 0.0f64);
+    for i in 0..d {
+        for j in 0..d {
+            if rigid_only && i >= 3 && j >= 3 {
+                continue;
+            }
+            let k = i * d + j;
+            diff = diff.max((a[k] - b[k]).abs());
+            scale = scale.max((body[k] + a[k]).abs());
+        }
+    }
+    if scale > 0.0 {
+        diff / scale
+    } else {
+        diff
+    }
+}
+
+fn add_into(out: &mut [f64], form: &[f64]) {
+    for (o, f) in out.iter_mut().zip(form) {
+        *o += f;
+    }
+}
+
+impl Swimmer {
+    fn allow_flux(&self) -> bool {
+        self.monopole == Monopole::Drop
+    }
+
+    fn check_flux(&self, flux: &[f64]) -> Result<()> {
+        if self.monopole == Monopole::Error {
+            if let Some(f) = flux.iter().find(|f| f.abs() > 1e-13) {
+                return Err(crate::fluid::flux_error(*f));
+            }
+        }
+        Ok(())
+    }
+
+    /// How far `s` is from the edge of the admissible set, for error messages.
+    pub fn margin(&self, s: &[f64]) -> String {
+        match &self.shape {
+            Shape::Conformal(f) => format!("T-norm {:.6} (admissible below 1)", f.t_norm(s)),
+            Shape::Radial(f) => format!("min F = {:.3e} (admissible above 0)", f.min_radius(s)),
+            Shape::Curve(c) => format!("a static curve of {} points", c.len()),
+        }
+    }
+
+    /// Fewest nodes that resolve the shape's bandwidth: four per wavenumber of the boundary, or
+    /// the sample count of a curve.
+    fn bandwidth_nodes(&self) -> usize {
+        let k = match &self.shape {
+            Shape::Conformal(f) => f.m + 1,
+            Shape::Radial(f) => f.max_wavenumber(),
+            Shape::Curve(c) => return resolution::round4(c.len() as f64, 16, MAX_NODES),
+        };
+        resolution::round4(4.0 * (k + 1) as f64, 16, MAX_NODES)
+    }
+
+    fn strip(&self, s: &[f64]) -> Option<f64> {
+        match &self.shape {
+            Shape::Conformal(f) => strip::conformal(f, s),
+            Shape::Radial(f) => strip::radial(f, s),
+            Shape::Curve(_) => None,
+        }
+    }
+
+    /// Adds the fluid form to `out`, which holds the body form (the shape must be valid); returns
+    /// the net fluxes and what the solve did. With `rigid_only` the Nyström solvers skip `M_d`.
+    pub(crate) fn add_fluid_form(
+        &self,
+        s: &[f64],
+        out: &mut [f64],
+        rigid_only: bool,
+    ) -> Result<(Vec<f64>, SolverInfo)> {
+        match (self.solver, &self.shape) {
+            (SolverKind::Spectral, Shape::Conformal(f)) => {
+                let g = spectral::neumann_coefficients(&ConformalMap::new(s, f.normalize_area));
+                let flux = g.flux();
+                self.check_flux(&flux)?;
+                g.add_energy_form(self.rho, out);
+                Ok((flux, spectral_info(f.m, self.tol)))
+            }
+            (SolverKind::Star, Shape::Radial(f)) => {
+                let (level, info) = self.star_level(f, s, out, rigid_only)?;
+                add_into(out, &level.form);
+                Ok((level.flux, info))
+            }
+            _ => {
+                let ((_, sol), info) = self.bie_level(s, out, rigid_only)?;
+                add_into(out, &sol.form);
+                Ok((sol.flux, info))
+            }
+        }
+    }
+
+    /// The star solve at the resolution the estimate accepts; `body` is the body form (the
+    /// scale of the relative error).
+    fn star_level(
+        &self,
+        f: &Radial,
+        s: &[f64],
+        body: &[f64],
+        rigid_only: bool,
+    ) -> Result<(LevelSolution, SolverInfo)> {
+        let d = 3 + self.n_params();
+        let n_min = self.bandwidth_nodes();
+        resolution::adapt(
+            self.resolution,
+            self.tol,
+            n_min,
+            self.strip(s),
+            "star",
+            || self.margin(s),
+            |nodes| {
+                let g = grid(nodes)?;
+                let p = f.polar_t(s, &g);
+                let (fine, coarse) = star::solve(&g, &p, self.rho, !rigid_only, self.allow_flux())?;
+                let e = rel_diff(&fine.form, &coarse, body, d, rigid_only);
+                Ok((fine, e))
+            },
+        )
+    }
+
+    /// Boundary samples and the boundary velocity of each generalized velocity
+    /// `(x, y, rotation, s_1..s_n)` at `n` nodes, for the general Nyström solver.
+    pub(crate) fn boundary_fields(
+        &self,
+        s: &[f64],
+        n: usize,
+    ) -> (BoundarySamples, Vec<Vec<Cx<f64>>>) {
+        let b = self.shape.samples(s, n);
+        let v = velocity_fields(&b);
+        (b, v)
+    }
+
+    /// The general Nyström solve at the resolution the estimate accepts: the samples and the
+    /// solution at the accepted `N`.
+    pub(crate) fn bie_level(
+        &self,
+        s: &[f64],
+        body: &[f64],
+        rigid_only: bool,
+    ) -> Result<((BoundarySamples, bie::BieSolution), SolverInfo)> {
+        let d = 3 + self.n_params();
+        let n_min = self.bandwidth_nodes();
+        let solve = |n: usize| -> Result<(BoundarySamples, bie::BieSolution)> {
+            let (b, v) = self.boundary_fields(s, n);
+            let par = crate::fluid::dense::parallelism(n);
+            let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), rigid_only, par)?;
+            Ok((b, sol))
+        };
+        resolution::adapt(
+            self.resolution,
+            self.tol,
+            n_min,
+            self.strip(s),
+            "bie",
+            || self.margin(s),
+            |n| {
+                let fine = solve(n)?;
+                let (_, coarse) = solve(n / 2)?;
+                let e = rel_diff(&fine.1.form, &coarse.form, body, d, rigid_only);
+                Ok((fine, e))
+            },
+        )
+    }
+
+    /// The rigid rows of the fluid form with their exact shape derivatives to `order`, and what
+    /// the solve did.
+    pub(crate) fn fluid_rows(&self, s: &[f64], order: usize) -> Result<(RowJets, SolverInfo)> {
+        let n = self.n_params();
+        let d = 3 + n;
+        let body = {
+            let mut b = vec![0.0; d * d];
+            self.add_body_form(s, &mut b);
+            b
+        };
+        match (self.solver, &self.shape) {
+            (SolverKind::Spectral, Shape::Conformal(f)) => {
+                let rows = rows_by_passes(
+                    s,
+                    d,
+                    order,
+                    |x: &[Dual]| Ok(self.spectral_form(x)),
+                    |x: &[HyperDual]| Ok(self.spectral_form(x)),
+                    self.spectral_form(s),
+                )?;
+                Ok((rows, spectral_info(f.m, self.tol)))
+            }
+            (SolverKind::Star, Shape::Radial(f)) => {
+                let (level, info) = self.star_level(f, s, &body, true)?;
+                let g = grid(info.n)?;
+                let rows = implicit::rigid_rows(
+                    &level.system,
+                    &level.lu,
+                    &level.psi,
+                    n,
+                    order,
+                    self.rho,
+                    |k| {
+                        Ok(star::rigid_system(
+                            &g,
+                            &f.polar_t(&implicit::seed_dual(s, k), &g),
+                        ))
+                    },
+                    |k, l| {
+                        Ok(star::rigid_system(
+                            &g,
+                            &f.polar_t(&implicit::seed_hyper(s, k, l), &g),
+                        ))
+                    },
+                )?;
+                Ok((rows, info))
+            }
+            _ => {
+                let (_, info) = self.bie_level(s, &body, true)?;
+                let b = self.shape.samples(s, info.n);
+                let value = bie::system(&b, &velocity_fields(&b))?;
+                let lu =
+                    DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
+                let psi = rigid_potentials(&value, &lu);
+                let rows = implicit::rigid_rows(
+                    &value,
+                    &lu,
+                    &psi,
+                    n,
+                    order,
+                    self.rho,
+                    |k| self.bie_system_t(&implicit::seed_dual(s, k), info.n),
+                    |k, l| self.bie_system_t(&implicit::seed_hyper(s, k, l), info.n),
+                )?;
+                Ok((rows, info))
+            }
+        }
+    }
+
+    /// The general Nyström system of the rigid fields over any scalar.
+    fn bie_system_t<T: Scalar>(&self, s: &[T], n: usize) -> Result<System<T>> {
+        let b = match &self.shape {
+            Shape::Radial(f) => f.samples_t(s, n),
+            Shape::Conformal(f) => f.samples_t(s, n),
+            Shape::Curve(_) => {
+                return Err(Error::Input(
+                    "a static curve has no shape parameters to differentiate".into(),
+                ))
+            }
+        };
+        let v = velocity_fields(&b);
+        bie::system(&b, &v)
+    }
+
+    /// The fluid form of the conformal family over any scalar (spectral, exact).
+    fn spectral_form<T: Scalar>(&self, s: &[T]) -> Vec<T> {
+        let normalize = matches!(&self.shape, Shape::Conformal(f) if f.normalize_area);
+        let d = 3 + s.len();
+        let mut out = vec![T::zero(); d * d];
+        let g = spectral::neumann_coefficients(&ConformalMap::new(s, normalize));
+        g.add_energy_form(self.rho, &mut out);
+        out
+    }
+}
+
+/// The boundary velocities of `(x, y, rotation, s_1..s_n)` at boundary samples.
+fn velocity_fields<T: Scalar>(b: &BoundarySamples<T>) -> Vec<Vec<Cx<T>>> {
+    let mut v = vec![
+        vec![Cx::real(T::one()); b.len()],
+        vec![Cx::i(); b.len()],
+        b.x.iter().map(|x| x.mul_i()).collect(),
+    ];
+    v.extend(b.shape_velocity.iter().cloned());
+    v
+}
+
+/// The three rigid potentials of an `f64` system.
+fn rigid_potentials(sys: &System<f64>, lu: &DenseLu) -> Vec<Vec<f64>> {
+    let mut x = sys.rhs[..3 * sys.m].to_vec();
+    lu.solve_many(&mut x);
+    x.chunks_exact(sys.m).map(|c| c.to_vec()).collect()
+}

@@ -59,10 +59,15 @@ def test_flat_plate_limit():
         want = ellipse_added_mass(1 + c, 1 - c, RHO)
         np.testing.assert_allclose(m, want, rtol=1e-12, atol=1e-13 * want.max())
         assert np.all(np.abs(m - plate) <= 4 * delta * plate.max())
-    # boundary integral: an ellipse of aspect 100 at N = 2048 is the plate to O((b/a)^2)
+    # boundary integral: an ellipse of aspect 100 at N = 2048 is the plate to O((b/a)^2); its
+    # conservative estimate at that N (the N/2 solve's error) is far above the true error
     a, b = 1.0, 0.01
-    m = np.diag(swimrs.added_mass(ellipse(a, b, 2048), fluid_density=RHO))
+    m, info = swimrs.added_mass(
+        ellipse(a, b, 2048), fluid_density=RHO, n_boundary=2048, solver_tol=1e-6, return_info=True
+    )
+    m = np.diag(m)
     np.testing.assert_allclose(m, ellipse_added_mass(a, b, RHO), rtol=1e-10, atol=1e-12)
+    assert np.abs(m - ellipse_added_mass(a, b, RHO)).max() / m.max() <= info["estimate"] < 1e-6
     plate = RHO * np.pi * np.array([0.0, a * a, a**4 / 8])
     assert np.all(np.abs(m - plate) <= 2 * (b / a) ** 2 * plate.max())
 

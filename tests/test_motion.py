@@ -18,7 +18,7 @@ def se2_inverse(g):
 
 
 CONFORMAL = swimrs.Swimmer(swimrs.ConformalShape(2), mass=1.3, fluid_density=0.9)
-RADIAL = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.15), n_boundary=64)
+RADIAL = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.15))
 
 
 @pytest.mark.parametrize(

@@ -67,6 +67,7 @@ class Swimmer:
         n_boundary: int | None,
         monopole: str,
         solver_tol: float,
+        max_boundary: int,
     ) -> Swimmer: ...
     @property
     def n_params(self) -> int: ...
@@ -92,7 +93,11 @@ class Swimmer:
     def potential(self, s: _F, velocity: _F, points_: _C) -> _F: ...
 
 def added_mass(
-    points_: _C, fluid_density: float, n_boundary: int | None = None, solver_tol: float = 1e-12
+    points_: _C,
+    fluid_density: float,
+    n_boundary: int | None = None,
+    solver_tol: float = 1e-12,
+    max_boundary: int = 2048,
 ) -> tuple[_F, dict[str, object]]: ...
 def lu_solve(a: _F, b: _F) -> _F: ...
 

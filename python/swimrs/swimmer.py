@@ -57,6 +57,11 @@ class Swimmer:
         refine until the estimate meets it; with a fixed ``n_boundary`` the estimate is checked
         too. Either way :class:`swimrs.SolverError` is raised rather than a matrix that misses
         the tolerance (see :meth:`solver_info`).
+    max_boundary : int
+        Largest number of nodes the adaptive resolution may use (default 2048: one solve then
+        takes about a second; up to 8192). Shapes that need more, very close to the edge of the
+        admissible set, raise :class:`swimrs.SolverError`; in a simulation that ends the run
+        with an :class:`swimrs.IntegrationError` at the time the stroke reaches such a shape.
     monopole : {"drop", "error"}
         Net flux of area-changing shape velocities (infinite energy in 2-D): ``"drop"`` removes
         the source part (data proportional to the equilibrium density, whose potential is
@@ -75,6 +80,7 @@ class Swimmer:
         n_boundary: int | None = None,
         monopole: str = "drop",
         solver_tol: float = 1e-12,
+        max_boundary: int = 2048,
     ) -> None:
         if not isinstance(shape, Shape):
             raise _arrays.InputError(
@@ -86,7 +92,17 @@ class Swimmer:
         self.fluid_density = _arrays.real(fluid_density, "fluid_density")
         self.body = str(body)
         self.monopole = str(monopole)
-        self._args = (shape, mass, fluid_density, body, solver, n_boundary, monopole, solver_tol)
+        self._args = (
+            shape,
+            mass,
+            fluid_density,
+            body,
+            solver,
+            n_boundary,
+            monopole,
+            solver_tol,
+            max_boundary,
+        )
         self._core = _core.Swimmer(
             shape._core,
             self.mass,
@@ -96,6 +112,7 @@ class Swimmer:
             nb,
             self.monopole,
             _arrays.real(solver_tol, "solver_tol"),
+            _arrays.integer(max_boundary, "max_boundary"),
         )
 
     def __reduce__(self) -> Any:
@@ -428,6 +445,7 @@ def added_mass(
     n_boundary: int | None = None,
     solver_tol: float = 1e-12,
     return_info: bool = False,
+    max_boundary: int = 2048,
 ) -> Any:
     """Fluid added-mass matrix of a static closed curve, about the origin of its coordinates.
 
@@ -444,6 +462,8 @@ def added_mass(
         Relative tolerance (see :class:`Swimmer`).
     return_info : bool
         Also return the solver's report (see :meth:`Swimmer.solver_info`).
+    max_boundary : int
+        Largest number of nodes the adaptive resolution may use.
 
     Returns
     -------
@@ -457,5 +477,6 @@ def added_mass(
         _arrays.real(fluid_density, "fluid_density"),
         nb,
         _arrays.real(solver_tol, "solver_tol"),
+        _arrays.integer(max_boundary, "max_boundary"),
     )
     return (m, info) if return_info else m

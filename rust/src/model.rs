@@ -57,11 +57,19 @@ pub struct Swimmer {
     pub tol: f64,
     /// Net-flux policy for the shape rows.
     pub monopole: Monopole,
+    /// The fluid form of a static curve (the same at every instant), made on first use.
+    pub(crate) static_fluid: StaticFluid,
 }
 
+/// The once-computed fluid form and solver report of a static curve.
+pub(crate) type StaticFluid = std::sync::Arc<std::sync::OnceLock<Result<FluidSolve>>>;
+
+/// A fluid form with the fluxes and what the solve did.
+pub(crate) type FluidSolve = (Vec<f64>, Vec<f64>, resolution::SolverInfo);
+
 impl Swimmer {
-    /// Checks every option. `Resolution::Fixed(n)` is rounded up to a multiple of 4 (the error
-    /// estimate compares with the solve on the even nodes).
+    /// Checks every option. `Resolution::Fixed(n)` is rounded up to a multiple of 8 (the error
+    /// estimate compares with the solves on every second and every fourth node).
     pub fn new(
         shape: Shape,
         mass: f64,
@@ -99,8 +107,13 @@ impl Swimmer {
                     "n_boundary={n} must be between {MIN_BOUNDARY} and {MAX_BOUNDARY}"
                 )))
             }
-            Resolution::Fixed(n) => Resolution::Fixed(n.div_ceil(4) * 4),
-            Resolution::Auto => Resolution::Auto,
+            Resolution::Fixed(n) => Resolution::Fixed(n.div_ceil(8) * 8),
+            Resolution::Auto { max } if !(MIN_BOUNDARY..=MAX_BOUNDARY).contains(&max) => {
+                return Err(Error::Input(format!(
+                    "max_boundary={max} must be between {MIN_BOUNDARY} and {MAX_BOUNDARY}"
+                )))
+            }
+            Resolution::Auto { max } => Resolution::Auto { max: max / 8 * 8 },
         };
         let tol = resolution::check_tol(tol)?;
         Ok(Swimmer {
@@ -112,6 +125,7 @@ impl Swimmer {
             resolution,
             tol,
             monopole,
+            static_fluid: Default::default(),
         })
     }
 
@@ -124,7 +138,7 @@ impl Swimmer {
     pub fn n_boundary(&self) -> Option<usize> {
         match self.resolution {
             Resolution::Fixed(n) => Some(n),
-            Resolution::Auto => None,
+            Resolution::Auto { .. } => None,
         }
     }
 
@@ -310,7 +324,7 @@ mod tests {
     use crate::shape::{Conformal, Radial};
 
     fn swimmer(shape: Shape, solver: &str, n: Option<usize>) -> Swimmer {
-        let res = n.map_or(Resolution::Auto, Resolution::Fixed);
+        let res = n.map_or(Resolution::AUTO, Resolution::Fixed);
         Swimmer::new(
             shape,
             1.3,
@@ -371,7 +385,7 @@ mod tests {
             1.0,
             BodyModel::Paper,
             "auto",
-            Resolution::Auto,
+            Resolution::AUTO,
             Monopole::Error,
             1e-12,
         )

@@ -134,7 +134,7 @@ fn conformal_swimmer(m: usize) -> Swimmer {
         0.8,
         BodyModel::Paper,
         "spectral",
-        Resolution::Auto,
+        Resolution::AUTO,
         Monopole::Drop,
         1e-12,
     )

@@ -3,24 +3,31 @@
 //! Every curve solve at `N` nodes also gives the solution on the even nodes (an `N/2` solve that
 //! costs an eighth of the factorisation). Their difference `e_half` (relative to the largest entry
 //! of the mass matrix) measures the error of the `N/2` solution. The error at `N` is then
-//! estimated in one of two ways:
+//! estimated in one of three ways:
 //!
-//! - **with a rate.** For the shape families the error decays like `C exp(-2 eta N)`, `eta` the
-//!   strip half-width of [`super::strip`]; measured over 2063 (shape, N) pairs of radial shapes
-//!   with 3 to 8 modes and `eps` from 0.02 to 0.3, the local rate never fell below 0.75 of `2 eta`
-//!   once `e_half <= 1e-4`. So when `e_half <= 1e-4` and `e_half <= 100 exp(-eta N)` (the
-//!   measurement agrees with the model), the estimate is `2 e_half exp(-0.75 eta N)`: the `N/2`
-//!   error carried over the last `N/2` nodes at three quarters of the model's rate.
-//! - **without** (general curves, or a measurement that contradicts the model), `e_half` itself:
-//!   the `N` solution is taken to be no worse than the `N/2` one.
+//! - **with the rate of the shape.** For the shape families the error decays like
+//!   `C exp(-2 eta N)`, `eta` the strip half-width of [`super::strip`]; measured over 2063
+//!   (shape, N) pairs of radial shapes with 3 to 8 modes and `eps` from 0.02 to 0.3, the local rate
+//!   never fell below 0.75 of `2 eta` once `e_half <= 1e-4`. So when `e_half <= 1e-4` and
+//!   `e_half <= 100 exp(-eta N)` (the measurement agrees with the model), the estimate is
+//!   `2 e_half exp(-0.75 eta N)`: the `N/2` error carried over the last `N/2` nodes at three
+//!   quarters of the model's rate.
+//! - **with a measured rate** (no strip: general curves, high degrees). The solve on every fourth
+//!   node gives `e_quarter`, the error at `N/4`. When both are in the asymptotic range
+//!   (`e_quarter <= 1e-3`, `e_half <= e_quarter / 10`), the estimate is `e_half^2 / e_quarter`:
+//!   the reduction seen over the last `N/4` nodes applied once more over the next `N/2` (for
+//!   geometric convergence it would apply twice; 695 (shape, N) checks found no estimate below
+//!   `1e-6` that the true error exceeded).
+//! - **without** (a measurement that contradicts the model, or pre-asymptotic levels), `e_half`
+//!   itself: the `N` solution is taken to be no worse than the `N/2` one.
 //!
 //! Rounding puts a floor of [`FLOOR`] under every estimate. With `Resolution::Auto` the first `N`
 //! comes from the rate (the `N` at which the model meets the tolerance, at 1.75 eta instead of
-//! 2 eta) or from the shape's bandwidth; a failed estimate moves to the `N` the measured `e_half`
-//! and the rate predict (at least 1.25 times more), or doubles. `N` depends on the shape only, so
-//! batches are bitwise equal to single calls. When the tolerance cannot be met below the largest
-//! `N`, the solve fails with [`Error::Solver`] naming the shape's margin, the `N` tried and the
-//! estimates — never a silently wrong matrix.
+//! 2 eta) or from the shape's bandwidth; a failed estimate moves to the `N` the measurement and
+//! the rate predict (at least 1.25 times more), or doubles. `N` is a multiple of 8 and depends on
+//! the shape only, so batches are bitwise equal to single calls. When the tolerance cannot be met
+//! below the largest `N`, the solve fails with [`Error::Solver`] naming the shape's margin, the
+//! `N` tried and the estimates — never a silently wrong matrix.
 
 use crate::error::{Error, Result};
 
@@ -30,16 +37,25 @@ pub const DEFAULT_TOL: f64 = 1e-12;
 pub const MIN_TOL: f64 = 1e-14;
 /// Rounding floor of every estimate.
 pub const FLOOR: f64 = 5e-15;
-/// Largest `N` the adaptive resolution tries.
-pub const MAX_ADAPTIVE: usize = 4096;
+/// Default largest `N` of the adaptive resolution: one solve at 2048 nodes takes about a second
+/// on one core, so a near-edge shape fails in bounded time instead of stalling a simulation.
+pub const DEFAULT_MAX: usize = 2048;
 
 /// How the number of boundary nodes is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Resolution {
-    /// Per shape, from the error estimate.
-    Auto,
+    /// Per shape, from the error estimate, with at most `max` nodes.
+    Auto {
+        /// The largest `N` tried.
+        max: usize,
+    },
     /// A fixed number of nodes (a multiple of 4); the estimate is still checked.
     Fixed(usize),
+}
+
+impl Resolution {
+    /// Adaptive with the default largest `N`.
+    pub const AUTO: Resolution = Resolution::Auto { max: DEFAULT_MAX };
 }
 
 /// What a solve did: the method, the resolution and the estimated error.
@@ -59,11 +75,22 @@ pub struct SolverInfo {
     pub tried: Vec<(usize, f64)>,
 }
 
-/// The estimated relative error at `n` nodes from the measured `e_half` (see the module docs).
-pub fn estimate(e_half: f64, n: usize, strip: Option<f64>) -> f64 {
-    let e = match strip {
-        Some(eta) if trusted(e_half, n, eta) => 2.0 * e_half * (-0.75 * eta * n as f64).exp(),
-        _ => e_half,
+/// The errors measured at one resolution: `e_half` (the solve on the even nodes against the full
+/// one) and, without a rate, `e_quarter` (every fourth node).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measured {
+    /// `max |M_N - M_{N/2}| / max |M_N|`.
+    pub half: f64,
+    /// `max |M_N - M_{N/4}| / max |M_N|`, when measured.
+    pub quarter: Option<f64>,
+}
+
+/// The estimated relative error at `n` nodes from the measured errors (see the module docs).
+pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
+    let e = match (strip, m.quarter) {
+        (Some(eta), _) if trusted(m.half, n, eta) => 2.0 * m.half * (-0.75 * eta * n as f64).exp(),
+        (None, Some(q)) if measured_rate(m.half, q) => m.half * m.half / q,
+        _ => m.half,
     };
     e.max(FLOOR)
 }
@@ -73,14 +100,18 @@ fn trusted(e_half: f64, n: usize, eta: f64) -> bool {
         || eta == f64::INFINITY && e_half <= 1e-4
 }
 
-/// Rounds up to a multiple of 4 within `[lo, hi]`.
-pub fn round4(n: f64, lo: usize, hi: usize) -> usize {
+fn measured_rate(half: f64, quarter: f64) -> bool {
+    quarter <= 1e-3 && half <= 0.1 * quarter
+}
+
+/// Rounds up to a multiple of 8 within `[lo, hi]` (`lo`, `hi` multiples of 8).
+pub fn round8(n: f64, lo: usize, hi: usize) -> usize {
     let n = if n.is_finite() {
         n.clamp(0.0, 1e9)
     } else {
         1e9
     };
-    let n = (n.ceil() as usize).div_ceil(4) * 4;
+    let n = (n.ceil() as usize).div_ceil(8) * 8;
     n.max(lo).min(hi)
 }
 
@@ -88,28 +119,34 @@ pub fn round4(n: f64, lo: usize, hi: usize) -> usize {
 pub fn first(n_min: usize, strip: Option<f64>, tol: f64, max: usize) -> usize {
     match strip {
         Some(eta) if eta.is_finite() && eta > 0.0 => {
-            round4((4.0 / tol).ln() / (1.75 * eta), n_min, max)
+            round8((4.0 / tol).ln() / (1.75 * eta), n_min, max)
         }
-        _ => round4(n_min as f64, n_min, max),
+        _ => round8(n_min as f64, n_min, max),
     }
 }
 
 /// The next `N` after an estimate above the tolerance.
-pub fn next(n: usize, e_half: f64, strip: Option<f64>, tol: f64, max: usize) -> usize {
-    let grow = match strip {
-        Some(eta) if trusted(e_half, n, eta) && eta.is_finite() => {
+pub fn next(n: usize, m: Measured, strip: Option<f64>, tol: f64, max: usize) -> usize {
+    let nf = n as f64;
+    let grow = match (strip, m.quarter) {
+        (Some(eta), _) if trusted(m.half, n, eta) && eta.is_finite() => {
             // e_half = C exp(-eta n); want 2 C exp(-1.75 eta N) <= tol / 4
-            let c = e_half * (eta * n as f64).exp();
-            ((8.0 * c / tol).ln() / (1.75 * eta)).max(1.25 * n as f64)
+            let c = m.half * (eta * nf).exp();
+            ((8.0 * c / tol).ln() / (1.75 * eta)).max(1.25 * nf)
         }
-        _ => 2.0 * n as f64,
+        (None, Some(q)) if measured_rate(m.half, q) => {
+            // a reduction r per n/4 nodes; the estimate at N is e_half r^((N - n)/(n/4)) r
+            let r = m.half / q;
+            (nf + 0.25 * nf * ((tol / 4.0) / (m.half * r)).ln() / r.ln()).max(1.25 * nf)
+        }
+        _ => 2.0 * nf,
     };
-    round4(grow, n + 4, max)
+    round8(grow, n + 8, max)
 }
 
-/// Runs `solve(N) -> (output, e_half)` at the resolution the policy and the estimate choose.
-/// `margin()` describes how far the shape is from the edge of its admissible set (for the error
-/// message).
+/// Runs `solve(N) -> (output, measured errors)` at the resolution the policy and the estimate
+/// choose. `margin()` describes how far the shape is from the edge of its admissible set (for the
+/// error message).
 pub fn adapt<O>(
     resolution: Resolution,
     tol: f64,
@@ -117,16 +154,16 @@ pub fn adapt<O>(
     strip: Option<f64>,
     method: &'static str,
     margin: impl Fn() -> String,
-    mut solve: impl FnMut(usize) -> Result<(O, f64)>,
+    mut solve: impl FnMut(usize) -> Result<(O, Measured)>,
 ) -> Result<(O, SolverInfo)> {
     let mut tried = Vec::new();
     let mut n = match resolution {
         Resolution::Fixed(n) => n,
-        Resolution::Auto => first(n_min, strip, tol, MAX_ADAPTIVE),
+        Resolution::Auto { max } => first(n_min.min(max), strip, tol, max),
     };
     loop {
-        let (out, e_half) = solve(n)?;
-        let est = estimate(e_half, n, strip);
+        let (out, measured) = solve(n)?;
+        let est = estimate(measured, n, strip);
         tried.push((n, est));
         if est <= tol {
             let info = SolverInfo {
@@ -153,15 +190,15 @@ pub fn adapt<O>(
                     margin()
                 )))
             }
-            Resolution::Auto if n >= MAX_ADAPTIVE => {
+            Resolution::Auto { max } if n >= max => {
                 return Err(Error::Solver(format!(
-                    "the exterior solve cannot reach solver_tol={tol:.1e} with at most \
-                     {MAX_ADAPTIVE} boundary nodes (estimated relative errors {list}); the shape \
-                     is too close to the edge of its admissible set ({})",
+                    "the exterior solve cannot reach solver_tol={tol:.1e} with at most {max} \
+                     boundary nodes (estimated relative errors {list}); the shape is too close \
+                     to the edge of its admissible set ({}); raise max_boundary or solver_tol",
                     margin()
                 )))
             }
-            Resolution::Auto => n = next(n, e_half, strip, tol, MAX_ADAPTIVE),
+            Resolution::Auto { max } => n = next(n, measured, strip, tol, max),
         }
     }
 }
@@ -183,42 +220,72 @@ mod tests {
 
     #[test]
     fn estimate_uses_the_rate_only_when_the_measurement_agrees() {
+        let half = |h: f64| Measured {
+            half: h,
+            quarter: None,
+        };
         // e_half consistent with the model at eta = 0.5, N = 20: exp(-10) = 4.5e-5
-        let e = estimate(1e-9, 20, Some(0.5));
+        let e = estimate(half(1e-9), 20, Some(0.5));
         assert!((e - 2e-9 * (-7.5f64).exp()).abs() < 1e-24, "{e}");
         // e_half far above the model: no extrapolation
-        assert_eq!(estimate(1e-6, 40, Some(0.5)), 1e-6);
-        assert_eq!(estimate(1e-6, 40, None), 1e-6);
-        assert_eq!(estimate(0.0, 40, None), FLOOR);
+        assert_eq!(estimate(half(1e-6), 40, Some(0.5)), 1e-6);
+        assert_eq!(estimate(half(1e-6), 40, None), 1e-6);
+        assert_eq!(estimate(half(0.0), 40, None), FLOOR);
+        // a measured rate: 1e-4 at N/4, 1e-8 at N/2 gives 1e-12
+        let m = Measured {
+            half: 1e-8,
+            quarter: Some(1e-4),
+        };
+        assert!((estimate(m, 64, None) - 1e-12).abs() < 1e-24);
+        let pre = Measured {
+            half: 1e-8,
+            quarter: Some(0.5),
+        };
+        assert_eq!(estimate(pre, 64, None), 1e-8);
     }
 
     #[test]
     fn adapt_refines_until_the_estimate_meets_the_tolerance() {
         // a fake solver whose N/2 error is exp(-0.5 N) (eta = 0.5)
+        let fake = |n: usize| {
+            let m = Measured {
+                half: (-0.5 * n as f64).exp(),
+                quarter: None,
+            };
+            Ok((n, m))
+        };
         let (n, info) = adapt(
-            Resolution::Auto,
+            Resolution::AUTO,
             1e-12,
             16,
             Some(0.5),
-            "test",
+            "t",
             String::new,
-            |n| Ok((n, (-0.5 * n as f64).exp())),
+            fake,
         )
         .unwrap();
         assert_eq!(n, info.n);
-        assert!(info.estimate <= 1e-12);
-        // without a rate the N/2 error itself must meet the tolerance: N/2 >= 55.3
-        let (n, _) = adapt(
-            Resolution::Auto,
-            1e-12,
-            16,
-            None,
-            "test",
-            String::new,
-            |n| Ok((n, (-0.5 * n as f64).exp())),
-        )
-        .unwrap();
+        assert!(info.estimate <= 1e-12 && n % 8 == 0);
+        // without a rate the N/2 error itself must meet the tolerance: N >= 55.3
+        let (n, _) = adapt(Resolution::AUTO, 1e-12, 16, None, "t", String::new, fake).unwrap();
         assert!(n >= 56 && (-0.5 * n as f64).exp() <= 1e-12, "{n}");
+        // with a measured rate far fewer nodes: the quarter error is exp(-0.25 N)
+        let three = |n: usize| {
+            let m = Measured {
+                half: (-0.5 * n as f64).exp(),
+                quarter: Some((-0.25 * n as f64).exp()),
+            };
+            Ok((n, m))
+        };
+        let (n3, info) = adapt(Resolution::AUTO, 1e-12, 16, None, "t", String::new, three).unwrap();
+        assert!(n3 < n && info.estimate <= 1e-12, "{n3} {info:?}");
+        let bad = |n: usize| {
+            let m = Measured {
+                half: 1e-3,
+                quarter: None,
+            };
+            Ok((n, m))
+        };
         let e = adapt(
             Resolution::Fixed(16),
             1e-12,
@@ -226,18 +293,18 @@ mod tests {
             None,
             "t",
             || "m".into(),
-            |n| Ok((n, 1e-3)),
+            bad,
         )
         .unwrap_err();
         assert!(e.to_string().contains("n_boundary=16"), "{e}");
         let e = adapt(
-            Resolution::Auto,
+            Resolution::AUTO,
             1e-12,
             16,
             None,
             "t",
             || "min F = 0.01".into(),
-            |n| Ok((n, 1e-3)),
+            bad,
         )
         .unwrap_err();
         assert!(e.to_string().contains("min F = 0.01"), "{e}");

@@ -107,8 +107,10 @@ pub fn run(
         sol.evaluations += stages;
         if let Err(e) = trial_step(sys, tab, t, &y, &f, step, &mut w) {
             {
-                // a stage left the domain of the right-hand side: retry with a smaller step
-                if step <= 4.0 * h_min || !adaptive {
+                // a stage left the domain of the right-hand side: retry with a smaller step, unless
+                // the exterior solver failed at an admissible shape on the stroke's path (a
+                // smaller step only comes closer to the shape it cannot resolve)
+                if step <= 4.0 * h_min || !adaptive || matches!(e, Error::Solver(_)) {
                     return Err(fail(at_time(e, t), t, &y, sol));
                 }
                 sol.rejected += 1;

@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::fluid::dense::DenseLu;
 use crate::fluid::grid::{grid, MAX_NODES};
 use crate::fluid::implicit::{self, RowJets, System};
-use crate::fluid::resolution::{self, SolverInfo};
+use crate::fluid::resolution::{self, Measured, SolverInfo};
 use crate::fluid::star::{self, LevelSolution};
 use crate::fluid::{bie, spectral, strip, Monopole, SolverKind};
 use crate::scalar::{Cx, Scalar};
@@ -93,9 +93,9 @@ impl Swimmer {
         let k = match &self.shape {
             Shape::Conformal(f) => f.m + 1,
             Shape::Radial(f) => f.max_wavenumber(),
-            Shape::Curve(c) => return resolution::round4(c.len() as f64, 16, MAX_NODES),
+            Shape::Curve(c) => return resolution::round8(c.len() as f64, 16, MAX_NODES),
         };
-        resolution::round4(4.0 * (k + 1) as f64, 16, MAX_NODES)
+        resolution::round8(4.0 * (k + 1) as f64, 16, MAX_NODES)
     }
 
     fn strip(&self, s: &[f64]) -> Option<f64> {
@@ -127,6 +127,18 @@ impl Swimmer {
                 add_into(out, &level.form);
                 Ok((level.flux, info))
             }
+            (_, Shape::Curve(_)) => {
+                // a static curve: one solve serves every instant
+                let (form, flux, info) = self
+                    .static_fluid
+                    .get_or_init(|| {
+                        let ((_, sol), info) = self.bie_level(s, out, false)?;
+                        Ok((sol.form, sol.flux, info))
+                    })
+                    .clone()?;
+                add_into(out, &form);
+                Ok((flux, info))
+            }
             _ => {
                 let ((_, sol), info) = self.bie_level(s, out, rigid_only)?;
                 add_into(out, &sol.form);
@@ -157,8 +169,14 @@ impl Swimmer {
                 let g = grid(nodes)?;
                 let p = f.polar_t(s, &g);
                 let (fine, coarse) = star::solve(&g, &p, self.rho, !rigid_only, self.allow_flux())?;
-                let e = rel_diff(&fine.form, &coarse, body, d, rigid_only);
-                Ok((fine, e))
+                let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
+                Ok((
+                    fine,
+                    Measured {
+                        half,
+                        quarter: None,
+                    },
+                ))
             },
         )
     }
@@ -191,18 +209,28 @@ impl Swimmer {
             let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), rigid_only, par)?;
             Ok((b, sol))
         };
+        let strip = self.strip(s);
         resolution::adapt(
             self.resolution,
             self.tol,
             n_min,
-            self.strip(s),
+            strip,
             "bie",
             || self.margin(s),
             |n| {
                 let fine = solve(n)?;
-                let (_, coarse) = solve(n / 2)?;
-                let e = rel_diff(&fine.1.form, &coarse.form, body, d, rigid_only);
-                Ok((fine, e))
+                let coarse = |k: usize| -> Result<f64> {
+                    let (_, c) = solve(n / k)?;
+                    Ok(rel_diff(&fine.1.form, &c.form, body, d, rigid_only))
+                };
+                let half = coarse(2)?;
+                // without the shape's rate, measure one from a third level
+                let quarter = if strip.is_none() && n >= 64 {
+                    Some(coarse(4)?)
+                } else {
+                    None
+                };
+                Ok((fine, Measured { half, quarter }))
             },
         )
     }

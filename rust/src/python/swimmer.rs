@@ -46,9 +46,16 @@ fn array<'py, D: IntoDimension>(
     Ok(a.into_pyarray(py))
 }
 
-fn resolution(n: Option<i64>) -> Result<Resolution> {
+fn resolution(n: Option<i64>, max: i64) -> Result<Resolution> {
+    if max < 0 {
+        return Err(Error::Input(format!(
+            "max_boundary={max} must be between {} and {}",
+            model::MIN_BOUNDARY,
+            model::MAX_BOUNDARY
+        )));
+    }
     match n {
-        None => Ok(Resolution::Auto),
+        None => Ok(Resolution::Auto { max: max as usize }),
         Some(v) if v < 0 => Err(Error::Input(format!(
             "n_boundary={v} must be between {} and {}",
             model::MIN_BOUNDARY,
@@ -73,7 +80,7 @@ pub fn info_dict<'py>(py: Python<'py>, info: &SolverInfo) -> PyResult<Bound<'py,
 #[pymethods]
 impl Swimmer {
     #[new]
-    #[pyo3(signature = (shape, mass, fluid_density, body, solver, n_boundary, monopole, solver_tol))]
+    #[pyo3(signature = (shape, mass, fluid_density, body, solver, n_boundary, monopole, solver_tol, max_boundary))]
     fn new(
         shape: &Shape,
         mass: f64,
@@ -83,6 +90,7 @@ impl Swimmer {
         n_boundary: Option<i64>,
         monopole: &str,
         solver_tol: f64,
+        max_boundary: i64,
     ) -> PyResult<Self> {
         let inner = model::Swimmer::new(
             shape.inner.clone(),
@@ -90,7 +98,7 @@ impl Swimmer {
             fluid_density,
             BodyModel::parse(body)?,
             solver,
-            resolution(n_boundary)?,
+            resolution(n_boundary, max_boundary)?,
             Monopole::parse(monopole)?,
             solver_tol,
         )?;
@@ -393,13 +401,14 @@ pub fn lu_solve<'py>(
 /// Fluid added-mass matrix (3, 3) of a static closed curve about the origin of its coordinates,
 /// and what the solve did (a dict).
 #[pyfunction]
-#[pyo3(signature = (points_, fluid_density, n_boundary=None, solver_tol=1e-12))]
+#[pyo3(signature = (points_, fluid_density, n_boundary=None, solver_tol=1e-12, max_boundary=2048))]
 pub fn added_mass<'py>(
     py: Python<'py>,
     points_: PyReadonlyArray1<'py, Complex64>,
     fluid_density: f64,
     n_boundary: Option<i64>,
     solver_tol: f64,
+    max_boundary: i64,
 ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>)> {
     if !(fluid_density.is_finite() && fluid_density >= 0.0) {
         return Err(Error::Input(format!(
@@ -408,7 +417,7 @@ pub fn added_mass<'py>(
         .into());
     }
     let pts = points(&points_);
-    let res = resolution(n_boundary)?;
+    let res = resolution(n_boundary, max_boundary)?;
     let (form, info) = py.detach(|| -> Result<(Vec<f64>, SolverInfo)> {
         mass::added_mass(Curve::new(&pts, false)?, fluid_density, res, solver_tol)
     })?;

@@ -24,6 +24,8 @@ pub struct Curve {
     n: usize,
     centroid: Cx<f64>,
     recentred: bool,
+    /// `\int |x - c|^2 dA / A` (polar moment per unit area about the centroid).
+    gyration: f64,
 }
 
 impl Curve {
@@ -66,8 +68,11 @@ impl Curve {
             n,
             centroid: Cx::zero(),
             recentred: false,
+            gyration: 0.0,
         };
-        curve.centroid = curve.samples(curve.quadrature_size()).centroid();
+        let b = curve.samples(curve.quadrature_size());
+        curve.centroid = b.centroid();
+        curve.gyration = gyration(&b);
         curve.recentred = recentre;
         Ok(curve)
     }
@@ -138,19 +143,31 @@ impl Curve {
     /// Kinetic-energy form of a uniform rigid body of mass `mass` bounded by the curve, about its
     /// centroid: `diag(M, M, I)`.
     pub fn body_form(&self, mass: f64) -> Vec<f64> {
-        let b = self.samples(self.quadrature_size());
-        let w = 2.0 * PI / b.len() as f64;
-        let c = b.centroid();
-        // \int |x - c|^2 dA = (1 / 4i) \oint (x - c) conj(x - c)^2 dx
-        let mut acc = Cx::zero();
-        for (x, d) in b.x.iter().zip(&b.dx) {
-            let y = *x - c;
-            acc += y * y.conj() * y.conj() * *d;
-        }
-        let polar = (acc.scale(w / 4.0)).im;
-        let density = mass / b.area();
-        vec![mass, 0.0, 0.0, 0.0, mass, 0.0, 0.0, 0.0, density * polar]
+        vec![
+            mass,
+            0.0,
+            0.0,
+            0.0,
+            mass,
+            0.0,
+            0.0,
+            0.0,
+            mass * self.gyration,
+        ]
     }
+}
+
+/// `\int |x - c|^2 dA / A` about the centroid `c`, by the trapezoid rule on the samples:
+/// `\int |x - c|^2 dA = (1 / 4i) \oint (x - c) conj(x - c)^2 dx`.
+fn gyration(b: &BoundarySamples) -> f64 {
+    let w = 2.0 * PI / b.len() as f64;
+    let c = b.centroid();
+    let mut acc = Cx::zero();
+    for (x, d) in b.x.iter().zip(&b.dx) {
+        let y = *x - c;
+        acc += y * y.conj() * y.conj() * *d;
+    }
+    acc.scale(w / 4.0).im / b.area()
 }
 
 /// `X_k = (1/N) sum_j x_j e^{-i k t_j}` for `k = -N/2 .. N/2`, Nyquist split for even `N`.

@@ -158,25 +158,30 @@ impl Swimmer {
     ) -> Result<(LevelSolution, SolverInfo)> {
         let d = 3 + self.n_params();
         let n_min = self.bandwidth_nodes();
+        let strip = self.strip(s);
+        let solve = |nodes: usize| {
+            let g = grid(nodes)?;
+            let p = f.polar_t(s, &g);
+            star::solve(&g, &p, self.rho, !rigid_only, self.allow_flux())
+        };
         resolution::adapt(
             self.resolution,
             self.tol,
             n_min,
-            self.strip(s),
+            strip,
             "star",
             || self.margin(s),
             |nodes| {
-                let g = grid(nodes)?;
-                let p = f.polar_t(s, &g);
-                let (fine, coarse) = star::solve(&g, &p, self.rho, !rigid_only, self.allow_flux())?;
+                let (fine, coarse) = solve(nodes)?;
                 let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
-                Ok((
-                    fine,
-                    Measured {
-                        half,
-                        quarter: None,
-                    },
-                ))
+                // without the shape's rate (high wavenumbers), measure one from a third level
+                let quarter = if strip.is_none() && nodes >= 64 {
+                    let (q, _) = solve(nodes / 4)?;
+                    Some(rel_diff(&fine.form, &q.form, body, d, rigid_only))
+                } else {
+                    None
+                };
+                Ok((fine, Measured { half, quarter }))
             },
         )
     }

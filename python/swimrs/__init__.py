@@ -13,7 +13,7 @@ from ._core import (
     SwimrsError,
     __version__,
 )
-from .shapes import ConformalShape, CurveShape, RadialShape, Shape
+from .shapes import ConformalShape, CurveShape, RadialShape, Shape, SwimrsWarning
 from .swimmer import Swimmer, added_mass
 from .trajectory import Trajectory
 
@@ -28,6 +28,7 @@ __all__ = [
     "SolverError",
     "Swimmer",
     "SwimrsError",
+    "SwimrsWarning",
     "Trajectory",
     "__version__",
     "added_mass",

@@ -7,6 +7,7 @@ with the measured norm (conformal) or the minimum radius (radial).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -175,26 +176,100 @@ class RadialShape(Shape):
         return f"RadialShape(modes={self.modes!r}, eps={self.eps!r})"
 
 
+class SwimrsWarning(UserWarning):
+    """A result that is computed but deserves a look (for example samples that do not resolve a
+    curve declared smooth)."""
+
+
+#: ``data_tail`` above which a smooth curve's samples are reported as under-resolved.
+DATA_TAIL_WARN = 1e-6
+
+
+def closed_samples(points: Any, name: str = "points") -> NDArray[np.complex128]:
+    """Curve samples without a repeated closing point: ``linspace(0, 2 pi, n)`` with the endpoint
+    repeats the first point; it is dropped with a :class:`SwimrsWarning`."""
+    p = _arrays.points(points, name)
+    if len(p) > 3:
+        scale = float(np.abs(p).max())
+        if abs(p[-1] - p[0]) <= 1e-12 * max(scale, 1e-300):
+            warnings.warn(
+                f"the last of the {len(p)} {name} repeats the first (a closed linspace with its "
+                "endpoint?); it is dropped, the samples must be distinct",
+                SwimrsWarning,
+                stacklevel=3,
+            )
+            p = p[:-1]
+    return p
+
+
 class CurveShape(Shape):
     """A static closed curve (no shape parameters), given by samples.
 
-    The samples are read as equispaced values of a smooth periodic parametrisation and the curve
-    is their trigonometric interpolant, so the boundary integral solver converges spectrally for
-    smooth curves. Clockwise samples are reversed. As a swimmer's body the curve is recentred at
-    its area centroid (the centre of mass of a uniform body).
+    Without ``corners`` the samples are read as equispaced values of a smooth periodic
+    parametrisation and the curve is their trigonometric interpolant, so the boundary integral
+    solver converges spectrally. With ``corners`` the curve is made of arcs between the corner
+    samples (straight for two points, cubic splines otherwise) and the solver's nodes are graded
+    towards the corners (Kress's sigmoidal substitution), which restores fast convergence. Clockwise
+    samples are reversed. As a swimmer's body the curve is recentred at its area centroid (the
+    centre of mass of a uniform body).
 
     Parameters
     ----------
     points : (N,) complex array or (N, 2) float array
-        ``8 <= N <= 8192`` boundary samples.
+        Boundary samples (8 to 8192 for a smooth curve, 3 or more with corners). A repeated
+        closing point is dropped with a :class:`SwimrsWarning`.
+    corners : sequence of int, optional
+        Indices of the samples that are corners.
+
+    Warns
+    -----
+    SwimrsWarning
+        When samples declared smooth do not resolve the curve (their trigonometric interpolation
+        coefficients in the top half of the wavenumbers exceed ``1e-6`` of the largest,
+        :attr:`data_tail`): the results are those of the interpolant, wiggles included — declare
+        the corners or give more samples.
     """
 
-    def __init__(self, points: Any) -> None:
-        self.points = _arrays.points(points)
-        self._core = _core.Shape.curve(self.points, True)
+    def __init__(self, points: Any, corners: Sequence[int] | None = None) -> None:
+        self.points = closed_samples(points)
+        if corners is None:
+            self.corners: list[int] | None = None
+        else:
+            try:
+                self.corners = [_arrays.integer(c, "corner index") for c in corners]
+            except TypeError:
+                raise _arrays.InputError(
+                    f"corners must be a list of indices, got {corners!r}"
+                ) from None
+        self._core = _core.Shape.curve(self.points, True, self.corners)
+        if self.data_tail > DATA_TAIL_WARN:
+            warnings.warn(
+                f"the {len(self.points)} samples do not resolve the curve as a smooth one: its "
+                f"trigonometric interpolation coefficients in the top half of the wavenumbers "
+                f"reach {self.data_tail:.1e} of the largest (a corner, or too few points?); "
+                "results are those of the interpolant — declare corners=... or use "
+                "CurveShape.polygon",
+                SwimrsWarning,
+                stacklevel=2,
+            )
+
+    @classmethod
+    def polygon(cls, vertices: Any) -> CurveShape:
+        """The polygon with these vertices ((N,) complex or (N, 2) float, N >= 3, either
+        orientation): straight edges, every vertex a corner."""
+        v = closed_samples(vertices, "vertices")
+        return cls(v, corners=range(len(v)))
+
+    @property
+    def data_tail(self) -> float:
+        """How well the samples of a smooth curve resolve it: the largest trigonometric
+        interpolation coefficient in the top half of the wavenumbers over the largest one (about
+        1e-16 for smooth, well-sampled data; 0 with corners)."""
+        return self._core.data_tail
 
     def __reduce__(self) -> Any:
-        return (CurveShape, (self.points,))
+        return (CurveShape, (self.points, self.corners))
 
     def __repr__(self) -> str:
-        return f"CurveShape(<{len(self.points)} points>)"
+        c = "" if self.corners is None else f", {len(self.corners)} corners"
+        return f"CurveShape(<{len(self.points)} points{c}>)"

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from . import _arrays, _core
 from . import phases as _phases
 from ._progress import progress_bar
-from .shapes import Shape
+from .shapes import CurveShape, Shape, closed_samples
 from .trajectory import Trajectory
 from .trajectory import simulate as _simulate
 from .trajectory import simulate_many as _simulate_many
@@ -57,11 +57,12 @@ class Swimmer:
         refine until the estimate meets it; with a fixed ``n_boundary`` the estimate is checked
         too. Either way :class:`swimrs.SolverError` is raised rather than a matrix that misses
         the tolerance (see :meth:`solver_info`).
-    max_boundary : int
-        Largest number of nodes the adaptive resolution may use (default 2048: one solve then
-        takes about a second; up to 8192). Shapes that need more, very close to the edge of the
-        admissible set, raise :class:`swimrs.SolverError`; in a simulation that ends the run
-        with an :class:`swimrs.IntegrationError` at the time the stroke reaches such a shape.
+    max_boundary : int, optional
+        Largest number of nodes the adaptive resolution may use (default 2048 for the shape
+        families, where one solve then takes about a second, and 4096 for static curves, solved
+        once; up to 8192). Shapes that need more, very close to the edge of the admissible set,
+        raise :class:`swimrs.SolverError`; in a simulation that ends the run with an
+        :class:`swimrs.IntegrationError` at the time the stroke reaches such a shape.
     monopole : {"drop", "error"}
         Net flux of area-changing shape velocities (infinite energy in 2-D): ``"drop"`` removes
         the source part (data proportional to the equilibrium density, whose potential is
@@ -80,7 +81,7 @@ class Swimmer:
         n_boundary: int | None = None,
         monopole: str = "drop",
         solver_tol: float = 1e-12,
-        max_boundary: int = 2048,
+        max_boundary: int | None = None,
     ) -> None:
         if not isinstance(shape, Shape):
             raise _arrays.InputError(
@@ -112,7 +113,7 @@ class Swimmer:
             nb,
             self.monopole,
             _arrays.real(solver_tol, "solver_tol"),
-            _arrays.integer(max_boundary, "max_boundary"),
+            None if max_boundary is None else _arrays.integer(max_boundary, "max_boundary"),
         )
 
     def __reduce__(self) -> Any:
@@ -440,19 +441,20 @@ class Swimmer:
 
 
 def added_mass(
-    points: Any,
+    shape_or_points: Any,
     fluid_density: float = 1.0,
     n_boundary: int | None = None,
     solver_tol: float = 1e-12,
     return_info: bool = False,
-    max_boundary: int = 2048,
+    max_boundary: int | None = None,
 ) -> Any:
     """Fluid added-mass matrix of a static closed curve, about the origin of its coordinates.
 
     Parameters
     ----------
-    points : (N,) complex or (N, 2) float array
-        Boundary samples, equispaced in a smooth periodic parameter (8 to 8192 points).
+    shape_or_points : CurveShape, or (N,) complex or (N, 2) float array
+        A curve (smooth, with corners, or a polygon: see :class:`CurveShape`), or smooth boundary
+        samples equispaced in a periodic parameter (8 to 8192 points).
     fluid_density : float
         ``rho >= 0``.
     n_boundary : int, optional
@@ -462,8 +464,8 @@ def added_mass(
         Relative tolerance (see :class:`Swimmer`).
     return_info : bool
         Also return the solver's report (see :meth:`Swimmer.solver_info`).
-    max_boundary : int
-        Largest number of nodes the adaptive resolution may use.
+    max_boundary : int, optional
+        Largest number of nodes the adaptive resolution may use (default 4096).
 
     Returns
     -------
@@ -471,12 +473,17 @@ def added_mass(
         Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``; with
         ``return_info``, the pair ``(matrix, info)``.
     """
+    if isinstance(shape_or_points, CurveShape):
+        pts, corners = shape_or_points.points, shape_or_points.corners
+    else:
+        pts, corners = closed_samples(shape_or_points), None
     nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
     m, info = _core.added_mass(
-        _arrays.points(points),
+        pts,
         _arrays.real(fluid_density, "fluid_density"),
         nb,
         _arrays.real(solver_tol, "solver_tol"),
-        _arrays.integer(max_boundary, "max_boundary"),
+        None if max_boundary is None else _arrays.integer(max_boundary, "max_boundary"),
+        corners,
     )
     return (m, info) if return_info else m

@@ -50,10 +50,17 @@ struct Nodes<'a, T = f64> {
 impl<'a, T: Scalar> Nodes<'a, T> {
     fn new(b: &'a BoundarySamples<T>) -> Self {
         let speed: Vec<T> = b.dx.iter().map(|d| d.norm_sqr().sqrt()).collect();
+        // a node exactly on a corner of a graded mesh has zero speed (and zero weight)
         let normal =
             b.dx.iter()
                 .zip(&speed)
-                .map(|(d, s)| Cx::new(d.im / *s, -d.re / *s))
+                .map(|(d, s)| {
+                    if s.value() == 0.0 {
+                        Cx::zero()
+                    } else {
+                        Cx::new(d.im / *s, -d.re / *s)
+                    }
+                })
                 .collect();
         Nodes {
             b,
@@ -79,6 +86,9 @@ impl<'a, T: Scalar> Nodes<'a, T> {
     /// Diagonal limit of both double-layer kernels (times the speed), `x''.(-i x')/(4 pi |x'|^2)`.
     fn diagonal(&self, i: usize) -> T {
         let d = self.b.dx[i];
+        if self.speed[i].value() == 0.0 {
+            return T::zero();
+        }
         self.b.ddx[i].dot(Cx::new(d.im, -d.re)) / (T::from_f64(4.0 * PI) * d.norm_sqr())
     }
 }
@@ -97,7 +107,7 @@ struct Kernels<T> {
 
 fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>> {
     let n = nodes.b.len();
-    let (x, sp, nr) = (&nodes.b.x, &nodes.speed, &nodes.normal);
+    let (sp, nr) = (&nodes.speed, &nodes.normal);
     let k = |v: f64| T::from_f64(v);
     let w = nodes.w;
     let g = grid(n)?;
@@ -114,12 +124,14 @@ fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>>
     for i in 0..n {
         let diag = nodes.diagonal(i);
         dl[i * n + i] = k(0.5) - k(w) * diag;
-        sl[i * n + i] = -(k(r[0]) + k(2.0 * w) * sp[i].ln()) * sp[i] * quarter;
+        if sp[i].value() != 0.0 {
+            sl[i * n + i] = -(k(r[0]) + k(2.0 * w) * sp[i].ln()) * sp[i] * quarter;
+        }
         if let Some(a) = adj.as_mut() {
             a[i * n + i] = k(0.5) + k(w) * diag;
         }
         for j in i + 1..n {
-            let d = x[i] - x[j];
+            let d = nodes.b.diff(i, j);
             let r2 = d.norm_sqr();
             let (dn_j, dn_i) = (d.dot(nr[j]), d.dot(nr[i]));
             // double layer: K_ij = w (x_i - x_j).n_j |x_j'| / (2 pi r^2); K_ji flips the sign

@@ -12,16 +12,22 @@
 //!   `e_half <= 100 exp(-eta N)` (the measurement agrees with the model), the estimate is
 //!   `2 e_half exp(-0.75 eta N)`: the `N/2` error carried over the last `N/2` nodes at three
 //!   quarters of the model's rate.
-//! - **with a measured rate** (no strip: general curves, high degrees). The solve on every fourth
-//!   node gives `e_quarter`, the error at `N/4`. When both are in the asymptotic range
+//! - **with a measured rate** (curves with corners, on their graded meshes). The solve on every
+//!   fourth node gives `e_quarter`, the error at `N/4`. When both are in the asymptotic range
 //!   (`e_quarter <= 1e-3`, `e_half <= e_quarter / 10`), the estimate is `e_half^2 / e_quarter`:
 //!   the reduction seen over the last `N/4` nodes applied once more over the next `N/2` (for
 //!   geometric convergence it would apply twice; 695 (shape, N) checks found no estimate below
-//!   `1e-6` that the true error exceeded).
-//! - **without** (a measurement that contradicts the model, or pre-asymptotic levels), `e_half`
-//!   itself: the `N` solution is taken to be no worse than the `N/2` one.
+//!   `1e-6` that the true error exceeded). On the graded meshes of curves with corners the
+//!   convergence is algebraic and irregular, and the reduction claimed is at most 1/16 (fourth
+//!   order).
+//! - **without** (smooth static curves, shapes beyond the degrees whose strip is computed, a
+//!   measurement that contradicts the model, pre-asymptotic levels), `e_half` itself: the `N`
+//!   solution is taken to be no worse than the `N/2` one. A measured rate is not used for smooth
+//!   curves: one dominated by a single high wavenumber converges unevenly in `N` (errors of
+//!   `5e-12`, `2e-10`, `2e-11` at `N = 192, 240, 288` for `r = 1 + (cos 2s)/340 + (cos 34s)/68`),
+//!   and a lucky coarse level fakes a rate.
 //!
-//! Rounding puts a floor of [`FLOOR`] under every estimate. With `Resolution::Auto` the first `N`
+//! Rounding puts a floor of [`FLOOR`] (or `1.5e-16 N`) under every estimate. With `Resolution::Auto` the first `N`
 //! comes from the rate (the `N` at which the model meets the tolerance, at 1.75 eta instead of
 //! 2 eta) or from the shape's bandwidth; a failed estimate moves to the `N` the measurement and
 //! the rate predict (at least 1.25 times more), or doubles. `N` is a multiple of 8 and depends on
@@ -35,11 +41,16 @@ use crate::error::{Error, Result};
 pub const DEFAULT_TOL: f64 = 1e-12;
 /// Smallest tolerance accepted (rounding bounds what can be verified).
 pub const MIN_TOL: f64 = 1e-14;
-/// Rounding floor of every estimate.
+/// Rounding floor of every estimate, and its growth per node (the rounding error of an `N`-node
+/// Nyström solve grows about linearly with `N`).
 pub const FLOOR: f64 = 5e-15;
+const FLOOR_PER_NODE: f64 = 1.5e-16;
 /// Default largest `N` of the adaptive resolution: one solve at 2048 nodes takes about a second
 /// on one core, so a near-edge shape fails in bounded time instead of stalling a simulation.
 pub const DEFAULT_MAX: usize = 2048;
+/// Default largest `N` for static curves (solved once): corners need a few thousand nodes for
+/// twelve digits.
+pub const DEFAULT_MAX_CURVE: usize = 4096;
 
 /// How the number of boundary nodes is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,16 +94,35 @@ pub struct Measured {
     pub half: f64,
     /// `max |M_N - M_{N/4}| / max |M_N|`, when measured.
     pub quarter: Option<f64>,
+    /// The smallest error reduction per doubling of `N` the measured rate may claim: 0 for
+    /// smooth curves (geometric convergence), 1/16 on graded meshes, whose algebraic convergence
+    /// is irregular enough that a lucky `N/2` level can fake a fast rate (the polygons measured
+    /// all converged faster than `N^-4`, which is what 1/16 assumes).
+    pub min_reduction: f64,
 }
+
+impl Measured {
+    /// Only the `N/2` level.
+    pub fn half(half: f64) -> Self {
+        Measured {
+            half,
+            quarter: None,
+            min_reduction: 0.0,
+        }
+    }
+}
+
+/// Least error reduction per doubling assumed on graded meshes (fourth order).
+pub const GRADED_REDUCTION: f64 = 1.0 / 16.0;
 
 /// The estimated relative error at `n` nodes from the measured errors (see the module docs).
 pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
     let e = match (strip, m.quarter) {
         (Some(eta), _) if trusted(m.half, n, eta) => 2.0 * m.half * (-0.75 * eta * n as f64).exp(),
-        (None, Some(q)) if measured_rate(m.half, q) => m.half * m.half / q,
+        (None, Some(q)) if measured_rate(m.half, q) => m.half * (m.half / q).max(m.min_reduction),
         _ => m.half,
     };
-    e.max(FLOOR)
+    e.max(FLOOR.max(FLOOR_PER_NODE * n as f64))
 }
 
 fn trusted(e_half: f64, n: usize, eta: f64) -> bool {
@@ -136,7 +166,7 @@ pub fn next(n: usize, m: Measured, strip: Option<f64>, tol: f64, max: usize) -> 
         }
         (None, Some(q)) if measured_rate(m.half, q) => {
             // a reduction r per n/4 nodes; the estimate at N is e_half r^((N - n)/(n/4)) r
-            let r = m.half / q;
+            let r = (m.half / q).max(m.min_reduction);
             (nf + 0.25 * nf * ((tol / 4.0) / (m.half * r)).ln() / r.ln()).max(1.25 * nf)
         }
         _ => 2.0 * nf,
@@ -220,26 +250,29 @@ mod tests {
 
     #[test]
     fn estimate_uses_the_rate_only_when_the_measurement_agrees() {
-        let half = |h: f64| Measured {
-            half: h,
-            quarter: None,
-        };
+        let half = Measured::half;
         // e_half consistent with the model at eta = 0.5, N = 20: exp(-10) = 4.5e-5
         let e = estimate(half(1e-9), 20, Some(0.5));
         assert!((e - 2e-9 * (-7.5f64).exp()).abs() < 1e-24, "{e}");
         // e_half far above the model: no extrapolation
         assert_eq!(estimate(half(1e-6), 40, Some(0.5)), 1e-6);
         assert_eq!(estimate(half(1e-6), 40, None), 1e-6);
-        assert_eq!(estimate(half(0.0), 40, None), FLOOR);
+        assert_eq!(estimate(half(0.0), 16, None), FLOOR);
+        assert_eq!(estimate(half(0.0), 1000, None), 1.5e-13);
         // a measured rate: 1e-4 at N/4, 1e-8 at N/2 gives 1e-12
         let m = Measured {
-            half: 1e-8,
             quarter: Some(1e-4),
+            ..Measured::half(1e-8)
         };
         assert!((estimate(m, 64, None) - 1e-12).abs() < 1e-24);
+        let graded = Measured {
+            min_reduction: GRADED_REDUCTION,
+            ..m
+        };
+        assert!((estimate(graded, 64, None) - 1e-8 / 16.0).abs() < 1e-22);
         let pre = Measured {
-            half: 1e-8,
             quarter: Some(0.5),
+            ..Measured::half(1e-8)
         };
         assert_eq!(estimate(pre, 64, None), 1e-8);
     }
@@ -247,13 +280,7 @@ mod tests {
     #[test]
     fn adapt_refines_until_the_estimate_meets_the_tolerance() {
         // a fake solver whose N/2 error is exp(-0.5 N) (eta = 0.5)
-        let fake = |n: usize| {
-            let m = Measured {
-                half: (-0.5 * n as f64).exp(),
-                quarter: None,
-            };
-            Ok((n, m))
-        };
+        let fake = |n: usize| Ok((n, Measured::half((-0.5 * n as f64).exp())));
         let (n, info) = adapt(
             Resolution::AUTO,
             1e-12,
@@ -272,20 +299,14 @@ mod tests {
         // with a measured rate far fewer nodes: the quarter error is exp(-0.25 N)
         let three = |n: usize| {
             let m = Measured {
-                half: (-0.5 * n as f64).exp(),
                 quarter: Some((-0.25 * n as f64).exp()),
+                ..Measured::half((-0.5 * n as f64).exp())
             };
             Ok((n, m))
         };
         let (n3, info) = adapt(Resolution::AUTO, 1e-12, 16, None, "t", String::new, three).unwrap();
         assert!(n3 < n && info.estimate <= 1e-12, "{n3} {info:?}");
-        let bad = |n: usize| {
-            let m = Measured {
-                half: 1e-3,
-                quarter: None,
-            };
-            Ok((n, m))
-        };
+        let bad = |n: usize| Ok((n, Measured::half(1e-3)));
         let e = adapt(
             Resolution::Fixed(16),
             1e-12,

@@ -20,7 +20,7 @@ use crate::scalar::Cx;
 use crate::shape::{Conformal, Radial};
 
 /// Largest polynomial degree whose roots are computed.
-pub const MAX_DEGREE: usize = 64;
+pub const MAX_DEGREE: usize = 256;
 
 /// The strip half-width `eta` of a radial shape (`f64::INFINITY` for the circle); `None` when
 /// the degree is too high or the iteration failed.

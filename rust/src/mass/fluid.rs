@@ -158,7 +158,6 @@ impl Swimmer {
     ) -> Result<(LevelSolution, SolverInfo)> {
         let d = 3 + self.n_params();
         let n_min = self.bandwidth_nodes();
-        let strip = self.strip(s);
         let solve = |nodes: usize| {
             let g = grid(nodes)?;
             let p = f.polar_t(s, &g);
@@ -168,20 +167,13 @@ impl Swimmer {
             self.resolution,
             self.tol,
             n_min,
-            strip,
+            self.strip(s),
             "star",
             || self.margin(s),
             |nodes| {
                 let (fine, coarse) = solve(nodes)?;
                 let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
-                // without the shape's rate (high wavenumbers), measure one from a third level
-                let quarter = if strip.is_none() && nodes >= 64 {
-                    let (q, _) = solve(nodes / 4)?;
-                    Some(rel_diff(&fine.form, &q.form, body, d, rigid_only))
-                } else {
-                    None
-                };
-                Ok((fine, Measured { half, quarter }))
+                Ok((fine, Measured::half(half)))
             },
         )
     }
@@ -215,12 +207,13 @@ impl Swimmer {
             Ok((b, sol))
         };
         let strip = self.strip(s);
+        let graded = matches!(&self.shape, Shape::Curve(c) if c.corners() > 0);
         resolution::adapt(
             self.resolution,
             self.tol,
             n_min,
             strip,
-            "bie",
+            if graded { "bie-graded" } else { "bie" },
             || self.margin(s),
             |n| {
                 let fine = solve(n)?;
@@ -229,13 +222,24 @@ impl Swimmer {
                     Ok(rel_diff(&fine.1.form, &c.form, body, d, rigid_only))
                 };
                 let half = coarse(2)?;
-                // without the shape's rate, measure one from a third level
-                let quarter = if strip.is_none() && n >= 64 {
+                // without the shape's rate, a graded mesh measures one from a third level (a
+                // smooth curve keeps the conservative estimate: a curve dominated by one high
+                // wavenumber converges unevenly in N, and a lucky coarse level fakes a rate)
+                let quarter = if strip.is_none() && graded && n >= 64 {
                     Some(coarse(4)?)
                 } else {
                     None
                 };
-                Ok((fine, Measured { half, quarter }))
+                let m = Measured {
+                    half,
+                    quarter,
+                    min_reduction: if graded {
+                        resolution::GRADED_REDUCTION
+                    } else {
+                        0.0
+                    },
+                };
+                Ok((fine, m))
             },
         )
     }

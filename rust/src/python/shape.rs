@@ -13,6 +13,25 @@ pub struct Shape {
     pub inner: shape::Shape,
 }
 
+/// A smooth curve, or one with corners at the given indices (checked to be in range).
+pub fn make_curve(
+    pts: &[crate::scalar::Cx<f64>],
+    recentre: bool,
+    corners: Option<Vec<i64>>,
+) -> Result<Curve> {
+    match corners {
+        None => Curve::new(pts, recentre),
+        Some(c) => {
+            let n = pts.len() as i64;
+            let idx = c
+                .iter()
+                .map(|&i| count("corner index", i, 0, n - 1))
+                .collect::<Result<Vec<usize>>>()?;
+            Curve::with_corners(pts, &idx, recentre)
+        }
+    }
+}
+
 fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
     if (lo..=hi).contains(&v) {
         Ok(v as usize)
@@ -60,12 +79,36 @@ impl Shape {
         })
     }
 
-    /// A static closed curve through `points`; `recentre` puts its centroid at the origin.
+    /// A static closed curve through `points`; `recentre` puts its centroid at the origin;
+    /// `corners` (indices into the points) makes it piecewise smooth on a graded mesh.
     #[staticmethod]
-    fn curve(points_: PyReadonlyArray1<'_, Complex64>, recentre: bool) -> PyResult<Self> {
+    #[pyo3(signature = (points_, recentre, corners=None))]
+    fn curve(
+        points_: PyReadonlyArray1<'_, Complex64>,
+        recentre: bool,
+        corners: Option<Vec<i64>>,
+    ) -> PyResult<Self> {
         Ok(Shape {
-            inner: shape::Shape::Curve(Curve::new(&points(&points_), recentre)?),
+            inner: shape::Shape::Curve(make_curve(&points(&points_), recentre, corners)?),
         })
+    }
+
+    /// Number of declared corners of a static curve (0 when smooth or not a curve).
+    #[getter]
+    fn corners(&self) -> usize {
+        match &self.inner {
+            shape::Shape::Curve(c) => c.corners(),
+            _ => 0,
+        }
+    }
+
+    /// How well the samples of a smooth curve resolve it (see `Curve::data_tail`; 0 otherwise).
+    #[getter]
+    fn data_tail(&self) -> f64 {
+        match &self.inner {
+            shape::Shape::Curve(c) => c.data_tail(),
+            _ => 0.0,
+        }
     }
 
     /// "conformal", "radial" or "curve".

@@ -8,7 +8,6 @@ use crate::fluid::resolution::{Resolution, SolverInfo};
 use crate::fluid::Monopole;
 use crate::mass;
 use crate::model::{self, BodyModel};
-use crate::shape::Curve;
 use faer::Mat;
 use numpy::ndarray::{Array, Dimension, IntoDimension};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
@@ -46,7 +45,12 @@ fn array<'py, D: IntoDimension>(
     Ok(a.into_pyarray(py))
 }
 
-fn resolution(n: Option<i64>, max: i64) -> Result<Resolution> {
+fn resolution(n: Option<i64>, max: Option<i64>, curve: bool) -> Result<Resolution> {
+    let max = max.unwrap_or(if curve {
+        crate::fluid::resolution::DEFAULT_MAX_CURVE
+    } else {
+        crate::fluid::resolution::DEFAULT_MAX
+    } as i64);
     if max < 0 {
         return Err(Error::Input(format!(
             "max_boundary={max} must be between {} and {}",
@@ -90,15 +94,16 @@ impl Swimmer {
         n_boundary: Option<i64>,
         monopole: &str,
         solver_tol: f64,
-        max_boundary: i64,
+        max_boundary: Option<i64>,
     ) -> PyResult<Self> {
+        let curve = matches!(shape.inner, crate::shape::Shape::Curve(_));
         let inner = model::Swimmer::new(
             shape.inner.clone(),
             mass,
             fluid_density,
             BodyModel::parse(body)?,
             solver,
-            resolution(n_boundary, max_boundary)?,
+            resolution(n_boundary, max_boundary, curve)?,
             Monopole::parse(monopole)?,
             solver_tol,
         )?;
@@ -401,14 +406,15 @@ pub fn lu_solve<'py>(
 /// Fluid added-mass matrix (3, 3) of a static closed curve about the origin of its coordinates,
 /// and what the solve did (a dict).
 #[pyfunction]
-#[pyo3(signature = (points_, fluid_density, n_boundary=None, solver_tol=1e-12, max_boundary=2048))]
+#[pyo3(signature = (points_, fluid_density, n_boundary=None, solver_tol=1e-12, max_boundary=None, corners=None))]
 pub fn added_mass<'py>(
     py: Python<'py>,
     points_: PyReadonlyArray1<'py, Complex64>,
     fluid_density: f64,
     n_boundary: Option<i64>,
     solver_tol: f64,
-    max_boundary: i64,
+    max_boundary: Option<i64>,
+    corners: Option<Vec<i64>>,
 ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>)> {
     if !(fluid_density.is_finite() && fluid_density >= 0.0) {
         return Err(Error::Input(format!(
@@ -417,9 +423,10 @@ pub fn added_mass<'py>(
         .into());
     }
     let pts = points(&points_);
-    let res = resolution(n_boundary, max_boundary)?;
+    let res = resolution(n_boundary, max_boundary, true)?;
     let (form, info) = py.detach(|| -> Result<(Vec<f64>, SolverInfo)> {
-        mass::added_mass(Curve::new(&pts, false)?, fluid_density, res, solver_tol)
+        let curve = super::shape::make_curve(&pts, false, corners)?;
+        mass::added_mass(curve, fluid_density, res, solver_tol)
     })?;
     Ok((array(py, (3, 3), form)?, info_dict(py, &info)?))
 }

@@ -174,6 +174,7 @@ impl Conformal {
             dx: Vec::with_capacity(n),
             ddx: Vec::with_capacity(n),
             shape_velocity: vec![Vec::with_capacity(n); np],
+            anchors: None,
         };
         let l = map.lambda;
         for j in 0..n {

@@ -1,26 +1,39 @@
 //! A static closed curve given by samples.
 //!
-//! The samples are taken as equispaced values of a smooth periodic parametrisation; the curve is
-//! their trigonometric interpolant, so boundary integrals on it converge spectrally. Clockwise
-//! samples are reversed (the body is on the left of the boundary). A curve used as a swimmer's
-//! body is recentred at its area centroid, which is the centre of mass of a uniform body.
+//! Smooth curves: the samples are taken as equispaced values of a smooth periodic
+//! parametrisation and the curve is their trigonometric interpolant, so boundary integrals on it
+//! converge spectrally; [`Curve::data_tail`] says how well the samples resolve it (a corner in
+//! data declared smooth shows as a slowly decaying tail). Curves with declared corners (and
+//! polygons) are made of arcs between the corners, sampled on a graded mesh
+//! ([`super::piecewise`]). Clockwise samples are reversed (the body is on the left of the
+//! boundary). A curve used as a swimmer's body is recentred at its area centroid, which is the
+//! centre of mass of a uniform body.
 
+use super::piecewise::Piecewise;
 use super::BoundarySamples;
 use crate::error::{Error, Result};
 use crate::scalar::Cx;
 use std::f64::consts::PI;
 
-/// Fewest samples accepted.
+/// Fewest samples accepted (polygons: three vertices).
 pub const MIN_POINTS: usize = 8;
 /// Most samples accepted (the interpolation is a direct DFT).
 pub const MAX_POINTS: usize = 8192;
 
+/// How the curve between the samples is defined.
+#[derive(Clone, Debug, PartialEq)]
+enum Kind {
+    /// Trigonometric interpolation coefficients `X_k`, `k = -N/2 .. N/2` (index `k + N/2`); for
+    /// even `N` the Nyquist term is split evenly between `+-N/2`.
+    Smooth(Vec<Cx<f64>>),
+    /// Arcs between corners.
+    Corners(Piecewise),
+}
+
 /// A closed curve with no shape parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
-    /// Trigonometric interpolation coefficients `X_k`, `k = -N/2 .. N/2` (index `k + N/2`);
-    /// for even `N` the Nyquist term is split evenly between `+-N/2`.
-    coef: Vec<Cx<f64>>,
+    kind: Kind,
     n: usize,
     centroid: Cx<f64>,
     recentred: bool,
@@ -29,42 +42,44 @@ pub struct Curve {
 }
 
 impl Curve {
-    /// The curve through `points` (counter- or clockwise). With `recentre`, boundary samples are
-    /// given relative to the area centroid.
+    /// The smooth curve through `points` (counter- or clockwise). With `recentre`, boundary
+    /// samples are given relative to the area centroid.
     pub fn new(points: &[Cx<f64>], recentre: bool) -> Result<Self> {
+        let (pts, _) = oriented(points, MIN_POINTS)?;
+        let kind = Kind::Smooth(dft_coefficients(&pts));
+        Curve::build(kind, pts.len(), recentre)
+    }
+
+    /// The curve through `points` with corners at the indices `corners` (into `points` as given);
+    /// between corners the arcs are straight (two points) or cubic splines.
+    pub fn with_corners(points: &[Cx<f64>], corners: &[usize], recentre: bool) -> Result<Self> {
         let n = points.len();
-        if !(MIN_POINTS..=MAX_POINTS).contains(&n) {
+        let (pts, reversed) = oriented(points, 3)?;
+        // indices into the (possibly reversed) points, increasing
+        let mut idx: Vec<usize> = if reversed {
+            corners.iter().map(|&c| (n - 1).saturating_sub(c)).collect()
+        } else {
+            corners.to_vec()
+        };
+        if corners.iter().any(|&c| c >= n) {
             return Err(Error::Input(format!(
-                "a closed curve needs between {MIN_POINTS} and {MAX_POINTS} points, got {n}"
+                "corner indices must be below the number of points {n}, got {corners:?}"
             )));
         }
-        if let Some(i) = points
-            .iter()
-            .position(|p| !(p.re.is_finite() && p.im.is_finite()))
-        {
-            return Err(Error::Input(format!(
-                "curve point {i} is not finite: {:?}",
-                (points[i].re, points[i].im)
-            )));
-        }
-        let signed: f64 = (0..n)
-            .map(|j| (points[j].conj() * points[(j + 1) % n]).im)
-            .sum::<f64>()
-            * 0.5;
-        let scale = points.iter().map(|p| p.abs()).fold(0.0, f64::max);
-        if !(signed.abs() > 1e-12 * scale * scale) {
-            return Err(Error::Shape(format!(
-                "the curve encloses no area (polygon area {signed:.3e}); give a closed curve"
-            )));
-        }
-        let mut pts: Vec<Cx<f64>> = points.to_vec();
-        if signed < 0.0 {
-            pts.reverse();
-        }
-        check_simple(&pts)?;
-        let coef = dft_coefficients(&pts);
+        idx.sort_unstable();
+        let kind = Kind::Corners(Piecewise::new(&pts, &idx)?);
+        Curve::build(kind, n, recentre)
+    }
+
+    /// The polygon with these vertices (counter- or clockwise).
+    pub fn polygon(vertices: &[Cx<f64>], recentre: bool) -> Result<Self> {
+        let idx: Vec<usize> = (0..vertices.len()).collect();
+        Curve::with_corners(vertices, &idx, recentre)
+    }
+
+    fn build(kind: Kind, n: usize, recentre: bool) -> Result<Self> {
         let mut curve = Curve {
-            coef,
+            kind,
             n,
             centroid: Cx::zero(),
             recentred: false,
@@ -87,8 +102,43 @@ impl Curve {
         self.n == 0
     }
 
+    /// Number of declared corners (0 for a smooth curve).
+    pub fn corners(&self) -> usize {
+        match &self.kind {
+            Kind::Smooth(_) => 0,
+            Kind::Corners(p) => p.corners(),
+        }
+    }
+
+    /// How well the samples of a smooth curve resolve it: the largest trigonometric interpolation
+    /// coefficient in the top half of the wavenumbers, relative to the largest one. Around 1e-16
+    /// for smooth data; a corner gives a tail decaying like `k^-2` (0 for curves with corners).
+    pub fn data_tail(&self) -> f64 {
+        match &self.kind {
+            Kind::Smooth(coef) => {
+                let half = (self.n / 2) as i64;
+                let big = coef.iter().map(|c| c.abs()).fold(0.0, f64::max);
+                let tail = coef
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| (*i as i64 - half).abs() > half / 2)
+                    .map(|(_, c)| c.abs())
+                    .fold(0.0, f64::max);
+                if big > 0.0 {
+                    tail / big
+                } else {
+                    0.0
+                }
+            }
+            Kind::Corners(_) => 0.0,
+        }
+    }
+
     fn quadrature_size(&self) -> usize {
-        (2 * self.n).max(64)
+        match self.kind {
+            Kind::Smooth(_) => (2 * self.n).max(64),
+            Kind::Corners(_) => 2048,
+        }
     }
 
     /// Area centroid of the curve as given.
@@ -108,24 +158,29 @@ impl Curve {
         }
     }
 
-    /// The interpolant and its two derivatives at `n` equispaced parameter values.
+    /// The curve and its two derivatives at `n` equispaced parameter values (graded at corners).
     pub fn samples(&self, n: usize) -> BoundarySamples {
+        let shift = if self.recentred {
+            self.centroid
+        } else {
+            Cx::zero()
+        };
+        let coef = match &self.kind {
+            Kind::Corners(p) => return p.samples(n, shift),
+            Kind::Smooth(coef) => coef,
+        };
         let half = (self.n / 2) as i64;
         let mut out = BoundarySamples {
             x: Vec::with_capacity(n),
             dx: Vec::with_capacity(n),
             ddx: Vec::with_capacity(n),
             shape_velocity: Vec::new(),
-        };
-        let shift = if self.recentred {
-            self.centroid
-        } else {
-            Cx::zero()
+            anchors: None,
         };
         for j in 0..n {
             let t = 2.0 * PI * j as f64 / n as f64;
             let (mut x, mut dx, mut ddx) = (Cx::zero(), Cx::zero(), Cx::zero());
-            for (idx, &c) in self.coef.iter().enumerate() {
+            for (idx, &c) in coef.iter().enumerate() {
                 let k = idx as i64 - half;
                 let kf = k as f64;
                 let w = c * Cx::cis(kf * t);
@@ -155,6 +210,42 @@ impl Curve {
             mass * self.gyration,
         ]
     }
+}
+
+/// Checks the samples (count, finite, enclosing area, simple) and orders them counter-clockwise
+/// (true when they were reversed).
+fn oriented(points: &[Cx<f64>], min: usize) -> Result<(Vec<Cx<f64>>, bool)> {
+    let n = points.len();
+    if !(min..=MAX_POINTS).contains(&n) {
+        return Err(Error::Input(format!(
+            "a closed curve needs between {min} and {MAX_POINTS} points, got {n}"
+        )));
+    }
+    if let Some(i) = points
+        .iter()
+        .position(|p| !(p.re.is_finite() && p.im.is_finite()))
+    {
+        return Err(Error::Input(format!(
+            "curve point {i} is not finite: {:?}",
+            (points[i].re, points[i].im)
+        )));
+    }
+    let signed: f64 = (0..n)
+        .map(|j| (points[j].conj() * points[(j + 1) % n]).im)
+        .sum::<f64>()
+        * 0.5;
+    let scale = points.iter().map(|p| p.abs()).fold(0.0, f64::max);
+    if !(signed.abs() > 1e-12 * scale * scale) {
+        return Err(Error::Shape(format!(
+            "the curve encloses no area (polygon area {signed:.3e}); give a closed curve"
+        )));
+    }
+    let mut pts: Vec<Cx<f64>> = points.to_vec();
+    if signed < 0.0 {
+        pts.reverse();
+    }
+    check_simple(&pts)?;
+    Ok((pts, signed < 0.0))
 }
 
 /// `\int |x - c|^2 dA / A` about the centroid `c`, by the trapezoid rule on the samples:

@@ -8,6 +8,7 @@
 
 pub mod conformal;
 pub mod curve;
+pub mod piecewise;
 pub mod radial;
 
 use crate::error::Result;
@@ -41,6 +42,22 @@ pub struct BoundarySamples<T = f64> {
     pub ddx: Vec<Cx<T>>,
     /// `shape_velocity[q][j]`: velocity of `x(t_j)` for a unit rate of shape parameter `q`.
     pub shape_velocity: Vec<Vec<Cx<T>>>,
+    /// For curves with corners: each node's nearer corner and its offset from it, so that the
+    /// difference of two nodes near the same corner is computed without cancellation.
+    pub anchors: Option<Vec<(u32, Cx<T>)>>,
+}
+
+impl<T: crate::scalar::Scalar> BoundarySamples<T> {
+    /// `x_i - x_j`, from the anchors when both nodes hang on the same corner.
+    #[inline]
+    pub fn diff(&self, i: usize, j: usize) -> Cx<T> {
+        if let Some(a) = &self.anchors {
+            if a[i].0 == a[j].0 {
+                return a[i].1 - a[j].1;
+            }
+        }
+        self.x[i] - self.x[j]
+    }
 }
 
 impl<T> BoundarySamples<T> {
@@ -161,6 +178,7 @@ fn empty_samples(n: usize, n_params: usize) -> BoundarySamples {
         dx: vec![Cx::zero(); n],
         ddx: vec![Cx::zero(); n],
         shape_velocity: vec![vec![Cx::zero(); n]; n_params],
+        anchors: None,
     }
 }
 

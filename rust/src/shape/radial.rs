@@ -266,6 +266,7 @@ impl Radial {
             dx: Vec::with_capacity(n),
             ddx: Vec::with_capacity(n),
             shape_velocity: vec![Vec::with_capacity(n); np],
+            anchors: None,
         };
         let two = T::from_f64(2.0);
         for j in 0..n {

@@ -18,7 +18,7 @@ import time
 import numpy as np
 import sympy as sp
 
-from swimrs import ConformalShape, Swimmer, control, paper
+from swimrs import control, paper
 
 
 def baseline(model, impulse, depth):
@@ -85,24 +85,28 @@ def closed_form_case(label, impulse, depth, n, threads_note):
     )
 
 
-def full_case(n):
-    sw = Swimmer(ConformalShape(2))
-    dim = 10
-    lo, hi = -0.1 * np.ones(dim), 0.1 * np.ones(dim)
+def full_case(n, model="ConformalShape(2)", depth=2, label="full conformal m=2"):
+    if model.startswith("ConformalShape"):
+        dim = 10
+        lo, hi = -0.1 * np.ones(dim), 0.1 * np.ones(dim)
+    else:
+        dim = 9
+        lo, hi = -np.ones(dim), np.ones(dim)
     lo[:6], hi[:6] = -1.0, 1.0
     lo[2], hi[2] = -np.pi, np.pi
     out = {}
     for threads in (1, 2):
         os.environ["RAYON_NUM_THREADS"] = str(threads)
         code = (
-            "import numpy as np, time; from swimrs import ConformalShape, Swimmer, control;"
-            "sw=Swimmer(ConformalShape(2));"
+            "import numpy as np, time; from swimrs import ConformalShape, RadialShape, Swimmer,"
+            f" control; sw=Swimmer({model});"
             f"lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
-            "control.rank_scan(sw, 50, lo, hi, depth=2, impulse='free', progress=False);"
+            f"control.rank_scan(sw, 50, lo, hi, depth={depth}, impulse='free', progress=False);"
             "best=1e9\n"
             "for _ in range(3):\n"
             "    t=time.perf_counter()\n"
-            f"    r=control.rank_scan(sw, {n}, lo, hi, depth=2, impulse='free', progress=False)\n"
+            f"    r=control.rank_scan(sw, {n}, lo, hi, depth={depth}, impulse='free',"
+            " progress=False)\n"
             "    best=min(best, time.perf_counter()-t)\n"
             "print(best, r.histogram)"
         )
@@ -115,10 +119,9 @@ def full_case(n):
     os.environ.pop("RAYON_NUM_THREADS", None)
     (t1, h), (t2, _) = out[1], out[2]
     print(
-        f"| full conformal m=2, free impulse, depth 2 | {n / t1:,.0f} (1 thread) | "
+        f"| {label}, free impulse, depth {depth} | {n / t1:,.0f} (1 thread) | "
         f"{n / t2:,.0f} (2 threads) | {t1 / t2:.2f}x | {h} |"
     )
-    del sw
 
 
 def main():
@@ -137,6 +140,10 @@ def main():
     print("| case | 1 thread | 2 threads | scaling | ranks |")
     print("|---|---|---|---|---|")
     full_case(a.n_full)
+    mb = "RadialShape.mason_burdick(0.1)"
+    label = "full Mason-Burdick (star, adaptive N), s in [-1, 1]^3"
+    full_case(2 * a.n_full, mb, 1, label)
+    full_case(a.n_full, mb, 2, label)
 
 
 if __name__ == "__main__":

@@ -98,9 +98,11 @@ def main():
         e_np = np.abs(f_np[:100] - ref).max() / scale
         rows.append((f"conformal m={m}", args.n, t_rs, args.n, t_np, e_rs, e_np))
     shape = swimrs.RadialShape.mason_burdick(0.1)
-    sw = swimrs.Swimmer(shape, n_boundary=128)
+    sw = swimrs.Swimmer(shape)  # the star-shaped fast path, N from the error estimate
     s = rng.uniform(-1, 1, size=(args.n_radial, 3))
+    sw.curvature(s[:50], progress=False)
     t_rs, f_rs = timed(lambda x: sw.curvature(x, progress=False), s)
+    mean_n = np.mean([sw.solver_info(x)["n"] for x in s[:500]])
     kb = min(args.n_radial_baseline, args.n_radial)
     mass = lambda x: nb.radial_mass(x, shape.modes, 0.1, 1.0, 1.0, 128)  # noqa: E731
     t_np, f_np = timed(numpy_curvature, mass, s[:kb])
@@ -109,7 +111,7 @@ def main():
     scale = np.abs(ref).max()
     rows.append(
         (
-            "Mason-Burdick (BIE, N=128)",
+            f"Mason-Burdick (star, adaptive N: mean {mean_n:.0f}; NumPy N=128)",
             args.n_radial,
             t_rs,
             kb,

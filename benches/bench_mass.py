@@ -62,11 +62,17 @@ def main() -> None:
         )
     shape = swimrs.RadialShape.mason_burdick(0.1)
     s = rng.uniform(-1, 1, size=(args.n, 3))
-    sw = swimrs.Swimmer(shape, n_boundary=128)
-    t_rs, a = timed(full_matrices, sw, s)
     k = min(args.n_radial_baseline, args.n)
     t_np, b = timed(nb.radial_mass, s[:k], shape.modes, 0.1, 1.0, 1.0, 128)
-    rows.append(("Mason-Burdick (BIE, N=128)", args.n, t_rs, k, t_np, np.abs(a[:k] - b).max()))
+    for label, sw in [
+        ("star, adaptive N", swimrs.Swimmer(shape)),
+        ("general BIE, N=128", swimrs.Swimmer(shape, solver="bie", n_boundary=128)),
+    ]:
+        full_matrices(sw, s[:100])
+        t_rs, a = timed(full_matrices, sw, s)
+        if sw.n_boundary is None:
+            label += f" (mean {np.mean([sw.solver_info(x)['n'] for x in s[:1000]]):.0f})"
+        rows.append((f"Mason-Burdick ({label})", args.n, t_rs, k, t_np, np.abs(a[:k] - b).max()))
 
     print("| mass matrices | swimrs per shape | NumPy per shape | ratio | max diff |")
     print("|---|---|---|---|---|")

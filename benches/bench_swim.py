@@ -3,10 +3,12 @@
 Run:  python benches/bench_swim.py [--ensemble 10000]
 
 1. One Mason–Burdick stroke (circle in the (s1, s2) plane, eps = 0.1, M = rho = 1, non-zero
-   impulse), full model with the boundary-integral solver at N = 128, rtol 1e-10: swimrs against
-   ``scipy.integrate.solve_ivp(method="DOP853")`` whose right-hand side computes the same mass
-   matrices with the NumPy baseline of ``numpy_baseline.py``. Errors are against a tight swimrs
-   reference (DOP853, rtol 1e-13).
+   impulse), full model, rtol 1e-10: swimrs (the star-shaped path at the N its estimate picks per
+   shape, and the general solver at N = 128) against ``scipy.integrate.solve_ivp(method="DOP853")``
+   whose right-hand side computes the same mass matrices with the NumPy baseline of
+   ``numpy_baseline.py`` at N = 128, and against the conformal family's stroke of the same size
+   (the Mason–Burdick boundary to first order). Errors are against a tight swimrs reference
+   (solver_tol 1e-14, DOP853, rtol 1e-13); swimrs times are the best of five.
 2. An ensemble of strokes (the conformal model of the same swimmer, exact solver): strokes per
    second with 1 and 2 rayon threads (separate processes), and the parallel speed-up.
 """
@@ -53,32 +55,62 @@ def numpy_rhs(gait, shape):
     return f
 
 
+def best_time(f, repeat=5):
+    best, out = np.inf, None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = f()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
 def stroke_benchmark() -> None:
     shape = swimrs.RadialShape.mason_burdick(EPS)
-    sw = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO, n_boundary=128)
+    star = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO)  # adaptive N, star-shaped path
+    fixed = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO, solver="bie", n_boundary=128)
     g = gaits.Circle((0, 1), 1.0, T, 3)
-    ref = sw.simulate(g, T, impulse=P0, method="dop853", rtol=1e-13, atol=1e-15, t_eval=[T])
+    tight = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO, solver_tol=1e-14)
+    ref = tight.simulate(g, T, impulse=P0, method="dop853", rtol=1e-13, atol=1e-15, t_eval=[T])
     ref = ref.state[-1]
     rows = []
-    for method in ("dopri5", "dop853"):
-        t0 = time.perf_counter()
-        tr = sw.simulate(g, T, impulse=P0, method=method, rtol=1e-10, atol=1e-12, t_eval=[T])
-        dt = time.perf_counter() - t0
-        rows.append(
-            (f"swimrs {method}", dt, np.abs(tr.state[-1] - ref).max(), tr.stats["evaluations"])
-        )
+    for label, sw, method in [
+        ("swimrs star (adaptive N) dopri5", star, "dopri5"),
+        ("swimrs star (adaptive N) dop853", star, "dop853"),
+        ("swimrs general BIE N=128 dop853", fixed, "dop853"),
+    ]:
+
+        def run(sw=sw, method=method):
+            return sw.simulate(g, T, impulse=P0, method=method, rtol=1e-10, atol=1e-12, t_eval=[T])
+
+        dt, tr = best_time(run, repeat=5 if sw is star else 1)
+        rows.append((label, dt, np.abs(tr.state[-1] - ref).max(), tr.stats["evaluations"]))
+    # the conformal family's stroke of the same size: the Mason-Burdick boundary to first order
+    conf = swimrs.Swimmer(swimrs.ConformalShape(2), mass=MASS, fluid_density=RHO)
+    lin = swimrs.ConformalShape.from_mason_burdick(np.eye(3), EPS).T
+    gc = gaits.Fourier(T, lin @ g.mean, g.cos @ lin.T, g.sin @ lin.T)
+
+    def run_conf():
+        return conf.simulate(gc, T, impulse=P0, method="dop853", rtol=1e-10, atol=1e-12, t_eval=[T])
+
+    dt_conf, trc = best_time(run_conf)
+    rows.append(
+        ("swimrs conformal m=2 (same stroke) dop853", dt_conf, np.nan, trc.stats["evaluations"])
+    )
     q0 = np.concatenate([np.zeros(3), P0, g(0.0)[0]])
     t0 = time.perf_counter()
     sol = solve_ivp(numpy_rhs(g, shape), (0, T), q0, method="DOP853", rtol=1e-10, atol=1e-12)
     dt_np = time.perf_counter() - t0
     rows.append(("SciPy DOP853 + NumPy", dt_np, np.abs(sol.y[:, -1] - ref).max(), sol.nfev))
     print(
-        "| one Mason-Burdick stroke, full model (BIE N=128), rtol 1e-10 | time | error vs tight"
-        " reference | RHS evaluations | SciPy time / this |"
+        "| one Mason-Burdick stroke, full model, rtol 1e-10 | time | error vs tight"
+        " reference | RHS evaluations | SciPy time / this | this / conformal |"
     )
-    print("|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|")
     for name, dt, err, nev in rows:
-        print(f"| {name} | {dt:.3f} s | {err:.1e} | {nev} | {dt_np / dt:.1f}× |")
+        print(
+            f"| {name} | {dt * 1e3:.2f} ms | {err:.1e} | {nev} | {dt_np / dt:.1f}× | "
+            f"{dt / dt_conf:.1f}× |"
+        )
 
 
 def ensemble_worker(k: int) -> dict:

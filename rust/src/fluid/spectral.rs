@@ -118,17 +118,24 @@ pub fn neumann_coefficients<T: Scalar>(map: &ConformalMap<T>) -> NeumannData<T> 
     };
     let stride = m + 2;
     let half = T::from_f64(0.5);
-    let mut g = Vec::with_capacity((3 + 2 * m) * stride);
-    let mut push = |w: &dyn Fn(i32) -> Cx<T>| {
+    let mut g = vec![Cx::zero(); (3 + 2 * m) * stride];
+    // g_n = (w_n + conj w_-n) / 2 of w = a Q z^-shift + b conj(P) Q, for n = 0..stride
+    let mut put = |field: usize, a: Cx<T>, shift: i32, b: Option<Cx<T>>| {
         for n in 0..stride as i32 {
-            g.push((w(n) + w(-n).conj()).scale(half));
+            let w = |n: i32| {
+                let mut v = a * q.at(n - shift);
+                if let Some(b) = b {
+                    v += b * pq.at(n);
+                }
+                v
+            };
+            g[field * stride + n as usize] = (w(n) + w(-n).conj()).scale(half);
         }
     };
-    let minus_i = Cx::new(T::zero(), -T::one());
-    push(&|n| q.at(n));
-    push(&|n| minus_i * q.at(n));
-    let rot = Cx::new(T::zero(), -map.lambda);
-    push(&|n| rot * pq.at(n));
+    let one = Cx::real(T::one());
+    put(0, one, 0, None);
+    put(1, Cx::new(T::zero(), -T::one()), 0, None);
+    put(2, Cx::zero(), 0, Some(Cx::new(T::zero(), -map.lambda)));
     for j in 0..2 * m {
         let k = (j / 2 + 1) as i32;
         let own_conj = if j % 2 == 0 {
@@ -137,7 +144,7 @@ pub fn neumann_coefficients<T: Scalar>(map: &ConformalMap<T>) -> NeumannData<T> 
             Cx::new(T::zero(), -map.lambda)
         };
         let dl = Cx::real(map.dlambda[j]);
-        push(&|n| own_conj * q.at(n - k) + dl * pq.at(n));
+        put(3 + j, own_conj, k, Some(dl));
     }
     NeumannData { stride, g }
 }

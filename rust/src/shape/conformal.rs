@@ -109,7 +109,7 @@ impl Conformal {
         require_finite("shape parameter s", s)?;
         // ||c||_T <= sum k |c_k| (triangle inequality): most shapes are decided without the sup
         let bound: f64 = (0..self.m)
-            .map(|k| (k + 1) as f64 * s[2 * k].hypot(s[2 * k + 1]))
+            .map(|k| (k + 1) as f64 * (s[2 * k] * s[2 * k] + s[2 * k + 1] * s[2 * k + 1]).sqrt())
             .sum();
         if bound < 1.0 {
             return Ok(());

@@ -107,7 +107,9 @@ def main():
     mass = lambda x: nb.radial_mass(x, shape.modes, 0.1, 1.0, 1.0, 128)  # noqa: E731
     t_np, f_np = timed(numpy_curvature, mass, s[:kb])
     ke = min(100, kb)
-    ref = reference(sw, s[:ke])
+    # central differences need a connection that is smooth in s: a fixed N (per-shape N jumps
+    # by rounding-level amounts that the differences would amplify)
+    ref = reference(swimrs.Swimmer(shape, n_boundary=128, solver_tol=1e-10), s[:ke])
     scale = np.abs(ref).max()
     rows.append(
         (

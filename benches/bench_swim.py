@@ -8,7 +8,7 @@ Run:  python benches/bench_swim.py [--ensemble 10000]
    whose right-hand side computes the same mass matrices with the NumPy baseline of
    ``numpy_baseline.py`` at N = 128, and against the conformal family's stroke of the same size
    (the Mason–Burdick boundary to first order). Errors are against a tight swimrs reference
-   (solver_tol 1e-14, DOP853, rtol 1e-13); swimrs times are the best of five.
+   (solver_tol 1e-13, DOP853, rtol 1e-13); swimrs times are the best of five.
 2. An ensemble of strokes (the conformal model of the same swimmer, exact solver): strokes per
    second with 1 and 2 rayon threads (separate processes), and the parallel speed-up.
 """
@@ -69,7 +69,7 @@ def stroke_benchmark() -> None:
     star = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO)  # adaptive N, star-shaped path
     fixed = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO, solver="bie", n_boundary=128)
     g = gaits.Circle((0, 1), 1.0, T, 3)
-    tight = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO, solver_tol=1e-14)
+    tight = swimrs.Swimmer(shape, mass=MASS, fluid_density=RHO, solver_tol=1e-13)
     ref = tight.simulate(g, T, impulse=P0, method="dop853", rtol=1e-13, atol=1e-15, t_eval=[T])
     ref = ref.state[-1]
     rows = []

@@ -247,9 +247,14 @@ def test_unit_strokes_agree_between_solver_paths(shape, plane, center, paths):
 
 def test_solver_tol_and_limits_are_checked():
     shape = swimrs.RadialShape.mason_burdick(0.1)
-    for bad in (0.0, 1e-16, 1.5, float("nan")):
+    for bad in (0.0, 1e-14, 1.5, float("nan")):
         with pytest.raises(swimrs.InputError, match="solver_tol"):
             swimrs.Swimmer(shape, solver_tol=bad)
+    # a tolerance below the rounding floor of the nodes a shape needs: said, not looped on
+    edge, s = radial_with_margin([("cos", 2)], [1.0], 0.08)  # needs about 840 nodes
+    with pytest.raises(swimrs.SolverError, match="rounding floor"):
+        swimrs.Swimmer(edge, solver_tol=1e-13).mass_matrices(s)
+    assert swimrs.Swimmer(edge).solver_info(s)["estimate"] <= 1e-12
     with pytest.raises(swimrs.InputError, match="max_boundary"):
         swimrs.Swimmer(shape, max_boundary=8)
     with pytest.raises(swimrs.InputError, match="star"):

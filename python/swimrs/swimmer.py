@@ -49,9 +49,9 @@ class Swimmer:
         corners of polygons). ``"auto"`` picks spectral, star, bie in that order of preference.
     n_boundary : int, optional
         Fix the number of boundary nodes of the Nyström solvers (16 to 8192, rounded up to a
-        multiple of 4). Default: chosen per shape from the error estimate.
+        multiple of 8). Default: chosen per shape from the error estimate.
     solver_tol : float
-        Relative tolerance of the exterior solves (default ``1e-12``, at least ``1e-14``): the
+        Relative tolerance of the exterior solves (default ``1e-12``, at least ``1e-13``): the
         estimated error of the mass matrix in the max norm, relative to its largest entry. The
         Nyström solvers compare each solve at ``N`` nodes with the solve on its even nodes and
         refine until the estimate meets it; with a fixed ``n_boundary`` the estimate is checked

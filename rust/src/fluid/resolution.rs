@@ -40,7 +40,7 @@ use crate::error::{Error, Result};
 /// Default relative tolerance of the exterior solves.
 pub const DEFAULT_TOL: f64 = 1e-12;
 /// Smallest tolerance accepted (rounding bounds what can be verified).
-pub const MIN_TOL: f64 = 1e-14;
+pub const MIN_TOL: f64 = 1e-13;
 /// Rounding floor of every estimate, and its growth per node (the rounding error of an `N`-node
 /// Nyström solve grows about linearly with `N`).
 pub const FLOOR: f64 = 5e-15;
@@ -115,6 +115,11 @@ impl Measured {
 /// Least error reduction per doubling assumed on graded meshes (fourth order).
 pub const GRADED_REDUCTION: f64 = 1.0 / 16.0;
 
+/// The rounding floor of an estimate at `n` nodes.
+pub fn floor(n: usize) -> f64 {
+    FLOOR.max(FLOOR_PER_NODE * n as f64)
+}
+
 /// The estimated relative error at `n` nodes from the measured errors (see the module docs).
 pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
     let e = match (strip, m.quarter) {
@@ -122,7 +127,7 @@ pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
         (None, Some(q)) if measured_rate(m.half, q) => m.half * (m.half / q).max(m.min_reduction),
         _ => m.half,
     };
-    e.max(FLOOR.max(FLOOR_PER_NODE * n as f64))
+    e.max(floor(n))
 }
 
 fn trusted(e_half: f64, n: usize, eta: f64) -> bool {
@@ -217,6 +222,14 @@ pub fn adapt<O>(
                     "n_boundary={n} gives an estimated relative error {est:.1e} above \
                      solver_tol={tol:.1e} ({}); raise n_boundary, omit it (adaptive), or raise \
                      solver_tol",
+                    margin()
+                )))
+            }
+            // more nodes only raise the rounding floor
+            _ if est <= floor(n) => {
+                return Err(Error::Solver(format!(
+                    "solver_tol={tol:.1e} is below the rounding floor {est:.1e} of the \
+                     {n}-node solve this shape needs ({}); use a larger solver_tol",
                     margin()
                 )))
             }

@@ -282,15 +282,20 @@ pub fn solve_level(
                 let worst = shape_flux.iter().fold(0.0f64, |a, f| a.max(f.abs()));
                 return Err(super::flux_error(worst));
             }
+            // g - Q omega: the right-hand sides are linear in the data, so only the equilibrium
+            // density's own right-hand side is new
             let nu = equilibrium(&system, "equilibrium density")?;
-            for (dq, fq) in system.data.iter_mut().zip(&flux) {
-                for (a, o) in dq.iter_mut().zip(&nu) {
-                    *a -= fq * o;
-                }
-            }
             let lm = gather(&k.lm, k.n, stride);
             let kress = if stride == 1 { &g.kress } else { &g.kress_half };
-            system.rhs = level_rhs(&lm, kress, system.w, &system.data);
+            let rhs_nu = level_rhs(&lm, kress, system.w, std::slice::from_ref(&nu));
+            for (q, fq) in flux.iter().enumerate() {
+                for (a, o) in system.data[q].iter_mut().zip(&nu) {
+                    *a -= fq * o;
+                }
+                for (r, o) in system.rhs[q * m..(q + 1) * m].iter_mut().zip(&rhs_nu) {
+                    *r -= fq * o;
+                }
+            }
         }
     }
     let mut sol = system.rhs.clone();

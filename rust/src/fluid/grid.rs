@@ -35,6 +35,8 @@ pub struct Grid {
     pub kress: Vec<f64>,
     /// Kress's weights of the `N/2`-point rule on the even nodes (empty unless `4 | N`).
     pub kress_half: Vec<f64>,
+    /// Kress's weights of the `N/4`-point rule on every fourth node (empty unless `8 | N`).
+    pub kress_quarter: Vec<f64>,
 }
 
 const SLOTS: usize = MAX_NODES / 2 + 1;
@@ -51,6 +53,15 @@ pub fn grid(n: usize) -> Result<Arc<Grid>> {
 }
 
 impl Grid {
+    /// Kress's weights of the rule on every `stride`-th node (1, 2 or 4).
+    pub fn kress_for(&self, stride: usize) -> &[f64] {
+        match stride {
+            1 => &self.kress,
+            2 => &self.kress_half,
+            _ => &self.kress_quarter,
+        }
+    }
+
     fn new(n: usize) -> Self {
         let cos: Vec<f64> = (0..n)
             .map(|d| (2.0 * PI * d as f64 / n as f64).cos())
@@ -75,11 +86,14 @@ impl Grid {
             .map(|(d, v)| if d == 0 { 0.0 } else { v.ln() })
             .collect();
         let kress = kress_weights(&cos, n, 1);
-        let kress_half = if n % 4 == 0 {
-            kress_weights(&cos, n, 2)
-        } else {
-            vec![]
+        let sub = |stride: usize| {
+            if n % (2 * stride) == 0 {
+                kress_weights(&cos, n, stride)
+            } else {
+                vec![]
+            }
         };
+        let (kress_half, kress_quarter) = (sub(2), sub(4));
         Grid {
             n,
             w: 2.0 * PI / n as f64,
@@ -90,6 +104,7 @@ impl Grid {
             log_q,
             kress,
             kress_half,
+            kress_quarter,
         }
     }
 

@@ -11,7 +11,11 @@
 //!   never fell below 0.75 of `2 eta` once `e_half <= 1e-4`. So when `e_half <= 1e-4` and
 //!   `e_half <= 100 exp(-eta N)` (the measurement agrees with the model), the estimate is
 //!   `2 e_half exp(-0.75 eta N)`: the `N/2` error carried over the last `N/2` nodes at three
-//!   quarters of the model's rate.
+//!   quarters of the model's rate. A shape dominated by one high wavenumber `k` converges
+//!   unevenly: `N` near a multiple of `k` is resonant (for `r = 1 + (cos 2s)/230 + (cos 23s)/134`
+//!   the error is `3e-14` at `N = 128`, `3e-11` at 136, `3e-15` at 144), and a lucky `N/2` level
+//!   fakes a small estimate. The `N/4` level (every fourth node, when it also agrees with the
+//!   model) is carried over `3N/4` nodes the same way, and the larger of the two is the estimate.
 //! - **with a measured rate** (curves with corners, on their graded meshes). The solve on every
 //!   fourth node gives `e_quarter`, the error at `N/4`. When both are in the asymptotic range
 //!   (`e_quarter <= 1e-3`, `e_half <= e_quarter / 10`), the estimate is `e_half^2 / e_quarter`:
@@ -99,7 +103,20 @@ pub struct Measured {
     /// is irregular enough that a lucky `N/2` level can fake a fast rate (the polygons measured
     /// all converged faster than `N^-4`, which is what 1/16 assumes).
     pub min_reduction: f64,
+    /// Factor on the rate-based estimate: 1, or [`RESONANT_SAFETY`] for shapes with a wavenumber
+    /// above [`RESONANT_WAVENUMBER`].
+    pub safety: f64,
 }
+
+/// Above this boundary wavenumber the error is uneven in `N` (resonances of the nodes with the
+/// mode and its combinations with the others: `N` near `j (k +- 2)`).
+pub const RESONANT_WAVENUMBER: usize = 6;
+/// The rate-based estimate's factor there: over 5687 (shape, N) checks of radial shapes (three
+/// seeds of Mason–Burdick shapes, random shapes with 3 to 8 modes up to wavenumber 12, and shapes
+/// dominated by one mode between 10 and 50), the true error exceeded the plain estimate by up to
+/// 12.5 at resonant `N`, always for shapes with a mode above 6 (the Mason–Burdick shapes, at most
+/// 3, never did).
+pub const RESONANT_SAFETY: f64 = 10.0;
 
 impl Measured {
     /// Only the `N/2` level.
@@ -108,6 +125,7 @@ impl Measured {
             half,
             quarter: None,
             min_reduction: 0.0,
+            safety: 1.0,
         }
     }
 }
@@ -122,8 +140,19 @@ pub fn floor(n: usize) -> f64 {
 
 /// The estimated relative error at `n` nodes from the measured errors (see the module docs).
 pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
+    let nf = n as f64;
     let e = match (strip, m.quarter) {
-        (Some(eta), _) if trusted(m.half, n, eta) => 2.0 * m.half * (-0.75 * eta * n as f64).exp(),
+        (Some(eta), q) if trusted(m.half, n, eta) => {
+            // from N/2 over N/2 nodes; from N/4 (when it agrees with the model too) over 3N/4
+            let from_half = 2.0 * m.half * (-0.75 * eta * nf).exp();
+            let from_quarter = match q {
+                Some(q) if q <= 1e-3 && q <= 100.0 * (-0.5 * eta * nf).exp() => {
+                    2.0 * q * (-1.125 * eta * nf).exp()
+                }
+                _ => 0.0,
+            };
+            m.safety * from_half.max(from_quarter)
+        }
         (None, Some(q)) if measured_rate(m.half, q) => m.half * (m.half / q).max(m.min_reduction),
         _ => m.half,
     };

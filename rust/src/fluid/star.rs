@@ -120,7 +120,7 @@ pub fn kernels<T: Scalar>(g: &Grid, p: &Polar<T>) -> Kernels<T> {
     Kernels { n, kd, lm }
 }
 
-/// The Nyström system on the nodes `0, stride, 2 stride, ...` (`stride` 1 or 2):
+/// The Nyström system on the nodes `0, stride, 2 stride, ...` (`stride` 1, 2 or 4):
 /// `((1/2) I - w K) psi = (1/4 pi) (R + w L) data`, for the first `nrhs` fields.
 pub fn level_system<T: Scalar>(
     g: &Grid,
@@ -146,8 +146,7 @@ pub fn level_system<T: Scalar>(
     } else {
         std::borrow::Cow::Owned(gather(&k.lm, k.n, stride))
     };
-    let kress = if stride == 1 { &g.kress } else { &g.kress_half };
-    let rhs = level_rhs(&lm, kress, w, &data[..nrhs]);
+    let rhs = level_rhs(&lm, g.kress_for(stride), w, &data[..nrhs]);
     System {
         m,
         w,
@@ -286,8 +285,12 @@ pub fn solve_level(
             // density's own right-hand side is new
             let nu = equilibrium(&system, "equilibrium density")?;
             let lm = gather(&k.lm, k.n, stride);
-            let kress = if stride == 1 { &g.kress } else { &g.kress_half };
-            let rhs_nu = level_rhs(&lm, kress, system.w, std::slice::from_ref(&nu));
+            let rhs_nu = level_rhs(
+                &lm,
+                g.kress_for(stride),
+                system.w,
+                std::slice::from_ref(&nu),
+            );
             for (q, fq) in flux.iter().enumerate() {
                 for (a, o) in system.data[q].iter_mut().zip(&nu) {
                     *a -= fq * o;
@@ -336,14 +339,15 @@ pub fn energy_form(psi: &[Vec<f64>], data: &[Vec<f64>], w: f64, rho: f64, nq: us
     form
 }
 
-/// The form at `N` and at `N/2` (the even nodes), and the `N` level's solution.
+/// The form at `N`, at `N/2` (the even nodes) and, when `8 | N`, at `N/4` (every fourth node),
+/// and the `N` level's solution.
 pub fn solve(
     g: &Grid,
     p: &Polar<f64>,
     rho: f64,
     shape_block: bool,
     allow_flux: bool,
-) -> Result<(LevelSolution, Vec<f64>)> {
+) -> Result<(LevelSolution, Vec<f64>, Option<Vec<f64>>)> {
     if p.len() != g.n {
         return Err(Error::Input(format!(
             "internal: {} polar samples on a {}-node grid",
@@ -354,8 +358,13 @@ pub fn solve(
     let k = kernels(g, p);
     let data = p.data(g);
     let fine = solve_level(g, &k, &data, 1, rho, shape_block, allow_flux)?;
-    let coarse = solve_level(g, &k, &data, 2, rho, shape_block, allow_flux)?;
-    Ok((fine, coarse.form))
+    let half = solve_level(g, &k, &data, 2, rho, shape_block, allow_flux)?;
+    let quarter = if g.n % 8 == 0 && g.n >= 32 {
+        Some(solve_level(g, &k, &data, 4, rho, shape_block, allow_flux)?.form)
+    } else {
+        None
+    };
+    Ok((fine, half.form, quarter))
 }
 
 #[cfg(test)]
@@ -395,7 +404,7 @@ mod tests {
         let exact = [PI * b * b, PI * a * a, PI * (a * a - b * b).powi(2) / 8.0];
         let err = |n: usize| {
             let g = grid(n).unwrap();
-            let (sol, half) = solve(&g, &ellipse_polar(a, b, n), 1.0, false, false).unwrap();
+            let (sol, half, _) = solve(&g, &ellipse_polar(a, b, n), 1.0, false, false).unwrap();
             let e = (0..3)
                 .map(|i| (sol.form[4 * i] - exact[i]).abs())
                 .fold(0.0, f64::max);

@@ -98,6 +98,20 @@ impl Swimmer {
         resolution::round8(4.0 * (k + 1) as f64, 16, MAX_NODES)
     }
 
+    /// The rate-based estimate's safety factor for the shape's highest wavenumber.
+    fn safety(&self) -> f64 {
+        let k = match &self.shape {
+            Shape::Conformal(f) => f.m + 1,
+            Shape::Radial(f) => f.max_wavenumber(),
+            Shape::Curve(_) => 0,
+        };
+        if k > resolution::RESONANT_WAVENUMBER {
+            resolution::RESONANT_SAFETY
+        } else {
+            1.0
+        }
+    }
+
     fn strip(&self, s: &[f64]) -> Option<f64> {
         match &self.shape {
             Shape::Conformal(f) => strip::conformal(f, s),
@@ -171,9 +185,15 @@ impl Swimmer {
             "star",
             || self.margin(s),
             |nodes| {
-                let (fine, coarse) = solve(nodes)?;
+                let (fine, coarse, quarter) = solve(nodes)?;
                 let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
-                Ok((fine, Measured::half(half)))
+                let quarter = quarter.map(|q| rel_diff(&fine.form, &q, body, d, rigid_only));
+                let m = Measured {
+                    quarter,
+                    safety: self.safety(),
+                    ..Measured::half(half)
+                };
+                Ok((fine, m))
             },
         )
     }
@@ -222,10 +242,10 @@ impl Swimmer {
                     Ok(rel_diff(&fine.1.form, &c.form, body, d, rigid_only))
                 };
                 let half = coarse(2)?;
-                // without the shape's rate, a graded mesh measures one from a third level (a
-                // smooth curve keeps the conservative estimate: a curve dominated by one high
-                // wavenumber converges unevenly in N, and a lucky coarse level fakes a rate)
-                let quarter = if strip.is_none() && graded && n >= 64 {
+                // a third level: with the shape's rate it guards against a lucky N/2 level, on a
+                // graded mesh it measures the rate (a smooth curve without a rate keeps the
+                // conservative estimate)
+                let quarter = if (strip.is_some() || graded) && n >= 64 {
                     Some(coarse(4)?)
                 } else {
                     None
@@ -238,6 +258,7 @@ impl Swimmer {
                     } else {
                         0.0
                     },
+                    safety: self.safety(),
                 };
                 Ok((fine, m))
             },

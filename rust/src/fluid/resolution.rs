@@ -15,7 +15,9 @@
 //!   unevenly: `N` near a multiple of `k` is resonant (for `r = 1 + (cos 2s)/230 + (cos 23s)/134`
 //!   the error is `3e-14` at `N = 128`, `3e-11` at 136, `3e-15` at 144), and a lucky `N/2` level
 //!   fakes a small estimate. The `N/4` level (every fourth node, when it also agrees with the
-//!   model) is carried over `3N/4` nodes the same way, and the larger of the two is the estimate.
+//!   model) is carried over `3N/4` nodes the same way, and the larger of the two is the estimate;
+//!   for shapes with a wavenumber above [`RESONANT_WAVENUMBER`] it is multiplied by
+//!   [`RESONANT_SAFETY`] (see there for the measurements).
 //! - **with a measured rate** (curves with corners, on their graded meshes). The solve on every
 //!   fourth node gives `e_quarter`, the error at `N/4`. When both are in the asymptotic range
 //!   (`e_quarter <= 1e-3`, `e_half <= e_quarter / 10`), the estimate is `e_half^2 / e_quarter`:
@@ -111,12 +113,12 @@ pub struct Measured {
 /// Above this boundary wavenumber the error is uneven in `N` (resonances of the nodes with the
 /// mode and its combinations with the others: `N` near `j (k +- 2)`).
 pub const RESONANT_WAVENUMBER: usize = 6;
-/// The rate-based estimate's factor there: over 5687 (shape, N) checks of radial shapes (three
+/// The rate-based estimate's factor there: over 10,040 (shape, N) checks of radial shapes (five
 /// seeds of Mason–Burdick shapes, random shapes with 3 to 8 modes up to wavenumber 12, and shapes
 /// dominated by one mode between 10 and 50), the true error exceeded the plain estimate by up to
-/// 12.5 at resonant `N`, always for shapes with a mode above 6 (the Mason–Burdick shapes, at most
-/// 3, never did).
-pub const RESONANT_SAFETY: f64 = 10.0;
+/// 13 at resonant `N`, always for shapes with a mode above 6 (the Mason–Burdick shapes, modes up
+/// to 3, never did); 30 leaves a margin of two.
+pub const RESONANT_SAFETY: f64 = 30.0;
 
 impl Measured {
     /// Only the `N/2` level.

@@ -205,14 +205,32 @@ def test_fast_path_equals_the_general_solver_with_derivatives(rng, n_modes):
         # values: against the general solver at twice the nodes (converged, independent code)
         bie = swimrs.Swimmer(shape, mass=0.8, fluid_density=1.2, solver="bie", n_boundary=2 * n)
         assert rel(blocks(star, s), blocks(bie, s)) < 1e-12
-        # derivatives: the general solver's implicit differentiation at the same nodes (the same
-        # quadrature, so they agree to rounding; second order costs n(n+1)/2 passes there)
-        same = swimrs.Swimmer(shape, mass=0.8, fluid_density=1.2, solver="bie", n_boundary=n)
+        # derivatives: the general solver's implicit differentiation at the nodes the fast path
+        # chose for them (the same quadrature, so they agree to rounding; second order costs
+        # n(n+1)/2 passes there)
         for order in (1, 2):
+            nd = star.solver_info(s, order=order)["n"]
+            same = swimrs.Swimmer(
+                shape, mass=0.8, fluid_density=1.2, solver="bie", n_boundary=nd, solver_tol=1e-6
+            )
             a = star.connection_derivatives(s, order=order)
             b = same.connection_derivatives(s, order=order)
             assert rel(a, b) < 1e-12, (order, rel(a, b))
-        assert rel(star.curvature(s), same.curvature(s)) < 1e-12
+            if order == 1:
+                assert rel(star.curvature(s), same.curvature(s)) < 1e-12
+
+
+def test_derivatives_meet_the_tolerance_against_a_converged_reference(rng):
+    # derivatives carry their own estimate: at the nodes they choose, first and second derivatives
+    # and the curvature agree with the general solver at 256 nodes to the tolerance
+    shape = swimrs.RadialShape.mason_burdick(0.1)
+    sw = swimrs.Swimmer(shape)
+    ref = swimrs.Swimmer(shape, solver="bie", n_boundary=256, solver_tol=1e-6)
+    for s in rng.uniform(-1, 1, (6, 3)):
+        for order in (1, 2):
+            a, b = sw.connection_derivatives(s, order=order), ref.connection_derivatives(s, order)
+            assert rel(a, b) < 1e-12, (order, rel(a, b))
+        assert rel(sw.curvature(s), ref.curvature(s)) < 1e-12
 
 
 def test_derivatives_against_central_differences_of_the_adaptive_solver():

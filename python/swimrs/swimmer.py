@@ -139,13 +139,17 @@ class Swimmer:
         """Relative tolerance of the exterior solves."""
         return self._core.solver_tol
 
-    def solver_info(self, s: Any = None) -> dict[str, Any]:
-        """What the exterior solve of the mass matrices at ``s`` does.
+    def solver_info(self, s: Any = None, order: int = 0) -> dict[str, Any]:
+        """What the exterior solve of the mass matrices at ``s`` does (``order=0``), or that of
+        their exact shape derivatives to ``order`` 1 or 2 (:meth:`connection_derivatives`,
+        :meth:`curvature`), which holds the derivatives to the tolerance too and so may use more
+        nodes.
 
         Parameters
         ----------
         s : (n,) float array
             One shape (omit for a static curve).
+        order : {0, 1, 2}
 
         Returns
         -------
@@ -166,7 +170,7 @@ class Swimmer:
         a, batched = self._params(s)
         if batched:
             raise _arrays.InputError("solver_info takes one shape of shape (n,)")
-        info: dict[str, Any] = self._core.solver_info(a)
+        info: dict[str, Any] = self._core.solver_info(a, _arrays.integer(order, "order"))
         return info
 
     def _params(self, s: Any) -> tuple[NDArray[np.float64], bool]:

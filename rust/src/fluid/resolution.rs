@@ -108,6 +108,10 @@ pub struct Measured {
     /// Factor on the rate-based estimate: 1, or [`RESONANT_SAFETY`] for shapes with a wavenumber
     /// above [`RESONANT_WAVENUMBER`].
     pub safety: f64,
+    /// The largest constant `C` of `e_half = C exp(-eta N)` that still counts as agreeing with
+    /// the model: 100 for matrices, `100^(1 + order)` for shape derivatives of that order (each
+    /// derivative brings a factor of the wavenumbers into the constant, not into the rate).
+    pub constant: f64,
 }
 
 /// Above this boundary wavenumber the error is uneven in `N` (resonances of the nodes with the
@@ -128,6 +132,7 @@ impl Measured {
             quarter: None,
             min_reduction: 0.0,
             safety: 1.0,
+            constant: 100.0,
         }
     }
 }
@@ -144,7 +149,7 @@ pub fn floor(n: usize) -> f64 {
 pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
     let nf = n as f64;
     let e = match (strip, m.quarter) {
-        (Some(eta), q) if trusted(m.half, n, eta) => {
+        (Some(eta), q) if trusted(m, n, eta) => {
             // from N/2 over N/2 nodes; from N/4 (when it agrees with the model too) over 3N/4
             let from_half = 2.0 * m.half * (-0.75 * eta * nf).exp();
             let from_quarter = match q {
@@ -161,9 +166,9 @@ pub fn estimate(m: Measured, n: usize, strip: Option<f64>) -> f64 {
     e.max(floor(n))
 }
 
-fn trusted(e_half: f64, n: usize, eta: f64) -> bool {
-    eta.is_finite() && e_half <= 1e-4 && e_half <= 100.0 * (-eta * n as f64).exp()
-        || eta == f64::INFINITY && e_half <= 1e-4
+fn trusted(m: Measured, n: usize, eta: f64) -> bool {
+    eta.is_finite() && m.half <= 1e-4 && m.half <= m.constant * (-eta * n as f64).exp()
+        || eta == f64::INFINITY && m.half <= 1e-4
 }
 
 fn measured_rate(half: f64, quarter: f64) -> bool {
@@ -181,11 +186,12 @@ pub fn round8(n: f64, lo: usize, hi: usize) -> usize {
     n.max(lo).min(hi)
 }
 
-/// The first `N`: where the model `exp(-1.75 eta N) = tol / 4` (or `n_min` without a rate).
-pub fn first(n_min: usize, strip: Option<f64>, tol: f64, max: usize) -> usize {
+/// The first `N`: where the model `C exp(-1.75 eta N) = tol / 4` (or `n_min` without a rate);
+/// `c` is the model's constant (1 for matrices, larger for their shape derivatives).
+pub fn first(n_min: usize, strip: Option<f64>, tol: f64, c: f64, max: usize) -> usize {
     match strip {
         Some(eta) if eta.is_finite() && eta > 0.0 => {
-            round8((4.0 / tol).ln() / (1.75 * eta), n_min, max)
+            round8((4.0 * c / tol).ln() / (1.75 * eta), n_min, max)
         }
         _ => round8(n_min as f64, n_min, max),
     }
@@ -195,7 +201,7 @@ pub fn first(n_min: usize, strip: Option<f64>, tol: f64, max: usize) -> usize {
 pub fn next(n: usize, m: Measured, strip: Option<f64>, tol: f64, max: usize) -> usize {
     let nf = n as f64;
     let grow = match (strip, m.quarter) {
-        (Some(eta), _) if trusted(m.half, n, eta) && eta.is_finite() => {
+        (Some(eta), _) if trusted(m, n, eta) && eta.is_finite() => {
             // e_half = C exp(-eta n); want 2 C exp(-1.75 eta N) <= tol / 4
             let c = m.half * (eta * nf).exp();
             ((8.0 * c / tol).ln() / (1.75 * eta)).max(1.25 * nf)
@@ -211,13 +217,14 @@ pub fn next(n: usize, m: Measured, strip: Option<f64>, tol: f64, max: usize) -> 
 }
 
 /// Runs `solve(N) -> (output, measured errors)` at the resolution the policy and the estimate
-/// choose. `margin()` describes how far the shape is from the edge of its admissible set (for the
-/// error message).
+/// choose, starting from [`first`] with the model constant `c`. `margin()` describes how far the
+/// shape is from the edge of its admissible set (for the error message).
 pub fn adapt<O>(
     resolution: Resolution,
     tol: f64,
     n_min: usize,
     strip: Option<f64>,
+    c: f64,
     method: &'static str,
     margin: impl Fn() -> String,
     mut solve: impl FnMut(usize) -> Result<(O, Measured)>,
@@ -225,7 +232,7 @@ pub fn adapt<O>(
     let mut tried = Vec::new();
     let mut n = match resolution {
         Resolution::Fixed(n) => n,
-        Resolution::Auto { max } => first(n_min.min(max), strip, tol, max),
+        Resolution::Auto { max } => first(n_min.min(max), strip, tol, c, max),
     };
     loop {
         let (out, measured) = solve(n)?;
@@ -330,6 +337,7 @@ mod tests {
             1e-12,
             16,
             Some(0.5),
+            1.0,
             "t",
             String::new,
             fake,
@@ -338,7 +346,17 @@ mod tests {
         assert_eq!(n, info.n);
         assert!(info.estimate <= 1e-12 && n % 8 == 0);
         // without a rate the N/2 error itself must meet the tolerance: N >= 55.3
-        let (n, _) = adapt(Resolution::AUTO, 1e-12, 16, None, "t", String::new, fake).unwrap();
+        let (n, _) = adapt(
+            Resolution::AUTO,
+            1e-12,
+            16,
+            None,
+            1.0,
+            "t",
+            String::new,
+            fake,
+        )
+        .unwrap();
         assert!(n >= 56 && (-0.5 * n as f64).exp() <= 1e-12, "{n}");
         // with a measured rate far fewer nodes: the quarter error is exp(-0.25 N)
         let three = |n: usize| {
@@ -348,7 +366,17 @@ mod tests {
             };
             Ok((n, m))
         };
-        let (n3, info) = adapt(Resolution::AUTO, 1e-12, 16, None, "t", String::new, three).unwrap();
+        let (n3, info) = adapt(
+            Resolution::AUTO,
+            1e-12,
+            16,
+            None,
+            1.0,
+            "t",
+            String::new,
+            three,
+        )
+        .unwrap();
         assert!(n3 < n && info.estimate <= 1e-12, "{n3} {info:?}");
         let bad = |n: usize| Ok((n, Measured::half(1e-3)));
         let e = adapt(
@@ -356,6 +384,7 @@ mod tests {
             1e-12,
             16,
             None,
+            1.0,
             "t",
             || "m".into(),
             bad,
@@ -367,6 +396,7 @@ mod tests {
             1e-12,
             16,
             None,
+            1.0,
             "t",
             || "min F = 0.01".into(),
             bad,

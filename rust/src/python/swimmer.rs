@@ -116,14 +116,21 @@ impl Swimmer {
         self.inner.tol
     }
 
-    /// What the exterior solve of the mass matrices at `s` does (a dict).
+    /// What the exterior solve of the mass matrices (order 0) or of their shape derivatives to
+    /// `order` at `s` does (a dict).
+    #[pyo3(signature = (s, order=0))]
     fn solver_info<'py>(
         &self,
         py: Python<'py>,
         s: PyReadonlyArray1<'py, f64>,
+        order: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = vec1(&s);
-        let info = py.detach(|| self.inner.solver_info(&s))?;
+        let info = py.detach(|| match order {
+            0 => self.inner.solver_info(&s),
+            1 | 2 => self.inner.rigid_taylor(&s, order as usize).map(|t| t.info),
+            _ => Err(Error::Input(format!("order={order} must be 0, 1 or 2"))),
+        })?;
         info_dict(py, &info)
     }
 

@@ -85,7 +85,7 @@ def closed_form_case(label, impulse, depth, n, threads_note):
     )
 
 
-def full_case(n, model="ConformalShape(2)", depth=2, label="full conformal m=2"):
+def full_case(n, model="ConformalShape(2)", depth=2, label="full conformal m=2", kwargs=""):
     if model.startswith("ConformalShape"):
         dim = 10
         lo, hi = -0.1 * np.ones(dim), 0.1 * np.ones(dim)
@@ -99,7 +99,7 @@ def full_case(n, model="ConformalShape(2)", depth=2, label="full conformal m=2")
         os.environ["RAYON_NUM_THREADS"] = str(threads)
         code = (
             "import numpy as np, time; from swimrs import ConformalShape, RadialShape, Swimmer,"
-            f" control; sw=Swimmer({model});"
+            f" control; sw=Swimmer({model}{kwargs});"
             f"lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
             f"control.rank_scan(sw, 50, lo, hi, depth={depth}, impulse='free', progress=False);"
             "best=1e9\n"
@@ -144,6 +144,10 @@ def main():
     label = "full Mason-Burdick (star, adaptive N), s in [-1, 1]^3"
     full_case(2 * a.n_full, mb, 1, label)
     full_case(a.n_full, mb, 2, label)
+    # a rank test needs far less than 1e-12 (its tolerance is 1e-8 of the largest singular value)
+    loose = label + ", solver_tol 1e-9"
+    full_case(2 * a.n_full, mb, 1, loose, ", solver_tol=1e-9")
+    full_case(a.n_full, mb, 2, loose, ", solver_tol=1e-9")
 
 
 if __name__ == "__main__":

@@ -381,7 +381,7 @@ def _models(cfg: Settings) -> list[tuple[str, Any, int]]:
     ]
     if cfg.full:
         sw = Swimmer(RadialShape.mason_burdick(cfg.eps), cfg.mass, cfg.rho, solver="bie")
-        out.append(("full Mason-Burdick (BIE)", sw, cfg.n_full))
+        out.append(("full Mason-Burdick (star Nyström)", sw, cfg.n_full))
     return out
 
 
@@ -649,7 +649,7 @@ def _general(cfg: Settings, impulse: str) -> Claim:
     if cfg.full:
         models.append(
             (
-                "full radial, 5 modes (BIE)",
+                "full radial, 5 modes (star Nyström)",
                 Swimmer(RadialShape(modes, cfg.eps), cfg.mass, cfg.rho, solver="bie"),
                 cfg.n_full // 2,
             )
@@ -690,7 +690,7 @@ def _scallop(cfg: Settings) -> Claim:
     if cfg.full:
         models.append(
             (
-                "full radial cos 2 (BIE)",
+                "full radial cos 2 (star Nyström)",
                 Swimmer(RadialShape([("cos", 2)], cfg.eps), cfg.mass, cfg.rho, solver="bie"),
             )
         )

@@ -61,7 +61,7 @@ def test_self_intersecting_curve():
         ([[[0.0, 0.0, 0.0]]], swimrs.InputError, "1 or 2 dimension"),
         ([1j, 0, 0], swimrs.InputError, "complex"),
         (["a", "b", "c"], swimrs.InputError, "real numbers"),
-        ([20.0, 0.0, 0.0], swimrs.ShapeError, "min F = -1.0"),
+        ([20.0, 0.0, 0.0], swimrs.ShapeError, "min F = -1 must"),
     ],
 )
 def test_bad_radial_parameters(s, cls, match):

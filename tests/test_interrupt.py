@@ -1,4 +1,10 @@
-"""Ctrl-C stops long ensembles, batches, simulations and rank scans within a second."""
+"""Ctrl-C stops every kind of long work within a second, inside long items too.
+
+Each case runs in a child interpreter that prints ``ready``, starts the work and exits 3 on
+``KeyboardInterrupt``; the parent sends SIGINT after 1.5 s and measures how long the child takes
+to stop. The long single items (two 45 s strokes of an ensemble, a depth-7 bracket rank, one
+boundary solve at N = 8192, a callable gait) check the cancellation flag inside the item.
+"""
 
 from __future__ import annotations
 
@@ -11,19 +17,37 @@ import pytest
 
 SCRIPT = r"""
 import sys, numpy as np, swimrs
-from swimrs import gaits
-sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1), n_boundary=128)
+from swimrs import control, gaits, paper
+what = sys.argv[1]
+mb = swimrs.RadialShape.mason_burdick(0.1)
+sw = swimrs.Swimmer(mb, n_boundary=128)
 g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
 print("ready", flush=True)
 try:
-    if sys.argv[1] == "ensemble":
+    if what == "ensemble":
         sw.simulate_many([g] * 400, 2 * np.pi, progress=False)
-    elif sys.argv[1] == "single":
+    elif what == "ensemble_two_long_items":
+        swimrs.Swimmer(mb).simulate_many([g, g], 400 * np.pi, progress=False)
+    elif what == "single":
         sw.simulate(g, 400 * np.pi, progress=False)
-    elif sys.argv[1] == "scan":
-        from swimrs import control
+    elif what == "callable_gait":
+        cf = swimrs.Swimmer(swimrs.ConformalShape(2))
+        f = lambda t: ([0.1 * np.cos(t), 0.1 * np.sin(t), 0, 0],
+                       [-0.1 * np.sin(t), 0.1 * np.cos(t), 0, 0])
+        cf.simulate(f, 1e6, progress=False, t_eval=[1e6])
+    elif what == "scan":
         lo, hi = -np.ones(9), np.ones(9)
         control.rank_scan(sw, 10**6, lo, hi, depth=2, impulse="free", progress=False)
+    elif what == "scan_summary":
+        lo, hi = -0.5 * np.ones(6), 0.5 * np.ones(6)
+        control.rank_scan(paper.ClosedFormModel(), 10**10, lo, hi, depth=1, keep="summary",
+                          progress=False)
+    elif what == "lie_rank_depth_7":
+        control.lie_rank(paper.ClosedFormModel(), np.full(9, 0.1), depth=7, impulse="free")
+    elif what == "one_solve_n_8192":
+        swimrs.Swimmer(mb, solver="bie", n_boundary=8192).mass_matrices([0.1, 0.2, 0.0])
+    elif what == "derivative_batch":
+        sw.connection_derivatives(np.zeros((20000, 3)), order=2, progress=False)
     else:
         sw.mass_matrices(np.zeros((200000, 3)), progress=False)
 except KeyboardInterrupt:
@@ -31,15 +55,30 @@ except KeyboardInterrupt:
     sys.exit(3)
 """
 
+CASES = [
+    "ensemble",
+    "ensemble_two_long_items",
+    "batch",
+    "derivative_batch",
+    "single",
+    "callable_gait",
+    "scan",
+    "scan_summary",
+    "lie_rank_depth_7",
+    "one_solve_n_8192",
+]
 
-@pytest.mark.parametrize("what", ["ensemble", "batch", "single", "scan"])
+
+@pytest.mark.parametrize("what", CASES)
 def test_ctrl_c_stops_within_a_second(what):
     p = subprocess.Popen([sys.executable, "-c", SCRIPT, what], stdout=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "ready"
     time.sleep(1.5)
+    assert p.poll() is None, "the work ended before the signal: make it longer"
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=30)
+    out, _ = p.communicate(timeout=60)
     waited = time.perf_counter() - sent
-    assert p.returncode == 3 and "interrupted" in out
+    assert p.returncode == 3 and "interrupted" in out, (p.returncode, out)
+    # generous on a noisy 2-core machine; the README reports the measured times
     assert waited < 1.0, waited

@@ -24,7 +24,10 @@ where
     let results: Vec<Result<()>> = out
         .par_chunks_mut(out_len.max(1))
         .enumerate()
-        .map(|(i, dst)| f(&rows[i * width..(i + 1) * width], dst))
+        .map(|(i, dst)| {
+            crate::cancel::check()?;
+            f(&rows[i * width..(i + 1) * width], dst)
+        })
         .collect();
     for (i, r) in results.into_iter().enumerate() {
         if let Err(e) = r {

@@ -50,6 +50,12 @@ fn shape_rate(stroke: &dyn Stroke, n: usize, t: f64) -> Result<Vec<f64>> {
     let mut s = vec![0.0; n];
     let mut u = vec![0.0; n];
     stroke.eval(t, &mut s, &mut u)?;
+    if let Some(i) = (0..n).find(|&i| !(s[i].is_finite() && u[i].is_finite())) {
+        return Err(Error::Input(format!(
+            "the gait is not finite at t={t}: s[{i}]={}, s'[{i}]={}",
+            s[i], u[i]
+        )));
+    }
     Ok(u)
 }
 

@@ -21,6 +21,14 @@ pub enum Error {
     /// Time integration failed (the message names the time reached).
     #[error("{0}")]
     Integration(String),
+    /// The work was cancelled (Ctrl-C, see [`crate::cancel`]); the bindings raise
+    /// `KeyboardInterrupt`.
+    #[error("interrupted")]
+    Cancelled,
+    /// A user callback (a Python callable gait, a progress callback) raised; the bindings keep
+    /// its exception and raise it unchanged.
+    #[error("a callback raised: {0}")]
+    Callback(String),
 }
 
 impl Error {
@@ -32,7 +40,17 @@ impl Error {
             Error::Solver(s) => Error::Solver(m(s)),
             Error::Input(s) => Error::Input(m(s)),
             Error::Integration(s) => Error::Integration(m(s)),
+            e @ (Error::Cancelled | Error::Callback(_)) => e,
         }
+    }
+
+    /// Whether no retry can help: a solver that failed at an admissible shape, a cancellation
+    /// or a callback that raised (the integrator stops instead of shrinking its step).
+    pub fn is_fatal(&self) -> bool {
+        matches!(
+            self,
+            Error::Solver(_) | Error::Cancelled | Error::Callback(_)
+        )
     }
 }
 

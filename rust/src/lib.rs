@@ -16,6 +16,7 @@
 //! Python.
 
 pub mod batch;
+pub mod cancel;
 pub mod control;
 pub mod dual;
 pub mod dynamics;

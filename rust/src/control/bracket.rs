@@ -93,7 +93,7 @@ pub fn evaluate(
     out: &mut [f64],
     deps: &mut [u64],
     tmp: &mut [f64],
-) {
+) -> crate::error::Result<()> {
     let nc = space.ncoef;
     let dim = tape.dim;
     let k_max = space.order;
@@ -101,6 +101,8 @@ pub fn evaluate(
     let fdeps = |k: usize, a: usize| tape.fields[k][a].map_or(0, |r| tape.deps[r as usize]);
     let (mut xv, mut yv) = ([0.0; 64], [0.0; 64]);
     for w in 0..words.len() {
+        // a deep word of a wide system costs up to a second: Ctrl-C is checked per word
+        crate::cancel::check()?;
         let (done, rest) = out.split_at_mut(w * dim * nc);
         let dst = &mut rest[..dim * nc];
         let (deps_done, deps_rest) = deps.split_at_mut(w * dim);
@@ -208,4 +210,5 @@ pub fn evaluate(
             }
         }
     }
+    Ok(())
 }

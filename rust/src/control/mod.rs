@@ -197,7 +197,7 @@ impl Workspace {
             &mut self.jets,
             &mut self.deps,
             &mut self.tmp,
-        );
+        )?;
         let nc = self.space.ncoef;
         for (i, v) in self.values.iter_mut().enumerate() {
             *v = self.jets[i * nc];

@@ -187,6 +187,9 @@ impl Tape {
         let len = space.len(r);
         let mut t = [0.0; 8];
         for (i, op) in self.ops.iter().enumerate() {
+            if i % 8 == 0 {
+                crate::cancel::check()?;
+            }
             let (done, rest) = regs.split_at_mut(i * nc);
             let out = &mut rest[..nc];
             let reg = |a: u32| &done[a as usize * nc..(a as usize + 1) * nc];

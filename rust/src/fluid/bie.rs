@@ -122,6 +122,9 @@ fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>>
     let c = k(w / (2.0 * PI));
     let quarter = k(1.0 / (4.0 * PI));
     for i in 0..n {
+        if i % 64 == 0 {
+            crate::cancel::check()?;
+        }
         let diag = nodes.diagonal(i);
         dl[i * n + i] = k(0.5) - k(w) * diag;
         if sp[i].value() != 0.0 {
@@ -285,8 +288,10 @@ pub fn system<T: Scalar>(b: &BoundarySamples<T>, velocity: &[Vec<Cx<T>>]) -> Res
             matrix[j * n + i] = dl[i * n + j];
         }
     }
+    crate::cancel::check()?;
     let mut rhs = vec![T::zero(); 3 * n];
     for q in 0..3 {
+        crate::cancel::check()?;
         for i in 0..n {
             let mut acc = T::zero();
             for j in 0..n {

@@ -30,16 +30,96 @@ pub fn lu_solve_in_place(a: &mut Mat<f64>, rhs: &mut Mat<f64>, par: Par, what: &
     );
     let mut buf = MemBuffer::new(req);
     let stack = MemStack::new(&mut buf);
-    let (_, p) = factor::lu_in_place(
-        a.as_mut(),
-        &mut perm,
-        &mut perm_inv,
-        par,
-        stack,
-        Default::default(),
-    );
+    factor_in_place(a, &mut perm, &mut perm_inv, par, stack)?;
     check_pivots(a, what)?;
+    let p = faer::perm::PermRef::new_checked(&perm, &perm_inv, n);
     solve::solve_in_place(a.as_ref(), a.as_ref(), p, rhs.as_mut(), par, stack);
+    Ok(())
+}
+
+/// Systems from this size on are factored in column panels with a Ctrl-C check between the
+/// pieces of work ([`crate::cancel`]); one piece takes well under a second at `N = 8192`.
+pub const BLOCKED_LU_MIN: usize = 1024;
+/// Panel width of the blocked LU.
+const PANEL: usize = 128;
+/// Columns of the trailing update between two cancellation checks.
+const UPDATE_COLUMNS: usize = 1024;
+
+/// LU with partial pivoting in place, `P a = L U` with row `i` of `P a` row `perm[i]` of `a`
+/// (faer's convention, so faer's solve applies): faer's LU below [`BLOCKED_LU_MIN`], above it a
+/// right-looking blocked LU whose panels are faer's LU of a tall panel, whose row swaps reach
+/// the other columns as cycles of the panel's permutation, and whose trailing update is faer's
+/// matrix product in column chunks, each preceded by [`crate::cancel::check`].
+fn factor_in_place(
+    a: &mut Mat<f64>,
+    perm: &mut [usize],
+    perm_inv: &mut [usize],
+    par: Par,
+    stack: &mut MemStack,
+) -> Result<()> {
+    let n = a.nrows();
+    if n < BLOCKED_LU_MIN {
+        factor::lu_in_place(a.as_mut(), perm, perm_inv, par, stack, Default::default());
+        return Ok(());
+    }
+    for (i, p) in perm.iter_mut().enumerate() {
+        *p = i;
+    }
+    let mut panel_perm = vec![0usize; n];
+    let mut panel_inv = vec![0usize; n];
+    let mut row = vec![0.0; n];
+    let mut moved = vec![0usize; n];
+    for j0 in (0..n).step_by(PANEL) {
+        crate::cancel::check()?;
+        let jb = PANEL.min(n - j0);
+        let m = n - j0;
+        let (pp, pi) = (&mut panel_perm[..m], &mut panel_inv[..m]);
+        factor::lu_in_place(
+            a.as_mut().submatrix_mut(j0, j0, m, jb),
+            pp,
+            pi,
+            par,
+            &mut *stack,
+            Default::default(),
+        );
+        // the panel's row permutation on the columns left and right of it, on the rows it moves
+        let k = moved_rows(pp, &mut moved);
+        for c in (0..j0).chain(j0 + jb..n) {
+            permute_rows(a, c, j0, pp, &moved[..k], &mut row);
+        }
+        let old: Vec<usize> = perm[j0..].to_vec();
+        for i in 0..m {
+            perm[j0 + i] = old[pp[i]];
+        }
+        if j0 + jb == n {
+            break;
+        }
+        let (tl, mut tr, bl, mut br) = a.as_mut().split_at_mut(j0 + jb, j0 + jb);
+        let l11 = tl.as_ref().submatrix(j0, j0, jb, jb);
+        let l21 = bl.as_ref().subcols(j0, jb);
+        let mut a12 = tr.as_mut().subrows_mut(j0, jb);
+        faer::linalg::triangular_solve::solve_unit_lower_triangular_in_place(
+            l11,
+            a12.as_mut(),
+            par,
+        );
+        let rest = n - j0 - jb;
+        for c0 in (0..rest).step_by(UPDATE_COLUMNS) {
+            crate::cancel::check()?;
+            let w = UPDATE_COLUMNS.min(rest - c0);
+            faer::linalg::matmul::matmul(
+                br.as_mut().subcols_mut(c0, w),
+                faer::Accum::Add,
+                l21,
+                a12.as_ref().subcols(c0, w),
+                -1.0,
+                par,
+            );
+        }
+    }
+    for (i, &p) in perm.iter().enumerate() {
+        perm_inv[p] = i;
+    }
     Ok(())
 }
 
@@ -60,14 +140,13 @@ impl Lu {
         let mut perm_inv = vec![0usize; n];
         let req = factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default());
         let mut buf = MemBuffer::new(req);
-        factor::lu_in_place(
-            a.as_mut(),
+        factor_in_place(
+            &mut a,
             &mut perm,
             &mut perm_inv,
             par,
             MemStack::new(&mut buf),
-            Default::default(),
-        );
+        )?;
         check_pivots(&a, what)?;
         Ok(Lu {
             factors: a,
@@ -280,6 +359,37 @@ fn singular(what: &str, n: usize, ratio: f64) -> Error {
     ))
 }
 
+/// The rows a permutation moves (`p[i] != i`; at most twice the panel width) into `moved`;
+/// returns their number.
+fn moved_rows(p: &[usize], moved: &mut [usize]) -> usize {
+    let mut k = 0;
+    for (i, &pi) in p.iter().enumerate() {
+        if pi != i {
+            moved[k] = i;
+            k += 1;
+        }
+    }
+    k
+}
+
+/// Rows `first..` of column `c` of `a` permuted by `p` (new row `first + i` is old row
+/// `first + p[i]`), touching only the `moved` rows.
+fn permute_rows(
+    a: &mut Mat<f64>,
+    c: usize,
+    first: usize,
+    p: &[usize],
+    moved: &[usize],
+    old: &mut [f64],
+) {
+    for (j, &i) in moved.iter().enumerate() {
+        old[j] = a[(first + p[i], c)];
+    }
+    for (j, &i) in moved.iter().enumerate() {
+        a[(first + i, c)] = old[j];
+    }
+}
+
 fn check_pivots(a: &Mat<f64>, what: &str) -> Result<()> {
     let n = a.nrows();
     let mut pivot_min = f64::INFINITY;
@@ -298,6 +408,53 @@ fn check_pivots(a: &Mat<f64>, what: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blocked_lu_solves_like_faers_lu() {
+        // a non-symmetric system that needs pivoting, above the blocked threshold and not a
+        // multiple of the panel width
+        let n = BLOCKED_LU_MIN + 77;
+        let entry = |i: usize, j: usize| {
+            let x = ((i * 7919 + j * 104_729) % 1000) as f64 / 1000.0 - 0.5;
+            if i == (j + 3) % n {
+                x + 4.0
+            } else {
+                x
+            }
+        };
+        let a = Mat::from_fn(n, n, entry);
+        let b = Mat::from_fn(n, 2, |i, j| (i as f64 * 0.01 + j as f64).sin());
+        let lu = Lu::new(a.clone(), Par::Seq, "test").unwrap();
+        let mut x = b.clone();
+        lu.solve(&mut x);
+        let r = &a * &x - &b;
+        let res = (0..n)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .map(|(i, j)| r[(i, j)].abs())
+            .fold(0.0, f64::max);
+        assert!(res < 1e-10, "residual {res}");
+        // the same solution as faer's unblocked call
+        let mut a2 = a.clone();
+        let mut x2 = b.clone();
+        let (mut p, mut pi) = (vec![0usize; n], vec![0usize; n]);
+        let req = factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default())
+            .or(solve::solve_in_place_scratch::<usize, f64>(n, 2, Par::Seq));
+        let mut buf = MemBuffer::new(req);
+        let stack = MemStack::new(&mut buf);
+        let (_, perm) = factor::lu_in_place(
+            a2.as_mut(),
+            &mut p,
+            &mut pi,
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        solve::solve_in_place(a2.as_ref(), a2.as_ref(), perm, x2.as_mut(), Par::Seq, stack);
+        let diff = (0..n)
+            .map(|i| (x[(i, 0)] - x2[(i, 0)]).abs())
+            .fold(0.0, f64::max);
+        assert!(diff < 1e-11, "blocked and faer's LU differ by {diff}");
+    }
 
     #[test]
     fn solves_a_small_system_and_rejects_a_singular_one() {

@@ -74,6 +74,9 @@ pub fn run(
     let mut rhs_failure: Option<Error> = None;
     while t < t_end {
         attempts += 1;
+        if let Err(e) = crate::cancel::check() {
+            return Err(fail(e, t, &y, sol));
+        }
         if attempts > opts.max_steps {
             let e = Error::Integration(format!(
                 "max_steps={} exceeded at t={t}; raise max_steps or loosen rtol",
@@ -110,7 +113,7 @@ pub fn run(
                 // a stage left the domain of the right-hand side: retry with a smaller step, unless
                 // the exterior solver failed at an admissible shape on the stroke's path (a
                 // smaller step only comes closer to the shape it cannot resolve)
-                if step <= 4.0 * h_min || !adaptive || matches!(e, Error::Solver(_)) {
+                if step <= 4.0 * h_min || !adaptive || e.is_fatal() {
                     return Err(fail(at_time(e, t), t, &y, sol));
                 }
                 sol.rejected += 1;
@@ -172,7 +175,7 @@ pub fn run(
 
 fn at_time(e: Error, t: f64) -> Error {
     match e {
-        Error::Integration(m) => Error::Integration(m),
+        e @ (Error::Integration(_) | Error::Cancelled | Error::Callback(_)) => e,
         other => Error::Integration(format!("at t={t}: {other}")),
     }
 }

@@ -1,7 +1,7 @@
 //! `_core.ControlSystem`: a control-affine system (a compiled tape or the full swimmer) with its
 //! brackets, ranks and scans.
 
-use super::convert::chunked;
+use super::runner::{chunked, detach};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
 use crate::control::swimmer::SwimmerFields;
@@ -172,7 +172,7 @@ impl ControlSystem {
     ) -> PyResult<(Mat<'py>, Bound<'py, numpy::PyArray3<f64>>)> {
         let q = super::convert::vec1(&q);
         let mut ws = self.workspace(1.min(self.src.get().max_depth()), true)?;
-        let (v, j) = py.detach(|| ws.jacobians(self.src.get(), &q))?;
+        let (v, j) = detach(py, || ws.jacobians(self.src.get(), &q))?;
         let (nf, d) = (self.n_fields(), self.dim());
         let jac = numpy::ndarray::Array3::from_shape_vec((nf, d, d), j)
             .map_err(|_| Error::Solver("internal: bad result shape".into()))?;
@@ -190,7 +190,7 @@ impl ControlSystem {
     ) -> PyResult<Mat<'py>> {
         let q = super::convert::vec1(&q);
         let mut ws = self.workspace(depth, strong)?;
-        py.detach(|| ws.brackets(self.src.get(), &q))?;
+        detach(py, || ws.brackets(self.src.get(), &q))?;
         mat(py, ws.words.len(), self.dim(), ws.values)
     }
 
@@ -216,7 +216,7 @@ impl ControlSystem {
             .collect();
         let n = list.len();
         let mut ws = Workspace::with_words(self.src.get(), list)?;
-        py.detach(|| ws.brackets(self.src.get(), &q))?;
+        detach(py, || ws.brackets(self.src.get(), &q))?;
         mat(py, n, self.dim(), ws.values)
     }
 
@@ -235,7 +235,7 @@ impl ControlSystem {
         let q = super::convert::vec1(&q);
         let mut ws = self.workspace(depth, strong)?;
         let dim = self.dim();
-        let r = py.detach(|| -> crate::error::Result<_> {
+        let r = detach(py, || -> crate::error::Result<_> {
             ws.brackets(self.src.get(), &q)?;
             Ok(rank(&ws.values, dim, ws.words.len(), tol))
         })?;
@@ -271,7 +271,7 @@ impl ControlSystem {
         check_depth(depth, self.max_depth())?;
         check_tol(tol)?;
         let w = scan::row_width(dim);
-        let out = chunked(py, k, w, progress, |start, m, out| {
+        let out = chunked(py, "rank rows", k, w, progress, |start, m, out| {
             scan::ranks(
                 self.src.get(),
                 depth,
@@ -307,7 +307,7 @@ impl ControlSystem {
         check_tol(tol)?;
         scan::check_box(&low, &high, dim)?;
         let w = scan::row_width(dim);
-        let out = chunked(py, count, w, progress, |first, _, out| {
+        let out = chunked(py, "rank scan", count, w, progress, |first, _, out| {
             scan::scan(
                 self.src.get(),
                 depth,

@@ -6,31 +6,31 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 create_exception!(
-    _core,
+    swimrs,
     SwimrsError,
     PyValueError,
     "Base class of every swimrs error (a ValueError)."
 );
 create_exception!(
-    _core,
+    swimrs,
     ShapeError,
     SwimrsError,
     "Shape parameters outside the admissible set."
 );
 create_exception!(
-    _core,
+    swimrs,
     SolverError,
     SwimrsError,
     "A numerical solver failed."
 );
 create_exception!(
-    _core,
+    swimrs,
     InputError,
     SwimrsError,
     "An argument is out of range, mis-shaped or not finite."
 );
 create_exception!(
-    _core,
+    swimrs,
     IntegrationError,
     SwimrsError,
     "Time integration failed."
@@ -43,6 +43,7 @@ impl From<Error> for PyErr {
             Error::Solver(m) => SolverError::new_err(m),
             Error::Input(m) => InputError::new_err(m),
             Error::Integration(m) => IntegrationError::new_err(m),
+            e @ (Error::Cancelled | Error::Callback(_)) => super::runner::to_py(e),
         }
     }
 }

@@ -6,6 +6,7 @@
 mod control;
 mod convert;
 mod errors;
+mod runner;
 mod shape;
 mod simulate;
 mod swimmer;
@@ -16,6 +17,9 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
+    runner::register_interrupt(m.py())?;
+    m.add_function(wrap_pyfunction!(output_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(set_output_limit, m)?)?;
     m.add_class::<shape::Shape>()?;
     m.add_class::<swimmer::Swimmer>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
@@ -27,4 +31,16 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate_many, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+/// The largest output one call may allocate, in bytes (default 8 GiB).
+#[pyfunction]
+fn output_limit() -> u64 {
+    runner::output_limit()
+}
+
+/// Sets the largest output one call may allocate, in bytes (at least 1 MiB).
+#[pyfunction]
+fn set_output_limit(nbytes: u64) -> PyResult<()> {
+    Ok(runner::set_output_limit(nbytes)?)
 }

@@ -1,7 +1,8 @@
 //! `_core.Gait`, `_core.ClosedForm`, `_core.simulate` and `_core.simulate_many`.
 
 use super::convert::{rows2, vec1};
-use super::errors::IntegrationError;
+use super::errors::{InputError, IntegrationError};
+use super::runner::{chunks, keep, output_size, to_py, Job};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
 use crate::dynamics::{Driven, Dynamics, PhaseSplit};
@@ -14,12 +15,6 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use std::sync::Mutex;
-use std::time::Instant;
-
-/// Target wall time of one chunk of an ensemble between Ctrl-C checks and progress updates: the
-/// chunk size adapts (results never depend on it; every item is independent).
-const CHUNK_SECONDS: f64 = 0.25;
 
 /// A gait evaluated in Rust.
 #[pyclass(module = "swimrs._core", frozen)]
@@ -163,13 +158,20 @@ impl Stroke for PyStroke {
     }
 
     fn eval(&self, t: f64, s: &mut [f64], ds: &mut [f64]) -> Result<()> {
+        // an exception of the callable, and a malformed result, end the run: both are kept
+        // and raised unchanged (no smaller step can help)
         Python::attach(|py| -> Result<()> {
-            let bad = |m: String| Error::Input(format!("the gait callable at t={t}: {m}"));
-            let out = self.f.call1(py, (t,)).map_err(|e| bad(e.to_string()))?;
+            let bad = |m: String| {
+                keep(InputError::new_err(format!(
+                    "the gait callable at t={t}: {m}"
+                )))
+            };
+            let out = self.f.call1(py, (t,)).map_err(keep)?;
             let (a, b): (Vec<f64>, Vec<f64>) = out.extract(py).map_err(|_| {
                 bad(format!(
-                    "must return two sequences of {} numbers (s, s')",
-                    self.n
+                    "must return two sequences of {} real numbers (s, s'), got {}",
+                    self.n,
+                    short_repr(out.bind(py))
                 ))
             })?;
             if a.len() != self.n || b.len() != self.n {
@@ -180,12 +182,29 @@ impl Stroke for PyStroke {
                     self.n
                 )));
             }
-            crate::error::require_finite("gait callable output", &a)?;
-            crate::error::require_finite("gait callable output", &b)?;
+            if let Some(i) = (0..self.n).find(|&i| !(a[i].is_finite() && b[i].is_finite())) {
+                return Err(bad(format!(
+                    "returned a value that is not finite: s[{i}]={}, s'[{i}]={}",
+                    a[i], b[i]
+                )));
+            }
             s.copy_from_slice(&a);
             ds.copy_from_slice(&b);
             Ok(())
         })
+    }
+}
+
+/// At most 80 characters of `repr(x)`.
+fn short_repr(x: &Bound<'_, PyAny>) -> String {
+    let r = x
+        .repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "?".into());
+    if r.chars().count() > 80 {
+        format!("{}...", r.chars().take(77).collect::<String>())
+    } else {
+        r
     }
 }
 
@@ -254,6 +273,9 @@ fn output<'py>(py: Python<'py>, sol: Solution, dim: usize) -> PyResult<Output<'p
 }
 
 fn failure_to_py(py: Python<'_>, f: Failure, dim: usize, index: Option<usize>) -> PyErr {
+    if matches!(f.error, Error::Cancelled | Error::Callback(_)) {
+        return to_py(f.error);
+    }
     let msg = match index {
         Some(i) => format!("item {i}: {}", f.error),
         None => f.error.to_string(),
@@ -285,7 +307,7 @@ fn check_state(model: &dyn Dynamics, q0: &[f64]) -> Result<()> {
 }
 
 /// Integrates a model driven by a gait (a `_core.Gait`, or a Python callable `t -> (s, s')`).
-/// Every 0.2 s of work it checks for Ctrl-C and calls `progress(t, t_end)`. With `phases`, the
+/// Ctrl-C stops it between steps; every 0.2 s it calls `progress(t, t_end)`. With `phases`, the
 /// dynamic and geometric phases are integrated beside the state (6 more columns).
 #[pyfunction]
 #[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None, phases=false))]
@@ -315,31 +337,9 @@ pub fn simulate<'py>(
     }
     let dim = q0.len();
     let t_end = t_out.last().copied().unwrap_or(0.0);
-    let pending: Mutex<Option<PyErr>> = Mutex::new(None);
-    let last = Mutex::new(Instant::now());
-    let monitor = |t: f64| -> Result<()> {
-        {
-            let mut l = last
-                .lock()
-                .map_err(|_| Error::Integration("monitor lock".into()))?;
-            if l.elapsed().as_secs_f64() < 0.2 {
-                return Ok(());
-            }
-            *l = Instant::now();
-        }
-        Python::attach(|py| {
-            let r = py.check_signals().and_then(|_| match &progress {
-                Some(cb) => cb.call1(py, (t, t_end)).map(|_| ()),
-                None => Ok(()),
-            });
-            r.map_err(|e| {
-                if let Ok(mut p) = pending.lock() {
-                    *p = Some(e);
-                }
-                Error::Integration(format!("interrupted at t={t}"))
-            })
-        })
-    };
+    output_size("trajectory", &[t_out.len(), dim])?;
+    let job = Job::new(py, progress, t_end)?;
+    let monitor = |t: f64| job.tick(t);
     let run = |stroke: &dyn Stroke| {
         let model = dynm;
         if phases {
@@ -372,9 +372,6 @@ pub fn simulate<'py>(
             Error::Input("gait must be a swimrs gait or a callable t -> (s, s')".into()).into(),
         );
     };
-    if let Some(e) = pending.lock().ok().and_then(|mut p| p.take()) {
-        return Err(e);
-    }
     match result {
         Ok(sol) => output(py, sol, dim),
         Err(f) => Err(failure_to_py(py, *f, dim, None)),
@@ -431,48 +428,40 @@ pub fn simulate_many<'py>(
         check_state(dynm, &q[i * dim..(i + 1) * dim])
             .map_err(|e| Error::Input(format!("item {i}: {e}")))?;
     }
-    let mut out = Vec::with_capacity(k);
-    let mut start = 0;
-    let threads = rayon::current_num_threads().max(1);
-    let mut chunk = threads;
-    while start < k {
-        let end = (start + chunk).min(k);
-        let clock = std::time::Instant::now();
-        let part: Vec<std::result::Result<Solution, Box<Failure>>> = py.detach(|| {
-            (start..end)
-                .into_par_iter()
-                .map(|i| {
-                    let stroke = &strokes[if strokes.len() == 1 { 0 } else { i }];
-                    integrate::integrate(
-                        &Driven {
-                            model: dynm,
-                            stroke,
-                        },
-                        0.0,
-                        &q[i * dim..(i + 1) * dim],
-                        &t_out,
-                        &opts,
-                    )
-                })
-                .collect()
-        });
+    output_size("ensemble of trajectories", &[k, t_out.len(), dim])?;
+    let mut sols: Vec<Solution> = Vec::with_capacity(k);
+    let mut failed: Option<(usize, Box<Failure>)> = None;
+    let run = chunks(py, k, progress, |start, m| {
+        let part: Vec<std::result::Result<Solution, Box<Failure>>> = (start..start + m)
+            .into_par_iter()
+            .map(|i| {
+                let stroke = &strokes[if strokes.len() == 1 { 0 } else { i }];
+                let sys = Driven {
+                    model: dynm,
+                    stroke,
+                };
+                integrate::integrate(&sys, 0.0, &q[i * dim..(i + 1) * dim], &t_out, &opts)
+            })
+            .collect();
         for (j, r) in part.into_iter().enumerate() {
             match r {
-                Ok(sol) => out.push(output(py, sol, dim)?),
-                Err(f) => return Err(failure_to_py(py, *f, dim, Some(start + j))),
+                Ok(sol) => sols.push(sol),
+                Err(f) => {
+                    let e = f.error.clone();
+                    failed = Some((start + j, f));
+                    return Err(e);
+                }
             }
         }
-        py.check_signals()?;
-        if let Some(cb) = progress {
-            cb.call1((end, k))?;
-        }
-        let seconds = clock.elapsed().as_secs_f64();
-        if seconds < 0.5 * CHUNK_SECONDS {
-            chunk = (chunk * 2).min(4096);
-        } else if seconds > 2.0 * CHUNK_SECONDS {
-            chunk = (chunk / 2).max(threads);
-        }
-        start = end;
+        Ok(())
+    });
+    if let Some((i, f)) = failed {
+        return Err(failure_to_py(py, *f, dim, Some(i)));
+    }
+    run?;
+    let mut out = Vec::with_capacity(k);
+    for sol in sols {
+        out.push(output(py, sol, dim)?);
     }
     Ok(out)
 }

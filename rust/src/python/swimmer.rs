@@ -1,6 +1,7 @@
 //! `_core.Swimmer` and `_core.added_mass`.
 
-use super::convert::{complex_array, points, rows2, run_rows, shape_rows, vec1};
+use super::convert::{complex_array, points, rows2, shape_rows, vec1};
+use super::runner::{detach, run_rows};
 use super::shape::Shape;
 use crate::error::{Error, Result};
 use crate::fluid::dense::{lu_solve_in_place, parallelism};
@@ -126,7 +127,7 @@ impl Swimmer {
         order: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = vec1(&s);
-        let info = py.detach(|| match order {
+        let info = detach(py, || match order {
             0 => self.inner.solver_info(&s),
             1 | 2 => self.inner.rigid_taylor(&s, order as usize).map(|t| t.info),
             _ => Err(Error::Input(format!("order={order} must be 0, 1 or 2"))),
@@ -160,7 +161,7 @@ impl Swimmer {
     ) -> PyResult<Blocks<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
-        let (mr, nn, md) = py.detach(|| self.inner.mass_matrices(&s))?.blocks();
+        let (mr, nn, md) = detach(py, || self.inner.mass_matrices(&s))?.blocks();
         Ok((
             array(py, (3, 3), mr)?,
             array(py, (3, n), nn)?,
@@ -179,7 +180,7 @@ impl Swimmer {
         let n = self.inner.n_params();
         let (rows, k) = shape_rows(&s, n)?;
         let d = 3 + n;
-        let full = run_rows(py, &rows, n, d * d, progress, |r, out| {
+        let full = run_rows(py, "mass matrices", &rows, n, d * d, progress, |r, out| {
             self.inner.mass_form_into(r, out).map(|_| ())
         })?;
         array(py, (k, d, d), full)
@@ -192,7 +193,7 @@ impl Swimmer {
         s: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
-        let a = py.detach(|| self.inner.connection(&s))?;
+        let a = detach(py, || self.inner.connection(&s))?;
         array(py, (3, self.inner.n_params()), a)
     }
 
@@ -206,7 +207,7 @@ impl Swimmer {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.inner.n_params();
         let (rows, k) = shape_rows(&s, n)?;
-        let a = run_rows(py, &rows, n, 3 * n, progress, |r, out| {
+        let a = run_rows(py, "connection", &rows, n, 3 * n, progress, |r, out| {
             self.inner.connection_into(r, out)
         })?;
         array(py, (k, 3, n), a)
@@ -221,7 +222,7 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::error::require_len("shape parameter s", &s, n)?;
-        let t = py.detach(|| self.inner.rigid_taylor(&s, 1))?;
+        let t = detach(py, || self.inner.rigid_taylor(&s, 1))?;
         let (a, da) = (t.a, t.da);
         let flat_a = (0..3 * n).map(|k| a[(k / n, k % n)]).collect();
         let flat_da = da
@@ -240,7 +241,7 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::error::require_len("shape parameter s", &s, n)?;
-        let d2 = py.detach(|| self.inner.rigid_taylor(&s, 2))?.d2a;
+        let d2 = detach(py, || self.inner.rigid_taylor(&s, 2))?.d2a;
         let flat = d2
             .iter()
             .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
@@ -267,23 +268,39 @@ impl Swimmer {
         };
         match order {
             1 => {
-                let d = run_rows(py, &rows, n, 3 * n * n, progress, |r, out| {
-                    let da = self.inner.rigid_taylor(r, 1)?.da;
-                    for (q, m) in da.iter().enumerate() {
-                        flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
-                    }
-                    Ok(())
-                })?;
+                let d = run_rows(
+                    py,
+                    "connection derivatives",
+                    &rows,
+                    n,
+                    3 * n * n,
+                    progress,
+                    |r, out| {
+                        let da = self.inner.rigid_taylor(r, 1)?.da;
+                        for (q, m) in da.iter().enumerate() {
+                            flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
+                        }
+                        Ok(())
+                    },
+                )?;
                 array(py, vec![k, n, 3, n], d)
             }
             2 => {
-                let d = run_rows(py, &rows, n, 3 * n * n * n, progress, |r, out| {
-                    let d2 = self.inner.rigid_taylor(r, 2)?.d2a;
-                    for (q, m) in d2.iter().enumerate() {
-                        flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
-                    }
-                    Ok(())
-                })?;
+                let d = run_rows(
+                    py,
+                    "second connection derivatives",
+                    &rows,
+                    n,
+                    3 * n * n * n,
+                    progress,
+                    |r, out| {
+                        let d2 = self.inner.rigid_taylor(r, 2)?.d2a;
+                        for (q, m) in d2.iter().enumerate() {
+                            flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
+                        }
+                        Ok(())
+                    },
+                )?;
                 array(py, vec![k, n, n, 3, n], d)
             }
             _ => Err(Error::Input(format!("order={order} must be 1 or 2")).into()),
@@ -300,7 +317,7 @@ impl Swimmer {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.inner.n_params();
         let (rows, k) = shape_rows(&s, n)?;
-        let f = run_rows(py, &rows, n, 3 * n * n, progress, |r, out| {
+        let f = run_rows(py, "curvature", &rows, n, 3 * n * n, progress, |r, out| {
             out.copy_from_slice(&self.inner.curvature(r)?);
             Ok(())
         })?;
@@ -316,7 +333,7 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::error::require_len("shape parameter s", &s, n)?;
-        let f = py.detach(|| self.inner.curvature(&s))?;
+        let f = detach(py, || self.inner.curvature(&s))?;
         array(py, (3, n, n), f)
     }
 
@@ -327,7 +344,7 @@ impl Swimmer {
         s: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
-        let (_, flux) = py.detach(|| self.inner.fluid_form(&s))?;
+        let (_, flux) = detach(py, || self.inner.fluid_form(&s))?;
         let n = flux.len();
         array(py, n, flux)
     }
@@ -348,7 +365,7 @@ impl Swimmer {
             ))
             .into());
         }
-        let sys = py.detach(|| self.inner.bie_system(&s, n as usize))?;
+        let sys = detach(py, || self.inner.bie_system(&s, n as usize))?;
         Ok((mat_array(py, &sys.matrix)?, mat_array(py, &sys.rhs)?))
     }
 
@@ -360,7 +377,7 @@ impl Swimmer {
         velocity: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<BoundaryValues<'py>> {
         let (s, u) = (vec1(&s), vec1(&velocity));
-        let (x, psi) = py.detach(|| self.inner.boundary_potential(&s, &u))?;
+        let (x, psi) = detach(py, || self.inner.boundary_potential(&s, &u))?;
         Ok((complex_array(py, &x), PyArray1::from_vec(py, psi)))
     }
 
@@ -373,7 +390,7 @@ impl Swimmer {
         points_: PyReadonlyArray1<'py, Complex64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (s, u, p) = (vec1(&s), vec1(&velocity), points(&points_));
-        let psi = py.detach(|| self.inner.potential(&s, &u, &p))?;
+        let psi = detach(py, || self.inner.potential(&s, &u, &p))?;
         Ok(PyArray1::from_vec(py, psi))
     }
 }
@@ -401,7 +418,7 @@ pub fn lu_solve<'py>(
     }
     crate::error::require_finite("matrix a", &av)?;
     crate::error::require_finite("right-hand side b", &bv)?;
-    let x = py.detach(|| -> Result<Mat<f64>> {
+    let x = detach(py, || -> Result<Mat<f64>> {
         let mut m = Mat::from_fn(n, n, |i, j| av[i * n + j]);
         let mut r = Mat::from_fn(n, k, |i, j| bv[i * k + j]);
         lu_solve_in_place(&mut m, &mut r, parallelism(n), "lu_solve")?;
@@ -431,7 +448,7 @@ pub fn added_mass<'py>(
     }
     let pts = points(&points_);
     let res = resolution(n_boundary, max_boundary, true)?;
-    let (form, info) = py.detach(|| -> Result<(Vec<f64>, SolverInfo)> {
+    let (form, info) = detach(py, || -> Result<(Vec<f64>, SolverInfo)> {
         let curve = super::shape::make_curve(&pts, false, corners)?;
         mass::added_mass(curve, fluid_density, res, solver_tol)
     })?;

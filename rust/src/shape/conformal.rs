@@ -118,8 +118,9 @@ impl Conformal {
         if t >= 1.0 || !t.is_finite() {
             return Err(Error::Shape(format!(
                 "shape parameter s={} leaves the admissible set of the conformal family: \
-                 T-norm sup|sum k c_k e^(ik sigma)| = {t:.6} must be < 1",
-                crate::shape::fmt_vec(s)
+                 T-norm sup|sum k c_k e^(ik sigma)| = {} must be < 1",
+                crate::shape::fmt_vec(s),
+                crate::shape::fmt_num(t)
             )));
         }
         Ok(())

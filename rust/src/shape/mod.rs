@@ -257,15 +257,65 @@ pub fn minimize_periodic(f: impl Fn(f64) -> f64, degree: usize) -> f64 {
     minimize_trig(&samples, f)
 }
 
-/// `[a, b, c]` with short numbers, for error messages.
+/// `[a, b, c]` with short numbers ([`fmt_num`]), for error messages; past 8 entries the
+/// listing ends with the number of entries left out.
 pub fn fmt_vec(v: &[f64]) -> String {
-    let parts: Vec<String> = v.iter().map(|x| format!("{x:.6}")).collect();
+    const SHOWN: usize = 8;
+    let mut parts: Vec<String> = v.iter().take(SHOWN).map(|&x| fmt_num(x)).collect();
+    if v.len() > SHOWN {
+        parts.push(format!("... ({} more)", v.len() - SHOWN));
+    }
     format!("[{}]", parts.join(", "))
+}
+
+/// A number in a short general format: six significant digits, fixed notation between 1e-4
+/// and 1e6, scientific outside, trailing zeros dropped (`0.1`, `-9.5`, `1e+300`).
+pub fn fmt_num(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if a == 0.0 || (1e-4..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor().max(-5.0) as i64).clamp(0, 10) as usize;
+        trim(format!("{x:.decimals$}"))
+    } else {
+        let s = format!("{x:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let e: i32 = e.parse().unwrap_or(0);
+        format!(
+            "{}e{}{:02}",
+            trim(m.to_string()),
+            if e < 0 { '-' } else { '+' },
+            e.abs()
+        )
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(fmt_num(0.1), "0.1");
+        assert_eq!(fmt_num(-9.5), "-9.5");
+        assert_eq!(fmt_num(0.0), "0");
+        assert_eq!(fmt_num(1e300), "1e+300");
+        assert_eq!(fmt_num(1.234567e-7), "1.23457e-07");
+        assert_eq!(fmt_num(123456.0), "123456");
+        let long = fmt_vec(&[1e300; 20]);
+        assert!(
+            long.len() < 100 && long.ends_with("... (12 more)]"),
+            "{long}"
+        );
+    }
 
     #[test]
     fn ellipse_area_and_centroid_from_samples() {

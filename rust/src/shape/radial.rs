@@ -152,9 +152,10 @@ impl Radial {
         if !(fmin > 0.0) {
             return Err(Error::Shape(format!(
                 "shape parameter s={} leaves the admissible set of the radial family: \
-                 min F = {fmin:.6} must be > 0 (eps = {})",
+                 min F = {} must be > 0 (eps = {})",
                 fmt_vec(s),
-                self.eps
+                crate::shape::fmt_num(fmin),
+                crate::shape::fmt_num(self.eps)
             )));
         }
         Ok(())

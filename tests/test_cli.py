@@ -64,7 +64,7 @@ def test_bad_config_is_a_clear_error(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text('[gait]\ntype = "spiral"\n')
     assert main(["simulate", str(bad), "--out", str(tmp_path)]) == 2
-    assert "unknown gait type 'spiral'" in capsys.readouterr().err
+    assert 'gait.type = "spiral" must be one of "circle"' in capsys.readouterr().err
     assert main(["simulate", str(tmp_path / "missing.toml")]) == 2
 
 

@@ -1,22 +1,51 @@
 """Command line: ``swimrs demo`` (the main job), ``swimrs simulate CONFIG.toml``,
-``swimrs scan CONFIG.toml`` (Monte Carlo rank scan) and ``swimrs paper-report``."""
+``swimrs scan CONFIG.toml`` (Monte Carlo rank scan) and ``swimrs paper-report``.
+
+Each configuration command has one declarative schema in :data:`SCHEMAS` (see
+:mod:`swimrs._schema`); a configuration is validated against it before any work, and the readers
+below take the validated table, every default filled in."""
 
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import tomllib
 
 from . import __version__, gaits
 from ._core import InputError, SwimrsError
+from ._progress import progress_bar
+from ._schema import (
+    Bool,
+    Choice,
+    ConfigError,
+    Float,
+    Int,
+    Key,
+    ListOf,
+    Numbers,
+    Schema,
+    Table,
+    Text,
+    Tuple,
+    show,
+)
 from .shapes import ConformalShape, RadialShape, Shape
 from .swimmer import Swimmer
 from .trajectory import Trajectory
+
+EXIT_STATUS = """exit status:
+  0    success
+  2    a bad command line or configuration, or an error swimrs raised during the run: one
+       line "swimrs: error: ..." on standard error, and no output file or folder is left
+  130  interrupted (Ctrl-C); what the run had written is removed
+A traceback (any other status) is a bug in swimrs: please report it."""
+
 
 #: The embedded default of ``swimrs demo``: the Mason–Burdick swimmer of the paper.
 DEMO_CONFIG: dict[str, Any] = {
@@ -149,82 +178,402 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     return 0
 
 
-def _shape_from(cfg: dict[str, Any]) -> Shape:
-    fam = cfg.get("family", "radial")
-    if fam == "radial":
-        if cfg.get("mason_burdick", "modes" not in cfg):
-            return RadialShape.mason_burdick(cfg.get("eps", 0.1))
-        return RadialShape([tuple(m) for m in cfg["modes"]], cfg.get("eps", 0.1))
-    if fam == "conformal":
-        return ConformalShape(cfg.get("m", 2), cfg.get("normalize_area", False))
-    raise InputError(f'unknown family {fam!r}; expected "radial" or "conformal"')
+# --- the configurations: one schema per command ------------------------------------------
+#: Output times a ``simulate`` configuration may ask for (100 per period: 10,000 periods, about
+#: 100 MB of trajectory and a CSV of a million rows).
+MAX_OUTPUT_TIMES = 1_000_000
+#: States a ``scan`` configuration may ask for (each stores ``2 dim + 1`` numbers: 1.5 GB at
+#: ``dim = 9``).
+MAX_SCAN_STATES = 10_000_000
+
+_POSITIVE = Float(0.0, lo_open=True)
 
 
-def _gait_from(cfg: dict[str, Any], n: int) -> gaits.Gait:
-    kind = cfg.get("type", "circle")
-    period = cfg.get("period", 2 * np.pi)
+def _n_params(sc: dict[str, Any]) -> int:
+    """Shape parameters of a validated ``[swimmer]`` table."""
+    if sc["family"] == "conformal":
+        return 2 * sc["m"]
+    return 3 if sc["mason_burdick"] else len(sc["modes"])
+
+
+def _radial_modes(raw: dict[str, Any], sc: dict[str, Any], path: str) -> None:
+    if sc["family"] != "radial":
+        return
+    if sc["mason_burdick"] and sc["modes"] is not None:
+        raise ConfigError(f"{path}.mason_burdick = true and {path}.modes conflict; give one")
+    if not sc["mason_burdick"] and sc["modes"] is None:
+        raise ConfigError(f"missing key {path}.modes (required with {path}.mason_burdick = false)")
+
+
+SWIMMER = Table(
+    {
+        "family": Key(Choice(("radial", "conformal")), "the shape family", "radial"),
+        "mass": Key(_POSITIVE, "body mass M", 1.0),
+        "fluid_density": Key(Float(0.0), "fluid density rho", 1.0),
+        "body": Key(Choice(("paper", "transported")), "body model", "paper"),
+        "solver": Key(Choice(("auto", "spectral", "star", "bie")), "exterior solver", "auto"),
+    },
+    tag="family",
+    variants={
+        "radial": {
+            "mason_burdick": Key(
+                Bool(),
+                "the Mason-Burdick modes cos 2, cos 3, sin 3",
+                lambda t: "modes" not in t,
+                "true unless modes are given",
+            ),
+            "eps": Key(_POSITIVE, "amplitude scale eps", 0.1),
+            "modes": Key(
+                ListOf(Tuple((Choice(("cos", "sin")), Int(0, 512)))),
+                'one ["cos", k] or ["sin", k] per shape parameter',
+                None,
+            ),
+        },
+        "conformal": {
+            "m": Key(Int(1, 64), "complex coefficients (2 m shape parameters)", 2),
+            "normalize_area": Key(Bool(), "hold the area fixed", False),
+        },
+    },
+    checks=(_radial_modes,),
+)
+
+_PLANE = Key(Numbers(Int(0), (2,)), "indices of the two shape parameters that move", [0, 1])
+_PERIOD = Key(_POSITIVE, "period of the stroke", 2 * np.pi, "2 pi")
+_CENTER = Key(Numbers(Float(), ("n",)), "centre, one entry per shape parameter", None, "0")
+_PHASE = Key(Float(), "starting angle", 0.0)
+
+
+def _gait_arrays(raw: dict[str, Any], g: dict[str, Any], path: str) -> None:
+    if g["type"] == "fourier" and len({len(g["mean"]), len(g["cos"][0]), len(g["sin"][0])}) > 1:
+        raise ConfigError(
+            f"{path}.mean, {path}.cos and {path}.sin need one column per shape parameter, got "
+            f"{len(g['mean'])}, {len(g['cos'][0])} and {len(g['sin'][0])}"
+        )
+    if g["type"] == "samples" and len(g["s"]) != len(g["t"]):
+        raise ConfigError(
+            f"{path}.s needs one row per time: {path}.t has {len(g['t'])}, {path}.s {len(g['s'])}"
+        )
+
+
+GAIT = Table(
+    {
+        "type": Key(
+            Choice(("circle", "ellipse", "fourier", "samples")), "the kind of stroke", "circle"
+        )
+    },
+    tag="type",
+    variants={
+        "circle": {
+            "plane": _PLANE,
+            "radius": Key(_POSITIVE, "radius", 1.0),
+            "period": _PERIOD,
+            "center": _CENTER,
+            "phase": _PHASE,
+        },
+        "ellipse": {
+            "plane": _PLANE,
+            "radii": Key(Numbers(_POSITIVE, (2,)), "semi-axes", example=[1.0, 0.5]),
+            "period": _PERIOD,
+            "center": _CENTER,
+            "phase": _PHASE,
+        },
+        "fourier": {
+            "period": _PERIOD,
+            "mean": Key(Numbers(Float(), ("n",)), "mean shape", example=[0.0, 0.0, 0.0]),
+            "cos": Key(
+                Numbers(Float(), ("h", "n")), "cosine rows, one per harmonic", example=[[1, 0, 0]]
+            ),
+            "sin": Key(
+                Numbers(Float(), ("h", "n")), "sine rows, one per harmonic", example=[[0, 1, 0]]
+            ),
+        },
+        "samples": {
+            "t": Key(Numbers(Float(), ("k",)), "increasing times", example=[0.0, 1.0, 2.0]),
+            "s": Key(
+                Numbers(Float(), ("k", "n")),
+                "the shape at each time, one row per time",
+                example=[[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.5, 0.0]],
+            ),
+            "kind": Key(Choice(("cubic", "periodic", "linear")), "interpolation", "cubic"),
+        },
+    },
+    checks=(_gait_arrays,),
+)
+
+SIMULATION = Table(
+    {
+        "t_end": Key(_POSITIVE, "final time", None, "the gait's period, or 1 without one"),
+        "impulse": Key(Numbers(Float(), (3,)), "initial impulse (p1, p2, p3)", [0.0, 0.0, 0.0]),
+        "pose": Key(Numbers(Float(), (3,)), "initial (d1, d2, theta)", [0.0, 0.0, 0.0]),
+        "rtol": Key(Float(0.0, 1.0, lo_open=True, hi_open=True), "relative tolerance", 1e-10),
+        "atol": Key(_POSITIVE, "absolute tolerance", 1e-12),
+        "method": Key(Choice(("dopri5", "dop853", "rk4")), "integrator", "dopri5"),
+    }
+)
+
+
+def _gait_period(g: dict[str, Any]) -> float | None:
+    if g["type"] != "samples":
+        return g["period"]
+    return g["t"][-1] - g["t"][0] if g["kind"] == "periodic" else None
+
+
+def _simulate_sizes(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+    n, g = _n_params(cfg["swimmer"]), cfg["gait"]
+    plane = g.get("plane")
+    if plane is not None and (max(plane) >= n or plane[0] == plane[1]):
+        raise ConfigError(
+            f"gait.plane = {show(plane)} must be two different indices in 0..{n - 1} "
+            f"(the swimmer has {n} shape parameters)"
+        )
+    for key in ("center", "mean", "cos", "sin", "s"):
+        v = g.get(key)
+        got = None if v is None else len(v[0]) if isinstance(v[0], list) else len(v)
+        if got is not None and got != n:
+            raise ConfigError(
+                f"gait.{key} has {got} entries per shape; the swimmer has {n} shape parameters"
+            )
+    period, t_end = _gait_period(g), cfg["simulation"]["t_end"]
+    if period and t_end is not None and 100 * t_end / period > MAX_OUTPUT_TIMES:
+        raise ConfigError(
+            f"simulation.t_end = {show(t_end)} asks for {100 * t_end / period:.3g} output times "
+            f"(100 per period of {period:.6g}); the limit is {MAX_OUTPUT_TIMES} "
+            f"(t_end <= {MAX_OUTPUT_TIMES // 100} periods)"
+        )
+
+
+def _scan_model(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+    kind, sc = cfg["model"]["kind"], cfg["swimmer"]
+    if cfg["model"]["printed"] and kind != "closed_form":
+        raise ConfigError('model.printed = true applies to model.kind = "closed_form" only')
+    if kind == "closed_form":
+        if sc["family"] != "radial":
+            raise ConfigError(
+                'model.kind = "closed_form" is the radial family; swimmer.family = "conformal"'
+            )
+        for key in ("body", "solver"):
+            if key in raw.get("swimmer", {}):
+                raise ConfigError(f'swimmer.{key} does not apply to model.kind = "closed_form"')
+    n, scan = _n_params(sc), cfg["scan"]
+    names = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if scan["impulse"] == "free" else [])
+    names += [f"s{k + 1}" for k in range(n)]
+    for key in ("low", "high"):
+        if scan[key] is not None and len(scan[key]) != len(names):
+            raise ConfigError(
+                f"scan.{key} has {len(scan[key])} entries; the state ({', '.join(names)}) has "
+                f"{len(names)}"
+            )
+    lo, hi = _box(scan, len(names))
+    bad = np.flatnonzero(lo > hi)
+    if bad.size:
+        k = int(bad[0])
+        raise ConfigError(f"scan.low[{k}] = {lo[k]:g} > scan.high[{k}] = {hi[k]:g}")
+
+
+def _box(scan: dict[str, Any], dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """The scan box; a missing side is 1 in every coordinate (pi for theta) with its sign."""
+    sides = []
+    for key, sign in (("low", -1.0), ("high", 1.0)):
+        if scan[key] is None:
+            side = np.full(dim, sign)
+            side[2] = sign * np.pi
+        else:
+            side = np.array(scan[key], dtype=float)
+        sides.append(side)
+    return sides[0], sides[1]
+
+
+#: One schema per command; ``SCHEMAS[cmd].validate(cfg)`` checks a parsed configuration and fills
+#: in the defaults, ``SCHEMAS[cmd].example()`` is a minimal valid one.
+SCHEMAS: dict[str, Schema] = {
+    "simulate": Schema(
+        "simulate",
+        Table(
+            {
+                "swimmer": Key(SWIMMER, "the swimmer: shape family and constants"),
+                "gait": Key(GAIT, "the stroke"),
+                "simulation": Key(SIMULATION, "the run", {}),
+                "output": Key(
+                    Table({"dir": Key(Text(), "folder for the results", "swimrs-out")}),
+                    "where the results go (--out overrides)",
+                    {},
+                ),
+            },
+            checks=(_simulate_sizes,),
+        ),
+        "a swimmer, a stroke, a run: examples/config.toml",
+    ),
+    "scan": Schema(
+        "scan",
+        Table(
+            {
+                "model": Key(
+                    Table(
+                        {
+                            "kind": Key(
+                                Choice(("swimmer", "closed_form")),
+                                "the full model of [swimmer] or the paper's closed form",
+                                "swimmer",
+                            ),
+                            "printed": Key(Bool(), "closed form: the fields as printed", False),
+                        }
+                    ),
+                    "the model scanned",
+                ),
+                "swimmer": Key(SWIMMER, "the swimmer (closed form: mass, fluid_density, eps)", {}),
+                "scan": Key(
+                    Table(
+                        {
+                            "n": Key(Int(1, MAX_SCAN_STATES), "number of states", 100_000),
+                            "impulse": Key(
+                                Choice(("zero", "free")),
+                                '"zero": state (d, theta, s); "free": (d, theta, p, s)',
+                                "zero",
+                            ),
+                            "depth": Key(Int(1, 7), "brackets of up to depth + 1 fields", 1),
+                            "algebra": Key(
+                                Choice(("strong", "controls")),
+                                "with the drift or the controls only",
+                                "strong",
+                            ),
+                            "seed": Key(Int(0, 2**64 - 1), "seed of the sampled states", 0),
+                            "tol": Key(
+                                Float(0.0, 1.0, lo_open=True, hi_open=True),
+                                "relative rank tolerance",
+                                None,
+                                "swimrs.control's",
+                            ),
+                            "low": Key(
+                                Numbers(Float(), ("dim",)),
+                                "lower corner of the box",
+                                None,
+                                "-1 (theta: -pi)",
+                            ),
+                            "high": Key(
+                                Numbers(Float(), ("dim",)),
+                                "upper corner of the box",
+                                None,
+                                "1 (theta: pi)",
+                            ),
+                        }
+                    ),
+                    "the sampled states",
+                ),
+                "output": Key(
+                    Table({"file": Key(Text(), "the .npz (and .json) to write", "scan.npz")}),
+                    "where the results go (--out overrides)",
+                    {},
+                ),
+            },
+            checks=(_scan_model,),
+        ),
+        "a Monte Carlo Lie-bracket rank scan: examples/scan.toml",
+    ),
+}
+
+
+# --- running them --------------------------------------------------------------------------
+def _shape_from(sc: dict[str, Any]) -> Shape:
+    if sc["family"] == "conformal":
+        return ConformalShape(sc["m"], sc["normalize_area"])
+    if sc["mason_burdick"]:
+        return RadialShape.mason_burdick(sc["eps"])
+    return RadialShape([tuple(m) for m in sc["modes"]], sc["eps"])
+
+
+def _swimmer_from(sc: dict[str, Any]) -> Swimmer:
+    return Swimmer(
+        _shape_from(sc),
+        mass=sc["mass"],
+        fluid_density=sc["fluid_density"],
+        body=sc["body"],
+        solver=sc["solver"],
+    )
+
+
+def _gait_from(gc: dict[str, Any], n: int) -> gaits.Gait:
+    kind = gc["type"]
     if kind == "circle":
-        return gaits.Circle(
-            cfg.get("plane", (0, 1)),
-            cfg.get("radius", 1.0),
-            period,
-            n,
-            cfg.get("center"),
-            cfg.get("phase", 0.0),
-        )
+        return gaits.Circle(gc["plane"], gc["radius"], gc["period"], n, gc["center"], gc["phase"])
     if kind == "ellipse":
-        return gaits.Ellipse(
-            cfg.get("plane", (0, 1)),
-            cfg["radii"],
-            period,
-            n,
-            cfg.get("center"),
-            cfg.get("phase", 0.0),
-        )
+        return gaits.Ellipse(gc["plane"], gc["radii"], gc["period"], n, gc["center"], gc["phase"])
     if kind == "fourier":
-        return gaits.Fourier(period, cfg["mean"], cfg["cos"], cfg["sin"])
-    if kind == "samples":
-        return gaits.Samples(cfg["t"], cfg["s"], cfg.get("kind", "cubic"))
-    raise InputError(f"unknown gait type {kind!r}; expected circle, ellipse, fourier, samples")
+        return gaits.Fourier(gc["period"], gc["mean"], gc["cos"], gc["sin"])
+    return gaits.Samples(gc["t"], gc["s"], gc["kind"])
+
+
+@contextmanager
+def _blame(path: str, table: str) -> Iterator[None]:
+    """Library input errors while building from the configuration name the file and table."""
+    try:
+        yield
+    except ConfigError:
+        raise
+    except InputError as e:
+        raise ConfigError(f"{path}: [{table}] {e}") from e
+
+
+def _check_folder(folder: Path) -> None:
+    """Refuses, before any work, an output folder that a file blocks."""
+    for q in (folder, *folder.parents):
+        if q.exists():
+            if not q.is_dir():
+                raise ConfigError(f"cannot create the output folder {folder}: {q} is a file")
+            return
+
+
+@contextmanager
+def _writing(folder: Path, files: Sequence[Path]) -> Iterator[None]:
+    """Creates ``folder``; if writing fails, removes what this run created (the folders, or else
+    the ``files`` that did not exist before) and reports an ``OSError`` as a swimrs error."""
+    missing = [q for q in (folder, *folder.parents) if not q.exists()]
+    new = [f for f in files if not f.exists()]
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        yield
+    except BaseException as e:
+        if missing:
+            shutil.rmtree(missing[-1], ignore_errors=True)
+        for f in new:
+            f.unlink(missing_ok=True)
+        if isinstance(e, OSError):
+            raise SwimrsError(f"cannot write the output in {folder}: {e}") from e
+        raise
 
 
 def run_config(path: str, out: str | None = None) -> Trajectory:
-    """Run ``swimrs simulate`` on a TOML configuration (see ``examples/config.toml``)."""
+    """Run ``swimrs simulate`` on a TOML configuration (see ``examples/config.toml`` and
+    ``SCHEMAS["simulate"]``): writes ``trajectory.npz``, ``.csv``, ``path.png`` and
+    ``invariants.png`` in the output folder, which exists only if the run succeeds."""
+    cfg = SCHEMAS["simulate"].load(path)
+    outdir = Path(out or cfg["output"]["dir"])
+    _check_folder(outdir)
+    with _blame(path, "swimmer"):
+        sw = _swimmer_from(cfg["swimmer"])
+    with _blame(path, "gait"):
+        g = _gait_from(cfg["gait"], sw.n_params)
+    sim = cfg["simulation"]
+    with _blame(path, "simulation"):
+        tr = sw.simulate(
+            g,
+            sim["t_end"] if sim["t_end"] is not None else g.period or 1.0,
+            impulse=sim["impulse"],
+            pose=sim["pose"],
+            rtol=sim["rtol"],
+            atol=sim["atol"],
+            method=sim["method"],
+        )
     import matplotlib
 
     matplotlib.use("Agg")
     from . import plotting
 
-    try:
-        cfg = tomllib.loads(Path(path).read_text())
-    except (OSError, tomllib.TOMLDecodeError) as e:
-        raise InputError(f"cannot read the configuration {path}: {e}") from None
-    sc = cfg.get("swimmer", {})
-    shape = _shape_from(sc)
-    sw = Swimmer(
-        shape,
-        mass=sc.get("mass", 1.0),
-        fluid_density=sc.get("fluid_density", 1.0),
-        body=sc.get("body", "paper"),
-        solver=sc.get("solver", "auto"),
-    )
-    g = _gait_from(cfg.get("gait", {}), shape.n_params)
-    sim = cfg.get("simulation", {})
-    tr = sw.simulate(
-        g,
-        sim.get("t_end", g.period or 1.0),
-        impulse=sim.get("impulse", (0, 0, 0)),
-        pose=sim.get("pose", (0, 0, 0)),
-        rtol=sim.get("rtol", 1e-10),
-        atol=sim.get("atol", 1e-12),
-        method=sim.get("method", "dopri5"),
-    )
-    outdir = Path(out or cfg.get("output", {}).get("dir", "swimrs-out"))
-    outdir.mkdir(parents=True, exist_ok=True)
-    tr.save(outdir / "trajectory.npz")
-    tr.to_csv(outdir / "trajectory.csv")
-    _savefig(plotting.plot_path(tr, shape), outdir / "path.png")
-    _savefig(plotting.plot_invariants(tr), outdir / "invariants.png")
+    names = ("trajectory.npz", "trajectory.csv", "path.png", "invariants.png")
+    with _writing(outdir, [outdir / f for f in names]):
+        tr.save(outdir / "trajectory.npz")
+        tr.to_csv(outdir / "trajectory.csv")
+        _savefig(plotting.plot_path(tr, sw.shape), outdir / "path.png")
+        _savefig(plotting.plot_invariants(tr), outdir / "invariants.png")
     print(f"{len(tr)} output times, {tr.stats['steps']} steps; written to {outdir}/")
     if g.period and tr.t[-1] >= g.period:
         for k, net in enumerate(tr.net_motion()):
@@ -233,85 +582,110 @@ def run_config(path: str, out: str | None = None) -> Trajectory:
 
 
 def _model_from(cfg: dict[str, Any]) -> Any:
-    sc = cfg.get("swimmer", {})
-    kind = cfg.get("model", {}).get("kind", "swimmer")
-    if kind == "closed_form":
+    sc = cfg["swimmer"]
+    if cfg["model"]["kind"] == "closed_form":
         from .paper import MASON_BURDICK, ClosedFormModel
 
+        modes = MASON_BURDICK if sc["mason_burdick"] else [tuple(m) for m in sc["modes"]]
         return ClosedFormModel(
-            sc.get("mass", 1.0),
-            sc.get("fluid_density", 1.0),
-            sc.get("eps", 0.1),
-            [tuple(m) for m in sc.get("modes", MASON_BURDICK)],
-            printed=cfg.get("model", {}).get("printed", False),
+            sc["mass"], sc["fluid_density"], sc["eps"], modes, printed=cfg["model"]["printed"]
         )
-    if kind != "swimmer":
-        raise InputError(f'unknown model kind {kind!r}; expected "swimmer" or "closed_form"')
-    return Swimmer(
-        _shape_from(sc),
-        mass=sc.get("mass", 1.0),
-        fluid_density=sc.get("fluid_density", 1.0),
-        body=sc.get("body", "paper"),
-        solver=sc.get("solver", "auto"),
-    )
+    return _swimmer_from(sc)
 
 
 def run_scan(path: str, out: str | None = None) -> Any:
-    """Run ``swimrs scan`` on a TOML configuration (see ``examples/scan.toml``): writes the
-    states, ranks and singular values (``.npz``) and a JSON summary."""
+    """Run ``swimrs scan`` on a TOML configuration (see ``examples/scan.toml`` and
+    ``SCHEMAS["scan"]``): writes the states, ranks and singular values (``.npz``) and a JSON
+    summary, which exist only if the run succeeds."""
+    cfg = SCHEMAS["scan"].load(path)
+    target = out or cfg["output"]["file"]
+    base = target[:-4] if target.endswith(".npz") else target
+    _check_folder(Path(target).parent)
     from . import control
 
-    try:
-        cfg = tomllib.loads(Path(path).read_text())
-    except (OSError, tomllib.TOMLDecodeError) as e:
-        raise InputError(f"cannot read the configuration {path}: {e}") from None
-    model = _model_from(cfg)
-    sc = cfg.get("scan", {})
-    impulse = sc.get("impulse", "zero")
-    n = model.n_params
-    dim = n + (6 if impulse == "free" else 3)
-    low = np.array(sc.get("low", [-1.0] * dim), dtype=float)
-    high = np.array(sc.get("high", [1.0] * dim), dtype=float)
-    if "low" not in sc:
-        low[2], high[2] = -np.pi, np.pi
-    res = control.rank_scan(
-        model,
-        sc.get("n", 100_000),
-        low,
-        high,
-        depth=sc.get("depth", 1),
-        impulse=impulse,
-        seed=sc.get("seed", 0),
-        tol=sc.get("tol"),
-        algebra=sc.get("algebra", "strong"),
-    )
-    target = out or cfg.get("output", {}).get("file", "scan.npz")
-    Path(target).parent.mkdir(parents=True, exist_ok=True)
-    res.save(target)
+    with _blame(path, "model" if cfg["model"]["kind"] == "closed_form" else "swimmer"):
+        model = _model_from(cfg)
+    sc = cfg["scan"]
+    dim = model.n_params + (6 if sc["impulse"] == "free" else 3)
+    low, high = _box(sc, dim)
+    with _blame(path, "scan"):
+        res = control.rank_scan(
+            model,
+            sc["n"],
+            low,
+            high,
+            depth=sc["depth"],
+            impulse=sc["impulse"],
+            seed=sc["seed"],
+            tol=sc["tol"],
+            algebra=sc["algebra"],
+            progress=None,
+        )
+    with _writing(Path(target).parent, [Path(base + ".npz"), Path(base + ".json")]):
+        res.save(target)
     summary = res.summary()
     print(
         f"{summary['n']} states, dim {dim}, depth {res.depth} ({res.impulse} impulse, "
         f"{res.algebra} algebra): rank histogram {summary['rank_histogram']}"
     )
     print(f"sigma_min/sigma_max quantiles: {summary['ratio_quantiles']}")
-    base = target[:-4] if target.endswith(".npz") else target
     print(f"written to {base}.npz and {base}.json")
     return res
 
 
+def _paper_report(out: str, quick: bool) -> None:
+    """``swimrs paper-report``: a line per check on standard error (a bar on a terminal)."""
+    from . import report
+
+    bar, update = progress_bar(len(report.CHECKS), None, True, "paper-report", "claim")
+
+    def step(done: int, total: int, key: str | None) -> None:
+        if update is not None:
+            bar.set_postfix_str(key or "")
+            update(done, total)
+        elif key is not None:
+            print(f"swimrs: paper-report [{done + 1}/{total}] {key}", file=sys.stderr, flush=True)
+
+    cfg = report.Settings(n_closed=2000, n_full=40) if quick else report.Settings()
+    try:
+        claims = report.check_claims(settings=cfg, progress=step)
+    finally:
+        if bar is not None:
+            bar.close()
+    Path(out).write_text(report.markdown(claims))
+    for cl in claims:
+        print(f"{cl.verdict:>15}  {cl.title}")
+    print(f"report written to {out}")
+
+
+def _one_line(e: BaseException) -> str:
+    return " ".join(str(e).split()) or type(e).__name__
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``swimrs`` command."""
-    parser = argparse.ArgumentParser(prog="swimrs", description=__doc__)
+    """Entry point of the ``swimrs`` command (exit status: see ``EXIT_STATUS``)."""
+    raw = argparse.RawDescriptionHelpFormatter
+    parser = argparse.ArgumentParser(
+        prog="swimrs", description=__doc__.split("\n\n")[0], epilog=EXIT_STATUS, formatter_class=raw
+    )
     parser.add_argument("--version", action="version", version=f"swimrs {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="the Mason-Burdick swimmer: matrices, strokes, figures")
     d.add_argument("--out", default="swimrs-demo", help="folder for the figures")
-    s = sub.add_parser("simulate", help="simulate the swimmer of a TOML configuration")
-    s.add_argument("config")
-    s.add_argument("--out", default=None, help="output folder (default: the config's)")
-    c = sub.add_parser("scan", help="Monte Carlo Lie-bracket rank scan of a TOML configuration")
-    c.add_argument("config")
-    c.add_argument("--out", default=None, help="output .npz (default: the config's)")
+    for name, what, out_help in (
+        ("simulate", "simulate the swimmer of a TOML configuration", "output folder"),
+        ("scan", "Monte Carlo Lie-bracket rank scan of a TOML configuration", "output .npz"),
+    ):
+        schema = SCHEMAS[name]
+        c = sub.add_parser(
+            name,
+            help=what,
+            description=f"{what} ({schema.help}).",
+            epilog=f"configuration keys:\n{schema.describe()}\n\n{EXIT_STATUS}",
+            formatter_class=raw,
+        )
+        c.add_argument("config")
+        c.add_argument("--out", default=None, help=f"{out_help} (default: the config's)")
     r = sub.add_parser("paper-report", help="check the paper's controllability claims")
     r.add_argument("--out", default="report.md", help="Markdown file to write")
     r.add_argument("--quick", action="store_true", help="fewer sampled states (a smoke run)")
@@ -321,24 +695,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             return demo(args.out)
         if args.command == "simulate":
             run_config(args.config, args.out)
-            return 0
-        if args.command == "scan":
+        elif args.command == "scan":
             run_scan(args.config, args.out)
-            return 0
-        if args.command == "paper-report":
-            from . import report
-
-            cfg = report.Settings(n_closed=2000, n_full=40) if args.quick else report.Settings()
-            claims = report.check_claims(settings=cfg)
-            Path(args.out).write_text(report.markdown(claims))
-            for cl in claims:
-                print(f"{cl.verdict:>15}  {cl.title}")
-            print(f"report written to {args.out}")
-            return 0
+        elif args.command == "paper-report":
+            _paper_report(args.out, args.quick)
     except SwimrsError as e:
-        print(f"swimrs: error: {e}", file=sys.stderr)
+        print(f"swimrs: error: {_one_line(e)}", file=sys.stderr)
         return 2
-    return 1
+    except KeyboardInterrupt:
+        print("swimrs: interrupted", file=sys.stderr)
+        return 130
+    return 0
 
 
 if __name__ == "__main__":

@@ -729,8 +729,13 @@ def check_claims(
     paper: PrintedPaper | None = None,
     settings: Settings | None = None,
     only: list[str] | None = None,
+    progress: Callable[[int, int, str | None], None] | None = None,
 ) -> list[Claim]:
-    """Every claim, decided by computation (``only``: the keys to run)."""
+    """Every claim, decided by computation (``only``: the keys to run).
+
+    ``progress(done, total, key)`` is called before each check with the key it starts, and
+    once at the end with ``key=None``.
+    """
     pp = paper or PrintedPaper()
     cfg = settings or Settings()
     keys = [
@@ -749,11 +754,17 @@ def check_claims(
         "general_free",
         "scallop",
     ]
-    return [
-        check(pp, cfg)
-        for key, check in zip(keys, CHECKS, strict=True)
-        if only is None or key in only
+    todo = [
+        (key, check) for key, check in zip(keys, CHECKS, strict=True) if only is None or key in only
     ]
+    claims = []
+    for done, (key, check) in enumerate(todo):
+        if progress is not None:
+            progress(done, len(todo), key)
+        claims.append(check(pp, cfg))
+    if progress is not None:
+        progress(len(todo), len(todo), None)
+    return claims
 
 
 def markdown(claims: list[Claim]) -> str:

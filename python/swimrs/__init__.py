@@ -5,6 +5,7 @@ live in the Rust extension ``swimrs._core``; this package is the typed, document
 """
 
 from . import gaits
+from ._arrays import output_limit, set_output_limit
 from ._core import (
     InputError,
     IntegrationError,
@@ -33,8 +34,10 @@ __all__ = [
     "__version__",
     "added_mass",
     "gaits",
+    "output_limit",
     "paper",
     "plotting",
+    "set_output_limit",
 ]
 
 

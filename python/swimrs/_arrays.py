@@ -1,13 +1,33 @@
-"""Input coercion shared by the public API: every bad input becomes a swimrs ``InputError``."""
+"""Input coercion shared by the public API: every bad input becomes a swimrs ``InputError``.
+
+Numbers that reach a size, an index or an allocation are range-checked here, in Python, before
+they reach the core (which takes 64-bit integers: a larger Python int would raise a bare
+``OverflowError``). Outputs whose size follows from the arguments are counted before they are
+allocated and refused above the output limit (:func:`set_output_limit`).
+"""
 
 from __future__ import annotations
 
+import math
+import sys
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _core
 from ._core import InputError
+
+#: Bounds of positive physical scales (masses, densities, amplitudes, times, periods, radii):
+#: products and squares of a few of them stay normal, finite float64 numbers.
+TINY = 1e-100
+HUGE = 1e100
+
+#: Output limit when the core has none of its own (bytes): 8 GiB.
+DEFAULT_OUTPUT_LIMIT = 8 * 2**30
+_output_limit = DEFAULT_OUTPUT_LIMIT
+
+_GIB = float(2**30)
 
 
 def _numeric(x: Any, name: str) -> NDArray[Any]:
@@ -27,6 +47,15 @@ def real_array(x: Any, name: str, ndims: tuple[int, ...]) -> NDArray[np.float64]
         allowed = " or ".join(str(d) for d in ndims)
         raise InputError(f"{name} must have {allowed} dimension(s), got shape {a.shape}")
     return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def finite(a: NDArray[Any], name: str) -> NDArray[Any]:
+    """``a`` itself when every entry is finite."""
+    bad = np.flatnonzero(~np.isfinite(a))
+    if len(bad):
+        v = fmt(float(a.flat[bad[0]]))
+        raise InputError(f"{name} must be finite, but entry {bad[0]} is {v}")
+    return a
 
 
 def shape_params(s: Any, n: int, name: str = "s") -> tuple[NDArray[np.float64], bool]:
@@ -54,15 +83,143 @@ def points(p: Any, name: str = "points") -> NDArray[np.complex128]:
     )
 
 
-def integer(x: Any, name: str) -> int:
-    """A Python int from an integral number (bools refused)."""
+def fmt(x: float) -> str:
+    """A short, exact rendering of a number for messages (``NaN``, ``inf``, ``1e+300``)."""
+    if isinstance(x, float) and math.isnan(x):
+        return "NaN"
+    return repr(x) if isinstance(x, float) else str(x)
+
+
+def _bound(x: float) -> str:
+    return f"{x:g}" if isinstance(x, float) else str(x)
+
+
+def _range(low: Any, high: Any, open_low: bool) -> str:
+    if low is not None and high is not None:
+        if open_low:
+            return f"in ({_bound(low)}, {_bound(high)}]"
+        return f"between {_bound(low)} and {_bound(high)}"
+    if low is not None:
+        return f"{'>' if open_low else '>='} {_bound(low)}"
+    return f"<= {_bound(high)}"
+
+
+def integer(x: Any, name: str, low: int | None = None, high: int | None = None) -> int:
+    """A Python int from an integral number (bools refused), in ``[low, high]`` when given."""
     if isinstance(x, bool) or not isinstance(x, (int, np.integer)):
         raise InputError(f"{name} must be an integer, got {x!r}")
-    return int(x)
+    v = int(x)
+    if (low is not None and v < low) or (high is not None and v > high):
+        raise InputError(f"{name}={v} must be {_range(low, high, False)}")
+    return v
 
 
-def real(x: Any, name: str) -> float:
-    """A Python float from a real number."""
+def real(
+    x: Any,
+    name: str,
+    low: float | None = None,
+    high: float | None = None,
+    open_low: bool = False,
+) -> float:
+    """A Python float from a real number; with a bound, also finite and in ``[low, high]``
+    (``(low, high]`` with ``open_low``)."""
     if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
         raise InputError(f"{name} must be a real number, got {x!r}")
-    return float(x)
+    v = float(x)
+    if low is None and high is None:
+        return v
+    below = low is not None and (v <= low if open_low else v < low)
+    above = high is not None and v > high
+    if not math.isfinite(v) or below or above:
+        raise InputError(f"{name}={fmt(v)} must be finite and {_range(low, high, open_low)}")
+    return v
+
+
+def scale(x: Any, name: str, zero: bool = False) -> float:
+    """A positive physical scale (mass, density, amplitude) in ``[TINY, HUGE]``, or 0 when
+    ``zero`` is allowed."""
+    v = real(x, name)
+    if (zero and v == 0) or TINY <= v <= HUGE:
+        return v
+    either = "0 or " if zero else ""
+    raise InputError(f"{name}={fmt(v)} must be {either}finite and {_range(TINY, HUGE, False)}")
+
+
+def boolean(x: Any, name: str, allow_none: bool = False) -> bool | None:
+    """``True`` or ``False`` (NumPy bools too; ``None`` when allowed); anything else, even a
+    truthy string such as ``"no"``, is refused."""
+    if x is None and allow_none:
+        return None
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    allowed = "True, False or None" if allow_none else "True or False"
+    raise InputError(f"{name} must be {allowed}, got {x!r}")
+
+
+def output_limit() -> int:
+    """The largest output, in bytes, that a call may allocate (default 8 GiB)."""
+    f = getattr(_core, "output_limit", None)
+    return int(f()) if f is not None else _output_limit
+
+
+def set_output_limit(nbytes: int) -> None:
+    """Set the largest output, in bytes, that a call may allocate (1 MiB to 2**63 - 1)."""
+    global _output_limit
+    n = integer(nbytes, "nbytes", 2**20, 2**63 - 1)
+    f = getattr(_core, "set_output_limit", None)
+    if f is not None:
+        f(n)
+    else:
+        _output_limit = n
+
+
+def check_output(values: float, what: str, itemsize: int = 8) -> None:
+    """Refuse an output of ``values`` items of ``itemsize`` bytes (float64 by default) above the
+    output limit; ``what`` says what it is (``"1e+11 output times x 10 values"``)."""
+    need, limit = float(values) * itemsize, output_limit()
+    if not need <= limit:
+        raise InputError(
+            f"{what} would need {need / _GIB:.3g} GiB, above the output limit of "
+            f"{limit / _GIB:.3g} GiB (swimrs.set_output_limit)"
+        )
+
+
+def describe(x: Any, limit: int = 60) -> str:
+    """``repr(x)`` for messages, cut to ``limit`` characters (an array can print pages)."""
+    r = fmt(x) if isinstance(x, float) else repr(x)
+    return r if len(r) <= limit else r[: limit - 3] + "..."
+
+
+def bounded(a: NDArray[Any], name: str, bound: float = HUGE) -> NDArray[Any]:
+    """``a`` itself when every entry is finite and at most ``bound`` in magnitude (so that
+    products of a few entries stay finite)."""
+    bad = np.flatnonzero(~(np.abs(a) <= bound))
+    if len(bad):
+        v = fmt(float(a.flat[bad[0]]))
+        raise InputError(f"{name} must be finite and within +-{bound:g}, but entry {bad[0]} is {v}")
+    return a
+
+
+def vectors(x: Any, name: str, size: int = 3, min_ndim: int = 1) -> NDArray[np.float64]:
+    """Real vectors of ``size`` entries on the last axis (``(..., size)``, at least
+    ``min_ndim`` dimensions), finite and bounded by :data:`HUGE`."""
+    a = _numeric(x, name)
+    if a.ndim < min_ndim or a.shape[-1:] != (size,):
+        raise InputError(f"{name} must have shape (..., {size}), got shape {a.shape}")
+    return bounded(np.asarray(a, dtype=np.float64), name)
+
+
+def model(x: Any, name: str = "model", closed_form: bool = True) -> Any:
+    """``x`` itself when it is a :class:`swimrs.Swimmer` or (with ``closed_form``) a
+    :class:`swimrs.paper.ClosedFormModel`."""
+    from .swimmer import Swimmer
+
+    kinds: tuple[type, ...] = (Swimmer,)
+    what = "a Swimmer"
+    if closed_form:
+        paper = sys.modules.get("swimrs.paper")  # not imported yet: x is no ClosedFormModel
+        kinds += (paper.ClosedFormModel,) if paper is not None else ()
+        what += " or a paper.ClosedFormModel"
+    if not isinstance(x, kinds):
+        raise InputError(f"{name} must be {what}, got {describe(x)}")
+    return x

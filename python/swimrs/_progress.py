@@ -6,6 +6,8 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from . import _arrays
+
 
 def progress_bar(
     total: float, progress: bool | None, auto: bool, desc: str, unit: str, delay: float = 0.0
@@ -14,7 +16,9 @@ def progress_bar(
 
     ``progress=None`` shows the bar when ``auto`` holds and standard error is a terminal.
     """
-    show = (auto and sys.stderr.isatty()) if progress is None else bool(progress)
+    show = _arrays.boolean(progress, "progress", allow_none=True)
+    if show is None:
+        show = auto and sys.stderr.isatty()
     if not show:
         return None, None
     from tqdm.auto import tqdm

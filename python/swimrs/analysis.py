@@ -9,16 +9,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays
-from .gaits import Circle, Ellipse, Gait
+from .gaits import Circle, Ellipse, Gait, _plane
 
 
 def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.pi) -> list[Gait]:
     """Counter-clockwise circles of each radius in ``plane``, all starting at the shape ``base``."""
     b = _arrays.real_array(base, "base", (1,))
+    i, _ = _plane(plane, len(b))
     out = []
     for r in _arrays.real_array(radii, "radii", (1,)):
         c = b.copy()
-        c[int(plane[0])] -= r
+        c[i] -= r
         out.append(Circle(plane, r, period, len(b), center=c))
     return out
 
@@ -43,9 +44,19 @@ def net_motion_per_cycle(
 ) -> NDArray[np.float64]:
     """Net motion of one cycle of each stroke, ``(dx, dy, dtheta)`` in the body frame at its
     start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``."""
-    strokes = list(strokes)
+    _arrays.model(model)
+    if isinstance(strokes, Gait):
+        strokes = [strokes]
+    try:
+        strokes = list(strokes)
+    except TypeError:
+        raise _arrays.InputError(
+            f"strokes must be a list of gaits, got {_arrays.describe(strokes)}"
+        ) from None
     if not strokes:
         raise _arrays.InputError("strokes must not be empty")
+    if not all(isinstance(g, Gait) for g in strokes):
+        raise _arrays.InputError("strokes must be swimrs gaits (Circle, Ellipse, Fourier, ...)")
     periods = {g.period for g in strokes}
     if len(periods) != 1 or None in periods:
         raise _arrays.InputError("the strokes of a family must share one period")
@@ -59,8 +70,18 @@ def net_motion_per_cycle(
 
 
 def table(parameter: Any, net: Any, name: str = "r") -> str:
-    """A plain-text table of a family's net motion per cycle."""
+    """A plain-text table of a family's net motion per cycle: ``parameter`` (k,) against the
+    rows ``(dx, dy, dtheta)`` of ``net`` (k, 3), the parameter's column headed ``name``."""
+    if not isinstance(name, str):
+        raise _arrays.InputError(f"name must be a str, got {_arrays.describe(name)}")
+    par = _arrays.real_array(parameter, "parameter", (1,))
+    rows = _arrays.real_array(net, "net", (2,))
+    if rows.shape != (len(par), 3):
+        raise _arrays.InputError(
+            f"net must have one (dx, dy, dtheta) row per parameter value, shape "
+            f"({len(par)}, 3); got {rows.shape}"
+        )
     lines = [f"{name:>10s} {'dx':>14s} {'dy':>14s} {'dtheta':>14s}"]
-    for p, row in zip(np.asarray(parameter, dtype=float), np.asarray(net), strict=True):
+    for p, row in zip(par, rows, strict=True):
         lines.append(f"{p:10.4g} {row[0]:14.6e} {row[1]:14.6e} {row[2]:14.6e}")
     return "\n".join(lines)

@@ -17,6 +17,18 @@ from . import _arrays, _core
 
 _F = NDArray[np.float64]
 
+#: Largest number of shape parameters of a gait (no model has more than a few hundred).
+MAX_PARAMS = 10_000
+
+
+def _require_finite(name: str, what: str, values: _F) -> None:
+    bad = np.flatnonzero(~np.isfinite(values))
+    if len(bad):
+        raise _arrays.InputError(
+            f"{name}: {what} of parameter {bad[0]} is {_arrays.fmt(float(values[bad[0]]))}; "
+            "the stroke must stay finite"
+        )
+
 
 class Gait:
     """Common interface: ``gait(t) -> (s, s_dot)``; ``period`` (None if not periodic)."""
@@ -47,18 +59,31 @@ class Fourier(Gait):
     Parameters
     ----------
     period : float
+        Between ``1e-100`` and ``1e100``.
     mean : (n,) float array
     cos, sin : (H, n) float arrays
-        Coefficients of the harmonics ``h = 1..H``.
+        Coefficients of the harmonics ``h = 1..H``. The bounds ``|mean| + sum_h |cos[h]| +
+        |sin[h]|`` of ``|s|`` and ``w sum_h h (|cos[h]| + |sin[h]|)`` of ``|s'|`` must be finite
+        (refused otherwise: the stroke would evaluate to inf or NaN).
     """
 
     def __init__(self, period: float, mean: Any, cos: Any, sin: Any) -> None:
         self.mean = _arrays.real_array(mean, "mean", (1,))
         self.cos = _arrays.real_array(cos, "cos", (2,))
         self.sin = _arrays.real_array(sin, "sin", (2,))
-        self.period = _arrays.real(period, "period")
+        self.period = _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
         self.n_params = int(self.mean.shape[0])
         self._core = _core.Gait.fourier(self.period, self.mean, self.cos, self.sin)
+        with np.errstate(over="ignore", invalid="ignore"):
+            size = np.abs(self.cos) + np.abs(self.sin)
+            h = np.arange(1, size.shape[0] + 1)[:, None]
+            omega = 2 * np.pi / self.period
+            _require_finite("Fourier gait", "the bound of |s|", np.abs(self.mean) + size.sum(0))
+            _require_finite(
+                f"Fourier gait (period={self.period!r})",
+                "the bound of |s'| (sum_h h |coefficient| 2 pi/period)",
+                omega * (h * size).sum(0),
+            )
 
     def reversed(self) -> Fourier:
         """The same closed stroke traversed backwards from the same start, ``s(-t)``."""
@@ -89,10 +114,11 @@ class Ellipse(Fourier):
     plane : (int, int)
         Indices of the two shape parameters that move.
     radii : (float, float)
-        Semi-axes ``a`` (along ``s_i``) and ``b`` (along ``s_j``).
+        Semi-axes ``a`` (along ``s_i``) and ``b`` (along ``s_j``), ``> 0`` and ``<= 1e100``.
     period : float
+        Between ``1e-100`` and ``1e100``.
     n_params : int
-        Number of shape parameters of the swimmer.
+        Number of shape parameters of the swimmer (2 to 10,000).
     center : (n,) float array, optional
         Centre of the stroke (default: the origin).
     phase : float
@@ -108,12 +134,18 @@ class Ellipse(Fourier):
         center: Any = None,
         phase: float = 0.0,
     ) -> None:
-        n = _arrays.integer(n_params, "n_params")
+        n = _arrays.integer(n_params, "n_params", 2, MAX_PARAMS)
         i, j = _plane(plane, n)
-        a, b = (_arrays.real(r, "radius") for r in radii)
-        if not (np.isfinite(a) and np.isfinite(b) and a > 0 and b > 0):
-            raise _arrays.InputError(f"radii=({a}, {b}) must be finite and > 0")
-        ph = _arrays.real(phase, "phase")
+        try:
+            a, b = (_arrays.real(r, "radius") for r in radii)
+        except (TypeError, ValueError):
+            raise _arrays.InputError(f"radii must be two numbers, got {radii!r}") from None
+        if not (0 < a <= _arrays.HUGE and 0 < b <= _arrays.HUGE):
+            raise _arrays.InputError(
+                f"radii=({_arrays.fmt(a)}, {_arrays.fmt(b)}) must be finite and in "
+                f"(0, {_arrays.HUGE:g}]"
+            )
+        ph = _arrays.real(phase, "phase", -_arrays.HUGE, _arrays.HUGE)
         mean = np.zeros(n) if center is None else _arrays.real_array(center, "center", (1,))
         if mean.shape != (n,):
             raise _arrays.InputError(f"center must have {n} entries, got shape {mean.shape}")
@@ -172,6 +204,20 @@ class Samples(Gait):
         self._core = _core.Gait.samples(self.t, self.s, self.kind)
         self.n_params = int(self.s.shape[1])
         self.period = self._core.period
+        self._check_finite()
+
+    def _check_finite(self) -> None:
+        # a spline is a polynomial between knots: finite at the knots and midpoints, it is
+        # finite everywhere unless its coefficients overflowed (knots too close)
+        t = np.concatenate([self.t, (self.t[:-1] + self.t[1:]) / 2])
+        s, ds = self._core.eval(t)
+        bad = ~(np.isfinite(s).all(1) & np.isfinite(ds).all(1))
+        if bad.any():
+            gap = float(np.diff(self.t).min())
+            raise _arrays.InputError(
+                f"Samples: the {self.kind} spline is not finite at t={float(t[bad][0])!r} (the "
+                f"closest knots are {gap:.3g} apart; the spline's coefficients overflow)"
+            )
 
     def __repr__(self) -> str:
         return f"Samples({len(self.t)} samples, kind={self.kind!r}, n={self.n_params})"
@@ -185,33 +231,54 @@ class FunctionGait(Gait):
     f : callable
         Returns two length-``n`` sequences.
     n_params : int
+        0 to 10,000.
     period : float, optional
+        Between ``1e-100`` and ``1e100``.
     """
 
     def __init__(self, f: Callable[[float], Any], n_params: int, period: float | None = None):
         if not callable(f):
             raise _arrays.InputError(f"f must be callable, got {f!r}")
         self.f = f
-        self.n_params = _arrays.integer(n_params, "n_params")
-        self.period = None if period is None else _arrays.real(period, "period")
+        self.n_params = _arrays.integer(n_params, "n_params", 0, MAX_PARAMS)
+        self.period = (
+            None if period is None else _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
+        )
 
     def _eval(self, t: _F) -> tuple[_F, _F]:
         n = self.n_params
         s, ds = np.empty((len(t), n)), np.empty((len(t), n))
         for i, x in enumerate(t):
-            try:
-                a, b = self.f(float(x))
-                s[i], ds[i] = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-            except Exception as e:
-                raise _arrays.InputError(
-                    f"the gait callable at t={x}: must return two sequences of {n} numbers "
-                    f"(s, s'): {e}"
-                ) from None
-            if not (np.all(np.isfinite(s[i])) and np.all(np.isfinite(ds[i]))):
-                raise _arrays.InputError(
-                    f"the gait callable at t={x} returned values that are not finite"
-                )
+            # an exception raised by the callable itself propagates unchanged (issue 10)
+            s[i], ds[i] = self._values(self.f(float(x)), float(x))
         return s, ds
+
+    def _values(self, out: Any, t: float) -> tuple[_F, _F]:
+        """The callable's return value at ``t`` as two finite ``(n,)`` arrays."""
+        n = self.n_params
+        where = f"the gait callable at t={t!r}"
+        try:
+            a, b = out
+            a, b = np.asarray(a), np.asarray(b)
+        except (TypeError, ValueError):
+            raise _arrays.InputError(
+                f"{where}: must return two sequences of {n} numbers (s, s'), got "
+                f"{_arrays.describe(out)}"
+            ) from None
+        for what, v in (("s", a), ("s'", b)):
+            if v.dtype.kind not in "biuf":
+                raise _arrays.InputError(f"{where}: {what} has dtype {v.dtype}, not real numbers")
+            if v.shape != (n,):
+                raise _arrays.InputError(f"{where}: {what} has shape {v.shape}, not {n} entries")
+        a, b = a.astype(float), b.astype(float)
+        for what, v in (("s", a), ("s'", b)):
+            bad = np.flatnonzero(~np.isfinite(v))
+            if len(bad):
+                x = _arrays.fmt(float(v[bad[0]]))
+                raise _arrays.InputError(
+                    f"{where}: {what}[{bad[0]}] is {x}; the stroke must stay finite"
+                )
+        return a, b
 
     @property
     def _target(self) -> Any:
@@ -223,11 +290,14 @@ class FunctionGait(Gait):
 
 def as_gait(g: Any, n_params: int) -> Gait:
     """A :class:`Gait` from a gait or a callable; checks the number of parameters."""
+    n_params = _arrays.integer(n_params, "n_params", 0, MAX_PARAMS)
     if not isinstance(g, Gait):
         if callable(g):
             g = FunctionGait(g, n_params)
         else:
-            raise _arrays.InputError(f"gait must be a swimrs gait or a callable, got {g!r}")
+            raise _arrays.InputError(
+                f"gait must be a swimrs gait or a callable, got {_arrays.describe(g)}"
+            )
     if g.n_params != n_params:
         raise _arrays.InputError(
             f"the gait has {g.n_params} shape parameters, the model {n_params}"

@@ -26,16 +26,30 @@ _F = NDArray[np.float64]
 
 
 def adjoint(omega: _F, xi: _F) -> _F:
-    """``Ad_Omega (v, w) = (R v - w J d, w)`` for ``Omega = (d1, d2, phi)``; ``xi`` (..., 3)."""
-    d, phi = np.asarray(omega[:2], dtype=float), float(omega[2])
+    """``Ad_Omega (v, w) = (R v - w J d, w)`` for ``Omega = (d1, d2, phi)``; ``xi`` (..., 3).
+
+    Entries must be finite and within ``+-1e100`` (:class:`swimrs.InputError` otherwise)."""
+    om = _arrays.vectors(omega, "omega")
+    if om.shape != (3,):
+        raise _arrays.InputError(f"omega must be (d1, d2, phi), shape (3,), got {om.shape}")
+    xi = _arrays.vectors(xi, "xi")
+    d, phi = om[:2], float(om[2])
     c, s = np.cos(phi), np.sin(phi)
-    xi = np.asarray(xi, dtype=float)
     out = np.empty_like(xi)
     v1, v2, w = xi[..., 0], xi[..., 1], xi[..., 2]
     out[..., 0] = c * v1 - s * v2 + w * d[1]
     out[..., 1] = s * v1 + c * v2 - w * d[0]
     out[..., 2] = w
     return out
+
+
+def _shape(model: Any, s: Any) -> _F:
+    """``s`` as one shape of ``model`` (a Swimmer or a ClosedFormModel), ``(n,)``."""
+    n = _arrays.model(model).n_params
+    a = _arrays.real_array(s, "s", (1,))
+    if a.shape != (n,):
+        raise _arrays.InputError(f"s must be one shape of {n} parameters, got shape {a.shape}")
+    return a
 
 
 class Gauge:
@@ -57,15 +71,18 @@ class Gauge:
     @classmethod
     def linear(cls, matrix: Any, base: Any) -> Gauge:
         """``Omega(s) = matrix (s - base)``: the identity at ``base``."""
-        m = _arrays.real_array(matrix, "matrix", (2,))
-        b = _arrays.real_array(base, "base", (1,))
+        m = _arrays.bounded(_arrays.real_array(matrix, "matrix", (2,)), "matrix")
+        b = _arrays.bounded(_arrays.real_array(base, "base", (1,)), "base")
         if m.shape != (3, b.shape[0]):
             raise _arrays.InputError(f"matrix must be (3, {b.shape[0]}), got {m.shape}")
         return cls(lambda s: m @ (np.asarray(s, dtype=float) - b), lambda s: m)
 
     def _at(self, s: Any) -> tuple[_F, _F]:
-        om = np.asarray(self.offset(np.asarray(s, dtype=float)), dtype=float)
-        jac = np.asarray(self.jacobian(np.asarray(s, dtype=float)), dtype=float)
+        s = _arrays.real_array(s, "s", (1,))
+        om = _arrays.real_array(self.offset(s), "the gauge offset", (1,))
+        jac = _arrays.real_array(self.jacobian(s), "the gauge jacobian", (2,))
+        _arrays.bounded(om, f"the gauge offset at s={_arrays.describe(s.tolist())}")
+        _arrays.bounded(jac, f"the gauge jacobian at s={_arrays.describe(s.tolist())}")
         if om.shape != (3,) or jac.shape != (3, len(s)):
             raise _arrays.InputError(
                 f"the gauge must give an offset (3,) and a jacobian (3, {len(s)}); got "
@@ -75,7 +92,7 @@ class Gauge:
 
     def connection(self, model: Any, s: Any) -> _F:
         """The transformed connection ``A~(s)`` (3, n)."""
-        s = np.asarray(s, dtype=float)
+        s = _shape(model, s)
         om, jac = self._at(s)
         a = np.asarray(model.connection(s), dtype=float)
         d = om[:2]
@@ -87,7 +104,7 @@ class Gauge:
 
     def curvature(self, model: Any, s: Any) -> _F:
         """The transformed curvature ``F~ = Ad_Omega F`` (3, n, n)."""
-        s = np.asarray(s, dtype=float)
+        s = _shape(model, s)
         om, _ = self._at(s)
         f = np.asarray(model.curvature(s), dtype=float)
         return np.moveaxis(adjoint(om, np.moveaxis(f, 0, -1)), -1, 0)

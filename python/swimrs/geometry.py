@@ -32,17 +32,28 @@ _F = NDArray[np.float64]
 
 def se2_bracket(x: _F, y: _F) -> _F:
     """``[(v, w), (v', w')] = (w J v' - w' J v, 0)``, ``J(v1, v2) = (-v2, v1)``: the matrix
-    commutator of se(2) in the coordinates ``(v1, v2, w)``; works on trailing axes of size 3."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    out = np.zeros(np.broadcast(x, y).shape)
+    commutator of se(2) in the coordinates ``(v1, v2, w)``; works on trailing axes of size 3
+    (leading axes broadcast). Entries must be finite and within ``+-1e100``."""
+    x, y = _arrays.vectors(x, "x"), _arrays.vectors(y, "y")
+    try:
+        shape = np.broadcast_shapes(x.shape, y.shape)
+    except ValueError:
+        raise _arrays.InputError(
+            f"x and y must broadcast together, got shapes {x.shape} and {y.shape}"
+        ) from None
+    out = np.zeros(shape)
     out[..., 0] = -x[..., 2] * y[..., 1] + y[..., 2] * x[..., 1]
     out[..., 1] = x[..., 2] * y[..., 0] - y[..., 2] * x[..., 0]
     return out
 
 
 def se2_exp(z: _F) -> _F:
-    """``exp`` of ``z = (v1, v2, w)`` in se(2), as the net motion ``(dx, dy, dtheta)``."""
-    v, w = np.asarray(z[:2], dtype=float), float(z[2])
+    """``exp`` of ``z = (v1, v2, w)`` in se(2), as the net motion ``(dx, dy, dtheta)``;
+    entries finite and within ``+-1e100``."""
+    zz = _arrays.vectors(z, "z")
+    if zz.shape != (3,):
+        raise _arrays.InputError(f"z must be (v1, v2, w), shape (3,), got {zz.shape}")
+    v, w = zz[:2], float(zz[2])
     if abs(w) < 1e-8:
         a, b = 1 - w * w / 6, w / 2 - w**3 / 24
     else:
@@ -61,6 +72,9 @@ def iterated_integrals(gait: Any, period: float, n: int, panels: int = 64, nodes
     I3 : (n, n, n) array
     """
     g = as_gait(gait, n)
+    period = _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
+    panels = _arrays.integer(panels, "panels", 1, 10_000)
+    nodes = _arrays.integer(nodes, "nodes", 2, 200)
     x = np.cos(np.pi * np.arange(nodes) / (nodes - 1))[::-1]
     s0 = np.asarray(g(0.0)[0], dtype=float)
     i2 = np.zeros((n, n))
@@ -83,8 +97,17 @@ def iterated_integrals(gait: Any, period: float, n: int, panels: int = 64, nodes
 
 
 def curvature_derivative(a: _F, da: _F, d2a: _F) -> _F:
-    """``dF[c, i, j, k] = d_k F_ij`` from ``A`` (3, n), ``dA`` (n, 3, n), ``d2A`` (n, n, 3, n)."""
+    """``dF[c, i, j, k] = d_k F_ij`` from ``A`` (3, n), ``dA`` (n, 3, n), ``d2A`` (n, n, 3, n)
+    (entries finite and within ``+-1e100``)."""
+    a = _arrays.bounded(_arrays.real_array(a, "a", (2,)), "a")
     n = a.shape[1]
+    da = _arrays.bounded(_arrays.real_array(da, "da", (3,)), "da")
+    d2a = _arrays.bounded(_arrays.real_array(d2a, "d2a", (4,)), "d2a")
+    if a.shape[0] != 3 or da.shape != (n, 3, n) or d2a.shape != (n, n, 3, n):
+        raise _arrays.InputError(
+            f"a, da, d2a must have shapes (3, n), (n, 3, n), (n, n, 3, n); got {a.shape}, "
+            f"{da.shape}, {d2a.shape}"
+        )
     ai = a.T  # (n, 3): A_i
     dai = np.transpose(da, (0, 2, 1))  # [k, i, :] = d_k A_i
     d2ai = np.transpose(d2a, (0, 1, 3, 2))  # [k, l, i, :] = d_k d_l A_i
@@ -107,8 +130,9 @@ def geometric_phase(model: Any, gait: Any, order: int = 3, printed: bool = False
 
     Parameters
     ----------
-    model : Swimmer
-        With exact connection derivatives (conformal spectral or radial).
+    model : Swimmer or paper.ClosedFormModel
+        A Swimmer with exact connection derivatives (conformal spectral or radial); a
+        ClosedFormModel only for ``order=2`` (it has no connection derivatives).
     gait : closed Gait
     order : {2, 3}
         2: ``exp(-(1/2) F_ij I_ij)``; 3: with the third-order term.
@@ -120,9 +144,16 @@ def geometric_phase(model: Any, gait: Any, order: int = 3, printed: bool = False
     (3,) array
         Predicted ``(dx, dy, dtheta)`` in the body frame at the start.
     """
-    o = _arrays.integer(order, "order")
-    if o not in (2, 3):
-        raise _arrays.InputError(f"order={o} must be 2 or 3")
+    from .swimmer import Swimmer
+
+    o = _arrays.integer(order, "order", 2, 3)
+    printed = _arrays.boolean(printed, "printed")
+    _arrays.model(model)
+    if o == 3 and not isinstance(model, Swimmer):
+        raise _arrays.InputError(
+            f"order=3 needs connection derivatives: model must be a Swimmer, got "
+            f"{_arrays.describe(model)} (use order=2)"
+        )
     from .phases import _closed_period
 
     n = model.n_params

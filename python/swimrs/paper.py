@@ -179,11 +179,11 @@ class ClosedFormModel:
     Parameters
     ----------
     mass : float
-        Body mass ``M > 0``.
+        Body mass ``M``, between ``1e-100`` and ``1e100``.
     fluid_density : float
-        ``rho >= 0``.
+        ``rho``: 0, or between ``1e-100`` and ``1e100``.
     eps : float
-        Amplitude scale of the radial family.
+        Amplitude scale of the radial family, between ``1e-100`` and ``1e100``.
     modes : sequence of (str, int)
         Radial modes, wavenumbers >= 2 (default Mason–Burdick). The printed fields exist for the
         Mason–Burdick modes only.
@@ -200,16 +200,18 @@ class ClosedFormModel:
         modes: Sequence[tuple[str, int]] = MASON_BURDICK,
         printed: bool = False,
     ) -> None:
-        self.mass = _arrays.real(mass, "mass")
-        self.fluid_density = _arrays.real(fluid_density, "fluid_density")
-        self.eps = _arrays.real(eps, "eps")
-        if not (np.isfinite(self.mass) and self.mass > 0):
-            raise _arrays.InputError(f"mass={self.mass} must be finite and > 0")
-        if not (np.isfinite(self.fluid_density) and self.fluid_density >= 0):
-            raise _arrays.InputError(f"fluid_density={self.fluid_density} must be finite and >= 0")
-        self.shape = RadialShape(list(modes), self.eps)
+        self.mass = _arrays.scale(mass, "mass")
+        self.fluid_density = _arrays.scale(fluid_density, "fluid_density", zero=True)
+        self.eps = _arrays.scale(eps, "eps")
+        try:
+            mode_list = list(modes)
+        except TypeError:
+            raise _arrays.InputError(
+                f"modes must be a sequence of (kind, k) pairs, got {_arrays.describe(modes)}"
+            ) from None
+        self.shape = RadialShape(mode_list, self.eps)
         self.modes = tuple((str(k), int(w)) for k, w in self.shape.modes)
-        self.printed = bool(printed)
+        self.printed = _arrays.boolean(printed, "printed")
         if self.printed and self.modes != MASON_BURDICK:
             raise _arrays.InputError("printed=True exists for the Mason-Burdick modes only")
         self.n_params = len(self.modes)
@@ -247,12 +249,17 @@ class ClosedFormModel:
 
     def mass_matrix(self, s: Any) -> NDArray[np.float64]:
         """``M_r(s)`` to first order in eps, (3, 3)."""
-        a = self.shape._s(s)
+        a = self._s(s)
         return self._m0 + np.einsum("l,lij->ij", a, self._m1)
+
+    def _s(self, s: Any) -> NDArray[np.float64]:
+        """One finite shape ``(n,)`` (the closed form is a polynomial: it has no admissible
+        set of its own to check)."""
+        return _arrays.finite(self.shape._s(s), "shape parameter s")
 
     def connection(self, s: Any) -> NDArray[np.float64]:
         """The derived leading-order connection ``A(s)`` (3, n); ``xi = M_r^-1 p - A s'``."""
-        return self._core.connection(self.shape._s(s))
+        return self._core.connection(self._s(s))
 
     def connection_sympy(self) -> sp.Matrix:
         """``A(s) = eps^2 M_r(0)^-1 N_2(s)`` as a sympy matrix in ``s``, ``M``, ``rho``, ``eps``."""
@@ -263,7 +270,7 @@ class ClosedFormModel:
     def curvature(self, s: Any) -> NDArray[np.float64]:
         """Curvature ``F[c, i, j] = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) of the derived
         connection, with the conventions of :meth:`swimrs.Swimmer.curvature`."""
-        a = self.shape._s(s)
+        a = self._s(s)
         conn = np.einsum("ijl,l->ij", self._c, a)
         da = self._c  # d_l A[:, j] = C[:, j, l]
         f = np.transpose(da, (0, 2, 1)) - da  # F[c, i, j] = C[c, j, i] - C[c, i, j]
@@ -301,10 +308,10 @@ class ClosedFormModel:
         from .control import _impulse
 
         free = _impulse(impulse)
-        key = (free, bool(symbolic))
+        key = (free, bool(_arrays.boolean(symbolic, "symbolic")))
         cache = self.__dict__.setdefault("_control_cache", {})
         if key not in cache:
-            cache[key] = self._control_system(free, bool(symbolic))
+            cache[key] = self._control_system(*key)
         return cache[key]
 
     def _control_system(self, free: bool, symbolic: bool) -> Any:

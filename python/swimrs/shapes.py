@@ -16,6 +16,13 @@ from numpy.typing import NDArray
 
 from . import _arrays, _core
 
+#: Largest number of complex coefficients ``m`` of the conformal family.
+MAX_COEFFICIENTS = 64
+#: Largest wavenumber of a radial mode.
+MAX_WAVENUMBER = 512
+#: Largest number of points :meth:`Shape.boundary` returns.
+MAX_BOUNDARY_POINTS = 2**20
+
 
 class Shape:
     """Common interface of the shape families (do not instantiate directly)."""
@@ -55,14 +62,14 @@ class Shape:
         s : (n_params,) float array
             Shape parameters (omit for a static curve).
         n : int
-            Number of points, equispaced in the family's boundary parameter.
+            Number of points, equispaced in the family's boundary parameter (3 to 2**20).
 
         Returns
         -------
         (n,) complex array
             Boundary points ``x + iy`` in the body frame, counter-clockwise.
         """
-        return self._core.boundary(self._s(s), _arrays.integer(n, "n"))
+        return self._core.boundary(self._s(s), _arrays.integer(n, "n", 3, MAX_BOUNDARY_POINTS))
 
     def area(self, s: Any = None) -> float:
         """Area of the body at shape ``s``."""
@@ -101,8 +108,8 @@ class ConformalShape(Shape):
     """
 
     def __init__(self, m: int, normalize_area: bool = False) -> None:
-        self.m = _arrays.integer(m, "m")
-        self.normalize_area = bool(normalize_area)
+        self.m = _arrays.integer(m, "m", 1, MAX_COEFFICIENTS)
+        self.normalize_area = _arrays.boolean(normalize_area, "normalize_area")
         self._core = _core.Shape.conformal(self.m, self.normalize_area)
 
     def __reduce__(self) -> Any:
@@ -114,7 +121,7 @@ class ConformalShape(Shape):
 
     def coefficients(self, s: Any) -> NDArray[np.complex128]:
         """The complex coefficients ``c_k = a_k + i b_k``, shape ``(m,)``."""
-        a = self._s(s)
+        a = _arrays.finite(self._s(s), "shape parameter s")
         return a[0::2] + 1j * a[1::2]
 
     @staticmethod
@@ -122,10 +129,10 @@ class ConformalShape(Shape):
         """Conformal parameters ``(a_1, b_1, a_2, b_2)`` with the Mason–Burdick boundary of
         amplitude ``eps`` to first order: ``(eps s_1, 0, eps s_2, eps s_3)``; works on ``(3,)``
         or ``(k, 3)``."""
-        a = _arrays.real_array(s, "s", (1, 2))
+        a = _arrays.finite(_arrays.real_array(s, "s", (1, 2)), "s")
         if a.shape[-1] != 3:
             raise _arrays.InputError(f"s must have 3 entries per shape, got shape {a.shape}")
-        e = _arrays.real(eps, "eps")
+        e = _arrays.real(eps, "eps", -_arrays.HUGE, _arrays.HUGE)
         out = np.zeros(a.shape[:-1] + (4,))
         out[..., 0] = e * a[..., 0]
         out[..., 2] = e * a[..., 1]
@@ -146,16 +153,21 @@ class RadialShape(Shape):
     Parameters
     ----------
     modes : sequence of (str, int)
-        One ``("cos", k)`` (``k >= 0``) or ``("sin", k)`` (``k >= 1``) per shape parameter.
+        One ``("cos", k)`` (``0 <= k <= 512``) or ``("sin", k)`` (``1 <= k <= 512``) per shape
+        parameter.
     eps : float
         Amplitude scale, ``> 0``.
     """
 
     def __init__(self, modes: Sequence[tuple[str, int]], eps: float) -> None:
         try:
-            parsed = [(str(kind), _arrays.integer(k, "mode wavenumber")) for kind, k in modes]
+            pairs = [(kind, k) for kind, k in modes]
         except (TypeError, ValueError) as e:
             raise _arrays.InputError(f"modes must be (kind, k) pairs: {e}") from None
+        parsed = [
+            (str(kind), _arrays.integer(k, "mode wavenumber k", 0, MAX_WAVENUMBER))
+            for kind, k in pairs
+        ]
         self.modes = parsed
         self.eps = _arrays.real(eps, "eps")
         self._core = _core.Shape.radial(self.modes, self.eps)
@@ -236,7 +248,8 @@ class CurveShape(Shape):
             self.corners: list[int] | None = None
         else:
             try:
-                self.corners = [_arrays.integer(c, "corner index") for c in corners]
+                last = len(self.points) - 1
+                self.corners = [_arrays.integer(c, "corner index", 0, last) for c in corners]
             except TypeError:
                 raise _arrays.InputError(
                     f"corners must be a list of indices, got {corners!r}"

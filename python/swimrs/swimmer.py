@@ -16,6 +16,12 @@ from .trajectory import simulate as _simulate
 from .trajectory import simulate_many as _simulate_many
 
 _BATCH_PROGRESS_MIN = 20_000
+#: Admissible numbers of boundary nodes of the Nyström solvers (``n_boundary``, ``max_boundary``).
+BOUNDARY_NODES = (16, 8192)
+
+
+def _boundary_nodes(n: Any, name: str) -> int | None:
+    return None if n is None else _arrays.integer(n, name, *BOUNDARY_NODES)
 
 
 def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Any]:
@@ -35,9 +41,9 @@ class Swimmer:
     shape : ConformalShape, RadialShape or CurveShape
         The shape family.
     mass : float
-        Body mass ``M > 0``.
+        Body mass ``M``, between ``1e-100`` and ``1e100``.
     fluid_density : float
-        Fluid density ``rho >= 0``.
+        Fluid density ``rho``: 0, or between ``1e-100`` and ``1e100``.
     body : {"paper", "transported"}
         ``"paper"`` (default): the paper's König decoupling, no rotation–deformation coupling
         ``L``. ``"transported"``: the mass carried by ``chi`` keeps
@@ -87,10 +93,11 @@ class Swimmer:
             raise _arrays.InputError(
                 f"shape must be a ConformalShape, RadialShape or CurveShape, got {shape!r}"
             )
-        nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
+        nb = _boundary_nodes(n_boundary, "n_boundary")
+        mb = _boundary_nodes(max_boundary, "max_boundary")
         self.shape = shape
-        self.mass = _arrays.real(mass, "mass")
-        self.fluid_density = _arrays.real(fluid_density, "fluid_density")
+        self.mass = _arrays.scale(mass, "mass")
+        self.fluid_density = _arrays.scale(fluid_density, "fluid_density", zero=True)
         self.body = str(body)
         self.monopole = str(monopole)
         self._args = (
@@ -113,7 +120,7 @@ class Swimmer:
             nb,
             self.monopole,
             _arrays.real(solver_tol, "solver_tol"),
-            None if max_boundary is None else _arrays.integer(max_boundary, "max_boundary"),
+            mb,
         )
 
     def __reduce__(self) -> Any:
@@ -170,7 +177,7 @@ class Swimmer:
         a, batched = self._params(s)
         if batched:
             raise _arrays.InputError("solver_info takes one shape of shape (n,)")
-        info: dict[str, Any] = self._core.solver_info(a, _arrays.integer(order, "order"))
+        info: dict[str, Any] = self._core.solver_info(a, _arrays.integer(order, "order", 0, 2))
         return info
 
     def _params(self, s: Any) -> tuple[NDArray[np.float64], bool]:
@@ -257,7 +264,7 @@ class Swimmer:
         order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l`` (batch: (k, n, n, 3, n))
         """
         a, batched = self._params(s)
-        o = _arrays.integer(order, "order")
+        o = _arrays.integer(order, "order", 1, 2)
         if batched:
             bar, cb = _progress(a.shape[0], progress, "connection derivatives")
             try:
@@ -460,7 +467,7 @@ def added_mass(
         A curve (smooth, with corners, or a polygon: see :class:`CurveShape`), or smooth boundary
         samples equispaced in a periodic parameter (8 to 8192 points).
     fluid_density : float
-        ``rho >= 0``.
+        ``rho``: 0, or between ``1e-100`` and ``1e100``.
     n_boundary : int, optional
         Fix the number of nodes the curve is resampled to (default: chosen from the error
         estimate, starting at the number of points).
@@ -481,13 +488,13 @@ def added_mass(
         pts, corners = shape_or_points.points, shape_or_points.corners
     else:
         pts, corners = closed_samples(shape_or_points), None
-    nb = None if n_boundary is None else _arrays.integer(n_boundary, "n_boundary")
+    info_too = _arrays.boolean(return_info, "return_info")
     m, info = _core.added_mass(
         pts,
-        _arrays.real(fluid_density, "fluid_density"),
-        nb,
+        _arrays.scale(fluid_density, "fluid_density", zero=True),
+        _boundary_nodes(n_boundary, "n_boundary"),
         _arrays.real(solver_tol, "solver_tol"),
-        None if max_boundary is None else _arrays.integer(max_boundary, "max_boundary"),
+        _boundary_nodes(max_boundary, "max_boundary"),
         corners,
     )
-    return (m, info) if return_info else m
+    return (m, info) if info_too else m

@@ -2,18 +2,27 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _arrays, _core
+from . import _arrays, _core, _files
 from ._progress import progress_bar
 from .gaits import Gait, as_gait
 
 _F = NDArray[np.float64]
+
+#: Largest ``max_steps`` of a simulation (a billion steps run for hours).
+MAX_STEPS = 10**9
+#: Admissible relative tolerance: below ``1e-16`` it is under the rounding of float64 states.
+RTOL_RANGE = (1e-16, 1.0)
+#: Output times per period when no ``t_eval`` is given.
+TIMES_PER_PERIOD = 100
+#: Entries of a trajectory file written by :meth:`Trajectory.save`.
+_FILE_KEYS = ("t", "state", "shape_velocity", "period", "stats")
+_STATS = ("steps", "rejected", "evaluations")
 
 
 def invariants(state: _F) -> tuple[_F, _F]:
@@ -40,9 +49,14 @@ class Trajectory:
     shape_velocity : (k, n) array
         The gait's ``s'(t)``.
     period : float or None
-        The gait's period.
+        The gait's period, ``> 0`` and ``<= 1e100``.
     stats : dict
-        Accepted and rejected steps, right-hand side evaluations.
+        Accepted and rejected steps, right-hand side evaluations (str to int >= 0).
+
+    Every number of a trajectory is finite (:class:`swimrs.InputError` otherwise). A trajectory
+    may be empty (``k = 0``, e.g. the ``partial`` of a run that failed at its start): its arrays
+    are empty and the methods that need a time (:meth:`net_motion`, :meth:`invariant_drift`)
+    raise :class:`swimrs.InputError`.
     """
 
     def __init__(
@@ -54,14 +68,40 @@ class Trajectory:
         stats: dict[str, int] | None = None,
         phases: _F | None = None,
     ) -> None:
-        self.t = np.asarray(t, dtype=float)
-        self.state = np.asarray(state, dtype=float)
+        self.t = _arrays.finite(_arrays.real_array(t, "t", (1,)), "t")
+        self.state = _arrays.finite(_arrays.real_array(state, "state", (2,)), "state")
+        k = len(self.t)
+        if self.state.shape[0] != k or self.state.shape[1] < 6:
+            raise _arrays.InputError(
+                f"state must have shape ({k}, 6 + n) for {k} times, got {self.state.shape}"
+            )
+        n = self.state.shape[1] - 6
         #: (k, 6) accumulated dynamic and geometric phases (fixed frame), when simulated with
         #: ``phases=True``: ``(d1, d2, theta)`` of each, eqs. theta_dyn_phase / state_dyn_phase.
-        self.phases = None if phases is None else np.asarray(phases, dtype=float)
-        self.shape_velocity = np.asarray(shape_velocity, dtype=float)
-        self.period = period
-        self.stats = dict(stats or {})
+        self.phases = (
+            None
+            if phases is None
+            else _arrays.finite(_arrays.real_array(phases, "phases", (2,)), "phases")
+        )
+        if self.phases is not None and self.phases.shape != (k, 6):
+            raise _arrays.InputError(f"phases must have shape ({k}, 6), got {self.phases.shape}")
+        self.shape_velocity = _arrays.finite(
+            _arrays.real_array(shape_velocity, "shape_velocity", (2,)), "shape_velocity"
+        )
+        if self.shape_velocity.shape != (k, n):
+            raise _arrays.InputError(
+                f"shape_velocity must have shape ({k}, {n}), got {self.shape_velocity.shape}"
+            )
+        self.period = (
+            None
+            if period is None
+            else _arrays.real(period, "period", 0.0, _arrays.HUGE, open_low=True)
+        )
+        self.stats = _stats(stats)
+
+    def _require_times(self, what: str) -> None:
+        if len(self.t) == 0:
+            raise _arrays.InputError(f"{what} needs a trajectory with output times; it is empty")
 
     @property
     def pose(self) -> _F:
@@ -88,6 +128,7 @@ class Trajectory:
     def invariant_drift(self) -> dict[str, float]:
         """Largest deviation of the invariants from their initial values, relative to the
         initial impulse norm (absolute when the impulse is zero)."""
+        self._require_times("invariant_drift")
         sp, ang = invariants(self.state)
         scale = max(np.linalg.norm(self.impulse[0]), np.finfo(float).tiny)
         if np.linalg.norm(self.impulse[0]) == 0:
@@ -100,78 +141,173 @@ class Trajectory:
     def net_motion(self, period: float | None = None) -> _F:
         """Net rigid motion over each full period, as SE(2) elements ``g(t_k)^-1 g(t_k + T)``.
 
+        Parameters
+        ----------
+        period : float, optional
+            The period ``T`` (default: the gait's), ``> 0`` and ``<= 1e100``. Every multiple of
+            it up to the last output time must be an output time (to ``1e-9`` relative).
+
         Returns
         -------
         (n_periods, 3) array
             ``(dx, dy, dtheta)`` in the body frame at the start of each period.
         """
-        T = self.period if period is None else float(period)
-        if T is None or not T > 0:
-            raise _arrays.InputError("net_motion needs a period (the gait has none; pass period=)")
-        starts = np.arange(0.0, self.t[-1] - T + 1e-9 * T, T)
-        out = []
-        for t0 in starts:
-            i = np.flatnonzero(np.abs(self.t - t0) <= 1e-9 * max(T, abs(t0)))
-            j = np.flatnonzero(np.abs(self.t - (t0 + T)) <= 1e-9 * max(T, abs(t0 + T)))
-            if len(i) == 0 or len(j) == 0:
+        if period is None:
+            if self.period is None:
                 raise _arrays.InputError(
-                    f"the output times do not contain t={t0} and t={t0 + T}; simulate with the "
-                    "default output times or include multiples of the period"
+                    "net_motion needs a period (the gait has none; pass period=)"
                 )
-            a, b = self.pose[i[0]], self.pose[j[0]]
-            c, s = np.cos(a[2]), np.sin(a[2])
-            dx, dy = b[0] - a[0], b[1] - a[1]
-            out.append([c * dx + s * dy, -s * dx + c * dy, b[2] - a[2]])
-        return np.array(out).reshape(-1, 3)
+            T = float(self.period)
+        else:
+            T = _arrays.real(period, "period", 0.0, _arrays.HUGE, open_low=True)
+        self._require_times("net_motion")
+        count = np.ceil((self.t[-1] - T + 1e-9 * T) / T)
+        if not count < len(self.t):  # each period needs its own start time
+            raise _arrays.InputError(
+                f"net_motion(period={T!r}): {count:.3g} periods up to t={self.t[-1]:g}, but "
+                f"only {len(self.t)} output times; every multiple of the period must be one"
+            )
+        starts = T * np.arange(max(int(count), 0))
+        i, j = self._time_index(starts, T), self._time_index(starts + T, T)
+        a, b = self.pose[i], self.pose[j]
+        c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
+        dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+        return np.stack([c * dx + s * dy, -s * dx + c * dy, b[:, 2] - a[:, 2]], axis=1)
 
-    def save(self, path: str | Path) -> None:
-        """Write the trajectory to a ``.npz`` file."""
-        np.savez(
-            path,
-            t=self.t,
-            state=self.state,
-            shape_velocity=self.shape_velocity,
-            period=np.nan if self.period is None else self.period,
-            stats=np.array([self.stats.get(k, 0) for k in ("steps", "rejected", "evaluations")]),
-        )
+    def _time_index(self, times: _F, T: float) -> NDArray[np.intp]:
+        """Index of the first output time within ``1e-9 max(T, |t|)`` of each of ``times``."""
+        if np.any(np.diff(self.t) < 0):
+            raise _arrays.InputError("net_motion needs output times in increasing order")
+        tol = 1e-9 * np.maximum(T, np.abs(times))
+        i = np.minimum(np.searchsorted(self.t, times - tol), len(self.t) - 1)
+        missing = np.flatnonzero(np.abs(self.t[i] - times) > tol)
+        if len(missing):
+            t0 = times[missing[0]]
+            raise _arrays.InputError(
+                f"the output times do not contain t={t0}; simulate with the default output "
+                "times or include multiples of the period"
+            )
+        return i
+
+    def save(self, path: str | Path) -> Path:
+        """Write the trajectory to a ``.npz`` file, atomically (a failure leaves no file).
+
+        Parameters
+        ----------
+        path : str or Path
+            Ends in ``.npz``, or has no suffix and ``.npz`` is added (as NumPy does); any other
+            suffix is refused with :class:`swimrs.InputError` (use :meth:`to_csv` for CSV).
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
+        p = _files.npz_path(path, "trajectory")
+        arrays = {
+            "t": self.t,
+            "state": self.state,
+            "shape_velocity": self.shape_velocity,
+            "period": np.nan if self.period is None else self.period,
+            "stats": np.array([self.stats.get(k, 0) for k in _STATS]),
+        }
+        if self.phases is not None:
+            arrays["phases"] = self.phases
+        _files.write_atomic(p, lambda fh: np.savez(fh, **arrays))
+        return p
 
     @classmethod
     def load(cls, path: str | Path) -> Trajectory:
-        """Read a trajectory written by :meth:`save`."""
-        with np.load(path) as d:
+        """Read a trajectory written by :meth:`save` (``path`` without a suffix finds
+        ``path.npz``); :class:`swimrs.InputError` names the path when the file is missing or is
+        not a trajectory file."""
+        d = _files.read_npz(path, _FILE_KEYS, "trajectory")
+        try:
             period = float(d["period"])
-            stats = dict(
-                zip(("steps", "rejected", "evaluations"), map(int, d["stats"]), strict=True)
-            )
+            stats = dict(zip(_STATS, map(int, d["stats"]), strict=True))
             return cls(
-                d["t"], d["state"], d["shape_velocity"], None if np.isnan(period) else period, stats
+                d["t"],
+                d["state"],
+                d["shape_velocity"],
+                None if np.isnan(period) else period,
+                stats,
+                d.get("phases"),
             )
+        except (TypeError, ValueError) as e:
+            raise _arrays.InputError(f"{str(path)!r} is not a valid trajectory file: {e}") from None
 
-    def to_csv(self, path: str | Path) -> None:
-        """Write ``t, d1, d2, theta, p1, p2, p3, s_1.., sdot_1..`` as CSV with a header."""
+    def to_csv(self, path: str | Path) -> Path:
+        """Write ``t, d1, d2, theta, p1, p2, p3, s_1.., sdot_1..`` as CSV with a header,
+        atomically (a failure leaves no file); returns the path written.
+        :class:`swimrs.InputError` names the path when it cannot be written."""
+        try:
+            p = Path(path)
+        except TypeError:
+            raise _arrays.InputError(
+                f"CSV path must be a str or a path, got {_arrays.describe(path)}"
+            ) from None
         n = self.shape.shape[1]
         cols = ["t", "d1", "d2", "theta", "p1", "p2", "p3"]
         cols += [f"s{i + 1}" for i in range(n)] + [f"sdot{i + 1}" for i in range(n)]
         data = np.column_stack([self.t, self.state, self.shape_velocity])
-        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="")
+        _files.write_atomic(
+            p, lambda fh: np.savetxt(fh, data, delimiter=",", header=",".join(cols), comments="")
+        )
+        return p
 
     def __len__(self) -> int:
         return len(self.t)
 
     def __repr__(self) -> str:
-        return f"Trajectory({len(self.t)} times, t_end={self.t[-1]:g}, n={self.shape.shape[1]})"
+        end = f", t_end={self.t[-1]:g}" if len(self.t) else ""
+        return f"Trajectory({len(self.t)} times{end}, n={self.shape.shape[1]})"
 
 
-def output_times(t_end: float, period: float | None, t_eval: Any) -> _F:
-    """Output times: ``t_eval``, or 100 per period (multiples of the period included)."""
+def _stats(stats: Any) -> dict[str, int]:
+    """Counts of a run (``steps``, ``rejected``, ``evaluations``): a dict of str to int >= 0."""
+    if stats is None:
+        return {}
+    if not isinstance(stats, dict):
+        raise _arrays.InputError(
+            f"stats must be None or a dict of counts such as {{'steps': 10}}, got "
+            f"{_arrays.describe(stats)}"
+        )
+    out = {}
+    for k, v in stats.items():
+        if not isinstance(k, str):
+            raise _arrays.InputError(f"stats keys must be str, got {_arrays.describe(k)}")
+        out[k] = _arrays.integer(v, f"stats[{k!r}]", 0)
+    return out
+
+
+def output_times(
+    t_end: float, period: float | None, t_eval: Any, values: int = 1, items: int = 1
+) -> _F:
+    """Output times: ``t_eval``, or 100 per period (multiples of the period included).
+
+    ``items`` trajectories of ``values`` float64 numbers per output time are checked against
+    the output limit before anything is allocated.
+    """
     if t_eval is not None:
         t = _arrays.real_array(t_eval, "t_eval", (1,))
         if len(t) == 0:
             raise _arrays.InputError("t_eval must not be empty")
+        count = float(len(t))
+        how = "t_eval"
+    elif period is not None and period > 0:
+        count = np.ceil(TIMES_PER_PERIOD * t_end / period - 1e-9) + 1
+        how = f"{TIMES_PER_PERIOD} per period {period:g} up to t_end={t_end:g}; pass t_eval="
+    else:
+        count = 1001.0
+        how = "default"
+    per_item = "" if items == 1 else f" x {items} items"
+    _arrays.check_output(
+        count * values * items, f"{count:.3g} output times ({how}) x {values} values{per_item}"
+    )
+    if t_eval is not None:
         return t
     if period is not None and period > 0:
-        per = int(np.ceil(100 * t_end / period - 1e-9))
-        t = np.arange(per + 1) * period / 100
+        t = np.arange(int(count)) * period / TIMES_PER_PERIOD
         t = t[t < t_end * (1 - 1e-12)]
         return np.append(t, t_end)
     return np.linspace(0.0, t_end, 1001)
@@ -192,10 +328,42 @@ def initial_state(n: int, gait: Gait, pose: Any, impulse: Any, idx: int | None =
 
 
 def _check_common(t_end: Any, rtol: Any, atol: Any) -> tuple[float, float, float]:
-    te = _arrays.real(t_end, "t_end")
-    if not (np.isfinite(te) and te > 0):
-        raise _arrays.InputError(f"t_end={te} must be finite and > 0")
-    return te, _arrays.real(rtol, "rtol"), _arrays.real(atol, "atol")
+    te = _arrays.real(t_end, "t_end", 0.0, _arrays.HUGE, open_low=True)
+    rt = _arrays.real(rtol, "rtol", *RTOL_RANGE)
+    at = _arrays.real(atol, "atol")
+    if not (0 < at <= _arrays.HUGE):
+        raise _arrays.InputError(
+            f"atol={_arrays.fmt(at)} must be finite and in (0, {_arrays.HUGE:g}] (pure "
+            "relative control cannot resolve state entries that stay at 0, such as the "
+            "impulse of a geometric run; use a tiny atol instead)"
+        )
+    return te, rt, at
+
+
+def _options(step: Any, max_steps: Any, fixed_step: Any) -> tuple[float | None, int, bool]:
+    st = None if step is None else _arrays.real(step, "step", 0.0, _arrays.HUGE, open_low=True)
+    ms = _arrays.integer(max_steps, "max_steps", 1, MAX_STEPS)
+    return st, ms, bool(_arrays.boolean(fixed_step, "fixed_step"))
+
+
+def _attach_partial(e: _core.IntegrationError, g: Gait, n: int) -> None:
+    """The partial trajectory of a failed run, as ``e.partial`` (the core sets ``e.t``,
+    ``e.y``)."""
+    if hasattr(e, "t"):
+        sv = g(e.t)[1] if len(e.t) else np.zeros((0, n))
+        e.partial = Trajectory(e.t, e.y[:, : 6 + n], sv, g.period)
+
+
+def _per_item(x: Any, name: str, k: int) -> _F:
+    """Impulses or poses of an ensemble: ``None`` (zeros) or one ``(3,)`` row per item."""
+    if x is None:
+        return np.zeros((k, 3))
+    a = _arrays._numeric(x, name)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise _arrays.InputError(
+            f"{name} must be one (3,) row per item, shape (k, 3); got shape {a.shape}"
+        )
+    return np.asarray(a, dtype=float)
 
 
 def simulate(
@@ -218,10 +386,10 @@ def simulate(
     """Shared driver of ``Swimmer.simulate`` and ``ClosedFormModel.simulate`` (see there)."""
     g = as_gait(gait, n)
     te, rt, at = _check_common(t_end, rtol, atol)
-    t_out = output_times(te, g.period, t_eval)
+    ph = bool(_arrays.boolean(phases, "phases"))
+    st, ms, fs = _options(step, max_steps, fixed_step)
+    t_out = output_times(te, g.period, t_eval, 1 + 6 + 2 * n + (6 if ph else 0))
     q0 = initial_state(n, g, pose, impulse)
-    st = None if step is None else _arrays.real(step, "step")
-    ms = _arrays.integer(max_steps, "max_steps")
     # appears only for runs longer than two seconds (unless progress=True)
     bar, cb = progress_bar(t_out[-1], progress, True, "t", "", delay=0.0 if progress else 2.0)
     try:
@@ -235,23 +403,21 @@ def simulate(
             at,
             ms,
             st,
-            bool(fixed_step),
+            fs,
             cb,
-            bool(phases),
+            ph,
         )
         if cb is not None:
             cb(t_out[-1], t_out[-1])  # the monitor reports at most every 0.2 s: finish the bar
     except _core.IntegrationError as e:
-        if hasattr(e, "t"):
-            sv = g(e.t)[1] if len(e.t) else np.zeros((0, n))
-            e.partial = Trajectory(e.t, e.y[:, : 6 + n], sv, g.period)
+        _attach_partial(e, g, n)
         raise
     finally:
         if bar is not None:
             bar.close()
     stats = {"steps": steps, "rejected": rej, "evaluations": nev}
     dim = 6 + n
-    extra = y[:, dim:] if phases else None
+    extra = y[:, dim:] if ph else None
     return Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
 
 
@@ -272,7 +438,15 @@ def simulate_many(
     progress: bool | None = None,
 ) -> list[Trajectory]:
     """Shared driver of the ensemble simulations (see ``Swimmer.simulate_many``)."""
-    glist = [gaits] if isinstance(gaits, Gait) else list(gaits)
+    if isinstance(gaits, Gait) or callable(gaits):
+        glist = [gaits]
+    else:
+        try:
+            glist = list(gaits)
+        except TypeError:
+            raise _arrays.InputError(
+                f"gaits must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
+            ) from None
     if not glist:
         raise _arrays.InputError("gaits must not be empty")
     glist = [as_gait(g, n) for g in glist]
@@ -282,11 +456,10 @@ def simulate_many(
                 f"gait {i} is a Python callable; ensembles need Rust gaits (Fourier, Samples, ...)"
             )
     te, rt, at = _check_common(t_end, rtol, atol)
-    k = max(
-        len(glist), 1 if impulses is None else len(impulses), 1 if poses is None else len(poses)
-    )
-    imps: Sequence[Any] = [(0.0, 0.0, 0.0)] * k if impulses is None else list(impulses)
-    pos: Sequence[Any] = [(0.0, 0.0, 0.0)] * k if poses is None else list(poses)
+    st, ms, fs = _options(step, max_steps, fixed_step)
+    k = max([len(glist)] + [len(x) for x in (impulses, poses) if x is not None and np.ndim(x)])
+    imps = _per_item(impulses, "impulses", k)
+    pos = _per_item(poses, "poses", k)
     if len(glist) not in (1, k) or len(imps) != k or len(pos) != k:
         raise _arrays.InputError(
             f"gaits ({len(glist)}), impulses ({len(imps)}) and poses ({len(pos)}) must have "
@@ -294,12 +467,11 @@ def simulate_many(
         )
     periods = {g.period for g in glist}
     period = glist[0].period if len(periods) == 1 else None
-    t_out = output_times(te, period, t_eval)
+    t_out = output_times(te, period, t_eval, 1 + 6 + 2 * n, k)
     q0 = np.array(
         [initial_state(n, glist[i if len(glist) > 1 else 0], pos[i], imps[i], i) for i in range(k)]
     )
     bar, cb = progress_bar(k, progress, k >= 64, "strokes", "stroke")
-    st = None if step is None else _arrays.real(step, "step")
     try:
         res = _core.simulate_many(
             core_model,
@@ -309,11 +481,15 @@ def simulate_many(
             str(method),
             rt,
             at,
-            _arrays.integer(max_steps, "max_steps"),
+            ms,
             st,
-            bool(fixed_step),
+            fs,
             cb,
         )
+    except _core.IntegrationError as e:
+        if getattr(e, "index", None) is not None:
+            _attach_partial(e, glist[e.index if len(glist) > 1 else 0], n)
+        raise
     finally:
         if bar is not None:
             bar.close()

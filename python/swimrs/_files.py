@@ -1,0 +1,84 @@
+"""Result files: ``.npz`` paths, atomic writes and checked reads, shared by every ``save``/``load``.
+
+A write goes to a temporary file in the target's directory and is renamed over the target
+(``os.replace``) only when complete, so a failure never leaves a partial file. A read that cannot
+give what was asked (no file, not an ``.npz`` archive, entries missing) raises
+:class:`swimrs.InputError` naming the path and what is wrong.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from ._core import InputError
+
+
+def npz_path(path: str | os.PathLike[str], what: str) -> Path:
+    """The path a ``.npz`` file is written to: ``path`` itself when it ends in ``.npz``,
+    ``path`` + ``.npz`` when it has no suffix; any other suffix is refused."""
+    try:
+        p = Path(path)
+    except TypeError:
+        raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
+    if p.name in ("", ".", ".."):
+        raise InputError(f"{what} path {str(path)!r} names a directory, not a file")
+    if p.suffix == "":
+        return p.with_name(p.name + ".npz")
+    if p.suffix != ".npz":
+        raise InputError(
+            f"{what} path {str(p)!r} must end in .npz (or have no suffix, and .npz is added); "
+            f"got the suffix {p.suffix!r}"
+        )
+    return p
+
+
+def write_atomic(path: Path, write: Callable[[IO[bytes]], None]) -> None:
+    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``."""
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    except OSError as e:
+        raise InputError(f"cannot write {str(path)!r}: {e.strerror or e}") from None
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
+        os.replace(tmp, path)
+    except BaseException as e:
+        Path(tmp).unlink(missing_ok=True)
+        if isinstance(e, OSError):
+            raise InputError(f"cannot write {str(path)!r}: {e.strerror or e}") from None
+        raise
+
+
+def read_npz(path: str | os.PathLike[str], keys: Sequence[str], what: str) -> dict[str, Any]:
+    """The entries ``keys`` (and any others) of a ``.npz`` file written by a ``save``; ``path``
+    without a suffix also finds ``path.npz``."""
+    try:
+        p = Path(path)
+    except TypeError:
+        raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
+    if not p.exists() and p.suffix == "":
+        p = p.with_name(p.name + ".npz")
+    if not p.is_file():
+        raise InputError(f"cannot read {what} {str(path)!r}: no such file")
+    try:
+        d = np.load(p, allow_pickle=False)
+        if not isinstance(d, np.lib.npyio.NpzFile):
+            raise ValueError("it holds a single .npy array, not an .npz archive")
+        with d:
+            data = {k: d[k] for k in d.files}
+    except Exception as e:  # whatever the bytes are: OSError, BadZipFile, ValueError, zlib.error
+        raise InputError(f"{str(p)!r} is not a readable .npz {what} file: {e}") from None
+    missing = [k for k in keys if k not in data]
+    if missing:
+        raise InputError(
+            f"{str(p)!r} is not a {what} file: it lacks the entries {missing} "
+            f"(it has {sorted(data)})"
+        )
+    return data

@@ -29,13 +29,14 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import sympy as sp
 from numpy.typing import NDArray
 
-from . import _arrays
+from . import _arrays, _files
 from ._progress import progress_bar
 from ._symbolic import SymbolicSystem, lie_bracket_sympy
 
@@ -63,22 +64,31 @@ IMPULSES = ("zero", "free")
 ALGEBRAS = ("strong", "controls")
 
 
+#: Most shape parameters a control system may have (the shape families have at most 128).
+MAX_PARAMS = 10_000
+#: Deepest nesting of a bracket word :func:`parse_word` reads (models stop far earlier).
+MAX_NESTING = 32
+
+
+def _choice(x: Any, name: str, options: tuple[str, ...]) -> str:
+    if not isinstance(x, str) or x not in options:
+        raise _arrays.InputError(f"{name}={x!r} must be one of {options}")
+    return x
+
+
 def _strong(algebra: str) -> bool:
-    if algebra not in ALGEBRAS:
-        raise _arrays.InputError(f"algebra={algebra!r} must be one of {ALGEBRAS}")
-    return algebra == "strong"
+    return _choice(algebra, "algebra", ALGEBRAS) == "strong"
 
 
 def _impulse(impulse: str) -> bool:
-    if impulse not in IMPULSES:
-        raise _arrays.InputError(f"impulse={impulse!r} must be one of {IMPULSES}")
-    return impulse == "free"
+    return _choice(impulse, "impulse", IMPULSES) == "free"
 
 
 def state_names(n: int, impulse: str = "free") -> list[str]:
-    """Names of the state coordinates: ``d1 d2 theta [p1 p2 p3] s1..sn``."""
+    """Names of the state coordinates: ``d1 d2 theta [p1 p2 p3] s1..sn`` (``0 <= n <= 10000``)."""
+    k = _arrays.integer(n, "n", 0, MAX_PARAMS)
     rigid = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if _impulse(impulse) else [])
-    return rigid + [f"s{i + 1}" for i in range(n)]
+    return rigid + [f"s{i + 1}" for i in range(k)]
 
 
 @dataclass
@@ -234,8 +244,20 @@ def _word_names(sysm: _System, depth: int, strong: bool = True) -> tuple[list[st
 
 def parse_word(word: str, names: list[str]) -> list[tuple[int, int]]:
     """A bracket word such as ``"[[g1,g2],[f,g3]]"`` as a list of entries ``(-1, field)`` or
-    ``(a, b)`` (``[entry a, entry b]``), the word last, shared sub-words once."""
+    ``(a, b)`` (``[entry a, entry b]``), the word last, shared sub-words once; words nest at most
+    :data:`MAX_NESTING` deep."""
+    if not isinstance(word, str):
+        raise _arrays.InputError(f"word must be a string such as '[g1,g2]', got {word!r}")
+    if not isinstance(names, (list, tuple)) or not all(isinstance(x, str) for x in names):
+        raise _arrays.InputError(f"names must be a list of field names, got {names!r}")
+    names = list(names)
     text = word.replace(" ", "")
+    deepest = max(_running_depth(text), default=0)
+    if deepest > MAX_NESTING:
+        raise _arrays.InputError(
+            f"bracket word nests {deepest} deep, above the limit of {MAX_NESTING} "
+            "(no model has exact derivatives that deep)"
+        )
     entries: list[tuple[int, int]] = []
     index: dict[str, int] = {}
     pos = 0
@@ -277,6 +299,15 @@ def parse_word(word: str, names: list[str]) -> list[tuple[int, int]]:
     return entries
 
 
+def _running_depth(text: str) -> list[int]:
+    """The bracket nesting depth after each character of ``text``."""
+    out, d = [], 0
+    for c in text:
+        d += (c == "[") - (c == "]")
+        out.append(d)
+    return out
+
+
 def lie_bracket_words_sympy(
     fields: dict[str, sp.Matrix], states: Any, words: list[str]
 ) -> dict[str, sp.Matrix]:
@@ -296,7 +327,7 @@ def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray
     """The value at ``q`` of any bracket word over the fields, e.g. ``"[[g1,g2],[g1,g3]]"`` or
     ``"[f,[g1,g2]]"``, with exact Jacobians; ``(dim,)``."""
     sysm = system(model, impulse)
-    entries = parse_word(str(word), sysm.field_names)
+    entries = parse_word(word, sysm.field_names)
     return sysm.core.word_values(_state(sysm, q), entries)[-1]
 
 
@@ -545,12 +576,13 @@ class ScanResult:
         return {int(a): int(b) for a, b in zip(r, c, strict=True)}
 
     def quantiles(self, qs: tuple[float, ...] = (0.0, 0.01, 0.5, 0.99, 1.0)) -> dict[float, float]:
-        """Quantiles of ``sigma_min / sigma_max``."""
-        return {q: float(np.quantile(self.ratio, q)) for q in qs}
+        """Quantiles of ``sigma_min / sigma_max``, each ``q`` in ``[0, 1]``."""
+        return {q: float(np.quantile(self.ratio, _quantile(q))) for q in _quantile_list(qs)}
 
     def most_singular(self, k: int = 10) -> NDArray[np.float64]:
         """The ``k`` states with the smallest ``sigma_min / sigma_max``, ``(k, dim)``."""
-        return self.states[np.argsort(self.ratio, kind="stable")[:k]]
+        kk = _arrays.integer(k, "k", 0)
+        return self.states[np.argsort(self.ratio, kind="stable")[:kk]]
 
     def summary(self, k: int = 5) -> dict[str, Any]:
         """A JSON-ready summary: histogram, quantiles, most singular states."""
@@ -573,20 +605,170 @@ class ScanResult:
             ],
         }
 
-    def save(self, path: str) -> None:
-        """Writes ``path`` (.npz: states, ranks, singular values, box) and ``path`` with
-        ``.json`` (the :meth:`summary`)."""
-        base = path[:-4] if path.endswith(".npz") else path
-        np.savez(
-            base + ".npz",
-            states=self.states,
-            ranks=self.ranks,
-            singular_values=self.singular_values,
-            low=self.low,
-            high=self.high,
-        )
-        with open(base + ".json", "w") as fh:
-            json.dump(self.summary(), fh, indent=2)
+    def save(self, path: str | Path) -> Path:
+        """Writes ``path`` (``.npz``, suffix added when missing: states, ranks, singular
+        values, box) and the same path with ``.json`` (the :meth:`summary`), each atomically;
+        returns the ``.npz`` path."""
+        target = _files.npz_path(path, "ScanResult.save")
+
+        def npz(fh: Any) -> None:
+            np.savez(
+                fh,
+                states=self.states,
+                ranks=self.ranks,
+                singular_values=self.singular_values,
+                low=self.low,
+                high=self.high,
+            )
+
+        _files.write_atomic(target, npz)
+        _write_json(target.with_suffix(".json"), self.summary())
+        return target
+
+
+def _quantile_list(qs: Any) -> list[float]:
+    try:
+        return list(qs)
+    except TypeError:
+        raise _arrays.InputError(
+            f"qs must be a sequence of quantiles in [0, 1], got {qs!r}"
+        ) from None
+
+
+def _quantile(q: Any) -> float:
+    return _arrays.real(q, "quantile", 0.0, 1.0)
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    _files.write_atomic(path, lambda fh: fh.write(json.dumps(data, indent=2).encode()))
+
+
+#: Bins per decade of the histogram of ``log10(sigma_min / sigma_max)`` behind the quantiles of
+#: a summary scan, over ``[RATIO_FLOOR, 1]``.
+RATIO_BINS_PER_DECADE = 1000
+#: Smallest ratio the summary histogram resolves (smaller ratios, and zeros, fall in its first
+#: bin; the exact minimum is kept apart).
+RATIO_FLOOR = 1e-20
+
+
+@dataclass
+class ScanSummary:
+    """A rank scan kept as a summary (``rank_scan(..., keep="summary")``): the rank histogram,
+    the distribution of ``sigma_min / sigma_max`` as a histogram of its logarithm (quantiles to
+    ``1 / RATIO_BINS_PER_DECADE`` of a decade; minimum and maximum exact) and the ``k`` most
+    singular states, in memory independent of the number of states."""
+
+    n: int
+    dim: int
+    depth: int
+    impulse: str
+    algebra: str
+    seed: int
+    tol: float
+    low: NDArray[np.float64]
+    high: NDArray[np.float64]
+    names: list[str]
+    rank_counts: NDArray[np.int64]
+    ratio_counts: NDArray[np.int64]
+    ratio_min: float
+    ratio_max: float
+    singular_states: NDArray[np.float64]
+    singular_ratios: NDArray[np.float64]
+    files: list[Path] = field(default_factory=list)
+
+    @property
+    def histogram(self) -> dict[int, int]:
+        """Number of states of each rank."""
+        return {int(r): int(c) for r, c in enumerate(self.rank_counts) if c}
+
+    def quantiles(self, qs: tuple[float, ...] = (0.0, 0.01, 0.5, 0.99, 1.0)) -> dict[float, float]:
+        """Quantiles of ``sigma_min / sigma_max`` from the histogram: the geometric middle of
+        the bin holding each quantile (within a factor ``10**(0.5 / RATIO_BINS_PER_DECADE)``,
+        0.12 %, of the exact quantile, for ratios above ``RATIO_FLOOR``); 0 and 1 give the exact
+        minimum and maximum."""
+        cum = np.cumsum(self.ratio_counts)
+        edges = _ratio_edges()
+        out = {}
+        for q in _quantile_list(qs):
+            x = _quantile(q)
+            if x == 0.0:
+                out[q] = self.ratio_min
+            elif x == 1.0:
+                out[q] = self.ratio_max
+            else:
+                b = int(np.searchsorted(cum, x * self.n, side="left"))
+                mid = np.sqrt(edges[b] * edges[b + 1])
+                out[q] = float(min(max(mid, self.ratio_min), self.ratio_max))
+        return out
+
+    def most_singular(self, k: int = 10) -> NDArray[np.float64]:
+        """The ``k`` kept states with the smallest ``sigma_min / sigma_max``, ``(k, dim)``."""
+        kk = _arrays.integer(k, "k", 0, len(self.singular_states))
+        return self.singular_states[:kk]
+
+    def summary(self, k: int = 5) -> dict[str, Any]:
+        """A JSON-ready summary, with the keys of :meth:`ScanResult.summary`."""
+        kk = min(_arrays.integer(k, "k", 0), len(self.singular_states))
+        return {
+            "n": self.n,
+            "dim": self.dim,
+            "depth": self.depth,
+            "impulse": self.impulse,
+            "algebra": self.algebra,
+            "seed": self.seed,
+            "tol": self.tol,
+            "state": self.names,
+            "low": self.low.tolist(),
+            "high": self.high.tolist(),
+            "rank_histogram": {str(a): b for a, b in self.histogram.items()},
+            "ratio_quantiles": {str(a): b for a, b in self.quantiles().items()},
+            "most_singular": [
+                {"state": self.singular_states[i].tolist(), "ratio": float(self.singular_ratios[i])}
+                for i in range(kk)
+            ],
+        }
+
+    def save(self, path: str | Path) -> Path:
+        """Writes the :meth:`summary` (with every kept state) as JSON, atomically."""
+        try:
+            target = Path(path)
+        except TypeError:
+            raise _arrays.InputError(f"path must be a str or a path, got {path!r}") from None
+        if target.suffix != ".json":
+            target = target.with_name(target.name + ".json")
+        _write_json(target, self.summary(len(self.singular_states)))
+        return target
+
+
+def _ratio_edges() -> NDArray[np.float64]:
+    decades = int(round(-np.log10(RATIO_FLOOR)))
+    return np.logspace(-decades, 0, decades * RATIO_BINS_PER_DECADE + 1)
+
+
+class _Summarizer:
+    """Accumulates scan rows ``(state, rank, singular values)`` chunk by chunk."""
+
+    def __init__(self, dim: int, keep: int) -> None:
+        self.dim, self.keep = dim, keep
+        self.ranks = np.zeros(dim + 1, dtype=np.int64)
+        self.edges = _ratio_edges()
+        self.counts = np.zeros(len(self.edges) - 1, dtype=np.int64)
+        self.lo, self.hi = np.inf, -np.inf
+        self.states = np.zeros((0, dim))
+        self.ratios = np.zeros(0)
+
+    def add(self, rows: NDArray[np.float64]) -> None:
+        d = self.dim
+        self.ranks += np.bincount(rows[:, d].astype(np.int64), minlength=d + 1)[: d + 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(rows[:, d + 1] > 0, rows[:, -1] / rows[:, d + 1], 0.0)
+        self.lo, self.hi = min(self.lo, float(ratio.min())), max(self.hi, float(ratio.max()))
+        clipped = np.clip(ratio, self.edges[0], 1.0)
+        self.counts += np.histogram(clipped, bins=self.edges)[0]
+        states = np.concatenate([self.states, rows[:, :d]])
+        ratios = np.concatenate([self.ratios, ratio])
+        best = np.argsort(ratios, kind="stable")[: self.keep]
+        self.states, self.ratios = states[best], ratios[best]
 
 
 def _scan_chunk(
@@ -618,14 +800,17 @@ def rank_scan(
     tol: float | None = None,
     chunk: int = 100_000,
     algebra: str = "strong",
-) -> ScanResult:
+    keep: str = "all",
+    most_singular: int = 10,
+    stream: str | Path | None = None,
+) -> ScanResult | ScanSummary:
     """Ranks at ``n`` states drawn uniformly in the box ``[low, high]``.
 
     Parameters
     ----------
     model : Swimmer, paper.ClosedFormModel or SymbolicSystem
     n : int
-        Number of states, ``>= 1``.
+        Number of states, ``1 <= n < 2**63``.
     low, high : (dim,) float arrays
         The box, ``low <= high`` (equal entries fix a coordinate).
     depth, impulse, tol, algebra
@@ -637,18 +822,33 @@ def rank_scan(
         Split the scan into chunks of ``chunk`` states run on the cluster's workers.
     progress : bool or None
         A tqdm bar (``None``: only on a terminal).
+    chunk : int
+        States per chunk (``1 <= chunk <= 10**7``): per Dask task, per summary step.
+    keep : {"all", "summary"}
+        ``"all"`` keeps every state (``n * (2 dim + 1)`` floats, refused above the output limit
+        of :func:`swimrs.set_output_limit`); ``"summary"`` keeps the rank histogram, the
+        distribution of ``sigma_min / sigma_max`` and the ``most_singular`` states, in memory
+        independent of ``n`` (a scan of 10**10 states runs in constant memory).
+    most_singular : int
+        States with the smallest ratio a summary keeps (``0..10**6``).
+    stream : str or path, optional
+        A directory: every chunk's rows ``(state, rank, singular values)`` are also written
+        there as ``rows_<first state>.npz`` (atomically), whatever ``keep``.
 
     Returns
     -------
     ScanResult
-        ``states (n, dim)``, ``ranks (n,)``, ``singular_values (n, dim)``, with ``histogram``,
-        ``quantiles()`` of ``sigma_min / sigma_max`` and ``most_singular()`` states.
+        ``keep="all"``: ``states (n, dim)``, ``ranks (n,)``, ``singular_values (n, dim)``, with
+        ``histogram``, ``quantiles()`` of ``sigma_min / sigma_max`` and ``most_singular()``.
+    ScanSummary
+        ``keep="summary"``: the same ``histogram``, ``quantiles()``, ``most_singular()``,
+        ``summary()`` and ``save()``, and ``files`` (the streamed chunks).
     """
     sysm = system(model, impulse)
-    count = _arrays.integer(n, "n")
-    if count <= 0:
-        raise _arrays.InputError(f"n={count} must be >= 1")
+    count = _arrays.integer(n, "n", 1, 2**63 - 1)
     d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
+    summary = _choice(keep, "keep", ("all", "summary")) == "summary"
+    n_keep = _arrays.integer(most_singular, "most_singular", 0, 10**6)
     dim = len(sysm.names)
     lo = _arrays.real_array(low, "low", (1,))
     hi = _arrays.real_array(high, "high", (1,))
@@ -659,52 +859,125 @@ def rank_scan(
     if bad.size:
         k = int(bad[0])
         raise _arrays.InputError(f"low[{k}]={lo[k]} > high[{k}]={hi[k]}: the box needs low <= high")
-    s = _arrays.integer(seed, "seed")
-    if not 0 <= s < 2**64:
-        raise _arrays.InputError(f"seed={s} must be in [0, 2**64)")
-    size = max(1, _arrays.integer(chunk, "chunk"))
+    s = _arrays.integer(seed, "seed", 0, 2**64 - 1)
+    size = _arrays.integer(chunk, "chunk", 1, 10**7)
+    out_dir = _stream_dir(stream)
+    if not summary:
+        # refused before any work when the rows do not fit under the output limit
+        try:
+            _arrays.check_output(count * (2 * dim + 1), f"a rank scan of {count} states")
+        except _arrays.InputError as e:
+            raise _arrays.InputError(
+                f'{e}; keep="summary" scans any number of states in constant memory'
+            ) from None
     bar, update = progress_bar(count, progress, count >= 10_000, "rank scan", "state")
-    try:
-        if client is None:
-            rows = sysm.core.scan(d, lo, hi, s, 0, count, t, update, strong)
+    acc = _Summarizer(dim, n_keep) if summary else None
+    parts: list[NDArray[np.float64]] = []
+    files: list[Path] = []
+
+    def take(first: int, rows: NDArray[np.float64]) -> None:
+        if out_dir is not None:
+            files.append(_write_rows(out_dir, first, rows))
+        if acc is not None:
+            acc.add(rows)
         else:
-            futures = [
-                client.submit(
-                    _scan_chunk,
-                    model,
-                    impulse,
-                    d,
-                    lo,
-                    hi,
-                    s,
-                    a,
-                    min(size, count - a),
-                    t,
-                    strong,
-                    pure=False,
-                )
-                for a in range(0, count, size)
-            ]
-            parts = []
-            for f in futures:
-                parts.append(f.result())
+            parts.append(rows)
+
+    try:
+        if client is None and not summary and out_dir is None:
+            take(0, sysm.core.scan(d, lo, hi, s, 0, count, t, update, strong))
+        elif client is None:
+            for first in range(0, count, size):
+                m = min(size, count - first)
+                take(first, sysm.core.scan(d, lo, hi, s, first, m, t, None, strong))
                 if update is not None:
-                    update(sum(len(p) for p in parts), count)
-            rows = np.concatenate(parts)
+                    update(first + m, count)
+        else:
+            _scan_on_cluster(client, model, impulse, d, lo, hi, s, t, strong, count, size, take)
+            if update is not None:
+                update(count, count)
     finally:
         if bar is not None:
             bar.close()
+    meta = dict(dim=dim, depth=d, impulse=impulse, algebra=algebra, seed=s, tol=t, low=lo, high=hi)
+    if acc is not None:
+        return ScanSummary(
+            n=count,
+            names=sysm.names,
+            rank_counts=acc.ranks,
+            ratio_counts=acc.counts,
+            ratio_min=acc.lo,
+            ratio_max=acc.hi,
+            singular_states=acc.states,
+            singular_ratios=acc.ratios,
+            files=files,
+            **meta,  # type: ignore[arg-type]
+        )
+    rows = parts[0] if len(parts) == 1 else np.concatenate(parts)
     return ScanResult(
         states=rows[:, :dim],  # views of the one output array (no second pass over memory)
         ranks=rows[:, dim].astype(np.int64),
         singular_values=rows[:, dim + 1 :],
-        dim=dim,
-        depth=d,
-        impulse=impulse,
-        algebra=algebra,
-        seed=s,
-        tol=t,
-        low=lo,
-        high=hi,
         names=sysm.names,
+        **meta,  # type: ignore[arg-type]
     )
+
+
+def _stream_dir(stream: Any) -> Path | None:
+    if stream is None:
+        return None
+    try:
+        p = Path(stream)
+    except TypeError:
+        raise _arrays.InputError(f"stream must be a directory path, got {stream!r}") from None
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise _arrays.InputError(f"stream={str(p)!r} is not a usable directory: {e}") from None
+    return p
+
+
+def _write_rows(directory: Path, first: int, rows: NDArray[np.float64]) -> Path:
+    path = directory / f"rows_{first:019d}.npz"
+    _files.write_atomic(path, lambda fh: np.savez(fh, first=first, rows=rows))
+    return path
+
+
+#: Chunks in flight at once on a cluster (results are taken in order as they complete).
+CLUSTER_WINDOW = 16
+
+
+def _scan_on_cluster(
+    client: Any,
+    model: Any,
+    impulse: str,
+    d: int,
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    s: int,
+    t: float,
+    strong: bool,
+    count: int,
+    size: int,
+    take: Any,
+) -> None:
+    """Chunks of the scan on Dask workers, at most :data:`CLUSTER_WINDOW` in flight, results
+    taken in the order of their first state."""
+    starts = iter(range(0, count, size))
+    pending: list[tuple[int, Any]] = []
+
+    def submit() -> bool:
+        first = next(starts, None)
+        if first is None:
+            return False
+        m = min(size, count - first)
+        args = (model, impulse, d, lo, hi, s, first, m, t, strong)
+        pending.append((first, client.submit(_scan_chunk, *args, pure=False)))
+        return True
+
+    while len(pending) < CLUSTER_WINDOW and submit():
+        pass
+    while pending:
+        first, fut = pending.pop(0)
+        take(first, fut.result())
+        submit()

@@ -2,10 +2,35 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, Phase, settings
 
 import swimrs
+
+#: Hypothesis profiles of the fuzz suite (tests/test_fuzz.py, tests/test_extreme_ints.py), chosen
+#: with ``SWIMRS_FUZZ_PROFILE``: "ci" (default; fixed seed, a quick run) or "thorough". Tests that
+#: set their own ``max_examples`` keep it; the fuzz suite scales its counts from the profile's.
+settings.register_profile(
+    "ci",
+    max_examples=10,
+    derandomize=True,
+    database=None,
+    deadline=None,
+    suppress_health_check=list(HealthCheck),
+    phases=[Phase.explicit, Phase.generate],  # no shrinking: failures print as found
+    print_blob=True,
+)
+settings.register_profile(
+    "thorough",
+    max_examples=400,
+    deadline=None,
+    suppress_health_check=list(HealthCheck),
+    print_blob=True,
+)
+settings.load_profile(os.environ.get("SWIMRS_FUZZ_PROFILE", "ci"))
 
 
 def ellipse(a: float, b: float, n: int, center: complex = 0.0) -> np.ndarray:

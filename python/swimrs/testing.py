@@ -1,0 +1,588 @@
+"""Hypothesis strategies for property tests of swimrs models and of your own analyses.
+
+The generators of swimrs' fuzz suite, made public: admissible shape parameters of each family
+(with a margin to the edge of the admissible set), closed strokes that stay admissible, states
+``q`` of the control systems and valid command-line configurations. They need hypothesis, an
+optional extra: ``pip install 'swimrs[testing]'``.
+
+**The margin.** Both families have an *edge gauge* ``e(s)`` with the admissible set
+``{e(s) < 1}``: the T-norm for the conformal family (the paper's set D) and ``1 - min F`` for the
+radial family (``F = 1 + eps sum_j s_j f_j``). Both are sublinear (positively homogeneous and
+subadditive: a norm, and one minus the minimum of functions affine in ``s``), so scaling
+``s`` toward the origin scales ``e`` exactly and a stroke ``c + d(t)`` obeys
+``e(c + d(t)) <= e(c) + e(d(t))``. "Margin ``m``" means ``e(s) <= 1 - m`` at every drawn shape:
+T-norm at most ``1 - m``, or minimum radius at least ``m``.
+
+Example
+-------
+A property test of your own analysis: the mass matrix ``M_r`` of a swimmer is symmetric
+positive definite at every admissible shape::
+
+    import numpy as np
+    from hypothesis import given
+
+    import swimrs
+    from swimrs import testing
+
+    SW = swimrs.Swimmer(swimrs.ConformalShape(2))
+
+    @given(testing.admissible_params(SW.shape, margin=0.2))
+    def test_added_mass_is_positive(s):
+        m_r, _, _ = SW.mass_matrices(s)
+        np.testing.assert_allclose(m_r, m_r.T, atol=1e-12)
+        assert np.linalg.eigvalsh(m_r).min() > 0
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+try:
+    from hypothesis import strategies as st
+except ImportError as e:  # pragma: no cover - depends on the environment
+    raise ImportError(
+        "swimrs.testing needs hypothesis, an optional dependency: pip install 'swimrs[testing]'"
+    ) from e
+
+from . import _core
+from . import gaits as _gaits
+from .shapes import ConformalShape, CurveShape, RadialShape, Shape
+
+__all__ = [
+    "admissible_params",
+    "cli_configs",
+    "conformal_shapes",
+    "edge_gauge",
+    "gaits",
+    "radial_shapes",
+    "states",
+    "toml_text",
+]
+
+_F = NDArray[np.float64]
+#: Relative slack of the margin checks: ``t_norm`` and ``min_radius`` are numerical extrema.
+_SLACK = 1e-9
+_MODE_KINDS = ("cos", "sin")
+
+
+def _range(value: int | float | tuple[Any, Any], name: str) -> tuple[Any, Any]:
+    if isinstance(value, tuple):
+        if len(value) != 2 or value[0] > value[1]:
+            raise _core.InputError(f"{name}={value!r} must be a value or a (low, high) pair")
+        return value
+    return value, value
+
+
+def _margin(margin: float) -> float:
+    m = float(margin)
+    if not 0 <= m < 1:
+        raise _core.InputError(f"margin={m} must be in [0, 1)")
+    return m
+
+
+def edge_gauge(shape: Shape, s: Any) -> float:
+    """The edge gauge ``e(s)`` of ``shape``'s family: admissible iff ``e(s) < 1``.
+
+    ``shape.t_norm(s)`` for a :class:`~swimrs.ConformalShape`, ``1 - shape.min_radius(s)`` for
+    a :class:`~swimrs.RadialShape`; defined for any finite ``s`` (inside the set or not).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> from swimrs.testing import edge_gauge
+    >>> edge_gauge(swimrs.ConformalShape(1), [0.3, 0.4])  # |c_1| = 0.5
+    0.5
+    """
+    a = np.asarray(s, dtype=float)
+    if isinstance(shape, ConformalShape):
+        return float(shape.t_norm(a))
+    if isinstance(shape, RadialShape):
+        return 1.0 - float(shape.min_radius(a))
+    raise _core.InputError(
+        f"edge_gauge needs a ConformalShape or a RadialShape, got {type(shape).__name__}"
+    )
+
+
+def _symmetric_gauge(shape: Shape, v: _F) -> float:
+    """``max(e(v), e(-v), 0)``: bounds ``e(x v)`` for every ``x`` in ``[-1, 1]``."""
+    return max(edge_gauge(shape, v), edge_gauge(shape, -v), 0.0)
+
+
+def _unit_direction(draw: Any, n: int) -> _F:
+    u = np.array(draw(st.lists(st.floats(-1.0, 1.0), min_size=n, max_size=n)), dtype=float)
+    top = np.abs(u).max() if n else 0.0
+    return u / top if top > 0 else u
+
+
+def _fit(shape: Shape, s: _F, level: float) -> _F:
+    """``s`` scaled toward the origin until ``e(s) <= level`` holds numerically too."""
+    for _ in range(60):
+        if edge_gauge(shape, s) <= level:
+            return s
+        s = s * (1 - 1e-6)
+    return s * 0.0
+
+
+@st.composite
+def admissible_params(draw: Any, shape: Shape, margin: float = 0.1) -> _F:
+    """Shape parameters ``s`` (``(n_params,)`` float64) of ``shape`` inside its admissible set,
+    with ``e(s) <= 1 - margin`` (see the module notes).
+
+    A direction is drawn in the unit cube and scaled to a drawn level of the edge gauge in
+    ``[0, 1 - margin]`` (the end ``1 - margin`` itself is drawn often), so the shapes reach the
+    margin's edge. A :class:`~swimrs.CurveShape` has no parameters: the strategy gives
+    ``np.zeros(0)``.
+
+    Parameters
+    ----------
+    shape : ConformalShape, RadialShape or CurveShape
+    margin : float
+        In ``[0, 1)``: T-norm ``<= 1 - margin`` (conformal), ``min F >= margin`` (radial).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> from swimrs.testing import admissible_params
+    >>> shape = swimrs.RadialShape.mason_burdick(0.1)
+    >>> s = admissible_params(shape, margin=0.2).example()
+    >>> bool(shape.min_radius(s) >= 0.2 - 1e-9)
+    True
+    """
+    m = _margin(margin)
+    if isinstance(shape, CurveShape):
+        return np.zeros(0)
+    if not isinstance(shape, (ConformalShape, RadialShape)):
+        raise _core.InputError(
+            f"admissible_params needs a swimrs shape family, got {type(shape).__name__}"
+        )
+    n = shape.n_params
+    u = _unit_direction(draw, n)
+    top = 1.0 - m
+    level = draw(st.one_of(st.just(top), st.floats(0.0, top)))
+    e = edge_gauge(shape, u)
+    if e > 0:
+        s = u * (level / e)
+    else:
+        # only a radial direction that nowhere shrinks the body (a positive cos-0 mode):
+        # any multiple is admissible; keep the radius of order one
+        eps = float(shape.eps) if isinstance(shape, RadialShape) else 1.0
+        s = u * (level / (eps * max(float(np.abs(u).sum()), 1e-300)))
+    return _fit(shape, s, top * (1 + _SLACK))
+
+
+@st.composite
+def conformal_shapes(
+    draw: Any,
+    m: int | tuple[int, int] = (1, 4),
+    margin: float = 0.1,
+    normalize_area: bool | None = None,
+) -> tuple[ConformalShape, _F]:
+    """Pairs ``(shape, s)``: a :class:`~swimrs.ConformalShape` and admissible parameters of it
+    with T-norm ``<= 1 - margin`` (:func:`admissible_params`).
+
+    Parameters
+    ----------
+    m : int or (int, int)
+        Number of complex coefficients, or the range it is drawn from (within 1..64).
+    margin : float
+        Distance of the T-norm to 1, in ``[0, 1)``.
+    normalize_area : bool, optional
+        Fix the family's ``normalize_area``; ``None`` draws it.
+
+    Example
+    -------
+    >>> from swimrs.testing import conformal_shapes
+    >>> shape, s = conformal_shapes(m=2, margin=0.3).example()
+    >>> shape.m, s.shape, bool(shape.t_norm(s) <= 0.7 + 1e-9)
+    (2, (4,), True)
+    """
+    lo, hi = _range(m, "m")
+    mm = draw(st.integers(int(lo), int(hi)))
+    norm = draw(st.booleans()) if normalize_area is None else bool(normalize_area)
+    shape = ConformalShape(mm, normalize_area=norm)
+    return shape, draw(admissible_params(shape, margin))
+
+
+@st.composite
+def radial_shapes(
+    draw: Any,
+    modes: Sequence[tuple[str, int]] | None = None,
+    eps: float | tuple[float, float] = (0.02, 0.3),
+    max_modes: int = 4,
+    max_wavenumber: int = 6,
+    margin: float = 0.1,
+) -> tuple[RadialShape, _F]:
+    """Pairs ``(shape, s)``: a :class:`~swimrs.RadialShape` and admissible parameters of it
+    with ``min F >= margin`` (:func:`admissible_params`).
+
+    Parameters
+    ----------
+    modes : sequence of (str, int), optional
+        Fix the modes (e.g. Mason–Burdick's); by default 1 to ``max_modes`` distinct modes
+        ``("cos", k)``, ``k >= 0``, or ``("sin", k)``, ``k >= 1``, with ``k <= max_wavenumber``.
+    eps : float or (float, float)
+        The amplitude scale, or the range it is drawn from (``> 0``).
+    margin : float
+        Smallest radius of the body, in ``[0, 1)``.
+
+    Example
+    -------
+    >>> from swimrs.testing import radial_shapes
+    >>> shape, s = radial_shapes(modes=[("cos", 2), ("sin", 3)], eps=0.1).example()
+    >>> shape.n_params, bool(shape.min_radius(s) >= 0.1 - 1e-9)
+    (2, True)
+    """
+    lo, hi = _range(eps, "eps")
+    if not 0 < lo:
+        raise _core.InputError(f"eps={eps!r} must be > 0")
+    e = draw(st.floats(float(lo), float(hi)))
+    if modes is None:
+        pool = [("cos", k) for k in range(max_wavenumber + 1)]
+        pool += [("sin", k) for k in range(1, max_wavenumber + 1)]
+        picked = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=max_modes, unique=True))
+    else:
+        picked = [(str(kind), int(k)) for kind, k in modes]
+    shape = RadialShape(picked, e)
+    return shape, draw(admissible_params(shape, margin))
+
+
+def _stroke_bound(shape: Shape, cos: _F, sin: _F) -> float:
+    """Upper bound of ``e(d(t))`` over the stroke's oscillating part ``d(t)``."""
+    return sum(_symmetric_gauge(shape, row) for row in (*cos, *sin))
+
+
+@st.composite
+def gaits(
+    draw: Any,
+    n_params: int,
+    shape: Shape | None = None,
+    kinds: Sequence[str] = ("circle", "ellipse", "fourier"),
+    max_radius: float = 0.3,
+    period: float | tuple[float, float] = 2 * np.pi,
+    max_harmonics: int = 3,
+    margin: float = 0.1,
+) -> _gaits.Fourier:
+    """Closed strokes: :class:`~swimrs.gaits.Circle`, :class:`~swimrs.gaits.Ellipse` and
+    :class:`~swimrs.gaits.Fourier` gaits of ``n_params`` shape parameters.
+
+    Radii and Fourier coefficients are drawn in ``[0.01 max_radius, max_radius]`` (signed for
+    Fourier). With a ``shape`` the whole stroke stays admissible with the margin: the bound
+    ``e(c + d(t)) <= e(c) + sum_h max(e(+-cos_h)) + max(e(+-sin_h))`` of the module notes is
+    kept ``<= 1 - margin`` (the oscillating part shrunk to at most half of it first); without
+    one, centres lie in ``[-1, 1]^n``.
+
+    Parameters
+    ----------
+    n_params : int
+        Number of shape parameters (circles and ellipses need two or more).
+    shape : ConformalShape or RadialShape, optional
+        Keep the stroke inside this family's admissible set.
+    kinds : sequence of {"circle", "ellipse", "fourier"}
+    max_radius : float
+        Largest radius, semi-axis or Fourier coefficient (``> 0``).
+    period : float or (float, float)
+        The period, or the range it is drawn from (``> 0``).
+    max_harmonics : int
+        Largest number of Fourier harmonics.
+    margin : float
+        See :func:`admissible_params`.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> from swimrs.testing import gaits
+    >>> shape = swimrs.ConformalShape(2)
+    >>> g = gaits(shape.n_params, shape=shape, kinds=["circle"]).example()
+    >>> s, _ = g(np.linspace(0.0, g.period, 50))
+    >>> all(shape.is_admissible(x) for x in s)
+    True
+    """
+    n = int(n_params)
+    m = _margin(margin)
+    if shape is not None and shape.n_params != n:
+        raise _core.InputError(f"n_params={n} but the shape has {shape.n_params} parameters")
+    usable = [k for k in kinds if k == "fourier" or n >= 2]
+    bad = sorted(set(kinds) - {"circle", "ellipse", "fourier"})
+    if bad or not usable or n < 1:
+        raise _core.InputError(
+            f"no gait of kinds {list(kinds)} exists for n_params={n} (circles and ellipses "
+            "need two parameters; kinds are circle, ellipse, fourier)"
+        )
+    if not max_radius > 0:
+        raise _core.InputError(f"max_radius={max_radius} must be > 0")
+    plo, phi = _range(period, "period")
+    if not plo > 0:
+        raise _core.InputError(f"period={period!r} must be > 0")
+    kind = draw(st.sampled_from(usable))
+    per = draw(st.floats(float(plo), float(phi)))
+    radius = st.floats(0.01 * max_radius, max_radius)
+    if kind == "fourier":
+        h = draw(st.integers(1, max(1, int(max_harmonics))))
+        coef = st.floats(-max_radius, max_radius)
+        cos = np.array(draw(st.lists(coef, min_size=h * n, max_size=h * n))).reshape(h, n)
+        sin = np.array(draw(st.lists(coef, min_size=h * n, max_size=h * n))).reshape(h, n)
+        plane: tuple[int, int] | None = None
+        radii = (0.0, 0.0)
+        phase = 0.0
+    else:
+        i, j = draw(st.lists(st.integers(0, n - 1), min_size=2, max_size=2, unique=True))
+        plane = (i, j)
+        a = draw(radius)
+        radii = (a, a) if kind == "circle" else (a, draw(radius))
+        phase = draw(st.floats(-np.pi, np.pi))
+        probe = _gaits.Ellipse(plane, radii, per, n, phase=phase)
+        cos, sin = probe.cos, probe.sin
+    top = 1.0 - m
+    if shape is None:
+        centre = np.array(draw(st.lists(st.floats(-1.0, 1.0), min_size=n, max_size=n)))
+    else:
+        bound = _stroke_bound(shape, cos, sin)
+        if bound > top / 2:
+            scale = top / 2 / bound
+            cos, sin, radii = cos * scale, sin * scale, (radii[0] * scale, radii[1] * scale)
+            bound = top / 2
+        centre = draw(admissible_params(shape, margin=1.0 - (top - bound) * (1 - _SLACK)))
+    if kind == "fourier":
+        return _gaits.Fourier(per, centre, cos, sin)
+    if kind == "circle":
+        return _gaits.Circle(plane, radii[0], per, n, center=centre, phase=phase)
+    return _gaits.Ellipse(plane, radii, per, n, center=centre, phase=phase)
+
+
+def _model_shape(model: Any) -> tuple[int, Shape | None]:
+    from .control import SymbolicSystem
+
+    if isinstance(model, SymbolicSystem):
+        raise _core.InputError(
+            "states(model) takes a Swimmer or a paper.ClosedFormModel; for a SymbolicSystem "
+            "draw len(model.states) coordinates directly"
+        )
+    shape = getattr(model, "shape", None)
+    if not isinstance(shape, Shape):
+        raise _core.InputError(
+            f"model must be a Swimmer or a paper.ClosedFormModel, got {type(model).__name__}"
+        )
+    return shape.n_params, shape
+
+
+@st.composite
+def states(
+    draw: Any,
+    model: Any,
+    impulse: str = "zero",
+    position: float = 1.0,
+    momentum: float = 1.0,
+    margin: float = 0.1,
+) -> _F:
+    """States ``q`` of ``model``'s control system for :mod:`swimrs.control`.
+
+    ``(d1, d2, theta, [p1, p2, p3,] s)`` in the order of
+    :func:`swimrs.control.state_names`: positions in ``[-position, position]``, ``theta`` in
+    ``[-pi, pi]``, impulses (``impulse="free"``) in ``[-momentum, momentum]`` and ``s`` from
+    :func:`admissible_params` of the model's shape.
+
+    Parameters
+    ----------
+    model : Swimmer or paper.ClosedFormModel
+    impulse : {"zero", "free"}
+        As in :func:`swimrs.control.lie_rank` (whose default is ``"zero"``).
+    position, momentum : float
+        Half-widths of the boxes of ``d`` and ``p``.
+    margin : float
+        See :func:`admissible_params`.
+
+    Example
+    -------
+    >>> import swimrs
+    >>> from swimrs import control
+    >>> from swimrs.testing import states
+    >>> sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
+    >>> q = states(sw, impulse="free").example()
+    >>> q.shape == (len(control.state_names(3, "free")),)
+    True
+    """
+    from .control import state_names
+
+    n, shape = _model_shape(model)
+    names = state_names(n, impulse)
+    rigid = len(names) - n
+    box = st.floats(-float(position), float(position))
+    q = np.empty(len(names))
+    q[:2] = draw(st.lists(box, min_size=2, max_size=2))
+    q[2] = draw(st.floats(-np.pi, np.pi))
+    if rigid == 6:
+        mom = st.floats(-float(momentum), float(momentum))
+        q[3:6] = draw(st.lists(mom, min_size=3, max_size=3))
+    q[rigid:] = draw(admissible_params(shape, margin)) if shape is not None else 0.0
+    return q
+
+
+_METHODS = ("dopri5", "dop853", "rk4")
+
+
+def _shape_config(draw: Any, family: str) -> tuple[dict[str, Any], Shape]:
+    eps = draw(st.floats(0.05, 0.2))
+    mass = draw(st.floats(0.5, 2.0))
+    rho = draw(st.floats(0.0, 2.0))
+    cfg: dict[str, Any] = {"family": family, "mass": mass, "fluid_density": rho}
+    if family == "conformal":
+        m = draw(st.integers(1, 3))
+        norm = draw(st.booleans())
+        cfg.update(m=m, normalize_area=norm)
+        return cfg, ConformalShape(m, norm)
+    cfg["eps"] = eps
+    if draw(st.booleans()):
+        cfg["mason_burdick"] = True
+        return cfg, RadialShape.mason_burdick(eps)
+    pool = [("cos", k) for k in range(2, 5)] + [("sin", k) for k in range(2, 5)]
+    modes = draw(st.lists(st.sampled_from(pool), min_size=2, max_size=3, unique=True))
+    cfg["modes"] = [[kind, k] for kind, k in modes]
+    return cfg, RadialShape(modes, eps)
+
+
+def _gait_config(g: _gaits.Fourier) -> dict[str, Any]:
+    if isinstance(g, _gaits.Ellipse):
+        out: dict[str, Any] = {
+            "type": "circle" if isinstance(g, _gaits.Circle) else "ellipse",
+            "plane": list(g.plane),
+            "period": g.period,
+            "center": g.mean.tolist(),
+        }
+        if isinstance(g, _gaits.Circle):
+            out["radius"] = g.radii[0]
+        else:
+            out["radii"] = list(g.radii)
+        return out
+    return {
+        "type": "fourier",
+        "period": g.period,
+        "mean": g.mean.tolist(),
+        "cos": g.cos.tolist(),
+        "sin": g.sin.tolist(),
+    }
+
+
+@st.composite
+def _simulate_config(draw: Any, output: str | None) -> dict[str, Any]:
+    swimmer, shape = _shape_config(draw, draw(st.sampled_from(["radial", "conformal"])))
+    g = draw(gaits(shape.n_params, shape=shape, max_radius=0.3, margin=0.3))
+    small = st.floats(-0.2, 0.2)
+    sim: dict[str, Any] = {
+        "t_end": g.period * draw(st.sampled_from([0.5, 1.0, 2.0])),
+        "impulse": draw(st.lists(small, min_size=3, max_size=3)),
+        "pose": draw(st.lists(small, min_size=3, max_size=3)),
+        "rtol": draw(st.sampled_from([1e-6, 1e-8, 1e-10])),
+        "method": draw(st.sampled_from(_METHODS)),
+    }
+    cfg = {"swimmer": swimmer, "gait": _gait_config(g), "simulation": sim}
+    if output is not None:
+        cfg["output"] = {"dir": output}
+    return cfg
+
+
+@st.composite
+def _scan_config(draw: Any, output: str | None) -> dict[str, Any]:
+    kind = draw(st.sampled_from(["closed_form", "swimmer"]))
+    if kind == "closed_form":
+        swimmer, shape = _shape_config(draw, "radial")
+        model: dict[str, Any] = {"kind": kind}
+        if swimmer.get("mason_burdick"):
+            model["printed"] = draw(st.booleans())
+    else:
+        swimmer, shape = _shape_config(draw, draw(st.sampled_from(["radial", "conformal"])))
+        model = {"kind": kind}
+    impulse = draw(st.sampled_from(["zero", "free"]))
+    n = shape.n_params
+    rigid = 6 if impulse == "free" else 3
+    # a box of half-width h in s keeps e(s) <= h sum_j max e(+-e_j) <= 1 - 0.3
+    unit = sum(_symmetric_gauge(shape, row) for row in np.eye(n))
+    h = draw(st.floats(0.1, 1.0)) * 0.7 / unit
+    low = [-1.0, -1.0, -np.pi] + [-1.0] * (rigid - 3) + [-h] * n
+    high = [-x for x in low]
+    scan: dict[str, Any] = {
+        "n": draw(st.integers(1, 200)),
+        "impulse": impulse,
+        "depth": 1,
+        "seed": draw(st.integers(0, 2**32)),
+        "low": low,
+        "high": high,
+    }
+    if impulse == "free":
+        scan["algebra"] = draw(st.sampled_from(["strong", "controls"]))
+    cfg = {"model": model, "swimmer": swimmer, "scan": scan}
+    if output is not None:
+        cfg["output"] = {"file": output}
+    return cfg
+
+
+def cli_configs(command: str, output: str | None = None) -> st.SearchStrategy[dict[str, Any]]:
+    """Valid configurations of a ``swimrs`` command, as dicts of TOML tables (write them with
+    :func:`toml_text`).
+
+    Variations of ``examples/config.toml`` (``simulate``: radial or conformal swimmer, a circle,
+    ellipse or Fourier stroke admissible with margin 0.3, half a period to two, any method) and
+    ``examples/scan.toml`` (``scan``: closed-form or full model, zero or free impulse, depth 1,
+    1 to 200 states in a box admissible with margin 0.3), each within a few seconds' work.
+
+    Parameters
+    ----------
+    command : {"simulate", "scan"}
+        The commands that read a configuration.
+    output : str, optional
+        Set ``[output]`` (``dir`` for simulate, ``file`` for scan); by default the table is
+        left out, so pass ``--out`` on the command line.
+
+    Example
+    -------
+    >>> import pathlib, tempfile
+    >>> from swimrs import cli
+    >>> from swimrs.testing import cli_configs, toml_text
+    >>> cfg = cli_configs("scan").example()
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (d / "scan.toml").write_text(toml_text(cfg))
+    >>> cli.main(["scan", str(d / "scan.toml"), "--out", str(d / "scan.npz")])  # doctest: +SKIP
+    0
+    """
+    if command == "simulate":
+        return _simulate_config(output)
+    if command == "scan":
+        return _scan_config(output)
+    raise _core.InputError(f"command={command!r}: only simulate and scan read a configuration")
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise _core.InputError(f"cannot write {v!r} ({type(v).__name__}) as a TOML value")
+
+
+def toml_text(config: dict[str, Any]) -> str:
+    """A configuration of :func:`cli_configs` (tables of values) as TOML text.
+
+    Example
+    -------
+    >>> from swimrs.testing import toml_text
+    >>> print(toml_text({"scan": {"n": 10, "low": [0.0, 1.5]}}))
+    [scan]
+    n = 10
+    low = [0.0, 1.5]
+    <BLANKLINE>
+    """
+    lines = []
+    for table, body in config.items():
+        lines.append(f"[{table}]")
+        lines += [f"{k} = {_toml_value(v)}" for k, v in body.items()]
+        lines.append("")
+    return "\n".join(lines)

@@ -31,6 +31,12 @@ settings.register_profile(
     print_blob=True,
 )
 settings.load_profile(os.environ.get("SWIMRS_FUZZ_PROFILE", "ci"))
+if os.environ.get("SWIMRS_FUZZ_EXAMPLES"):
+    # the loaded profile with another base count (the README's reliability run uses 80)
+    settings.register_profile(
+        "custom", settings.default, max_examples=int(os.environ["SWIMRS_FUZZ_EXAMPLES"])
+    )
+    settings.load_profile("custom")
 
 
 def ellipse(a: float, b: float, n: int, center: complex = 0.0) -> np.ndarray:

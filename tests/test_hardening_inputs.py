@@ -336,18 +336,6 @@ def test_simulate_many_impulses_broadcast_the_gait():
     np.testing.assert_allclose(out[1].pose[:, 0] - out[0].pose[:, 0], 1.0, atol=1e-12)
 
 
-def test_output_limit_without_the_core_limit(monkeypatch):
-    monkeypatch.delattr(swimrs._core, "output_limit")
-    monkeypatch.delattr(swimrs._core, "set_output_limit")
-    monkeypatch.setattr(_arrays, "_output_limit", _arrays.DEFAULT_OUTPUT_LIMIT)
-    assert swimrs.output_limit() == 8 * 2**30
-    swimrs.set_output_limit(2**20)
-    assert swimrs.output_limit() == 2**20
-    with pytest.raises(swimrs.InputError, match="output limit of 0.000977 GiB"):
-        _arrays.check_output(2**17 + 1, "a test")
-    _arrays.check_output(2**17, "a test")
-
-
 # class 3: an exception raised inside a user callable propagates at once, unchanged
 
 

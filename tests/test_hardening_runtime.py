@@ -156,3 +156,23 @@ def test_blocked_lu_of_a_large_system_matches_the_exact_solver():
     bie = swimrs.Swimmer(shape, solver="bie", n_boundary=1024).mass_matrices(s)
     for a, b in zip(exact, bie, strict=True):
         np.testing.assert_allclose(b, a, rtol=0, atol=1e-11 * np.abs(exact[0]).max())
+
+
+def test_t_norm_does_not_overflow():
+    # homogeneous of degree one: |c_1| = 1e200 has T-norm 1e200, not inf
+    cf = swimrs.ConformalShape(2)
+    assert cf.t_norm([1e200, 0, 0, 0]) == pytest.approx(1e200, rel=1e-12)
+    assert cf.t_norm([0, 0, 3e-200, 4e-200]) == pytest.approx(1e-199, rel=1e-12)
+    with pytest.raises(swimrs.ShapeError, match=r"T-norm .* = 2e\+200 must be < 1"):
+        cf.validate([0, 0, 6e199, 8e199])
+
+
+def test_a_radial_stroke_leaving_the_set_says_where_and_by_how_much():
+    # the stroke passes s1 = 10.5 (min F < 0) at t = pi: the run stops on the way, naming the
+    # time and the shape's margin, not a step size underflow
+    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
+    g = swimrs.gaits.Circle((0, 1), 5.5, 2 * np.pi, 3, center=[5.0, 0, 0], phase=np.pi)
+    with pytest.raises(swimrs.IntegrationError, match=r"at t=1\.\d+: .*min F = ") as e:
+        sw.simulate(g, 2 * np.pi, progress=False)
+    assert "underflow" not in str(e.value)
+    assert 1.0 < e.value.t_reached < np.pi and len(e.value.partial) > 0

@@ -23,10 +23,6 @@ from ._core import InputError
 TINY = 1e-100
 HUGE = 1e100
 
-#: Output limit when the core has none of its own (bytes): 8 GiB.
-DEFAULT_OUTPUT_LIMIT = 8 * 2**30
-_output_limit = DEFAULT_OUTPUT_LIMIT
-
 _GIB = float(2**30)
 
 
@@ -157,20 +153,14 @@ def boolean(x: Any, name: str, allow_none: bool = False) -> bool | None:
 
 
 def output_limit() -> int:
-    """The largest output, in bytes, that a call may allocate (default 8 GiB)."""
-    f = getattr(_core, "output_limit", None)
-    return int(f()) if f is not None else _output_limit
+    """The largest output, in bytes, that one call may allocate (default 8 GiB); requests
+    above it raise :class:`swimrs.InputError` before any work or allocation."""
+    return int(_core.output_limit())
 
 
 def set_output_limit(nbytes: int) -> None:
-    """Set the largest output, in bytes, that a call may allocate (1 MiB to 2**63 - 1)."""
-    global _output_limit
-    n = integer(nbytes, "nbytes", 2**20, 2**63 - 1)
-    f = getattr(_core, "set_output_limit", None)
-    if f is not None:
-        f(n)
-    else:
-        _output_limit = n
+    """Set the largest output, in bytes, that one call may allocate (1 MiB to 2**63 - 1)."""
+    _core.set_output_limit(integer(nbytes, "nbytes", 2**20, 2**63 - 1))
 
 
 def check_output(values: float, what: str, itemsize: int = 8) -> None:

@@ -20,6 +20,8 @@ __all__ = [
     "Gait",
     "added_mass",
     "lu_solve",
+    "output_limit",
+    "set_output_limit",
     "simulate",
     "simulate_many",
 ]
@@ -105,6 +107,8 @@ def added_mass(
     corners: list[int] | None = None,
 ) -> tuple[_F, dict[str, object]]: ...
 def lu_solve(a: _F, b: _F) -> _F: ...
+def output_limit() -> int: ...
+def set_output_limit(nbytes: int) -> None: ...
 
 @final
 class Gait:

@@ -76,6 +76,14 @@ impl Conformal {
 
     /// The T-norm `sup_sigma |sum_k k c_k e^{i k sigma}|` (the paper's norm of the space T).
     pub fn t_norm(&self, s: &[f64]) -> f64 {
+        // homogeneous of degree one: very large or very small parameters are scaled by a power
+        // of two first, so that |p|^2 neither overflows nor underflows
+        let big = s.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if big.is_finite() && (big > 1e100 || (big > 0.0 && big < 1e-100)) {
+            let scale = 2f64.powi(big.log2().round() as i32);
+            let scaled: Vec<f64> = s.iter().map(|v| v / scale).collect();
+            return scale * self.t_norm(&scaled);
+        }
         let kc: Vec<Cx<f64>> = (0..self.m)
             .map(|k| Cx::new(s[2 * k], s[2 * k + 1]).scale((k + 1) as f64))
             .collect();
@@ -296,6 +304,17 @@ mod tests {
         let want = 3.0 * (0.01f64 + 0.04).sqrt();
         assert!((t - want).abs() < 1e-12, "{t} vs {want}");
         assert!(f.validate(&[0.0, 0.0, 0.0, 0.0, 0.3, 0.2]).is_err());
+    }
+
+    #[test]
+    fn t_norm_is_homogeneous_far_from_one() {
+        // 3 |c_3| for one coefficient, without overflow at 1e200 or underflow at 1e-200
+        let f = Conformal::new(3, false).unwrap();
+        for scale in [1e200, 1e-200, 1e300] {
+            let s = [0.0, 0.0, 0.0, 0.0, 0.6 * scale, -0.8 * scale];
+            let t = f.t_norm(&s);
+            assert!((t / (3.0 * scale) - 1.0).abs() < 1e-12, "{t} at {scale}");
+        }
     }
 
     #[test]

@@ -414,3 +414,55 @@ def test_paper_report_prints_a_line_per_check(tmp_path, capsys, monkeypatch):
     claims = [fake(i)(None, None) for i in range(total)]
     assert out.read_text() == report.markdown(claims)
     assert cap.out.count("reproduced") == total
+
+
+# --- generated configurations (swimrs.testing.cli_configs) ----------------------------
+@pytest.mark.parametrize("command", list(cli.SCHEMAS))
+def test_generated_configs_validate_and_reach_every_variant(command):
+    """30 drawn configurations of each command validate, and between them every variant (gait
+    type, swimmer family) and the scan's model kinds occur, defaults filled in."""
+    from hypothesis import given, settings
+
+    from swimrs import testing
+
+    schema = cli.SCHEMAS[command]
+    wanted = {**schema.tags()}
+    if command == "scan":
+        wanted["model.kind"] = ("swimmer", "closed_form")
+    seen: set[tuple[str, str]] = set()
+
+    def value(cfg, path):
+        for name in path.split("."):
+            cfg = cfg[name]
+        return cfg
+
+    @settings(max_examples=30, derandomize=True, database=None)
+    @given(cfg=testing.cli_configs(command))
+    def draw(cfg):
+        seen.update((p, value(schema.validate(cfg), p)) for p in wanted)
+
+    draw()
+    assert {(p, v) for p, vs in wanted.items() for v in vs} == seen
+    # families x gait types; the scan's model kind is a choice, not a variant
+    assert len(testing.cli_variants(command)) == {"simulate": 2 * 4, "scan": 2}[command]
+
+
+@pytest.mark.parametrize(
+    "swimmer,match",
+    [
+        ('family = "conformal"\nm = 1\nmass = 1e-200', "swimmer.mass = 1e-200"),
+        ('family = "conformal"\nm = 1\nfluid_density = 1e-200', "must be 0 or at least 1e-100"),
+        ('family = "conformal"\nm = 1\nsolver = "star"', 'needs family = "radial"'),
+        ('family = "radial"\nsolver = "spectral"', 'needs family = "conformal"'),
+        ('family = "radial"\nbody = "transported"', '"transported" exists for family'),
+    ],
+)
+def test_options_the_library_refuses_are_refused_by_the_schema(tmp_path, capsys, swimmer, match):
+    from swimrs import cli
+
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(f'[swimmer]\n{swimmer}\n[gait]\ntype = "circle"\nradius = 0.1\n')
+    assert cli.main(["simulate", str(cfg), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("swimrs: error:") and match in err[0], err
+    assert not (tmp_path / "out").exists()

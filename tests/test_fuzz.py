@@ -914,27 +914,34 @@ def test_every_public_callable_is_a_target() -> None:
             assert any(x.endswith(f".{n}") for x in names), f"{cls.__name__}.{n}"
 
 
-@settings(max_examples=max(2, BASE // 3))
+@settings(max_examples=BASE)
 @given(cfg=testing.cli_configs("scan"))
 def test_generated_scan_configs_run(cfg: dict[str, Any]) -> None:
-    """Valid configurations of ``swimrs scan`` run and exit 0."""
+    """Configurations drawn from the scan schema validate, run and exit 0."""
     from swimrs import cli
 
+    assert cli.SCHEMAS["scan"].validate(cfg)["scan"]["n"] <= 200
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "scan.toml")
         with open(path, "w") as fh:
             fh.write(testing.toml_text(cfg))
         assert cli.main(["scan", path, "--out", os.path.join(d, "scan.npz")]) == 0
+        assert os.path.exists(os.path.join(d, "scan.npz"))
 
 
-@settings(max_examples=max(1, BASE // 5))
+@settings(max_examples=max(2, BASE // 2))
 @given(cfg=testing.cli_configs("simulate"))
 def test_generated_simulate_configs_run(cfg: dict[str, Any]) -> None:
-    """Valid configurations of ``swimrs simulate`` run and exit 0."""
+    """Configurations drawn from the simulate schema validate, run and exit 0."""
     from swimrs import cli
 
+    full = cli.SCHEMAS["simulate"].validate(cfg)
+    assert full["simulation"]["t_end"] is None or full["simulation"]["t_end"] <= 2 * (
+        full["gait"].get("period") or full["gait"]["t"][-1]
+    )
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "sim.toml")
         with open(path, "w") as fh:
             fh.write(testing.toml_text(cfg))
         assert cli.main(["simulate", path, "--out", os.path.join(d, "out")]) == 0
+        assert os.path.exists(os.path.join(d, "out", "trajectory.npz"))

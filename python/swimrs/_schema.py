@@ -397,6 +397,13 @@ class Schema:
         """Every key, tables included, depth first."""
         yield from _walk(self.root, "")
 
+    def tags(self) -> dict[str, tuple[str, ...]]:
+        """The dotted path of every tag (``"gait.type"``) and the variants it picks, in the
+        order of :meth:`walk`."""
+        tables = [("", self.root)]
+        tables += [(e.path, e.key.type) for e in self.walk() if isinstance(e.key.type, Table)]
+        return {_join(p, t.tag): tuple(t.variants) for p, t in tables if t.tag is not None}
+
     def describe(self) -> str:
         """The keys, one line each, for ``--help``."""
         lines = []

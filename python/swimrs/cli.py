@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__, gaits
+from . import __version__, _arrays, gaits
 from ._core import InputError, SwimrsError
 from ._progress import progress_bar
 from ._schema import (
@@ -187,6 +187,8 @@ MAX_OUTPUT_TIMES = 1_000_000
 MAX_SCAN_STATES = 10_000_000
 
 _POSITIVE = Float(0.0, lo_open=True)
+#: A positive physical scale, in the library's range (swimrs._arrays.TINY..HUGE).
+_SCALE = Float(_arrays.TINY, _arrays.HUGE)
 
 
 def _n_params(sc: dict[str, Any]) -> int:
@@ -205,11 +207,27 @@ def _radial_modes(raw: dict[str, Any], sc: dict[str, Any], path: str) -> None:
         raise ConfigError(f"missing key {path}.modes (required with {path}.mason_burdick = false)")
 
 
+def _swimmer_options(raw: dict[str, Any], sc: dict[str, Any], path: str) -> None:
+    """The options the library refuses for a family, refused before any work."""
+    rho = sc["fluid_density"]
+    if 0 < rho < _arrays.TINY:
+        raise ConfigError(f"{path}.fluid_density = {rho!r} must be 0 or at least 1e-100")
+    family = sc["family"]
+    only = {"spectral": "conformal", "star": "radial"}
+    if sc["solver"] in only and only[sc["solver"]] != family:
+        raise ConfigError(
+            f'{path}.solver = "{sc["solver"]}" needs family = "{only[sc["solver"]]}" '
+            f"(this swimmer is {family})"
+        )
+    if sc["body"] == "transported" and family != "conformal":
+        raise ConfigError(f'{path}.body = "transported" exists for family = "conformal" only')
+
+
 SWIMMER = Table(
     {
         "family": Key(Choice(("radial", "conformal")), "the shape family", "radial"),
-        "mass": Key(_POSITIVE, "body mass M", 1.0),
-        "fluid_density": Key(Float(0.0), "fluid density rho", 1.0),
+        "mass": Key(_SCALE, "body mass M", 1.0),
+        "fluid_density": Key(Float(0.0, _arrays.HUGE), "fluid density rho (0 or >= 1e-100)", 1.0),
         "body": Key(Choice(("paper", "transported")), "body model", "paper"),
         "solver": Key(Choice(("auto", "spectral", "star", "bie")), "exterior solver", "auto"),
     },
@@ -222,7 +240,7 @@ SWIMMER = Table(
                 lambda t: "modes" not in t,
                 "true unless modes are given",
             ),
-            "eps": Key(_POSITIVE, "amplitude scale eps", 0.1),
+            "eps": Key(_SCALE, "amplitude scale eps", 0.1),
             "modes": Key(
                 ListOf(Tuple((Choice(("cos", "sin")), Int(0, 512)))),
                 'one ["cos", k] or ["sin", k] per shape parameter',
@@ -234,7 +252,7 @@ SWIMMER = Table(
             "normalize_area": Key(Bool(), "hold the area fixed", False),
         },
     },
-    checks=(_radial_modes,),
+    checks=(_radial_modes, _swimmer_options),
 )
 
 _PLANE = Key(Numbers(Int(0), (2,)), "indices of the two shape parameters that move", [0, 1])
@@ -354,6 +372,8 @@ def _scan_model(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
         for key in ("body", "solver"):
             if key in raw.get("swimmer", {}):
                 raise ConfigError(f'swimmer.{key} does not apply to model.kind = "closed_form"')
+        if cfg["model"]["printed"] and not sc["mason_burdick"]:
+            raise ConfigError("model.printed = true exists for the Mason-Burdick modes only")
     n, scan = _n_params(sc), cfg["scan"]
     names = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if scan["impulse"] == "free" else [])
     names += [f"s{k + 1}" for k in range(n)]

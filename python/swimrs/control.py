@@ -862,6 +862,10 @@ def rank_scan(
     s = _arrays.integer(seed, "seed", 0, 2**64 - 1)
     size = _arrays.integer(chunk, "chunk", 1, 10**7)
     out_dir = _stream_dir(stream)
+    if client is not None and not callable(getattr(client, "submit", None)):
+        raise _arrays.InputError(
+            f"client must be a dask.distributed.Client (or None), got {_arrays.describe(client)}"
+        )
     if not summary:
         # refused before any work when the rows do not fit under the output limit
         try:

@@ -35,7 +35,8 @@ positive definite at every admissible shape::
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import itertools
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -50,11 +51,13 @@ except ImportError as e:  # pragma: no cover - depends on the environment
 
 from . import _core
 from . import gaits as _gaits
+from ._schema import Bool, Choice, Float, Int, Key, ListOf, Numbers, Schema, Table, Tuple
 from .shapes import ConformalShape, CurveShape, RadialShape, Shape
 
 __all__ = [
     "admissible_params",
     "cli_configs",
+    "cli_variants",
     "conformal_shapes",
     "edge_gauge",
     "gaits",
@@ -421,36 +424,153 @@ def states(
     return q
 
 
-_METHODS = ("dopri5", "dop853", "rk4")
+# --- command-line configurations -----------------------------------------------------------
+# A configuration is drawn from its command's schema (swimrs.cli.SCHEMAS): a combination of the
+# variants, the schema's minimal example for it, then every optional key that applies either
+# left out (its default) or drawn. A value comes from a per-key override where the key needs
+# domain knowledge (admissible shapes and strokes, a cheap run), else generically from its type
+# at order one. A new command needs its schema and the overrides of its domain keys.
+
+#: An override's "leave the key out".
+_ABSENT: Any = type("Absent", (), {"__repr__": lambda self: "ABSENT"})()
+#: Margin of every drawn stroke and scan box to the edge of the admissible set.
+_CLI_MARGIN = 0.5
 
 
-def _shape_config(draw: Any, family: str) -> tuple[dict[str, Any], Shape]:
-    eps = draw(st.floats(0.05, 0.2))
-    mass = draw(st.floats(0.5, 2.0))
-    rho = draw(st.floats(0.0, 2.0))
-    cfg: dict[str, Any] = {"family": family, "mass": mass, "fluid_density": rho}
-    if family == "conformal":
-        m = draw(st.integers(1, 3))
-        norm = draw(st.booleans())
-        cfg.update(m=m, normalize_area=norm)
-        return cfg, ConformalShape(m, norm)
-    cfg["eps"] = eps
-    if draw(st.booleans()):
-        cfg["mason_burdick"] = True
-        return cfg, RadialShape.mason_burdick(eps)
+class _Draft:
+    """The configuration being drawn: the chosen variants, the raw tables so far, ``output``."""
+
+    def __init__(self, schema: Schema, variants: dict[str, str], output: str | None) -> None:
+        self.schema, self.variants, self.output = schema, variants, output
+        self.cfg: dict[str, Any] = schema.example(variants)
+
+    def get(self, path: str, default: Any = None) -> Any:
+        """The raw value at a dotted path, or ``default`` if it was not written."""
+        node: Any = self.cfg
+        for name in path.split("."):
+            if not isinstance(node, dict) or name not in node:
+                return default
+            node = node[name]
+        return node
+
+    def valid(self, path: str) -> dict[str, Any]:
+        """The table at ``path`` so far, validated (defaults filled in)."""
+        table: Table = self.schema.root
+        for name in path.split("."):
+            table = table.allowed(None)[name].type
+        return table.check(self.get(path, {}), path)
+
+    def shape(self) -> Shape:
+        from .cli import _shape_from
+
+        return _shape_from(self.valid("swimmer"))
+
+
+def _order_one(lo: Any, hi: Any, width: float) -> tuple[Any, Any]:
+    """``[-width, width]`` within ``[lo, hi]`` (or a window of that width at the nearer end)."""
+    a = -width if lo is None else max(lo, -width)
+    b = width if hi is None else min(hi, width)
+    if a > b:
+        a, b = (lo, lo + width) if lo is not None and lo > width else (hi - width, hi)
+    return a, b
+
+
+def _generic(t: Any, path: str) -> st.SearchStrategy[Any]:
+    """Values of a schema type at order one (numbers 0 or ``1e-6 <= |x| <= 1``, integers in
+    ``-8..8``, within the type's bounds)."""
+    if isinstance(t, Bool):
+        return st.booleans()
+    if isinstance(t, Choice):
+        return st.sampled_from(t.values)
+    if isinstance(t, Int):
+        return st.integers(*_order_one(t.lo, t.hi, 8))
+    if isinstance(t, Float):
+        a, b = _order_one(t.lo, t.hi, 1.0)
+        x = st.floats(
+            a, b, exclude_min=t.lo_open and a == t.lo, exclude_max=t.hi_open and b == t.hi
+        )
+        # not tiny either: a density or a tolerance of 1e-300 is out of order one too
+        return x.filter(lambda v: v == 0 or abs(v) >= 1e-6)
+    if isinstance(t, Numbers) and all(isinstance(n, int) for n in t.shape):
+        s: st.SearchStrategy[Any] = _generic(t.item, path)
+        for n in reversed(t.shape):
+            s = st.lists(s, min_size=int(n), max_size=int(n))
+        return s
+    if isinstance(t, Tuple):
+        return st.tuples(*(_generic(x, path) for x in t.items)).map(list)
+    if isinstance(t, ListOf):
+        return st.lists(_generic(t.item, path), min_size=t.min_len, max_size=t.min_len + 3)
+    raise _core.InputError(
+        f"cli_configs: {path} ({t.describe()}) has no generic value; give it an override"
+    )
+
+
+def _maybe(draw: Any, values: st.SearchStrategy[Any]) -> Any:
+    """An optional key: left out (its default) or drawn."""
+    return draw(values) if draw(st.booleans()) else _ABSENT
+
+
+def _log_uniform(lo: float, hi: float) -> st.SearchStrategy[float]:
+    return st.floats(np.log10(lo), np.log10(hi)).map(lambda x: float(10.0**x))
+
+
+#: An override: ``(draw, draft, key) -> value or _ABSENT``.
+_Override = Callable[[Any, _Draft, Key], Any]
+
+
+def _fixed(values: st.SearchStrategy[Any]) -> _Override:
+    """An optional key drawn from ``values`` instead of its type."""
+    return lambda draw, d, key: _maybe(draw, values)
+
+
+def _closed_form(d: _Draft) -> bool:
+    return d.get("model.kind") == "closed_form"
+
+
+def _body(draw: Any, d: _Draft, key: Key) -> Any:
+    if _closed_form(d):
+        return _ABSENT
+    conformal = d.variants["swimmer.family"] == "conformal"
+    return _maybe(draw, st.sampled_from(("paper", "transported") if conformal else ("paper",)))
+
+
+def _solver(draw: Any, d: _Draft, key: Key) -> Any:
+    if _closed_form(d):
+        return _ABSENT
+    own = "spectral" if d.variants["swimmer.family"] == "conformal" else "star"
+    return _maybe(draw, st.sampled_from(("auto", own, "bie")))
+
+
+def _mason_burdick(draw: Any, d: _Draft, key: Key) -> Any:
+    # the printed closed form exists for the Mason-Burdick modes only
+    return _maybe(draw, st.just(True) if d.get("model.printed") else st.booleans())
+
+
+def _modes(draw: Any, d: _Draft, key: Key) -> Any:
+    mb = d.get("swimmer.mason_burdick")
+    if mb is True or (mb is None and (d.get("model.printed") or draw(st.booleans()))):
+        return _ABSENT
+    # wavenumbers >= 2: those the closed form takes too
     pool = [("cos", k) for k in range(2, 5)] + [("sin", k) for k in range(2, 5)]
-    modes = draw(st.lists(st.sampled_from(pool), min_size=2, max_size=3, unique=True))
-    cfg["modes"] = [[kind, k] for kind, k in modes]
-    return cfg, RadialShape(modes, eps)
+    picked = draw(st.lists(st.sampled_from(pool), min_size=2, max_size=3, unique=True))
+    return [[kind, k] for kind, k in picked]
 
 
-def _gait_config(g: _gaits.Fourier) -> dict[str, Any]:
+def _output(draw: Any, d: _Draft, key: Key) -> Any:
+    if d.output is None:
+        return _ABSENT
+    return {name: d.output for name in key.type.keys}
+
+
+def _gait_table(g: _gaits.Fourier) -> dict[str, Any]:
     if isinstance(g, _gaits.Ellipse):
+        i = g.plane[0]
         out: dict[str, Any] = {
             "type": "circle" if isinstance(g, _gaits.Circle) else "ellipse",
             "plane": list(g.plane),
             "period": g.period,
             "center": g.mean.tolist(),
+            "phase": float(np.arctan2(-g.sin[0, i], g.cos[0, i])),
         }
         if isinstance(g, _gaits.Circle):
             out["radius"] = g.radii[0]
@@ -466,67 +586,204 @@ def _gait_config(g: _gaits.Fourier) -> dict[str, Any]:
     }
 
 
-@st.composite
-def _simulate_config(draw: Any, output: str | None) -> dict[str, Any]:
-    swimmer, shape = _shape_config(draw, draw(st.sampled_from(["radial", "conformal"])))
-    g = draw(gaits(shape.n_params, shape=shape, max_radius=0.3, margin=0.3))
-    small = st.floats(-0.2, 0.2)
-    sim: dict[str, Any] = {
-        "t_end": g.period * draw(st.sampled_from([0.5, 1.0, 2.0])),
-        "impulse": draw(st.lists(small, min_size=3, max_size=3)),
-        "pose": draw(st.lists(small, min_size=3, max_size=3)),
-        "rtol": draw(st.sampled_from([1e-6, 1e-8, 1e-10])),
-        "method": draw(st.sampled_from(_METHODS)),
+def _drop_defaults(draw: Any, table: Table, values: dict[str, Any]) -> dict[str, Any]:
+    """``values`` with some of the keys that equal their default left out."""
+    keys = table.allowed(values.get(table.tag) if table.tag else None)
+    return {
+        name: v
+        for name, v in values.items()
+        if not (
+            not keys[name].required
+            and not callable(keys[name].default)
+            and keys[name].default == v
+            and draw(st.booleans())
+        )
     }
-    cfg = {"swimmer": swimmer, "gait": _gait_config(g), "simulation": sim}
-    if output is not None:
-        cfg["output"] = {"dir": output}
-    return cfg
 
 
-@st.composite
-def _scan_config(draw: Any, output: str | None) -> dict[str, Any]:
-    kind = draw(st.sampled_from(["closed_form", "swimmer"]))
-    if kind == "closed_form":
-        swimmer, shape = _shape_config(draw, "radial")
-        model: dict[str, Any] = {"kind": kind}
-        if swimmer.get("mason_burdick"):
-            model["printed"] = draw(st.booleans())
+def _gait(draw: Any, d: _Draft, key: Key) -> Any:
+    """A stroke of :func:`gaits` (margin 0.5), or for ``samples`` one sampled at 8 to 24 knots
+    (the cubic splines through them stay well inside the margin)."""
+    shape, kind = d.shape(), d.variants["gait.type"]
+    period = draw(st.one_of(st.just(2 * np.pi), st.floats(1.0, 8.0)))
+    kinds = ("circle", "ellipse", "fourier") if kind == "samples" else (kind,)
+    g = draw(gaits(shape.n_params, shape, kinds, period=period, margin=_CLI_MARGIN))
+    if kind != "samples":
+        return _drop_defaults(draw, key.type, _gait_table(g))
+    interp = draw(st.sampled_from(("cubic", "periodic", "linear")))
+    t = np.linspace(0.0, g.period, draw(st.integers(8, 24)))
+    s, _ = g(t)
+    s[-1] = s[0]  # one period of a closed stroke: exactly periodic
+    values = {"type": "samples", "t": t.tolist(), "s": s.tolist(), "kind": interp}
+    return _drop_defaults(draw, key.type, values)
+
+
+def _t_end(draw: Any, d: _Draft, key: Key) -> Any:
+    """Up to two periods (or two spans of the samples)."""
+    g = d.valid("gait")
+    span = g["period"] if g["type"] != "samples" else g["t"][-1] - g["t"][0]
+    return _maybe(draw, st.sampled_from((0.5, 1.0, 2.0)).map(lambda x: x * span))
+
+
+def _scan_bounds(d: _Draft) -> tuple[_F, bool]:
+    """Half-widths of the largest scan box, and whether the default box fits in it.
+
+    Positions in ``[-1, 1]``, ``theta`` in ``[-pi, pi]``, impulses in ``[-1, 1]``, shape
+    parameters in ``[-h, h]`` with ``e(s) <= h sum_j max e(+-e_j) <= 1 - margin``."""
+    shape = d.shape()
+    free = d.get("scan.impulse", "zero") == "free"
+    unit = sum(_symmetric_gauge(shape, row) for row in np.eye(shape.n_params))
+    h = (1 - _CLI_MARGIN) / unit
+    rigid = [1.0, 1.0, np.pi] + [1.0] * (3 if free else 0)
+    return np.array(rigid + [min(h, 1.0)] * shape.n_params), h >= 1.0
+
+
+def _box_side(sign: float) -> _Override:
+    def side(draw: Any, d: _Draft, key: Key) -> Any:
+        bound, default_fits = _scan_bounds(d)
+        if default_fits and draw(st.booleans()):
+            return _ABSENT
+        frac = draw(st.lists(st.floats(0.0, 1.0), min_size=bound.size, max_size=bound.size))
+        return (sign * bound * np.array(frac)).tolist()
+
+    return side
+
+
+def _model_kind(draw: Any, d: _Draft, key: Key) -> Any:
+    # the closed form is the radial family's
+    if d.variants["swimmer.family"] == "conformal":
+        return _maybe(draw, st.just("swimmer"))
+    return _maybe(draw, st.sampled_from(key.type.values))
+
+
+def _printed(draw: Any, d: _Draft, key: Key) -> Any:
+    return _maybe(draw, st.booleans() if _closed_form(d) else st.just(False))
+
+
+_SWIMMER_OVERRIDES: dict[str, _Override] = {
+    "swimmer.mass": _fixed(st.floats(0.5, 2.0)),
+    "swimmer.body": _body,
+    "swimmer.solver": _solver,
+    "swimmer.mason_burdick": _mason_burdick,
+    "swimmer.eps": _fixed(st.floats(0.05, 0.2)),
+    "swimmer.modes": _modes,
+    "swimmer.m": _fixed(st.integers(1, 3)),
+    "output": _output,
+}
+
+#: Per command, the keys whose values need more than their type: admissible strokes and boxes,
+#: runs of a few seconds at most.
+_OVERRIDES: dict[str, dict[str, _Override]] = {
+    "simulate": {
+        **_SWIMMER_OVERRIDES,
+        "gait": _gait,
+        "simulation.t_end": _t_end,
+        "simulation.rtol": _fixed(_log_uniform(1e-10, 1e-6)),
+        "simulation.atol": _fixed(_log_uniform(1e-12, 1e-8)),
+    },
+    "scan": {
+        **_SWIMMER_OVERRIDES,
+        "model.kind": _model_kind,
+        "model.printed": _printed,
+        "scan.n": lambda draw, d, key: draw(st.integers(1, 200)),
+        "scan.depth": _fixed(st.just(1)),
+        "scan.seed": _fixed(st.integers(0, 2**64 - 1)),
+        "scan.tol": _fixed(_log_uniform(1e-12, 1e-4)),
+        "scan.low": _box_side(-1.0),
+        "scan.high": _box_side(1.0),
+    },
+}
+
+
+def _schema(command: str) -> Schema:
+    from .cli import SCHEMAS
+
+    if command not in SCHEMAS:
+        raise _core.InputError(
+            f"command={command!r}: only {', '.join(SCHEMAS)} read a configuration"
+        )
+    return SCHEMAS[command]
+
+
+def cli_variants(command: str) -> list[dict[str, str]]:
+    """Every combination of the variants of a command's configuration: one value of each tag
+    (``{"swimmer.family": "radial", "gait.type": "samples"}``), for :func:`cli_configs`.
+
+    Example
+    -------
+    >>> from swimrs.testing import cli_variants
+    >>> len(cli_variants("simulate"))  # 2 swimmer families, 4 gait types
+    8
+    """
+    tags = _schema(command).tags()
+    return [dict(zip(tags, vs, strict=True)) for vs in itertools.product(*tags.values())]
+
+
+def _set(d: _Draft, path: str, value: Any) -> None:
+    *parents, name = path.split(".")
+    table = d.get(".".join(parents)) if parents else d.cfg
+    if value is _ABSENT:
+        table.pop(name, None)
     else:
-        swimmer, shape = _shape_config(draw, draw(st.sampled_from(["radial", "conformal"])))
-        model = {"kind": kind}
-    impulse = draw(st.sampled_from(["zero", "free"]))
-    n = shape.n_params
-    rigid = 6 if impulse == "free" else 3
-    # a box of half-width h in s keeps e(s) <= h sum_j max e(+-e_j) <= 1 - 0.3
-    unit = sum(_symmetric_gauge(shape, row) for row in np.eye(n))
-    h = draw(st.floats(0.1, 1.0)) * 0.7 / unit
-    low = [-1.0, -1.0, -np.pi] + [-1.0] * (rigid - 3) + [-h] * n
-    high = [-x for x in low]
-    scan: dict[str, Any] = {
-        "n": draw(st.integers(1, 200)),
-        "impulse": impulse,
-        "depth": 1,
-        "seed": draw(st.integers(0, 2**32)),
-        "low": low,
-        "high": high,
-    }
-    if impulse == "free":
-        scan["algebra"] = draw(st.sampled_from(["strong", "controls"]))
-    cfg = {"model": model, "swimmer": swimmer, "scan": scan}
-    if output is not None:
-        cfg["output"] = {"file": output}
-    return cfg
+        table[name] = value
 
 
-def cli_configs(command: str, output: str | None = None) -> st.SearchStrategy[dict[str, Any]]:
+@st.composite
+def _config(
+    draw: Any, command: str, output: str | None, variants: dict[str, str] | None
+) -> dict[str, Any]:
+    schema = _schema(command)
+    combos = cli_variants(command)
+    if variants is None:
+        chosen = draw(st.sampled_from(combos))
+    elif dict(variants) in combos:
+        chosen = dict(variants)
+    else:
+        raise _core.InputError(
+            f"variants={variants!r} is not a combination of {command}'s variants {schema.tags()}"
+        )
+    d = _Draft(schema, chosen, output)
+    overrides, tags = _OVERRIDES.get(command, {}), schema.tags()
+    done: list[str] = []  # tables an override drew whole
+    for e in schema.walk():
+        parent = e.path.rpartition(".")[0]
+        if (
+            any(e.path.startswith(p + ".") for p in done)
+            or (e.tag and chosen[e.tag] not in e.values)
+            or not isinstance(d.get(parent) if parent else d.cfg, dict)
+        ):
+            continue
+        if e.path in overrides:
+            _set(d, e.path, overrides[e.path](draw, d, e.key))
+            if isinstance(e.key.type, Table):
+                done.append(e.path)
+        elif e.path in tags:
+            if e.key.default == chosen[e.path] and draw(st.booleans()):
+                _set(d, e.path, _ABSENT)
+        elif isinstance(e.key.type, Table):
+            if d.get(e.path) is None and draw(st.booleans()):
+                _set(d, e.path, {})
+        elif not e.key.required:
+            _set(d, e.path, _maybe(draw, _generic(e.key.type, e.path)))
+    # an empty optional table is its default: leave it out as a user would
+    for name, key in schema.root.keys.items():
+        if not key.required and d.cfg.get(name) == {}:
+            del d.cfg[name]
+    schema.validate(d.cfg)  # a ConfigError here is a defect of the overrides
+    return d.cfg
+
+
+def cli_configs(
+    command: str, output: str | None = None, variants: dict[str, str] | None = None
+) -> st.SearchStrategy[dict[str, Any]]:
     """Valid configurations of a ``swimrs`` command, as dicts of TOML tables (write them with
-    :func:`toml_text`).
+    :func:`toml_text`), drawn from the command's schema (``swimrs.cli.SCHEMAS``).
 
-    Variations of ``examples/config.toml`` (``simulate``: radial or conformal swimmer, a circle,
-    ellipse or Fourier stroke admissible with margin 0.3, half a period to two, any method) and
-    ``examples/scan.toml`` (``scan``: closed-form or full model, zero or free impulse, depth 1,
-    1 to 200 states in a box admissible with margin 0.3), each within a few seconds' work.
+    Every combination of the variants is drawn (:func:`cli_variants`: the swimmer family, the
+    gait type), then every optional key is left out or drawn: strokes and scan boxes admissible
+    with margin 0.5 (cheap solves), half a period to two, a scan of 1 to 200 states at depth
+    1, tolerances, methods, solvers and model kinds where they apply. Each configuration
+    passes ``SCHEMAS[command].validate`` and runs within a few seconds.
 
     Parameters
     ----------
@@ -535,23 +792,25 @@ def cli_configs(command: str, output: str | None = None) -> st.SearchStrategy[di
     output : str, optional
         Set ``[output]`` (``dir`` for simulate, ``file`` for scan); by default the table is
         left out, so pass ``--out`` on the command line.
+    variants : dict, optional
+        Fix the combination of variants, one of :func:`cli_variants`; by default it is drawn.
 
     Example
     -------
     >>> import pathlib, tempfile
     >>> from swimrs import cli
     >>> from swimrs.testing import cli_configs, toml_text
-    >>> cfg = cli_configs("scan").example()
+    >>> cfg = cli_configs("simulate", variants={"swimmer.family": "conformal",
+    ...                                         "gait.type": "samples"}).example()
+    >>> cli.SCHEMAS["simulate"].validate(cfg)["gait"]["type"]
+    'samples'
     >>> d = pathlib.Path(tempfile.mkdtemp())
-    >>> _ = (d / "scan.toml").write_text(toml_text(cfg))
-    >>> cli.main(["scan", str(d / "scan.toml"), "--out", str(d / "scan.npz")])  # doctest: +SKIP
+    >>> _ = (d / "sim.toml").write_text(toml_text(cfg))
+    >>> cli.main(["simulate", str(d / "sim.toml"), "--out", str(d / "out")])  # doctest: +SKIP
     0
     """
-    if command == "simulate":
-        return _simulate_config(output)
-    if command == "scan":
-        return _scan_config(output)
-    raise _core.InputError(f"command={command!r}: only simulate and scan read a configuration")
+    _schema(command)
+    return _config(command, output, variants)
 
 
 def _toml_value(v: Any) -> str:

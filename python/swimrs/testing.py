@@ -5,13 +5,18 @@ The generators of swimrs' fuzz suite, made public: admissible shape parameters o
 ``q`` of the control systems and valid command-line configurations. They need hypothesis, an
 optional extra: ``pip install 'swimrs[testing]'``.
 
-**The margin.** Both families have an *edge gauge* ``e(s)`` with the admissible set
-``{e(s) < 1}``: the T-norm for the conformal family (the paper's set D) and ``1 - min F`` for the
-radial family (``F = 1 + eps sum_j s_j f_j``). Both are sublinear (positively homogeneous and
-subadditive: a norm, and one minus the minimum of functions affine in ``s``), so scaling
-``s`` toward the origin scales ``e`` exactly and a stroke ``c + d(t)`` obeys
-``e(c + d(t)) <= e(c) + e(d(t))``. "Margin ``m``" means ``e(s) <= 1 - m`` at every drawn shape:
-T-norm at most ``1 - m``, or minimum radius at least ``m``.
+**The margin.** Both families have an *edge gauge* ``e(s)``, a norm on shape space whose unit
+ball lies in the admissible set: the T-norm for the conformal family (the paper's set D, exactly
+``{e(s) < 1}``) and ``sup |F - 1| = eps sup |sum_j s_j f_j|`` for the radial family
+(``F = 1 + eps sum_j s_j f_j``; ``e(s) < 1`` keeps the radius in ``(0, 2)``, inside the set
+``min F > 0``, and bounds the body's size, which the set does not: with a ``cos 0`` mode an
+admissible body can be arbitrarily large and nearly touch its centre, a shape no fixed number of
+boundary nodes resolves). Scaling ``s`` toward the origin scales ``e`` exactly and a stroke
+``c + d(t)`` obeys ``e(c + d(t)) <= e(c) + e(d(t))``. "Margin ``m``" means ``e(s) <= 1 - m`` at
+every drawn shape: T-norm at most ``1 - m``, or radius between ``m`` and ``2 - m``. Shapes near
+the edge (small ``m``) with high wavenumbers may need more boundary nodes than a swimmer's
+``max_boundary``: those raise :class:`swimrs.SolverError`, as they should; margins of 0.3 and
+more stay well inside the defaults.
 
 Example
 -------
@@ -88,10 +93,12 @@ def _margin(margin: float) -> float:
 
 
 def edge_gauge(shape: Shape, s: Any) -> float:
-    """The edge gauge ``e(s)`` of ``shape``'s family: admissible iff ``e(s) < 1``.
+    """The edge gauge ``e(s)`` of ``shape``'s family (see the module notes): ``e(s) < 1``
+    implies admissible.
 
-    ``shape.t_norm(s)`` for a :class:`~swimrs.ConformalShape`, ``1 - shape.min_radius(s)`` for
-    a :class:`~swimrs.RadialShape`; defined for any finite ``s`` (inside the set or not).
+    ``shape.t_norm(s)`` for a :class:`~swimrs.ConformalShape` (admissible iff below 1);
+    ``sup |F - 1| = max(1 - min F(s), 1 - min F(-s))`` for a :class:`~swimrs.RadialShape`;
+    defined for any finite ``s`` (inside the set or not).
 
     Example
     -------
@@ -104,15 +111,10 @@ def edge_gauge(shape: Shape, s: Any) -> float:
     if isinstance(shape, ConformalShape):
         return float(shape.t_norm(a))
     if isinstance(shape, RadialShape):
-        return 1.0 - float(shape.min_radius(a))
+        return max(1.0 - float(shape.min_radius(a)), 1.0 - float(shape.min_radius(-a)))
     raise _core.InputError(
         f"edge_gauge needs a ConformalShape or a RadialShape, got {type(shape).__name__}"
     )
-
-
-def _symmetric_gauge(shape: Shape, v: _F) -> float:
-    """``max(e(v), e(-v), 0)``: bounds ``e(x v)`` for every ``x`` in ``[-1, 1]``."""
-    return max(edge_gauge(shape, v), edge_gauge(shape, -v), 0.0)
 
 
 def _unit_direction(draw: Any, n: int) -> _F:
@@ -144,7 +146,8 @@ def admissible_params(draw: Any, shape: Shape, margin: float = 0.1) -> _F:
     ----------
     shape : ConformalShape, RadialShape or CurveShape
     margin : float
-        In ``[0, 1)``: T-norm ``<= 1 - margin`` (conformal), ``min F >= margin`` (radial).
+        In ``[0, 1)``: T-norm ``<= 1 - margin`` (conformal), ``margin <= F <= 2 - margin``
+        (radial).
 
     Example
     -------
@@ -167,13 +170,8 @@ def admissible_params(draw: Any, shape: Shape, margin: float = 0.1) -> _F:
     top = 1.0 - m
     level = draw(st.one_of(st.just(top), st.floats(0.0, top)))
     e = edge_gauge(shape, u)
-    if e > 0:
-        s = u * (level / e)
-    else:
-        # only a radial direction that nowhere shrinks the body (a positive cos-0 mode):
-        # any multiple is admissible; keep the radius of order one
-        eps = float(shape.eps) if isinstance(shape, RadialShape) else 1.0
-        s = u * (level / (eps * max(float(np.abs(u).sum()), 1e-300)))
+    # a norm: zero only at u = 0 (the zero direction of an all-zero draw)
+    s = u * (level / e) if e > 0 else u
     return _fit(shape, s, top * (1 + _SLACK))
 
 
@@ -220,7 +218,7 @@ def radial_shapes(
     margin: float = 0.1,
 ) -> tuple[RadialShape, _F]:
     """Pairs ``(shape, s)``: a :class:`~swimrs.RadialShape` and admissible parameters of it
-    with ``min F >= margin`` (:func:`admissible_params`).
+    with ``margin <= F <= 2 - margin`` (:func:`admissible_params`).
 
     Parameters
     ----------
@@ -255,7 +253,7 @@ def radial_shapes(
 
 def _stroke_bound(shape: Shape, cos: _F, sin: _F) -> float:
     """Upper bound of ``e(d(t))`` over the stroke's oscillating part ``d(t)``."""
-    return sum(_symmetric_gauge(shape, row) for row in (*cos, *sin))
+    return sum(edge_gauge(shape, row) for row in (*cos, *sin))
 
 
 @st.composite
@@ -629,10 +627,10 @@ def _scan_bounds(d: _Draft) -> tuple[_F, bool]:
     """Half-widths of the largest scan box, and whether the default box fits in it.
 
     Positions in ``[-1, 1]``, ``theta`` in ``[-pi, pi]``, impulses in ``[-1, 1]``, shape
-    parameters in ``[-h, h]`` with ``e(s) <= h sum_j max e(+-e_j) <= 1 - margin``."""
+    parameters in ``[-h, h]`` with ``e(s) <= h sum_j e(e_j) <= 1 - margin``."""
     shape = d.shape()
     free = d.get("scan.impulse", "zero") == "free"
-    unit = sum(_symmetric_gauge(shape, row) for row in np.eye(shape.n_params))
+    unit = sum(edge_gauge(shape, row) for row in np.eye(shape.n_params))
     h = (1 - _CLI_MARGIN) / unit
     rigid = [1.0, 1.0, np.pi] + [1.0] * (3 if free else 0)
     return np.array(rigid + [min(h, 1.0)] * shape.n_params), h >= 1.0

@@ -586,24 +586,8 @@ class ScanResult:
 
     def summary(self, k: int = 5) -> dict[str, Any]:
         """A JSON-ready summary: histogram, quantiles, most singular states."""
-        order = np.argsort(self.ratio, kind="stable")[:k]
-        return {
-            "n": int(len(self.ranks)),
-            "dim": self.dim,
-            "depth": self.depth,
-            "impulse": self.impulse,
-            "algebra": self.algebra,
-            "seed": self.seed,
-            "tol": self.tol,
-            "state": self.names,
-            "low": self.low.tolist(),
-            "high": self.high.tolist(),
-            "rank_histogram": {str(a): b for a, b in self.histogram.items()},
-            "ratio_quantiles": {str(a): b for a, b in self.quantiles().items()},
-            "most_singular": [
-                {"state": self.states[i].tolist(), "ratio": float(self.ratio[i])} for i in order
-            ],
-        }
+        order = np.argsort(self.ratio, kind="stable")[: _arrays.integer(k, "k", 0)]
+        return _summary(self, len(self.ranks), self.states[order], self.ratio[order])
 
     def save(self, path: str | Path) -> Path:
         """Writes ``path`` (``.npz``, suffix added when missing: states, ranks, singular
@@ -624,6 +608,30 @@ class ScanResult:
         _files.write_atomic(target, npz)
         _write_json(target.with_suffix(".json"), self.summary())
         return target
+
+
+def _summary(
+    scan: ScanResult | ScanSummary, n: int, states: NDArray[np.float64], ratios: Any
+) -> dict[str, Any]:
+    """The JSON-ready summary of a scan: its settings, rank histogram, ratio quantiles and the
+    given most singular ``states`` with their ``ratios``."""
+    return {
+        "n": int(n),
+        "dim": scan.dim,
+        "depth": scan.depth,
+        "impulse": scan.impulse,
+        "algebra": scan.algebra,
+        "seed": scan.seed,
+        "tol": scan.tol,
+        "state": scan.names,
+        "low": scan.low.tolist(),
+        "high": scan.high.tolist(),
+        "rank_histogram": {str(a): b for a, b in scan.histogram.items()},
+        "ratio_quantiles": {str(a): b for a, b in scan.quantiles().items()},
+        "most_singular": [
+            {"state": q.tolist(), "ratio": float(r)} for q, r in zip(states, ratios, strict=True)
+        ],
+    }
 
 
 def _quantile_list(qs: Any) -> list[float]:
@@ -708,25 +716,8 @@ class ScanSummary:
 
     def summary(self, k: int = 5) -> dict[str, Any]:
         """A JSON-ready summary, with the keys of :meth:`ScanResult.summary`."""
-        kk = min(_arrays.integer(k, "k", 0), len(self.singular_states))
-        return {
-            "n": self.n,
-            "dim": self.dim,
-            "depth": self.depth,
-            "impulse": self.impulse,
-            "algebra": self.algebra,
-            "seed": self.seed,
-            "tol": self.tol,
-            "state": self.names,
-            "low": self.low.tolist(),
-            "high": self.high.tolist(),
-            "rank_histogram": {str(a): b for a, b in self.histogram.items()},
-            "ratio_quantiles": {str(a): b for a, b in self.quantiles().items()},
-            "most_singular": [
-                {"state": self.singular_states[i].tolist(), "ratio": float(self.singular_ratios[i])}
-                for i in range(kk)
-            ],
-        }
+        kk = _arrays.integer(k, "k", 0)
+        return _summary(self, self.n, self.singular_states[:kk], self.singular_ratios[:kk])
 
     def save(self, path: str | Path) -> Path:
         """Writes the :meth:`summary` (with every kept state) as JSON, atomically."""

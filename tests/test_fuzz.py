@@ -480,6 +480,10 @@ for key, sw in SWIMMERS.items():
         vv["order"] = st.sampled_from([0, 1, 2] if meth == "solver_info" else [1, 2])
         add(Target(f"Swimmer[{key}].{meth}", getattr(sw, meth), vv, nan_ok=meth == "potential"))
 add(Target("Swimmer[curve].mass_matrices", SW_CURVE.mass_matrices, {"progress": st.just(False)}))
+add(
+    Target("Swimmer[radial].control_core", SW_MB.control_core, {"free": st.booleans()}),
+    Target("ClosedFormModel.control_core", CFM.control_core, {"free": st.booleans()}),
+)
 
 for key, model in (("conformal", SW_CONF), ("radial", SW_MB), ("closed_form", CFM)):
     sv = sim_valid(model)

@@ -14,6 +14,7 @@ from ._core import (
     SwimrsError,
     __version__,
 )
+from .model import Model
 from .shapes import ConformalShape, CurveShape, RadialShape, Shape, SwimrsWarning
 from .swimmer import Swimmer, added_mass
 from .trajectory import Trajectory
@@ -23,6 +24,7 @@ __all__ = [
     "CurveShape",
     "InputError",
     "IntegrationError",
+    "Model",
     "RadialShape",
     "Shape",
     "ShapeError",

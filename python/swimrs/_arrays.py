@@ -9,7 +9,6 @@ allocated and refused above the output limit (:func:`set_output_limit`).
 from __future__ import annotations
 
 import math
-import sys
 from typing import Any
 
 import numpy as np
@@ -199,17 +198,18 @@ def vectors(x: Any, name: str, size: int = 3, min_ndim: int = 1) -> NDArray[np.f
     return bounded(np.asarray(a, dtype=np.float64), name)
 
 
-def model(x: Any, name: str = "model", closed_form: bool = True) -> Any:
-    """``x`` itself when it is a :class:`swimrs.Swimmer` or (with ``closed_form``) a
-    :class:`swimrs.paper.ClosedFormModel`."""
-    from .swimmer import Swimmer
+def model(x: Any, name: str = "model") -> Any:
+    """``x`` itself when it is a swimmer model (:class:`swimrs.model.Model`: a
+    :class:`swimrs.Swimmer` or a :class:`swimrs.paper.ClosedFormModel`)."""
+    from .model import Model
 
-    kinds: tuple[type, ...] = (Swimmer,)
-    what = "a Swimmer"
-    if closed_form:
-        paper = sys.modules.get("swimrs.paper")  # not imported yet: x is no ClosedFormModel
-        kinds += (paper.ClosedFormModel,) if paper is not None else ()
-        what += " or a paper.ClosedFormModel"
-    if not isinstance(x, kinds):
-        raise InputError(f"{name} must be {what}, got {describe(x)}")
+    if not isinstance(x, Model):
+        raise InputError(f"{name} must be a Swimmer or a paper.ClosedFormModel, got {describe(x)}")
+    return x
+
+
+def choice(x: Any, name: str, options: tuple[str, ...]) -> str:
+    """``x`` itself when it is one of the strings ``options``."""
+    if not isinstance(x, str) or x not in options:
+        raise InputError(f"{name}={describe(x)} must be one of {options}")
     return x

@@ -39,6 +39,7 @@ from numpy.typing import NDArray
 from . import _arrays, _files
 from ._progress import progress_bar
 from ._symbolic import SymbolicSystem, lie_bracket_sympy
+from .model import Model, impulse_free
 
 __all__ = [
     "LieRank",
@@ -60,7 +61,6 @@ __all__ = [
 ]
 
 DEFAULT_TOL = 1e-8
-IMPULSES = ("zero", "free")
 ALGEBRAS = ("strong", "controls")
 
 
@@ -70,24 +70,14 @@ MAX_PARAMS = 10_000
 MAX_NESTING = 32
 
 
-def _choice(x: Any, name: str, options: tuple[str, ...]) -> str:
-    if not isinstance(x, str) or x not in options:
-        raise _arrays.InputError(f"{name}={x!r} must be one of {options}")
-    return x
-
-
 def _strong(algebra: str) -> bool:
-    return _choice(algebra, "algebra", ALGEBRAS) == "strong"
-
-
-def _impulse(impulse: str) -> bool:
-    return _choice(impulse, "impulse", IMPULSES) == "free"
+    return _arrays.choice(algebra, "algebra", ALGEBRAS) == "strong"
 
 
 def state_names(n: int, impulse: str = "free") -> list[str]:
     """Names of the state coordinates: ``d1 d2 theta [p1 p2 p3] s1..sn`` (``0 <= n <= 10000``)."""
     k = _arrays.integer(n, "n", 0, MAX_PARAMS)
-    rigid = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if _impulse(impulse) else [])
+    rigid = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if impulse_free(impulse) else [])
     return rigid + [f"s{i + 1}" for i in range(k)]
 
 
@@ -144,31 +134,22 @@ def _symbolic_invariants(sysm: SymbolicSystem) -> dict[str, Any]:
 
 
 def system(model: Any, impulse: str = "free") -> _System:
-    """The compiled control system of ``model`` (:class:`swimrs.Swimmer`,
-    :class:`swimrs.paper.ClosedFormModel` or :class:`SymbolicSystem`)."""
-    from .paper import ClosedFormModel
-    from .swimmer import Swimmer
-
+    """The compiled control system of ``model`` (a :class:`swimrs.model.Model`: a
+    :class:`swimrs.Swimmer` or :class:`swimrs.paper.ClosedFormModel`; or a
+    :class:`SymbolicSystem`)."""
     if isinstance(model, SymbolicSystem):
         names = [str(s) for s in model.states]
         fn = (["f"] if model.has_drift else []) + [f"g{i + 1}" for i in range(model.n_controls)]
         return _System(model.core(), names, fn, _symbolic_invariants(model))
-    free = _impulse(impulse)
-    if isinstance(model, ClosedFormModel):
-        sysm = model.control_system(impulse)
-        core, n = sysm.core(), model.n_params
-        # the printed impulse rows are not those of Ham_reconstr: nothing is known conserved
-        inv = _spatial_impulse_gradients() if free and not model.printed else {}
-    elif isinstance(model, Swimmer):
-        from . import _core
-
-        core, n = _core.ControlSystem.from_swimmer(model._core, free), model.n_params
-        inv = _spatial_impulse_gradients() if free else {}
-    else:
+    free = impulse_free(impulse)
+    if not isinstance(model, Model):
         raise _arrays.InputError(
             f"model must be a Swimmer, a paper.ClosedFormModel or a control.SymbolicSystem, "
             f"got {type(model).__name__}"
         )
+    core, conserving = model.control_core(free)
+    n = model.n_params
+    inv = _spatial_impulse_gradients() if free and conserving else {}
     fn = (["f"] if free else []) + [f"g{i + 1}" for i in range(n)]
     return _System(core, state_names(n, impulse), fn, inv)
 
@@ -838,7 +819,7 @@ def rank_scan(
     sysm = system(model, impulse)
     count = _arrays.integer(n, "n", 1, 2**63 - 1)
     d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
-    summary = _choice(keep, "keep", ("all", "summary")) == "summary"
+    summary = _arrays.choice(keep, "keep", ("all", "summary")) == "summary"
     n_keep = _arrays.integer(most_singular, "most_singular", 0, 10**6)
     dim = len(sysm.names)
     lo = _arrays.real_array(low, "low", (1,))

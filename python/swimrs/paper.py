@@ -48,10 +48,8 @@ import sympy as sp
 from numpy.typing import NDArray
 
 from . import _arrays, _core
-from . import phases as _phases
-from .gaits import Gait
+from .model import Model, impulse_free
 from .shapes import RadialShape
-from .trajectory import Trajectory, simulate, simulate_many
 
 MASON_BURDICK = (("cos", 2), ("cos", 3), ("sin", 3))
 
@@ -172,7 +170,11 @@ def printed_fields() -> tuple[sp.Matrix, list[sp.Matrix]]:
     return f, [eps**2 * g for g in (g1, g2, g3)]
 
 
-class ClosedFormModel:
+#: ``impulse=`` of the control form, by whether the impulse is in the state.
+IMPULSE_NAMES = {False: "zero", True: "free"}
+
+
+class ClosedFormModel(Model):
     """The paper's closed-form small-eps model, simulated through the same API as
     :class:`swimrs.Swimmer` (see the module notes for every difference from the printed fields).
 
@@ -305,9 +307,7 @@ class ClosedFormModel:
         ``R(theta)``), with ``s' = u`` as in :meth:`simulate`. ``symbolic=True`` keeps ``M``,
         ``rho``, ``eps`` as symbols (for exact brackets; not compilable).
         """
-        from .control import _impulse
-
-        free = _impulse(impulse)
+        free = impulse_free(impulse)
         key = (free, bool(_arrays.boolean(symbolic, "symbolic")))
         cache = self.__dict__.setdefault("_control_cache", {})
         if key not in cache:
@@ -368,23 +368,11 @@ class ClosedFormModel:
             (self.mass, self.fluid_density, self.eps, self.modes, self.printed),
         )
 
-    def simulate(self, gait: Gait | Any, t_end: float, **kwargs: Any) -> Trajectory:
-        """As :meth:`swimrs.Swimmer.simulate`."""
-        return simulate(self._core, self.n_params, gait, t_end, **kwargs)
-
-    def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
-        """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
-        frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
-        return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
-
-    def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
-        """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
-        increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
-        return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)
-
-    def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
-        """As :meth:`swimrs.Swimmer.simulate_many`."""
-        return simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
+    def control_core(self, free: bool) -> tuple[Any, bool]:
+        """The compiled :meth:`control_system` (see :class:`swimrs.model.Model`); the printed
+        impulse rows are not those of Ham_reconstr, so nothing is known conserved for them."""
+        free_ = bool(_arrays.boolean(free, "free"))
+        return self.control_system(IMPULSE_NAMES[free_]).core(), not self.printed
 
     def __repr__(self) -> str:
         return (

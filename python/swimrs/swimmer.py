@@ -8,12 +8,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays, _core
-from . import phases as _phases
 from ._progress import progress_bar
+from .model import Model
 from .shapes import CurveShape, Shape, closed_samples
-from .trajectory import Trajectory
-from .trajectory import simulate as _simulate
-from .trajectory import simulate_many as _simulate_many
 
 _BATCH_PROGRESS_MIN = 20_000
 #: Admissible numbers of boundary nodes of the Nyström solvers (``n_boundary``, ``max_boundary``).
@@ -29,7 +26,7 @@ def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Any]:
     return progress_bar(total, progress, total >= _BATCH_PROGRESS_MIN, desc, "shape")
 
 
-class Swimmer:
+class Swimmer(Model):
     """A deformable body in an unbounded 2-D ideal fluid.
 
     The kinetic energy of body plus fluid is eq. (kinetic_energy1),
@@ -365,50 +362,6 @@ class Swimmer:
             raise _arrays.InputError("potential takes one shape of shape (n,)")
         return self._core.potential(a, self._velocity(velocity), _arrays.points(points))
 
-    def simulate(self, gait: Any, t_end: float, **kwargs: Any) -> Trajectory:
-        """Self-propelled motion under a stroke (eqs. Ham_reconstr / real_motion_eq).
-
-        Parameters
-        ----------
-        gait : swimrs.gaits.Gait or callable ``t -> (s, s')``
-            The stroke; ``s(0)`` is the initial shape.
-        t_end : float
-            Final time, ``> 0``.
-        impulse : (3,) float array
-            Initial body-frame impulse ``(p1, p2, p3)`` (default 0: purely geometric motion).
-        pose : (3,) float array
-            Initial ``(d1, d2, theta)``.
-        rtol, atol : float
-            Tolerances of the adaptive methods (defaults 1e-10, 1e-12).
-        method : {"dopri5", "dop853", "rk4"}
-        t_eval : (k,) float array, optional
-            Output times (default: 100 per period, or 1001 if the gait has no period).
-        max_steps : int
-        step : float, optional
-            RK4's step (or the first step of the adaptive methods).
-        fixed_step : bool
-            Fixed steps with any method (convergence studies).
-        progress : bool, optional
-            tqdm bar over simulated time (default: on a terminal, shown after two seconds).
-            Ctrl-C stops the run within a fraction of a second either way.
-
-        Returns
-        -------
-        Trajectory
-
-        Raises
-        ------
-        IntegrationError
-            With ``t_reached`` and the partial trajectory ``partial`` when the stroke leaves the
-            admissible set, the step size underflows or ``max_steps`` is exceeded.
-        """
-        return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
-
-    def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
-        """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
-        frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
-        return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
-
     def geometric_phase(self, gait: Any, order: int = 3, printed: bool = False) -> Any:
         """Curvature prediction of the net motion of a small closed stroke with ``p = 0``,
         ``exp(-(1/2) F_ij I_ij + (1/3)(F_ij,k + [A_i, F_jk]) I_ijk)`` about ``s(0)`` (see
@@ -417,32 +370,11 @@ class Swimmer:
 
         return geometry.geometric_phase(self, gait, order, printed)
 
-    def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
-        """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
-        increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
-        return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)
-
-    def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
-        """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial
-        :meth:`simulate` calls.
-
-        Parameters
-        ----------
-        gaits : Gait or list of Gait
-            One gait per item, or one for all (Python callables are not allowed here).
-        t_end : float
-        impulses, poses : list of (3,) arrays, optional
-            Initial impulse and pose per item (default zeros).
-        progress : bool, optional
-            tqdm bar (default: shown for 64+ items on a terminal).
-        **kwargs
-            As :meth:`simulate`.
-
-        Returns
-        -------
-        list of Trajectory
-        """
-        return _simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
+    def control_core(self, free: bool) -> tuple[Any, bool]:
+        """The fields of Ham_reconstr with exact Jacobians from the shape derivatives of ``A``
+        and ``M_r^-1`` (see :class:`swimrs.model.Model`)."""
+        free_ = bool(_arrays.boolean(free, "free"))
+        return _core.ControlSystem.from_swimmer(self._core, free_), True
 
     def __repr__(self) -> str:
         return (

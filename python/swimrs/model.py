@@ -1,0 +1,138 @@
+"""The one interface of the swimmer models: :class:`swimrs.Swimmer` (the full model) and
+:class:`swimrs.paper.ClosedFormModel` (the paper's truncated closed form) are both a
+:class:`Model`.
+
+A model has ``n_params`` shape parameters, a compiled dynamics ``_core`` (eqs. Ham_reconstr /
+real_motion_eq, integrated in Rust), the local connection and its curvature, and the control
+fields of its control-affine form; the motion (:meth:`Model.simulate`,
+:meth:`Model.simulate_many`, :meth:`Model.holonomy`, :meth:`Model.phases`) is written once here.
+:mod:`swimrs.control`, :mod:`swimrs.geometry`, :mod:`swimrs.gauge` and :mod:`swimrs.analysis`
+take any model through this interface.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays
+from . import phases as _phases
+from .trajectory import Trajectory
+from .trajectory import simulate as _simulate
+from .trajectory import simulate_many as _simulate_many
+
+#: The two invariant sets of the control form: ``"zero"`` (``p = 0``, driftless) and
+#: ``"free"`` (the impulse in the state, with a drift).
+IMPULSES = ("zero", "free")
+
+
+def impulse_free(impulse: Any) -> bool:
+    """Whether ``impulse`` (``"zero"`` or ``"free"``) keeps the impulse in the state."""
+    return _arrays.choice(impulse, "impulse", IMPULSES) == "free"
+
+
+class Model:
+    """Base class of the swimmer models (see the module notes).
+
+    Subclasses set ``_core`` (a ``swimrs._core.Swimmer`` or ``swimrs._core.ClosedForm``) and
+    ``n_params``, and implement :meth:`connection`, :meth:`curvature` and
+    :meth:`control_core`.
+    """
+
+    _core: Any
+    n_params: int
+
+    def connection(self, s: Any) -> NDArray[np.float64]:
+        """Local connection ``A(s)`` (3, n): ``xi = M_r^-1 p - A s'``."""
+        raise NotImplementedError
+
+    def curvature(self, s: Any) -> NDArray[np.float64]:
+        """Curvature ``F[c, i, j]`` (3, n, n) of the connection."""
+        raise NotImplementedError
+
+    def control_core(self, free: bool) -> tuple[Any, bool]:
+        """The compiled control-affine system (``swimrs._core.ControlSystem``) with the impulse
+        in the state (``free``) or at zero, and whether its fields conserve the spatial and
+        angular impulse (those of Ham_reconstr do)."""
+        raise NotImplementedError
+
+    def simulate(self, gait: Any, t_end: float, **kwargs: Any) -> Trajectory:
+        """Self-propelled motion under a stroke (eqs. Ham_reconstr / real_motion_eq).
+
+        Parameters
+        ----------
+        gait : swimrs.gaits.Gait or callable ``t -> (s, s')``
+            The stroke; ``s(0)`` is the initial shape.
+        t_end : float
+            Final time, ``> 0``.
+        impulse : (3,) float array
+            Initial body-frame impulse ``(p1, p2, p3)`` (default 0: purely geometric motion).
+        pose : (3,) float array
+            Initial ``(d1, d2, theta)``.
+        rtol, atol : float
+            Tolerances of the adaptive methods (defaults 1e-10, 1e-12).
+        method : {"dopri5", "dop853", "rk4"}
+        t_eval : (k,) float array, optional
+            Output times (default: 100 per period, or 1001 if the gait has no period).
+        max_steps : int
+        step : float, optional
+            RK4's step (or the first step of the adaptive methods).
+        fixed_step : bool
+            Fixed steps with any method (convergence studies).
+        progress : bool, optional
+            tqdm bar over simulated time (default: on a terminal, shown after two seconds).
+            Ctrl-C stops the run within a fraction of a second either way.
+        phases : bool
+            Also integrate the dynamic and geometric phases (``Trajectory.phases``).
+
+        Returns
+        -------
+        Trajectory
+
+        Raises
+        ------
+        IntegrationError
+            With ``t_reached`` and the partial trajectory ``partial`` when the stroke leaves the
+            admissible set, the exterior solve cannot meet its tolerance or ``max_steps`` is
+            exceeded. An exception raised by a callable gait comes out unchanged.
+        """
+        return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
+
+    def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
+        """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial
+        :meth:`simulate` calls.
+
+        Parameters
+        ----------
+        gaits : Gait or list of Gait
+            One gait per item, or one for all (Python callables are not allowed here).
+        t_end : float
+        impulses, poses : (k, 3) arrays, optional
+            Initial impulse and pose per item (default zeros).
+        progress : bool, optional
+            tqdm bar (default: shown for 64+ items on a terminal).
+        **kwargs
+            As :meth:`simulate`.
+
+        Returns
+        -------
+        list of Trajectory
+
+        Raises
+        ------
+        IntegrationError
+            For the first failed item, with its ``index``, ``t_reached`` and ``partial``.
+        """
+        return _simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
+
+    def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+        """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
+        frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
+        return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
+
+    def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+        """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
+        increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
+        return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)

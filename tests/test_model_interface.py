@@ -1,0 +1,58 @@
+"""One model interface: the full swimmer and the closed form are both a ``swimrs.Model``; the
+motion is written once, and the analyses take any model through the interface."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import swimrs
+from swimrs import control, gaits, paper
+from swimrs.model import Model
+
+
+@pytest.fixture(scope="module")
+def closed():
+    return paper.ClosedFormModel()
+
+
+def test_both_models_share_the_motion(closed):
+    sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    for m in (sw, closed):
+        assert isinstance(m, Model)
+        for name in ("simulate", "simulate_many", "holonomy", "phases"):
+            assert getattr(type(m), name) is getattr(Model, name), name
+
+
+class Delegate(Model):
+    """A user's model written against the interface alone (here: the closed form's numbers)."""
+
+    def __init__(self, inner: paper.ClosedFormModel) -> None:
+        self.inner, self._core, self.n_params = inner, inner._core, inner.n_params
+
+    def connection(self, s):
+        return self.inner.connection(s)
+
+    def curvature(self, s):
+        return self.inner.curvature(s)
+
+    def control_core(self, free):
+        return self.inner.control_core(free)
+
+
+def test_analyses_take_any_model(closed):
+    d = Delegate(closed)
+    q = np.r_[0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2]
+    a = control.lie_rank(closed, q, depth=1, impulse="free")
+    b = control.lie_rank(d, q, depth=1, impulse="free")
+    assert a.rank == b.rank == 6 and a.conserved == b.conserved
+    np.testing.assert_array_equal(a.singular_values, b.singular_values)
+    g = gaits.Circle((0, 1), 0.5, 2 * np.pi, 3)
+    np.testing.assert_array_equal(d.holonomy(g), closed.holonomy(g))
+
+
+def test_the_base_refuses_what_it_cannot_do():
+    with pytest.raises(NotImplementedError):
+        Model().control_core(True)
+    with pytest.raises(swimrs.InputError, match="model must be a Swimmer"):
+        control.lie_rank(object(), np.zeros(9), depth=1)

@@ -102,7 +102,7 @@ def _range(low: Any, high: Any, open_low: bool) -> str:
 def integer(x: Any, name: str, low: int | None = None, high: int | None = None) -> int:
     """A Python int from an integral number (bools refused), in ``[low, high]`` when given."""
     if isinstance(x, bool) or not isinstance(x, (int, np.integer)):
-        raise InputError(f"{name} must be an integer, got {x!r}")
+        raise InputError(f"{name} must be an integer, got {describe(x)}")
     v = int(x)
     if (low is not None and v < low) or (high is not None and v > high):
         raise InputError(f"{name}={v} must be {_range(low, high, False)}")
@@ -119,7 +119,7 @@ def real(
     """A Python float from a real number; with a bound, also finite and in ``[low, high]``
     (``(low, high]`` with ``open_low``)."""
     if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
-        raise InputError(f"{name} must be a real number, got {x!r}")
+        raise InputError(f"{name} must be a real number, got {describe(x)}")
     v = float(x)
     if low is None and high is None:
         return v
@@ -148,7 +148,7 @@ def boolean(x: Any, name: str, allow_none: bool = False) -> bool | None:
     if isinstance(x, (bool, np.bool_)):
         return bool(x)
     allowed = "True, False or None" if allow_none else "True or False"
-    raise InputError(f"{name} must be {allowed}, got {x!r}")
+    raise InputError(f"{name} must be {allowed}, got {describe(x)}")
 
 
 def output_limit() -> int:

@@ -15,6 +15,7 @@ __all__ = [
     "Swimmer",
     "SwimrsError",
     "__version__",
+    "LIMITS",
     "ClosedForm",
     "ControlSystem",
     "Gait",
@@ -27,6 +28,7 @@ __all__ = [
 ]
 
 __version__: str
+LIMITS: dict[str, int]
 
 class SwimrsError(ValueError): ...
 class ShapeError(SwimrsError): ...

@@ -16,12 +16,12 @@ from numpy.typing import NDArray
 
 from . import _arrays, _core
 
-#: Largest number of complex coefficients ``m`` of the conformal family.
-MAX_COEFFICIENTS = 64
+#: Largest number of complex coefficients ``m`` of the conformal family (the core's limit).
+MAX_COEFFICIENTS = int(_core.LIMITS["max_coefficients"])
 #: Largest wavenumber of a radial mode.
-MAX_WAVENUMBER = 512
+MAX_WAVENUMBER = int(_core.LIMITS["max_wavenumber"])
 #: Largest number of points :meth:`Shape.boundary` returns.
-MAX_BOUNDARY_POINTS = 2**20
+MAX_BOUNDARY_POINTS = int(_core.LIMITS["max_samples"])
 
 
 class Shape:

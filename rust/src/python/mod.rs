@@ -30,6 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate_many, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("LIMITS", limits(m.py())?)?;
     Ok(())
 }
 
@@ -43,4 +44,21 @@ fn output_limit() -> u64 {
 #[pyfunction]
 fn set_output_limit(nbytes: u64) -> PyResult<()> {
     Ok(runner::set_output_limit(nbytes)?)
+}
+
+/// The core's size limits, the one source of the Python layer's range checks.
+fn limits(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item(
+        "max_coefficients",
+        crate::shape::conformal::MAX_COEFFICIENTS,
+    )?;
+    d.set_item("max_modes", crate::shape::radial::MAX_MODES)?;
+    d.set_item("max_wavenumber", crate::shape::radial::MAX_WAVENUMBER)?;
+    d.set_item("max_samples", shape::MAX_SAMPLES)?;
+    d.set_item("min_curve_points", crate::shape::curve::MIN_POINTS)?;
+    d.set_item("max_curve_points", crate::shape::curve::MAX_POINTS)?;
+    d.set_item("min_boundary_nodes", crate::model::MIN_BOUNDARY)?;
+    d.set_item("max_boundary_nodes", crate::model::MAX_BOUNDARY)?;
+    Ok(d)
 }

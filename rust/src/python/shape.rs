@@ -32,6 +32,9 @@ pub fn make_curve(
     }
 }
 
+/// Most boundary points `Shape.boundary` returns.
+pub const MAX_SAMPLES: usize = 1 << 20;
+
 fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
     if (lo..=hi).contains(&v) {
         Ok(v as usize)
@@ -141,7 +144,7 @@ impl Shape {
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
         let s = vec1(&s);
         self.inner.validate(&s)?;
-        let n = count("n", n, 3, 1 << 20)?;
+        let n = count("n", n, 3, MAX_SAMPLES as i64)?;
         Ok(complex_array(py, &self.inner.samples(&s, n).x))
     }
 

@@ -58,12 +58,15 @@ impl<T: Scalar> ConformalMap<T> {
     }
 }
 
+/// Most complex coefficients of the conformal family.
+pub const MAX_COEFFICIENTS: usize = 64;
+
 impl Conformal {
-    /// The family with `m >= 1` coefficients.
+    /// The family with `1 <= m <= MAX_COEFFICIENTS` coefficients.
     pub fn new(m: usize, normalize_area: bool) -> Result<Self> {
-        if m == 0 || m > 64 {
+        if m == 0 || m > MAX_COEFFICIENTS {
             return Err(Error::Input(format!(
-                "the number of conformal coefficients m={m} must be in 1..=64"
+                "the number of conformal coefficients m={m} must be in 1..={MAX_COEFFICIENTS}"
             )));
         }
         Ok(Conformal { m, normalize_area })

@@ -13,6 +13,11 @@ use crate::fluid::star::Polar;
 use crate::scalar::{Cx, Scalar};
 use std::f64::consts::PI;
 
+/// Most modes of a radial family.
+pub const MAX_MODES: usize = 256;
+/// Largest wavenumber `k` of a radial mode.
+pub const MAX_WAVENUMBER: u32 = 512;
+
 /// One radial mode, `cos(k sigma)` or `sin(k sigma)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Mode {
@@ -52,17 +57,18 @@ pub struct Radial {
 impl Radial {
     /// The family with the given modes and `eps > 0`.
     pub fn new(modes: Vec<Mode>, eps: f64) -> Result<Self> {
-        if modes.is_empty() || modes.len() > 256 {
+        if modes.is_empty() || modes.len() > MAX_MODES {
             return Err(Error::Input(format!(
-                "a radial family needs 1..=256 modes, got {}",
+                "a radial family needs 1..={MAX_MODES} modes, got {}",
                 modes.len()
             )));
         }
         for m in &modes {
-            if (!m.cos && m.k == 0) || m.k > 512 {
+            if (!m.cos && m.k == 0) || m.k > MAX_WAVENUMBER {
                 let kind = if m.cos { "cos" } else { "sin" };
                 return Err(Error::Input(format!(
-                    "radial mode ({kind}, {}) is not allowed: cos needs 0 <= k <= 512, sin 1 <= k <= 512",
+                    "radial mode ({kind}, {}) is not allowed: cos needs 0 <= k <= {MAX_WAVENUMBER}, \
+                     sin 1 <= k <= {MAX_WAVENUMBER}",
                     m.k
                 )));
             }

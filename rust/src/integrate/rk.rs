@@ -48,6 +48,18 @@ pub fn run(
             partial: sol,
         })
     };
+    // the whole output up front, fallibly: a machine short of memory gives an error, not an abort
+    let rows = t_out.len();
+    if sol.t.try_reserve_exact(rows).is_err()
+        || !rows
+            .checked_mul(n)
+            .is_some_and(|len| sol.y.try_reserve_exact(len).is_ok())
+    {
+        let e = Error::Input(format!(
+            "cannot allocate the output of {rows} times x {n} states (the machine is short of memory)"
+        ));
+        return Err(fail(e, t, &y, Solution::default()));
+    }
     let mut f = vec![0.0; n];
     if let Err(e) = sys.rhs(t, &y, &mut f) {
         return Err(fail(at_time(e, t), t, &y, sol));

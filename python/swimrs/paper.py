@@ -255,9 +255,10 @@ class ClosedFormModel(Model):
         return self._m0 + np.einsum("l,lij->ij", a, self._m1)
 
     def _s(self, s: Any) -> NDArray[np.float64]:
-        """One finite shape ``(n,)`` (the closed form is a polynomial: it has no admissible
-        set of its own to check)."""
-        return _arrays.finite(self.shape._s(s), "shape parameter s")
+        """One shape ``(n,)``, finite and within ``+-1e100`` (the closed form is a polynomial of
+        degree two at most, with no admissible set of its own to check: the bound keeps it
+        finite)."""
+        return _arrays.bounded(self.shape._s(s), "shape parameter s")
 
     def connection(self, s: Any) -> NDArray[np.float64]:
         """The derived leading-order connection ``A(s)`` (3, n); ``xi = M_r^-1 p - A s'``."""

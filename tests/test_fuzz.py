@@ -483,6 +483,18 @@ add(Target("Swimmer[curve].mass_matrices", SW_CURVE.mass_matrices, {"progress": 
 add(
     Target("Swimmer[radial].control_core", SW_MB.control_core, {"free": st.booleans()}),
     Target("ClosedFormModel.control_core", CFM.control_core, {"free": st.booleans()}),
+    Target(
+        "Swimmer[conformal].shape_metric",
+        SW_CONF.shape_metric,
+        {
+            "s": one_or_batch(CONFORMAL),
+            "order": st.sampled_from([0, 1]),
+            "progress": st.just(False),
+        },
+    ),
+    Target("Swimmer[radial].shape_metric", SW_MB.shape_metric, {"s": params_of(MB)}),
+    Target("Swimmer[conformal].stroke_energy", SW_CONF.stroke_energy, {"gait": gaits_of(SW_CONF)}),
+    Target("ClosedFormModel.shape_metric", CFM.shape_metric, {"s": params_of(CFM.shape)}),
 )
 
 for key, model in (("conformal", SW_CONF), ("radial", SW_MB), ("closed_form", CFM)):

@@ -52,6 +52,77 @@ class Model:
         """Curvature ``F[c, i, j]`` (3, n, n) of the connection."""
         raise NotImplementedError
 
+    def shape_metric(self, s: Any, order: int = 0, progress: bool | None = None) -> Any:
+        """The kinetic metric on shape space at zero impulse, ``G(s) = M_d - N^T M_r^-1 N``.
+
+        ``T = (1/2) s'^T G s'`` is the kinetic energy of body plus fluid when the body moves as
+        the connection says (``xi = -A s'``, zero impulse): eq. (kinetic_energy1) with the rigid
+        velocity eliminated, the Schur complement of ``M_r`` in the full mass matrix. It holds
+        the fluid's energy and the body's own deformation energy of the body model (``M_d`` is
+        body plus fluid), under the model's monopole policy.
+
+        Parameters
+        ----------
+        s : (n,) or (k, n) float array
+        order : {0, 1}
+            1 also returns the exact shape derivatives ``dG[k] = dG/ds_k``.
+        progress : bool, optional
+            Progress bar for batches.
+
+        Returns
+        -------
+        G : (n, n) or (k, n, n)
+        dG : (n, n, n) or (k, n, n, n), with ``order=1``
+        """
+        raise NotImplementedError
+
+    def stroke_energy(self, gait: Any, rtol: float = 1e-10, return_info: bool = False) -> Any:
+        """``E = oint s'^T G(s) s' dt`` over one period of a closed stroke: twice the time
+        integral of the kinetic energy at zero impulse (:meth:`shape_metric`); the energy cost
+        of Hatton's inertial gaits normalises it by the period.
+
+        The integrand is periodic and smooth, so the trapezoidal rule converges exponentially:
+        ``N`` equispaced times are compared with their even half and doubled (16 to 4096) until
+        the difference is below ``rtol |E|``.
+
+        Returns
+        -------
+        float
+            ``E``; with ``return_info``, ``(E, {"n": N, "estimate": relative difference})``.
+
+        Raises
+        ------
+        SolverError
+            When 4096 times do not meet ``rtol``.
+        """
+        from . import gaits as _gaits
+        from ._core import SolverError
+
+        g = _gaits.as_gait(gait, self.n_params)
+        if g.period is None:
+            raise _arrays.InputError("stroke_energy needs a closed stroke (a gait with a period)")
+        tol = _arrays.real(rtol, "rtol", 1e-15, 1e-2)
+        info = _arrays.boolean(return_info, "return_info")
+        period = float(g.period)
+
+        def trapezoid(n: int) -> float:
+            s, ds = g(np.arange(n) * period / n)
+            metric = self.shape_metric(s, progress=False)
+            return float(np.einsum("ki,kij,kj->", ds, metric, ds) * period / n)
+
+        n, prev = 16, None
+        e = trapezoid(8)
+        while n <= 4096:
+            prev, e = e, trapezoid(n)
+            est = abs(e - prev) / max(abs(e), np.finfo(float).tiny)
+            if est <= tol:
+                return (e, {"n": n, "estimate": est}) if info else e
+            n *= 2
+        raise SolverError(
+            f"stroke_energy: 4096 times give a relative difference {est:.1e} above rtol={tol:g} "
+            "(is the gait smooth?)"
+        )
+
     def control_core(self, free: bool) -> tuple[Any, bool]:
         """The compiled control-affine system (``swimrs._core.ControlSystem``) with the impulse
         in the state (``free``) or at zero, and whether its fields conserve the spatial and

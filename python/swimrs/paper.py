@@ -369,6 +369,14 @@ class ClosedFormModel(Model):
             (self.mass, self.fluid_density, self.eps, self.modes, self.printed),
         )
 
+    def shape_metric(self, s: Any, order: int = 0, progress: bool | None = None) -> Any:
+        """Not available: the paper's closed form gives ``M_r`` and ``N`` (the connection) but
+        not the shape block ``M_d`` the metric needs; use :class:`swimrs.Swimmer`."""
+        raise _arrays.InputError(
+            "the paper's closed form has no shape block M_d, so no shape metric; use the full "
+            "model, swimrs.Swimmer(swimrs.RadialShape(...))"
+        )
+
     def control_core(self, free: bool) -> tuple[Any, bool]:
         """The compiled :meth:`control_system` (see :class:`swimrs.model.Model`); the printed
         impulse rows are not those of Ham_reconstr, so nothing is known conserved for them."""

@@ -373,6 +373,37 @@ class Swimmer(Model):
 
         return geometry.geometric_phase(self, gait, order, printed)
 
+    def shape_metric(self, s: Any, order: int = 0, progress: bool | None = None) -> Any:
+        a, batched = self._params(s)
+        o = _arrays.integer(order, "order", 0, 1)
+        rows = a if batched else a[None]
+        bar, cb = _progress(len(rows), progress, "shape metric")
+        try:
+            if o == 0:
+                full = self._core.mass_matrices_batch(rows, cb)[:, None]
+            else:
+                full = self._core.mass_matrices_derivatives_batch(rows, cb)
+        finally:
+            if bar is not None:
+                bar.close()
+        mr, nn, md = full[:, 0, :3, :3], full[:, 0, :3, 3:], full[:, 0, 3:, 3:]
+        conn = np.linalg.solve(mr, nn)  # A = M_r^-1 N, (k, 3, n)
+        metric = md - np.einsum("kai,kaj->kij", nn, conn)
+        if o == 0:
+            return metric if batched else metric[0]
+        dmr, dnn, dmd = full[:, 1:, :3, :3], full[:, 1:, :3, 3:], full[:, 1:, 3:, 3:]
+        # d(N^T M_r^-1 N) = dN^T A + A^T dN - A^T dM_r A
+        cross = np.einsum("kqai,kaj->kqij", dnn, conn)
+        d_metric = (
+            dmd
+            - cross
+            - np.swapaxes(cross, 2, 3)
+            + np.einsum("kai,kqab,kbj->kqij", conn, dmr, conn)
+        )
+        return (metric, d_metric) if batched else (metric[0], d_metric[0])
+
+    shape_metric.__doc__ = Model.shape_metric.__doc__
+
     def control_core(self, free: bool) -> tuple[Any, bool]:
         """The fields of Ham_reconstr with exact Jacobians from the shape derivatives of ``A``
         and ``M_r^-1`` (see :class:`swimrs.model.Model`)."""

@@ -17,10 +17,11 @@ use crate::dual::{Dual, HyperDual};
 use crate::error::{Error, Result};
 use crate::fluid::dense::DenseLu;
 use crate::fluid::grid::{grid, MAX_NODES};
-use crate::fluid::implicit::{self, RowJets, System};
+use crate::fluid::implicit::{self, seed_dual, RowJets, System};
 use crate::fluid::resolution::{self, Measured, SolverInfo};
 use crate::fluid::star::{self, LevelSolution};
 use crate::fluid::{bie, spectral, strip, Monopole, SolverKind};
+use crate::model::BodyModel;
 use crate::scalar::{Cx, Scalar};
 use crate::shape::conformal::ConformalMap;
 use crate::shape::{BoundarySamples, Radial, Shape};
@@ -378,6 +379,36 @@ impl Swimmer {
         };
         let v = velocity_fields(&b);
         bie::system(&b, &v)
+    }
+
+    /// The whole mass form (row-major `(3 + n)^2`, body plus fluid, `M_d` included) and its exact
+    /// first shape derivatives, one form per `d/ds_k`: dual numbers through the Laurent
+    /// arithmetic and the body's form. The spectral solver of the conformal family only; the
+    /// Nyström solvers differentiate the rigid rows (`M_r`, `N`) alone.
+    pub fn mass_form_derivatives(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        let f =
+            match (self.solver, &self.shape) {
+                (SolverKind::Spectral, Shape::Conformal(f)) => f,
+                _ => return Err(Error::Solver(
+                    "exact shape derivatives of the whole mass form (M_d included) exist for the \
+                     spectral solver of the conformal family only; the Nyström solvers \
+                     differentiate M_r and N (connection_derivatives)"
+                        .into(),
+                )),
+            };
+        let d = 3 + s.len();
+        let mut value = vec![0.0; d * d];
+        self.mass_form_into(s, &mut value)?;
+        let transported = self.body == BodyModel::Transported;
+        let d1 = (0..s.len())
+            .map(|k| {
+                let x = seed_dual(s, k);
+                let mut form = self.spectral_form(&x);
+                f.add_body_form(&x, self.mass, transported, &mut form);
+                form.iter().map(|v| v.d).collect()
+            })
+            .collect();
+        Ok((value, d1))
     }
 
     /// The fluid form of the conformal family over any scalar (spectral, exact).

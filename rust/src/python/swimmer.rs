@@ -186,6 +186,47 @@ impl Swimmer {
         array(py, (k, d, d), full)
     }
 
+    /// The full mass form (d, d) and its exact shape derivatives (n, d, d), `d = 3 + n`
+    /// (spectral solver).
+    fn mass_matrices_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Pair<'py>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        crate::error::require_len("shape parameter s", &s, n)?;
+        let d = 3 + n;
+        let (value, d1) = detach(py, || self.inner.mass_form_derivatives(&s))?;
+        Ok((
+            array(py, (d, d), value)?,
+            array(py, (n, d, d), d1.concat())?,
+        ))
+    }
+
+    /// [`Self::mass_matrices_derivatives`] for a batch (k, n): (k, 1 + n, d, d), the form first.
+    #[pyo3(signature = (s, progress=None))]
+    fn mass_matrices_derivatives_batch<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray2<'py, f64>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.n_params();
+        let (rows, k) = shape_rows(&s, n)?;
+        let d = 3 + n;
+        let what = "mass matrix derivatives";
+        let out = run_rows(py, what, &rows, n, (1 + n) * d * d, progress, |r, out| {
+            let (value, d1) = self.inner.mass_form_derivatives(r)?;
+            out[..d * d].copy_from_slice(&value);
+            for (q, dq) in d1.iter().enumerate() {
+                out[(1 + q) * d * d..(2 + q) * d * d].copy_from_slice(dq);
+            }
+            Ok(())
+        })?;
+        array(py, vec![k, 1 + n, d, d], out)
+    }
+
     /// The local connection `A = M_r^-1 N` (3, n) at one shape.
     fn connection<'py>(
         &self,

@@ -40,7 +40,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import swimrs
-from swimrs import analysis, control, gauge, geometry, paper, phases, testing
+from swimrs import analysis, control, design, gauge, geometry, paper, phases, testing
 from swimrs import gaits as G
 from swimrs import trajectory as T
 
@@ -495,6 +495,12 @@ add(
     Target("Swimmer[radial].shape_metric", SW_MB.shape_metric, {"s": params_of(MB)}),
     Target("Swimmer[conformal].stroke_energy", SW_CONF.stroke_energy, {"gait": gaits_of(SW_CONF)}),
     Target("ClosedFormModel.shape_metric", CFM.shape_metric, {"s": params_of(CFM.shape)}),
+    Target(
+        "design.net_motion_gradient[closed_form]",
+        design.net_motion_gradient,
+        {"model": st.just(CFM), "gait": gaits_of(CFM), "impulse": vec(3)},
+    ),
+    Target("design.fourier_coefficients", design.fourier_coefficients, {"gait": gaits_of(CFM)}),
 )
 
 for key, model in (("conformal", SW_CONF), ("radial", SW_MB), ("closed_form", CFM)):

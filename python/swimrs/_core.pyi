@@ -25,6 +25,7 @@ __all__ = [
     "set_output_limit",
     "simulate",
     "simulate_many",
+    "stroke_sensitivity",
 ]
 
 __version__: str
@@ -203,6 +204,16 @@ def simulate(
     progress: Callable[[float, float], object] | None = None,
     phases: bool = False,
 ) -> _Output: ...
+def stroke_sensitivity(
+    model: Swimmer | ClosedForm,
+    harmonics: int,
+    period: float,
+    theta: _F,
+    impulse: tuple[float, float, float],
+    rtol: float,
+    atol: float,
+    max_steps: int,
+) -> tuple[_F, _F, tuple[int, int, int]]: ...
 def simulate_many(
     model: Swimmer | ClosedForm,
     gaits: list[Gait],

@@ -18,6 +18,7 @@
 pub mod batch;
 pub mod cancel;
 pub mod control;
+pub mod design;
 pub mod dual;
 pub mod dynamics;
 pub mod error;

@@ -465,3 +465,46 @@ pub fn simulate_many<'py>(
     }
     Ok(out)
 }
+
+/// The net motion of one period of a Fourier stroke and its exact gradient with respect to the
+/// coefficients `theta = (mean, cos_1..cos_H, sin_1..sin_H)` (each `n`): forward sensitivities
+/// ([`crate::design`]) integrated with the motion. Returns the final `(pose, impulse)` (6,), the
+/// sensitivities (6, P) and the integrator's statistics.
+#[pyfunction]
+#[pyo3(signature = (model, harmonics, period, theta, impulse, rtol, atol, max_steps))]
+pub fn stroke_sensitivity<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    harmonics: usize,
+    period: f64,
+    theta: PyReadonlyArray1<'py, f64>,
+    impulse: (f64, f64, f64),
+    rtol: f64,
+    atol: f64,
+    max_steps: i64,
+) -> PyResult<Output<'py>> {
+    use crate::design::{initial_state, FourierStroke, RigidJet, Sensitivity};
+    let m = dynamics(model)?;
+    let jet: &dyn RigidJet = match &m {
+        Model::Full(s) => s,
+        Model::Closed(c) => c,
+    };
+    let stroke = FourierStroke::new(jet.n_params(), harmonics, period, vec1(&theta))?;
+    let p0 = [impulse.0, impulse.1, impulse.2];
+    crate::error::require_finite("impulse", &p0)?;
+    let opts = options("dopri5", rtol, atol, max_steps, None, false)?;
+    let np = stroke.n_coefficients();
+    let y0 = initial_state(p0, np);
+    let dim = y0.len();
+    let t_out = [period];
+    let sys = Sensitivity {
+        model: jet,
+        stroke: &stroke,
+    };
+    let _job = Job::new(py, None, period)?;
+    let result = py.detach(|| integrate::integrate(&sys, 0.0, &y0, &t_out, &opts));
+    match result {
+        Ok(sol) => output(py, sol, dim),
+        Err(f) => Err(failure_to_py(py, *f, dim, None)),
+    }
+}

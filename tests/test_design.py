@@ -1,0 +1,84 @@
+"""Exact gradients of the net motion in the Fourier coefficients (issue 11): forward
+sensitivities in Rust against central differences of independent simulations, in every
+coefficient, for the closed form and both full models, with and without initial impulse."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import swimrs
+from swimrs import design, gaits, paper
+
+IMPULSES = [(0.0, 0.0, 0.0), (0.2, 0.1, 0.05)]
+
+
+def _stroke(n: int, harmonics: int, scale: float, seed: int) -> gaits.Fourier:
+    rng = np.random.default_rng(seed)
+    return gaits.Fourier(
+        2 * np.pi,
+        rng.normal(size=n) * scale,
+        rng.normal(size=(harmonics, n)) * scale,
+        rng.normal(size=(harmonics, n)) * scale,
+    )
+
+
+def _from_coefficients(theta: np.ndarray, n: int, harmonics: int) -> gaits.Fourier:
+    k = harmonics * n
+    return gaits.Fourier(
+        2 * np.pi, theta[:n], theta[n : n + k].reshape(-1, n), theta[n + k :].reshape(-1, n)
+    )
+
+
+MODELS = {
+    "closed_form": (lambda: paper.ClosedFormModel(), 2, 0.4),
+    "conformal": (lambda: swimrs.Swimmer(swimrs.ConformalShape(2)), 2, 0.05),
+    "radial": (lambda: swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1)), 1, 0.4),
+}
+
+
+@pytest.mark.parametrize("impulse", IMPULSES, ids=["p=0", "p!=0"])
+@pytest.mark.parametrize("name", list(MODELS))
+def test_gradient_matches_central_differences_in_every_coefficient(name, impulse):
+    make, harmonics, scale = MODELS[name]
+    model = make()
+    n = model.n_params
+    g = _stroke(n, harmonics, scale, seed=1)
+    net, jac = design.net_motion_gradient(model, g, impulse=impulse)
+    # the value is the holonomy of an ordinary simulation
+    np.testing.assert_allclose(net, model.holonomy(g, impulse=impulse), rtol=0, atol=1e-12)
+    theta = design.fourier_coefficients(g)
+    assert jac.shape == (3, len(theta)) == (3, n * (1 + 2 * harmonics))
+    h = 1e-6
+    for j in range(len(theta)):
+        e = np.zeros_like(theta)
+        e[j] = h
+        plus = model.holonomy(_from_coefficients(theta + e, n, harmonics), impulse=impulse)
+        minus = model.holonomy(_from_coefficients(theta - e, n, harmonics), impulse=impulse)
+        fd = (plus - minus) / (2 * h)
+        # central differences: O(h^2) truncation and 1e-14 / h rounding
+        np.testing.assert_allclose(jac[:, j], fd, rtol=0, atol=1e-6 * np.abs(jac).max())
+
+
+def test_small_loop_gradient_follows_the_curvature():
+    # a circle of radius r in the plane (0, 1) about s = 0: net = -F[:, 0, 1] pi r^2 + O(r^3),
+    # so d net / d r = -2 pi r F[:, 0, 1] + O(r^2); the radius moves cos_1[0] and sin_1[1]
+    model = swimrs.Swimmer(swimrs.ConformalShape(2))
+    f01 = model.curvature(np.zeros(4))[:, 0, 1]
+    for r in (1e-2, 5e-3):
+        g = gaits.Circle((0, 1), r, 2 * np.pi, 4)
+        _, jac = design.net_motion_gradient(model, g)
+        d_r = jac[:, 4 + 0] + jac[:, 8 + 1]  # cos_1[0] and sin_1[1] both equal r
+        np.testing.assert_allclose(d_r, -2 * np.pi * r * f01, rtol=0, atol=30 * r**2)
+
+
+def test_bad_input_is_refused():
+    model = paper.ClosedFormModel()
+    with pytest.raises(swimrs.InputError, match="gait must be a gaits.Fourier"):
+        design.net_motion_gradient(model, gaits.FunctionGait(lambda t: ([0] * 3, [0] * 3), 3))
+    with pytest.raises(swimrs.InputError, match="3 shape parameters, the model"):
+        design.net_motion_gradient(swimrs.Swimmer(swimrs.ConformalShape(2)), _stroke(3, 1, 0.1, 0))
+    with pytest.raises(swimrs.InputError, match="printed fields have no connection"):
+        design.net_motion_gradient(paper.ClosedFormModel(printed=True), _stroke(3, 1, 0.1, 0))
+    with pytest.raises(swimrs.IntegrationError, match="admissible"):
+        design.net_motion_gradient(model, _stroke(3, 1, 30.0, 0))

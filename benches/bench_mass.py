@@ -89,8 +89,8 @@ def main() -> None:
     t_np, x_np = timed(np.linalg.solve, mat, rhs, repeat=7)
     print()
     print(
-        "| dense BIE solve, N=1024, 6 right-hand sides | swimrs (blocked LU, faer panels) | numpy.linalg.solve |"
-        " swimrs / numpy | max diff |"
+        "| dense BIE solve, N=1024, 6 right-hand sides | swimrs (blocked LU, faer panels) "
+        "| numpy.linalg.solve | swimrs / numpy | max diff |"
     )
     print("|---|---|---|---|---|")
     print(

@@ -1,0 +1,84 @@
+"""Benchmark: the exact gradient of a stroke's net motion in its Fourier coefficients (forward
+sensitivities in Rust) against the baseline a user would write: central differences over
+``holonomy`` (2 P simulations), the same tolerances.
+
+Run:  python benches/bench_design.py
+
+Prints a Markdown table (time per gradient, ratio, largest difference) measured in this run.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import swimrs
+from swimrs import design, gaits, paper
+
+
+def stroke(n: int, harmonics: int, scale: float) -> gaits.Fourier:
+    rng = np.random.default_rng(1)
+    return gaits.Fourier(
+        2 * np.pi,
+        rng.normal(size=n) * scale,
+        rng.normal(size=(harmonics, n)) * scale,
+        rng.normal(size=(harmonics, n)) * scale,
+    )
+
+
+def fd_gradient(model, g: gaits.Fourier, h: float = 1e-6) -> np.ndarray:
+    theta = design.fourier_coefficients(g)
+    n, k = g.n_params, g.cos.size
+    cols = []
+    for j in range(len(theta)):
+        e = np.zeros_like(theta)
+        e[j] = h
+
+        def at(v: np.ndarray) -> np.ndarray:
+            mean, cos, sin = v[:n], v[n : n + k].reshape(-1, n), v[n + k :].reshape(-1, n)
+            return model.holonomy(gaits.Fourier(g.period, mean, cos, sin))
+
+        cols.append((at(theta + e) - at(theta - e)) / (2 * h))
+    return np.array(cols).T
+
+
+def best(f, repeat: int) -> tuple[float, object]:
+    out, times = None, []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t)
+    return min(times), out
+
+
+def main() -> None:
+    cases = [
+        ("closed form, H=4", paper.ClosedFormModel(), 4, 0.3, 5),
+        ("conformal m=2 (spectral), H=4", swimrs.Swimmer(swimrs.ConformalShape(2)), 4, 0.04, 3),
+        (
+            "Mason-Burdick (star), H=1",
+            swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1)),
+            1,
+            0.4,
+            1,
+        ),
+    ]
+    print(
+        "| net-motion gradient | P | exact (sensitivities) | central differences | ratio "
+        "| max diff / max |"
+    )
+    print("|---|---|---|---|---|---|")
+    for name, model, harmonics, scale, repeat in cases:
+        g = stroke(model.n_params, harmonics, scale)
+        te, (_, jac) = best(lambda m=model, g=g: design.net_motion_gradient(m, g), repeat)
+        tf, fd = best(lambda m=model, g=g: fd_gradient(m, g), 1)
+        diff = np.abs(jac - fd).max() / np.abs(jac).max()
+        print(
+            f"| {name} | {jac.shape[1]} | {te * 1e3:.1f} ms | {tf * 1e3:.0f} ms | "
+            f"{tf / te:.1f}× | {diff:.1e} |"
+        )
+
+
+if __name__ == "__main__":
+    main()

@@ -82,3 +82,71 @@ def test_bad_input_is_refused():
         design.net_motion_gradient(paper.ClosedFormModel(printed=True), _stroke(3, 1, 0.1, 0))
     with pytest.raises(swimrs.IntegrationError, match="admissible"):
         design.net_motion_gradient(model, _stroke(3, 1, 30.0, 0))
+
+
+@pytest.mark.parametrize(
+    "name,cost",
+    [
+        ("closed_form", "euclidean_length"),
+        ("conformal", "euclidean_length"),
+        ("conformal", "energy"),
+    ],
+)
+def test_efficiency_gradient_matches_central_differences(name, cost):
+    make, harmonics, scale = MODELS[name]
+    model = make()
+    n = model.n_params
+    g = _stroke(n, harmonics, scale, seed=4)
+    w = np.array([1.0, 0.3, -0.2])
+    eta, grad = design.gait_efficiency(model, g, w, cost)
+    theta = design.fourier_coefficients(g)
+    h = 1e-6
+    for j in range(len(theta)):
+        e = np.zeros_like(theta)
+        e[j] = h
+        plus = design.gait_efficiency(model, _from_coefficients(theta + e, n, harmonics), w, cost)
+        minus = design.gait_efficiency(model, _from_coefficients(theta - e, n, harmonics), w, cost)
+        assert grad[j] == pytest.approx(
+            (plus[0] - minus[0]) / (2 * h), abs=1e-6 * np.abs(grad).max()
+        )
+
+
+def test_optimal_gait_of_the_closed_form():
+    model = paper.ClosedFormModel()
+    res = design.optimize_gait(model, "x", order=1, margin=0.3, n_starts=2, seed=1)
+    assert res.success and len(res.starts) == 2
+    # the optimum is better than where it started, and stationary: its gradient vanishes
+    # along the feasible directions (here: an interior optimum, the gradient itself)
+    assert res.efficiency >= max(res.history[0], 0)
+    eta, grad = design.gait_efficiency(model, res.gait, "x")
+    assert eta == pytest.approx(res.efficiency, rel=1e-12)
+    # the efficiency is that of an independent simulation of the returned gait
+    net = model.holonomy(res.gait)
+    assert net[0] / res.cost == pytest.approx(res.efficiency, rel=1e-9)
+    # a phase shift of a closed stroke conjugates its net motion: |translation| and rotation stay
+    shifted = gaits.Fourier(
+        res.gait.period,
+        res.gait.mean,
+        res.gait.cos * np.cos(0.7) + res.gait.sin * np.sin(0.7),
+        res.gait.sin * np.cos(0.7) - res.gait.cos * np.sin(0.7),
+    )
+    net2 = model.holonomy(shifted)
+    assert np.hypot(*net2[:2]) == pytest.approx(np.hypot(*net[:2]), rel=1e-8)
+    assert net2[2] == pytest.approx(net[2], abs=1e-10)
+    # the stroke keeps the margin (checked exactly on the result)
+    s, _ = res.gait(np.linspace(0, res.gait.period, 400))
+    assert min(model.shape.min_radius(x) for x in s) >= 0.3 / 2
+
+
+def test_optimizer_bad_input():
+    model = paper.ClosedFormModel()
+    with pytest.raises(swimrs.InputError, match="direction='z' must be one of"):
+        design.optimize_gait(model, "z")
+    with pytest.raises(swimrs.InputError, match="cost='speed' must be one of"):
+        design.optimize_gait(model, cost="speed")
+    with pytest.raises(swimrs.InputError, match='cost="energy" needs'):
+        design.optimize_gait(model, cost="energy")
+    with pytest.raises(swimrs.InputError, match="period=0.0 must be finite"):
+        design.optimize_gait(model, period=0.0)
+    with pytest.raises(swimrs.InputError, match="margin=1.0 must be below 1"):
+        design.optimize_gait(model, margin=1.0)

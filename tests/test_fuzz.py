@@ -501,6 +501,22 @@ add(
         {"model": st.just(CFM), "gait": gaits_of(CFM), "impulse": vec(3)},
     ),
     Target("design.fourier_coefficients", design.fourier_coefficients, {"gait": gaits_of(CFM)}),
+    Target(
+        "design.gait_efficiency[closed_form]",
+        design.gait_efficiency,
+        {"model": st.just(CFM), "gait": gaits_of(CFM), "direction": vec(3)},
+    ),
+    Target(
+        "design.optimize_gait[closed_form]",
+        design.optimize_gait,
+        {
+            "model": st.just(CFM),
+            "order": st.just(1),
+            "maxiter": st.just(2),
+            "margin": st.just(0.3),
+        },
+        weight=0.5,
+    ),
 )
 
 for key, model in (("conformal", SW_CONF), ("radial", SW_MB), ("closed_form", CFM)):

@@ -4,6 +4,9 @@ sensitivities in Rust) against the baseline a user would write: central differen
 
 Run:  python benches/bench_design.py
 
+Then: a 4th-order gait optimisation with these gradients against the same SciPy optimiser with
+finite-difference gradients over simulations (same start, constraint and tolerance).
+
 Prints a Markdown table (time per gradient, ratio, largest difference) measured in this run.
 """
 
@@ -80,5 +83,66 @@ def main() -> None:
         )
 
 
+def optimizer_bench() -> None:
+    """optimize_gait (exact gradients) against the same SLSQP with SciPy's finite-difference
+    gradients over simulations (holonomy), the same start, constraint and tolerance."""
+    from scipy.optimize import minimize
+
+    print()
+    print(
+        "| 4th-order gait optimisation, conformal m=2, direction x | time | efficiency "
+        "| evaluations |"
+    )
+    print("|---|---|---|---|")
+    model = swimrs.Swimmer(swimrs.ConformalShape(2))
+    n, h = model.n_params, 4
+    start = stroke(n, h, 0.02)
+    t = time.perf_counter()
+    res = design.optimize_gait(model, "x", order=h, margin=0.3, start=start)
+    te = time.perf_counter() - t
+    print(f"| exact gradients (swimrs) | {te:.1f} s | {res.efficiency:.8f} | {len(res.history)} |")
+
+    eff = design._Efficiency(
+        model, np.array([1.0, 0, 0]), "euclidean_length", h, 2 * np.pi, (0, 0, 0)
+    )
+    calls = [0]
+
+    cons = _constraint_of(model, h)
+
+    def value(theta: np.ndarray) -> float:
+        calls[0] += 1
+        if cons["fun"](theta).min() < 0:
+            return design.WALL  # the same wall outside the sampled set as optimize_gait
+        g = eff.gait(theta)
+        return -model.holonomy(g)[0] / eff.cost(theta)[0]
+
+    t = time.perf_counter()
+    fd = minimize(
+        value,
+        design.fourier_coefficients(start),
+        method="SLSQP",
+        constraints=[cons],
+        options={"maxiter": 200, "ftol": 1e-12},
+    )
+    tf = time.perf_counter() - t
+    print(f"| SciPy SLSQP, finite-difference gradients | {tf:.1f} s | {-fd.fun:.8f} | {calls[0]} |")
+    print(f"\nspeed-up {tf / te:.1f}×, efficiencies differ by {abs(res.efficiency + fd.fun):.1e}")
+
+
+def _constraint_of(model, h: int) -> dict:
+    n = model.n_params
+    kind, edge = design._edge_rows(model.shape, design.CONSTRAINT_ANGLES)
+    cb = design._Basis(
+        n, h, 2 * np.pi, np.arange(design.CONSTRAINT_TIMES) * 2 * np.pi / design.CONSTRAINT_TIMES
+    )
+
+    def fun(theta: np.ndarray) -> np.ndarray:
+        p = (cb.b @ theta) @ edge.T
+        return ((1 - 0.3) ** 2 - np.abs(p) ** 2).ravel()
+
+    return {"type": "ineq", "fun": fun}
+
+
 if __name__ == "__main__":
     main()
+    optimizer_bench()

@@ -99,9 +99,12 @@ def net_motion_gradient(
 
 #: Times per period of the trapezoidal cost integrals and of the sampled admissibility constraint.
 COST_TIMES = 128
-CONSTRAINT_TIMES = 48
+CONSTRAINT_TIMES = 32
 DIRECTIONS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "theta": (0.0, 0.0, 1.0)}
 COSTS = ("euclidean_length", "energy")
+#: Angles of the boundary function in the sampled admissibility constraint (the result is
+#: checked exactly; the margin absorbs what the samples miss between them).
+CONSTRAINT_ANGLES = 48
 #: Objective value outside the sampled admissible set (efficiencies are far below it).
 WALL = 1e3
 
@@ -292,7 +295,7 @@ def optimize_gait(
     eff = _Efficiency(m, w, _arrays.choice(cost, "cost", COSTS), h, T, impulse)
     n = m.n_params
     p_count = n * (1 + 2 * h)
-    kind, edge = _edge_rows(m.shape, 16 * max(h, 4) + 64)
+    kind, edge = _edge_rows(m.shape, CONSTRAINT_ANGLES)
     cbasis = _Basis(n, h, T, np.arange(CONSTRAINT_TIMES) * T / CONSTRAINT_TIMES)
 
     def constraint(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -114,7 +114,7 @@ def test_efficiency_gradient_matches_central_differences(name, cost):
 def test_optimal_gait_of_the_closed_form():
     model = paper.ClosedFormModel()
     res = design.optimize_gait(model, "x", order=1, margin=0.3, n_starts=2, seed=1)
-    assert res.success and len(res.starts) == 2
+    assert res.success and len(res.starts) == 2 and res.cost_estimate < 1e-10
     # the optimum is better than where it started, and stationary: its gradient vanishes
     # along the feasible directions (here: an interior optimum, the gradient itself)
     assert res.efficiency >= max(res.history[0], 0)

@@ -174,6 +174,7 @@ class _Efficiency:
                 "solver (swimrs.Swimmer(swimrs.ConformalShape(...)))"
             )
         self.basis = _Basis(self.n, harmonics, period, np.arange(COST_TIMES) * period / COST_TIMES)
+        self.dt = period / COST_TIMES
 
     def gait(self, theta: NDArray[np.float64]) -> Fourier:
         n, h = self.n, self.h
@@ -182,7 +183,7 @@ class _Efficiency:
 
     def cost(self, theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         """``C`` and ``dC/dtheta`` by the periodic trapezoid at :data:`COST_TIMES` times."""
-        b, T, dt = self.basis, self.period, self.period / COST_TIMES
+        b, T, dt = self.basis, self.period, self.dt
         ds = b.db @ theta  # (M, n)
         if self.cost_kind == "euclidean_length":
             speed = np.linalg.norm(ds, axis=1)
@@ -195,6 +196,18 @@ class _Efficiency:
         de += np.einsum("mi,mkij,mj,mkp->p", ds, dg, ds, b.b)
         c = float(np.sqrt(T * e))
         return c, T * de * dt / (2 * c)
+
+    def cost_estimate(self, theta: NDArray[np.float64]) -> float:
+        """The trapezoid's error estimate: the relative difference of the cost on the even
+        half of the times (exponentially small for a smooth periodic integrand; larger where
+        the stroke stops, ``|s'| = 0``, for the length)."""
+        full = self.cost(theta)[0]
+        half = _Efficiency.__new__(_Efficiency)
+        half.__dict__.update(self.__dict__)
+        m = COST_TIMES // 2
+        half.basis = _Basis(self.n, self.h, self.period, np.arange(m) * self.period / m)
+        half.dt = self.period / m
+        return abs(full - half.cost(theta)[0]) / max(abs(full), np.finfo(float).tiny)
 
     def __call__(self, theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         net, jac = net_motion_gradient(self.model, self.gait(theta), impulse=self.impulse)
@@ -356,6 +369,7 @@ def optimize_gait(
                 efficiency=eta,
                 net=net,
                 cost=eff.cost(theta)[0],
+                cost_estimate=eff.cost_estimate(theta),
                 history=np.array(history),
                 success=bool(res.success),
                 message=str(res.message),
@@ -408,6 +422,8 @@ class GaitOptimum:
     efficiency: float
     net: NDArray[np.float64]
     cost: float
+    #: Estimated relative error of ``cost`` (the trapezoid against its even half).
+    cost_estimate: float
     history: NDArray[np.float64]
     success: bool
     message: str

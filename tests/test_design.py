@@ -150,3 +150,18 @@ def test_optimizer_bad_input():
         design.optimize_gait(model, period=0.0)
     with pytest.raises(swimrs.InputError, match="margin=1.0 must be below 1"):
         design.optimize_gait(model, margin=1.0)
+
+
+def test_small_loops_reach_the_curvature_prediction():
+    # conformal m = 1: the admissible set is the disk |c_1| < 1, so margin 1 - r confines the
+    # stroke to |s| <= r; the best loop per length is the circle of radius r, whose rotation per
+    # length tends to |F_01(0)| r / 2 (area pi r^2 over length 2 pi r) with an O(r^2) error
+    model = swimrs.Swimmer(swimrs.ConformalShape(1), body="transported")
+    f01 = abs(model.curvature(np.zeros(2))[2, 0, 1])
+    errors = []
+    for r in (0.04, 0.02, 0.01):
+        res = design.optimize_gait(model, "theta", order=1, margin=1 - r)
+        assert res.success
+        errors.append(abs(res.efficiency / (f01 * r / 2) - 1))
+    assert errors[-1] < 3e-3
+    assert errors[0] / errors[1] > 3 and errors[1] / errors[2] > 3, errors  # second order

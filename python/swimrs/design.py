@@ -332,6 +332,7 @@ def optimize_gait(
         history.append(eta)
         return -eta, -grad
 
+    scale = 1.0 - mg
     rng = np.random.default_rng(_arrays.integer(seed, "seed", 0, 2**63 - 1))
     first = None
     if start is not None:
@@ -342,23 +343,25 @@ def optimize_gait(
             )
     results = []
     for k in range(starts_n):
-        theta0 = first if (k == 0 and first is not None) else _random_start(rng, p_count, n)
+        theta0 = first if (k == 0 and first is not None) else _random_start(rng, p_count, n, scale)
         history: list[float] = []
+        # SLSQP works on x = theta / scale, of order one whatever the allowed amplitude
+        # (1 - margin sets the size of the strokes; its tolerances are absolute)
         res = minimize(
-            objective,
-            _feasible(theta0, constraint),
+            lambda x: _scaled(objective(x * scale), scale),
+            _feasible(theta0, constraint) / scale,
             jac=True,
             method="SLSQP",
             constraints=[
                 {
                     "type": "ineq",
-                    "fun": lambda x: constraint(x)[0],
-                    "jac": lambda x: constraint(x)[1],
+                    "fun": lambda x: constraint(x * scale)[0],
+                    "jac": lambda x: constraint(x * scale)[1] * scale,
                 }
             ],
             options={"maxiter": iters, "ftol": 1e-12},
         )
-        theta = _feasible(res.x, constraint)
+        theta = _feasible(res.x * scale, constraint)
         g = eff.gait(theta)
         _check_admissible(m.shape, g, mg)
         eta, _ = eff(theta)
@@ -381,8 +384,17 @@ def optimize_gait(
     return best
 
 
-def _random_start(rng: np.random.Generator, p_count: int, n: int) -> NDArray[np.float64]:
-    theta = rng.normal(size=p_count) * 0.05
+def _scaled(value_grad: tuple[float, NDArray[np.float64]], scale: float) -> Any:
+    """An objective's value and gradient over ``x = theta / scale``, the value divided by the
+    scale too (efficiencies of small strokes are proportional to their size)."""
+    v, g = value_grad
+    return v / scale, g
+
+
+def _random_start(
+    rng: np.random.Generator, p_count: int, n: int, scale: float
+) -> NDArray[np.float64]:
+    theta = rng.normal(size=p_count) * 0.05 * scale
     theta[:n] = 0.0  # about the rest shape
     return theta
 

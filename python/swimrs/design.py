@@ -164,7 +164,14 @@ class _Efficiency:
     with its exact gradient."""
 
     def __init__(
-        self, model: Model, w: Any, cost: str, harmonics: int, period: float, impulse: Any
+        self,
+        model: Model,
+        w: Any,
+        cost: str,
+        harmonics: int,
+        period: float,
+        impulse: Any,
+        times: int = COST_TIMES,
     ) -> None:
         self.model, self.w, self.cost_kind, self.impulse = model, w, cost, impulse
         self.n, self.h, self.period = model.n_params, harmonics, period
@@ -173,8 +180,8 @@ class _Efficiency:
                 'cost="energy" needs the exact derivatives of the shape metric: the spectral '
                 "solver (swimrs.Swimmer(swimrs.ConformalShape(...)))"
             )
-        self.basis = _Basis(self.n, harmonics, period, np.arange(COST_TIMES) * period / COST_TIMES)
-        self.dt = period / COST_TIMES
+        self.basis = _Basis(self.n, harmonics, period, np.arange(times) * period / times)
+        self.dt = period / times
 
     def gait(self, theta: NDArray[np.float64]) -> Fourier:
         n, h = self.n, self.h
@@ -202,11 +209,15 @@ class _Efficiency:
         half of the times (exponentially small for a smooth periodic integrand; larger where
         the stroke stops, ``|s'| = 0``, for the length)."""
         full = self.cost(theta)[0]
-        half = _Efficiency.__new__(_Efficiency)
-        half.__dict__.update(self.__dict__)
-        m = COST_TIMES // 2
-        half.basis = _Basis(self.n, self.h, self.period, np.arange(m) * self.period / m)
-        half.dt = self.period / m
+        half = _Efficiency(
+            self.model,
+            self.w,
+            self.cost_kind,
+            self.h,
+            self.period,
+            self.impulse,
+            len(self.basis.b) // 2,
+        )
         return abs(full - half.cost(theta)[0]) / max(abs(full), np.finfo(float).tiny)
 
     def __call__(self, theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:

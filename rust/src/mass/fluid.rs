@@ -324,16 +324,10 @@ impl Swimmer {
             (SolverKind::Star, Shape::Radial(f)) => {
                 let g = grid(nodes)?;
                 let value = star::rigid_system(&g, &f.polar_t(s, &g));
-                let lu =
-                    DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
-                let psi = rigid_potentials(&value, &lu);
-                implicit::rigid_rows(
+                self.differentiated_rows(
                     &value,
-                    &lu,
-                    &psi,
                     n,
                     order,
-                    self.rho,
                     |k| {
                         Ok(star::rigid_system(
                             &g,
@@ -349,21 +343,30 @@ impl Swimmer {
             _ => {
                 let b = self.shape.samples(s, nodes);
                 let value = bie::system(&b, &velocity_fields(&b))?;
-                let lu =
-                    DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
-                let psi = rigid_potentials(&value, &lu);
-                implicit::rigid_rows(
+                self.differentiated_rows(
                     &value,
-                    &lu,
-                    &psi,
                     n,
                     order,
-                    self.rho,
                     |k| self.bie_system_t(&implicit::seed_dual(s, k), nodes),
                     |k, l| self.bie_system_t(&implicit::seed_hyper(s, k, l), nodes),
                 )
             }
         }
+    }
+
+    /// The rigid rows of a Nyström system and their shape derivatives to `order` by implicit
+    /// differentiation: one LU of `value`, the dual and hyper-dual systems from `dual`, `hyper`.
+    fn differentiated_rows(
+        &self,
+        value: &System<f64>,
+        n: usize,
+        order: usize,
+        dual: impl Fn(usize) -> Result<System<Dual>>,
+        hyper: impl Fn(usize, usize) -> Result<System<HyperDual>>,
+    ) -> Result<RowJets> {
+        let lu = DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
+        let psi = rigid_potentials(value, &lu);
+        implicit::rigid_rows(value, &lu, &psi, n, order, self.rho, dual, hyper)
     }
 
     /// The general Nyström system of the rigid fields over any scalar.

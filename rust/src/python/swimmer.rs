@@ -186,25 +186,8 @@ impl Swimmer {
         array(py, (k, d, d), full)
     }
 
-    /// The full mass form (d, d) and its exact shape derivatives (n, d, d), `d = 3 + n`
-    /// (spectral solver).
-    fn mass_matrices_derivatives<'py>(
-        &self,
-        py: Python<'py>,
-        s: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Pair<'py>> {
-        let s = vec1(&s);
-        let n = self.inner.n_params();
-        crate::error::require_len("shape parameter s", &s, n)?;
-        let d = 3 + n;
-        let (value, d1) = detach(py, || self.inner.mass_form_derivatives(&s))?;
-        Ok((
-            array(py, (d, d), value)?,
-            array(py, (n, d, d), d1.concat())?,
-        ))
-    }
-
-    /// [`Self::mass_matrices_derivatives`] for a batch (k, n): (k, 1 + n, d, d), the form first.
+    /// The full mass form and its exact shape derivatives (spectral solver) for a batch (k, n):
+    /// (k, 1 + n, d, d), `d = 3 + n`, the form first.
     #[pyo3(signature = (s, progress=None))]
     fn mass_matrices_derivatives_batch<'py>(
         &self,

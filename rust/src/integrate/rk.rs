@@ -78,7 +78,13 @@ pub fn run(
     let mut h = match (opts.step, adaptive) {
         (Some(h), _) => h,
         (None, false) => (t_end - t0) / FIXED_DEFAULT_STEPS,
-        (None, true) => initial_step(sys, t, &y, &f, tab, opts, &mut w).unwrap_or(1e-6),
+        // Hairer's estimate is only a guess: where the state is rounding noise just above its
+        // threshold (a stroke whose s(0) is 1e-17, not 0) it can fall below the smallest step
+        // the controller accepts; the controller shrinks a step that is too large anyway
+        (None, true) => initial_step(sys, t, &y, &f, tab, opts, &mut w)
+            .unwrap_or(1e-6)
+            .max(1e-10 * (t_end - t0))
+            .max(1e3 * f64::EPSILON * t.abs().max(1.0)),
     };
     let mut just_rejected = false;
     let mut attempts = 0usize;

@@ -145,3 +145,38 @@ fn failure_carries_the_time_reached_and_the_partial_output() {
     let f = integrate(&Oscillator, 0.0, &[1.0, 0.0], &[100.0], &opts).unwrap_err();
     assert!(f.error.to_string().contains("max_steps=3"));
 }
+
+/// `y = (1e-17, 0, 0)` (rounding noise, just above the noise threshold of Hairer's initial
+/// step estimate) with `y' = (0, 0.3, 0)` and `rtol = 1e-10, atol = 1e-12`: the estimate was
+/// 1e-16, below the smallest step, and the run failed at `t = 0` (found by the planner, whose
+/// strokes start at a rest shape computed as `mean + sum cos_h`).
+struct Drift;
+
+impl System for Drift {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&self, t: f64, _y: &[f64], dy: &mut [f64]) -> Result<()> {
+        dy[0] = -0.3 * t;
+        dy[1] = 0.3;
+        dy[2] = 0.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn a_noise_sized_initial_state_does_not_stop_the_run() {
+    for method in [Method::Dopri5, Method::Dop853] {
+        let opts = Options {
+            method,
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 100_000,
+            step: None,
+            fixed_step: false,
+        };
+        let s = integrate(&Drift, 0.0, &[-5.55e-17, 0.0, 0.0], &[1.0], &opts).unwrap();
+        assert!((s.y[0] - (-5.55e-17 - 0.15)).abs() < 1e-12);
+        assert!((s.y[1] - 0.3).abs() < 1e-12);
+    }
+}

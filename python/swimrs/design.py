@@ -16,15 +16,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays, _core
+from ._planning import Plan
 from .gaits import Fourier
 from .model import Model
 
 __all__ = [
     "GaitOptimum",
+    "Plan",
     "fourier_coefficients",
     "gait_efficiency",
     "net_motion_gradient",
     "optimize_gait",
+    "plan",
 ]
 
 
@@ -100,6 +103,12 @@ def net_motion_gradient(
 #: Times per period of the trapezoidal cost integrals and of the sampled admissibility constraint.
 COST_TIMES = 128
 CONSTRAINT_TIMES = 32
+#: Times per harmonic of the sampled box constraint: a harmonic sampled at 64 points per
+#: period overshoots its samples by at most ``1 - cos(pi / 64) = 1.2e-3`` of its amplitude.
+BOX_TIMES_PER_HARMONIC = 64
+#: Largest excursion out of the box between the sampled times, relative to its width (or
+#: absolute for a one-sided bound), that :meth:`Constraint.check` accepts.
+BOX_TOLERANCE = 1e-3
 DIRECTIONS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "theta": (0.0, 0.0, 1.0)}
 COSTS = ("euclidean_length", "energy")
 #: Angles of the boundary function in the sampled admissibility constraint (the result is
@@ -157,6 +166,111 @@ def _edge_rows(shape: Any, n_sigma: int) -> tuple[str, NDArray[Any]]:
         ]
         return "radial", shape.eps * np.stack(cols, axis=1)
     raise _arrays.InputError("optimize_gait needs a conformal or radial shape family")
+
+
+def _parse_bounds(bounds: Any, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``bounds`` as ``(lo, hi)`` arrays of ``n`` entries (``-inf`` / ``inf``: no bound)."""
+    lo, hi = np.full(n, -np.inf), np.full(n, np.inf)
+    if bounds is None:
+        return lo, hi
+    try:
+        pairs = list(bounds)
+    except TypeError:
+        raise _arrays.InputError(
+            f"bounds must be {n} (lo_i, hi_i) pairs, one per shape parameter, got "
+            f"{_arrays.describe(bounds)}"
+        ) from None
+    if len(pairs) != n or any(np.ndim(p) != 1 or len(p) != 2 for p in pairs):
+        raise _arrays.InputError(
+            f"bounds must give {n} (lo_i, hi_i) pairs (one per shape parameter), got "
+            f"{_arrays.describe(bounds)}"
+        )
+    for i, (a, b) in enumerate(pairs):
+        lo[i] = -np.inf if a is None else _arrays.real(a, f"bounds[{i}][0]", -np.inf, np.inf)
+        hi[i] = np.inf if b is None else _arrays.real(b, f"bounds[{i}][1]", -np.inf, np.inf)
+        if not lo[i] < hi[i]:
+            raise _arrays.InputError(
+                f"bounds[{i}] = ({lo[i]}, {hi[i]}): the lower bound must be below the upper"
+            )
+    return lo, hi
+
+
+class Constraint:
+    """The admissible set with a margin, and an optional box, as inequalities ``c(theta) >= 0``
+    on a Fourier stroke's coefficients at sampled angles and times, with the exact Jacobian
+    (both are linear or quadratic in ``theta``)."""
+
+    def __init__(self, model: Model, harmonics: int, period: float, margin: float, bounds: Any):
+        self.shape, self.margin, self.n = model.shape, margin, model.n_params
+        self.kind, self.edge = _edge_rows(model.shape, CONSTRAINT_ANGLES)
+        self.basis = _Basis(
+            self.n, harmonics, period, np.arange(CONSTRAINT_TIMES) * period / CONSTRAINT_TIMES
+        )
+        self.lo, self.hi = _parse_bounds(bounds, self.n)
+        self.p_count = self.n * (1 + 2 * harmonics)
+        m_box = BOX_TIMES_PER_HARMONIC * harmonics
+        self.box = _Basis(self.n, harmonics, period, np.arange(m_box) * period / m_box).b
+
+    def __call__(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[Any]]:
+        b, mg, edge = self.basis.b, self.margin, self.edge
+        s = b @ theta  # (Mt, n)
+        if self.kind == "conformal":
+            p = s @ edge.T  # (Mt, Ms), complex, linear in theta
+            dp = np.einsum("as,tsp->tap", edge, b)
+            val, jac = (1 - mg) ** 2 - np.abs(p) ** 2, -2 * np.real(np.conj(p)[:, :, None] * dp)
+        else:
+            val, jac = 1 + s @ edge.T - mg, np.einsum("as,tsp->tap", edge, b)
+        vals, jacs = [val.ravel()], [jac.reshape(-1, self.p_count)]
+        box = self.box
+        for i in range(self.n):
+            if np.isfinite(self.lo[i]):
+                vals.append(box[:, i, :] @ theta - self.lo[i])
+                jacs.append(box[:, i, :])
+            if np.isfinite(self.hi[i]):
+                vals.append(self.hi[i] - box[:, i, :] @ theta)
+                jacs.append(-box[:, i, :])
+        return np.concatenate(vals), np.concatenate(jacs)
+
+    def ok(self, theta: NDArray[np.float64]) -> bool:
+        return bool(self(theta)[0].min() >= 0)
+
+    def feasible(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``theta`` shrunk toward zero until the sampled constraint holds
+        (the set is star-shaped about the rest shape: both gauges are sublinear)."""
+        for _ in range(200):
+            if self.ok(theta):
+                return theta
+            theta = theta * 0.9
+        raise _core.SolverError(
+            "no admissible stroke found near the start (is the margin too large, or the rest "
+            "shape outside the bounds?)"
+        )
+
+    def check(self, g: Fourier) -> None:
+        """The exact edge of the stroke at 512 times (T-norm, or one minus the minimum
+        radius): the sampled constraint must have kept it at least half the margin inside;
+        the box holds to :data:`BOX_TOLERANCE` of its width (absolute for a one-sided
+        bound)."""
+        from .shapes import ConformalShape
+
+        s, _ = g(np.arange(4096) * g.period / 4096)
+        if isinstance(self.shape, ConformalShape):
+            worst = max(self.shape.t_norm(x) for x in s[::8])
+        else:
+            worst = max(1 - self.shape.min_radius(x) for x in s[::8])
+        if worst > 1 - self.margin / 2:
+            raise _core.SolverError(
+                f"the stroke comes within {1 - worst:.3g} of the edge of the admissible set "
+                f"(margin {self.margin}): refine the constraint sampling"
+            )
+        width = np.where(np.isfinite(self.hi - self.lo), self.hi - self.lo, 1.0)
+        over = np.maximum(self.lo - s, s - self.hi) / width
+        if over.max() > BOX_TOLERANCE:
+            i = int(np.argmax(over.max(axis=0)))
+            raise _core.SolverError(
+                f"s_{i} leaves its bounds [{self.lo[i]}, {self.hi[i]}] by "
+                f"{over.max() * width[i]:.3g} between the sampled times"
+            )
 
 
 class _Efficiency:
@@ -264,7 +378,9 @@ def optimize_gait(
     period: float = 2 * np.pi,
     impulse: Any = (0.0, 0.0, 0.0),
     start: Fourier | None = None,
+    bounds: Any = None,
     n_starts: int = 1,
+    client: Any = None,
     margin: float = 0.1,
     seed: int = 0,
     maxiter: int = 200,
@@ -294,8 +410,18 @@ def optimize_gait(
         Initial impulse.
     start : gaits.Fourier, optional
         First start (default: a random small stroke about the rest shape).
+    bounds : optional
+        Box on the shape along the stroke, ``lo_i <= s_i(t) <= hi_i``: ``n`` pairs
+        ``(lo_i, hi_i)`` as SciPy's ``bounds`` (``None`` or an infinity for no bound). A
+        linear constraint at 64 times per harmonic; between them the stroke may leave the
+        box by up to 1e-3 of its width (checked at 4096 times; more raises ``SolverError``).
     n_starts : int
         Starts (the best optimum is returned; every start's efficiency is in ``starts``).
+    client : optional
+        Runs the starts in parallel: a ``dask.distributed.Client`` or a
+        ``concurrent.futures`` executor (anything with ``submit(fn, *args)`` returning futures
+        with ``result()``). The simulations release the GIL, so a ``ThreadPoolExecutor``
+        already uses every core; a process-based client must be able to pickle the model.
     margin : float
         Admissibility margin in ``(0, 1)``.
     seed, maxiter : int
@@ -305,8 +431,6 @@ def optimize_gait(
     -------
     GaitOptimum
     """
-    from scipy.optimize import minimize
-
     m = _arrays.model(model)
     w = _direction(direction)
     h = _arrays.integer(order, "order", 1, 16)
@@ -319,29 +443,7 @@ def optimize_gait(
     eff = _Efficiency(m, w, _arrays.choice(cost, "cost", COSTS), h, T, impulse)
     n = m.n_params
     p_count = n * (1 + 2 * h)
-    kind, edge = _edge_rows(m.shape, CONSTRAINT_ANGLES)
-    cbasis = _Basis(n, h, T, np.arange(CONSTRAINT_TIMES) * T / CONSTRAINT_TIMES)
-
-    def constraint(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        s = cbasis.b @ theta  # (Mt, n)
-        if kind == "conformal":
-            p = s @ edge.T  # (Mt, Ms), complex, linear in theta
-            dp = np.einsum("as,tsp->tap", edge, cbasis.b)
-            val, jac = (1 - mg) ** 2 - np.abs(p) ** 2, -2 * np.real(np.conj(p)[:, :, None] * dp)
-        else:
-            val, jac = 1 + s @ edge.T - mg, np.einsum("as,tsp->tap", edge, cbasis.b)
-        return val.ravel(), jac.reshape(-1, p_count)
-
-    def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-        val, cjac = constraint(theta)
-        if val.min() < 0:
-            # SLSQP's line search may try a stroke outside the admissible set: a steep, finite
-            # wall pointing back in (the step is rejected), never a simulation there
-            worst = int(np.argmin(val))
-            return WALL * (1 - float(val[worst])), -WALL * cjac[worst]
-        eta, grad = eff(theta)
-        history.append(eta)
-        return -eta, -grad
+    constraint = Constraint(m, h, T, mg, bounds)
 
     scale = 1.0 - mg
     rng = np.random.default_rng(_arrays.integer(seed, "seed", 0, 2**63 - 1))
@@ -352,15 +454,58 @@ def optimize_gait(
             raise _arrays.InputError(
                 f"start must be a Fourier gait of {n} parameters, order {h} and period {T}"
             )
-    results = []
-    for k in range(starts_n):
-        theta0 = first if (k == 0 and first is not None) else _random_start(rng, p_count, n, scale)
+    # every start drawn first, so that the result does not depend on the client
+    thetas = [
+        first if (k == 0 and first is not None) else _random_start(rng, p_count, n, scale)
+        for k in range(starts_n)
+    ]
+    job = _Start(eff, constraint, scale, iters, impulse)
+    if client is None:
+        results = [job(t) for t in thetas]
+    else:
+        if not callable(getattr(client, "submit", None)):
+            raise _arrays.InputError(
+                f"client must have a submit(fn, *args) method (a dask Client or a "
+                f"concurrent.futures executor), got {_arrays.describe(client)}"
+            )
+        results = [f.result() for f in [client.submit(job, t) for t in thetas]]
+    best = max(results, key=lambda r: r.efficiency)
+    best.starts = [r.efficiency for r in results]
+    return best
+
+
+class _Start:
+    """One SLSQP run of :func:`optimize_gait` from ``theta0`` (a callable object, so that a
+    client can run the starts in parallel)."""
+
+    def __init__(
+        self, eff: _Efficiency, constraint: Constraint, scale: float, iters: int, impulse: Any
+    ) -> None:
+        self.eff, self.constraint, self.scale = eff, constraint, scale
+        self.iters, self.impulse = iters, impulse
+
+    def __call__(self, theta0: NDArray[np.float64]) -> GaitOptimum:
+        from scipy.optimize import minimize
+
+        eff, constraint, scale = self.eff, self.constraint, self.scale
         history: list[float] = []
+
+        def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+            val, cjac = constraint(theta)
+            if val.min() < 0:
+                # SLSQP's line search may try a stroke outside the admissible set: a steep,
+                # finite wall pointing back in (the step is rejected), never a simulation there
+                worst = int(np.argmin(val))
+                return WALL * (1 - float(val[worst])), -WALL * cjac[worst]
+            eta, grad = eff(theta)
+            history.append(eta)
+            return -eta, -grad
+
         # SLSQP works on x = theta / scale, of order one whatever the allowed amplitude
         # (1 - margin sets the size of the strokes; its tolerances are absolute)
         res = minimize(
             lambda x: _scaled(objective(x * scale), scale),
-            _feasible(theta0, constraint) / scale,
+            constraint.feasible(theta0) / scale,
             jac=True,
             method="SLSQP",
             constraints=[
@@ -370,29 +515,24 @@ def optimize_gait(
                     "jac": lambda x: constraint(x * scale)[1] * scale,
                 }
             ],
-            options={"maxiter": iters, "ftol": 1e-12},
+            options={"maxiter": self.iters, "ftol": 1e-12},
         )
-        theta = _feasible(res.x * scale, constraint)
+        theta = constraint.feasible(res.x * scale)
         g = eff.gait(theta)
-        _check_admissible(m.shape, g, mg)
+        constraint.check(g)
         eta, _ = eff(theta)
-        net, _ = net_motion_gradient(m, g, impulse=impulse)
-        results.append(
-            GaitOptimum(
-                gait=g,
-                efficiency=eta,
-                net=net,
-                cost=eff.cost(theta)[0],
-                cost_estimate=eff.cost_estimate(theta),
-                history=np.array(history),
-                success=bool(res.success),
-                message=str(res.message),
-                starts=[],
-            )
+        net, _ = net_motion_gradient(eff.model, g, impulse=self.impulse)
+        return GaitOptimum(
+            gait=g,
+            efficiency=eta,
+            net=net,
+            cost=eff.cost(theta)[0],
+            cost_estimate=eff.cost_estimate(theta),
+            history=np.array(history),
+            success=bool(res.success),
+            message=str(res.message),
+            starts=[],
         )
-    best = max(results, key=lambda r: r.efficiency)
-    best.starts = [r.efficiency for r in results]
-    return best
 
 
 def _scaled(value_grad: tuple[float, NDArray[np.float64]], scale: float) -> Any:
@@ -410,33 +550,6 @@ def _random_start(
     return theta
 
 
-def _feasible(theta: NDArray[np.float64], constraint: Any) -> NDArray[np.float64]:
-    """``theta`` shrunk toward zero until the sampled constraint holds (the set is star-shaped
-    about the rest shape: both gauges are sublinear)."""
-    for _ in range(200):
-        if constraint(theta)[0].min() >= 0:
-            return theta
-        theta = theta * 0.9
-    raise _core.SolverError("no admissible stroke found near the start (is the margin too large?)")
-
-
-def _check_admissible(shape: Any, g: Fourier, margin: float) -> None:
-    """The exact edge of the stroke at 512 times (T-norm, or one minus the minimum radius):
-    the sampled constraint must have kept it at least half the margin inside."""
-    from .shapes import ConformalShape
-
-    s, _ = g(np.arange(512) * g.period / 512)
-    if isinstance(shape, ConformalShape):
-        worst = max(shape.t_norm(x) for x in s)
-    else:
-        worst = max(1 - shape.min_radius(x) for x in s)
-    if worst > 1 - margin / 2:
-        raise _core.SolverError(
-            f"the optimal stroke comes within {1 - worst:.3g} of the edge of the admissible set "
-            f"(margin {margin}): refine the constraint sampling"
-        )
-
-
 @dataclasses.dataclass
 class GaitOptimum:
     """The result of :func:`optimize_gait`."""
@@ -451,3 +564,134 @@ class GaitOptimum:
     success: bool
     message: str
     starts: list[float]
+
+
+def plan(
+    model: Any,
+    target: Any,
+    start: Any = None,
+    impulse: Any = (0.0, 0.0, 0.0),
+    t_end: float = 2 * np.pi,
+    rest_shape: Any = None,
+    cost: str | None = None,
+    bounds: Any = None,
+    order: int = 4,
+    margin: float = 0.1,
+    optimize: bool = True,
+    final_impulse: Any = None,
+    tol: float = 1e-11,
+    maxiter: int = 100,
+    seed: int = 0,
+) -> Plan:
+    """A shape stroke from rest shape to rest shape that carries the swimmer from ``start`` to
+    ``target`` in time ``t_end``, minimising a cost (method: the notes of
+    ``swimrs._planning``: a guess from the curvature, Newton with the exact Jacobian of the
+    final pose, SLSQP on the cost with the target as a constraint, Newton again).
+
+    Parameters
+    ----------
+    model : Swimmer, paper.ClosedFormModel or control.SymbolicSystem
+        For a SymbolicSystem the unknowns are its controls ``u(t)`` (a Fourier series over
+        ``[0, t_end]``), ``target`` and ``start`` are states and the cost is ``int |u|^2 dt``.
+    target : (3,) float array
+        The lab-frame pose ``(d1, d2, theta)`` at ``t_end``.
+    start : (3,) float array
+        The pose at 0 (default ``(0, 0, 0)``).
+    impulse : (3,) float array
+        Initial body-frame impulse. The swimmer drifts; the spatial and angular impulse are
+        conserved, which fixes the final impulse (``Plan.final_impulse``).
+    t_end : float
+        Duration, in ``[1e-6, 1e6]`` (the stroke's period). Without impulse the plan does not
+        depend on it (geometric motion), except through the cost's time scale.
+    rest_shape : (n,) float array
+        ``s(0) = s(t_end)`` (default 0, the family's rest shape).
+    cost : {"energy", "euclidean_energy"}, optional
+        ``int s'^T G s' dt`` (the shape metric, :meth:`Model.shape_metric`; the spectral
+        solver only, which has its exact derivative) or ``int |s'|^2 dt``. Default: ``"energy"``
+        where the model has it, else ``"euclidean_energy"`` (``Plan.cost_kind`` says which).
+    bounds : optional
+        ``n`` pairs ``(lo_i, hi_i)`` on ``s_i(t)`` (as :func:`optimize_gait`).
+    order : int
+        Harmonics of the stroke (1 to 16). Higher orders reach further (a loop run ``h`` times
+        moves ``h`` times as far).
+    margin : float
+        Admissibility margin in ``(0, 1)`` (as :func:`optimize_gait`).
+    optimize : bool
+        Minimise the cost (default); ``False`` returns Newton's minimum-norm correction of the
+        guess (faster).
+    final_impulse : (3,) float array, optional
+        A body-frame impulse required at ``t_end``: checked against the conserved quantities
+        (an incompatible request raises and says which quantity forbids it).
+    tol : float
+        Newton's target on the pose residual (``1e-14`` to ``1e-4``).
+    maxiter : int
+        Newton and SLSQP iterations.
+    seed : int
+        The random start of a SymbolicSystem's controls.
+
+    Returns
+    -------
+    Plan
+        ``gait``, ``trajectory`` (re-simulated at rtol 1e-12), ``error`` (its final pose
+        error), ``cost``, ...
+
+    Raises
+    ------
+    InputError
+        Bad arguments; a rest shape outside the admissible set or the bounds; a target that
+        an invariant of a SymbolicSystem forbids; a ``final_impulse`` the conserved impulse
+        forbids.
+    SolverError
+        A target out of reach of strokes of this order inside the admissible set (with the
+        residual reached).
+    """
+    from . import _planning
+    from .control import SymbolicSystem
+
+    te = _arrays.real(t_end, "t_end", 1e-6, 1e6)
+    h = _arrays.integer(order, "order", 1, 16)
+    tl = _arrays.real(tol, "tol", 1e-14, 1e-4)
+    iters = _arrays.integer(maxiter, "maxiter", 1, 10_000)
+    opt = bool(_arrays.boolean(optimize, "optimize"))
+    if isinstance(model, SymbolicSystem):
+        dim = model.dim
+        tg = _state_vector(target, "target", dim)
+        st = np.zeros(dim) if start is None else _state_vector(start, "start", dim)
+        if cost not in (None, "euclidean_energy"):
+            raise _arrays.InputError(
+                f'cost={cost!r}: a SymbolicSystem has no shape metric; use "euclidean_energy"'
+            )
+        return _planning.plan_symbolic(
+            model, tg, st, te, h, opt, tl, iters, _arrays.integer(seed, "seed", 0, 2**63 - 1)
+        )
+    m = _arrays.model(model)
+    if getattr(m, "printed", False):
+        raise _arrays.InputError("the printed fields cannot be planned on: use printed=False")
+    tg = _state_vector(target, "target", 3)
+    st = np.zeros(3) if start is None else _state_vector(start, "start", 3)
+    p0 = _state_vector(impulse, "impulse", 3)
+    n = m.n_params
+    rest = np.zeros(n) if rest_shape is None else _state_vector(rest_shape, "rest_shape", n)
+    exact_metric = getattr(m, "solver", None) == "spectral"
+    if cost is None:
+        kind = "energy" if exact_metric else "euclidean_energy"
+    else:
+        kind = _arrays.choice(cost, "cost", _planning.PLAN_COSTS)
+        if kind == "energy" and not exact_metric:
+            raise _arrays.InputError(
+                'cost="energy" needs the exact derivatives of the shape metric: the spectral '
+                'solver (swimrs.Swimmer(swimrs.ConformalShape(...))); use "euclidean_energy"'
+            )
+    mg = _arrays.real(margin, "margin", 0.0, 1.0, open_low=True)
+    if mg >= 1.0:
+        raise _arrays.InputError(f"margin={mg} must be below 1")
+    if final_impulse is not None:
+        _planning._check_final_impulse(st, p0, tg, final_impulse)
+    return _planning.plan_model(m, tg, st, p0, te, rest, kind, bounds, h, mg, opt, tl, iters)
+
+
+def _state_vector(x: Any, name: str, size: int) -> NDArray[np.float64]:
+    v = _arrays.finite(_arrays.real_array(x, name, (1,)), name)
+    if v.shape != (size,):
+        raise _arrays.InputError(f"{name} must have {size} entries, got shape {v.shape}")
+    return v

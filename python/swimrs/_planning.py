@@ -1,0 +1,680 @@
+"""Point-to-point motion planning (issue 11, part 4): a shape stroke from rest shape to rest shape
+that carries the swimmer to a target pose in a given time, with or without initial impulse.
+
+The stroke is a Fourier series of period ``T = t_end`` whose value at ``t = 0`` (and so at ``T``)
+is the rest shape: ``s(t) = rest + sum_h cos_h (cos(h w t) - 1) + sin_h sin(h w t)``, the
+unknowns ``z = (cos_1..cos_H, sin_1..sin_H)``. The final pose and its exact Jacobian in ``z``
+come from :func:`swimrs.design.net_motion_gradient` (single shooting over the whole horizon: the
+reconstruction equations are not stiff, and one sensitivity integration gives the exact
+Jacobian). Three stages:
+
+1. **Constructive guess from the geometry.** To second order a closed loop moves the swimmer by
+   ``sum_{i<j} V_ij A_ij``: ``A`` the loop's area 2-form in shape space, ``V_ij`` the net motion
+   per unit area in the plane ``(i, j)`` (measured with a small probing loop: the curvature at
+   the rest shape, in the package's sign convention by construction). The guess solves for the
+   minimum-norm 2-form, splits it by a real Schur decomposition into ``floor(n/2)`` planar
+   loops and runs each in its own harmonic (areas of different harmonics add exactly; harmonic
+   ``h`` runs its loop ``h`` times). With impulse, the guess aims at the target minus the drift
+   of the rest shape held.
+2. **Newton on the pose** (Levenberg–Marquardt, minimum-norm steps, the exact Jacobian):
+   quadratic convergence to the target; trial strokes outside the admissible set are never
+   simulated.
+3. **The cost minimised** with the target as an equality constraint (SciPy's SLSQP, exact
+   Jacobians), then Newton again to put the pose back on the target to ``tol``.
+
+The plan is then re-simulated with :meth:`Model.simulate` at rtol 1e-12 (no sensitivities) and
+``error`` is that simulation's final pose error: the number a test can check.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _arrays, _core
+from .gaits import Fourier
+from .model import Model
+from .trajectory import invariants
+
+_F = NDArray[np.float64]
+
+PLAN_COSTS = ("energy", "euclidean_energy")
+#: Newton's target on the pose residual of the sensitivity integration (absolute).
+TOL = 1e-11
+
+
+@dataclasses.dataclass
+class Plan:
+    """The result of :func:`swimrs.design.plan`."""
+
+    #: The stroke (period ``t_end``; ``gait(t)`` gives ``(s, s')``). For a
+    #: :class:`~swimrs.control.SymbolicSystem` its value is the control ``u(t)``.
+    gait: Fourier
+    #: The re-simulation at rtol 1e-12 (for a SymbolicSystem: ``t`` and ``state`` only).
+    trajectory: Any
+    #: Largest component of the re-simulated final pose's error ``|q(T) - target|``.
+    error: float
+    #: The cost of the stroke and its kind.
+    cost: float
+    cost_kind: str
+    #: The cost's gradient projected on the tangent space of the target set, relative (0 at a
+    #: constrained minimum away from the admissibility and bound constraints).
+    optimality: float
+    target: _F
+    start: _F
+    impulse: _F
+    t_end: float
+    #: Pose residual of the final Newton iteration (the sensitivity integration).
+    residual: float
+    #: Residual norm after each accepted Newton step, and the cost after the minimisation.
+    history: _F
+    #: The pose that holding the rest shape reaches in ``t_end`` (the drift of the impulse).
+    drift: _F
+    #: The body-frame impulse at ``t_end`` (fixed by the conserved spatial and angular impulse).
+    final_impulse: _F
+    optimized: bool
+    message: str
+
+
+def _se2_relative(start: _F, pose: _F) -> _F:
+    """``pose`` in the body frame of ``start`` (the inverse of the composition in
+    :meth:`Trajectory.net_motion`)."""
+    c, s = np.cos(start[2]), np.sin(start[2])
+    d = pose[:2] - start[:2]
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], pose[2] - start[2]])
+
+
+def _se2_compose(start: _F, rel: _F) -> _F:
+    c, s = np.cos(start[2]), np.sin(start[2])
+    return np.array(
+        [start[0] + c * rel[0] - s * rel[1], start[1] + s * rel[0] + c * rel[1], start[2] + rel[2]]
+    )
+
+
+def conserved_final_impulse(start: _F, impulse: _F, target: _F) -> _F:
+    """The body-frame impulse at the target pose that the conserved spatial impulse
+    ``R(theta)(p1, p2)`` and angular impulse ``p3 + d x R(theta)(p1, p2)`` leave possible."""
+    q0 = np.concatenate([start, impulse])[None, :]
+    (P,), (L,) = invariants(q0)
+    c, s = np.cos(target[2]), np.sin(target[2])
+    p12 = np.array([c * P[0] + s * P[1], -s * P[0] + c * P[1]])
+    p3 = L - (target[0] * P[1] - target[1] * P[0])
+    return np.array([p12[0], p12[1], p3])
+
+
+def _check_final_impulse(start: _F, impulse: _F, target: _F, wanted: Any) -> None:
+    want = _arrays.finite(_arrays.vectors(wanted, "final_impulse"), "final_impulse")
+    if want.shape != (3,):
+        raise _arrays.InputError(f"final_impulse must have 3 entries, got shape {want.shape}")
+    forced = conserved_final_impulse(start, impulse, target)
+    q0 = np.concatenate([start, impulse])[None, :]
+    (P,), (L,) = invariants(q0)
+    qT = np.concatenate([target, want])[None, :]
+    (PT,), (LT,) = invariants(qT)
+    scale = 1e-9 * (1.0 + np.abs(impulse).max() + np.abs(target).max())
+    if np.abs(PT - P).max() > scale:
+        raise _arrays.InputError(
+            f"final_impulse={want.tolist()} is incompatible with the conserved spatial impulse "
+            f"R(theta)(p1, p2) = ({P[0]:.6g}, {P[1]:.6g}): at the target angle "
+            f"{target[2]:.6g} it forces (p1, p2) = ({forced[0]:.6g}, {forced[1]:.6g})"
+            + (" (a swimmer with impulse cannot come to rest)" if not np.any(want) else "")
+        )
+    if abs(LT - L) > scale:
+        raise _arrays.InputError(
+            f"final_impulse={want.tolist()} is incompatible with the conserved angular impulse "
+            f"p3 + d x R(theta)(p1, p2) = {L:.6g}: at the target pose it forces "
+            f"p3 = {forced[2]:.6g}"
+        )
+
+
+class _Reduced:
+    """The stroke ``s = rest + sum_h cos_h (cos - 1) + sin_h sin`` in its unknowns ``z`` (the
+    mean eliminated: ``theta = E z + theta_rest``)."""
+
+    def __init__(self, n: int, harmonics: int, period: float, rest: _F) -> None:
+        self.n, self.h, self.period = n, harmonics, period
+        hn = harmonics * n
+        self.e = np.zeros((n + 2 * hn, 2 * hn))
+        self.e[n:, :] = np.eye(2 * hn)
+        for k in range(harmonics):
+            self.e[:n, k * n : (k + 1) * n] = -np.eye(n)
+        self.theta_rest = np.concatenate([rest, np.zeros(2 * hn)])
+
+    def theta(self, z: _F) -> _F:
+        return self.e @ z + self.theta_rest
+
+    def gait(self, z: _F) -> Fourier:
+        th, n, hn = self.theta(z), self.n, self.h * self.n
+        return Fourier(
+            self.period, th[:n], th[n : n + hn].reshape(-1, n), th[n + hn :].reshape(-1, n)
+        )
+
+    def loop(self, harmonic: int, a: _F, b: _F) -> _F:
+        """``z`` of the loop ``a (cos(h w t) - 1) + b sin(h w t)``."""
+        z = np.zeros(2 * self.h * self.n)
+        k, n, hn = harmonic - 1, self.n, self.h * self.n
+        z[k * n : (k + 1) * n] = a
+        z[hn + k * n : hn + (k + 1) * n] = b
+        return z
+
+    def euclidean_energy(self, z: _F) -> tuple[float, _F]:
+        """``int_0^T |s'|^2 dt = (T/2) sum_h (h w)^2 (|cos_h|^2 + |sin_h|^2)``, exactly."""
+        w = 2 * np.pi / self.period
+        k = np.repeat(np.arange(1, self.h + 1), self.n)
+        d = 0.5 * self.period * (np.concatenate([k, k]) * w) ** 2
+        return float(d @ z**2), 2 * d * z
+
+
+def newton(
+    residual: Any, z0: _F, admissible: Any, tol: float, maxiter: int
+) -> tuple[_F, _F, _F, list[float]]:
+    """Levenberg–Marquardt with minimum-norm steps ``dz = -J^T (J J^T + lam I)^-1 r`` on an
+    underdetermined ``r(z) = 0``; inadmissible or unresolvable trial points are rejected."""
+    z = z0
+    r, jac = residual(z)
+    history = [float(np.linalg.norm(r))]
+    mu = 1e-6
+    for _ in range(maxiter):
+        if history[-1] <= tol or mu > 1e12:
+            break
+        jj = jac @ jac.T
+        lam = mu * max(np.trace(jj), np.finfo(float).tiny)
+        try:
+            dz = -jac.T @ np.linalg.solve(jj + lam * np.eye(len(r)), r)
+        except np.linalg.LinAlgError:
+            mu *= 10
+            continue
+        z1 = z + dz
+        if not admissible(z1):
+            mu *= 10
+            continue
+        try:
+            r1, j1 = residual(z1)
+        except (_core.SolverError, _core.IntegrationError):
+            mu *= 10
+            continue
+        if np.linalg.norm(r1) < history[-1]:
+            z, r, jac = z1, r1, j1
+            history.append(float(np.linalg.norm(r)))
+            mu = max(mu / 10, 1e-15)
+        else:
+            mu *= 10
+    return z, r, jac, history
+
+
+def guess(
+    red: _Reduced,
+    holonomy: Any,
+    rel: _F,
+    admissible: Any,
+    amplitude: Any,
+) -> _F:
+    """The constructive guess (module notes, stage 1)."""
+    from scipy.linalg import schur
+
+    n = red.n
+    if n < 2 or not np.any(rel):
+        return np.zeros(2 * red.h * n)
+    planes = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    v = np.zeros((3, len(planes)))
+    for k, (i, j) in enumerate(planes):
+        ei, ej = np.eye(n)[i], np.eye(n)[j]
+        r = 0.1 * amplitude(ei, ej)
+        v[:, k] = holonomy(red.loop(1, r * ei, r * ej)) / (np.pi * r * r)
+    areas = np.linalg.lstsq(v, rel, rcond=None)[0]
+    skew = np.zeros((n, n))
+    for k, (i, j) in enumerate(planes):
+        skew[i, j], skew[j, i] = areas[k], -areas[k]
+    t, zq = schur(skew, output="real")
+    blocks, row = [], 0
+    tiny = 1e-12 * max(np.abs(t).max(), np.finfo(float).tiny)
+    while row < n - 1:
+        if abs(t[row + 1, row]) > tiny:  # a 2x2 block [[0, sigma], [-sigma, 0]]
+            blocks.append((row, t[row, row + 1]))
+            row += 2
+        else:
+            row += 1
+    for mult in range(1, red.h + 1):
+        if mult * len(blocks) > red.h and mult > 1:
+            break
+        z = np.zeros(2 * red.h * n)
+        for b, (row, sigma) in enumerate(blocks):
+            # more blocks than harmonics: the last ones share the top harmonic (their cross
+            # terms spoil the guess a little; Newton corrects it)
+            h = min(mult * (b + 1), red.h)
+            size = np.sqrt(abs(sigma) / (h * np.pi))
+            # area of a (cos - 1) + b sin run h times: h pi (a_i b_j - a_j b_i)
+            z += red.loop(h, size * zq[:, row], np.sign(sigma) * size * zq[:, row + 1])
+        if admissible(z):
+            return z
+    raise _core.SolverError(
+        f"target out of reach of strokes of order {red.h}: the loops whose curvature-predicted "
+        f"net motion is the target ({rel.tolist()} in the start's body frame) leave the "
+        "admissible set even run several times; raise order, or plan shorter legs"
+    )
+
+
+def _amplitude(red: _Reduced, admissible: Any) -> Any:
+    """The largest radius of a harmonic-1 loop in the plane of ``(a, b)`` that stays inside the
+    sampled admissible set (bisection; the set is convex in the coefficients)."""
+
+    def radius(a: _F, b: _F) -> float:
+        lo, hi = 0.0, 1.0
+        while admissible(red.loop(1, hi * a, hi * b)) and hi < 1e6:
+            lo, hi = hi, 2 * hi
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if admissible(red.loop(1, mid * a, mid * b)) else (lo, mid)
+        if lo == 0.0:
+            raise _core.SolverError("no admissible loop about the rest shape")
+        return lo
+
+    return radius
+
+
+class _Stage:
+    """The planning problem at one order: the stroke's unknowns, the constraints, the pose
+    residual with its exact Jacobian and the cost."""
+
+    def __init__(
+        self,
+        m: Model,
+        order: int,
+        t_end: float,
+        rest: _F,
+        rel: _F,
+        impulse: _F,
+        cost: str,
+        margin: float,
+        bounds: Any,
+        tol: float,
+        maxiter: int,
+    ) -> None:
+        from .design import Constraint, _Efficiency
+
+        self.m, self.order, self.n, self.rel, self.impulse = m, order, m.n_params, rel, impulse
+        self.tol, self.maxiter, self.t_end = tol, maxiter, t_end
+        self.red = _Reduced(self.n, order, t_end, rest)
+        self.constraint = Constraint(m, order, t_end, margin, bounds)
+        self.cache: dict[bytes, tuple[_F, _F]] = {}
+        self.size = 2 * order * self.n
+        self.eff = None
+        if cost == "energy":
+            self.eff = _Efficiency(m, np.ones(3), "energy", order, t_end, impulse)
+
+    def admissible(self, z: _F) -> bool:
+        return self.constraint.ok(self.red.theta(z))
+
+    def solve(self, z: _F) -> tuple[_F, _F]:
+        """Net motion in the start's body frame and its Jacobian in ``z`` (one entry cached:
+        SLSQP asks for the value and the Jacobian at the same point)."""
+        from .design import net_motion_gradient
+
+        key = z.tobytes()
+        if key not in self.cache:
+            self.cache.clear()
+            net, jac = net_motion_gradient(self.m, self.red.gait(z), impulse=self.impulse)
+            self.cache[key] = (net, jac @ self.red.e)
+        return self.cache[key]
+
+    def residual(self, z: _F) -> tuple[_F, _F]:
+        net, jac = self.solve(z)
+        return net - self.rel, jac
+
+    def cost(self, z: _F) -> tuple[float, _F]:
+        if self.eff is None:
+            return self.red.euclidean_energy(z)
+        c, dc = self.eff.cost(self.red.theta(z))
+        return c * c / self.t_end, (2 * c / self.t_end) * (dc @ self.red.e)
+
+    def embed(self, z: _F, order: int) -> _F:
+        """``z`` of a stroke of ``order`` harmonics as this order's unknowns."""
+        out, n = np.zeros(self.size), self.n
+        k = order * n
+        out[:k], out[self.order * n : self.order * n + k] = z[:k], z[k:]
+        return out
+
+    def guess(self, drift: _F) -> _F:
+        return guess(
+            self.red,
+            lambda z: self.m.holonomy(self.red.gait(z)),
+            self.rel - drift,
+            self.admissible,
+            _amplitude(self.red, self.admissible),
+        )
+
+    def reach(self, z0: _F) -> tuple[_F, _F, _F, list[float]]:
+        return newton(self.residual, z0, self.admissible, self.tol, self.maxiter)
+
+    def minimise(self, z: _F, r: _F, jac: _F) -> tuple[_F, _F, list[float], str]:
+        """SLSQP on the cost with the target as an equality constraint, then Newton back onto
+        the target; the result replaces ``z`` only if it is on the target and cheaper."""
+        from scipy.optimize import minimize
+
+        from .design import WALL
+
+        red, constraint = self.red, self.constraint
+        c0 = self.cost(z)[0]
+        # SLSQP works on x = z / scale: harmonic h's coefficients scaled by 1/h, so that the
+        # Euclidean part of the cost, sum_h h^2 |z_h|^2, is isotropic in x (BFGS starts from
+        # the identity)
+        harmonic = np.tile(np.repeat(np.arange(1.0, self.order + 1), self.n), 2)
+        scale = max(np.abs(z * harmonic).max(), 1e-300) / harmonic
+        last = [z, r, jac]
+
+        def scaled_cost(x: _F) -> tuple[float, _F]:
+            val, cjac = constraint(red.theta(x * scale))
+            if val.min() < 0:
+                # SLSQP's line search may try a stroke outside the admissible set: a steep,
+                # finite wall pointing back in, never an evaluation of the metric there
+                worst = int(np.argmin(val))
+                return WALL * (1 - float(val[worst])), -WALL * (cjac[worst] @ red.e) * scale
+            c, dc = self.cost(x * scale)
+            return c / c0, dc * (scale / c0)
+
+        def safe_residual(zz: _F) -> tuple[_F, _F]:
+            """The pose residual, or outside the admissible set its linearisation at the last
+            admissible point (SLSQP evaluates the constraints at its trial points)."""
+            if self.admissible(zz):
+                try:
+                    rr, jj = self.residual(zz)
+                    last[:] = [zz, rr, jj]
+                    return rr, jj
+                except (_core.SolverError, _core.IntegrationError):
+                    pass
+            return last[1] + last[2] @ (zz - last[0]), last[2]
+
+        res = minimize(
+            scaled_cost,
+            z / scale,
+            jac=True,
+            method="SLSQP",
+            constraints=[
+                {
+                    "type": "eq",
+                    "fun": lambda x: safe_residual(x * scale)[0],
+                    "jac": lambda x: safe_residual(x * scale)[1] * scale,
+                },
+                {
+                    "type": "ineq",
+                    "fun": lambda x: constraint(red.theta(x * scale))[0],
+                    "jac": lambda x: constraint(red.theta(x * scale))[1] @ red.e * scale,
+                },
+            ],
+            options={"maxiter": self.maxiter, "ftol": 1e-10},
+        )
+        z1 = res.x * scale
+        what = f"order {self.order}: SLSQP {res.message.lower()} after {res.nit} iterations"
+        if self.admissible(z1):
+            try:
+                z2, r2, _, h2 = self.reach(z1)
+            except (_core.SolverError, _core.IntegrationError):
+                return z, r, [], what + "; its point could not be put back on the target"
+            if np.linalg.norm(r2) <= self.tol and self.cost(z2)[0] <= c0:
+                return z2, r2, h2[1:], what
+        return z, r, [], what + "; no cheaper point on the target found"
+
+    def optimality(self, z: _F) -> float:
+        """First-order optimality: the cost's gradient projected on the tangent space of the
+        target set ``{net(z) = target}``, relative to the gradient (0 at a constrained minimum
+        away from the admissibility and bound constraints)."""
+        g = self.cost(z)[1]
+        jac = self.solve(z)[1]
+        tangent = g - jac.T @ np.linalg.lstsq(jac.T, g, rcond=None)[0]
+        return float(np.linalg.norm(tangent) / max(np.linalg.norm(g), np.finfo(float).tiny))
+
+
+def plan_model(
+    m: Model,
+    target: _F,
+    start: _F,
+    impulse: _F,
+    t_end: float,
+    rest: _F,
+    cost: str,
+    bounds: Any,
+    order: int,
+    margin: float,
+    optimize: bool,
+    tol: float,
+    maxiter: int,
+) -> Plan:
+    """:func:`swimrs.design.plan` for a swimmer model (arguments checked there). With
+    ``optimize``, the cost is minimised by continuation in the order (1, 2, 4, ..., ``order``),
+    each order started from the previous optimum: SLSQP started at a high order from the
+    guess stalls (100 iterations at order 4 ended 1.5 % above the order-1 optimum)."""
+    rel = _se2_relative(start, target)
+    orders = [order]
+    if optimize:
+        orders = [k for k in (1, 2, 4, 8) if k < order] + [order]
+    messages, history = [], []
+    z_prev, k_prev, drift_rel = None, 0, None
+    stage: _Stage | None = None
+    z = r = np.zeros(0)
+    for k in orders:
+        st = _Stage(m, k, t_end, rest, rel, impulse, cost, margin, bounds, tol, maxiter)
+        if not st.admissible(np.zeros(st.size)):
+            raise _arrays.InputError(
+                f"rest_shape={rest.tolist()} is outside the admissible set with margin {margin} "
+                "or outside the bounds"
+            )
+        if drift_rel is None:
+            drift_rel = st.solve(np.zeros(st.size))[0]
+        try:
+            z0 = st.guess(drift_rel) if z_prev is None else st.embed(z_prev, k_prev)
+            zk, rk, jk, hk = st.reach(z0)
+        except _core.SolverError:
+            if k != order:
+                continue  # a low order may not reach the target: go on at the next
+            raise
+        if np.linalg.norm(rk) > tol:
+            if k != order:
+                continue
+            raise _core.SolverError(
+                f"the planner did not reach the target {target.tolist()} from "
+                f"{start.tolist()}: pose residual {np.linalg.norm(rk):.3g} after "
+                f"{len(hk) - 1} Newton steps (order {order}, t_end {t_end}); raise order, or "
+                "plan shorter legs"
+            )
+        history += hk
+        if optimize:
+            zk, rk, hm, what = st.minimise(zk, rk, jk)
+            history += hm + [st.cost(zk)[0]]
+            messages.append(what)
+        z, r, stage, z_prev, k_prev = zk, rk, st, zk, k
+    assert stage is not None
+    gait = stage.red.gait(z)
+    stage.constraint.check(gait)
+    traj = m.simulate(
+        gait,
+        t_end,
+        impulse=impulse,
+        pose=start,
+        rtol=1e-12,
+        atol=1e-14,
+        method="dop853",
+        t_eval=np.linspace(0.0, t_end, 201),
+    )
+    message = "target reached; " + (
+        "cost minimised: " + "; ".join(messages) if optimize else "cost not minimised"
+    )
+    return Plan(
+        gait=gait,
+        trajectory=traj,
+        error=float(np.abs(traj.pose[-1] - target).max()),
+        cost=stage.cost(z)[0],
+        cost_kind=cost,
+        optimality=stage.optimality(z),
+        target=target,
+        start=start,
+        impulse=impulse,
+        t_end=t_end,
+        residual=float(np.linalg.norm(r)),
+        history=np.array(history),
+        drift=_se2_compose(start, drift_rel),
+        final_impulse=traj.impulse[-1].copy(),
+        optimized=optimize,
+        message=message,
+    )
+
+
+@dataclasses.dataclass
+class StateTrajectory:
+    """States of a :class:`~swimrs.control.SymbolicSystem` at output times."""
+
+    t: _F
+    state: _F
+
+
+def plan_symbolic(
+    sysm: Any,
+    target: _F,
+    start: _F,
+    t_end: float,
+    order: int,
+    optimize: bool,
+    tol: float,
+    maxiter: int,
+    seed: int,
+) -> Plan:
+    """:func:`swimrs.design.plan` for a :class:`~swimrs.control.SymbolicSystem`: controls
+    ``u(t)`` a Fourier series of ``order`` harmonics over ``[0, t_end]``, the final state's
+    Jacobian from the variational equations ``S' = (Df + sum_i u_i Dg_i) S + G B`` (sympy's
+    exact Jacobians, lambdified), Newton from a small random start (the first-order directions
+    ``G(q0)`` alone do not span a nonholonomic system's state: the random start lets the
+    brackets act), the cost ``int |u|^2 dt`` minimised under the target constraint; the final
+    controls are re-integrated with the fields from the compiled Rust tape (an independent
+    evaluation) for ``error``."""
+    import sympy as sp
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import minimize
+
+    from . import control
+
+    for name, expr in sysm.invariants.items():
+        subs0 = dict(zip(sysm.states, start, strict=True))
+        subs1 = dict(zip(sysm.states, target, strict=True))
+        v0, v1 = float(expr.subs(subs0)), float(expr.subs(subs1))
+        if abs(v0 - v1) > 1e-9 * (1 + abs(v0)):
+            raise _arrays.InputError(
+                f"target unreachable: the system conserves its invariant {name!r} = {expr}, "
+                f"{v0:.6g} at the start and {v1:.6g} at the target"
+            )
+    dim, m = sysm.dim, sysm.n_controls
+    q = sp.Matrix(sysm.states)
+    fields = sysm.fields
+    f_num = [sp.lambdify(sysm.states, f, "numpy") for f in fields]
+    jac_num = [sp.lambdify(sysm.states, f.jacobian(q), "numpy") for f in fields]
+    drift = int(sysm.has_drift)
+    p_count = m * (1 + 2 * order)
+    w = 2 * np.pi / t_end
+    k = np.arange(1, order + 1)
+
+    def basis(t: float) -> _F:
+        return np.concatenate([[1.0], np.cos(k * w * t), np.sin(k * w * t)])
+
+    def controls(theta: _F, t: float) -> tuple[_F, _F]:
+        b = basis(t)  # (1 + 2H,)
+        big = np.kron(b, np.eye(m))  # (m, P): u = big @ theta
+        return big @ theta, big
+
+    def rhs(t: float, y: _F, theta: _F) -> _F:
+        x = y[:dim]
+        u, big = controls(theta, t)
+        vals = [np.asarray(fn(*x), dtype=float).ravel() for fn in f_num]
+        jacs = [np.asarray(fn(*x), dtype=float).reshape(dim, dim) for fn in jac_num]
+        g = np.stack(vals[drift:], axis=1)  # (dim, m)
+        dq = g @ u + (vals[0] if drift else 0.0)
+        a = sum((ui * ji for ui, ji in zip(u, jacs[drift:], strict=True)), np.zeros((dim, dim)))
+        if drift:
+            a = a + jacs[0]
+        sens = y[dim:].reshape(dim, p_count)
+        return np.concatenate([dq, (a @ sens + g @ big).ravel()])
+
+    def solve(theta: _F) -> tuple[_F, _F]:
+        y0 = np.concatenate([start, np.zeros(dim * p_count)])
+        sol = solve_ivp(
+            rhs, (0.0, t_end), y0, method="DOP853", rtol=1e-12, atol=1e-14, args=(theta,)
+        )
+        if not sol.success:
+            raise _core.IntegrationError(f"the variational equations failed: {sol.message}")
+        y = sol.y[:, -1]
+        return y[:dim] - target, y[dim:].reshape(dim, p_count)
+
+    d = t_end * np.concatenate([np.ones(m), 0.5 * np.ones(2 * order * m)])
+
+    def cost_fn(theta: _F) -> tuple[float, _F]:
+        """``int_0^T |u|^2 dt``, exactly."""
+        return float(d @ theta**2), 2 * d * theta
+
+    def optimality(theta: _F) -> float:
+        g, jac = cost_fn(theta)[1], solve(theta)[1]
+        tangent = g - jac.T @ np.linalg.lstsq(jac.T, g, rcond=None)[0]
+        return float(np.linalg.norm(tangent) / max(np.linalg.norm(g), np.finfo(float).tiny))
+
+    rng = np.random.default_rng(seed)
+    theta0 = 0.1 * rng.normal(size=p_count) / t_end
+    theta, r, _, history = newton(solve, theta0, lambda _z: True, tol, maxiter)
+    if np.linalg.norm(r) > tol:
+        raise _core.SolverError(
+            f"the planner did not reach the target {target.tolist()}: state residual "
+            f"{np.linalg.norm(r):.3g} after {len(history) - 1} Newton steps (order {order}); "
+            "raise order"
+        )
+    message = "target reached; cost not minimised (optimize=False)"
+    if optimize:
+        c0 = max(cost_fn(theta)[0], np.finfo(float).tiny)
+        res = minimize(
+            lambda x: (cost_fn(x)[0] / c0, cost_fn(x)[1] / c0),
+            theta,
+            jac=True,
+            method="SLSQP",
+            constraints=[
+                {"type": "eq", "fun": lambda x: solve(x)[0], "jac": lambda x: solve(x)[1]}
+            ],
+            options={"maxiter": maxiter, "ftol": 1e-12},
+        )
+        t2, r2, _, h2 = newton(solve, res.x, lambda _z: True, tol, maxiter)
+        if np.linalg.norm(r2) <= tol and cost_fn(t2)[0] <= c0:
+            theta, r = t2, r2
+            history += h2[1:]
+        message = f"target reached; cost minimised by SLSQP ({res.message})"
+    gait = Fourier(
+        t_end,
+        theta[:m],
+        theta[m : m + order * m].reshape(order, m),
+        theta[m + order * m :].reshape(order, m),
+    )
+
+    def tape_rhs(t: float, x: _F) -> _F:
+        f, g = control.vector_fields(sysm, x)
+        return f + g @ controls(theta, t)[0]
+
+    times = np.linspace(0.0, t_end, 201)
+    sol = solve_ivp(
+        tape_rhs, (0.0, t_end), start, method="DOP853", rtol=1e-13, atol=1e-15, t_eval=times
+    )
+    state = sol.y.T
+    return Plan(
+        gait=gait,
+        trajectory=StateTrajectory(sol.t, state),
+        error=float(np.abs(state[-1] - target).max()),
+        cost=cost_fn(theta)[0],
+        cost_kind="euclidean_energy",
+        optimality=optimality(theta),
+        target=target,
+        start=start,
+        impulse=np.zeros(0),
+        t_end=t_end,
+        residual=float(np.linalg.norm(r)),
+        history=np.array(history),
+        drift=solve_ivp(
+            lambda _t, x: control.vector_fields(sysm, x)[0], (0.0, t_end), start, rtol=1e-12
+        ).y[:, -1],
+        final_impulse=np.zeros(0),
+        optimized=optimize,
+        message=message,
+    )

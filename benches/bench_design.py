@@ -130,19 +130,84 @@ def optimizer_bench() -> None:
 
 
 def _constraint_of(model, h: int) -> dict:
-    n = model.n_params
-    kind, edge = design._edge_rows(model.shape, design.CONSTRAINT_ANGLES)
-    cb = design._Basis(
-        n, h, 2 * np.pi, np.arange(design.CONSTRAINT_TIMES) * 2 * np.pi / design.CONSTRAINT_TIMES
+    """The sampled admissibility constraint optimize_gait uses (margin 0.3)."""
+    c = design.Constraint(model, h, 2 * np.pi, 0.3, None)
+    return {"type": "ineq", "fun": lambda theta: c(theta)[0]}
+
+
+def plan_bench() -> None:
+    """design.plan on the three models (reach only, and with the cost minimised) against the
+    baseline a user would write for reaching: SciPy's least_squares (trust region, the
+    underdetermined pose equations) from the same guess, with finite-difference Jacobians over
+    simulations."""
+    from scipy.optimize import least_squares
+
+    from swimrs import _planning
+
+    print()
+    print(
+        "| plan, target | reach (swimrs) | reach (SciPy least_squares, FD) | ratio "
+        "| + cost minimised | error | cost reach → min |"
     )
+    print("|---|---|---|---|---|---|---|")
+    cases = [
+        ("closed form", paper.ClosedFormModel(), 0.01, True),
+        ("conformal m=2", swimrs.Swimmer(swimrs.ConformalShape(2)), 0.05, True),
+        (
+            "Mason-Burdick (star)",
+            swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1)),
+            0.01,
+            False,
+        ),
+    ]
+    for name, model, scale, baseline in cases:
+        for tgt in ((1.0, 0.0, 0.0), (1.0, -0.5, 1.0)):
+            target = scale * np.array(tgt)
+            order = 4 if baseline else 2
+            t = time.perf_counter()
+            raw = design.plan(model, target, order=order, optimize=False)
+            tr = time.perf_counter() - t
+            t = time.perf_counter()
+            best = design.plan(model, target, order=order) if baseline else None
+            to = time.perf_counter() - t
+            base = "—"
+            ratio = "—"
+            if baseline:
+                st = _planning._Stage(
+                    model,
+                    order,
+                    2 * np.pi,
+                    np.zeros(model.n_params),
+                    target,
+                    np.zeros(3),
+                    "euclidean_energy",
+                    0.1,
+                    None,
+                    1e-11,
+                    100,
+                )
+                z0 = st.guess(np.zeros(3))
 
-    def fun(theta: np.ndarray) -> np.ndarray:
-        p = (cb.b @ theta) @ edge.T
-        return ((1 - 0.3) ** 2 - np.abs(p) ** 2).ravel()
+                def resid(z, st=st, model=model):
+                    if not st.admissible(z):
+                        return np.full(3, 1e3)
+                    return model.holonomy(st.red.gait(z)) - st.rel
 
-    return {"type": "ineq", "fun": fun}
+                t = time.perf_counter()
+                ls = least_squares(resid, z0, method="trf", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+                tb = time.perf_counter() - t
+                base = f"{tb:.2f} s (|r| {np.linalg.norm(ls.fun):.0e})"
+                ratio = f"{tb / tr:.1f}×"
+            costs = f"{raw.cost:.4g} → {best.cost:.4g}" if best else f"{raw.cost:.4g}"
+            err = max(raw.error, best.error if best else 0.0)
+            mini = f"{to:.2f} s" if best else "—"
+            print(
+                f"| {name}, {tuple(target)} | {tr:.2f} s | {base} | {ratio} | {mini} "
+                f"| {err:.1e} | {costs} |"
+            )
 
 
 if __name__ == "__main__":
     main()
     optimizer_bench()
+    plan_bench()

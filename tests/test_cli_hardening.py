@@ -419,15 +419,16 @@ def test_paper_report_prints_a_line_per_check(tmp_path, capsys, monkeypatch):
 # --- generated configurations (swimrs.testing.cli_configs) ----------------------------
 @pytest.mark.parametrize("command", list(cli.SCHEMAS))
 def test_generated_configs_validate_and_reach_every_variant(command):
-    """30 drawn configurations of each command validate, and between them every variant (gait
-    type, swimmer family) and the scan's model kinds occur, defaults filled in."""
+    """60 drawn configurations of each command validate, and between them every variant (gait
+    type, swimmer family) and the model kinds occur, defaults filled in (30 were too few: a
+    derandomised draw depends on the test's source, and one edit lost the ellipse gaits)."""
     from hypothesis import given, settings
 
     from swimrs import testing
 
     schema = cli.SCHEMAS[command]
     wanted = {**schema.tags()}
-    if command == "scan":
+    if command in ("scan", "optimize", "plan"):
         wanted["model.kind"] = ("swimmer", "closed_form")
     seen: set[tuple[str, str]] = set()
 
@@ -436,7 +437,7 @@ def test_generated_configs_validate_and_reach_every_variant(command):
             cfg = cfg[name]
         return cfg
 
-    @settings(max_examples=30, derandomize=True, database=None)
+    @settings(max_examples=60, derandomize=True, database=None)
     @given(cfg=testing.cli_configs(command))
     def draw(cfg):
         seen.update((p, value(schema.validate(cfg), p)) for p in wanted)
@@ -444,7 +445,7 @@ def test_generated_configs_validate_and_reach_every_variant(command):
     draw()
     assert {(p, v) for p, vs in wanted.items() for v in vs} == seen
     # families x gait types; the scan's model kind is a choice, not a variant
-    assert len(testing.cli_variants(command)) == {"simulate": 2 * 4, "scan": 2}[command]
+    assert len(testing.cli_variants(command)) == {"simulate": 2 * 4}.get(command, 2)
 
 
 @pytest.mark.parametrize(

@@ -90,6 +90,7 @@ def test_bad_input_is_refused():
         ("closed_form", "euclidean_length"),
         ("conformal", "euclidean_length"),
         ("conformal", "energy"),
+        ("conformal", "metric_length"),
     ],
 )
 def test_efficiency_gradient_matches_central_differences(name, cost):
@@ -165,3 +166,19 @@ def test_small_loops_reach_the_curvature_prediction():
         errors.append(abs(res.efficiency / (f01 * r / 2) - 1))
     assert errors[-1] < 3e-3
     assert errors[0] / errors[1] > 3 and errors[1] / errors[2] > 3, errors  # second order
+
+
+def test_metric_costs_agree_with_the_stroke_energy():
+    """``energy = sqrt(T E)`` with ``E`` from :meth:`Model.stroke_energy` (an independent
+    quadrature, to its own tolerance), and the metric length is at most the energy
+    (Cauchy-Schwarz)."""
+    model = swimrs.Swimmer(swimrs.ConformalShape(2))
+    g = _stroke(model.n_params, 2, 0.05, seed=7)
+    theta = design.fourier_coefficients(g)
+    costs = {
+        c: design._Efficiency(model, np.ones(3), c, 2, g.period, (0.0, 0.0, 0.0)).cost(theta)[0]
+        for c in ("energy", "metric_length")
+    }
+    e = model.stroke_energy(g, rtol=1e-12)
+    assert costs["energy"] ** 2 / g.period == pytest.approx(e, rel=1e-9)
+    assert costs["metric_length"] < costs["energy"]

@@ -56,3 +56,32 @@ def test_the_base_refuses_what_it_cannot_do():
         Model().control_core(True)
     with pytest.raises(swimrs.InputError, match="model must be a Swimmer"):
         control.lie_rank(object(), np.zeros(9), depth=1)
+
+
+def test_simulate_many_on_a_client_equals_the_batch():
+    """An executor (here threads: the Rust batches release the GIL) gives the batch's results,
+    in order, and an item's failure keeps its index in the whole ensemble."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from swimrs import gaits, paper
+
+    m = paper.ClosedFormModel()
+    strokes = [gaits.Circle((0, 1), 0.1 + 0.05 * k, 2 * np.pi, 3) for k in range(11)]
+    imps = np.random.default_rng(0).normal(size=(11, 3)) * 0.1
+    ref = m.simulate_many(strokes, 3.0, impulses=imps)
+    with ThreadPoolExecutor(2) as pool:
+        got = m.simulate_many(strokes, 3.0, impulses=imps, client=pool)
+        assert len(got) == 11
+        for a, b in zip(ref, got, strict=True):
+            np.testing.assert_array_equal(a.state, b.state)
+        shared = m.simulate_many(strokes[0], 3.0, impulses=imps, client=pool)
+        np.testing.assert_array_equal(
+            shared[5].state, m.simulate(strokes[0], 3.0, impulse=imps[5]).state
+        )
+        bad = list(strokes)
+        bad[9] = gaits.Circle((0, 1), 50.0, 2 * np.pi, 3)  # leaves the admissible set
+        with pytest.raises(swimrs.IntegrationError) as err:
+            m.simulate_many(bad, 3.0, client=pool)
+        assert err.value.index == 9
+    with pytest.raises(swimrs.InputError, match="submit"):
+        m.simulate_many(strokes, 3.0, client="localhost")

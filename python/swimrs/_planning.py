@@ -358,6 +358,8 @@ class _Stage:
 
         red, constraint = self.red, self.constraint
         c0 = self.cost(z)[0]
+        if c0 <= 0.0:  # the rest shape held reaches the target: nothing is cheaper
+            return z, r, [], f"order {self.order}: holding the rest shape reaches the target"
         # SLSQP works on x = z / scale: harmonic h's coefficients scaled by 1/h, so that the
         # Euclidean part of the cost, sum_h h^2 |z_h|^2, is isotropic in x (BFGS starts from
         # the identity)

@@ -1,5 +1,6 @@
 """Command line: ``swimrs demo`` (the main job), ``swimrs simulate CONFIG.toml``,
-``swimrs scan CONFIG.toml`` (Monte Carlo rank scan) and ``swimrs paper-report``.
+``swimrs scan CONFIG.toml`` (Monte Carlo rank scan), ``swimrs optimize CONFIG.toml`` (optimal
+gait), ``swimrs plan CONFIG.toml`` (point-to-point motion) and ``swimrs paper-report``.
 
 Each configuration command has one declarative schema in :data:`SCHEMAS` (see
 :mod:`swimrs._schema`); a configuration is validated against it before any work, and the readers
@@ -174,8 +175,37 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
         labels=["closed form (derived), p = 0", "full model, p = 0"],
     )
     _savefig(fig, outdir / "rank_map_s2s3.png")
+    _demo_design(sw, cf, outdir)
     print(f"figures written to {outdir}/")
     return 0
+
+
+def _demo_design(sw: Swimmer, cf: Any, outdir: Path) -> None:
+    """The demo's design part: the closed form's optimal gait (and what it does on the full
+    model), and a planned motion of the full model with initial impulse."""
+    from . import design, plotting
+
+    print("\nDesign (swimrs.design):")
+    opt = design.optimize_gait(cf, "x", order=2, margin=0.3, maxiter=100)
+    eta_full = float(sw.holonomy(opt.gait)[0]) / opt.cost
+    print(
+        f"  optimal 2nd-order gait of the closed form along x: efficiency {opt.efficiency:.6f} "
+        f"(dx {opt.net[0]:.4e} per length {opt.cost:.4f}); the same stroke on the full model: "
+        f"{eta_full:.6f}"
+    )
+    _savefig(opt.plot(cf), outdir / "gait_optimum_closed_form.png")
+    imp = (0.2, 0.1, 0.05)
+    n = sw.n_params
+    hold = gaits.Fourier(2 * np.pi, np.zeros(n), np.zeros((1, n)), np.zeros((1, n)))
+    drift = sw.simulate(hold, 2 * np.pi, impulse=imp, rtol=1e-12, atol=1e-14).pose[-1]
+    target = drift + np.array([0.01, -0.005, 0.01])
+    p = design.plan(sw, target, impulse=imp, order=2, optimize=False)
+    print(
+        f"  plan, full model, p(0) = {imp}: the drift alone reaches "
+        f"({drift[0]:.4f}, {drift[1]:.4f}, {drift[2]:.4f}); target offset by "
+        f"(0.01, -0.005, 0.01) reached with final pose error {p.error:.1e} (re-simulated)"
+    )
+    _savefig(plotting.plot_plan(p, sw.shape), outdir / "plan_full.png")
 
 
 # --- the configurations: one schema per command ------------------------------------------
@@ -360,7 +390,8 @@ def _simulate_sizes(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None
         )
 
 
-def _scan_model(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+def _model_kind(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+    """``[model]`` against ``[swimmer]`` (scan, optimize, plan)."""
     kind, sc = cfg["model"]["kind"], cfg["swimmer"]
     if cfg["model"]["printed"] and kind != "closed_form":
         raise ConfigError('model.printed = true applies to model.kind = "closed_form" only')
@@ -374,7 +405,11 @@ def _scan_model(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
                 raise ConfigError(f'swimmer.{key} does not apply to model.kind = "closed_form"')
         if cfg["model"]["printed"] and not sc["mason_burdick"]:
             raise ConfigError("model.printed = true exists for the Mason-Burdick modes only")
-    n, scan = _n_params(sc), cfg["scan"]
+
+
+def _scan_model(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+    _model_kind(raw, cfg, path)
+    n, scan = _n_params(cfg["swimmer"]), cfg["scan"]
     names = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if scan["impulse"] == "free" else [])
     names += [f"s{k + 1}" for k in range(n)]
     for key in ("low", "high"):
@@ -401,6 +436,81 @@ def _box(scan: dict[str, Any], dim: int) -> tuple[np.ndarray, np.ndarray]:
             side = np.array(scan[key], dtype=float)
         sides.append(side)
     return sides[0], sides[1]
+
+
+MODEL = Table(
+    {
+        "kind": Key(
+            Choice(("swimmer", "closed_form")),
+            "the full model of [swimmer] or the paper's closed form",
+            "swimmer",
+        ),
+        "printed": Key(Bool(), "closed form: the fields as printed", False),
+    }
+)
+
+
+def _design_model(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+    _model_kind(raw, cfg, path)
+    if cfg["model"]["printed"]:
+        raise ConfigError("model.printed = true has no connection to optimise or plan on")
+
+
+def _plan_sizes(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
+    _design_model(raw, cfg, path)
+    n, rest = _n_params(cfg["swimmer"]), cfg["plan"]["rest_shape"]
+    if rest is not None and len(rest) != n:
+        raise ConfigError(
+            f"plan.rest_shape has {len(rest)} entries; the swimmer has {n} shape parameters"
+        )
+
+
+_MARGIN = Key(Float(0.0, 1.0, lo_open=True, hi_open=True), "admissibility margin", 0.1)
+_IMPULSE = Key(Numbers(Float(), (3,)), "initial impulse (p1, p2, p3)", [0.0, 0.0, 0.0])
+
+OPTIMIZE = Table(
+    {
+        "direction": Key(Choice(("x", "y", "theta")), "the net motion to maximise", "x"),
+        "weights": Key(
+            Numbers(Float(), (3,)), "weights on (dx, dy, dtheta), instead of direction", None
+        ),
+        "cost": Key(
+            Choice(("euclidean_length", "metric_length", "energy")),
+            "cost per period (metric costs: conformal family)",
+            "euclidean_length",
+        ),
+        "order": Key(Int(1, 16), "harmonics of the stroke", 4),
+        "period": _PERIOD,
+        "impulse": _IMPULSE,
+        "n_starts": Key(Int(1, 1000), "random starts (the best is kept)", 1),
+        "margin": _MARGIN,
+        "seed": Key(Int(0, 2**63 - 1), "seed of the random starts", 0),
+        "maxiter": Key(Int(1, 100_000), "SLSQP iterations per start", 200),
+    }
+)
+
+PLAN = Table(
+    {
+        "target": Key(
+            Numbers(Float(), (3,)), "the pose (d1, d2, theta) to reach", example=[0.01, 0.0, 0.0]
+        ),
+        "start": Key(Numbers(Float(), (3,)), "the pose at t = 0", [0.0, 0.0, 0.0]),
+        "impulse": _IMPULSE,
+        "t_end": Key(Float(1e-6, 1e6), "duration", 2 * np.pi, "2 pi"),
+        "rest_shape": Key(Numbers(Float(), ("n",)), "s(0) = s(t_end)", None, "0"),
+        "cost": Key(
+            Choice(("auto", "energy", "euclidean_energy")),
+            'the cost minimised ("auto": energy where the model has it)',
+            "auto",
+        ),
+        "order": Key(Int(1, 16), "harmonics of the stroke", 4),
+        "margin": _MARGIN,
+        "optimize": Key(Bool(), "minimise the cost (else: reach the target only)", True),
+        "final_impulse": Key(
+            Numbers(Float(), (3,)), "impulse required at t_end (checked against conservation)", None
+        ),
+    }
+)
 
 
 #: One schema per command; ``SCHEMAS[cmd].validate(cfg)`` checks a parsed configuration and fills
@@ -488,6 +598,40 @@ SCHEMAS: dict[str, Schema] = {
             checks=(_scan_model,),
         ),
         "a Monte Carlo Lie-bracket rank scan: examples/scan.toml",
+    ),
+    "optimize": Schema(
+        "optimize",
+        Table(
+            {
+                "model": Key(MODEL, "the model", {}),
+                "swimmer": Key(SWIMMER, "the swimmer (closed form: mass, fluid_density, eps)", {}),
+                "optimize": Key(OPTIMIZE, "the optimal gait sought", {}),
+                "output": Key(
+                    Table({"dir": Key(Text(), "folder for the results", "swimrs-optimize")}),
+                    "where the results go (--out overrides)",
+                    {},
+                ),
+            },
+            checks=(_design_model,),
+        ),
+        "the most efficient Fourier stroke: examples/optimize.toml",
+    ),
+    "plan": Schema(
+        "plan",
+        Table(
+            {
+                "model": Key(MODEL, "the model", {}),
+                "swimmer": Key(SWIMMER, "the swimmer (closed form: mass, fluid_density, eps)", {}),
+                "plan": Key(PLAN, "the motion planned"),
+                "output": Key(
+                    Table({"dir": Key(Text(), "folder for the results", "swimrs-plan")}),
+                    "where the results go (--out overrides)",
+                    {},
+                ),
+            },
+            checks=(_plan_sizes,),
+        ),
+        "a stroke from rest to rest that reaches a target pose: examples/plan.toml",
     ),
 }
 
@@ -653,6 +797,150 @@ def run_scan(path: str, out: str | None = None) -> Any:
     return res
 
 
+def _gait_json(g: gaits.Fourier) -> dict[str, Any]:
+    return {
+        "period": g.period,
+        "mean": g.mean.tolist(),
+        "cos": g.cos.tolist(),
+        "sin": g.sin.tolist(),
+    }
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    import json
+
+    from . import _files
+
+    _files.write_atomic(path, lambda fh: fh.write(json.dumps(data, indent=2).encode()))
+
+
+def run_optimize(path: str, out: str | None = None) -> Any:
+    """Run ``swimrs optimize`` on a TOML configuration (see ``examples/optimize.toml`` and
+    ``SCHEMAS["optimize"]``): writes ``optimum.json`` (the gait's coefficients, efficiency, net
+    motion, cost, history), ``gait_optimum.png`` (the loop over the curvature map) and
+    ``path.png`` (two periods of the optimal stroke), which exist only if the run succeeds."""
+    from . import design
+
+    cfg = SCHEMAS["optimize"].load(path)
+    outdir = Path(out or cfg["output"]["dir"])
+    _check_folder(outdir)
+    with _blame(path, "model" if cfg["model"]["kind"] == "closed_form" else "swimmer"):
+        model = _model_from(cfg)
+    oc = cfg["optimize"]
+    direction = oc["weights"] if oc["weights"] is not None else oc["direction"]
+    with _blame(path, "optimize"):
+        opt = design.optimize_gait(
+            model,
+            direction,
+            cost=oc["cost"],
+            order=oc["order"],
+            period=oc["period"],
+            impulse=oc["impulse"],
+            n_starts=oc["n_starts"],
+            margin=oc["margin"],
+            seed=oc["seed"],
+            maxiter=oc["maxiter"],
+        )
+    tr = model.simulate(opt.gait, 2 * opt.gait.period, impulse=oc["impulse"], rtol=1e-12)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from . import plotting
+
+    names = ("optimum.json", "gait_optimum.png", "path.png")
+    with _writing(outdir, [outdir / f for f in names]):
+        _write_json(
+            outdir / "optimum.json",
+            {
+                "gait": _gait_json(opt.gait),
+                "efficiency": opt.efficiency,
+                "net": opt.net.tolist(),
+                "direction": opt.direction.tolist(),
+                "cost_kind": opt.cost_kind,
+                "cost": opt.cost,
+                "cost_estimate": opt.cost_estimate,
+                "success": opt.success,
+                "message": opt.message,
+                "starts": opt.starts,
+                "history": opt.history.tolist(),
+            },
+        )
+        _savefig(opt.plot(model), outdir / "gait_optimum.png")
+        _savefig(
+            plotting.plot_path(tr, model.shape, title="two periods of the optimal stroke"),
+            outdir / "path.png",
+        )
+    print(
+        f"optimal gait (order {oc['order']}, {opt.cost_kind}): efficiency {opt.efficiency:.6g}, "
+        f"net dx={opt.net[0]:.6e} dy={opt.net[1]:.6e} dtheta={opt.net[2]:.6e}, "
+        f"cost {opt.cost:.6g} ({'converged' if opt.success else opt.message})"
+    )
+    print(f"written to {outdir}/")
+    return opt
+
+
+def run_plan(path: str, out: str | None = None) -> Any:
+    """Run ``swimrs plan`` on a TOML configuration (see ``examples/plan.toml`` and
+    ``SCHEMAS["plan"]``): writes ``plan.json`` (the stroke's coefficients, the final pose
+    error of its re-simulation, the cost), ``trajectory.npz``, ``trajectory.csv`` and
+    ``plan.png``, which exist only if the run succeeds."""
+    from . import design
+
+    cfg = SCHEMAS["plan"].load(path)
+    outdir = Path(out or cfg["output"]["dir"])
+    _check_folder(outdir)
+    with _blame(path, "model" if cfg["model"]["kind"] == "closed_form" else "swimmer"):
+        model = _model_from(cfg)
+    pc = cfg["plan"]
+    with _blame(path, "plan"):
+        p = design.plan(
+            model,
+            pc["target"],
+            start=pc["start"],
+            impulse=pc["impulse"],
+            t_end=pc["t_end"],
+            rest_shape=pc["rest_shape"],
+            cost=None if pc["cost"] == "auto" else pc["cost"],
+            order=pc["order"],
+            margin=pc["margin"],
+            optimize=pc["optimize"],
+            final_impulse=pc["final_impulse"],
+        )
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from . import plotting
+
+    names = ("plan.json", "trajectory.npz", "trajectory.csv", "plan.png")
+    with _writing(outdir, [outdir / f for f in names]):
+        _write_json(
+            outdir / "plan.json",
+            {
+                "gait": _gait_json(p.gait),
+                "target": p.target.tolist(),
+                "start": p.start.tolist(),
+                "impulse": p.impulse.tolist(),
+                "t_end": p.t_end,
+                "error": p.error,
+                "cost_kind": p.cost_kind,
+                "cost": p.cost,
+                "optimality": p.optimality,
+                "drift": p.drift.tolist(),
+                "final_impulse": p.final_impulse.tolist(),
+                "message": p.message,
+            },
+        )
+        p.trajectory.save(outdir / "trajectory.npz")
+        p.trajectory.to_csv(outdir / "trajectory.csv")
+        _savefig(plotting.plot_plan(p, model.shape), outdir / "plan.png")
+    print(
+        f"plan to {p.target.tolist()} in t = {p.t_end:.6g}: final pose error {p.error:.2e} "
+        f"(re-simulated), {p.cost_kind} {p.cost:.6g}, optimality {p.optimality:.1e}"
+    )
+    print(f"written to {outdir}/")
+    return p
+
+
 def _paper_report(out: str, quick: bool) -> None:
     """``swimrs paper-report``: a line per check on standard error (a bar on a terminal)."""
     from . import report
@@ -695,6 +983,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for name, what, out_help in (
         ("simulate", "simulate the swimmer of a TOML configuration", "output folder"),
         ("scan", "Monte Carlo Lie-bracket rank scan of a TOML configuration", "output .npz"),
+        ("optimize", "the optimal gait of a TOML configuration", "output folder"),
+        ("plan", "plan a point-to-point motion of a TOML configuration", "output folder"),
     ):
         schema = SCHEMAS[name]
         c = sub.add_parser(
@@ -717,6 +1007,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             run_config(args.config, args.out)
         elif args.command == "scan":
             run_scan(args.config, args.out)
+        elif args.command == "optimize":
+            run_optimize(args.config, args.out)
+        elif args.command == "plan":
+            run_plan(args.config, args.out)
         elif args.command == "paper-report":
             _paper_report(args.out, args.quick)
     except SwimrsError as e:

@@ -103,6 +103,9 @@ def net_motion_gradient(
 #: Times per period of the trapezoidal cost integrals and of the sampled admissibility constraint.
 COST_TIMES = 128
 CONSTRAINT_TIMES = 32
+#: ... at least this many times per harmonic (a harmonic sampled 16 times per period dips
+#: at most ``1 - cos(pi / 16) = 1.9 %`` of its amplitude below its samples).
+CONSTRAINT_TIMES_PER_HARMONIC = 16
 #: Times per harmonic of the sampled box constraint: a harmonic sampled at 64 points per
 #: period overshoots its samples by at most ``1 - cos(pi / 64) = 1.2e-3`` of its amplitude.
 BOX_TIMES_PER_HARMONIC = 64
@@ -110,7 +113,7 @@ BOX_TIMES_PER_HARMONIC = 64
 #: absolute for a one-sided bound), that :meth:`Constraint.check` accepts.
 BOX_TOLERANCE = 1e-3
 DIRECTIONS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "theta": (0.0, 0.0, 1.0)}
-COSTS = ("euclidean_length", "energy")
+COSTS = ("euclidean_length", "metric_length", "energy")
 #: Angles of the boundary function in the sampled admissibility constraint (the result is
 #: checked exactly; the margin absorbs what the samples miss between them).
 CONSTRAINT_ANGLES = 48
@@ -203,9 +206,8 @@ class Constraint:
     def __init__(self, model: Model, harmonics: int, period: float, margin: float, bounds: Any):
         self.shape, self.margin, self.n = model.shape, margin, model.n_params
         self.kind, self.edge = _edge_rows(model.shape, CONSTRAINT_ANGLES)
-        self.basis = _Basis(
-            self.n, harmonics, period, np.arange(CONSTRAINT_TIMES) * period / CONSTRAINT_TIMES
-        )
+        m_t = max(CONSTRAINT_TIMES, CONSTRAINT_TIMES_PER_HARMONIC * harmonics)
+        self.basis = _Basis(self.n, harmonics, period, np.arange(m_t) * period / m_t)
         self.lo, self.hi = _parse_bounds(bounds, self.n)
         self.p_count = self.n * (1 + 2 * harmonics)
         m_box = BOX_TIMES_PER_HARMONIC * harmonics
@@ -289,9 +291,9 @@ class _Efficiency:
     ) -> None:
         self.model, self.w, self.cost_kind, self.impulse = model, w, cost, impulse
         self.n, self.h, self.period = model.n_params, harmonics, period
-        if cost == "energy" and getattr(model, "solver", None) != "spectral":
+        if cost in ("energy", "metric_length") and getattr(model, "solver", None) != "spectral":
             raise _arrays.InputError(
-                'cost="energy" needs the exact derivatives of the shape metric: the spectral '
+                f"cost={cost!r} needs the exact derivatives of the shape metric: the spectral "
                 "solver (swimrs.Swimmer(swimrs.ConformalShape(...)))"
             )
         self.basis = _Basis(self.n, harmonics, period, np.arange(times) * period / times)
@@ -311,12 +313,18 @@ class _Efficiency:
             unit = ds / np.where(speed > 0, speed, 1.0)[:, None]
             return float(speed.sum() * dt), np.einsum("mi,mij->j", unit, b.db) * dt
         g, dg = self.model.shape_metric(b.b @ theta, order=1, progress=False)
-        e = np.einsum("mi,mij,mj->", ds, g, ds) * dt
+        q = np.einsum("mi,mij,mj->m", ds, g, ds)  # s'^T G s' at each time
         # d(s'^T G s') = 2 s'^T G B' + s'^T (sum_k dG_k B_k) s'
-        de = 2 * np.einsum("mi,mij,mjp->p", ds, g, b.db)
-        de += np.einsum("mi,mkij,mj,mkp->p", ds, dg, ds, b.b)
+        dq = 2 * np.einsum("mi,mij,mjp->mp", ds, g, b.db)
+        dq += np.einsum("mi,mkij,mj,mkp->mp", ds, dg, ds, b.b)
+        if self.cost_kind == "metric_length":
+            # oint sqrt(s'^T G s') dt: the length of the loop in the kinetic metric
+            root = np.sqrt(np.maximum(q, 0.0))
+            safe = np.where(root > 0, root, 1.0)
+            return float(root.sum() * dt), (dq / (2 * safe)[:, None]).sum(axis=0) * dt
+        e = q.sum() * dt
         c = float(np.sqrt(T * e))
-        return c, T * de * dt / (2 * c)
+        return c, T * dq.sum(axis=0) * dt / (2 * c)
 
     def cost_estimate(self, theta: NDArray[np.float64]) -> float:
         """The trapezoid's error estimate: the relative difference of the cost on the even
@@ -399,10 +407,13 @@ def optimize_gait(
     ----------
     model : Swimmer or paper.ClosedFormModel
     direction : {"x", "y", "theta"} or (3,) weight ``w`` on the net motion ``(dx, dy, dtheta)``
-    cost : {"euclidean_length", "energy"}
-        ``C = oint |s'| dt`` (length in parameter space), or ``C = sqrt(T oint s'^T G s' dt)``
-        (the shape metric's energy normalised by the period ``T``, scale-free as in Hatton's
-        inertial costs; the spectral solver only, which has the exact ``dG``).
+    cost : {"euclidean_length", "metric_length", "energy"}
+        ``C = oint |s'| dt`` (length in parameter space), ``C = oint sqrt(s'^T G s') dt``
+        (length in the kinetic shape metric ``G`` of :meth:`Model.shape_metric`), or
+        ``C = sqrt(T oint s'^T G s' dt)`` (the metric's energy normalised by the period
+        ``T``, scale-free as in Hatton's inertial costs; by Cauchy–Schwarz it is at least the
+        metric length, with equality at constant metric speed). The metric costs need the
+        exact ``dG``: the spectral solver.
     order : int
         Harmonics ``H`` (1 to 16).
     period : float
@@ -497,7 +508,14 @@ class _Start:
                 # finite wall pointing back in (the step is rejected), never a simulation there
                 worst = int(np.argmin(val))
                 return WALL * (1 - float(val[worst])), -WALL * cjac[worst]
-            eta, grad = eff(theta)
+            try:
+                eta, grad = eff(theta)
+            except (_core.SolverError, _core.IntegrationError):
+                # a stroke the exterior solve cannot resolve to its tolerance (between the
+                # sampled times, or a shape it needs too many nodes for): a wall too, pointing
+                # toward the interior of the sampled set
+                worst = int(np.argmin(val))
+                return WALL * (1 + float(val[worst])), -WALL * cjac[worst]
             history.append(eta)
             return -eta, -grad
 
@@ -532,6 +550,8 @@ class _Start:
             success=bool(res.success),
             message=str(res.message),
             starts=[],
+            direction=np.array(eff.w, dtype=float),
+            cost_kind=eff.cost_kind,
         )
 
 
@@ -564,6 +584,15 @@ class GaitOptimum:
     success: bool
     message: str
     starts: list[float]
+    #: The weight ``w`` on ``(dx, dy, dtheta)`` and the cost that were optimised.
+    direction: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.eye(3)[0])
+    cost_kind: str = "euclidean_length"
+
+    def plot(self, model: Model, plane: tuple[int, int] | None = None) -> Any:
+        """:func:`swimrs.plotting.plot_gait_optimum`: the loop over the curvature map."""
+        from .plotting import plot_gait_optimum
+
+        return plot_gait_optimum(model, self, plane)
 
 
 def plan(

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _arrays
+from . import _arrays, _core
 from . import phases as _phases
 from .trajectory import Trajectory
 from .trajectory import simulate as _simulate
@@ -171,7 +171,9 @@ class Model:
         """
         return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
 
-    def simulate_many(self, gaits: Any, t_end: float, **kwargs: Any) -> list[Trajectory]:
+    def simulate_many(
+        self, gaits: Any, t_end: float, client: Any = None, **kwargs: Any
+    ) -> list[Trajectory]:
         """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial
         :meth:`simulate` calls.
 
@@ -184,6 +186,12 @@ class Model:
             Initial impulse and pose per item (default zeros).
         progress : bool, optional
             tqdm bar (default: shown for 64+ items on a terminal).
+        client : optional
+            Spread the items over a ``dask.distributed.Client`` or a ``concurrent.futures``
+            executor (anything with ``submit(fn, *args, **kw)`` returning futures with
+            ``result()``), in :data:`CLIENT_CHUNKS` chunks, each one Rust batch; the results
+            are those of the call without a client, in order. A process-based client must be
+            able to pickle the model.
         **kwargs
             As :meth:`simulate`.
 
@@ -196,7 +204,9 @@ class Model:
         IntegrationError
             For the first failed item, with its ``index``, ``t_reached`` and ``partial``.
         """
-        return _simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
+        if client is None:
+            return _simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
+        return _on_client(client, self, gaits, t_end, kwargs)
 
     def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
         """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
@@ -207,3 +217,44 @@ class Model:
         """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
         increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
         return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)
+
+
+#: Chunks an ensemble is split into on a client.
+CLIENT_CHUNKS = 8
+
+
+def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str, Any]) -> Any:
+    """:meth:`Model.simulate_many` in chunks on ``client`` (item ``i`` of every per-item
+    argument goes to the chunk holding item ``i``)."""
+    from .gaits import Gait
+
+    if not callable(getattr(client, "submit", None)):
+        raise _arrays.InputError(
+            f"client must have a submit(fn, *args) method (a dask Client or a "
+            f"concurrent.futures executor), got {_arrays.describe(client)}"
+        )
+    shared = isinstance(gaits, Gait) or callable(gaits)
+    glist = [gaits] if shared else list(gaits)
+    per_item = {k: kw.pop(k) for k in ("impulses", "poses") if kw.get(k) is not None}
+    sizes = [len(glist)] + [len(np.atleast_2d(v)) for v in per_item.values()]
+    k = max(sizes)
+    if k == 0:
+        raise _arrays.InputError("gaits must not be empty")
+    kw.setdefault("progress", False)
+    edges = np.linspace(0, k, min(CLIENT_CHUNKS, k) + 1).astype(int)
+    futures = []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        part = glist if len(glist) == 1 else glist[a:b]
+        extra = {name: np.atleast_2d(v)[a:b] for name, v in per_item.items()}
+        futures.append(
+            client.submit(_simulate_many, model._core, model.n_params, part, t_end, **extra, **kw)
+        )
+    out: list[Trajectory] = []
+    for a, f in zip(edges[:-1], futures, strict=True):
+        try:
+            out += f.result()
+        except _core.IntegrationError as e:
+            if getattr(e, "index", None) is not None:
+                e.index += int(a)
+            raise
+    return out

@@ -248,3 +248,151 @@ def plot_gait_family(parameter: Any, net: Any, label: str = "stroke radius r", a
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     return fig
+
+
+def _curvatures(model: Any, pts: Any) -> Any:
+    """``model.curvature`` at many shapes, ``(k, 3, n, n)`` (batched where the model batches);
+    a shape the exterior solve cannot resolve to its tolerance is left blank (NaN)."""
+    from ._core import SolverError
+
+    n = model.n_params
+    out = np.full((len(pts), 3, n, n), np.nan)
+    for a in range(0, len(pts), 64):  # batches; one point at a time in a batch that fails
+        chunk = pts[a : a + 64]
+        try:
+            out[a : a + len(chunk)] = model.curvature(chunk)
+            continue
+        except SolverError:
+            pass
+        except ValueError:  # a model that takes one shape at a time
+            pass
+        for k, p in enumerate(chunk):
+            try:
+                out[a + k] = model.curvature(p)
+            except SolverError:
+                pass
+    return out
+
+
+#: Shapes of a map closer than this to the edge of the admissible set (1 - T-norm, or min F)
+#: are left blank: the exterior solve needs thousands of nodes there.
+MAP_EDGE = 0.1
+
+
+def _inside(shape: Any, pts: Any) -> Any:
+    from .shapes import ConformalShape
+
+    if isinstance(shape, ConformalShape):
+        return np.array([shape.t_norm(p) < 1 - MAP_EDGE for p in pts])
+    if hasattr(shape, "min_radius"):
+        return np.array([shape.min_radius(p) > MAP_EDGE for p in pts])
+    return np.array([shape.is_admissible(p) for p in pts])
+
+
+def _main_plane(gait: Any) -> tuple[int, int]:
+    """The two shape parameters the stroke moves most (its widest plane)."""
+    amp = np.abs(gait.cos).sum(axis=0) + np.abs(gait.sin).sum(axis=0)
+    i, j = sorted(int(k) for k in np.argsort(-amp)[:2])
+    return i, j
+
+
+def plot_gait_optimum(
+    model: Any, optimum: Any, plane: tuple[int, int] | None = None, n: int = 41
+) -> Any:
+    """The optimal loop of :func:`swimrs.design.optimize_gait` over the curvature it exploits:
+    ``w . F_ij`` (the optimised direction's component of the curvature, ``w`` the direction's
+    weight) on the slice of shape space through the loop's mean spanned by ``s_i, s_j``
+    (default: the stroke's widest plane), the loop with arrows in its sense of traversal, the
+    net motion and the efficiency in the title (the picture of GeometricSystemPlotter's gait
+    optimiser, on the exact model)."""
+    import matplotlib.pyplot as plt
+
+    g = optimum.gait
+    i, j = _main_plane(g) if plane is None else plane
+    ts = np.linspace(0, g.period, 400)
+    stroke = g(ts)[0]
+    span = max(np.ptp(stroke[:, i]), np.ptp(stroke[:, j]))
+    extent = 0.75 * span
+    xx, yy, pts = _slice(g.mean, (i, j), extent, n)
+    inside = _inside(model.shape, pts)
+    w = np.asarray(getattr(optimum, "direction", (1.0, 0.0, 0.0)), dtype=float)
+    f = np.full(len(pts), np.nan)
+    if inside.any():
+        f[inside] = np.einsum("c,kc->k", w, _curvatures(model, pts[inside])[:, :, i, j])
+    fig, ax = plt.subplots(figsize=(6.2, 5.2), constrained_layout=True)
+    z = f.reshape(xx.shape)
+    lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
+    im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
+    fig.colorbar(im, ax=ax, shrink=0.9, label=rf"$w \cdot F_{{{i + 1}{j + 1}}}(s)$")
+    ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.6, label="optimal stroke")
+    for k in range(0, 400, 50):  # direction of traversal
+        ax.annotate(
+            "",
+            xy=(stroke[k + 1, i], stroke[k + 1, j]),
+            xytext=(stroke[k, i], stroke[k, j]),
+            arrowprops={"arrowstyle": "-|>", "color": "k", "lw": 1.2},
+        )
+    ax.plot(stroke[0, i], stroke[0, j], "ko", ms=4)
+    ax.set_xlabel(f"$s_{i + 1}$")
+    ax.set_ylabel(f"$s_{j + 1}$")
+    ax.set_aspect("equal")
+    net = optimum.net
+    ax.set_title(
+        f"optimal gait: efficiency {optimum.efficiency:.4g}\n"
+        rf"net $(\Delta x, \Delta y, \Delta\theta)$ = ({net[0]:.3g}, {net[1]:.3g}, {net[2]:.3g})",
+        fontsize=10,
+    )
+    ax.legend(loc="lower right", fontsize=8)
+    return fig
+
+
+def plot_plan(plan: Any, shape: Shape, outlines: int = 6) -> Any:
+    """A point-to-point plan (:func:`swimrs.design.plan`), in three panels: the body at
+    ``outlines`` instants along the path (true scale); the path alone, zoomed to its size,
+    with the start, the target pose (marker and heading) and, with impulse, the drift of the
+    rest shape held; the shape parameters over time."""
+    import matplotlib.pyplot as plt
+
+    fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(16, 4.8), constrained_layout=True)
+    tr = plan.trajectory
+    plot_path(tr, shape, ax=ax, outlines=outlines, title="the body along the planned path")
+    d = tr.pose[:, :2]
+    pts = np.vstack(
+        [d, plan.target[None, :2]] + ([plan.drift[None, :2]] * bool(np.any(plan.impulse)))
+    )
+    size = max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1e-12)
+    cx.plot(d[:, 0], d[:, 1], "-", color="C0", lw=1.8, label="path of the body frame")
+    cx.plot(*d[0], "ko", ms=5, label="start")
+    for pose, colour, what in ((tr.pose[-1], "C0", None), (plan.target, "crimson", "target")):
+        x0, y0, th0 = pose
+        cx.quiver(
+            x0,
+            y0,
+            0.15 * size * np.cos(th0),
+            0.15 * size * np.sin(th0),
+            angles="xy",
+            scale_units="xy",
+            scale=1.0,
+            color=colour,
+            width=0.006,
+        )
+        if what:
+            cx.plot(x0, y0, "x", color=colour, ms=10, mew=2, label=f"{what} (heading arrow)")
+    if np.any(plan.impulse):
+        cx.plot(*plan.drift[:2], "+", color="gray", ms=12, mew=2, label="drift (rest shape held)")
+    cx.set_aspect("equal")
+    cx.margins(0.15)
+    cx.set_xlabel("$d_1$")
+    cx.set_ylabel("$d_2$")
+    cx.legend(loc="best", fontsize=8)
+    cx.set_title(
+        f"the path, zoomed: final pose error {plan.error:.1e}\n{plan.cost_kind} {plan.cost:.4g}",
+        fontsize=10,
+    )
+    for k in range(tr.shape.shape[1]):
+        bx.plot(tr.t, tr.shape[:, k], label=f"$s_{k + 1}$")
+    bx.set_xlabel("$t$")
+    bx.set_ylabel("shape parameters $s(t)$")
+    bx.set_title("the stroke: rest shape to rest shape", fontsize=10)
+    bx.legend(loc="best", fontsize=8)
+    return fig

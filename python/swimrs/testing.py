@@ -658,6 +658,49 @@ def _printed(draw: Any, d: _Draft, key: Key) -> Any:
     return _maybe(draw, st.booleans() if _closed_form(d) else st.just(False))
 
 
+def _optimize_table(draw: Any) -> dict[str, Any]:
+    """A cheap ``[optimize]`` table, drawn whole (its defaults, order 4 and 200 iterations,
+    take minutes on the full radial model): order 1 or 2, at most 5 iterations."""
+    vec = st.lists(st.floats(-0.05, 0.05), min_size=3, max_size=3)
+    out: dict[str, Any] = {
+        "order": draw(st.integers(1, 2)),
+        "maxiter": draw(st.integers(1, 5)),
+        "margin": draw(st.floats(0.3, 0.6)),
+    }
+    optional = {
+        "direction": st.sampled_from(("x", "y", "theta")),
+        "weights": st.lists(st.floats(-1.0, 1.0), min_size=3, max_size=3).filter(any),
+        "period": st.floats(1.0, 8.0),
+        "impulse": vec,
+        "n_starts": st.integers(1, 2),
+        "seed": st.integers(0, 2**63 - 1),
+    }
+    for name, values in optional.items():
+        v = _maybe(draw, values)
+        if v is not _ABSENT:
+            out[name] = v
+    return out
+
+
+def _plan_table(draw: Any) -> dict[str, Any]:
+    """A cheap ``[plan]`` table, drawn whole: a target a few thousandths away (in reach of a
+    first-order stroke of every family), order 1 or 2, the cost not minimised."""
+    out: dict[str, Any] = {
+        "target": draw(st.lists(st.floats(-0.003, 0.003), min_size=3, max_size=3)),
+        "order": draw(st.integers(1, 2)),
+        "margin": draw(st.floats(0.3, 0.6)),
+        "optimize": False,
+    }
+    for name, values in {
+        "t_end": st.floats(1.0, 8.0),
+        "cost": st.sampled_from(("auto", "euclidean_energy")),
+    }.items():
+        v = _maybe(draw, values)
+        if v is not _ABSENT:
+            out[name] = v
+    return out
+
+
 _SWIMMER_OVERRIDES: dict[str, _Override] = {
     "swimmer.mass": _fixed(st.floats(0.5, 2.0)),
     "swimmer.body": _body,
@@ -689,6 +732,18 @@ _OVERRIDES: dict[str, dict[str, _Override]] = {
         "scan.tol": _fixed(_log_uniform(1e-12, 1e-4)),
         "scan.low": _box_side(-1.0),
         "scan.high": _box_side(1.0),
+    },
+    "optimize": {
+        **_SWIMMER_OVERRIDES,
+        "model.kind": _model_kind,
+        "model.printed": _fixed(st.just(False)),
+        "optimize": lambda draw, d, key: _optimize_table(draw),
+    },
+    "plan": {
+        **_SWIMMER_OVERRIDES,
+        "model.kind": _model_kind,
+        "model.printed": _fixed(st.just(False)),
+        "plan": lambda draw, d, key: _plan_table(draw),
     },
 }
 
@@ -785,7 +840,7 @@ def cli_configs(
 
     Parameters
     ----------
-    command : {"simulate", "scan"}
+    command : {"simulate", "scan", "optimize", "plan"}
         The commands that read a configuration.
     output : str, optional
         Set ``[output]`` (``dir`` for simulate, ``file`` for scan); by default the table is

@@ -96,7 +96,10 @@ def optimizer_bench() -> None:
     print("|---|---|---|---|")
     model = swimrs.Swimmer(swimrs.ConformalShape(2))
     n, h = model.n_params, 4
-    start = stroke(n, h, 0.02)
+    # shrunk into the sampled admissible set (margin 0.3) once, so that both runs start there
+    feasible = design.Constraint(model, h, 2 * np.pi, 0.3, None).feasible
+    theta0 = feasible(design.fourier_coefficients(stroke(n, h, 0.02)))
+    start = design._Efficiency(model, np.ones(3), "euclidean_length", h, 2 * np.pi, 0).gait(theta0)
     t = time.perf_counter()
     res = design.optimize_gait(model, "x", order=h, margin=0.3, start=start)
     te = time.perf_counter() - t
@@ -108,11 +111,12 @@ def optimizer_bench() -> None:
     calls = [0]
 
     cons = _constraint_of(model, h)
+    outer = design.Constraint(model, h, 2 * np.pi, 0.15, None)
 
     def value(theta: np.ndarray) -> float:
         calls[0] += 1
-        if cons["fun"](theta).min() < 0:
-            return design.WALL  # the same wall outside the sampled set as optimize_gait
+        if not outer.ok(theta):
+            return design.WALL  # the same wall as optimize_gait's, at half the margin
         g = eff.gait(theta)
         return -model.holonomy(g)[0] / eff.cost(theta)[0]
 
@@ -125,8 +129,11 @@ def optimizer_bench() -> None:
         options={"maxiter": 200, "ftol": 1e-12},
     )
     tf = time.perf_counter() - t
-    print(f"| SciPy SLSQP, finite-difference gradients | {tf:.1f} s | {-fd.fun:.8f} | {calls[0]} |")
-    print(f"\nspeed-up {tf / te:.1f}×, efficiencies differ by {abs(res.efficiency + fd.fun):.1e}")
+    # its last iterate may sit just outside the sampled set (SLSQP's constraint tolerance):
+    # shrunk back in, as optimize_gait does with its own
+    eta_fd = -value(feasible(fd.x))
+    print(f"| SciPy SLSQP, finite-difference gradients | {tf:.1f} s | {eta_fd:.8f} | {calls[0]} |")
+    print(f"\nspeed-up {tf / te:.1f}×, efficiencies differ by {abs(res.efficiency - eta_fd):.1e}")
 
 
 def _constraint_of(model, h: int) -> dict:
@@ -201,8 +208,9 @@ def plan_bench() -> None:
             costs = f"{raw.cost:.4g} → {best.cost:.4g}" if best else f"{raw.cost:.4g}"
             err = max(raw.error, best.error if best else 0.0)
             mini = f"{to:.2f} s" if best else "—"
+            where = ", ".join(f"{v:g}" for v in target)
             print(
-                f"| {name}, {tuple(target)} | {tr:.2f} s | {base} | {ratio} | {mini} "
+                f"| {name}, ({where}) | {tr:.2f} s | {base} | {ratio} | {mini} "
                 f"| {err:.1e} | {costs} |"
             )
 

@@ -145,7 +145,7 @@ def test_optimizer_bad_input():
         design.optimize_gait(model, "z")
     with pytest.raises(swimrs.InputError, match="cost='speed' must be one of"):
         design.optimize_gait(model, cost="speed")
-    with pytest.raises(swimrs.InputError, match='cost="energy" needs'):
+    with pytest.raises(swimrs.InputError, match="cost='energy' needs"):
         design.optimize_gait(model, cost="energy")
     with pytest.raises(swimrs.InputError, match="period=0.0 must be finite"):
         design.optimize_gait(model, period=0.0)
@@ -182,3 +182,25 @@ def test_metric_costs_agree_with_the_stroke_energy():
     e = model.stroke_energy(g, rtol=1e-12)
     assert costs["energy"] ** 2 / g.period == pytest.approx(e, rel=1e-9)
     assert costs["metric_length"] < costs["energy"]
+
+
+def test_optimum_is_invariant_under_reparametrisation_and_found_from_every_start():
+    """Zero impulse: the net motion is geometric, so a time reparametrisation of the returned
+    gait (same loop, other speed) and a change of its period leave it unchanged; three random
+    starts reach the same optimum (the closed form's is on the margin of the admissible set)."""
+    model = paper.ClosedFormModel()
+    res = design.optimize_gait(model, "x", order=1, margin=0.3, n_starts=3, seed=5)
+    assert len(res.starts) == 3
+    assert max(res.starts) - min(res.starts) <= 1e-6 * max(res.starts), res.starts
+    g, T = res.gait, res.gait.period
+
+    def warped(t):
+        phi, dphi = t + 0.3 * np.sin(t), 1 + 0.3 * np.cos(t)  # monotone, phi(T) = T
+        s, ds = g(phi)
+        return s, ds * dphi
+
+    net = model.holonomy(g)
+    slow = model.holonomy(gaits.FunctionGait(warped, 3, period=T))
+    np.testing.assert_allclose(slow, net, atol=1e-10)
+    longer = gaits.Fourier(3 * T, g.mean, g.cos, g.sin)
+    np.testing.assert_allclose(model.holonomy(longer), net, atol=1e-10)

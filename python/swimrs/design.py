@@ -237,16 +237,21 @@ class Constraint:
         return bool(self(theta)[0].min() >= 0)
 
     def feasible(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``theta`` shrunk toward zero until the sampled constraint holds
-        (the set is star-shaped about the rest shape: both gauges are sublinear)."""
-        for _ in range(200):
-            if self.ok(theta):
-                return theta
-            theta = theta * 0.9
-        raise _core.SolverError(
-            "no admissible stroke found near the start (is the margin too large, or the rest "
-            "shape outside the bounds?)"
-        )
+        """``theta`` scaled toward zero, as little as needed, until the sampled constraint
+        holds (the set is star-shaped about the rest shape: both gauges are sublinear):
+        bisection on the factor, to 1e-9."""
+        if self.ok(theta):
+            return theta
+        lo, hi = 0.0, 1.0
+        if not self.ok(0.0 * theta):
+            raise _core.SolverError(
+                "no admissible stroke found near the start (is the margin too large, or the "
+                "rest shape outside the bounds?)"
+            )
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self.ok(mid * theta) else (lo, mid)
+        return lo * theta
 
     def check(self, g: Fourier) -> None:
         """The exact edge of the stroke at 512 times (T-norm, or one minus the minimum
@@ -454,7 +459,7 @@ def optimize_gait(
     eff = _Efficiency(m, w, _arrays.choice(cost, "cost", COSTS), h, T, impulse)
     n = m.n_params
     p_count = n * (1 + 2 * h)
-    constraint = Constraint(m, h, T, mg, bounds)
+    Constraint(m, h, T, mg, bounds)  # the bounds checked before any work
 
     scale = 1.0 - mg
     rng = np.random.default_rng(_arrays.integer(seed, "seed", 0, 2**63 - 1))
@@ -470,7 +475,7 @@ def optimize_gait(
         first if (k == 0 and first is not None) else _random_start(rng, p_count, n, scale)
         for k in range(starts_n)
     ]
-    job = _Start(eff, constraint, scale, iters, impulse)
+    job = _Start(m, w, eff.cost_kind, h, T, mg, bounds, scale, iters, impulse)
     if client is None:
         results = [job(t) for t in thetas]
     else:
@@ -485,24 +490,55 @@ def optimize_gait(
     return best
 
 
+def _truncate(theta: NDArray[np.float64], n: int, h: int, order: int) -> NDArray[np.float64]:
+    """Coefficients of order ``h`` as a stroke of ``order`` harmonics (cut or zero-padded)."""
+    mean, cos, sin = theta[:n], theta[n : n + h * n], theta[n + h * n :]
+    k = min(h, order) * n
+    out = np.zeros(n * (1 + 2 * order))
+    out[:n], out[n : n + k], out[n + order * n : n + order * n + k] = mean, cos[:k], sin[:k]
+    return out
+
+
 class _Start:
-    """One SLSQP run of :func:`optimize_gait` from ``theta0`` (a callable object, so that a
-    client can run the starts in parallel)."""
+    """One run of :func:`optimize_gait` from ``theta0`` (a callable object, so that a client
+    can run the starts in parallel): SLSQP by continuation in the order — 1, 2, 4, ... up to
+    ``H`` harmonics, each order started from the previous optimum (its higher harmonics zero)
+    and its coefficients scaled by ``1/h`` (the length of harmonic ``h`` grows with ``h``)."""
 
     def __init__(
-        self, eff: _Efficiency, constraint: Constraint, scale: float, iters: int, impulse: Any
+        self,
+        model: Model,
+        w: NDArray[np.float64],
+        cost: str,
+        harmonics: int,
+        period: float,
+        margin: float,
+        bounds: Any,
+        scale: float,
+        iters: int,
+        impulse: Any,
     ) -> None:
-        self.eff, self.constraint, self.scale = eff, constraint, scale
+        self.model, self.w, self.cost, self.h, self.period = model, w, cost, harmonics, period
+        self.margin, self.bounds, self.scale = margin, bounds, scale
         self.iters, self.impulse = iters, impulse
 
-    def __call__(self, theta0: NDArray[np.float64]) -> GaitOptimum:
+    def _stage(
+        self, order: int, theta0: NDArray[np.float64], history: list[float]
+    ) -> tuple[NDArray[np.float64], Any, _Efficiency, Constraint]:
         from scipy.optimize import minimize
 
-        eff, constraint, scale = self.eff, self.constraint, self.scale
-        history: list[float] = []
+        eff = _Efficiency(self.model, self.w, self.cost, order, self.period, self.impulse)
+        constraint = Constraint(self.model, order, self.period, self.margin, self.bounds)
+        # the wall stands at half the margin: between it and the constraint SLSQP's line search
+        # sees the smooth efficiency (a wall at the constraint itself made it creep along the
+        # boundary, 200 iterations at order 1)
+        outer = Constraint(self.model, order, self.period, 0.5 * self.margin, None)
+        n = self.model.n_params
+        harmonic = np.concatenate([np.ones(n), np.tile(np.repeat(np.arange(1, order + 1), n), 2)])
+        scale = self.scale / harmonic
 
         def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-            val, cjac = constraint(theta)
+            val, cjac = outer(theta)
             if val.min() < 0:
                 # SLSQP's line search may try a stroke outside the admissible set: a steep,
                 # finite wall pointing back in (the step is rejected), never a simulation there
@@ -522,7 +558,7 @@ class _Start:
         # SLSQP works on x = theta / scale, of order one whatever the allowed amplitude
         # (1 - margin sets the size of the strokes; its tolerances are absolute)
         res = minimize(
-            lambda x: _scaled(objective(x * scale), scale),
+            lambda x: _scaled(objective(x * scale), scale, self.scale),
             constraint.feasible(theta0) / scale,
             jac=True,
             method="SLSQP",
@@ -535,7 +571,17 @@ class _Start:
             ],
             options={"maxiter": self.iters, "ftol": 1e-12},
         )
-        theta = constraint.feasible(res.x * scale)
+        return constraint.feasible(res.x * scale), res, eff, constraint
+
+    def __call__(self, theta0: NDArray[np.float64]) -> GaitOptimum:
+        n, h = self.model.n_params, self.h
+        orders = [k for k in (1, 2, 4, 8) if k < h] + [h]
+        history: list[float] = []
+        theta, prev, messages = theta0, h, []
+        for k in orders:
+            theta, res, eff, constraint = self._stage(k, _truncate(theta, n, prev, k), history)
+            messages.append(f"order {k}: {res.message} ({res.nit} iterations)")
+            prev = k
         g = eff.gait(theta)
         constraint.check(g)
         eta, _ = eff(theta)
@@ -548,18 +594,18 @@ class _Start:
             cost_estimate=eff.cost_estimate(theta),
             history=np.array(history),
             success=bool(res.success),
-            message=str(res.message),
+            message="; ".join(messages),
             starts=[],
             direction=np.array(eff.w, dtype=float),
             cost_kind=eff.cost_kind,
         )
 
 
-def _scaled(value_grad: tuple[float, NDArray[np.float64]], scale: float) -> Any:
-    """An objective's value and gradient over ``x = theta / scale``, the value divided by the
-    scale too (efficiencies of small strokes are proportional to their size)."""
+def _scaled(value_grad: tuple[float, NDArray[np.float64]], scale: Any, size: float) -> Any:
+    """An objective's value and gradient over ``x = theta / scale``, both divided by ``size``
+    (efficiencies of small strokes are proportional to their size)."""
     v, g = value_grad
-    return v / scale, g
+    return v / size, g * scale / size
 
 
 def _random_start(

@@ -246,3 +246,56 @@ def test_optimize_gait_respects_bounds():
     s, _ = boxed.gait(np.linspace(0, boxed.gait.period, 1001))
     assert np.abs(s).max() <= lim + 1e-3 * 2 * lim
     assert boxed.efficiency <= free.efficiency * (1 + 1e-9)
+
+
+def test_review_findings_raise_swimrs_errors():
+    """Inputs a review found that ended in raw exceptions, NaN or a hang."""
+    cf = closed_form()
+    conf = conformal()
+    # a stroke that does not move has no efficiency
+    still = gaits.Fourier(2 * np.pi, np.zeros(3), np.zeros((1, 3)), np.zeros((1, 3)))
+    with pytest.raises(swimrs.InputError, match="does not move"):
+        design.gait_efficiency(cf, still)
+    # the rest shape on a bound on every side leaves no admissible stroke
+    with pytest.raises(swimrs.SolverError, match="only the rest shape"):
+        design.optimize_gait(cf, order=1, bounds=[(0, 0.5), (0, 0.5), (-0.5, 0)], maxiter=2)
+    # the target is the start: nothing to do, optimality 0 (not NaN)
+    p = design.plan(conf, (0.0, 0.0, 0.0), order=1)
+    assert p.cost == 0.0 and p.optimality == 0.0 and p.error == 0.0
+    # infinite bounds mean no bound; ragged pairs and NaN are refused by name
+    p = design.plan(cf, (0.01, 0.0, 0.0), bounds=[(-np.inf, np.inf)] * 3, optimize=False)
+    assert p.error <= 1e-8
+    with pytest.raises(swimrs.InputError, match="bounds"):
+        design.plan(cf, (0.01, 0.0, 0.0), bounds=[([0], 1)] * 3)
+    with pytest.raises(swimrs.InputError, match="NaN"):
+        design.plan(cf, (0.01, 0.0, 0.0), bounds=[(np.nan, 1)] * 3)
+    # a one-sided bound at the rest shape: the loops go to the allowed side
+    p = design.plan(cf, (0.01, 0.0, 0.0), bounds=[(0, None), (None, None), (None, None)])
+    assert p.error <= 1e-8
+    s, _ = p.gait(np.linspace(0, p.t_end, 2001))
+    assert s[:, 0].min() >= -1e-3
+    # at a corner of the bounds no loop fits in a coordinate plane: said so
+    with pytest.raises(swimrs.SolverError, match="corner of the bounds"):
+        design.plan(cf, (0.01, 0.0, 0.0), bounds=[(0, None)] * 3)
+    # a SymbolicSystem outside the domain of its expressions, and swimmer-only options
+    a, b = sp.symbols("a b")
+    root = control.SymbolicSystem([a, b], [[sp.sqrt(a), 0], [0, 1]])
+    with pytest.raises(swimrs.InputError, match="not finite"):
+        design.plan(root, (1.0, 1.0), start=(-1.0, 0.0), maxiter=2)
+    with pytest.raises(swimrs.InputError, match="rest shape"):
+        design.plan(UNICYCLE, (1, 0, 0), impulse=(0.1, 0, 0))
+    # plots refuse what they cannot draw
+    from swimrs import plotting
+
+    opt = design.GaitOptimum(still, 0.0, np.zeros(3), 1.0, 0.0, np.zeros(0), True, "", [])
+    with pytest.raises(swimrs.InputError, match="plane"):
+        plotting.plot_gait_optimum(cf, opt, plane=(0, 7))
+    sym = design.plan(UNICYCLE, (1, 0, 0), t_end=1.0, order=1, optimize=False)
+    with pytest.raises(swimrs.InputError, match="SymbolicSystem"):
+        plotting.plot_plan(sym, cf.shape)
+    # simulate_many on a client checks the whole ensemble as the call without one does
+    with ThreadPoolExecutor(1) as pool:
+        with pytest.raises(swimrs.InputError, match="gaits must be"):
+            cf.simulate_many(5, 1.0, client=pool)
+        with pytest.raises(swimrs.InputError, match="impulses"):
+            cf.simulate_many([still] * 4, 1.0, impulses=(0.1, 0, 0), client=pool)

@@ -181,7 +181,9 @@ def newton(
         if history[-1] <= tol or mu > 1e12:
             break
         jj = jac @ jac.T
-        lam = mu * max(np.trace(jj), np.finfo(float).tiny)
+        if not (np.isfinite(jj).all() and np.trace(jj) > 0 and np.isfinite(r).all()):
+            break  # no direction to move in (or a non-finite residual): the caller says so
+        lam = mu * np.trace(jj)
         try:
             dz = -jac.T @ np.linalg.solve(jj + lam * np.eye(len(r)), r)
         except np.linalg.LinAlgError:
@@ -222,8 +224,9 @@ def guess(
     v = np.zeros((3, len(planes)))
     for k, (i, j) in enumerate(planes):
         ei, ej = np.eye(n)[i], np.eye(n)[j]
-        r = 0.1 * amplitude(ei, ej)
-        v[:, k] = holonomy(red.loop(1, r * ei, r * ej)) / (np.pi * r * r)
+        r = 0.1 * amplitude(ei, ej)  # signed: the side of the rest shape the loop fits on
+        # area pi (a_i b_j - a_j b_i) = pi r |r|
+        v[:, k] = holonomy(red.loop(1, r * ei, abs(r) * ej)) / (np.pi * r * abs(r))
     areas = np.linalg.lstsq(v, rel, rcond=None)[0]
     skew = np.zeros((n, n))
     for k, (i, j) in enumerate(planes):
@@ -240,16 +243,17 @@ def guess(
     for mult in range(1, red.h + 1):
         if mult * len(blocks) > red.h and mult > 1:
             break
-        z = np.zeros(2 * red.h * n)
-        for b, (row, sigma) in enumerate(blocks):
-            # more blocks than harmonics: the last ones share the top harmonic (their cross
-            # terms spoil the guess a little; Newton corrects it)
-            h = min(mult * (b + 1), red.h)
-            size = np.sqrt(abs(sigma) / (h * np.pi))
-            # area of a (cos - 1) + b sin run h times: h pi (a_i b_j - a_j b_i)
-            z += red.loop(h, size * zq[:, row], np.sign(sigma) * size * zq[:, row + 1])
-        if admissible(z):
-            return z
+        for flip in (1.0, -1.0):  # (-a) ^ (-b) = a ^ b: the same area, the other side
+            z = np.zeros(2 * red.h * n)
+            for b, (row, sigma) in enumerate(blocks):
+                # more blocks than harmonics: the last ones share the top harmonic (their
+                # cross terms spoil the guess a little; Newton corrects it)
+                h = min(mult * (b + 1), red.h)
+                size = flip * np.sqrt(abs(sigma) / (h * np.pi))
+                # area of a (cos - 1) + b sin run h times: h pi (a_i b_j - a_j b_i)
+                z += red.loop(h, size * zq[:, row], np.sign(sigma) * size * zq[:, row + 1])
+            if admissible(z):
+                return z
     raise _core.SolverError(
         f"target out of reach of strokes of order {red.h}: the loops whose curvature-predicted "
         f"net motion is the target ({rel.tolist()} in the start's body frame) leave the "
@@ -261,16 +265,25 @@ def _amplitude(red: _Reduced, admissible: Any) -> Any:
     """The largest radius of a harmonic-1 loop in the plane of ``(a, b)`` that stays inside the
     sampled admissible set (bisection; the set is convex in the coefficients)."""
 
-    def radius(a: _F, b: _F) -> float:
+    def one_side(a: _F, b: _F) -> float:
         lo, hi = 0.0, 1.0
         while admissible(red.loop(1, hi * a, hi * b)) and hi < 1e6:
             lo, hi = hi, 2 * hi
         for _ in range(40):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if admissible(red.loop(1, mid * a, mid * b)) else (lo, mid)
-        if lo == 0.0:
-            raise _core.SolverError("no admissible loop about the rest shape")
         return lo
+
+    def radius(a: _F, b: _F) -> float:
+        """Signed: positive if the loop fits on the side of ``-a`` (``s = rest + r a (cos - 1)
+        + ...``), negative if only the other side does."""
+        plus, minus = one_side(a, b), one_side(-a, b)
+        if plus == 0.0 and minus == 0.0:
+            raise _core.SolverError(
+                "no admissible loop about the rest shape in a coordinate plane (is the rest "
+                "shape at a corner of the bounds, or the margin too large?)"
+            )
+        return plus if plus >= minus else -minus
 
     return radius
 
@@ -329,6 +342,17 @@ class _Stage:
             return self.red.euclidean_energy(z)
         c, dc = self.eff.cost(self.red.theta(z))
         return c * c / self.t_end, (2 * c / self.t_end) * (dc @ self.red.e)
+
+    def inside(self, z: _F) -> _F:
+        """``z`` scaled toward the rest shape, as little as needed, into the sampled
+        admissible set of this order (it samples more times than a lower order did)."""
+        if self.admissible(z):
+            return z
+        lo, hi = 0.0, 1.0
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self.admissible(mid * z) else (lo, mid)
+        return lo * z
 
     def embed(self, z: _F, order: int) -> _F:
         """``z`` of a stroke of ``order`` harmonics as this order's unknowns."""
@@ -415,7 +439,7 @@ class _Stage:
                 z2, r2, _, h2 = self.reach(z1)
             except (_core.SolverError, _core.IntegrationError):
                 return z, r, [], what + "; its point could not be put back on the target"
-            if np.linalg.norm(r2) <= self.tol and self.cost(z2)[0] <= c0:
+            if np.linalg.norm(r2) <= self.tol and self.cost(z2)[0] <= c0:  # NaN: not taken
                 return z2, r2, h2[1:], what
         return z, r, [], what + "; no cheaper point on the target found"
 
@@ -466,13 +490,13 @@ def plan_model(
         if drift_rel is None:
             drift_rel = st.solve(np.zeros(st.size))[0]
         try:
-            z0 = st.guess(drift_rel) if z_prev is None else st.embed(z_prev, k_prev)
+            z0 = st.guess(drift_rel) if z_prev is None else st.inside(st.embed(z_prev, k_prev))
             zk, rk, jk, hk = st.reach(z0)
         except _core.SolverError:
             if k != order:
                 continue  # a low order may not reach the target: go on at the next
             raise
-        if np.linalg.norm(rk) > tol:
+        if not np.linalg.norm(rk) <= tol:
             if k != order:
                 continue
             raise _core.SolverError(
@@ -588,6 +612,13 @@ def plan_symbolic(
         u, big = controls(theta, t)
         vals = [np.asarray(fn(*x), dtype=float).ravel() for fn in f_num]
         jacs = [np.asarray(fn(*x), dtype=float).reshape(dim, dim) for fn in jac_num]
+        if not (
+            all(np.isfinite(v).all() for v in vals) and all(np.isfinite(j).all() for j in jacs)
+        ):
+            raise _core.IntegrationError(
+                f"at t={t}: the fields or their Jacobians are not finite at the state "
+                f"{x.tolist()} (outside the domain of the system's expressions)"
+            )
         g = np.stack(vals[drift:], axis=1)  # (dim, m)
         dq = g @ u + (vals[0] if drift else 0.0)
         a = sum((ui * ji for ui, ji in zip(u, jacs[drift:], strict=True)), np.zeros((dim, dim)))
@@ -619,8 +650,15 @@ def plan_symbolic(
 
     rng = np.random.default_rng(seed)
     theta0 = 0.1 * rng.normal(size=p_count) / t_end
+    with np.errstate(invalid="ignore"):
+        finite_start = all(np.isfinite(np.asarray(fn(*start), dtype=float)).all() for fn in f_num)
+    if not finite_start:
+        raise _arrays.InputError(
+            f"start={start.tolist()}: the system's fields are not finite there (outside the "
+            "domain of its expressions)"
+        )
     theta, r, _, history = newton(solve, theta0, lambda _z: True, tol, maxiter)
-    if np.linalg.norm(r) > tol:
+    if not np.linalg.norm(r) <= tol:
         raise _core.SolverError(
             f"the planner did not reach the target {target.tolist()}: state residual "
             f"{np.linalg.norm(r):.3g} after {len(history) - 1} Newton steps (order {order}); "
@@ -639,11 +677,19 @@ def plan_symbolic(
             ],
             options={"maxiter": maxiter, "ftol": 1e-12},
         )
-        t2, r2, _, h2 = newton(solve, res.x, lambda _z: True, tol, maxiter)
+        try:
+            t2, r2, _, h2 = newton(solve, res.x, lambda _z: True, tol, maxiter)
+        except (_core.SolverError, _core.IntegrationError):
+            t2, r2, h2 = res.x, np.array([np.inf]), []
         if np.linalg.norm(r2) <= tol and cost_fn(t2)[0] <= c0:
             theta, r = t2, r2
             history += h2[1:]
-        message = f"target reached; cost minimised by SLSQP ({res.message})"
+            message = f"target reached; cost minimised by SLSQP ({res.message})"
+        else:
+            message = (
+                f"target reached; SLSQP ({res.message}) found no cheaper point on the target: "
+                "the cost is Newton's"
+            )
     gait = Fourier(
         t_end,
         theta[:m],
@@ -659,6 +705,17 @@ def plan_symbolic(
     sol = solve_ivp(
         tape_rhs, (0.0, t_end), start, method="DOP853", rtol=1e-13, atol=1e-15, t_eval=times
     )
+    hold = solve_ivp(
+        lambda _t, x: control.vector_fields(sysm, x)[0],
+        (0.0, t_end),
+        start,
+        method="DOP853",
+        rtol=1e-13,
+        atol=1e-15,
+    )
+    if not (sol.success and hold.success):
+        why = sol.message if not sol.success else hold.message
+        raise _core.IntegrationError(f"the re-integration of the plan failed: {why}")
     state = sol.y.T
     return Plan(
         gait=gait,
@@ -673,9 +730,7 @@ def plan_symbolic(
         t_end=t_end,
         residual=float(np.linalg.norm(r)),
         history=np.array(history),
-        drift=solve_ivp(
-            lambda _t, x: control.vector_fields(sysm, x)[0], (0.0, t_end), start, rtol=1e-12
-        ).y[:, -1],
+        drift=hold.y[:, -1],
         final_impulse=np.zeros(0),
         optimized=optimize,
         message=message,

@@ -485,7 +485,7 @@ OPTIMIZE = Table(
         "n_starts": Key(Int(1, 1000), "random starts (the best is kept)", 1),
         "margin": _MARGIN,
         "seed": Key(Int(0, 2**63 - 1), "seed of the random starts", 0),
-        "maxiter": Key(Int(1, 100_000), "SLSQP iterations per start", 200),
+        "maxiter": Key(Int(1, 100_000), "SLSQP iterations per order and start", 200),
     }
 )
 

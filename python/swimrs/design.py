@@ -168,7 +168,10 @@ def _edge_rows(shape: Any, n_sigma: int) -> tuple[str, NDArray[Any]]:
             np.cos(k * sigma) if kind == "cos" else np.sin(k * sigma) for kind, k in shape.modes
         ]
         return "radial", shape.eps * np.stack(cols, axis=1)
-    raise _arrays.InputError("optimize_gait needs a conformal or radial shape family")
+    raise _arrays.InputError(
+        "optimize_gait and plan need a conformal or radial shape family (the admissible set "
+        "of a static curve has no shape parameters to move)"
+    )
 
 
 def _parse_bounds(bounds: Any, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -183,14 +186,32 @@ def _parse_bounds(bounds: Any, n: int) -> tuple[NDArray[np.float64], NDArray[np.
             f"bounds must be {n} (lo_i, hi_i) pairs, one per shape parameter, got "
             f"{_arrays.describe(bounds)}"
         ) from None
-    if len(pairs) != n or any(np.ndim(p) != 1 or len(p) != 2 for p in pairs):
+
+    def is_pair(p: Any) -> bool:
+        try:
+            return len(p) == 2 and not isinstance(p, (str, bytes))
+        except TypeError:
+            return False
+
+    if len(pairs) != n or not all(is_pair(p) for p in pairs):
         raise _arrays.InputError(
             f"bounds must give {n} (lo_i, hi_i) pairs (one per shape parameter), got "
             f"{_arrays.describe(bounds)}"
         )
     for i, (a, b) in enumerate(pairs):
-        lo[i] = -np.inf if a is None else _arrays.real(a, f"bounds[{i}][0]", -np.inf, np.inf)
-        hi[i] = np.inf if b is None else _arrays.real(b, f"bounds[{i}][1]", -np.inf, np.inf)
+        for k, (v, out) in enumerate(((a, lo), (b, hi))):
+            if v is None:
+                continue
+            try:
+                x = float(v)
+            except (TypeError, ValueError):
+                raise _arrays.InputError(
+                    f"bounds[{i}][{k}] = {_arrays.describe(v)} must be a number, an infinity "
+                    "or None"
+                ) from None
+            if np.isnan(x):
+                raise _arrays.InputError(f"bounds[{i}][{k}] is NaN; use None for no bound")
+            out[i] = x
         if not lo[i] < hi[i]:
             raise _arrays.InputError(
                 f"bounds[{i}] = ({lo[i]}, {hi[i]}): the lower bound must be below the upper"
@@ -251,6 +272,11 @@ class Constraint:
         for _ in range(30):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if self.ok(mid * theta) else (lo, mid)
+        if lo == 0.0:
+            raise _core.SolverError(
+                "no admissible stroke found near the start: only the rest shape itself meets "
+                "the sampled constraint (is it on a bound, or is the margin too large?)"
+            )
         return lo * theta
 
     def check(self, g: Fourier) -> None:
@@ -329,6 +355,8 @@ class _Efficiency:
             return float(root.sum() * dt), (dq / (2 * safe)[:, None]).sum(axis=0) * dt
         e = q.sum() * dt
         c = float(np.sqrt(T * e))
+        if c == 0.0:  # the stroke does not move: the cost's minimum, gradient 0
+            return 0.0, np.zeros_like(theta)
         return c, T * dq.sum(axis=0) * dt / (2 * c)
 
     def cost_estimate(self, theta: NDArray[np.float64]) -> float:
@@ -350,6 +378,11 @@ class _Efficiency:
     def __call__(self, theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         net, jac = net_motion_gradient(self.model, self.gait(theta), impulse=self.impulse)
         c, dc = self.cost(theta)
+        if not c > 0:
+            raise _arrays.InputError(
+                f"the stroke does not move (its {self.cost_kind} is {c}): its efficiency is "
+                "undefined; give it non-zero harmonics"
+            )
         eta = float(self.w @ net) / c
         return eta, (self.w @ jac) / c - eta * dc / c
 
@@ -425,7 +458,9 @@ def optimize_gait(
     impulse : (3,) float array
         Initial impulse.
     start : gaits.Fourier, optional
-        First start (default: a random small stroke about the rest shape).
+        First start, optimised at its own order (default: a random small stroke about the rest
+        shape, optimised by continuation in the order: 1, 2, 4, ... harmonics, each from the
+        previous optimum).
     bounds : optional
         Box on the shape along the stroke, ``lo_i <= s_i(t) <= hi_i``: ``n`` pairs
         ``(lo_i, hi_i)`` as SciPy's ``bounds`` (``None`` or an infinity for no bound). A
@@ -441,7 +476,7 @@ def optimize_gait(
     margin : float
         Admissibility margin in ``(0, 1)``.
     seed, maxiter : int
-        Random starts; SLSQP iterations per start.
+        Random starts; SLSQP iterations per order of the continuation (per start).
 
     Returns
     -------
@@ -476,15 +511,17 @@ def optimize_gait(
         for k in range(starts_n)
     ]
     job = _Start(m, w, eff.cost_kind, h, T, mg, bounds, scale, iters, impulse)
+    given = [k == 0 and first is not None for k in range(starts_n)]
     if client is None:
-        results = [job(t) for t in thetas]
+        results = [job(t, g) for t, g in zip(thetas, given, strict=True)]
     else:
         if not callable(getattr(client, "submit", None)):
             raise _arrays.InputError(
                 f"client must have a submit(fn, *args) method (a dask Client or a "
                 f"concurrent.futures executor), got {_arrays.describe(client)}"
             )
-        results = [f.result() for f in [client.submit(job, t) for t in thetas]]
+        futures = [client.submit(job, t, g) for t, g in zip(thetas, given, strict=True)]
+        results = [f.result() for f in futures]
     best = max(results, key=lambda r: r.efficiency)
     best.starts = [r.efficiency for r in results]
     return best
@@ -551,7 +588,7 @@ class _Start:
                 # sampled times, or a shape it needs too many nodes for): a wall too, pointing
                 # toward the interior of the sampled set
                 worst = int(np.argmin(val))
-                return WALL * (1 + float(val[worst])), -WALL * cjac[worst]
+                return WALL * (2 - float(val[worst])), -WALL * cjac[worst]
             history.append(eta)
             return -eta, -grad
 
@@ -573,9 +610,10 @@ class _Start:
         )
         return constraint.feasible(res.x * scale), res, eff, constraint
 
-    def __call__(self, theta0: NDArray[np.float64]) -> GaitOptimum:
+    def __call__(self, theta0: NDArray[np.float64], given: bool = False) -> GaitOptimum:
         n, h = self.model.n_params, self.h
-        orders = [k for k in (1, 2, 4, 8) if k < h] + [h]
+        # a given start is optimised at its own order (truncating it would lose its harmonics)
+        orders = [h] if given else [k for k in (1, 2, 4, 8) if k < h] + [h]
         history: list[float] = []
         theta, prev, messages = theta0, h, []
         for k in orders:
@@ -700,7 +738,7 @@ def plan(
     tol : float
         Newton's target on the pose residual (``1e-14`` to ``1e-4``).
     maxiter : int
-        Newton and SLSQP iterations.
+        Newton and SLSQP iterations (each, per order of the continuation).
     seed : int
         The random start of a SymbolicSystem's controls.
 
@@ -729,6 +767,17 @@ def plan(
     iters = _arrays.integer(maxiter, "maxiter", 1, 10_000)
     opt = bool(_arrays.boolean(optimize, "optimize"))
     if isinstance(model, SymbolicSystem):
+        given = {
+            "impulse": np.any(np.asarray(impulse, dtype=object) != 0),
+            "rest_shape": rest_shape is not None,
+            "bounds": bounds is not None,
+            "final_impulse": final_impulse is not None,
+        }
+        if any(given.values()):
+            raise _arrays.InputError(
+                f"{', '.join(k for k, v in given.items() if v)}: a SymbolicSystem has no "
+                "impulse, rest shape or shape bounds; its state and controls are its own"
+            )
         dim = model.dim
         tg = _state_vector(target, "target", dim)
         st = np.zeros(dim) if start is None else _state_vector(start, "start", dim)

@@ -233,19 +233,32 @@ def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str
             f"client must have a submit(fn, *args) method (a dask Client or a "
             f"concurrent.futures executor), got {_arrays.describe(client)}"
         )
+    from .trajectory import _per_item
+
     shared = isinstance(gaits, Gait) or callable(gaits)
-    glist = [gaits] if shared else list(gaits)
-    per_item = {k: kw.pop(k) for k in ("impulses", "poses") if kw.get(k) is not None}
-    sizes = [len(glist)] + [len(np.atleast_2d(v)) for v in per_item.values()]
-    k = max(sizes)
-    if k == 0:
+    try:
+        glist = [gaits] if shared else list(gaits)
+    except TypeError:
+        raise _arrays.InputError(
+            f"gaits must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
+        ) from None
+    if not glist:
         raise _arrays.InputError("gaits must not be empty")
+    raw = {k: kw.pop(k) for k in ("impulses", "poses") if kw.get(k) is not None}
+    k = max([len(glist)] + [len(v) for v in raw.values() if np.ndim(v) == 2])
+    # the checks of the call without a client, on the whole ensemble
+    per_item = {name: _per_item(v, name, k) for name, v in raw.items()}
+    if len(glist) not in (1, k) or any(len(v) != k for v in per_item.values()):
+        raise _arrays.InputError(
+            f"gaits ({len(glist)}) and {', '.join(f'{n} ({len(v)})' for n, v in per_item.items())}"
+            " must have one entry per item (a single gait is shared)"
+        )
     kw.setdefault("progress", False)
     edges = np.linspace(0, k, min(CLIENT_CHUNKS, k) + 1).astype(int)
     futures = []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         part = glist if len(glist) == 1 else glist[a:b]
-        extra = {name: np.atleast_2d(v)[a:b] for name, v in per_item.items()}
+        extra = {name: v[a:b] for name, v in per_item.items()}
         futures.append(
             client.submit(_simulate_many, model._core, model.n_params, part, t_end, **extra, **kw)
         )

@@ -307,8 +307,21 @@ def plot_gait_optimum(
     optimiser, on the exact model)."""
     import matplotlib.pyplot as plt
 
+    from ._arrays import InputError
+
     g = optimum.gait
-    i, j = _main_plane(g) if plane is None else plane
+    n = g.n_params
+    if n < 2:
+        raise InputError("plot_gait_optimum needs two shape parameters to span a slice")
+    if plane is None:
+        i, j = _main_plane(g)
+    else:
+        try:
+            i, j = (int(x) for x in plane)
+        except (TypeError, ValueError):
+            raise InputError(f"plane={plane!r} must be two indices in 0..{n - 1}") from None
+        if not (0 <= i < n and 0 <= j < n and i != j):
+            raise InputError(f"plane={plane!r} must be two different indices in 0..{n - 1}")
     ts = np.linspace(0, g.period, 400)
     stroke = g(ts)[0]
     span = max(np.ptp(stroke[:, i]), np.ptp(stroke[:, j]))
@@ -353,6 +366,13 @@ def plot_plan(plan: Any, shape: Shape, outlines: int = 6) -> Any:
     rest shape held; the shape parameters over time."""
     import matplotlib.pyplot as plt
 
+    from ._arrays import InputError
+
+    if not isinstance(plan.trajectory, Trajectory):
+        raise InputError(
+            "plot_plan draws a swimmer's plan; a SymbolicSystem's plan has states "
+            "(plan.trajectory.t, plan.trajectory.state) to plot as you like"
+        )
     fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(16, 4.8), constrained_layout=True)
     tr = plan.trajectory
     plot_path(tr, shape, ax=ax, outlines=outlines, title="the body along the planned path")

@@ -85,3 +85,33 @@ def test_simulate_many_on_a_client_equals_the_batch():
         assert err.value.index == 9
     with pytest.raises(swimrs.InputError, match="submit"):
         m.simulate_many(strokes, 3.0, client="localhost")
+
+
+def test_models_and_gaits_pickle_so_process_clients_work():
+    """Gaits rebuild their Rust object from their attributes; a process pool (models and
+    gaits pickled to the workers) gives the batch's results, and the optimiser's starts."""
+    import pickle
+    from concurrent.futures import ProcessPoolExecutor
+
+    from swimrs import design, gaits, paper
+
+    strokes = [
+        gaits.Circle((0, 2), 0.2, 3.0, 3, center=[0.1, 0, 0], phase=0.4),
+        gaits.Ellipse((1, 2), (0.2, 0.1), 2.0, 3),
+        gaits.Fourier(2.5, [0.0, 0.1, 0.0], [[0.1, 0, 0.05]], [[0.0, 0.2, 0.0]]),
+        gaits.Samples(np.linspace(0, 1, 6), np.random.default_rng(1).normal(size=(6, 3)) * 0.1),
+    ]
+    t = np.linspace(0, 3, 7)
+    for g in strokes:
+        back = pickle.loads(pickle.dumps(g))
+        assert type(back) is type(g) and repr(back) == repr(g)
+        np.testing.assert_array_equal(back(t)[0], g(t)[0])
+        np.testing.assert_array_equal(back(t)[1], g(t)[1])
+    m = paper.ClosedFormModel()
+    with ProcessPoolExecutor(2) as pool:
+        got = m.simulate_many(strokes, 2.0, client=pool)
+        for a, b in zip(m.simulate_many(strokes, 2.0), got, strict=True):
+            np.testing.assert_array_equal(a.state, b.state)
+        far = design.optimize_gait(m, order=1, n_starts=2, maxiter=15, client=pool)
+    near = design.optimize_gait(m, order=1, n_starts=2, maxiter=15)
+    assert far.starts == near.starts

@@ -472,7 +472,7 @@ def optimize_gait(
         Runs the starts in parallel: a ``dask.distributed.Client`` or a
         ``concurrent.futures`` executor (anything with ``submit(fn, *args)`` returning futures
         with ``result()``). The simulations release the GIL, so a ``ThreadPoolExecutor``
-        already uses every core; a process-based client must be able to pickle the model.
+        already uses every core; models pickle, so process-based clients work too.
     margin : float
         Admissibility margin in ``(0, 1)``.
     seed, maxiter : int

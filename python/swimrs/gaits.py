@@ -52,6 +52,19 @@ class Gait:
     def _target(self) -> Any:
         return self._core
 
+    def _rebuild(self) -> Any:
+        """The Rust gait from the Python attributes (after unpickling)."""
+        raise TypeError(f"{type(self).__name__} cannot be pickled")
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the Rust gait does not pickle: it is rebuilt from the attributes (so that gaits go to
+        # process-based clients)
+        return {k: v for k, v in self.__dict__.items() if k != "_core"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._core = self._rebuild()
+
 
 class Fourier(Gait):
     """``s(t) = mean + sum_h cos[h] cos(h w t) + sin[h] sin(h w t)``, ``w = 2 pi / period``.
@@ -84,6 +97,9 @@ class Fourier(Gait):
                 "the bound of |s'| (sum_h h |coefficient| 2 pi/period)",
                 omega * (h * size).sum(0),
             )
+
+    def _rebuild(self) -> Any:
+        return _core.Gait.fourier(self.period, self.mean, self.cos, self.sin)
 
     def reversed(self) -> Fourier:
         """The same closed stroke traversed backwards from the same start, ``s(-t)``."""
@@ -206,6 +222,9 @@ class Samples(Gait):
         self.period = self._core.period
         self._check_finite()
 
+    def _rebuild(self) -> Any:
+        return _core.Gait.samples(self.t, self.s, self.kind)
+
     def _check_finite(self) -> None:
         # a spline is a polynomial between knots: finite at the knots and midpoints, it is
         # finite everywhere unless its coefficients overflowed (knots too close)
@@ -283,6 +302,9 @@ class FunctionGait(Gait):
     @property
     def _target(self) -> Any:
         return self.f
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)  # no Rust gait (pickles if the callable does)
 
     def __repr__(self) -> str:
         return f"FunctionGait({self.f!r}, n_params={self.n_params})"

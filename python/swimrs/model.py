@@ -190,8 +190,8 @@ class Model:
             Spread the items over a ``dask.distributed.Client`` or a ``concurrent.futures``
             executor (anything with ``submit(fn, *args, **kw)`` returning futures with
             ``result()``), in :data:`CLIENT_CHUNKS` chunks, each one Rust batch; the results
-            are those of the call without a client, in order. A process-based client must be
-            able to pickle the model.
+            are those of the call without a client, in order. Models and Rust gaits pickle
+            (by their constructors' arguments), so process-based clients work too.
         **kwargs
             As :meth:`simulate`.
 
@@ -254,14 +254,21 @@ def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str
             " must have one entry per item (a single gait is shared)"
         )
     kw.setdefault("progress", False)
+    if kw.get("t_eval") is None:
+        # the whole ensemble's output times (one chunk's gaits may share a period the others
+        # do not)
+        from .trajectory import _check_common, as_gait, output_times
+
+        te = _check_common(t_end, kw.get("rtol", 1e-10), kw.get("atol", 1e-12))[0]
+        periods = {as_gait(g, model.n_params).period for g in glist}
+        period = periods.pop() if len(periods) == 1 else None
+        kw["t_eval"] = output_times(te, period, None, 1 + 6 + 2 * model.n_params, k)
     edges = np.linspace(0, k, min(CLIENT_CHUNKS, k) + 1).astype(int)
     futures = []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         part = glist if len(glist) == 1 else glist[a:b]
         extra = {name: v[a:b] for name, v in per_item.items()}
-        futures.append(
-            client.submit(_simulate_many, model._core, model.n_params, part, t_end, **extra, **kw)
-        )
+        futures.append(client.submit(_chunk, model, part, t_end, extra, kw))
     out: list[Trajectory] = []
     for a, f in zip(edges[:-1], futures, strict=True):
         try:
@@ -271,3 +278,11 @@ def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str
                 e.index += int(a)
             raise
     return out
+
+
+def _chunk(
+    model: Model, gaits: Any, t_end: float, extra: dict[str, Any], kw: dict[str, Any]
+) -> Any:
+    """One chunk of :func:`_on_client` (module level, and models pickle by their
+    constructors' arguments: process-based clients can run it)."""
+    return model.simulate_many(gaits, t_end, **extra, **kw)

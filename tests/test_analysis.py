@@ -50,7 +50,7 @@ def test_curvature_map_shows_the_curvature():
     assert mesh.get_array().reshape(7, 7)[5, 2] == pytest.approx(SW.curvature(s)[0, 0, 1])
     g = analysis.circles(BASE, (0, 1), [0.03])[0]
     fig = plotting.plot_curvature_map(SW, BASE, (0, 1), extent=0.1, n=7, gait=g)
-    assert "exact" in fig.axes[0].get_title()
+    assert "integrated" in fig.axes[0].get_title()
     fig = plotting.plot_connection_field(SW, BASE, (0, 1), extent=0.1, n=5)
     q = fig.axes[0].collections[0]
     assert q.U.shape == (5, 5) or q.U.size == 25

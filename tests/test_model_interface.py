@@ -115,3 +115,19 @@ def test_models_and_gaits_pickle_so_process_clients_work():
         far = design.optimize_gait(m, order=1, n_starts=2, maxiter=15, client=pool)
     near = design.optimize_gait(m, order=1, n_starts=2, maxiter=15)
     assert far.starts == near.starts
+
+
+def test_a_dask_client_runs_ensembles_and_optimiser_starts():
+    distributed = pytest.importorskip("distributed")
+    from swimrs import design, gaits, paper
+
+    m = paper.ClosedFormModel()
+    strokes = [gaits.Circle((0, 1), 0.1 + 0.1 * k, 2 * np.pi, 3) for k in range(5)]
+    with distributed.Client(
+        processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None
+    ) as client:
+        got = m.simulate_many(strokes, 2.0, client=client)
+        far = design.optimize_gait(m, order=1, n_starts=2, maxiter=15, client=client)
+    for a, b in zip(m.simulate_many(strokes, 2.0), got, strict=True):
+        np.testing.assert_array_equal(a.state, b.state)
+    assert far.starts == design.optimize_gait(m, order=1, n_starts=2, maxiter=15).starts

@@ -114,7 +114,7 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     outdir.mkdir(parents=True, exist_ok=True)
     T = cfg["period"]
     rows = []
-    full_runs: dict[tuple[Any, Any], Trajectory] = {}
+    runs: dict[tuple[Any, Any, str], Trajectory] = {}
     jobs = [
         (pl, r, p, name) for pl, r in cfg["strokes"] for p in cfg["impulses"] for name in models
     ]
@@ -124,8 +124,7 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
         tr = models[name].simulate(g, cfg["periods"] * T, impulse=imp, rtol=cfg["rtol"])
         net = tr.net_motion()[0]
         rows.append((plane, imp, name, net, tr.invariant_drift()))
-        if name == "full":
-            full_runs[(plane, imp)] = tr
+        runs[(plane, imp, name)] = tr
         if not quiet:
             print(f"  [{k}/{len(jobs)}] {name:11s} plane s{plane[0] + 1}-s{plane[1] + 1} p0={imp}")
     print("\nnet motion over the first stroke, body frame at its start")
@@ -143,15 +142,21 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
         "\nequations of motion, so its invariants drift (see swimrs.paper)."
     )
 
-    for (plane, imp), tr in full_runs.items():
-        tag = f"s{plane[0] + 1}s{plane[1] + 1}_{'p0' if not any(imp) else 'p'}"
+    for (plane, imp, name), tr in runs.items():
+        if name != "full":
+            continue
+        pl = f"s{plane[0] + 1}s{plane[1] + 1}"
+        tag = f"{pl}_{'p0' if not any(imp) else 'p'}"
         title = f"stroke in (s{plane[0] + 1}, s{plane[1] + 1}), p(0) = {imp}"
         _savefig(plotting.plot_path(tr, shape, title=title), outdir / f"path_{tag}.png")
-        _savefig(plotting.plot_stroke(tr, plane), outdir / f"stroke_{tag}.png")
-        if any(imp):
+        if not any(imp):  # the stroke in shape space is the same whatever the impulse
+            _savefig(plotting.plot_stroke(tr, plane), outdir / f"stroke_{pl}.png")
+        else:
             _savefig(plotting.plot_invariants(tr), outdir / f"invariants_{tag}.png")
+            compare = {m: runs[(plane, imp, m)] for m in models}
+            _savefig(plotting.plot_invariant_drift(compare), outdir / f"drift_models_{tag}.png")
     stroke = gaits.Circle((0, 1), 1.0, T, 3)
-    fig = plotting.plot_curvature_map(sw, (0.0, 0.0, 0.0), (0, 1), extent=1.5, n=25, gait=stroke)
+    fig = plotting.plot_curvature_map(sw, (0.0, 0.0, 0.0), (0, 1), extent=1.5, n=61, gait=stroke)
     _savefig(fig, outdir / "curvature_s1s2.png")
 
     from . import control

@@ -52,48 +52,146 @@ def plot_path(
     ax.autoscale_view()
     ax.set_xlabel("$d_1$")
     ax.set_ylabel("$d_2$")
-    fig.colorbar(lc, ax=ax, label="t")
+    fig.colorbar(lc, ax=ax, label="$t$")
     ax.set_title(title or "path of the body frame and body outlines")
+    ax.legend(loc="lower left", fontsize=8)
+    _path_inset(ax, d, t, shape, traj)
+    return fig
+
+
+def _path_inset(ax: Any, d: Any, t: Any, shape: Shape, traj: Trajectory) -> None:
+    """Where the path is small beside the body (the outlines pile up), an inset shows the
+    path magnified, coloured by time, with its scale."""
+    from matplotlib.collections import LineCollection
+
+    body = shape.boundary(traj.shape[0], 64) if shape.n_params else shape.boundary(None, 64)
+    size = float(np.ptp(body.real))
+    extent = float(max(np.ptp(d[:, 0]), np.ptp(d[:, 1])))
+    if not 0 < extent < 0.25 * size:
+        return
+    inset = ax.inset_axes([0.62, 0.62, 0.36, 0.36])
+    seg = np.stack([d[:-1], d[1:]], axis=1)
+    lc = LineCollection(seg, cmap="viridis", linewidths=1.5)
+    lc.set_array(t[:-1])
+    inset.add_collection(lc)
+    inset.plot(*d[0], "ko", ms=3)
+    narrow = min(np.ptp(d[:, 0]), np.ptp(d[:, 1])) < 0.05 * extent
+    if narrow:  # a path along a line: equal axes would squash it to a strip
+        lo = d.mean(axis=0) - 0.6 * extent
+        inset.set_xlim(lo[0], lo[0] + 1.2 * extent)
+        inset.set_ylim(lo[1], lo[1] + 1.2 * extent)
+    else:
+        inset.autoscale_view()
+        inset.margins(0.15)
+    inset.set_aspect("equal")
+    inset.ticklabel_format(useOffset=False)
+    inset.tick_params(labelsize=6)
+    inset.set_title(f"path magnified {size / extent:.3g}x", fontsize=7)
+
+
+def _first_period(traj: Trajectory, period: float | None) -> tuple[Any, Any, float | None]:
+    """The output times and shapes of the first period (all of them without a period)."""
+    T = period if period is not None else traj.period
+    if T is None or not traj.t[-1] > traj.t[0] + 0.5 * T:
+        return traj.t, traj.shape, None
+    keep = traj.t <= traj.t[0] + T * (1 + 1e-12)
+    return traj.t[keep], traj.shape[keep], T
+
+
+def plot_stroke(
+    traj: Trajectory, dims: tuple[int, int] = (0, 1), ax: Any = None, period: float | None = None
+) -> Any:
+    """The stroke in the plane ``dims`` of shape space: its first period (a closed stroke
+    repeats itself), coloured by the phase ``t / T``, with arrows in its sense and its start
+    marked (all the output times, coloured by ``t``, for a stroke without a period)."""
+    fig, ax = _axes(ax, figsize=(5, 4.5))
+    t, s, T = _first_period(traj, period)
+    i, j = dims
+    colour = (t - t[0]) / T if T else t
+    sc = ax.scatter(s[:, i], s[:, j], c=colour, s=8, cmap="viridis", zorder=2)
+    ax.plot(s[:, i], s[:, j], color="0.6", lw=0.8, zorder=1)
+    step = max(len(t) // 8, 1)
+    for k in range(0, len(t) - 1, step):  # direction of traversal
+        ax.annotate(
+            "",
+            xy=(s[k + 1, i], s[k + 1, j]),
+            xytext=(s[k, i], s[k, j]),
+            arrowprops={"arrowstyle": "-|>", "color": "k", "lw": 1.0},
+            zorder=3,
+        )
+    ax.plot(s[0, i], s[0, j], "ko", ms=5, label="start", zorder=4)
+    ax.set_xlabel(f"$s_{i + 1}$")
+    ax.set_ylabel(f"$s_{j + 1}$")
+    ax.set_aspect("equal", adjustable="datalim")
+    fig.colorbar(sc, ax=ax, label="$t / T$ (first period)" if T else "$t$")
+    ax.set_title("the stroke in shape space" + (f" (period $T$ = {T:.4g})" if T else ""))
     ax.legend(loc="best", fontsize=8)
     return fig
 
 
-def plot_stroke(traj: Trajectory, dims: tuple[int, int] = (0, 1), ax: Any = None) -> Any:
-    """The stroke in the plane ``dims`` of shape space, coloured by time."""
-    fig, ax = _axes(ax, figsize=(4.5, 4.5))
-    s = traj.shape
-    sc = ax.scatter(s[:, dims[0]], s[:, dims[1]], c=traj.t, s=6, cmap="viridis")
-    ax.plot(s[:, dims[0]], s[:, dims[1]], color="0.6", lw=0.6, zorder=0)
-    ax.set_xlabel(f"$s_{dims[0] + 1}$")
-    ax.set_ylabel(f"$s_{dims[1] + 1}$")
-    ax.set_aspect("equal", adjustable="datalim")
-    fig.colorbar(sc, ax=ax, label="t")
-    ax.set_title("stroke in shape space")
-    return fig
+def _drift(traj: Trajectory) -> tuple[Any, Any, float, str]:
+    """Largest drift so far of the spatial and angular impulse, relative to the impulse's
+    size (absolute when it is zero), the rounding level, and the axis label."""
+    sp, ang = traj.spatial_impulse, traj.angular_impulse
+    scale = float(np.abs(traj.impulse[0]).max())
+    norm = scale if scale > 0 else 1.0
+    d_sp = np.maximum.accumulate(np.linalg.norm(sp - sp[0], axis=1)) / norm
+    d_ang = np.maximum.accumulate(np.abs(ang - ang[0])) / norm
+    # rounding of the invariants' arithmetic: a few ulps of the impulse and of d x P
+    size = max(1.0, float(np.abs(traj.pose[:, :2]).max()))
+    floor = 4 * np.finfo(float).eps * size
+    what = "relative to $|p(0)|$" if scale > 0 else "absolute ($p = 0$)"
+    return d_sp, d_ang, floor, what
 
 
 def plot_invariants(traj: Trajectory, ax: Any = None) -> Any:
-    """Body-frame impulse and the drift of the spatial and angular impulses versus time."""
+    """The body-frame impulse, and the largest drift so far of the spatial impulse
+    ``R(theta)(p1, p2)`` and the angular impulse ``p3 + d x R(theta)(p1, p2)`` (relative to the
+    impulse), on a log axis down to the rounding level: values below it are drawn on it, so
+    an exactly conserved invariant is a line on the floor, not a comb of clamped zeros."""
     import matplotlib.pyplot as plt
 
     if ax is None:
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 5), sharex=True)
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True, constrained_layout=True)
     else:
         fig, a1, a2 = ax[0].figure, ax[0], ax[1]
     for i in range(3):
         a1.plot(traj.t, traj.impulse[:, i], label=f"$p_{i + 1}$")
-    a1.set_ylabel("body-frame impulse")
-    a1.legend(fontsize=8)
-    sp, ang = traj.spatial_impulse, traj.angular_impulse
-    drift_sp = np.linalg.norm(sp - sp[0], axis=1)
-    drift_ang = np.abs(ang - ang[0])
-    tiny = np.finfo(float).tiny
-    a2.semilogy(traj.t, np.maximum(drift_sp, tiny), label="|spatial impulse drift|")
-    a2.semilogy(traj.t, np.maximum(drift_ang, tiny), label="|angular impulse drift|")
-    a2.set_xlabel("t")
-    a2.set_ylabel("drift")
-    a2.legend(fontsize=8)
-    a1.set_title("impulse and conservation")
+    a1.set_ylabel("body-frame impulse $p$")
+    a1.legend(fontsize=8, loc="best")
+    d_sp, d_ang, floor, what = _drift(traj)
+    a2.semilogy(traj.t, np.maximum(d_sp, floor), label=r"spatial impulse $R(\theta)(p_1, p_2)$")
+    a2.semilogy(traj.t, np.maximum(d_ang, floor), label="angular impulse")
+    a2.axhline(floor, color="0.5", ls=":", lw=1.0, label="rounding level")
+    top = max(float(d_sp.max()), float(d_ang.max()), floor)
+    a2.set_ylim(floor / 3, top * 30)
+    a2.set_xlabel("$t$")
+    a2.set_ylabel(f"largest drift so far\n{what}")
+    a2.legend(fontsize=8, loc="upper left")
+    a1.set_title("impulse, and the conservation of the invariants")
+    return fig
+
+
+def plot_invariant_drift(trajectories: Any, ax: Any = None) -> Any:
+    """The largest drift so far of the invariants (the worse of spatial and angular impulse,
+    relative to the impulse) of several models on one log axis: ``{label: Trajectory}``. The
+    models derived from the equations of motion stay at the rounding level; the paper's
+    printed fields, whose impulse rows contradict them, drift."""
+    fig, ax = _axes(ax, figsize=(6.5, 4))
+    floor = np.finfo(float).eps
+    top = floor
+    for label, tr in dict(trajectories).items():
+        d_sp, d_ang, fl, _ = _drift(tr)
+        worst = np.maximum(d_sp, d_ang)
+        floor = max(floor, fl)
+        top = max(top, float(worst.max()))
+        ax.semilogy(tr.t, np.maximum(worst, fl), label=label)
+    ax.axhline(floor, color="0.5", ls=":", lw=1.0, label="rounding level")
+    ax.set_ylim(floor / 3, top * 30)
+    ax.set_xlabel("$t$")
+    ax.set_ylabel("largest invariant drift so far\n(relative to $|p(0)|$)")
+    ax.set_title("conservation of the spatial and angular impulse, by model")
+    ax.legend(fontsize=8, loc="best")
     return fig
 
 
@@ -107,7 +205,7 @@ def _slice(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[An
     return uu + b[plane[0]], vv + b[plane[1]], pts
 
 
-_LABELS = ("$x$ (d1*)", "$y$ (d2*)", r"$\theta$")
+_LABELS = ("$x$", "$y$", r"$\theta$")
 
 
 def plot_curvature_map(
@@ -115,13 +213,16 @@ def plot_curvature_map(
     base: Any,
     plane: tuple[int, int] = (0, 1),
     extent: float = 1.0,
-    n: int = 31,
+    n: int = 61,
     gait: Any = None,
 ) -> Any:
     """Heat maps of the three components of ``F_ij`` (``(i, j) = plane``) over the slice of
     shape space through ``base`` spanned by ``s_i`` and ``s_j`` (like the constraint-curvature
-    plots of geometric-mechanics toolkits). With ``gait``, the stroke is drawn on top and the
-    titles give its exact net motion and the curvature prediction."""
+    plots of geometric-mechanics toolkits), smoothly shaded, each colour bar labelled with its
+    component. With ``gait``, the stroke is drawn on top and each title gives its net motion:
+    "integrated" by simulating the stroke, "curvature" the second-order prediction
+    ``-(1/2) F_ij I_ij`` from the curvature at the stroke's start (:mod:`swimrs.geometry`). A
+    component that vanishes on the slice (to rounding) is grey, without a colour bar."""
     import matplotlib.pyplot as plt
 
     i, j = plane
@@ -145,10 +246,29 @@ def plot_curvature_map(
         if vanishes:  # zero up to rounding: do not paint the rounding noise
             z = np.where(np.isfinite(z), 0.0, np.nan)
             lim = scale
-        im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+        label = rf"$F_{{{i + 1}{j + 1}}}$, {_LABELS[c]} component"
         if vanishes:
-            ax.text(0.5, 0.5, "vanishes on this slice", transform=ax.transAxes, ha="center")
-        fig.colorbar(im, ax=ax, shrink=0.85)
+            ax.pcolormesh(
+                xx,
+                yy,
+                np.where(np.isfinite(z), 0.5, np.nan),
+                cmap="Greys",
+                vmin=0,
+                vmax=1,
+                shading="gouraud",
+            )
+            ax.text(
+                0.5,
+                0.5,
+                f"{label}\nvanishes on this slice",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=9,
+            )
+        else:
+            im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
+            fig.colorbar(im, ax=ax, shrink=0.85, label=label)
         ax.set_xlabel(f"$s_{i + 1}$")
         ax.set_ylabel(f"$s_{j + 1}$")
         ax.set_aspect("equal")
@@ -156,9 +276,18 @@ def plot_curvature_map(
         if gait is not None:
             ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.2)
             ax.plot(stroke[0, i], stroke[0, j], "ko", ms=3)
-            title += f"\nexact {exact[c]:.3e}, predicted {pred[c]:.3e}"
+            title += f"\nnet motion: integrated {exact[c]:.3e}, curvature {pred[c]:.3e}"
         ax.set_title(title, fontsize=9)
     return fig
+
+
+def _math_name(name: str) -> str:
+    """A state coordinate's name (``d1``, ``theta``, ``p3``, ``s2``) in math text."""
+    if name == "theta":
+        return r"$\theta$"
+    if len(name) > 1 and name[0] in "dps" and name[1:].isdigit():
+        return f"${name[0]}_{{{name[1:]}}}$"
+    return name
 
 
 def plot_rank_map(
@@ -199,8 +328,8 @@ def plot_rank_map(
         if full.min() < 1:
             ax.contour(xx, yy, full, levels=[0.5], colors="w", linewidths=1.2)
         fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\log_{10}\,\sigma_{min}/\sigma_{max}$")
-        ax.set_xlabel(names[plane[0]])
-        ax.set_ylabel(names[plane[1]])
+        ax.set_xlabel(_math_name(names[plane[0]]))
+        ax.set_ylabel(_math_name(names[plane[1]]))
         ax.set_aspect("equal")
         hist = {int(k): int(v) for k, v in zip(*np.unique(ranks, return_counts=True), strict=True)}
         ax.set_title(f"{label}\ndepth {depth}, ranks {hist}", fontsize=9)

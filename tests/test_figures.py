@@ -1,0 +1,114 @@
+"""The figures, checked through their artist trees (issue 12's list of what a new user saw):
+readable drift axes, one period of a stroke with its sense, labelled colour bars, math-text axis
+labels, a magnified inset where the path is small beside the body."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import swimrs  # noqa: E402
+from swimrs import design, gaits, paper, plotting  # noqa: E402
+
+T = 2 * np.pi
+
+
+@pytest.fixture(autouse=True)
+def _close():
+    yield
+    plt.close("all")
+
+
+def _colorbar_labels(fig):
+    return [a.get_ylabel() for a in fig.axes if a.get_label() == "<colorbar>"]
+
+
+def test_invariant_drift_is_readable_on_its_log_axis():
+    cf = paper.ClosedFormModel()
+    tr = cf.simulate(gaits.Circle((0, 1), 1.0, T, 3), 2 * T, impulse=(0.3, -0.1, 0.05))
+    fig = plotting.plot_invariants(tr)
+    a2 = fig.axes[1]
+    lo, hi = a2.get_ylim()
+    assert 1e-18 < lo < hi < 1e-6  # not clamped at 1e-300; the 1e-12 drift is on the scale
+    drift = [ln for ln in a2.lines if "impulse" in ln.get_label()]
+    assert len(drift) == 2
+    for ln in drift:
+        y = ln.get_ydata()
+        assert np.all(y >= lo) and np.all(np.diff(y) >= 0)  # largest drift so far: no comb
+    assert a2.get_ylabel().startswith("largest drift") and fig.axes[0].get_ylabel()
+
+
+def test_printed_fields_drift_beside_the_derived_ones():
+    g = gaits.Circle((0, 1), 1.0, T, 3)
+    runs = {
+        "closed form": paper.ClosedFormModel().simulate(g, T, impulse=(0.3, -0.1, 0.05)),
+        "printed": paper.ClosedFormModel(printed=True).simulate(g, T, impulse=(0.3, -0.1, 0.05)),
+    }
+    fig = plotting.plot_invariant_drift(runs)
+    lines = {ln.get_label(): ln.get_ydata() for ln in fig.axes[0].lines}
+    assert lines["closed form"].max() < 1e-9 < 1e-3 < lines["printed"].max()
+    assert "rounding level" in lines
+
+
+def test_stroke_figure_shows_one_period_with_its_sense():
+    cf = paper.ClosedFormModel()
+    tr = cf.simulate(gaits.Circle((0, 1), 1.0, T, 3), 2 * T)
+    fig = plotting.plot_stroke(tr, (0, 1))
+    ax = fig.axes[0]
+    points = ax.collections[0].get_offsets()
+    assert len(points) == np.count_nonzero(tr.t <= T * (1 + 1e-12)) < len(tr.t)
+    colour = ax.collections[0].get_array()
+    assert colour.min() == 0 and colour.max() == pytest.approx(1)
+    assert len(ax.texts) >= 4  # the arrows (annotations)
+    assert _colorbar_labels(fig) == ["$t / T$ (first period)"]
+
+
+def test_curvature_map_labels_its_colour_bars_and_greys_vanishing_components():
+    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
+    g = gaits.Circle((0, 1), 0.5, T, 3)
+    fig = plotting.plot_curvature_map(sw, (0.0, 0.0, 0.0), (0, 1), extent=0.8, n=11, gait=g)
+    labels = _colorbar_labels(fig)
+    # on this slice only the x component is non-zero: one labelled colour bar
+    assert labels == ["$F_{12}$, $x$ component"]
+    panels = [a for a in fig.axes if a.get_label() != "<colorbar>"]
+    assert len(panels) == 3
+    assert all("integrated" in a.get_title() and "curvature" in a.get_title() for a in panels)
+    assert any("vanishes" in t.get_text() for t in panels[1].texts)
+
+
+def test_rank_map_axes_are_math_text():
+    fig = plotting.plot_rank_map(
+        [paper.ClosedFormModel()], (0.0, 0.0, 0.3, 0.5, 0.0, 0.0), extent=1.0, n=5
+    )
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "$s_{2}$" and ax.get_ylabel() == "$s_{3}$"
+
+
+def test_small_paths_get_a_magnified_inset():
+    cf = paper.ClosedFormModel()
+    tr = cf.simulate(gaits.Circle((0, 1), 0.5, T, 3), T)
+    fig = plotting.plot_path(tr, cf.shape)
+    ax = fig.axes[0]
+    assert len(ax.child_axes) == 1 and "magnified" in ax.child_axes[0].get_title()
+    assert ax.child_axes[0].collections[0].get_array().size == len(tr.t) - 1
+    assert _colorbar_labels(fig) == ["$t$"]
+
+
+def test_design_figures():
+    cf = paper.ClosedFormModel()
+    opt = design.optimize_gait(cf, order=1, margin=0.3, maxiter=30)
+    fig = plotting.plot_gait_optimum(cf, opt)
+    ax = fig.axes[0]
+    assert "efficiency" in ax.get_title() and _colorbar_labels(fig)[0].startswith(r"$w \cdot F")
+    assert len(ax.texts) >= 4 and ax.get_xlabel().startswith("$s_")
+    p = design.plan(cf, (0.01, 0.0, 0.005), impulse=(0.2, 0.1, 0.05), order=2, optimize=False)
+    fig = plotting.plot_plan(p, cf.shape)
+    panels = [a for a in fig.axes if a.get_label() != "<colorbar>"]
+    assert len(panels) == 3 and all(a.get_title() for a in panels)
+    labels = [ln.get_label() for ln in panels[1].lines]
+    assert any("target" in lb for lb in labels) and any("drift" in lb for lb in labels)

@@ -419,33 +419,44 @@ def test_paper_report_prints_a_line_per_check(tmp_path, capsys, monkeypatch):
 # --- generated configurations (swimrs.testing.cli_configs) ----------------------------
 @pytest.mark.parametrize("command", list(cli.SCHEMAS))
 def test_generated_configs_validate_and_reach_every_variant(command):
-    """60 drawn configurations of each command validate, and between them every variant (gait
-    type, swimmer family) and the model kinds occur, defaults filled in (30 were too few: a
-    derandomised draw depends on the test's source, and one edit lost the ellipse gaits)."""
+    """Drawn configurations of each command validate, defaults filled in: five for every
+    combination of the variants (gait type, swimmer family), each with its variants, and 60
+    free draws that reach both model kinds (a free draw alone missed a variant now and then:
+    a derandomised draw depends on the test's source and on the tests run before it)."""
     from hypothesis import given, settings
 
     from swimrs import testing
 
     schema = cli.SCHEMAS[command]
-    wanted = {**schema.tags()}
-    if command in ("scan", "optimize", "plan"):
-        wanted["model.kind"] = ("swimmer", "closed_form")
-    seen: set[tuple[str, str]] = set()
 
     def value(cfg, path):
         for name in path.split("."):
             cfg = cfg[name]
         return cfg
 
-    @settings(max_examples=60, derandomize=True, database=None)
-    @given(cfg=testing.cli_configs(command))
-    def draw(cfg):
-        seen.update((p, value(schema.validate(cfg), p)) for p in wanted)
+    def checker(combo):
+        @settings(max_examples=5, derandomize=True, database=None)
+        @given(cfg=testing.cli_configs(command, variants=combo))
+        def fixed(cfg):
+            full = schema.validate(cfg)
+            assert all(value(full, p) == v for p, v in combo.items())
 
-    draw()
-    assert {(p, v) for p, vs in wanted.items() for v in vs} == seen
+        return fixed
+
+    for combo in testing.cli_variants(command):
+        checker(combo)()
+    if command in ("scan", "optimize", "plan"):
+        kinds: set[str] = set()
+
+        @settings(max_examples=60, derandomize=True, database=None)
+        @given(cfg=testing.cli_configs(command))
+        def free(cfg):
+            kinds.add(value(schema.validate(cfg), "model.kind"))
+
+        free()
+        assert kinds == {"swimmer", "closed_form"}
     # families x gait types; the scan's model kind is a choice, not a variant
-    assert len(testing.cli_variants(command)) == {"simulate": 2 * 4}.get(command, 2)
+    assert len(testing.cli_variants(command)) == {"simulate": 8, "animate": 8}.get(command, 2)
 
 
 @pytest.mark.parametrize(

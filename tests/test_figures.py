@@ -112,3 +112,45 @@ def test_design_figures():
     assert len(panels) == 3 and all(a.get_title() for a in panels)
     labels = [ln.get_label() for ln in panels[1].lines]
     assert any("target" in lb for lb in labels) and any("drift" in lb for lb in labels)
+
+
+def test_animation_has_the_requested_frames(tmp_path):
+    from PIL import Image
+
+    cf = paper.ClosedFormModel()
+    tr = cf.simulate(gaits.Circle((0, 1), 1.0, T, 3), T, impulse=(0.3, 0, 0))
+    out = tr.animate(tmp_path / "swim.gif", cf.shape, frames=12, fps=10)
+    with Image.open(out) as im:
+        assert im.n_frames == 12 and im.size[0] > 200
+        first = np.asarray(im.convert("L"), dtype=float)
+        im.seek(11)
+        last = np.asarray(im.convert("L"), dtype=float)
+    assert np.abs(first - last).mean() > 0.1  # the body moved (and the title changed)
+    assert [p.name for p in tmp_path.iterdir()] == ["swim.gif"]  # no partial file left
+    for kwargs, match in (
+        ({"frames": 0}, "frames"),
+        ({"fps": 1000}, "fps"),
+    ):
+        with pytest.raises(swimrs.InputError, match=match):
+            tr.animate(tmp_path / "x.gif", cf.shape, **kwargs)
+    with pytest.raises(swimrs.InputError, match=r"\.gif or \.mp4"):
+        tr.animate(tmp_path / "x.png", cf.shape)
+    with pytest.raises(swimrs.InputError, match="cannot write"):
+        tr.animate(tmp_path / "missing" / "x.gif", cf.shape, frames=2)
+
+
+def test_cli_animate(tmp_path, capsys):
+    from PIL import Image
+
+    from swimrs import cli
+
+    cfg = tmp_path / "a.toml"
+    cfg.write_text(
+        '[swimmer]\nfamily = "conformal"\nm = 1\n[gait]\ntype = "circle"\nradius = 0.2\n'
+        "[animation]\nframes = 5\n"
+    )
+    assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "s.gif")]) == 0
+    with Image.open(tmp_path / "s.gif") as im:
+        assert im.n_frames == 5
+    assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "s.png")]) == 2
+    assert "must end in .gif or .mp4" in capsys.readouterr().err

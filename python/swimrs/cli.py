@@ -1,6 +1,7 @@
 """Command line: ``swimrs demo`` (the main job), ``swimrs simulate CONFIG.toml``,
-``swimrs scan CONFIG.toml`` (Monte Carlo rank scan), ``swimrs optimize CONFIG.toml`` (optimal
-gait), ``swimrs plan CONFIG.toml`` (point-to-point motion) and ``swimrs paper-report``.
+``swimrs scan CONFIG.toml`` (Monte Carlo rank scan), ``swimrs animate CONFIG.toml``,
+``swimrs optimize CONFIG.toml`` (optimal gait), ``swimrs plan CONFIG.toml`` (point-to-point
+motion) and ``swimrs paper-report``.
 
 Each configuration command has one declarative schema in :data:`SCHEMAS` (see
 :mod:`swimrs._schema`); a configuration is validated against it before any work, and the readers
@@ -211,6 +212,7 @@ def _demo_design(sw: Swimmer, cf: Any, outdir: Path) -> None:
         f"(0.01, -0.005, 0.01) reached with final pose error {p.error:.1e} (re-simulated)"
     )
     _savefig(plotting.plot_plan(p, sw.shape), outdir / "plan_full.png")
+    p.trajectory.animate(outdir / "plan_full.gif", sw.shape, frames=40, fps=15)
 
 
 # --- the configurations: one schema per command ------------------------------------------
@@ -604,6 +606,33 @@ SCHEMAS: dict[str, Schema] = {
         ),
         "a Monte Carlo Lie-bracket rank scan: examples/scan.toml",
     ),
+    "animate": Schema(
+        "animate",
+        Table(
+            {
+                "swimmer": Key(SWIMMER, "the swimmer: shape family and constants"),
+                "gait": Key(GAIT, "the stroke"),
+                "simulation": Key(SIMULATION, "the run", {}),
+                "animation": Key(
+                    Table(
+                        {
+                            "frames": Key(Int(1, 10_000), "frames of the animation", 60),
+                            "fps": Key(Int(1, 100), "frames per second", 20),
+                        }
+                    ),
+                    "the animation",
+                    {},
+                ),
+                "output": Key(
+                    Table({"file": Key(Text(), "the .gif (or .mp4, with ffmpeg)", "swim.gif")}),
+                    "where the animation goes (--out overrides)",
+                    {},
+                ),
+            },
+            checks=(_simulate_sizes,),
+        ),
+        "a swimmer, a stroke, a run, animated: examples/config.toml plus [animation]",
+    ),
     "optimize": Schema(
         "optimize",
         Table(
@@ -819,6 +848,41 @@ def _write_json(path: Path, data: dict[str, Any]) -> None:
     _files.write_atomic(path, lambda fh: fh.write(json.dumps(data, indent=2).encode()))
 
 
+def run_animate(path: str, out: str | None = None) -> Path:
+    """Run ``swimrs animate`` on a TOML configuration (``SCHEMAS["animate"]``: the keys of
+    ``simulate`` and an ``[animation]`` table): simulates and writes the animation (GIF with
+    Pillow, or MP4 with ffmpeg), which exists only if the run succeeds."""
+    cfg = SCHEMAS["animate"].load(path)
+    target = Path(out or cfg["output"]["file"])
+    _check_folder(target.parent)
+    with _blame(path, "output"):
+        if target.suffix.lower() not in (".gif", ".mp4"):
+            raise InputError(f"output.file = {str(target)!r} must end in .gif or .mp4")
+    with _blame(path, "swimmer"):
+        sw = _swimmer_from(cfg["swimmer"])
+    with _blame(path, "gait"):
+        g = _gait_from(cfg["gait"], sw.n_params)
+    sim = cfg["simulation"]
+    with _blame(path, "simulation"):
+        tr = sw.simulate(
+            g,
+            sim["t_end"] if sim["t_end"] is not None else g.period or 1.0,
+            impulse=sim["impulse"],
+            pose=sim["pose"],
+            rtol=sim["rtol"],
+            atol=sim["atol"],
+            method=sim["method"],
+        )
+    import matplotlib
+
+    matplotlib.use("Agg")
+    an = cfg["animation"]
+    with _writing(target.parent, [target]), _blame(path, "animation"):
+        tr.animate(target, sw.shape, frames=an["frames"], fps=an["fps"])
+    print(f"{min(an['frames'], len(tr))} frames written to {target}")
+    return target
+
+
 def run_optimize(path: str, out: str | None = None) -> Any:
     """Run ``swimrs optimize`` on a TOML configuration (see ``examples/optimize.toml`` and
     ``SCHEMAS["optimize"]``): writes ``optimum.json`` (the gait's coefficients, efficiency, net
@@ -988,6 +1052,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     for name, what, out_help in (
         ("simulate", "simulate the swimmer of a TOML configuration", "output folder"),
         ("scan", "Monte Carlo Lie-bracket rank scan of a TOML configuration", "output .npz"),
+        ("animate", "animate the swimmer of a TOML configuration", "output .gif or .mp4"),
         ("optimize", "the optimal gait of a TOML configuration", "output folder"),
         ("plan", "plan a point-to-point motion of a TOML configuration", "output folder"),
     ):
@@ -1012,6 +1077,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             run_config(args.config, args.out)
         elif args.command == "scan":
             run_scan(args.config, args.out)
+        elif args.command == "animate":
+            run_animate(args.config, args.out)
         elif args.command == "optimize":
             run_optimize(args.config, args.out)
         elif args.command == "plan":

@@ -545,3 +545,108 @@ def plot_plan(plan: Any, shape: Shape, outlines: int = 6) -> Any:
     bx.set_title("the stroke: rest shape to rest shape", fontsize=10)
     bx.legend(loc="best", fontsize=8)
     return fig
+
+
+#: Largest number of frames of an animation.
+MAX_FRAMES = 10_000
+
+
+def animate(
+    traj: Trajectory,
+    shape: Shape,
+    path: Any,
+    frames: int = 60,
+    fps: int = 20,
+    trail: bool = True,
+) -> Any:
+    """An animation of the swimmer: the body outline at ``frames`` evenly spaced output times,
+    its heading, and the trail of the body frame's origin, on fixed axes that hold the whole
+    motion. Written with Pillow as a GIF (no ffmpeg needed), or as MP4 when the path ends in
+    ``.mp4`` and ffmpeg is installed.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        At least two output times.
+    shape : Shape
+        The swimmer's shape family (the outline of ``traj.shape[k]``).
+    path : str or Path
+        ``.gif`` or ``.mp4``.
+    frames : int
+        1 to 10,000 (at most the trajectory's output times).
+    fps : int
+        Frames per second, 1 to 100.
+    trail : bool
+        Draw the path travelled so far.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written (atomically: a failure leaves no partial file).
+    """
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+
+    from . import _arrays
+
+    out = Path(path)
+    suffix = out.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise _arrays.InputError(f"path={str(path)!r} must end in .gif or .mp4")
+    if len(traj.t) < 2:
+        raise _arrays.InputError("the trajectory needs at least two output times to animate")
+    nf = _arrays.integer(frames, "frames", 1, MAX_FRAMES)
+    nf = min(nf, len(traj.t))
+    rate = _arrays.integer(fps, "fps", 1, 100)
+    if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
+        raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
+    idx = np.unique(np.linspace(0, len(traj.t) - 1, nf).round().astype(int))
+    outline = [
+        shape.boundary(traj.shape[k], 200) if shape.n_params else shape.boundary(None, 200)
+        for k in idx
+    ]
+    d = traj.pose[:, :2]
+    reach = max(float(np.abs(b).max()) for b in outline)
+    lo, hi = d.min(axis=0) - 1.15 * reach, d.max(axis=0) + 1.15 * reach
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("$d_1$")
+    ax.set_ylabel("$d_2$")
+    (body,) = ax.plot([], [], color="C0", lw=1.8)
+    (head,) = ax.plot([], [], color="C3", lw=1.2)
+    (path_line,) = ax.plot([], [], color="0.4", lw=1.0)
+    label = ax.set_title("")
+
+    def draw(f: int) -> Any:
+        k = idx[f]
+        x0, y0, th = traj.pose[k]
+        w = x0 + 1j * y0 + np.exp(1j * th) * outline[f]
+        w = np.append(w, w[0])
+        body.set_data(w.real, w.imag)
+        tip = x0 + 1j * y0 + np.exp(1j * th) * 0.3 * reach
+        head.set_data([x0, tip.real], [y0, tip.imag])
+        if trail:
+            path_line.set_data(d[: k + 1, 0], d[: k + 1, 1])
+        label.set_text(f"$t$ = {traj.t[k]:.3f}")
+        return body, head, path_line, label
+
+    anim = animation.FuncAnimation(fig, draw, frames=len(idx), blit=False)
+    writer: Any = (
+        animation.PillowWriter(fps=rate) if suffix == ".gif" else animation.FFMpegWriter(fps=rate)
+    )
+
+    # written beside the target under another name, then renamed: no partial file is left
+    tmp = out.with_name(f".{out.name}.partial{suffix}")
+    try:
+        anim.save(str(tmp), writer=writer)
+        tmp.replace(out)
+    except OSError as e:
+        raise _arrays.InputError(f"cannot write {str(out)!r}: {e.strerror or e}") from None
+    finally:
+        tmp.unlink(missing_ok=True)
+        plt.close(fig)
+    return out

@@ -733,6 +733,18 @@ _OVERRIDES: dict[str, dict[str, _Override]] = {
         "scan.low": _box_side(-1.0),
         "scan.high": _box_side(1.0),
     },
+    "animate": {
+        **_SWIMMER_OVERRIDES,
+        "gait": _gait,
+        "simulation.t_end": _t_end,
+        "simulation.rtol": _fixed(_log_uniform(1e-10, 1e-6)),
+        "simulation.atol": _fixed(_log_uniform(1e-12, 1e-8)),
+        "animation.frames": _fixed(st.integers(1, 8)),
+        "animation.fps": _fixed(st.integers(1, 30)),
+        "output": lambda draw, d, key: (
+            _ABSENT if d.output is None else {"file": str(d.output) + ".gif"}
+        ),
+    },
     "optimize": {
         **_SWIMMER_OVERRIDES,
         "model.kind": _model_kind,
@@ -840,7 +852,7 @@ def cli_configs(
 
     Parameters
     ----------
-    command : {"simulate", "scan", "optimize", "plan"}
+    command : {"simulate", "scan", "animate", "optimize", "plan"}
         The commands that read a configuration.
     output : str, optional
         Set ``[output]`` (``dir`` for simulate, ``file`` for scan); by default the table is

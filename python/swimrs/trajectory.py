@@ -99,6 +99,13 @@ class Trajectory:
         )
         self.stats = _stats(stats)
 
+    def animate(self, path: str | Path, shape: Any, frames: int = 60, fps: int = 20) -> Path:
+        """An animated GIF (or MP4 with ffmpeg) of the body along the motion: see
+        :func:`swimrs.plotting.animate` (``shape`` is the swimmer's family, ``model.shape``)."""
+        from .plotting import animate
+
+        return animate(self, shape, path, frames=frames, fps=fps)
+
     def _require_times(self, what: str) -> None:
         if len(self.t) == 0:
             raise _arrays.InputError(f"{what} needs a trajectory with output times; it is empty")

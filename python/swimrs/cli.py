@@ -739,13 +739,9 @@ def _writing(folder: Path, files: Sequence[Path]) -> Iterator[None]:
         raise
 
 
-def run_config(path: str, out: str | None = None) -> Trajectory:
-    """Run ``swimrs simulate`` on a TOML configuration (see ``examples/config.toml`` and
-    ``SCHEMAS["simulate"]``): writes ``trajectory.npz``, ``.csv``, ``path.png`` and
-    ``invariants.png`` in the output folder, which exists only if the run succeeds."""
-    cfg = SCHEMAS["simulate"].load(path)
-    outdir = Path(out or cfg["output"]["dir"])
-    _check_folder(outdir)
+def _simulated(cfg: dict[str, Any], path: str) -> tuple[Swimmer, gaits.Gait, Trajectory]:
+    """The swimmer, the gait and the run of a validated ``simulate`` (or ``animate``)
+    configuration."""
     with _blame(path, "swimmer"):
         sw = _swimmer_from(cfg["swimmer"])
     with _blame(path, "gait"):
@@ -761,6 +757,17 @@ def run_config(path: str, out: str | None = None) -> Trajectory:
             atol=sim["atol"],
             method=sim["method"],
         )
+    return sw, g, tr
+
+
+def run_config(path: str, out: str | None = None) -> Trajectory:
+    """Run ``swimrs simulate`` on a TOML configuration (see ``examples/config.toml`` and
+    ``SCHEMAS["simulate"]``): writes ``trajectory.npz``, ``.csv``, ``path.png`` and
+    ``invariants.png`` in the output folder, which exists only if the run succeeds."""
+    cfg = SCHEMAS["simulate"].load(path)
+    outdir = Path(out or cfg["output"]["dir"])
+    _check_folder(outdir)
+    sw, g, tr = _simulated(cfg, path)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -858,21 +865,7 @@ def run_animate(path: str, out: str | None = None) -> Path:
     with _blame(path, "output"):
         if target.suffix.lower() not in (".gif", ".mp4"):
             raise InputError(f"output.file = {str(target)!r} must end in .gif or .mp4")
-    with _blame(path, "swimmer"):
-        sw = _swimmer_from(cfg["swimmer"])
-    with _blame(path, "gait"):
-        g = _gait_from(cfg["gait"], sw.n_params)
-    sim = cfg["simulation"]
-    with _blame(path, "simulation"):
-        tr = sw.simulate(
-            g,
-            sim["t_end"] if sim["t_end"] is not None else g.period or 1.0,
-            impulse=sim["impulse"],
-            pose=sim["pose"],
-            rtol=sim["rtol"],
-            atol=sim["atol"],
-            method=sim["method"],
-        )
+    sw, _, tr = _simulated(cfg, path)
     import matplotlib
 
     matplotlib.use("Agg")

@@ -233,29 +233,43 @@ class Constraint:
         self.p_count = self.n * (1 + 2 * harmonics)
         m_box = BOX_TIMES_PER_HARMONIC * harmonics
         self.box = _Basis(self.n, harmonics, period, np.arange(m_box) * period / m_box).b
+        #: d(boundary function)/d theta at the samples: constant (linear in theta)
+        self.dedge = np.einsum("as,tsp->tap", self.edge, self.basis.b)
 
-    def __call__(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[Any]]:
-        b, mg, edge = self.basis.b, self.margin, self.edge
-        s = b @ theta  # (Mt, n)
+    def _values(self, theta: NDArray[np.float64]) -> tuple[Any, list[NDArray[np.float64]]]:
+        """The boundary function at the samples (complex ``p`` or real ``F - 1``) and the
+        constraint values, edge first, then the box."""
+        mg = self.margin
+        edge_values = (self.basis.b @ theta) @ self.edge.T  # (Mt, Ms), linear in theta
         if self.kind == "conformal":
-            p = s @ edge.T  # (Mt, Ms), complex, linear in theta
-            dp = np.einsum("as,tsp->tap", edge, b)
-            val, jac = (1 - mg) ** 2 - np.abs(p) ** 2, -2 * np.real(np.conj(p)[:, :, None] * dp)
+            val = (1 - mg) ** 2 - np.abs(edge_values) ** 2
         else:
-            val, jac = 1 + s @ edge.T - mg, np.einsum("as,tsp->tap", edge, b)
-        vals, jacs = [val.ravel()], [jac.reshape(-1, self.p_count)]
-        box = self.box
+            val = 1 + edge_values - mg
+        vals = [val.ravel()]
         for i in range(self.n):
             if np.isfinite(self.lo[i]):
-                vals.append(box[:, i, :] @ theta - self.lo[i])
-                jacs.append(box[:, i, :])
+                vals.append(self.box[:, i, :] @ theta - self.lo[i])
             if np.isfinite(self.hi[i]):
-                vals.append(self.hi[i] - box[:, i, :] @ theta)
-                jacs.append(-box[:, i, :])
+                vals.append(self.hi[i] - self.box[:, i, :] @ theta)
+        return edge_values, vals
+
+    def __call__(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[Any]]:
+        p, vals = self._values(theta)
+        if self.kind == "conformal":
+            jac = -2 * np.real(np.conj(p)[:, :, None] * self.dedge)
+        else:
+            jac = self.dedge
+        jacs = [jac.reshape(-1, self.p_count)]
+        for i in range(self.n):
+            if np.isfinite(self.lo[i]):
+                jacs.append(self.box[:, i, :])
+            if np.isfinite(self.hi[i]):
+                jacs.append(-self.box[:, i, :])
         return np.concatenate(vals), np.concatenate(jacs)
 
     def ok(self, theta: NDArray[np.float64]) -> bool:
-        return bool(self(theta)[0].min() >= 0)
+        """Whether the sampled constraint holds (values only, no Jacobian)."""
+        return bool(min(v.min() for v in self._values(theta)[1]) >= 0)
 
     def feasible(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
         """``theta`` scaled toward zero, as little as needed, until the sampled constraint

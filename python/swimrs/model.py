@@ -226,24 +226,14 @@ CLIENT_CHUNKS = 8
 def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str, Any]) -> Any:
     """:meth:`Model.simulate_many` in chunks on ``client`` (item ``i`` of every per-item
     argument goes to the chunk holding item ``i``)."""
-    from .gaits import Gait
-
     if not callable(getattr(client, "submit", None)):
         raise _arrays.InputError(
             f"client must have a submit(fn, *args) method (a dask Client or a "
             f"concurrent.futures executor), got {_arrays.describe(client)}"
         )
-    from .trajectory import _per_item
+    from .trajectory import _per_item, gait_list
 
-    shared = isinstance(gaits, Gait) or callable(gaits)
-    try:
-        glist = [gaits] if shared else list(gaits)
-    except TypeError:
-        raise _arrays.InputError(
-            f"gaits must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
-        ) from None
-    if not glist:
-        raise _arrays.InputError("gaits must not be empty")
+    glist = gait_list(gaits)
     raw = {k: kw.pop(k) for k in ("impulses", "poses") if kw.get(k) is not None}
     k = max([len(glist)] + [len(v) for v in raw.values() if np.ndim(v) == 2])
     # the checks of the call without a client, on the whole ensemble

@@ -428,6 +428,21 @@ def simulate(
     return Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
 
 
+def gait_list(gaits: Any) -> list[Any]:
+    """The gaits of an ensemble: one gait (shared by every item) or a non-empty list."""
+    if isinstance(gaits, Gait) or callable(gaits):
+        return [gaits]
+    try:
+        glist = list(gaits)
+    except TypeError:
+        raise _arrays.InputError(
+            f"gaits must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
+        ) from None
+    if not glist:
+        raise _arrays.InputError("gaits must not be empty")
+    return glist
+
+
 def simulate_many(
     core_model: Any,
     n: int,
@@ -445,18 +460,7 @@ def simulate_many(
     progress: bool | None = None,
 ) -> list[Trajectory]:
     """Shared driver of the ensemble simulations (see ``Swimmer.simulate_many``)."""
-    if isinstance(gaits, Gait) or callable(gaits):
-        glist = [gaits]
-    else:
-        try:
-            glist = list(gaits)
-        except TypeError:
-            raise _arrays.InputError(
-                f"gaits must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
-            ) from None
-    if not glist:
-        raise _arrays.InputError("gaits must not be empty")
-    glist = [as_gait(g, n) for g in glist]
+    glist = [as_gait(g, n) for g in gait_list(gaits)]
     for i, g in enumerate(glist):
         if not hasattr(g, "_core"):
             raise _arrays.InputError(

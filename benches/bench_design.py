@@ -96,12 +96,12 @@ def optimizer_bench() -> None:
     print("|---|---|---|---|")
     model = swimrs.Swimmer(swimrs.ConformalShape(2))
     n, h = model.n_params, 4
-    # shrunk into the sampled admissible set (margin 0.3) once, so that both runs start there
+    # the random start optimize_gait draws for seed 0 (its first start), which it optimises by
+    # continuation in the order; the baseline gets the same start, shrunk into the sampled set
     feasible = design.Constraint(model, h, 2 * np.pi, 0.3, None).feasible
-    theta0 = feasible(design.fourier_coefficients(stroke(n, h, 0.02)))
-    start = design._Efficiency(model, np.ones(3), "euclidean_length", h, 2 * np.pi, 0).gait(theta0)
+    theta0 = design._random_start(np.random.default_rng(0), n * (1 + 2 * h), n, 1 - 0.3)
     t = time.perf_counter()
-    res = design.optimize_gait(model, "x", order=h, margin=0.3, start=start)
+    res = design.optimize_gait(model, "x", order=h, margin=0.3, seed=0)
     te = time.perf_counter() - t
     print(f"| exact gradients (swimrs) | {te:.1f} s | {res.efficiency:.8f} | {len(res.history)} |")
 
@@ -123,7 +123,7 @@ def optimizer_bench() -> None:
     t = time.perf_counter()
     fd = minimize(
         value,
-        design.fourier_coefficients(start),
+        feasible(theta0),
         method="SLSQP",
         constraints=[cons],
         options={"maxiter": 200, "ftol": 1e-12},

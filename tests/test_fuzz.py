@@ -517,6 +517,19 @@ add(
         },
         weight=0.5,
     ),
+    Target(
+        "design.plan[closed_form]",
+        design.plan,
+        {
+            "model": st.just(CFM),
+            "target": st.lists(st.floats(-0.005, 0.005), min_size=3, max_size=3),
+            "order": st.just(1),
+            "optimize": st.just(False),
+            "maxiter": st.just(8),
+            "margin": st.just(0.3),
+        },
+        weight=0.5,
+    ),
 )
 
 for key, model in (("conformal", SW_CONF), ("radial", SW_MB), ("closed_form", CFM)):
@@ -860,6 +873,7 @@ add(
 
 # trajectories
 TR = CFM.simulate(G.Circle((0, 1), 0.5, TWO_PI, 3), 2 * TWO_PI, impulse=(0.1, 0.0, 0.0))
+TR_SHORT = CFM.simulate(G.Circle((0, 1), 0.5, TWO_PI, 3), 1.0, t_eval=np.linspace(0, 1, 4))
 TMP = tempfile.mkdtemp(prefix="swimrs-fuzz-")
 paths = st.sampled_from(["tr.npz", "tr", "sub/none/tr.npz", "tr.csv", ""]).map(
     lambda p: os.path.join(TMP, p)
@@ -888,6 +902,19 @@ add(
     Target("Trajectory.save", _in_tmp(TR.save), {"path": paths}),
     Target("Trajectory.to_csv", _in_tmp(TR.to_csv), {"path": paths}),
     Target("Trajectory.load", _in_tmp(swimrs.Trajectory.load), {"path": paths}),
+    # four output times: at most four frames, whatever frames= is drawn
+    Target(
+        "Trajectory.animate",
+        _in_tmp(TR_SHORT.animate),
+        {
+            "path": st.sampled_from(["a.gif", "sub/none/a.gif", "a.png", ""]).map(
+                lambda p: os.path.join(TMP, p)
+            ),
+            "shape": st.just(CFM.shape),
+            "frames": st.integers(1, 4),
+            "fps": st.integers(1, 30),
+        },
+    ),
     Target(
         "Trajectory",
         swimrs.Trajectory,

@@ -584,6 +584,7 @@ def animate(
     pathlib.Path
         The file written (atomically: a failure leaves no partial file).
     """
+    import os
     from pathlib import Path
 
     import matplotlib.pyplot as plt
@@ -591,6 +592,14 @@ def animate(
 
     from . import _arrays
 
+    if not isinstance(path, (str, os.PathLike)):
+        raise _arrays.InputError(f"path must be a file name, got {_arrays.describe(path)}")
+    if not isinstance(shape, Shape):
+        raise _arrays.InputError(
+            f"shape must be the swimmer's shape family (model.shape), got {_arrays.describe(shape)}"
+        )
+    if not isinstance(traj, Trajectory):
+        raise _arrays.InputError(f"traj must be a Trajectory, got {_arrays.describe(traj)}")
     out = Path(path)
     suffix = out.suffix.lower()
     if suffix not in (".gif", ".mp4"):
@@ -600,6 +609,12 @@ def animate(
     nf = _arrays.integer(frames, "frames", 1, MAX_FRAMES)
     nf = min(nf, len(traj.t))
     rate = _arrays.integer(fps, "fps", 1, 100)
+    draw_trail = bool(_arrays.boolean(trail, "trail"))
+    if traj.shape.shape[1] != shape.n_params:
+        raise _arrays.InputError(
+            f"the trajectory has {traj.shape.shape[1]} shape parameters, the shape family "
+            f"{shape.n_params}"
+        )
     if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
         raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
     idx = np.unique(np.linspace(0, len(traj.t) - 1, nf).round().astype(int))
@@ -629,7 +644,7 @@ def animate(
         body.set_data(w.real, w.imag)
         tip = x0 + 1j * y0 + np.exp(1j * th) * 0.3 * reach
         head.set_data([x0, tip.real], [y0, tip.imag])
-        if trail:
+        if draw_trail:
             path_line.set_data(d[: k + 1, 0], d[: k + 1, 1])
         label.set_text(f"$t$ = {traj.t[k]:.3f}")
         return body, head, path_line, label

@@ -312,6 +312,7 @@ class _Stage:
         self.tol, self.maxiter, self.t_end = tol, maxiter, t_end
         self.red = _Reduced(self.n, order, t_end, rest)
         self.constraint = Constraint(m, order, t_end, margin, bounds)
+        self.outer = Constraint(m, order, t_end, 0.5 * margin, None)
         self.cache: dict[bytes, tuple[_F, _F]] = {}
         self.size = 2 * order * self.n
         self.eff = None
@@ -378,7 +379,7 @@ class _Stage:
         the target; the result replaces ``z`` only if it is on the target and cheaper."""
         from scipy.optimize import minimize
 
-        from .design import WALL
+        from .design import walled
 
         red, constraint = self.red, self.constraint
         c0 = self.cost(z)[0]
@@ -392,14 +393,14 @@ class _Stage:
         last = [z, r, jac]
 
         def scaled_cost(x: _F) -> tuple[float, _F]:
-            val, cjac = constraint(red.theta(x * scale))
-            if val.min() < 0:
-                # SLSQP's line search may try a stroke outside the admissible set: a steep,
-                # finite wall pointing back in, never an evaluation of the metric there
-                worst = int(np.argmin(val))
-                return WALL * (1 - float(val[worst])), -WALL * (cjac[worst] @ red.e) * scale
-            c, dc = self.cost(x * scale)
-            return c / c0, dc * (scale / c0)
+            # the wall at half the margin, as optimize_gait's (design.walled)
+            val, cjac = self.outer(red.theta(x * scale))
+
+            def cost() -> tuple[float, _F]:
+                c, dc = self.cost(x * scale)
+                return c / c0, dc * scale / c0
+
+            return walled(val, (cjac @ red.e) * scale, cost)
 
         def safe_residual(zz: _F) -> tuple[_F, _F]:
             """The pose residual, or outside the admissible set its linearisation at the last

@@ -541,6 +541,21 @@ def optimize_gait(
     return best
 
 
+def walled(val: Any, cjac: Any, evaluate: Any) -> tuple[float, NDArray[np.float64]]:
+    """An objective behind a wall, for SLSQP's line search: ``evaluate()`` where the sampled
+    constraint values ``val`` (Jacobian ``cjac``, in the optimiser's variables) hold; outside,
+    a steep finite wall pointing back in (the step is rejected), never a simulation there; and
+    where ``evaluate`` cannot resolve the stroke (the exterior solve's tolerance, between the
+    sampled times or at a shape needing too many nodes) a wall too, pointing inward."""
+    worst = int(np.argmin(val))
+    if val[worst] < 0:
+        return WALL * (1 - float(val[worst])), -WALL * cjac[worst]
+    try:
+        return evaluate()  # type: ignore[no-any-return]
+    except (_core.SolverError, _core.IntegrationError):
+        return WALL * (2 - float(val[worst])), -WALL * cjac[worst]
+
+
 def _truncate(theta: NDArray[np.float64], n: int, h: int, order: int) -> NDArray[np.float64]:
     """Coefficients of order ``h`` as a stroke of ``order`` harmonics (cut or zero-padded)."""
     mean, cos, sin = theta[:n], theta[n : n + h * n], theta[n + h * n :]
@@ -588,23 +603,13 @@ class _Start:
         harmonic = np.concatenate([np.ones(n), np.tile(np.repeat(np.arange(1, order + 1), n), 2)])
         scale = self.scale / harmonic
 
-        def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-            val, cjac = outer(theta)
-            if val.min() < 0:
-                # SLSQP's line search may try a stroke outside the admissible set: a steep,
-                # finite wall pointing back in (the step is rejected), never a simulation there
-                worst = int(np.argmin(val))
-                return WALL * (1 - float(val[worst])), -WALL * cjac[worst]
-            try:
-                eta, grad = eff(theta)
-            except (_core.SolverError, _core.IntegrationError):
-                # a stroke the exterior solve cannot resolve to its tolerance (between the
-                # sampled times, or a shape it needs too many nodes for): a wall too, pointing
-                # toward the interior of the sampled set
-                worst = int(np.argmin(val))
-                return WALL * (2 - float(val[worst])), -WALL * cjac[worst]
+        def negative_efficiency(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+            eta, grad = eff(theta)
             history.append(eta)
             return -eta, -grad
+
+        def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+            return walled(*outer(theta), lambda: negative_efficiency(theta))
 
         # SLSQP works on x = theta / scale, of order one whatever the allowed amplitude
         # (1 - margin sets the size of the strokes; its tolerances are absolute)

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from . import _arrays
 from .gaits import Circle, Ellipse, Gait, _plane
+from .trajectory import gait_list
 
 
 def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.pi) -> list[Gait]:
@@ -45,16 +46,7 @@ def net_motion_per_cycle(
     """Net motion of one cycle of each stroke, ``(dx, dy, dtheta)`` in the body frame at its
     start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``."""
     _arrays.model(model)
-    if isinstance(strokes, Gait):
-        strokes = [strokes]
-    try:
-        strokes = list(strokes)
-    except TypeError:
-        raise _arrays.InputError(
-            f"strokes must be a list of gaits, got {_arrays.describe(strokes)}"
-        ) from None
-    if not strokes:
-        raise _arrays.InputError("strokes must not be empty")
+    strokes = gait_list(strokes, "strokes")
     if not all(isinstance(g, Gait) for g in strokes):
         raise _arrays.InputError("strokes must be swimrs gaits (Circle, Ellipse, Fourier, ...)")
     periods = {g.period for g in strokes}

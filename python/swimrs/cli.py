@@ -786,16 +786,20 @@ def run_config(path: str, out: str | None = None) -> Trajectory:
     return tr
 
 
-def _model_from(cfg: dict[str, Any]) -> Any:
+def _model_from(cfg: dict[str, Any], path: str) -> Any:
+    """The model of a validated configuration with a ``[model]`` table (scan, optimize, plan);
+    a library error names the file and the table that set it."""
     sc = cfg["swimmer"]
-    if cfg["model"]["kind"] == "closed_form":
-        from .paper import MASON_BURDICK, ClosedFormModel
+    if cfg["model"]["kind"] != "closed_form":
+        with _blame(path, "swimmer"):
+            return _swimmer_from(sc)
+    from .paper import MASON_BURDICK, ClosedFormModel
 
-        modes = MASON_BURDICK if sc["mason_burdick"] else [tuple(m) for m in sc["modes"]]
+    modes = MASON_BURDICK if sc["mason_burdick"] else [tuple(m) for m in sc["modes"]]
+    with _blame(path, "model"):
         return ClosedFormModel(
             sc["mass"], sc["fluid_density"], sc["eps"], modes, printed=cfg["model"]["printed"]
         )
-    return _swimmer_from(sc)
 
 
 def run_scan(path: str, out: str | None = None) -> Any:
@@ -808,8 +812,7 @@ def run_scan(path: str, out: str | None = None) -> Any:
     _check_folder(Path(target).parent)
     from . import control
 
-    with _blame(path, "model" if cfg["model"]["kind"] == "closed_form" else "swimmer"):
-        model = _model_from(cfg)
+    model = _model_from(cfg, path)
     sc = cfg["scan"]
     dim = model.n_params + (6 if sc["impulse"] == "free" else 3)
     low, high = _box(sc, dim)
@@ -886,8 +889,7 @@ def run_optimize(path: str, out: str | None = None) -> Any:
     cfg = SCHEMAS["optimize"].load(path)
     outdir = Path(out or cfg["output"]["dir"])
     _check_folder(outdir)
-    with _blame(path, "model" if cfg["model"]["kind"] == "closed_form" else "swimmer"):
-        model = _model_from(cfg)
+    model = _model_from(cfg, path)
     oc = cfg["optimize"]
     direction = oc["weights"] if oc["weights"] is not None else oc["direction"]
     with _blame(path, "optimize"):
@@ -951,8 +953,7 @@ def run_plan(path: str, out: str | None = None) -> Any:
     cfg = SCHEMAS["plan"].load(path)
     outdir = Path(out or cfg["output"]["dir"])
     _check_folder(outdir)
-    with _blame(path, "model" if cfg["model"]["kind"] == "closed_form" else "swimmer"):
-        model = _model_from(cfg)
+    model = _model_from(cfg, path)
     pc = cfg["plan"]
     with _blame(path, "plan"):
         p = design.plan(

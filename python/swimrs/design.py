@@ -508,7 +508,7 @@ def optimize_gait(
     eff = _Efficiency(m, w, _arrays.choice(cost, "cost", COSTS), h, T, impulse)
     n = m.n_params
     p_count = n * (1 + 2 * h)
-    Constraint(m, h, T, mg, bounds)  # the bounds checked before any work
+    _parse_bounds(bounds, m.n_params)  # checked before any work
 
     scale = 1.0 - mg
     rng = np.random.default_rng(_arrays.integer(seed, "seed", 0, 2**63 - 1))

@@ -428,7 +428,7 @@ def simulate(
     return Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
 
 
-def gait_list(gaits: Any) -> list[Any]:
+def gait_list(gaits: Any, name: str = "gaits") -> list[Any]:
     """The gaits of an ensemble: one gait (shared by every item) or a non-empty list."""
     if isinstance(gaits, Gait) or callable(gaits):
         return [gaits]
@@ -436,10 +436,10 @@ def gait_list(gaits: Any) -> list[Any]:
         glist = list(gaits)
     except TypeError:
         raise _arrays.InputError(
-            f"gaits must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
+            f"{name} must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
         ) from None
     if not glist:
-        raise _arrays.InputError("gaits must not be empty")
+        raise _arrays.InputError(f"{name} must not be empty")
     return glist
 
 

@@ -40,6 +40,18 @@ fn fixed(method: Method, h: f64) -> Options {
     }
 }
 
+/// Adaptive steps at rtol 1e-10, atol 1e-12.
+fn adaptive(method: Method) -> Options {
+    Options {
+        method,
+        rtol: 1e-10,
+        atol: 1e-12,
+        max_steps: 100_000,
+        step: None,
+        fixed_step: false,
+    }
+}
+
 fn slope(method: Method, hs: &[f64], sys: &dyn System, exact: f64) -> f64 {
     let y0 = if sys.dim() == 2 {
         vec![1.0, 0.0]
@@ -84,14 +96,7 @@ fn orders_of_the_three_tableaux() {
 fn adaptive_methods_meet_the_tolerance_and_dense_output_is_accurate() {
     let t_out: Vec<f64> = (0..=40).map(|k| 0.25 * k as f64).collect();
     for method in [Method::Dopri5, Method::Dop853] {
-        let opts = Options {
-            method,
-            rtol: 1e-10,
-            atol: 1e-12,
-            max_steps: 100_000,
-            step: None,
-            fixed_step: false,
-        };
+        let opts = adaptive(method);
         let s = integrate(&Oscillator, 0.0, &[1.0, 0.0], &t_out, &opts).unwrap();
         assert_eq!(s.t, t_out);
         let worst = t_out
@@ -167,14 +172,7 @@ impl System for Drift {
 #[test]
 fn a_noise_sized_initial_state_does_not_stop_the_run() {
     for method in [Method::Dopri5, Method::Dop853] {
-        let opts = Options {
-            method,
-            rtol: 1e-10,
-            atol: 1e-12,
-            max_steps: 100_000,
-            step: None,
-            fixed_step: false,
-        };
+        let opts = adaptive(method);
         let s = integrate(&Drift, 0.0, &[-5.55e-17, 0.0, 0.0], &[1.0], &opts).unwrap();
         assert!((s.y[0] - (-5.55e-17 - 0.15)).abs() < 1e-12);
         assert!((s.y[1] - 0.3).abs() < 1e-12);

@@ -46,7 +46,7 @@ def net_motion_per_cycle(
     """Net motion of one cycle of each stroke, ``(dx, dy, dtheta)`` in the body frame at its
     start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``."""
     _arrays.model(model)
-    strokes = gait_list(strokes, "strokes")
+    strokes = gait_list(strokes, "strokes", "a list of gaits")
     if not all(isinstance(g, Gait) for g in strokes):
         raise _arrays.InputError("strokes must be swimrs gaits (Circle, Ellipse, Fourier, ...)")
     periods = {g.period for g in strokes}

@@ -428,16 +428,16 @@ def simulate(
     return Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
 
 
-def gait_list(gaits: Any, name: str = "gaits") -> list[Any]:
+def gait_list(
+    gaits: Any, name: str = "gaits", what: str = "a gait or a list of gaits"
+) -> list[Any]:
     """The gaits of an ensemble: one gait (shared by every item) or a non-empty list."""
     if isinstance(gaits, Gait) or callable(gaits):
         return [gaits]
     try:
         glist = list(gaits)
     except TypeError:
-        raise _arrays.InputError(
-            f"{name} must be a gait or a list of gaits, got {_arrays.describe(gaits)}"
-        ) from None
+        raise _arrays.InputError(f"{name} must be {what}, got {_arrays.describe(gaits)}") from None
     if not glist:
         raise _arrays.InputError(f"{name} must not be empty")
     return glist

@@ -40,7 +40,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import swimrs
-from swimrs import analysis, control, design, gauge, geometry, paper, phases, testing
+from swimrs import analysis, control, design, fluid, gauge, geometry, paper, phases, testing
 from swimrs import gaits as G
 from swimrs import trajectory as T
 
@@ -890,6 +890,55 @@ def _in_tmp(fn: Callable[..., Any]) -> Callable[..., Any]:
             return fn(*args, **kwargs)
 
     return call
+
+
+# the fluid (issue 12): a conformal stroke at three output times
+TR_FLUID = SW_CONF1.simulate(
+    G.Circle((0, 1), 0.1, TWO_PI, 2), 1.0, impulse=(0.1, 0.0, 0.0), t_eval=np.linspace(0, 1, 3)
+)
+field_points = st.lists(
+    st.complex_numbers(max_magnitude=4, allow_nan=False, allow_infinity=False),
+    min_size=1,
+    max_size=3,
+).map(np.array)
+fluid_times = st.sampled_from([float(t) for t in TR_FLUID.t])
+for _meth in ("fluid_velocity", "fluid_potential", "stream_function", "pressure"):
+    add(
+        Target(
+            f"Swimmer[conformal].{_meth}",
+            getattr(SW_CONF1, _meth),
+            {
+                "traj": st.just(TR_FLUID),
+                "t": fluid_times,
+                "points": field_points,
+                "frame": st.sampled_from(["lab", "body"]),
+            },
+            nan_ok=True,
+            weight=0.5,
+        )
+    )
+add(
+    Target(
+        "Swimmer[conformal].hydrodynamic_force",
+        SW_CONF1.hydrodynamic_force,
+        {"traj": st.just(TR_FLUID), "t": fluid_times},
+        weight=0.5,
+    ),
+    Target(
+        "fluid.Flow",
+        fluid.Flow,
+        {
+            "model": st.just(SW_MB),
+            "s": params_of(MB),
+            "s_dot": vec(3),
+            "s_ddot": vec(3),
+            "xi": vec(3),
+            "xi_dot": vec(3),
+        },
+        weight=0.5,
+        then=lambda f: (f.force(), f.velocity([3.0 + 0j]), f.pressure([0.0 - 3j])),
+    ),
+)
 
 
 def _roundtrip(tr: swimrs.Trajectory) -> Any:

@@ -1,7 +1,7 @@
 """Type stubs of the compiled core (checked by ``python -m mypy.stubtest swimrs._core``)."""
 
 from collections.abc import Callable
-from typing import final
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,6 +21,7 @@ __all__ = [
     "Gait",
     "added_mass",
     "lu_solve",
+    "exterior_cauchy",
     "output_limit",
     "set_output_limit",
     "simulate",
@@ -101,6 +102,9 @@ class Swimmer:
     def bie_system(self, s: _F, n: int) -> tuple[_F, _F]: ...
     def boundary_potential(self, s: _F, velocity: _F) -> tuple[_C, _F]: ...
     def potential(self, s: _F, velocity: _F, points_: _C) -> _F: ...
+    def boundary_flow(self, s: _F, ds: _F, n: int) -> dict[str, Any]: ...
+    def laurent_field(self, s: _F, velocity: _F, points_: _C) -> tuple[_C, _C]: ...
+    def rigid_rows_jet(self, s: _F) -> tuple[_F, _F]: ...
 
 def added_mass(
     points_: _C,
@@ -111,6 +115,9 @@ def added_mass(
     corners: list[int] | None = None,
 ) -> tuple[_F, dict[str, object]]: ...
 def lu_solve(a: _F, b: _F) -> _F: ...
+def exterior_cauchy(
+    x: _C, dx: _C, h: _C, inside: tuple[float, float], points_: _C
+) -> tuple[_C, _C]: ...
 def output_limit() -> int: ...
 def set_output_limit(nbytes: int) -> None: ...
 

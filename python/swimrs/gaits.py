@@ -48,6 +48,27 @@ class Gait:
     def _eval(self, t: _F) -> tuple[_F, _F]:
         return self._core.eval(t)
 
+    def acceleration(self, t: Any) -> _F:
+        """``s''(t)``: ``(k, n)`` for ``t`` of shape ``(k,)``, ``(n,)`` for a scalar.
+
+        Exact for :class:`Fourier` strokes; for other gaits a sixth-order central difference of
+        ``s'`` with step ``h = 1e-3 max(1, |t|)`` (or ``1e-3`` of the period), whose error is
+        ``O(h^6)`` plus rounding of order ``1e-13`` relative: fine for smooth strokes, not at
+        the knots of piecewise interpolants.
+        """
+        tt = np.atleast_1d(_arrays.real_array(t, "t", (0, 1)))
+        a = self._acceleration(tt)
+        return a[0] if np.ndim(t) == 0 else a
+
+    def _acceleration(self, t: _F) -> _F:
+        scale = np.maximum(1.0, np.abs(t))
+        h = (1e-3 * self.period if self.period else 1e-3) * scale
+        c = ((1, 45.0), (2, -9.0), (3, 1.0))
+        acc = np.zeros((len(t), self.n_params))
+        for k, w in c:
+            acc += w * (self._eval(t + k * h)[1] - self._eval(t - k * h)[1])
+        return acc / (60.0 * h[:, None])
+
     @property
     def _target(self) -> Any:
         return self._core
@@ -100,6 +121,14 @@ class Fourier(Gait):
 
     def _rebuild(self) -> Any:
         return _core.Gait.fourier(self.period, self.mean, self.cos, self.sin)
+
+    def _acceleration(self, t: _F) -> _F:
+        # s'' = -sum_h (h w)^2 (cos[h] cos(h w t) + sin[h] sin(h w t)), exactly
+        omega = 2 * np.pi / self.period
+        h = np.arange(1, self.cos.shape[0] + 1)
+        ph = np.outer(t, h * omega)
+        w2 = (h * omega) ** 2
+        return -(np.cos(ph) * w2) @ self.cos - (np.sin(ph) * w2) @ self.sin
 
     def reversed(self) -> Fourier:
         """The same closed stroke traversed backwards from the same start, ``s(-t)``."""

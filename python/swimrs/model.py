@@ -123,6 +123,62 @@ class Model:
             "(is the gait smooth?)"
         )
 
+    # -- the fluid (swimrs.fluid; the full model only) --------------------------------------
+
+    def fluid_velocity(
+        self, traj: Trajectory, t: Any, points: Any, frame: str = "lab", gait: Any = None
+    ) -> NDArray[np.complex128]:
+        """Fluid velocity ``u + i v`` at field points at times of ``traj``: (P,) complex for a
+        scalar ``t``, (k, P) for an array; ``points`` (complex (P,) or real (P, 2)) and the
+        velocity in ``frame`` (``"lab"`` or ``"body"``); ``NaN`` inside the body. Accurate up
+        to the boundary (close evaluation): see :mod:`swimrs.fluid`."""
+        from . import fluid
+
+        return fluid.fluid_velocity(self, traj, t, points, frame, gait)
+
+    def fluid_potential(
+        self, traj: Trajectory, t: Any, points: Any, frame: str = "lab", gait: Any = None
+    ) -> NDArray[np.float64]:
+        """Fluid potential at field points: (P,) or (k, P) (gauge: :mod:`swimrs.fluid`)."""
+        from . import fluid
+
+        return fluid.fluid_potential(self, traj, t, points, frame, gait)
+
+    def stream_function(
+        self, traj: Trajectory, t: Any, points: Any, frame: str = "lab", gait: Any = None
+    ) -> NDArray[np.float64]:
+        """Stream function at field points: (P,) or (k, P) (gauge: :mod:`swimrs.fluid`)."""
+        from . import fluid
+
+        return fluid.stream_function(self, traj, t, points, frame, gait)
+
+    def pressure(
+        self,
+        traj: Trajectory,
+        t: Any,
+        points: Any = None,
+        frame: str = "lab",
+        gait: Any = None,
+    ) -> Any:
+        """Pressure by the unsteady Bernoulli equation with the exact ``d phi / dt``: at field
+        points ((P,) or (k, P)), or with ``points=None`` on the body as ``(nodes, p)`` (lab
+        nodes and pressure, each (N,); a list of pairs for an array of times)."""
+        from . import fluid
+
+        return fluid.pressure(self, traj, t, points, frame, gait)
+
+    def hydrodynamic_force(
+        self, traj: Trajectory, t: Any, gait: Any = None, tol: float = 1e-10
+    ) -> NDArray[np.float64]:
+        """``(F_x, F_y, torque)`` of the fluid on the body from the pressure integrated over the
+        boundary: (3,) for a scalar ``t``, (k, 3) for an array of times of ``traj``; force in
+        the lab frame, torque about the centre of mass. Along a motion of the equations it
+        equals the rate of change of the body's own momentum (the paper's reinterpretation;
+        ``tests/test_fluid.py`` checks it to 1e-8)."""
+        from . import fluid
+
+        return fluid.hydrodynamic_force(self, traj, t, gait, tol)
+
     def control_core(self, free: bool) -> tuple[Any, bool]:
         """The compiled control-affine system (``swimrs._core.ControlSystem``) with the impulse
         in the state (``free``) or at zero, and whether its fields conserve the spatial and

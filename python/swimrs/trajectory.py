@@ -52,6 +52,9 @@ class Trajectory:
         The gait's period, ``> 0`` and ``<= 1e100``.
     stats : dict
         Accepted and rejected steps, right-hand side evaluations (str to int >= 0).
+    gait : Gait or None
+        The stroke that drove the motion (set by ``simulate``; not saved by :meth:`save`). The
+        fluid functions (:mod:`swimrs.fluid`) need it for the shape acceleration ``s''``.
 
     Every number of a trajectory is finite (:class:`swimrs.InputError` otherwise). A trajectory
     may be empty (``k = 0``, e.g. the ``partial`` of a run that failed at its start): its arrays
@@ -98,6 +101,7 @@ class Trajectory:
             else _arrays.real(period, "period", 0.0, _arrays.HUGE, open_low=True)
         )
         self.stats = _stats(stats)
+        self.gait: Gait | None = None
 
     def animate(self, path: str | Path, shape: Any, frames: int = 60, fps: int = 20) -> Path:
         """An animated GIF (or MP4 with ffmpeg) of the body along the motion: see
@@ -425,7 +429,9 @@ def simulate(
     stats = {"steps": steps, "rejected": rej, "evaluations": nev}
     dim = 6 + n
     extra = y[:, dim:] if ph else None
-    return Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
+    traj = Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
+    traj.gait = g
+    return traj
 
 
 def gait_list(
@@ -509,4 +515,5 @@ def simulate_many(
         g = glist[i if len(glist) > 1 else 0]
         stats = {"steps": steps, "rejected": rej, "evaluations": nev}
         out.append(Trajectory(t, y, g(t)[1], g.period, stats))
+        out[-1].gait = g
     return out

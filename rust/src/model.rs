@@ -225,6 +225,30 @@ impl Swimmer {
         }
     }
 
+    /// The conformal family's complex potential `W` and complex velocity `u - i v` at body-frame
+    /// points for `velocity = (xi, s')`, from the Laurent series (see [`crate::fluid::field`]);
+    /// `NaN` inside the body. Other families: an input error.
+    pub fn laurent_field(
+        &self,
+        s: &[f64],
+        velocity: &[f64],
+        points: &[Cx<f64>],
+    ) -> Result<Vec<(Cx<f64>, Cx<f64>)>> {
+        self.check_velocity(s, velocity)?;
+        for p in points {
+            require_finite("field point", &[p.re, p.im])?;
+        }
+        let Shape::Conformal(f) = &self.shape else {
+            return Err(Error::Input(
+                "the Laurent-series field is defined for the conformal family only".into(),
+            ));
+        };
+        let g = crate::fluid::field::conformal_coefficients(s, f.normalize_area, velocity);
+        let map = ConformalMap::new(s, f.normalize_area);
+        let b = self.shape.samples(s, 512);
+        crate::fluid::field::laurent_field(&map, &g, points, |p| locate_conformal(&map, &b, p))
+    }
+
     fn check_velocity(&self, s: &[f64], velocity: &[f64]) -> Result<()> {
         self.shape.validate(s)?;
         require_len("velocity (xi, s')", velocity, 3 + self.n_params())?;
@@ -275,21 +299,63 @@ fn winding(x: &[Cx<f64>], p: Cx<f64>) -> bool {
     angle.abs() > std::f64::consts::PI
 }
 
+/// `z = phi^-1(p)` for a point of the fluid (or of the boundary), `None` inside the body. Far
+/// from the boundary the winding number of the sampled boundary decides; close to it (where
+/// the polygon and the curve differ) Newton's method from the nearest sample decides by `|z|`.
+fn locate_conformal(
+    map: &ConformalMap<f64>,
+    b: &BoundarySamples,
+    p: Cx<f64>,
+) -> Result<Option<Cx<f64>>> {
+    let n = b.x.len();
+    let (mut best, mut j) = (f64::INFINITY, 0);
+    for (i, x) in b.x.iter().enumerate() {
+        let r = (p - *x).abs();
+        if r < best {
+            best = r;
+            j = i;
+        }
+    }
+    let spacing = b.dx[j].abs() * 2.0 * std::f64::consts::PI / n as f64;
+    if best > 4.0 * spacing {
+        return if winding(&b.x, p) {
+            Ok(None)
+        } else {
+            invert_conformal(map, p).map(Some)
+        };
+    }
+    // Newton from the nearest sample's preimage, pushed out by the distance
+    let sigma = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+    let mut z = Cx::cis(sigma).scale(1.0 + best / b.dx[j].abs().max(1e-300));
+    for _ in 0..60 {
+        let (f, df) = conformal_eval(map, z);
+        let step = (f - p).quot(df);
+        z = z - step;
+        if step.abs() < 1e-15 * z.abs().max(1.0) {
+            return Ok(if z.abs() < 1.0 - 1e-13 { None } else { Some(z) });
+        }
+    }
+    invert_conformal(map, p).map(Some)
+}
+
+/// `phi(z)` and `phi'(z)`.
+fn conformal_eval(map: &ConformalMap<f64>, z: Cx<f64>) -> (Cx<f64>, Cx<f64>) {
+    let zinv = Cx::real(1.0).quot(z);
+    let mut f = z;
+    let mut df = Cx::real(1.0);
+    let mut zk = zinv;
+    for (k, &c) in map.c.iter().enumerate() {
+        let kk = (k + 1) as f64;
+        f += c * zk;
+        zk = zk * zinv;
+        df += -(c * zk).scale(kk);
+    }
+    (f.scale(map.lambda), df.scale(map.lambda))
+}
+
 /// Solves `phi(z) = p` for `|z| >= 1` by Newton's method.
 fn invert_conformal(map: &ConformalMap<f64>, p: Cx<f64>) -> Result<Cx<f64>> {
-    let eval = |z: Cx<f64>| -> (Cx<f64>, Cx<f64>) {
-        let zinv = Cx::real(1.0).quot(z);
-        let mut f = z;
-        let mut df = Cx::real(1.0);
-        let mut zk = zinv;
-        for (k, &c) in map.c.iter().enumerate() {
-            let kk = (k + 1) as f64;
-            f += c * zk;
-            zk = zk * zinv;
-            df += -(c * zk).scale(kk);
-        }
-        (f.scale(map.lambda), df.scale(map.lambda))
-    };
+    let eval = |z: Cx<f64>| conformal_eval(map, z);
     let r = p.abs().max(1.0);
     for start in 0..8 {
         let mut z = if start == 0 {

@@ -17,6 +17,8 @@
 
 pub mod bie;
 pub mod dense;
+pub mod field;
+pub mod flow;
 pub mod grid;
 pub mod implicit;
 pub mod laurent;

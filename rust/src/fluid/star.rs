@@ -85,7 +85,7 @@ pub struct Kernels<T> {
     /// the curvature term.
     kd: Vec<T>,
     /// Kress's smooth log remainder `log(r^2 / q_d)`, diagonal `log |x'|^2` (symmetric).
-    lm: Vec<T>,
+    pub(crate) lm: Vec<T>,
 }
 
 /// Assembles the [`Kernels`] (one pass over the pairs `i < j`, one log and one division each).
@@ -173,7 +173,7 @@ fn gather<T: Scalar>(a: &[T], n: usize, stride: usize) -> Vec<T> {
 
 /// The right-hand sides `(1/4 pi) (R + w L) data` of level data (column per field), with the
 /// level's `L` (column-major `m x m`) and Kress weights `kress`.
-fn level_rhs<T: Scalar>(lm: &[T], kress: &[f64], w: f64, data: &[Vec<T>]) -> Vec<T> {
+pub fn level_rhs<T: Scalar>(lm: &[T], kress: &[f64], w: f64, data: &[Vec<T>]) -> Vec<T> {
     let m = kress.len();
     let wt = T::from_f64(w);
     let mut rhs = vec![T::zero(); m * data.len()];

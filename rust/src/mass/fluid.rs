@@ -316,6 +316,15 @@ impl Swimmer {
         )
     }
 
+    /// The rigid rows `[M_r | N]` (3 x d, row-major, body plus fluid) and their exact first
+    /// shape derivatives, at the resolution the fluid rows' estimate accepts.
+    pub fn rigid_rows_jet(&self, s: &[f64]) -> Result<RowJets> {
+        self.shape.validate(s)?;
+        let (mut rows, _) = self.fluid_rows(s, 1)?;
+        rows.add(&self.body_rows(s, 1)?);
+        Ok(rows)
+    }
+
     /// The rigid rows and their derivatives at `nodes` nodes, by implicit differentiation of the
     /// swimmer's Nyström solver.
     fn rows_at(&self, s: &[f64], order: usize, nodes: usize) -> Result<RowJets> {

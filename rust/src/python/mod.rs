@@ -24,6 +24,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<swimmer::Swimmer>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
     m.add_function(wrap_pyfunction!(swimmer::lu_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(swimmer::exterior_cauchy, m)?)?;
     m.add_class::<simulate::Gait>()?;
     m.add_class::<simulate::ClosedForm>()?;
     m.add_class::<control::ControlSystem>()?;

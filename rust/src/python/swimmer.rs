@@ -5,10 +5,12 @@ use super::runner::{detach, run_rows};
 use super::shape::Shape;
 use crate::error::{Error, Result};
 use crate::fluid::dense::{lu_solve_in_place, parallelism};
+use crate::fluid::field::Exterior;
 use crate::fluid::resolution::{Resolution, SolverInfo};
 use crate::fluid::Monopole;
 use crate::mass;
 use crate::model::{self, BodyModel};
+use crate::scalar::Cx;
 use faer::Mat;
 use numpy::ndarray::{Array, Dimension, IntoDimension};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
@@ -24,6 +26,16 @@ type Blocks<'py> = (
 type Pair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
 
 type BoundaryValues<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>);
+
+type ComplexPair<'py> = (
+    Bound<'py, PyArray1<Complex64>>,
+    Bound<'py, PyArray1<Complex64>>,
+);
+
+type CauchyValues<'py> = (
+    Bound<'py, PyArrayDyn<Complex64>>,
+    Bound<'py, PyArray1<Complex64>>,
+);
 
 /// A swimmer: shape family, body model, exterior solver.
 #[pyclass(module = "swimrs._core", frozen)]
@@ -405,6 +417,63 @@ impl Swimmer {
         Ok((complex_array(py, &x), PyArray1::from_vec(py, psi)))
     }
 
+    /// The boundary flow at shape `s` on `n` nodes with its rates along the shape velocity
+    /// `ds` (a dict of arrays, see `rust/src/fluid/flow.rs`).
+    fn boundary_flow<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+        ds: PyReadonlyArray1<'py, f64>,
+        n: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (s, ds) = (vec1(&s), vec1(&ds));
+        let n = usize::try_from(n).map_err(|_| Error::Input(format!("n={n} must be >= 8")))?;
+        let f = detach(py, || self.inner.boundary_flow(&s, &ds, n))?;
+        let d = PyDict::new(py);
+        d.set_item("x", complex_array(py, &f.x))?;
+        d.set_item("dx", complex_array(py, &f.dx))?;
+        d.set_item("node_rate", complex_array(py, &f.node_rate))?;
+        d.set_item("velocity", complex_rows(py, &f.velocity, n)?)?;
+        d.set_item("data", real_rows(py, &f.data, n)?)?;
+        d.set_item("ddata", real_rows(py, &f.ddata, n)?)?;
+        d.set_item("psi", real_rows(py, &f.psi, n)?)?;
+        d.set_item("dpsi", real_rows(py, &f.dpsi, n)?)?;
+        d.set_item("flux", PyArray1::from_vec(py, f.flux))?;
+        d.set_item("dflux", PyArray1::from_vec(py, f.dflux))?;
+        Ok(d)
+    }
+
+    /// The rigid rows `[M_r | N]` (3, d) of the mass form at `s` and their exact shape
+    /// derivatives (n, 3, d).
+    fn rigid_rows_jet<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Pair<'py>> {
+        let s = vec1(&s);
+        let j = detach(py, || self.inner.rigid_rows_jet(&s))?;
+        let (n, d) = (j.d1.len(), j.d);
+        Ok((
+            array(py, (3, d), j.value)?,
+            array(py, (n, 3, d), j.d1.concat())?,
+        ))
+    }
+
+    /// The conformal family's complex potential and complex velocity `u - i v` at body-frame
+    /// points (Laurent series), for `velocity = (xi, s')`; NaN inside the body.
+    fn laurent_field<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+        velocity: PyReadonlyArray1<'py, f64>,
+        points_: PyReadonlyArray1<'py, Complex64>,
+    ) -> PyResult<ComplexPair<'py>> {
+        let (s, u, p) = (vec1(&s), vec1(&velocity), points(&points_));
+        let v = detach(py, || self.inner.laurent_field(&s, &u, &p))?;
+        let (w, dw): (Vec<Cx<f64>>, Vec<Cx<f64>>) = v.into_iter().unzip();
+        Ok((complex_array(py, &w), complex_array(py, &dw)))
+    }
+
     /// The fluid potential at field points (complex, body frame); NaN inside the body.
     fn potential<'py>(
         &self,
@@ -417,6 +486,60 @@ impl Swimmer {
         let psi = detach(py, || self.inner.potential(&s, &u, &p))?;
         Ok(PyArray1::from_vec(py, psi))
     }
+}
+
+/// Complex `(rows, n)` array from rows.
+fn complex_rows<'py>(
+    py: Python<'py>,
+    rows: &[Vec<Cx<f64>>],
+    n: usize,
+) -> PyResult<Bound<'py, PyArrayDyn<Complex64>>> {
+    let v: Vec<Complex64> = rows
+        .iter()
+        .flat_map(|r| r.iter().map(|c| Complex64::new(c.re, c.im)))
+        .collect();
+    let a = Array::from_shape_vec((rows.len(), n).into_dimension().into_dyn(), v)
+        .map_err(|_| Error::Solver("internal: complex rows of unequal length".into()))?;
+    Ok(a.into_pyarray(py))
+}
+
+fn real_rows<'py>(
+    py: Python<'py>,
+    rows: &[Vec<f64>],
+    n: usize,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    array(py, (rows.len(), n), rows.concat())
+}
+
+/// Values at `points` of functions analytic outside a smooth counter-clockwise curve and bounded
+/// at infinity, from their values `h` (F, N) at the curve's nodes `x` (N,) with `dx/dsigma`
+/// `dx` (N,) and a point `inside` the body (x, y): barycentric Cauchy integrals, upsampled near the
+/// boundary. Returns `(values (F, P), h_inf (F,))`; `NaN` inside the body.
+#[pyfunction]
+pub fn exterior_cauchy<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, Complex64>,
+    dx: PyReadonlyArray1<'py, Complex64>,
+    h: PyReadonlyArray2<'py, Complex64>,
+    inside: (f64, f64),
+    points_: PyReadonlyArray1<'py, Complex64>,
+) -> PyResult<CauchyValues<'py>> {
+    let (xs, dxs, pts) = (points(&x), points(&dx), points(&points_));
+    let hv: Vec<Vec<Cx<f64>>> = h
+        .as_array()
+        .rows()
+        .into_iter()
+        .map(|r| r.iter().map(|c| Cx::new(c.re, c.im)).collect())
+        .collect();
+    for v in xs.iter().chain(&dxs).chain(hv.iter().flatten()) {
+        crate::error::require_finite("boundary data", &[v.re, v.im])?;
+    }
+    let p = pts.len();
+    let (vals, hinf) = detach(py, || -> Result<_> {
+        let ex = Exterior::new(&xs, &dxs, &hv, Cx::new(inside.0, inside.1))?;
+        Ok((ex.eval(&pts)?, ex.h_inf.clone()))
+    })?;
+    Ok((complex_rows(py, &vals, p)?, complex_array(py, &hinf)))
 }
 
 fn mat_array<'py>(py: Python<'py>, m: &Mat<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {

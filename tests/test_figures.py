@@ -154,3 +154,77 @@ def test_cli_animate(tmp_path, capsys):
         assert im.n_frames == 5
     assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "s.png")]) == 2
     assert "must end in .gif or .mp4" in capsys.readouterr().err
+
+
+# -- the fluid -----------------------------------------------------------------------------
+
+
+def _fluid_run():
+    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(eps=0.2), mass=1.0)
+    g = gaits.Circle((0, 1), 1.0, T, 3)
+    tr = sw.simulate(g, T, impulse=(0.2, 0.1, 0.05), t_eval=np.linspace(0, T, 9))
+    return sw, tr
+
+
+def test_flow_figure_shows_pressure_streamlines_and_the_body():
+    from matplotlib.collections import LineCollection, QuadMesh
+
+    sw, tr = _fluid_run()
+    fig = plotting.plot_flow(sw, tr, tr.t[3], n=40)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "$x$ (lab)" and ax.get_ylabel() == "$y$ (lab)"
+    assert _colorbar_labels(fig) == [r"$p - p_\infty$"]
+    mesh = [c for c in ax.collections if isinstance(c, QuadMesh)][0]
+    vals = np.asarray(mesh.get_array())
+    assert np.all(np.isfinite(vals)) and vals.max() > 0 > vals.min()
+    streams = [c for c in ax.collections if isinstance(c, LineCollection)]
+    assert streams and len(streams[0].get_segments()) > 50
+    assert ax.patches  # the body, filled
+    assert "$F$" in ax.get_title()
+
+
+def test_forces_figure_puts_pressure_beside_the_momentum_rate():
+    sw, tr = _fluid_run()
+    fig = plotting.plot_forces(sw, tr)
+    a1, a2 = fig.axes
+    assert len([ln for ln in a1.lines if "pressure" in ln.get_label()]) == 3
+    assert a2.get_yscale() == "log" and a2.get_xlabel() == "$t$"
+    (diff,) = a2.lines
+    assert np.all(diff.get_ydata() < 1e-10)
+
+
+def test_fluid_animation_has_the_requested_frames(tmp_path):
+    from PIL import Image
+
+    sw, tr = _fluid_run()
+    out = tr.animate(tmp_path / "f.gif", frames=4, fps=5, fluid="speed", model=sw)
+    with Image.open(out) as im:
+        assert im.n_frames == 4
+    with pytest.raises(swimrs.InputError, match="model="):
+        tr.animate(tmp_path / "g.gif", sw.shape, frames=2, fluid="pressure")
+    with pytest.raises(swimrs.InputError, match="fluid"):
+        tr.animate(tmp_path / "g.gif", sw.shape, frames=2, fluid="vorticity", model=sw)
+
+
+def test_cli_animates_the_fluid(tmp_path):
+    from PIL import Image
+
+    from swimrs import cli
+
+    cfg = tmp_path / "a.toml"
+    cfg.write_text(
+        '[swimmer]\nfamily = "conformal"\nm = 1\n[gait]\ntype = "circle"\nradius = 0.2\n'
+        '[animation]\nframes = 3\nfluid = "streamlines"\n'
+    )
+    assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "s.gif")]) == 0
+    with Image.open(tmp_path / "s.gif") as im:
+        assert im.n_frames == 3
+
+
+def test_path_of_several_strokes_numbers_their_ends():
+    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(eps=0.1))
+    tr = sw.simulate(gaits.Circle((0, 1), 1.0, T, 3), 3 * T)
+    fig = plotting.plot_path(tr, sw.shape)
+    inset = fig.axes[0].child_axes[0]
+    assert "stroke ends" in inset.get_title()
+    assert [t.get_text() for t in inset.texts] == ["1", "2", "3"]

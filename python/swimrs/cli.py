@@ -182,6 +182,7 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     )
     _savefig(fig, outdir / "rank_map_s2s3.png")
     _demo_design(sw, cf, outdir)
+    _demo_fluid(sw, outdir, T)
     print(f"figures written to {outdir}/")
     return 0
 
@@ -213,6 +214,28 @@ def _demo_design(sw: Swimmer, cf: Any, outdir: Path) -> None:
     )
     _savefig(plotting.plot_plan(p, sw.shape), outdir / "plan_full.png")
     p.trajectory.animate(outdir / "plan_full.gif", sw.shape, frames=40, fps=15)
+
+
+def _demo_fluid(sw: Swimmer, outdir: Path, period: float) -> None:
+    """The demo's fluid part: the flow around the swimmer, the forces from the pressure beside
+    the body's momentum rate, and an animation with the pressure field."""
+    from . import fluid, plotting
+
+    imp = (0.2, 0.1, 0.05)
+    g = gaits.Circle((0, 1), 1.0, period, 3)
+    tr = sw.simulate(
+        g, period, impulse=imp, rtol=1e-12, atol=1e-14, t_eval=np.linspace(0, period, 31)
+    )
+    force = fluid.hydrodynamic_force(sw, tr, tr.t)
+    rate = fluid.body_momentum_rate(sw, tr, tr.t)
+    rel = float(np.abs(force - rate).max() / np.abs(rate).max())
+    print(
+        f"\nFluid (swimrs.fluid): stroke s1-s2, p(0) = {imp}: pressure force and torque vs the "
+        f"body's momentum rate over one stroke, max relative difference {rel:.1e}"
+    )
+    _savefig(plotting.plot_flow(sw, tr, float(tr.t[7])), outdir / "flow_pressure.png")
+    _savefig(plotting.plot_forces(sw, tr), outdir / "forces_full.png")
+    tr.animate(outdir / "swim_pressure.gif", frames=24, fps=12, fluid="pressure", model=sw)
 
 
 # --- the configurations: one schema per command ------------------------------------------
@@ -618,6 +641,11 @@ SCHEMAS: dict[str, Schema] = {
                         {
                             "frames": Key(Int(1, 10_000), "frames of the animation", 60),
                             "fps": Key(Int(1, 100), "frames per second", 20),
+                            "fluid": Key(
+                                Choice(("none", "streamlines", "pressure", "speed")),
+                                "the fluid around the body (swimrs.fluid)",
+                                "none",
+                            ),
                         }
                     ),
                     "the animation",
@@ -874,7 +902,8 @@ def run_animate(path: str, out: str | None = None) -> Path:
     matplotlib.use("Agg")
     an = cfg["animation"]
     with _writing(target.parent, [target]), _blame(path, "animation"):
-        tr.animate(target, sw.shape, frames=an["frames"], fps=an["fps"])
+        fl = None if an["fluid"] == "none" else an["fluid"]
+        tr.animate(target, sw.shape, frames=an["frames"], fps=an["fps"], fluid=fl, model=sw)
     print(f"{min(an['frames'], len(tr))} frames written to {target}")
     return target
 

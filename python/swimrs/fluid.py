@@ -571,3 +571,36 @@ def hydrodynamic_force(model: Any, traj: Any, t: Any, gait: Any = None, tol: flo
     """``(F_x, F_y, torque)`` of the fluid on the body, from the pressure: (3,) for a scalar
     ``t``, (k, 3) for an array (force in the lab frame, torque about the centre of mass)."""
     return _each(model, traj, t, lambda f: f.force(), gait, tol)
+
+
+def _body_only(model: Any) -> Any:
+    """The swimmer's body alone (``fluid_density=0``), cached on the model."""
+    body = getattr(model, "_fluid_body", None)
+    if body is None:
+        from .swimmer import Swimmer
+
+        body = Swimmer(model.shape, mass=model.mass, fluid_density=0.0, body=model.body)
+        model._fluid_body = body
+    return body
+
+
+def body_momentum_rate(model: Any, traj: Any, t: Any, gait: Any = None) -> _F:
+    """The rate of change of the body's own momentum — linear (lab frame) and angular about the
+    centre of mass — from the equations of motion: ``P = B (xi, s')`` with ``B`` the body's
+    rigid rows, ``P' = B (xi', s'') + (dB/ds . s') (xi, s')``, the linear part turned to the lab
+    (``R (P'_lin + theta' J P_lin)``). (3,) for a scalar ``t``, (k, 3) for an array: the
+    quantity :func:`hydrodynamic_force` equals along a motion."""
+    idx, scalar = _times(traj, t)
+    body = _body_only(model)
+    out = []
+    for i in idx:
+        k = kinematics(model, traj, int(i), gait)
+        rows, d1 = body._core.rigid_rows_jet(k.s)
+        u = np.concatenate([k.xi, k.s_dot])
+        du = np.concatenate([k.xi_dot, k.s_ddot])
+        mom = rows @ u
+        dmom = rows @ du + np.einsum("k,kij,j->i", k.s_dot, d1, u)
+        lin = complex(dmom[0], dmom[1]) + 1j * k.xi[2] * complex(mom[0], mom[1])
+        lab = np.exp(1j * k.pose[2]) * lin
+        out.append([lab.real, lab.imag, dmom[2]])
+    return np.array(out[0]) if scalar else np.array(out)

@@ -9,8 +9,25 @@ from typing import Any
 
 import numpy as np
 
+from ._flowplot import plot_flow, plot_forces
 from .shapes import Shape
 from .trajectory import Trajectory
+
+__all__ = [
+    "animate",
+    "plot_connection_field",
+    "plot_curvature_map",
+    "plot_flow",
+    "plot_forces",
+    "plot_gait_family",
+    "plot_gait_optimum",
+    "plot_invariant_drift",
+    "plot_invariants",
+    "plot_path",
+    "plot_plan",
+    "plot_rank_map",
+    "plot_stroke",
+]
 
 
 def _axes(ax: Any, **fig_kw: Any) -> tuple[Any, Any]:
@@ -60,8 +77,9 @@ def plot_path(
 
 
 def _path_inset(ax: Any, d: Any, t: Any, shape: Shape, traj: Trajectory) -> None:
-    """Where the path is small beside the body (the outlines pile up), an inset shows the
-    path magnified, coloured by time, with its scale."""
+    """Where the path is small beside the body (the outlines pile up), a panel beside the
+    figure shows the path magnified, coloured by time, with its scale and the end of each
+    stroke marked and numbered (several strokes show the net motion per stroke)."""
     from matplotlib.collections import LineCollection
 
     body = shape.boundary(traj.shape[0], 64) if shape.n_params else shape.boundary(None, 64)
@@ -69,12 +87,22 @@ def _path_inset(ax: Any, d: Any, t: Any, shape: Shape, traj: Trajectory) -> None
     extent = float(max(np.ptp(d[:, 0]), np.ptp(d[:, 1])))
     if not 0 < extent < 0.25 * size:
         return
-    inset = ax.inset_axes([0.62, 0.62, 0.36, 0.36])
+    fig = ax.figure
+    w, h = fig.get_size_inches()
+    fig.set_size_inches(w * 1.75, h)
+    # right of the main panel and its colour bar
+    inset = ax.inset_axes([1.42, 0.05, 0.9, 0.9])
     seg = np.stack([d[:-1], d[1:]], axis=1)
     lc = LineCollection(seg, cmap="viridis", linewidths=1.5)
     lc.set_array(t[:-1])
     inset.add_collection(lc)
     inset.plot(*d[0], "ko", ms=3)
+    if traj.period:
+        ends = np.arange(1, int(np.floor((t[-1] - t[0]) / traj.period * (1 + 1e-12))) + 1)
+        for k in ends:
+            j = int(np.argmin(np.abs(t - (t[0] + k * traj.period))))
+            inset.plot(*d[j], "o", color="C3", ms=3.5, zorder=5)
+            inset.annotate(str(k), d[j], xytext=(3, 3), textcoords="offset points", fontsize=7)
     narrow = min(np.ptp(d[:, 0]), np.ptp(d[:, 1])) < 0.05 * extent
     if narrow:  # a path along a line: equal axes would squash it to a strip
         lo = d.mean(axis=0) - 0.6 * extent
@@ -85,8 +113,11 @@ def _path_inset(ax: Any, d: Any, t: Any, shape: Shape, traj: Trajectory) -> None
         inset.margins(0.15)
     inset.set_aspect("equal")
     inset.ticklabel_format(useOffset=False)
-    inset.tick_params(labelsize=6)
-    inset.set_title(f"path magnified {size / extent:.3g}x", fontsize=7)
+    inset.tick_params(labelsize=7)
+    inset.set_xlabel("$d_1$", fontsize=8)
+    inset.set_ylabel("$d_2$", fontsize=8)
+    marks = ", stroke ends numbered" if traj.period else ""
+    inset.set_title(f"path magnified {size / extent:.3g}x{marks}", fontsize=8)
 
 
 def _first_period(traj: Trajectory, period: float | None) -> tuple[Any, Any, float | None]:
@@ -553,23 +584,27 @@ MAX_FRAMES = 10_000
 
 def animate(
     traj: Trajectory,
-    shape: Shape,
+    shape: Shape | None,
     path: Any,
     frames: int = 60,
     fps: int = 20,
     trail: bool = True,
+    fluid: str | None = None,
+    model: Any = None,
+    grid: int = 64,
 ) -> Any:
     """An animation of the swimmer: the body outline at ``frames`` evenly spaced output times,
     its heading, and the trail of the body frame's origin, on fixed axes that hold the whole
-    motion. Written with Pillow as a GIF (no ffmpeg needed), or as MP4 when the path ends in
-    ``.mp4`` and ffmpeg is installed.
+    motion; with ``fluid``, the fluid around it. Written with Pillow as a GIF (no ffmpeg
+    needed), or as MP4 when the path ends in ``.mp4`` and ffmpeg is installed.
 
     Parameters
     ----------
     traj : Trajectory
         At least two output times.
-    shape : Shape
-        The swimmer's shape family (the outline of ``traj.shape[k]``).
+    shape : Shape or None
+        The swimmer's shape family (the outline of ``traj.shape[k]``); None takes
+        ``model.shape``.
     path : str or Path
         ``.gif`` or ``.mp4``.
     frames : int
@@ -578,6 +613,13 @@ def animate(
         Frames per second, 1 to 100.
     trail : bool
         Draw the path travelled so far.
+    fluid : {None, "streamlines", "pressure", "speed"}
+        The lab-frame flow at each frame (:mod:`swimrs.fluid`): streamlines of the velocity,
+        or the pressure or the speed in colour (one colour scale for all frames, labelled)
+        with the streamlines over it. Needs ``model``, the swimmer that simulated ``traj``.
+    model : swimrs.Swimmer, optional
+    grid : int
+        Field points across the frame (16 to 256).
 
     Returns
     -------
@@ -594,6 +636,15 @@ def animate(
 
     if not isinstance(path, (str, os.PathLike)):
         raise _arrays.InputError(f"path must be a file name, got {_arrays.describe(path)}")
+    from . import _flowplot
+
+    kind = _flowplot.field_kind(fluid)
+    if kind is not None and model is None:
+        raise _arrays.InputError(
+            f"fluid={kind!r} needs model= (the swimrs.Swimmer that simulated the trajectory)"
+        )
+    if shape is None and model is not None:
+        shape = getattr(model, "shape", None)
     if not isinstance(shape, Shape):
         raise _arrays.InputError(
             f"shape must be the swimmer's shape family (model.shape), got {_arrays.describe(shape)}"
@@ -624,15 +675,38 @@ def animate(
     ]
     d = traj.pose[:, :2]
     reach = max(float(np.abs(b).max()) for b in outline)
-    lo, hi = d.min(axis=0) - 1.15 * reach, d.max(axis=0) + 1.15 * reach
-    fig, ax = plt.subplots(figsize=(5, 5))
+    # with the fluid, room for the flow around the body (2.5 body sizes)
+    margin = 2.5 if kind is not None else 1.15
+    lo, hi = d.min(axis=0) - margin * reach, d.max(axis=0) + margin * reach
+    fig, ax = plt.subplots(figsize=(5.8 if kind in ("speed", "pressure") else 5, 5))
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal")
     ax.set_xlabel("$d_1$")
     ax.set_ylabel("$d_2$")
-    (body,) = ax.plot([], [], color="C0", lw=1.8)
-    (head,) = ax.plot([], [], color="C3", lw=1.2)
+    fields = None
+    if kind is not None:
+        ng = _arrays.integer(grid, "grid", 16, 256)
+        gx, gy, pts = _flowplot.grid(lo, hi, ng)
+        fields = _flow_frames(model, traj, idx, kind, pts, (len(gy), len(gx)))
+        if kind in ("speed", "pressure"):
+            vals = np.array([f[0] for f in fields])
+            if kind == "pressure":
+                lim = float(np.nanpercentile(np.abs(vals), 99)) or 1.0
+                norm_kw = {"cmap": "RdBu_r", "vmin": -lim, "vmax": lim}
+            else:
+                norm_kw = {"cmap": "magma", "vmin": 0.0, "vmax": float(np.nanpercentile(vals, 99))}
+            mesh = ax.pcolormesh(gx, gy, vals[0], shading="gouraud", **norm_kw)
+            fig.colorbar(mesh, ax=ax, label=_flowplot._LABELS[kind])
+        stream: list[Any] = []
+    fill = None
+    if kind is not None:
+        from matplotlib.patches import Polygon
+
+        fill = Polygon(np.zeros((3, 2)), closed=True, color="0.85", zorder=3)
+        ax.add_patch(fill)
+    (body,) = ax.plot([], [], color="C0", lw=1.8, zorder=4)
+    (head,) = ax.plot([], [], color="C3", lw=1.2, zorder=5)
     (path_line,) = ax.plot([], [], color="0.4", lw=1.0)
     label = ax.set_title("")
 
@@ -642,11 +716,27 @@ def animate(
         w = x0 + 1j * y0 + np.exp(1j * th) * outline[f]
         w = np.append(w, w[0])
         body.set_data(w.real, w.imag)
+        if fill is not None:
+            fill.set_xy(np.column_stack([w.real, w.imag]))
         tip = x0 + 1j * y0 + np.exp(1j * th) * 0.3 * reach
         head.set_data([x0, tip.real], [y0, tip.imag])
         if draw_trail:
             path_line.set_data(d[: k + 1, 0], d[: k + 1, 1])
         label.set_text(f"$t$ = {traj.t[k]:.3f}")
+        if fields is not None:
+            val, vel = fields[f]
+            if kind in ("speed", "pressure"):
+                mesh.set_array(val)
+            for artist in stream:
+                artist.remove()
+            stream.clear()
+            before = set(ax.patches)
+            sp = ax.streamplot(
+                gx, gy, vel.real, vel.imag, color="0.2", linewidth=0.5, density=0.9, arrowsize=0.6
+            )
+            # the arrows are patches of the axes (the returned collection is not drawn)
+            stream.append(sp.lines)
+            stream.extend(p for p in ax.patches if p not in before)
         return body, head, path_line, label
 
     anim = animation.FuncAnimation(fig, draw, frames=len(idx), blit=False)
@@ -664,4 +754,22 @@ def animate(
     finally:
         tmp.unlink(missing_ok=True)
         plt.close(fig)
+    return out
+
+
+def _flow_frames(
+    model: Any, traj: Trajectory, idx: Any, kind: str, pts: Any, shape: tuple[int, int]
+) -> list[tuple[Any, Any]]:
+    """Per frame: the coloured field (or None) and the lab velocity on the grid."""
+    from . import _flowplot
+    from . import fluid as _fluid
+
+    out = []
+    for k in idx:
+        f = _fluid.flow(model, traj, float(traj.t[k]))
+        vel = _flowplot.field_values(f, "streamlines", pts, shape)
+        val = None
+        if kind in ("speed", "pressure"):
+            val = _flowplot.field_values(f, kind, pts, shape)
+        out.append((val, vel))
     return out

@@ -741,6 +741,7 @@ _OVERRIDES: dict[str, dict[str, _Override]] = {
         "simulation.atol": _fixed(_log_uniform(1e-12, 1e-8)),
         "animation.frames": _fixed(st.integers(1, 8)),
         "animation.fps": _fixed(st.integers(1, 30)),
+        "animation.fluid": _fixed(st.sampled_from(["none", "none", "none", "streamlines"])),
         "output": lambda draw, d, key: (
             _ABSENT if d.output is None else {"file": str(d.output) + ".gif"}
         ),

@@ -103,12 +103,22 @@ class Trajectory:
         self.stats = _stats(stats)
         self.gait: Gait | None = None
 
-    def animate(self, path: str | Path, shape: Any, frames: int = 60, fps: int = 20) -> Path:
-        """An animated GIF (or MP4 with ffmpeg) of the body along the motion: see
-        :func:`swimrs.plotting.animate` (``shape`` is the swimmer's family, ``model.shape``)."""
+    def animate(
+        self,
+        path: str | Path,
+        shape: Any = None,
+        frames: int = 60,
+        fps: int = 20,
+        fluid: str | None = None,
+        model: Any = None,
+    ) -> Path:
+        """An animated GIF (or MP4 with ffmpeg) of the body along the motion, with the fluid
+        around it (``fluid="streamlines" | "pressure" | "speed"``, which needs ``model``, the
+        swimmer that simulated it): see :func:`swimrs.plotting.animate` (``shape`` is the
+        swimmer's family, ``model.shape``)."""
         from .plotting import animate
 
-        return animate(self, shape, path, frames=frames, fps=fps)
+        return animate(self, shape, path, frames=frames, fps=fps, fluid=fluid, model=model)
 
     def _require_times(self, what: str) -> None:
         if len(self.t) == 0:

@@ -1,0 +1,176 @@
+"""Figures of the fluid (re-exported by :mod:`swimrs.plotting`): a snapshot of the flow around
+the body, the forces from the pressure beside the body's momentum rate, and the per-frame fields
+of the animations."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _arrays
+from . import fluid as _fluid
+
+#: The fields an animation or a snapshot can show.
+FIELDS = ("speed", "pressure", "streamlines")
+_LABELS = {
+    "speed": r"$|\mathbf{u}|$ (lab frame)",
+    "pressure": r"$p - p_\infty$",
+}
+
+
+def field_kind(fluid: Any) -> str | None:
+    """``None`` or one of :data:`FIELDS`."""
+    if fluid is None:
+        return None
+    return _arrays.choice(fluid, "fluid", FIELDS)
+
+
+def grid(lo: Any, hi: Any, n: int) -> tuple[Any, Any, Any]:
+    """An ``n``-point-wide lab grid over the box ``lo..hi``: x, y (1-D) and the points."""
+    w, h = hi[0] - lo[0], hi[1] - lo[1]
+    nx = n
+    ny = max(8, int(round(n * h / max(w, 1e-300))))
+    x = np.linspace(lo[0], hi[0], nx)
+    y = np.linspace(lo[1], hi[1], ny)
+    X, Y = np.meshgrid(x, y)
+    return x, y, (X + 1j * Y).ravel()
+
+
+def field_values(flow: _fluid.Flow, kind: str, pts: Any, shape: tuple[int, int]) -> Any:
+    """The lab field to draw: speed or pressure (2-D) or the lab velocity (complex 2-D) for
+    streamlines. Inside the body the colour fields take the value at the nearest boundary node
+    (so that smooth shading does not bleed white into the fluid; the body is drawn over them);
+    the velocity is NaN there (no streamlines)."""
+    if kind == "pressure":
+        val = flow.pressure(pts)
+        edge = flow.boundary_pressure()
+    else:
+        v = flow.velocity(pts)
+        if kind != "speed":
+            return v.reshape(shape)
+        val = np.abs(v)
+        edge = np.abs(flow.boundary_velocity())
+    bad = ~np.isfinite(val)
+    if np.any(bad):
+        b = flow.boundary("lab")
+        near = np.argmin(np.abs(pts[bad][:, None] - b[None, :]), axis=1)
+        val = val.copy()
+        val[bad] = edge[near]
+    return val.reshape(shape)
+
+
+def _g(v: float, scale: float) -> str:
+    """``v`` to 3 digits, 0 when it is rounding beside ``scale``."""
+    return f"{0.0 if abs(v) < 1e-12 * scale else v:.3g}"
+
+
+def _outline(flow: _fluid.Flow) -> Any:
+    b = flow.boundary("lab")
+    return np.append(b, b[0])
+
+
+def plot_flow(
+    model: Any,
+    traj: Any,
+    t: float,
+    fluid: str = "pressure",
+    ax: Any = None,
+    n: int = 120,
+    reach: float = 2.5,
+) -> Any:
+    """The flow around the body at time ``t`` of ``traj``: the pressure (or the speed) in
+    colour with a labelled colour bar, the lab streamlines over it, and the body.
+
+    Parameters
+    ----------
+    model : swimrs.Swimmer
+    traj : Trajectory
+        Simulated by ``model``; ``t`` one of its times.
+    fluid : {"pressure", "speed", "streamlines"}
+    n : int
+        Grid points across (20 to 400).
+    reach : float
+        Half-width of the window in body sizes (1.2 to 20).
+    """
+    import matplotlib.pyplot as plt
+
+    kind = field_kind(fluid)
+    nn = _arrays.integer(n, "n", 20, 400)
+    rc = _arrays.real(reach, "reach", 1.2, 20.0)
+    f = _fluid.flow(model, traj, t)
+    b = f.boundary("lab")
+    c = complex(*f.kinematics.pose[:2])
+    size = float(np.max(np.abs(b - c)))
+    lo = np.array([c.real, c.imag]) - rc * size
+    hi = np.array([c.real, c.imag]) + rc * size
+    x, y, pts = grid(lo, hi, nn)
+    shape = (len(y), len(x))
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    else:
+        fig = ax.figure
+    vel = field_values(f, "streamlines", pts, shape)
+    if kind in ("pressure", "speed"):
+        val = field_values(f, kind, pts, shape)
+        if kind == "pressure":
+            lim = float(np.nanpercentile(np.abs(val), 99)) or 1.0
+            im = ax.pcolormesh(x, y, val, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
+        else:
+            top = float(np.nanpercentile(val, 99)) or 1.0
+            im = ax.pcolormesh(x, y, val, cmap="magma", vmin=0, vmax=top, shading="gouraud")
+        fig.colorbar(im, ax=ax, label=_LABELS[kind])
+    ax.streamplot(x, y, vel.real, vel.imag, color="0.15", linewidth=0.6, density=1.2, arrowsize=0.7)
+    w = _outline(f)
+    ax.fill(w.real, w.imag, color="0.85", zorder=3)
+    ax.plot(w.real, w.imag, color="k", lw=1.2, zorder=4)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$ (lab)")
+    ax.set_ylabel("$y$ (lab)")
+    fx, fy, tq = f.force()
+    sc = max(abs(fx), abs(fy), abs(tq), 1e-300)
+    ax.set_title(
+        f"flow at $t$ = {float(t):.3g}: $F$ = ({_g(fx, sc)}, {_g(fy, sc)}), torque {_g(tq, sc)}",
+        fontsize=9,
+    )
+    return fig
+
+
+def plot_forces(model: Any, traj: Any, times: Any = None, ax: Any = None) -> Any:
+    """The paper's reinterpretation, seen: the force and torque of the fluid from the pressure
+    integrated over the body (lines) beside the rate of change of the body's own momentum
+    from the equations of motion (markers), and their difference on a log scale.
+
+    ``times`` are times of ``traj`` (default: up to 60 of its output times).
+    """
+    import matplotlib.pyplot as plt
+
+    tt = traj.t if times is None else np.atleast_1d(np.asarray(times, dtype=float))
+    if times is None and len(tt) > 60:
+        tt = tt[np.linspace(0, len(tt) - 1, 60).round().astype(int)]
+    force = np.atleast_2d(_fluid.hydrodynamic_force(model, traj, tt))
+    rate = np.atleast_2d(_fluid.body_momentum_rate(model, traj, tt))
+    if ax is None:
+        fig, (a1, a2) = plt.subplots(
+            2, 1, figsize=(6.5, 5.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+        )
+    else:
+        fig, a1 = ax.figure, ax
+        a2 = a1.twinx()
+    names = ("$F_x$", "$F_y$", r"$\tau$")
+    for k in range(3):
+        a1.plot(tt, force[:, k], color=f"C{k}", lw=1.4, label=f"{names[k]} (pressure)")
+        a1.plot(tt, rate[:, k], "o", color=f"C{k}", ms=3, mfc="none")
+    a1.plot([], [], "o", color="0.3", ms=3, mfc="none", label="body momentum rate")
+    a1.set_ylabel("force, torque")
+    a1.legend(fontsize=7, ncol=2)
+    a1.set_title("pressure force = rate of change of the body's momentum")
+    scale = max(float(np.abs(rate).max()), 1e-300)
+    diff = np.abs(force - rate).max(axis=1) / scale
+    a2.semilogy(tt, np.maximum(diff, 1e-17), color="k", lw=1.0)
+    a2.set_ylabel("relative difference")
+    a2.set_xlabel("$t$")
+    a2.set_ylim(1e-17, max(1e-6, float(diff.max()) * 10))
+    return fig

@@ -33,13 +33,16 @@ boundary potential (spectral differentiation in ``sigma``). The rate
 Nothing is differenced in time. Force and torque (about the body frame's origin, the centre of
 mass) are ``F = -\\oint p n ds``, ``tau = -\\oint p (x × n) ds``, by the trapezoid rule on the
 nodes (spectrally accurate); ``N`` doubles until two levels agree to ``tol`` relative to
-``\\oint |p| ds``, and :attr:`Flow.error_estimate` says what was reached.
+``\\oint |p| ds`` and the boundary data the field is made of are resolved to ``tol`` (their
+upper wavenumbers), and :attr:`Flow.error_estimate` says what was reached (``SolverError``
+when 4096 nodes do not reach it).
 
 **The field.** The complex velocity ``u - i v`` is analytic outside the body, as is the complex
 potential ``W = psi + i chi`` apart from the ``(Q / 2 pi) log`` of a net source (``Q`` the rate of
 change of the area). From their boundary values (``u - i v = conj(tau) (psi_tau + i psi_n)``;
 ``chi`` the integral of the normal velocity along the boundary) the field is a Cauchy integral,
-evaluated in the barycentric form on boundary data upsampled near the curve (close evaluation:
+evaluated in the barycentric form on the nodes far from the curve and, near it, on panels of
+Gauss–Legendre nodes with the Helsing–Ojala exact integrals of the data's interpolant (close evaluation:
 ``rust/src/fluid/field.rs``); the conformal family also has its exact Laurent series
 (:meth:`Flow.velocity` with ``method="laurent"``), and the two agree to about ``1e-12``. The
 field's ``d_t psi`` (for the pressure in the fluid) is the Cauchy integral of the boundary values
@@ -155,7 +158,9 @@ class Flow:
     n : int
         Boundary nodes used.
     error_estimate : float
-        ``|F_N - F_{N/2}|`` over ``\\oint |p| ds`` (force and torque together).
+        The larger of ``|F_N - F_{N/2}|`` over ``\\oint |p| ds`` (force and torque together)
+        and the weight of the upper half of the wavenumbers of the boundary data the field is
+        made of (velocity and potential), against their size.
     """
 
     def __init__(
@@ -201,15 +206,15 @@ class Flow:
             return
         nb = _start_nodes(model, k.s)
         self._set(nb)
-        while True:
+        self.error_estimate = np.inf
+        while 2 * nb <= MAX_NODES:
             fine = self._level(2 * nb)
             err = self._estimate_against(fine)
-            if err <= self.tol or 2 * nb > MAX_NODES:
-                self._adopt(fine)
-                self.error_estimate = err
-                break
             self._adopt(fine)
+            self.error_estimate = err
             nb *= 2
+            if err <= self.tol:
+                break
         if self.error_estimate > self.tol:
             raise _core.SolverError(
                 f"the boundary quadrature of the pressure did not reach tol={self.tol:g} with "
@@ -266,10 +271,10 @@ class Flow:
         self._exterior: dict[str, Any] = {}
 
     def _estimate_against(self, fine: dict[str, Any]) -> float:
-        return _difference(self._b, fine)
+        return max(_difference(self._b, fine), _tail(fine))
 
     def _estimate(self, coarse: dict[str, Any]) -> float:
-        return _difference(coarse, self._b)
+        return max(_difference(coarse, self._b), _tail(self._b))
 
     def _to_lab(self, v: _C) -> _C:
         return np.exp(1j * self.kinematics.pose[2]) * v
@@ -418,6 +423,21 @@ def _difference(coarse: dict[str, Any], fine: dict[str, Any]) -> float:
     df = abs(coarse["force_b"] - fine["force_b"]) + abs(coarse["torque"] - fine["torque"])
     scale = max(fine["scale"], 1e-300)
     return float(df / scale)
+
+
+def _tail(lv: dict[str, Any]) -> float:
+    """How well the nodes resolve the boundary data the field is made of (the complex velocity
+    and the potential): the weight of the upper half of their wavenumbers against their size —
+    the trigonometric interpolants the near-field panels are sampled from err by about this."""
+    worst = 0.0
+    w = np.conj(lv["tau"]) * (lv["psi_t"] + 1j * lv["psi_n"])
+    for v in (w, lv["psi"].astype(complex)):
+        n = v.shape[-1]
+        c = np.abs(np.fft.fft(v)) / n
+        k = np.abs(np.fft.fftfreq(n, 1.0 / n))
+        size = max(float(np.max(np.abs(v))), 1e-300)
+        worst = max(worst, float(c[k >= n // 4].sum()) / size)
+    return worst
 
 
 def _start_nodes(model: Any, s: _F) -> int:

@@ -38,6 +38,9 @@ pub const MIN_BOUNDARY: usize = 16;
 /// Most boundary nodes of the Nyström solvers.
 pub const MAX_BOUNDARY: usize = crate::fluid::grid::MAX_NODES;
 
+/// Most boundary nodes [`Swimmer::potential`] doubles to.
+pub const FIELD_MAX_NODES: usize = 2048;
+
 /// A swimmer: shape family, body mass `M`, fluid density `rho`, body model, exterior solver.
 #[derive(Clone, Debug)]
 pub struct Swimmer {
@@ -185,7 +188,13 @@ impl Swimmer {
         }
     }
 
-    /// The fluid potential at field points (body frame), `NaN` inside the body.
+    /// The fluid potential at field points (body frame), `NaN` inside the body: the zero-flux
+    /// part (the source of an area change dropped, as in the mass matrices). The conformal
+    /// family sums its Laurent series; the Nyström path evaluates Green's representation by the
+    /// trapezoid rule and doubles `N` from the mass matrices' resolution until two levels agree
+    /// to `max(solver_tol, 1e-11)` of the boundary potential (the field at points needs more
+    /// nodes than the matrices); points too close to the boundary for that within
+    /// [`FIELD_MAX_NODES`] nodes are an error (close evaluation: `swimrs.fluid`).
     pub fn potential(&self, s: &[f64], velocity: &[f64], points: &[Cx<f64>]) -> Result<Vec<f64>> {
         self.check_velocity(s, velocity)?;
         for p in points {
@@ -199,28 +208,48 @@ impl Swimmer {
                 points
                     .iter()
                     .map(|&p| {
-                        if winding(&b.x, p) {
-                            return Ok(f64::NAN);
-                        }
-                        let z = invert_conformal(&map, p)?;
-                        Ok(spectral::potential_at(&g, z))
+                        Ok(match locate_conformal(&map, &b, p)? {
+                            None => f64::NAN,
+                            Some(z) => spectral::potential_at(&g, z),
+                        })
                     })
                     .collect()
             }
             _ => {
-                let (b, sol) = self.bie_solution(s)?;
-                let n = b.len();
-                let comb = |fields: &Vec<Vec<f64>>| -> Vec<f64> {
-                    (0..n)
-                        .map(|j| velocity.iter().zip(fields).map(|(u, p)| u * p[j]).sum())
-                        .collect()
+                let field = |b: &BoundarySamples, sol: &bie::BieSolution| -> (Vec<f64>, f64) {
+                    let n = b.len();
+                    let comb = |fields: &Vec<Vec<f64>>| -> Vec<f64> {
+                        (0..n)
+                            .map(|j| velocity.iter().zip(fields).map(|(u, p)| u * p[j]).sum())
+                            .collect()
+                    };
+                    let psi = comb(&sol.psi);
+                    let size = psi.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    (bie::potential_at(b, &psi, &comb(&sol.g), points), size)
                 };
-                Ok(bie::potential_at(
-                    &b,
-                    &comb(&sol.psi),
-                    &comb(&sol.g),
-                    points,
-                ))
+                let (b, sol) = self.bie_solution(s)?;
+                let mut n = b.len();
+                let (mut cur, _) = field(&b, &sol);
+                let tol = self.tol.max(1e-11);
+                loop {
+                    if 2 * n > FIELD_MAX_NODES.max(n) {
+                        return Err(Error::Solver(format!(
+                            "the potential at the field points did not converge with {n}                              boundary nodes (a point too close to the boundary for the plain                              evaluation?); swimrs.fluid evaluates the field close to the boundary"
+                        )));
+                    }
+                    let (b2, v2) = self.boundary_fields(s, 2 * n);
+                    let par = crate::fluid::dense::parallelism(2 * n);
+                    let sol2 = bie::solve(&b2, &v2, self.rho, self.allow_flux(), false, par)?;
+                    let (next, size) = field(&b2, &sol2);
+                    let agree = cur.iter().zip(&next).all(|(a, b)| {
+                        (a.is_nan() && b.is_nan()) || (a - b).abs() <= tol * size.max(1e-300)
+                    });
+                    cur = next;
+                    n *= 2;
+                    if agree {
+                        return Ok(cur);
+                    }
+                }
             }
         }
     }

@@ -5,14 +5,18 @@
 //! `h(x) = h_inf - (1/2 pi i) \oint h(y) / (y - x) dy` (counter-clockwise curve), with
 //! `h_inf = (1/2 pi i) \oint h(y) / (y - x0) dy` for any `x0` inside. The trapezoid rule on the
 //! nodes converges exponentially, like `exp(-2 pi d N / L)` at distance `d` (perimeter `L`), so it
-//! loses every digit at distances of the node spacing. Two remedies make it accurate up to the
-//! boundary: the barycentric form (Ioakimidis; Helsing & Ojala 2008; Barnett, Wu & Veerapaneni
-//! 2015) `h(x) - h_inf = [\oint (h - h_inf)/(y - x) dy] / [\oint dy/(y - x) - 2 pi i]`, whose
-//! numerator and denominator err alike, and **upsampling**: the boundary and the values are
-//! trigonometric interpolants of the nodes (spectrally accurate for smooth data), so the sums can
-//! run on `2^k N` nodes with the `k` each point needs (`2 pi d N_f / L_loc >= 40`, up to
-//! [`MAX_FINE`] nodes). Points inside the body get `NaN` (the sum of `dy/(y - x)` is the winding
-//! number).
+//! loses every digit at distances of the node spacing. Far from the curve (`2 pi d / h >= 40`
+//! for the local node spacing `h`) the sum runs on the nodes in the barycentric form
+//! (Ioakimidis; Barnett, Wu & Veerapaneni 2015)
+//! `h(x) - h_inf = [\oint (h - h_inf)/(y - x) dy] / [\oint dy/(y - x) - 2 pi i]`, whose
+//! numerator and denominator err alike. Closer, the curve and the values are re-sampled from
+//! their trigonometric interpolants (spectrally accurate for smooth data) on panels of 16
+//! Gauss–Legendre nodes, and the panels near the point are integrated exactly against the
+//! degree-15 polynomial interpolant of the data (Helsing & Ojala 2008: the moments
+//! `p_k = \int t^k / (t - t0) dt` by recursion from `p_0 = log((1 - t0) / (-1 - t0))`), the
+//! logarithm's branch fixed by the total winding number, zero outside. The cost per point does
+//! not depend on its distance to the curve. Points inside the body (the side of the nearest
+//! boundary point's normal) get `NaN`; points on the boundary get the boundary value.
 //!
 //! **Laurent series.** For the conformal family the complex potential is known in closed form in
 //! the conformal variable `z = phi^-1(x)`: `W(z) = -2 sum_{n>=1} conj(g_n) z^-n / n + g_0 log z`
@@ -28,96 +32,109 @@ use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
-/// Most nodes the upsampled sums use.
-pub const MAX_FINE: usize = 1 << 16;
-
 /// Trigonometric interpolation coefficients `c_k`, `k = -N/2..N/2` stored at `k mod N`, with the
 /// Nyquist term split evenly (so that the interpolant of real data is real).
 fn coefficients(v: &[Cx<f64>]) -> Vec<Cx<f64>> {
     let n = v.len();
+    let roots: Vec<Cx<f64>> = (0..n)
+        .map(|k| Cx::cis(-2.0 * PI * k as f64 / n as f64))
+        .collect();
     (0..n)
         .map(|k| {
             let mut acc = Cx::zero();
             for (j, vj) in v.iter().enumerate() {
-                acc += *vj * Cx::cis(-2.0 * PI * ((k * j) % n) as f64 / n as f64);
+                acc += *vj * roots[(k * j) % n];
             }
             acc.scale(1.0 / n as f64)
         })
         .collect()
 }
 
-/// The interpolants with coefficients `c[f]` at `m` nodes, and the derivative of the first
-/// (the curve's `dx/dsigma`): `(values[f], derivative)`.
-fn resample(c: &[&[Cx<f64>]], m: usize) -> (Vec<Vec<Cx<f64>>>, Vec<Cx<f64>>) {
-    let n = c[0].len();
+/// The trigonometric interpolant with coefficients `c` and its first two derivatives at `sigma`.
+fn trig(c: &[Cx<f64>], sigma: f64) -> [Cx<f64>; 3] {
+    let n = c.len();
     let half = n / 2;
-    let rows: Vec<(Vec<Cx<f64>>, Cx<f64>)> = (0..m)
-        .into_par_iter()
-        .map(|j| {
-            let base = Cx::cis(2.0 * PI * j as f64 / m as f64);
-            // e^{i k sigma} for k = 0..=N/2 by products (|e| = 1: e^{-ik sigma} is the conjugate)
-            let mut pow = Vec::with_capacity(half + 1);
-            let mut e = Cx::real(1.0);
-            for k in 0..=half {
-                pow.push(if k % 16 == 0 {
-                    Cx::cis(2.0 * PI * ((j * k) % m) as f64 / m as f64)
-                } else {
-                    e
-                });
-                e = pow[k] * base;
+    let base = Cx::cis(sigma);
+    let mut e = Cx::real(1.0);
+    let mut out = [Cx::zero(); 3];
+    for k in 0..=half {
+        if k % 16 == 0 {
+            e = Cx::cis(k as f64 * sigma);
+        }
+        let kk = k as f64;
+        if n % 2 == 0 && k == half {
+            // the Nyquist slot: c cos(N sigma / 2)
+            let (cs, sn) = (e.re, e.im);
+            out[0] += c[k].scale(cs);
+            out[1] += c[k].scale(-kk * sn);
+            out[2] += c[k].scale(-kk * kk * cs);
+        } else {
+            let t = c[k] * e;
+            out[0] += t;
+            out[1] += t.mul_i().scale(kk);
+            out[2] += t.scale(-kk * kk);
+            if k > 0 {
+                let t = c[n - k] * e.conj();
+                out[0] += t;
+                out[1] += t.mul_i().scale(-kk);
+                out[2] += t.scale(-kk * kk);
             }
-            let wave = |k: usize| -> (Cx<f64>, f64) {
-                if k <= half {
-                    (pow[k], k as f64)
-                } else {
-                    (pow[n - k].conj(), k as f64 - n as f64)
-                }
-            };
-            let mut vals = vec![Cx::zero(); c.len()];
-            let mut deriv = Cx::zero();
-            for k in 0..n {
-                let (ek, kk) = wave(k);
-                let nyquist = n % 2 == 0 && k == half;
-                for (f, cf) in c.iter().enumerate() {
-                    // the Nyquist slot is split between +N/2 and -N/2 (a cosine)
-                    let t = if nyquist {
-                        cf[k].scale(ek.re)
-                    } else {
-                        cf[k] * ek
-                    };
-                    vals[f] += t;
-                }
-                if !nyquist {
-                    deriv += (c[0][k] * ek).mul_i().scale(kk);
-                } else {
-                    // d/dsigma of cos(N sigma / 2) c
-                    deriv += c[0][k].scale(-(half as f64) * ek.im);
-                }
-            }
-            (vals, deriv)
-        })
-        .collect();
-    let values = (0..c.len())
-        .map(|f| rows.iter().map(|r| r.0[f]).collect())
-        .collect();
-    (values, rows.into_iter().map(|r| r.1).collect())
+        }
+        e = e * base;
+    }
+    out
 }
 
-/// One level of the sums: nodes, `dy = x' dsigma` and the values of each function.
-struct Level {
-    x: Vec<Cx<f64>>,
-    dy: Vec<Cx<f64>>,
-    h: Vec<Vec<Cx<f64>>>,
+/// Nodes and weights of the 16-point Gauss–Legendre rule on `[-1, 1]` (Newton on `P_16`).
+fn gauss_legendre() -> ([f64; GL], [f64; GL]) {
+    let (mut x, mut w) = ([0.0; GL], [0.0; GL]);
+    for i in 0..GL {
+        let mut t = (PI * (i as f64 + 0.75) / (GL as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, t);
+            for k in 2..=GL {
+                let p2 = ((2 * k - 1) as f64 * t * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = GL as f64 * (t * p1 - p0) / (t * t - 1.0);
+            let step = p1 / dp;
+            t -= step;
+            if step.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[GL - 1 - i] = t;
+        w[GL - 1 - i] = 2.0 / ((1.0 - t * t) * dp * dp);
+    }
+    (x, w)
+}
+
+/// Nodes per panel.
+const GL: usize = 16;
+
+/// One panel: its Gauss–Legendre nodes on the curve, `dy` weights, the values there and the
+/// chord's midpoint and half-length (the affine map to `[-1, 1]`).
+struct Panel {
+    y: [Cx<f64>; GL],
+    dy: [Cx<f64>; GL],
+    h: Vec<[Cx<f64>; GL]>,
+    mid: Cx<f64>,
+    half: Cx<f64>,
 }
 
 /// Boundary data of analytic functions outside a smooth closed curve, ready for evaluation.
 pub struct Exterior {
     n: usize,
+    x: Vec<Cx<f64>>,
+    dy: Vec<Cx<f64>>,
+    h: Vec<Vec<Cx<f64>>>,
     coef_x: Vec<Cx<f64>>,
     coef_h: Vec<Vec<Cx<f64>>>,
     /// `h_inf` of each function.
     pub h_inf: Vec<Cx<f64>>,
-    levels: Vec<OnceLock<Level>>,
+    panels: OnceLock<Vec<Panel>>,
 }
 
 impl Exterior {
@@ -158,46 +175,84 @@ impl Exterior {
                 s.quot(two_pi_i)
             })
             .collect();
-        let levels = (0..=(MAX_FINE / n).max(1).ilog2())
-            .map(|_| OnceLock::new())
-            .collect();
-        let ex = Exterior {
+        Ok(Exterior {
             n,
-            coef_x: coefficients(x),
-            coef_h: h.iter().map(|v| coefficients(v)).collect(),
-            h_inf,
-            levels,
-        };
-        // level 0 holds the given nodes exactly
-        let _ = ex.levels[0].set(Level {
             x: x.to_vec(),
             dy,
             h: h.to_vec(),
-        });
-        Ok(ex)
+            coef_x: coefficients(x),
+            coef_h: h.iter().map(|v| coefficients(v)).collect(),
+            h_inf,
+            panels: OnceLock::new(),
+        })
     }
 
-    fn level(&self, k: usize) -> &Level {
-        self.levels[k].get_or_init(|| {
-            let m = self.n << k;
-            let w = 2.0 * PI / m as f64;
-            let mut all: Vec<&[Cx<f64>]> = vec![&self.coef_x];
-            all.extend(self.coef_h.iter().map(|c| &c[..]));
-            let (mut values, dx) = resample(&all, m);
-            let x = values.remove(0);
-            Level {
-                x,
-                dy: dx.into_iter().map(|d| d.scale(w)).collect(),
-                h: values,
-            }
+    /// The panels (made on first use): `max(8, N / 4)` of them, enough for 16 nodes each to
+    /// resolve the interpolants' top wavenumber `N / 2` to rounding.
+    fn panels(&self) -> &[Panel] {
+        self.panels.get_or_init(|| {
+            let np = (self.n / 4).max(8);
+            let (gx, gw) = gauss_legendre();
+            let hw = PI / np as f64;
+            (0..np)
+                .into_par_iter()
+                .map(|p| {
+                    let centre = (2 * p + 1) as f64 * hw;
+                    let mut y = [Cx::zero(); GL];
+                    let mut dy = [Cx::zero(); GL];
+                    let mut h = vec![[Cx::zero(); GL]; self.coef_h.len()];
+                    for j in 0..GL {
+                        let sg = centre + hw * gx[j];
+                        let [xv, dxv, _] = trig(&self.coef_x, sg);
+                        y[j] = xv;
+                        dy[j] = dxv.scale(gw[j] * hw);
+                        for (f, c) in self.coef_h.iter().enumerate() {
+                            h[f][j] = trig(c, sg)[0];
+                        }
+                    }
+                    let a = trig(&self.coef_x, centre - hw)[0];
+                    let b = trig(&self.coef_x, centre + hw)[0];
+                    Panel {
+                        y,
+                        dy,
+                        h,
+                        mid: (a + b).scale(0.5),
+                        half: (b - a).scale(0.5),
+                    }
+                })
+                .collect()
         })
+    }
+
+    /// The nearest point of the curve to `p`: `(sigma, x, x')` by Newton on `|x(sigma) - p|^2`
+    /// from the nearest node.
+    fn nearest(&self, p: Cx<f64>, j: usize) -> (f64, Cx<f64>, Cx<f64>) {
+        let mut sg = 2.0 * PI * j as f64 / self.n as f64;
+        let h = 2.0 * PI / self.n as f64;
+        let (lo, hi) = (sg - h, sg + h);
+        for _ in 0..30 {
+            let [x, dx, ddx] = trig(&self.coef_x, sg);
+            let r = x - p;
+            let g1 = r.dot(dx);
+            let g2 = dx.norm_sqr() + r.dot(ddx);
+            let step = if g2 > 0.0 {
+                g1 / g2
+            } else {
+                g1 / dx.norm_sqr()
+            };
+            sg = (sg - step).clamp(lo, hi);
+            if step.abs() < 1e-15 {
+                break;
+            }
+        }
+        let [x, dx, _] = trig(&self.coef_x, sg);
+        (sg, x, dx)
     }
 
     /// The functions at the points: `out[f][p]`; `NaN` inside the body.
     pub fn eval(&self, points: &[Cx<f64>]) -> Result<Vec<Vec<Cx<f64>>>> {
         let nf = self.coef_h.len();
         let two_pi_i = Cx::new(0.0, 2.0 * PI);
-        let top = self.levels.len() - 1;
         let per_point: Vec<Vec<Cx<f64>>> = points
             .par_iter()
             .map(|&p| {
@@ -208,47 +263,183 @@ impl Exterior {
                         p.re, p.im
                     )));
                 }
-                let mut k = 0;
-                loop {
-                    let lv = self.level(k);
-                    // distance to the nearest node against the local node spacing
-                    let (mut best, mut sp) = (f64::INFINITY, 0.0);
-                    for (y, d) in lv.x.iter().zip(&lv.dy) {
-                        let r = (p - *y).abs();
-                        if r < best {
-                            best = r;
-                            sp = d.abs();
-                        }
+                let (mut best, mut jb) = (f64::INFINITY, 0);
+                for (j, y) in self.x.iter().enumerate() {
+                    let r = (p - *y).abs();
+                    if r < best {
+                        best = r;
+                        jb = j;
                     }
-                    if best == 0.0 {
-                        // on a node: the boundary value itself
-                        let j = lv.x.iter().position(|y| *y == p).unwrap_or(0);
-                        return Ok((0..nf).map(|f| lv.h[f][j]).collect());
-                    }
-                    if k == top || 2.0 * PI * best / sp >= 40.0 {
-                        let mut den = Cx::zero();
-                        let mut num = vec![Cx::zero(); nf];
-                        for (j, (y, d)) in lv.x.iter().zip(&lv.dy).enumerate() {
-                            let c = d.quot(*y - p);
-                            den += c;
-                            for f in 0..nf {
-                                num[f] += (lv.h[f][j] - self.h_inf[f]) * c;
-                            }
-                        }
-                        if den.im > PI {
-                            return Ok(vec![Cx::new(f64::NAN, f64::NAN); nf]);
-                        }
-                        let den = den - two_pi_i;
-                        return Ok((0..nf).map(|f| self.h_inf[f] + num[f].quot(den)).collect());
-                    }
-                    k += 1;
                 }
+                let sp = self.dy[jb].abs();
+                if 2.0 * PI * best / sp >= 40.0 {
+                    let mut den = Cx::zero();
+                    let mut num = vec![Cx::zero(); nf];
+                    for (j, (y, d)) in self.x.iter().zip(&self.dy).enumerate() {
+                        let c = d.quot(*y - p);
+                        den += c;
+                        for f in 0..nf {
+                            num[f] += (self.h[f][j] - self.h_inf[f]) * c;
+                        }
+                    }
+                    if den.im > PI {
+                        return Ok(vec![Cx::new(f64::NAN, f64::NAN); nf]);
+                    }
+                    let den = den - two_pi_i;
+                    return Ok((0..nf).map(|f| self.h_inf[f] + num[f].quot(den)).collect());
+                }
+                let (sg, y0, dy0) = self.nearest(p, jb);
+                let r = p - y0;
+                let scale = dy0.abs();
+                if r.abs() <= 1e-14 * scale.max(y0.abs()) {
+                    return Ok(self.coef_h.iter().map(|c| trig(c, sg)[0]).collect());
+                }
+                // outward normal of a counter-clockwise curve: -i x'
+                if r.dot(-dy0.mul_i()) < 0.0 {
+                    return Ok(vec![Cx::new(f64::NAN, f64::NAN); nf]);
+                }
+                Ok(self.near(p))
             })
             .collect::<Result<_>>()?;
         Ok((0..nf)
             .map(|f| per_point.iter().map(|v| v[f]).collect())
             .collect())
     }
+
+    /// A point of the fluid near the curve: Gauss–Legendre on the far panels, Helsing–Ojala on
+    /// the near ones, the branch of the logarithms fixed by the winding number.
+    fn near(&self, p: Cx<f64>) -> Vec<Cx<f64>> {
+        let nf = self.coef_h.len();
+        let mut sum = vec![Cx::zero(); nf];
+        let mut wind = Cx::zero();
+        let mut closest: Option<(f64, Vec<Cx<f64>>)> = None;
+        for pn in self.panels() {
+            let t0 = (p - pn.mid).quot(pn.half);
+            if t0.abs() >= 1.6 {
+                for j in 0..GL {
+                    let c = pn.dy[j].quot(pn.y[j] - p);
+                    wind += c;
+                    for f in 0..nf {
+                        sum[f] += pn.h[f][j] * c;
+                    }
+                }
+                continue;
+            }
+            let (ints, at_t0, p0) = helsing_ojala(pn, t0);
+            wind += p0;
+            for f in 0..nf {
+                sum[f] += ints[f];
+            }
+            if closest.as_ref().map_or(true, |(d, _)| t0.abs() < *d) {
+                closest = Some((t0.abs(), at_t0));
+            }
+        }
+        // outside, the total winding is zero: a logarithm on the wrong branch adds 2 pi i m
+        // times the (interpolated) value at the point
+        let m = (wind.im / (2.0 * PI)).round();
+        if m != 0.0 {
+            if let Some((_, at)) = closest {
+                for f in 0..nf {
+                    sum[f] = sum[f] - at[f] * Cx::new(0.0, 2.0 * PI * m);
+                }
+            }
+        }
+        let two_pi_i = Cx::new(0.0, 2.0 * PI);
+        (0..nf)
+            .map(|f| self.h_inf[f] - sum[f].quot(two_pi_i))
+            .collect()
+    }
+}
+
+/// The panel's Cauchy integrals `\int h(y) / (y - p) dy` of each function by the exact integral
+/// of the degree-15 interpolant in the panel's variable `t` (target `t0`), the interpolants'
+/// values at `t0`, and `p_0` (principal logarithm).
+fn helsing_ojala(pn: &Panel, t0: Cx<f64>) -> (Vec<Cx<f64>>, Vec<Cx<f64>>, Cx<f64>) {
+    let t: Vec<Cx<f64>> = pn.y.iter().map(|y| (*y - pn.mid).quot(pn.half)).collect();
+    // moments p_k = \int_{-1}^{1} t^k / (t - t0) dt
+    let mut mom = [Cx::zero(); GL];
+    mom[0] = complex_log((Cx::real(1.0) - t0).quot(Cx::real(-1.0) - t0));
+    for k in 0..GL - 1 {
+        let odd = if k % 2 == 0 {
+            2.0 / (k + 1) as f64
+        } else {
+            0.0
+        };
+        mom[k + 1] = t0 * mom[k] + Cx::real(odd);
+    }
+    // Vandermonde V c = h (column k: t^k), solved by Gaussian elimination with pivoting
+    let mut a = vec![Cx::zero(); GL * GL];
+    for (j, tj) in t.iter().enumerate() {
+        let mut pw = Cx::real(1.0);
+        for k in 0..GL {
+            a[j * GL + k] = pw;
+            pw = pw * *tj;
+        }
+    }
+    let rhs: Vec<Vec<Cx<f64>>> = pn.h.iter().map(|v| v.to_vec()).collect();
+    let coef = solve_complex(a, rhs);
+    let mut ints = Vec::with_capacity(coef.len());
+    let mut at = Vec::with_capacity(coef.len());
+    for c in &coef {
+        let mut acc = Cx::zero();
+        let mut val = Cx::zero();
+        let mut pw = Cx::real(1.0);
+        for k in 0..GL {
+            acc += c[k] * mom[k];
+            val += c[k] * pw;
+            pw = pw * t0;
+        }
+        ints.push(acc);
+        at.push(val);
+    }
+    (ints, at, mom[0])
+}
+
+/// Solves the dense complex system `a x = b_r` (row-major `a`, `GL x GL`) for each right-hand
+/// side by Gaussian elimination with partial pivoting.
+fn solve_complex(mut a: Vec<Cx<f64>>, mut b: Vec<Vec<Cx<f64>>>) -> Vec<Vec<Cx<f64>>> {
+    let n = GL;
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .unwrap_or(col);
+        if piv != col {
+            for k in 0..n {
+                a.swap(col * n + k, piv * n + k);
+            }
+            for r in b.iter_mut() {
+                r.swap(col, piv);
+            }
+        }
+        let d = a[col * n + col];
+        if d.abs() == 0.0 {
+            continue;
+        }
+        for i in col + 1..n {
+            let f = a[i * n + col].quot(d);
+            if f.abs() == 0.0 {
+                continue;
+            }
+            for k in col..n {
+                let v = a[col * n + k];
+                a[i * n + k] = a[i * n + k] - f * v;
+            }
+            for r in b.iter_mut() {
+                let v = r[col];
+                r[i] = r[i] - f * v;
+            }
+        }
+    }
+    for r in b.iter_mut() {
+        for i in (0..n).rev() {
+            let mut acc = r[i];
+            for k in i + 1..n {
+                acc = acc - a[i * n + k] * r[k];
+            }
+            r[i] = acc.quot(a[i * n + i]);
+        }
+    }
+    b
 }
 
 /// The conformal family's complex potential `W` and complex velocity `u - i v` at body-frame
@@ -327,7 +518,7 @@ mod tests {
         let h: Vec<Cx<f64>> = x.iter().map(|&p| f(p)).collect();
         let ex = Exterior::new(&x, &dx, &[h], Cx::zero()).unwrap();
         assert!((ex.h_inf[0] - Cx::real(2.0)).abs() < 1e-13);
-        for d in [1.0, 1e-1, 1e-2, 1e-3, 1e-4] {
+        for d in [1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-9] {
             let t: f64 = 0.7;
             let (b, nrm) = (
                 Cx::new(2.0 * t.cos(), t.sin()),

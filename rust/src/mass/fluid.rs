@@ -66,7 +66,7 @@ fn add_into(out: &mut [f64], form: &[f64]) {
 }
 
 impl Swimmer {
-    fn allow_flux(&self) -> bool {
+    pub(crate) fn allow_flux(&self) -> bool {
         self.monopole == Monopole::Drop
     }
 

@@ -513,8 +513,8 @@ fn real_rows<'py>(
 
 /// Values at `points` of functions analytic outside a smooth counter-clockwise curve and bounded
 /// at infinity, from their values `h` (F, N) at the curve's nodes `x` (N,) with `dx/dsigma`
-/// `dx` (N,) and a point `inside` the body (x, y): barycentric Cauchy integrals, upsampled near the
-/// boundary. Returns `(values (F, P), h_inf (F,))`; `NaN` inside the body.
+/// `dx` (N,) and a point `inside` the body (x, y): barycentric Cauchy integrals (Helsing–Ojala
+/// panels near the boundary). Returns `(values (F, P), h_inf (F,))`; `NaN` inside the body.
 #[pyfunction]
 pub fn exterior_cauchy<'py>(
     py: Python<'py>,

@@ -77,9 +77,8 @@ def field_bench(grid: int, repeat: int) -> list[str]:
         t_rs, v_rs = timed(lambda p=pts: f.velocity(p, "body"), repeat)
         t_np, w_np = timed(lambda p=pts: numpy_cauchy(xb, dxb, wb, p), repeat)
         m = 16 * len(xb)
-        xf, dxf, wf = upsample(xb, m), None, upsample(wb, m)
-        dxf = upsample(dxb, m)
-        t_up, w_up = timed(lambda p=pts: numpy_cauchy(xf, dxf, wf, p), repeat)
+        up = (upsample(xb, m), upsample(dxb, m), upsample(wb, m))
+        t_up, w_up = timed(lambda p=pts, u=up: numpy_cauchy(*u, p), repeat)
         scale = np.abs(ref[ok]).max()
 
         def err(v, r=ref, k=ok, sc=scale):
@@ -140,7 +139,10 @@ def main() -> None:
     ap.add_argument("--grid", type=int, default=100)
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    print("| points | swimrs (close evaluation) | NumPy plain trapezoid | NumPy 16x upsampled |")
+    print(
+        "| points | swimrs (close evaluation) | NumPy plain trapezoid | NumPy 16x upsampled "
+        "| speed-up |"
+    )
     print("|---|---|---|---|---|")
     for r in field_bench(args.grid, args.repeat):
         print(r)

@@ -118,3 +118,11 @@ def test_bad_corner_input():
         swimrs.CurveShape.polygon(np.exp(4j * np.pi * np.arange(5) / 5))  # a pentagram
     with pytest.raises(swimrs.InputError):
         swimrs.CurveShape(square_samples(4), corners=[3, 3, 8])
+
+
+def test_area_of_a_polygon():
+    # the area used 4 graded nodes for 4 vertices (1.64 for this square of area 4)
+    sq = swimrs.CurveShape.polygon([1 - 1j, 1 + 1j, -1 + 1j, -1 - 1j])
+    assert abs(sq.area() - 4.0) < 1e-12
+    el = swimrs.CurveShape.polygon([2, 1j, -1, -1j])
+    assert abs(el.area() - 3.0) < 1e-12  # a kite with diagonals 3 and 2

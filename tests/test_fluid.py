@@ -232,18 +232,22 @@ def test_pressure_force_is_the_rate_of_change_of_the_body_momentum(family, body,
     assert np.max(np.abs(force - rate)) < 1e-8 * np.max(np.abs(rate))
 
 
-def test_net_force_over_a_stroke_is_the_change_of_body_momentum():
+@pytest.mark.parametrize("fraction", [1.0, 0.35])
+def test_net_force_over_a_stroke_is_the_change_of_body_momentum(fraction):
+    # over the closed stroke (zero impulse) both vanish; over part of it they do not
     sw = swimrs.Swimmer(swimrs.ConformalShape(m=2), mass=1.0, fluid_density=1.0)
     g = gaits.Circle(plane=(0, 2), radius=0.1, period=T, n_params=4)
-    # Gauss-Legendre over one stroke
-    x, w = np.polynomial.legendre.leggauss(48)
-    tq = (x + 1) * T / 2
-    tr = sw.simulate(g, t_end=T, rtol=1e-13, atol=1e-15, t_eval=np.concatenate([[0], tq, [T]]))
+    t1 = fraction * T
+    x, w = np.polynomial.legendre.leggauss(48)  # Gauss-Legendre over [0, t1]
+    tq = (x + 1) * t1 / 2
+    tr = sw.simulate(g, t_end=t1, rtol=1e-13, atol=1e-15, t_eval=np.concatenate([[0], tq, [t1]]))
     f = sw.hydrodynamic_force(tr, tq)
-    total = (w * T / 2) @ f
+    total = (w * t1 / 2) @ f
     mom = _body_momentum(sw, tr)
     change = mom[-1] - mom[0]
     assert np.max(np.abs(total - change)) < 1e-9 * np.max(np.abs(f))
+    if fraction < 1:
+        assert np.max(np.abs(change)) > 1e-3 * np.max(np.abs(f))
 
 
 # -- input handling ---------------------------------------------------------------------------

@@ -134,7 +134,9 @@ impl Curve {
         }
     }
 
-    fn quadrature_size(&self) -> usize {
+    /// Samples of the quadratures of area, centroid and inertia (exact for the interpolant of a
+    /// smooth curve; the graded rule converged to rounding on a curve with corners).
+    pub fn quadrature_size(&self) -> usize {
         match self.kind {
             Kind::Smooth(_) => (2 * self.n).max(64),
             Kind::Corners(_) => 2048,

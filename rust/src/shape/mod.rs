@@ -145,7 +145,9 @@ impl Shape {
         match self {
             Shape::Conformal(f) => 4 * (f.m + 1) + 16,
             Shape::Radial(f) => 4 * (f.max_wavenumber() + 1) + 16,
-            Shape::Curve(f) => f.len(),
+            // 2048 graded nodes for corners: `f.len()` (the vertices) gave a polygon's area
+            // from four nodes (1.64 for the square of area 4)
+            Shape::Curve(f) => f.quadrature_size(),
         }
     }
 

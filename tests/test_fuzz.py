@@ -948,6 +948,7 @@ def _roundtrip(tr: swimrs.Trajectory) -> Any:
 add(
     Target("Trajectory.net_motion", TR.net_motion, {"period": st.just(TWO_PI)}, weight=2),
     Target("Trajectory.invariant_drift", TR.invariant_drift),
+    Target("Trajectory.to_pandas", TR.to_pandas),
     Target("Trajectory.save", _in_tmp(TR.save), {"path": paths}),
     Target("Trajectory.to_csv", _in_tmp(TR.to_csv), {"path": paths}),
     Target("Trajectory.load", _in_tmp(swimrs.Trajectory.load), {"path": paths}),

@@ -153,12 +153,29 @@ def boolean(x: Any, name: str, allow_none: bool = False) -> bool | None:
 
 def output_limit() -> int:
     """The largest output, in bytes, that one call may allocate (default 8 GiB); requests
-    above it raise :class:`swimrs.InputError` before any work or allocation."""
+    above it raise :class:`swimrs.InputError` before any work or allocation.
+
+    Example
+    -------
+    >>> import swimrs
+    >>> swimrs.output_limit() // 2**30  # GiB
+    8
+    """
     return int(_core.output_limit())
 
 
 def set_output_limit(nbytes: int) -> None:
-    """Set the largest output, in bytes, that one call may allocate (1 MiB to 2**63 - 1)."""
+    """Set the largest output, in bytes, that one call may allocate (1 MiB to 2**63 - 1).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> old = swimrs.output_limit()
+    >>> swimrs.set_output_limit(2**20)
+    >>> swimrs.output_limit()
+    1048576
+    >>> swimrs.set_output_limit(old)
+    """
     _core.set_output_limit(integer(nbytes, "nbytes", 2**20, 2**63 - 1))
 
 

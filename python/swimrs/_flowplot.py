@@ -92,6 +92,22 @@ def plot_flow(
         Grid points across (20 to 400).
     reach : float
         Half-width of the window in body sizes (1.2 to 20).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> fig = plotting.plot_flow(sw, tr, 0.5, n=24)
+    >>> fig.axes[0].get_xlabel()
+    '$x$ (lab)'
     """
     import matplotlib.pyplot as plt
 
@@ -144,6 +160,22 @@ def plot_forces(model: Any, traj: Any, times: Any = None, ax: Any = None) -> Any
     from the equations of motion (markers), and their difference on a log scale.
 
     ``times`` are times of ``traj`` (default: up to 60 of its output times).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> fig = plotting.plot_forces(sw, tr)
+    >>> fig.axes[1].get_yscale()
+    'log'
     """
     import matplotlib.pyplot as plt
 

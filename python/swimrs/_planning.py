@@ -48,7 +48,18 @@ TOL = 1e-11
 
 @dataclasses.dataclass
 class Plan:
-    """The result of :func:`swimrs.design.plan`."""
+    """The result of :func:`swimrs.design.plan`.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
+    >>> type(p).__name__, p.error < 1e-9
+    ('Plan', True)
+    """
 
     #: The stroke (period ``t_end``; ``gait(t)`` gives ``(s, s')``). For a
     #: :class:`~swimrs.control.SymbolicSystem` its value is the control ``u(t)``.

@@ -13,7 +13,17 @@ from ._arrays import InputError
 
 
 def lie_bracket_sympy(x: sp.Matrix, y: sp.Matrix, states: Sequence[sp.Symbol]) -> sp.Matrix:
-    """``[X, Y] = DY X - DX Y`` (the paper's convention, via ``ad_f g = [f, g]``), exactly."""
+    """``[X, Y] = DY X - DX Y`` (the paper's convention, via ``ad_f g = [f, g]``), exactly.
+
+    Example
+    -------
+    >>> import sympy as sp
+    >>> from swimrs import control
+    >>> x, y, th = sp.symbols('x y theta')
+    >>> f = sp.Matrix([sp.cos(th), sp.sin(th), 0]); g = sp.Matrix([0, 0, 1])
+    >>> control.lie_bracket_sympy(f, g, [x, y, th]).T
+    Matrix([[sin(theta), -cos(theta), 0]])
+    """
     q = sp.Matrix(list(states))
     return y.jacobian(q) * x - x.jacobian(q) * y
 
@@ -39,6 +49,15 @@ class SymbolicSystem:
     parameters : sequence of sympy symbols
         Symbols allowed besides the states (symbolic brackets only; a system with parameters
         cannot be compiled — substitute numbers first).
+
+    Example
+    -------
+    >>> import sympy as sp
+    >>> from swimrs import control
+    >>> x, y, th = sp.symbols('x y theta')
+    >>> unicycle = control.SymbolicSystem([x, y, th], [[sp.cos(th), sp.sin(th), 0], [0, 0, 1]])
+    >>> control.lie_rank(unicycle, [0.0, 0.0, 0.3], depth=1).rank
+    3
     """
 
     def __init__(

@@ -75,7 +75,16 @@ def _strong(algebra: str) -> bool:
 
 
 def state_names(n: int, impulse: str = "free") -> list[str]:
-    """Names of the state coordinates: ``d1 d2 theta [p1 p2 p3] s1..sn`` (``0 <= n <= 10000``)."""
+    """Names of the state coordinates: ``d1 d2 theta [p1 p2 p3] s1..sn`` (``0 <= n <= 10000``).
+
+    Example
+    -------
+    >>> from swimrs import control
+    >>> control.state_names(3, impulse='free')
+    ['d1', 'd2', 'theta', 'p1', 'p2', 'p3', 's1', 's2', 's3']
+    >>> control.state_names(3, impulse='zero')
+    ['d1', 'd2', 'theta', 's1', 's2', 's3']
+    """
     k = _arrays.integer(n, "n", 0, MAX_PARAMS)
     rigid = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if impulse_free(impulse) else [])
     return rigid + [f"s{i + 1}" for i in range(k)]
@@ -136,7 +145,18 @@ def _symbolic_invariants(sysm: SymbolicSystem) -> dict[str, Any]:
 def system(model: Any, impulse: str = "free") -> _System:
     """The compiled control system of ``model`` (a :class:`swimrs.model.Model`: a
     :class:`swimrs.Swimmer` or :class:`swimrs.paper.ClosedFormModel`; or a
-    :class:`SymbolicSystem`)."""
+    :class:`SymbolicSystem`).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> sysm = control.system(cf, impulse='free')
+    >>> sysm.names, sysm.field_names
+    (['d1', 'd2', 'theta', 'p1', 'p2', 'p3', 's1', 's2', 's3'], ['f', 'g1', 'g2', 'g3'])
+    """
     if isinstance(model, SymbolicSystem):
         names = [str(s) for s in model.states]
         fn = (["f"] if model.has_drift else []) + [f"g{i + 1}" for i in range(model.n_controls)]
@@ -198,6 +218,16 @@ def vector_fields(
         The drift (zeros for a driftless system).
     G : (dim, n) float array
         Column ``i`` is ``g_i(q)``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> f, G = control.vector_fields(cf, q, impulse='free')
+    >>> f.shape, G.shape
+    ((9,), (9, 3))
     """
     sysm = system(model, impulse)
     vals, _ = sysm.core.fields(_state(sysm, q))
@@ -207,7 +237,17 @@ def vector_fields(
 
 
 def jacobians(model: Any, q: Any, impulse: str = "free") -> NDArray[np.float64]:
-    """Exact Jacobians ``D X`` of the fields at ``q``, ``(n_fields, dim, dim)`` (drift first)."""
+    """Exact Jacobians ``D X`` of the fields at ``q``, ``(n_fields, dim, dim)`` (drift first).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> control.jacobians(cf, q).shape  # drift and three controls, each 9 x 9
+    (4, 9, 9)
+    """
     sysm = system(model, impulse)
     return sysm.core.fields(_state(sysm, q))[1]
 
@@ -226,7 +266,14 @@ def _word_names(sysm: _System, depth: int, strong: bool = True) -> tuple[list[st
 def parse_word(word: str, names: list[str]) -> list[tuple[int, int]]:
     """A bracket word such as ``"[[g1,g2],[f,g3]]"`` as a list of entries ``(-1, field)`` or
     ``(a, b)`` (``[entry a, entry b]``), the word last, shared sub-words once; words nest at most
-    :data:`MAX_NESTING` deep."""
+    :data:`MAX_NESTING` deep.
+
+    Example
+    -------
+    >>> from swimrs import control
+    >>> control.parse_word('[g1,[f,g2]]', ['f', 'g1', 'g2'])
+    [(-1, 1), (-1, 0), (-1, 2), (1, 2), (0, 3)]
+    """
     if not isinstance(word, str):
         raise _arrays.InputError(f"word must be a string such as '[g1,g2]', got {word!r}")
     if not isinstance(names, (list, tuple)) or not all(isinstance(x, str) for x in names):
@@ -293,7 +340,18 @@ def lie_bracket_words_sympy(
     fields: dict[str, sp.Matrix], states: Any, words: list[str]
 ) -> dict[str, sp.Matrix]:
     """Exact brackets of any words over named sympy fields (``{"f": ..., "g1": ...}``), with
-    shared sub-words computed once."""
+    shared sub-words computed once.
+
+    Example
+    -------
+    >>> import sympy as sp
+    >>> from swimrs import control
+    >>> x, y, th = sp.symbols('x y theta')
+    >>> fields = {'g1': sp.Matrix([sp.cos(th), sp.sin(th), 0]), 'g2': sp.Matrix([0, 0, 1])}
+    >>> out = control.lie_bracket_words_sympy(fields, [x, y, th], ['[g1,g2]'])
+    >>> out['[g1,g2]'].T
+    Matrix([[sin(theta), -cos(theta), 0]])
+    """
     names = list(fields)
     out: dict[str, sp.Matrix] = {}
     for word in words:
@@ -306,7 +364,20 @@ def lie_bracket_words_sympy(
 
 def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray[np.float64]:
     """The value at ``q`` of any bracket word over the fields, e.g. ``"[[g1,g2],[g1,g3]]"`` or
-    ``"[f,[g1,g2]]"``, with exact Jacobians; ``(dim,)``."""
+    ``"[f,[g1,g2]]"``, with exact Jacobians; ``(dim,)``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> v = control.lie_bracket(cf, q, '[g1,g2]')
+    >>> v.shape
+    (9,)
+    >>> bool(np.allclose(v, -control.lie_bracket(cf, q, '[g2,g1]')))
+    True
+    """
     sysm = system(model, impulse)
     entries = parse_word(word, sysm.field_names)
     return sysm.core.word_values(_state(sysm, q), entries)[-1]
@@ -318,7 +389,18 @@ def lie_brackets(
     """Every bracket word of depth ``<= depth`` at ``q``, by name (``"g1"``, ``"[g1,g2]"``,
     ``"[f,[g1,g2]]"``), each a ``(dim,)`` array; exact Jacobians (see the module notes).
     ``algebra="controls"`` leaves the drift out (the Lie algebra of ``g_1..g_n`` alone, the
-    object of theorem drift_not_zero)."""
+    object of theorem drift_not_zero).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> b = control.lie_brackets(cf, np.r_[q[:3], q[6:]], depth=1, impulse='zero')
+    >>> list(b)
+    ['g1', 'g2', 'g3', '[g1,g2]', '[g1,g3]', '[g2,g3]']
+    """
     sysm = system(model, impulse)
     d, strong = _depth(depth, sysm), _strong(algebra)
     vals = sysm.core.brackets(_state(sysm, q), d, strong)
@@ -330,7 +412,17 @@ def lie_brackets_sympy(
     model: Any, depth: int = 1, impulse: str = "free", algebra: str = "strong"
 ) -> dict[str, sp.Matrix]:
     """The same words as :func:`lie_brackets`, exactly in sympy (a :class:`SymbolicSystem`, or
-    a :class:`swimrs.paper.ClosedFormModel` with ``M``, ``rho``, ``eps`` as symbols)."""
+    a :class:`swimrs.paper.ClosedFormModel` with ``M``, ``rho``, ``eps`` as symbols).
+
+    Example
+    -------
+    >>> from swimrs import control, paper
+    >>> b = control.lie_brackets_sympy(paper.ClosedFormModel(), depth=1, impulse='zero')
+    >>> list(b)
+    ['g1', 'g2', 'g3', '[g1,g2]', '[g1,g3]', '[g2,g3]']
+    >>> b['g1'].shape
+    (6, 1)
+    """
     from .paper import ClosedFormModel
 
     if isinstance(model, ClosedFormModel):
@@ -364,7 +456,18 @@ def lie_brackets_sympy(
 
 @dataclass
 class LieRank:
-    """The rank of the bracket distribution at a state (see :func:`lie_rank`)."""
+    """The rank of the bracket distribution at a state (see :func:`lie_rank`).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> r = control.lie_rank(cf, q, depth=2, impulse='free')
+    >>> r.rank, r.dim, r.conserved
+    (6, 9, ['P_x', 'P_y', 'L'])
+    """
 
     rank: int
     dim: int
@@ -440,6 +543,16 @@ def lie_rank(
         (a greedy spanning subset, in word order), ``annihilator`` (dim, dim - rank; the
         directions no bracket reaches), ``conserved`` (known invariants whose gradients
         annihilate every bracket) and an ``explanation`` of any deficiency.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> r = control.lie_rank(cf, np.r_[q[:3], q[6:]], depth=1, impulse='zero')
+    >>> r.rank, r.dim
+    (6, 6)
     """
     sysm = system(model, impulse)
     d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
@@ -512,6 +625,17 @@ def lie_ranks(
     ranks : (k,) int array
     singular_values : (k, dim) float array
         Of the unit-column bracket matrix, descending.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> states = np.tile(np.r_[q[:3], q[6:]], (4, 1))
+    >>> ranks, sv = control.lie_ranks(cf, states, depth=1, impulse='zero', progress=False)
+    >>> ranks.tolist(), sv.shape
+    ([6, 6, 6, 6], (4, 6))
     """
     sysm = system(model, impulse)
     d, t, strong = _depth(depth, sysm), _tol(tol), _strong(algebra)
@@ -530,7 +654,21 @@ def lie_ranks(
 
 @dataclass
 class ScanResult:
-    """A Monte Carlo rank scan (see :func:`rank_scan`)."""
+    """A Monte Carlo rank scan (see :func:`rank_scan`).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> res = control.rank_scan(cf, 100, low=[-1] * 6, high=[1] * 6, depth=1, impulse='zero',
+    ...                        seed=0, progress=False)
+    >>> res.histogram
+    {6: 100}
+    >>> res.states.shape, res.singular_values.shape
+    ((100, 6), (100, 6))
+    """
 
     states: NDArray[np.float64]
     ranks: NDArray[np.int64]
@@ -569,6 +707,28 @@ class ScanResult:
         """A JSON-ready summary: histogram, quantiles, most singular states."""
         order = np.argsort(self.ratio, kind="stable")[: _arrays.integer(k, "k", 0)]
         return _summary(self, len(self.ranks), self.states[order], self.ratio[order])
+
+    def to_pandas(self) -> Any:
+        """The scan as a ``pandas.DataFrame``: one row per state, the state's coordinates
+        (columns named as :attr:`names`), ``rank``, ``ratio`` (``sigma_min / sigma_max``) and
+        the singular values ``sv1..``. Needs pandas (``pip install pandas``).
+
+        Example
+        -------
+        >>> from swimrs import control, paper
+        >>> res = control.rank_scan(paper.ClosedFormModel(), 20, low=[-1] * 6, high=[1] * 6,
+        ...                         depth=1, impulse="zero", seed=0, progress=False)
+        >>> df = res.to_pandas()
+        >>> df.shape, int(df["rank"].min())
+        ((20, 14), 6)
+        """
+        pd = _pandas("ScanResult.to_pandas")
+        data: dict[str, Any] = {n: self.states[:, i] for i, n in enumerate(self.names)}
+        data["rank"] = self.ranks
+        data["ratio"] = self.ratio
+        for k in range(self.singular_values.shape[1]):
+            data[f"sv{k + 1}"] = self.singular_values[:, k]
+        return pd.DataFrame(data)
 
     def save(self, path: str | Path) -> Path:
         """Writes ``path`` (``.npz``, suffix added when missing: states, ranks, singular
@@ -613,6 +773,14 @@ def _summary(
             {"state": q.tolist(), "ratio": float(r)} for q, r in zip(states, ratios, strict=True)
         ],
     }
+
+
+def _pandas(what: str) -> Any:
+    try:
+        import pandas
+    except ImportError:
+        raise ModuleNotFoundError(f"{what} needs pandas: pip install pandas") from None
+    return pandas
 
 
 def _quantile_list(qs: Any) -> list[float]:
@@ -815,6 +983,17 @@ def rank_scan(
     ScanSummary
         ``keep="summary"``: the same ``histogram``, ``quantiles()``, ``most_singular()``,
         ``summary()`` and ``save()``, and ``files`` (the streamed chunks).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import control, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
+    >>> res = control.rank_scan(cf, 1000, low=[-1, -1, -3, -2, -2, -2], high=[1, 1, 3, 2, 2, 2],
+    ...                        depth=1, impulse='zero', seed=0, progress=False)
+    >>> res.histogram
+    {6: 1000}
     """
     sysm = system(model, impulse)
     count = _arrays.integer(n, "n", 1, 2**63 - 1)

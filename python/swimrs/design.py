@@ -33,7 +33,17 @@ __all__ = [
 
 def fourier_coefficients(gait: Fourier) -> NDArray[np.float64]:
     """The coefficient vector ``theta = (mean, cos_1..cos_H, sin_1..sin_H)`` of a Fourier gait,
-    ``n (1 + 2H)`` entries, the order of the columns of :func:`net_motion_gradient`."""
+    ``n (1 + 2H)`` entries, the order of the columns of :func:`net_motion_gradient`.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> design.fourier_coefficients(g).shape  # mean, then cos and sin of each harmonic
+    (9,)
+    """
     if not isinstance(gait, Fourier):
         raise _arrays.InputError(
             f"gait must be a gaits.Fourier (or Circle, Ellipse), got {_arrays.describe(gait)}"
@@ -68,6 +78,16 @@ def net_motion_gradient(
         :meth:`Model.holonomy`).
     jacobian : (3, P) array
         ``d net / d theta`` over :func:`fourier_coefficients` (``P = n (1 + 2H)``).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> net, J = design.net_motion_gradient(cf, g)
+    >>> bool(np.allclose(net, cf.holonomy(g), atol=1e-10)), J.shape
+    (True, (3, 9))
     """
     m = _arrays.model(model)
     if getattr(m, "printed", False):
@@ -416,6 +436,16 @@ def gait_efficiency(
     -------
     eta : float
     gradient : (P,) array
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> eta, grad = design.gait_efficiency(cf, g, 'x')
+    >>> round(eta, 8), grad.shape
+    (-0.00758547, (9,))
     """
     m = _arrays.model(model)
     theta = fourier_coefficients(gait)
@@ -495,6 +525,16 @@ def optimize_gait(
     Returns
     -------
     GaitOptimum
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
+    >>> bool(opt.net[0] > 0), opt.cost_kind
+    (True, 'euclidean_length')
     """
     m = _arrays.model(model)
     w = _direction(direction)
@@ -675,7 +715,18 @@ def _random_start(
 
 @dataclasses.dataclass
 class GaitOptimum:
-    """The result of :func:`optimize_gait`."""
+    """The result of :func:`optimize_gait`.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
+    >>> type(opt).__name__, opt.gait.cos.shape, opt.efficiency > 0
+    ('GaitOptimum', (1, 3), True)
+    """
 
     gait: Fourier
     efficiency: float
@@ -776,6 +827,16 @@ def plan(
     SolverError
         A target out of reach of strokes of this order inside the admissible set (with the
         residual reached).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import design, gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> p = design.plan(cf, (0.01, -0.005, 0.01), order=2, optimize=False)
+    >>> p.error < 1e-9, np.round(p.trajectory.pose[-1], 6)
+    (True, array([ 0.01 , -0.005,  0.01 ]))
     """
     from . import _planning
     from .control import SymbolicSystem

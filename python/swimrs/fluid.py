@@ -75,6 +75,19 @@ from . import _arrays, _core
 _F = NDArray[np.float64]
 _C = NDArray[np.complex128]
 
+__all__ = [
+    "Flow",
+    "Kinematics",
+    "body_momentum_rate",
+    "flow",
+    "fluid_potential",
+    "fluid_velocity",
+    "hydrodynamic_force",
+    "kinematics",
+    "pressure",
+    "stream_function",
+]
+
 FRAMES = ("lab", "body")
 #: Largest number of boundary nodes the adaptive force evaluation goes to.
 MAX_NODES = 4096
@@ -122,6 +135,18 @@ class Kinematics:
         ``xi_dot = d xi / dt`` of the body-frame components).
     pose : (3,) array
         ``(d1, d2, theta)``, the body frame in the lab.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> k = fluid.kinematics(sw, tr, 1)
+    >>> k.xi.shape, k.xi_dot.shape, k.s_ddot.shape
+    ((3,), (3,), (2,))
     """
 
     s: _F
@@ -161,6 +186,17 @@ class Flow:
         The larger of ``|F_N - F_{N/2}|`` over ``\\oint |p| ds`` (force and torque together)
         and the weight of the upper half of the wavenumbers of the boundary data the field is
         made of (velocity and potential), against their size.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> from swimrs import fluid
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> f = fluid.Flow(sw, [0.0, 0.0], xi_dot=(1.0, 0.0, 0.0))  # the unit circle accelerating
+    >>> np.round(f.force(), 12) + 0.0  # F = -rho pi a: the added mass
+    array([-3.14159265,  0.        ,  0.        ])
+    >>> float(abs(f.velocity([2.0 + 0j], frame='body')[0]))  # at rest: no flow
+    0.0
     """
 
     def __init__(
@@ -485,7 +521,20 @@ def kinematics(model: Any, traj: Any, index: int, gait: Any = None) -> Kinematic
     equations of motion (eq. Ham_reconstr): ``xi = M_r^-1 (p - N s')`` and
     ``xi' = M_r^-1 (p' - M_r' xi - N' s' - N s'')`` with ``p' = (theta' p2, -theta' p1,
     d2*' p1 - d1*' p2)`` and the exact shape derivatives of ``M_r`` and ``N``; ``s''`` from the
-    stroke (``gait``, default ``traj.gait``)."""
+    stroke (``gait``, default ``traj.gait``).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> k = fluid.kinematics(sw, tr, 1)
+    >>> bool(np.allclose(k.s, tr.shape[1]))
+    True
+    """
     from .gaits import as_gait
     from .trajectory import Trajectory
 
@@ -522,7 +571,20 @@ def flow(
     n_boundary: int | None = None,
 ) -> Flow:
     """The :class:`Flow` at time ``t`` (a time of ``traj.t``) of a motion simulated by
-    ``model`` (body acceleration from the equations of motion: :func:`kinematics`)."""
+    ``model`` (body acceleration from the equations of motion: :func:`kinematics`).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> f = fluid.flow(sw, tr, 0.5)
+    >>> f.n >= 32, f.error_estimate < 1e-10
+    (True, True)
+    """
     idx, _ = _times(traj, t)
     k = kinematics(model, traj, int(idx[0]), gait)
     return Flow(model, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose, tol, n_boundary)
@@ -551,21 +613,57 @@ def fluid_velocity(
     model: Any, traj: Any, t: Any, points: Any, frame: str = "lab", gait: Any = None
 ) -> _C:
     """Fluid velocity ``u + i v`` at field points: (P,) complex for a scalar ``t``, (k, P)
-    for an array of times of ``traj``; ``points`` and the velocity in ``frame``."""
+    for an array of times of ``traj``; ``points`` and the velocity in ``frame``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> fluid.fluid_velocity(sw, tr, tr.t, [3.0 + 0j]).shape
+    (3, 1)
+    """
     return _each(model, traj, t, lambda f: f.velocity(points, frame), gait)
 
 
 def fluid_potential(
     model: Any, traj: Any, t: Any, points: Any, frame: str = "lab", gait: Any = None
 ) -> _F:
-    """Fluid potential at field points: (P,) or (k, P)."""
+    """Fluid potential at field points: (P,) or (k, P).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> fluid.fluid_potential(sw, tr, 0.5, [3.0 + 0j, 0.0 + 0j]).shape  # NaN inside the body
+    (2,)
+    """
     return _each(model, traj, t, lambda f: f.potential(points, frame), gait)
 
 
 def stream_function(
     model: Any, traj: Any, t: Any, points: Any, frame: str = "lab", gait: Any = None
 ) -> _F:
-    """Stream function at field points: (P,) or (k, P) (see the module notes on its gauge)."""
+    """Stream function at field points: (P,) or (k, P) (see the module notes on its gauge).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> fluid.stream_function(sw, tr, 0.5, [3.0 + 0j]).shape
+    (1,)
+    """
     return _each(model, traj, t, lambda f: f.stream_function(points, frame), gait)
 
 
@@ -574,7 +672,20 @@ def pressure(
 ) -> Any:
     """Pressure at field points ((P,) or (k, P)); with ``points=None`` the boundary pressure as
     ``(nodes, p)``: lab-frame boundary nodes and the pressure there, each (N,) (or a list of
-    pairs for an array of times: the node count adapts per instant)."""
+    pairs for an array of times: the node count adapts per instant).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> nodes, p = fluid.pressure(sw, tr, 0.5)
+    >>> nodes.shape == p.shape
+    True
+    """
     if points is None:
         return _each(
             model,
@@ -589,7 +700,20 @@ def pressure(
 
 def hydrodynamic_force(model: Any, traj: Any, t: Any, gait: Any = None, tol: float = 1e-10) -> _F:
     """``(F_x, F_y, torque)`` of the fluid on the body, from the pressure: (3,) for a scalar
-    ``t``, (k, 3) for an array (force in the lab frame, torque about the centre of mass)."""
+    ``t``, (k, 3) for an array (force in the lab frame, torque about the centre of mass).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> F = fluid.hydrodynamic_force(sw, tr, tr.t)
+    >>> bool(np.allclose(F, fluid.body_momentum_rate(sw, tr, tr.t), atol=1e-12))
+    True
+    """
     return _each(model, traj, t, lambda f: f.force(), gait, tol)
 
 
@@ -609,7 +733,19 @@ def body_momentum_rate(model: Any, traj: Any, t: Any, gait: Any = None) -> _F:
     centre of mass — from the equations of motion: ``P = B (xi, s')`` with ``B`` the body's
     rigid rows, ``P' = B (xi', s'') + (dB/ds . s') (xi, s')``, the linear part turned to the lab
     (``R (P'_lin + theta' J P_lin)``). (3,) for a scalar ``t``, (k, 3) for an array: the
-    quantity :func:`hydrodynamic_force` equals along a motion."""
+    quantity :func:`hydrodynamic_force` equals along a motion.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
+    ...                  t_eval=[0.0, 0.5, 1.0])
+    >>> fluid.body_momentum_rate(sw, tr, 0.5).shape
+    (3,)
+    """
     idx, scalar = _times(traj, t)
     body = _body_only(model)
     out = []

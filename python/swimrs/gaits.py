@@ -3,6 +3,15 @@
 Circles and ellipses in a plane of shape space and general Fourier strokes are evaluated in Rust,
 as are interpolated samples. A Python callable ``t -> (s, s')`` also works, as the slow path
 (Python is called at every stage of every step).
+
+Example
+-------
+>>> import numpy as np
+>>> from swimrs import gaits
+>>> g = gaits.Circle(plane=(0, 1), radius=1.0, period=2 * np.pi, n_params=3)
+>>> s, s_dot = g(np.pi / 2)
+>>> np.round(s, 12) + 0.0, np.round(g.acceleration(0.0), 12) + 0.0
+(array([0., 1., 0.]), array([-1., 0., 0.]))
 """
 
 from __future__ import annotations

@@ -39,6 +39,16 @@ class Model:
     Subclasses set ``_core`` (a ``swimrs._core.Swimmer`` or ``swimrs._core.ClosedForm``) and
     ``n_params``, and implement :meth:`connection`, :meth:`curvature` and
     :meth:`control_core`.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> from swimrs import gaits, paper
+    >>> isinstance(paper.ClosedFormModel(), swimrs.Model), issubclass(swimrs.Swimmer, swimrs.Model)
+    (True, True)
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> np.round(paper.ClosedFormModel().holonomy(g), 8)
+    array([-0.04766091,  0.        ,  0.        ])
     """
 
     _core: Any

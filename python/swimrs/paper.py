@@ -35,6 +35,17 @@ Differences from the printed fields (``printed=True`` keeps them exactly as prin
    with ``s' = u``, the only reading consistent with the paper's eps^2 scaling.
 5. The paper's map from ``s`` to the conformal coefficients (``a_1 = 2 eps s_1``, ...) has a
    factor 2 too many: ``|chi|^2 = 1 + 2 sum(a_k cos (k+1)σ + b_k sin (k+1)σ) + ...``.
+
+Example
+-------
+>>> import numpy as np
+>>> from swimrs import gaits, paper
+>>> cf = paper.ClosedFormModel(mass=1.0, fluid_density=1.0, eps=0.1)
+>>> cf.connection(np.zeros(3)).shape
+(3, 3)
+>>> tr = cf.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 2 * np.pi)
+>>> bool(tr.net_motion()[0][0] < 0)
+True
 """
 
 from __future__ import annotations

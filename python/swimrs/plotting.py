@@ -1,6 +1,18 @@
 """Figures (matplotlib): the path with body outlines, the stroke in shape space, the invariants.
 
 Every function returns the matplotlib ``Figure`` and draws into ``ax`` when one is given.
+
+Example
+-------
+>>> import matplotlib
+>>> matplotlib.use("Agg")
+>>> import numpy as np
+>>> from swimrs import gaits, paper, plotting
+>>> cf = paper.ClosedFormModel()
+>>> tr = cf.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 2 * np.pi)
+>>> fig = plotting.plot_path(tr, cf.shape)
+>>> fig.axes[0].get_xlabel()
+'$d_1$'
 """
 
 from __future__ import annotations
@@ -15,6 +27,7 @@ from .trajectory import Trajectory
 
 __all__ = [
     "animate",
+    "animation",
     "plot_connection_field",
     "plot_curvature_map",
     "plot_flow",
@@ -43,7 +56,22 @@ def plot_path(
     traj: Trajectory, shape: Shape, ax: Any = None, outlines: int = 10, title: str | None = None
 ) -> Any:
     """The path of the body frame's origin coloured by time, with the body drawn at
-    ``outlines`` instants (fixed frame)."""
+    ``outlines`` instants (fixed frame).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> tr = cf.simulate(g, 2 * np.pi)
+    >>> fig = plotting.plot_path(tr, cf.shape)
+    >>> fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()
+    ('$d_1$', '$d_2$')
+    """
     from matplotlib.collections import LineCollection
 
     fig, ax = _axes(ax, figsize=(6.5, 5))
@@ -134,7 +162,22 @@ def plot_stroke(
 ) -> Any:
     """The stroke in the plane ``dims`` of shape space: its first period (a closed stroke
     repeats itself), coloured by the phase ``t / T``, with arrows in its sense and its start
-    marked (all the output times, coloured by ``t``, for a stroke without a period)."""
+    marked (all the output times, coloured by ``t``, for a stroke without a period).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> tr = cf.simulate(g, 2 * np.pi)
+    >>> fig = plotting.plot_stroke(tr, (0, 1))
+    >>> fig.axes[0].get_xlabel()
+    '$s_1$'
+    """
     fig, ax = _axes(ax, figsize=(5, 4.5))
     t, s, T = _first_period(traj, period)
     i, j = dims
@@ -179,7 +222,22 @@ def plot_invariants(traj: Trajectory, ax: Any = None) -> Any:
     """The body-frame impulse, and the largest drift so far of the spatial impulse
     ``R(theta)(p1, p2)`` and the angular impulse ``p3 + d x R(theta)(p1, p2)`` (relative to the
     impulse), on a log axis down to the rounding level: values below it are drawn on it, so
-    an exactly conserved invariant is a line on the floor, not a comb of clamped zeros."""
+    an exactly conserved invariant is a line on the floor, not a comb of clamped zeros.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> tr = cf.simulate(g, 2 * np.pi, impulse=(0.3, 0, 0))
+    >>> fig = plotting.plot_invariants(tr)
+    >>> fig.axes[1].get_yscale()
+    'log'
+    """
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -207,7 +265,22 @@ def plot_invariant_drift(trajectories: Any, ax: Any = None) -> Any:
     """The largest drift so far of the invariants (the worse of spatial and angular impulse,
     relative to the impulse) of several models on one log axis: ``{label: Trajectory}``. The
     models derived from the equations of motion stay at the rounding level; the paper's
-    printed fields, whose impulse rows contradict them, drift."""
+    printed fields, whose impulse rows contradict them, drift.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> tr = cf.simulate(g, 2 * np.pi, impulse=(0.3, 0, 0))
+    >>> fig = plotting.plot_invariant_drift({'closed form': tr})
+    >>> fig.axes[0].get_yscale()
+    'log'
+    """
     fig, ax = _axes(ax, figsize=(6.5, 4))
     floor = np.finfo(float).eps
     top = floor
@@ -253,7 +326,22 @@ def plot_curvature_map(
     component. With ``gait``, the stroke is drawn on top and each title gives its net motion:
     "integrated" by simulating the stroke, "curvature" the second-order prediction
     ``-(1/2) F_ij I_ij`` from the curvature at the stroke's start (:mod:`swimrs.geometry`). A
-    component that vanishes on the slice (to rounding) is grey, without a colour bar."""
+    component that vanishes on the slice (to rounding) is grey, without a colour bar.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(2))
+    >>> fig = plotting.plot_curvature_map(sw, np.zeros(4), (0, 1), extent=0.2, n=11)
+    >>> fig.axes[0].get_xlabel()
+    '$s_1$'
+    """
     import matplotlib.pyplot as plt
 
     i, j = plane
@@ -334,7 +422,21 @@ def plot_rank_map(
     """``log10(sigma_min / sigma_max)`` of the bracket matrix (``swimrs.control``) over the
     slice of state space through ``base`` spanned by the coordinates ``plane`` — one panel per
     model, white contour where the rank drops below the dimension. Singular sets of the rank
-    condition show up as dark curves."""
+    condition show up as dark curves.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> fig = plotting.plot_rank_map([cf], np.zeros(6), extent=5.0, n=11)
+    >>> fig.axes[0].get_xlabel()
+    '$s_{2}$'
+    """
     import matplotlib.pyplot as plt
 
     from . import control
@@ -371,7 +473,22 @@ def plot_connection_field(
     model: Any, base: Any, plane: tuple[int, int] = (0, 1), extent: float = 1.0, n: int = 17
 ) -> Any:
     """The connection as vector fields on the slice: for each body velocity component ``c``,
-    the arrows ``(A[c, i], A[c, j])`` of the one-form ``A_c`` restricted to the plane."""
+    the arrows ``(A[c, i], A[c, j])`` of the one-form ``A_c`` restricted to the plane.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(2))
+    >>> fig = plotting.plot_connection_field(sw, np.zeros(4), (0, 1), extent=0.2, n=9)
+    >>> len(fig.axes) >= 1
+    True
+    """
     import matplotlib.pyplot as plt
 
     i, j = plane
@@ -395,7 +512,24 @@ def plot_connection_field(
 
 def plot_gait_family(parameter: Any, net: Any, label: str = "stroke radius r", ax: Any = None):
     """Net displacement and rotation per cycle over a family of strokes (log-log when the
-    family parameter and the motion are positive)."""
+    family parameter and the motion are positive).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import analysis
+    >>> strokes = analysis.circles(np.zeros(3), (0, 1), [0.5, 1.0])
+    >>> net = analysis.net_motion_per_cycle(cf, strokes)
+    >>> fig = plotting.plot_gait_family([0.5, 1.0], net)
+    >>> len(fig.axes)
+    1
+    """
     fig, ax = _axes(ax, figsize=(6, 4))
     p = np.asarray(parameter, dtype=float)
     net = np.asarray(net, dtype=float)
@@ -464,7 +598,23 @@ def plot_gait_optimum(
     weight) on the slice of shape space through the loop's mean spanned by ``s_i, s_j``
     (default: the stroke's widest plane), the loop with arrows in its sense of traversal, the
     net motion and the efficiency in the title (the picture of GeometricSystemPlotter's gait
-    optimiser, on the exact model)."""
+    optimiser, on the exact model).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import design
+    >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
+    >>> fig = plotting.plot_gait_optimum(cf, opt)
+    >>> 'efficiency' in fig.axes[0].get_title()
+    True
+    """
     import matplotlib.pyplot as plt
 
     from ._arrays import InputError
@@ -523,7 +673,23 @@ def plot_plan(plan: Any, shape: Shape, outlines: int = 6) -> Any:
     """A point-to-point plan (:func:`swimrs.design.plan`), in three panels: the body at
     ``outlines`` instants along the path (true scale); the path alone, zoomed to its size,
     with the start, the target pose (marker and heading) and, with impulse, the drift of the
-    rest shape held; the shape parameters over time."""
+    rest shape held; the shape parameters over time.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import design
+    >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
+    >>> fig = plotting.plot_plan(p, cf.shape)
+    >>> len(fig.axes) >= 3
+    True
+    """
     import matplotlib.pyplot as plt
 
     from ._arrays import InputError
@@ -625,18 +791,105 @@ def animate(
     -------
     pathlib.Path
         The file written (atomically: a failure leaves no partial file).
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> import tempfile, os
+    >>> tr = cf.simulate(g, 1.0, t_eval=np.linspace(0, 1, 4))
+    >>> out = plotting.animate(tr, cf.shape, os.path.join(tempfile.mkdtemp(), 'swim.gif'),
+    ...                        frames=4)
+    >>> out.name
+    'swim.gif'
     """
     import os
     from pathlib import Path
 
     import matplotlib.pyplot as plt
-    from matplotlib import animation
+    from matplotlib import animation as mpl_animation
 
     from . import _arrays
 
     if not isinstance(path, (str, os.PathLike)):
         raise _arrays.InputError(f"path must be a file name, got {_arrays.describe(path)}")
-    from . import _flowplot
+    out = Path(path)
+    suffix = out.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise _arrays.InputError(f"path={str(path)!r} must end in .gif or .mp4")
+    rate = _arrays.integer(fps, "fps", 1, 100)
+    if suffix == ".mp4" and not mpl_animation.writers.is_available("ffmpeg"):
+        raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
+    fig, anim = _animation(traj, shape, frames, rate, trail, fluid, model, grid)
+    writer: Any = (
+        mpl_animation.PillowWriter(fps=rate)
+        if suffix == ".gif"
+        else mpl_animation.FFMpegWriter(fps=rate)
+    )
+    # written beside the target under another name, then renamed: no partial file is left
+    tmp = out.with_name(f".{out.name}.partial{suffix}")
+    try:
+        anim.save(str(tmp), writer=writer)
+        tmp.replace(out)
+    except OSError as e:
+        raise _arrays.InputError(f"cannot write {str(out)!r}: {e.strerror or e}") from None
+    finally:
+        tmp.unlink(missing_ok=True)
+        plt.close(fig)
+    return out
+
+
+def animation(
+    traj: Trajectory,
+    shape: Shape | None = None,
+    frames: int = 60,
+    fps: int = 20,
+    trail: bool = True,
+    fluid: str | None = None,
+    model: Any = None,
+    grid: int = 64,
+) -> Any:
+    """The animation :func:`animate` writes, as a ``matplotlib.animation.FuncAnimation`` (for
+    notebooks and galleries: ``anim.to_jshtml()``, or ``anim.save`` with a writer of your
+    choice); same parameters.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits, paper, plotting
+    >>> cf = paper.ClosedFormModel()
+    >>> tr = cf.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 1.0,
+    ...                  t_eval=np.linspace(0, 1, 4))
+    >>> anim = plotting.animation(tr, cf.shape, frames=4)
+    >>> type(anim).__name__, "<script" in anim.to_jshtml()
+    ('FuncAnimation', True)
+    """
+    from . import _arrays
+
+    rate = _arrays.integer(fps, "fps", 1, 100)
+    return _animation(traj, shape, frames, rate, trail, fluid, model, grid)[1]
+
+
+def _animation(
+    traj: Trajectory,
+    shape: Shape | None,
+    frames: int,
+    rate: int,
+    trail: bool,
+    fluid: str | None,
+    model: Any,
+    grid: int,
+) -> tuple[Any, Any]:
+    """The figure and the ``FuncAnimation`` of :func:`animate` (inputs checked here)."""
+    import matplotlib.pyplot as plt
+    from matplotlib import animation as mpl_animation
+
+    from . import _arrays, _flowplot
 
     kind = _flowplot.field_kind(fluid)
     if kind is not None and model is None:
@@ -651,23 +904,16 @@ def animate(
         )
     if not isinstance(traj, Trajectory):
         raise _arrays.InputError(f"traj must be a Trajectory, got {_arrays.describe(traj)}")
-    out = Path(path)
-    suffix = out.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise _arrays.InputError(f"path={str(path)!r} must end in .gif or .mp4")
     if len(traj.t) < 2:
         raise _arrays.InputError("the trajectory needs at least two output times to animate")
     nf = _arrays.integer(frames, "frames", 1, MAX_FRAMES)
     nf = min(nf, len(traj.t))
-    rate = _arrays.integer(fps, "fps", 1, 100)
     draw_trail = bool(_arrays.boolean(trail, "trail"))
     if traj.shape.shape[1] != shape.n_params:
         raise _arrays.InputError(
             f"the trajectory has {traj.shape.shape[1]} shape parameters, the shape family "
             f"{shape.n_params}"
         )
-    if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
-        raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
     idx = np.unique(np.linspace(0, len(traj.t) - 1, nf).round().astype(int))
     outline = [
         shape.boundary(traj.shape[k], 200) if shape.n_params else shape.boundary(None, 200)
@@ -739,22 +985,10 @@ def animate(
             stream.extend(p for p in ax.patches if p not in before)
         return body, head, path_line, label
 
-    anim = animation.FuncAnimation(fig, draw, frames=len(idx), blit=False)
-    writer: Any = (
-        animation.PillowWriter(fps=rate) if suffix == ".gif" else animation.FFMpegWriter(fps=rate)
+    anim = mpl_animation.FuncAnimation(
+        fig, draw, frames=len(idx), blit=False, interval=1000.0 / rate
     )
-
-    # written beside the target under another name, then renamed: no partial file is left
-    tmp = out.with_name(f".{out.name}.partial{suffix}")
-    try:
-        anim.save(str(tmp), writer=writer)
-        tmp.replace(out)
-    except OSError as e:
-        raise _arrays.InputError(f"cannot write {str(out)!r}: {e.strerror or e}") from None
-    finally:
-        tmp.unlink(missing_ok=True)
-        plt.close(fig)
-    return out
+    return fig, anim
 
 
 def _flow_frames(

@@ -25,7 +25,16 @@ MAX_BOUNDARY_POINTS = int(_core.LIMITS["max_samples"])
 
 
 class Shape:
-    """Common interface of the shape families (do not instantiate directly)."""
+    """Common interface of the shape families (do not instantiate directly).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> isinstance(swimrs.ConformalShape(1), swimrs.Shape)
+    True
+    >>> swimrs.RadialShape.mason_burdick(0.1).boundary([0, 0, 0], 4).round(12)
+    array([ 1.+0.j,  0.+1.j, -1.+0.j, -0.-1.j])
+    """
 
     _core: _core.Shape
 
@@ -105,6 +114,17 @@ class ConformalShape(Shape):
     To leading order in ``c``, ``|chi(e^{i sigma})| = 1 + sum_k (a_k cos (k+1)sigma +
     b_k sin (k+1)sigma)``: the Mason–Burdick shape with amplitude ``eps`` is
     ``a_1 = eps s_1, a_2 = eps s_2, b_2 = eps s_3`` (the paper's ``2 eps`` is a slip).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> shape = swimrs.ConformalShape(m=2)
+    >>> shape.n_params
+    4
+    >>> round(shape.area([0.2, 0.0, 0.0, 0.0]), 6)  # pi (1 - sum k |c_k|^2)
+    3.015929
+    >>> shape.is_admissible([0.9, 0.0, 0.3, 0.0])
+    False
     """
 
     def __init__(self, m: int, normalize_area: bool = False) -> None:
@@ -157,6 +177,15 @@ class RadialShape(Shape):
         parameter.
     eps : float
         Amplitude scale, ``> 0``.
+
+    Example
+    -------
+    >>> import swimrs
+    >>> shape = swimrs.RadialShape.mason_burdick(eps=0.1)
+    >>> shape.n_params, shape.modes
+    (3, [('cos', 2), ('cos', 3), ('sin', 3)])
+    >>> round(shape.min_radius([1.0, 1.0, 1.0]), 4)
+    0.7689
     """
 
     def __init__(self, modes: Sequence[tuple[str, int]], eps: float) -> None:
@@ -190,7 +219,18 @@ class RadialShape(Shape):
 
 class SwimrsWarning(UserWarning):
     """A result that is computed but deserves a look (for example samples that do not resolve a
-    curve declared smooth)."""
+    curve declared smooth).
+
+    Example
+    -------
+    >>> import warnings, numpy as np, swimrs
+    >>> t = 2 * np.pi * np.arange(16) / 16
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter('always')
+    ...     _ = swimrs.CurveShape(np.sign(np.cos(t)) + 1j * np.sin(t))
+    >>> w[0].category.__name__
+    'SwimrsWarning'
+    """
 
 
 #: ``data_tail`` above which a smooth curve's samples are reported as under-resolved.
@@ -240,6 +280,17 @@ class CurveShape(Shape):
         coefficients in the top half of the wavenumbers exceed ``1e-6`` of the largest,
         :attr:`data_tail`): the results are those of the interpolant, wiggles included — declare
         the corners or give more samples.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> t = 2 * np.pi * np.arange(64) / 64
+    >>> ellipse = swimrs.CurveShape(2 * np.cos(t) + 1j * np.sin(t))
+    >>> round(ellipse.area(), 10) == round(2 * np.pi, 10)
+    True
+    >>> square = swimrs.CurveShape.polygon([1 - 1j, 1 + 1j, -1 + 1j, -1 - 1j])
+    >>> square.corners
+    [0, 1, 2, 3]
     """
 
     def __init__(self, points: Any, corners: Sequence[int] | None = None) -> None:

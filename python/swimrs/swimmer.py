@@ -75,6 +75,18 @@ class Swimmer(Model):
         constant on the boundary) and keeps the finite rest — in the conformal variable, the
         ``n = 0`` mode; ``"error"`` raises :class:`swimrs.SolverError`. Only ``M_d`` depends on
         it; ``M_r`` and ``N``, which govern the motion, never carry flux.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
+    >>> Mr, N, Md = sw.mass_matrices([0.0, 0.0])  # the unit circle
+    >>> np.round(Mr, 12) + 0.0  # M + rho pi in translation, the disk's M/2 in rotation
+    array([[4.14159265, 0.        , 0.        ],
+           [0.        , 4.14159265, 0.        ],
+           [0.        , 0.        , 0.5       ]])
+    >>> sw.connection([0.2, 0.0]).shape
+    (3, 2)
     """
 
     def __init__(
@@ -449,6 +461,14 @@ def added_mass(
     (3, 3) float array
         Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``; with
         ``return_info``, the pair ``(matrix, info)``.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> t = 2 * np.pi * np.arange(128) / 128
+    >>> m = swimrs.added_mass(2 * np.cos(t) + 1j * np.sin(t))  # semi-axes 2 (x), 1 (y)
+    >>> np.allclose(np.diag(m), [np.pi, 4 * np.pi, np.pi * 9 / 8])
+    True
     """
     if isinstance(shape_or_points, CurveShape):
         pts, corners = shape_or_points.points, shape_or_points.corners

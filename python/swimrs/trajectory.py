@@ -56,10 +56,22 @@ class Trajectory:
         The stroke that drove the motion (set by ``simulate``; not saved by :meth:`save`). The
         fluid functions (:mod:`swimrs.fluid`) need it for the shape acceleration ``s''``.
 
+    Notes
+    -----
     Every number of a trajectory is finite (:class:`swimrs.InputError` otherwise). A trajectory
     may be empty (``k = 0``, e.g. the ``partial`` of a run that failed at its start): its arrays
     are empty and the methods that need a time (:meth:`net_motion`, :meth:`invariant_drift`)
     raise :class:`swimrs.InputError`.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits, paper
+    >>> tr = paper.ClosedFormModel().simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 2 * np.pi)
+    >>> tr.pose.shape[1], tr.impulse.shape[1], tr.shape.shape[1]
+    (3, 3, 3)
+    >>> max(tr.invariant_drift().values()) < 1e-10
+    True
     """
 
     def __init__(
@@ -256,6 +268,32 @@ class Trajectory:
             )
         except (TypeError, ValueError) as e:
             raise _arrays.InputError(f"{str(path)!r} is not a valid trajectory file: {e}") from None
+
+    def to_pandas(self) -> Any:
+        """The trajectory as a ``pandas.DataFrame`` indexed by ``t``: columns ``d1, d2, theta,
+        p1, p2, p3, s1.., sdot1..`` (as :meth:`to_csv`). Needs pandas (``pip install pandas``).
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import gaits, paper
+        >>> tr = paper.ClosedFormModel().simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 1.0,
+        ...                                       t_eval=np.linspace(0, 1, 5))
+        >>> df = tr.to_pandas()
+        >>> df.shape, list(df.columns[:3])
+        ((5, 12), ['d1', 'd2', 'theta'])
+        """
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ModuleNotFoundError(
+                "Trajectory.to_pandas needs pandas: pip install pandas"
+            ) from None
+        n = self.shape.shape[1]
+        cols = ["d1", "d2", "theta", "p1", "p2", "p3"]
+        cols += [f"s{i + 1}" for i in range(n)] + [f"sdot{i + 1}" for i in range(n)]
+        data = np.column_stack([self.state, self.shape_velocity])
+        return pd.DataFrame(data, columns=cols, index=pd.Index(self.t, name="t"))
 
     def to_csv(self, path: str | Path) -> Path:
         """Write ``t, d1, d2, theta, p1, p2, p3, s_1.., sdot_1..`` as CSV with a header,

@@ -9,31 +9,79 @@ create_exception!(
     swimrs,
     SwimrsError,
     PyValueError,
-    "Base class of every swimrs error (a ValueError)."
+    "Base class of every swimrs error (a ValueError): catch it to catch them all.
+
+Example
+-------
+>>> import swimrs
+>>> try:
+...     swimrs.ConformalShape(m=1).validate([2.0, 0.0])
+... except swimrs.SwimrsError as e:
+...     print(type(e).__name__, isinstance(e, ValueError))
+ShapeError True"
 );
 create_exception!(
     swimrs,
     ShapeError,
     SwimrsError,
-    "Shape parameters outside the admissible set."
+    "Shape parameters outside the admissible set (the message gives the measured margin).
+
+Example
+-------
+>>> import swimrs
+>>> try:
+...     swimrs.RadialShape.mason_burdick(eps=0.5).validate([3.0, 0.0, 0.0])
+... except swimrs.ShapeError as e:
+...     print(str(e).split(':')[0])
+shape parameter s=[3, 0, 0] leaves the admissible set of the radial family"
 );
 create_exception!(
     swimrs,
     SolverError,
     SwimrsError,
-    "A numerical solver failed."
+    "A numerical solver failed or could not reach its tolerance (the message says why).
+
+Example
+-------
+>>> import swimrs
+>>> sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1), max_boundary=64)
+>>> try:
+...     sw.mass_matrices([0.0, -9.5, 0.0])
+... except swimrs.SolverError as e:
+...     print('cannot reach solver_tol' in str(e))
+True"
 );
 create_exception!(
     swimrs,
     InputError,
     SwimrsError,
-    "An argument is out of range, mis-shaped or not finite."
+    "An argument is out of range, mis-shaped or not finite (the message names it and the range).
+
+Example
+-------
+>>> import swimrs
+>>> try:
+...     swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=-1.0)
+... except swimrs.InputError as e:
+...     print(e)
+mass=-1.0 must be finite and between 1e-100 and 1e+100"
 );
 create_exception!(
     swimrs,
     IntegrationError,
     SwimrsError,
-    "Time integration failed."
+    "Time integration failed; ``t_reached`` and the ``partial`` trajectory say how far it got.
+
+Example
+-------
+>>> import numpy as np, swimrs
+>>> from swimrs import gaits
+>>> sw = swimrs.Swimmer(swimrs.ConformalShape(m=1))
+>>> try:
+...     sw.simulate(gaits.Circle((0, 1), 0.3, 2 * np.pi, 2), 10.0, max_steps=3)
+... except swimrs.IntegrationError as e:
+...     print(e.t_reached < 10.0, len(e.partial.t) > 0)
+True True"
 );
 
 impl From<Error> for PyErr {

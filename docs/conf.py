@@ -1,0 +1,90 @@
+"""Sphinx configuration of the swimrs documentation.
+
+Build: ``pip install '.[docs]' && sphinx-build -W -b html docs docs/_build/html``. The gallery
+(``examples/plot_*.py``) runs when the docs are built.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import sys
+import time
+
+import swimrs
+
+project = "swimrs"
+author = "the swimrs developers"
+copyright = "2026, the swimrs developers"
+release = version = swimrs.__version__
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.intersphinx",
+    "sphinx.ext.viewcode",
+    "myst_parser",
+    "sphinx_gallery.gen_gallery",
+]
+
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+exclude_patterns = ["_build", "auto_examples/*.ipynb", "auto_examples/*.py", "**.zip"]
+templates_path = ["_templates"]
+html_theme = "furo"
+html_title = f"swimrs {release}"
+html_static_path = ["_static"]
+
+autosummary_generate = True
+autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": True}
+autodoc_typehints = "description"
+autodoc_member_order = "bysource"
+napoleon_numpy_docstring = True
+napoleon_google_docstring = False
+napoleon_use_rtype = False
+napoleon_use_ivar = True  # "Attributes" as fields: no duplicates of the documented properties
+myst_heading_anchors = 3
+# the module notes use ``x`` for code and plain text for the rest; refs we cannot resolve
+# (NDArray aliases in signatures) are not errors
+nitpicky = False
+# "more than one target" for words such as ``dim`` in numpydoc types, which name no object
+suppress_warnings = ["myst.header", "autosummary.import_cycle", "config.cache", "ref.python"]
+
+
+def _online(host: str = "numpy.org", timeout: float = 2.0) -> bool:
+    """Whether the inventories of intersphinx can be fetched (CI has no general network)."""
+    if os.environ.get("SWIMRS_DOCS_OFFLINE"):
+        return False
+    try:
+        socket.create_connection((host, 443), timeout=timeout).close()
+        return True
+    except OSError:
+        return False
+
+
+intersphinx_mapping = (
+    {
+        "python": ("https://docs.python.org/3", None),
+        "numpy": ("https://numpy.org/doc/stable", None),
+        "scipy": ("https://docs.scipy.org/doc/scipy", None),
+        "matplotlib": ("https://matplotlib.org/stable", None),
+    }
+    if _online()
+    else {}
+)
+if not intersphinx_mapping:
+    print("docs: no network, intersphinx links to NumPy/SciPy/Matplotlib left out", file=sys.stderr)
+
+_gallery_start = time.perf_counter()
+sphinx_gallery_conf = {
+    "examples_dirs": "../examples",
+    "gallery_dirs": "auto_examples",
+    "filename_pattern": r"/plot_",
+    "matplotlib_animations": (True, "jshtml"),
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "within_subsection_order": "FileNameSortKey",
+    "show_memory": False,
+    "image_scrapers": ("matplotlib",),
+}

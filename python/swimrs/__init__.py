@@ -43,7 +43,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> object:
     # sympy and matplotlib load on first use
     if name in ("paper", "plotting"):
         import importlib

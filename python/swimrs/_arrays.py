@@ -9,13 +9,13 @@ allocated and refused above the output limit (:func:`set_output_limit`).
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._core import InputError
+from ._core import InputError as InputError
 
 #: Bounds of positive physical scales (masses, densities, amplitudes, times, periods, radii):
 #: products and squares of a few of them stay normal, finite float64 numbers.
@@ -140,6 +140,12 @@ def scale(x: Any, name: str, zero: bool = False) -> float:
     raise InputError(f"{name}={fmt(v)} must be {either}finite and {_range(TINY, HUGE, False)}")
 
 
+@overload
+def boolean(x: Any, name: str) -> bool: ...
+@overload
+def boolean(x: Any, name: str, allow_none: Literal[False]) -> bool: ...
+@overload
+def boolean(x: Any, name: str, allow_none: bool) -> bool | None: ...
 def boolean(x: Any, name: str, allow_none: bool = False) -> bool | None:
     """``True`` or ``False`` (NumPy bools too; ``None`` when allowed); anything else, even a
     truthy string such as ``"no"``, is refused."""

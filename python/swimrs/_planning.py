@@ -155,7 +155,7 @@ class _Reduced:
         self.theta_rest = np.concatenate([rest, np.zeros(2 * hn)])
 
     def theta(self, z: _F) -> _F:
-        return self.e @ z + self.theta_rest
+        return np.asarray(self.e @ z + self.theta_rest, dtype=np.float64)
 
     def gait(self, z: _F) -> Fourier:
         th, n, hn = self.theta(z), self.n, self.h * self.n
@@ -552,7 +552,7 @@ def plan_model(
         t_end=t_end,
         residual=float(np.linalg.norm(r)),
         history=np.array(history),
-        drift=_se2_compose(start, drift_rel),
+        drift=_se2_compose(start, np.zeros(3) if drift_rel is None else drift_rel),
         final_impulse=traj.impulse[-1].copy(),
         optimized=optimize,
         message=message,
@@ -616,7 +616,7 @@ def plan_symbolic(
 
     def controls(theta: _F, t: float) -> tuple[_F, _F]:
         b = basis(t)  # (1 + 2H,)
-        big = np.kron(b, np.eye(m))  # (m, P): u = big @ theta
+        big = np.asarray(np.kron(b, np.eye(m)), dtype=np.float64)  # (m, P): u = big @ theta
         return big @ theta, big
 
     def rhs(t: float, y: _F, theta: _F) -> _F:

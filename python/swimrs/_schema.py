@@ -21,12 +21,16 @@ import copy
 import difflib
 import json
 import math
+import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
 
-import tomllib
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 from ._core import InputError
 
@@ -178,7 +182,8 @@ class Numbers:
         return f"array of shape ({dims}), each {self.item.describe()}"
 
     def check(self, v: Any, path: str) -> list[Any]:
-        return self._check(v, path, path, 0)
+        out: list[Any] = self._check(v, path, path, 0)
+        return out
 
     def _check(self, v: Any, path: str, top: str, axis: int) -> Any:
         if axis == len(self.shape):

@@ -17,7 +17,7 @@ def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.
     """Counter-clockwise circles of each radius in ``plane``, all starting at the shape ``base``."""
     b = _arrays.real_array(base, "base", (1,))
     i, _ = _plane(plane, len(b))
-    out = []
+    out: list[Gait] = []
     for r in _arrays.real_array(radii, "radii", (1,)):
         c = b.copy()
         c[i] -= r

@@ -254,7 +254,7 @@ _SCALE = Float(_arrays.TINY, _arrays.HUGE)
 def _n_params(sc: dict[str, Any]) -> int:
     """Shape parameters of a validated ``[swimmer]`` table."""
     if sc["family"] == "conformal":
-        return 2 * sc["m"]
+        return 2 * int(sc["m"])
     return 3 if sc["mason_burdick"] else len(sc["modes"])
 
 
@@ -392,8 +392,8 @@ SIMULATION = Table(
 
 def _gait_period(g: dict[str, Any]) -> float | None:
     if g["type"] != "samples":
-        return g["period"]
-    return g["t"][-1] - g["t"][0] if g["kind"] == "periodic" else None
+        return float(g["period"])
+    return float(g["t"][-1] - g["t"][0]) if g["kind"] == "periodic" else None
 
 
 def _simulate_sizes(raw: dict[str, Any], cfg: dict[str, Any], path: str) -> None:
@@ -883,7 +883,10 @@ def _write_json(path: Path, data: dict[str, Any]) -> None:
 
     from . import _files
 
-    _files.write_atomic(path, lambda fh: fh.write(json.dumps(data, indent=2).encode()))
+    def write(fh: Any) -> None:
+        fh.write(json.dumps(data, indent=2).encode())
+
+    _files.write_atomic(path, write)
 
 
 def run_animate(path: str, out: str | None = None) -> Path:

@@ -130,7 +130,7 @@ def _spatial_impulse_gradients() -> dict[str, Any]:
 
 def _symbolic_invariants(sysm: SymbolicSystem) -> dict[str, Any]:
     """Numeric gradients of the declared invariants (lambdified once per system)."""
-    cached = sysm.__dict__.get("_invariant_gradients")
+    cached: dict[str, Any] | None = sysm.__dict__.get("_invariant_gradients")
     if cached is not None:
         return cached
     q = sp.Matrix(sysm.states)
@@ -249,7 +249,7 @@ def jacobians(model: Any, q: Any, impulse: str = "free") -> NDArray[np.float64]:
     (4, 9, 9)
     """
     sysm = system(model, impulse)
-    return sysm.core.fields(_state(sysm, q))[1]
+    return np.asarray(sysm.core.fields(_state(sysm, q))[1], dtype=np.float64)
 
 
 def _word_names(sysm: _System, depth: int, strong: bool = True) -> tuple[list[str], list[int]]:
@@ -380,7 +380,7 @@ def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray
     """
     sysm = system(model, impulse)
     entries = parse_word(word, sysm.field_names)
-    return sysm.core.word_values(_state(sysm, q), entries)[-1]
+    return np.asarray(sysm.core.word_values(_state(sysm, q), entries)[-1], dtype=np.float64)
 
 
 def lie_brackets(
@@ -797,7 +797,10 @@ def _quantile(q: Any) -> float:
 
 
 def _write_json(path: Path, data: dict[str, Any]) -> None:
-    _files.write_atomic(path, lambda fh: fh.write(json.dumps(data, indent=2).encode()))
+    def write(fh: Any) -> None:
+        fh.write(json.dumps(data, indent=2).encode())
+
+    _files.write_atomic(path, write)
 
 
 #: Bins per decade of the histogram of ``log10(sigma_min / sigma_max)`` behind the quantiles of
@@ -924,7 +927,10 @@ def _scan_chunk(
     strong: bool,
 ) -> NDArray[np.float64]:
     """One chunk of a scan (run on a Dask worker)."""
-    return system(model, impulse).core.scan(depth, low, high, seed, start, count, tol, None, strong)
+    return np.asarray(
+        system(model, impulse).core.scan(depth, low, high, seed, start, count, tol, None, strong),
+        dtype=np.float64,
+    )
 
 
 def rank_scan(

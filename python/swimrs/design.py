@@ -318,13 +318,15 @@ class Constraint:
         radius): the sampled constraint must have kept it at least half the margin inside;
         the box holds to :data:`BOX_TOLERANCE` of its width (absolute for a one-sided
         bound)."""
-        from .shapes import ConformalShape
+        from .shapes import ConformalShape, RadialShape
 
         s, _ = g(np.arange(4096) * g.period / 4096)
         if isinstance(self.shape, ConformalShape):
             worst = max(self.shape.t_norm(x) for x in s[::8])
-        else:
+        elif isinstance(self.shape, RadialShape):
             worst = max(1 - self.shape.min_radius(x) for x in s[::8])
+        else:
+            raise _core.InputError("gait design needs the conformal or the radial family")
         if worst > 1 - self.margin / 2:
             raise _core.SolverError(
                 f"the stroke comes within {1 - worst:.3g} of the edge of the admissible set "

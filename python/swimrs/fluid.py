@@ -113,13 +113,14 @@ def _fft_cumulative(v: _F) -> _F:
     kk = np.where(k == 0, 1.0, k)
     ck = np.where(k == 0, 0.0, c / (1j * kk))
     sigma = 2 * np.pi * np.arange(n) / n
-    return c0 * sigma + np.real(np.fft.ifft(ck, axis=-1) * n - ck.sum(axis=-1, keepdims=True))
+    out = c0 * sigma + np.real(np.fft.ifft(ck, axis=-1) * n - ck.sum(axis=-1, keepdims=True))
+    return np.asarray(out, dtype=np.float64)
 
 
 def _unwrapped_log(x: _C) -> _C:
     """``log x`` along the boundary nodes with a continuous argument starting at the principal
     value of the first node."""
-    return np.log(np.abs(x)) + 1j * np.unwrap(np.angle(x))
+    return np.asarray(np.log(np.abs(x)) + 1j * np.unwrap(np.angle(x)), dtype=np.complex128)
 
 
 @dataclass
@@ -218,14 +219,13 @@ class Flow:
                 " — the paper's closed-form model has no fluid field"
             )
         n = int(model.n_params)
-        vec = lambda v, name, k: _vector(v, name, k)  # noqa: E731
         self.kinematics = Kinematics(
-            vec(s, "s", n),
-            vec(np.zeros(n) if s_dot is None else s_dot, "s_dot", n),
-            vec(np.zeros(n) if s_ddot is None else s_ddot, "s_ddot", n),
-            vec(xi, "xi", 3),
-            vec(xi_dot, "xi_dot", 3),
-            vec(pose, "pose", 3),
+            _vector(s, "s", n),
+            _vector(np.zeros(n) if s_dot is None else s_dot, "s_dot", n),
+            _vector(np.zeros(n) if s_ddot is None else s_ddot, "s_ddot", n),
+            _vector(xi, "xi", 3),
+            _vector(xi_dot, "xi_dot", 3),
+            _vector(pose, "pose", 3),
         )
         self._core = core
         self.rho = float(model.fluid_density)
@@ -313,20 +313,20 @@ class Flow:
         return max(_difference(coarse, self._b), _tail(self._b))
 
     def _to_lab(self, v: _C) -> _C:
-        return np.exp(1j * self.kinematics.pose[2]) * v
+        return np.asarray(np.exp(1j * self.kinematics.pose[2]) * v, dtype=np.complex128)
 
     def boundary(self, frame: str = "lab") -> _C:
         """The boundary nodes ``x(sigma_j)`` (N,) complex, in the lab or the body frame."""
         x = self._b["x"]
         if _frame(frame) == "body":
-            return x.copy()
+            return np.asarray(x.copy(), dtype=np.complex128)
         d1, d2, _ = self.kinematics.pose
         return complex(d1, d2) + self._to_lab(x)
 
     def boundary_pressure(self) -> _F:
         """Pressure ``p - p_inf`` (N,) at the boundary nodes (see the module notes on the gauge
         when the area changes)."""
-        return self._b["p"].copy()
+        return np.asarray(self._b["p"].copy(), dtype=np.float64)
 
     def force(self) -> _F:
         """``(F_x, F_y, torque)`` of the fluid on the body: the pressure integrated over the
@@ -351,7 +351,7 @@ class Flow:
         if _frame(frame) == "body":
             return p
         d1, d2, th = self.kinematics.pose
-        return np.exp(-1j * th) * (p - complex(d1, d2))
+        return np.asarray(np.exp(-1j * th) * (p - complex(d1, d2)), dtype=np.complex128)
 
     def _cauchy(self, key: str) -> tuple[Any, float, complex]:
         """Boundary values ``h`` of the analytic part and the log coefficient ``a`` of ``key``:
@@ -441,7 +441,7 @@ class Flow:
         frame_vel = complex(k.xi[0], k.xi[1]) + 1j * k.xi[2] * x
         dot = np.real(np.conj(grad) * frame_vel)
         dpsi_dt = dw.real
-        return -self.rho * (dpsi_dt - dot + 0.5 * np.abs(grad) ** 2)
+        return np.asarray(-self.rho * (dpsi_dt - dot + 0.5 * np.abs(grad) ** 2), dtype=np.float64)
 
 
 def _vector(v: Any, name: str, k: int) -> _F:
@@ -626,7 +626,9 @@ def fluid_velocity(
     >>> fluid.fluid_velocity(sw, tr, tr.t, [3.0 + 0j]).shape
     (3, 1)
     """
-    return _each(model, traj, t, lambda f: f.velocity(points, frame), gait)
+    return np.asarray(
+        _each(model, traj, t, lambda f: f.velocity(points, frame), gait), dtype=np.complex128
+    )
 
 
 def fluid_potential(
@@ -645,7 +647,9 @@ def fluid_potential(
     >>> fluid.fluid_potential(sw, tr, 0.5, [3.0 + 0j, 0.0 + 0j]).shape  # NaN inside the body
     (2,)
     """
-    return _each(model, traj, t, lambda f: f.potential(points, frame), gait)
+    return np.asarray(
+        _each(model, traj, t, lambda f: f.potential(points, frame), gait), dtype=float
+    )
 
 
 def stream_function(
@@ -664,7 +668,8 @@ def stream_function(
     >>> fluid.stream_function(sw, tr, 0.5, [3.0 + 0j]).shape
     (1,)
     """
-    return _each(model, traj, t, lambda f: f.stream_function(points, frame), gait)
+    out = _each(model, traj, t, lambda f: f.stream_function(points, frame), gait)
+    return np.asarray(out, dtype=np.float64)
 
 
 def pressure(
@@ -714,7 +719,7 @@ def hydrodynamic_force(model: Any, traj: Any, t: Any, gait: Any = None, tol: flo
     >>> bool(np.allclose(F, fluid.body_momentum_rate(sw, tr, tr.t), atol=1e-12))
     True
     """
-    return _each(model, traj, t, lambda f: f.force(), gait, tol)
+    return np.asarray(_each(model, traj, t, lambda f: f.force(), gait, tol), dtype=np.float64)
 
 
 def _body_only(model: Any) -> Any:

@@ -55,7 +55,8 @@ class Gait:
         return s, ds
 
     def _eval(self, t: _F) -> tuple[_F, _F]:
-        return self._core.eval(t)
+        s, ds = self._core.eval(t)
+        return np.asarray(s, dtype=np.float64), np.asarray(ds, dtype=np.float64)
 
     def acceleration(self, t: Any) -> _F:
         """``s''(t)``: ``(k, n)`` for ``t`` of shape ``(k,)``, ``(n,)`` for a scalar.
@@ -109,6 +110,8 @@ class Fourier(Gait):
         |sin[h]|`` of ``|s|`` and ``w sum_h h (|cos[h]| + |sin[h]|)`` of ``|s'|`` must be finite
         (refused otherwise: the stroke would evaluate to inf or NaN).
     """
+
+    period: float
 
     def __init__(self, period: float, mean: Any, cos: Any, sin: Any) -> None:
         self.mean = _arrays.real_array(mean, "mean", (1,))
@@ -358,8 +361,9 @@ def as_gait(g: Any, n_params: int) -> Gait:
             raise _arrays.InputError(
                 f"gait must be a swimrs gait or a callable, got {_arrays.describe(g)}"
             )
-    if g.n_params != n_params:
+    out: Gait = g
+    if out.n_params != n_params:
         raise _arrays.InputError(
-            f"the gait has {g.n_params} shape parameters, the model {n_params}"
+            f"the gait has {out.n_params} shape parameters, the model {n_params}"
         )
-    return g
+    return out

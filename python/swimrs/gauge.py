@@ -100,7 +100,7 @@ class Gauge:
         out = adjoint(om, a.T).T
         out[:2] += -np.outer(jd, jac[2]) + jac[:2]
         out[2] += jac[2]
-        return out
+        return np.asarray(out, dtype=np.float64)
 
     def curvature(self, model: Any, s: Any) -> _F:
         """The transformed curvature ``F~ = Ad_Omega F`` (3, n, n)."""

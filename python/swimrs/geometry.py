@@ -61,7 +61,9 @@ def se2_exp(z: _F) -> _F:
     return np.array([a * v[0] - b * v[1], b * v[0] + a * v[1], w])
 
 
-def iterated_integrals(gait: Any, period: float, n: int, panels: int = 64, nodes: int = 24):
+def iterated_integrals(
+    gait: Any, period: float, n: int, panels: int = 64, nodes: int = 24
+) -> tuple[_F, _F]:
     """Iterated integrals of a stroke over one period, about its start ``s(0)``:
     ``I2[i, j] = int u^i ds^j`` and ``I3[i, j, k] = int (int u^i ds^j) ds^k`` with
     ``u = s - s(0)`` (Chebyshev spectral integration on ``panels`` panels).
@@ -88,7 +90,7 @@ def iterated_integrals(gait: Any, period: float, n: int, panels: int = 64, nodes
         def cumulative(vals: _F, a: float = a, b: float = b) -> _F:
             flat = vals.reshape(nodes, -1)
             coef = cheb.chebint(cheb.chebfit(x, flat, nodes - 1), lbnd=-1) * (b - a) / 2
-            return cheb.chebval(x, coef).T.reshape(vals.shape)
+            return np.asarray(cheb.chebval(x, coef).T.reshape(vals.shape), dtype=np.float64)
 
         j2 = i2 + cumulative(np.einsum("ti,tj->tij", u, ds))
         j3 = i3 + cumulative(np.einsum("tij,tk->tijk", j2, ds))

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from . import _arrays, _core
 from . import phases as _phases
+from .shapes import Shape
 from .trajectory import Trajectory
 from .trajectory import simulate as _simulate
 from .trajectory import simulate_many as _simulate_many
@@ -52,7 +53,19 @@ class Model:
     """
 
     _core: Any
-    n_params: int
+    #: The shape family.
+    shape: Shape
+
+    _n_params: int
+
+    @property
+    def n_params(self) -> int:
+        """Number of shape parameters ``n`` (a subclass sets it: ``self.n_params = n``)."""
+        return self._n_params
+
+    @n_params.setter
+    def n_params(self, n: int) -> None:
+        self._n_params = int(n)
 
     def connection(self, s: Any) -> NDArray[np.float64]:
         """Local connection ``A(s)`` (3, n): ``xi = M_r^-1 p - A s'``."""
@@ -271,8 +284,12 @@ class Model:
             For the first failed item, with its ``index``, ``t_reached`` and ``partial``.
         """
         if client is None:
-            return _simulate_many(self._core, self.n_params, gaits, t_end, **kwargs)
-        return _on_client(client, self, gaits, t_end, kwargs)
+            out: list[Trajectory] = _simulate_many(
+                self._core, self.n_params, gaits, t_end, **kwargs
+            )
+            return out
+        distributed: list[Trajectory] = _on_client(client, self, gaits, t_end, kwargs)
+        return distributed
 
     def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
         """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
@@ -313,7 +330,8 @@ def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str
     if kw.get("t_eval") is None:
         # the whole ensemble's output times (one chunk's gaits may share a period the others
         # do not)
-        from .trajectory import _check_common, as_gait, output_times
+        from .gaits import as_gait
+        from .trajectory import _check_common, output_times
 
         te = _check_common(t_end, kw.get("rtol", 1e-10), kw.get("atol", 1e-12))[0]
         periods = {as_gait(g, model.n_params).period for g in glist}
@@ -330,8 +348,9 @@ def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str
         try:
             out += f.result()
         except _core.IntegrationError as e:
-            if getattr(e, "index", None) is not None:
-                e.index += int(a)
+            err: Any = e  # the core sets ``index`` on the exception
+            if getattr(err, "index", None) is not None:
+                err.index += int(a)
             raise
     return out
 

@@ -119,7 +119,7 @@ def _mode(kind: str, k: int) -> sp.Expr:
 
 
 @lru_cache(maxsize=8)
-def derive(modes: tuple[tuple[str, int], ...] = MASON_BURDICK):
+def derive(modes: tuple[tuple[str, int], ...] = MASON_BURDICK) -> Any:
     """Leading-order mass matrix and coupling of the radial family with these modes.
 
     Returns
@@ -263,7 +263,7 @@ class ClosedFormModel(Model):
     def mass_matrix(self, s: Any) -> NDArray[np.float64]:
         """``M_r(s)`` to first order in eps, (3, 3)."""
         a = self._s(s)
-        return self._m0 + np.einsum("l,lij->ij", a, self._m1)
+        return np.asarray(self._m0 + np.einsum("l,lij->ij", a, self._m1), dtype=np.float64)
 
     def _s(self, s: Any) -> NDArray[np.float64]:
         """One shape ``(n,)``, finite and within ``+-1e100`` (the closed form is a polynomial of
@@ -273,7 +273,7 @@ class ClosedFormModel(Model):
 
     def connection(self, s: Any) -> NDArray[np.float64]:
         """The derived leading-order connection ``A(s)`` (3, n); ``xi = M_r^-1 p - A s'``."""
-        return self._core.connection(self._s(s))
+        return np.asarray(self._core.connection(self._s(s)), dtype=np.float64)
 
     def connection_sympy(self) -> sp.Matrix:
         """``A(s) = eps^2 M_r(0)^-1 N_2(s)`` as a sympy matrix in ``s``, ``M``, ``rho``, ``eps``."""
@@ -292,7 +292,7 @@ class ClosedFormModel(Model):
         br = np.zeros_like(f)
         br[0] = -np.outer(w, v2) + np.outer(v2, w)
         br[1] = np.outer(w, v1) - np.outer(v1, w)
-        return f - br
+        return np.asarray(f - br, dtype=np.float64)
 
     def curvature_sympy(self) -> list[sp.Matrix]:
         """The curvature of :meth:`connection_sympy` as three sympy n x n matrices."""

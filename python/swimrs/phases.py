@@ -47,7 +47,7 @@ def holonomy(core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw:
     kw.setdefault("rtol", 1e-12)
     kw.setdefault("atol", 1e-14)
     tr = simulate(core, n, g, period, impulse=impulse, t_eval=[0.0, period], **kw)
-    return tr.net_motion(period)[0]
+    return np.asarray(tr.net_motion(period)[0], dtype=np.float64)
 
 
 def phase_split(
@@ -60,6 +60,7 @@ def phase_split(
     kw.setdefault("atol", 1e-14)
     tr = simulate(core, n, g, period, impulse=impulse, t_eval=[0.0, period], phases=True, **kw)
     total = tr.pose[-1] - tr.pose[0]
+    assert tr.phases is not None  # simulated with phases=True
     dynamic, geometric = tr.phases[-1, :3], tr.phases[-1, 3:]
     residual = float(np.abs(dynamic + geometric - total).max())
     scale = 1.0 + float(np.abs(total).max()) + float(np.abs(dynamic).max())

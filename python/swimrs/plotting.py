@@ -77,7 +77,7 @@ def plot_path(
     fig, ax = _axes(ax, figsize=(6.5, 5))
     d = traj.pose[:, :2]
     t = traj.t
-    seg = np.stack([d[:-1], d[1:]], axis=1)
+    seg = list(np.stack([d[:-1], d[1:]], axis=1))
     lc = LineCollection(seg, cmap="viridis", linewidths=2)
     lc.set_array(t[:-1])
     ax.add_collection(lc)
@@ -120,7 +120,7 @@ def _path_inset(ax: Any, d: Any, t: Any, shape: Shape, traj: Trajectory) -> None
     fig.set_size_inches(w * 1.75, h)
     # right of the main panel and its colour bar
     inset = ax.inset_axes([1.42, 0.05, 0.9, 0.9])
-    seg = np.stack([d[:-1], d[1:]], axis=1)
+    seg = list(np.stack([d[:-1], d[1:]], axis=1))
     lc = LineCollection(seg, cmap="viridis", linewidths=1.5)
     lc.set_array(t[:-1])
     inset.add_collection(lc)
@@ -282,7 +282,7 @@ def plot_invariant_drift(trajectories: Any, ax: Any = None) -> Any:
     'log'
     """
     fig, ax = _axes(ax, figsize=(6.5, 4))
-    floor = np.finfo(float).eps
+    floor = float(np.finfo(float).eps)
     top = floor
     for label, tr in dict(trajectories).items():
         d_sp, d_ang, fl, _ = _drift(tr)
@@ -351,7 +351,7 @@ def plot_curvature_map(
     if inside.any():
         f[inside] = model.curvature(pts[inside])[:, :, i, j]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
-    exact = pred = None
+    exact = pred = stroke = None
     if gait is not None:
         exact = model.holonomy(gait)
         pred = model.geometric_phase(gait, order=2)
@@ -392,7 +392,7 @@ def plot_curvature_map(
         ax.set_ylabel(f"$s_{j + 1}$")
         ax.set_aspect("equal")
         title = f"curvature $F_{{{i + 1}{j + 1}}}$, {_LABELS[c]}"
-        if gait is not None:
+        if stroke is not None and exact is not None and pred is not None:
             ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.2)
             ax.plot(stroke[0, i], stroke[0, j], "ko", ms=3)
             title += f"\nnet motion: integrated {exact[c]:.3e}, curvature {pred[c]:.3e}"
@@ -510,7 +510,9 @@ def plot_connection_field(
     return fig
 
 
-def plot_gait_family(parameter: Any, net: Any, label: str = "stroke radius r", ax: Any = None):
+def plot_gait_family(
+    parameter: Any, net: Any, label: str = "stroke radius r", ax: Any = None
+) -> Any:
     """Net displacement and rotation per cycle over a family of strokes (log-log when the
     family parameter and the motion are positive).
 
@@ -939,7 +941,7 @@ def _animation(
             vals = np.array([f[0] for f in fields])
             if kind == "pressure":
                 lim = float(np.nanpercentile(np.abs(vals), 99)) or 1.0
-                norm_kw = {"cmap": "RdBu_r", "vmin": -lim, "vmax": lim}
+                norm_kw: dict[str, Any] = {"cmap": "RdBu_r", "vmin": -lim, "vmax": lim}
             else:
                 norm_kw = {"cmap": "magma", "vmin": 0.0, "vmax": float(np.nanpercentile(vals, 99))}
             mesh = ax.pcolormesh(gx, gy, vals[0], shading="gouraud", **norm_kw)

@@ -11,6 +11,7 @@ single ``+``. ``mu`` stays a symbol (:data:`MU`); :data:`MU_VALUE` is ``2 pi rho
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import sympy as sp
 
@@ -281,6 +282,6 @@ class PrintedPaper:
     claimed_rank_p0: int = 6
     claimed_rank_p: int = 9
 
-    def with_(self, **changes: object) -> PrintedPaper:
+    def with_(self, **changes: Any) -> PrintedPaper:
         """A copy with some entries replaced."""
         return replace(self, **changes)

@@ -84,7 +84,7 @@ def _same(a: Any, b: Any, points: int = 6, seed: int = 1) -> bool:
 
 
 def _short(e: sp.Expr, width: int = 160) -> str:
-    t = sp.sstr(e)
+    t = str(sp.sstr(e))
     return t if len(t) <= width else t[: width - 3] + "..."
 
 
@@ -249,7 +249,7 @@ def _numbers(cfg: Settings) -> dict[sp.Symbol, Any]:
 def _p0_determinants(pp: PrintedPaper, cfg: Settings) -> list[tuple[str, Any, sp.Expr]]:
     """``(reading, numeric system, determinant)`` of the p* = 0 test: the printed fields read
     literally, read with ``s' = u``, and the derived fields."""
-    out = []
+    out: list[tuple[str, Any, sp.Expr]] = []
     states, fields = _printed_system(pp, False)
     literal = sp.factor(sp.simplify(_det(fields, states, pp.det_p0_words).subs(TH, 0).det()))
     out.append(("printed fields as printed (s' = eps^2 u)", _literal_system(pp, cfg), literal))
@@ -353,10 +353,11 @@ def _box(dim: int, impulse: str) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
-def _scan_line(label: str, res: control.ScanResult) -> str:
+def _scan_line(label: str, res: control.ScanResult | control.ScanSummary) -> str:
     q = res.quantiles((0.0, 0.5))
+    count = res.n if isinstance(res, control.ScanSummary) else len(res.ranks)
     return (
-        f"| {label} | {len(res.ranks)} | {res.depth} | {res.algebra} | {res.histogram} | "
+        f"| {label} | {count} | {res.depth} | {res.algebra} | {res.histogram} | "
         f"{q[0.0]:.2e} | {q[0.5]:.2e} |"
     )
 
@@ -371,7 +372,7 @@ _SCAN_HEAD = [
 def _models(cfg: Settings) -> list[tuple[str, Any, int]]:
     """The models every rank claim samples, built once per settings (their compiled control
     systems are cached on them)."""
-    out = [
+    out: list[tuple[str, Any, int]] = [
         ("closed form (derived)", ClosedFormModel(cfg.mass, cfg.rho, cfg.eps), cfg.n_closed),
         (
             "closed form (printed)",
@@ -521,7 +522,7 @@ def _theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
             else:
                 ok &= set(res.histogram) == {pp.claimed_rank_p}
                 derived_ranks |= set(res.histogram)
-                if not explained:
+                if not explained and isinstance(res, control.ScanResult):
                     r = control.lie_rank(model, res.states[0], depth=2, impulse="free")
                     explained = r.explanation
     c.verdict = _verdict(ok)

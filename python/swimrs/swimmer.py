@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays, _core
+from ._core import Swimmer as _CoreSwimmer
 from ._progress import progress_bar
 from .model import Model
 from .shapes import CurveShape, Shape, closed_samples
@@ -89,6 +90,8 @@ class Swimmer(Model):
     (3, 2)
     """
 
+    _core: _CoreSwimmer
+
     def __init__(
         self,
         shape: Shape,
@@ -134,14 +137,10 @@ class Swimmer(Model):
             _arrays.real(solver_tol, "solver_tol"),
             mb,
         )
+        self.n_params = self._core.n_params
 
     def __reduce__(self) -> Any:
         return (Swimmer, self._args)
-
-    @property
-    def n_params(self) -> int:
-        """Number of shape parameters ``n``."""
-        return self._core.n_params
 
     @property
     def solver(self) -> str:

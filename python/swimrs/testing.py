@@ -349,6 +349,7 @@ def gaits(
         centre = draw(admissible_params(shape, margin=1.0 - (top - bound) * (1 - _SLACK)))
     if kind == "fourier":
         return _gaits.Fourier(per, centre, cos, sin)
+    assert plane is not None  # set for the circle and the ellipse
     if kind == "circle":
         return _gaits.Circle(plane, radii[0], per, n, center=centre, phase=phase)
     return _gaits.Ellipse(plane, radii, per, n, center=centre, phase=phase)
@@ -522,7 +523,7 @@ def _fixed(values: st.SearchStrategy[Any]) -> _Override:
 
 
 def _closed_form(d: _Draft) -> bool:
-    return d.get("model.kind") == "closed_form"
+    return bool(d.get("model.kind") == "closed_form")
 
 
 def _body(draw: Any, d: _Draft, key: Key) -> Any:

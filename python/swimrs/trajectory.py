@@ -130,7 +130,8 @@ class Trajectory:
         swimmer's family, ``model.shape``)."""
         from .plotting import animate
 
-        return animate(self, shape, path, frames=frames, fps=fps, fluid=fluid, model=model)
+        out: Path = animate(self, shape, path, frames=frames, fps=fps, fluid=fluid, model=model)
+        return out
 
     def _require_times(self, what: str) -> None:
         if len(self.t) == 0:
@@ -163,7 +164,7 @@ class Trajectory:
         initial impulse norm (absolute when the impulse is zero)."""
         self._require_times("invariant_drift")
         sp, ang = invariants(self.state)
-        scale = max(np.linalg.norm(self.impulse[0]), np.finfo(float).tiny)
+        scale = max(float(np.linalg.norm(self.impulse[0])), float(np.finfo(float).tiny))
         if np.linalg.norm(self.impulse[0]) == 0:
             scale = 1.0
         return {
@@ -200,7 +201,7 @@ class Trajectory:
                 f"net_motion(period={T!r}): {count:.3g} periods up to t={self.t[-1]:g}, but "
                 f"only {len(self.t)} output times; every multiple of the period must be one"
             )
-        starts = T * np.arange(max(int(count), 0))
+        starts = np.asarray(T * np.arange(max(int(count), 0)), dtype=np.float64)
         i, j = self._time_index(starts, T), self._time_index(starts + T, T)
         a, b = self.pose[i], self.pose[j]
         c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
@@ -237,7 +238,7 @@ class Trajectory:
             The file written.
         """
         p = _files.npz_path(path, "trajectory")
-        arrays = {
+        arrays: dict[str, Any] = {
             "t": self.t,
             "state": self.state,
             "shape_velocity": self.shape_velocity,
@@ -409,8 +410,9 @@ def _attach_partial(e: _core.IntegrationError, g: Gait, n: int) -> None:
     """The partial trajectory of a failed run, as ``e.partial`` (the core sets ``e.t``,
     ``e.y``)."""
     if hasattr(e, "t"):
-        sv = g(e.t)[1] if len(e.t) else np.zeros((0, n))
-        e.partial = Trajectory(e.t, e.y[:, : 6 + n], sv, g.period)
+        err: Any = e  # the core sets the attributes t, y (and index) on the exception
+        sv = g(err.t)[1] if len(err.t) else np.zeros((0, n))
+        err.partial = Trajectory(err.t, err.y[:, : 6 + n], sv, g.period)
 
 
 def _per_item(x: Any, name: str, k: int) -> _F:
@@ -552,8 +554,9 @@ def simulate_many(
             cb,
         )
     except _core.IntegrationError as e:
-        if getattr(e, "index", None) is not None:
-            _attach_partial(e, glist[e.index if len(glist) > 1 else 0], n)
+        index = getattr(e, "index", None)
+        if index is not None:
+            _attach_partial(e, glist[index if len(glist) > 1 else 0], n)
         raise
     finally:
         if bar is not None:

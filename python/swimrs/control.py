@@ -30,16 +30,22 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import sympy as sp
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _files
 from ._progress import progress_bar
 from ._symbolic import SymbolicSystem, lie_bracket_sympy
 from .model import Model, impulse_free
+
+if TYPE_CHECKING:
+    import pandas
+
+#: What the control functions take: a swimmer model or a symbolic control-affine system.
+ControlModel = Model | SymbolicSystem
 
 __all__ = [
     "LieRank",
@@ -142,7 +148,7 @@ def _symbolic_invariants(sysm: SymbolicSystem) -> dict[str, Any]:
     return out
 
 
-def system(model: Any, impulse: str = "free") -> _System:
+def system(model: ControlModel, impulse: str = "free") -> _System:
     """The compiled control system of ``model`` (a :class:`swimrs.model.Model`: a
     :class:`swimrs.Swimmer` or :class:`swimrs.paper.ClosedFormModel`; or a
     :class:`SymbolicSystem`).
@@ -200,7 +206,7 @@ def _tol(tol: Any) -> float:
 
 
 def vector_fields(
-    model: Any, q: Any, impulse: str = "free"
+    model: ControlModel, q: ArrayLike, impulse: str = "free"
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Drift and control fields at the state ``q``.
 
@@ -236,7 +242,7 @@ def vector_fields(
     return f, np.ascontiguousarray(vals[int(drift) :].T)
 
 
-def jacobians(model: Any, q: Any, impulse: str = "free") -> NDArray[np.float64]:
+def jacobians(model: ControlModel, q: ArrayLike, impulse: str = "free") -> NDArray[np.float64]:
     """Exact Jacobians ``D X`` of the fields at ``q``, ``(n_fields, dim, dim)`` (drift first).
 
     Example
@@ -337,7 +343,7 @@ def _running_depth(text: str) -> list[int]:
 
 
 def lie_bracket_words_sympy(
-    fields: dict[str, sp.Matrix], states: Any, words: list[str]
+    fields: dict[str, sp.Matrix], states: list[sp.Symbol], words: list[str]
 ) -> dict[str, sp.Matrix]:
     """Exact brackets of any words over named sympy fields (``{"f": ..., "g1": ...}``), with
     shared sub-words computed once.
@@ -362,7 +368,9 @@ def lie_bracket_words_sympy(
     return out
 
 
-def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray[np.float64]:
+def lie_bracket(
+    model: ControlModel, q: ArrayLike, word: str, impulse: str = "free"
+) -> NDArray[np.float64]:
     """The value at ``q`` of any bracket word over the fields, e.g. ``"[[g1,g2],[g1,g3]]"`` or
     ``"[f,[g1,g2]]"``, with exact Jacobians; ``(dim,)``.
 
@@ -384,7 +392,11 @@ def lie_bracket(model: Any, q: Any, word: str, impulse: str = "free") -> NDArray
 
 
 def lie_brackets(
-    model: Any, q: Any, depth: int = 1, impulse: str = "free", algebra: str = "strong"
+    model: ControlModel,
+    q: ArrayLike,
+    depth: int = 1,
+    impulse: str = "free",
+    algebra: str = "strong",
 ) -> dict[str, NDArray[np.float64]]:
     """Every bracket word of depth ``<= depth`` at ``q``, by name (``"g1"``, ``"[g1,g2]"``,
     ``"[f,[g1,g2]]"``), each a ``(dim,)`` array; exact Jacobians (see the module notes).
@@ -409,7 +421,7 @@ def lie_brackets(
 
 
 def lie_brackets_sympy(
-    model: Any, depth: int = 1, impulse: str = "free", algebra: str = "strong"
+    model: ControlModel, depth: int = 1, impulse: str = "free", algebra: str = "strong"
 ) -> dict[str, sp.Matrix]:
     """The same words as :func:`lie_brackets`, exactly in sympy (a :class:`SymbolicSystem`, or
     a :class:`swimrs.paper.ClosedFormModel` with ``M``, ``rho``, ``eps`` as symbols).
@@ -510,8 +522,8 @@ def _explain(sysm: _System, q: NDArray[np.float64], null: NDArray[np.float64]) -
 
 
 def lie_rank(
-    model: Any,
-    q: Any,
+    model: ControlModel,
+    q: ArrayLike,
     depth: int = 2,
     impulse: str = "zero",
     tol: float | None = None,
@@ -604,8 +616,8 @@ def lie_rank(
 
 
 def lie_ranks(
-    model: Any,
-    states: Any,
+    model: ControlModel,
+    states: ArrayLike,
     depth: int = 2,
     impulse: str = "zero",
     tol: float | None = None,
@@ -703,12 +715,12 @@ class ScanResult:
         kk = _arrays.integer(k, "k", 0)
         return self.states[np.argsort(self.ratio, kind="stable")[:kk]]
 
-    def summary(self, k: int = 5) -> dict[str, Any]:
+    def summary(self, k: int = 5) -> dict[str, object]:
         """A JSON-ready summary: histogram, quantiles, most singular states."""
         order = np.argsort(self.ratio, kind="stable")[: _arrays.integer(k, "k", 0)]
         return _summary(self, len(self.ranks), self.states[order], self.ratio[order])
 
-    def to_pandas(self) -> Any:
+    def to_pandas(self) -> pandas.DataFrame:
         """The scan as a ``pandas.DataFrame``: one row per state, the state's coordinates
         (columns named as :attr:`names`), ``rank``, ``ratio`` (``sigma_min / sigma_max``) and
         the singular values ``sv1..``. Needs pandas (``pip install pandas``).
@@ -866,7 +878,7 @@ class ScanSummary:
         kk = _arrays.integer(k, "k", 0, len(self.singular_states))
         return self.singular_states[:kk]
 
-    def summary(self, k: int = 5) -> dict[str, Any]:
+    def summary(self, k: int = 5) -> dict[str, object]:
         """A JSON-ready summary, with the keys of :meth:`ScanResult.summary`."""
         kk = _arrays.integer(k, "k", 0)
         return _summary(self, self.n, self.singular_states[:kk], self.singular_ratios[:kk])
@@ -934,14 +946,14 @@ def _scan_chunk(
 
 
 def rank_scan(
-    model: Any,
+    model: ControlModel,
     n: int,
-    low: Any,
-    high: Any,
+    low: ArrayLike,
+    high: ArrayLike,
     depth: int = 2,
     impulse: str = "zero",
     seed: int = 0,
-    client: Any = None,
+    client: object = None,
     progress: bool | None = True,
     tol: float | None = None,
     chunk: int = 100_000,

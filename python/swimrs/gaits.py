@@ -351,6 +351,10 @@ class FunctionGait(Gait):
         return f"FunctionGait({self.f!r}, n_params={self.n_params})"
 
 
+#: What the simulation functions take as a stroke: a gait, or a callable ``t -> (s, s')``.
+GaitLike = Gait | Callable[[float], Any]
+
+
 def as_gait(g: Any, n_params: int) -> Gait:
     """A :class:`Gait` from a gait or a callable; checks the number of parameters."""
     n_params = _arrays.integer(n_params, "n_params", 0, MAX_PARAMS)

@@ -5,11 +5,13 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core
+from ._core import ControlSystem as _ControlSystem
 from ._core import Swimmer as _CoreSwimmer
 from ._progress import progress_bar
+from .gaits import GaitLike
 from .model import Model
 from .shapes import CurveShape, Shape, closed_samples
 
@@ -139,7 +141,7 @@ class Swimmer(Model):
         )
         self.n_params = self._core.n_params
 
-    def __reduce__(self) -> Any:
+    def __reduce__(self) -> tuple[type[Swimmer], tuple[object, ...]]:
         return (Swimmer, self._args)
 
     @property
@@ -157,7 +159,7 @@ class Swimmer(Model):
         """Relative tolerance of the exterior solves."""
         return self._core.solver_tol
 
-    def solver_info(self, s: Any = None, order: int = 0) -> dict[str, Any]:
+    def solver_info(self, s: ArrayLike | None = None, order: int = 0) -> dict[str, object]:
         """What the exterior solve of the mass matrices at ``s`` does (``order=0``), or that of
         their exact shape derivatives to ``order`` 1 or 2 (:meth:`connection_derivatives`,
         :meth:`curvature`), which holds the derivatives to the tolerance too and so may use more
@@ -197,7 +199,7 @@ class Swimmer(Model):
         return _arrays.shape_params(s, self.n_params)
 
     def mass_matrices(
-        self, s: Any = None, progress: bool | None = None
+        self, s: ArrayLike | None = None, progress: bool | None = None
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Mass matrices ``(M_r, N, M_d)`` of eq. (kinetic_energy1), body plus fluid.
 
@@ -228,7 +230,7 @@ class Swimmer(Model):
         # views into one (k, 3 + n, 3 + n) array, written in place by the core
         return full[:, :3, :3], full[:, :3, 3:], full[:, 3:, 3:]
 
-    def connection(self, s: Any, progress: bool | None = None) -> NDArray[np.float64]:
+    def connection(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
         """Local connection ``A(s) = M_r^-1 N`` of eq. (Ham1): ``xi = M_r^-1 p - A s'``.
 
         Parameters
@@ -252,7 +254,7 @@ class Swimmer(Model):
                 bar.close()
 
     def connection_derivatives(
-        self, s: Any, order: int = 1, progress: bool | None = None
+        self, s: ArrayLike, order: int = 1, progress: bool | None = None
     ) -> NDArray[np.float64]:
         """Exact shape derivatives of the connection.
 
@@ -289,7 +291,7 @@ class Swimmer(Model):
             return self._core.connection_second_derivatives(a)
         raise _arrays.InputError(f"order={o} must be 1 or 2")
 
-    def curvature(self, s: Any, progress: bool | None = None) -> NDArray[np.float64]:
+    def curvature(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
         """Curvature of the connection, ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` (the paper's
         section *Curvature of the connection*), exact.
 
@@ -318,7 +320,7 @@ class Swimmer(Model):
             if bar is not None:
                 bar.close()
 
-    def fluid_flux(self, s: Any = None) -> NDArray[np.float64]:
+    def fluid_flux(self, s: ArrayLike | None = None) -> NDArray[np.float64]:
         """Net flux ``oint V.n ds`` (rate of area change) of each unit generalized velocity
         ``(x, y, rotation, s_1..s_n)``, shape ``(3 + n,)``; the rigid entries vanish."""
         a, batched = self._params(s)
@@ -336,7 +338,7 @@ class Swimmer(Model):
         return u
 
     def boundary_potential(
-        self, s: Any, velocity: Any
+        self, s: ArrayLike, velocity: ArrayLike
     ) -> tuple[NDArray[np.complex128], NDArray[np.float64]]:
         """Fluid potential on the boundary.
 
@@ -356,7 +358,9 @@ class Swimmer(Model):
             raise _arrays.InputError("boundary_potential takes one shape of shape (n,)")
         return self._core.boundary_potential(a, self._velocity(velocity))
 
-    def potential(self, s: Any, velocity: Any, points: Any) -> NDArray[np.float64]:
+    def potential(
+        self, s: ArrayLike, velocity: ArrayLike, points: ArrayLike
+    ) -> NDArray[np.float64]:
         """Fluid potential at field points (body frame).
 
         Parameters
@@ -376,7 +380,9 @@ class Swimmer(Model):
             raise _arrays.InputError("potential takes one shape of shape (n,)")
         return self._core.potential(a, self._velocity(velocity), _arrays.points(points))
 
-    def geometric_phase(self, gait: Any, order: int = 3, printed: bool = False) -> Any:
+    def geometric_phase(
+        self, gait: GaitLike, order: int = 3, printed: bool = False
+    ) -> NDArray[np.float64]:
         """Curvature prediction of the net motion of a small closed stroke with ``p = 0``,
         ``exp(-(1/2) F_ij I_ij + (1/3)(F_ij,k + [A_i, F_jk]) I_ijk)`` about ``s(0)`` (see
         :mod:`swimrs.geometry`; ``printed=True`` uses the paper's sign ``- [A_i, F_jk]``)."""
@@ -384,7 +390,9 @@ class Swimmer(Model):
 
         return geometry.geometric_phase(self, gait, order, printed)
 
-    def shape_metric(self, s: Any, order: int = 0, progress: bool | None = None) -> Any:
+    def shape_metric(
+        self, s: ArrayLike, order: int = 0, progress: bool | None = None
+    ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]:
         a, batched = self._params(s)
         o = _arrays.integer(order, "order", 0, 1)
         rows = a if batched else a[None]
@@ -399,7 +407,7 @@ class Swimmer(Model):
                 bar.close()
         mr, nn, md = full[:, 0, :3, :3], full[:, 0, :3, 3:], full[:, 0, 3:, 3:]
         conn = np.linalg.solve(mr, nn)  # A = M_r^-1 N, (k, 3, n)
-        metric = md - np.einsum("kai,kaj->kij", nn, conn)
+        metric = np.asarray(md - np.einsum("kai,kaj->kij", nn, conn), dtype=np.float64)
         if o == 0:
             return metric if batched else metric[0]
         dmr, dnn, dmd = full[:, 1:, :3, :3], full[:, 1:, :3, 3:], full[:, 1:, 3:, 3:]
@@ -415,7 +423,7 @@ class Swimmer(Model):
 
     shape_metric.__doc__ = Model.shape_metric.__doc__
 
-    def control_core(self, free: bool) -> tuple[Any, bool]:
+    def control_core(self, free: bool) -> tuple[_ControlSystem, bool]:
         """The fields of Ham_reconstr with exact Jacobians from the shape derivatives of ``A``
         and ``M_r^-1`` (see :class:`swimrs.model.Model`)."""
         free_ = bool(_arrays.boolean(free, "free"))
@@ -429,13 +437,13 @@ class Swimmer(Model):
 
 
 def added_mass(
-    shape_or_points: Any,
+    shape_or_points: Shape | ArrayLike,
     fluid_density: float = 1.0,
     n_boundary: int | None = None,
     solver_tol: float = 1e-12,
     return_info: bool = False,
     max_boundary: int | None = None,
-) -> Any:
+) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, object]]:
     """Fluid added-mass matrix of a static closed curve, about the origin of its coordinates.
 
     Parameters

@@ -17,7 +17,20 @@ matplotlib.use("Agg")
 
 ROOT = Path(__file__).resolve().parent.parent
 #: The modules whose ``__all__`` is public API (besides ``swimrs`` itself).
-MODULES = ["swimrs.control", "swimrs.design", "swimrs.fluid", "swimrs.plotting", "swimrs.testing"]
+MODULES = [
+    "swimrs.analysis",
+    "swimrs.control",
+    "swimrs.design",
+    "swimrs.fluid",
+    "swimrs.gaits",
+    "swimrs.gauge",
+    "swimrs.geometry",
+    "swimrs.paper",
+    "swimrs.phases",
+    "swimrs.plotting",
+    "swimrs.report",
+    "swimrs.testing",
+]
 
 
 def _public() -> list[tuple[str, object]]:
@@ -25,9 +38,10 @@ def _public() -> list[tuple[str, object]]:
     for m in ["swimrs", *MODULES]:
         mod = importlib.import_module(m)
         for n in mod.__all__:
-            if n == "__version__":
-                continue
-            out.append((f"{m}.{n}", getattr(mod, n)))
+            obj = getattr(mod, n)
+            # constants and type aliases document themselves in the module notes
+            if inspect.isfunction(obj) or inspect.isclass(obj) or inspect.ismodule(obj):
+                out.append((f"{m}.{n}", obj))
     return out
 
 

@@ -12,9 +12,26 @@ from . import _arrays
 from .gaits import Circle, Ellipse, Gait, _plane
 from .trajectory import gait_list
 
+__all__ = [
+    "circles",
+    "ellipses_by_phase",
+    "net_motion_per_cycle",
+    "table",
+]
+
 
 def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.pi) -> list[Gait]:
-    """Counter-clockwise circles of each radius in ``plane``, all starting at the shape ``base``."""
+    """Counter-clockwise circles of each radius in ``plane``, all starting at the shape ``base``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import analysis, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> strokes = analysis.circles(np.zeros(3), (0, 1), [0.5, 1.0])
+    >>> len(strokes), type(strokes[0]).__name__
+    (2, 'Circle')
+    """
     b = _arrays.real_array(base, "base", (1,))
     i, _ = _plane(plane, len(b))
     out: list[Gait] = []
@@ -32,7 +49,17 @@ def ellipses_by_phase(
     phases: Any,
     period: float = 2 * np.pi,
 ) -> list[Gait]:
-    """Ellipses about ``center`` started at each phase (same loop, different starting shape)."""
+    """Ellipses about ``center`` started at each phase (same loop, different starting shape).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import analysis, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> strokes = analysis.ellipses_by_phase(np.zeros(3), (0, 1), (1.0, 0.5), [0.0, np.pi / 2])
+    >>> len(strokes)
+    2
+    """
     c = _arrays.real_array(center, "center", (1,))
     return [
         Ellipse(plane, radii, period, len(c), center=c, phase=float(p))
@@ -44,7 +71,17 @@ def net_motion_per_cycle(
     model: Any, strokes: Sequence[Gait], impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any
 ) -> NDArray[np.float64]:
     """Net motion of one cycle of each stroke, ``(dx, dy, dtheta)`` in the body frame at its
-    start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``."""
+    start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import analysis, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> net = analysis.net_motion_per_cycle(cf, analysis.circles(np.zeros(3), (0, 1), [0.5, 1.0]))
+    >>> net.shape, bool(abs(net[1, 0]) > abs(net[0, 0]))  # larger loops move further
+    ((2, 3), True)
+    """
     _arrays.model(model)
     strokes = gait_list(strokes, "strokes", "a list of gaits")
     if not all(isinstance(g, Gait) for g in strokes):
@@ -63,7 +100,17 @@ def net_motion_per_cycle(
 
 def table(parameter: Any, net: Any, name: str = "r") -> str:
     """A plain-text table of a family's net motion per cycle: ``parameter`` (k,) against the
-    rows ``(dx, dy, dtheta)`` of ``net`` (k, 3), the parameter's column headed ``name``."""
+    rows ``(dx, dy, dtheta)`` of ``net`` (k, 3), the parameter's column headed ``name``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import analysis, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> net = analysis.net_motion_per_cycle(cf, analysis.circles(np.zeros(3), (0, 1), [1.0]))
+    >>> print(analysis.table([1.0], net).splitlines()[0])
+             r             dx             dy         dtheta
+    """
     if not isinstance(name, str):
         raise _arrays.InputError(f"name must be a str, got {_arrays.describe(name)}")
     par = _arrays.real_array(parameter, "parameter", (1,))

@@ -24,6 +24,17 @@ from numpy.typing import NDArray
 
 from . import _arrays, _core
 
+__all__ = [
+    "Circle",
+    "Ellipse",
+    "Fourier",
+    "FunctionGait",
+    "Gait",
+    "GaitLike",
+    "Samples",
+    "as_gait",
+]
+
 _F = NDArray[np.float64]
 
 #: Largest number of shape parameters of a gait (no model has more than a few hundred).
@@ -40,7 +51,16 @@ def _require_finite(name: str, what: str, values: _F) -> None:
 
 
 class Gait:
-    """Common interface: ``gait(t) -> (s, s_dot)``; ``period`` (None if not periodic)."""
+    """Common interface: ``gait(t) -> (s, s_dot)``; ``period`` (None if not periodic).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> isinstance(g, gaits.Gait), g.period == 2 * np.pi, g(0.0)[0].shape
+    (True, True, (3,))
+    """
 
     _core: Any
     n_params: int
@@ -109,6 +129,14 @@ class Fourier(Gait):
         Coefficients of the harmonics ``h = 1..H``. The bounds ``|mean| + sum_h |cos[h]| +
         |sin[h]|`` of ``|s|`` and ``w sum_h h (|cos[h]| + |sin[h]|)`` of ``|s'|`` must be finite
         (refused otherwise: the stroke would evaluate to inf or NaN).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> g = gaits.Fourier(2 * np.pi, mean=[0, 0], cos=[[1, 0]], sin=[[0, 1]])  # the unit circle
+    >>> np.round(g(np.pi / 2)[0], 12) + 0.0
+    array([0., 1.])
     """
 
     period: float
@@ -180,6 +208,15 @@ class Ellipse(Fourier):
         Centre of the stroke (default: the origin).
     phase : float
         Starting angle.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> g = gaits.Ellipse((0, 1), (2.0, 1.0), 2 * np.pi, 2)
+    >>> s = g(np.linspace(0, 2 * np.pi, 9)[:-1])[0]
+    >>> np.round(np.ptp(s, axis=0), 12)  # the axes: 2 x 2 and 2 x 1
+    array([4., 2.])
     """
 
     def __init__(
@@ -218,7 +255,17 @@ class Ellipse(Fourier):
 
 class Circle(Ellipse):
     """A circle of radius ``radius`` in the plane ``(i, j)`` of shape space (see
-    :class:`Ellipse`)."""
+    :class:`Ellipse`).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> g = gaits.Circle((0, 2), 0.5, 2 * np.pi, 3)
+    >>> s, s_dot = g(np.linspace(0, 2 * np.pi, 7))
+    >>> s.shape, bool(np.allclose(s[:, 1], s[0, 1]))  # s2 stays put
+    ((7, 3), True)
+    """
 
     def __init__(
         self,
@@ -248,6 +295,15 @@ class Samples(Gait):
         Natural cubic spline, periodic cubic spline (``s[-1] == s[0]``; the stroke repeats with
         period ``t[-1] - t[0]``), or piecewise linear. Outside ``[t_0, t_last]`` a non-periodic
         stroke holds its end shape.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> t = np.linspace(0, 2 * np.pi, 65)
+    >>> g = gaits.Samples(t, np.c_[np.cos(t), np.sin(t)], kind='periodic')
+    >>> bool(abs(g(1.0)[0][0] - np.cos(1.0)) < 1e-5), g.period == 2 * np.pi
+    (True, True)
     """
 
     def __init__(self, t: Any, s: Any, kind: str = "cubic") -> None:
@@ -294,6 +350,14 @@ class FunctionGait(Gait):
         0 to 10,000.
     period : float, optional
         Between ``1e-100`` and ``1e100``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> g = gaits.FunctionGait(lambda t: ([np.cos(t), np.sin(t)], [-np.sin(t), np.cos(t)]), 2)
+    >>> np.round(g(0.0)[1], 12) + 0.0
+    array([0., 1.])
     """
 
     def __init__(self, f: Callable[[float], Any], n_params: int, period: float | None = None):
@@ -356,7 +420,16 @@ GaitLike = Gait | Callable[[float], Any]
 
 
 def as_gait(g: Any, n_params: int) -> Gait:
-    """A :class:`Gait` from a gait or a callable; checks the number of parameters."""
+    """A :class:`Gait` from a gait or a callable; checks the number of parameters.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits
+    >>> g = gaits.as_gait(lambda t: ([t, 0.0], [1.0, 0.0]), 2)
+    >>> type(g).__name__, g.n_params
+    ('FunctionGait', 2)
+    """
     n_params = _arrays.integer(n_params, "n_params", 0, MAX_PARAMS)
     if not isinstance(g, Gait):
         if callable(g):

@@ -22,13 +22,26 @@ from numpy.typing import NDArray
 
 from . import _arrays
 
+__all__ = [
+    "Gauge",
+    "adjoint",
+]
+
 _F = NDArray[np.float64]
 
 
 def adjoint(omega: _F, xi: _F) -> _F:
     """``Ad_Omega (v, w) = (R v - w J d, w)`` for ``Omega = (d1, d2, phi)``; ``xi`` (..., 3).
 
-    Entries must be finite and within ``+-1e100`` (:class:`swimrs.InputError` otherwise)."""
+    Entries must be finite and within ``+-1e100`` (:class:`swimrs.InputError` otherwise).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gauge
+    >>> gauge.adjoint(np.array([0.0, 0.0, np.pi / 2]), np.array([1.0, 0.0, 0.0])).round(12) + 0.0
+    array([0., 1., 0.])
+    """
     om = _arrays.vectors(omega, "omega")
     if om.shape != (3,):
         raise _arrays.InputError(f"omega must be (d1, d2, phi), shape (3,), got {om.shape}")
@@ -61,6 +74,15 @@ class Gauge:
         ``(d1, d2, phi)`` of ``Omega(s)``.
     jacobian : callable ``s -> (3, n)``
         Its derivative with respect to ``s``.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> from swimrs import gauge
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    >>> g = gauge.Gauge.linear(0.1 * np.eye(3)[:, :2], base=np.zeros(2))
+    >>> g.connection(sw, [0.1, 0.0]).shape, g.curvature(sw, [0.1, 0.0]).shape
+    ((3, 2), (3, 2, 2))
     """
 
     def __init__(self, offset: Callable[[_F], Any], jacobian: Callable[[_F], Any]) -> None:

@@ -27,13 +27,29 @@ from numpy.typing import NDArray
 from . import _arrays
 from .gaits import as_gait
 
+__all__ = [
+    "curvature_derivative",
+    "geometric_phase",
+    "iterated_integrals",
+    "se2_bracket",
+    "se2_exp",
+]
+
 _F = NDArray[np.float64]
 
 
 def se2_bracket(x: _F, y: _F) -> _F:
     """``[(v, w), (v', w')] = (w J v' - w' J v, 0)``, ``J(v1, v2) = (-v2, v1)``: the matrix
     commutator of se(2) in the coordinates ``(v1, v2, w)``; works on trailing axes of size 3
-    (leading axes broadcast). Entries must be finite and within ``+-1e100``."""
+    (leading axes broadcast). Entries must be finite and within ``+-1e100``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import geometry
+    >>> geometry.se2_bracket(np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]))  # [x, theta]
+    array([ 0., -1.,  0.])
+    """
     x, y = _arrays.vectors(x, "x"), _arrays.vectors(y, "y")
     try:
         shape = np.broadcast_shapes(x.shape, y.shape)
@@ -49,7 +65,15 @@ def se2_bracket(x: _F, y: _F) -> _F:
 
 def se2_exp(z: _F) -> _F:
     """``exp`` of ``z = (v1, v2, w)`` in se(2), as the net motion ``(dx, dy, dtheta)``;
-    entries finite and within ``+-1e100``."""
+    entries finite and within ``+-1e100``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import geometry
+    >>> np.round(geometry.se2_exp(np.array([1.0, 0.0, np.pi])), 12) + 0.0  # a half turn
+    array([0.        , 0.63661977, 3.14159265])
+    """
     zz = _arrays.vectors(z, "z")
     if zz.shape != (3,):
         raise _arrays.InputError(f"z must be (v1, v2, w), shape (3,), got {zz.shape}")
@@ -72,6 +96,16 @@ def iterated_integrals(
     -------
     I2 : (n, n) array
     I3 : (n, n, n) array
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import geometry
+    >>> from swimrs import gaits
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 2)
+    >>> I2, I3 = geometry.iterated_integrals(g, 2 * np.pi, 2)
+    >>> round(float(I2[0, 1] - I2[1, 0]), 10)  # twice the signed area, 2 pi
+    6.2831853072
     """
     g = as_gait(gait, n)
     period = _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
@@ -100,7 +134,20 @@ def iterated_integrals(
 
 def curvature_derivative(a: _F, da: _F, d2a: _F) -> _F:
     """``dF[c, i, j, k] = d_k F_ij`` from ``A`` (3, n), ``dA`` (n, 3, n), ``d2A`` (n, n, 3, n)
-    (entries finite and within ``+-1e100``)."""
+    (entries finite and within ``+-1e100``).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import geometry
+    >>> import swimrs
+    >>> sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    >>> s = np.array([0.1, 0.05])
+    >>> a, da = sw.connection(s), sw.connection_derivatives(s)
+    >>> d2a = sw.connection_derivatives(s, order=2)
+    >>> geometry.curvature_derivative(a, da, d2a).shape  # dF[c, i, j, k]
+    (3, 2, 2, 2)
+    """
     a = _arrays.bounded(_arrays.real_array(a, "a", (2,)), "a")
     n = a.shape[1]
     da = _arrays.bounded(_arrays.real_array(da, "da", (3,)), "da")
@@ -145,6 +192,17 @@ def geometric_phase(model: Any, gait: Any, order: int = 3, printed: bool = False
     -------
     (3,) array
         Predicted ``(dx, dy, dtheta)`` in the body frame at the start.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import geometry
+    >>> from swimrs import gaits, paper
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 0.1, 2 * np.pi, 3)
+    >>> pred = geometry.geometric_phase(cf, g, order=2)  # -F_12 times the area, to 2nd order
+    >>> bool(abs(pred[0] - cf.holonomy(g)[0]) < 1e-2 * abs(pred[0]))
+    True
     """
     from .swimmer import Swimmer
 

@@ -62,6 +62,13 @@ from . import _arrays, _core
 from .model import Model, impulse_free
 from .shapes import RadialShape
 
+__all__ = [
+    "ClosedFormModel",
+    "MASON_BURDICK",
+    "printed_fields",
+    "derive",
+]
+
 MASON_BURDICK = (("cos", 2), ("cos", 3), ("sin", 3))
 
 z = sp.Symbol("z")
@@ -119,7 +126,9 @@ def _mode(kind: str, k: int) -> sp.Expr:
 
 
 @lru_cache(maxsize=8)
-def derive(modes: tuple[tuple[str, int], ...] = MASON_BURDICK) -> Any:
+def derive(
+    modes: tuple[tuple[str, int], ...] = MASON_BURDICK,
+) -> tuple[tuple[sp.Symbol, ...], sp.Matrix, sp.Matrix]:
     """Leading-order mass matrix and coupling of the radial family with these modes.
 
     Returns
@@ -129,6 +138,13 @@ def derive(modes: tuple[tuple[str, int], ...] = MASON_BURDICK) -> Any:
         First-order fluid ``M_r``: ``M_r = diag(M + pi rho, M + pi rho, M/2) + eps M1``.
     N2 : sympy 3xn matrix
         ``N = eps^2 N2 + O(eps^3)``.
+
+    Example
+    -------
+    >>> from swimrs import paper
+    >>> s, M1, N2 = paper.derive()  # the Mason-Burdick modes (cached)
+    >>> len(s), M1.shape, N2.shape
+    (3, (3, 3), (3, 3))
     """
     if any(k < 2 for _, k in modes):
         raise _arrays.InputError("the closed form is derived for modes of wavenumber >= 2")
@@ -167,7 +183,15 @@ def _mu() -> sp.Expr:
 def printed_fields() -> tuple[sp.Matrix, list[sp.Matrix]]:
     """The Mason–Burdick fields exactly as printed in control_eq_p (body frame): drift ``f`` and
     ``g_1, g_2, g_3`` over ``(d1*', d2*', theta', p1', p2', p3', s1', s2', s3')``, with the
-    printed ``eps^2`` on every row of ``g_i`` and ``Minv_p`` standing for ``M_r^-1 p``."""
+    printed ``eps^2`` on every row of ``g_i`` and ``Minv_p`` standing for ``M_r^-1 p``.
+
+    Example
+    -------
+    >>> from swimrs import paper
+    >>> f, g = paper.printed_fields()
+    >>> f.shape, len(g)
+    ((9, 1), 3)
+    """
     s1, s2, s3 = sp.symbols("s1:4", real=True)
     p1, p2, p3 = sp.symbols("p1:4", real=True)
     v1, v2, v3 = sp.symbols("Minv_p1:4", real=True)
@@ -203,6 +227,17 @@ class ClosedFormModel(Model):
     printed : bool
         ``False`` (default): derived from the equations of motion. ``True``: the vector fields as
         printed in the paper.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits, paper
+    >>> cf = paper.ClosedFormModel(mass=1.0, fluid_density=1.0, eps=0.1)
+    >>> cf.n_params, cf.connection(np.zeros(3)).shape
+    (3, (3, 3))
+    >>> tr = cf.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 2 * np.pi)
+    >>> bool(tr.net_motion()[0][0] < 0)
+    True
     """
 
     def __init__(

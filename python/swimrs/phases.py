@@ -23,6 +23,11 @@ from . import _arrays, _core
 from .gaits import as_gait
 from .trajectory import simulate
 
+__all__ = [
+    "holonomy",
+    "phase_split",
+]
+
 _F = NDArray[np.float64]
 
 
@@ -42,7 +47,17 @@ def _closed_period(gait: Any, n: int) -> tuple[Any, float]:
 
 
 def holonomy(core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw: Any) -> _F:
-    """Net rigid motion over one period, ``(dx, dy, dtheta)`` in the body frame at the start."""
+    """Net rigid motion over one period, ``(dx, dy, dtheta)`` in the body frame at the start.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits, paper, phases
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> bool(np.allclose(phases.holonomy(cf._core, 3, g), cf.holonomy(g)))
+    True
+    """
     g, period = _closed_period(gait, n)
     kw.setdefault("rtol", 1e-12)
     kw.setdefault("atol", 1e-14)
@@ -54,7 +69,18 @@ def phase_split(
     core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw: Any
 ) -> dict[str, Any]:
     """Total, dynamic and geometric phase of one period, as fixed-frame increments
-    ``(d1, d2, theta)``; ``residual`` is ``|dynamic + geometric - total|``."""
+    ``(d1, d2, theta)``; ``residual`` is ``|dynamic + geometric - total|``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import gaits, paper, phases
+    >>> cf = paper.ClosedFormModel()
+    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> out = phases.phase_split(cf._core, 3, g, impulse=(0.2, 0.0, 0.0))
+    >>> sorted(out), out['residual'] < 1e-10
+    (['dynamic', 'geometric', 'residual', 'total'], True)
+    """
     g, period = _closed_period(gait, n)
     kw.setdefault("rtol", 1e-12)
     kw.setdefault("atol", 1e-14)

@@ -31,12 +31,28 @@ from .printed import MU, MU_VALUE, TH, P, PrintedPaper, S, V
 from .shapes import RadialShape
 from .swimmer import Swimmer
 
+__all__ = [
+    "Claim",
+    "Settings",
+    "check_claims",
+    "markdown",
+    "paper_report",
+]
+
 REPRODUCED, NOT_REPRODUCED = "reproduced", "not reproduced"
 
 
 @dataclass
 class Claim:
-    """One printed statement and the computation that decides it."""
+    """One printed statement and the computation that decides it.
+
+    Example
+    -------
+    >>> from swimrs import report
+    >>> c = report.check_claims(only=['scallop'])[0]
+    >>> c.key, c.verdict
+    ('scallop', 'reproduced')
+    """
 
     key: str
     title: str
@@ -48,7 +64,15 @@ class Claim:
 
 @dataclass(frozen=True)
 class Settings:
-    """Model constants and sample sizes of the checks."""
+    """Model constants and sample sizes of the checks.
+
+    Example
+    -------
+    >>> from swimrs import report
+    >>> s = report.Settings(n_closed=1000, full=False)
+    >>> s.eps, s.n_closed
+    (0.1, 1000)
+    """
 
     mass: float = 1.0
     rho: float = 1.0
@@ -736,6 +760,12 @@ def check_claims(
 
     ``progress(done, total, key)`` is called before each check with the key it starts, and
     once at the end with ``key=None``.
+
+    Example
+    -------
+    >>> from swimrs import report
+    >>> [c.verdict for c in report.check_claims(only=['scallop', 'invariant_sets'])]
+    ['reproduced', 'reproduced']
     """
     pp = paper or PrintedPaper()
     cfg = settings or Settings()
@@ -769,7 +799,15 @@ def check_claims(
 
 
 def markdown(claims: list[Claim]) -> str:
-    """The claims as a Markdown report."""
+    """The claims as a Markdown report.
+
+    Example
+    -------
+    >>> from swimrs import report
+    >>> text = report.markdown(report.check_claims(only=['scallop']))
+    >>> text.splitlines()[0].startswith('#')
+    True
+    """
     lines = [
         "# Zoppello & Cardin, Section 4 and Appendix: the claims, checked by swimrs",
         "",
@@ -788,7 +826,17 @@ def markdown(claims: list[Claim]) -> str:
 
 
 def paper_report(out: str | None = None, settings: Settings | None = None) -> str:
-    """Runs every check and returns (and with ``out`` writes) the Markdown report."""
+    """Runs every check and returns (and with ``out`` writes) the Markdown report.
+
+    Example
+    -------
+    >>> from swimrs import report
+    >>> import tempfile, os
+    >>> path = os.path.join(tempfile.mkdtemp(), 'report.md')
+    >>> text = report.paper_report(path, report.Settings(n_closed=500, n_full=20, full=False))
+    >>> os.path.exists(path) and 'Scallop' in text
+    True
+    """
     text = markdown(check_claims(settings=settings))
     if out is not None:
         with open(out, "w") as fh:

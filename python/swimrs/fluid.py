@@ -65,15 +65,22 @@ there).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core
 
+if TYPE_CHECKING:
+    from .gaits import GaitLike
+    from .model import Model
+    from .trajectory import Trajectory
+
 _F = NDArray[np.float64]
 _C = NDArray[np.complex128]
+#: The boundary pressure of :func:`pressure`: nodes and pressure, or one pair per time.
+BoundaryPressure = tuple[_C, _F]
 
 __all__ = [
     "Flow",
@@ -202,18 +209,19 @@ class Flow:
 
     def __init__(
         self,
-        model: Any,
-        s: Any,
-        s_dot: Any = None,
-        s_ddot: Any = None,
-        xi: Any = (0.0, 0.0, 0.0),
-        xi_dot: Any = (0.0, 0.0, 0.0),
-        pose: Any = (0.0, 0.0, 0.0),
+        model: Model,
+        s: ArrayLike,
+        s_dot: ArrayLike | None = None,
+        s_ddot: ArrayLike | None = None,
+        xi: ArrayLike = (0.0, 0.0, 0.0),
+        xi_dot: ArrayLike = (0.0, 0.0, 0.0),
+        pose: ArrayLike = (0.0, 0.0, 0.0),
         tol: float = 1e-10,
         n_boundary: int | None = None,
     ) -> None:
-        core = getattr(model, "_core", None)
-        if not isinstance(core, _core.Swimmer):
+        from .swimmer import Swimmer
+
+        if not isinstance(model, Swimmer):
             raise _arrays.InputError(
                 f"the fluid needs a swimrs.Swimmer (a fluid solve), got {_arrays.describe(model)}"
                 " — the paper's closed-form model has no fluid field"
@@ -227,7 +235,7 @@ class Flow:
             _vector(xi_dot, "xi_dot", 3),
             _vector(pose, "pose", 3),
         )
-        self._core = core
+        self._core = model._core
         self.rho = float(model.fluid_density)
         self.tol = _arrays.real(tol, "tol", 1e-14, 1e-3)
         k = self.kinematics
@@ -394,7 +402,7 @@ class Flow:
             out.append(v + a * lx if a != 0 else v)
         return out
 
-    def velocity(self, points: Any, frame: str = "lab", method: str = "cauchy") -> _C:
+    def velocity(self, points: ArrayLike, frame: str = "lab", method: str = "cauchy") -> _C:
         """Fluid velocity ``u + i v`` (P,) complex at field points (``points`` complex (P,) or
         real (P, 2), in ``frame``; the velocity's components in the same frame); ``NaN``
         inside the body. ``method="laurent"`` (conformal family) sums the exact series
@@ -419,17 +427,17 @@ class Flow:
         (w,) = self._field(("potential",), x)
         return w
 
-    def potential(self, points: Any, frame: str = "lab", method: str = "cauchy") -> _F:
+    def potential(self, points: ArrayLike, frame: str = "lab", method: str = "cauchy") -> _F:
         """Fluid potential (P,) at field points (lab value; ``frame`` says how ``points`` are
         given); ``NaN`` inside the body."""
         return self._complex_potential(points, frame, method).real
 
-    def stream_function(self, points: Any, frame: str = "lab", method: str = "cauchy") -> _F:
+    def stream_function(self, points: ArrayLike, frame: str = "lab", method: str = "cauchy") -> _F:
         """Stream function (P,) at field points, zero at the boundary node ``sigma = 0``
         (multivalued when the area changes: see the module notes); ``NaN`` inside."""
         return self._complex_potential(points, frame, method).imag
 
-    def pressure(self, points: Any = None, frame: str = "lab") -> _F:
+    def pressure(self, points: ArrayLike | None = None, frame: str = "lab") -> _F:
         """Pressure (P,) at field points by the unsteady Bernoulli equation, or at the boundary
         nodes (N,) when ``points`` is None (:meth:`boundary_pressure`)."""
         if points is None:
@@ -516,7 +524,9 @@ def _times(traj: Any, t: Any) -> tuple[NDArray[np.intp], bool]:
     return np.array(out, dtype=np.intp), np.ndim(t) == 0
 
 
-def kinematics(model: Any, traj: Any, index: int, gait: Any = None) -> Kinematics:
+def kinematics(
+    model: Model, traj: Trajectory, index: int, gait: GaitLike | None = None
+) -> Kinematics:
     """The body's velocity and acceleration at output ``index`` of a free motion, from the
     equations of motion (eq. Ham_reconstr): ``xi = M_r^-1 (p - N s')`` and
     ``xi' = M_r^-1 (p' - M_r' xi - N' s' - N s'')`` with ``p' = (theta' p2, -theta' p1,
@@ -563,10 +573,10 @@ def kinematics(model: Any, traj: Any, index: int, gait: Any = None) -> Kinematic
 
 
 def flow(
-    model: Any,
-    traj: Any,
+    model: Model,
+    traj: Trajectory,
     t: float,
-    gait: Any = None,
+    gait: GaitLike | None = None,
     tol: float = 1e-10,
     n_boundary: int | None = None,
 ) -> Flow:
@@ -610,7 +620,12 @@ def _each(
 
 
 def fluid_velocity(
-    model: Any, traj: Any, t: Any, points: Any, frame: str = "lab", gait: Any = None
+    model: Model,
+    traj: Trajectory,
+    t: ArrayLike,
+    points: ArrayLike,
+    frame: str = "lab",
+    gait: GaitLike | None = None,
 ) -> _C:
     """Fluid velocity ``u + i v`` at field points: (P,) complex for a scalar ``t``, (k, P)
     for an array of times of ``traj``; ``points`` and the velocity in ``frame``.
@@ -632,7 +647,12 @@ def fluid_velocity(
 
 
 def fluid_potential(
-    model: Any, traj: Any, t: Any, points: Any, frame: str = "lab", gait: Any = None
+    model: Model,
+    traj: Trajectory,
+    t: ArrayLike,
+    points: ArrayLike,
+    frame: str = "lab",
+    gait: GaitLike | None = None,
 ) -> _F:
     """Fluid potential at field points: (P,) or (k, P).
 
@@ -653,7 +673,12 @@ def fluid_potential(
 
 
 def stream_function(
-    model: Any, traj: Any, t: Any, points: Any, frame: str = "lab", gait: Any = None
+    model: Model,
+    traj: Trajectory,
+    t: ArrayLike,
+    points: ArrayLike,
+    frame: str = "lab",
+    gait: GaitLike | None = None,
 ) -> _F:
     """Stream function at field points: (P,) or (k, P) (see the module notes on its gauge).
 
@@ -673,8 +698,13 @@ def stream_function(
 
 
 def pressure(
-    model: Any, traj: Any, t: Any, points: Any = None, frame: str = "lab", gait: Any = None
-) -> Any:
+    model: Model,
+    traj: Trajectory,
+    t: ArrayLike,
+    points: ArrayLike | None = None,
+    frame: str = "lab",
+    gait: GaitLike | None = None,
+) -> _F | BoundaryPressure | list[BoundaryPressure]:
     """Pressure at field points ((P,) or (k, P)); with ``points=None`` the boundary pressure as
     ``(nodes, p)``: lab-frame boundary nodes and the pressure there, each (N,) (or a list of
     pairs for an array of times: the node count adapts per instant).
@@ -692,7 +722,7 @@ def pressure(
     True
     """
     if points is None:
-        return _each(
+        pairs: BoundaryPressure | list[BoundaryPressure] = _each(
             model,
             traj,
             t,
@@ -700,10 +730,17 @@ def pressure(
             gait,
             stack=False,
         )
-    return _each(model, traj, t, lambda f: f.pressure(points, frame), gait)
+        return pairs
+    return np.asarray(_each(model, traj, t, lambda f: f.pressure(points, frame), gait), dtype=float)
 
 
-def hydrodynamic_force(model: Any, traj: Any, t: Any, gait: Any = None, tol: float = 1e-10) -> _F:
+def hydrodynamic_force(
+    model: Model,
+    traj: Trajectory,
+    t: ArrayLike,
+    gait: GaitLike | None = None,
+    tol: float = 1e-10,
+) -> _F:
     """``(F_x, F_y, torque)`` of the fluid on the body, from the pressure: (3,) for a scalar
     ``t``, (k, 3) for an array (force in the lab frame, torque about the centre of mass).
 
@@ -733,7 +770,9 @@ def _body_only(model: Any) -> Any:
     return body
 
 
-def body_momentum_rate(model: Any, traj: Any, t: Any, gait: Any = None) -> _F:
+def body_momentum_rate(
+    model: Model, traj: Trajectory, t: ArrayLike, gait: GaitLike | None = None
+) -> _F:
     """The rate of change of the body's own momentum — linear (lab frame) and angular about the
     centre of mass — from the equations of motion: ``P = B (xi, s')`` with ``B`` the body's
     rigid rows, ``P' = B (xi', s'') + (dB/ds . s') (xi, s')``, the linear part turned to the lab

@@ -12,24 +12,30 @@ take any model through this interface.
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core
 from . import phases as _phases
+from ._core import ControlSystem
+from .gaits import GaitLike
 from .shapes import Shape
 from .trajectory import Trajectory
 from .trajectory import simulate as _simulate
 from .trajectory import simulate_many as _simulate_many
+
+if TYPE_CHECKING:
+    from . import fluid as fluid_types
 
 #: The two invariant sets of the control form: ``"zero"`` (``p = 0``, driftless) and
 #: ``"free"`` (the impulse in the state, with a drift).
 IMPULSES = ("zero", "free")
 
 
-def impulse_free(impulse: Any) -> bool:
+def impulse_free(impulse: str) -> bool:
     """Whether ``impulse`` (``"zero"`` or ``"free"``) keeps the impulse in the state."""
     return _arrays.choice(impulse, "impulse", IMPULSES) == "free"
 
@@ -67,15 +73,17 @@ class Model:
     def n_params(self, n: int) -> None:
         self._n_params = int(n)
 
-    def connection(self, s: Any) -> NDArray[np.float64]:
+    def connection(self, s: ArrayLike) -> NDArray[np.float64]:
         """Local connection ``A(s)`` (3, n): ``xi = M_r^-1 p - A s'``."""
         raise NotImplementedError
 
-    def curvature(self, s: Any) -> NDArray[np.float64]:
+    def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
         """Curvature ``F[c, i, j]`` (3, n, n) of the connection."""
         raise NotImplementedError
 
-    def shape_metric(self, s: Any, order: int = 0, progress: bool | None = None) -> Any:
+    def shape_metric(
+        self, s: ArrayLike, order: int = 0, progress: bool | None = None
+    ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The kinetic metric on shape space at zero impulse, ``G(s) = M_d - N^T M_r^-1 N``.
 
         ``T = (1/2) s'^T G s'`` is the kinetic energy of body plus fluid when the body moves as
@@ -99,7 +107,9 @@ class Model:
         """
         raise NotImplementedError
 
-    def stroke_energy(self, gait: Any, rtol: float = 1e-10, return_info: bool = False) -> Any:
+    def stroke_energy(
+        self, gait: GaitLike, rtol: float = 1e-10, return_info: bool = False
+    ) -> float | tuple[float, dict[str, float]]:
         """``E = oint s'^T G(s) s' dt`` over one period of a closed stroke: twice the time
         integral of the kinetic energy at zero impulse (:meth:`shape_metric`); the energy cost
         of Hatton's inertial gaits normalises it by the period.
@@ -149,7 +159,12 @@ class Model:
     # -- the fluid (swimrs.fluid; the full model only) --------------------------------------
 
     def fluid_velocity(
-        self, traj: Trajectory, t: Any, points: Any, frame: str = "lab", gait: Any = None
+        self,
+        traj: Trajectory,
+        t: ArrayLike,
+        points: ArrayLike,
+        frame: str = "lab",
+        gait: GaitLike | None = None,
     ) -> NDArray[np.complex128]:
         """Fluid velocity ``u + i v`` at field points at times of ``traj``: (P,) complex for a
         scalar ``t``, (k, P) for an array; ``points`` (complex (P,) or real (P, 2)) and the
@@ -160,7 +175,12 @@ class Model:
         return fluid.fluid_velocity(self, traj, t, points, frame, gait)
 
     def fluid_potential(
-        self, traj: Trajectory, t: Any, points: Any, frame: str = "lab", gait: Any = None
+        self,
+        traj: Trajectory,
+        t: ArrayLike,
+        points: ArrayLike,
+        frame: str = "lab",
+        gait: GaitLike | None = None,
     ) -> NDArray[np.float64]:
         """Fluid potential at field points: (P,) or (k, P) (gauge: :mod:`swimrs.fluid`)."""
         from . import fluid
@@ -168,7 +188,12 @@ class Model:
         return fluid.fluid_potential(self, traj, t, points, frame, gait)
 
     def stream_function(
-        self, traj: Trajectory, t: Any, points: Any, frame: str = "lab", gait: Any = None
+        self,
+        traj: Trajectory,
+        t: ArrayLike,
+        points: ArrayLike,
+        frame: str = "lab",
+        gait: GaitLike | None = None,
     ) -> NDArray[np.float64]:
         """Stream function at field points: (P,) or (k, P) (gauge: :mod:`swimrs.fluid`)."""
         from . import fluid
@@ -178,11 +203,11 @@ class Model:
     def pressure(
         self,
         traj: Trajectory,
-        t: Any,
-        points: Any = None,
+        t: ArrayLike,
+        points: ArrayLike | None = None,
         frame: str = "lab",
-        gait: Any = None,
-    ) -> Any:
+        gait: GaitLike | None = None,
+    ) -> NDArray[np.float64] | fluid_types.BoundaryPressure | list[fluid_types.BoundaryPressure]:
         """Pressure by the unsteady Bernoulli equation with the exact ``d phi / dt``: at field
         points ((P,) or (k, P)), or with ``points=None`` on the body as ``(nodes, p)`` (lab
         nodes and pressure, each (N,); a list of pairs for an array of times)."""
@@ -191,7 +216,7 @@ class Model:
         return fluid.pressure(self, traj, t, points, frame, gait)
 
     def hydrodynamic_force(
-        self, traj: Trajectory, t: Any, gait: Any = None, tol: float = 1e-10
+        self, traj: Trajectory, t: ArrayLike, gait: GaitLike | None = None, tol: float = 1e-10
     ) -> NDArray[np.float64]:
         """``(F_x, F_y, torque)`` of the fluid on the body from the pressure integrated over the
         boundary: (3,) for a scalar ``t``, (k, 3) for an array of times of ``traj``; force in
@@ -202,13 +227,13 @@ class Model:
 
         return fluid.hydrodynamic_force(self, traj, t, gait, tol)
 
-    def control_core(self, free: bool) -> tuple[Any, bool]:
+    def control_core(self, free: bool) -> tuple[ControlSystem, bool]:
         """The compiled control-affine system (``swimrs._core.ControlSystem``) with the impulse
         in the state (``free``) or at zero, and whether its fields conserve the spatial and
         angular impulse (those of Ham_reconstr do)."""
         raise NotImplementedError
 
-    def simulate(self, gait: Any, t_end: float, **kwargs: Any) -> Trajectory:
+    def simulate(self, gait: GaitLike, t_end: float, **kwargs: Any) -> Trajectory:
         """Self-propelled motion under a stroke (eqs. Ham_reconstr / real_motion_eq).
 
         Parameters
@@ -251,7 +276,11 @@ class Model:
         return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
 
     def simulate_many(
-        self, gaits: Any, t_end: float, client: Any = None, **kwargs: Any
+        self,
+        gaits: GaitLike | Sequence[GaitLike],
+        t_end: float,
+        client: object = None,
+        **kwargs: Any,
     ) -> list[Trajectory]:
         """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial
         :meth:`simulate` calls.
@@ -291,12 +320,16 @@ class Model:
         distributed: list[Trajectory] = _on_client(client, self, gaits, t_end, kwargs)
         return distributed
 
-    def holonomy(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+    def holonomy(
+        self, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kwargs: Any
+    ) -> NDArray[np.float64]:
         """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
         frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
         return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
 
-    def phases(self, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any) -> Any:
+    def phases(
+        self, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kwargs: Any
+    ) -> dict[str, Any]:
         """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
         increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
         return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)

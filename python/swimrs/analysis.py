@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +11,11 @@ from numpy.typing import NDArray
 from . import _arrays
 from .gaits import Circle, Ellipse, Gait, _plane
 from .trajectory import gait_list
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .model import Model
 
 __all__ = [
     "circles",
@@ -20,7 +25,9 @@ __all__ = [
 ]
 
 
-def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.pi) -> list[Gait]:
+def circles(
+    base: ArrayLike, plane: Sequence[int], radii: ArrayLike, period: float = 2 * np.pi
+) -> list[Gait]:
     """Counter-clockwise circles of each radius in ``plane``, all starting at the shape ``base``.
 
     Example
@@ -43,10 +50,10 @@ def circles(base: Any, plane: Sequence[int], radii: Any, period: float = 2 * np.
 
 
 def ellipses_by_phase(
-    center: Any,
+    center: ArrayLike,
     plane: Sequence[int],
     radii: Sequence[float],
-    phases: Any,
+    phases: ArrayLike,
     period: float = 2 * np.pi,
 ) -> list[Gait]:
     """Ellipses about ``center`` started at each phase (same loop, different starting shape).
@@ -68,7 +75,7 @@ def ellipses_by_phase(
 
 
 def net_motion_per_cycle(
-    model: Any, strokes: Sequence[Gait], impulse: Any = (0.0, 0.0, 0.0), **kwargs: Any
+    model: Model, strokes: Sequence[Gait], impulse: ArrayLike = (0.0, 0.0, 0.0), **kwargs: Any
 ) -> NDArray[np.float64]:
     """Net motion of one cycle of each stroke, ``(dx, dy, dtheta)`` in the body frame at its
     start, integrated in parallel (``model.simulate_many``). Returns ``(k, 3)``.
@@ -98,7 +105,7 @@ def net_motion_per_cycle(
     return np.array([tr.net_motion(period)[0] for tr in trs])
 
 
-def table(parameter: Any, net: Any, name: str = "r") -> str:
+def table(parameter: ArrayLike, net: ArrayLike, name: str = "r") -> str:
     """A plain-text table of a family's net motion per cycle: ``parameter`` (k,) against the
     rows ``(dx, dy, dtheta)`` of ``net`` (k, 3), the parameter's column headed ``name``.
 

@@ -10,7 +10,7 @@ optimisation and point-to-point planning.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,6 +19,9 @@ from . import _arrays, _core
 from ._planning import Plan
 from .gaits import Fourier
 from .model import Model
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "GaitOptimum",
@@ -54,7 +57,7 @@ def fourier_coefficients(gait: Fourier) -> NDArray[np.float64]:
 def net_motion_gradient(
     model: Model,
     gait: Fourier,
-    impulse: Any = (0.0, 0.0, 0.0),
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
     rtol: float = 1e-12,
     atol: float = 1e-14,
     max_steps: int = 1_000_000,
@@ -428,7 +431,7 @@ def gait_efficiency(
     gait: Fourier,
     direction: Any = "x",
     cost: str = "euclidean_length",
-    impulse: Any = (0.0, 0.0, 0.0),
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
 ) -> tuple[float, NDArray[np.float64]]:
     """The efficiency ``eta = w . net / C`` of one period of a Fourier stroke and its exact
     gradient over :func:`fourier_coefficients` (see :func:`optimize_gait` for ``direction``
@@ -468,9 +471,9 @@ def optimize_gait(
     cost: str = "euclidean_length",
     order: int = 4,
     period: float = 2 * np.pi,
-    impulse: Any = (0.0, 0.0, 0.0),
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
     start: Fourier | None = None,
-    bounds: Any = None,
+    bounds: ArrayLike | None = None,
     n_starts: int = 1,
     client: Any = None,
     margin: float = 0.1,
@@ -752,18 +755,18 @@ class GaitOptimum:
 
 
 def plan(
-    model: Any,
-    target: Any,
-    start: Any = None,
-    impulse: Any = (0.0, 0.0, 0.0),
+    model: Model,
+    target: ArrayLike,
+    start: ArrayLike | None = None,
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
     t_end: float = 2 * np.pi,
-    rest_shape: Any = None,
+    rest_shape: ArrayLike | None = None,
     cost: str | None = None,
-    bounds: Any = None,
+    bounds: ArrayLike | None = None,
     order: int = 4,
     margin: float = 0.1,
     optimize: bool = True,
-    final_impulse: Any = None,
+    final_impulse: ArrayLike | None = None,
     tol: float = 1e-11,
     maxiter: int = 100,
     seed: int = 0,

@@ -17,12 +17,15 @@ Example
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays, _core
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "Circle",
@@ -78,7 +81,7 @@ class Gait:
         s, ds = self._core.eval(t)
         return np.asarray(s, dtype=np.float64), np.asarray(ds, dtype=np.float64)
 
-    def acceleration(self, t: Any) -> _F:
+    def acceleration(self, t: ArrayLike) -> _F:
         """``s''(t)``: ``(k, n)`` for ``t`` of shape ``(k,)``, ``(n,)`` for a scalar.
 
         Exact for :class:`Fourier` strokes; for other gaits a sixth-order central difference of
@@ -141,7 +144,7 @@ class Fourier(Gait):
 
     period: float
 
-    def __init__(self, period: float, mean: Any, cos: Any, sin: Any) -> None:
+    def __init__(self, period: float, mean: ArrayLike, cos: ArrayLike, sin: ArrayLike) -> None:
         self.mean = _arrays.real_array(mean, "mean", (1,))
         self.cos = _arrays.real_array(cos, "cos", (2,))
         self.sin = _arrays.real_array(sin, "sin", (2,))
@@ -225,7 +228,7 @@ class Ellipse(Fourier):
         radii: Sequence[float],
         period: float,
         n_params: int,
-        center: Any = None,
+        center: ArrayLike | None = None,
         phase: float = 0.0,
     ) -> None:
         n = _arrays.integer(n_params, "n_params", 2, MAX_PARAMS)
@@ -273,7 +276,7 @@ class Circle(Ellipse):
         radius: float,
         period: float,
         n_params: int,
-        center: Any = None,
+        center: ArrayLike | None = None,
         phase: float = 0.0,
     ) -> None:
         r = _arrays.real(radius, "radius")
@@ -306,7 +309,7 @@ class Samples(Gait):
     (True, True)
     """
 
-    def __init__(self, t: Any, s: Any, kind: str = "cubic") -> None:
+    def __init__(self, t: ArrayLike, s: ArrayLike, kind: str = "cubic") -> None:
         self.t = _arrays.real_array(t, "t", (1,))
         self.s = _arrays.real_array(s, "s", (2,))
         if self.s.shape[0] != self.t.shape[0]:

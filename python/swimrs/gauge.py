@@ -15,12 +15,17 @@ body velocity becomes ``xi~ = Ad_Omega xi + Omega d(Omega^-1)/dt``, so with ``xi
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _arrays
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .model import Model
 
 __all__ = [
     "Gauge",
@@ -91,7 +96,7 @@ class Gauge:
         self.offset, self.jacobian = offset, jacobian
 
     @classmethod
-    def linear(cls, matrix: Any, base: Any) -> Gauge:
+    def linear(cls, matrix: Any, base: ArrayLike) -> Gauge:
         """``Omega(s) = matrix (s - base)``: the identity at ``base``."""
         m = _arrays.bounded(_arrays.real_array(matrix, "matrix", (2,)), "matrix")
         b = _arrays.bounded(_arrays.real_array(base, "base", (1,)), "base")
@@ -112,7 +117,7 @@ class Gauge:
             )
         return om, jac
 
-    def connection(self, model: Any, s: Any) -> _F:
+    def connection(self, model: Model, s: ArrayLike) -> _F:
         """The transformed connection ``A~(s)`` (3, n)."""
         s = _shape(model, s)
         om, jac = self._at(s)
@@ -124,7 +129,7 @@ class Gauge:
         out[2] += jac[2]
         return np.asarray(out, dtype=np.float64)
 
-    def curvature(self, model: Any, s: Any) -> _F:
+    def curvature(self, model: Model, s: ArrayLike) -> _F:
         """The transformed curvature ``F~ = Ad_Omega F`` (3, n, n)."""
         s = _shape(model, s)
         om, _ = self._at(s)

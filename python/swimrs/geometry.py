@@ -18,7 +18,7 @@ Conventions: ``A_i`` is column ``i`` of the connection (``xi = M_r^-1 p - A s'``
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.polynomial import chebyshev as cheb
@@ -26,6 +26,10 @@ from numpy.typing import NDArray
 
 from . import _arrays
 from .gaits import as_gait
+
+if TYPE_CHECKING:
+    from .gaits import GaitLike
+    from .model import Model
 
 __all__ = [
     "curvature_derivative",
@@ -86,7 +90,7 @@ def se2_exp(z: _F) -> _F:
 
 
 def iterated_integrals(
-    gait: Any, period: float, n: int, panels: int = 64, nodes: int = 24
+    gait: GaitLike, period: float, n: int, panels: int = 64, nodes: int = 24
 ) -> tuple[_F, _F]:
     """Iterated integrals of a stroke over one period, about its start ``s(0)``:
     ``I2[i, j] = int u^i ds^j`` and ``I3[i, j, k] = int (int u^i ds^j) ds^k`` with
@@ -174,7 +178,7 @@ def curvature_derivative(a: _F, da: _F, d2a: _F) -> _F:
     return out
 
 
-def geometric_phase(model: Any, gait: Any, order: int = 3, printed: bool = False) -> _F:
+def geometric_phase(model: Model, gait: GaitLike, order: int = 3, printed: bool = False) -> _F:
     """Curvature prediction of the net motion of one period of a closed stroke with ``p = 0``.
 
     Parameters
@@ -223,7 +227,7 @@ def geometric_phase(model: Any, gait: Any, order: int = 3, printed: bool = False
     f = model.curvature(s0)
     i2, i3 = iterated_integrals(g, period, n)
     z = -0.5 * np.einsum("cij,ij->c", f, i2)
-    if o == 3:
+    if o == 3 and isinstance(model, Swimmer):  # order 3 was refused above for other models
         da = model.connection_derivatives(s0)
         d2a = model.connection_derivatives(s0, order=2)
         df = curvature_derivative(a, da, d2a)

@@ -52,7 +52,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import sympy as sp
@@ -61,6 +61,9 @@ from numpy.typing import NDArray
 from . import _arrays, _core
 from .model import Model, impulse_free
 from .shapes import RadialShape
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "ClosedFormModel",
@@ -295,7 +298,7 @@ class ClosedFormModel(Model):
             (self.eps, self.mass, self.fluid_density) if self.printed else None,
         )
 
-    def mass_matrix(self, s: Any) -> NDArray[np.float64]:
+    def mass_matrix(self, s: ArrayLike) -> NDArray[np.float64]:
         """``M_r(s)`` to first order in eps, (3, 3)."""
         a = self._s(s)
         return np.asarray(self._m0 + np.einsum("l,lij->ij", a, self._m1), dtype=np.float64)
@@ -306,7 +309,7 @@ class ClosedFormModel(Model):
         finite)."""
         return _arrays.bounded(self.shape._s(s), "shape parameter s")
 
-    def connection(self, s: Any) -> NDArray[np.float64]:
+    def connection(self, s: ArrayLike) -> NDArray[np.float64]:
         """The derived leading-order connection ``A(s)`` (3, n); ``xi = M_r^-1 p - A s'``."""
         return np.asarray(self._core.connection(self._s(s)), dtype=np.float64)
 
@@ -316,7 +319,7 @@ class ClosedFormModel(Model):
         m0 = sp.diag(M + sp.pi * rho, M + sp.pi * rho, M / 2)
         return (eps**2 * m0.inv() * n2).applyfunc(sp.simplify)
 
-    def curvature(self, s: Any) -> NDArray[np.float64]:
+    def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
         """Curvature ``F[c, i, j] = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) of the derived
         connection, with the conventions of :meth:`swimrs.Swimmer.curvature`."""
         a = self._s(s)
@@ -415,7 +418,7 @@ class ClosedFormModel(Model):
             (self.mass, self.fluid_density, self.eps, self.modes, self.printed),
         )
 
-    def shape_metric(self, s: Any, order: int = 0, progress: bool | None = None) -> Any:
+    def shape_metric(self, s: ArrayLike, order: int = 0, progress: bool | None = None) -> Any:
         """Not available: the paper's closed form gives ``M_r`` and ``N`` (the connection) but
         not the shape block ``M_d`` the metric needs; use :class:`swimrs.Swimmer`."""
         raise _arrays.InputError(

@@ -14,7 +14,7 @@ total on every call.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +22,11 @@ from numpy.typing import NDArray
 from . import _arrays, _core
 from .gaits import as_gait
 from .trajectory import simulate
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .gaits import GaitLike
 
 __all__ = [
     "holonomy",
@@ -46,7 +51,9 @@ def _closed_period(gait: Any, n: int) -> tuple[Any, float]:
     return g, g.period
 
 
-def holonomy(core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw: Any) -> _F:
+def holonomy(
+    core: Any, n: int, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kw: Any
+) -> _F:
     """Net rigid motion over one period, ``(dx, dy, dtheta)`` in the body frame at the start.
 
     Example
@@ -66,7 +73,7 @@ def holonomy(core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw:
 
 
 def phase_split(
-    core: Any, n: int, gait: Any, impulse: Any = (0.0, 0.0, 0.0), **kw: Any
+    core: Any, n: int, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kw: Any
 ) -> dict[str, Any]:
     """Total, dynamic and geometric phase of one period, as fixed-frame increments
     ``(d1, d2, theta)``; ``residual`` is ``|dynamic + geometric - total|``.

@@ -17,13 +17,23 @@ Example
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._flowplot import plot_flow, plot_forces
 from .shapes import Shape
 from .trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from matplotlib.axes import Axes
+    from numpy.typing import ArrayLike
+
+    from .gaits import Gait
+    from .model import Model
+    from .swimmer import Swimmer
 
 __all__ = [
     "animate",
@@ -53,7 +63,11 @@ def _axes(ax: Any, **fig_kw: Any) -> tuple[Any, Any]:
 
 
 def plot_path(
-    traj: Trajectory, shape: Shape, ax: Any = None, outlines: int = 10, title: str | None = None
+    traj: Trajectory,
+    shape: Shape,
+    ax: Axes | None = None,
+    outlines: int = 10,
+    title: str | None = None,
 ) -> Any:
     """The path of the body frame's origin coloured by time, with the body drawn at
     ``outlines`` instants (fixed frame).
@@ -158,7 +172,10 @@ def _first_period(traj: Trajectory, period: float | None) -> tuple[Any, Any, flo
 
 
 def plot_stroke(
-    traj: Trajectory, dims: tuple[int, int] = (0, 1), ax: Any = None, period: float | None = None
+    traj: Trajectory,
+    dims: tuple[int, int] = (0, 1),
+    ax: Axes | None = None,
+    period: float | None = None,
 ) -> Any:
     """The stroke in the plane ``dims`` of shape space: its first period (a closed stroke
     repeats itself), coloured by the phase ``t / T``, with arrows in its sense and its start
@@ -218,7 +235,7 @@ def _drift(traj: Trajectory) -> tuple[Any, Any, float, str]:
     return d_sp, d_ang, floor, what
 
 
-def plot_invariants(traj: Trajectory, ax: Any = None) -> Any:
+def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Any:
     """The body-frame impulse, and the largest drift so far of the spatial impulse
     ``R(theta)(p1, p2)`` and the angular impulse ``p3 + d x R(theta)(p1, p2)`` (relative to the
     impulse), on a log axis down to the rounding level: values below it are drawn on it, so
@@ -240,6 +257,7 @@ def plot_invariants(traj: Trajectory, ax: Any = None) -> Any:
     """
     import matplotlib.pyplot as plt
 
+    fig: Any
     if ax is None:
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True, constrained_layout=True)
     else:
@@ -261,7 +279,7 @@ def plot_invariants(traj: Trajectory, ax: Any = None) -> Any:
     return fig
 
 
-def plot_invariant_drift(trajectories: Any, ax: Any = None) -> Any:
+def plot_invariant_drift(trajectories: Any, ax: Axes | None = None) -> Any:
     """The largest drift so far of the invariants (the worse of spatial and angular impulse,
     relative to the impulse) of several models on one log axis: ``{label: Trajectory}``. The
     models derived from the equations of motion stay at the rounding level; the paper's
@@ -313,12 +331,12 @@ _LABELS = ("$x$", "$y$", r"$\theta$")
 
 
 def plot_curvature_map(
-    model: Any,
-    base: Any,
+    model: Swimmer,
+    base: ArrayLike,
     plane: tuple[int, int] = (0, 1),
     extent: float = 1.0,
     n: int = 61,
-    gait: Any = None,
+    gait: Gait | None = None,
 ) -> Any:
     """Heat maps of the three components of ``F_ij`` (``(i, j) = plane``) over the slice of
     shape space through ``base`` spanned by ``s_i`` and ``s_j`` (like the constraint-curvature
@@ -353,6 +371,10 @@ def plot_curvature_map(
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
     exact = pred = stroke = None
     if gait is not None:
+        if gait.period is None:
+            from . import _arrays
+
+            raise _arrays.InputError("the stroke drawn on a curvature map needs a period")
         exact = model.holonomy(gait)
         pred = model.geometric_phase(gait, order=2)
         ts = np.linspace(0, gait.period, 400)
@@ -411,7 +433,7 @@ def _math_name(name: str) -> str:
 
 def plot_rank_map(
     models: Any,
-    base: Any,
+    base: ArrayLike,
     plane: tuple[int, int] = (4, 5),
     extent: float = 5.0,
     n: int = 121,
@@ -470,7 +492,7 @@ def plot_rank_map(
 
 
 def plot_connection_field(
-    model: Any, base: Any, plane: tuple[int, int] = (0, 1), extent: float = 1.0, n: int = 17
+    model: Model, base: ArrayLike, plane: tuple[int, int] = (0, 1), extent: float = 1.0, n: int = 17
 ) -> Any:
     """The connection as vector fields on the slice: for each body velocity component ``c``,
     the arrows ``(A[c, i], A[c, j])`` of the one-form ``A_c`` restricted to the plane.
@@ -511,7 +533,7 @@ def plot_connection_field(
 
 
 def plot_gait_family(
-    parameter: Any, net: Any, label: str = "stroke radius r", ax: Any = None
+    parameter: ArrayLike, net: ArrayLike, label: str = "stroke radius r", ax: Axes | None = None
 ) -> Any:
     """Net displacement and rotation per cycle over a family of strokes (log-log when the
     family parameter and the motion are positive).
@@ -593,7 +615,7 @@ def _main_plane(gait: Any) -> tuple[int, int]:
 
 
 def plot_gait_optimum(
-    model: Any, optimum: Any, plane: tuple[int, int] | None = None, n: int = 41
+    model: Model, optimum: Any, plane: tuple[int, int] | None = None, n: int = 41
 ) -> Any:
     """The optimal loop of :func:`swimrs.design.optimize_gait` over the curvature it exploits:
     ``w . F_ij`` (the optimised direction's component of the curvature, ``w`` the direction's
@@ -758,7 +780,7 @@ def animate(
     fps: int = 20,
     trail: bool = True,
     fluid: str | None = None,
-    model: Any = None,
+    model: Model | None = None,
     grid: int = 64,
 ) -> Any:
     """An animation of the swimmer: the body outline at ``frames`` evenly spaced output times,
@@ -853,7 +875,7 @@ def animation(
     fps: int = 20,
     trail: bool = True,
     fluid: str | None = None,
-    model: Any = None,
+    model: Model | None = None,
     grid: int = 64,
 ) -> Any:
     """The animation :func:`animate` writes, as a ``matplotlib.animation.FuncAnimation`` (for

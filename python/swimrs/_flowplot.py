@@ -4,12 +4,20 @@ of the animations."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import _arrays
 from . import fluid as _fluid
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from numpy.typing import ArrayLike
+
+    from .model import Model
+    from .trajectory import Trajectory
 
 #: The fields an animation or a snapshot can show.
 FIELDS = ("speed", "pressure", "streamlines")
@@ -71,14 +79,14 @@ def _outline(flow: _fluid.Flow) -> Any:
 
 
 def plot_flow(
-    model: Any,
-    traj: Any,
+    model: Model,
+    traj: Trajectory,
     t: float,
     fluid: str = "pressure",
-    ax: Any = None,
+    ax: Axes | None = None,
     n: int = 120,
     reach: float = 2.5,
-) -> Any:
+) -> Figure:
     """The flow around the body at time ``t`` of ``traj``: the pressure (or the speed) in
     colour with a labelled colour bar, the lab streamlines over it, and the body.
 
@@ -122,6 +130,7 @@ def plot_flow(
     hi = np.array([c.real, c.imag]) + rc * size
     x, y, pts = grid(lo, hi, nn)
     shape = (len(y), len(x))
+    fig: Any
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.5, 5.5))
     else:
@@ -151,10 +160,13 @@ def plot_flow(
         f"flow at $t$ = {float(t):.3g}: $F$ = ({_g(fx, sc)}, {_g(fy, sc)}), torque {_g(tq, sc)}",
         fontsize=9,
     )
-    return fig
+    out: Figure = fig
+    return out
 
 
-def plot_forces(model: Any, traj: Any, times: Any = None, ax: Any = None) -> Any:
+def plot_forces(
+    model: Model, traj: Trajectory, times: ArrayLike | None = None, ax: Axes | None = None
+) -> Figure:
     """The paper's reinterpretation, seen: the force and torque of the fluid from the pressure
     integrated over the body (lines) beside the rate of change of the body's own momentum
     from the equations of motion (markers), and their difference on a log scale.
@@ -189,7 +201,8 @@ def plot_forces(model: Any, traj: Any, times: Any = None, ax: Any = None) -> Any
             2, 1, figsize=(6.5, 5.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
         )
     else:
-        fig, a1 = ax.figure, ax
+        fig_any: Any = ax.figure
+        fig, a1 = fig_any, ax
         a2 = a1.twinx()
     names = ("$F_x$", "$F_y$", r"$\tau$")
     for k in range(3):

@@ -90,17 +90,18 @@ def net_motion_per_cycle(
     ((2, 3), True)
     """
     _arrays.model(model)
-    strokes = gait_list(strokes, "strokes", "a list of gaits")
-    if not all(isinstance(g, Gait) for g in strokes):
+    given = gait_list(strokes, "strokes", "a list of gaits")
+    family = [g for g in given if isinstance(g, Gait)]
+    if len(family) != len(given):
         raise _arrays.InputError("strokes must be swimrs gaits (Circle, Ellipse, Fourier, ...)")
-    periods = {g.period for g in strokes}
-    if len(periods) != 1 or None in periods:
+    periods = {g.period for g in family}
+    period = periods.pop() if len(periods) == 1 else None
+    if period is None:
         raise _arrays.InputError("the strokes of a family must share one period")
-    period = periods.pop()
     kwargs.setdefault("rtol", 1e-11)
     kwargs.setdefault("progress", False)
     trs = model.simulate_many(
-        strokes, period, impulses=[impulse] * len(strokes), t_eval=[0.0, period], **kwargs
+        family, period, impulses=[impulse] * len(family), t_eval=[0.0, period], **kwargs
     )
     return np.array([tr.net_motion(period)[0] for tr in trs])
 

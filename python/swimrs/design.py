@@ -21,6 +21,7 @@ from .gaits import Fourier
 from .model import Model
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from numpy.typing import ArrayLike
 
 __all__ = [
@@ -429,7 +430,7 @@ class _Efficiency:
 def gait_efficiency(
     model: Model,
     gait: Fourier,
-    direction: Any = "x",
+    direction: str | ArrayLike = "x",
     cost: str = "euclidean_length",
     impulse: ArrayLike = (0.0, 0.0, 0.0),
 ) -> tuple[float, NDArray[np.float64]]:
@@ -467,7 +468,7 @@ def gait_efficiency(
 
 def optimize_gait(
     model: Model,
-    direction: Any = "x",
+    direction: str | ArrayLike = "x",
     cost: str = "euclidean_length",
     order: int = 4,
     period: float = 2 * np.pi,
@@ -747,7 +748,7 @@ class GaitOptimum:
     direction: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.eye(3)[0])
     cost_kind: str = "euclidean_length"
 
-    def plot(self, model: Model, plane: tuple[int, int] | None = None) -> Any:
+    def plot(self, model: Model, plane: tuple[int, int] | None = None) -> Figure:
         """:func:`swimrs.plotting.plot_gait_optimum`: the loop over the curvature map."""
         from .plotting import plot_gait_optimum
 

@@ -20,12 +20,12 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core
 
 if TYPE_CHECKING:
-    from numpy.typing import ArrayLike
+    pass
 
 __all__ = [
     "Circle",
@@ -363,7 +363,12 @@ class FunctionGait(Gait):
     array([0., 1.])
     """
 
-    def __init__(self, f: Callable[[float], Any], n_params: int, period: float | None = None):
+    def __init__(
+        self,
+        f: Callable[[float], tuple[ArrayLike, ArrayLike]],
+        n_params: int,
+        period: float | None = None,
+    ) -> None:
         if not callable(f):
             raise _arrays.InputError(f"f must be callable, got {f!r}")
         self.f = f
@@ -419,10 +424,10 @@ class FunctionGait(Gait):
 
 
 #: What the simulation functions take as a stroke: a gait, or a callable ``t -> (s, s')``.
-GaitLike = Gait | Callable[[float], Any]
+GaitLike = Gait | Callable[[float], tuple[ArrayLike, ArrayLike]]
 
 
-def as_gait(g: Any, n_params: int) -> Gait:
+def as_gait(g: GaitLike, n_params: int) -> Gait:
     """A :class:`Gait` from a gait or a callable; checks the number of parameters.
 
     Example

@@ -90,7 +90,9 @@ class Gauge:
     ((3, 2), (3, 2, 2))
     """
 
-    def __init__(self, offset: Callable[[_F], Any], jacobian: Callable[[_F], Any]) -> None:
+    def __init__(
+        self, offset: Callable[[_F], ArrayLike], jacobian: Callable[[_F], ArrayLike]
+    ) -> None:
         if not (callable(offset) and callable(jacobian)):
             raise _arrays.InputError("offset and jacobian must be callables of s")
         self.offset, self.jacobian = offset, jacobian

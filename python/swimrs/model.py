@@ -329,7 +329,7 @@ class Model:
 
     def phases(
         self, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kwargs: Any
-    ) -> dict[str, Any]:
+    ) -> dict[str, NDArray[np.float64] | float]:
         """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
         increments; eqs. theta_dyn_phase, state_dyn_phase); the sum is checked on every call."""
         return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)

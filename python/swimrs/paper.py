@@ -63,6 +63,9 @@ from .model import Model, impulse_free
 from .shapes import RadialShape
 
 if TYPE_CHECKING:
+    from ._symbolic import SymbolicSystem
+
+if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
 __all__ = [
@@ -348,7 +351,7 @@ class ClosedFormModel(Model):
                     )
         return out
 
-    def control_system(self, impulse: str = "free", symbolic: bool = False) -> Any:
+    def control_system(self, impulse: str = "free", symbolic: bool = False) -> SymbolicSystem:
         """The model as a :class:`swimrs.control.SymbolicSystem` (eqs. control_eq2 /
         control_eq_p2: spatial-frame translations, state ``(d1, d2, theta, [p,] s)``).
 
@@ -362,7 +365,8 @@ class ClosedFormModel(Model):
         cache = self.__dict__.setdefault("_control_cache", {})
         if key not in cache:
             cache[key] = self._control_system(*key)
-        return cache[key]
+        out: SymbolicSystem = cache[key]
+        return out
 
     def _control_system(self, free: bool, symbolic: bool) -> Any:
         from ._symbolic import SymbolicSystem
@@ -418,7 +422,9 @@ class ClosedFormModel(Model):
             (self.mass, self.fluid_density, self.eps, self.modes, self.printed),
         )
 
-    def shape_metric(self, s: ArrayLike, order: int = 0, progress: bool | None = None) -> Any:
+    def shape_metric(
+        self, s: ArrayLike, order: int = 0, progress: bool | None = None
+    ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Not available: the paper's closed form gives ``M_r`` and ``N`` (the connection) but
         not the shape block ``M_d`` the metric needs; use :class:`swimrs.Swimmer`."""
         raise _arrays.InputError(
@@ -426,7 +432,7 @@ class ClosedFormModel(Model):
             "model, swimrs.Swimmer(swimrs.RadialShape(...))"
         )
 
-    def control_core(self, free: bool) -> tuple[Any, bool]:
+    def control_core(self, free: bool) -> tuple[_core.ControlSystem, bool]:
         """The compiled :meth:`control_system` (see :class:`swimrs.model.Model`); the printed
         impulse rows are not those of Ham_reconstr, so nothing is known conserved for them."""
         free_ = bool(_arrays.boolean(free, "free"))

@@ -52,7 +52,11 @@ def _closed_period(gait: Any, n: int) -> tuple[Any, float]:
 
 
 def holonomy(
-    core: Any, n: int, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kw: Any
+    core: _core.Swimmer | _core.ClosedForm,
+    n: int,
+    gait: GaitLike,
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
+    **kw: Any,
 ) -> _F:
     """Net rigid motion over one period, ``(dx, dy, dtheta)`` in the body frame at the start.
 
@@ -73,8 +77,12 @@ def holonomy(
 
 
 def phase_split(
-    core: Any, n: int, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kw: Any
-) -> dict[str, Any]:
+    core: _core.Swimmer | _core.ClosedForm,
+    n: int,
+    gait: GaitLike,
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
+    **kw: Any,
+) -> dict[str, NDArray[np.float64] | float]:
     """Total, dynamic and geometric phase of one period, as fixed-frame increments
     ``(d1, d2, theta)``; ``residual`` is ``|dynamic + geometric - total|``.
 

@@ -26,11 +26,18 @@ from .shapes import Shape
 from .trajectory import Trajectory
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    import os
+    from collections.abc import Mapping, Sequence
+    from pathlib import Path
 
+    from matplotlib.animation import FuncAnimation
     from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
     from numpy.typing import ArrayLike
 
+    from ._planning import Plan
+    from .control import ControlModel
+    from .design import GaitOptimum
     from .gaits import Gait
     from .model import Model
     from .swimmer import Swimmer
@@ -53,13 +60,20 @@ __all__ = [
 ]
 
 
-def _axes(ax: Any, **fig_kw: Any) -> tuple[Any, Any]:
+def _axes(ax: Any, **fig_kw: Any) -> tuple[Figure, Any]:
     if ax is None:
         import matplotlib.pyplot as plt
 
         fig, ax = plt.subplots(**fig_kw)
         return fig, ax
-    return ax.figure, ax
+    return _figure(ax), ax
+
+
+def _figure(ax: Any) -> Figure:
+    """The top-level figure of an axes."""
+    fig = ax.get_figure(root=True) if hasattr(ax, "get_figure") else ax.figure
+    out: Figure = fig
+    return out
 
 
 def plot_path(
@@ -68,7 +82,7 @@ def plot_path(
     ax: Axes | None = None,
     outlines: int = 10,
     title: str | None = None,
-) -> Any:
+) -> Figure:
     """The path of the body frame's origin coloured by time, with the body drawn at
     ``outlines`` instants (fixed frame).
 
@@ -176,7 +190,7 @@ def plot_stroke(
     dims: tuple[int, int] = (0, 1),
     ax: Axes | None = None,
     period: float | None = None,
-) -> Any:
+) -> Figure:
     """The stroke in the plane ``dims`` of shape space: its first period (a closed stroke
     repeats itself), coloured by the phase ``t / T``, with arrows in its sense and its start
     marked (all the output times, coloured by ``t``, for a stroke without a period).
@@ -235,7 +249,7 @@ def _drift(traj: Trajectory) -> tuple[Any, Any, float, str]:
     return d_sp, d_ang, floor, what
 
 
-def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Any:
+def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Figure:
     """The body-frame impulse, and the largest drift so far of the spatial impulse
     ``R(theta)(p1, p2)`` and the angular impulse ``p3 + d x R(theta)(p1, p2)`` (relative to the
     impulse), on a log axis down to the rounding level: values below it are drawn on it, so
@@ -276,10 +290,11 @@ def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Any:
     a2.set_ylabel(f"largest drift so far\n{what}")
     a2.legend(fontsize=8, loc="upper left")
     a1.set_title("impulse, and the conservation of the invariants")
-    return fig
+    out: Figure = fig
+    return out
 
 
-def plot_invariant_drift(trajectories: Any, ax: Axes | None = None) -> Any:
+def plot_invariant_drift(trajectories: Mapping[str, Trajectory], ax: Axes | None = None) -> Figure:
     """The largest drift so far of the invariants (the worse of spatial and angular impulse,
     relative to the impulse) of several models on one log axis: ``{label: Trajectory}``. The
     models derived from the equations of motion stay at the rounding level; the paper's
@@ -337,7 +352,7 @@ def plot_curvature_map(
     extent: float = 1.0,
     n: int = 61,
     gait: Gait | None = None,
-) -> Any:
+) -> Figure:
     """Heat maps of the three components of ``F_ij`` (``(i, j) = plane``) over the slice of
     shape space through ``base`` spanned by ``s_i`` and ``s_j`` (like the constraint-curvature
     plots of geometric-mechanics toolkits), smoothly shaded, each colour bar labelled with its
@@ -432,15 +447,15 @@ def _math_name(name: str) -> str:
 
 
 def plot_rank_map(
-    models: Any,
+    models: ControlModel | Sequence[ControlModel],
     base: ArrayLike,
     plane: tuple[int, int] = (4, 5),
     extent: float = 5.0,
     n: int = 121,
     depth: int = 1,
     impulse: str = "zero",
-    labels: Any = None,
-) -> Any:
+    labels: Sequence[str] | None = None,
+) -> Figure:
     """``log10(sigma_min / sigma_max)`` of the bracket matrix (``swimrs.control``) over the
     slice of state space through ``base`` spanned by the coordinates ``plane`` — one panel per
     model, white contour where the rank drops below the dimension. Singular sets of the rank
@@ -462,8 +477,14 @@ def plot_rank_map(
     import matplotlib.pyplot as plt
 
     from . import control
+    from .model import Model as _Model
 
-    models = list(models) if isinstance(models, (list, tuple)) else [models]
+    mlist: list[ControlModel]
+    if isinstance(models, (_Model, control.SymbolicSystem)):
+        mlist = [models]
+    else:
+        mlist = list(models)
+    models = mlist
     labels = labels or [type(m).__name__ for m in models]
     b = np.asarray(base, dtype=float)
     u = np.linspace(-extent, extent, n)
@@ -493,7 +514,7 @@ def plot_rank_map(
 
 def plot_connection_field(
     model: Model, base: ArrayLike, plane: tuple[int, int] = (0, 1), extent: float = 1.0, n: int = 17
-) -> Any:
+) -> Figure:
     """The connection as vector fields on the slice: for each body velocity component ``c``,
     the arrows ``(A[c, i], A[c, j])`` of the one-form ``A_c`` restricted to the plane.
 
@@ -534,7 +555,7 @@ def plot_connection_field(
 
 def plot_gait_family(
     parameter: ArrayLike, net: ArrayLike, label: str = "stroke radius r", ax: Axes | None = None
-) -> Any:
+) -> Figure:
     """Net displacement and rotation per cycle over a family of strokes (log-log when the
     family parameter and the motion are positive).
 
@@ -615,8 +636,8 @@ def _main_plane(gait: Any) -> tuple[int, int]:
 
 
 def plot_gait_optimum(
-    model: Model, optimum: Any, plane: tuple[int, int] | None = None, n: int = 41
-) -> Any:
+    model: Model, optimum: GaitOptimum, plane: tuple[int, int] | None = None, n: int = 41
+) -> Figure:
     """The optimal loop of :func:`swimrs.design.optimize_gait` over the curvature it exploits:
     ``w . F_ij`` (the optimised direction's component of the curvature, ``w`` the direction's
     weight) on the slice of shape space through the loop's mean spanned by ``s_i, s_j``
@@ -693,7 +714,7 @@ def plot_gait_optimum(
     return fig
 
 
-def plot_plan(plan: Any, shape: Shape, outlines: int = 6) -> Any:
+def plot_plan(plan: Plan, shape: Shape, outlines: int = 6) -> Figure:
     """A point-to-point plan (:func:`swimrs.design.plan`), in three panels: the body at
     ``outlines`` instants along the path (true scale); the path alone, zoomed to its size,
     with the start, the target pose (marker and heading) and, with impulse, the drift of the
@@ -775,14 +796,14 @@ MAX_FRAMES = 10_000
 def animate(
     traj: Trajectory,
     shape: Shape | None,
-    path: Any,
+    path: str | os.PathLike[str],
     frames: int = 60,
     fps: int = 20,
     trail: bool = True,
     fluid: str | None = None,
     model: Model | None = None,
     grid: int = 64,
-) -> Any:
+) -> Path:
     """An animation of the swimmer: the body outline at ``frames`` evenly spaced output times,
     its heading, and the trail of the body frame's origin, on fixed axes that hold the whole
     motion; with ``fluid``, the fluid around it. Written with Pillow as a GIF (no ffmpeg
@@ -877,7 +898,7 @@ def animation(
     fluid: str | None = None,
     model: Model | None = None,
     grid: int = 64,
-) -> Any:
+) -> FuncAnimation:
     """The animation :func:`animate` writes, as a ``matplotlib.animation.FuncAnimation`` (for
     notebooks and galleries: ``anim.to_jshtml()``, or ``anim.save`` with a writer of your
     choice); same parameters.
@@ -896,7 +917,8 @@ def animation(
     from . import _arrays
 
     rate = _arrays.integer(fps, "fps", 1, 100)
-    return _animation(traj, shape, frames, rate, trail, fluid, model, grid)[1]
+    anim: FuncAnimation = _animation(traj, shape, frames, rate, trail, fluid, model, grid)[1]
+    return anim
 
 
 def _animation(

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core
 
@@ -51,11 +51,11 @@ class Shape:
             raise _arrays.InputError(f"s must be one shape of shape ({self.n_params},)")
         return a
 
-    def validate(self, s: Any) -> None:
+    def validate(self, s: ArrayLike) -> None:
         """Raise :class:`swimrs.ShapeError` unless ``s`` (shape ``(n,)``) is admissible."""
         self._core.validate(self._s(s))
 
-    def is_admissible(self, s: Any) -> bool:
+    def is_admissible(self, s: ArrayLike) -> bool:
         """True when ``s`` lies in the admissible set (never raises for finite ``s``)."""
         try:
             self.validate(s)
@@ -63,7 +63,7 @@ class Shape:
             return False
         return True
 
-    def boundary(self, s: Any = None, n: int = 256) -> NDArray[np.complex128]:
+    def boundary(self, s: ArrayLike | None = None, n: int = 256) -> NDArray[np.complex128]:
         """Boundary of the body at shape ``s``.
 
         Parameters
@@ -80,11 +80,11 @@ class Shape:
         """
         return self._core.boundary(self._s(s), _arrays.integer(n, "n", 3, MAX_BOUNDARY_POINTS))
 
-    def area(self, s: Any = None) -> float:
+    def area(self, s: ArrayLike | None = None) -> float:
         """Area of the body at shape ``s``."""
         return self._core.area(self._s(s))
 
-    def centroid(self, s: Any = None) -> complex:
+    def centroid(self, s: ArrayLike | None = None) -> complex:
         """Area centroid ``x + iy`` of the body region (see the family's notes)."""
         x, y = self._core.centroid(self._s(s))
         return complex(x, y)
@@ -135,17 +135,17 @@ class ConformalShape(Shape):
     def __reduce__(self) -> Any:
         return (ConformalShape, (self.m, self.normalize_area))
 
-    def t_norm(self, s: Any) -> float:
+    def t_norm(self, s: ArrayLike) -> float:
         """The T-norm ``sup_sigma |sum_k k c_k e^{i k sigma}|`` of ``s`` (admissible below 1)."""
         return self._core.t_norm(self._s(s))
 
-    def coefficients(self, s: Any) -> NDArray[np.complex128]:
+    def coefficients(self, s: ArrayLike) -> NDArray[np.complex128]:
         """The complex coefficients ``c_k = a_k + i b_k``, shape ``(m,)``."""
         a = _arrays.finite(self._s(s), "shape parameter s")
         return a[0::2] + 1j * a[1::2]
 
     @staticmethod
-    def from_mason_burdick(s: Any, eps: float) -> NDArray[np.float64]:
+    def from_mason_burdick(s: ArrayLike, eps: float) -> NDArray[np.float64]:
         """Conformal parameters ``(a_1, b_1, a_2, b_2)`` with the Mason–Burdick boundary of
         amplitude ``eps`` to first order: ``(eps s_1, 0, eps s_2, eps s_3)``; works on ``(3,)``
         or ``(k, 3)``."""
@@ -209,7 +209,7 @@ class RadialShape(Shape):
         """The Mason–Burdick swimmer: modes ``(cos 2σ, cos 3σ, sin 3σ)``."""
         return cls([("cos", 2), ("cos", 3), ("sin", 3)], eps)
 
-    def min_radius(self, s: Any) -> float:
+    def min_radius(self, s: ArrayLike) -> float:
         """``min_sigma F(sigma, s)`` (admissible above 0)."""
         return self._core.min_radius(self._s(s))
 
@@ -237,7 +237,7 @@ class SwimrsWarning(UserWarning):
 DATA_TAIL_WARN = 1e-6
 
 
-def closed_samples(points: Any, name: str = "points") -> NDArray[np.complex128]:
+def closed_samples(points: ArrayLike, name: str = "points") -> NDArray[np.complex128]:
     """Curve samples without a repeated closing point: ``linspace(0, 2 pi, n)`` with the endpoint
     repeats the first point; it is dropped with a :class:`SwimrsWarning`."""
     p = _arrays.points(points, name)
@@ -293,7 +293,7 @@ class CurveShape(Shape):
     [0, 1, 2, 3]
     """
 
-    def __init__(self, points: Any, corners: Sequence[int] | None = None) -> None:
+    def __init__(self, points: ArrayLike, corners: Sequence[int] | None = None) -> None:
         self.points = closed_samples(points)
         if corners is None:
             self.corners: list[int] | None = None

@@ -437,7 +437,7 @@ class Swimmer(Model):
 
 
 def added_mass(
-    shape_or_points: Shape | ArrayLike,
+    shape_or_points: CurveShape | ArrayLike,
     fluid_density: float = 1.0,
     n_boundary: int | None = None,
     solver_tol: float = 1e-12,

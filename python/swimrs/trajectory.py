@@ -2,15 +2,22 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core, _files
 from ._progress import progress_bar
-from .gaits import Gait, as_gait
+from .gaits import Gait, GaitLike, as_gait
+
+if TYPE_CHECKING:
+    import pandas
+
+    from .model import Model
+    from .shapes import Shape
 
 _F = NDArray[np.float64]
 
@@ -118,11 +125,11 @@ class Trajectory:
     def animate(
         self,
         path: str | Path,
-        shape: Any = None,
+        shape: Shape | None = None,
         frames: int = 60,
         fps: int = 20,
         fluid: str | None = None,
-        model: Any = None,
+        model: Model | None = None,
     ) -> Path:
         """An animated GIF (or MP4 with ffmpeg) of the body along the motion, with the fluid
         around it (``fluid="streamlines" | "pressure" | "speed"``, which needs ``model``, the
@@ -270,7 +277,7 @@ class Trajectory:
         except (TypeError, ValueError) as e:
             raise _arrays.InputError(f"{str(path)!r} is not a valid trajectory file: {e}") from None
 
-    def to_pandas(self) -> Any:
+    def to_pandas(self) -> pandas.DataFrame:
         """The trajectory as a ``pandas.DataFrame`` indexed by ``t``: columns ``d1, d2, theta,
         p1, p2, p3, s1.., sdot1..`` (as :meth:`to_csv`). Needs pandas (``pip install pandas``).
 
@@ -341,7 +348,7 @@ def _stats(stats: Any) -> dict[str, int]:
 
 
 def output_times(
-    t_end: float, period: float | None, t_eval: Any, values: int = 1, items: int = 1
+    t_end: float, period: float | None, t_eval: ArrayLike | None, values: int = 1, items: int = 1
 ) -> _F:
     """Output times: ``t_eval``, or 100 per period (multiples of the period included).
 
@@ -373,7 +380,9 @@ def output_times(
     return np.linspace(0.0, t_end, 1001)
 
 
-def initial_state(n: int, gait: Gait, pose: Any, impulse: Any, idx: int | None = None) -> _F:
+def initial_state(
+    n: int, gait: Gait, pose: ArrayLike, impulse: ArrayLike, idx: int | None = None
+) -> _F:
     """``(d1, d2, theta, p1, p2, p3, s(0))``."""
     where = "" if idx is None else f" of item {idx}"
     po = _arrays.real_array(pose, f"pose{where}", (1,))
@@ -428,16 +437,16 @@ def _per_item(x: Any, name: str, k: int) -> _F:
 
 
 def simulate(
-    core_model: Any,
+    core_model: _core.Swimmer | _core.ClosedForm,
     n: int,
-    gait: Any,
+    gait: GaitLike,
     t_end: float,
-    impulse: Any = (0.0, 0.0, 0.0),
-    pose: Any = (0.0, 0.0, 0.0),
+    impulse: ArrayLike = (0.0, 0.0, 0.0),
+    pose: ArrayLike = (0.0, 0.0, 0.0),
     rtol: float = 1e-10,
     atol: float = 1e-12,
     method: str = "dopri5",
-    t_eval: Any = None,
+    t_eval: ArrayLike | None = None,
     max_steps: int = 1_000_000,
     step: float | None = None,
     fixed_step: bool = False,
@@ -485,8 +494,10 @@ def simulate(
 
 
 def gait_list(
-    gaits: Any, name: str = "gaits", what: str = "a gait or a list of gaits"
-) -> list[Any]:
+    gaits: GaitLike | Sequence[GaitLike],
+    name: str = "gaits",
+    what: str = "a gait or a list of gaits",
+) -> list[GaitLike]:
     """The gaits of an ensemble: one gait (shared by every item) or a non-empty list."""
     if isinstance(gaits, Gait) or callable(gaits):
         return [gaits]
@@ -500,16 +511,16 @@ def gait_list(
 
 
 def simulate_many(
-    core_model: Any,
+    core_model: _core.Swimmer | _core.ClosedForm,
     n: int,
-    gaits: Any,
+    gaits: GaitLike | Sequence[GaitLike],
     t_end: float,
-    impulses: Any = None,
-    poses: Any = None,
+    impulses: ArrayLike | None = None,
+    poses: ArrayLike | None = None,
     rtol: float = 1e-10,
     atol: float = 1e-12,
     method: str = "dopri5",
-    t_eval: Any = None,
+    t_eval: ArrayLike | None = None,
     max_steps: int = 1_000_000,
     step: float | None = None,
     fixed_step: bool = False,
@@ -524,7 +535,9 @@ def simulate_many(
             )
     te, rt, at = _check_common(t_end, rtol, atol)
     st, ms, fs = _options(step, max_steps, fixed_step)
-    k = max([len(glist)] + [len(x) for x in (impulses, poses) if x is not None and np.ndim(x)])
+    k = max(
+        [len(glist)] + [np.shape(x)[0] for x in (impulses, poses) if x is not None and np.ndim(x)]
+    )
     imps = _per_item(impulses, "impulses", k)
     pos = _per_item(poses, "poses", k)
     if len(glist) not in (1, k) or len(imps) != k or len(pos) != k:

@@ -268,3 +268,30 @@ def test_bad_times_and_models_are_refused_clearly():
     sq = swimrs.CurveShape.polygon([1 + 1j, -1 + 1j, -1 - 1j, 1 - 1j])
     with pytest.raises(swimrs.SwimrsError, match="corner"):
         fluid.Flow(swimrs.Swimmer(sq), [])
+
+
+def test_a_c_shaped_body_whose_centroid_is_in_the_fluid():
+    # the body frame's origin (the centroid) lies outside this crescent: the Cauchy integrals
+    # take another interior reference point, and the field still matches Green's representation
+    t = 2 * np.pi * np.arange(256) / 256
+    sh = swimrs.CurveShape((1 + 0.25 * np.sin(t)) * np.exp(2j * np.cos(t)))
+    sw = swimrs.Swimmer(sh, mass=1.0, fluid_density=1.0)
+    xi = (0.3, 0.2, 0.1)
+    f = fluid.Flow(sw, [], xi=xi)
+    assert abs(f._interior()) > 0.1
+    pts = np.array([3 + 1j, -2 - 2j, 0j])  # the origin is a point of the fluid here
+    ref = sw.potential([], list(xi), pts)
+    assert np.max(np.abs(f.potential(pts, "body") - ref)) < 1e-11
+    xb, nrm = _normals(f)
+    ub = f._b["ub"]
+    err = []
+    for d in (1e-5, 1e-6):
+        v = f.velocity(xb[::17] + d * nrm[::17], "body")
+        err.append(np.max(np.abs(np.real(np.conj(v - ub[::17]) * nrm[::17]))))
+    assert err[1] < 0.2 * err[0]  # the normal velocity tends to the Neumann data like d
+
+
+@pytest.mark.parametrize("n", [8, 10, 50])
+def test_small_fixed_node_counts_have_an_estimate(n):
+    f = fluid.Flow(_circle_model(), [0.1, 0.0], xi=(1.0, 0.0, 0.0), n_boundary=n)
+    assert f.n == n and np.isfinite(f.error_estimate)

@@ -52,8 +52,9 @@ of ``d_t W`` at fixed points, ``(d/dt) W(x(sigma, t))|_sigma - W'(x) x_t``.
 ``(Q / 2 pi) log r``, ``p_inf`` is infinite and the pressure is defined up to a function of time
 (a uniform pressure, which exerts no force or torque). The potential is taken with its source
 part zero on the body — the monopole convention of the mass matrices — and the stream function
-is zero at the boundary node ``sigma = 0``; with net flux it jumps by ``Q`` across a cut from the
-body frame's origin along the negative body-frame ``x`` axis. Without net flux (rigid motion,
+is zero at the boundary node ``sigma = 0``; with net flux it jumps by ``Q`` across a cut from an
+interior reference point (the body frame's origin, unless it is outside the body or too close
+to its boundary) along the negative body-frame ``x`` axis. Without net flux (rigid motion,
 area-preserving families) the pressure is ``p - p_inf``, unambiguous.
 
 Supported: the conformal and radial families (whatever solver the swimmer's mass matrices use:
@@ -192,8 +193,9 @@ class Flow:
         Boundary nodes used.
     error_estimate : float
         The larger of ``|F_N - F_{N/2}|`` over ``\\oint |p| ds`` (force and torque together)
-        and the weight of the upper half of the wavenumbers of the boundary data the field is
-        made of (velocity and potential), against their size.
+        and the largest coefficient in the upper half of the wavenumbers of the boundary data
+        the field is made of (velocity and potential), against their size (at least the
+        rounding floor ``8 N eps``).
 
     Example
     -------
@@ -246,7 +248,10 @@ class Flow:
             if nb % 2:
                 raise _arrays.InputError(f"n_boundary={nb} must be even")
             self._set(nb)
-            self.error_estimate = self._estimate(self._level(nb // 2))
+            # the estimate against the even level below (or above, for the smallest counts)
+            half = nb // 2 - (nb // 2) % 2
+            other = half if half >= 8 else 2 * nb
+            self.error_estimate = self._estimate(self._level(other))
             return
         nb = _start_nodes(model, k.s)
         self._set(nb)
@@ -259,7 +264,7 @@ class Flow:
             nb *= 2
             if err <= self.tol:
                 break
-        if self.error_estimate > self.tol:
+        if not self.error_estimate <= self.tol:  # NaN too
             raise _core.SolverError(
                 f"the boundary quadrature of the pressure did not reach tol={self.tol:g} with "
                 f"{self.n} nodes (estimate {self.error_estimate:.2e}); raise tol or pass "
@@ -313,6 +318,17 @@ class Flow:
         self._b = lv
         self.n = lv["n"]
         self._exterior: dict[str, Any] = {}
+        self._centre: complex | None = None
+
+    def _interior(self) -> complex:
+        """The reference point of the Cauchy integrals and of the source's logarithm: the body
+        frame's origin when it lies inside, well away from the boundary (40 node spacings of
+        phase, so the trapezoid rule gives ``h_inf`` to rounding); otherwise the deepest of the
+        points ``x_j - delta n_j`` along the inward normals (a C-shaped body's centroid lies in
+        the fluid)."""
+        if self._centre is None:
+            self._centre = _interior_point(self._b["x"], self._b["dx"])
+        return self._centre
 
     def _estimate_against(self, fine: dict[str, Any]) -> float:
         return max(_difference(self._b, fine), _tail(fine))
@@ -367,7 +383,7 @@ class Flow:
         b = self._b
         d = b["d"]
         n = b["n"]
-        logx = _unwrapped_log(b["x"])
+        logx = _unwrapped_log(b["x"] - self._interior())
         if key == "velocity":
             return np.conj(b["tau"]) * (b["psi_t"] + 1j * b["psi_n"]), 0.0, 0j
         if key == "potential":
@@ -394,10 +410,11 @@ class Flow:
             hs.append(h)
             logs.append(a)
         b = self._b
-        vals, _hinf = _core.exterior_cauchy(b["x"], b["dx"], np.array(hs), (0.0, 0.0), x)
+        c = self._interior()
+        vals, _hinf = _core.exterior_cauchy(b["x"], b["dx"], np.array(hs), (c.real, c.imag), x)
         out = []
         with np.errstate(invalid="ignore", divide="ignore"):
-            lx = np.log(x)
+            lx = np.log(x - c)
         for v, a in zip(vals, logs, strict=True):
             out.append(v + a * lx if a != 0 else v)
         return out
@@ -469,10 +486,41 @@ def _difference(coarse: dict[str, Any], fine: dict[str, Any]) -> float:
     return float(df / scale)
 
 
+def _interior_point(x: _C, dx: _C) -> complex:
+    """A point deep inside the closed curve with nodes ``x`` and ``dx/dsigma`` ``dx``
+    (counter-clockwise); see :meth:`Flow._interior`."""
+    n = len(x)
+    dy = dx * (2 * np.pi / n)
+    spacing = float(np.max(np.abs(dy)))
+
+    def depth(p: complex) -> float:
+        wind = np.sum(dy / (x - p)).imag / (2 * np.pi)
+        if not abs(wind - 1) < 1e-6:
+            return -1.0
+        return float(np.min(np.abs(x - p)))
+
+    if 2 * np.pi * depth(0j) / spacing >= 40:
+        return 0j
+    inward = 1j * dx / np.abs(dx)  # -(-i x') / |x'|
+    size = float(np.ptp(x.real) + np.ptp(x.imag))
+    best, best_depth = 0j, depth(0j)
+    for frac in (0.02, 0.05, 0.1, 0.2, 0.3):
+        for p in x + frac * size * inward:
+            d = depth(complex(p))
+            if d > best_depth:
+                best, best_depth = complex(p), d
+    if best_depth <= 0:
+        raise _core.SolverError(
+            "no interior reference point found for the field's Cauchy integrals"
+        )
+    return best
+
+
 def _tail(lv: dict[str, Any]) -> float:
     """How well the nodes resolve the boundary data the field is made of (the complex velocity
-    and the potential): the weight of the upper half of their wavenumbers against their size —
-    the trigonometric interpolants the near-field panels are sampled from err by about this."""
+    and the potential): the largest coefficient in the upper half of their wavenumbers against
+    their size, or the rounding floor ``8 N eps`` of a spectral derivative when it is below
+    (the interpolants the near-field panels are sampled from err by about this)."""
     worst = 0.0
     w = np.conj(lv["tau"]) * (lv["psi_t"] + 1j * lv["psi_n"])
     for v in (w, lv["psi"].astype(complex)):
@@ -480,8 +528,8 @@ def _tail(lv: dict[str, Any]) -> float:
         c = np.abs(np.fft.fft(v)) / n
         k = np.abs(np.fft.fftfreq(n, 1.0 / n))
         size = max(float(np.max(np.abs(v))), 1e-300)
-        worst = max(worst, float(c[k >= n // 4].sum()) / size)
-    return worst
+        worst = max(worst, float(c[k >= n // 4].max()) / size)
+    return max(worst, 8.0 * int(lv["n"]) * float(np.finfo(float).eps))
 
 
 def _start_nodes(model: Any, s: _F) -> int:

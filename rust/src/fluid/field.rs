@@ -142,9 +142,10 @@ impl Exterior {
     /// `dx/dsigma`, the values `h[f][j]` of bounded analytic functions and a point inside.
     pub fn new(x: &[Cx<f64>], dx: &[Cx<f64>], h: &[Vec<Cx<f64>>], inside: Cx<f64>) -> Result<Self> {
         let n = x.len();
-        if n < 8 || h.iter().any(|v| v.len() != n) || dx.len() != n {
+        let max = crate::model::MAX_BOUNDARY;
+        if !(8..=max).contains(&n) || h.iter().any(|v| v.len() != n) || dx.len() != n {
             return Err(Error::Input(format!(
-                "boundary data need 8 or more nodes and one value per node ({n} nodes)"
+                "boundary data need 8 to {max} nodes and one value per node ({n} nodes)"
             )));
         }
         let w = 2.0 * PI / n as f64;
@@ -153,7 +154,8 @@ impl Exterior {
             .iter()
             .zip(&dy)
             .fold(Cx::zero(), |a, (y, d)| a + d.quot(*y - inside));
-        if (wind.im - 2.0 * PI).abs() > 1e-6 {
+        // also refuses a NaN (a reference point on a node)
+        if !((wind.im - 2.0 * PI).abs() <= 1e-9 * 2.0 * PI) {
             return Err(Error::Solver(format!(
                 "the point ({}, {}) is not inside the body (winding number {:.3}): no interior \
                  reference point for the Cauchy integrals",
@@ -187,8 +189,12 @@ impl Exterior {
         })
     }
 
-    /// The panels (made on first use): `max(8, N / 4)` of them, enough for 16 nodes each to
-    /// resolve the interpolants' top wavenumber `N / 2` to rounding.
+    /// The panels (made on first use, before any parallel loop over points: a `OnceLock`
+    /// initialised from inside rayon workers can re-enter itself through work stealing):
+    /// `max(8, N / 4)` of them, 16 nodes each, so that a panel spans two periods of the
+    /// interpolants' top wavenumber `N / 2`. The degree-15 interpolant on a panel is exact to
+    /// about `1e-10` at wavenumber `N / 4` and `2e-5` at `N / 2`: the accuracy rests on the
+    /// data's upper wavenumbers being small, which `swimrs.fluid.Flow` checks.
     fn panels(&self) -> &[Panel] {
         self.panels.get_or_init(|| {
             let np = (self.n / 4).max(8);
@@ -253,6 +259,8 @@ impl Exterior {
     pub fn eval(&self, points: &[Cx<f64>]) -> Result<Vec<Vec<Cx<f64>>>> {
         let nf = self.coef_h.len();
         let two_pi_i = Cx::new(0.0, 2.0 * PI);
+        // made here, outside the parallel loop (see `panels`)
+        let _ = self.panels();
         let per_point: Vec<Vec<Cx<f64>>> = points
             .par_iter()
             .map(|&p| {

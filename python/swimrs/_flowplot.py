@@ -107,9 +107,7 @@ def plot_flow(
     >>> matplotlib.use('Agg')
     >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
-    >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import gaits, plotting
     >>> sw = swimrs.Swimmer(swimrs.ConformalShape(1))
     >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
     ...                  t_eval=[0.0, 0.5, 1.0])
@@ -179,9 +177,7 @@ def plot_forces(
     >>> matplotlib.use('Agg')
     >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
-    >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import gaits, plotting
     >>> sw = swimrs.Swimmer(swimrs.ConformalShape(1))
     >>> tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, impulse=(0.2, 0, 0),
     ...                  t_eval=[0.0, 0.5, 1.0])

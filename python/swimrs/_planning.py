@@ -52,10 +52,8 @@ class Plan:
 
     Example
     -------
-    >>> import numpy as np
-    >>> from swimrs import design, gaits, paper
+    >>> from swimrs import design, paper
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
     >>> type(p).__name__, p.error < 1e-9
     ('Plan', True)

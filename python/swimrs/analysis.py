@@ -33,8 +33,7 @@ def circles(
     Example
     -------
     >>> import numpy as np
-    >>> from swimrs import analysis, paper
-    >>> cf = paper.ClosedFormModel()
+    >>> from swimrs import analysis
     >>> strokes = analysis.circles(np.zeros(3), (0, 1), [0.5, 1.0])
     >>> len(strokes), type(strokes[0]).__name__
     (2, 'Circle')
@@ -61,8 +60,7 @@ def ellipses_by_phase(
     Example
     -------
     >>> import numpy as np
-    >>> from swimrs import analysis, paper
-    >>> cf = paper.ClosedFormModel()
+    >>> from swimrs import analysis
     >>> strokes = analysis.ellipses_by_phase(np.zeros(3), (0, 1), (1.0, 0.5), [0.0, np.pi / 2])
     >>> len(strokes)
     2

@@ -155,10 +155,8 @@ def system(model: ControlModel, impulse: str = "free") -> _System:
 
     Example
     -------
-    >>> import numpy as np
     >>> from swimrs import control, paper
     >>> cf = paper.ClosedFormModel()
-    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
     >>> sysm = control.system(cf, impulse='free')
     >>> sysm.names, sysm.field_names
     (['d1', 'd2', 'theta', 'p1', 'p2', 'p3', 's1', 's2', 's3'], ['f', 'g1', 'g2', 'g3'])
@@ -670,10 +668,8 @@ class ScanResult:
 
     Example
     -------
-    >>> import numpy as np
     >>> from swimrs import control, paper
     >>> cf = paper.ClosedFormModel()
-    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
     >>> res = control.rank_scan(cf, 100, low=[-1] * 6, high=[1] * 6, depth=1, impulse='zero',
     ...                        seed=0, progress=False)
     >>> res.histogram
@@ -1004,10 +1000,8 @@ def rank_scan(
 
     Example
     -------
-    >>> import numpy as np
     >>> from swimrs import control, paper
     >>> cf = paper.ClosedFormModel()
-    >>> q = np.array([0.1, -0.2, 0.4, 0.5, 0.2, -0.3, 0.3, 0.1, -0.2])  # (d1, d2, theta, p, s)
     >>> res = control.rank_scan(cf, 1000, low=[-1, -1, -3, -2, -2, -2], high=[1, 1, 3, 2, 2, 2],
     ...                        depth=1, impulse='zero', seed=0, progress=False)
     >>> res.histogram

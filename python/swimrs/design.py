@@ -42,8 +42,7 @@ def fourier_coefficients(gait: Fourier) -> NDArray[np.float64]:
     Example
     -------
     >>> import numpy as np
-    >>> from swimrs import design, gaits, paper
-    >>> cf = paper.ClosedFormModel()
+    >>> from swimrs import design, gaits
     >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> design.fourier_coefficients(g).shape  # mean, then cos and sin of each harmonic
     (9,)
@@ -534,10 +533,8 @@ def optimize_gait(
 
     Example
     -------
-    >>> import numpy as np
-    >>> from swimrs import design, gaits, paper
+    >>> from swimrs import design, paper
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
     >>> bool(opt.net[0] > 0), opt.cost_kind
     (True, 'euclidean_length')
@@ -725,10 +722,8 @@ class GaitOptimum:
 
     Example
     -------
-    >>> import numpy as np
-    >>> from swimrs import design, gaits, paper
+    >>> from swimrs import design, paper
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
     >>> type(opt).__name__, opt.gait.cos.shape, opt.efficiency > 0
     ('GaitOptimum', (1, 3), True)
@@ -837,9 +832,8 @@ def plan(
     Example
     -------
     >>> import numpy as np
-    >>> from swimrs import design, gaits, paper
+    >>> from swimrs import design, paper
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> p = design.plan(cf, (0.01, -0.005, 0.01), order=2, optimize=False)
     >>> p.error < 1e-9, np.round(p.trajectory.pose[-1], 6)
     (True, array([ 0.01 , -0.005,  0.01 ]))

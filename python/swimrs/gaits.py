@@ -432,7 +432,6 @@ def as_gait(g: GaitLike, n_params: int) -> Gait:
 
     Example
     -------
-    >>> import numpy as np
     >>> from swimrs import gaits
     >>> g = gaits.as_gait(lambda t: ([t, 0.0], [1.0, 0.0]), 2)
     >>> type(g).__name__, g.n_params

@@ -367,9 +367,7 @@ def plot_curvature_map(
     >>> matplotlib.use('Agg')
     >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
-    >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import plotting
     >>> sw = swimrs.Swimmer(swimrs.ConformalShape(2))
     >>> fig = plotting.plot_curvature_map(sw, np.zeros(4), (0, 1), extent=0.2, n=11)
     >>> fig.axes[0].get_xlabel()
@@ -467,9 +465,8 @@ def plot_rank_map(
     >>> matplotlib.use('Agg')
     >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
+    >>> from swimrs import paper, plotting
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> fig = plotting.plot_rank_map([cf], np.zeros(6), extent=5.0, n=11)
     >>> fig.axes[0].get_xlabel()
     '$s_{2}$'
@@ -524,9 +521,7 @@ def plot_connection_field(
     >>> matplotlib.use('Agg')
     >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
-    >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
+    >>> from swimrs import plotting
     >>> sw = swimrs.Swimmer(swimrs.ConformalShape(2))
     >>> fig = plotting.plot_connection_field(sw, np.zeros(4), (0, 1), extent=0.2, n=9)
     >>> len(fig.axes) >= 1
@@ -565,9 +560,8 @@ def plot_gait_family(
     >>> matplotlib.use('Agg')
     >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
+    >>> from swimrs import paper, plotting
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> from swimrs import analysis
     >>> strokes = analysis.circles(np.zeros(3), (0, 1), [0.5, 1.0])
     >>> net = analysis.net_motion_per_cycle(cf, strokes)
@@ -649,11 +643,9 @@ def plot_gait_optimum(
     -------
     >>> import matplotlib
     >>> matplotlib.use('Agg')
-    >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
+    >>> from swimrs import paper, plotting
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> from swimrs import design
     >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
     >>> fig = plotting.plot_gait_optimum(cf, opt)
@@ -724,11 +716,9 @@ def plot_plan(plan: Plan, shape: Shape, outlines: int = 6) -> Figure:
     -------
     >>> import matplotlib
     >>> matplotlib.use('Agg')
-    >>> import numpy as np
     >>> import swimrs
-    >>> from swimrs import gaits, paper, plotting
+    >>> from swimrs import paper, plotting
     >>> cf = paper.ClosedFormModel()
-    >>> g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
     >>> from swimrs import design
     >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
     >>> fig = plotting.plot_plan(p, cf.shape)

@@ -337,14 +337,7 @@ fn locate_conformal(
     p: Cx<f64>,
 ) -> Result<Option<Cx<f64>>> {
     let n = b.x.len();
-    let (mut best, mut j) = (f64::INFINITY, 0);
-    for (i, x) in b.x.iter().enumerate() {
-        let r = (p - *x).abs();
-        if r < best {
-            best = r;
-            j = i;
-        }
-    }
+    let (j, best) = crate::fluid::field::nearest_node(&b.x, p);
     let spacing = b.dx[j].abs() * 2.0 * std::f64::consts::PI / n as f64;
     if best > 4.0 * spacing {
         return if winding(&b.x, p) {

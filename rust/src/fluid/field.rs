@@ -85,6 +85,19 @@ fn trig(c: &[Cx<f64>], sigma: f64) -> [Cx<f64>; 3] {
     out
 }
 
+/// The node of `x` nearest to `p` and its distance.
+pub fn nearest_node(x: &[Cx<f64>], p: Cx<f64>) -> (usize, f64) {
+    let (mut best, mut jb) = (f64::INFINITY, 0);
+    for (j, y) in x.iter().enumerate() {
+        let r = (p - *y).abs();
+        if r < best {
+            best = r;
+            jb = j;
+        }
+    }
+    (jb, best)
+}
+
 /// Nodes and weights of the 16-point Gauss–Legendre rule on `[-1, 1]` (Newton on `P_16`).
 fn gauss_legendre() -> ([f64; GL], [f64; GL]) {
     let (mut x, mut w) = ([0.0; GL], [0.0; GL]);
@@ -271,14 +284,7 @@ impl Exterior {
                         p.re, p.im
                     )));
                 }
-                let (mut best, mut jb) = (f64::INFINITY, 0);
-                for (j, y) in self.x.iter().enumerate() {
-                    let r = (p - *y).abs();
-                    if r < best {
-                        best = r;
-                        jb = j;
-                    }
-                }
+                let (jb, best) = nearest_node(&self.x, p);
                 let sp = self.dy[jb].abs();
                 if 2.0 * PI * best / sp >= 40.0 {
                     let mut den = Cx::zero();

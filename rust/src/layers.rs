@@ -2,7 +2,8 @@
 //!
 //! The rooms from the ground up; a room may name `crate::<room>` only for rooms earlier in
 //! [`FLOORS`]. The test reads every source file (test modules included, comments excluded), so
-//! an upward use or a cycle fails `cargo test` with the offending file and line.
+//! an upward use or a cycle fails `cargo test` with the offending file and line. The binding
+//! (`python`) names only the facade [`crate::api`], never a room directly.
 
 /// The rooms in order, ground floor first. `python` (the binding) and `lib` sit on top.
 pub const FLOORS: &[&str] = &[
@@ -25,6 +26,7 @@ pub const FLOORS: &[&str] = &[
     "paper",
     "control",
     "design",
+    "api",
     "python",
     "lib",
 ];
@@ -66,11 +68,21 @@ fn uses(src: &std::path::Path) -> Vec<(String, String, String, usize)> {
     out
 }
 
-/// The edges that break the order: a room naming itself above, or a room not in [`FLOORS`].
+/// The rooms a front end may name: only the facade.
+const FRONT_ENDS: &[&str] = &["python"];
+
+/// The edges that break the order: a room naming itself above, a room not in [`FLOORS`], or a
+/// front end naming a room past the facade.
 fn violations(edges: &[(String, String, String, usize)]) -> Vec<String> {
     let floor = |r: &str| FLOORS.iter().position(|f| *f == r);
     let mut bad = vec![];
     for (a, b, file, line) in edges {
+        if FRONT_ENDS.contains(&a.as_str()) && b != "api" {
+            bad.push(format!(
+                "{file}:{line}: {a} uses {b}; a front end names only the facade (api)"
+            ));
+            continue;
+        }
         match (floor(a), floor(b)) {
             (Some(i), Some(j)) if j < i => {}
             (Some(_), Some(_)) => bad.push(format!("{file}:{line}: {a} uses {b}, a room above it")),
@@ -104,5 +116,9 @@ mod tests {
         assert_eq!(violations(&cycle).len(), 1);
         let down = vec![("mass".into(), "model".into(), "mass/a.rs".into(), 1)];
         assert!(violations(&down).is_empty());
+        let past = vec![("python".into(), "mass".into(), "python/a.rs".into(), 1)];
+        assert_eq!(violations(&past).len(), 1);
+        let facade = vec![("python".into(), "api".into(), "python/a.rs".into(), 1)];
+        assert!(violations(&facade).is_empty());
     }
 }

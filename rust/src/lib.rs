@@ -23,10 +23,13 @@
 //! 9. [`geometry`], [`paper`], [`control`], [`design`]: curvature, the closed-form model,
 //!    brackets and scans, stroke sensitivities.
 //!
-//! Only `python` (behind the `python` feature) knows about Python. Sources are cited by the short
+//! 10. [`api`]: the facade, the only path by which a front end reaches the rooms.
+//!
+//! Only `python` (behind the `python` feature) knows about Python, and it names only [`api`]. Sources are cited by the short
 //! keys of the documentation's references page (`docs/references.md`: \[ZC\], \[Kress\], \[HO\],
 //! \[HNW\], ...); the paper's equations by label and number (`docs/paper-labels.md`).
 
+pub mod api;
 pub mod batch;
 pub mod cancel;
 pub mod control;

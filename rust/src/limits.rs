@@ -24,8 +24,6 @@ pub const MAX_BOUNDARY: usize = MAX_NODES;
 /// Default cap of the adaptive resolution for sampled curves (below [`MAX_BOUNDARY`] by
 /// default; `max_boundary=` raises it up to [`MAX_BOUNDARY`]).
 pub const DEFAULT_MAX_CURVE: usize = 4096;
-/// Most boundary nodes the plain field evaluation doubles to.
-pub const FIELD_MAX_NODES: usize = 2048;
 /// Largest polynomial degree whose roots the strip-width estimate computes.
 pub const MAX_DEGREE: usize = 256;
 /// Largest jet order of a tape evaluation (the series buffers).

@@ -201,6 +201,15 @@ fn start_nodes(sw: &Swimmer, s: &[f64], max: usize) -> Result<usize> {
     Ok(2 * n)
 }
 
+/// The largest `N` the flow and the field refine to: the swimmer's `max_boundary`, or the default
+/// cap when its own solve uses a fixed `n_boundary`.
+pub(crate) fn max_nodes(sw: &Swimmer) -> usize {
+    match sw.resolution {
+        Resolution::Auto { max } => max,
+        Resolution::Fixed(_) => resolution::DEFAULT_MAX,
+    }
+}
+
 /// The flow at the instant `motion` of swimmer `sw`: the quadrature adapts until its estimate
 /// meets `tol` (within the swimmer's largest `N`), or uses `n_boundary` nodes (the one rule of
 /// [`crate::limits::boundary_nodes`]) and reports the estimate against the level on half (or twice) the nodes.
@@ -233,10 +242,7 @@ pub fn instant(sw: &Swimmer, motion: Motion, tol: f64, n_boundary: Option<i64>) 
             info,
         });
     }
-    let max = match sw.resolution {
-        Resolution::Auto { max } => max,
-        Resolution::Fixed(_) => resolution::DEFAULT_MAX,
-    };
+    let max = max_nodes(sw);
     let first = start_nodes(sw, &motion.s, max)?.min(max);
     let mut previous: Option<Level> = None;
     let (level, info) = resolution::adapt(

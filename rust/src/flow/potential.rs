@@ -3,11 +3,12 @@
 //! assembled boundary-integral system for inspection.
 //!
 //! The Nyström paths solve at the resolution the mass stage's error estimate accepts
-//! ([`crate::mass`]); the field at points doubles `N` from there until two levels agree.
+//! ([`crate::mass`]); the field at points refines from there by the same policy
+//! ([`crate::fluid::resolution::adapt`], one cap, one estimate, one `SolverError`).
 
 use crate::error::{require_finite, require_len, Error, Result};
+use crate::fluid::resolution::{self, Measured, Resolution};
 use crate::fluid::{bie, spectral, Monopole, SolverKind};
-use crate::limits::FIELD_MAX_NODES;
 use crate::model::Swimmer;
 use crate::scalar::Cx;
 use crate::shape::conformal::ConformalMap;
@@ -89,10 +90,10 @@ impl FieldMethod {
 /// - [`FieldMethod::Cauchy`]: the flow's own path, an [`crate::flow::instant::Instant`] of the
 ///   velocity with the boundary quadrature held to `max(solver_tol, 1e-11)`;
 /// - [`FieldMethod::Laurent`]: the conformal family's series;
-/// - [`FieldMethod::Green`]: Green's representation on the Nyström solution, `N` doubled from
-///   the mass matrices' resolution until two levels agree to `max(solver_tol, 1e-11)` of the
-///   boundary potential; points too close to the boundary for that within
-///   [`FIELD_MAX_NODES`] nodes are an error.
+/// - [`FieldMethod::Green`]: Green's representation on the Nyström solution, from the mass
+///   matrices' resolution, the one resolution policy holding the field to
+///   `max(solver_tol, 1e-11)` of the boundary potential within the swimmer's largest `N`;
+///   points too close to the boundary for that are an error.
 pub fn potential(
     sw: &Swimmer,
     s: &[f64],
@@ -164,7 +165,10 @@ fn laurent_potential(
         .collect()
 }
 
-/// Green's representation on the Nyström solution, `N` doubled until two levels agree.
+/// Green's representation on the Nyström solution, through the one resolution policy
+/// ([`resolution::adapt`]): a level of `N` nodes is compared with the level on `N/2` (the mass
+/// matrices' solve first), the estimate the largest difference at the points relative to the
+/// boundary potential, within the swimmer's largest `N` ([`super::instant::max_nodes`]).
 fn green_potential(
     sw: &Swimmer,
     s: &[f64],
@@ -182,31 +186,54 @@ fn green_potential(
         let size = psi.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         (bie::potential_at(b, &psi, &comb(&sol.g), points), size)
     };
+    let at = |n: usize| -> Result<Vec<f64>> {
+        let (b, v) = sw.boundary_fields(s, n);
+        let par = crate::fluid::dense::parallelism(n);
+        let sol = bie::solve(&b, &v, sw.rho, sw.allow_flux(), false, par)?;
+        Ok(field(&b, &sol).0)
+    };
     let (b, sol) = bie_solution(sw, s)?;
-    let mut n = b.len();
-    let (mut cur, _) = field(&b, &sol);
+    let max = super::instant::max_nodes(sw);
+    let mut previous = Some((b.len(), field(&b, &sol)));
     let tol = sw.tol.max(1e-11);
-    loop {
-        if 2 * n > FIELD_MAX_NODES.max(n) {
-            return Err(Error::Solver(format!(
-                    "the potential at the field points did not converge with {n} boundary nodes (a point \
-                 too close to the boundary for Green's representation?); method=\"cauchy\" \
-                 evaluates the field close to the boundary"
-                )));
-        }
-        let (b2, v2) = sw.boundary_fields(s, 2 * n);
-        let par = crate::fluid::dense::parallelism(2 * n);
-        let sol2 = bie::solve(&b2, &v2, sw.rho, sw.allow_flux(), false, par)?;
-        let (next, size) = field(&b2, &sol2);
-        let agree = cur
-            .iter()
-            .zip(&next)
-            .all(|(a, b)| (a.is_nan() && b.is_nan()) || (a - b).abs() <= tol * size.max(1e-300));
-        cur = next;
-        n *= 2;
-        if agree {
-            return Ok(cur);
-        }
+    let first = (2 * b.len()).min(max);
+    let result = resolution::adapt(
+        Resolution::Auto { max },
+        tol,
+        first,
+        None,
+        1.0,
+        "Green's representation",
+        || sw.margin(s),
+        |n| {
+            let coarse = match previous.take() {
+                Some((m, (v, _))) if m == n / 2 => v,
+                _ => at(n / 2)?,
+            };
+            let (b2, v2) = sw.boundary_fields(s, n);
+            let par = crate::fluid::dense::parallelism(n);
+            let sol2 = bie::solve(&b2, &v2, sw.rho, sw.allow_flux(), false, par)?;
+            let (fine, size) = field(&b2, &sol2);
+            let err = coarse
+                .iter()
+                .zip(&fine)
+                .map(|(a, b)| match (a.is_nan(), b.is_nan()) {
+                    (true, true) => 0.0,
+                    (false, false) => (a - b).abs() / size.max(1e-300),
+                    _ => f64::INFINITY,
+                })
+                .fold(0.0f64, f64::max);
+            previous = Some((n, (fine.clone(), size)));
+            Ok((fine, Measured::half(err)))
+        },
+    );
+    match result {
+        Ok((v, _)) => Ok(v),
+        Err(Error::Solver(msg)) => Err(Error::Solver(format!(
+            "{msg}; for Green's representation of the field: a point too close to the \
+             boundary? method=\"cauchy\" evaluates the field close to the boundary"
+        ))),
+        Err(e) => Err(e),
     }
 }
 
@@ -318,5 +345,29 @@ mod tests {
         for (x, y) in a.iter().zip(&b) {
             assert!((x - y).abs() < 1e-10 * size, "{x} {y}");
         }
+    }
+
+    #[test]
+    fn green_refines_by_the_one_policy_and_names_the_close_point() {
+        let shape = Shape::Conformal(Conformal::new(1, false).unwrap());
+        let sw = Swimmer {
+            resolution: Resolution::Auto { max: 256 },
+            ..swimmer(shape, "bie", None)
+        };
+        let u = [0.0, 1.0, 0.0, 0.0, 0.0];
+        // far points converge at the cap: the translating circle's potential -y/r^2
+        let far = [Cx::new(1.8, -0.9)];
+        let v = potential(&sw, &[0.0, 0.0], &u, &far, FieldMethod::Green).unwrap();
+        assert!(
+            (v[0] + far[0].im / far[0].norm_sqr()).abs() < 1e-11,
+            "{}",
+            v[0]
+        );
+        // a point 1e-6 outside the boundary is out of reach of 256 nodes
+        let close = [Cx::cis(0.7).scale(1.0 + 1e-6)];
+        let e = potential(&sw, &[0.0, 0.0], &u, &close, FieldMethod::Green).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("at most 256 boundary nodes"), "{msg}");
+        assert!(msg.contains("method=\"cauchy\""), "{msg}");
     }
 }

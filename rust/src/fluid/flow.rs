@@ -8,7 +8,7 @@
 //! field that changes the area vanishes on the boundary, see [`super::Monopole`]) and the net
 //! flux, each with its derivative along a shape direction `ds` at fixed `sigma`. With `ds = s'`
 //! these are the shape parts of `d/dt` at a fixed boundary parameter, which the unsteady
-//! Bernoulli equation needs (`python/swimrs/fluid.py` assembles the pressure).
+//! Bernoulli equation needs ([`crate::flow`] assembles the pressure).
 //!
 //! The derivatives are exact: the conformal family's potentials are Laurent polynomials in the
 //! coefficients (dual numbers through [`super::spectral`]); the radial family's come from the
@@ -123,32 +123,101 @@ fn geometry(b: &BoundarySamples<Dual>, ds: &[f64]) -> BoundaryFlow {
     }
 }
 
-/// The boundary flow of the family `shape` at shape `s` on `n` nodes, with rates along `ds`
-/// (length `n_params`).
+/// The body's boundary as the fluid room sees it: boundary samples on dual numbers (values and
+/// rates along a shape direction) and, where the family has one, the exact representation its
+/// solver uses. Built from a shape by [`Boundary::of`]; everything after that is the fluid's.
+/// (One closed curve; several bodies will be a list of these.)
+#[derive(Clone, Debug)]
+pub enum Boundary {
+    /// The conformal family: its Laurent map (exact potentials).
+    Laurent {
+        /// Nodes, derivatives and shape velocities with their rates.
+        samples: BoundarySamples<Dual>,
+        /// The map on dual numbers.
+        map: ConformalMap<Dual>,
+    },
+    /// A star-shaped boundary: its polar table (the star Nyström solve).
+    Star {
+        /// Nodes, derivatives and shape velocities with their rates.
+        samples: BoundarySamples<Dual>,
+        /// The polar table on dual numbers.
+        polar: Polar<Dual>,
+    },
+    /// A smooth static curve (no shape velocity; the general Nyström solve).
+    Curve {
+        /// The samples.
+        samples: BoundarySamples<f64>,
+    },
+}
+
+impl Boundary {
+    /// The boundary of the family `shape` at shape `s` on `n` nodes, with rates along `ds`
+    /// (length `n_params`). Curves with corners are refused (the velocity is singular there).
+    pub fn of(shape: &Shape, s: &[f64], ds: &[f64], n: usize) -> Result<Boundary> {
+        shape.validate(s)?;
+        let np = shape.n_params();
+        if ds.len() != np {
+            return Err(Error::Input(format!(
+                "the shape velocity has {} entries, expected {np}",
+                ds.len()
+            )));
+        }
+        crate::error::require_finite("shape velocity", ds)?;
+        if !(8..=crate::limits::MAX_BOUNDARY).contains(&n) || n % 2 != 0 {
+            return Err(Error::Input(format!(
+                "n={n} nodes must be even and between 8 and {}",
+                crate::limits::MAX_BOUNDARY
+            )));
+        }
+        let sd = seed(s, ds);
+        Ok(match shape {
+            Shape::Conformal(f) => Boundary::Laurent {
+                samples: f.samples_t(&sd, n),
+                map: ConformalMap::new(&sd, f.normalize_area),
+            },
+            Shape::Radial(f) => Boundary::Star {
+                samples: f.samples_t(&sd, n),
+                polar: Polar::of_radial(f, &sd, &*grid(n)?),
+            },
+            Shape::Curve(c) if c.corners() > 0 => {
+                return Err(Error::Input(
+                    "the flow of a curve with corners is not evaluated: the velocity is \
+                     singular at a corner (give a smooth curve)"
+                        .into(),
+                ))
+            }
+            Shape::Curve(_) => Boundary::Curve {
+                samples: shape.samples(s, n),
+            },
+        })
+    }
+
+    /// The number of nodes.
+    pub fn nodes(&self) -> usize {
+        match self {
+            Boundary::Laurent { samples, .. } | Boundary::Star { samples, .. } => samples.x.len(),
+            Boundary::Curve { samples } => samples.x.len(),
+        }
+    }
+}
+
+/// The boundary flow of the family `shape` at shape `s` on `n` nodes, with rates along `ds`:
+/// [`Boundary::of`] then [`boundary_flow_of`].
 /// The conformal family uses its exact Laurent potentials and the radial family the star
 /// Nyström solve, whichever solver the swimmer's mass matrices use (the two agree to the
-/// solver tolerance); curves with corners are refused (the velocity is singular there).
+/// solver tolerance).
 pub fn boundary_flow(shape: &Shape, s: &[f64], ds: &[f64], n: usize) -> Result<BoundaryFlow> {
-    shape.validate(s)?;
-    let np = shape.n_params();
-    if ds.len() != np {
-        return Err(Error::Input(format!(
-            "the shape velocity has {} entries, expected {np}",
-            ds.len()
-        )));
-    }
-    crate::error::require_finite("shape velocity", ds)?;
-    if !(8..=crate::limits::MAX_BOUNDARY).contains(&n) || n % 2 != 0 {
-        return Err(Error::Input(format!(
-            "n={n} nodes must be even and between 8 and {}",
-            crate::limits::MAX_BOUNDARY
-        )));
-    }
-    let sd = seed(s, ds);
-    match shape {
-        Shape::Conformal(f) => {
-            let mut out = geometry(&f.samples_t(&sd, n), ds);
-            let g = spectral::neumann_coefficients(&ConformalMap::new(&sd, f.normalize_area));
+    boundary_flow_of(&Boundary::of(shape, s, ds, n)?, ds)
+}
+
+/// The boundary flow of boundary data with rates along `ds` (the direction its dual parts
+/// carry): potentials, fluxes and the equilibrium density, each with its rate.
+pub fn boundary_flow_of(boundary: &Boundary, ds: &[f64]) -> Result<BoundaryFlow> {
+    let n = boundary.nodes();
+    match boundary {
+        Boundary::Laurent { samples, map } => {
+            let mut out = geometry(samples, ds);
+            let g = spectral::neumann_coefficients(map);
             for q in 0..g.fields() {
                 let c = g.field(q);
                 let psi: Vec<Dual> = (0..n)
@@ -171,11 +240,10 @@ pub fn boundary_flow(shape: &Shape, s: &[f64], ds: &[f64], n: usize) -> Result<B
             out.equilibrium = Some(vec![1.0 / (2.0 * PI); n]);
             Ok(out)
         }
-        Shape::Radial(f) => {
-            let mut out = geometry(&f.samples_t(&sd, n), ds);
+        Boundary::Star { samples, polar: p } => {
+            let mut out = geometry(samples, ds);
             let gr = grid(n)?;
-            let p = Polar::of_radial(f, &sd, &gr);
-            let k = star::kernels(&gr, &p);
+            let k = star::kernels(&gr, p);
             let data = p.data(&gr);
             let nq = data.len();
             let mut sys = star::level_system(&gr, &k, &data, 1, nq);
@@ -219,15 +287,7 @@ pub fn boundary_flow(shape: &Shape, s: &[f64], ds: &[f64], n: usize) -> Result<B
             out.equilibrium = Some(nu.iter().map(|v| v.v).collect());
             Ok(out)
         }
-        Shape::Curve(c) => {
-            if c.corners() > 0 {
-                return Err(Error::Input(
-                    "the flow of a curve with corners is not evaluated: the velocity is \
-                         singular at a corner (give a smooth curve)"
-                        .into(),
-                ));
-            }
-            let b = shape.samples(s, n);
+        Boundary::Curve { samples: b } => {
             let bd = BoundarySamples::<Dual> {
                 x: b.x
                     .iter()
@@ -243,7 +303,7 @@ pub fn boundary_flow(shape: &Shape, s: &[f64], ds: &[f64], n: usize) -> Result<B
                 anchors: None,
             };
             let mut out = geometry(&bd, ds);
-            let sol = bie::solve(&b, &out.velocity, 1.0, true, false, faer::Par::Seq)?;
+            let sol = bie::solve(b, &out.velocity, 1.0, true, false, faer::Par::Seq)?;
             for (q, p) in sol.psi.into_iter().enumerate() {
                 out.psi[q] = p;
             }

@@ -4,10 +4,10 @@
 use super::runner::{chunked, detach};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
-use crate::control::swimmer::SwimmerFields;
-use crate::control::tape::{Op, Tape};
-use crate::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
-use crate::error::Error;
+use crate::api::control::SwimmerFields;
+use crate::api::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
+use crate::api::control::{Op, Tape};
+use crate::api::error::Error;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -72,7 +72,7 @@ impl ControlSystem {
         let ops = ops
             .iter()
             .map(|(c, a, b, x)| Op::parse(c, *a, *b, *x))
-            .collect::<crate::error::Result<Vec<_>>>()?;
+            .collect::<crate::api::error::Result<Vec<_>>>()?;
         if fields.len() < 1 + usize::from(drift) {
             return Err(Error::Input("the system needs at least one control field".into()).into());
         }
@@ -136,13 +136,13 @@ impl ControlSystem {
             .words
             .iter()
             .map(|w| match *w {
-                crate::control::bracket::Word::Field(k) => Ok((-1, k)),
-                crate::control::bracket::Word::Bracket(x, v) => Ok((x as i64, v)),
-                crate::control::bracket::Word::Pair(..) => Err(Error::Solver(
+                crate::api::control::Word::Field(k) => Ok((-1, k)),
+                crate::api::control::Word::Bracket(x, v) => Ok((x as i64, v)),
+                crate::api::control::Word::Pair(..) => Err(Error::Solver(
                     "internal: a generated word list holds a pair".into(),
                 )),
             })
-            .collect::<crate::error::Result<Vec<_>>>()?;
+            .collect::<crate::api::error::Result<Vec<_>>>()?;
         Ok((w, ws.level))
     }
 
@@ -184,7 +184,7 @@ impl ControlSystem {
         q: PyReadonlyArray1<'py, f64>,
         words: Vec<(i64, usize)>,
     ) -> PyResult<Mat<'py>> {
-        use crate::control::bracket::Word;
+        use crate::api::control::Word;
         let q = super::convert::vec1(&q);
         let list: Vec<Word> = words
             .iter()
@@ -217,7 +217,7 @@ impl ControlSystem {
         let q = super::convert::vec1(&q);
         let mut ws = self.workspace(depth, strong)?;
         let dim = self.dim();
-        let r = detach(py, || -> crate::error::Result<_> {
+        let r = detach(py, || -> crate::api::error::Result<_> {
             ws.brackets(self.src.get(), &q)?;
             Ok(rank(&ws.values, dim, ws.words.len(), tol))
         })?;

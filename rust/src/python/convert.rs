@@ -1,7 +1,7 @@
 //! Array conversions between NumPy and the core.
 
-use crate::error::Error;
-use crate::scalar::Cx;
+use crate::api::error::Error;
+use crate::api::scalar::Cx;
 use numpy::ndarray::{Array, Dimension, IntoDimension};
 use numpy::{
     Complex64, IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2,
@@ -22,7 +22,7 @@ pub fn rows2(a: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
 pub fn shape_rows(a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyResult<(Vec<f64>, usize)> {
     let (rows, k, w) = rows2(a);
     if w != n {
-        return Err(crate::error::Error::Input(format!(
+        return Err(crate::api::error::Error::Input(format!(
             "each row of s must have {n} entries, got {w}"
         ))
         .into());

@@ -1,6 +1,6 @@
 //! The exception hierarchy, declared once and mapped from the core's [`Error`] in one place.
 
-use crate::error::Error;
+use crate::api::error::Error;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

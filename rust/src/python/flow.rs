@@ -1,13 +1,13 @@
 //! `_core.Flow` (the flow at an instant), `_core.flow_kinematics` and
-//! `_core.body_momentum_rate`: adapters over [`crate::flow`].
+//! `_core.body_momentum_rate`: adapters over [`crate::api::flow`].
 
 use super::convert::{complex_array, complex_rows, points, vec1};
 use super::runner::detach;
 use super::swimmer::{info_dict, Swimmer};
-use crate::error::{Error, Result};
-use crate::flow::field::Quantity;
-use crate::flow::instant::{instant, Instant};
-use crate::flow::kinematics::{body_momentum_rate as momentum_rate, kinematics, Motion};
+use crate::api::error::{Error, Result};
+use crate::api::flow::Quantity;
+use crate::api::flow::{body_momentum_rate as momentum_rate, kinematics, Motion};
+use crate::api::flow::{instant, Instant};
 use numpy::{Complex64, PyArray1, PyArrayDyn, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -57,18 +57,18 @@ fn set_output_limit(nbytes: u64) -> PyResult<()> {
 /// The core's size limits, the one source of the Python layer's range checks.
 fn limits(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
     let d = pyo3::types::PyDict::new(py);
-    d.set_item("max_coefficients", crate::limits::MAX_COEFFICIENTS)?;
-    d.set_item("max_modes", crate::limits::MAX_MODES)?;
-    d.set_item("max_wavenumber", crate::limits::MAX_WAVENUMBER)?;
-    d.set_item("max_samples", crate::limits::MAX_SAMPLES)?;
-    d.set_item("min_curve_points", crate::limits::MIN_POINTS)?;
-    d.set_item("max_curve_points", crate::limits::MAX_POINTS)?;
-    d.set_item("min_boundary_nodes", crate::limits::MIN_BOUNDARY)?;
-    d.set_item("max_boundary_nodes", crate::limits::MAX_BOUNDARY)?;
-    d.set_item("min_scale", crate::limits::MIN_SCALE)?;
-    d.set_item("max_scale", crate::limits::MAX_SCALE)?;
-    d.set_item("min_solver_tol", crate::limits::MIN_SOLVER_TOL)?;
-    d.set_item("min_flow_tol", crate::limits::FLOW_TOL.0)?;
-    d.set_item("max_flow_tol", crate::limits::FLOW_TOL.1)?;
+    d.set_item("max_coefficients", crate::api::limits::MAX_COEFFICIENTS)?;
+    d.set_item("max_modes", crate::api::limits::MAX_MODES)?;
+    d.set_item("max_wavenumber", crate::api::limits::MAX_WAVENUMBER)?;
+    d.set_item("max_samples", crate::api::limits::MAX_SAMPLES)?;
+    d.set_item("min_curve_points", crate::api::limits::MIN_POINTS)?;
+    d.set_item("max_curve_points", crate::api::limits::MAX_POINTS)?;
+    d.set_item("min_boundary_nodes", crate::api::limits::MIN_BOUNDARY)?;
+    d.set_item("max_boundary_nodes", crate::api::limits::MAX_BOUNDARY)?;
+    d.set_item("min_scale", crate::api::limits::MIN_SCALE)?;
+    d.set_item("max_scale", crate::api::limits::MAX_SCALE)?;
+    d.set_item("min_solver_tol", crate::api::limits::MIN_SOLVER_TOL)?;
+    d.set_item("min_flow_tol", crate::api::limits::FLOW_TOL.0)?;
+    d.set_item("max_flow_tol", crate::api::limits::FLOW_TOL.1)?;
     Ok(d)
 }

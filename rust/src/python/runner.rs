@@ -1,7 +1,7 @@
 //! The one runner of the bindings: every call into the core goes through [`detach`] (one item)
 //! or [`chunks`] (many items, with progress), and long single items report through a [`Job`].
 //!
-//! - **Ctrl-C.** SIGINT sets the core's cancellation flag ([`crate::cancel`], registered at
+//! - **Ctrl-C.** SIGINT sets the core's cancellation flag ([`crate::api::run`], registered at
 //!   import next to Python's own handler, which still runs). The core checks the flag inside
 //!   long items (integration steps, bracket words, scanned states, batch rows, refinement levels,
 //!   LU panels) and stops with [`Error::Cancelled`]; the runner then lets Python run its signal
@@ -13,7 +13,7 @@
 //! - **Sizes.** Outputs are sized with checked arithmetic against a user-settable limit
 //!   ([`output`]) and allocated fallibly, so an absurd request raises instead of aborting.
 
-use crate::error::{Error, Result};
+use crate::api::error::{Error, Result};
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use std::cell::RefCell;
@@ -45,7 +45,7 @@ pub fn to_py(e: Error) -> PyErr {
             .with(|k| k.borrow_mut().take())
             .unwrap_or_else(|| super::errors::SwimrsError::new_err(msg)),
         Error::Cancelled => {
-            crate::cancel::reset();
+            crate::api::run::reset();
             match Python::attach(|py| py.check_signals()) {
                 Err(e) => e,
                 Ok(()) => PyKeyboardInterrupt::new_err("interrupted"),
@@ -58,7 +58,7 @@ pub fn to_py(e: Error) -> PyErr {
 /// Lets Python handle a pending signal, then clears the cancellation flag (start of a call).
 fn start(py: Python<'_>) -> PyResult<()> {
     py.check_signals()?;
-    crate::cancel::reset();
+    crate::api::run::reset();
     KEPT.with(|k| k.borrow_mut().take());
     Ok(())
 }
@@ -264,7 +264,7 @@ where
     let k = rows.len().checked_div(width).unwrap_or(0);
     chunked(py, what, k, out_len, progress, |start, m, out| {
         let part = &rows[start * width..(start + m) * width];
-        crate::batch::map_rows(part, width, out_len, start, out, &f)
+        crate::api::run::map_rows(part, width, out_len, start, out, &f)
     })
 }
 
@@ -275,7 +275,7 @@ pub fn register_interrupt(py: Python<'_>) -> PyResult<()> {
     let handler = signal.call_method1("getsignal", (signal.getattr("SIGINT")?,))?;
     if handler.is_callable() {
         // failing to register leaves Ctrl-C to the checks between chunks
-        let _ = signal_hook::flag::register(signal_hook::consts::SIGINT, crate::cancel::flag());
+        let _ = signal_hook::flag::register(signal_hook::consts::SIGINT, crate::api::run::flag());
     }
     Ok(())
 }

@@ -1,10 +1,10 @@
 //! `_core.Shape`: one class for the three shape families.
 
 use super::convert::{complex_array, points, vec1};
-use crate::error::{Error, Result};
-use crate::limits::MAX_SAMPLES;
-use crate::shape::radial::Mode;
-use crate::shape::{self, Conformal, Curve, Radial};
+use crate::api::error::{Error, Result};
+use crate::api::limits::MAX_SAMPLES;
+use crate::api::shape::Mode;
+use crate::api::shape::{self, Conformal, Curve, Radial};
 use numpy::{Complex64, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
@@ -16,7 +16,7 @@ pub struct Shape {
 
 /// A smooth curve, or one with corners at the given indices (checked to be in range).
 pub fn make_curve(
-    pts: &[crate::scalar::Cx<f64>],
+    pts: &[crate::api::scalar::Cx<f64>],
     recentre: bool,
     corners: Option<Vec<i64>>,
 ) -> Result<Curve> {
@@ -148,8 +148,8 @@ impl Shape {
         let s = vec1(&s);
         match &self.inner {
             shape::Shape::Conformal(f) => {
-                crate::error::require_len("shape parameter s", &s, f.n_params())?;
-                crate::error::require_finite("shape parameter s", &s)?;
+                crate::api::error::require_len("shape parameter s", &s, f.n_params())?;
+                crate::api::error::require_finite("shape parameter s", &s)?;
                 Ok(f.t_norm(&s))
             }
             _ => Err(Error::Input("t_norm is defined for the conformal family only".into()).into()),
@@ -161,8 +161,8 @@ impl Shape {
         let s = vec1(&s);
         match &self.inner {
             shape::Shape::Radial(f) => {
-                crate::error::require_len("shape parameter s", &s, f.n_params())?;
-                crate::error::require_finite("shape parameter s", &s)?;
+                crate::api::error::require_len("shape parameter s", &s, f.n_params())?;
+                crate::api::error::require_finite("shape parameter s", &s)?;
                 Ok(f.min_radius(&s))
             }
             _ => {

@@ -5,12 +5,12 @@ use super::errors::{InputError, IntegrationError};
 use super::runner::{chunks, keep, output_size, to_py, Job};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
-use crate::dynamics::{Driven, Dynamics, PhaseSplit};
-use crate::error::{Error, Result};
-use crate::gait::{self, Interpolation, Stroke};
-use crate::integrate::{self, check_times, Failure, Method, Options, Solution};
-use crate::paper::{self, Printed};
-use crate::shape;
+use crate::api::dynamics::{Driven, Dynamics, PhaseSplit};
+use crate::api::error::{Error, Result};
+use crate::api::gait::{self, Interpolation, Stroke};
+use crate::api::integrate::{self, check_times, Failure, Method, Options, Solution};
+use crate::api::paper::{self, Printed};
+use crate::api::shape;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -70,7 +70,7 @@ impl Gait {
         let n = self.inner.n_params();
         let (mut s, mut ds) = (vec![0.0; ts.len() * n], vec![0.0; ts.len() * n]);
         for (i, &ti) in ts.iter().enumerate() {
-            crate::error::require_finite("time t", &[ti])?;
+            crate::api::error::require_finite("time t", &[ti])?;
             self.inner
                 .eval(ti, &mut s[i * n..(i + 1) * n], &mut ds[i * n..(i + 1) * n])?;
         }
@@ -130,7 +130,7 @@ impl ClosedForm {
         s: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let s = vec1(&s);
-        crate::error::require_len("shape parameter s", &s, self.inner.n)?;
+        crate::api::error::require_len("shape parameter s", &s, self.inner.n)?;
         to2(py, 3, self.inner.n, self.inner.connection(&s))
     }
 }
@@ -209,7 +209,7 @@ fn dynamics(model: &Bound<'_, PyAny>) -> PyResult<Model> {
 }
 
 enum Model {
-    Full(crate::model::Swimmer),
+    Full(crate::api::model::Swimmer),
     Closed(paper::ClosedForm),
 }
 
@@ -287,12 +287,12 @@ fn failure_to_py(py: Python<'_>, f: Failure, dim: usize, index: Option<usize>) -
 }
 
 fn check_state(model: &dyn Dynamics, q0: &[f64]) -> Result<()> {
-    crate::error::require_len(
+    crate::api::error::require_len(
         "initial state (pose, impulse, shape)",
         q0,
         6 + model.n_params(),
     )?;
-    crate::error::require_finite("initial state (pose, impulse, shape)", q0)
+    crate::api::error::require_finite("initial state (pose, impulse, shape)", q0)
 }
 
 /// Integrates a model driven by a gait (a `_core.Gait`, or a Python callable `t -> (s, s')`).
@@ -421,7 +421,7 @@ pub fn simulate_many<'py>(
     let mut sols: Vec<Solution> = Vec::with_capacity(k);
     let mut failed: Option<(usize, Box<Failure>)> = None;
     let run = chunks(py, k, progress, |start, m| {
-        let part = crate::batch::map_items(start, m, |i| {
+        let part = crate::api::run::map_items(start, m, |i| {
             let stroke = &strokes[if strokes.len() == 1 { 0 } else { i }];
             let sys = Driven {
                 model: dynm,
@@ -454,7 +454,7 @@ pub fn simulate_many<'py>(
 
 /// The net motion of one period of a Fourier stroke and its exact gradient with respect to the
 /// coefficients `theta = (mean, cos_1..cos_H, sin_1..sin_H)` (each `n`): forward sensitivities
-/// ([`crate::design`]) integrated with the motion. Returns the final `(pose, impulse)` (6,), the
+/// ([`crate::api::design`]) integrated with the motion. Returns the final `(pose, impulse)` (6,), the
 /// sensitivities (6, P) and the integrator's statistics.
 #[pyfunction]
 #[pyo3(signature = (model, harmonics, period, theta, impulse, rtol, atol, max_steps))]
@@ -469,7 +469,7 @@ pub fn stroke_sensitivity<'py>(
     atol: f64,
     max_steps: i64,
 ) -> PyResult<Output<'py>> {
-    use crate::design::{initial_state, FourierStroke, RigidJet, Sensitivity};
+    use crate::api::design::{initial_state, FourierStroke, RigidJet, Sensitivity};
     let m = dynamics(model)?;
     let jet: &dyn RigidJet = match &m {
         Model::Full(s) => s,
@@ -477,7 +477,7 @@ pub fn stroke_sensitivity<'py>(
     };
     let stroke = FourierStroke::new(jet.n_params(), harmonics, period, vec1(&theta))?;
     let p0 = [impulse.0, impulse.1, impulse.2];
-    crate::error::require_finite("impulse", &p0)?;
+    crate::api::error::require_finite("impulse", &p0)?;
     let opts = options("dopri5", rtol, atol, max_steps, None, false)?;
     let np = stroke.n_coefficients();
     let y0 = initial_state(p0, np);
@@ -498,7 +498,7 @@ pub fn stroke_sensitivity<'py>(
 type Invariants<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// Spatial impulse `R(theta)(p1, p2)` (k, 2) and angular impulse `p3 + d x R(theta)(p1, p2)`
-/// (k,) of states (k, 6 + n), by [`crate::dynamics::invariants`].
+/// (k,) of states (k, 6 + n), by [`crate::api::dynamics::invariants`].
 #[pyfunction]
 pub fn invariants<'py>(
     py: Python<'py>,
@@ -510,7 +510,7 @@ pub fn invariants<'py>(
     }
     let (mut lin, mut ang) = (Vec::with_capacity(2 * k), Vec::with_capacity(k));
     for row in q.chunks_exact(w) {
-        let [px, py_, l] = crate::dynamics::invariants(row);
+        let [px, py_, l] = crate::api::dynamics::invariants(row);
         lin.extend([px, py_]);
         ang.push(l);
     }

@@ -5,14 +5,14 @@ use super::convert::{
 };
 use super::runner::{detach, run_rows};
 use super::shape::Shape;
-use crate::error::{Error, Result};
-use crate::fluid::dense::{lu_solve_in_place, parallelism};
-use crate::fluid::field::Exterior;
-use crate::fluid::resolution::{Resolution, SolverInfo};
-use crate::fluid::Monopole;
-use crate::mass;
-use crate::model::{self, BodyModel};
-use crate::scalar::Cx;
+use crate::api::error::{Error, Result};
+use crate::api::fluid::Exterior;
+use crate::api::fluid::Monopole;
+use crate::api::fluid::{lu_solve_in_place, parallelism};
+use crate::api::fluid::{Resolution, SolverInfo};
+use crate::api::mass;
+use crate::api::model::{self, BodyModel};
+use crate::api::scalar::Cx;
 use faer::Mat;
 use numpy::{Complex64, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -46,23 +46,23 @@ pub struct Swimmer {
 
 fn resolution(n: Option<i64>, max: Option<i64>, curve: bool) -> Result<Resolution> {
     let max = max.unwrap_or(if curve {
-        crate::limits::DEFAULT_MAX_CURVE
+        crate::api::limits::DEFAULT_MAX_CURVE
     } else {
-        crate::fluid::resolution::DEFAULT_MAX
+        crate::api::fluid::DEFAULT_MAX
     } as i64);
     if max < 0 {
         return Err(Error::Input(format!(
             "max_boundary={max} must be between {} and {}",
-            crate::limits::MIN_BOUNDARY,
-            crate::limits::MAX_BOUNDARY
+            crate::api::limits::MIN_BOUNDARY,
+            crate::api::limits::MAX_BOUNDARY
         )));
     }
     match n {
         None => Ok(Resolution::Auto { max: max as usize }),
         Some(v) if v < 0 => Err(Error::Input(format!(
             "n_boundary={v} must be between {} and {}",
-            crate::limits::MIN_BOUNDARY,
-            crate::limits::MAX_BOUNDARY
+            crate::api::limits::MIN_BOUNDARY,
+            crate::api::limits::MAX_BOUNDARY
         ))),
         Some(v) => Ok(Resolution::Fixed(v as usize)),
     }
@@ -95,7 +95,7 @@ impl Swimmer {
         solver_tol: f64,
         max_boundary: Option<i64>,
     ) -> PyResult<Self> {
-        let curve = matches!(shape.inner, crate::shape::Shape::Curve(_));
+        let curve = matches!(shape.inner, crate::api::shape::Shape::Curve(_));
         let inner = model::Swimmer::new(
             shape.inner.clone(),
             mass,
@@ -243,7 +243,7 @@ impl Swimmer {
     ) -> PyResult<Pair<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
-        crate::error::require_len("shape parameter s", &s, n)?;
+        crate::api::error::require_len("shape parameter s", &s, n)?;
         let t = detach(py, || self.inner.rigid_taylor(&s, 1))?;
         let (a, da) = (t.a, t.da);
         let flat_a = (0..3 * n).map(|k| a[(k / n, k % n)]).collect();
@@ -262,7 +262,7 @@ impl Swimmer {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
-        crate::error::require_len("shape parameter s", &s, n)?;
+        crate::api::error::require_len("shape parameter s", &s, n)?;
         let d2 = detach(py, || self.inner.rigid_taylor(&s, 2))?.d2a;
         let flat = d2
             .iter()
@@ -340,7 +340,7 @@ impl Swimmer {
         let n = self.inner.n_params();
         let (rows, k) = shape_rows(&s, n)?;
         let f = run_rows(py, "curvature", &rows, n, 3 * n * n, progress, |r, out| {
-            out.copy_from_slice(&crate::geometry::curvature(&self.inner, r)?);
+            out.copy_from_slice(&crate::api::geometry::curvature(&self.inner, r)?);
             Ok(())
         })?;
         array(py, (k, 3, n, n), f)
@@ -354,8 +354,8 @@ impl Swimmer {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
-        crate::error::require_len("shape parameter s", &s, n)?;
-        let f = detach(py, || crate::geometry::curvature(&self.inner, &s))?;
+        crate::api::error::require_len("shape parameter s", &s, n)?;
+        let f = detach(py, || crate::api::geometry::curvature(&self.inner, &s))?;
         array(py, (3, n, n), f)
     }
 
@@ -380,10 +380,8 @@ impl Swimmer {
         n: i64,
     ) -> PyResult<Pair<'py>> {
         let s = vec1(&s);
-        let n = crate::limits::boundary_nodes("n", n)?;
-        let sys = detach(py, || {
-            crate::flow::potential::bie_system(&self.inner, &s, n)
-        })?;
+        let n = crate::api::limits::boundary_nodes("n", n)?;
+        let sys = detach(py, || crate::api::flow::bie_system(&self.inner, &s, n))?;
         Ok((mat_array(py, &sys.matrix)?, mat_array(py, &sys.rhs)?))
     }
 
@@ -396,7 +394,7 @@ impl Swimmer {
     ) -> PyResult<BoundaryValues<'py>> {
         let (s, u) = (vec1(&s), vec1(&velocity));
         let (x, psi) = detach(py, || {
-            crate::flow::potential::boundary_potential(&self.inner, &s, &u)
+            crate::api::flow::boundary_potential(&self.inner, &s, &u)
         })?;
         Ok((complex_array(py, &x), PyArray1::from_vec(py, psi)))
     }
@@ -413,7 +411,7 @@ impl Swimmer {
         let (s, ds) = (vec1(&s), vec1(&ds));
         let n = usize::try_from(n).map_err(|_| Error::Input(format!("n={n} must be >= 8")))?;
         let f = detach(py, || {
-            crate::fluid::flow::boundary_flow(&self.inner.shape, &s, &ds, n)
+            crate::api::fluid::boundary_flow(&self.inner.shape, &s, &ds, n)
         })?;
         let d = PyDict::new(py);
         d.set_item("x", complex_array(py, &f.x))?;
@@ -456,7 +454,7 @@ impl Swimmer {
     ) -> PyResult<ComplexPair<'py>> {
         let (s, u, p) = (vec1(&s), vec1(&velocity), points(&points_));
         let v = detach(py, || {
-            crate::flow::potential::laurent_field(&self.inner, &s, &u, &p)
+            crate::api::flow::laurent_field(&self.inner, &s, &u, &p)
         })?;
         let (w, dw): (Vec<Cx<f64>>, Vec<Cx<f64>>) = v.into_iter().unzip();
         Ok((complex_array(py, &w), complex_array(py, &dw)))
@@ -474,9 +472,9 @@ impl Swimmer {
         method: &str,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (s, u, p) = (vec1(&s), vec1(&velocity), points(&points_));
-        let m = crate::flow::potential::FieldMethod::parse(method, &self.inner)?;
+        let m = crate::api::flow::FieldMethod::parse(method, &self.inner)?;
         let psi = detach(py, || {
-            crate::flow::potential::potential(&self.inner, &s, &u, &p, m)
+            crate::api::flow::potential(&self.inner, &s, &u, &p, m)
         })?;
         Ok(PyArray1::from_vec(py, psi))
     }
@@ -503,7 +501,7 @@ pub fn exterior_cauchy<'py>(
         .map(|r| r.iter().map(|c| Cx::new(c.re, c.im)).collect())
         .collect();
     for v in xs.iter().chain(&dxs).chain(hv.iter().flatten()) {
-        crate::error::require_finite("boundary data", &[v.re, v.im])?;
+        crate::api::error::require_finite("boundary data", &[v.re, v.im])?;
     }
     let p = pts.len();
     let (vals, hinf) = detach(py, || -> Result<_> {
@@ -534,8 +532,8 @@ pub fn lu_solve<'py>(
         ))
         .into());
     }
-    crate::error::require_finite("matrix a", &av)?;
-    crate::error::require_finite("right-hand side b", &bv)?;
+    crate::api::error::require_finite("matrix a", &av)?;
+    crate::api::error::require_finite("right-hand side b", &bv)?;
     let x = detach(py, || -> Result<Mat<f64>> {
         let mut m = Mat::from_fn(n, n, |i, j| av[i * n + j]);
         let mut r = Mat::from_fn(n, k, |i, j| bv[i * k + j]);

@@ -1,0 +1,99 @@
+//! The core's facade for front ends: every item the binding may use, one module per room.
+//!
+//! The binding (`python`, behind the `python` feature) names only `crate::api`, checked by the
+//! layer test in `layers.rs`; a room's internals can move without touching the binding as long
+//! as this list keeps its names. Each module re-exports the room's public entry points only.
+
+/// Errors and the checks every front end repeats.
+pub mod error {
+    pub use crate::error::{require_finite, require_len, Error, Result};
+}
+
+/// Every size limit and range (exported to Python as `_core.LIMITS`).
+pub use crate::limits;
+
+/// Complex numbers of the core.
+pub mod scalar {
+    pub use crate::scalar::Cx;
+}
+
+/// Cancellation (Ctrl-C) and the batch runners.
+pub mod run {
+    pub use crate::batch::{map_items, map_rows};
+    pub use crate::cancel::{flag, reset};
+}
+
+/// Shape families.
+pub mod shape {
+    pub use crate::shape::radial::Mode;
+    pub use crate::shape::{Conformal, Curve, Radial, Shape};
+}
+
+/// A swimmer's options.
+pub mod model {
+    pub use crate::model::{BodyModel, Swimmer};
+}
+
+/// The exterior solvers' options and reports, the boundary flow, dense solves.
+pub mod fluid {
+    pub use crate::fluid::dense::{lu_solve_in_place, parallelism};
+    pub use crate::fluid::field::Exterior;
+    pub use crate::fluid::flow::boundary_flow;
+    pub use crate::fluid::resolution::{Resolution, SolverInfo, DEFAULT_MAX};
+    pub use crate::fluid::Monopole;
+}
+
+/// Mass matrices of a static curve.
+pub mod mass {
+    pub use crate::mass::added_mass;
+}
+
+/// Strokes.
+pub mod gait {
+    pub use crate::gait::{Gait, Interpolation, Stroke};
+}
+
+/// The integrators.
+pub mod integrate {
+    pub use crate::integrate::{
+        check_times, integrate, integrate_monitored, Failure, Method, Options, Solution,
+    };
+}
+
+/// The equations of motion.
+pub mod dynamics {
+    pub use crate::dynamics::{invariants, Driven, Dynamics, PhaseSplit};
+}
+
+/// The fluid of a swimmer at an instant: kinematics, pressure, forces, field.
+pub mod flow {
+    pub use crate::flow::field::Quantity;
+    pub use crate::flow::instant::{instant, Instant};
+    pub use crate::flow::kinematics::{body_momentum_rate, kinematics, Motion};
+    pub use crate::flow::potential::{
+        bie_system, boundary_potential, laurent_field, potential, FieldMethod,
+    };
+}
+
+/// The curvature of the connection.
+pub mod geometry {
+    pub use crate::geometry::curvature;
+}
+
+/// The paper's closed-form model.
+pub mod paper {
+    pub use crate::paper::{ClosedForm, Printed};
+}
+
+/// Brackets, rank and scans.
+pub mod control {
+    pub use crate::control::bracket::Word;
+    pub use crate::control::swimmer::SwimmerFields;
+    pub use crate::control::tape::{Op, Tape};
+    pub use crate::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
+}
+
+/// Stroke sensitivities for design.
+pub mod design {
+    pub use crate::design::{initial_state, FourierStroke, RigidJet, Sensitivity};
+}

@@ -43,9 +43,12 @@ pub mod fluid {
     pub use crate::fluid::Monopole;
 }
 
-/// Mass matrices of a static curve.
+/// The mass stage: mass matrices, connection, their exact derivatives.
 pub mod mass {
-    pub use crate::mass::added_mass;
+    pub use crate::mass::{
+        added_mass, connection, connection_into, fluid_form, mass_form_derivatives, mass_form_into,
+        mass_matrices, rigid_rows_jet, rigid_taylor, solver_info,
+    };
 }
 
 /// Strokes.

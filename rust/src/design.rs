@@ -52,7 +52,7 @@ impl RigidJet for Swimmer {
     }
 
     fn jet(&self, s: &[f64]) -> Result<Jet> {
-        let t = self.rigid_taylor(s, 1)?;
+        let t = crate::mass::rigid_taylor(self, s, 1)?;
         Ok(Jet {
             minv: mat3(&t.minv),
             dminv: t.dminv.iter().map(mat3).collect(),

@@ -90,7 +90,7 @@ impl Dynamics for Swimmer {
     }
 
     fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)> {
-        Ok(self.rigid(&q[6..])?.velocity_parts(&q[3..6], u))
+        Ok(crate::mass::rigid(self, &q[6..])?.velocity_parts(&q[3..6], u))
     }
 }
 

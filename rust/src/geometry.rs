@@ -12,7 +12,7 @@ use crate::model::Swimmer;
 /// (section *Curvature of the connection*).
 pub fn curvature(sw: &Swimmer, s: &[f64]) -> Result<Vec<f64>> {
     let n = sw.n_params();
-    let t = sw.rigid_taylor(s, 1)?;
+    let t = crate::mass::rigid_taylor(sw, s, 1)?;
     let col = |i: usize| [t.a[(0, i)], t.a[(1, i)], t.a[(2, i)]];
     let mut f = vec![0.0; 3 * n * n];
     for i in 0..n {

@@ -8,7 +8,7 @@
 //!
 //! With `impulse = "zero"` the invariant set `p = 0` has the driftless system on
 //! `(d1, d2, theta, s)`: the same `g_i` without the impulse rows. `A` and `M_r^-1` enter the
-//! tape as input jets built from their exact shape derivatives (`Swimmer::rigid_taylor`), so
+//! tape as input jets built from their exact shape derivatives (`mass::rigid_taylor`), so
 //! brackets to depth 2 are exact.
 
 use super::jet::JetSpace;
@@ -167,7 +167,7 @@ impl Source for SwimmerFields {
     }
     fn prepare(&self, q: &[f64], space: &JetSpace, r: usize, inputs: &mut [f64]) -> Result<()> {
         let n = self.model.n_params();
-        let t = self.model.rigid_taylor(&q[self.offset..], r)?;
+        let t = crate::mass::rigid_taylor(&self.model, &q[self.offset..], r)?;
         let nc = space.ncoef;
         // jet-variable index of each shape parameter
         let vars: Vec<usize> = (0..n)

@@ -194,7 +194,7 @@ fn start_nodes(sw: &Swimmer, s: &[f64], max: usize) -> Result<usize> {
     let n = match &sw.shape {
         Shape::Conformal(f) => (8 * (f.m + 2)).next_power_of_two().max(32),
         _ => {
-            let n = sw.solver_info(s)?.n;
+            let n = crate::mass::solver_info(sw, s)?.n;
             (n + n % 2).clamp(32, (max / 2).max(32))
         }
     };
@@ -252,7 +252,7 @@ pub fn instant(sw: &Swimmer, motion: Motion, tol: f64, n_boundary: Option<i64>) 
         None,
         1.0,
         "boundary quadrature",
-        || sw.margin(&motion.s),
+        || crate::mass::margin(sw, &motion.s),
         |n| {
             let coarse = match previous.take() {
                 Some(l) if l.n == n / 2 => l,

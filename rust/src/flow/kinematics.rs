@@ -103,7 +103,7 @@ pub fn kinematics(
     };
     m.check(n)?;
     require_finite("impulse", &p)?;
-    let j = sw.rigid_rows_jet(s)?;
+    let j = crate::mass::rigid_rows_jet(sw, s)?;
     let (mr, nn) = split(&j, n);
     let n_times = |v: &[f64]| Vector3::from_fn(|r, _| (0..n).map(|k| nn[r * n + k] * v[k]).sum());
     let xi = body_velocity(&mr, &n_times(s_dot), &p)?;
@@ -127,7 +127,7 @@ pub fn kinematics(
 /// the equations of motion this equals the pressure force and torque.
 pub fn body_momentum_rate(sw: &Swimmer, m: &Motion) -> Result<[f64; 3]> {
     m.check(sw.n_params())?;
-    let j = sw.body_rows(&m.s, 1)?;
+    let j = crate::mass::body_rows(sw, &m.s, 1)?;
     let (u, du) = (m.u(), m.du());
     let mom = rows_times(&j, &u);
     let dmom = rows_times(&j, &du) + rate_times(&j, &m.s_dot, &u);

@@ -187,9 +187,9 @@ fn green_potential(
         (bie::potential_at(b, &psi, &comb(&sol.g), points), size)
     };
     let at = |n: usize| -> Result<Vec<f64>> {
-        let (b, v) = sw.boundary_fields(s, n);
+        let (b, v) = crate::mass::boundary_fields(sw, s, n);
         let par = crate::fluid::dense::parallelism(n);
-        let sol = bie::solve(&b, &v, sw.rho, sw.allow_flux(), false, par)?;
+        let sol = bie::solve(&b, &v, sw.rho, crate::mass::allow_flux(sw), false, par)?;
         Ok(field(&b, &sol).0)
     };
     let (b, sol) = bie_solution(sw, s)?;
@@ -204,15 +204,15 @@ fn green_potential(
         None,
         1.0,
         "Green's representation",
-        || sw.margin(s),
+        || crate::mass::margin(sw, s),
         |n| {
             let coarse = match previous.take() {
                 Some((m, (v, _))) if m == n / 2 => v,
                 _ => at(n / 2)?,
             };
-            let (b2, v2) = sw.boundary_fields(s, n);
+            let (b2, v2) = crate::mass::boundary_fields(sw, s, n);
             let par = crate::fluid::dense::parallelism(n);
-            let sol2 = bie::solve(&b2, &v2, sw.rho, sw.allow_flux(), false, par)?;
+            let sol2 = bie::solve(&b2, &v2, sw.rho, crate::mass::allow_flux(sw), false, par)?;
             let (fine, size) = field(&b2, &sol2);
             let err = coarse
                 .iter()
@@ -286,15 +286,15 @@ fn spectral_data(
 fn bie_solution(sw: &Swimmer, s: &[f64]) -> Result<(BoundarySamples, bie::BieSolution)> {
     let d = 3 + sw.n_params();
     let mut body = vec![0.0; d * d];
-    sw.add_body_form(s, &mut body);
-    Ok(sw.bie_level(s, &body, false)?.0)
+    crate::mass::add_body_form(sw, s, &mut body);
+    Ok(crate::mass::bie_level(sw, s, &body, false)?.0)
 }
 
 /// The assembled boundary-integral system at shape `s` and `n` nodes (for inspection and
 /// benchmarks).
 pub fn bie_system(sw: &Swimmer, s: &[f64], n: usize) -> Result<bie::BieSystem> {
     sw.shape.validate(s)?;
-    let (b, v) = sw.boundary_fields(s, n);
+    let (b, v) = crate::mass::boundary_fields(sw, s, n);
     bie::assemble(
         &b,
         &v,

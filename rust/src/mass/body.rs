@@ -13,53 +13,49 @@ use crate::model::BodyModel;
 use crate::scalar::Scalar;
 use crate::shape::Shape;
 
-impl Swimmer {
-    /// Adds the body kinetic-energy form (row-major `(3 + n)^2`) to `out`.
-    pub fn add_body_form(&self, s: &[f64], out: &mut [f64]) {
-        match &self.shape {
-            Shape::Conformal(f) => {
-                f.add_body_form(s, self.mass, self.body == BodyModel::Transported, out)
-            }
-            Shape::Radial(f) => add_into(out, &f.body_form(s, self.mass)),
-            Shape::Curve(f) => add_into(out, &f.body_form(self.mass)),
+/// Adds the body kinetic-energy form (row-major `(3 + n)^2`) to `out`.
+pub fn add_body_form(sw: &Swimmer, s: &[f64], out: &mut [f64]) {
+    match &sw.shape {
+        Shape::Conformal(f) => f.add_body_form(s, sw.mass, sw.body == BodyModel::Transported, out),
+        Shape::Radial(f) => add_into(out, &f.body_form(s, sw.mass)),
+        Shape::Curve(f) => add_into(out, &f.body_form(sw.mass)),
+    }
+}
+
+/// The rigid rows (3 x d) of the body form over any scalar.
+fn body_rows_t<T: Scalar>(sw: &Swimmer, s: &[T]) -> Vec<T> {
+    let d = 3 + sw.n_params();
+    match &sw.shape {
+        Shape::Conformal(f) => {
+            let mut out = vec![T::zero(); d * d];
+            f.add_body_form(s, sw.mass, sw.body == BodyModel::Transported, &mut out);
+            out.truncate(3 * d);
+            out
+        }
+        Shape::Radial(f) => {
+            let mut out = vec![T::zero(); 3 * d];
+            out[0] = T::from_f64(sw.mass);
+            out[d + 1] = T::from_f64(sw.mass);
+            out[2 * d + 2] = f.inertia_t(s, sw.mass);
+            out
+        }
+        Shape::Curve(f) => {
+            let b = f.body_form(sw.mass);
+            b.iter().map(|v| T::from_f64(*v)).collect()
         }
     }
+}
 
-    /// The rigid rows (3 x d) of the body form over any scalar.
-    fn body_rows_t<T: Scalar>(&self, s: &[T]) -> Vec<T> {
-        let d = 3 + self.n_params();
-        match &self.shape {
-            Shape::Conformal(f) => {
-                let mut out = vec![T::zero(); d * d];
-                f.add_body_form(s, self.mass, self.body == BodyModel::Transported, &mut out);
-                out.truncate(3 * d);
-                out
-            }
-            Shape::Radial(f) => {
-                let mut out = vec![T::zero(); 3 * d];
-                out[0] = T::from_f64(self.mass);
-                out[d + 1] = T::from_f64(self.mass);
-                out[2 * d + 2] = f.inertia_t(s, self.mass);
-                out
-            }
-            Shape::Curve(f) => {
-                let b = f.body_form(self.mass);
-                b.iter().map(|v| T::from_f64(*v)).collect()
-            }
-        }
-    }
-
-    /// The rigid rows of the body form with their exact shape derivatives to `order`.
-    pub(crate) fn body_rows(&self, s: &[f64], order: usize) -> Result<RowJets> {
-        rows_by_passes(
-            s,
-            3 + self.n_params(),
-            order,
-            |x: &[Dual]| Ok(self.body_rows_t(x)),
-            |x: &[HyperDual]| Ok(self.body_rows_t(x)),
-            self.body_rows_t(s),
-        )
-    }
+/// The rigid rows of the body form with their exact shape derivatives to `order`.
+pub(crate) fn body_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<RowJets> {
+    rows_by_passes(
+        s,
+        3 + sw.n_params(),
+        order,
+        |x: &[Dual]| Ok(body_rows_t(sw, x)),
+        |x: &[HyperDual]| Ok(body_rows_t(sw, x)),
+        body_rows_t(sw, s),
+    )
 }
 
 /// The [`RowJets`] of rows given as a function over any scalar: dual passes along each direction

@@ -11,7 +11,8 @@
 //! included), and `N` grows until the estimate meets the swimmer's tolerance. The derivative
 //! passes use the `N` of the value and its factorisation.
 
-use super::body::rows_by_passes;
+use super::body::{body_rows, rows_by_passes};
+use super::mass_form_into;
 use super::Swimmer;
 use crate::dual::{Dual, HyperDual};
 use crate::error::{Error, Result};
@@ -67,382 +68,383 @@ fn add_into(out: &mut [f64], form: &[f64]) {
     }
 }
 
-impl Swimmer {
-    /// Fluid kinetic-energy form (density included) and the net flux of each field.
-    pub fn fluid_form(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
-        self.shape.validate(s)?;
-        let d = 3 + self.n_params();
-        let mut form = vec![0.0; d * d];
-        let (flux, _) = self.add_fluid_form(s, &mut form, false)?;
-        Ok((form, flux))
-    }
+/// Fluid kinetic-energy form (density included) and the net flux of each field.
+pub fn fluid_form(sw: &Swimmer, s: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+    sw.shape.validate(s)?;
+    let d = 3 + sw.n_params();
+    let mut form = vec![0.0; d * d];
+    let (flux, _) = add_fluid_form(sw, s, &mut form, false)?;
+    Ok((form, flux))
+}
 
-    pub(crate) fn allow_flux(&self) -> bool {
-        self.monopole == Monopole::Drop
-    }
+pub(crate) fn allow_flux(sw: &Swimmer) -> bool {
+    sw.monopole == Monopole::Drop
+}
 
-    fn check_flux(&self, flux: &[f64]) -> Result<()> {
-        if self.monopole == Monopole::Error {
-            if let Some(f) = flux.iter().find(|f| f.abs() > 1e-13) {
-                return Err(crate::fluid::flux_error(*f));
-            }
-        }
-        Ok(())
-    }
-
-    /// How far `s` is from the edge of the admissible set, for error messages.
-    pub fn margin(&self, s: &[f64]) -> String {
-        match &self.shape {
-            Shape::Conformal(f) => format!("T-norm {:.6} (admissible below 1)", f.t_norm(s)),
-            Shape::Radial(f) => format!("min F = {:.3e} (admissible above 0)", f.min_radius(s)),
-            Shape::Curve(c) => format!("a static curve of {} points", c.len()),
+fn check_flux(sw: &Swimmer, flux: &[f64]) -> Result<()> {
+    if sw.monopole == Monopole::Error {
+        if let Some(f) = flux.iter().find(|f| f.abs() > 1e-13) {
+            return Err(crate::fluid::flux_error(*f));
         }
     }
+    Ok(())
+}
 
-    /// Fewest nodes that resolve the shape's bandwidth: four per wavenumber of the boundary, or
-    /// the sample count of a curve.
-    fn bandwidth_nodes(&self) -> usize {
-        let k = match &self.shape {
-            Shape::Conformal(f) => f.m + 1,
-            Shape::Radial(f) => f.max_wavenumber(),
-            Shape::Curve(c) => return resolution::round8(c.len() as f64, 16, MAX_NODES),
-        };
-        resolution::round8(4.0 * (k + 1) as f64, 16, MAX_NODES)
+/// How far `s` is from the edge of the admissible set, for error messages.
+pub fn margin(sw: &Swimmer, s: &[f64]) -> String {
+    match &sw.shape {
+        Shape::Conformal(f) => format!("T-norm {:.6} (admissible below 1)", f.t_norm(s)),
+        Shape::Radial(f) => format!("min F = {:.3e} (admissible above 0)", f.min_radius(s)),
+        Shape::Curve(c) => format!("a static curve of {} points", c.len()),
     }
+}
 
-    /// The rate-based estimate's safety factor for the shape's highest wavenumber.
-    fn safety(&self) -> f64 {
-        let k = match &self.shape {
-            Shape::Conformal(f) => f.m + 1,
-            Shape::Radial(f) => f.max_wavenumber(),
-            Shape::Curve(_) => 0,
-        };
-        if k > resolution::RESONANT_WAVENUMBER {
-            resolution::RESONANT_SAFETY
-        } else {
-            1.0
+/// Fewest nodes that resolve the shape's bandwidth: four per wavenumber of the boundary, or
+/// the sample count of a curve.
+fn bandwidth_nodes(sw: &Swimmer) -> usize {
+    let k = match &sw.shape {
+        Shape::Conformal(f) => f.m + 1,
+        Shape::Radial(f) => f.max_wavenumber(),
+        Shape::Curve(c) => return resolution::round8(c.len() as f64, 16, MAX_NODES),
+    };
+    resolution::round8(4.0 * (k + 1) as f64, 16, MAX_NODES)
+}
+
+/// The rate-based estimate's safety factor for the shape's highest wavenumber.
+fn safety(sw: &Swimmer) -> f64 {
+    let k = match &sw.shape {
+        Shape::Conformal(f) => f.m + 1,
+        Shape::Radial(f) => f.max_wavenumber(),
+        Shape::Curve(_) => 0,
+    };
+    if k > resolution::RESONANT_WAVENUMBER {
+        resolution::RESONANT_SAFETY
+    } else {
+        1.0
+    }
+}
+
+fn strip(sw: &Swimmer, s: &[f64]) -> Option<f64> {
+    match &sw.shape {
+        Shape::Conformal(f) => strip::conformal(f, s),
+        Shape::Radial(f) => strip::radial(f, s),
+        Shape::Curve(_) => None,
+    }
+}
+
+/// Adds the fluid form to `out`, which holds the body form (the shape must be valid); returns
+/// the net fluxes and what the solve did. With `rigid_only` the Nyström solvers skip `M_d`.
+pub(crate) fn add_fluid_form(
+    sw: &Swimmer,
+    s: &[f64],
+    out: &mut [f64],
+    rigid_only: bool,
+) -> Result<(Vec<f64>, SolverInfo)> {
+    match (sw.solver, &sw.shape) {
+        (SolverKind::Spectral, Shape::Conformal(f)) => {
+            let g = spectral::neumann_coefficients(&ConformalMap::new(s, f.normalize_area));
+            let flux = g.flux();
+            check_flux(sw, &flux)?;
+            g.add_energy_form(sw.rho, out);
+            Ok((flux, spectral_info(f.m, sw.tol)))
+        }
+        (SolverKind::Star, Shape::Radial(f)) => {
+            let (level, info) = star_level(sw, f, s, out, rigid_only)?;
+            add_into(out, &level.form);
+            Ok((level.flux, info))
+        }
+        (_, Shape::Curve(_)) => {
+            // a static curve: one solve serves every instant
+            let (form, flux, info) = sw
+                .static_fluid
+                .get_or_init(|| {
+                    let ((_, sol), info) = bie_level(sw, s, out, false)?;
+                    Ok((sol.form, sol.flux, info))
+                })
+                .clone()?;
+            add_into(out, &form);
+            Ok((flux, info))
+        }
+        _ => {
+            let ((_, sol), info) = bie_level(sw, s, out, rigid_only)?;
+            add_into(out, &sol.form);
+            Ok((sol.flux, info))
         }
     }
+}
 
-    fn strip(&self, s: &[f64]) -> Option<f64> {
-        match &self.shape {
-            Shape::Conformal(f) => strip::conformal(f, s),
-            Shape::Radial(f) => strip::radial(f, s),
-            Shape::Curve(_) => None,
-        }
-    }
-
-    /// Adds the fluid form to `out`, which holds the body form (the shape must be valid); returns
-    /// the net fluxes and what the solve did. With `rigid_only` the Nyström solvers skip `M_d`.
-    pub(crate) fn add_fluid_form(
-        &self,
-        s: &[f64],
-        out: &mut [f64],
-        rigid_only: bool,
-    ) -> Result<(Vec<f64>, SolverInfo)> {
-        match (self.solver, &self.shape) {
-            (SolverKind::Spectral, Shape::Conformal(f)) => {
-                let g = spectral::neumann_coefficients(&ConformalMap::new(s, f.normalize_area));
-                let flux = g.flux();
-                self.check_flux(&flux)?;
-                g.add_energy_form(self.rho, out);
-                Ok((flux, spectral_info(f.m, self.tol)))
-            }
-            (SolverKind::Star, Shape::Radial(f)) => {
-                let (level, info) = self.star_level(f, s, out, rigid_only)?;
-                add_into(out, &level.form);
-                Ok((level.flux, info))
-            }
-            (_, Shape::Curve(_)) => {
-                // a static curve: one solve serves every instant
-                let (form, flux, info) = self
-                    .static_fluid
-                    .get_or_init(|| {
-                        let ((_, sol), info) = self.bie_level(s, out, false)?;
-                        Ok((sol.form, sol.flux, info))
-                    })
-                    .clone()?;
-                add_into(out, &form);
-                Ok((flux, info))
-            }
-            _ => {
-                let ((_, sol), info) = self.bie_level(s, out, rigid_only)?;
-                add_into(out, &sol.form);
-                Ok((sol.flux, info))
-            }
-        }
-    }
-
-    /// The star solve at the resolution the estimate accepts; `body` is the body form (the
-    /// scale of the relative error).
-    fn star_level(
-        &self,
-        f: &Radial,
-        s: &[f64],
-        body: &[f64],
-        rigid_only: bool,
-    ) -> Result<(LevelSolution, SolverInfo)> {
-        let d = 3 + self.n_params();
-        let n_min = self.bandwidth_nodes();
-        let solve = |nodes: usize| {
-            let g = grid(nodes)?;
-            let p = Polar::of_radial(f, s, &g);
-            star::solve(&g, &p, self.rho, !rigid_only, self.allow_flux())
-        };
-        resolution::adapt(
-            self.resolution,
-            self.tol,
-            n_min,
-            self.strip(s),
-            1.0,
-            "star",
-            || self.margin(s),
-            |nodes| {
-                let (fine, coarse, quarter) = solve(nodes)?;
-                let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
-                let quarter = quarter.map(|q| rel_diff(&fine.form, &q, body, d, rigid_only));
-                let m = Measured {
-                    quarter,
-                    safety: self.safety(),
-                    ..Measured::half(half)
-                };
-                Ok((fine, m))
-            },
-        )
-    }
-
-    /// Boundary samples and the boundary velocity of each generalized velocity
-    /// `(x, y, rotation, s_1..s_n)` at `n` nodes, for the general Nyström solver.
-    pub(crate) fn boundary_fields(
-        &self,
-        s: &[f64],
-        n: usize,
-    ) -> (BoundarySamples, Vec<Vec<Cx<f64>>>) {
-        let b = self.shape.samples(s, n);
-        let v = velocity_fields(&b);
-        (b, v)
-    }
-
-    /// The general Nyström solve at the resolution the estimate accepts: the samples and the
-    /// solution at the accepted `N`.
-    pub(crate) fn bie_level(
-        &self,
-        s: &[f64],
-        body: &[f64],
-        rigid_only: bool,
-    ) -> Result<((BoundarySamples, bie::BieSolution), SolverInfo)> {
-        let d = 3 + self.n_params();
-        let n_min = self.bandwidth_nodes();
-        let solve = |n: usize| -> Result<(BoundarySamples, bie::BieSolution)> {
-            let (b, v) = self.boundary_fields(s, n);
-            let par = crate::fluid::dense::parallelism(n);
-            let sol = bie::solve(&b, &v, self.rho, self.allow_flux(), rigid_only, par)?;
-            Ok((b, sol))
-        };
-        let strip = self.strip(s);
-        let graded = matches!(&self.shape, Shape::Curve(c) if c.corners() > 0);
-        resolution::adapt(
-            self.resolution,
-            self.tol,
-            n_min,
-            strip,
-            1.0,
-            if graded { "bie-graded" } else { "bie" },
-            || self.margin(s),
-            |n| {
-                let fine = solve(n)?;
-                let coarse = |k: usize| -> Result<f64> {
-                    let (_, c) = solve(n / k)?;
-                    Ok(rel_diff(&fine.1.form, &c.form, body, d, rigid_only))
-                };
-                let half = coarse(2)?;
-                // a third level: with the shape's rate it guards against a lucky N/2 level, on a
-                // graded mesh it measures the rate (a smooth curve without a rate keeps the
-                // conservative estimate)
-                let quarter = if (strip.is_some() || graded) && n >= 64 {
-                    Some(coarse(4)?)
-                } else {
-                    None
-                };
-                let m = Measured {
-                    half,
-                    quarter,
-                    min_reduction: if graded {
-                        resolution::GRADED_REDUCTION
-                    } else {
-                        0.0
-                    },
-                    safety: self.safety(),
-                    constant: 100.0,
-                };
-                Ok((fine, m))
-            },
-        )
-    }
-
-    /// The rigid rows of the fluid form with their exact shape derivatives to `order`, and what
-    /// the solve did. The Nyström paths hold the derivatives to the tolerance too: the rows and
-    /// their derivatives at `N` are compared with those of the `N/2` solve (each part relative to
-    /// its own largest entry, body included), and `N` grows until the estimate meets `solver_tol`
-    /// — derivatives converge like the values, with larger constants (second derivatives need a
-    /// few more nodes than the matrices).
-    pub(crate) fn fluid_rows(&self, s: &[f64], order: usize) -> Result<(RowJets, SolverInfo)> {
-        let n = self.n_params();
-        let d = 3 + n;
-        if let (SolverKind::Spectral, Shape::Conformal(f)) = (self.solver, &self.shape) {
-            let rows = rows_by_passes(
-                s,
-                d,
-                order,
-                |x: &[Dual]| Ok(self.spectral_form(x)),
-                |x: &[HyperDual]| Ok(self.spectral_form(x)),
-                self.spectral_form(s),
-            )?;
-            return Ok((rows, spectral_info(f.m, self.tol)));
-        }
-        let body = self.body_rows(s, order)?;
-        let method = if self.solver == SolverKind::Star {
-            "star"
-        } else {
-            "bie"
-        };
-        resolution::adapt(
-            self.resolution,
-            self.tol,
-            self.bandwidth_nodes(),
-            self.strip(s),
-            first_constant(order),
-            method,
-            || self.margin(s),
-            |nodes| {
-                let fine = self.rows_at(s, order, nodes)?;
-                let half = self.rows_at(s, order, nodes / 2)?;
-                let m = Measured {
-                    safety: self.safety(),
-                    constant: 100f64.powi(1 + order as i32),
-                    ..Measured::half(jets_rel_diff(&fine, &half, &body))
-                };
-                Ok((fine, m))
-            },
-        )
-    }
-
-    /// The rigid rows `[M_r | N]` (3 x d, row-major, body plus fluid) and their exact first
-    /// shape derivatives, at the resolution the fluid rows' estimate accepts.
-    pub fn rigid_rows_jet(&self, s: &[f64]) -> Result<RowJets> {
-        self.shape.validate(s)?;
-        let (mut rows, _) = self.fluid_rows(s, 1)?;
-        rows.add(&self.body_rows(s, 1)?);
-        Ok(rows)
-    }
-
-    /// The rigid rows and their derivatives at `nodes` nodes, by implicit differentiation of the
-    /// swimmer's Nyström solver.
-    fn rows_at(&self, s: &[f64], order: usize, nodes: usize) -> Result<RowJets> {
-        let n = self.n_params();
-        match (self.solver, &self.shape) {
-            (SolverKind::Star, Shape::Radial(f)) => {
-                let g = grid(nodes)?;
-                let value = star::rigid_system(&g, &Polar::of_radial(f, s, &g));
-                self.differentiated_rows(
-                    &value,
-                    n,
-                    order,
-                    |k| {
-                        Ok(star::rigid_system(
-                            &g,
-                            &Polar::of_radial(f, &implicit::seed_dual(s, k), &g),
-                        ))
-                    },
-                    |k, l| {
-                        let sk = implicit::seed_hyper(s, k, l);
-                        Ok(star::rigid_system(&g, &Polar::of_radial(f, &sk, &g)))
-                    },
-                )
-            }
-            _ => {
-                let b = self.shape.samples(s, nodes);
-                let value = bie::system(&b, &velocity_fields(&b))?;
-                self.differentiated_rows(
-                    &value,
-                    n,
-                    order,
-                    |k| self.bie_system_t(&implicit::seed_dual(s, k), nodes),
-                    |k, l| self.bie_system_t(&implicit::seed_hyper(s, k, l), nodes),
-                )
-            }
-        }
-    }
-
-    /// The rigid rows of a Nyström system and their shape derivatives to `order` by implicit
-    /// differentiation: one LU of `value`, the dual and hyper-dual systems from `dual`, `hyper`.
-    fn differentiated_rows(
-        &self,
-        value: &System<f64>,
-        n: usize,
-        order: usize,
-        dual: impl Fn(usize) -> Result<System<Dual>>,
-        hyper: impl Fn(usize, usize) -> Result<System<HyperDual>>,
-    ) -> Result<RowJets> {
-        let lu = DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
-        let psi = rigid_potentials(value, &lu);
-        implicit::rigid_rows(value, &lu, &psi, n, order, self.rho, dual, hyper)
-    }
-
-    /// The general Nyström system of the rigid fields over any scalar.
-    fn bie_system_t<T: Scalar>(&self, s: &[T], n: usize) -> Result<System<T>> {
-        let b = match &self.shape {
-            Shape::Radial(f) => f.samples_t(s, n),
-            Shape::Conformal(f) => f.samples_t(s, n),
-            Shape::Curve(_) => {
-                return Err(Error::Input(
-                    "a static curve has no shape parameters to differentiate".into(),
-                ))
-            }
-        };
-        let v = velocity_fields(&b);
-        bie::system(&b, &v)
-    }
-
-    /// The whole mass form (row-major `(3 + n)^2`, body plus fluid, `M_d` included) and its exact
-    /// first shape derivatives, one form per `d/ds_k`: dual numbers through the Laurent
-    /// arithmetic and the body's form. The spectral solver of the conformal family only; the
-    /// Nyström solvers differentiate the rigid rows (`M_r`, `N`) alone.
-    pub fn mass_form_derivatives(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
-        let f =
-            match (self.solver, &self.shape) {
-                (SolverKind::Spectral, Shape::Conformal(f)) => f,
-                _ => return Err(Error::Solver(
-                    "exact shape derivatives of the whole mass form (M_d included) exist for the \
-                     spectral solver of the conformal family only; the Nyström solvers \
-                     differentiate M_r and N (connection_derivatives)"
-                        .into(),
-                )),
+/// The star solve at the resolution the estimate accepts; `body` is the body form (the
+/// scale of the relative error).
+fn star_level(
+    sw: &Swimmer,
+    f: &Radial,
+    s: &[f64],
+    body: &[f64],
+    rigid_only: bool,
+) -> Result<(LevelSolution, SolverInfo)> {
+    let d = 3 + sw.n_params();
+    let n_min = bandwidth_nodes(sw);
+    let solve = |nodes: usize| {
+        let g = grid(nodes)?;
+        let p = Polar::of_radial(f, s, &g);
+        star::solve(&g, &p, sw.rho, !rigid_only, allow_flux(sw))
+    };
+    resolution::adapt(
+        sw.resolution,
+        sw.tol,
+        n_min,
+        strip(sw, s),
+        1.0,
+        "star",
+        || margin(sw, s),
+        |nodes| {
+            let (fine, coarse, quarter) = solve(nodes)?;
+            let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
+            let quarter = quarter.map(|q| rel_diff(&fine.form, &q, body, d, rigid_only));
+            let m = Measured {
+                quarter,
+                safety: safety(sw),
+                ..Measured::half(half)
             };
-        let d = 3 + s.len();
-        let mut value = vec![0.0; d * d];
-        self.mass_form_into(s, &mut value)?;
-        let transported = self.body == BodyModel::Transported;
-        let d1 = (0..s.len())
-            .map(|k| {
-                let x = seed_dual(s, k);
-                let mut form = self.spectral_form(&x);
-                f.add_body_form(&x, self.mass, transported, &mut form);
-                form.iter().map(|v| v.d).collect()
-            })
-            .collect();
-        Ok((value, d1))
-    }
+            Ok((fine, m))
+        },
+    )
+}
 
-    /// The fluid form of the conformal family over any scalar (spectral, exact).
-    fn spectral_form<T: Scalar>(&self, s: &[T]) -> Vec<T> {
-        let normalize = matches!(&self.shape, Shape::Conformal(f) if f.normalize_area);
-        let d = 3 + s.len();
-        let mut out = vec![T::zero(); d * d];
-        let g = spectral::neumann_coefficients(&ConformalMap::new(s, normalize));
-        g.add_energy_form(self.rho, &mut out);
-        out
+/// Boundary samples and the boundary velocity of each generalized velocity
+/// `(x, y, rotation, s_1..s_n)` at `n` nodes, for the general Nyström solver.
+pub(crate) fn boundary_fields(
+    sw: &Swimmer,
+    s: &[f64],
+    n: usize,
+) -> (BoundarySamples, Vec<Vec<Cx<f64>>>) {
+    let b = sw.shape.samples(s, n);
+    let v = velocity_fields(&b);
+    (b, v)
+}
+
+/// The general Nyström solve at the resolution the estimate accepts: the samples and the
+/// solution at the accepted `N`.
+pub(crate) fn bie_level(
+    sw: &Swimmer,
+    s: &[f64],
+    body: &[f64],
+    rigid_only: bool,
+) -> Result<((BoundarySamples, bie::BieSolution), SolverInfo)> {
+    let d = 3 + sw.n_params();
+    let n_min = bandwidth_nodes(sw);
+    let solve = |n: usize| -> Result<(BoundarySamples, bie::BieSolution)> {
+        let (b, v) = boundary_fields(sw, s, n);
+        let par = crate::fluid::dense::parallelism(n);
+        let sol = bie::solve(&b, &v, sw.rho, allow_flux(sw), rigid_only, par)?;
+        Ok((b, sol))
+    };
+    let strip = strip(sw, s);
+    let graded = matches!(&sw.shape, Shape::Curve(c) if c.corners() > 0);
+    resolution::adapt(
+        sw.resolution,
+        sw.tol,
+        n_min,
+        strip,
+        1.0,
+        if graded { "bie-graded" } else { "bie" },
+        || margin(sw, s),
+        |n| {
+            let fine = solve(n)?;
+            let coarse = |k: usize| -> Result<f64> {
+                let (_, c) = solve(n / k)?;
+                Ok(rel_diff(&fine.1.form, &c.form, body, d, rigid_only))
+            };
+            let half = coarse(2)?;
+            // a third level: with the shape's rate it guards against a lucky N/2 level, on a
+            // graded mesh it measures the rate (a smooth curve without a rate keeps the
+            // conservative estimate)
+            let quarter = if (strip.is_some() || graded) && n >= 64 {
+                Some(coarse(4)?)
+            } else {
+                None
+            };
+            let m = Measured {
+                half,
+                quarter,
+                min_reduction: if graded {
+                    resolution::GRADED_REDUCTION
+                } else {
+                    0.0
+                },
+                safety: safety(sw),
+                constant: 100.0,
+            };
+            Ok((fine, m))
+        },
+    )
+}
+
+/// The rigid rows of the fluid form with their exact shape derivatives to `order`, and what
+/// the solve did. The Nyström paths hold the derivatives to the tolerance too: the rows and
+/// their derivatives at `N` are compared with those of the `N/2` solve (each part relative to
+/// its own largest entry, body included), and `N` grows until the estimate meets `solver_tol`
+/// — derivatives converge like the values, with larger constants (second derivatives need a
+/// few more nodes than the matrices).
+pub(crate) fn fluid_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<(RowJets, SolverInfo)> {
+    let n = sw.n_params();
+    let d = 3 + n;
+    if let (SolverKind::Spectral, Shape::Conformal(f)) = (sw.solver, &sw.shape) {
+        let rows = rows_by_passes(
+            s,
+            d,
+            order,
+            |x: &[Dual]| Ok(spectral_form(sw, x)),
+            |x: &[HyperDual]| Ok(spectral_form(sw, x)),
+            spectral_form(sw, s),
+        )?;
+        return Ok((rows, spectral_info(f.m, sw.tol)));
     }
+    let body = body_rows(sw, s, order)?;
+    let method = if sw.solver == SolverKind::Star {
+        "star"
+    } else {
+        "bie"
+    };
+    resolution::adapt(
+        sw.resolution,
+        sw.tol,
+        bandwidth_nodes(sw),
+        strip(sw, s),
+        first_constant(order),
+        method,
+        || margin(sw, s),
+        |nodes| {
+            let fine = rows_at(sw, s, order, nodes)?;
+            let half = rows_at(sw, s, order, nodes / 2)?;
+            let m = Measured {
+                safety: safety(sw),
+                constant: 100f64.powi(1 + order as i32),
+                ..Measured::half(jets_rel_diff(&fine, &half, &body))
+            };
+            Ok((fine, m))
+        },
+    )
+}
+
+/// The rigid rows `[M_r | N]` (3 x d, row-major, body plus fluid) and their exact first
+/// shape derivatives, at the resolution the fluid rows' estimate accepts.
+pub fn rigid_rows_jet(sw: &Swimmer, s: &[f64]) -> Result<RowJets> {
+    sw.shape.validate(s)?;
+    let (mut rows, _) = fluid_rows(sw, s, 1)?;
+    rows.add(&body_rows(sw, s, 1)?);
+    Ok(rows)
+}
+
+/// The rigid rows and their derivatives at `nodes` nodes, by implicit differentiation of the
+/// swimmer's Nyström solver.
+fn rows_at(sw: &Swimmer, s: &[f64], order: usize, nodes: usize) -> Result<RowJets> {
+    let n = sw.n_params();
+    match (sw.solver, &sw.shape) {
+        (SolverKind::Star, Shape::Radial(f)) => {
+            let g = grid(nodes)?;
+            let value = star::rigid_system(&g, &Polar::of_radial(f, s, &g));
+            differentiated_rows(
+                sw,
+                &value,
+                n,
+                order,
+                |k| {
+                    Ok(star::rigid_system(
+                        &g,
+                        &Polar::of_radial(f, &implicit::seed_dual(s, k), &g),
+                    ))
+                },
+                |k, l| {
+                    let sk = implicit::seed_hyper(s, k, l);
+                    Ok(star::rigid_system(&g, &Polar::of_radial(f, &sk, &g)))
+                },
+            )
+        }
+        _ => {
+            let b = sw.shape.samples(s, nodes);
+            let value = bie::system(&b, &velocity_fields(&b))?;
+            differentiated_rows(
+                sw,
+                &value,
+                n,
+                order,
+                |k| bie_system_t(sw, &implicit::seed_dual(s, k), nodes),
+                |k, l| bie_system_t(sw, &implicit::seed_hyper(s, k, l), nodes),
+            )
+        }
+    }
+}
+
+/// The rigid rows of a Nyström system and their shape derivatives to `order` by implicit
+/// differentiation: one LU of `value`, the dual and hyper-dual systems from `dual`, `hyper`.
+fn differentiated_rows(
+    sw: &Swimmer,
+    value: &System<f64>,
+    n: usize,
+    order: usize,
+    dual: impl Fn(usize) -> Result<System<Dual>>,
+    hyper: impl Fn(usize, usize) -> Result<System<HyperDual>>,
+) -> Result<RowJets> {
+    let lu = DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
+    let psi = rigid_potentials(value, &lu);
+    implicit::rigid_rows(value, &lu, &psi, n, order, sw.rho, dual, hyper)
+}
+
+/// The general Nyström system of the rigid fields over any scalar.
+fn bie_system_t<T: Scalar>(sw: &Swimmer, s: &[T], n: usize) -> Result<System<T>> {
+    let b = match &sw.shape {
+        Shape::Radial(f) => f.samples_t(s, n),
+        Shape::Conformal(f) => f.samples_t(s, n),
+        Shape::Curve(_) => {
+            return Err(Error::Input(
+                "a static curve has no shape parameters to differentiate".into(),
+            ))
+        }
+    };
+    let v = velocity_fields(&b);
+    bie::system(&b, &v)
+}
+
+/// The whole mass form (row-major `(3 + n)^2`, body plus fluid, `M_d` included) and its exact
+/// first shape derivatives, one form per `d/ds_k`: dual numbers through the Laurent
+/// arithmetic and the body's form. The spectral solver of the conformal family only; the
+/// Nyström solvers differentiate the rigid rows (`M_r`, `N`) alone.
+pub fn mass_form_derivatives(sw: &Swimmer, s: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+    let f = match (sw.solver, &sw.shape) {
+        (SolverKind::Spectral, Shape::Conformal(f)) => f,
+        _ => {
+            return Err(Error::Solver(
+                "exact shape derivatives of the whole mass form (M_d included) exist for the \
+                 spectral solver of the conformal family only; the Nyström solvers \
+                 differentiate M_r and N (connection_derivatives)"
+                    .into(),
+            ))
+        }
+    };
+    let d = 3 + s.len();
+    let mut value = vec![0.0; d * d];
+    mass_form_into(sw, s, &mut value)?;
+    let transported = sw.body == BodyModel::Transported;
+    let d1 = (0..s.len())
+        .map(|k| {
+            let x = seed_dual(s, k);
+            let mut form = spectral_form(sw, &x);
+            f.add_body_form(&x, sw.mass, transported, &mut form);
+            form.iter().map(|v| v.d).collect()
+        })
+        .collect();
+    Ok((value, d1))
+}
+
+/// The fluid form of the conformal family over any scalar (spectral, exact).
+fn spectral_form<T: Scalar>(sw: &Swimmer, s: &[T]) -> Vec<T> {
+    let normalize = matches!(&sw.shape, Shape::Conformal(f) if f.normalize_area);
+    let d = 3 + s.len();
+    let mut out = vec![T::zero(); d * d];
+    let g = spectral::neumann_coefficients(&ConformalMap::new(s, normalize));
+    g.add_energy_form(sw.rho, &mut out);
+    out
 }
 
 /// The model constant of the first guess of `N` for derivatives of this order: 100 (derivatives

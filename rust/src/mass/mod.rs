@@ -13,6 +13,12 @@ pub mod body;
 pub mod fluid;
 pub mod taylor;
 
+pub use body::add_body_form;
+pub(crate) use body::body_rows;
+pub(crate) use fluid::{add_fluid_form, allow_flux, bie_level, boundary_fields, fluid_rows};
+pub use fluid::{fluid_form, margin, mass_form_derivatives, rigid_rows_jet};
+pub use taylor::rigid_taylor;
+
 use crate::error::{require_finite_result, Error, Result};
 use crate::fluid::resolution::{Resolution, SolverInfo};
 use crate::fluid::{Monopole, SolverKind};
@@ -154,64 +160,62 @@ impl Rigid {
     }
 }
 
-impl Swimmer {
-    /// Writes the body + fluid form into `out` (row-major `(3 + n)^2`); with `rigid_only` only
-    /// the rows and columns of the rigid velocities carry the fluid (`M_d` is the body's).
-    fn form_into(&self, s: &[f64], out: &mut [f64], rigid_only: bool) -> Result<SolverInfo> {
-        self.shape.validate(s)?;
-        out.fill(0.0);
-        self.add_body_form(s, out);
-        let (_, info) = self.add_fluid_form(s, out, rigid_only)?;
-        require_finite_result("the mass matrix", out)?;
-        Ok(info)
-    }
+/// Writes the body + fluid form into `out` (row-major `(3 + n)^2`); with `rigid_only` only
+/// the rows and columns of the rigid velocities carry the fluid (`M_d` is the body's).
+fn form_into(sw: &Swimmer, s: &[f64], out: &mut [f64], rigid_only: bool) -> Result<SolverInfo> {
+    sw.shape.validate(s)?;
+    out.fill(0.0);
+    add_body_form(sw, s, out);
+    let (_, info) = add_fluid_form(sw, s, out, rigid_only)?;
+    require_finite_result("the mass matrix", out)?;
+    Ok(info)
+}
 
-    /// Writes the full mass matrix (row-major `(3 + n)^2`, eq. (3.38), kinetic_energy1) into `out`.
-    pub fn mass_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<SolverInfo> {
-        self.form_into(s, out, false)
-    }
+/// Writes the full mass matrix (row-major `(3 + n)^2`, eq. (3.38), kinetic_energy1) into `out`.
+pub fn mass_form_into(sw: &Swimmer, s: &[f64], out: &mut [f64]) -> Result<SolverInfo> {
+    form_into(sw, s, out, false)
+}
 
-    /// Writes `M_r` and `N` into the rigid rows and columns of `out`, which is all the motion
-    /// needs; the Nyström solvers skip the shape block `M_d` (left as the body's).
-    pub fn rigid_form_into(&self, s: &[f64], out: &mut [f64]) -> Result<SolverInfo> {
-        self.form_into(s, out, true)
-    }
+/// Writes `M_r` and `N` into the rigid rows and columns of `out`, which is all the motion
+/// needs; the Nyström solvers skip the shape block `M_d` (left as the body's).
+pub fn rigid_form_into(sw: &Swimmer, s: &[f64], out: &mut [f64]) -> Result<SolverInfo> {
+    form_into(sw, s, out, true)
+}
 
-    /// The mass matrices at one shape (eq. (3.38), kinetic_energy1).
-    pub fn mass_matrices(&self, s: &[f64]) -> Result<MassMatrices> {
-        let d = 3 + self.n_params();
-        let mut full = vec![0.0; d * d];
-        self.mass_form_into(s, &mut full)?;
-        Ok(MassMatrices::new(self.n_params(), full))
-    }
+/// The mass matrices at one shape (eq. (3.38), kinetic_energy1).
+pub fn mass_matrices(sw: &Swimmer, s: &[f64]) -> Result<MassMatrices> {
+    let d = 3 + sw.n_params();
+    let mut full = vec![0.0; d * d];
+    mass_form_into(sw, s, &mut full)?;
+    Ok(MassMatrices::new(sw.n_params(), full))
+}
 
-    /// What the exterior solve of the mass matrices at `s` does: method, nodes, estimated error.
-    pub fn solver_info(&self, s: &[f64]) -> Result<SolverInfo> {
-        let d = 3 + self.n_params();
-        self.mass_form_into(s, &mut vec![0.0; d * d])
-    }
+/// What the exterior solve of the mass matrices at `s` does: method, nodes, estimated error.
+pub fn solver_info(sw: &Swimmer, s: &[f64]) -> Result<SolverInfo> {
+    let d = 3 + sw.n_params();
+    mass_form_into(sw, s, &mut vec![0.0; d * d])
+}
 
-    /// `M_r` and `N` at `s`, factored once.
-    pub fn rigid(&self, s: &[f64]) -> Result<Rigid> {
-        let n = self.n_params();
-        let d = 3 + n;
-        let mut full = vec![0.0; d * d];
-        let info = self.rigid_form_into(s, &mut full)?;
-        Rigid::new(&full, n, info)
-    }
+/// `M_r` and `N` at `s`, factored once.
+pub fn rigid(sw: &Swimmer, s: &[f64]) -> Result<Rigid> {
+    let n = sw.n_params();
+    let d = 3 + n;
+    let mut full = vec![0.0; d * d];
+    let info = rigid_form_into(sw, s, &mut full)?;
+    Rigid::new(&full, n, info)
+}
 
-    /// The local connection `A(s) = M_r^-1 N` (3 x n, row-major).
-    pub fn connection(&self, s: &[f64]) -> Result<Vec<f64>> {
-        let mut a = vec![0.0; 3 * self.n_params()];
-        self.connection_into(s, &mut a)?;
-        Ok(a)
-    }
+/// The local connection `A(s) = M_r^-1 N` (3 x n, row-major).
+pub fn connection(sw: &Swimmer, s: &[f64]) -> Result<Vec<f64>> {
+    let mut a = vec![0.0; 3 * sw.n_params()];
+    connection_into(sw, s, &mut a)?;
+    Ok(a)
+}
 
-    /// Writes the local connection `A(s) = M_r^-1 N` (3 x n, row-major) into `out`.
-    pub fn connection_into(&self, s: &[f64], out: &mut [f64]) -> Result<()> {
-        self.rigid(s)?.connection_into(out);
-        require_finite_result("the connection", out)
-    }
+/// Writes the local connection `A(s) = M_r^-1 N` (3 x n, row-major) into `out`.
+pub fn connection_into(sw: &Swimmer, s: &[f64], out: &mut [f64]) -> Result<()> {
+    rigid(sw, s)?.connection_into(out);
+    require_finite_result("the connection", out)
 }
 
 /// The fluid added-mass matrix (row-major 3 x 3) of a static closed curve about the origin of
@@ -233,7 +237,7 @@ pub fn added_mass(
         tol,
     )?;
     let mut form = vec![0.0; 9];
-    let (_, info) = sw.add_fluid_form(&[], &mut form, false)?;
+    let (_, info) = add_fluid_form(&sw, &[], &mut form, false)?;
     Ok((form, info))
 }
 

@@ -10,7 +10,7 @@
 //!
 //! This is what the curvature of the connection and the control vector fields' brackets need.
 
-use super::Swimmer;
+use super::{body_rows, fluid_rows, Swimmer};
 use crate::error::{Error, Result};
 use crate::fluid::implicit::RowJets;
 use crate::fluid::resolution::SolverInfo;
@@ -89,19 +89,17 @@ impl RigidTaylor {
     }
 }
 
-impl Swimmer {
-    /// Taylor data of `A(s)` and `M_r(s)^-1` at `s` to order `order <= 2`, exact: what the
-    /// curvature and the control vector fields and their brackets need.
-    pub fn rigid_taylor(&self, s: &[f64], order: usize) -> Result<RigidTaylor> {
-        if order > 2 {
-            return Err(Error::Input(format!(
-                "order={order}: exact shape derivatives are built to order 2"
-            )));
-        }
-        self.shape.validate(s)?;
-        let n = self.n_params();
-        let (mut rows, info) = self.fluid_rows(s, order)?;
-        rows.add(&self.body_rows(s, order)?);
-        RigidTaylor::from_rows(&rows, n, info)
+/// Taylor data of `A(s)` and `M_r(s)^-1` at `s` to order `order <= 2`, exact: what the
+/// curvature and the control vector fields and their brackets need.
+pub fn rigid_taylor(sw: &Swimmer, s: &[f64], order: usize) -> Result<RigidTaylor> {
+    if order > 2 {
+        return Err(Error::Input(format!(
+            "order={order}: exact shape derivatives are built to order 2"
+        )));
     }
+    sw.shape.validate(s)?;
+    let n = sw.n_params();
+    let (mut rows, info) = fluid_rows(sw, s, order)?;
+    rows.add(&body_rows(sw, s, order)?);
+    RigidTaylor::from_rows(&rows, n, info)
 }

@@ -1,6 +1,7 @@
 //! The mass stage against its oracles: two solvers on every block, the rigid rows alone, the
 //! area-preserving family's zero flux, the Mason–Burdick added mass to first order in eps.
 
+use super::{fluid_form, mass_form_into, mass_matrices, rigid_form_into};
 use crate::fluid::resolution::Resolution;
 use crate::fluid::Monopole;
 use crate::model::{test_swimmer as swimmer, BodyModel, Swimmer};
@@ -10,10 +11,8 @@ use crate::shape::{Conformal, Radial, Shape};
 fn spectral_and_boundary_integral_agree_on_every_block() {
     let shape = Shape::Conformal(Conformal::new(2, false).unwrap());
     let s = [0.12, -0.05, 0.08, 0.1];
-    let a = swimmer(shape.clone(), "spectral", None)
-        .mass_matrices(&s)
-        .unwrap();
-    let b = swimmer(shape, "bie", Some(128)).mass_matrices(&s).unwrap();
+    let a = mass_matrices(&swimmer(shape.clone(), "spectral", None), &s).unwrap();
+    let b = mass_matrices(&swimmer(shape, "bie", Some(128)), &s).unwrap();
     let err = a
         .full
         .iter()
@@ -30,8 +29,8 @@ fn rigid_rows_alone_equal_the_full_solve() {
     let s = [0.6, -0.4, 0.9];
     let mut full = vec![0.0; 36];
     let mut rigid = vec![0.0; 36];
-    sw.mass_form_into(&s, &mut full).unwrap();
-    sw.rigid_form_into(&s, &mut rigid).unwrap();
+    mass_form_into(&sw, &s, &mut full).unwrap();
+    rigid_form_into(&sw, &s, &mut rigid).unwrap();
     for i in 0..6 {
         for j in 0..6 {
             if i < 3 || j < 3 {
@@ -58,7 +57,7 @@ fn normalized_family_has_no_flux() {
         1e-12,
     )
     .unwrap();
-    let (_, flux) = sw.fluid_form(&[0.1, 0.05, -0.07, 0.02]).unwrap();
+    let (_, flux) = fluid_form(&sw, &[0.1, 0.05, -0.07, 0.02]).unwrap();
     assert!(flux.iter().all(|f| f.abs() < 1e-14), "{flux:?}");
 }
 
@@ -66,7 +65,7 @@ fn normalized_family_has_no_flux() {
 fn mason_burdick_translational_added_mass_to_first_order() {
     let shape = Shape::Radial(Radial::mason_burdick(0.01).unwrap());
     let sw = swimmer(shape, "auto", None);
-    let m = sw.mass_matrices(&[1.0, 0.0, 0.0]).unwrap().mr();
+    let m = mass_matrices(&sw, &[1.0, 0.0, 0.0]).unwrap().mr();
     let pi = std::f64::consts::PI;
     let want = 0.8 * pi * (1.0 - 2.0 * 0.01);
     // second-order remainder: 2.25 eps^2 rho pi (measured)

@@ -126,8 +126,8 @@ impl Swimmer {
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = vec1(&s);
         let info = detach(py, || match order {
-            0 => self.inner.solver_info(&s),
-            1 | 2 => self.inner.rigid_taylor(&s, order as usize).map(|t| t.info),
+            0 => mass::solver_info(&self.inner, &s),
+            1 | 2 => mass::rigid_taylor(&self.inner, &s, order as usize).map(|t| t.info),
             _ => Err(Error::Input(format!("order={order} must be 0, 1 or 2"))),
         })?;
         info_dict(py, &info)
@@ -159,7 +159,7 @@ impl Swimmer {
     ) -> PyResult<Blocks<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
-        let (mr, nn, md) = detach(py, || self.inner.mass_matrices(&s))?.blocks();
+        let (mr, nn, md) = detach(py, || mass::mass_matrices(&self.inner, &s))?.blocks();
         Ok((
             array(py, (3, 3), mr)?,
             array(py, (3, n), nn)?,
@@ -179,7 +179,7 @@ impl Swimmer {
         let (rows, k) = shape_rows(&s, n)?;
         let d = 3 + n;
         let full = run_rows(py, "mass matrices", &rows, n, d * d, progress, |r, out| {
-            self.inner.mass_form_into(r, out).map(|_| ())
+            mass::mass_form_into(&self.inner, r, out).map(|_| ())
         })?;
         array(py, (k, d, d), full)
     }
@@ -198,7 +198,7 @@ impl Swimmer {
         let d = 3 + n;
         let what = "mass matrix derivatives";
         let out = run_rows(py, what, &rows, n, (1 + n) * d * d, progress, |r, out| {
-            let (value, d1) = self.inner.mass_form_derivatives(r)?;
+            let (value, d1) = mass::mass_form_derivatives(&self.inner, r)?;
             out[..d * d].copy_from_slice(&value);
             for (q, dq) in d1.iter().enumerate() {
                 out[(1 + q) * d * d..(2 + q) * d * d].copy_from_slice(dq);
@@ -215,7 +215,7 @@ impl Swimmer {
         s: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
-        let a = detach(py, || self.inner.connection(&s))?;
+        let a = detach(py, || mass::connection(&self.inner, &s))?;
         array(py, (3, self.inner.n_params()), a)
     }
 
@@ -230,7 +230,7 @@ impl Swimmer {
         let n = self.inner.n_params();
         let (rows, k) = shape_rows(&s, n)?;
         let a = run_rows(py, "connection", &rows, n, 3 * n, progress, |r, out| {
-            self.inner.connection_into(r, out)
+            mass::connection_into(&self.inner, r, out)
         })?;
         array(py, (k, 3, n), a)
     }
@@ -244,7 +244,7 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::api::error::require_len("shape parameter s", &s, n)?;
-        let t = detach(py, || self.inner.rigid_taylor(&s, 1))?;
+        let t = detach(py, || mass::rigid_taylor(&self.inner, &s, 1))?;
         let (a, da) = (t.a, t.da);
         let flat_a = (0..3 * n).map(|k| a[(k / n, k % n)]).collect();
         let flat_da = da
@@ -263,7 +263,7 @@ impl Swimmer {
         let s = vec1(&s);
         let n = self.inner.n_params();
         crate::api::error::require_len("shape parameter s", &s, n)?;
-        let d2 = detach(py, || self.inner.rigid_taylor(&s, 2))?.d2a;
+        let d2 = detach(py, || mass::rigid_taylor(&self.inner, &s, 2))?.d2a;
         let flat = d2
             .iter()
             .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
@@ -298,7 +298,7 @@ impl Swimmer {
                     3 * n * n,
                     progress,
                     |r, out| {
-                        let da = self.inner.rigid_taylor(r, 1)?.da;
+                        let da = mass::rigid_taylor(&self.inner, r, 1)?.da;
                         for (q, m) in da.iter().enumerate() {
                             flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
                         }
@@ -316,7 +316,7 @@ impl Swimmer {
                     3 * n * n * n,
                     progress,
                     |r, out| {
-                        let d2 = self.inner.rigid_taylor(r, 2)?.d2a;
+                        let d2 = mass::rigid_taylor(&self.inner, r, 2)?.d2a;
                         for (q, m) in d2.iter().enumerate() {
                             flat(m, &mut out[q * 3 * n..(q + 1) * 3 * n]);
                         }
@@ -366,7 +366,7 @@ impl Swimmer {
         s: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = vec1(&s);
-        let (_, flux) = detach(py, || self.inner.fluid_form(&s))?;
+        let (_, flux) = detach(py, || mass::fluid_form(&self.inner, &s))?;
         let n = flux.len();
         array(py, n, flux)
     }
@@ -435,7 +435,7 @@ impl Swimmer {
         s: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Pair<'py>> {
         let s = vec1(&s);
-        let j = detach(py, || self.inner.rigid_rows_jet(&s))?;
+        let j = detach(py, || mass::rigid_rows_jet(&self.inner, &s))?;
         let (n, d) = (j.d1.len(), j.d);
         Ok((
             array(py, (3, d), j.value)?,

@@ -22,8 +22,10 @@ def test_bad_gaits():
         gaits.Circle((0, 0), 0.1, T, 2)
     with pytest.raises(swimrs.InputError, match="plane=\\(0, 5\\)"):
         gaits.Circle((0, 5), 0.1, T, 2)
-    with pytest.raises(swimrs.InputError, match="radii=\\(0.0, 0.0\\)"):
+    with pytest.raises(swimrs.InputError, match=r"radius=0.0 must be finite and in \(0, 1e\+100\]"):
         gaits.Circle((0, 1), 0.0, T, 2)
+    with pytest.raises(swimrs.InputError, match=r"radii\[1\]=-1.0 must be finite and in \(0,"):
+        gaits.Ellipse((0, 1), (1.0, -1.0), T, 2)
     with pytest.raises(swimrs.InputError, match="period=0"):
         gaits.Circle((0, 1), 0.1, 0.0, 2)
     with pytest.raises(swimrs.InputError, match="gait samples must be finite"):
@@ -159,7 +161,10 @@ def test_negative_sizes_and_bad_indices():
     "call,match",
     [
         (lambda: gaits.Circle((0, 1), 0.1, 5e-324, 2), r"period=5e-324 must be finite and between"),
-        (lambda: gaits.Circle((0, 1), 1e300, T, 2), r"radii=\(1e\+300, 1e\+300\) must be finite"),
+        (
+            lambda: gaits.Circle((0, 1), 1e300, T, 2),
+            r"radius=1e\+300 must be finite and in \(0, 1e\+100\]",
+        ),
         (lambda: gaits.Circle((0, 1), 0.1, T, 2, phase=np.inf), r"phase=inf must be finite"),
         (lambda: gaits.FunctionGait(lambda t: ([0], [0]), 1, period=0.0), r"period=0.0 must be"),
     ],

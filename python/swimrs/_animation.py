@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import _arrays
+from . import _arrays, _ranges
 from .shapes import Shape
 
 if TYPE_CHECKING:
@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 
 #: Largest number of frames of an animation.
-MAX_FRAMES = 10_000
+MAX_FRAMES = int(_ranges.RANGES["frames"].high or 0)
 
 
 #: The fields an animation or a snapshot can show.
@@ -152,7 +152,7 @@ def animate(
     suffix = out.suffix.lower()
     if suffix not in (".gif", ".mp4"):
         raise _arrays.InputError(f"path={str(path)!r} must end in .gif or .mp4")
-    rate = _arrays.integer(fps, "fps", 1, 100)
+    rate = _ranges.integer(fps, "fps")
     if suffix == ".mp4" and not mpl_animation.writers.is_available("ffmpeg"):
         raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
     fig, anim = build(traj, shape, frames, rate, trail, fluid, model, grid)
@@ -199,7 +199,7 @@ def animation(
     >>> type(anim).__name__, "<script" in anim.to_jshtml()
     ('FuncAnimation', True)
     """
-    rate = _arrays.integer(fps, "fps", 1, 100)
+    rate = _ranges.integer(fps, "fps")
     anim: FuncAnimation = build(traj, shape, frames, rate, trail, fluid, model, grid)[1]
     return anim
 
@@ -233,7 +233,7 @@ def build(
         raise _arrays.InputError(f"traj must be a Trajectory, got {_arrays.describe(traj)}")
     if len(traj.t) < 2:
         raise _arrays.InputError("the trajectory needs at least two output times to animate")
-    nf = _arrays.integer(frames, "frames", 1, MAX_FRAMES)
+    nf = _ranges.integer(frames, "frames")
     nf = min(nf, len(traj.t))
     draw_trail = bool(_arrays.boolean(trail, "trail"))
     if traj.shape.shape[1] != shape.n_params:
@@ -259,7 +259,7 @@ def build(
     ax.set_ylabel("$d_2$")
     fields = None
     if kind is not None:
-        ng = _arrays.integer(grid, "grid", 16, 256)
+        ng = _ranges.integer(grid, "grid")
         gx, gy, pts = field_grid(lo, hi, ng)
         fields = flow_frames(model, traj, idx, kind, pts, (len(gy), len(gx)))
         if kind in ("speed", "pressure"):

@@ -97,14 +97,15 @@ def _bound(x: float) -> str:
     return f"{x:g}" if isinstance(x, float) else str(x)
 
 
-def _range(low: Any, high: Any, open_low: bool) -> str:
+def _range(low: Any, high: Any, open_low: bool, open_high: bool = False) -> str:
     if low is not None and high is not None:
-        if open_low:
-            return f"in ({_bound(low)}, {_bound(high)}]"
+        if open_low or open_high:
+            left, right = "(["[not open_low], ")]"[not open_high]
+            return f"in {left}{_bound(low)}, {_bound(high)}{right}"
         return f"between {_bound(low)} and {_bound(high)}"
     if low is not None:
         return f"{'>' if open_low else '>='} {_bound(low)}"
-    return f"<= {_bound(high)}"
+    return f"{'<' if open_high else '<='} {_bound(high)}"
 
 
 def integer(x: Any, name: str, low: int | None = None, high: int | None = None) -> int:
@@ -123,18 +124,20 @@ def real(
     low: float | None = None,
     high: float | None = None,
     open_low: bool = False,
+    open_high: bool = False,
 ) -> float:
     """A Python float from a real number; with a bound, also finite and in ``[low, high]``
-    (``(low, high]`` with ``open_low``)."""
+    (``(low, ...`` with ``open_low``, ``..., high)`` with ``open_high``)."""
     if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
         raise InputError(f"{name} must be a real number, got {describe(x)}")
     v = float(x)
     if low is None and high is None:
         return v
     below = low is not None and (v <= low if open_low else v < low)
-    above = high is not None and v > high
+    above = high is not None and (v >= high if open_high else v > high)
     if not math.isfinite(v) or below or above:
-        raise InputError(f"{name}={fmt(v)} must be finite and {_range(low, high, open_low)}")
+        bounds = _range(low, high, open_low, open_high)
+        raise InputError(f"{name}={fmt(v)} must be finite and {bounds}")
     return v
 
 

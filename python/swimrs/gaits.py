@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core
+from . import _arrays, _core, _ranges
 
 if TYPE_CHECKING:
     pass
@@ -41,7 +41,7 @@ __all__ = [
 _F = NDArray[np.float64]
 
 #: Largest number of shape parameters of a gait (no model has more than a few hundred).
-MAX_PARAMS = 10_000
+MAX_PARAMS = int(_ranges.RANGES["n_params"].high or 0)
 
 
 def _require_finite(name: str, what: str, values: _F) -> None:
@@ -148,7 +148,7 @@ class Fourier(Gait):
         self.mean = _arrays.real_array(mean, "mean", (1,))
         self.cos = _arrays.real_array(cos, "cos", (2,))
         self.sin = _arrays.real_array(sin, "sin", (2,))
-        self.period = _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
+        self.period = _ranges.real(period, "period")
         self.n_params = int(self.mean.shape[0])
         self._core = _core.Gait.fourier(self.period, self.mean, self.cos, self.sin)
         with np.errstate(over="ignore", invalid="ignore"):
@@ -232,18 +232,14 @@ class Ellipse(Fourier):
         center: ArrayLike | None = None,
         phase: float = 0.0,
     ) -> None:
-        n = _arrays.integer(n_params, "n_params", 2, MAX_PARAMS)
+        n = _ranges.integer(n_params, "n_params.circle")
         i, j = check_plane(plane, n)
         try:
             a, b = (_arrays.real(r, "radius") for r in radii)
         except (TypeError, ValueError):
             raise _arrays.InputError(f"radii must be two numbers, got {radii!r}") from None
-        if not (0 < a <= _arrays.HUGE and 0 < b <= _arrays.HUGE):
-            raise _arrays.InputError(
-                f"radii=({_arrays.fmt(a)}, {_arrays.fmt(b)}) must be finite and in "
-                f"(0, {_arrays.HUGE:g}]"
-            )
-        ph = _arrays.real(phase, "phase", -_arrays.HUGE, _arrays.HUGE)
+        a, b = _ranges.real(a, "radius", "radii[0]"), _ranges.real(b, "radius", "radii[1]")
+        ph = _ranges.real(phase, "phase")
         mean = np.zeros(n) if center is None else _arrays.real_array(center, "center", (1,))
         if mean.shape != (n,):
             raise _arrays.InputError(f"center must have {n} entries, got shape {mean.shape}")
@@ -280,7 +276,7 @@ class Circle(Ellipse):
         center: ArrayLike | None = None,
         phase: float = 0.0,
     ) -> None:
-        r = _arrays.real(radius, "radius")
+        r = _ranges.real(radius, "radius")
         super().__init__(plane, (r, r), period, n_params, center, phase)
 
     def __repr__(self) -> str:
@@ -373,10 +369,8 @@ class FunctionGait(Gait):
         if not callable(f):
             raise _arrays.InputError(f"f must be callable, got {f!r}")
         self.f = f
-        self.n_params = _arrays.integer(n_params, "n_params", 0, MAX_PARAMS)
-        self.period = (
-            None if period is None else _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
-        )
+        self.n_params = _ranges.integer(n_params, "n_params")
+        self.period = None if period is None else _ranges.real(period, "period")
 
     def _eval(self, t: _F) -> tuple[_F, _F]:
         n = self.n_params
@@ -438,7 +432,7 @@ def as_gait(g: GaitLike, n_params: int) -> Gait:
     >>> type(g).__name__, g.n_params
     ('FunctionGait', 2)
     """
-    n_params = _arrays.integer(n_params, "n_params", 0, MAX_PARAMS)
+    n_params = _ranges.integer(n_params, "n_params")
     if not isinstance(g, Gait):
         if callable(g):
             g = FunctionGait(g, n_params)

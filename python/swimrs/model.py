@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core
+from . import _arrays, _core, _ranges
 from ._core import ControlSystem, InputError, SolverError
 from .gaits import GaitLike, as_gait
 from .geometry import phases as _phases
@@ -199,7 +199,7 @@ class Model:
         g = as_gait(gait, self.n_params)
         if g.period is None:
             raise _arrays.InputError("stroke_energy needs a closed stroke (a gait with a period)")
-        tol = _arrays.real(rtol, "rtol", 1e-15, 1e-2)
+        tol = _ranges.real(rtol, "rtol.quadrature")
         info = _arrays.boolean(return_info, "return_info")
         period = float(g.period)
 

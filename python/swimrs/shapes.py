@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core
+from . import _arrays, _core, _ranges
 
 #: Largest number of complex coefficients ``m`` of the conformal family (the core's limit).
 MAX_COEFFICIENTS = int(_core.LIMITS["max_coefficients"])
@@ -79,7 +79,7 @@ class Shape:
         (n,) complex array
             Boundary points ``x + iy`` in the body frame, counter-clockwise.
         """
-        return self._core.boundary(self._s(s), _arrays.integer(n, "n", 3, MAX_BOUNDARY_POINTS))
+        return self._core.boundary(self._s(s), _ranges.integer(n, "n.curve"))
 
     def area(self, s: ArrayLike | None = None) -> float:
         """Area of the body at shape ``s``."""
@@ -129,7 +129,7 @@ class ConformalShape(Shape):
     """
 
     def __init__(self, m: int, normalize_area: bool = False) -> None:
-        self.m = _arrays.integer(m, "m", 1, MAX_COEFFICIENTS)
+        self.m = _ranges.integer(m, "m")
         self.normalize_area = _arrays.boolean(normalize_area, "normalize_area")
         self._core = _core.Shape.conformal(self.m, self.normalize_area)
 
@@ -153,7 +153,7 @@ class ConformalShape(Shape):
         a = _arrays.finite(_arrays.real_array(s, "s", (1, 2)), "s")
         if a.shape[-1] != 3:
             raise _arrays.InputError(f"s must have 3 entries per shape, got shape {a.shape}")
-        e = _arrays.real(eps, "eps", -_arrays.HUGE, _arrays.HUGE)
+        e = _ranges.real(eps, "eps.conversion", "eps")
         out = np.zeros(a.shape[:-1] + (4,))
         out[..., 0] = e * a[..., 0]
         out[..., 2] = e * a[..., 1]
@@ -195,12 +195,9 @@ class RadialShape(Shape):
             pairs = [(kind, k) for kind, k in modes]
         except (TypeError, ValueError) as e:
             raise _arrays.InputError(f"modes must be (kind, k) pairs: {e}") from None
-        parsed = [
-            (str(kind), _arrays.integer(k, "mode wavenumber k", 0, MAX_WAVENUMBER))
-            for kind, k in pairs
-        ]
+        parsed = [(str(kind), _ranges.integer(k, "k", "mode wavenumber k")) for kind, k in pairs]
         self.modes = parsed
-        self.eps = _arrays.real(eps, "eps")
+        self.eps = _ranges.scale(eps, "eps")
         self._core = _core.Shape.radial(self.modes, self.eps)
 
     def __reduce__(self) -> Any:

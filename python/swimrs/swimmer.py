@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core, fluid, geometry
+from . import _arrays, _core, _ranges, fluid, geometry
 from ._core import ControlSystem as _ControlSystem
 from ._core import Swimmer as _CoreSwimmer
 from ._progress import progress_bar
@@ -21,7 +21,7 @@ BOUNDARY_NODES = _arrays.BOUNDARY_NODES
 
 
 def _boundary_nodes(n: Any, name: str) -> int | None:
-    return None if n is None else _arrays.integer(n, name, *BOUNDARY_NODES)
+    return None if n is None else _ranges.integer(n, name)
 
 
 def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Any]:
@@ -112,8 +112,8 @@ class Swimmer(Model):
         nb = _boundary_nodes(n_boundary, "n_boundary")
         mb = _boundary_nodes(max_boundary, "max_boundary")
         self.shape = shape
-        self.mass = _arrays.scale(mass, "mass")
-        self.fluid_density = _arrays.scale(fluid_density, "fluid_density", zero=True)
+        self.mass = _ranges.scale(mass, "mass")
+        self.fluid_density = _ranges.scale(fluid_density, "fluid_density", zero=True)
         self.body = str(body)
         self.monopole = str(monopole)
         self._args = (
@@ -135,7 +135,7 @@ class Swimmer(Model):
             str(solver),
             nb,
             self.monopole,
-            _arrays.real(solver_tol, "solver_tol"),
+            _ranges.real(solver_tol, "solver_tol"),
             mb,
         )
         self.n_params = self._core.n_params
@@ -189,7 +189,9 @@ class Swimmer(Model):
         a, batched = self._params(s)
         if batched:
             raise _arrays.InputError("solver_info takes one shape of shape (n,)")
-        info: dict[str, Any] = self._core.solver_info(a, _arrays.integer(order, "order", 0, 2))
+        info: dict[str, Any] = self._core.solver_info(
+            a, _ranges.integer(order, "order.solver_info")
+        )
         return info
 
     def _params(self, s: Any) -> tuple[NDArray[np.float64], bool]:
@@ -276,7 +278,7 @@ class Swimmer(Model):
         order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l`` (batch: (k, n, n, 3, n))
         """
         a, batched = self._params(s)
-        o = _arrays.integer(order, "order", 1, 2)
+        o = _ranges.integer(order, "order.connection")
         if batched:
             bar, cb = _progress(a.shape[0], progress, "connection derivatives")
             try:
@@ -400,7 +402,7 @@ class Swimmer(Model):
         self, s: ArrayLike, order: int = 0, progress: bool | None = None
     ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]:
         a, batched = self._params(s)
-        o = _arrays.integer(order, "order", 0, 1)
+        o = _ranges.integer(order, "order.curvature")
         rows = a if batched else a[None]
         bar, cb = _progress(len(rows), progress, "shape metric")
         try:
@@ -547,9 +549,9 @@ def added_mass(
     info_too = _arrays.boolean(return_info, "return_info")
     m, info = _core.added_mass(
         pts,
-        _arrays.scale(fluid_density, "fluid_density", zero=True),
+        _ranges.scale(fluid_density, "fluid_density", zero=True),
         _boundary_nodes(n_boundary, "n_boundary"),
-        _arrays.real(solver_tol, "solver_tol"),
+        _ranges.real(solver_tol, "solver_tol"),
         _boundary_nodes(max_boundary, "max_boundary"),
         corners,
     )

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core, _files
+from . import _arrays, _core, _files, _ranges
 from ._animation import animate
 from ._progress import progress_bar
 from .gaits import Gait, GaitLike, as_gait
@@ -23,9 +23,9 @@ if TYPE_CHECKING:
 _F = NDArray[np.float64]
 
 #: Largest ``max_steps`` of a simulation (a billion steps run for hours).
-MAX_STEPS = 10**9
+MAX_STEPS = int(_ranges.RANGES["max_steps"].high or 0)
 #: Admissible relative tolerance: below ``1e-16`` it is under the rounding of float64 states.
-RTOL_RANGE = (1e-16, 1.0)
+RTOL_RANGE = (float(_ranges.RANGES["rtol"].low or 0), float(_ranges.RANGES["rtol"].high or 0))
 #: Output times per period when no ``t_eval`` is given.
 TIMES_PER_PERIOD = 100
 #: Entries of a trajectory file written by :meth:`Trajectory.save`.
@@ -114,11 +114,7 @@ class Trajectory:
             raise _arrays.InputError(
                 f"shape_velocity must have shape ({k}, {n}), got {self.shape_velocity.shape}"
             )
-        self.period = (
-            None
-            if period is None
-            else _arrays.real(period, "period", 0.0, _arrays.HUGE, open_low=True)
-        )
+        self.period = None if period is None else _ranges.real(period, "period.trajectory")
         self.stats = _stats(stats)
         self.gait: Gait | None = None
 
@@ -199,7 +195,7 @@ class Trajectory:
                 )
             T = float(self.period)
         else:
-            T = _arrays.real(period, "period", 0.0, _arrays.HUGE, open_low=True)
+            T = _ranges.real(period, "period.trajectory")
         self._require_times("net_motion")
         count = np.ceil((self.t[-1] - T + 1e-9 * T) / T)
         if not count < len(self.t):  # each period needs its own start time
@@ -398,21 +394,15 @@ def initial_state(
 
 def check_common(t_end: Any, rtol: Any, atol: Any) -> tuple[float, float, float]:
     """``t_end``, ``rtol`` and ``atol`` of a simulation, checked (shared by every caller)."""
-    te = _arrays.real(t_end, "t_end", 0.0, _arrays.HUGE, open_low=True)
-    rt = _arrays.real(rtol, "rtol", *RTOL_RANGE)
-    at = _arrays.real(atol, "atol")
-    if not (0 < at <= _arrays.HUGE):
-        raise _arrays.InputError(
-            f"atol={_arrays.fmt(at)} must be finite and in (0, {_arrays.HUGE:g}] (pure "
-            "relative control cannot resolve state entries that stay at 0, such as the "
-            "impulse of a geometric run; use a tiny atol instead)"
-        )
+    te = _ranges.real(t_end, "t_end")
+    rt = _ranges.real(rtol, "rtol")
+    at = _ranges.real(atol, "atol")
     return te, rt, at
 
 
 def _options(step: Any, max_steps: Any, fixed_step: Any) -> tuple[float | None, int, bool]:
-    st = None if step is None else _arrays.real(step, "step", 0.0, _arrays.HUGE, open_low=True)
-    ms = _arrays.integer(max_steps, "max_steps", 1, MAX_STEPS)
+    st = None if step is None else _ranges.real(step, "step")
+    ms = _ranges.integer(max_steps, "max_steps")
     return st, ms, bool(_arrays.boolean(fixed_step, "fixed_step"))
 
 

@@ -34,8 +34,10 @@ pub const MIN_SCALE: f64 = 1e-100;
 pub const MAX_SCALE: f64 = 1e100;
 /// Smallest tolerance of the exterior solves (rounding bounds what can be verified).
 pub const MIN_SOLVER_TOL: f64 = 1e-13;
-/// Smallest and largest tolerance of the flow's boundary quadrature.
-pub const FLOW_TOL: (f64, f64) = (1e-14, 1e-3);
+/// Smallest and largest tolerance of the flow's boundary quadrature. The smallest is above the
+/// rounding floor `8 N eps` of the spectral derivative at the 64 nodes the flow starts from
+/// (1.1e-13), so that it can be met; 1e-14 never could.
+pub const FLOW_TOL: (f64, f64) = (1e-12, 1e-3);
 
 /// A physical scale `v` named `name`: finite and in `[MIN_SCALE, MAX_SCALE]`, or 0 when `zero`
 /// is allowed (a fluid density).

@@ -10,7 +10,7 @@ import numpy as np
 import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _arrays
+from .. import _arrays, _ranges
 from ..model import Model, impulse_free
 from .symbolic import SymbolicSystem
 
@@ -26,7 +26,7 @@ ALGEBRAS = ("strong", "controls")
 
 
 #: Most shape parameters a control system may have (the shape families have at most 128).
-MAX_PARAMS = 10_000
+MAX_PARAMS = int(_ranges.RANGES["n_params"].high or 0)
 #: Deepest nesting of a bracket word :func:`parse_word` reads (models stop far earlier).
 MAX_NESTING = 32
 
@@ -46,7 +46,7 @@ def state_names(n: int, impulse: str = "free") -> list[str]:
     >>> control.state_names(3, impulse='zero')
     ['d1', 'd2', 'theta', 's1', 's2', 's3']
     """
-    k = _arrays.integer(n, "n", 0, MAX_PARAMS)
+    k = _ranges.integer(n, "n_params", "n")
     rigid = ["d1", "d2", "theta"] + (["p1", "p2", "p3"] if impulse_free(impulse) else [])
     return rigid + [f"s{i + 1}" for i in range(k)]
 
@@ -152,10 +152,7 @@ def check_depth(depth: Any, sysm: System) -> int:
 
 
 def check_tol(tol: Any) -> float:
-    t = DEFAULT_TOL if tol is None else _arrays.real(tol, "tol")
-    if not 0 < t < 1:
-        raise _arrays.InputError(f"tol={t} is out of range: 0 < tol < 1")
-    return t
+    return DEFAULT_TOL if tol is None else _ranges.real(tol, "tol.rank")
 
 
 def vector_fields(

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import _arrays, _files
+from .. import _arrays, _files, _ranges
 from ..model import Model
 from .symbolic import SymbolicSystem
 
@@ -197,7 +197,7 @@ def _quantile_list(qs: Any) -> list[float]:
 
 
 def _quantile(q: Any) -> float:
-    return _arrays.real(q, "quantile", 0.0, 1.0)
+    return _ranges.real(q, "quantile")
 
 
 #: Bins per decade of the histogram of ``log10(sigma_min / sigma_max)`` behind the quantiles of

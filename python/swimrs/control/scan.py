@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _arrays, _files
+from .. import _arrays, _files, _ranges
 from .._progress import progress_bar
 from ..model import Model
 from .cluster import scan_on_cluster
@@ -91,10 +91,10 @@ def rank_scan(
     {6: 1000}
     """
     sysm = system(model, impulse)
-    count = _arrays.integer(n, "n", 1, 2**63 - 1)
+    count = _ranges.integer(n, "n.scan")
     d, t, strong = check_depth(depth, sysm), check_tol(tol), strong_algebra(algebra)
     summary = _arrays.choice(keep, "keep", ("all", "summary")) == "summary"
-    n_keep = _arrays.integer(most_singular, "most_singular", 0, 10**6)
+    n_keep = _ranges.integer(most_singular, "most_singular")
     dim = len(sysm.names)
     lo = _arrays.real_array(low, "low", (1,))
     hi = _arrays.real_array(high, "high", (1,))
@@ -105,8 +105,8 @@ def rank_scan(
     if bad.size:
         k = int(bad[0])
         raise _arrays.InputError(f"low[{k}]={lo[k]} > high[{k}]={hi[k]}: the box needs low <= high")
-    s = _arrays.integer(seed, "seed", 0, 2**64 - 1)
-    size = _arrays.integer(chunk, "chunk", 1, 10**7)
+    s = _ranges.integer(seed, "seed.scan")
+    size = _ranges.integer(chunk, "chunk")
     out_dir = _stream_dir(stream)
     if client is not None and not callable(getattr(client, "submit", None)):
         raise _arrays.InputError(

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from ..gaits import Fourier
 from ..model import Model
 
@@ -98,9 +98,9 @@ def net_motion_gradient(
         float(gait.period),
         theta,
         (float(p0[0]), float(p0[1]), float(p0[2])),
-        _arrays.real(rtol, "rtol", 1e-16, 1.0),
-        _arrays.real(atol, "atol", 0.0, 1e100, open_low=True),
-        _arrays.integer(max_steps, "max_steps", 1, 10**9),
+        _ranges.real(rtol, "rtol"),
+        _ranges.real(atol, "atol"),
+        _ranges.integer(max_steps, "max_steps"),
     )
     final = y[-1]
     jac = final[6:].reshape(6, len(theta))

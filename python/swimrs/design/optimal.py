@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from ..gaits import Fourier
 from ..model import Model
 from .efficiency import COSTS, WALL, Constraint, Efficiency, check_direction, parse_bounds
@@ -95,20 +95,20 @@ def optimize_gait(
     """
     m = _arrays.model(model)
     w = check_direction(direction)
-    h = _arrays.integer(order, "order", 1, 16)
-    T = _arrays.real(period, "period", 1e-6, 1e6)
-    mg = _arrays.real(margin, "margin", 0.0, 1.0, open_low=True)
+    h = _ranges.integer(order, "order.fourier")
+    T = _ranges.real(period, "period.design")
+    mg = _ranges.real(margin, "margin")
     if mg >= 1.0:
         raise _arrays.InputError(f"margin={mg} must be below 1")
-    starts_n = _arrays.integer(n_starts, "n_starts", 1, 1000)
-    iters = _arrays.integer(maxiter, "maxiter", 1, 100_000)
+    starts_n = _ranges.integer(n_starts, "n_starts")
+    iters = _ranges.integer(maxiter, "maxiter.optimize")
     eff = Efficiency(m, w, _arrays.choice(cost, "cost", COSTS), h, T, impulse)
     n = m.n_params
     p_count = n * (1 + 2 * h)
     parse_bounds(bounds, m.n_params)  # checked before any work
 
     scale = 1.0 - mg
-    rng = np.random.default_rng(_arrays.integer(seed, "seed", 0, 2**63 - 1))
+    rng = np.random.default_rng(_ranges.integer(seed, "seed"))
     first = None
     if start is not None:
         first = fourier_coefficients(start)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import _arrays
+from .. import _arrays, _ranges
 from ..model import Model
 from .planning import PLAN_COSTS, Plan, check_final_impulse, plan_model
 from .symbolic_plan import plan_symbolic
@@ -106,10 +106,10 @@ def plan(
     (True, array([ 0.01 , -0.005,  0.01 ]))
     """
 
-    te = _arrays.real(t_end, "t_end", 1e-6, 1e6)
-    h = _arrays.integer(order, "order", 1, 16)
-    tl = _arrays.real(tol, "tol", 1e-14, 1e-4)
-    iters = _arrays.integer(maxiter, "maxiter", 1, 10_000)
+    te = _ranges.real(t_end, "t_end.plan")
+    h = _ranges.integer(order, "order.fourier")
+    tl = _ranges.real(tol, "tol.plan")
+    iters = _ranges.integer(maxiter, "maxiter.plan")
     opt = bool(_arrays.boolean(optimize, "optimize"))
     from ..control import SymbolicSystem  # sympy
 
@@ -132,9 +132,7 @@ def plan(
             raise _arrays.InputError(
                 f'cost={cost!r}: a SymbolicSystem has no shape metric; use "euclidean_energy"'
             )
-        return plan_symbolic(
-            model, tg, st, te, h, opt, tl, iters, _arrays.integer(seed, "seed", 0, 2**63 - 1)
-        )
+        return plan_symbolic(model, tg, st, te, h, opt, tl, iters, _ranges.integer(seed, "seed"))
     m = _arrays.model(model)
     if getattr(m, "printed", False):
         raise _arrays.InputError("the printed fields cannot be planned on: use printed=False")
@@ -153,7 +151,7 @@ def plan(
                 'cost="energy" needs the exact derivatives of the shape metric: the spectral '
                 'solver (swimrs.Swimmer(swimrs.ConformalShape(...))); use "euclidean_energy"'
             )
-    mg = _arrays.real(margin, "margin", 0.0, 1.0, open_low=True)
+    mg = _ranges.real(margin, "margin")
     if mg >= 1.0:
         raise _arrays.InputError(f"margin={mg} must be below 1")
     if final_impulse is not None:

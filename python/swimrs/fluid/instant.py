@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from ..model import require_boundary
 
 if TYPE_CHECKING:
@@ -27,7 +27,10 @@ __all__ = ["BOUNDARY_NODES", "FRAMES", "TOL_RANGE", "BoundaryPressure", "Flow", 
 FRAMES = ("lab", "body")
 BOUNDARY_NODES = _arrays.BOUNDARY_NODES
 #: Admissible tolerances of the boundary quadrature (the core's table).
-TOL_RANGE = (float(_core.LIMITS["min_flow_tol"]), float(_core.LIMITS["max_flow_tol"]))
+TOL_RANGE = (
+    float(_ranges.RANGES["tol.flow"].low or 0),
+    float(_ranges.RANGES["tol.flow"].high or 0),
+)
 
 
 @dataclass
@@ -87,7 +90,7 @@ class Flow:
     pose : (3,) float array
         ``(d1, d2, theta)``: where the body frame is in the lab.
     tol : float
-        Relative accuracy of the boundary quadrature of force and torque (``1e-14`` to
+        Relative accuracy of the boundary quadrature of force and torque (``1e-12`` to
         ``1e-3``); the node count doubles from the solver's until two levels agree.
     n_boundary : int, optional
         A fixed node count instead (16 to 8192, rounded up to a multiple of 8, as for
@@ -141,12 +144,8 @@ class Flow:
             _vector(pose, "pose", 3),
         )
         self._swimmer = core
-        self.tol = _arrays.real(tol, "tol", *TOL_RANGE)
-        nb = (
-            None
-            if n_boundary is None
-            else _arrays.integer(n_boundary, "n_boundary", *BOUNDARY_NODES)
-        )
+        self.tol = _ranges.real(tol, "tol.flow")
+        nb = None if n_boundary is None else _ranges.integer(n_boundary, "n_boundary")
         k = self.kinematics
         self._flow = _core.flow_at(
             core, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose, self.tol, nb

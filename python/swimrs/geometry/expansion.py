@@ -24,7 +24,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as cheb
 from numpy.typing import NDArray
 
-from .. import _arrays
+from .. import _arrays, _ranges
 from ..gaits import as_gait
 from .phases import closed_period
 
@@ -113,9 +113,9 @@ def iterated_integrals(
     6.2831853072
     """
     g = as_gait(gait, n)
-    period = _arrays.real(period, "period", _arrays.TINY, _arrays.HUGE)
-    panels = _arrays.integer(panels, "panels", 1, 10_000)
-    nodes = _arrays.integer(nodes, "nodes", 2, 200)
+    period = _ranges.real(period, "period")
+    panels = _ranges.integer(panels, "panels")
+    nodes = _ranges.integer(nodes, "nodes")
     x = np.cos(np.pi * np.arange(nodes) / (nodes - 1))[::-1]
     s0 = np.asarray(g(0.0)[0], dtype=float)
     i2 = np.zeros((n, n))
@@ -209,7 +209,7 @@ def geometric_phase(model: Model, gait: GaitLike, order: int = 3, printed: bool 
     >>> bool(abs(pred[0] - cf.holonomy(g)[0]) < 1e-2 * abs(pred[0]))
     True
     """
-    o = _arrays.integer(order, "order", 2, 3)
+    o = _ranges.integer(order, "order.expansion")
     printed = _arrays.boolean(printed, "printed")
     _arrays.model(model)
     exact = callable(getattr(model, "connection_derivatives", None))  # the full model's

@@ -58,7 +58,7 @@ import numpy as np
 import sympy as sp
 from numpy.typing import NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from ..control.symbolic import SymbolicSystem
 from ..model import Model, impulse_free
 from ..shapes import RadialShape
@@ -254,9 +254,9 @@ class ClosedFormModel(Model):
         modes: Sequence[tuple[str, int]] = MASON_BURDICK,
         printed: bool = False,
     ) -> None:
-        self.mass = _arrays.scale(mass, "mass")
-        self.fluid_density = _arrays.scale(fluid_density, "fluid_density", zero=True)
-        self.eps = _arrays.scale(eps, "eps")
+        self.mass = _ranges.scale(mass, "mass")
+        self.fluid_density = _ranges.scale(fluid_density, "fluid_density", zero=True)
+        self.eps = _ranges.scale(eps, "eps")
         try:
             mode_list = list(modes)
         except TypeError:

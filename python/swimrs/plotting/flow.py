@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .. import _arrays
+from .. import _ranges
 from .. import fluid as _fluid
 from .._animation import FIELDS as FIELDS
 from .._animation import LABELS, field_grid, field_kind, field_values
@@ -72,8 +72,8 @@ def plot_flow(
     import matplotlib.pyplot as plt
 
     kind = field_kind(fluid)
-    nn = _arrays.integer(n, "n", 20, 400)
-    rc = _arrays.real(reach, "reach", 1.2, 20.0)
+    nn = _ranges.integer(n, "n.field")
+    rc = _ranges.real(reach, "reach")
     f = _fluid.flow(model, traj, t)
     b = f.boundary("lab")
     c = complex(*f.kinematics.pose[:2])

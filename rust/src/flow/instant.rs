@@ -147,12 +147,18 @@ impl Level {
     }
 
     /// How well the nodes resolve the boundary data of the field (complex velocity and
-    /// potential), at least the rounding floor `8 N eps` of a spectral derivative.
+    /// potential), at least the rounding floor of [`Level::rounding`].
     pub fn tail(&self) -> f64 {
         let psi: Vec<Cx<f64>> = self.psi.iter().map(|&v| Cx::real(v)).collect();
         fourier::upper_tail(&self.complex_velocity())
             .max(fourier::upper_tail(&psi))
-            .max(8.0 * self.n as f64 * f64::EPSILON)
+            .max(self.rounding())
+    }
+
+    /// The rounding floor `8 N eps` of the spectral derivative on `N` nodes: no `N` verifies a
+    /// smaller error.
+    pub fn rounding(&self) -> f64 {
+        8.0 * self.n as f64 * f64::EPSILON
     }
 
     /// `(|F - F'| + |tau - tau'|) / \oint |p'| ds` against a finer level.
@@ -260,8 +266,12 @@ pub fn instant(sw: &Swimmer, motion: Motion, tol: f64, n_boundary: Option<i64>) 
             };
             let fine = Level::new(shape, &motion, sw.rho, n)?;
             let err = coarse.difference(&fine).max(fine.tail());
+            let m = Measured {
+                rounding: fine.rounding(),
+                ..Measured::half(err)
+            };
             previous = Some(fine.clone());
-            Ok((fine, Measured::half(err)))
+            Ok((fine, m))
         },
     )
     .map_err(|e| match e {

@@ -108,6 +108,9 @@ pub struct Measured {
     /// the model: 100 for matrices, `100^(1 + order)` for shape derivatives of that order (each
     /// derivative brings a factor of the wavenumbers into the constant, not into the rate).
     pub constant: f64,
+    /// The measurement's own rounding floor, when it is above [`floor`] (the flow's spectral
+    /// derivative: `8 N eps`); 0 otherwise. An estimate at or below it cannot improve with `N`.
+    pub rounding: f64,
 }
 
 /// Above this boundary wavenumber the error is uneven in `N` (resonances of the nodes with the
@@ -129,6 +132,7 @@ impl Measured {
             min_reduction: 0.0,
             safety: 1.0,
             constant: 100.0,
+            rounding: 0.0,
         }
     }
 }
@@ -260,7 +264,7 @@ pub fn adapt<O>(
                 )))
             }
             // more nodes only raise the rounding floor
-            _ if est <= floor(n) => {
+            _ if est <= floor(n).max(measured.rounding) => {
                 return Err(Error::Solver(format!(
                     "solver_tol={tol:.1e} is below the rounding floor {est:.1e} of the \
                      {n}-node solve this shape needs ({}); use a larger solver_tol",
@@ -399,5 +403,29 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("min F = 0.01"), "{e}");
+    }
+
+    #[test]
+    fn a_measurement_at_its_own_rounding_floor_is_refused_as_such() {
+        // a level whose error sits at its own floor 1e-12 cannot meet 1e-13 at any N
+        let flat = |n: usize| {
+            let m = Measured {
+                rounding: 1e-12,
+                ..Measured::half(1e-12)
+            };
+            Ok((n, m))
+        };
+        let e = adapt(
+            Resolution::AUTO,
+            1e-13,
+            64,
+            None,
+            1.0,
+            "t",
+            String::new,
+            flat,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("below the rounding floor"), "{e}");
     }
 }

@@ -274,6 +274,7 @@ pub(crate) fn bie_level(
                 },
                 safety: safety(sw),
                 constant: 100.0,
+                rounding: 0.0,
             };
             Ok((fine, m))
         },

@@ -9,10 +9,11 @@ Sources are cited by the keys of the documentation's references page ([ZC], [MB]
 import sys as _sys
 
 from . import gaits, geometry
-from ._arrays import output_limit, set_output_limit
+from ._arrays import memory_budget, memory_report, output_limit, set_memory_budget, set_output_limit
 from ._core import (
     InputError,
     IntegrationError,
+    MemoryLimitError,
     ShapeError,
     SolverError,
     SwimrsError,
@@ -35,6 +36,7 @@ __all__ = [
     "CurveShape",
     "InputError",
     "IntegrationError",
+    "MemoryLimitError",
     "Model",
     "NoBoundaryError",
     "RadialShape",
@@ -49,9 +51,12 @@ __all__ = [
     "added_mass",
     "gaits",
     "geometry",
+    "memory_budget",
+    "memory_report",
     "output_limit",
     "paper",
     "plotting",
+    "set_memory_budget",
     "set_output_limit",
 ]
 

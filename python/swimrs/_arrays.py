@@ -130,7 +130,12 @@ def real(
     (``(low, ...`` with ``open_low``, ``..., high)`` with ``open_high``)."""
     if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
         raise InputError(f"{name} must be a real number, got {describe(x)}")
-    v = float(x)
+    try:
+        v = float(x)
+    except OverflowError:  # an int beyond the float64 range
+        raise InputError(
+            f"{name}={describe(x)} is beyond the float64 range (about 1.8e308)"
+        ) from None
     if low is None and high is None:
         return v
     below = low is not None and (v <= low if open_low else v < low)
@@ -194,6 +199,54 @@ def set_output_limit(nbytes: int) -> None:
     >>> swimrs.set_output_limit(old)
     """
     _core.set_output_limit(integer(nbytes, "nbytes", 2**20, 2**63 - 1))
+
+
+def memory_budget() -> int:
+    """The solvers' memory budget in bytes: the working memory (kernels, systems and LU
+    factors on ``N`` boundary nodes) that the solves running at one time may reserve; a solve
+    above it raises :class:`swimrs.MemoryLimitError` before it allocates. The default is half
+    the physical memory; under an address-space limit (``ulimit -v``) at most half of the
+    address space left is used, whatever the budget (:func:`memory_report` says which applies).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> swimrs.memory_budget() >= 2**20
+    True
+    """
+    return int(_core.memory_budget()["budget"])
+
+
+def set_memory_budget(nbytes: int | None) -> None:
+    """Set the solvers' memory budget in bytes (``2**20`` to ``2**63 - 1``); ``None`` restores
+    the default (half the physical memory).
+
+    Example
+    -------
+    >>> import swimrs
+    >>> swimrs.set_memory_budget(2**30)
+    >>> swimrs.memory_budget()
+    1073741824
+    >>> swimrs.set_memory_budget(None)
+    """
+    _core.set_memory_budget(None if nbytes is None else integer(nbytes, "nbytes", 2**20, 2**63 - 1))
+
+
+def memory_report() -> dict[str, int | str]:
+    """The memory budget in force and why: ``budget`` (the user's or the default), ``default``,
+    ``effective`` (what solves may reserve now: the budget, or half the address space left under
+    ``RLIMIT_AS`` when that is smaller), ``reason``, and ``in_use`` (bytes reserved by the solves
+    running now), all in bytes.
+
+    Example
+    -------
+    >>> import swimrs
+    >>> r = swimrs.memory_report()
+    >>> r["effective"] <= r["budget"], r["in_use"]
+    (True, 0)
+    """
+    d = _core.memory_budget()
+    return {k: (v if isinstance(v, str) else int(v)) for k, v in d.items()}
 
 
 def check_output(values: float, what: str, itemsize: int = 8) -> None:

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 __all__ = [
     "InputError",
     "IntegrationError",
+    "MemoryLimitError",
     "Shape",
     "ShapeError",
     "SolverError",
@@ -29,6 +30,8 @@ __all__ = [
     "invariants",
     "output_limit",
     "set_output_limit",
+    "memory_budget",
+    "set_memory_budget",
     "simulate",
     "simulate_many",
     "stroke_sensitivity",
@@ -42,6 +45,7 @@ class ShapeError(SwimrsError): ...
 class SolverError(SwimrsError): ...
 class InputError(SwimrsError): ...
 class IntegrationError(SwimrsError): ...
+class MemoryLimitError(SolverError): ...
 
 _F = NDArray[np.float64]
 _C = NDArray[np.complex128]
@@ -125,6 +129,8 @@ def exterior_cauchy(
 ) -> tuple[_C, _C]: ...
 def output_limit() -> int: ...
 def set_output_limit(nbytes: int) -> None: ...
+def memory_budget() -> dict[str, int | str]: ...
+def set_memory_budget(nbytes: int | None) -> None: ...
 
 @final
 class Flow:

@@ -12,6 +12,11 @@ pub mod error {
 /// Every size limit and range (exported to Python as `_core.LIMITS`).
 pub use crate::limits;
 
+/// The solvers' memory budget.
+pub mod memory {
+    pub use crate::memory::{budget, default_budget, effective_budget, in_use, mat, set_budget};
+}
+
 /// Complex numbers of the core.
 pub mod scalar {
     pub use crate::scalar::Cx;
@@ -19,7 +24,7 @@ pub mod scalar {
 
 /// Cancellation (Ctrl-C) and the batch runners.
 pub mod run {
-    pub use crate::batch::{map_items, map_rows};
+    pub use crate::batch::{map_items, map_rows, on_pool};
     pub use crate::cancel::{flag, reset};
 }
 

@@ -62,6 +62,44 @@ where
     Ok(out)
 }
 
+/// The process whose rayon global pool is rayon's own (the first to run parallel work here).
+static OWNER: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+/// The pool of a forked child: `(pid, pool)`.
+static CHILD_POOL: std::sync::Mutex<Option<(u32, std::sync::Arc<rayon::ThreadPool>)>> =
+    std::sync::Mutex::new(None);
+
+/// Runs `f` on this process's thread pool. In the process that first runs parallel work that is
+/// rayon's global pool; in a process forked from it (a `fork` multiprocessing worker) the
+/// global pool is a copy without its threads, and any parallel call would wait for them
+/// forever, so the child builds a pool of its own (as many threads as the parent's) and runs
+/// `f` inside it. Every parallel entry point of the bindings goes through here.
+pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    let pid = std::process::id();
+    if *OWNER.get_or_init(|| pid) == pid {
+        return f();
+    }
+    let pool = {
+        let mut guard = match CHILD_POOL.lock() {
+            Ok(g) => g,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        match guard.as_ref() {
+            Some((p, pool)) if *p == pid => Some(pool.clone()),
+            _ => {
+                let threads = rayon::current_num_threads().max(1);
+                let built = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+                let pool = built.ok().map(std::sync::Arc::new);
+                *guard = pool.clone().map(|p| (pid, p));
+                pool
+            }
+        }
+    };
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -18,6 +18,10 @@ pub enum Error {
     /// An argument is outside its admissible range, has the wrong length, or is not finite.
     #[error("{0}")]
     Input(String),
+    /// The working memory a solve needs is above the memory budget, or the system refused an
+    /// allocation ([`crate::memory`]); the message names the work, `N`, the bytes and the budget.
+    #[error("{0}")]
+    Memory(String),
     /// Time integration failed (the message names the time reached).
     #[error("{0}")]
     Integration(String),
@@ -40,6 +44,7 @@ impl Error {
             Error::Solver(s) => Error::Solver(m(s)),
             Error::Input(s) => Error::Input(m(s)),
             Error::Integration(s) => Error::Integration(m(s)),
+            Error::Memory(s) => Error::Memory(m(s)),
             e @ (Error::Cancelled | Error::Callback(_)) => e,
         }
     }
@@ -49,7 +54,7 @@ impl Error {
     pub fn is_fatal(&self) -> bool {
         matches!(
             self,
-            Error::Solver(_) | Error::Cancelled | Error::Callback(_)
+            Error::Solver(_) | Error::Memory(_) | Error::Cancelled | Error::Callback(_)
         )
     }
 }

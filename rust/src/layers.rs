@@ -9,6 +9,7 @@
 pub const FLOORS: &[&str] = &[
     "error",
     "limits",
+    "memory",
     "scalar",
     "dual",
     "cancel",

@@ -10,8 +10,8 @@
 //! A shape `s` walks through the rooms in order, each using only the rooms below it (checked by
 //! a test that reads the sources):
 //!
-//! 1. ground floor: [`error`], [`limits`] (every size limit), [`scalar`], [`dual`], [`cancel`],
-//!    [`batch`];
+//! 1. ground floor: [`error`], [`limits`] (every size limit), [`memory`] (the solvers' memory
+//!    budget), [`scalar`], [`dual`], [`cancel`], [`batch`];
 //! 2. [`shape`]: families, admissibility, boundary samples, the conformal map's inverse;
 //! 3. [`quadrature`]: grids and the polar tables of star-shaped boundaries;
 //! 4. [`fluid`]: the exterior solvers on boundary data (spectral, star-shaped and general
@@ -44,6 +44,7 @@ pub mod geometry;
 pub mod integrate;
 pub mod limits;
 pub mod mass;
+pub mod memory;
 pub mod model;
 pub mod paper;
 pub mod quadrature;

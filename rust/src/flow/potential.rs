@@ -206,6 +206,8 @@ fn green_potential(
         "Green's representation",
         || crate::mass::margin(sw, s),
         |n| {
+            let bytes = crate::memory::nystrom_bytes(n, 16, velocity.len());
+            let _mem = crate::memory::reserve("Green's representation", n, bytes)?;
             let coarse = match previous.take() {
                 Some((m, (v, _))) if m == n / 2 => v,
                 _ => at(n / 2)?,
@@ -294,6 +296,8 @@ fn bie_solution(sw: &Swimmer, s: &[f64]) -> Result<(BoundarySamples, bie::BieSol
 /// benchmarks).
 pub fn bie_system(sw: &Swimmer, s: &[f64], n: usize) -> Result<bie::BieSystem> {
     sw.shape.validate(s)?;
+    let bytes = crate::memory::nystrom_bytes(n, 16, 3 + sw.n_params());
+    let _mem = crate::memory::reserve("the boundary-integral system", n, bytes)?;
     let (b, v) = crate::mass::boundary_fields(sw, s, n);
     bie::assemble(
         &b,

@@ -20,6 +20,7 @@
 use super::dense::lu_solve_in_place;
 use super::implicit::System;
 use crate::error::{require_finite_result, Result};
+use crate::memory;
 use crate::quadrature::grid::grid;
 use crate::scalar::{Cx, Scalar};
 use crate::shape::BoundarySamples;
@@ -112,10 +113,11 @@ fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>>
     let w = nodes.w;
     let g = grid(n)?;
     let (r, logsin) = (&g.kress, &g.log_q);
-    let mut dl = vec![T::zero(); n * n];
-    let mut sl = vec![T::zero(); n * n];
+    let what = "the boundary-integral kernels";
+    let mut dl = memory::zeros(what, n * n, T::zero())?;
+    let mut sl = memory::zeros(what, n * n, T::zero())?;
     let mut adj = if adjoint {
-        Some(vec![T::zero(); n * n])
+        Some(memory::zeros(what, n * n, T::zero())?)
     } else {
         None
     };
@@ -155,8 +157,8 @@ fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>>
     Ok(Kernels { dl, sl, adj })
 }
 
-fn to_mat(v: &[f64], n: usize) -> Mat<f64> {
-    Mat::from_fn(n, n, |i, j| v[i * n + j])
+fn to_mat(v: &[f64], n: usize) -> Result<Mat<f64>> {
+    memory::mat("the boundary integral equation", n, n, |i, j| v[i * n + j])
 }
 
 /// The assembled Nyström system `((1/2) I - K) psi = -S g_perp`, one column per field.
@@ -205,7 +207,7 @@ pub fn assemble(
     let project = has_flux && !rigid_only;
     let Kernels { dl, sl, adj } = kernels(&nodes, project)?;
     if let Some(adj) = adj {
-        let omega = equilibrium_density(to_mat(&adj, n), &nodes, par)?;
+        let omega = equilibrium_density(to_mat(&adj, n)?, &nodes, par)?;
         for (gq, fq) in g.iter_mut().zip(&flux) {
             for (a, o) in gq.iter_mut().zip(&omega) {
                 *a -= fq * o;
@@ -213,10 +215,10 @@ pub fn assemble(
         }
     }
     let nsolve = if rigid_only { 3.min(g.len()) } else { g.len() };
-    let gm = Mat::from_fn(n, nsolve, |i, q| g[q][i]);
-    let rhs = -(&to_mat(&sl, n) * &gm);
+    let gm = memory::mat("the Neumann data", n, nsolve, |i, q| g[q][i])?;
+    let rhs = -(&to_mat(&sl, n)? * &gm);
     Ok(BieSystem {
-        matrix: to_mat(&dl, n),
+        matrix: to_mat(&dl, n)?,
         rhs,
         g,
         flux,
@@ -282,7 +284,7 @@ pub fn system<T: Scalar>(b: &BoundarySamples<T>, velocity: &[Vec<Cx<T>>]) -> Res
     let nodes = Nodes::new(b);
     let g = nodes.neumann_data(velocity);
     let Kernels { dl, sl, .. } = kernels(&nodes, false)?;
-    let mut matrix = vec![T::zero(); n * n];
+    let mut matrix = memory::zeros("the boundary integral equation", n * n, T::zero())?;
     for i in 0..n {
         for j in 0..n {
             matrix[j * n + i] = dl[i * n + j];
@@ -317,12 +319,14 @@ pub fn system<T: Scalar>(b: &BoundarySamples<T>, velocity: &[Vec<Cx<T>>]) -> Res
 /// Equilibrium density: `((1/2) I + K') omega = 0`, `\oint omega ds = 1`, by a bordered system.
 fn equilibrium_density(adj: Mat<f64>, nodes: &Nodes<'_>, par: Par) -> Result<Vec<f64>> {
     let n = nodes.b.len();
-    let mut a = Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
-        (true, true) => adj[(i, j)],
-        (true, false) => 1.0,
-        (false, true) => nodes.w * nodes.speed[j],
-        (false, false) => 0.0,
-    });
+    let mut a = memory::mat("the equilibrium density", n + 1, n + 1, |i, j| {
+        match (i < n, j < n) {
+            (true, true) => adj[(i, j)],
+            (true, false) => 1.0,
+            (false, true) => nodes.w * nodes.speed[j],
+            (false, false) => 0.0,
+        }
+    })?;
     let mut rhs = Mat::from_fn(n + 1, 1, |i, _| if i == n { 1.0 } else { 0.0 });
     lu_solve_in_place(&mut a, &mut rhs, par, "equilibrium density")?;
     Ok((0..n).map(|i| rhs[(i, 0)]).collect())

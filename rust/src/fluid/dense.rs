@@ -4,6 +4,7 @@
 //! solve may use faer's rayon parallelism.
 
 use crate::error::{Error, Result};
+use crate::memory;
 use dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
@@ -28,7 +29,7 @@ pub fn lu_solve_in_place(a: &mut Mat<f64>, rhs: &mut Mat<f64>, par: Par, what: &
     let req = factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()).or(
         solve::solve_in_place_scratch::<usize, f64>(n, rhs.ncols(), par),
     );
-    let mut buf = MemBuffer::new(req);
+    let mut buf = memory::scratch(what, req)?;
     let stack = MemStack::new(&mut buf);
     factor_in_place(a, &mut perm, &mut perm_inv, par, stack)?;
     check_pivots(a, what)?;
@@ -139,7 +140,7 @@ impl Lu {
         let mut perm = vec![0usize; n];
         let mut perm_inv = vec![0usize; n];
         let req = factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default());
-        let mut buf = MemBuffer::new(req);
+        let mut buf = memory::scratch(what, req)?;
         factor_in_place(
             &mut a,
             &mut perm,
@@ -315,7 +316,8 @@ impl DenseLu {
         if n <= SMALL_LU_MAX {
             return Ok(DenseLu::Small(SmallLu::factor(a, n, what)?));
         }
-        let m = Mat::from_fn(n, n, |i, j| a[j * n + i]);
+        let m = memory::mat(what, n, n, |i, j| a[j * n + i])?;
+        drop(a);
         let lu = Lu::new(m, parallelism(n), what)?;
         Ok(DenseLu::Large(LargeLu { n, lu }))
     }

@@ -20,6 +20,7 @@ use super::dense::DenseLu;
 use super::{bie, spectral, star};
 use crate::dual::Dual;
 use crate::error::{Error, Result};
+use crate::memory;
 use crate::quadrature::grid::grid;
 use crate::quadrature::polar::Polar;
 use crate::scalar::{Cx, Scalar};
@@ -214,6 +215,15 @@ pub fn boundary_flow(shape: &Shape, s: &[f64], ds: &[f64], n: usize) -> Result<B
 /// carry): potentials, fluxes and the equilibrium density, each with its rate.
 pub fn boundary_flow_of(boundary: &Boundary, ds: &[f64]) -> Result<BoundaryFlow> {
     let n = boundary.nodes();
+    // the Nyström paths hold dual kernels, a dual system and two LU factorisations
+    let _mem = match boundary {
+        Boundary::Laurent { .. } => None,
+        _ => Some(memory::reserve(
+            "the boundary flow",
+            n,
+            memory::nystrom_bytes(n, 32, 3 + ds.len()),
+        )?),
+    };
     match boundary {
         Boundary::Laurent { samples, map } => {
             let mut out = geometry(samples, ds);
@@ -243,13 +253,16 @@ pub fn boundary_flow_of(boundary: &Boundary, ds: &[f64]) -> Result<BoundaryFlow>
         Boundary::Star { samples, polar: p } => {
             let mut out = geometry(samples, ds);
             let gr = grid(n)?;
-            let k = star::kernels(&gr, p);
+            let k = star::kernels(&gr, p)?;
             let data = p.data(&gr);
             let nq = data.len();
-            let mut sys = star::level_system(&gr, &k, &data, 1, nq);
+            let mut sys = star::level_system(&gr, &k, &data, 1, nq)?;
             let m = sys.m;
             let w = sys.w;
-            let values: Vec<f64> = sys.matrix.iter().map(|v| v.v).collect();
+            let mut values = memory::zeros("the boundary flow", m * m, 0.0)?;
+            for (v, d) in values.iter_mut().zip(&sys.matrix) {
+                *v = d.v;
+            }
             let lu = DenseLu::factor(values, m, "boundary integral equation")?;
             // flux projection onto the equilibrium density, on dual numbers
             let nu = equilibrium_dual(&sys.matrix, m, w)?;
@@ -317,8 +330,8 @@ pub fn boundary_flow_of(boundary: &Boundary, ds: &[f64]) -> Result<BoundaryFlow>
 /// `B d nu = -dB nu`.
 fn equilibrium_dual(matrix: &[Dual], m: usize, w: f64) -> Result<Vec<Dual>> {
     let b = m + 1;
-    let mut a = vec![0.0; b * b];
-    let mut da = vec![0.0; b * b];
+    let mut a = memory::zeros("the equilibrium density", b * b, 0.0)?;
+    let mut da = memory::zeros("the equilibrium density", b * b, 0.0)?;
     for j in 0..m {
         for i in 0..m {
             let id = if i == j { 1.0 } else { 0.0 };

@@ -25,6 +25,7 @@
 use super::dense::DenseLu;
 use super::implicit::System;
 use crate::error::{require_finite_result, Error, Result};
+use crate::memory;
 use crate::quadrature::grid::Grid;
 use crate::quadrature::polar::Polar;
 use crate::scalar::Scalar;
@@ -41,11 +42,11 @@ pub struct Kernels<T> {
 }
 
 /// Assembles the [`Kernels`] (one pass over the pairs `i < j`, one log and one division each).
-pub fn kernels<T: Scalar>(g: &Grid, p: &Polar<T>) -> Kernels<T> {
+pub fn kernels<T: Scalar>(g: &Grid, p: &Polar<T>) -> Result<Kernels<T>> {
     let n = p.len();
     let c = |v: f64| T::from_f64(v);
-    let mut kd = vec![T::zero(); n * n];
-    let mut lm = vec![T::zero(); n * n];
+    let mut kd = memory::zeros("the star kernels", n * n, T::zero())?;
+    let mut lm = memory::zeros("the star kernels", n * n, T::zero())?;
     let two_pi = c(1.0 / (2.0 * PI));
     let four_pi = c(1.0 / (4.0 * PI));
     for i in 0..n {
@@ -69,7 +70,7 @@ pub fn kernels<T: Scalar>(g: &Grid, p: &Polar<T>) -> Kernels<T> {
             kd[i * n + j] = (prod * cs - fj * dfi * sn - fi * fi) * inv_r2;
         }
     }
-    Kernels { n, kd, lm }
+    Ok(Kernels { n, kd, lm })
 }
 
 /// The Nyström system on the nodes `0, stride, 2 stride, ...` (`stride` 1, 2 or 4):
@@ -80,11 +81,11 @@ pub fn level_system<T: Scalar>(
     data: &[Vec<T>],
     stride: usize,
     nrhs: usize,
-) -> System<T> {
+) -> Result<System<T>> {
     let m = k.n / stride;
     let w = g.w * stride as f64;
     let (half, wt) = (T::from_f64(0.5), T::from_f64(-w));
-    let mut matrix = gather(&k.kd, k.n, stride);
+    let mut matrix = gather(&k.kd, k.n, stride)?;
     matrix.iter_mut().for_each(|v| *v *= wt);
     for j in 0..m {
         matrix[j * m + j] += half;
@@ -96,31 +97,33 @@ pub fn level_system<T: Scalar>(
     let lm = if stride == 1 {
         std::borrow::Cow::Borrowed(&k.lm[..])
     } else {
-        std::borrow::Cow::Owned(gather(&k.lm, k.n, stride))
+        std::borrow::Cow::Owned(gather(&k.lm, k.n, stride)?)
     };
     let rhs = level_rhs(&lm, g.kress_for(stride), w, &data[..nrhs]);
-    System {
+    Ok(System {
         m,
         w,
         matrix,
         rhs,
         nrhs,
         data,
-    }
+    })
 }
 
 /// The entries of a column-major `n x n` matrix at the nodes `0, stride, ...` (column-major).
-fn gather<T: Scalar>(a: &[T], n: usize, stride: usize) -> Vec<T> {
-    if stride == 1 {
-        return a.to_vec();
-    }
+fn gather<T: Scalar>(a: &[T], n: usize, stride: usize) -> Result<Vec<T>> {
     let m = n / stride;
-    let mut out = Vec::with_capacity(m * m);
+    let mut out = memory::zeros("a star level system", m * m, T::zero())?;
     for j in 0..m {
         let col = &a[j * stride * n..(j * stride + 1) * n];
-        out.extend(col.iter().step_by(stride));
+        for (o, v) in out[j * m..(j + 1) * m]
+            .iter_mut()
+            .zip(col.iter().step_by(stride))
+        {
+            *o = *v;
+        }
     }
-    out
+    Ok(out)
 }
 
 /// The right-hand sides `(1/4 pi) (R + w L) data` of level data (column per field), with the
@@ -154,8 +157,8 @@ pub fn level_rhs<T: Scalar>(lm: &[T], kress: &[f64], w: f64, data: &[Vec<T>]) ->
 }
 
 /// The `N`-node system of the three rigid fields over any scalar (the derivative passes).
-pub fn rigid_system<T: Scalar>(g: &Grid, p: &Polar<T>) -> System<T> {
-    let k = kernels(g, p);
+pub fn rigid_system<T: Scalar>(g: &Grid, p: &Polar<T>) -> Result<System<T>> {
+    let k = kernels(g, p)?;
     level_system(g, &k, &p.data(g), 1, 3)
 }
 
@@ -166,7 +169,7 @@ fn equilibrium(sys: &System<f64>, what: &str) -> Result<Vec<f64>> {
     let m = sys.m;
     let w = sys.w;
     let b = m + 1;
-    let mut a = vec![0.0; b * b];
+    let mut a = memory::zeros(what, b * b, 0.0)?;
     // (1/2) I + w K^T = I - ((1/2) I - w K)^T
     for j in 0..m {
         for i in 0..m {
@@ -212,14 +215,15 @@ pub fn solve_level(
     allow_flux: bool,
 ) -> Result<LevelSolution> {
     let nq = data.len();
-    let mut system = level_system(g, k, data, stride, if shape_block { nq } else { 3 });
+    let mut system = level_system(g, k, data, stride, if shape_block { nq } else { 3 })?;
     let m = system.m;
     let flux: Vec<f64> = system
         .data
         .iter()
         .map(|d| system.w * d.iter().sum::<f64>())
         .collect();
-    let lu = DenseLu::factor(system.matrix.clone(), m, "boundary integral equation")?;
+    let matrix = memory::copy("the star system", &system.matrix)?;
+    let lu = DenseLu::factor(matrix, m, "boundary integral equation")?;
     if shape_block {
         let gmax = system
             .data
@@ -236,7 +240,7 @@ pub fn solve_level(
             // g - Q omega: the right-hand sides are linear in the data, so only the equilibrium
             // density's own right-hand side is new
             let nu = equilibrium(&system, "equilibrium density")?;
-            let lm = gather(&k.lm, k.n, stride);
+            let lm = gather(&k.lm, k.n, stride)?;
             let rhs_nu = level_rhs(
                 &lm,
                 g.kress_for(stride),
@@ -307,7 +311,7 @@ pub fn solve(
             g.n
         )));
     }
-    let k = kernels(g, p);
+    let k = kernels(g, p)?;
     let data = p.data(g);
     let fine = solve_level(g, &k, &data, 1, rho, shape_block, allow_flux)?;
     let half = solve_level(g, &k, &data, 2, rho, shape_block, allow_flux)?;

@@ -193,7 +193,7 @@ pub fn run(
 
 fn at_time(e: Error, t: f64) -> Error {
     match e {
-        e @ (Error::Integration(_) | Error::Cancelled | Error::Callback(_)) => e,
+        e @ (Error::Integration(_) | Error::Memory(_) | Error::Cancelled | Error::Callback(_)) => e,
         other => Error::Integration(format!("at t={t}: {other}")),
     }
 }

@@ -22,6 +22,7 @@ use crate::fluid::resolution::{self, Measured, SolverInfo};
 use crate::fluid::star::{self, LevelSolution};
 use crate::fluid::{bie, spectral, strip, Monopole, SolverKind};
 use crate::limits::MAX_NODES;
+use crate::memory;
 use crate::model::BodyModel;
 use crate::quadrature::grid::grid;
 use crate::quadrature::polar::Polar;
@@ -198,6 +199,11 @@ fn star_level(
         "star",
         || margin(sw, s),
         |nodes| {
+            let _mem = memory::reserve(
+                "the star Nyström solve",
+                nodes,
+                memory::nystrom_bytes(nodes, 8, d),
+            )?;
             let (fine, coarse, quarter) = solve(nodes)?;
             let half = rel_diff(&fine.form, &coarse, body, d, rigid_only);
             let quarter = quarter.map(|q| rel_diff(&fine.form, &q, body, d, rigid_only));
@@ -250,6 +256,11 @@ pub(crate) fn bie_level(
         if graded { "bie-graded" } else { "bie" },
         || margin(sw, s),
         |n| {
+            let _mem = memory::reserve(
+                "the boundary-integral solve",
+                n,
+                memory::nystrom_bytes(n, 16, d),
+            )?;
             let fine = solve(n)?;
             let coarse = |k: usize| -> Result<f64> {
                 let (_, c) = solve(n / k)?;
@@ -316,6 +327,10 @@ pub(crate) fn fluid_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<(RowJe
         method,
         || margin(sw, s),
         |nodes| {
+            // the rows' derivatives: dual (first order) or hyper-dual (second) systems
+            let scalar = if order >= 2 { 32 } else { 16 };
+            let bytes = memory::nystrom_bytes(nodes, scalar, d);
+            let _mem = memory::reserve("the differentiated exterior solve", nodes, bytes)?;
             let fine = rows_at(sw, s, order, nodes)?;
             let half = rows_at(sw, s, order, nodes / 2)?;
             let m = Measured {
@@ -344,21 +359,16 @@ fn rows_at(sw: &Swimmer, s: &[f64], order: usize, nodes: usize) -> Result<RowJet
     match (sw.solver, &sw.shape) {
         (SolverKind::Star, Shape::Radial(f)) => {
             let g = grid(nodes)?;
-            let value = star::rigid_system(&g, &Polar::of_radial(f, s, &g));
+            let value = star::rigid_system(&g, &Polar::of_radial(f, s, &g))?;
             differentiated_rows(
                 sw,
                 &value,
                 n,
                 order,
-                |k| {
-                    Ok(star::rigid_system(
-                        &g,
-                        &Polar::of_radial(f, &implicit::seed_dual(s, k), &g),
-                    ))
-                },
+                |k| star::rigid_system(&g, &Polar::of_radial(f, &implicit::seed_dual(s, k), &g)),
                 |k, l| {
                     let sk = implicit::seed_hyper(s, k, l);
-                    Ok(star::rigid_system(&g, &Polar::of_radial(f, &sk, &g)))
+                    star::rigid_system(&g, &Polar::of_radial(f, &sk, &g))
                 },
             )
         }
@@ -387,7 +397,8 @@ fn differentiated_rows(
     dual: impl Fn(usize) -> Result<System<Dual>>,
     hyper: impl Fn(usize, usize) -> Result<System<HyperDual>>,
 ) -> Result<RowJets> {
-    let lu = DenseLu::factor(value.matrix.clone(), value.m, "boundary integral equation")?;
+    let matrix = crate::memory::copy("the boundary integral equation", &value.matrix)?;
+    let lu = DenseLu::factor(matrix, value.m, "boundary integral equation")?;
     let psi = rigid_potentials(value, &lu);
     implicit::rigid_rows(value, &lu, &psi, n, order, sw.rho, dual, hyper)
 }

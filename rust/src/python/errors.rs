@@ -84,6 +84,30 @@ Example
 True True"
 );
 
+create_exception!(
+    swimrs,
+    MemoryLimitError,
+    SolverError,
+    "A solve needs more working memory than the memory budget allows, or the system refused an
+allocation; the message names the work, the node count ``N``, the bytes and the budget
+(:func:`swimrs.set_memory_budget`).
+
+Example
+-------
+>>> import swimrs
+>>> old = swimrs.memory_budget()
+>>> swimrs.set_memory_budget(1 << 20)
+>>> sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1), n_boundary=1024)
+>>> try:
+...     sw.mass_matrices([0.0, 0.0, 0.0])
+... except swimrs.MemoryLimitError as e:
+...     print('N=1024' in str(e), 'memory budget' in str(e))
+True True
+>>> swimrs.set_memory_budget(None)
+>>> swimrs.memory_budget() == old
+True"
+);
+
 impl From<Error> for PyErr {
     fn from(e: Error) -> PyErr {
         match e {
@@ -91,6 +115,7 @@ impl From<Error> for PyErr {
             Error::Solver(m) => SolverError::new_err(m),
             Error::Input(m) => InputError::new_err(m),
             Error::Integration(m) => IntegrationError::new_err(m),
+            Error::Memory(m) => MemoryLimitError::new_err(m),
             e @ (Error::Cancelled | Error::Callback(_)) => super::runner::to_py(e),
         }
     }
@@ -103,5 +128,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SolverError", py.get_type::<SolverError>())?;
     m.add("InputError", py.get_type::<InputError>())?;
     m.add("IntegrationError", py.get_type::<IntegrationError>())?;
+    m.add("MemoryLimitError", py.get_type::<MemoryLimitError>())?;
     Ok(())
 }

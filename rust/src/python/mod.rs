@@ -21,6 +21,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     runner::register_interrupt(m.py())?;
     m.add_function(wrap_pyfunction!(output_limit, m)?)?;
     m.add_function(wrap_pyfunction!(set_output_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_budget, m)?)?;
+    m.add_function(wrap_pyfunction!(set_memory_budget, m)?)?;
     m.add_class::<shape::Shape>()?;
     m.add_class::<swimmer::Swimmer>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
@@ -52,6 +54,30 @@ fn output_limit() -> u64 {
 #[pyfunction]
 fn set_output_limit(nbytes: u64) -> PyResult<()> {
     Ok(runner::set_output_limit(nbytes)?)
+}
+
+/// The solvers' memory budget: ``budget`` (the user's or the default, bytes), ``default``,
+/// ``effective`` (the budget in force now: at most half the address space left under
+/// ``RLIMIT_AS``), ``reason`` and ``in_use`` (bytes reserved by the solves running now).
+#[pyfunction]
+fn memory_budget(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
+    use crate::api::memory;
+    let d = pyo3::types::PyDict::new(py);
+    let (effective, reason) = memory::effective_budget();
+    d.set_item("budget", memory::budget())?;
+    d.set_item("default", memory::default_budget())?;
+    d.set_item("effective", effective)?;
+    d.set_item("reason", reason)?;
+    d.set_item("in_use", memory::in_use())?;
+    Ok(d)
+}
+
+/// Sets the solvers' memory budget in bytes (at least 1 MiB); ``None`` restores the default.
+#[pyfunction]
+#[pyo3(signature = (nbytes))]
+fn set_memory_budget(nbytes: Option<u64>) -> PyResult<()> {
+    let b = nbytes.map(|b| usize::try_from(b).unwrap_or(usize::MAX));
+    Ok(crate::api::memory::set_budget(b)?)
 }
 
 /// The core's size limits, the one source of the Python layer's range checks.

@@ -66,7 +66,7 @@ fn start(py: Python<'_>) -> PyResult<()> {
 /// Runs one item of core work with the GIL released.
 pub fn detach<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T> + Send) -> PyResult<T> {
     start(py)?;
-    py.detach(f).map_err(to_py)
+    py.detach(|| crate::api::run::on_pool(f)).map_err(to_py)
 }
 
 /// The user-settable limit of one output, in bytes.
@@ -207,7 +207,8 @@ where
     while done < count {
         let m = chunk.min(count - done);
         let t0 = Instant::now();
-        py.detach(|| f(done, m)).map_err(to_py)?;
+        py.detach(|| crate::api::run::on_pool(|| f(done, m)))
+            .map_err(to_py)?;
         let per_item = t0.elapsed().as_secs_f64() / m as f64;
         done += m;
         py.check_signals()?;

@@ -349,13 +349,13 @@ pub fn simulate<'py>(
             ))
             .into());
         }
-        py.detach(|| run(stroke))
+        py.detach(|| crate::api::run::on_pool(|| run(stroke)))
     } else if gait.is_callable() {
         let stroke = PyStroke {
             f: gait.clone().unbind(),
             n: dynm.n_params(),
         };
-        py.detach(|| run(&stroke))
+        py.detach(|| crate::api::run::on_pool(|| run(&stroke)))
     } else {
         return Err(
             Error::Input("gait must be a swimrs gait or a callable t -> (s, s')".into()).into(),
@@ -488,7 +488,9 @@ pub fn stroke_sensitivity<'py>(
         stroke: &stroke,
     };
     let _job = Job::new(py, None, period)?;
-    let result = py.detach(|| integrate::integrate(&sys, 0.0, &y0, &t_out, &opts));
+    let result = py.detach(|| {
+        crate::api::run::on_pool(|| integrate::integrate(&sys, 0.0, &y0, &t_out, &opts))
+    });
     match result {
         Ok(sol) => output(py, sol, dim),
         Err(f) => Err(failure_to_py(py, *f, dim, None)),

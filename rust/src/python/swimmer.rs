@@ -535,8 +535,8 @@ pub fn lu_solve<'py>(
     crate::api::error::require_finite("matrix a", &av)?;
     crate::api::error::require_finite("right-hand side b", &bv)?;
     let x = detach(py, || -> Result<Mat<f64>> {
-        let mut m = Mat::from_fn(n, n, |i, j| av[i * n + j]);
-        let mut r = Mat::from_fn(n, k, |i, j| bv[i * k + j]);
+        let mut m = crate::api::memory::mat("the matrix a", n, n, |i, j| av[i * n + j])?;
+        let mut r = crate::api::memory::mat("the right-hand side b", n, k, |i, j| bv[i * k + j])?;
         lu_solve_in_place(&mut m, &mut r, parallelism(n), "lu_solve")?;
         Ok(r)
     })?;

@@ -334,3 +334,16 @@ def test_extreme_integers(case: str, extreme_sweeps: dict[str, dict[str, str]]) 
     bad = {v: o for v, o in extreme_sweeps[case].items() if o not in ALLOWED}
     assert not bad, f"{case}: {bad}"
     assert len(extreme_sweeps[case]) == len(EXTREME)
+
+
+@pytest.mark.parametrize("what", ["impulses", "poses"])
+def test_ragged_per_item_arguments_are_input_errors(what):
+    sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    g = gaits.Circle((0, 1), 0.1, 2 * np.pi, 2)
+    ragged = [[0.0, 0.0, 0.0], [0.0, 0.0]]
+    with pytest.raises(swimrs.InputError, match=what):
+        sw.simulate_many([g, g], 1.0, **{what: ragged})
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(1) as pool, pytest.raises(swimrs.InputError, match=what):
+        sw.simulate_many([g, g], 1.0, client=pool, **{what: ragged})

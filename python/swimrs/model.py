@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core, _ranges
+from . import _arrays, _clients, _core, _ranges
 from ._core import ControlSystem, InputError, SolverError
 from .gaits import GaitLike, as_gait
 from .geometry import phases as _phases
@@ -412,13 +412,9 @@ CLIENT_CHUNKS = 8
 def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str, Any]) -> Any:
     """:meth:`Model.simulate_many` in chunks on ``client`` (item ``i`` of every per-item
     argument goes to the chunk holding item ``i``)."""
-    if not callable(getattr(client, "submit", None)):
-        raise _arrays.InputError(
-            f"client must have a submit(fn, *args) method (a dask Client or a "
-            f"concurrent.futures executor), got {_arrays.describe(client)}"
-        )
+    _clients.check_client(client)
     glist = gait_list(gaits)
-    raw = {k: kw.pop(k) for k in ("impulses", "poses") if kw.get(k) is not None}
+    raw = {k: _arrays.numeric(kw.pop(k), k) for k in ("impulses", "poses") if kw.get(k) is not None}
     k = max([len(glist)] + [len(v) for v in raw.values() if np.ndim(v) == 2])
     # the checks of the call without a client, on the whole ensemble
     items = {name: per_item(v, name, k) for name, v in raw.items()}
@@ -440,15 +436,19 @@ def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         part = glist if len(glist) == 1 else glist[a:b]
         extra = {name: v[a:b] for name, v in items.items()}
-        futures.append(client.submit(_chunk, model, part, t_end, extra, kw))
+        futures.append(_clients.submit(client, _chunk, model, part, t_end, extra, kw))
     out: list[Trajectory] = []
     for a, f in zip(edges[:-1], futures, strict=True):
         try:
-            out += f.result()
+            out += _clients.result(f)
         except _core.IntegrationError as e:
+            _clients.cancel(futures)
             err: Any = e  # the core sets ``index`` on the exception
             if getattr(err, "index", None) is not None:
                 err.index += int(a)
+            raise
+        except BaseException:
+            _clients.cancel(futures)
             raise
     return out
 

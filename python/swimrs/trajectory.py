@@ -526,11 +526,14 @@ def simulate_many(
             )
     te, rt, at = check_common(t_end, rtol, atol)
     st, ms, fs = _options(step, max_steps, fixed_step)
-    k = max(
-        [len(glist)] + [np.shape(x)[0] for x in (impulses, poses) if x is not None and np.ndim(x)]
-    )
-    imps = per_item(impulses, "impulses", k)
-    pos = per_item(poses, "poses", k)
+    given = {
+        name: _arrays.numeric(x, name)
+        for name, x in (("impulses", impulses), ("poses", poses))
+        if x is not None
+    }
+    k = max([len(glist)] + [a.shape[0] for a in given.values() if a.ndim])
+    imps = per_item(given.get("impulses"), "impulses", k)
+    pos = per_item(given.get("poses"), "poses", k)
     if len(glist) not in (1, k) or len(imps) != k or len(pos) != k:
         raise _arrays.InputError(
             f"gaits ({len(glist)}), impulses ({len(imps)}) and poses ({len(pos)}) must have "

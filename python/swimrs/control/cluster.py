@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _clients
 from ..model import Model
 from .fields import system
 from .symbolic import SymbolicSystem
@@ -66,12 +67,17 @@ def scan_on_cluster(
             return False
         m = min(size, count - first)
         args = (model, impulse, d, lo, hi, s, first, m, t, strong)
-        pending.append((first, client.submit(scan_chunk, *args, pure=False)))
+        pending.append((first, _clients.submit(client, scan_chunk, *args)))
         return True
 
     while len(pending) < CLUSTER_WINDOW and submit():
         pass
-    while pending:
-        first, fut = pending.pop(0)
-        take(first, fut.result())
-        submit()
+    try:
+        while pending:
+            first, fut = pending[0]
+            take(first, _clients.result(fut))
+            pending.pop(0)
+            submit()
+    except BaseException:
+        _clients.cancel(f for _, f in pending)
+        raise

@@ -127,3 +127,114 @@ def test_area_of_a_polygon():
     assert abs(sq.area() - 4.0) < 1e-12
     el = swimrs.CurveShape.polygon([2, 1j, -1, -1j])
     assert abs(el.area() - 3.0) < 1e-12  # a kite with diagonals 3 and 2
+
+
+# --- exact geometry of polygons and spline arcs ------------------------------------------------
+
+
+def shoelace(v: np.ndarray) -> tuple[float, complex, float]:
+    """Area, centroid and ``\\int |x - c|^2 dA / A`` of the polygon ``v`` by the shoelace-type
+    formulas (counter-clockwise or clockwise; the orientation's sign cancels)."""
+    # in extended precision, relative to the first vertex: a reference well below 1e-13
+    o = v[0]
+    x = (v.real - o.real).astype(np.longdouble)
+    y = (v.imag - o.imag).astype(np.longdouble)
+    x1, y1 = np.roll(x, -1), np.roll(y, -1)
+    cross = x * y1 - x1 * y
+    a = cross.sum() / 2
+    cx = ((x + x1) * cross).sum() / (6 * a)
+    cy = ((y + y1) * cross).sum() / (6 * a)
+    j = ((x * x + x * x1 + x1 * x1 + y * y + y * y1 + y1 * y1) * cross).sum() / 12
+    g = j / a - (cx * cx + cy * cy)
+    return float(abs(a)), complex(float(cx) + o.real, float(cy) + o.imag), float(g)
+
+
+def gyration(shape: swimrs.CurveShape) -> float:
+    """The body's rotational inertia per unit mass about its centroid (no fluid)."""
+    mr = swimrs.Swimmer(shape, mass=1.0, fluid_density=0.0).mass_matrices([])[0]
+    return float(mr[2, 2])
+
+
+def random_star_polygon(rng: np.random.Generator, n: int) -> np.ndarray:
+    """A star-shaped polygon with ``n`` vertices at random angles (so some edges are much
+    shorter than others) and random radii, shifted off the origin."""
+    t = np.sort(rng.uniform(0, 2 * np.pi, n))
+    r = rng.uniform(0.5, 2.0, n)
+    return r * np.exp(1j * t) + complex(*rng.normal(size=2))
+
+
+def test_a_collinear_vertex_is_no_corner():
+    v = np.array([1 - 1j, 1 + 1j, -1 + 1j, -1 + 0.99j, -1 - 1j])
+    sq = swimrs.CurveShape.polygon(v)
+    assert abs(sq.area() - 4) < 1e-14 and abs(sq.centroid()) < 1e-14
+    assert abs(gyration(sq) - 2 / 3) < 1e-14  # (a^2 + b^2) / 12 for side 2
+    # the fluid sees the square: the added mass of the square without the extra vertex
+    m5 = swimrs.added_mass(sq)
+    m4 = swimrs.added_mass(swimrs.CurveShape.polygon(SQUARE))
+    np.testing.assert_allclose(m5, m4, rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("n", [3, 5, 9, 17])
+def test_polygon_moments_are_the_shoelace_formulas(rng, n):
+    worst = 0.0
+    for _ in range(25):
+        v = random_star_polygon(rng, n)
+        for w in (v, v[::-1]):  # anticlockwise and clockwise
+            a, c, g = shoelace(w)
+            p = swimrs.CurveShape.polygon(w)
+            scale = np.abs(w - w[0]).max()
+            worst = max(
+                worst,
+                abs(p.area() - a) / scale**2,
+                abs(p.centroid() - c) / scale,
+                abs(gyration(p) - g) / scale**2,
+            )
+    assert worst < 1e-13, worst
+
+
+def test_short_edges_and_collinear_runs(rng):
+    for _ in range(20):
+        v = random_star_polygon(rng, 7)
+        # a very short edge and a run of collinear points on another edge
+        v = np.insert(v, 1, v[0] + 1e-7 * (v[1] - v[0]))
+        v = np.insert(v, 4, v[3] + np.array([0.25, 0.5]) * (v[4] - v[3]))
+        a, c, g = shoelace(v)
+        p = swimrs.CurveShape.polygon(v)
+        assert abs(p.area() - a) < 1e-13 * a and abs(p.centroid() - c) < 1e-13
+        assert abs(gyration(p) - g) < 1e-13 * g
+
+
+def test_spline_arcs_with_corners_against_a_converged_reference():
+    """A D-shape: a spline arc and a straight edge. The exact moments of the spline against a
+    trapezoid rule on 2**16 points of the same arcs (converged to rounding)."""
+    t = np.linspace(-np.pi / 2, np.pi / 2, 13)
+    pts = np.concatenate([np.exp(1j * t), [1j * 0.5, -1j * 0.5]])
+    d = swimrs.CurveShape(pts, corners=[0, 12])
+
+    def inscribed(n: int) -> float:  # the area of the inscribed polygon: error O(n^-2)
+        b = d.boundary(n=n)
+        return 0.5 * float(np.sum((np.conj(b) * np.roll(b, -1)).imag))
+
+    # Richardson on n and 2n: the n^-2 term cancels
+    area = (4 * inscribed(2**17) - inscribed(2**16)) / 3
+    assert abs(d.area() - area) < 1e-12, (d.area(), area)
+
+
+@pytest.mark.parametrize("scale", [1e120, 1e-160, 1e150])
+def test_curves_outside_the_scale_range_are_refused(scale):
+    with pytest.raises(swimrs.InputError, match="size .* must be between 1e-100 and 1e"):
+        swimrs.CurveShape.polygon(np.array(SQUARE) * scale)
+    t = 2 * np.pi * np.arange(32) / 32
+    with pytest.raises(swimrs.InputError, match="must be between"):
+        swimrs.CurveShape(scale * np.exp(1j * t))
+
+
+@pytest.mark.parametrize("scale", [1e-90, 1e90])
+def test_curves_at_the_scale_edges_are_exact(scale):
+    p = swimrs.CurveShape.polygon(np.array(SQUARE) * scale)
+    assert abs(p.area() / scale**2 - 4) < 1e-14
+    if abs(np.log10(scale)) <= 60:  # the fluid's rotational inertia grows like L^4
+        assert abs(gyration(p) / scale**2 - 2 / 3) < 1e-14
+    t = 2 * np.pi * np.arange(32) / 32
+    c = swimrs.CurveShape(scale * (2 * np.cos(t) + 1j * np.sin(t)))
+    assert abs(c.area() / scale**2 - 2 * np.pi) < 1e-13

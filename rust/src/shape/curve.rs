@@ -9,7 +9,7 @@
 //! boundary). A curve used as a swimmer's body is recentred at its area centroid, which is the
 //! centre of mass of a uniform body.
 
-use super::piecewise::Piecewise;
+use super::piecewise::{power_of_two, Moments, Piecewise};
 use super::BoundarySamples;
 use crate::error::{Error, Result};
 use crate::limits::{MAX_POINTS, MIN_POINTS};
@@ -32,6 +32,7 @@ pub struct Curve {
     kind: Kind,
     n: usize,
     centroid: Cx<f64>,
+    area: f64,
     recentred: bool,
     /// `\int |x - c|^2 dA / A` (polar moment per unit area about the centroid).
     gyration: f64,
@@ -78,12 +79,22 @@ impl Curve {
             kind,
             n,
             centroid: Cx::zero(),
+            area: 0.0,
             recentred: false,
             gyration: 0.0,
         };
-        let b = curve.samples(curve.quadrature_size());
-        curve.centroid = b.centroid();
-        curve.gyration = gyration(&b);
+        let m = match &curve.kind {
+            Kind::Corners(p) => p.moments(),
+            Kind::Smooth(_) => sample_moments(&curve.samples(curve.quadrature_size())),
+        };
+        if !(m.area > 0.0 && m.area.is_finite() && m.gyration.is_finite()) {
+            return Err(Error::Shape(format!(
+                "the curve's area {:.3e} and moment {:.3e} are not positive and finite (a \
+                 self-overlapping spline arc?)",
+                m.area, m.gyration
+            )));
+        }
+        (curve.centroid, curve.area, curve.gyration) = (m.centroid, m.area, m.gyration);
         curve.recentred = recentre;
         Ok(curve)
     }
@@ -130,18 +141,25 @@ impl Curve {
         }
     }
 
-    /// Samples of the quadratures of area, centroid and inertia (exact for the interpolant of a
-    /// smooth curve; the graded rule converged to rounding on a curve with corners).
+    /// Samples of the trapezoid rule that is exact for the moments of the interpolant of a smooth
+    /// curve (the second moment's integrand has bandwidth `2 N`); curves with corners use the
+    /// exact Gauss rule of their arcs instead ([`Piecewise::moments`]), this size only for
+    /// quadratures of other integrands.
     pub fn quadrature_size(&self) -> usize {
         match self.kind {
-            Kind::Smooth(_) => (2 * self.n).max(64),
+            Kind::Smooth(_) => (2 * self.n + 8).max(64),
             Kind::Corners(_) => 2048,
         }
     }
 
-    /// Area centroid of the curve as given.
+    /// Area centroid of the curve as given (exact for polygons and spline arcs, to rounding).
     pub fn centroid(&self) -> Cx<f64> {
         self.centroid
+    }
+
+    /// Enclosed area (exact for polygons and spline arcs, to rounding).
+    pub fn area(&self) -> f64 {
+        self.area
     }
 
     /// Curves have no shape parameters: `s` must be empty.
@@ -228,6 +246,19 @@ fn oriented(points: &[Cx<f64>], min: usize) -> Result<(Vec<Cx<f64>>, bool)> {
             (points[i].re, points[i].im)
         )));
     }
+    let extent = points
+        .iter()
+        .map(|p| (*p - points[0]).abs())
+        .fold(0.0, f64::max);
+    let far = points.iter().map(|p| p.abs()).fold(0.0, f64::max);
+    let (lo, hi) = (crate::limits::MIN_SCALE, crate::limits::MAX_SCALE);
+    // (all points equal: no area, refused below as a shape)
+    if (extent > 0.0 && !(lo..=hi).contains(&extent)) || far > hi {
+        return Err(Error::Input(format!(
+            "the curve's size {extent:.3e} (largest |point| {far:.3e}) must be between {lo:e} and \
+             {hi:e}, like every physical scale; rescale the points"
+        )));
+    }
     let signed: f64 = (0..n)
         .map(|j| (points[j].conj() * points[(j + 1) % n]).im)
         .sum::<f64>()
@@ -246,17 +277,20 @@ fn oriented(points: &[Cx<f64>], min: usize) -> Result<(Vec<Cx<f64>>, bool)> {
     Ok((pts, signed < 0.0))
 }
 
-/// `\int |x - c|^2 dA / A` about the centroid `c`, by the trapezoid rule on the samples:
-/// `\int |x - c|^2 dA = (1 / 4i) \oint (x - c) conj(x - c)^2 dx`.
-fn gyration(b: &BoundarySamples) -> f64 {
-    let w = 2.0 * PI / b.len() as f64;
-    let c = b.centroid();
-    let mut acc = Cx::zero();
-    for (x, d) in b.x.iter().zip(&b.dx) {
-        let y = *x - c;
-        acc += y * y.conj() * y.conj() * *d;
-    }
-    acc.scale(w / 4.0).im / b.area()
+/// The moments of the region bounded by equispaced samples of a smooth curve, by the
+/// trapezoid rule (exact for the trigonometric interpolant at [`Curve::quadrature_size`]), in
+/// coordinates relative to the first sample and scaled to order one.
+fn sample_moments(b: &BoundarySamples) -> Moments {
+    let origin = b.x[0];
+    let size = b.x.iter().map(|x| (*x - origin).abs()).fold(0.0, f64::max);
+    let scale = power_of_two(size);
+    let (inv, w) = (1.0 / scale, 2.0 * PI / b.len() as f64);
+    let pts: Vec<_> =
+        b.x.iter()
+            .zip(&b.dx)
+            .map(|(x, d)| ((*x - origin).scale(inv), d.scale(inv), w))
+            .collect();
+    Moments::of(&[], &pts, &[], origin, scale)
 }
 
 /// `X_k = (1/N) sum_j x_j e^{-i k t_j}` for `k = -N/2 .. N/2`, Nyquist split for even `N`.

@@ -158,6 +158,7 @@ impl Shape {
         self.validate(s)?;
         Ok(match self {
             Shape::Conformal(f) => f.area(s),
+            Shape::Curve(c) => c.area(),
             _ => self.samples(s, self.exact_quadrature_size()).area(),
         })
     }

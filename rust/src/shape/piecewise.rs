@@ -90,6 +90,8 @@ struct Arc {
     end: Cx<f64>,
     pieces: Vec<Piece>,
     chord: f64,
+    /// A straight edge (two points).
+    straight: bool,
 }
 
 impl Arc {
@@ -114,6 +116,7 @@ impl Arc {
             end: pts[m],
             pieces,
             chord,
+            straight: m == 1,
         }
     }
 
@@ -235,6 +238,123 @@ fn knot_slopes(p: &[Cx<f64>], t: &[f64]) -> Vec<Cx<f64>> {
     d
 }
 
+/// Gauss–Legendre nodes and weights on `[0, 1]`, six points: exact for polynomials of degree 11,
+/// so for the area, first and second moments of cubic arcs (degrees 5, 8 and 11).
+const GL6: [(f64, f64); 6] = [
+    (0.033_765_242_898_423_99, 0.085_662_246_189_585_17),
+    (0.169_395_306_766_867_74, 0.180_380_786_524_069_3),
+    (0.380_690_406_958_401_56, 0.233_956_967_286_345_52),
+    (0.619_309_593_041_598_4, 0.233_956_967_286_345_52),
+    (0.830_604_693_233_132_3, 0.180_380_786_524_069_3),
+    (0.966_234_757_101_576, 0.085_662_246_189_585_17),
+];
+
+/// Area, centroid and `\int |x - c|^2 dA / A` of a region bounded by a closed curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Moments {
+    /// Enclosed area.
+    pub area: f64,
+    /// Area centroid `c`.
+    pub centroid: Cx<f64>,
+    /// `\int |x - c|^2 dA / A`, the squared radius of gyration about the centroid.
+    pub gyration: f64,
+}
+
+impl Moments {
+    /// The moments of a region whose boundary is made of `straight` edges `(p, q)` and of
+    /// `curved` quadrature points `(y, dy, w)` (positions relative to `origin`, in units of
+    /// `scale`, a power of two so that the scaling is exact). Two passes: the area
+    /// `A = (1/2) Im \oint conj(y) dy` and the first moment `\int y dA = (1/2i) \oint |y|^2 dy`
+    /// give the centroid `c`; then `\int |y - c|^2 dA = (1/4) Im \oint (y - c) conj(y - c)^2 dy`
+    /// about it. A straight edge contributes the moments of its triangle with the origin (the
+    /// shoelace formulas: `cross/2`, `(p + q) cross/6`, `(|p|^2 + p.q + |q|^2) cross/12` with
+    /// `cross = Im(conj(p) q)`), which keep a thin triangle's centroid at the mean of its
+    /// vertices to rounding; a curved arc from `a` to `b` (its `ends`) the moments of its
+    /// sector, the line integral plus those along the radii to `a` and from `b`
+    /// (`(1/2i)(|a|^2 a - |b|^2 b)/3` for the first moment; nothing for the area and the second
+    /// moment, whose forms vanish along radii).
+    pub fn of(
+        straight: &[(Cx<f64>, Cx<f64>)],
+        curved: &[(Cx<f64>, Cx<f64>, f64)],
+        ends: &[(Cx<f64>, Cx<f64>)],
+        origin: Cx<f64>,
+        scale: f64,
+    ) -> Moments {
+        let (mut area, mut first) = (0.0, Cx::zero());
+        for &(p, q) in straight {
+            let cross = (p.conj() * q).im;
+            area += 0.5 * cross;
+            first += (p + q).scale(cross / 6.0);
+        }
+        for &(y, dy, w) in curved {
+            area += 0.5 * w * (y.conj() * dy).im;
+            // (1/2i) |y|^2 dy
+            let v = dy.scale(0.5 * w * y.norm_sqr());
+            first += Cx::new(v.im, -v.re);
+        }
+        for &(a, b) in ends {
+            let v = (a.scale(a.norm_sqr()) - b.scale(b.norm_sqr())).scale(1.0 / 6.0);
+            first += Cx::new(v.im, -v.re);
+        }
+        let c = first.scale(1.0 / area);
+        let mut second = 0.0;
+        for &(p, q) in straight {
+            let (p, q) = (p - c, q - c);
+            let cross = (p.conj() * q).im;
+            second += (p.norm_sqr() + (p.conj() * q).re + q.norm_sqr()) * cross / 12.0;
+        }
+        for &(y, dy, w) in curved {
+            let z = y - c;
+            second += 0.25 * w * (z * z.conj() * z.conj() * dy).im;
+        }
+        Moments {
+            area: area * scale * scale,
+            centroid: origin + c.scale(scale),
+            gyration: second / area * scale * scale,
+        }
+    }
+}
+
+/// The power of two nearest to `x` (positive, finite), for exact scaling.
+pub fn power_of_two(x: f64) -> f64 {
+    if x > 0.0 && x.is_finite() {
+        2f64.powi(x.log2().round() as i32)
+    } else {
+        1.0
+    }
+}
+
+/// The corners less those that are none: a declared corner between two straight edges that
+/// continue each other (an interior angle of pi, to rounding) joins them into one edge. Its
+/// point stays a knot of the merged arc, whose spline through collinear points is the straight
+/// edge itself.
+fn merge_straight(points: &[Cx<f64>], corners: &[usize]) -> Vec<usize> {
+    let n = points.len();
+    let mut keep: Vec<usize> = corners.to_vec();
+    loop {
+        let m = keep.len();
+        if m <= 3 {
+            return keep;
+        }
+        let straight = (0..m).find(|&k| {
+            let (prev, c, next) = (keep[(k + m - 1) % m], keep[k], keep[(k + 1) % m]);
+            if (c + n - prev) % n != 1 || (next + n - c) % n != 1 {
+                return false;
+            }
+            let (a, b) = (points[c] - points[prev], points[next] - points[c]);
+            let cross = (a.conj() * b).im;
+            let dot = (a.conj() * b).re;
+            dot > 0.0 && cross.abs() <= 8.0 * f64::EPSILON * a.abs() * b.abs()
+        });
+        match straight {
+            Some(k) => {
+                keep.remove(k);
+            }
+            None => return keep,
+        }
+    }
+}
+
 /// A closed curve of smooth arcs meeting at corners.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Piecewise {
@@ -260,6 +380,7 @@ impl Piecewise {
                 "corner indices must be increasing and distinct, got {corners:?}"
             )));
         }
+        let corners = &merge_straight(points, corners);
         let mut arcs = Vec::with_capacity(corners.len());
         for (k, &c) in corners.iter().enumerate() {
             let next = corners[(k + 1) % corners.len()];
@@ -272,14 +393,18 @@ impl Piecewise {
             }
             arcs.push(Arc::new(&pts));
         }
-        let total: f64 = arcs.iter().map(|a| a.chord).sum();
+        // each arc's share of the parameter: its length, but at least a quarter of the mean, so
+        // that a very short edge still gets the nodes its two graded ends need
+        let mean = arcs.iter().map(|a| a.chord).sum::<f64>() / arcs.len() as f64;
+        let share: Vec<f64> = arcs.iter().map(|a| a.chord.max(0.25 * mean)).collect();
+        let total: f64 = share.iter().sum();
         // start off a node-aligned position: 1/(2 sqrt 5) of the first arc's share, so no grid of
         // any size puts a node exactly on a corner
-        let shift = 2.0 * PI * arcs[0].chord / total * 0.5 / 5f64.sqrt();
+        let shift = 2.0 * PI * share[0] / total * 0.5 / 5f64.sqrt();
         let mut starts = vec![shift];
-        for a in &arcs {
+        for w in &share {
             let last = *starts.last().unwrap_or(&shift);
-            starts.push(last + 2.0 * PI * a.chord / total);
+            starts.push(last + 2.0 * PI * w / total);
         }
         Ok(Piecewise {
             arcs,
@@ -301,6 +426,38 @@ impl Piecewise {
     /// Number of corners.
     pub fn corners(&self) -> usize {
         self.arcs.len()
+    }
+
+    /// Area, centroid and radius of gyration, exact to rounding: the arcs are cubic polynomials
+    /// in their parameter, so six Gauss–Legendre points per piece integrate every moment exactly
+    /// (shoelace formulas for a polygon), in coordinates relative to the first corner and scaled
+    /// to order one.
+    pub fn moments(&self) -> Moments {
+        let origin = self.arcs[0].start;
+        let size = self
+            .arcs
+            .iter()
+            .map(|a| (a.start - origin).abs())
+            .fold(0.0, f64::max);
+        let scale = power_of_two(size);
+        let inv = 1.0 / scale;
+        let (mut straight, mut curved, mut ends) = (Vec::new(), Vec::new(), Vec::new());
+        for a in &self.arcs {
+            let span = ((a.start - origin).scale(inv), (a.end - origin).scale(inv));
+            if a.straight {
+                straight.push(span);
+                continue;
+            }
+            ends.push(span);
+            for p in &a.pieces {
+                let base = (p.left[0] - origin).scale(inv);
+                for &(x, w) in &GL6 {
+                    let [off, d1, _] = Piece::eval(&p.left, x * p.h);
+                    curved.push((base + off.scale(inv), d1.scale(inv), w * p.h));
+                }
+            }
+        }
+        Moments::of(&straight, &curved, &ends, origin, scale)
     }
 
     /// Boundary data at `n` equispaced values of `s` on the graded mesh, with the anchors (offset

@@ -480,3 +480,66 @@ def test_options_the_library_refuses_are_refused_by_the_schema(tmp_path, capsys,
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("swimrs: error:") and match in err[0], err
     assert not (tmp_path / "out").exists()
+
+
+# --- outputs checked before any work; nothing left behind -------------------------------------
+
+
+def test_demo_into_an_existing_file_is_refused_before_work(tmp_path, capsys):
+    f = tmp_path / "afile"
+    f.write_text("mine")
+    assert cli.main(["demo", "--out", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("swimrs: error:") and "is a file" in err and err.count("\n") == 1
+    assert f.read_text() == "mine"
+
+
+def test_paper_report_into_a_directory_is_refused_at_once(tmp_path, capsys, monkeypatch):
+    def no_work(*a, **k):
+        raise AssertionError("the claims were checked before the output")
+
+    monkeypatch.setattr(report, "check_claims", no_work)
+    assert cli.main(["paper-report", "--quick", "--out", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["demo", "paper-report", "simulate"])
+def test_an_empty_out_is_refused(command, tmp_path, capsys):
+    argv = [command] + ([str(EXAMPLES / "config.toml")] if command == "simulate" else [])
+    assert cli.main(argv + ["--out", ""]) == 2
+    assert "--out '' is not a path" in capsys.readouterr().err
+
+
+def test_a_huge_pose_is_refused_by_the_schema(tmp_path, capsys):
+    text = (EXAMPLES / "config.toml").read_text()
+    assert "pose = [0.0, 0.0, 0.0]" in text
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(text.replace("pose = [0.0, 0.0, 0.0]", "pose = [1e308, 1e308, 0.0]"))
+    assert cli.main(["simulate", str(cfg), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "pose" in err and "1e+100" in err and not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_the_demo_leaves_nothing_behind(tmp_path, monkeypatch, capsys):
+    from swimrs.cli import output
+
+    real = output.savefig
+    written = []
+
+    def savefig(fig, path):
+        real(fig, path)
+        written.append(path)
+        if len(written) == 3:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(output, "savefig", savefig)
+    out = tmp_path / "demo"
+    assert cli.main(["demo", "--out", str(out)]) == 130
+    assert len(written) == 3 and not out.exists()
+    # a folder the user had keeps its own files, loses the demo's
+    out.mkdir()
+    (out / "mine.txt").write_text("keep")
+    written.clear()
+    assert cli.main(["demo", "--out", str(out)]) == 130
+    assert sorted(p.name for p in out.iterdir()) == ["mine.txt"]

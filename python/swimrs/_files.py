@@ -27,26 +27,67 @@ def npz_path(path: str | os.PathLike[str], what: str) -> Path:
         p = Path(path)
     except TypeError:
         raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
-    if p.name in ("", ".", ".."):
-        raise InputError(f"{what} path {str(path)!r} names a directory, not a file")
+    text = str(path)
+    if "\0" in text:
+        raise InputError(f"{what} path {text!r} contains a NUL byte")
+    if p.name in ("", ".", "..") or text.endswith(os.sep) or text.strip() == "":
+        raise InputError(f"{what} path {text!r} names a directory, not a file")
     if p.suffix == "":
-        return p.with_name(p.name + ".npz")
+        return target(p.with_name(p.name + ".npz"), what)
     if p.suffix != ".npz":
         raise InputError(
             f"{what} path {str(p)!r} must end in .npz (or have no suffix, and .npz is added); "
             f"got the suffix {p.suffix!r}"
         )
+    return target(p, what)
+
+
+def target(path: str | os.PathLike[str], what: str = "output") -> Path:
+    """The file a write to ``path`` goes to, checked before any work: not empty, no NUL byte,
+    not a directory; a symbolic link is followed (the write goes through it, as a plain
+    ``open`` would); an existing target must be a regular file."""
+    try:
+        text = os.fspath(path)
+    except TypeError:
+        raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
+    if not isinstance(text, str):
+        text = os.fsdecode(text)
+    if "\0" in text:
+        raise InputError(f"{what} path {text!r} contains a NUL byte")
+    p = Path(text)
+    if text.strip() == "" or p.name in ("", ".", "..") or text.endswith(os.sep):
+        raise InputError(f"{what} path {text!r} names a directory, not a file")
+    if p.is_symlink():
+        p = Path(os.path.realpath(p))
+    if p.exists() and not p.is_file():
+        kind = "a directory" if p.is_dir() else "not a regular file"
+        raise InputError(f"cannot write {text!r}: it exists and is {kind}")
     return p
 
 
+def _mode(path: Path) -> int:
+    """The permission bits a plain ``open`` would give: an existing file's own, else
+    ``0o666`` less the umask."""
+    try:
+        return path.stat().st_mode & 0o7777
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
+
+
 def write_atomic(path: Path, write: Callable[[IO[bytes]], None]) -> None:
-    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``."""
+    """Call ``write`` on a temporary file beside ``path``, then rename it to ``path``: a
+    failure leaves nothing behind and the old file intact. Symbolic links are written through,
+    permissions follow the umask (or the replaced file's), non-regular targets are refused."""
+    path = target(path)
     directory = path.parent if str(path.parent) else Path(".")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
     except OSError as e:
         raise InputError(f"cannot write {str(path)!r}: {e.strerror or e}") from None
     try:
+        os.fchmod(fd, _mode(path))
         with os.fdopen(fd, "wb") as fh:
             write(fh)
         os.replace(tmp, path)
@@ -61,9 +102,20 @@ def write_json(path: Path, data: dict[str, Any]) -> None:
     """``data`` as indented JSON at ``path``, atomically (:func:`write_atomic`)."""
 
     def write(fh: Any) -> None:
-        fh.write(json.dumps(data, indent=2).encode())
+        fh.write(json.dumps(json_safe(data), indent=2, allow_nan=False).encode())
 
     write_atomic(path, write)
+
+
+def json_safe(v: Any) -> Any:
+    """``v`` with every non-finite float replaced by ``None`` (JSON has no NaN or infinity)."""
+    if isinstance(v, dict):
+        return {k: json_safe(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [json_safe(x) for x in v]
+    if isinstance(v, float) and not np.isfinite(v):
+        return None
+    return v
 
 
 def read_npz(path: str | os.PathLike[str], keys: Sequence[str], what: str) -> dict[str, Any]:

@@ -27,6 +27,7 @@ from collections.abc import Sequence
 
 from .. import __version__
 from .._core import SwimrsError
+from . import output
 from .demo_job import DEMO_CONFIG, demo
 from .run import run_animate, run_config, run_optimize, run_paper_report, run_plan, run_scan
 from .schemas import (
@@ -75,6 +76,11 @@ def _one_line(e: BaseException) -> str:
     return " ".join(str(e).split()) or type(e).__name__
 
 
+def _given(out: str | None) -> str | None:
+    """``--out`` checked (an empty string is refused, not read as "not given")."""
+    return None if out is None else str(output.out_path(out, ""))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``swimrs`` command (exit status: see ``EXIT_STATUS``)."""
     raw = argparse.RawDescriptionHelpFormatter
@@ -108,19 +114,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.command == "demo":
-            return demo(args.out)
+            return demo(str(output.out_path(args.out, "swimrs-demo")))
         if args.command == "simulate":
-            run_config(args.config, args.out)
+            run_config(args.config, _given(args.out))
         elif args.command == "scan":
-            run_scan(args.config, args.out)
+            run_scan(args.config, _given(args.out))
         elif args.command == "animate":
-            run_animate(args.config, args.out)
+            run_animate(args.config, _given(args.out))
         elif args.command == "optimize":
-            run_optimize(args.config, args.out)
+            run_optimize(args.config, _given(args.out))
         elif args.command == "plan":
-            run_plan(args.config, args.out)
+            run_plan(args.config, _given(args.out))
         elif args.command == "paper-report":
-            run_paper_report(args.out, args.quick)
+            run_paper_report(str(output.out_path(args.out, "report.md")), args.quick)
     except SwimrsError as e:
         print(f"swimrs: error: {_one_line(e)}", file=sys.stderr)
         return 2

@@ -42,7 +42,7 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from .. import paper, plotting
+    from .. import paper
 
     cfg = DEMO_CONFIG
     shape = RadialShape.mason_burdick(cfg["eps"])
@@ -71,7 +71,18 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
         ),
     }
     outdir = Path(out)
-    outdir.mkdir(parents=True, exist_ok=True)
+    output.check_folder(outdir)
+    with output.created(outdir):
+        return _figures(cfg, sw, models, outdir, quiet)
+
+
+def _figures(
+    cfg: dict[str, Any], sw: Swimmer, models: dict[str, Any], outdir: Path, quiet: bool
+) -> int:
+    """The demo's strokes, table and figures in ``outdir``."""
+    from .. import paper, plotting
+
+    shape = sw.shape
     T = cfg["period"]
     rows = []
     runs: dict[tuple[Any, Any, str], Trajectory] = {}

@@ -26,6 +26,26 @@ from .._core import SwimrsError
 from .._schema import ConfigError
 
 
+def out_path(out: str | None, default: str) -> Path:
+    """The ``--out`` argument as a path (``default`` when it is not given); an empty string or
+    one with a NUL byte is refused, not read as "not given"."""
+    if out is None:
+        return Path(default)
+    if out.strip() == "" or "\0" in out:
+        raise ConfigError(f"--out {out!r} is not a path; give a folder or file name")
+    return Path(out)
+
+
+def check_file(path: Path) -> None:
+    """Refuses, before any work, an output file that is a directory or whose folder a file
+    blocks."""
+    if path.is_dir():
+        raise ConfigError(f"cannot write {path}: it is a directory (give a file name)")
+    if path.exists() and not path.is_file():
+        raise ConfigError(f"cannot write {path}: it exists and is not a regular file")
+    check_folder(path.parent)
+
+
 def check_folder(folder: Path) -> None:
     """Refuses, before any work, an output folder that a file blocks (a ``ConfigError``, an
     :class:`swimrs.InputError`, naming the file)."""
@@ -50,6 +70,31 @@ def writing(folder: Path, files: Sequence[Path]) -> Iterator[None]:
             shutil.rmtree(missing[-1], ignore_errors=True)
         for f in new:
             f.unlink(missing_ok=True)
+        if isinstance(e, OSError):
+            raise SwimrsError(f"cannot write the output in {folder}: {e}") from e
+        raise
+
+
+@contextmanager
+def created(folder: Path) -> Iterator[None]:
+    """Creates ``folder``; if the work inside fails or is interrupted (Ctrl-C), removes what it
+    created there: the folder when it did not exist, else the files that were not there before
+    (a folder the user already had keeps its own files)."""
+    existed = folder.exists()
+    before = set(folder.iterdir()) if existed else set()
+    missing = [q for q in (folder, *folder.parents) if not q.exists()]
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        yield
+    except BaseException as e:
+        if missing:
+            shutil.rmtree(missing[-1], ignore_errors=True)
+        else:
+            for f in set(folder.iterdir()) - before:
+                if f.is_dir():
+                    shutil.rmtree(f, ignore_errors=True)
+                else:
+                    f.unlink(missing_ok=True)
         if isinstance(e, OSError):
             raise SwimrsError(f"cannot write the output in {folder}: {e}") from e
         raise

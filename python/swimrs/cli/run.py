@@ -264,13 +264,16 @@ def run_paper_report(out: str, quick: bool) -> None:
         elif key is not None:
             print(f"swimrs: paper-report [{done + 1}/{total}] {key}", file=sys.stderr, flush=True)
 
+    target = Path(out)
+    output.check_file(target)  # before 45 s of work, not after
     cfg = report.Settings(n_closed=2000, n_full=40) if quick else report.Settings()
     try:
         claims = report.check_claims(settings=cfg, progress=step)
     finally:
         if bar is not None:
             bar.close()
-    Path(out).write_text(report.markdown(claims))
+    with output.writing(target.parent, [target]):
+        target.write_text(report.markdown(claims))
     for cl in claims:
         print(f"{cl.verdict:>15}  {cl.title}")
     print(f"report written to {out}")

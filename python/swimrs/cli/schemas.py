@@ -45,6 +45,8 @@ MAX_SCAN_STATES = 10_000_000
 _POSITIVE = Float(0.0, lo_open=True)
 #: A positive physical scale, in the library's range (swimrs._arrays.TINY..HUGE).
 _SCALE = Float(_arrays.TINY, _arrays.HUGE)
+#: A pose coordinate: bounded like every physical scale (1e308 broke the figures).
+_POSE = Float(-_arrays.HUGE, _arrays.HUGE)
 
 
 def _n_params(sc: dict[str, Any]) -> int:
@@ -178,7 +180,7 @@ SIMULATION = Table(
     {
         "t_end": Key(_POSITIVE, "final time", None, "the gait's period, or 1 without one"),
         "impulse": Key(Numbers(Float(), (3,)), "initial impulse (p1, p2, p3)", [0.0, 0.0, 0.0]),
-        "pose": Key(Numbers(Float(), (3,)), "initial (d1, d2, theta)", [0.0, 0.0, 0.0]),
+        "pose": Key(Numbers(_POSE, (3,)), "initial (d1, d2, theta)", [0.0, 0.0, 0.0]),
         "rtol": Key(Float(0.0, 1.0, lo_open=True, hi_open=True), "relative tolerance", 1e-10),
         "atol": Key(_POSITIVE, "absolute tolerance", 1e-12),
         "method": Key(Choice(("dopri5", "dop853", "rk4")), "integrator", "dopri5"),
@@ -327,9 +329,9 @@ OPTIMIZE = Table(
 PLAN = Table(
     {
         "target": Key(
-            Numbers(Float(), (3,)), "the pose (d1, d2, theta) to reach", example=[0.01, 0.0, 0.0]
+            Numbers(_POSE, (3,)), "the pose (d1, d2, theta) to reach", example=[0.01, 0.0, 0.0]
         ),
-        "start": Key(Numbers(Float(), (3,)), "the pose at t = 0", [0.0, 0.0, 0.0]),
+        "start": Key(Numbers(_POSE, (3,)), "the pose at t = 0", [0.0, 0.0, 0.0]),
         "impulse": _IMPULSE,
         "t_end": Key(Float(1e-6, 1e6), "duration", 2 * np.pi, "2 pi"),
         "rest_shape": Key(Numbers(Float(), ("n",)), "s(0) = s(t_end)", None, "0"),

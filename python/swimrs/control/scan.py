@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _arrays, _files, _ranges
+from .. import _arrays, _clients, _files, _ranges
 from .._progress import progress_bar
 from ..model import Model
 from .cluster import scan_on_cluster
@@ -55,8 +55,9 @@ def rank_scan(
     seed : int
         State ``i`` depends only on ``(seed, i)``: results are bit-identical for any thread
         count, any chunking and on a Dask cluster.
-    client : dask.distributed.Client, optional
-        Split the scan into chunks of ``chunk`` states run on the cluster's workers.
+    client : dask.distributed.Client or concurrent.futures executor, optional
+        Split the scan into chunks of ``chunk`` states run on the cluster's workers (or the
+        executor's threads or processes, any start method).
     progress : bool or None
         A tqdm bar (``None``: only on a terminal).
     chunk : int
@@ -108,10 +109,8 @@ def rank_scan(
     s = _ranges.integer(seed, "seed.scan")
     size = _ranges.integer(chunk, "chunk")
     out_dir = _stream_dir(stream)
-    if client is not None and not callable(getattr(client, "submit", None)):
-        raise _arrays.InputError(
-            f"client must be a dask.distributed.Client (or None), got {_arrays.describe(client)}"
-        )
+    if client is not None:
+        _clients.check_client(client)
     if not summary:
         # refused before any work when the rows do not fit under the output limit
         try:
@@ -180,6 +179,10 @@ def _stream_dir(stream: Any) -> Path | None:
         p = Path(stream)
     except TypeError:
         raise _arrays.InputError(f"stream must be a directory path, got {stream!r}") from None
+    if str(stream).strip() == "" or "\0" in str(stream):
+        raise _arrays.InputError(
+            f"stream={str(stream)!r} is not a directory path (give a folder for the row files)"
+        )
     try:
         p.mkdir(parents=True, exist_ok=True)
     except OSError as e:

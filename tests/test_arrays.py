@@ -18,3 +18,11 @@ def test_integer_helper():
         _arrays.integer(-1, "k", 0)
     with pytest.raises(swimrs.InputError, match="k must be an integer, got 2.0"):
         _arrays.integer(2.0, "k", 0)
+
+
+@pytest.mark.parametrize("big", [2**1100, -(2**1100)])
+def test_an_int_beyond_float64_is_an_input_error(big):
+    with pytest.raises(swimrs.InputError, match="beyond the float64 range"):
+        swimrs.Swimmer(swimrs.ConformalShape(1), mass=big)
+    with pytest.raises(swimrs.InputError, match="beyond the float64 range"):
+        swimrs.gaits.Circle((0, 1), 0.1, big, 2)

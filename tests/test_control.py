@@ -486,3 +486,19 @@ def test_extreme_integers(case: str, extreme_sweeps: dict[str, dict[str, str]]) 
     bad = {v: o for v, o in extreme_sweeps[case].items() if o not in ALLOWED}
     assert not bad, f"{case}: {bad}"
     assert len(extreme_sweeps[case]) == len(EXTREME)
+
+
+def test_rank_zero_states_have_ratio_zero_in_every_view(tmp_path):
+    x, y = sp.symbols("x y")
+    zero = SymbolicSystem([x, y], [[0 * x, 0 * y]])
+    res = control.rank_scan(zero, 50, [-1, -1], [1, 1], depth=1, progress=False)
+    assert (res.ranks == 0).all()
+    q = res.quantiles()
+    assert all(v == 0.0 for v in q.values()), q
+    summ = control.rank_scan(zero, 50, [-1, -1], [1, 1], depth=1, progress=False, keep="summary")
+    assert summ.quantiles() == q
+    res.save(tmp_path / "zero.npz")
+    for f in tmp_path.iterdir():
+        if f.suffix == ".json":
+            json.loads(f.read_text())
+    json.dumps(res.summary(), allow_nan=False)

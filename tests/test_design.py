@@ -149,7 +149,7 @@ def test_optimizer_bad_input():
         design.optimize_gait(model, cost="energy")
     with pytest.raises(swimrs.InputError, match="period=0.0 must be finite"):
         design.optimize_gait(model, period=0.0)
-    with pytest.raises(swimrs.InputError, match="margin=1.0 must be below 1"):
+    with pytest.raises(swimrs.InputError, match=r"margin=1.0 must be finite and in \(0, 1\)"):
         design.optimize_gait(model, margin=1.0)
 
 
@@ -204,3 +204,13 @@ def test_optimum_is_invariant_under_reparametrisation_and_found_from_every_start
     np.testing.assert_allclose(slow, net, atol=1e-10)
     longer = gaits.Fourier(3 * T, g.mean, g.cos, g.sin)
     np.testing.assert_allclose(model.holonomy(longer), net, atol=1e-10)
+
+
+def test_design_refuses_mismatched_gaits_and_static_curves():
+    cf = paper.ClosedFormModel()
+    with pytest.raises(swimrs.InputError, match="gait has 2 shape parameters, the model 3"):
+        design.gait_efficiency(cf, gaits.Circle((0, 1), 0.1, 2 * np.pi, 2))
+    t = 2 * np.pi * np.arange(32) / 32
+    static = swimrs.Swimmer(swimrs.CurveShape(2 * np.cos(t) + 1j * np.sin(t)))
+    with pytest.raises(swimrs.InputError, match="no shape parameters"):
+        design.optimize_gait(static, "x", order=1)

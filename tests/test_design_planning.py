@@ -307,3 +307,26 @@ def test_review_findings_raise_swimrs_errors():
             cf.simulate_many(5, 1.0, client=pool)
         with pytest.raises(swimrs.InputError, match="impulses"):
             cf.simulate_many([still] * 4, 1.0, impulses=(0.1, 0, 0), client=pool)
+
+
+def test_a_plan_whose_resimulation_misses_tol_says_so():
+    """From a start at 1e10 the re-simulated final pose cannot be within tol=1e-11 (the float64
+    rounding of the pose alone is 2e-6): the plan is returned, its message and a warning say
+    "missed", never "reached"."""
+    m = closed_form()
+    start = np.array([1e10, 0.0, 0.0])
+    with pytest.warns(swimrs.SwimrsWarning, match="target missed"):
+        p = design.plan(
+            m, start + np.array([0.01, 0.0, 0.0]), start=start, tol=1e-11, optimize=False
+        )
+    assert p.error > 1e-11
+    assert p.message.startswith("target missed") and "float64 rounding" in p.message
+
+
+def test_planning_message_compares_the_error_with_tol():
+    assert planning.reached_message(1e-12, 1e-11, 0.0, np.zeros(3), np.ones(3)).startswith(
+        "target reached"
+    )
+    with pytest.warns(swimrs.SwimrsWarning):
+        msg = planning.reached_message(2e-11, 1e-11, 5e-12, np.zeros(3), np.ones(3))
+    assert "2.00e-11 from the target, above tol=1.0e-11" in msg

@@ -324,3 +324,18 @@ def test_fixed_node_counts_follow_the_swimmers_rule():
             fluid.Flow(sw, [0.1, 0.0], xi=(1.0, 0.0, 0.0), n_boundary=n)
         with pytest.raises(swimrs.InputError, match=f"n_boundary={n} must be between 16 and 8192"):
             swimrs.Swimmer(sw.shape, n_boundary=n)
+
+
+@pytest.mark.parametrize("n_boundary", [None, 64])
+def test_an_overflowing_motion_is_refused_not_nan(n_boundary):
+    sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    with pytest.raises(swimrs.SolverError, match="not finite"):
+        fluid.Flow(sw, [0.0, 0.0], xi=(1e160, 0, 0), n_boundary=n_boundary)
+
+
+@pytest.mark.parametrize("index", [3, -4, 10**20, 1.5, "0"])
+def test_kinematics_index_out_of_range_is_an_input_error(index):
+    sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, t_eval=[0.0, 0.5, 1.0])
+    with pytest.raises(swimrs.InputError, match="index"):
+        fluid.kinematics(sw, tr, index)

@@ -1068,3 +1068,23 @@ def test_generated_simulate_configs_run(cfg: dict[str, Any]) -> None:
             fh.write(testing.toml_text(cfg))
         assert cli.main(["simulate", path, "--out", os.path.join(d, "out")]) == 0
         assert os.path.exists(os.path.join(d, "out", "trajectory.npz"))
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: swimrs.testing.conformal_shapes(m="2"), "m must be an integer"),
+        (lambda: swimrs.testing.conformal_shapes(m=2.5), "m must be an integer"),
+        (lambda: swimrs.testing.conformal_shapes(m=(3, 1)), "low end is above"),
+        (lambda: swimrs.testing.conformal_shapes(m=0), "m=0 must be between 1"),
+        (lambda: swimrs.testing.conformal_shapes(margin="x"), "margin must be a real number"),
+        (lambda: swimrs.testing.conformal_shapes(margin=1.0), "margin=1.0 must be finite"),
+        (lambda: swimrs.testing.gaits("2"), "n_params must be an integer"),
+        (lambda: swimrs.testing.gaits(2, kinds="circle"), "kinds="),
+        (lambda: swimrs.testing.gaits(2, max_radius="big"), "max_radius must be a real"),
+        (lambda: swimrs.testing.gaits(2, period=(2.0, 1.0)), "low end is above"),
+    ],
+)
+def test_strategies_refuse_bad_arguments(make, match):
+    with pytest.raises(swimrs.InputError, match=match):
+        make().example()

@@ -86,6 +86,7 @@ RANGES: dict[str, Range] = {
     ),
     "n_params": _i(0, 10_000, "number of shape parameters"),
     "n_params.circle": _i(2, 10_000, "number of shape parameters of a circular stroke"),
+    "n_params.strategy": _i(1, 10_000, "shape parameters of a generated stroke"),
     # tolerances (the core's table where the core has one)
     "solver_tol": _r(
         float(_L["min_solver_tol"]), 1.0, "relative error of the mass matrices", open_high=True
@@ -120,7 +121,14 @@ RANGES: dict[str, Range] = {
     "maxiter.optimize": _i(1, 100_000, "iterations of the gait optimiser"),
     "maxiter.plan": _i(1, 10_000, "iterations of the planner"),
     "n_starts": _i(1, 1000, "starts of the gait optimiser"),
-    "margin": _r(0.0, 1.0, "fraction of the admissible set kept free", open_low=True),
+    "margin.strategy": _r(
+        0.0, 1.0, "fraction of the admissible set a draw keeps free", open_high=True
+    ),
+    "max_radius": _r(0.0, HUGE, "largest amplitude of a generated stroke", open_low=True),
+    "max_harmonics": _i(1, 16, "most harmonics of a generated Fourier stroke"),
+    "margin": _r(
+        0.0, 1.0, "fraction of the admissible set kept free", open_low=True, open_high=True
+    ),
     "seed": _i(0, I63, "random seed"),
     "seed.scan": _i(0, 2**64 - 1, "seed of a state scan"),
     "n.scan": _i(1, I63, "states of a scan"),

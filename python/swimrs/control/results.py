@@ -114,8 +114,13 @@ class ScanResult(Scan):
 
     @property
     def ratio(self) -> NDArray[np.float64]:
-        """``sigma_min / sigma_max`` per state, ``(n,)``."""
-        return self.singular_values[:, -1] / self.singular_values[:, 0]
+        """``sigma_min / sigma_max`` per state, ``(n,)``; 0 for a state whose fields all vanish
+        (rank 0, every singular value 0), as the streamed summary counts it."""
+        sv = self.singular_values
+        top = sv[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out: NDArray[np.float64] = np.where(top > 0, sv[:, -1] / np.where(top > 0, top, 1), 0.0)
+        return out
 
     @property
     def histogram(self) -> dict[int, int]:

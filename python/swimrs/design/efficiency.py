@@ -255,6 +255,10 @@ class Efficiency:
     ) -> None:
         self.model, self.w, self.cost_kind, self.impulse = model, w, cost, impulse
         self.n, self.h, self.period = model.n_params, harmonics, period
+        if self.n < 1:
+            raise _arrays.InputError(
+                "the model has no shape parameters (a static curve): it has no strokes to design"
+            )
         if cost in ("energy", "metric_length") and getattr(model, "solver", None) != "spectral":
             raise _arrays.InputError(
                 f"cost={cost!r} needs the exact derivatives of the shape metric: the spectral "
@@ -348,6 +352,10 @@ def gait_efficiency(
     """
     m = _arrays.model(model)
     theta = fourier_coefficients(gait)
+    if gait.n_params != m.n_params:
+        raise _arrays.InputError(
+            f"gait has {gait.n_params} shape parameters, the model {m.n_params}"
+        )
     eff = Efficiency(
         m,
         check_direction(direction),

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import _arrays, _core, _ranges
+from .. import _arrays, _clients, _core, _ranges
 from ..gaits import Fourier
 from ..model import Model
 from .efficiency import COSTS, WALL, Constraint, Efficiency, check_direction, parse_bounds
@@ -98,8 +98,6 @@ def optimize_gait(
     h = _ranges.integer(order, "order.fourier")
     T = _ranges.real(period, "period.design")
     mg = _ranges.real(margin, "margin")
-    if mg >= 1.0:
-        raise _arrays.InputError(f"margin={mg} must be below 1")
     starts_n = _ranges.integer(n_starts, "n_starts")
     iters = _ranges.integer(maxiter, "maxiter.optimize")
     eff = Efficiency(m, w, _arrays.choice(cost, "cost", COSTS), h, T, impulse)
@@ -126,13 +124,9 @@ def optimize_gait(
     if client is None:
         results = [job(t, g) for t, g in zip(thetas, given, strict=True)]
     else:
-        if not callable(getattr(client, "submit", None)):
-            raise _arrays.InputError(
-                f"client must have a submit(fn, *args) method (a dask Client or a "
-                f"concurrent.futures executor), got {_arrays.describe(client)}"
-            )
-        futures = [client.submit(job, t, g) for t, g in zip(thetas, given, strict=True)]
-        results = [f.result() for f in futures]
+        _clients.check_client(client)
+        futures = [_clients.submit(client, job, t, g) for t, g in zip(thetas, given, strict=True)]
+        results = _clients.results(futures)
     best = max(results, key=lambda r: r.efficiency)
     best.starts = [r.efficiency for r in results]
     return best

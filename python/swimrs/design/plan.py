@@ -152,8 +152,6 @@ def plan(
                 'solver (swimrs.Swimmer(swimrs.ConformalShape(...))); use "euclidean_energy"'
             )
     mg = _ranges.real(margin, "margin")
-    if mg >= 1.0:
-        raise _arrays.InputError(f"margin={mg} must be below 1")
     if final_impulse is not None:
         check_final_impulse(st, p0, tg, final_impulse)
     return plan_model(m, tg, st, p0, te, rest, kind, bounds, h, mg, opt, tl, iters)

@@ -29,6 +29,7 @@ The plan is then re-simulated with :meth:`Model.simulate` at rtol 1e-12 (no sens
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from typing import Any
 
 import numpy as np
@@ -37,6 +38,7 @@ from numpy.typing import NDArray
 from .. import _arrays, _core
 from ..gaits import Fourier
 from ..model import Model
+from ..shapes import SwimrsWarning
 from ..trajectory import invariants
 from .efficiency import Constraint, Efficiency
 from .gradient import net_motion_gradient
@@ -116,6 +118,27 @@ def conserved_final_impulse(start: _F, impulse: _F, target: _F) -> _F:
     p12 = np.array([c * P[0] + s * P[1], -s * P[0] + c * P[1]])
     p3 = L - (target[0] * P[1] - target[1] * P[0])
     return np.array([p12[0], p12[1], p3])
+
+
+def reached_message(error: float, tol: float, residual: float, start: _F, target: _F) -> str:
+    """The first words of a plan's message: whether the re-simulated final pose is within
+    ``tol`` of the target. When it is not, the message says by how much and a
+    :class:`swimrs.SwimrsWarning` is issued: the plan is returned, never called a success."""
+    if error <= tol:
+        return "target reached; "
+    far = float(max(np.abs(start).max(), np.abs(target).max()))
+    why = (
+        f"; at poses of size {far:.1e} the float64 rounding of the pose alone is about "
+        f"{far * 2.2e-16:.1e}"
+        if far * 2.2e-16 > 0.1 * tol
+        else ""
+    )
+    text = (
+        f"target missed: the re-simulated final pose is {error:.2e} from the target, above "
+        f"tol={tol:.1e} (planner residual {residual:.1e}{why}); "
+    )
+    warnings.warn(text.rstrip("; "), SwimrsWarning, stacklevel=4)
+    return text
 
 
 def check_final_impulse(start: _F, impulse: _F, target: _F, wanted: Any) -> None:
@@ -534,13 +557,14 @@ def plan_model(
         method="dop853",
         t_eval=np.linspace(0.0, t_end, 201),
     )
-    message = "target reached; " + (
+    error = float(np.abs(traj.pose[-1] - target).max())
+    message = reached_message(error, tol, float(np.linalg.norm(r)), start, target) + (
         "cost minimised: " + "; ".join(messages) if optimize else "cost not minimised"
     )
     return Plan(
         gait=gait,
         trajectory=traj,
-        error=float(np.abs(traj.pose[-1] - target).max()),
+        error=error,
         cost=stage.cost(z)[0],
         cost_kind=cost,
         optimality=stage.optimality(z),

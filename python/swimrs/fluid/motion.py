@@ -87,6 +87,8 @@ def kinematics(
         raise _arrays.InputError(
             "the trajectory does not carry its stroke (it was loaded from a file?): pass gait="
         )
+    k = len(traj.t)
+    index = _arrays.integer(index, "index", -k, k - 1)
     t = float(traj.t[index])
     s = traj.shape[index]
     sd = traj.shape_velocity[index]

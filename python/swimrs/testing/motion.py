@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from .. import gaits as _gaits
 from ..shapes import Shape
 from .shapes import SLACK, admissible_params, checked_margin, edge_gauge, value_range
@@ -69,10 +69,12 @@ def gaits(
     >>> all(shape.is_admissible(x) for x in s)
     True
     """
-    n = int(n_params)
+    n = _ranges.integer(n_params, "n_params.strategy")
     m = checked_margin(margin)
     if shape is not None and shape.n_params != n:
         raise _core.InputError(f"n_params={n} but the shape has {shape.n_params} parameters")
+    if isinstance(kinds, str) or not all(isinstance(k, str) for k in kinds):
+        raise _core.InputError(f"kinds={kinds!r} must be a list of gait kinds, e.g. ['circle']")
     usable = [k for k in kinds if k == "fourier" or n >= 2]
     bad = sorted(set(kinds) - {"circle", "ellipse", "fourier"})
     if bad or not usable or n < 1:
@@ -80,16 +82,13 @@ def gaits(
             f"no gait of kinds {list(kinds)} exists for n_params={n} (circles and ellipses "
             "need two parameters; kinds are circle, ellipse, fourier)"
         )
-    if not max_radius > 0:
-        raise _core.InputError(f"max_radius={max_radius} must be > 0")
-    plo, phi = value_range(period, "period")
-    if not plo > 0:
-        raise _core.InputError(f"period={_arrays.describe(period)} must be > 0")
+    max_radius = _ranges.real(max_radius, "max_radius")
+    plo, phi = value_range(period, "period", low=_arrays.TINY, high=_arrays.HUGE)
     kind = draw(st.sampled_from(usable))
     per = draw(st.floats(float(plo), float(phi)))
     radius = st.floats(0.01 * max_radius, max_radius)
     if kind == "fourier":
-        h = draw(st.integers(1, max(1, int(max_harmonics))))
+        h = draw(st.integers(1, _ranges.integer(max_harmonics, "max_harmonics")))
         coef = st.floats(-max_radius, max_radius)
         cos = np.array(draw(st.lists(coef, min_size=h * n, max_size=h * n))).reshape(h, n)
         sin = np.array(draw(st.lists(coef, min_size=h * n, max_size=h * n))).reshape(h, n)

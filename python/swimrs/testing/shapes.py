@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from ..shapes import ConformalShape, CurveShape, RadialShape, Shape
 
 _F = NDArray[np.float64]
@@ -18,21 +18,37 @@ _F = NDArray[np.float64]
 SLACK = 1e-9
 
 
-def value_range(value: int | float | tuple[Any, Any], name: str) -> tuple[Any, Any]:
-    """``(low, high)`` of a strategy argument given as a value or a ``(low, high)`` pair."""
+def value_range(
+    value: int | float | tuple[Any, Any],
+    name: str,
+    integer: bool = False,
+    low: float | None = None,
+    high: float | None = None,
+) -> tuple[Any, Any]:
+    """``(low, high)`` of a strategy argument given as a value or a ``(low, high)`` pair, each
+    an int (``integer``) or a real number within ``[low, high]``."""
     if isinstance(value, tuple):
-        if len(value) != 2 or value[0] > value[1]:
+        if len(value) != 2:
             raise _core.InputError(f"{name}={value!r} must be a value or a (low, high) pair")
-        return value
-    return value, value
+        pair = value
+    else:
+        pair = (value, value)
+    a: int | float
+    b: int | float
+    if integer:
+        lo = None if low is None else int(low)
+        hi = None if high is None else int(high)
+        a, b = (_arrays.integer(v, name, lo, hi) for v in pair)
+    else:
+        a, b = (_arrays.real(v, name, low, high) for v in pair)
+    if a > b:
+        raise _core.InputError(f"{name}={value!r}: the low end is above the high end")
+    return a, b
 
 
 def checked_margin(margin: float) -> float:
     """A strategy's ``margin`` as a float, refused outside ``[0, 1)``."""
-    m = float(margin)
-    if not 0 <= m < 1:
-        raise _core.InputError(f"margin={m} must be in [0, 1)")
-    return m
+    return _ranges.real(margin, "margin.strategy")
 
 
 def edge_gauge(shape: Shape, s: Any) -> float:
@@ -144,8 +160,8 @@ def conformal_shapes(
     >>> shape.m, s.shape, bool(shape.t_norm(s) <= 0.7 + 1e-9)
     (2, (4,), True)
     """
-    lo, hi = value_range(m, "m")
-    mm = draw(st.integers(int(lo), int(hi)))
+    lo, hi = value_range(m, "m", integer=True, low=1, high=int(_core.LIMITS["max_coefficients"]))
+    mm = draw(st.integers(lo, hi))
     norm = draw(st.booleans()) if normalize_area is None else bool(normalize_area)
     shape = ConformalShape(mm, normalize_area=norm)
     return shape, draw(admissible_params(shape, margin))

@@ -207,6 +207,24 @@ fn start_nodes(sw: &Swimmer, s: &[f64], max: usize) -> Result<usize> {
     Ok(2 * n)
 }
 
+/// Refuses a level whose force, torque or estimate is not finite (an overflow of the motion's
+/// scale), as the adaptive path does by never accepting a non-finite estimate.
+fn check_finite(level: &Level, estimate: f64) -> Result<()> {
+    let f = level.force_b;
+    if [f.re, f.im, level.torque, level.scale, estimate]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        return Ok(());
+    }
+    Err(Error::Solver(format!(
+        "the pressure on {} nodes is not finite (force ({:.3e}, {:.3e}), torque {:.3e}, \
+         estimate {:.3e}): the motion's velocities overflow float64 in the pressure; reduce \
+         xi, s_dot or their rates",
+        level.n, f.re, f.im, level.torque, estimate
+    )))
+}
+
 /// The largest `N` the flow and the field refine to: the swimmer's `max_boundary`, or the default
 /// cap when its own solve uses a fixed `n_boundary`.
 pub(crate) fn max_nodes(sw: &Swimmer) -> usize {
@@ -233,6 +251,7 @@ pub fn instant(sw: &Swimmer, motion: Motion, tol: f64, n_boundary: Option<i64>) 
             level.difference(&Level::new(shape, &motion, sw.rho, 2 * n)?)
         }
         .max(level.tail());
+        check_finite(&level, estimate)?;
         let info = SolverInfo {
             method: "boundary quadrature",
             n,
@@ -266,6 +285,7 @@ pub fn instant(sw: &Swimmer, motion: Motion, tol: f64, n_boundary: Option<i64>) 
             };
             let fine = Level::new(shape, &motion, sw.rho, n)?;
             let err = coarse.difference(&fine).max(fine.tail());
+            check_finite(&fine, err)?;
             let m = Measured {
                 rounding: fine.rounding(),
                 ..Measured::half(err)

@@ -339,3 +339,24 @@ def test_kinematics_index_out_of_range_is_an_input_error(index):
     tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, t_eval=[0.0, 0.5, 1.0])
     with pytest.raises(swimrs.InputError, match="index"):
         fluid.kinematics(sw, tr, index)
+
+
+def test_the_output_limit_is_counted_before_the_fluid_works():
+    sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, t_eval=[0.0, 0.5, 1.0])
+    old = swimrs.output_limit()
+    pts = 3.0 + np.arange(200_000) * 1e-6 + 0j
+    many = np.linspace(0.0, 1.0, 100_001)
+    long = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0, t_eval=many)
+    try:
+        swimrs.set_output_limit(2**20)
+        with pytest.raises(swimrs.InputError, match="200000 points .* output limit"):
+            fluid.fluid_velocity(sw, tr, [0.0, 0.5], pts)
+        with pytest.raises(swimrs.InputError, match="output limit"):
+            fluid.Flow(sw, [0.0, 0.0], xi=(1, 0, 0)).velocity(pts)
+        with pytest.raises(swimrs.InputError, match="boundary points .* output limit"):
+            sw.shape.boundary([0.0, 0.0], n=2**20)
+        with pytest.raises(swimrs.InputError, match="100001 times .* output limit"):
+            fluid.hydrodynamic_force(sw, long, many)
+    finally:
+        swimrs.set_output_limit(old)

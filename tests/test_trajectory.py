@@ -347,3 +347,17 @@ def test_ragged_per_item_arguments_are_input_errors(what):
 
     with ThreadPoolExecutor(1) as pool, pytest.raises(swimrs.InputError, match=what):
         sw.simulate_many([g, g], 1.0, client=pool, **{what: ragged})
+
+
+@pytest.mark.parametrize("stats", [[1, 2], [1.5, 2.0, 3.0], [[1, 2, 3]]])
+def test_a_foreign_file_with_bad_stats_is_named(tmp_path, stats):
+    sw = swimrs.Swimmer(swimrs.ConformalShape(1))
+    tr = sw.simulate(gaits.Circle((0, 1), 0.1, 2 * np.pi, 2), 1.0)
+    p = tmp_path / "t.npz"
+    tr.save(p)
+    with np.load(p) as d:
+        entries = {k: d[k] for k in d.files}
+    entries["stats"] = np.array(stats)
+    np.savez(p, **entries)
+    with pytest.raises(swimrs.InputError, match="'stats' entry must be 3 integers"):
+        swimrs.Trajectory.load(p)

@@ -79,7 +79,9 @@ class Shape:
         (n,) complex array
             Boundary points ``x + iy`` in the body frame, counter-clockwise.
         """
-        return self._core.boundary(self._s(s), _ranges.integer(n, "n.curve"))
+        count = _ranges.integer(n, "n.curve")
+        _arrays.check_output(2 * count, f"{count} boundary points")
+        return self._core.boundary(self._s(s), count)
 
     def area(self, s: ArrayLike | None = None) -> float:
         """Area of the body at shape ``s``."""

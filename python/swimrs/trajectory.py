@@ -261,7 +261,13 @@ class Trajectory:
         d = _files.read_npz(path, _FILE_KEYS, "trajectory")
         try:
             period = float(d["period"])
-            stats = dict(zip(_STATS, map(int, d["stats"]), strict=True))
+            raw = np.asarray(d["stats"])
+            if raw.shape != (len(_STATS),) or raw.dtype.kind not in "iu":
+                raise ValueError(
+                    f"its 'stats' entry must be {len(_STATS)} integers ({', '.join(_STATS)}), "
+                    f"got an array of shape {raw.shape} and dtype {raw.dtype}"
+                )
+            stats = dict(zip(_STATS, (int(v) for v in raw), strict=True))
             return cls(
                 d["t"],
                 d["state"],

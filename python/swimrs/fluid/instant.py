@@ -190,6 +190,8 @@ class Flow:
         p = _arrays.points(points)
         if not np.all(np.isfinite(p)):
             raise _arrays.InputError("points must be finite")
+        # the largest output of a field at the points: a complex velocity
+        _arrays.check_output(2 * len(p), f"the field at {len(p)} points")
         if _frame(frame) == "body":
             return p
         d1, d2, th = self.kinematics.pose

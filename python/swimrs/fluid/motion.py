@@ -125,6 +125,12 @@ def flow(
     return Flow(model, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose, tol, n_boundary)
 
 
+def _size(points: Any, per: int) -> tuple[int, str]:
+    """Values per time of a field at ``points`` (``per`` floats each)."""
+    n = len(_arrays.points(points))
+    return n * per, f"{n} points"
+
+
 def _each(
     model: Any,
     traj: Any,
@@ -133,8 +139,14 @@ def _each(
     gait: Any = None,
     tol: float = 1e-10,
     stack: bool = True,
+    values: tuple[int, str] = (0, ""),
 ) -> Any:
+    """``fn`` of the flow at each time ``t`` of ``traj``; ``values`` (per time, and what they
+    are) sizes the output against the output limit before any work."""
     idx, scalar = _times(traj, t)
+    per, what = values
+    if per:
+        _arrays.check_output(len(idx) * per, f"{len(idx)} times x {what}")
     out = []
     for i in idx:
         k = kinematics(model, traj, int(i), gait)
@@ -167,7 +179,8 @@ def fluid_velocity(
     (3, 1)
     """
     return np.asarray(
-        _each(model, traj, t, lambda f: f.velocity(points, frame), gait), dtype=np.complex128
+        _each(model, traj, t, lambda f: f.velocity(points, frame), gait, values=_size(points, 2)),
+        dtype=np.complex128,
     )
 
 
@@ -193,7 +206,8 @@ def fluid_potential(
     (2,)
     """
     return np.asarray(
-        _each(model, traj, t, lambda f: f.potential(points, frame), gait), dtype=float
+        _each(model, traj, t, lambda f: f.potential(points, frame), gait, values=_size(points, 1)),
+        dtype=float,
     )
 
 
@@ -218,7 +232,9 @@ def stream_function(
     >>> fluid.stream_function(sw, tr, 0.5, [3.0 + 0j]).shape
     (1,)
     """
-    out = _each(model, traj, t, lambda f: f.stream_function(points, frame), gait)
+    out = _each(
+        model, traj, t, lambda f: f.stream_function(points, frame), gait, values=_size(points, 1)
+    )
     return np.asarray(out, dtype=np.float64)
 
 
@@ -256,7 +272,10 @@ def pressure(
             stack=False,
         )
         return pairs
-    return np.asarray(_each(model, traj, t, lambda f: f.pressure(points, frame), gait), dtype=float)
+    return np.asarray(
+        _each(model, traj, t, lambda f: f.pressure(points, frame), gait, values=_size(points, 1)),
+        dtype=float,
+    )
 
 
 def hydrodynamic_force(
@@ -281,7 +300,12 @@ def hydrodynamic_force(
     >>> bool(np.allclose(F, fluid.body_momentum_rate(sw, tr, tr.t), atol=1e-12))
     True
     """
-    return np.asarray(_each(model, traj, t, lambda f: f.force(), gait, tol), dtype=np.float64)
+    return np.asarray(
+        _each(
+            model, traj, t, lambda f: f.force(), gait, tol, values=(3, "3 force and torque values")
+        ),
+        dtype=np.float64,
+    )
 
 
 def body_momentum_rate(

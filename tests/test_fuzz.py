@@ -948,6 +948,111 @@ add(
 )
 
 
+# the fluid's module-level functions, on the same stroke
+FLUID_VALID = {"model": st.just(SW_CONF1), "traj": st.just(TR_FLUID), "t": fluid_times}
+for _fn in ("fluid_velocity", "fluid_potential", "stream_function", "pressure"):
+    add(
+        Target(
+            f"fluid.{_fn}",
+            getattr(fluid, _fn),
+            {**FLUID_VALID, "points": field_points, "frame": st.sampled_from(["lab", "body"])},
+            nan_ok=True,
+            weight=0.4,
+        )
+    )
+add(
+    Target("fluid.hydrodynamic_force", fluid.hydrodynamic_force, FLUID_VALID, weight=0.4),
+    Target("fluid.body_momentum_rate", fluid.body_momentum_rate, FLUID_VALID, weight=0.4),
+    Target(
+        "fluid.kinematics",
+        fluid.kinematics,
+        {"model": st.just(SW_CONF1), "traj": st.just(TR_FLUID), "index": st.integers(-3, 2)},
+        weight=0.5,
+    ),
+    Target(
+        "fluid.flow",
+        fluid.flow,
+        FLUID_VALID,
+        weight=0.4,
+        then=lambda f: (f.force(), f.boundary_velocity(), f.stream_function([0.0 + 3j])),
+    ),
+    # the output and memory limits: hostile values are refused, a valid call sets the default
+    Target(
+        "set_output_limit",
+        swimrs.set_output_limit,
+        {"nbytes": st.just(swimrs.output_limit())},
+        weight=0.5,
+    ),
+    Target("output_limit", swimrs.output_limit),
+    Target("set_memory_budget", swimrs.set_memory_budget, {"nbytes": st.just(None)}, weight=0.5),
+    Target("memory_budget", swimrs.memory_budget),
+    Target("memory_report", swimrs.memory_report),
+)
+
+
+# figures: few examples each (a figure costs 0.1-1 s); every one is closed
+def _closed(out: Any) -> Any:
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    return None
+
+
+OPT = design.optimize_gait(CFM, "x", order=1, maxiter=3, n_starts=1)
+PLAN = design.plan(CFM, (0.01, 0.0, 0.0), optimize=False)
+PLOTS = {
+    "plot_connection_field": (
+        {"model": st.just(CFM), "base": vec(3), "extent": st.just(0.5), "n": st.just(5)}
+    ),
+    "plot_curvature_map": (
+        {"model": st.just(SW_CONF), "base": params_of(CONFORMAL), "n": st.just(5)}
+    ),
+    "plot_flow": (
+        {"model": st.just(SW_CONF1), "traj": st.just(TR_FLUID), "t": fluid_times, "n": st.just(20)}
+    ),
+    "plot_forces": {"model": st.just(SW_CONF1), "traj": st.just(TR_FLUID)},
+    "plot_gait_family": {"parameter": st.just(np.linspace(0.1, 0.5, 5)), "net": vec(5)},
+    "plot_gait_optimum": {"model": st.just(CFM), "optimum": st.just(OPT), "n": st.just(5)},
+    "plot_invariant_drift": {"trajectories": st.just({"closed form": TR})},
+    "plot_invariants": {"traj": st.just(TR)},
+    "plot_path": {"traj": st.just(TR), "shape": st.just(CFM.shape), "outlines": st.just(3)},
+    "plot_plan": {"plan": st.just(PLAN), "shape": st.just(CFM.shape), "outlines": st.just(3)},
+    "plot_rank_map": (
+        {"models": st.just(CFM), "base": vec(6), "extent": st.just(1.0), "n": st.just(5)}
+    ),
+    "plot_stroke": {"traj": st.just(TR)},
+    "animation": {"traj": st.just(TR_SHORT), "shape": st.just(CFM.shape), "frames": st.just(2)},
+    "animate": {
+        "traj": st.just(TR_SHORT),
+        "shape": st.just(CFM.shape),
+        "path": st.just(os.path.join(TMP, "fuzz.gif")),
+        "frames": st.just(2),
+    },
+}
+
+
+def _plotting() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from swimrs import plotting
+
+    return plotting
+
+
+for _name, _valid in PLOTS.items():
+    add(
+        Target(
+            f"plotting.{_name}",
+            getattr(_plotting(), _name),
+            _valid,
+            weight=0.3,
+            then=_closed,
+            hostile={"ax": st.sampled_from(WRONG + [3, "ax"])},
+        )
+    )
+
+
 def _roundtrip(tr: swimrs.Trajectory) -> Any:
     return (len(tr), repr(tr), tr.invariant_drift(), tr.net_motion(), tr.spatial_impulse)
 
@@ -1029,6 +1134,24 @@ def test_every_public_callable_is_a_target() -> None:
             if n.endswith("_sympy") or n in ("lie_bracket_sympy",):
                 continue  # exact sympy algebra of user expressions: tested in test_control
             assert any(x == prefix + n or x.startswith(f"{prefix}{n}[") for x in names), n
+    # the surfaces added since the last hardening: the fluid, design, plotting, the top level
+    # (classes that are results or abstract bases are not called with user input)
+    results = {"Kinematics", "BoundaryPressure", "GaitOptimum", "Plan", "Model", "Shape"}
+    for mod, prefix in ((fluid, "fluid."), (design, "design."), (_plotting(), "plotting.")):
+        for n in mod.__all__:
+            obj = getattr(mod, n)
+            if n in results or not (inspect.isfunction(obj) or inspect.isclass(obj)):
+                continue
+            if inspect.isclass(obj) and issubclass(obj, BaseException):
+                continue
+            assert any(x == prefix + n or x.startswith(f"{prefix}{n}[") for x in names), prefix + n
+    for n in swimrs.__all__:
+        if inspect.isfunction(getattr(swimrs, n)):
+            assert any(x == n or x.endswith(f".{n}") for x in names), n
+    # the strategies: test_strategies_under_hostile_arguments
+    assert set(STRATEGIES) == {
+        n for n in testing.__all__ if inspect.isfunction(getattr(testing, n))
+    }
     for cls in (swimrs.Swimmer, swimrs.Trajectory):
         for n, _ in inspect.getmembers(cls, inspect.isfunction):
             if n.startswith("_"):
@@ -1088,3 +1211,47 @@ def test_generated_simulate_configs_run(cfg: dict[str, Any]) -> None:
 def test_strategies_refuse_bad_arguments(make, match):
     with pytest.raises(swimrs.InputError, match=match):
         make().example()
+
+
+#: Each strategy of swimrs.testing with valid arguments; the loop below spoils one at a time.
+STRATEGIES: dict[str, tuple[Callable[..., Any], dict[str, Any]]] = {
+    "admissible_params": (testing.admissible_params, {"shape": CONFORMAL, "margin": 0.2}),
+    "cli_configs": (testing.cli_configs, {"command": "simulate"}),
+    "cli_variants": (testing.cli_variants, {"command": "simulate"}),
+    "conformal_shapes": (testing.conformal_shapes, {"m": 2, "margin": 0.2}),
+    "edge_gauge": (testing.edge_gauge, {"shape": CONFORMAL, "s": np.zeros(4)}),
+    "gaits": (testing.gaits, {"n_params": 2, "max_radius": 0.2, "period": 3.0}),
+    "radial_shapes": (testing.radial_shapes, {"eps": 0.1, "max_modes": 2}),
+    "states": (testing.states, {"model": CFM, "impulse": "zero"}),
+    "toml_text": (testing.toml_text, {"config": {"swimmer": {"mass": 1.0}}}),
+}
+STRATEGY_HOSTILE = [
+    np.nan,
+    np.inf,
+    -1.0,
+    0.0,
+    1e300,
+    2**64,
+    "",
+    "abc",
+    None,
+    object(),
+    [],
+    [[1], []],
+]
+
+
+def _drawn(fn: Callable[..., Any], kwargs: dict[str, Any]) -> Any:
+    out = fn(**kwargs)
+    return out.example() if isinstance(out, st.SearchStrategy) else out
+
+
+@pytest.mark.parametrize("name", sorted(STRATEGIES))
+def test_strategies_under_hostile_arguments(name: str) -> None:
+    """The same rule for the strategies, drawn outside a hypothesis test: every parameter
+    spoilt in turn gives a result (finite), a swimrs error or a TypeError naming it."""
+    fn, valid = STRATEGIES[name]
+    outcome(lambda: _drawn(fn, valid), {}, set(), True)
+    for p in signature_params(fn):
+        for bad in STRATEGY_HOSTILE:
+            outcome(lambda p=p, bad=bad: _drawn(fn, {**valid, p: bad}), {}, {p}, True)

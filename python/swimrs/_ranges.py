@@ -126,6 +126,8 @@ RANGES: dict[str, Range] = {
     ),
     "max_radius": _r(0.0, HUGE, "largest amplitude of a generated stroke", open_low=True),
     "max_harmonics": _i(1, 16, "most harmonics of a generated Fourier stroke"),
+    "max_modes": _i(1, 64, "most modes of a generated radial shape"),
+    "max_wavenumber": _i(0, int(_L["max_wavenumber"]), "largest wavenumber of a generated mode"),
     "margin": _r(
         0.0, 1.0, "fraction of the admissible set kept free", open_low=True, open_high=True
     ),
@@ -141,6 +143,9 @@ RANGES: dict[str, Range] = {
     "grid": _i(16, 256, "field grid points per side of an animation"),
     "n.field": _i(20, 400, "field grid points per side of a flow figure"),
     "reach": _r(1.2, 20.0, "extent of a flow figure in body radii"),
+    "extent": _r(0.0, HUGE, "half-width of a map's slice", open_low=True),
+    "n.map": _i(3, 401, "grid points per side of a map"),
+    "outlines": _i(0, 1000, "body outlines drawn along a path"),
 }
 
 

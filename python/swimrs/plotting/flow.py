@@ -12,6 +12,7 @@ from .. import _ranges
 from .. import fluid as _fluid
 from .._animation import FIELDS as FIELDS
 from .._animation import LABELS, field_grid, field_kind, field_values
+from .base import check_axes
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -83,6 +84,7 @@ def plot_flow(
     x, y, pts = field_grid(lo, hi, nn)
     shape = (len(y), len(x))
     fig: Any
+    ax = check_axes(ax)
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.5, 5.5))
     else:
@@ -146,6 +148,7 @@ def plot_forces(
         tt = tt[np.linspace(0, len(tt) - 1, 60).round().astype(int)]
     force = np.atleast_2d(_fluid.hydrodynamic_force(model, traj, tt))
     rate = np.atleast_2d(_fluid.body_momentum_rate(model, traj, tt))
+    ax = check_axes(ax)
     if ax is None:
         fig, (a1, a2) = plt.subplots(
             2, 1, figsize=(6.5, 5.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]}

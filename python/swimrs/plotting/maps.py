@@ -7,8 +7,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .. import _arrays
+from .. import _arrays, _ranges
 from .._core import InputError, SolverError
+from ..gaits import check_plane
 from ..model import Model as _Model
 from ..shapes import ConformalShape, Shape
 from ..trajectory import Trajectory
@@ -27,6 +28,18 @@ if TYPE_CHECKING:
     from ..gaits import Gait
     from ..model import Model
     from ..swimmer import Swimmer
+
+
+def map_args(
+    base: Any, plane: Any, extent: Any, n: Any, dims: int
+) -> tuple[np.ndarray, tuple[int, int], float, int]:
+    """A map's slice checked: ``base`` a finite ``(dims,)`` point, ``plane`` two different
+    coordinates of it, ``extent`` and ``n`` from the range table."""
+    b = _arrays.finite(_arrays.real_array(base, "base", (1,)), "base")
+    if b.shape != (dims,):
+        raise InputError(f"base must have {dims} entries, got shape {b.shape}")
+    i, j = check_plane(plane, dims)
+    return b, (i, j), _ranges.real(extent, "extent"), _ranges.integer(n, "n.map", "n")
 
 
 def _slice(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[Any, Any, Any]:
@@ -72,8 +85,9 @@ def plot_curvature_map(
     """
     import matplotlib.pyplot as plt
 
-    i, j = plane
-    xx, yy, pts = _slice(base, plane, extent, n)
+    model = _arrays.model(model)
+    base, (i, j), extent, n = map_args(base, plane, extent, n, model.n_params)
+    xx, yy, pts = _slice(base, (i, j), extent, n)
     inside = np.array([model.shape.is_admissible(p) for p in pts])
     f = np.full((len(pts), 3), np.nan)
     if inside.any():
@@ -171,13 +185,28 @@ def plot_rank_map(
     from .. import control  # sympy
 
     mlist: list[ControlModel]
-    if isinstance(models, (_Model, control.SymbolicSystem)):
+    kinds = (_Model, control.SymbolicSystem)
+    if isinstance(models, kinds):
         mlist = [models]
-    else:
+    elif isinstance(models, (list, tuple)) and models and all(isinstance(m, kinds) for m in models):
         mlist = list(models)
+    else:
+        raise InputError(
+            "models must be a model or a non-empty list of models (swimrs models or "
+            f"control.SymbolicSystem), got {_arrays.describe(models)}"
+        )
     models = mlist
+    impulse = _arrays.choice(impulse, "impulse", ("zero", "free"))
     labels = labels or [type(m).__name__ for m in models]
-    b = np.asarray(base, dtype=float)
+    dims = {
+        len(m.states)
+        if isinstance(m, control.SymbolicSystem)
+        else len(control.state_names(int(m.n_params), impulse))
+        for m in models
+    }
+    if len(dims) != 1:
+        raise InputError(f"the models' states have different sizes {sorted(dims)}")
+    b, plane, extent, n = map_args(base, plane, extent, n, dims.pop())
     u = np.linspace(-extent, extent, n)
     xx, yy = np.meshgrid(u + b[plane[0]], u + b[plane[1]], indexing="xy")
     pts = np.repeat(b[None, :], n * n, axis=0)
@@ -223,8 +252,9 @@ def plot_connection_field(
     """
     import matplotlib.pyplot as plt
 
-    i, j = plane
-    xx, yy, pts = _slice(base, plane, extent, n)
+    model = _arrays.model(model)
+    base, (i, j), extent, n = map_args(base, plane, extent, n, model.n_params)
+    xx, yy, pts = _slice(base, (i, j), extent, n)
     inside = np.array([model.shape.is_admissible(p) for p in pts])
     a = np.full((len(pts), 3, model.n_params), np.nan)
     if inside.any():
@@ -263,9 +293,14 @@ def plot_gait_family(
     >>> len(fig.axes)
     1
     """
+    p = _arrays.finite(_arrays.real_array(parameter, "parameter", (1,)), "parameter")
+    net = _arrays.finite(_arrays.real_array(net, "net", (2,)), "net")
+    if net.shape != (len(p), 3):
+        raise InputError(
+            f"net must be one (dx, dy, dtheta) row per parameter, shape ({len(p)}, 3); got "
+            f"shape {net.shape}"
+        )
     fig, ax = new_axes(ax, figsize=(6, 4))
-    p = np.asarray(parameter, dtype=float)
-    net = np.asarray(net, dtype=float)
     for c, name in enumerate(("dx", "dy", r"d$\theta$")):
         y = np.abs(net[:, c])
         if np.any(y > 0):

@@ -6,9 +6,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import _ranges
 from ..shapes import Shape
 from ..trajectory import Trajectory
-from .base import new_axes
+from .base import check_axes, new_axes
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -53,7 +54,7 @@ def plot_path(
     cmap = lc.cmap
     norm = lc.norm
     norm.autoscale(t)
-    for k in np.linspace(0, len(t) - 1, max(outlines, 2)).astype(int):
+    for k in np.linspace(0, len(t) - 1, max(_ranges.integer(outlines, "outlines"), 2)).astype(int):
         b = shape.boundary(traj.shape[k], 200) if shape.n_params else shape.boundary(None, 200)
         th = traj.pose[k, 2]
         w = d[k, 0] + 1j * d[k, 1] + np.exp(1j * th) * b
@@ -213,6 +214,7 @@ def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Figur
     import matplotlib.pyplot as plt
 
     fig: Any
+    ax = check_axes(ax, 2)
     if ax is None:
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True, constrained_layout=True)
     else:

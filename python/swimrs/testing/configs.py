@@ -17,7 +17,7 @@ import numpy as np
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
-from .. import _core
+from .. import _arrays, _core
 from .. import gaits as _gaits
 from .._schema import Bool, Choice, Float, Int, Key, ListOf, Numbers, Schema, Table, Tuple
 from ..cli.build import shape_from
@@ -359,7 +359,7 @@ _OVERRIDES: dict[str, dict[str, _Override]] = {
 
 
 def _schema(command: str) -> Schema:
-    if command not in SCHEMAS:
+    if not isinstance(command, str) or command not in SCHEMAS:  # (a list is not hashable)
         raise _core.InputError(
             f"command={command!r}: only {', '.join(SCHEMAS)} read a configuration"
         )
@@ -397,7 +397,7 @@ def _config(
     combos = cli_variants(command)
     if variants is None:
         chosen = draw(st.sampled_from(combos))
-    elif dict(variants) in combos:
+    elif isinstance(variants, dict) and variants in combos:
         chosen = dict(variants)
     else:
         raise _core.InputError(
@@ -500,6 +500,10 @@ def toml_text(config: dict[str, Any]) -> str:
     low = [0.0, 1.5]
     <BLANKLINE>
     """
+    if not isinstance(config, dict) or not all(isinstance(b, dict) for b in config.values()):
+        raise _core.InputError(
+            f"config must be a dict of tables (dicts), got {_arrays.describe(config)}"
+        )
     lines = []
     for table, body in config.items():
         lines.append(f"[{table}]")

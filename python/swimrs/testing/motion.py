@@ -71,9 +71,17 @@ def gaits(
     """
     n = _ranges.integer(n_params, "n_params.strategy")
     m = checked_margin(margin)
+    if shape is not None and not isinstance(shape, Shape):
+        raise _core.InputError(
+            f"shape must be None or a swimrs Shape, got {_arrays.describe(shape)}"
+        )
     if shape is not None and shape.n_params != n:
         raise _core.InputError(f"n_params={n} but the shape has {shape.n_params} parameters")
-    if isinstance(kinds, str) or not all(isinstance(k, str) for k in kinds):
+    if (
+        isinstance(kinds, str)
+        or not isinstance(kinds, (list, tuple))
+        or not all(isinstance(k, str) for k in kinds)
+    ):
         raise _core.InputError(f"kinds={kinds!r} must be a list of gait kinds, e.g. ['circle']")
     usable = [k for k in kinds if k == "fourier" or n >= 2]
     bad = sorted(set(kinds) - {"circle", "ellipse", "fourier"})
@@ -178,6 +186,8 @@ def states(
     n, shape = _model_shape(model)
     names = state_names(n, impulse)
     rigid = len(names) - n
+    position = _arrays.real(position, "position", 0.0, _arrays.HUGE, open_low=True)
+    momentum = _arrays.real(momentum, "momentum", 0.0, _arrays.HUGE, open_low=True)
     box = st.floats(-float(position), float(position))
     q = np.empty(len(names))
     q[:2] = draw(st.lists(box, min_size=2, max_size=2))

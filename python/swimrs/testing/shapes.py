@@ -66,7 +66,13 @@ def edge_gauge(shape: Shape, s: Any) -> float:
     >>> edge_gauge(swimrs.ConformalShape(1), [0.3, 0.4])  # |c_1| = 0.5
     0.5
     """
-    a = np.asarray(s, dtype=float)
+    if not isinstance(shape, (ConformalShape, RadialShape)):
+        raise _core.InputError(
+            f"edge_gauge needs a ConformalShape or a RadialShape, got {_arrays.describe(shape)}"
+        )
+    a = _arrays.finite(_arrays.real_array(s, "s", (1,)), "s")
+    if a.shape != (shape.n_params,):
+        raise _core.InputError(f"s must have {shape.n_params} entries, got shape {a.shape}")
     if isinstance(shape, ConformalShape):
         return float(shape.t_norm(a))
     if isinstance(shape, RadialShape):
@@ -196,15 +202,20 @@ def radial_shapes(
     >>> shape.n_params, bool(shape.min_radius(s) >= 0.1 - 1e-9)
     (2, True)
     """
-    lo, hi = value_range(eps, "eps")
-    if not 0 < lo:
-        raise _core.InputError(f"eps={_arrays.describe(eps)} must be > 0")
+    lo, hi = value_range(eps, "eps", low=_arrays.TINY, high=_arrays.HUGE)
+    mm = _ranges.integer(max_modes, "max_modes")
+    kmax = _ranges.integer(max_wavenumber, "max_wavenumber")
     e = draw(st.floats(float(lo), float(hi)))
     if modes is None:
-        pool = [("cos", k) for k in range(max_wavenumber + 1)]
-        pool += [("sin", k) for k in range(1, max_wavenumber + 1)]
-        picked = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=max_modes, unique=True))
+        pool = [("cos", k) for k in range(kmax + 1)]
+        pool += [("sin", k) for k in range(1, kmax + 1)]
+        picked = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=mm, unique=True))
     else:
-        picked = [(str(kind), int(k)) for kind, k in modes]
+        try:
+            picked = [(kind, k) for kind, k in modes]
+        except (TypeError, ValueError):
+            raise _core.InputError(
+                f"modes must be a list of (kind, wavenumber) pairs, got {_arrays.describe(modes)}"
+            ) from None
     shape = RadialShape(picked, e)
     return shape, draw(admissible_params(shape, margin))

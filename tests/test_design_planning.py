@@ -330,3 +330,10 @@ def test_planning_message_compares_the_error_with_tol():
     with pytest.warns(swimrs.SwimrsWarning):
         msg = planning.reached_message(2e-11, 1e-11, 5e-12, np.zeros(3), np.ones(3))
     assert "2.00e-11 from the target, above tol=1.0e-11" in msg
+
+
+def test_a_complex_invariant_is_an_input_error():
+    a, b = sp.symbols("a b")
+    odd = control.SymbolicSystem([a, b], [[-b, a]], invariants={"c": sp.I * a + b})
+    with pytest.raises(swimrs.InputError, match="invariant 'c' .* is not a real number"):
+        design.plan(odd, (0.5, 0.5), start=(1.0, 0.0), t_end=1.0, order=1, optimize=False)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import atexit
 import collections
+import concurrent.futures
 import contextlib
 import dataclasses
 import functools
@@ -987,6 +988,50 @@ add(
     Target("set_memory_budget", swimrs.set_memory_budget, {"nbytes": st.just(None)}, weight=0.5),
     Target("memory_budget", swimrs.memory_budget),
     Target("memory_report", swimrs.memory_report),
+)
+
+
+# executors as clients: a thread pool given as the valid client (the process pools and their
+# start methods are tests/test_clients.py); hostile clients come from the other targets
+POOL = concurrent.futures.ThreadPoolExecutor(2)
+atexit.register(POOL.shutdown)
+_zero6 = st.just(np.zeros(6))
+add(
+    Target(
+        "ClosedFormModel[closed_form].simulate_many[thread pool]",
+        CFM.simulate_many,
+        {**sim_valid(CFM), "client": st.just(POOL)},
+        params=_kw(CFM.simulate_many, T.simulate_many),
+        weight=0.5,
+    ),
+    Target(
+        "rank_scan[closed_form][thread pool]",
+        control.rank_scan,
+        {
+            "model": st.just(CFM),
+            "n": st.integers(1, 5),
+            "low": _zero6.map(lambda q: q - 0.05),
+            "high": _zero6.map(lambda q: q + 0.05),
+            "depth": st.just(1),
+            "progress": st.just(False),
+            "chunk": st.integers(1, 10),
+            "client": st.just(POOL),
+        },
+        weight=0.5,
+    ),
+    Target(
+        "design.optimize_gait[closed_form][thread pool]",
+        design.optimize_gait,
+        {
+            "model": st.just(CFM),
+            "order": st.just(1),
+            "maxiter": st.just(2),
+            "margin": st.just(0.3),
+            "n_starts": st.just(2),
+            "client": st.just(POOL),
+        },
+        weight=0.3,
+    ),
 )
 
 

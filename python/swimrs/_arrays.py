@@ -9,6 +9,7 @@ allocated and refused above the output limit (:func:`set_output_limit`).
 from __future__ import annotations
 
 import math
+import os
 from typing import Any, Literal, overload
 
 import numpy as np
@@ -30,6 +31,10 @@ BOUNDARY_NODES = (
 )
 
 _GIB = float(2**30)
+
+# a process forked from this one (a ``fork`` multiprocessing worker) gets a thread pool of its
+# own: the copy of the parent's has no threads
+os.register_at_fork(after_in_child=_core.after_fork)
 
 
 def numeric(x: Any, name: str) -> NDArray[Any]:

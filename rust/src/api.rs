@@ -24,7 +24,7 @@ pub mod scalar {
 
 /// Cancellation (Ctrl-C) and the batch runners.
 pub mod run {
-    pub use crate::batch::{map_items, map_rows, on_pool};
+    pub use crate::batch::{map_items, map_rows, mark_forked, on_pool};
     pub use crate::cancel::{flag, reset};
 }
 

@@ -62,22 +62,28 @@ where
     Ok(out)
 }
 
-/// The process whose rayon global pool is rayon's own (the first to run parallel work here).
-static OWNER: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+/// Set in a process forked from this one (by the bindings' `os.register_at_fork` hook).
+static FORKED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 /// The pool of a forked child: `(pid, pool)`.
 static CHILD_POOL: std::sync::Mutex<Option<(u32, std::sync::Arc<rayon::ThreadPool>)>> =
     std::sync::Mutex::new(None);
 
-/// Runs `f` on this process's thread pool. In the process that first runs parallel work that is
-/// rayon's global pool; in a process forked from it (a `fork` multiprocessing worker) the
-/// global pool is a copy without its threads, and any parallel call would wait for them
-/// forever, so the child builds a pool of its own (as many threads as the parent's) and runs
-/// `f` inside it. Every parallel entry point of the bindings goes through here.
+/// Marks this process as forked (called in the child right after `fork`).
+pub fn mark_forked() {
+    FORKED.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Runs `f` on this process's thread pool: rayon's global pool, or, in a process forked from
+/// another (a `fork` multiprocessing worker), a pool of its own. A forked child's copy of the
+/// global pool has no threads, and any parallel call would wait for them forever; the child
+/// builds a pool (as many threads as the parent's) and runs `f` inside it. Every parallel
+/// entry point of the bindings goes through here; outside a forked child it costs one relaxed
+/// load.
 pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    let pid = std::process::id();
-    if *OWNER.get_or_init(|| pid) == pid {
+    if !FORKED.load(std::sync::atomic::Ordering::Relaxed) {
         return f();
     }
+    let pid = std::process::id();
     let pool = {
         let mut guard = match CHILD_POOL.lock() {
             Ok(g) => g,

@@ -34,8 +34,13 @@ const FALLBACK: usize = 8 << 30;
 
 /// Half the physical memory, or 8 GiB where it cannot be read.
 pub fn default_budget() -> usize {
-    physical_memory().map_or(FALLBACK, |m| m / 2)
+    static DEFAULT: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *DEFAULT.get_or_init(|| physical_memory().map_or(FALLBACK, |m| m / 2))
 }
+
+/// Reservations below this size skip the address-space reading (two small `/proc` reads, about
+/// as long as a small solve): they are checked against the user's budget alone.
+pub const SMALL: usize = 64 << 20;
 
 /// The user's budget (the default unless [`set_budget`] changed it).
 pub fn budget() -> usize {
@@ -101,11 +106,16 @@ impl Drop for Reservation {
 /// Reserves `bytes` of working memory for `what` on `n` nodes, or refuses with
 /// [`Error::Memory`] when the solves running now and this one would exceed the budget.
 pub fn reserve(what: &str, n: usize, bytes: usize) -> Result<Reservation> {
-    let (limit, why) = effective_budget();
     let mut cur = IN_USE.load(Ordering::Relaxed);
+    let limit = if bytes < SMALL && cur < SMALL {
+        budget()
+    } else {
+        effective_budget().0
+    };
     loop {
         let total = cur.saturating_add(bytes);
         if total > limit {
+            let (limit, why) = effective_budget();
             let others = if cur > 0 {
                 format!(" (with {} held by the solves running now)", show(cur))
             } else {
@@ -138,11 +148,23 @@ pub fn nystrom_bytes(n: usize, scalar: usize, fields: usize) -> usize {
 }
 
 /// `len` copies of `value`, allocated fallibly: [`Error::Memory`] names `what` and the bytes.
+/// The allocation is probed with `try_reserve_exact` first and then made by `vec!`, which for
+/// `0.0` asks the allocator for zeroed pages (no writing pass over the buffer: a fill of
+/// gigabytes would delay a Ctrl-C by a second, and cost as much).
 pub fn zeros<T: Clone>(what: &str, len: usize, value: T) -> Result<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(len)
+    let mut probe: Vec<T> = Vec::new();
+    probe
+        .try_reserve_exact(len)
         .map_err(|_| refused(what, len.saturating_mul(std::mem::size_of::<T>())))?;
-    v.resize(len, value);
+    drop(probe);
+    Ok(vec![value; len])
+}
+
+/// An empty vector with room for `cap` items, allocated fallibly (to be filled by `extend`).
+pub fn with_capacity<T>(what: &str, cap: usize) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(cap)
+        .map_err(|_| refused(what, cap.saturating_mul(std::mem::size_of::<T>())))?;
     Ok(v)
 }
 

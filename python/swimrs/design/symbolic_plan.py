@@ -52,7 +52,14 @@ def plan_symbolic(
     for name, expr in sysm.invariants.items():
         subs0 = dict(zip(sysm.states, start, strict=True))
         subs1 = dict(zip(sysm.states, target, strict=True))
-        v0, v1 = float(expr.subs(subs0)), float(expr.subs(subs1))
+        try:
+            v0, v1 = float(expr.subs(subs0)), float(expr.subs(subs1))
+        except (TypeError, ValueError):
+            raise _arrays.InputError(
+                f"the invariant {name!r} = {expr} is not a real number at the start or the "
+                "target (a complex or symbolic value; invariants must be real functions of "
+                "the states)"
+            ) from None
         if abs(v0 - v1) > 1e-9 * (1 + abs(v0)):
             raise _arrays.InputError(
                 f"target unreachable: the system conserves its invariant {name!r} = {expr}, "

@@ -112,16 +112,15 @@ pub fn level_system<T: Scalar>(
 
 /// The entries of a column-major `n x n` matrix at the nodes `0, stride, ...` (column-major).
 fn gather<T: Scalar>(a: &[T], n: usize, stride: usize) -> Result<Vec<T>> {
+    let what = "a star level system";
+    if stride == 1 {
+        return memory::copy(what, a);
+    }
     let m = n / stride;
-    let mut out = memory::zeros("a star level system", m * m, T::zero())?;
+    let mut out = memory::with_capacity(what, m * m)?;
     for j in 0..m {
         let col = &a[j * stride * n..(j * stride + 1) * n];
-        for (o, v) in out[j * m..(j + 1) * m]
-            .iter_mut()
-            .zip(col.iter().step_by(stride))
-        {
-            *o = *v;
-        }
+        out.extend(col.iter().step_by(stride));
     }
     Ok(out)
 }

@@ -22,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(output_limit, m)?)?;
     m.add_function(wrap_pyfunction!(set_output_limit, m)?)?;
     m.add_function(wrap_pyfunction!(memory_budget, m)?)?;
+    m.add_function(wrap_pyfunction!(after_fork, m)?)?;
     m.add_function(wrap_pyfunction!(set_memory_budget, m)?)?;
     m.add_class::<shape::Shape>()?;
     m.add_class::<swimmer::Swimmer>()?;
@@ -54,6 +55,13 @@ fn output_limit() -> u64 {
 #[pyfunction]
 fn set_output_limit(nbytes: u64) -> PyResult<()> {
     Ok(runner::set_output_limit(nbytes)?)
+}
+
+/// Marks the process as forked (``os.register_at_fork(after_in_child=...)``): its parallel work
+/// then runs on a thread pool of its own.
+#[pyfunction]
+fn after_fork() {
+    crate::api::run::mark_forked();
 }
 
 /// The solvers' memory budget: ``budget`` (the user's or the default, bytes), ``default``,

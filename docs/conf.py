@@ -45,6 +45,8 @@ napoleon_google_docstring = False
 napoleon_use_rtype = False
 napoleon_use_ivar = True  # "Attributes" as fields: no duplicates of the documented properties
 myst_heading_anchors = 3
+# $...$ and $$...$$ maths (and amsmath environments) in the Markdown pages, rendered by MathJax
+myst_enable_extensions = ["dollarmath", "amsmath"]
 # the module notes use ``x`` for code and plain text for the rest; refs we cannot resolve
 # (NDArray aliases in signatures) are not errors
 nitpicky = False

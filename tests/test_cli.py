@@ -78,3 +78,37 @@ def test_console_script_and_module_entry_points(tmp_path):
         assert r.stdout.startswith("swimrs ")
     r = subprocess.run([sys.executable, "-m", "swimrs", "nonsense"], capture_output=True)
     assert r.returncode == 2
+
+
+def test_every_example_config_the_docs_name_exists_and_validates():
+    """Each ``swimrs <command> examples/<file>.toml`` in the README, and each example a
+    command's help names, is a file that the command's schema accepts (``swimrs animate
+    examples/config.toml`` was refused: there was no animate example)."""
+    import re
+    from pathlib import Path
+
+    from swimrs import cli
+
+    root = Path(__file__).resolve().parents[1]
+    named = set(re.findall(r"swimrs (\w+) (examples/\w+\.toml)", (root / "README.md").read_text()))
+    for command, schema in cli.SCHEMAS.items():
+        named |= {(command, f) for f in re.findall(r"examples/\w+\.toml", schema.help)}
+    assert ("animate", "examples/animate.toml") in named, named
+    for command, rel in sorted(named):
+        assert (root / rel).is_file(), rel
+        cli.SCHEMAS[command].load(root / rel)
+    # every command that reads a configuration has its example
+    assert {c for c, _ in named} == set(cli.SCHEMAS), named
+
+
+def test_the_animate_example_runs(tmp_path):
+    from pathlib import Path
+
+    from swimrs import cli
+
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "examples" / "animate.toml").read_text().replace("frames = 40", "frames = 2")
+    cfg = tmp_path / "a.toml"
+    cfg.write_text(text.replace('fluid = "pressure"', 'fluid = "none"'))
+    assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "a.gif")]) == 0
+    assert (tmp_path / "a.gif").stat().st_size > 0

@@ -454,7 +454,7 @@ SCHEMAS: dict[str, Schema] = {
             },
             checks=(_simulate_sizes,),
         ),
-        "a swimmer, a stroke, a run, animated: examples/config.toml plus [animation]",
+        "a swimmer, a stroke, a run, animated: examples/animate.toml",
     ),
     "optimize": Schema(
         "optimize",

@@ -101,28 +101,33 @@ except BaseException as e:
     print(f"not a swimrs error: {{type(e).__name__}}: {{str(e)[:300]}}")
     sys.exit(1)
 print("accepted: the request returned")
-sys.exit(1)
+sys.exit({returned})
 """
 
 
-def limit_memory() -> None:
+def limit_memory(limit: int = MEMORY_LIMIT) -> None:
     import resource
 
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
-def run_child(body: str) -> subprocess.CompletedProcess[str]:
-    """Run ``body`` (statements) in a child interpreter under the memory limit and timeout.
+def run_child(
+    body: str, limit: int = MEMORY_LIMIT, returned: int = 1, timeout: float = TIMEOUT
+) -> subprocess.CompletedProcess[str]:
+    """Run ``body`` (statements) in a child interpreter under the address-space ``limit`` and
+    ``timeout``.
 
-    The child exits 0 when the request raises :class:`swimrs.SwimrsError`, 1 when it returns or
-    raises anything else."""
-    code = CHILD.format(body=textwrap.indent(textwrap.dedent(body).strip(), "    "))
+    The child exits 0 when the request raises :class:`swimrs.SwimrsError`, 1 when it raises
+    anything else, and ``returned`` when it returns."""
+    code = CHILD.format(
+        body=textwrap.indent(textwrap.dedent(body).strip(), "    "), returned=returned
+    )
     return subprocess.run(
         [sys.executable, "-c", code],
         capture_output=True,
         text=True,
-        timeout=TIMEOUT,
-        preexec_fn=limit_memory,
+        timeout=timeout,
+        preexec_fn=lambda: limit_memory(limit),
     )
 
 

@@ -6,42 +6,22 @@ error — never an abort (exit 134), never a ``PanicException``."""
 from __future__ import annotations
 
 import subprocess
-import sys
 import textwrap
 
 import numpy as np
 import pytest
 
 import swimrs
+from conftest import run_child
 
 MB = swimrs.RadialShape.mason_burdick(0.1)
-
-CHILD = """
-import resource, sys
-resource.setrlimit(resource.RLIMIT_AS, ({limit}, {limit}))
-import numpy as np
-import swimrs
-from swimrs import fluid
-MB = swimrs.RadialShape.mason_burdick(0.1)
-try:
-{body}
-except swimrs.SwimrsError as e:
-    print(f"refused: {{type(e).__name__}}: {{str(e)[:400]}}")
-    sys.exit(0)
-except BaseException as e:
-    print(f"not a swimrs error: {{type(e).__name__}}: {{str(e)[:400]}}")
-    sys.exit(1)
-print("succeeded")
-"""
 
 
 def run_limited(body: str, gib: int, timeout: float = 300.0) -> subprocess.CompletedProcess[str]:
-    code = CHILD.format(
-        limit=gib << 30, body=textwrap.indent(textwrap.dedent(body).strip(), "    ")
-    )
-    return subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout
-    )
+    """``body`` in a child under a ``gib`` GiB address-space limit (conftest's child): exit 0
+    when it returns or raises a swimrs error."""
+    setup = "from swimrs import fluid\nMB = swimrs.RadialShape.mason_burdick(0.1)\n"
+    return run_child(setup + textwrap.dedent(body), gib << 30, returned=0, timeout=timeout)
 
 
 #: The documented default-parameter calls of every solver path, and the ones that died.
@@ -132,4 +112,4 @@ def test_the_budget_follows_an_address_space_limit():
         """,
         2,
     )
-    assert res.returncode == 0 and "succeeded" in res.stdout, res.stdout + res.stderr
+    assert res.returncode == 0 and "returned" in res.stdout, res.stdout + res.stderr

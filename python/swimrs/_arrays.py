@@ -151,14 +151,14 @@ def real(
     return v
 
 
-def scale(x: Any, name: str, zero: bool = False) -> float:
-    """A positive physical scale (mass, density, amplitude) in ``[TINY, HUGE]``, or 0 when
-    ``zero`` is allowed."""
+def scale(x: Any, name: str, zero: bool = False, low: float = TINY, high: float = HUGE) -> float:
+    """A positive physical scale (mass, density, amplitude) in ``[low, high]`` (by default
+    ``[TINY, HUGE]``), or 0 when ``zero`` is allowed."""
     v = real(x, name)
-    if (zero and v == 0) or TINY <= v <= HUGE:
+    if (zero and v == 0) or low <= v <= high:
         return v
     either = "0 or " if zero else ""
-    raise InputError(f"{name}={fmt(v)} must be {either}finite and {_range(TINY, HUGE, False)}")
+    raise InputError(f"{name}={fmt(v)} must be {either}finite and {_range(low, high, False)}")
 
 
 @overload

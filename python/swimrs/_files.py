@@ -20,18 +20,28 @@ import numpy as np
 from ._core import InputError
 
 
+def path_text(path: Any, what: str, file: bool = True) -> str:
+    """``path`` as text, refused when it is no path at all: not a str or path, empty, with a
+    NUL byte, or (``file``) naming a directory (``.``, ``..``, a trailing separator)."""
+    try:
+        text = os.fspath(path)
+    except TypeError:
+        raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
+    if not isinstance(text, str):
+        text = os.fsdecode(text)
+    if "\0" in text:
+        raise InputError(f"{what} path {text!r} contains a NUL byte")
+    if text.strip() == "":
+        raise InputError(f"{what} path {text!r} is empty")
+    if file and (Path(text).name in ("", ".", "..") or text.endswith(os.sep)):
+        raise InputError(f"{what} path {text!r} names a directory, not a file")
+    return text
+
+
 def npz_path(path: str | os.PathLike[str], what: str) -> Path:
     """The path a ``.npz`` file is written to: ``path`` itself when it ends in ``.npz``,
     ``path`` + ``.npz`` when it has no suffix; any other suffix is refused."""
-    try:
-        p = Path(path)
-    except TypeError:
-        raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
-    text = str(path)
-    if "\0" in text:
-        raise InputError(f"{what} path {text!r} contains a NUL byte")
-    if p.name in ("", ".", "..") or text.endswith(os.sep) or text.strip() == "":
-        raise InputError(f"{what} path {text!r} names a directory, not a file")
+    p = Path(path_text(path, what))
     if p.suffix == "":
         return target(p.with_name(p.name + ".npz"), what)
     if p.suffix != ".npz":
@@ -43,20 +53,11 @@ def npz_path(path: str | os.PathLike[str], what: str) -> Path:
 
 
 def target(path: str | os.PathLike[str], what: str = "output") -> Path:
-    """The file a write to ``path`` goes to, checked before any work: not empty, no NUL byte,
-    not a directory; a symbolic link is followed (the write goes through it, as a plain
-    ``open`` would); an existing target must be a regular file."""
-    try:
-        text = os.fspath(path)
-    except TypeError:
-        raise InputError(f"{what} path must be a str or a path, got {path!r}") from None
-    if not isinstance(text, str):
-        text = os.fsdecode(text)
-    if "\0" in text:
-        raise InputError(f"{what} path {text!r} contains a NUL byte")
+    """The file a write to ``path`` goes to, checked before any work (:func:`path_text`); a
+    symbolic link is followed (the write goes through it, as a plain ``open`` would); an
+    existing target must be a regular file."""
+    text = path_text(path, what)
     p = Path(text)
-    if text.strip() == "" or p.name in ("", ".", "..") or text.endswith(os.sep):
-        raise InputError(f"{what} path {text!r} names a directory, not a file")
     if p.is_symlink():
         p = Path(os.path.realpath(p))
     if p.exists() and not p.is_file():

@@ -180,8 +180,10 @@ def integer(x: Any, key: str, name: str | None = None) -> int:
 
 def scale(x: Any, key: str, zero: bool = False) -> float:
     """A positive physical scale in ``RANGES[key]`` (``[TINY, HUGE]``), or 0 with ``zero``."""
-    _entry(key)
-    return _arrays.scale(x, key.split(".")[0], zero=zero)
+    r = _entry(key)
+    low = TINY if r.low is None else float(r.low)
+    high = HUGE if r.high is None else float(r.high)
+    return _arrays.scale(x, key.split(".")[0], zero=zero, low=low, high=high)
 
 
 def _show(x: float | int | None) -> str:

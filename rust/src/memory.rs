@@ -147,20 +147,8 @@ pub fn nystrom_bytes(n: usize, scalar: usize, fields: usize) -> usize {
         .saturating_add(n.saturating_mul(fields).saturating_mul(4 * scalar))
 }
 
-/// `len` copies of `value`, allocated fallibly: [`Error::Memory`] names `what` and the bytes.
-/// The allocation is probed with `try_reserve_exact` first and then made by `vec!`, which for
-/// `0.0` asks the allocator for zeroed pages (no writing pass over the buffer: a fill of
-/// gigabytes would delay a Ctrl-C by a second, and cost as much).
-pub fn zeros<T: Clone>(what: &str, len: usize, value: T) -> Result<Vec<T>> {
-    let mut probe: Vec<T> = Vec::new();
-    probe
-        .try_reserve_exact(len)
-        .map_err(|_| refused(what, len.saturating_mul(std::mem::size_of::<T>())))?;
-    drop(probe);
-    Ok(vec![value; len])
-}
-
-/// An empty vector with room for `cap` items, allocated fallibly (to be filled by `extend`).
+/// An empty vector with room for `cap` items, allocated fallibly (to be filled by `extend`):
+/// [`Error::Memory`] names `what` and the bytes.
 pub fn with_capacity<T>(what: &str, cap: usize) -> Result<Vec<T>> {
     let mut v = Vec::new();
     v.try_reserve_exact(cap)
@@ -168,11 +156,18 @@ pub fn with_capacity<T>(what: &str, cap: usize) -> Result<Vec<T>> {
     Ok(v)
 }
 
+/// `len` copies of `value`, allocated fallibly. The allocation is probed by
+/// [`with_capacity`] and then made by `vec!`, which for `0.0` asks the allocator for zeroed
+/// pages (no writing pass over the buffer: a fill of gigabytes would delay a Ctrl-C by a
+/// second, and cost as much).
+pub fn zeros<T: Clone>(what: &str, len: usize, value: T) -> Result<Vec<T>> {
+    drop(with_capacity::<T>(what, len)?);
+    Ok(vec![value; len])
+}
+
 /// A copy of `v`, allocated fallibly.
 pub fn copy<T: Clone>(what: &str, v: &[T]) -> Result<Vec<T>> {
-    let mut out = Vec::new();
-    out.try_reserve_exact(v.len())
-        .map_err(|_| refused(what, std::mem::size_of_val(v)))?;
+    let mut out = with_capacity(what, v.len())?;
     out.extend_from_slice(v);
     Ok(out)
 }

@@ -72,7 +72,7 @@ def demo(out: str = "swimrs-demo", quiet: bool = False) -> int:
     }
     outdir = Path(out)
     output.check_folder(outdir)
-    with output.created(outdir):
+    with output.writing(outdir):
         return _figures(cfg, sw, models, outdir, quiet)
 
 

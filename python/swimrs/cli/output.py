@@ -57,32 +57,14 @@ def check_folder(folder: Path) -> None:
 
 
 @contextmanager
-def writing(folder: Path, files: Sequence[Path]) -> Iterator[None]:
-    """Creates ``folder``; if writing fails, removes what this run created (the folders, or else
-    the ``files`` that did not exist before) and reports an ``OSError`` as a swimrs error."""
+def writing(folder: Path, files: Sequence[Path] | None = None) -> Iterator[None]:
+    """Creates ``folder``; if the work inside fails or is interrupted (Ctrl-C), removes what this
+    run created: the folders it made, or else the ``files`` that did not exist before (with
+    ``files=None``: every entry of ``folder`` that was not there before; a folder the user
+    already had keeps its own files). An ``OSError`` is reported as a swimrs error."""
     missing = [q for q in (folder, *folder.parents) if not q.exists()]
-    new = [f for f in files if not f.exists()]
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        yield
-    except BaseException as e:
-        if missing:
-            shutil.rmtree(missing[-1], ignore_errors=True)
-        for f in new:
-            f.unlink(missing_ok=True)
-        if isinstance(e, OSError):
-            raise SwimrsError(f"cannot write the output in {folder}: {e}") from e
-        raise
-
-
-@contextmanager
-def created(folder: Path) -> Iterator[None]:
-    """Creates ``folder``; if the work inside fails or is interrupted (Ctrl-C), removes what it
-    created there: the folder when it did not exist, else the files that were not there before
-    (a folder the user already had keeps its own files)."""
-    existed = folder.exists()
-    before = set(folder.iterdir()) if existed else set()
-    missing = [q for q in (folder, *folder.parents) if not q.exists()]
+    before = set(folder.iterdir()) if files is None and not missing else set()
+    new = [] if files is None else [f for f in files if not f.exists()]
     try:
         folder.mkdir(parents=True, exist_ok=True)
         yield
@@ -90,7 +72,8 @@ def created(folder: Path) -> Iterator[None]:
         if missing:
             shutil.rmtree(missing[-1], ignore_errors=True)
         else:
-            for f in set(folder.iterdir()) - before:
+            extra = set(folder.iterdir()) - before if files is None else set(new)
+            for f in extra:
                 if f.is_dir():
                     shutil.rmtree(f, ignore_errors=True)
                 else:

@@ -175,14 +175,7 @@ def rank_scan(
 def _stream_dir(stream: Any) -> Path | None:
     if stream is None:
         return None
-    try:
-        p = Path(stream)
-    except TypeError:
-        raise _arrays.InputError(f"stream must be a directory path, got {stream!r}") from None
-    if str(stream).strip() == "" or "\0" in str(stream):
-        raise _arrays.InputError(
-            f"stream={str(stream)!r} is not a directory path (give a folder for the row files)"
-        )
+    p = Path(_files.path_text(stream, "stream", file=False))
     try:
         p.mkdir(parents=True, exist_ok=True)
     except OSError as e:

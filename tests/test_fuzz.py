@@ -556,14 +556,14 @@ for key, model in (("conformal", SW_CONF), ("radial", SW_MB), ("closed_form", CF
             f"{name}[{key}].holonomy",
             model.holonomy,
             sv,
-            params=_kw(model.holonomy, T.simulate, 4),
+            params=signature_params(model.holonomy),
             weight=w,
         ),
         Target(
             f"{name}[{key}].phases",
             model.phases,
             sv,
-            params=_kw(model.phases, T.simulate, 4),
+            params=signature_params(model.phases),
             weight=w,
         ),
     )

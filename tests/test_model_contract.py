@@ -78,7 +78,7 @@ def test_messages_print_numbers_short():
     sw = swimrs.Swimmer(swimrs.ConformalShape(m=1), mass=1.0, fluid_density=1.0)
     tr = sw.simulate(gaits.Circle((0, 1), 0.1, T, 2), 1.0, t_eval=[0.0, 1.0])
     with pytest.raises(swimrs.InputError) as e:
-        sw.hydrodynamic_force(tr, np.float64(0.5))
+        sw.hydrodynamic_force(tr, np.float64(1.5))  # between output times is fine, after is not
     msg = str(e.value)
-    assert "t=0.5 is not a time" in msg and "from 0.0 to 1.0" in msg
+    assert "t=1.5 is outside the trajectory's span [0, 1]" in msg
     assert "np.float64" not in msg

@@ -240,6 +240,7 @@ class ControlSystem:
     ) -> _F: ...
 
 _Output = tuple[_F, _F, tuple[int, int, int]]
+_Traced = tuple[_F, _F, tuple[int, int, int], tuple[_F, _F] | None]
 
 def simulate(
     model: Swimmer | ClosedForm,
@@ -254,7 +255,9 @@ def simulate(
     fixed_step: bool = False,
     progress: Callable[[float, float], object] | None = None,
     phases: bool = False,
-) -> _Output: ...
+    dense: bool = False,
+    on_step: Callable[[float, float, _F], object] | None = None,
+) -> _Traced: ...
 def stroke_sensitivity(
     model: Swimmer | ClosedForm,
     harmonics: int,
@@ -277,4 +280,5 @@ def simulate_many(
     step: float | None = None,
     fixed_step: bool = False,
     progress: _Progress = None,
-) -> list[_Output]: ...
+    dense: bool = False,
+) -> list[_Traced]: ...

@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _clients, _core, _ranges
 from ._core import ControlSystem, InputError, SolverError
+from ._dense import Event
 from .gaits import GaitLike, as_gait
 from .geometry import phases as _phases
 from .shapes import Shape
@@ -231,8 +232,9 @@ class Model:
         frame: str = "lab",
         gait: GaitLike | None = None,
     ) -> NDArray[np.complex128]:
-        """Fluid velocity ``u + i v`` at field points at times of ``traj``: (P,) complex for a
-        scalar ``t``, (k, P) for an array; ``points`` (complex (P,) or real (P, 2)) and the
+        """Fluid velocity ``u + i v`` at field points at any times of ``traj``'s span (output
+        times use the stored state, others its dense output): (P,) complex for a scalar ``t``,
+        (k, P) for an array; ``points`` (complex (P,) or real (P, 2)) and the
         velocity in ``frame`` (``"lab"`` or ``"body"``); ``NaN`` inside the body. Accurate up
         to the boundary (close evaluation): see :mod:`swimrs.fluid`."""
         raise self._no_boundary("the fluid velocity")
@@ -273,13 +275,17 @@ class Model:
         raise self._no_boundary("the pressure")
 
     def hydrodynamic_force(
-        self, traj: Trajectory, t: ArrayLike, gait: GaitLike | None = None, tol: float = 1e-10
+        self,
+        traj: Trajectory,
+        t: ArrayLike | None = None,
+        gait: GaitLike | None = None,
+        tol: float = 1e-10,
     ) -> NDArray[np.float64]:
         """``(F_x, F_y, torque)`` of the fluid on the body from the pressure integrated over the
-        boundary: (3,) for a scalar ``t``, (k, 3) for an array of times of ``traj``; force in
-        the lab frame, torque about the centre of mass. Along a motion of the equations it
-        equals the rate of change of the body's own momentum (the paper's reinterpretation;
-        ``tests/test_fluid.py`` checks it to 1e-8)."""
+        boundary: (3,) for a scalar ``t``, (k, 3) for an array of times of ``traj``'s span
+        (default: its output times); force in the lab frame, torque about the centre of mass.
+        Along a motion of the equations it equals the rate of change of the body's own
+        momentum (the paper's reinterpretation; ``tests/test_fluid.py`` checks it to 1e-8)."""
         raise self._no_boundary("the hydrodynamic force")
 
     def flow(
@@ -290,9 +296,9 @@ class Model:
         tol: float = 1e-10,
         n_boundary: int | None = None,
     ) -> Flow:
-        """The flow around the body at time ``t`` of ``traj`` (a :class:`swimrs.fluid.Flow`:
-        boundary pressure, force, the field at any points), with the body's acceleration from
-        the equations of motion."""
+        """The flow around the body at any time ``t`` of ``traj``'s span (a
+        :class:`swimrs.fluid.Flow`: boundary pressure, force, the field at any points), with the
+        body's acceleration from the equations of motion."""
         raise self._no_boundary("the flow")
 
     def control_core(self, free: bool) -> tuple[ControlSystem, bool]:
@@ -301,8 +307,25 @@ class Model:
         angular impulse (those of Ham_reconstr do)."""
         raise NotImplementedError
 
-    def simulate(self, gait: GaitLike, t_end: float, **kwargs: Any) -> Trajectory:
-        """Self-propelled motion under a stroke (eqs. (3.44), Ham_reconstr / (3.49),
+    def simulate(
+        self,
+        gait: GaitLike,
+        t_end: float,
+        impulse: ArrayLike = (0.0, 0.0, 0.0),
+        pose: ArrayLike = (0.0, 0.0, 0.0),
+        rtol: float = 1e-10,
+        atol: float = 1e-12,
+        method: str = "dopri5",
+        t_eval: ArrayLike | None = None,
+        max_steps: int = 1_000_000,
+        step: float | None = None,
+        fixed_step: bool = False,
+        progress: bool | None = None,
+        phases: bool = False,
+        dense_output: bool | None = None,
+        events: Event | Sequence[Event] | None = None,
+    ) -> Trajectory:
+        r"""Self-propelled motion under a stroke (eqs. (3.44), Ham_reconstr / (3.49),
         real_motion_eq).
 
         Parameters
@@ -330,26 +353,81 @@ class Model:
             Ctrl-C stops the run within a fraction of a second either way.
         phases : bool
             Also integrate the dynamic and geometric phases (``Trajectory.phases``).
+        dense_output : bool, optional
+            Keep the integrator's continuous extension, so that the trajectory can be evaluated
+            at any time, ``traj(t)`` (default: on for ``"dopri5"`` and ``"rk4"``, where it costs
+            no evaluation; off for ``"dop853"``, whose order-7 extension costs three more
+            evaluations per step).
+        events : callable or list of callables, optional
+            Functions ``g(t, state)`` of the state ``(d1, d2, theta, p1, p2, p3, s)`` whose zeros
+            are located during the run, with SciPy's ``solve_ivp`` conventions: the attribute
+            ``terminal`` (``True``, or the number of zeros) ends the run at the zero, which
+            becomes the last output time; ``direction`` > 0 (< 0) counts only rising (falling)
+            zeros. Zeros are found by Brent's method on the dense output, to the run's
+            accuracy; they are reported in ``Trajectory.t_events`` and ``y_events``.
 
         Returns
         -------
         Trajectory
+            With ``model`` (this model) and ``gait`` set; evaluable at any time of its span.
 
         Raises
         ------
         IntegrationError
             With ``t_reached`` and the partial trajectory ``partial`` when the stroke leaves the
             admissible set, the exterior solve cannot meet its tolerance or ``max_steps`` is
-            exceeded. An exception raised by a callable gait comes out unchanged.
+            exceeded. An exception raised by a callable gait or an event comes out unchanged.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import gaits, paper
+        >>> cf = paper.ClosedFormModel()
+        >>> def half_turn(t, state):  # s1 = cos t falls through 1/2 at t = pi/3
+        ...     return state[6] - 0.5
+        >>> half_turn.terminal = True
+        >>> tr = cf.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 2 * np.pi, events=half_turn)
+        >>> tr.status, round(float(tr.t[-1]), 8), round(np.pi / 3, 8)
+        (1, 1.04719755, 1.04719755)
         """
-        return _simulate(self._core, self.n_params, gait, t_end, **kwargs)
+        traj = _simulate(
+            self._core,
+            self.n_params,
+            gait,
+            t_end,
+            impulse=impulse,
+            pose=pose,
+            rtol=rtol,
+            atol=atol,
+            method=method,
+            t_eval=t_eval,
+            max_steps=max_steps,
+            step=step,
+            fixed_step=fixed_step,
+            progress=progress,
+            phases=phases,
+            dense_output=dense_output,
+            events=events,
+        )
+        traj.model = self
+        return traj
 
     def simulate_many(
         self,
         gaits: GaitLike | Sequence[GaitLike],
         t_end: float,
         client: object = None,
-        **kwargs: Any,
+        impulses: ArrayLike | None = None,
+        poses: ArrayLike | None = None,
+        rtol: float = 1e-10,
+        atol: float = 1e-12,
+        method: str = "dopri5",
+        t_eval: ArrayLike | None = None,
+        max_steps: int = 1_000_000,
+        step: float | None = None,
+        fixed_step: bool = False,
+        progress: bool | None = None,
+        dense_output: bool | None = None,
     ) -> list[Trajectory]:
         """An ensemble of motions in parallel (Rust threads, GIL released), identical to serial
         :meth:`simulate` calls.
@@ -359,18 +437,18 @@ class Model:
         gaits : Gait or list of Gait
             One gait per item, or one for all (Python callables are not allowed here).
         t_end : float
-        impulses, poses : (k, 3) arrays, optional
-            Initial impulse and pose per item (default zeros).
-        progress : bool, optional
-            tqdm bar (default: shown for 64+ items on a terminal).
         client : optional
             Spread the items over a ``dask.distributed.Client`` or a ``concurrent.futures``
             executor (anything with ``submit(fn, *args, **kw)`` returning futures with
             ``result()``), in :data:`CLIENT_CHUNKS` chunks, each one Rust batch; the results
             are those of the call without a client, in order. Models and Rust gaits pickle
             (by their constructors' arguments), so process-based clients work too.
-        **kwargs
+        impulses, poses : (k, 3) arrays, optional
+            Initial impulse and pose per item (default zeros).
+        rtol, atol, method, t_eval, max_steps, step, fixed_step, dense_output
             As :meth:`simulate`.
+        progress : bool, optional
+            tqdm bar (default: shown for 64+ items on a terminal).
 
         Returns
         -------
@@ -381,28 +459,86 @@ class Model:
         IntegrationError
             For the first failed item, with its ``index``, ``t_reached`` and ``partial``.
         """
+        kwargs: dict[str, Any] = dict(
+            impulses=impulses,
+            poses=poses,
+            rtol=rtol,
+            atol=atol,
+            method=method,
+            t_eval=t_eval,
+            max_steps=max_steps,
+            step=step,
+            fixed_step=fixed_step,
+            progress=progress,
+            dense_output=dense_output,
+        )
         if client is None:
             out: list[Trajectory] = _simulate_many(
                 self._core, self.n_params, gaits, t_end, **kwargs
             )
-            return out
-        distributed: list[Trajectory] = _on_client(client, self, gaits, t_end, kwargs)
-        return distributed
+        else:
+            out = _on_client(client, self, gaits, t_end, kwargs)
+        for tr in out:
+            tr.model = self
+        return out
 
     def holonomy(
-        self, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kwargs: Any
+        self,
+        gait: GaitLike,
+        impulse: ArrayLike = (0.0, 0.0, 0.0),
+        rtol: float = 1e-12,
+        atol: float = 1e-14,
+        method: str = "dopri5",
+        max_steps: int = 1_000_000,
+        step: float | None = None,
+        fixed_step: bool = False,
+        progress: bool | None = None,
     ) -> NDArray[np.float64]:
         """Net rigid motion of one period of a closed stroke, ``(dx, dy, dtheta)`` in the body
-        frame at its start (exact, by integration; defaults rtol 1e-12, atol 1e-14)."""
-        return _phases.holonomy(self._core, self.n_params, gait, impulse, **kwargs)
+        frame at its start (exact, by integration; the options as :meth:`simulate`, with the
+        tighter defaults ``rtol=1e-12``, ``atol=1e-14``)."""
+        return _phases.holonomy(
+            self._core,
+            self.n_params,
+            gait,
+            impulse,
+            rtol=rtol,
+            atol=atol,
+            method=method,
+            max_steps=max_steps,
+            step=step,
+            fixed_step=fixed_step,
+            progress=progress,
+        )
 
     def phases(
-        self, gait: GaitLike, impulse: ArrayLike = (0.0, 0.0, 0.0), **kwargs: Any
+        self,
+        gait: GaitLike,
+        impulse: ArrayLike = (0.0, 0.0, 0.0),
+        rtol: float = 1e-12,
+        atol: float = 1e-14,
+        method: str = "dopri5",
+        max_steps: int = 1_000_000,
+        step: float | None = None,
+        fixed_step: bool = False,
+        progress: bool | None = None,
     ) -> dict[str, NDArray[np.float64] | float]:
         """Total, dynamic and geometric phase of one period (fixed-frame ``(d1, d2, theta)``
         increments; eqs. (3.57), theta_dyn_phase, (3.59), state_dyn_phase); the sum is checked
-        on every call."""
-        return _phases.phase_split(self._core, self.n_params, gait, impulse, **kwargs)
+        on every call. The options as :meth:`holonomy`."""
+        return _phases.phase_split(
+            self._core,
+            self.n_params,
+            gait,
+            impulse,
+            rtol=rtol,
+            atol=atol,
+            method=method,
+            max_steps=max_steps,
+            step=step,
+            fixed_step=fixed_step,
+            progress=progress,
+        )
 
 
 #: Chunks an ensemble is split into on a client.

@@ -474,7 +474,11 @@ class Swimmer(Model):
         return fluid.pressure(self, traj, t, points, frame, gait)
 
     def hydrodynamic_force(
-        self, traj: Trajectory, t: ArrayLike, gait: GaitLike | None = None, tol: float = 1e-10
+        self,
+        traj: Trajectory,
+        t: ArrayLike | None = None,
+        gait: GaitLike | None = None,
+        tol: float = 1e-10,
     ) -> NDArray[np.float64]:
         return fluid.hydrodynamic_force(self, traj, t, gait, tol)
 

@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core, _files, _ranges
 from ._animation import animate
+from ._dense import Dense, EventWatch, check_events
 from ._progress import progress_bar
 from .gaits import Gait, GaitLike, as_gait
 
@@ -30,6 +31,9 @@ RTOL_RANGE = (float(_ranges.RANGES["rtol"].low or 0), float(_ranges.RANGES["rtol
 TIMES_PER_PERIOD = 100
 #: Entries of a trajectory file written by :meth:`Trajectory.save`.
 _FILE_KEYS = ("t", "state", "shape_velocity", "period", "stats")
+#: Methods that keep their dense output by default (at no extra cost; DOP853's costs three
+#: right-hand side evaluations per step, so it is kept only with ``dense_output=True``).
+DENSE_BY_DEFAULT = ("dopri5", "rk45", "rk4")
 _STATS = ("steps", "rejected", "evaluations")
 
 
@@ -61,6 +65,16 @@ class Trajectory:
     gait : Gait or None
         The stroke that drove the motion (set by ``simulate``; not saved by :meth:`save`). The
         fluid functions (:mod:`swimrs.fluid`) need it for the shape acceleration ``s''``.
+    model : Model or None
+        The model that simulated it (set by ``simulate``; not saved by :meth:`save`).
+    dense : swimrs._dense.Dense or None
+        The integrator's continuous extension (see :meth:`__call__`), kept by default for
+        ``"dopri5"`` and ``"rk4"`` and with ``dense_output=True`` for ``"dop853"``.
+    t_events, y_events : list of arrays or None
+        With ``simulate(..., events=...)``: per event, the times (m,) and states (m, 6 + n) of
+        its zeros, as SciPy's ``solve_ivp`` reports them.
+    status : int
+        ``0``: the run reached ``t_end``; ``1``: a terminal event ended it (at ``t[-1]``).
 
     Notes
     -----
@@ -88,6 +102,7 @@ class Trajectory:
         period: float | None = None,
         stats: dict[str, int] | None = None,
         phases: _F | None = None,
+        dense: Dense | None = None,
     ) -> None:
         self.t = _arrays.finite(_arrays.real_array(t, "t", (1,)), "t")
         self.state = _arrays.finite(_arrays.real_array(state, "state", (2,)), "state")
@@ -117,6 +132,64 @@ class Trajectory:
         self.period = None if period is None else _ranges.real(period, "period.trajectory")
         self.stats = _stats(stats)
         self.gait: Gait | None = None
+        self.model: Model | None = None
+        if dense is not None and not isinstance(dense, Dense):
+            raise _arrays.InputError(
+                f"dense must be a Dense or None, got {_arrays.describe(dense)}"
+            )
+        if (
+            dense is not None
+            and k
+            and not (dense.t[0] <= self.t[0] and self.t[-1] <= dense.t[-1] * (1 + 1e-12) + 1e-300)
+        ):
+            raise _arrays.InputError(
+                f"the dense output spans [{dense.t[0]:g}, {dense.t[-1]:g}], the output times "
+                f"[{self.t[0]:g}, {self.t[-1]:g}]"
+            )
+        self.dense = dense
+        self.t_events: list[_F] | None = None
+        self.y_events: list[_F] | None = None
+        self.status = 0
+
+    def __call__(self, t: ArrayLike) -> _F:
+        """The state ``(d1, d2, theta, p1, p2, p3, s)`` at any time of the run, from the dense
+        output of the integrator that ran (``(6 + n,)`` for a scalar ``t``, ``(k, 6 + n)`` for
+        an array): Dormand–Prince's quartic extension (order 4), DOP853's ``contd8`` (order 7,
+        with ``dense_output=True``) or, for RK4, the cubic Hermite interpolant of the state and
+        its derivative at the step's ends (error :math:`O(h^4)`, RK4's own order). Between
+        output times it is as accurate as the run (its ``rtol``, ``atol``).
+
+        Raises :class:`swimrs.InputError` for a time outside ``[t[0], t[-1]]`` and for a
+        trajectory without dense output (loaded from an old file, or DOP853 without
+        ``dense_output=True``).
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import gaits, paper
+        >>> tr = paper.ClosedFormModel().simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 1.0)
+        >>> bool(np.allclose(tr(tr.t[5]), tr.state[5], rtol=0, atol=1e-13))
+        True
+        >>> tr([0.123, 0.5]).shape
+        (2, 9)
+        """
+        if self.dense is None:
+            raise _arrays.InputError(
+                "this trajectory has no dense output: simulate with dense_output=True "
+                "(DOP853 keeps none by default: it costs three evaluations per step)"
+            )
+        self._require_times("evaluating a trajectory")
+        raw = _arrays.finite(_arrays.real_array(t, "t", (0, 1)), "t")
+        tt = np.atleast_1d(raw).astype(np.float64)
+        lo, hi = float(self.t[0]), float(self.t[-1])
+        slack = 1e-12 * max(1.0, abs(lo), abs(hi))
+        bad = np.flatnonzero((tt < lo - slack) | (tt > hi + slack))
+        if len(bad):
+            raise _arrays.InputError(
+                f"t={_arrays.fmt(tt[bad[0]])} is outside the trajectory's span [{lo:g}, {hi:g}]"
+            )
+        y = self.dense(np.clip(tt, lo, hi))
+        return y[0] if np.ndim(t) == 0 else y
 
     def animate(
         self,
@@ -197,6 +270,12 @@ class Trajectory:
         else:
             T = _ranges.real(period, "period.trajectory")
         self._require_times("net_motion")
+        if self.t[-1] - self.t[0] < T * (1 - 1e-9):
+            raise _arrays.InputError(
+                f"net_motion(period={_arrays.describe(T)}): the trajectory spans "
+                f"[{self.t[0]:g}, {self.t[-1]:g}], less than one period; simulate to t_end >= "
+                "the period"
+            )
         count = np.ceil((self.t[-1] - T + 1e-9 * T) / T)
         if not count < len(self.t):  # each period needs its own start time
             raise _arrays.InputError(
@@ -250,6 +329,8 @@ class Trajectory:
         }
         if self.phases is not None:
             arrays["phases"] = self.phases
+        if self.dense is not None:
+            arrays["dense_t"], arrays["dense_c"] = self.dense.t, self.dense.c
         _files.write_atomic(p, lambda fh: np.savez(fh, **arrays))
         return p
 
@@ -268,13 +349,18 @@ class Trajectory:
                     f"got an array of shape {raw.shape} and dtype {raw.dtype}"
                 )
             stats = dict(zip(_STATS, (int(v) for v in raw), strict=True))
+            state = np.asarray(d["state"])
+            dense = None
+            if "dense_t" in d and "dense_c" in d and state.ndim == 2:
+                dense = Dense(d["dense_t"], d["dense_c"], state.shape[1])
             return cls(
                 d["t"],
-                d["state"],
+                state,
                 d["shape_velocity"],
                 None if np.isnan(period) else period,
                 stats,
                 d.get("phases"),
+                dense,
             )
         except (TypeError, ValueError) as e:
             raise _arrays.InputError(f"{str(path)!r} is not a valid trajectory file: {e}") from None
@@ -449,18 +535,23 @@ def simulate(
     fixed_step: bool = False,
     progress: bool | None = None,
     phases: bool = False,
+    dense_output: bool | None = None,
+    events: Any = None,
 ) -> Trajectory:
     """Shared driver of ``Swimmer.simulate`` and ``ClosedFormModel.simulate`` (see there)."""
     g = as_gait(gait, n)
     te, rt, at = check_common(t_end, rtol, atol)
     ph = bool(_arrays.boolean(phases, "phases"))
     st, ms, fs = _options(step, max_steps, fixed_step)
+    dense = _dense_flag(dense_output, method)
+    evs = check_events(events)
     t_out = output_times(te, g.period, t_eval, 1 + 6 + 2 * n + (6 if ph else 0))
     q0 = initial_state(n, g, pose, impulse)
+    watch = EventWatch(evs, 6 + n, 0.0, q0) if evs else None
     # appears only for runs longer than two seconds (unless progress=True)
     bar, cb = progress_bar(t_out[-1], progress, True, "t", "", delay=0.0 if progress else 2.0)
     try:
-        t, y, (steps, rej, nev) = _core.simulate(
+        t, y, (steps, rej, nev), raw_dense = _core.simulate(
             core_model,
             g._target,
             q0,
@@ -473,6 +564,8 @@ def simulate(
             fs,
             cb,
             ph,
+            dense,
+            watch,
         )
         if cb is not None:
             cb(t_out[-1], t_out[-1])  # the monitor reports at most every 0.2 s: finish the bar
@@ -484,10 +577,33 @@ def simulate(
             bar.close()
     stats = {"steps": steps, "rejected": rej, "evaluations": nev}
     dim = 6 + n
+    dn = None if raw_dense is None else Dense(raw_dense[0], raw_dense[1], dim)
+    if watch is not None and watch.t_stop is not None and dn is not None:
+        # a terminal event: the run ends at its time, the last output time
+        t, y = _end_at(float(watch.t_stop), t, y, dn, ph)
     extra = y[:, dim:] if ph else None
-    traj = Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra)
+    traj = Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra, dn if dense else None)
     traj.gait = g
+    if watch is not None:
+        traj.t_events, traj.y_events = watch.results()
+        traj.status = 0 if watch.t_stop is None else 1
     return traj
+
+
+def _dense_flag(dense_output: Any, method: Any) -> bool:
+    """Whether to keep the dense output: by default for the methods where it is free."""
+    flag = _arrays.boolean(dense_output, "dense_output", allow_none=True)
+    return str(method) in DENSE_BY_DEFAULT if flag is None else bool(flag)
+
+
+def _end_at(t_stop: float, t: _F, y: _F, dense: Dense, phases: bool) -> tuple[_F, _F]:
+    """Output times up to a terminal event at ``t_stop``, which becomes the last."""
+    keep = t < t_stop
+    t, y = t[keep], y[keep]
+    full = Dense.__new__(Dense)
+    full.t, full.c, full.dim = dense.t, dense.c, dense.c.shape[2]
+    row = full(np.array([t_stop]))
+    return np.append(t, t_stop), np.vstack([y, row[:, : y.shape[1]]])
 
 
 def gait_list(
@@ -522,6 +638,7 @@ def simulate_many(
     step: float | None = None,
     fixed_step: bool = False,
     progress: bool | None = None,
+    dense_output: bool | None = None,
 ) -> list[Trajectory]:
     """Shared driver of the ensemble simulations (see ``Swimmer.simulate_many``)."""
     glist = [as_gait(g, n) for g in gait_list(gaits)]
@@ -532,6 +649,7 @@ def simulate_many(
             )
     te, rt, at = check_common(t_end, rtol, atol)
     st, ms, fs = _options(step, max_steps, fixed_step)
+    dense = _dense_flag(dense_output, method)
     given = {
         name: _arrays.numeric(x, name)
         for name, x in (("impulses", impulses), ("poses", poses))
@@ -565,6 +683,7 @@ def simulate_many(
             st,
             fs,
             cb,
+            dense,
         )
     except _core.IntegrationError as e:
         index = getattr(e, "index", None)
@@ -575,9 +694,10 @@ def simulate_many(
         if bar is not None:
             bar.close()
     out = []
-    for i, (t, y, (steps, rej, nev)) in enumerate(res):
+    for i, (t, y, (steps, rej, nev), raw) in enumerate(res):
         g = glist[i if len(glist) > 1 else 0]
         stats = {"steps": steps, "rejected": rej, "evaluations": nev}
-        out.append(Trajectory(t, y, g(t)[1], g.period, stats))
+        dn = None if raw is None else Dense(raw[0], raw[1], 6 + n)
+        out.append(Trajectory(t, y, g(t)[1], g.period, stats, None, dn))
         out[-1].gait = g
     return out

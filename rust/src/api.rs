@@ -64,7 +64,8 @@ pub mod gait {
 /// The integrators.
 pub mod integrate {
     pub use crate::integrate::{
-        check_times, integrate, integrate_monitored, Failure, Method, Options, Solution,
+        check_times, dense_degree, integrate, integrate_hooked, integrate_monitored, DenseOutput,
+        Failure, Method, Options, Solution, System,
     };
 }
 

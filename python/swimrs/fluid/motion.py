@@ -34,26 +34,47 @@ __all__ = [
 ]
 
 
-def _times(traj: Any, t: Any) -> tuple[NDArray[np.intp], bool]:
+class _Instant:
+    """A time of a motion and its state: an output time's stored row, or the dense output."""
+
+    def __init__(self, t: float, state: _F, s_dot: _F | None) -> None:
+        self.t, self.state, self.s_dot = t, state, s_dot
+
+
+def _instants(traj: Any, t: Any) -> tuple[list[_Instant], bool]:
+    """The instants of ``t`` (a scalar, an array, or ``None`` for every output time): output
+    times use their stored state; other times of the span the trajectory's dense output."""
     if not isinstance(traj, Trajectory):
         raise _arrays.InputError(f"traj must be a Trajectory, got {_arrays.describe(traj)}")
-    tt = np.atleast_1d(_arrays.finite(_arrays.real_array(t, "t", (0, 1)), "t"))
     if len(traj.t) == 0:
         raise _arrays.InputError("the trajectory is empty")
+    if t is None:
+        rows = zip(traj.t, traj.state, traj.shape_velocity, strict=True)
+        return [_Instant(float(ti), y, sd) for ti, y, sd in rows], False
+    tt = np.atleast_1d(_arrays.finite(_arrays.real_array(t, "t", (0, 1)), "t"))
     scale = max(1.0, float(np.max(np.abs(traj.t))))
     idx = np.searchsorted(traj.t, tt)
-    out = []
-    for ti, i in zip(tt, idx, strict=True):
+    out: list[_Instant] = []
+    between: list[int] = []
+    for n, (ti, i) in enumerate(zip(tt, idx, strict=True)):
         cands = [j for j in (i - 1, i) if 0 <= j < len(traj.t)]
         j = min(cands, key=lambda j: abs(traj.t[j] - ti))
-        if abs(traj.t[j] - ti) > 1e-12 * scale:
+        if abs(traj.t[j] - ti) <= 1e-12 * scale:
+            out.append(_Instant(float(traj.t[j]), traj.state[j], traj.shape_velocity[j]))
+        else:
+            out.append(_Instant(float(ti), np.empty(0), None))
+            between.append(n)
+    if between:
+        if traj.dense is None:
             raise _arrays.InputError(
-                f"t={_arrays.fmt(ti)} is not a time of the trajectory (its times run from "
-                f"{_arrays.fmt(traj.t[0])} to {_arrays.fmt(traj.t[-1])}); simulate with t_eval= "
+                f"t={_arrays.fmt(tt[between[0]])} is not an output time of the trajectory and "
+                "it has no dense output: simulate with dense_output=True, or with t_eval= "
                 "containing the times you need"
             )
-        out.append(j)
-    return np.array(out, dtype=np.intp), np.ndim(t) == 0
+        states = traj(tt[between])  # InputError for a time outside the span
+        for n, row in zip(between, states, strict=True):
+            out[n].state = row
+    return out, np.ndim(t) == 0
 
 
 def kinematics(
@@ -77,24 +98,33 @@ def kinematics(
     >>> bool(np.allclose(k.s, tr.shape[1]))
     True
     """
-    core = swimmer_core(model, "the fluid field")
     if not isinstance(traj, Trajectory):
         raise _arrays.InputError(f"traj must be a Trajectory, got {_arrays.describe(traj)}")
+    k = len(traj.t)
+    index = _arrays.integer(index, "index", -k, k - 1)
+    inst = _Instant(float(traj.t[index]), traj.state[index], traj.shape_velocity[index])
+    return _kinematics(model, traj, inst, gait)
+
+
+def _gait_of(model: Any, traj: Trajectory, gait: Any) -> Any:
     g = gait if gait is not None else getattr(traj, "gait", None)
-    if g is not None:
-        g = as_gait(g, int(model.n_params))
     if g is None:
         raise _arrays.InputError(
             "the trajectory does not carry its stroke (it was loaded from a file?): pass gait="
         )
-    k = len(traj.t)
-    index = _arrays.integer(index, "index", -k, k - 1)
-    t = float(traj.t[index])
-    s = traj.shape[index]
-    sd = traj.shape_velocity[index]
-    sdd = np.asarray(g.acceleration(t), dtype=float)
-    xi, xid = _core.flow_kinematics(core, s, sd, sdd, traj.impulse[index])
-    return Kinematics(s, sd, sdd, xi, xid, traj.pose[index])
+    return as_gait(g, int(model.n_params))
+
+
+def _kinematics(model: Any, traj: Trajectory, inst: _Instant, gait: Any) -> Kinematics:
+    """:func:`kinematics` at an instant (an output time or a time of the dense output)."""
+    core = swimmer_core(model, "the fluid field")
+    g = _gait_of(model, traj, gait)
+    n = int(model.n_params)
+    s = inst.state[6 : 6 + n]
+    sd = inst.s_dot if inst.s_dot is not None else np.asarray(g(inst.t)[1], dtype=float)
+    sdd = np.asarray(g.acceleration(inst.t), dtype=float)
+    xi, xid = _core.flow_kinematics(core, s, sd, sdd, inst.state[3:6])
+    return Kinematics(s, sd, sdd, xi, xid, inst.state[0:3])
 
 
 def flow(
@@ -105,7 +135,7 @@ def flow(
     tol: float = 1e-10,
     n_boundary: int | None = None,
 ) -> Flow:
-    """The :class:`Flow` at time ``t`` (a time of ``traj.t``) of a motion simulated by
+    """The :class:`Flow` at any time ``t`` of the span of a motion simulated by
     ``model`` (body acceleration from the equations of motion: :func:`kinematics`).
 
     Example
@@ -120,8 +150,8 @@ def flow(
     >>> f.n >= 32, f.error_estimate < 1e-10
     (True, True)
     """
-    idx, _ = _times(traj, t)
-    k = kinematics(model, traj, int(idx[0]), gait)
+    inst, _ = _instants(traj, _arrays.real(t, "t"))
+    k = _kinematics(model, traj, inst[0], gait)
     return Flow(model, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose, tol, n_boundary)
 
 
@@ -143,13 +173,13 @@ def _each(
 ) -> Any:
     """``fn`` of the flow at each time ``t`` of ``traj``; ``values`` (per time, and what they
     are) sizes the output against the output limit before any work."""
-    idx, scalar = _times(traj, t)
+    insts, scalar = _instants(traj, t)
     per, what = values
     if per:
-        _arrays.check_output(len(idx) * per, f"{len(idx)} times x {what}")
+        _arrays.check_output(len(insts) * per, f"{len(insts)} times x {what}")
     out = []
-    for i in idx:
-        k = kinematics(model, traj, int(i), gait)
+    for inst in insts:
+        k = _kinematics(model, traj, inst, gait)
         out.append(fn(Flow(model, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose, tol)))
     if scalar:
         return out[0]
@@ -165,7 +195,8 @@ def fluid_velocity(
     gait: GaitLike | None = None,
 ) -> _C:
     """Fluid velocity ``u + i v`` at field points: (P,) complex for a scalar ``t``, (k, P)
-    for an array of times of ``traj``; ``points`` and the velocity in ``frame``.
+    for an array of times of ``traj``'s span (between output times from its dense output);
+    ``points`` and the velocity in ``frame``.
 
     Example
     -------
@@ -281,12 +312,13 @@ def pressure(
 def hydrodynamic_force(
     model: Model,
     traj: Trajectory,
-    t: ArrayLike,
+    t: ArrayLike | None = None,
     gait: GaitLike | None = None,
     tol: float = 1e-10,
 ) -> _F:
     """``(F_x, F_y, torque)`` of the fluid on the body, from the pressure: (3,) for a scalar
-    ``t``, (k, 3) for an array (force in the lab frame, torque about the centre of mass).
+    ``t``, (k, 3) for an array (default: the output times); force in the lab frame, torque
+    about the centre of mass.
 
     Example
     -------
@@ -309,7 +341,7 @@ def hydrodynamic_force(
 
 
 def body_momentum_rate(
-    model: Model, traj: Trajectory, t: ArrayLike, gait: GaitLike | None = None
+    model: Model, traj: Trajectory, t: ArrayLike | None = None, gait: GaitLike | None = None
 ) -> _F:
     """The rate of change of the body's own momentum — linear (lab frame) and angular about the
     centre of mass — from the equations of motion: ``P = B (xi, s')`` with ``B`` the body's
@@ -329,9 +361,9 @@ def body_momentum_rate(
     (3,)
     """
     core = swimmer_core(model, "the body's momentum rate")
-    idx, scalar = _times(traj, t)
+    insts, scalar = _instants(traj, t)
     out = []
-    for i in idx:
-        k = kinematics(model, traj, int(i), gait)
+    for inst in insts:
+        k = _kinematics(model, traj, inst, gait)
         out.append(_core.body_momentum_rate(core, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose))
     return np.array(out[0]) if scalar else np.array(out)

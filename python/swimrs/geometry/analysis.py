@@ -99,7 +99,7 @@ def net_motion_per_cycle(
     kwargs.setdefault("rtol", 1e-11)
     kwargs.setdefault("progress", False)
     trs = model.simulate_many(
-        family, period, impulses=[impulse] * len(family), t_eval=[0.0, period], **kwargs
+        family, period, impulses=np.array([impulse] * len(family)), t_eval=[0.0, period], **kwargs
     )
     return np.array([tr.net_motion(period)[0] for tr in trs])
 

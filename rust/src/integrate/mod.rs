@@ -9,8 +9,11 @@
 //! underflows, or `max_steps` is exceeded, integration stops with a [`Failure`] that carries the
 //! time reached and the trajectory so far.
 
+pub mod dense;
 pub mod rk;
 pub mod tableau;
+
+pub use dense::DenseOutput;
 
 use crate::error::{Error, Result};
 
@@ -56,6 +59,11 @@ impl Method {
     }
 }
 
+/// Degree of the dense-output polynomial of a method ([`dense`]).
+pub fn dense_degree(method: Method) -> usize {
+    dense::degree(method.tableau())
+}
+
 /// Integration options.
 #[derive(Clone, Copy, Debug)]
 pub struct Options {
@@ -72,6 +80,9 @@ pub struct Options {
     pub step: Option<f64>,
     /// Take fixed steps with any tableau (for convergence studies).
     pub fixed_step: bool,
+    /// Keep the continuous extension of every step ([`dense`]; DOP853 pays three right-hand
+    /// side evaluations per step for it, the others nothing).
+    pub dense: bool,
 }
 
 impl Options {
@@ -114,6 +125,10 @@ pub struct Solution {
     pub rejected: usize,
     /// Right-hand side evaluations.
     pub evaluations: usize,
+    /// The continuous extension, when asked for ([`Options::dense`]) or when a [`StepHook`] ran.
+    pub dense: Option<DenseOutput>,
+    /// A [`StepHook`] ended the run (at the end of the last step of `dense`).
+    pub stopped: bool,
 }
 
 /// Why integration stopped early, when, and what it had computed.
@@ -150,6 +165,11 @@ pub fn check_times(t0: f64, t_out: &[f64]) -> Result<()> {
 /// (the bindings use it for progress and Ctrl-C). It never changes the steps taken.
 pub type Monitor<'a> = &'a dyn Fn(f64) -> Result<()>;
 
+/// Called after every accepted step with its start, its end and its dense coefficients
+/// (`(degree + 1) x dim`, see [`dense`]); `Ok(true)` ends the run there (an event found by the
+/// caller, such as a terminal event of the Python API).
+pub type StepHook<'a> = &'a dyn Fn(f64, f64, &[f64]) -> Result<bool>;
+
 /// Integrates `sys` from `(t0, y0)` and returns the states at `t_out` (non-decreasing, `>= t0`).
 pub fn integrate(
     sys: &dyn System,
@@ -158,7 +178,7 @@ pub fn integrate(
     t_out: &[f64],
     opts: &Options,
 ) -> std::result::Result<Solution, Box<Failure>> {
-    rk::run(sys, t0, y0, t_out, opts, None)
+    rk::run(sys, t0, y0, t_out, opts, None, None)
 }
 
 /// [`integrate`] with a [`Monitor`] called after every accepted step.
@@ -170,7 +190,21 @@ pub fn integrate_monitored(
     opts: &Options,
     monitor: Monitor<'_>,
 ) -> std::result::Result<Solution, Box<Failure>> {
-    rk::run(sys, t0, y0, t_out, opts, Some(monitor))
+    rk::run(sys, t0, y0, t_out, opts, Some(monitor), None)
+}
+
+/// [`integrate_monitored`] with a [`StepHook`] after every accepted step (which implies the
+/// dense output).
+pub fn integrate_hooked(
+    sys: &dyn System,
+    t0: f64,
+    y0: &[f64],
+    t_out: &[f64],
+    opts: &Options,
+    monitor: Monitor<'_>,
+    hook: StepHook<'_>,
+) -> std::result::Result<Solution, Box<Failure>> {
+    rk::run(sys, t0, y0, t_out, opts, Some(monitor), Some(hook))
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 //! The explicit Runge–Kutta stepping routine shared by every tableau.
 
+use super::dense::{self, DenseOutput};
 use super::tableau::Tableau;
-use super::{Failure, Method, Monitor, Options, Solution, System};
+use super::{Failure, Method, Monitor, Options, Solution, StepHook, System};
 use crate::error::{Error, Result};
 
 /// Step-size safety factor.
@@ -28,16 +29,27 @@ pub fn run(
     t_out: &[f64],
     opts: &Options,
     monitor: Option<Monitor<'_>>,
+    hook: Option<StepHook<'_>>,
 ) -> std::result::Result<Solution, Box<Failure>> {
     let tab = opts.method.tableau();
     let n = sys.dim();
     let stages = tab.b.len();
+    let deg = dense::degree(tab);
+    let keep_dense = opts.dense || hook.is_some();
+    let mut coeffs = vec![0.0; if keep_dense { (deg + 1) * n } else { 0 }];
     let mut w = Work {
-        k: vec![vec![0.0; n]; stages + 1],
+        k: vec![vec![0.0; n]; stages + 1 + tab.c_extra.len()],
         y_stage: vec![0.0; n],
         y_new: vec![0.0; n],
     };
     let mut sol = Solution::default();
+    if keep_dense {
+        sol.dense = Some(DenseOutput {
+            degree: deg,
+            t: vec![t0],
+            c: Vec::new(),
+        });
+    }
     let mut t = t0;
     let mut y = y0.to_vec();
     let fail = |error: Error, t: f64, y: &[f64], sol: Solution| {
@@ -160,6 +172,42 @@ pub fn run(
                 }
                 next += 1;
             }
+            let mut stop = false;
+            if keep_dense {
+                if let Err(e) = dense::step_coefficients(
+                    sys,
+                    tab,
+                    t,
+                    step,
+                    &y,
+                    &w.y_new,
+                    &mut w.k,
+                    &mut w.y_stage,
+                    &mut coeffs,
+                    &mut sol.evaluations,
+                ) {
+                    return Err(fail(at_time(e, t), t, &y, sol));
+                }
+                if let Some(d) = sol.dense.as_mut() {
+                    if d.c.try_reserve(coeffs.len()).is_err() || d.t.try_reserve(1).is_err() {
+                        let e = Error::Memory(format!(
+                            "the dense output of {} steps x {} coefficients does not fit in \
+                             memory; simulate with dense_output=False",
+                            d.t.len(),
+                            coeffs.len()
+                        ));
+                        return Err(fail(e, t, &y, sol));
+                    }
+                    d.c.extend_from_slice(&coeffs);
+                    d.t.push(t_new);
+                }
+                if let Some(hk) = hook {
+                    match hk(t, t_new, &coeffs) {
+                        Ok(s) => stop = s,
+                        Err(e) => return Err(fail(e, t, &y, sol)),
+                    }
+                }
+            }
             t = t_new;
             std::mem::swap(&mut y, &mut w.y_new);
             f.copy_from_slice(&w.k[stages]);
@@ -181,6 +229,10 @@ pub fn run(
                 h = step * factor;
             }
             just_rejected = false;
+            if stop {
+                sol.stopped = true;
+                return Ok(sol);
+            }
         } else {
             sol.rejected += 1;
             let factor = (SAFETY * err.powf(-1.0 / (tab.error_order as f64 + 1.0))).max(MIN_FACTOR);

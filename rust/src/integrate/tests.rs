@@ -37,6 +37,7 @@ fn fixed(method: Method, h: f64) -> Options {
         max_steps: 1_000_000,
         step: Some(h),
         fixed_step: true,
+        dense: false,
     }
 }
 
@@ -49,6 +50,7 @@ fn adaptive(method: Method) -> Options {
         max_steps: 100_000,
         step: None,
         fixed_step: false,
+        dense: false,
     }
 }
 
@@ -138,6 +140,7 @@ fn failure_carries_the_time_reached_and_the_partial_output() {
         max_steps: 10_000,
         step: None,
         fixed_step: false,
+        dense: false,
     };
     let f = integrate(&Wall, 0.0, &[0.0], &[0.5, 1.0, 2.0], &opts).unwrap_err();
     assert!((f.t_reached - 1.0).abs() < 1e-6, "{}", f.t_reached);
@@ -177,4 +180,107 @@ fn a_noise_sized_initial_state_does_not_stop_the_run() {
         assert!((s.y[0] - (-5.55e-17 - 0.15)).abs() < 1e-12);
         assert!((s.y[1] - 0.3).abs() < 1e-12);
     }
+}
+
+/// Largest error of the dense output against `(cos t, -sin t)` at 7 interior points of every
+/// step, fixed steps `h` over `[0, 2]`.
+fn dense_error(method: Method, h: f64) -> f64 {
+    let opts = Options {
+        dense: true,
+        ..fixed(method, h)
+    };
+    let s = integrate(&Oscillator, 0.0, &[1.0, 0.0], &[2.0], &opts).unwrap();
+    let d = s.dense.expect("dense output");
+    let width = (d.degree + 1) * 2;
+    assert_eq!(d.c.len(), (d.t.len() - 1) * width);
+    let mut worst: f64 = 0.0;
+    let mut y = [0.0; 2];
+    for i in 0..d.t.len() - 1 {
+        for j in 1..8 {
+            let x = j as f64 / 8.0;
+            dense::eval(&d.c[i * width..(i + 1) * width], d.degree, x, &mut y);
+            let t = d.t[i] + x * (d.t[i + 1] - d.t[i]);
+            worst = worst
+                .max((y[0] - t.cos()).abs())
+                .max((y[1] + t.sin()).abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn dense_output_converges_at_the_order_of_each_extension() {
+    // RK4's Hermite interpolant: 4; Dormand–Prince's quartic: 5 (local error of an order-4
+    // extension); DOP853's contd8: 8 (order 7)
+    for (method, order, h) in [
+        (Method::Rk4, 4.0, 0.1),
+        (Method::Dopri5, 5.0, 0.1),
+        (Method::Dop853, 8.0, 0.2),
+    ] {
+        let (e1, e2) = (dense_error(method, h), dense_error(method, h / 2.0));
+        let slope = (e1 / e2).log2();
+        assert!(
+            slope > order - 0.3 && slope < order + 1.3,
+            "{method:?}: dense-output errors {e1:.3e}, {e2:.3e}, slope {slope:.2}"
+        );
+    }
+}
+
+#[test]
+fn dense_output_meets_the_tolerance_of_an_adaptive_run_and_matches_its_steps() {
+    for method in [Method::Dopri5, Method::Dop853] {
+        let opts = Options {
+            dense: true,
+            ..adaptive(method)
+        };
+        let s = integrate(&Oscillator, 0.0, &[1.0, 0.0], &[5.0], &opts).unwrap();
+        let d = s.dense.expect("dense output");
+        assert_eq!(d.t.len(), s.steps + 1);
+        let width = (d.degree + 1) * 2;
+        let mut y = [0.0; 2];
+        let mut worst: f64 = 0.0;
+        for i in 0..d.t.len() - 1 {
+            let c = &d.c[i * width..(i + 1) * width];
+            // the polynomial starts at the step's state and ends at the next one
+            dense::eval(c, d.degree, 1.0, &mut y);
+            if i + 2 < d.t.len() {
+                let next = &d.c[(i + 1) * width..(i + 1) * width + 2];
+                assert!((y[0] - next[0]).abs() < 1e-14 && (y[1] - next[1]).abs() < 1e-14);
+            }
+            for j in 0..=10 {
+                let x = j as f64 / 10.0;
+                dense::eval(c, d.degree, x, &mut y);
+                let t = d.t[i] + x * (d.t[i + 1] - d.t[i]);
+                worst = worst
+                    .max((y[0] - t.cos()).abs())
+                    .max((y[1] + t.sin()).abs());
+            }
+        }
+        assert!(
+            worst < 1e-8,
+            "{method:?}: dense error {worst:.3e} at rtol 1e-10"
+        );
+    }
+}
+
+#[test]
+fn a_step_hook_ends_the_run_after_its_step() {
+    let opts = adaptive(Method::Dopri5);
+    let hook = |_t0: f64, t1: f64, _c: &[f64]| -> Result<bool> { Ok(t1 > 1.0) };
+    let never = |_t: f64| -> Result<()> { Ok(()) };
+    let s = integrate_hooked(
+        &Oscillator,
+        0.0,
+        &[1.0, 0.0],
+        &[0.5, 1.5, 3.0],
+        &opts,
+        &never,
+        &hook,
+    )
+    .unwrap();
+    assert!(s.stopped);
+    let d = s.dense.expect("a hook implies the dense output");
+    let last = *d.t.last().unwrap();
+    assert!(last > 1.0 && d.t[d.t.len() - 2] <= 1.0, "stopped at {last}");
+    assert!(s.t.iter().all(|&t| t <= last));
 }

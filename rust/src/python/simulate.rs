@@ -8,11 +8,12 @@ use super::swimmer::Swimmer;
 use crate::api::dynamics::{Driven, Dynamics, PhaseSplit};
 use crate::api::error::{Error, Result};
 use crate::api::gait::{self, Interpolation, Stroke};
-use crate::api::integrate::{self, check_times, Failure, Method, Options, Solution};
+use crate::api::integrate::{self, check_times, DenseOutput, Failure, Method, Options, Solution};
 use crate::api::paper::{self, Printed};
 use crate::api::shape;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::ndarray::Array3;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 /// A gait evaluated in Rust.
@@ -229,6 +230,7 @@ fn options(
     max_steps: i64,
     step: Option<f64>,
     fixed_step: bool,
+    dense: bool,
 ) -> Result<Options> {
     if max_steps <= 0 {
         return Err(Error::Input(format!("max_steps={max_steps} must be > 0")));
@@ -240,6 +242,7 @@ fn options(
         max_steps: max_steps as usize,
         step,
         fixed_step,
+        dense,
     };
     o.validate()?;
     Ok(o)
@@ -259,6 +262,35 @@ fn output<'py>(py: Python<'py>, sol: Solution, dim: usize) -> PyResult<Output<'p
         to2(py, k, dim, sol.y)?,
         stats,
     ))
+}
+
+/// The dense output as `(t, c)`: step boundaries (steps + 1,) and coefficients
+/// (steps, degree + 1, dim) of `y(t_i + x h_i) = sum_m c[i, m] x^m`.
+type Dense<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray3<f64>>);
+
+/// A trajectory's arrays: [`Output`] and its dense output when kept.
+type Traced<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    (usize, usize, usize),
+    Option<Dense<'py>>,
+);
+
+fn dense_to_py<'py>(py: Python<'py>, d: DenseOutput, dim: usize) -> PyResult<Dense<'py>> {
+    let steps = d.t.len().saturating_sub(1);
+    let c = Array3::from_shape_vec((steps, d.degree + 1, dim), d.c)
+        .map_err(|_| Error::Solver("internal: bad dense output shape".into()))?;
+    Ok((PyArray1::from_vec(py, d.t), c.into_pyarray(py)))
+}
+
+fn traced<'py>(py: Python<'py>, mut sol: Solution, dim: usize) -> PyResult<Traced<'py>> {
+    let dense = sol.dense.take();
+    let (t, y, stats) = output(py, sol, dim)?;
+    let dense = match dense {
+        Some(d) => Some(dense_to_py(py, d, dim)?),
+        None => None,
+    };
+    Ok((t, y, stats, dense))
 }
 
 fn failure_to_py(py: Python<'_>, f: Failure, dim: usize, index: Option<usize>) -> PyErr {
@@ -299,7 +331,7 @@ fn check_state(model: &dyn Dynamics, q0: &[f64]) -> Result<()> {
 /// Ctrl-C stops it between steps; every 0.2 s it calls `progress(t, t_end)`. With `phases`, the
 /// dynamic and geometric phases are integrated beside the state (6 more columns).
 #[pyfunction]
-#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None, phases=false))]
+#[pyo3(signature = (model, gait, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None, phases=false, dense=false, on_step=None))]
 pub fn simulate<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
@@ -314,11 +346,13 @@ pub fn simulate<'py>(
     fixed_step: bool,
     progress: Option<Py<PyAny>>,
     phases: bool,
-) -> PyResult<Output<'py>> {
+    dense: bool,
+    on_step: Option<Py<PyAny>>,
+) -> PyResult<Traced<'py>> {
     let m = dynamics(model)?;
     let dynm = m.get();
     let (mut q0, t_out) = (vec1(&q0), vec1(&t_out));
-    let opts = options(method, rtol, atol, max_steps, step, fixed_step)?;
+    let opts = options(method, rtol, atol, max_steps, step, fixed_step, dense)?;
     check_state(dynm, &q0)?;
     check_times(0.0, &t_out)?;
     if phases {
@@ -329,14 +363,33 @@ pub fn simulate<'py>(
     output_size("trajectory", &[t_out.len(), dim])?;
     let job = Job::new(py, progress, t_end)?;
     let monitor = |t: f64| job.tick(t);
+    // events: the Python hook sees every accepted step's polynomial and may end the run
+    let width = (integrate::dense_degree(opts.method) + 1) * dim;
+    let hook = |t0: f64, t1: f64, c: &[f64]| -> Result<bool> {
+        let Some(f) = on_step.as_ref() else {
+            return Ok(false);
+        };
+        Python::attach(|py| {
+            let coeffs = Array2::from_shape_vec((width / dim, dim), c.to_vec())
+                .map_err(|_| Error::Solver("internal: bad step coefficients".into()))?
+                .into_pyarray(py);
+            let out = f.call1(py, (t0, t1, coeffs)).map_err(keep)?;
+            out.is_truthy(py).map_err(keep)
+        })
+    };
     let run = |stroke: &dyn Stroke| {
         let model = dynm;
+        let go = |sys: &dyn integrate::System| {
+            if on_step.is_some() {
+                integrate::integrate_hooked(sys, 0.0, &q0, &t_out, &opts, &monitor, &hook)
+            } else {
+                integrate::integrate_monitored(sys, 0.0, &q0, &t_out, &opts, &monitor)
+            }
+        };
         if phases {
-            let sys = PhaseSplit { model, stroke };
-            integrate::integrate_monitored(&sys, 0.0, &q0, &t_out, &opts, &monitor)
+            go(&PhaseSplit { model, stroke })
         } else {
-            let sys = Driven { model, stroke };
-            integrate::integrate_monitored(&sys, 0.0, &q0, &t_out, &opts, &monitor)
+            go(&Driven { model, stroke })
         }
     };
     let result = if let Ok(g) = gait.cast::<Gait>() {
@@ -362,7 +415,7 @@ pub fn simulate<'py>(
         );
     };
     match result {
-        Ok(sol) => output(py, sol, dim),
+        Ok(sol) => traced(py, sol, dim),
         Err(f) => Err(failure_to_py(py, *f, dim, None)),
     }
 }
@@ -370,7 +423,7 @@ pub fn simulate<'py>(
 /// Integrates an ensemble in parallel: `gaits` (one per item, or one for all) and initial
 /// states `q0` (k, 6 + n). Results are identical to serial `simulate` calls.
 #[pyfunction]
-#[pyo3(signature = (model, gaits, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None))]
+#[pyo3(signature = (model, gaits, q0, t_out, method, rtol, atol, max_steps, step=None, fixed_step=false, progress=None, dense=false))]
 pub fn simulate_many<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
@@ -384,12 +437,13 @@ pub fn simulate_many<'py>(
     step: Option<f64>,
     fixed_step: bool,
     progress: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Vec<Output<'py>>> {
+    dense: bool,
+) -> PyResult<Vec<Traced<'py>>> {
     let m = dynamics(model)?;
     let dynm = m.get();
     let (q, k, w) = rows2(&q0);
     let t_out = vec1(&t_out);
-    let opts = options(method, rtol, atol, max_steps, step, fixed_step)?;
+    let opts = options(method, rtol, atol, max_steps, step, fixed_step, dense)?;
     check_times(0.0, &t_out)?;
     let dim = 6 + dynm.n_params();
     if w != dim {
@@ -447,7 +501,7 @@ pub fn simulate_many<'py>(
     run?;
     let mut out = Vec::with_capacity(k);
     for sol in sols {
-        out.push(output(py, sol, dim)?);
+        out.push(traced(py, sol, dim)?);
     }
     Ok(out)
 }
@@ -478,7 +532,7 @@ pub fn stroke_sensitivity<'py>(
     let stroke = FourierStroke::new(jet.n_params(), harmonics, period, vec1(&theta))?;
     let p0 = [impulse.0, impulse.1, impulse.2];
     crate::api::error::require_finite("impulse", &p0)?;
-    let opts = options("dopri5", rtol, atol, max_steps, None, false)?;
+    let opts = options("dopri5", rtol, atol, max_steps, None, false, false)?;
     let np = stroke.n_coefficients();
     let y0 = initial_state(p0, np);
     let dim = y0.len();

@@ -272,8 +272,10 @@ def test_net_force_over_a_stroke_is_the_change_of_body_momentum(fraction):
 def test_bad_times_and_models_are_refused_clearly():
     sw = _circle_model()
     tr = sw.simulate(gaits.Circle((0, 1), 0.1, T, 2), 1.0)
-    with pytest.raises(swimrs.InputError, match="not a time of the trajectory"):
-        sw.hydrodynamic_force(tr, 0.123456)
+    with pytest.raises(swimrs.InputError, match="outside the trajectory's span"):
+        sw.hydrodynamic_force(tr, 1.123456)
+    with pytest.raises(swimrs.InputError, match="not an output time .* no dense output"):
+        sw.hydrodynamic_force(swimrs.Trajectory(tr.t, tr.state, tr.shape_velocity), 0.123456)
     tr.gait = None
     with pytest.raises(swimrs.InputError, match="gait="):
         sw.hydrodynamic_force(tr, tr.t[1])

@@ -20,12 +20,13 @@ from numpy.typing import ArrayLike, NDArray
 from . import _arrays, _clients, _core, _ranges
 from ._core import ControlSystem, InputError, SolverError
 from ._dense import Event
+from ._simulate import check_common, gait_list, output_times, per_item
+from ._simulate import simulate as _simulate
+from ._simulate import simulate_many as _simulate_many
 from .gaits import GaitLike, as_gait
 from .geometry import phases as _phases
 from .shapes import Shape
-from .trajectory import Trajectory, check_common, gait_list, output_times, per_item
-from .trajectory import simulate as _simulate
-from .trajectory import simulate_many as _simulate_many
+from .trajectory import Trajectory
 
 if TYPE_CHECKING:
     from .fluid import BoundaryPressure, Flow

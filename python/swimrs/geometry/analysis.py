@@ -9,8 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _arrays
+from .._simulate import gait_list
 from ..gaits import Circle, Ellipse, Gait, check_plane
-from ..trajectory import gait_list
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike

@@ -21,8 +21,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _arrays, _core
+from .._simulate import simulate
 from ..gaits import as_gait
-from ..trajectory import simulate
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike

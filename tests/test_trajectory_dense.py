@@ -182,3 +182,25 @@ def test_the_fluid_between_output_times_equals_that_instant_made_an_output_time(
     )
     # with no time: every output time
     assert sw.hydrodynamic_force(coarse).shape == (3, 3)
+
+
+def test_a_trajectory_summarises_itself_in_a_line_and_a_table():
+    tr = CF.simulate(STROKE, 2 * T, impulse=(0.1, 0.0, 0.0))
+    line = repr(tr)
+    assert line.startswith("Trajectory(times=201, t=[0, 12.5664], n=3, model=ClosedFormModel")
+    assert len(line) <= 240 and "\n" not in line
+    html = tr._repr_html_()
+    net = tr.net_motion()[-1]
+    assert f"[{net[0]:.6g}, 0, 0]" in html  # the last period's net motion, as computed
+    assert "invariant drift" in html and "degree 4 polynomials" in html
+    assert f'<td style="text-align:left">{tr.stats["evaluations"]}</td>' in html
+    ended = CF.simulate(STROKE, T, events=_falls_terminal())
+    assert "a terminal event at t=1.0472" in ended._repr_html_()
+
+
+def _falls_terminal():
+    def falls(t, y):
+        return y[6] - 0.5
+
+    falls.terminal = True
+    return falls

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core, _files, _ranges
+from . import _arrays, _core, _display, _files, _ranges
 from ._animation import animate
 from ._dense import Dense
 from .gaits import Gait
@@ -403,9 +403,49 @@ class Trajectory:
     def __len__(self) -> int:
         return len(self.t)
 
+    def _summary(self, full: bool) -> list[tuple[str, Any]]:
+        """The rows of :meth:`__repr__` (``full=False``) and :meth:`_repr_html_`."""
+        k = len(self.t)
+        rows: list[tuple[str, Any]] = [("times", k)]
+        if k:
+            rows.append(("t", f"[{self.t[0]:g}, {self.t[-1]:g}]"))
+        rows.append(("n", self.shape.shape[1]))
+        if self.model is not None:
+            rows.append(("model", type(self.model).__name__))
+        if self.gait is not None:
+            rows.append(("gait", repr(self.gait)))
+        if k:
+            rows.append(("impulse(0)", self.impulse[0]))
+            rows.append(("pose(t_end)", self.pose[-1]))
+        if full and k:
+            if self.period is not None and self.t[-1] - self.t[0] >= self.period * (1 - 1e-9):
+                try:
+                    rows.append(("net motion, last period", self.net_motion()[-1]))
+                except _arrays.InputError:
+                    pass  # output times without the multiples of the period
+            drift = self.invariant_drift()
+            rows.append(("invariant drift", max(drift.values())))
+        if self.stats:
+            rows.append(("steps", self.stats.get("steps", 0)))
+            if full:
+                rows.append(("rejected", self.stats.get("rejected", 0)))
+                rows.append(("evaluations", self.stats.get("evaluations", 0)))
+        if full:
+            dense = "none" if self.dense is None else f"degree {self.dense.degree} polynomials"
+            rows.append(("dense output", dense))
+        if self.status:
+            rows.append(("ended by", f"a terminal event at t={self.t[-1]:g}"))
+        return rows
+
     def __repr__(self) -> str:
-        end = f", t_end={self.t[-1]:g}" if len(self.t) else ""
-        return f"Trajectory({len(self.t)} times{end}, n={self.shape.shape[1]})"
+        """One line: times, span, n, model, gait, initial impulse, final pose, steps."""
+        return _display.repr_line("Trajectory", self._summary(False))
+
+    def _repr_html_(self) -> str:
+        """A summary table for Jupyter (with the net motion, the invariants' drift and the
+        solver's statistics)."""
+        rows = [(name, _display.short(v, 80)) for name, v in self._summary(True)]
+        return _display.summary_html("Trajectory", rows)
 
 
 def _stats(stats: Any) -> dict[str, int]:

@@ -11,7 +11,19 @@ import socket
 import sys
 import time
 
+import sphinx.ext.autosummary
+
 import swimrs
+
+# autosummary's one-line summaries stop at the first ". "; the docstrings cite the paper as
+# "eq. (3.38)" and "eqs. (3.44)", which are not ends of sentences (the list is read per call)
+sphinx.ext.autosummary.WELL_KNOWN_ABBREVIATIONS = (
+    *sphinx.ext.autosummary.WELL_KNOWN_ABBREVIATIONS,
+    " eq.",
+    " eqs.",
+    "(eq.",
+    "(eqs.",
+)
 
 project = "swimrs"
 author = "the swimrs developers"
@@ -23,6 +35,8 @@ extensions = [
     "sphinx.ext.autosummary",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    # MathJax 3 from a local copy in _static/mathjax: the site works offline (no CDN)
+    "sphinx-mathjax-offline",
     "sphinx.ext.intersphinx",
     "sphinx.ext.viewcode",
     "myst_parser",
@@ -30,15 +44,46 @@ extensions = [
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "auto_examples/*.ipynb", "auto_examples/*.py", "**.zip"]
+exclude_patterns = [
+    "_build",
+    "auto_examples/*.ipynb",
+    "auto_examples/*.py",
+    "**.zip",
+    "sg_execution_times.rst",
+    "auto_examples/sg_execution_times.rst",
+]
 templates_path = ["_templates"]
 html_theme = "furo"
 html_title = f"swimrs {release}"
 html_static_path = ["_static"]
+html_theme_options: dict[str, object] = {}
+
+
+def _repository() -> str | None:
+    """The repository address from ``[project.urls]`` of pyproject.toml, when it declares one."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    with open(os.path.join(os.path.dirname(__file__), "..", "pyproject.toml"), "rb") as f:
+        urls = tomllib.load(f).get("project", {}).get("urls", {})
+    for key in ("Repository", "Source", "Homepage"):
+        if key in urls:
+            return str(urls[key])
+    return None
+
+
+if _repository():
+    html_theme_options["footer_icons"] = [
+        {"name": "Repository", "url": _repository(), "html": "source", "class": ""}
+    ]
 
 autosummary_generate = True
 autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": True}
-autodoc_typehints = "description"
+# the numpydoc sections carry the types in words and shapes ("(n,) or (k, n) float array"); the
+# annotations would repeat them as raw ``ndarray[tuple[Any, ...], dtype[float64]]`` and private
+# aliases such as ``_F``
+autodoc_typehints = "none"
 autodoc_member_order = "bysource"
 napoleon_numpy_docstring = True
 napoleon_google_docstring = False
@@ -88,5 +133,7 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "within_subsection_order": "FileNameSortKey",
     "show_memory": False,
+    # the timing table loads jQuery and DataTables from CDNs: the site must work offline
+    "write_computation_times": False,
     "image_scrapers": ("matplotlib",),
 }

@@ -1,16 +1,22 @@
-"""Gauge: a change of the body frame by a shape-dependent rigid offset (eq. (2.19),
+r"""Gauge: a change of the body frame by a shape-dependent rigid offset (equation (2.19),
 gauge_equations).
 
-A new choice of standard shapes ``S~_0 = Omega(s) S_0`` with ``Omega(s) = (R(phi(s)), d(s))``
-in SE(2) moves the body frame to ``g~ = g Omega^-1`` (the located shapes do not change). The
-body velocity becomes ``xi~ = Ad_Omega xi + Omega d(Omega^-1)/dt``, so with ``xi = -A s'``
+A new choice of standard shapes :math:`\tilde S_0 = \Omega(s) S_0` with
+:math:`\Omega(s) = (R(\phi(s)), d(s)) \in SE(2)` moves the body frame to
+:math:`\tilde g = g\,\Omega^{-1}` (the located shapes do not change). The body velocity becomes
+:math:`\tilde\xi = \mathrm{Ad}_\Omega \xi + \Omega\, \tfrac{d}{dt}\Omega^{-1}`, so with
+:math:`\xi = -A \dot s`
 
-``A~_i = Ad_Omega A_i - Omega d_i Omega^-1``
-``     = (R v_i - w_i J d - (d_i phi) J d + d_i d, w_i + d_i phi)``
+.. math::
 
-(eq. (2.19), gauge_equations / (1.10), transformation_law), the curvature transforms covariantly,
-``F~_ij = Ad_Omega F_ij``, and the net motion of a closed stroke from ``s_0`` is conjugated by
-``Omega(s_0)`` (unchanged when ``Omega(s_0)`` is the identity).
+   \tilde A_i = \mathrm{Ad}_\Omega A_i - \Omega\, \partial_i \Omega^{-1}
+              = \bigl(R v_i - w_i J d - (\partial_i \phi) J d + \partial_i d,\;
+                      w_i + \partial_i \phi\bigr)
+
+(equation (2.19), gauge_equations / (1.10), transformation_law); the curvature transforms
+covariantly, :math:`\tilde F_{ij} = \mathrm{Ad}_\Omega F_{ij}`, and the net motion of a closed
+stroke from :math:`s_0` is conjugated by :math:`\Omega(s_0)` (unchanged when
+:math:`\Omega(s_0)` is the identity).
 """
 
 from __future__ import annotations

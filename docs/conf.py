@@ -7,10 +7,11 @@ Build: ``pip install '.[docs]' && sphinx-build -W -b html docs docs/_build/html`
 from __future__ import annotations
 
 import os
+import re
 import socket
 import sys
-import time
 
+import matplotlib.animation
 import sphinx.ext.autosummary
 
 import swimrs
@@ -56,6 +57,8 @@ templates_path = ["_templates"]
 html_theme = "furo"
 html_title = f"swimrs {release}"
 html_static_path = ["_static"]
+# the buttons of the gallery's animations without Font Awesome from a CDN (see below)
+html_css_files = ["animation-controls.css"]
 html_theme_options: dict[str, object] = {}
 
 
@@ -123,7 +126,15 @@ intersphinx_mapping = (
 if not intersphinx_mapping:
     print("docs: no network, intersphinx links to NumPy/SciPy/Matplotlib left out", file=sys.stderr)
 
-_gallery_start = time.perf_counter()
+# matplotlib's jshtml animations link Font Awesome from a CDN for their buttons; the gallery
+# runs in this process, so drop the link here (_static/animation-controls.css draws the buttons)
+matplotlib.animation.JS_INCLUDE = re.sub(
+    r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">\s*',
+    "",
+    matplotlib.animation.JS_INCLUDE,
+)
+assert "http" not in matplotlib.animation.JS_INCLUDE, "matplotlib's animation template changed"
+
 sphinx_gallery_conf = {
     "examples_dirs": "../examples",
     "gallery_dirs": "auto_examples",

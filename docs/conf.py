@@ -41,6 +41,8 @@ extensions = [
     "sphinx.ext.intersphinx",
     "sphinx.ext.viewcode",
     "myst_parser",
+    # ".. plot::" in the pages: the recipes' figures, drawn when the docs are built
+    "matplotlib.sphinxext.plot_directive",
     "sphinx_gallery.gen_gallery",
 ]
 
@@ -93,6 +95,12 @@ napoleon_google_docstring = False
 napoleon_use_rtype = False
 napoleon_use_ivar = True  # "Attributes" as fields: no duplicates of the documented properties
 myst_heading_anchors = 3
+# the figures of the getting-started and how-to pages: code and figure, no links to formats
+plot_include_source = True
+plot_html_show_source_link = False
+plot_html_show_formats = False
+plot_formats = [("png", 90)]
+plot_rcparams = {"figure.max_open_warning": 0, "savefig.bbox": "tight"}
 # $...$ and $$...$$ maths (and amsmath environments) in the Markdown pages, rendered by MathJax
 myst_enable_extensions = ["dollarmath", "amsmath"]
 # the module notes use ``x`` for code and plain text for the rest; refs we cannot resolve

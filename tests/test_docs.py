@@ -77,6 +77,26 @@ def test_every_public_name_is_in_the_api_reference():
         assert target in listed, f"{name} is not in docs/api/index.rst"
 
 
+#: Pages whose ``>>>`` examples show their output: the recipes and the first stroke.
+PAGES_WITH_OUTPUT = ["getting-started.rst", "howto.rst"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", PAGES_WITH_OUTPUT)
+def test_the_pages_print_what_they_show(page, tmp_path, monkeypatch):
+    """Every example of the page runs and prints the output the page shows (the figures of its
+    ``.. plot::`` blocks are drawn by the docs build)."""
+    monkeypatch.chdir(tmp_path)
+    res = doctest.testfile(
+        str(ROOT / "docs" / page),
+        module_relative=False,
+        optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE,
+        verbose=False,
+    )
+    assert res.attempted >= 8, f"{page}: only {res.attempted} examples"
+    assert res.failed == 0, f"{page}: {res.failed} of {res.attempted} examples failed"
+
+
 def _readme_blocks() -> list[str]:
     text = (ROOT / "README.md").read_text()
     return re.findall(r"```python\n(.*?)```", text, flags=re.S)

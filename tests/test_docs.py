@@ -97,22 +97,25 @@ def test_the_pages_print_what_they_show(page, tmp_path, monkeypatch):
     assert res.failed == 0, f"{page}: {res.failed} of {res.attempted} examples failed"
 
 
-def _readme_blocks() -> list[str]:
-    text = (ROOT / "README.md").read_text()
+def _python_blocks(rel: str) -> list[str]:
+    text = (ROOT / rel).read_text()
     return re.findall(r"```python\n(.*?)```", text, flags=re.S)
 
 
 @pytest.mark.slow
-def test_every_readme_code_block_runs(tmp_path, monkeypatch):
+@pytest.mark.parametrize(("rel", "at_least"), [("README.md", 3), ("docs/overview.md", 2)])
+def test_every_code_block_runs(rel, at_least, tmp_path, monkeypatch):
+    """The README's blocks, and the API tour of the overview page, run in order in one
+    namespace."""
     monkeypatch.chdir(tmp_path)
-    blocks = _readme_blocks()
-    assert len(blocks) >= 3
+    blocks = _python_blocks(rel)
+    assert len(blocks) >= at_least
     ns: dict[str, object] = {"__name__": "readme"}
     for i, code in enumerate(blocks):
         try:
-            exec(compile(code, f"README.md block {i + 1}", "exec"), ns)
+            exec(compile(code, f"{rel} block {i + 1}", "exec"), ns)
         except Exception as e:  # pragma: no cover - the message is the point
-            pytest.fail(f"README code block {i + 1} raised {type(e).__name__}: {e}")
+            pytest.fail(f"{rel} code block {i + 1} raised {type(e).__name__}: {e}")
 
 
 def test_readme_commands_are_the_ones_ci_runs():
@@ -125,6 +128,51 @@ def test_readme_commands_are_the_ones_ci_runs():
         assert cmd in readme, cmd
         assert cmd in ci, cmd
     assert "pip install . && swimrs demo" in readme
+
+
+def test_readme_is_short_and_shows_one_figure_of_the_package():
+    readme = (ROOT / "README.md").read_bytes()
+    assert len(readme) < 15_000, f"README.md is {len(readme)} bytes: move detail into docs/"
+    figures = re.findall(r"!\[[^\]]*\]\(([^)\s]+)\)", readme.decode())
+    assert len(figures) == 1, figures
+    png = ROOT / figures[0]
+    from matplotlib import image
+
+    pixels = image.imread(str(png))
+    assert pixels.shape[0] > 200 and pixels.shape[1] > 200, pixels.shape
+    assert float(pixels[..., :3].std()) > 0.05, f"{figures[0]} is blank"
+
+
+def test_readme_says_what_net_motion_returns():
+    """``net_motion()`` is an (n_periods, 3) array, one row per period (the README once said it
+    returned ``(dx, dy, dθ)``)."""
+    import numpy as np
+
+    from swimrs import gaits, paper
+
+    cf = paper.ClosedFormModel()
+    traj = cf.simulate(gaits.Circle((0, 1), 1.0, 2 * np.pi, 3), 4 * np.pi)
+    assert traj.net_motion().shape == (2, 3)
+    for rel in ("README.md", "docs/overview.md"):
+        lines = [ln for ln in (ROOT / rel).read_text().splitlines() if "net_motion()" in ln]
+        assert lines, rel
+        for ln in lines:
+            if "#" in ln:
+                assert "(n_periods, 3)" in ln, f"{rel}: {ln.strip()}"
+
+
+#: The paper as cited (year and venue; the arXiv identifier was checked against the preprint).
+PAPER = ("Zoppello", "Swim-like motion of bodies immersed in an ideal fluid", "1502.06794", "2015")
+
+
+CITING = ["README.md", "CITATION.cff", "docs/index.rst", "docs/references.md"]
+
+
+@pytest.mark.parametrize("rel", CITING)
+def test_the_paper_is_cited_with_year_and_venue(rel):
+    text = " ".join((ROOT / rel).read_text().split())
+    for part in PAPER:
+        assert part in text, f"{rel} does not cite the paper with {part!r}"
 
 
 def test_project_files_exist():

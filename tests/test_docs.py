@@ -77,6 +77,48 @@ def test_every_public_name_is_in_the_api_reference():
         assert target in listed, f"{name} is not in docs/api/index.rst"
 
 
+def _docstrings():
+    """Every docstring of the package: modules, classes, functions, methods and properties."""
+    import pkgutil
+
+    import swimrs
+
+    seen: set[int] = set()
+    for info in pkgutil.walk_packages(swimrs.__path__, "swimrs."):
+        if info.name.startswith("swimrs._") or "._" in info.name:
+            continue
+        mod = importlib.import_module(info.name)
+        yield info.name, mod.__doc__
+        for name, obj in vars(mod).items():
+            if getattr(obj, "__module__", None) != info.name or id(obj) in seen:
+                continue
+            seen.add(id(obj))
+            yield f"{info.name}.{name}", getattr(obj, "__doc__", None)
+            for attr, member in vars(obj).items() if inspect.isclass(obj) else ():
+                if isinstance(member, (staticmethod, classmethod)):
+                    member = member.__func__
+                if callable(member) or isinstance(member, property):
+                    yield f"{info.name}.{name}.{attr}", member.__doc__
+
+
+def test_docstring_maths_survives_python_escapes():
+    """TeX commands that start with t, f, b, r, a or v (tfrac, theta, frac, bigl, rho, varepsilon)
+    turn into control characters in a docstring that is not raw: maths docstrings need r-strings.
+    """
+    control = {"\t": "\\t", "\f": "\\f", "\b": "\\b", "\r": "\\r", "\a": "\\a", "\v": "\\v"}
+    bad = []
+    count = 0
+    for name, doc in _docstrings():
+        if not doc:
+            continue
+        count += 1
+        hits = [r for c, r in control.items() if c in doc]
+        if hits:
+            bad.append(f"{name}: {hits}")
+    assert count > 300, count
+    assert not bad, "docstrings with escape characters (make them raw): " + "; ".join(bad)
+
+
 #: Pages whose ``>>>`` examples show their output: the recipes and the first stroke.
 PAGES_WITH_OUTPUT = ["getting-started.rst", "howto.rst"]
 

@@ -94,29 +94,37 @@ class Shape:
 
 
 class ConformalShape(Shape):
-    """The paper's conformal family, eqs. (3.4), external_conformal_map and (deformation).
+    r"""The paper's conformal family, eqs. (3.4), external_conformal_map and (deformation).
 
-    ``phi(z) = lambda (z + sum_{k=1..m} c_k z^-k)`` maps the outside of the unit disk onto the
-    fluid, ``chi(z) = lambda (z + sum c_k conj(z)^k)`` the disk onto the body. Real parameters
-    ``s = (a_1, b_1, ..., a_m, b_m)`` with ``c_k = a_k + i b_k``; admissible while the T-norm
-    ``sup_sigma |sum_k k c_k e^{ik sigma}| < 1`` (the paper's set D).
+    :math:`\phi(z) = \lambda\, (z + \sum_{k=1}^m c_k z^{-k})` maps the outside of the unit
+    disk onto the fluid, :math:`\chi(z) = \lambda\, (z + \sum_k c_k \bar z^k)` the disk onto
+    the body. Real parameters :math:`s = (a_1, b_1, \dots, a_m, b_m)` with
+    :math:`c_k = a_k + i b_k`; admissible while the T-norm
+    :math:`\sup_\sigma |\sum_k k c_k e^{i k \sigma}| < 1` (the paper's set :math:`D`).
 
     Parameters
     ----------
     m : int
         Number of complex coefficients (1 to 64).
     normalize_area : bool
-        ``False`` (default) is the paper's map, ``lambda = 1``; the area is
-        ``pi (1 - sum k |c_k|^2)``. ``True`` scales by ``lambda = (1 - sum k|c_k|^2)^(-1/2)`` so
-        the area stays ``pi`` and shape changes carry no net flux.
+        ``False`` (default) is the paper's map, :math:`\lambda = 1`; the area is
+        :math:`\pi (1 - \sum_k k |c_k|^2)`. ``True`` scales by
+        :math:`\lambda = (1 - \sum_k k |c_k|^2)^{-1/2}` so the area stays :math:`\pi` and shape
+        changes carry no net flux.
 
     Notes
     -----
     The centre of mass of the body (its mass carried from the uniform disk by ``chi``) is at the
-    origin; :meth:`centroid` is the area centroid of ``chi(D)``, which differs at ``O(|c|^2)``.
-    To leading order in ``c``, ``|chi(e^{i sigma})| = 1 + sum_k (a_k cos (k+1)sigma +
-    b_k sin (k+1)sigma)``: the Mason–Burdick shape with amplitude ``eps`` is
-    ``a_1 = eps s_1, a_2 = eps s_2, b_2 = eps s_3`` (the paper's ``2 eps`` is a slip).
+    origin; :meth:`centroid` is the area centroid of :math:`\chi(D)`, which differs at
+    :math:`O(|c|^2)`. To leading order in :math:`c`,
+
+    .. math::
+
+       |\chi(e^{i\sigma})| = 1 + \sum_k \bigl(a_k \cos (k+1)\sigma + b_k \sin (k+1)\sigma\bigr):
+
+    the Mason–Burdick shape with amplitude :math:`\varepsilon` is
+    :math:`a_1 = \varepsilon s_1,\ a_2 = \varepsilon s_2,\ b_2 = \varepsilon s_3` (the paper's
+    :math:`2\varepsilon` is a slip).
 
     Example
     -------
@@ -139,11 +147,12 @@ class ConformalShape(Shape):
         return (ConformalShape, (self.m, self.normalize_area))
 
     def t_norm(self, s: ArrayLike) -> float:
-        """The T-norm ``sup_sigma |sum_k k c_k e^{i k sigma}|`` of ``s`` (admissible below 1)."""
+        r"""The T-norm :math:`\sup_\sigma |\sum_k k c_k e^{i k \sigma}|` of ``s`` (admissible
+        below 1)."""
         return self._core.t_norm(self._s(s))
 
     def coefficients(self, s: ArrayLike) -> NDArray[np.complex128]:
-        """The complex coefficients ``c_k = a_k + i b_k``, shape ``(m,)``."""
+        """The complex coefficients :math:`c_k = a_k + i b_k`, shape ``(m,)``."""
         a = _arrays.finite(self._s(s), "shape parameter s")
         return a[0::2] + 1j * a[1::2]
 
@@ -167,12 +176,13 @@ class ConformalShape(Shape):
 
 
 class RadialShape(Shape):
-    """Radial family ``r = F(sigma, s) = 1 + eps sum_j s_j f_j(sigma)`` (eq. (3.48),
-    real_deformation).
+    r"""Radial family :math:`r = F(\sigma, s) = 1 + \varepsilon \sum_j s_j f_j(\sigma)`
+    (eq. (3.48), real_deformation).
 
     The body has uniform density in the current region and the body frame sits at its centre of
-    mass, so :meth:`boundary` returns ``F e^{i sigma} - x_cm(s)``; :meth:`centroid` returns
-    ``x_cm(s)``, the centre in the family's own polar coordinates. Admissible while ``min F > 0``.
+    mass, so :meth:`boundary` returns :math:`F e^{i\sigma} - x_\mathrm{cm}(s)`; :meth:`centroid`
+    returns :math:`x_\mathrm{cm}(s)`, the centre in the family's own polar coordinates.
+    Admissible while :math:`\min F > 0`.
 
     Parameters
     ----------
@@ -207,11 +217,11 @@ class RadialShape(Shape):
 
     @classmethod
     def mason_burdick(cls, eps: float = 0.1) -> RadialShape:
-        """The Mason–Burdick swimmer: modes ``(cos 2σ, cos 3σ, sin 3σ)``."""
+        r"""The Mason–Burdick swimmer: modes :math:`(\cos 2\sigma, \cos 3\sigma, \sin 3\sigma)`."""
         return cls([("cos", 2), ("cos", 3), ("sin", 3)], eps)
 
     def min_radius(self, s: ArrayLike) -> float:
-        """``min_sigma F(sigma, s)`` (admissible above 0)."""
+        r"""The smallest radius, :math:`\min_\sigma F(\sigma, s)` (admissible above 0)."""
         return self._core.min_radius(self._s(s))
 
     def __repr__(self) -> str:

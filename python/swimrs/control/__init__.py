@@ -1,30 +1,38 @@
-"""Controllability of the swimmer (the paper's Section 4): control vector fields, Lie brackets,
+r"""Controllability of the swimmer (the paper's Section 4): control vector fields, Lie brackets,
 rank tests at a state and Monte Carlo rank scans: the fields (:mod:`.fields`), brackets and ranks
 (:mod:`.brackets`), scans (:mod:`.scan`, on a cluster :mod:`.cluster`, results :mod:`.results`)
 and exact sympy systems (:mod:`.symbolic`).
 
-The equations of motion (Ham_reconstr) are a control-affine system (eq. (4.2), sist_non_lin_affine)
-``q' = f(q) + sum_i g_i(q) u_i`` with controls ``u = s'``:
+The equations of motion (Ham_reconstr) are a control-affine system (equation (4.2),
+sist_non_lin_affine)
 
-- ``impulse="free"``: state ``q = (d1, d2, theta, p1, p2, p3, s)`` of dimension ``6 + n``; the
-  drift ``f`` is the motion at ``s' = 0`` (``xi = M_r^-1 p``), ``g_i`` the motion at
-  ``s' = e_i`` without the drift (``xi = -A_i``). Ranks are those of the strong accessibility
-  algebra (definition sad): ``g_j`` and every bracket ``[X_k, [..., [X_1, g_j]]]`` with
-  ``X`` in ``{f, g_1..g_n}``.
-- ``impulse="zero"``: the invariant set ``p = 0``; state ``(d1, d2, theta, s)`` of dimension
-  ``3 + n``, driftless (eq. (4.9), control_eq2), ranks of ``Lie{g_i}``.
+.. math::
 
-Depth ``d`` takes every right-nested bracket of at most ``d + 1`` fields (depth 1 is the paper's
-6 x 6 test). Brackets ``[X, Y] = DY X - DX Y`` are computed in Rust with exact Jacobians: the
-fields are evaluated on truncated Taylor polynomials (for the full swimmer, from the exact
-shape derivatives of ``A`` and ``M_r^-1``), so no finite differences enter. The sympy brackets
-of :class:`SymbolicSystem` and of :class:`swimrs.paper.ClosedFormModel` are exact.
+   \dot q = f(q) + \sum_i g_i(q)\, u_i, \qquad u = \dot s:
 
-**Rank tolerance.** The bracket columns are scaled to unit length (a bracket of depth ``k``
-carries ``eps^(2k+2)`` and the units of the state; the rank must not depend on them); columns
-shorter than ``1e-12`` times the longest count as zero; the rank is the number of singular
-values above ``tol * sigma_max``, default ``tol = 1e-8`` (the full model's fields carry
-discretisation errors near ``1e-12``; a rank decision closer than that is not a decision).
+- ``impulse="free"``: state :math:`q = (d_1, d_2, \theta, p_1, p_2, p_3, s)` of dimension
+  :math:`6 + n`; the drift :math:`f` is the motion at :math:`\dot s = 0`
+  (:math:`\xi = M_r^{-1} p`), :math:`g_i` the motion at :math:`\dot s = e_i` without the drift
+  (:math:`\xi = -A_i`). Ranks are those of the strong accessibility algebra (definition sad):
+  :math:`g_j` and every bracket :math:`[X_k, [\dots, [X_1, g_j]]]` with
+  :math:`X \in \{f, g_1, \dots, g_n\}`.
+- ``impulse="zero"``: the invariant set :math:`p = 0`; state :math:`(d_1, d_2, \theta, s)` of
+  dimension :math:`3 + n`, driftless (equation (4.9), control_eq2), ranks of
+  :math:`\mathrm{Lie}\{g_i\}`.
+
+Depth :math:`d` takes every right-nested bracket of at most :math:`d + 1` fields (depth 1 is the
+paper's 6 × 6 test). Brackets :math:`[X, Y] = DY\, X - DX\, Y` are computed in Rust with exact
+Jacobians: the fields are evaluated on truncated Taylor polynomials (for the full swimmer, from
+the exact shape derivatives of :math:`A` and :math:`M_r^{-1}`), so no finite differences enter.
+The sympy brackets of :class:`SymbolicSystem` and of :class:`swimrs.paper.ClosedFormModel` are
+exact.
+
+**Rank tolerance.** The bracket columns are scaled to unit length (a bracket of depth :math:`k`
+carries :math:`\varepsilon^{2k+2}` and the units of the state; the rank must not depend on
+them); columns shorter than :math:`10^{-12}` times the longest count as zero; the rank is the
+number of singular values above :math:`\mathrm{tol} \cdot \sigma_\mathrm{max}`, default
+``tol = 1e-8`` (the full model's fields carry discretisation errors near :math:`10^{-12}`; a rank
+decision closer than that is not a decision).
 """
 
 from __future__ import annotations

@@ -1,19 +1,26 @@
-"""Geometric phase: the curvature prediction of the net motion of small closed strokes.
+r"""Geometric phase: the curvature prediction of the net motion of small closed strokes.
 
-For a closed stroke ``alpha`` with ``p = 0`` the net motion is ``g_disp = exp(z(alpha))`` with
-(the paper's section *Curvature of the connection*, expanded about the start ``alpha(0)``)
+For a closed stroke :math:`\alpha` with :math:`p = 0` the net motion is
+:math:`g_\mathrm{disp} = \exp z(\alpha)` with (the paper's section *Curvature of the
+connection*, expanded about the start :math:`\alpha(0)`)
 
-``z = -(1/2) F_ij I_ij + (1/3) (F_ij,k + [A_i, F_jk]) I_ijk + O(r^4)``,
+.. math::
 
-``I_ij = int_{t1<t2} ds^i(t1) ds^j(t2)`` and ``I_ijk`` the third iterated integral,
-``F_ij = d_i A_j - d_j A_i - [A_i, A_j]``, ``F_ij,k = d_k F_ij``, all at ``alpha(0)``.
+   z = -\tfrac12 F_{ij} I_{ij} + \tfrac13 \bigl(F_{ij,k} + [A_i, F_{jk}]\bigr) I_{ijk}
+       + O(r^4),
 
-The paper prints the third-order coefficient with ``- [A_i, F_jk]``; with that sign the
-remainder is only O(r^3) (``printed=True`` reproduces it); with ``+`` it is O(r^4), in agreement
-with the Magnus expansion [Magnus] of ``g' = g (-A s')`` (tests check both).
+where :math:`I_{ij} = \int_{t_1 < t_2} ds^i(t_1)\, ds^j(t_2)` and :math:`I_{ijk}` is the third
+iterated integral, :math:`F_{ij} = \partial_i A_j - \partial_j A_i - [A_i, A_j]` and
+:math:`F_{ij,k} = \partial_k F_{ij}`, all at :math:`\alpha(0)`.
 
-Conventions: ``A_i`` is column ``i`` of the connection (``xi = M_r^-1 p - A s'``) read as
-``(v1, v2, w)`` in se(2); ``[(v, w), (v', w')] = (w J v' - w' J v, 0)``, ``J(v1, v2) = (-v2, v1)``.
+The paper prints the third-order coefficient with :math:`-[A_i, F_{jk}]`; with that sign the
+remainder is only :math:`O(r^3)` (``printed=True`` reproduces it); with :math:`+` it is
+:math:`O(r^4)`, in agreement with the Magnus expansion [Magnus] of
+:math:`\dot g = g\,(-A \dot s)` (tests check both).
+
+Conventions: :math:`A_i` is column :math:`i` of the connection
+(:math:`\xi = M_r^{-1} p - A \dot s`) read as :math:`(v_1, v_2, w)` in se(2);
+:math:`[(v, w), (v', w')] = (w J v' - w' J v, 0)` with :math:`J(v_1, v_2) = (-v_2, v_1)`.
 """
 
 from __future__ import annotations
@@ -44,8 +51,9 @@ _F = NDArray[np.float64]
 
 
 def se2_bracket(x: _F, y: _F) -> _F:
-    """``[(v, w), (v', w')] = (w J v' - w' J v, 0)``, ``J(v1, v2) = (-v2, v1)``: the matrix
-    commutator of se(2) in the coordinates ``(v1, v2, w)``; works on trailing axes of size 3
+    r"""The se(2) bracket :math:`[(v, w), (v', w')] = (w J v' - w' J v, 0)` with
+    :math:`J(v_1, v_2) = (-v_2, v_1)`: the matrix commutator of se(2) in the coordinates
+    ``(v1, v2, w)``; works on trailing axes of size 3
     (leading axes broadcast). Entries must be finite and within ``+-1e100``.
 
     Example
@@ -69,7 +77,8 @@ def se2_bracket(x: _F, y: _F) -> _F:
 
 
 def se2_exp(z: _F) -> _F:
-    """``exp`` of ``z = (v1, v2, w)`` in se(2), as the net motion ``(dx, dy, dtheta)``;
+    """The exponential of :math:`z = (v_1, v_2, w)` in se(2), as the net motion
+    ``(dx, dy, dtheta)``;
     entries finite and within ``+-1e100``.
 
     Example
@@ -93,9 +102,11 @@ def se2_exp(z: _F) -> _F:
 def iterated_integrals(
     gait: GaitLike, period: float, n: int, panels: int = 64, nodes: int = 24
 ) -> tuple[_F, _F]:
-    """Iterated integrals of a stroke over one period, about its start ``s(0)``:
-    ``I2[i, j] = int u^i ds^j`` and ``I3[i, j, k] = int (int u^i ds^j) ds^k`` with
-    ``u = s - s(0)`` (Chebyshev spectral integration on ``panels`` panels).
+    r"""Iterated integrals of a stroke over one period, about its start :math:`s(0)`.
+
+    :math:`I_2[i, j] = \oint u^i\, ds^j` and
+    :math:`I_3[i, j, k] = \oint \bigl(\int u^i\, ds^j\bigr)\, ds^k` with
+    :math:`u = s - s(0)` (Chebyshev spectral integration on ``panels`` panels).
 
     Returns
     -------
@@ -138,8 +149,10 @@ def iterated_integrals(
 
 
 def curvature_derivative(a: _F, da: _F, d2a: _F) -> _F:
-    """``dF[c, i, j, k] = d_k F_ij`` from ``A`` (3, n), ``dA`` (n, 3, n), ``d2A`` (n, n, 3, n)
-    (entries finite and within ``+-1e100``).
+    r"""The shape derivative of the curvature, ``dF[c, i, j, k]`` :math:`= \partial_k F_{ij}`.
+
+    From ``A`` (3, n), ``dA`` (n, 3, n), ``d2A`` (n, n, 3, n) (entries finite and within
+    ``+-1e100``).
 
     Example
     -------
@@ -180,7 +193,7 @@ def curvature_derivative(a: _F, da: _F, d2a: _F) -> _F:
 
 
 def geometric_phase(model: Model, gait: GaitLike, order: int = 3, printed: bool = False) -> _F:
-    """Curvature prediction of the net motion of one period of a closed stroke with ``p = 0``.
+    r"""Curvature prediction of the net motion of one period of a closed stroke with ``p = 0``.
 
     Parameters
     ----------
@@ -189,9 +202,10 @@ def geometric_phase(model: Model, gait: GaitLike, order: int = 3, printed: bool 
         ClosedFormModel only for ``order=2`` (it has no connection derivatives).
     gait : closed Gait
     order : {2, 3}
-        2: ``exp(-(1/2) F_ij I_ij)``; 3: with the third-order term.
+        2: :math:`\exp(-\tfrac12 F_{ij} I_{ij})`; 3: with the third-order term.
     printed : bool
-        Use the paper's printed third-order coefficient ``(F_ij,k - [A_i, F_jk]) / 3``.
+        Use the paper's printed third-order coefficient
+        :math:`\tfrac13 (F_{ij,k} - [A_i, F_{jk}])`.
 
     Returns
     -------

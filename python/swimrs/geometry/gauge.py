@@ -43,7 +43,8 @@ _F = NDArray[np.float64]
 
 
 def adjoint(omega: _F, xi: _F) -> _F:
-    """``Ad_Omega (v, w) = (R v - w J d, w)`` for ``Omega = (d1, d2, phi)``; ``xi`` (..., 3).
+    r"""The adjoint action :math:`\mathrm{Ad}_\Omega (v, w) = (R v - w J d, w)` for
+    :math:`\Omega = (d_1, d_2, \phi)`; ``xi`` (..., 3).
 
     Entries must be finite and within ``+-1e100`` (:class:`swimrs.InputError` otherwise).
 
@@ -78,7 +79,7 @@ def _shape(model: Any, s: Any) -> _F:
 
 
 class Gauge:
-    """A shape-dependent rigid offset ``Omega(s) = (d1(s), d2(s), phi(s))``.
+    r"""A shape-dependent rigid offset :math:`\Omega(s) = (d_1(s), d_2(s), \phi(s))`.
 
     Parameters
     ----------
@@ -139,7 +140,7 @@ class Gauge:
         return np.asarray(out, dtype=np.float64)
 
     def curvature(self, model: Model, s: ArrayLike) -> _F:
-        """The transformed curvature ``F~ = Ad_Omega F`` (3, n, n)."""
+        r"""The transformed curvature :math:`\tilde F = \mathrm{Ad}_\Omega F` (3, n, n)."""
         s = _shape(model, s)
         om, _ = self._at(s)
         f = np.asarray(model.curvature(s), dtype=float)

@@ -1,13 +1,15 @@
-"""Holonomy and the split of a stroke's motion into geometric and dynamic phase.
+r"""Holonomy and the split of a stroke's motion into geometric and dynamic phase.
 
-For a closed stroke of period ``T`` the net motion ``g(0)^-1 g(T)`` is the holonomy (with
-``p = 0``, a purely geometric phase). With an initial impulse the body-frame velocity is
-``xi = M_r^-1 p - A(s) s'`` (eq. (3.55), dynamic_phase); the paper calls the integral of the
-first part the dynamic phase (eqs. (3.57), theta_dyn_phase, (3.59), state_dyn_phase) and of the
-second the geometric one:
+For a closed stroke of period :math:`T` the net motion :math:`g(0)^{-1} g(T)` is the holonomy
+(with :math:`p = 0`, a purely geometric phase). With an initial impulse the body-frame velocity
+is :math:`\xi = M_r^{-1} p - A(s)\, \dot s` (equation (3.55), dynamic_phase); the paper calls
+the integral of the first part the dynamic phase (equations (3.57), theta_dyn_phase, and
+(3.59), state_dyn_phase) and of the second the geometric one:
 
-``Delta theta = int (M_r^-1 p)_3 dt + int (-A s')_3 dt``,
-``Delta d = int R(theta) (M_r^-1 p)_{1,2} dt + int R(theta) (-A s')_{1,2} dt``.
+.. math::
+
+   \Delta\theta = \int (M_r^{-1} p)_3\, dt + \int (-A \dot s)_3\, dt, \qquad
+   \Delta d = \int R(\theta)\, (M_r^{-1} p)_{1,2}\, dt + \int R(\theta)\, (-A \dot s)_{1,2}\, dt.
 
 Both are integrated beside the motion, by the same steps; their sum is checked against the
 total on every call.

@@ -121,7 +121,10 @@ class Gait:
 
 
 class Fourier(Gait):
-    """``s(t) = mean + sum_h cos[h] cos(h w t) + sin[h] sin(h w t)``, ``w = 2 pi / period``.
+    r"""A Fourier stroke,
+    :math:`s(t) = \bar s + \sum_h \bigl(a_h \cos(h \omega t) + b_h \sin(h \omega t)\bigr)`
+    with :math:`\omega = 2\pi / T`: ``mean`` is :math:`\bar s`, ``cos[h]`` :math:`a_h`,
+    ``sin[h]`` :math:`b_h` and ``period`` :math:`T`.
 
     Parameters
     ----------
@@ -129,9 +132,10 @@ class Fourier(Gait):
         Between ``1e-100`` and ``1e100``.
     mean : (n,) float array
     cos, sin : (H, n) float arrays
-        Coefficients of the harmonics ``h = 1..H``. The bounds ``|mean| + sum_h |cos[h]| +
-        |sin[h]|`` of ``|s|`` and ``w sum_h h (|cos[h]| + |sin[h]|)`` of ``|s'|`` must be finite
-        (refused otherwise: the stroke would evaluate to inf or NaN).
+        Coefficients of the harmonics :math:`h = 1, \dots, H`. The bounds
+        :math:`|\bar s| + \sum_h (|a_h| + |b_h|)` of :math:`|s|` and
+        :math:`\omega \sum_h h\, (|a_h| + |b_h|)` of :math:`|\dot s|` must be finite (refused
+        otherwise: the stroke would evaluate to inf or NaN).
 
     Example
     -------
@@ -195,8 +199,9 @@ def check_plane(plane: Sequence[int], n_params: int) -> tuple[int, int]:
 
 
 class Ellipse(Fourier):
-    """An ellipse in the plane ``(i, j)`` of shape space, counter-clockwise from ``phase``:
-    ``s_i = c_i + a cos(w t + phase)``, ``s_j = c_j + b sin(w t + phase)``.
+    r"""An ellipse in the plane ``(i, j)`` of shape space, counter-clockwise from ``phase``:
+    :math:`s_i = c_i + a \cos(\omega t + \varphi)`, :math:`s_j = c_j + b \sin(\omega t + \varphi)`
+    with :math:`\omega = 2\pi / T`.
 
     Parameters
     ----------

@@ -29,7 +29,8 @@ def lie_bracket_sympy(x: sp.Matrix, y: sp.Matrix, states: Sequence[sp.Symbol]) -
 
 
 class SymbolicSystem:
-    """A control-affine system ``q' = f(q) + sum_i g_i(q) u_i`` given by sympy expressions.
+    r"""A control-affine system :math:`\dot q = f(q) + \sum_i g_i(q)\, u_i` given by sympy
+    expressions.
 
     Parameters
     ----------

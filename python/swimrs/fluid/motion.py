@@ -59,11 +59,14 @@ def _times(traj: Any, t: Any) -> tuple[NDArray[np.intp], bool]:
 def kinematics(
     model: Model, traj: Trajectory, index: int, gait: GaitLike | None = None
 ) -> Kinematics:
-    """The body's velocity and acceleration at output ``index`` of a free motion, from the
-    equations of motion (eq. (3.44), Ham_reconstr): ``xi = M_r^-1 (p - N s')`` and
-    ``xi' = M_r^-1 (p' - M_r' xi - N' s' - N s'')`` with ``p' = (theta' p2, -theta' p1,
-    d2*' p1 - d1*' p2)`` and the exact shape derivatives of ``M_r`` and ``N``; ``s''`` from the
-    stroke (``gait``, default ``traj.gait``).
+    r"""The body's velocity and acceleration at output ``index`` of a free motion, from the
+    equations of motion (eq. (3.44), Ham_reconstr).
+
+    :math:`\xi = M_r^{-1} (p - N \dot s)` and
+    :math:`\dot\xi = M_r^{-1} (\dot p - \dot M_r\, \xi - \dot N \dot s - N \ddot s)` with
+    :math:`\dot p = (\dot\theta p_2,\ -\dot\theta p_1,\ \dot d_2^* p_1 - \dot d_1^* p_2)` and
+    the exact shape derivatives of :math:`M_r` and :math:`N`; :math:`\ddot s` from the stroke
+    (``gait``, default ``traj.gait``).
 
     Example
     -------
@@ -311,11 +314,14 @@ def hydrodynamic_force(
 def body_momentum_rate(
     model: Model, traj: Trajectory, t: ArrayLike, gait: GaitLike | None = None
 ) -> _F:
-    """The rate of change of the body's own momentum — linear (lab frame) and angular about the
-    centre of mass — from the equations of motion: ``P = B (xi, s')`` with ``B`` the body's
-    rigid rows, ``P' = B (xi', s'') + (dB/ds . s') (xi, s')``, the linear part turned to the lab
-    (``R (P'_lin + theta' J P_lin)``). (3,) for a scalar ``t``, (k, 3) for an array: the
-    quantity :func:`hydrodynamic_force` equals along a motion.
+    r"""The rate of change of the body's own momentum — linear (lab frame) and angular about the
+    centre of mass — from the equations of motion.
+
+    :math:`P = B\, (\xi, \dot s)` with :math:`B` the body's rigid rows,
+    :math:`\dot P = B\, (\dot\xi, \ddot s) + (\partial_s B \cdot \dot s)\, (\xi, \dot s)`, the
+    linear part turned to the lab,
+    :math:`R\, (\dot P_\mathrm{lin} + \dot\theta J P_\mathrm{lin})`. (3,) for a scalar ``t``,
+    (k, 3) for an array: the quantity :func:`hydrodynamic_force` equals along a motion.
 
     Example
     -------

@@ -1,40 +1,55 @@
-"""The paper's closed-form small-eps model, derived symbolically and evaluated in Rust.
+r"""The paper's closed-form small-:math:`\varepsilon` model, derived symbolically and evaluated
+in Rust.
 
 Zoppello & Cardin print the control system of the Mason–Burdick swimmer (eqs. (4.8), control_eq,
-control_eq2 for ``p* = 0``; control_eq_p, control_eq_p2 for ``p* != 0``) with
-``mu = 2 pi rho / (M + pi rho)``. :class:`ClosedFormModel` builds the same system from what the
-paper's equations of motion (Ham_reconstr) imply for the radial family
-``r = 1 + eps sum s_j f_j(sigma)`` (modes of wavenumber >= 2), body frame at the centre of mass:
+control_eq2 for :math:`p^* = 0`; control_eq_p, control_eq_p2 for :math:`p^* \ne 0`) with
+:math:`\mu = 2\pi\rho / (M + \pi\rho)`. :class:`ClosedFormModel` builds the same system from
+what the paper's equations of motion (Ham_reconstr) imply for the radial family
+:math:`r = 1 + \varepsilon \sum_j s_j f_j(\sigma)` (modes of wavenumber :math:`\ge 2`), body
+frame at the centre of mass:
 
-- ``M_r(s) = diag(M + pi rho, M + pi rho, M/2) + eps M_1(s) + O(eps^2)``,
-- ``N(s) = eps^2 N_2(s) + O(eps^3)`` and ``A = M_r^-1 N = eps^2 M_r(0)^-1 N_2(s) + O(eps^3)``,
+- :math:`M_r(s) = \mathrm{diag}(M + \pi\rho, M + \pi\rho, M/2) + \varepsilon M_1(s)
+  + O(\varepsilon^2)`,
+- :math:`N(s) = \varepsilon^2 N_2(s) + O(\varepsilon^3)` and
+  :math:`A = M_r^{-1} N = \varepsilon^2 M_r(0)^{-1} N_2(s) + O(\varepsilon^3)`,
 
 by a perturbation expansion of the exterior Neumann problem about the unit circle, done exactly
-in sympy with Laurent polynomials in ``z = e^{i sigma}`` (:func:`derive`). For the Mason–Burdick
-modes ``(cos 2σ, cos 3σ, sin 3σ)`` the result is
+in sympy with Laurent polynomials in :math:`z = e^{i\sigma}` (:func:`derive`). For the
+Mason–Burdick modes :math:`(\cos 2\sigma, \cos 3\sigma, \sin 3\sigma)` the result is
 
-``N_2 = pi rho [[-2 s2, 0, 0], [-2 s3, 0, 0], [0, -s3, s2]]``, so the body velocity
-``xi = -A s'`` is ``eps^2 (mu s2 s1', mu s3 s1', (2 pi rho / M)(s3 s2' - s2 s3'))``.
+.. math::
+
+   N_2 = \pi\rho \begin{pmatrix} -2 s_2 & 0 & 0 \\ -2 s_3 & 0 & 0 \\ 0 & -s_3 & s_2
+   \end{pmatrix},
+
+so the body velocity :math:`\xi = -A \dot s` is
+:math:`\varepsilon^2 \bigl(\mu s_2 \dot s_1,\ \mu s_3 \dot s_1,\ (2\pi\rho / M)(s_3 \dot s_2 -
+s_2 \dot s_3)\bigr)`.
 
 Differences from the printed fields (``printed=True`` keeps them exactly as printed):
 
-1. Translation rows. Printed ``-(1-mu) s2, -(1-mu) s3`` for ``u1``, ``-s1`` (x) for ``u2`` and
-   ``-s1`` (y) for ``u3``; derived ``mu s2, mu s3`` and ``0, 0``. The difference is exactly
-   ``-eps^2 d x_cm / d s_j`` with ``x_cm = eps^2 (s1 s2 + i s1 s3)`` the centre of mass in the
-   polar coordinates of the family: the printed translations are those of the centre of the
-   reference circle, not of the centre of mass the paper says it uses. In vacuum (``rho = 0``)
-   the printed fields move the centre of mass, which momentum conservation forbids. Both are
-   related by the gauge change of eq. (2.19), gauge_equations, so closed strokes give the same net
-   motion to leading order.
-2. Rotation rows agree: ``+-(2 pi rho / M) s3, s2``.
-3. Impulse rows as printed contradict Ham_reconstr: in ``g_1`` the ``p3`` row should be
-   ``-(1-mu)(s3 p1 - s2 p2)`` (printed ``+``), in ``g_3`` ``-s1 p1`` (printed ``-s1 p2``), and
-   in the drift the ``p2`` row should be ``-(M^-1 p)_3 p1`` (printed ``+``).
-4. ``eps^2`` also multiplies the shape rows in the printed fields (``s_i' = eps^2 u_i``); read
-   literally the body would move at O(1) per unit shape rate. The printed model is simulated
-   with ``s' = u``, the only reading consistent with the paper's eps^2 scaling.
-5. The paper's map from ``s`` to the conformal coefficients (``a_1 = 2 eps s_1``, ...) has a
-   factor 2 too many: ``|chi|^2 = 1 + 2 sum(a_k cos (k+1)σ + b_k sin (k+1)σ) + ...``.
+1. Translation rows. Printed :math:`-(1-\mu) s_2, -(1-\mu) s_3` for :math:`u_1`,
+   :math:`-s_1` (x) for :math:`u_2` and :math:`-s_1` (y) for :math:`u_3`; derived
+   :math:`\mu s_2, \mu s_3` and :math:`0, 0`. The difference is exactly
+   :math:`-\varepsilon^2\, \partial x_\mathrm{cm} / \partial s_j` with
+   :math:`x_\mathrm{cm} = \varepsilon^2 (s_1 s_2 + i s_1 s_3)` the centre of mass in the polar
+   coordinates of the family: the printed translations are those of the centre of the
+   reference circle, not of the centre of mass the paper says it uses. In vacuum
+   (:math:`\rho = 0`) the printed fields move the centre of mass, which momentum conservation
+   forbids. Both are related by the gauge change of eq. (2.19), gauge_equations, so closed
+   strokes give the same net motion to leading order.
+2. Rotation rows agree: :math:`\pm (2\pi\rho / M)\, s_3, s_2`.
+3. Impulse rows as printed contradict Ham_reconstr: in :math:`g_1` the :math:`p_3` row should
+   be :math:`-(1-\mu)(s_3 p_1 - s_2 p_2)` (printed :math:`+`), in :math:`g_3`
+   :math:`-s_1 p_1` (printed :math:`-s_1 p_2`), and in the drift the :math:`p_2` row should be
+   :math:`-(M^{-1} p)_3\, p_1` (printed :math:`+`).
+4. :math:`\varepsilon^2` also multiplies the shape rows in the printed fields
+   (:math:`\dot s_i = \varepsilon^2 u_i`); read literally the body would move at O(1) per unit
+   shape rate. The printed model is simulated with :math:`\dot s = u`, the only reading
+   consistent with the paper's :math:`\varepsilon^2` scaling.
+5. The paper's map from :math:`s` to the conformal coefficients
+   (:math:`a_1 = 2 \varepsilon s_1`, ...) has a factor 2 too many:
+   :math:`|\chi|^2 = 1 + 2 \sum_k \bigl(a_k \cos (k+1)\sigma + b_k \sin (k+1)\sigma\bigr) + \dots`.
 
 Example
 -------
@@ -302,7 +317,7 @@ class ClosedFormModel(Model):
         )
 
     def mass_matrix(self, s: ArrayLike) -> NDArray[np.float64]:
-        """``M_r(s)`` to first order in eps, (3, 3)."""
+        r"""The mass matrix :math:`M_r(s)` to first order in :math:`\varepsilon`, (3, 3)."""
         a = self._s(s)
         return np.asarray(self._m0 + np.einsum("l,lij->ij", a, self._m1), dtype=np.float64)
 
@@ -313,18 +328,21 @@ class ClosedFormModel(Model):
         return _arrays.bounded(self.shape._s(s), "shape parameter s")
 
     def connection(self, s: ArrayLike) -> NDArray[np.float64]:
-        """The derived leading-order connection ``A(s)`` (3, n); ``xi = M_r^-1 p - A s'``."""
+        r"""The derived leading-order connection :math:`A(s)` (3, n), with
+        :math:`\xi = M_r^{-1} p - A \dot s`."""
         return np.asarray(self._core.connection(self._s(s)), dtype=np.float64)
 
     def connection_sympy(self) -> sp.Matrix:
-        """``A(s) = eps^2 M_r(0)^-1 N_2(s)`` as a sympy matrix in ``s``, ``M``, ``rho``, ``eps``."""
+        r"""The connection :math:`A(s) = \varepsilon^2 M_r(0)^{-1} N_2(s)` as a sympy matrix in
+        ``s``, ``M``, ``rho``, ``eps``."""
         _, _, n2 = derive(self.modes)
         m0 = sp.diag(M + sp.pi * rho, M + sp.pi * rho, M / 2)
         return (eps**2 * m0.inv() * n2).applyfunc(sp.simplify)
 
     def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
-        """Curvature ``F[c, i, j] = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) of the derived
-        connection, with the conventions of :meth:`swimrs.Swimmer.curvature`."""
+        r"""Curvature ``F[c, i, j]`` (3, n, n) of the derived connection,
+        :math:`F_{ij} = \partial_i A_j - \partial_j A_i - [A_i, A_j]`, with the conventions of
+        :meth:`swimrs.Swimmer.curvature`."""
         a = self._s(s)
         conn = np.einsum("ijl,l->ij", self._c, a)
         da = self._c  # d_l A[:, j] = C[:, j, l]

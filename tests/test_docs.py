@@ -390,6 +390,17 @@ def test_every_public_method_of_swimmer_is_documented_and_linked(site):
 
 
 @pytest.mark.slow
+def test_gait_optimum_documents_its_fields(site):
+    import dataclasses
+
+    from swimrs import design
+
+    p = _parse(site / "api" / "swimrs.design.html")
+    for field in dataclasses.fields(design.GaitOptimum):
+        assert f"swimrs.design.GaitOptimum.{field.name}" in p.ids, field.name
+
+
+@pytest.mark.slow
 def test_api_summaries_are_whole_sentences_and_types_are_words(site):
     for page in (site / "api").rglob("*.html"):
         html = page.read_text(encoding="utf-8")

@@ -158,6 +158,10 @@ def test_every_code_block_runs(rel, at_least, tmp_path, monkeypatch):
             exec(compile(code, f"{rel} block {i + 1}", "exec"), ns)
         except Exception as e:  # pragma: no cover - the message is the point
             pytest.fail(f"{rel} code block {i + 1} raised {type(e).__name__}: {e}")
+        finally:
+            import matplotlib.pyplot as plt
+
+            plt.close("all")
 
 
 def test_readme_commands_are_the_ones_ci_runs():

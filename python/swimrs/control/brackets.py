@@ -163,10 +163,10 @@ def lie_brackets(
     impulse: str = "free",
     algebra: str = "strong",
 ) -> dict[str, NDArray[np.float64]]:
-    """Every bracket word of depth ``<= depth`` at ``q``, by name (``"g1"``, ``"[g1,g2]"``,
+    r"""Every bracket word of depth ``<= depth`` at ``q``, by name (``"g1"``, ``"[g1,g2]"``,
     ``"[f,[g1,g2]]"``), each a ``(dim,)`` array; exact Jacobians (see the module notes).
-    ``algebra="controls"`` leaves the drift out (the Lie algebra of ``g_1..g_n`` alone, the
-    object of theorem drift_not_zero).
+    ``algebra="controls"`` leaves the drift out (the Lie algebra of :math:`g_1, \dots, g_n`
+    alone, the object of theorem drift_not_zero).
 
     Example
     -------
@@ -294,7 +294,7 @@ def lie_rank(
     tol: float | None = None,
     algebra: str = "strong",
 ) -> LieRank:
-    """Dimension of the bracket distribution at ``q`` (the Lie algebra rank condition,
+    r"""Dimension of the bracket distribution at ``q`` (the Lie algebra rank condition,
     proposition driftless_controllability; the strong accessibility rank condition with
     ``impulse="free"``).
 
@@ -311,7 +311,7 @@ def lie_rank(
         Relative singular-value threshold on the unit-column matrix (default ``1e-8``).
     algebra : {"strong", "controls"}
         With a drift: ``"strong"`` (default) includes brackets with ``f``; ``"controls"`` is the
-        Lie algebra of ``g_1..g_n`` alone (theorem drift_not_zero).
+        Lie algebra of :math:`g_1, \dots, g_n` alone (theorem drift_not_zero).
 
     Returns
     -------

@@ -158,7 +158,7 @@ def check_tol(tol: Any) -> float:
 def vector_fields(
     model: ControlModel, q: ArrayLike, impulse: str = "free"
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Drift and control fields at the state ``q``.
+    r"""Drift and control fields at the state ``q``.
 
     Parameters
     ----------
@@ -173,7 +173,7 @@ def vector_fields(
     f : (dim,) float array
         The drift (zeros for a driftless system).
     G : (dim, n) float array
-        Column ``i`` is ``g_i(q)``.
+        Column ``i`` is :math:`g_i(q)`.
 
     Example
     -------

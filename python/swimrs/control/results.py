@@ -23,8 +23,8 @@ ControlModel = Model | SymbolicSystem
 
 @dataclass
 class Scan:
-    """What every rank scan has (:class:`ScanResult`, :class:`ScanSummary`): its settings, the
-    rank :attr:`histogram`, the :meth:`quantiles` of ``sigma_min / sigma_max``, the
+    r"""What every rank scan has (:class:`ScanResult`, :class:`ScanSummary`): its settings, the
+    rank :attr:`histogram`, the :meth:`quantiles` of :math:`\sigma_{\min}/\sigma_{\max}`, the
     :meth:`most_singular` states, a JSON-ready :meth:`summary` and :meth:`save`."""
 
     dim: int
@@ -48,11 +48,11 @@ class Scan:
         raise NotImplementedError
 
     def quantiles(self, qs: tuple[float, ...] = (0.0, 0.01, 0.5, 0.99, 1.0)) -> dict[float, float]:
-        """Quantiles of ``sigma_min / sigma_max``, each ``q`` in ``[0, 1]``."""
+        r"""Quantiles of :math:`\sigma_{\min}/\sigma_{\max}`, each ``q`` in ``[0, 1]``."""
         raise NotImplementedError
 
     def most_singular(self, k: int = 10) -> NDArray[np.float64]:
-        """The ``k`` states with the smallest ``sigma_min / sigma_max``, ``(k, dim)``."""
+        r"""The ``k`` states with the smallest :math:`\sigma_{\min}/\sigma_{\max}`, ``(k, dim)``."""
         raise NotImplementedError
 
     def _singular(self, k: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -114,8 +114,8 @@ class ScanResult(Scan):
 
     @property
     def ratio(self) -> NDArray[np.float64]:
-        """``sigma_min / sigma_max`` per state, ``(n,)``; 0 for a state whose fields all vanish
-        (rank 0, every singular value 0), as the streamed summary counts it."""
+        r"""The ratio :math:`\sigma_{\min}/\sigma_{\max}` per state, ``(n,)``; 0 for a state whose
+        fields all vanish (rank 0, every singular value 0), as the streamed summary counts it."""
         sv = self.singular_values
         top = sv[:, 0]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -129,11 +129,11 @@ class ScanResult(Scan):
         return {int(a): int(b) for a, b in zip(r, c, strict=True)}
 
     def quantiles(self, qs: tuple[float, ...] = (0.0, 0.01, 0.5, 0.99, 1.0)) -> dict[float, float]:
-        """Quantiles of ``sigma_min / sigma_max``, each ``q`` in ``[0, 1]``."""
+        r"""Quantiles of :math:`\sigma_{\min}/\sigma_{\max}`, each ``q`` in ``[0, 1]``."""
         return {q: float(np.quantile(self.ratio, _quantile(q))) for q in _quantile_list(qs)}
 
     def most_singular(self, k: int = 10) -> NDArray[np.float64]:
-        """The ``k`` states with the smallest ``sigma_min / sigma_max``, ``(k, dim)``."""
+        r"""The ``k`` states with the smallest :math:`\sigma_{\min}/\sigma_{\max}`, ``(k, dim)``."""
         kk = _arrays.integer(k, "k", 0)
         return self.states[np.argsort(self.ratio, kind="stable")[:kk]]
 
@@ -142,9 +142,9 @@ class ScanResult(Scan):
         return self.states[order], self.ratio[order]
 
     def to_pandas(self) -> pandas.DataFrame:
-        """The scan as a ``pandas.DataFrame``: one row per state, the state's coordinates
-        (columns named as :attr:`names`), ``rank``, ``ratio`` (``sigma_min / sigma_max``) and
-        the singular values ``sv1..``. Needs pandas (``pip install pandas``).
+        r"""The scan as a ``pandas.DataFrame``: one row per state, the state's coordinates
+        (columns named as :attr:`names`), ``rank``, ``ratio`` (:math:`\sigma_{\min}/\sigma_{\max}`)
+        and the singular values ``sv1..``. Needs pandas (``pip install pandas``).
 
         Example
         -------
@@ -215,10 +215,10 @@ RATIO_FLOOR = 1e-20
 
 @dataclass
 class ScanSummary(Scan):
-    """A rank scan kept as a summary (``rank_scan(..., keep="summary")``): the rank histogram,
-    the distribution of ``sigma_min / sigma_max`` as a histogram of its logarithm (quantiles to
-    ``1 / RATIO_BINS_PER_DECADE`` of a decade; minimum and maximum exact) and the ``k`` most
-    singular states, in memory independent of the number of states."""
+    r"""A rank scan kept as a summary (``rank_scan(..., keep="summary")``): the rank histogram,
+    the distribution of :math:`\sigma_{\min}/\sigma_{\max}` as a histogram of its logarithm
+    (quantiles to ``1 / RATIO_BINS_PER_DECADE`` of a decade; minimum and maximum exact) and the
+    ``k`` most singular states, in memory independent of the number of states."""
 
     count: int
     rank_counts: NDArray[np.int64]
@@ -240,10 +240,11 @@ class ScanSummary(Scan):
         return {int(r): int(c) for r, c in enumerate(self.rank_counts) if c}
 
     def quantiles(self, qs: tuple[float, ...] = (0.0, 0.01, 0.5, 0.99, 1.0)) -> dict[float, float]:
-        """Quantiles of ``sigma_min / sigma_max`` from the histogram: the geometric middle of
-        the bin holding each quantile (within a factor ``10**(0.5 / RATIO_BINS_PER_DECADE)``,
-        0.12 %, of the exact quantile, for ratios above ``RATIO_FLOOR``); 0 and 1 give the exact
-        minimum and maximum."""
+        r"""Quantiles of :math:`\sigma_{\min}/\sigma_{\max}` from the histogram.
+
+        The geometric middle of the bin holding each quantile (within a factor
+        ``10**(0.5 / RATIO_BINS_PER_DECADE)``, 0.12 %, of the exact quantile, for ratios above
+        ``RATIO_FLOOR``); 0 and 1 give the exact minimum and maximum."""
         cum = np.cumsum(self.ratio_counts)
         edges = ratio_edges()
         out = {}
@@ -260,7 +261,8 @@ class ScanSummary(Scan):
         return out
 
     def most_singular(self, k: int = 10) -> NDArray[np.float64]:
-        """The ``k`` kept states with the smallest ``sigma_min / sigma_max``, ``(k, dim)``."""
+        r"""The ``k`` kept states with the smallest :math:`\sigma_{\min}/\sigma_{\max}`,
+        ``(k, dim)``."""
         kk = _arrays.integer(k, "k", 0, len(self.singular_states))
         return self.singular_states[:kk]
 

@@ -41,7 +41,7 @@ def rank_scan(
     most_singular: int = 10,
     stream: str | Path | None = None,
 ) -> ScanResult | ScanSummary:
-    """Ranks at ``n`` states drawn uniformly in the box ``[low, high]``.
+    r"""Ranks at ``n`` states drawn uniformly in the box ``[low, high]``.
 
     Parameters
     ----------
@@ -65,8 +65,8 @@ def rank_scan(
     keep : {"all", "summary"}
         ``"all"`` keeps every state (``n * (2 dim + 1)`` floats, refused above the output limit
         of :func:`swimrs.set_output_limit`); ``"summary"`` keeps the rank histogram, the
-        distribution of ``sigma_min / sigma_max`` and the ``most_singular`` states, in memory
-        independent of ``n`` (a scan of 10**10 states runs in constant memory).
+        distribution of :math:`\sigma_{\min}/\sigma_{\max}` and the ``most_singular`` states, in
+        memory independent of ``n`` (a scan of 10**10 states runs in constant memory).
     most_singular : int
         States with the smallest ratio a summary keeps (``0..10**6``).
     stream : str or path, optional
@@ -77,7 +77,8 @@ def rank_scan(
     -------
     ScanResult
         ``keep="all"``: ``states (n, dim)``, ``ranks (n,)``, ``singular_values (n, dim)``, with
-        ``histogram``, ``quantiles()`` of ``sigma_min / sigma_max`` and ``most_singular()``.
+        ``histogram``, ``quantiles()`` of :math:`\sigma_{\min}/\sigma_{\max}` and
+        ``most_singular()``.
     ScanSummary
         ``keep="summary"``: the same ``histogram``, ``quantiles()``, ``most_singular()``,
         ``summary()`` and ``save()``, and ``files`` (the streamed chunks).

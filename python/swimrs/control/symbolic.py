@@ -13,7 +13,8 @@ from .._arrays import InputError
 
 
 def lie_bracket_sympy(x: sp.Matrix, y: sp.Matrix, states: Sequence[sp.Symbol]) -> sp.Matrix:
-    """``[X, Y] = DY X - DX Y`` (the paper's convention, via ``ad_f g = [f, g]``), exactly.
+    r"""The Lie bracket :math:`[X, Y] = DY\,X - DX\,Y`, exactly (the paper's convention, via
+    :math:`\mathrm{ad}_f g = [f, g]`).
 
     Example
     -------
@@ -37,7 +38,7 @@ class SymbolicSystem:
     states : sequence of sympy symbols
         The state coordinates ``q`` (dimension ``dim``).
     controls : sequence of sympy matrices or sequences, each of ``dim`` expressions
-        The control fields ``g_1 .. g_n``.
+        The control fields :math:`g_1, \dots, g_n`.
     drift : sympy matrix or sequence, optional
         The drift ``f``; ``None`` for a driftless system.
     invariants : dict of str to sympy expression, optional

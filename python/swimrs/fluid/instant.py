@@ -35,7 +35,7 @@ TOL_RANGE = (
 
 @dataclass
 class Kinematics:
-    """The instantaneous motion of the body.
+    r"""The instantaneous motion of the body.
 
     Attributes
     ----------
@@ -43,7 +43,7 @@ class Kinematics:
         Shape, shape velocity and shape acceleration.
     xi, xi_dot : (3,) arrays
         Body-frame velocity ``(d1*', d2*', theta')`` and its time derivative (in the body frame:
-        ``xi_dot = d xi / dt`` of the body-frame components).
+        :math:`\dot\xi = d\xi/dt` of the body-frame components).
     pose : (3,) array
         ``(d1, d2, theta)``, the body frame in the lab.
 

@@ -124,7 +124,7 @@ class Model:
 
     @property
     def n_params(self) -> int:
-        """Number of shape parameters ``n`` (a subclass sets it: ``self.n_params = n``)."""
+        """Number of shape parameters ``n``; a subclass sets it with ``self.n_params = n``."""
         return self._n_params
 
     @n_params.setter
@@ -132,7 +132,7 @@ class Model:
         self._n_params = int(n)
 
     def connection(self, s: ArrayLike) -> NDArray[np.float64]:
-        """Local connection ``A(s)`` (3, n): ``xi = M_r^-1 p - A s'``."""
+        r"""Local connection :math:`A(s)` (3, n): :math:`\xi = M_r^{-1} p - A \dot s`."""
         raise NotImplementedError
 
     def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
@@ -149,11 +149,13 @@ class Model:
     def shape_metric(
         self, s: ArrayLike, order: int = 0, progress: bool | None = None
     ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """The kinetic metric on shape space at zero impulse, ``G(s) = M_d - N^T M_r^-1 N``.
+        r"""The kinetic metric on shape space at zero impulse,
+        :math:`G(s) = M_d - N^T M_r^{-1} N`.
 
-        ``T = (1/2) s'^T G s'`` is the kinetic energy of body plus fluid when the body moves as
-        the connection says (``xi = -A s'``, zero impulse): eq. (3.38), kinetic_energy1 with the
-        rigid velocity eliminated, the Schur complement of ``M_r`` in the full mass matrix. It holds
+        :math:`T = \tfrac12 \dot s^T G \dot s` is the kinetic energy of body plus fluid when the
+        body moves as the connection says (:math:`\xi = -A \dot s`, zero impulse): eq. (3.38),
+        kinetic_energy1 with the rigid velocity eliminated, the Schur complement of :math:`M_r`
+        in the full mass matrix. It holds
         the fluid's energy and the body's own deformation energy of the body model (``M_d`` is
         body plus fluid), under the model's monopole policy.
 
@@ -180,9 +182,9 @@ class Model:
     def stroke_energy(
         self, gait: GaitLike, rtol: float = 1e-10, return_info: bool = False
     ) -> float | tuple[float, dict[str, float]]:
-        """``E = oint s'^T G(s) s' dt`` over one period of a closed stroke: twice the time
-        integral of the kinetic energy at zero impulse (:meth:`shape_metric`); the energy cost
-        of Hatton's inertial gaits normalises it by the period.
+        r""":math:`E = \oint \dot s^T G(s) \dot s \, dt` over one period of a closed stroke:
+        twice the time integral of the kinetic energy at zero impulse (:meth:`shape_metric`);
+        the energy cost of Hatton's inertial gaits normalises it by the period.
 
         The integrand is periodic and smooth, so the trapezoidal rule converges exponentially:
         ``N`` equispaced times are compared with their even half and doubled (16 to 4096) until

@@ -238,7 +238,8 @@ class Trajectory:
         }
 
     def net_motion(self, period: float | None = None) -> _F:
-        """Net rigid motion over each full period, as SE(2) elements ``g(t_k)^-1 g(t_k + T)``.
+        """Net rigid motion over each full period, as SE(2) elements
+        :math:`g(t_k)^{-1} g(t_k + T)`.
 
         Parameters
         ----------

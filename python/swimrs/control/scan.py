@@ -59,7 +59,7 @@ def rank_scan(
         Split the scan into chunks of ``chunk`` states run on the cluster's workers (or the
         executor's threads or processes, any start method).
     progress : bool or None
-        A tqdm bar (``None``: only on a terminal).
+        A tqdm bar (``None``: on a terminal or in a Jupyter kernel).
     chunk : int
         States per chunk (``1 <= chunk <= 10**7``): per Dask task, per summary step.
     keep : {"all", "summary"}

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import dataclasses
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -13,10 +13,12 @@ from ..gaits import Fourier
 from ..model import Model
 from .efficiency import COSTS, WALL, Constraint, Efficiency, check_direction, parse_bounds
 from .gradient import fourier_coefficients, net_motion_gradient
+from .monitor import Halt, Monitor
+from .results import GaitOptimum as GaitOptimum
 
 if TYPE_CHECKING:
-    from matplotlib.figure import Figure
     from numpy.typing import ArrayLike
+    from scipy.optimize import OptimizeResult
 
 
 def optimize_gait(
@@ -33,6 +35,8 @@ def optimize_gait(
     margin: float = 0.1,
     seed: int = 0,
     maxiter: int = 200,
+    progress: bool | None = None,
+    callback: Callable[[OptimizeResult], object] | None = None,
 ) -> GaitOptimum:
     """The Fourier stroke of ``order`` harmonics that moves furthest in ``direction`` per cost.
 
@@ -80,6 +84,19 @@ def optimize_gait(
         Admissibility margin in ``(0, 1)``.
     seed, maxiter : int
         Random starts; SLSQP iterations per order of the continuation (per start).
+    progress : bool or None
+        A tqdm bar over the SLSQP iterations, with the order and efficiency reached (``None``:
+        on a terminal or in a Jupyter kernel, once the run has taken two seconds).
+    callback : callable, optional
+        ``callback(intermediate_result)`` after every SLSQP iteration, SciPy's convention:
+        ``intermediate_result`` is a :class:`scipy.optimize.OptimizeResult` with ``x`` (the
+        present coefficients, ``(n (1 + 2h),)`` in the order of :func:`fourier_coefficients`),
+        ``fun`` (the objective SLSQP minimises, ``-efficiency``), ``efficiency``, ``gait``
+        (the present stroke, a :class:`~swimrs.gaits.Fourier`), ``order`` (``h``, the order of
+        the continuation), ``start`` (the index of the start) and ``nit`` (iterations so far,
+        over every order and start). Raising ``StopIteration`` stops the run: the best stroke
+        reached so far is returned (its order may be below ``order``) with ``stopped=True``.
+        ``progress`` and ``callback`` run in this process: not with a ``client``.
 
     Returns
     -------
@@ -92,6 +109,15 @@ def optimize_gait(
     >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
     >>> bool(opt.net[0] > 0), opt.cost_kind
     (True, 'euclidean_length')
+
+    Stopping early, once the efficiency passes a threshold:
+
+    >>> def enough(intermediate_result):
+    ...     if intermediate_result.efficiency > 0.002:
+    ...         raise StopIteration
+    >>> opt = design.optimize_gait(cf, 'x', order=2, margin=0.3, callback=enough)
+    >>> opt.stopped, bool(opt.efficiency > 0.002)
+    (True, True)
     """
     m = _arrays.model(model)
     w = check_direction(direction)
@@ -122,9 +148,20 @@ def optimize_gait(
     job = _Start(m, w, eff.cost_kind, h, T, mg, bounds, scale, iters, impulse)
     given = [k == 0 and first is not None for k in range(starts_n)]
     if client is None:
-        results = [job(t, g) for t, g in zip(thetas, given, strict=True)]
+        with Monitor(progress, callback, "optimize_gait") as monitor:
+            job.monitor = monitor if monitor.active else None
+            results = []
+            for k, (t, g) in enumerate(zip(thetas, given, strict=True)):
+                results.append(job(t, g, k))
+                if monitor.stopped:
+                    break
     else:
         _clients.check_client(client)
+        if progress or callback is not None:
+            raise _arrays.InputError(
+                "progress and callback run in this process: not with a client (each start "
+                "runs on the client's workers)"
+            )
         futures = [_clients.submit(client, job, t, g) for t, g in zip(thetas, given, strict=True)]
         results = _clients.results(futures)
     best = max(results, key=lambda r: r.efficiency)
@@ -178,11 +215,13 @@ class _Start:
         self.model, self.w, self.cost, self.h, self.period = model, w, cost, harmonics, period
         self.margin, self.bounds, self.scale = margin, bounds, scale
         self.iters, self.impulse = iters, impulse
+        #: Set by :func:`optimize_gait` for a run in this process with a bar or a callback.
+        self.monitor: Monitor | None = None
 
     def _stage(
-        self, order: int, theta0: NDArray[np.float64], history: list[float]
+        self, order: int, theta0: NDArray[np.float64], history: list[float], start: int
     ) -> tuple[NDArray[np.float64], Any, Efficiency, Constraint]:
-        from scipy.optimize import minimize
+        from scipy.optimize import OptimizeResult, minimize
 
         eff = Efficiency(self.model, self.w, self.cost, order, self.period, self.impulse)
         constraint = Constraint(self.model, order, self.period, self.margin, self.bounds)
@@ -194,42 +233,83 @@ class _Start:
         harmonic = np.concatenate([np.ones(n), np.tile(np.repeat(np.arange(1, order + 1), n), 2)])
         scale = self.scale / harmonic
 
+        seen: dict[bytes, float] = {}
+
         def negative_efficiency(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
             eta, grad = eff(theta)
             history.append(eta)
+            if self.monitor is not None:
+                seen.clear()
+                seen[theta.tobytes()] = eta
             return -eta, -grad
 
         def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
             return walled(*outer(theta), lambda: negative_efficiency(theta))
 
+        last = [theta0]
+
+        def watch(xk: NDArray[np.float64]) -> None:
+            """SLSQP's callback (legacy signature: every SciPy >= 1.10 calls it so)."""
+            assert self.monitor is not None
+            theta = xk * scale
+            last[0] = theta
+            eta = seen.get(theta.tobytes())
+            if eta is None:  # not the last point evaluated (SLSQP's line search went on)
+                eta = eff(theta)[0] if outer.ok(theta) else float("nan")
+            if self.monitor.report(
+                f"order {order}, efficiency {eta:.4g}",
+                x=theta,
+                fun=-eta,
+                efficiency=eta,
+                gait=eff.gait(theta),
+                order=order,
+                start=start,
+            ):
+                raise Halt
+
         # SLSQP works on x = theta / scale, of order one whatever the allowed amplitude
         # (1 - margin sets the size of the strokes; its tolerances are absolute)
-        res = minimize(
-            lambda x: _scaled(objective(x * scale), scale, self.scale),
-            constraint.feasible(theta0) / scale,
-            jac=True,
-            method="SLSQP",
-            constraints=[
-                {
-                    "type": "ineq",
-                    "fun": lambda x: constraint(x * scale)[0],
-                    "jac": lambda x: constraint(x * scale)[1] * scale,
-                }
-            ],
-            options={"maxiter": self.iters, "ftol": 1e-12},
-        )
+        try:
+            res = minimize(
+                lambda x: _scaled(objective(x * scale), scale, self.scale),
+                constraint.feasible(theta0) / scale,
+                jac=True,
+                method="SLSQP",
+                constraints=[
+                    {
+                        "type": "ineq",
+                        "fun": lambda x: constraint(x * scale)[0],
+                        "jac": lambda x: constraint(x * scale)[1] * scale,
+                    }
+                ],
+                options={"maxiter": self.iters, "ftol": 1e-12},
+                callback=None if self.monitor is None else watch,
+            )
+        except Halt:
+            res = OptimizeResult(
+                x=last[0] / scale, success=False, message="stopped by the callback", nit=-1
+            )
         return constraint.feasible(res.x * scale), res, eff, constraint
 
-    def __call__(self, theta0: NDArray[np.float64], given: bool = False) -> GaitOptimum:
+    def __call__(
+        self, theta0: NDArray[np.float64], given: bool = False, start: int = 0
+    ) -> GaitOptimum:
         n, h = self.model.n_params, self.h
         # a given start is optimised at its own order (truncating it would lose its harmonics)
         orders = [h] if given else [k for k in (1, 2, 4, 8) if k < h] + [h]
         history: list[float] = []
         theta, prev, messages = theta0, h, []
+        stopped = False
         for k in orders:
-            theta, res, eff, constraint = self._stage(k, _truncate(theta, n, prev, k), history)
-            messages.append(f"order {k}: {res.message} ({res.nit} iterations)")
+            theta, res, eff, constraint = self._stage(
+                k, _truncate(theta, n, prev, k), history, start
+            )
+            done = "" if res.nit < 0 else f" ({res.nit} iterations)"
+            messages.append(f"order {k}: {res.message}{done}")
             prev = k
+            stopped = self.monitor is not None and self.monitor.stopped
+            if stopped:
+                break
         g = eff.gait(theta)
         constraint.check(g)
         eta, _ = eff(theta)
@@ -246,6 +326,7 @@ class _Start:
             starts=[],
             direction=np.array(eff.w, dtype=float),
             cost_kind=eff.cost_kind,
+            stopped=stopped,
         )
 
 
@@ -262,37 +343,3 @@ def _random_start(
     theta = rng.normal(size=p_count) * 0.05 * scale
     theta[:n] = 0.0  # about the rest shape
     return theta
-
-
-@dataclasses.dataclass
-class GaitOptimum:
-    """The result of :func:`optimize_gait`.
-
-    Example
-    -------
-    >>> from swimrs import design, paper
-    >>> cf = paper.ClosedFormModel()
-    >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
-    >>> type(opt).__name__, opt.gait.cos.shape, opt.efficiency > 0
-    ('GaitOptimum', (1, 3), True)
-    """
-
-    gait: Fourier
-    efficiency: float
-    net: NDArray[np.float64]
-    cost: float
-    #: Estimated relative error of ``cost`` (the trapezoid against its even half).
-    cost_estimate: float
-    history: NDArray[np.float64]
-    success: bool
-    message: str
-    starts: list[float]
-    #: The weight ``w`` on ``(dx, dy, dtheta)`` and the cost that were optimised.
-    direction: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.eye(3)[0])
-    cost_kind: str = "euclidean_length"
-
-    def plot(self, model: Model, plane: tuple[int, int] | None = None) -> Figure:
-        """:func:`swimrs.plotting.plot_gait_optimum`: the loop over the curvature map."""
-        from ..plotting import plot_gait_optimum  # matplotlib
-
-        return plot_gait_optimum(model, self, plane)

@@ -3,6 +3,7 @@ state) from a start to a target."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -10,11 +11,13 @@ from numpy.typing import NDArray
 
 from .. import _arrays, _ranges
 from ..model import Model
+from .monitor import Monitor
 from .planning import PLAN_COSTS, Plan, check_final_impulse, plan_model
 from .symbolic_plan import plan_symbolic
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
+    from scipy.optimize import OptimizeResult
 
 
 def plan(
@@ -33,8 +36,10 @@ def plan(
     tol: float = 1e-11,
     maxiter: int = 100,
     seed: int = 0,
+    progress: bool | None = None,
+    callback: Callable[[OptimizeResult], object] | None = None,
 ) -> Plan:
-    """A shape stroke from rest shape to rest shape that carries the swimmer from ``start`` to
+    r"""A shape stroke from rest shape to rest shape that carries the swimmer from ``start`` to
     ``target`` in time ``t_end``, minimising a cost (method: the notes of
     ``swimrs._planning``: a guess from the curvature, Newton with the exact Jacobian of the
     final pose, SLSQP on the cost with the target as a constraint, Newton again).
@@ -79,6 +84,21 @@ def plan(
         Newton and SLSQP iterations (each, per order of the continuation).
     seed : int
         The random start of a SymbolicSystem's controls.
+    progress : bool or None
+        A tqdm bar over the iterations (Newton steps and SLSQP iterations), with the order,
+        stage and objective reached (``None``: on a terminal or in a Jupyter kernel, once the
+        run has taken two seconds).
+    callback : callable, optional
+        ``callback(intermediate_result)`` after every accepted Newton step and every SLSQP
+        iteration, SciPy's convention: ``intermediate_result`` is a
+        :class:`scipy.optimize.OptimizeResult` with ``stage`` (``"newton"`` or
+        ``"minimise"``), ``fun`` (the pose residual :math:`|q(T) - q_\mathrm{target}|` in
+        Newton, which only decreases; the cost in the minimisation), ``x`` (the stroke's
+        unknowns), ``gait`` (the present stroke), ``order`` (of the continuation) and ``nit``
+        (iterations so far). Raising ``StopIteration`` stops the planner: it returns the best
+        plan so far with ``stopped=True`` — the last stroke on the target, or, when none is
+        yet, Newton's last iterate (its ``error`` then says how far it is, with a
+        :class:`~swimrs.SwimrsWarning`).
 
     Returns
     -------
@@ -106,6 +126,45 @@ def plan(
     (True, array([ 0.01 , -0.005,  0.01 ]))
     """
 
+    with Monitor(progress, callback, "plan") as monitor:
+        return _plan(
+            model,
+            target,
+            start,
+            impulse,
+            t_end,
+            rest_shape,
+            cost,
+            bounds,
+            order,
+            margin,
+            optimize,
+            final_impulse,
+            tol,
+            maxiter,
+            seed,
+            monitor if monitor.active else None,
+        )
+
+
+def _plan(
+    model: Model,
+    target: ArrayLike,
+    start: ArrayLike | None,
+    impulse: ArrayLike,
+    t_end: float,
+    rest_shape: ArrayLike | None,
+    cost: str | None,
+    bounds: ArrayLike | None,
+    order: int,
+    margin: float,
+    optimize: bool,
+    final_impulse: ArrayLike | None,
+    tol: float,
+    maxiter: int,
+    seed: int,
+    monitor: Monitor | None,
+) -> Plan:
     te = _ranges.real(t_end, "t_end.plan")
     h = _ranges.integer(order, "order.fourier")
     tl = _ranges.real(tol, "tol.plan")
@@ -132,7 +191,8 @@ def plan(
             raise _arrays.InputError(
                 f'cost={cost!r}: a SymbolicSystem has no shape metric; use "euclidean_energy"'
             )
-        return plan_symbolic(model, tg, st, te, h, opt, tl, iters, _ranges.integer(seed, "seed"))
+        rng = _ranges.integer(seed, "seed")
+        return plan_symbolic(model, tg, st, te, h, opt, tl, iters, rng, monitor)
     m = _arrays.model(model)
     if getattr(m, "printed", False):
         raise _arrays.InputError("the printed fields cannot be planned on: use printed=False")
@@ -154,7 +214,7 @@ def plan(
     mg = _ranges.real(margin, "margin")
     if final_impulse is not None:
         check_final_impulse(st, p0, tg, final_impulse)
-    return plan_model(m, tg, st, p0, te, rest, kind, bounds, h, mg, opt, tl, iters)
+    return plan_model(m, tg, st, p0, te, rest, kind, bounds, h, mg, opt, tl, iters, monitor)
 
 
 def _state_vector(x: Any, name: str, size: int) -> NDArray[np.float64]:

@@ -28,7 +28,6 @@ The plan is then re-simulated with :meth:`Model.simulate` at rtol 1e-12 (no sens
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 from typing import Any
 
@@ -42,7 +41,9 @@ from ..shapes import SwimrsWarning
 from ..trajectory import invariants
 from .efficiency import Constraint, Efficiency
 from .gradient import net_motion_gradient
+from .monitor import Halt, Monitor
 from .optimal import walled
+from .results import Plan as Plan
 
 _F = NDArray[np.float64]
 
@@ -50,48 +51,6 @@ _F = NDArray[np.float64]
 PLAN_COSTS = ("energy", "euclidean_energy")
 #: Newton's target on the pose residual of the sensitivity integration (absolute).
 TOL = 1e-11
-
-
-@dataclasses.dataclass
-class Plan:
-    """The result of :func:`swimrs.design.plan`.
-
-    Example
-    -------
-    >>> from swimrs import design, paper
-    >>> cf = paper.ClosedFormModel()
-    >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
-    >>> type(p).__name__, p.error < 1e-9
-    ('Plan', True)
-    """
-
-    #: The stroke (period ``t_end``; ``gait(t)`` gives ``(s, s')``). For a
-    #: :class:`~swimrs.control.SymbolicSystem` its value is the control ``u(t)``.
-    gait: Fourier
-    #: The re-simulation at rtol 1e-12 (for a SymbolicSystem: ``t`` and ``state`` only).
-    trajectory: Any
-    #: Largest component of the re-simulated final pose's error ``|q(T) - target|``.
-    error: float
-    #: The cost of the stroke and its kind.
-    cost: float
-    cost_kind: str
-    #: The cost's gradient projected on the tangent space of the target set, relative (0 at a
-    #: constrained minimum away from the admissibility and bound constraints).
-    optimality: float
-    target: _F
-    start: _F
-    impulse: _F
-    t_end: float
-    #: Pose residual of the final Newton iteration (the sensitivity integration).
-    residual: float
-    #: Residual norm after each accepted Newton step, and the cost after the minimisation.
-    history: _F
-    #: The pose that holding the rest shape reaches in ``t_end`` (the drift of the impulse).
-    drift: _F
-    #: The body-frame impulse at ``t_end`` (fixed by the conserved spatial and angular impulse).
-    final_impulse: _F
-    optimized: bool
-    message: str
 
 
 def _se2_relative(start: _F, pose: _F) -> _F:
@@ -205,10 +164,12 @@ class _Reduced:
 
 
 def newton(
-    residual: Any, z0: _F, admissible: Any, tol: float, maxiter: int
+    residual: Any, z0: _F, admissible: Any, tol: float, maxiter: int, report: Any = None
 ) -> tuple[_F, _F, _F, list[float]]:
     """Levenberg–Marquardt with minimum-norm steps ``dz = -J^T (J J^T + lam I)^-1 r`` on an
-    underdetermined ``r(z) = 0``; inadmissible or unresolvable trial points are rejected."""
+    underdetermined ``r(z) = 0``; inadmissible or unresolvable trial points are rejected.
+    ``report(z, |r|)``, when given, is called after each accepted step; it returns ``True``
+    to stop there (the residual only decreases: the last point is the best)."""
     z = z0
     r, jac = residual(z)
     history = [float(np.linalg.norm(r))]
@@ -238,6 +199,8 @@ def newton(
             z, r, jac = z1, r1, j1
             history.append(float(np.linalg.norm(r)))
             mu = max(mu / 10, 1e-15)
+            if report is not None and report(z, history[-1]):
+                break
         else:
             mu *= 10
     return z, r, jac, history
@@ -341,8 +304,9 @@ class _Stage:
         bounds: Any,
         tol: float,
         maxiter: int,
+        monitor: Monitor | None = None,
     ) -> None:
-
+        self.monitor = monitor
         self.m, self.order, self.n, self.rel, self.impulse = m, order, m.n_params, rel, impulse
         self.tol, self.maxiter, self.t_end = tol, maxiter, t_end
         self.red = _Reduced(self.n, order, t_end, rest)
@@ -406,7 +370,21 @@ class _Stage:
         )
 
     def reach(self, z0: _F) -> tuple[_F, _F, _F, list[float]]:
-        return newton(self.residual, z0, self.admissible, self.tol, self.maxiter)
+        report = None if self.monitor is None else lambda z, fun: self.watch("newton", z, fun)
+        return newton(self.residual, z0, self.admissible, self.tol, self.maxiter, report)
+
+    def watch(self, stage: str, z: _F, fun: float) -> bool:
+        """One iteration of ``stage`` done, for the bar and the callback (see :func:`plan`);
+        ``True`` when the callback asked to stop."""
+        assert self.monitor is not None
+        return self.monitor.report(
+            f"order {self.order}, {stage} {fun:.3g}",
+            x=z,
+            fun=fun,
+            stage=stage,
+            order=self.order,
+            gait=self.red.gait(z),
+        )
 
     def minimise(self, z: _F, r: _F, jac: _F) -> tuple[_F, _F, list[float], str]:
         """SLSQP on the cost with the target as an equality constraint, then Newton back onto
@@ -446,25 +424,33 @@ class _Stage:
                     pass
             return last[1] + last[2] @ (zz - last[0]), last[2]
 
-        res = minimize(
-            scaled_cost,
-            z / scale,
-            jac=True,
-            method="SLSQP",
-            constraints=[
-                {
-                    "type": "eq",
-                    "fun": lambda x: safe_residual(x * scale)[0],
-                    "jac": lambda x: safe_residual(x * scale)[1] * scale,
-                },
-                {
-                    "type": "ineq",
-                    "fun": lambda x: constraint(red.theta(x * scale))[0],
-                    "jac": lambda x: constraint(red.theta(x * scale))[1] @ red.e * scale,
-                },
-            ],
-            options={"maxiter": self.maxiter, "ftol": 1e-10},
-        )
+        def watch(xk: _F) -> None:
+            if self.watch("minimise", xk * scale, self.cost(xk * scale)[0]):
+                raise Halt
+
+        try:
+            res = minimize(
+                scaled_cost,
+                z / scale,
+                jac=True,
+                method="SLSQP",
+                constraints=[
+                    {
+                        "type": "eq",
+                        "fun": lambda x: safe_residual(x * scale)[0],
+                        "jac": lambda x: safe_residual(x * scale)[1] * scale,
+                    },
+                    {
+                        "type": "ineq",
+                        "fun": lambda x: constraint(red.theta(x * scale))[0],
+                        "jac": lambda x: constraint(red.theta(x * scale))[1] @ red.e * scale,
+                    },
+                ],
+                options={"maxiter": self.maxiter, "ftol": 1e-10},
+                callback=None if self.monitor is None else watch,
+            )
+        except Halt:
+            return z, r, [], f"order {self.order}: SLSQP stopped by the callback"
         z1 = res.x * scale
         what = f"order {self.order}: SLSQP {res.message.lower()} after {res.nit} iterations"
         if self.admissible(z1):
@@ -500,11 +486,14 @@ def plan_model(
     optimize: bool,
     tol: float,
     maxiter: int,
+    monitor: Monitor | None = None,
 ) -> Plan:
     """:func:`swimrs.design.plan` for a swimmer model (arguments checked there). With
     ``optimize``, the cost is minimised by continuation in the order (1, 2, 4, ..., ``order``),
     each order started from the previous optimum: SLSQP started at a high order from the
-    guess stalls (100 iterations at order 4 ended 1.5 % above the order-1 optimum)."""
+    guess stalls (100 iterations at order 4 ended 1.5 % above the order-1 optimum). A
+    ``monitor`` whose callback stops the run ends it at the best stroke so far: the last one
+    on the target, else Newton's last iterate (short of the target: the message says so)."""
     rel = _se2_relative(start, target)
     orders = [order]
     if optimize:
@@ -514,7 +503,7 @@ def plan_model(
     stage: _Stage | None = None
     z = r = np.zeros(0)
     for k in orders:
-        st = _Stage(m, k, t_end, rest, rel, impulse, cost, margin, bounds, tol, maxiter)
+        st = _Stage(m, k, t_end, rest, rel, impulse, cost, margin, bounds, tol, maxiter, monitor)
         if not st.admissible(np.zeros(st.size)):
             raise _arrays.InputError(
                 f"rest_shape={rest.tolist()} is outside the admissible set with margin {margin} "
@@ -529,6 +518,12 @@ def plan_model(
             if k != order:
                 continue  # a low order may not reach the target: go on at the next
             raise
+        stopped = monitor is not None and monitor.stopped
+        if stopped and not np.linalg.norm(rk) <= tol:
+            if stage is None:  # nothing on the target yet: the best is Newton's last point
+                z, r, stage = zk, rk, st
+                history += hk
+            break
         if not np.linalg.norm(rk) <= tol:
             if k != order:
                 continue
@@ -539,11 +534,13 @@ def plan_model(
                 "plan shorter legs"
             )
         history += hk
-        if optimize:
+        if optimize and not stopped:
             zk, rk, hm, what = st.minimise(zk, rk, jk)
             history += hm + [st.cost(zk)[0]]
             messages.append(what)
         z, r, stage, z_prev, k_prev = zk, rk, st, zk, k
+        if monitor is not None and monitor.stopped:
+            break
     assert stage is not None
     gait = stage.red.gait(z)
     stage.constraint.check(gait)
@@ -558,9 +555,12 @@ def plan_model(
         t_eval=np.linspace(0.0, t_end, 201),
     )
     error = float(np.abs(traj.pose[-1] - target).max())
+    stopped = monitor is not None and monitor.stopped
     message = reached_message(error, tol, float(np.linalg.norm(r)), start, target) + (
-        "cost minimised: " + "; ".join(messages) if optimize else "cost not minimised"
+        "cost minimised: " + "; ".join(messages) if optimize and messages else "cost not minimised"
     )
+    if stopped:
+        message += f"; stopped by the callback at order {stage.order}"
     return Plan(
         gait=gait,
         trajectory=traj,
@@ -578,4 +578,5 @@ def plan_model(
         final_impulse=traj.impulse[-1].copy(),
         optimized=optimize,
         message=message,
+        stopped=stopped,
     )

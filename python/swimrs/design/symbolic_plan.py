@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from .. import _arrays, _core
 from ..gaits import Fourier
+from .monitor import Halt, Monitor
 from .planning import Plan, newton
 
 _F = NDArray[np.float64]
@@ -34,6 +35,7 @@ def plan_symbolic(
     tol: float,
     maxiter: int,
     seed: int,
+    monitor: Monitor | None = None,
 ) -> Plan:
     """:func:`swimrs.design.plan` for a :class:`~swimrs.control.SymbolicSystem`: controls
     ``u(t)`` a Fourier series of ``order`` harmonics over ``[0, t_end]``, the final state's
@@ -45,7 +47,7 @@ def plan_symbolic(
     evaluation) for ``error``."""
     import sympy as sp
     from scipy.integrate import solve_ivp
-    from scipy.optimize import minimize
+    from scipy.optimize import OptimizeResult, minimize
 
     from .. import control  # sympy
 
@@ -124,6 +126,14 @@ def plan_symbolic(
         tangent = g - jac.T @ np.linalg.lstsq(jac.T, g, rcond=None)[0]
         return float(np.linalg.norm(tangent) / max(np.linalg.norm(g), np.finfo(float).tiny))
 
+    def gait_of(theta: _F) -> Fourier:
+        return Fourier(
+            t_end,
+            theta[:m],
+            theta[m : m + order * m].reshape(order, m),
+            theta[m + order * m :].reshape(order, m),
+        )
+
     rng = np.random.default_rng(seed)
     theta0 = 0.1 * rng.normal(size=p_count) / t_end
     with np.errstate(invalid="ignore"):
@@ -133,28 +143,51 @@ def plan_symbolic(
             f"start={start.tolist()}: the system's fields are not finite there (outside the "
             "domain of its expressions)"
         )
-    theta, r, _, history = newton(solve, theta0, lambda _z: True, tol, maxiter)
-    if not np.linalg.norm(r) <= tol:
+
+    def watch(stage: str, theta: _F, fun: float) -> bool:
+        if monitor is None:
+            return False
+        return monitor.report(
+            f"{stage} {fun:.3g}", x=theta, fun=fun, stage=stage, order=order, gait=gait_of(theta)
+        )
+
+    def newton_report(theta: _F, fun: float) -> bool:
+        return watch("newton", theta, fun)
+
+    def slsqp_report(xk: _F) -> None:
+        if watch("minimise", xk, cost_fn(xk)[0]):
+            raise Halt
+
+    report = None if monitor is None else newton_report
+    theta, r, _, history = newton(solve, theta0, lambda _z: True, tol, maxiter, report)
+    stopped = monitor is not None and monitor.stopped
+    if not np.linalg.norm(r) <= tol and not stopped:
         raise _core.SolverError(
             f"the planner did not reach the target {target.tolist()}: state residual "
             f"{np.linalg.norm(r):.3g} after {len(history) - 1} Newton steps (order {order}); "
             "raise order"
         )
     message = "target reached; cost not minimised (optimize=False)"
-    if optimize:
+    if stopped:
+        message = "stopped by the callback in Newton's iteration"
+    elif optimize:
         c0 = max(cost_fn(theta)[0], np.finfo(float).tiny)
-        res = minimize(
-            lambda x: (cost_fn(x)[0] / c0, cost_fn(x)[1] / c0),
-            theta,
-            jac=True,
-            method="SLSQP",
-            constraints=[
-                {"type": "eq", "fun": lambda x: solve(x)[0], "jac": lambda x: solve(x)[1]}
-            ],
-            options={"maxiter": maxiter, "ftol": 1e-12},
-        )
         try:
-            t2, r2, _, h2 = newton(solve, res.x, lambda _z: True, tol, maxiter)
+            res = minimize(
+                lambda x: (cost_fn(x)[0] / c0, cost_fn(x)[1] / c0),
+                theta,
+                jac=True,
+                method="SLSQP",
+                constraints=[
+                    {"type": "eq", "fun": lambda x: solve(x)[0], "jac": lambda x: solve(x)[1]}
+                ],
+                options={"maxiter": maxiter, "ftol": 1e-12},
+                callback=None if monitor is None else slsqp_report,
+            )
+        except Halt:
+            res = OptimizeResult(x=theta, message="stopped by the callback")
+        try:
+            t2, r2, _, h2 = newton(solve, res.x, lambda _z: True, tol, maxiter, report)
         except (_core.SolverError, _core.IntegrationError):
             t2, r2, h2 = res.x, np.array([np.inf]), []
         if np.linalg.norm(r2) <= tol and cost_fn(t2)[0] <= c0:
@@ -166,12 +199,7 @@ def plan_symbolic(
                 f"target reached; SLSQP ({res.message}) found no cheaper point on the target: "
                 "the cost is Newton's"
             )
-    gait = Fourier(
-        t_end,
-        theta[:m],
-        theta[m : m + order * m].reshape(order, m),
-        theta[m + order * m :].reshape(order, m),
-    )
+    gait = gait_of(theta)
 
     def tape_rhs(t: float, x: _F) -> _F:
         f, g = control.vector_fields(sysm, x)
@@ -210,4 +238,5 @@ def plan_symbolic(
         final_impulse=np.zeros(0),
         optimized=optimize,
         message=message,
+        stopped=monitor is not None and monitor.stopped,
     )

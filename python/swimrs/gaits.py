@@ -195,7 +195,7 @@ def check_plane(plane: Sequence[int], n_params: int) -> tuple[int, int]:
 
 
 class Ellipse(Fourier):
-    """An ellipse in the plane ``(i, j)`` of shape space, counter-clockwise from ``phase``:
+    r"""An ellipse in the plane ``(i, j)`` of shape space, counter-clockwise from ``phase``:
     ``s_i = c_i + a cos(w t + phase)``, ``s_j = c_j + b sin(w t + phase)``.
 
     Parameters
@@ -205,13 +205,24 @@ class Ellipse(Fourier):
     radii : (float, float)
         Semi-axes ``a`` (along ``s_i``) and ``b`` (along ``s_j``), ``> 0`` and ``<= 1e100``.
     period : float
-        Between ``1e-100`` and ``1e100``.
-    n_params : int
-        Number of shape parameters of the swimmer (2 to 10,000).
+        Between ``1e-100`` and ``1e100`` (default :math:`2\pi`).
+    n_params : int, optional
+        Number of shape parameters of the swimmer (2 to 10,000). Default: the length of
+        ``center`` when it is given; else the fewest the plane needs, ``max(i, j) + 1``, and
+        the model the stroke is given to completes it with its own ``n`` (the other parameters
+        held at 0: see :attr:`inferred_n` and :func:`as_gait`).
     center : (n,) float array, optional
         Centre of the stroke (default: the origin).
     phase : float
         Starting angle.
+
+    Attributes
+    ----------
+    plane : (int, int)
+    radii : (float, float)
+    inferred_n : bool
+        ``True`` when ``n_params`` was taken from the plane: a model with more shape
+        parameters completes the stroke (:meth:`with_n_params`).
 
     Example
     -------
@@ -221,18 +232,32 @@ class Ellipse(Fourier):
     >>> s = g(np.linspace(0, 2 * np.pi, 9)[:-1])[0]
     >>> np.round(np.ptp(s, axis=0), 12)  # the axes: 2 x 2 and 2 x 1
     array([4., 2.])
+
+    Without ``period`` and ``n_params`` (:math:`2\pi`, and the model's ``n``):
+
+    >>> from swimrs import paper
+    >>> e = gaits.Ellipse((0, 1), (0.2, 0.1))
+    >>> e.n_params, paper.ClosedFormModel().simulate(e, 1.0).shape.shape[1]
+    (2, 3)
     """
 
     def __init__(
         self,
         plane: Sequence[int],
         radii: Sequence[float],
-        period: float,
-        n_params: int,
+        period: float = 2 * np.pi,
+        n_params: int | None = None,
         center: ArrayLike | None = None,
         phase: float = 0.0,
     ) -> None:
-        n = _ranges.integer(n_params, "n_params.circle")
+        self.inferred_n = n_params is None and center is None
+        if n_params is not None:
+            n = _ranges.integer(n_params, "n_params.circle")
+        elif center is not None:
+            size = _arrays.real_array(center, "center", (1,)).shape[0]
+            n = _ranges.integer(size, "n_params.circle", "the length of center")
+        else:
+            n = max(check_plane(plane, MAX_PARAMS)) + 1
         i, j = check_plane(plane, n)
         try:
             a, b = (_arrays.real(r, "radius") for r in radii)
@@ -246,16 +271,27 @@ class Ellipse(Fourier):
         cos, sin = np.zeros((1, n)), np.zeros((1, n))
         cos[0, i], sin[0, i] = a * np.cos(ph), -a * np.sin(ph)
         cos[0, j], sin[0, j] = b * np.sin(ph), b * np.cos(ph)
-        self.plane, self.radii = (i, j), (a, b)
+        self.plane, self.radii, self.phase = (i, j), (a, b), ph
         super().__init__(period, mean, cos, sin)
+
+    def with_n_params(self, n_params: int) -> Ellipse:
+        """The same stroke for a swimmer of ``n_params`` shape parameters (the others held at
+        0), of the same class; only for a stroke whose ``n_params`` was inferred."""
+        if not self.inferred_n:
+            raise _arrays.InputError(
+                f"{self!r} was given n_params={self.n_params} (or a center): it cannot be resized"
+            )
+        out = Ellipse.__new__(type(self))
+        Ellipse.__init__(out, self.plane, self.radii, self.period, n_params, None, self.phase)
+        return out
 
     def __repr__(self) -> str:
         return f"Ellipse(plane={self.plane}, radii={self.radii}, period={self.period})"
 
 
 class Circle(Ellipse):
-    """A circle of radius ``radius`` in the plane ``(i, j)`` of shape space (see
-    :class:`Ellipse`).
+    r"""A circle of radius ``radius`` in the plane ``(i, j)`` of shape space (the parameters,
+    ``period`` :math:`2\pi` and ``n_params`` from the model by default, as :class:`Ellipse`).
 
     Example
     -------
@@ -265,14 +301,16 @@ class Circle(Ellipse):
     >>> s, s_dot = g(np.linspace(0, 2 * np.pi, 7))
     >>> s.shape, bool(np.allclose(s[:, 1], s[0, 1]))  # s2 stays put
     ((7, 3), True)
+    >>> gaits.as_gait(gaits.Circle((0, 1), 0.5), 3).n_params  # completed by a model's n
+    3
     """
 
     def __init__(
         self,
         plane: Sequence[int],
         radius: float,
-        period: float,
-        n_params: int,
+        period: float = 2 * np.pi,
+        n_params: int | None = None,
         center: ArrayLike | None = None,
         phase: float = 0.0,
     ) -> None:
@@ -423,7 +461,9 @@ GaitLike = Gait | Callable[[float], tuple[ArrayLike, ArrayLike]]
 
 
 def as_gait(g: GaitLike, n_params: int) -> Gait:
-    """A :class:`Gait` from a gait or a callable; checks the number of parameters.
+    """A :class:`Gait` from a gait or a callable; checks the number of parameters. A circle
+    or ellipse built without ``n_params`` (:attr:`Ellipse.inferred_n`) is completed to
+    ``n_params`` (:meth:`Ellipse.with_n_params`).
 
     Example
     -------
@@ -441,6 +481,13 @@ def as_gait(g: GaitLike, n_params: int) -> Gait:
                 f"gait must be a swimrs gait or a callable, got {_arrays.describe(g)}"
             )
     out: Gait = g
+    if isinstance(out, Ellipse) and out.inferred_n and out.n_params != n_params:
+        if out.n_params > n_params:
+            raise _arrays.InputError(
+                f"{out!r} needs at least {out.n_params} shape parameters (plane={out.plane}); "
+                f"the model has {n_params}"
+            )
+        out = out.with_n_params(n_params)
     if out.n_params != n_params:
         raise _arrays.InputError(
             f"the gait has {out.n_params} shape parameters, the model {n_params}"

@@ -12,7 +12,7 @@ from .. import _arrays, _core
 from ..gaits import Fourier
 from ..model import Model
 from ..shapes import ConformalShape, RadialShape
-from .gradient import fourier_coefficients, net_motion_gradient
+from .gradient import fourier_coefficients, model_fourier, net_motion_gradient
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -351,11 +351,8 @@ def gait_efficiency(
     (-0.00758547, (9,))
     """
     m = _arrays.model(model)
+    gait = model_fourier(gait, m.n_params)
     theta = fourier_coefficients(gait)
-    if gait.n_params != m.n_params:
-        raise _arrays.InputError(
-            f"gait has {gait.n_params} shape parameters, the model {m.n_params}"
-        )
     eff = Efficiency(
         m,
         check_direction(direction),

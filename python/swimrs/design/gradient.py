@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _arrays, _core, _ranges
-from ..gaits import Fourier
+from ..gaits import Fourier, as_gait
 from ..model import Model
 
 if TYPE_CHECKING:
@@ -40,6 +40,18 @@ def fourier_coefficients(gait: Fourier) -> NDArray[np.float64]:
     return np.concatenate([gait.mean, gait.cos.ravel(), gait.sin.ravel()])
 
 
+def model_fourier(gait: Fourier, n_params: int) -> Fourier:
+    """``gait`` as a Fourier stroke of the model's ``n_params`` parameters (a circle or an
+    ellipse built without ``n_params`` is completed, as :func:`swimrs.gaits.as_gait` does)."""
+    if not isinstance(gait, Fourier):
+        raise _arrays.InputError(
+            f"gait must be a gaits.Fourier (or Circle, Ellipse), got {_arrays.describe(gait)}"
+        )
+    out = as_gait(gait, n_params)
+    assert isinstance(out, Fourier)
+    return out
+
+
 def net_motion_gradient(
     model: Model,
     gait: Fourier,
@@ -54,7 +66,8 @@ def net_motion_gradient(
     ----------
     model : Swimmer or paper.ClosedFormModel (derived fields, ``printed=False``)
     gait : gaits.Fourier
-        The stroke, started at pose 0 (Circle and Ellipse are Fourier gaits).
+        The stroke, started at pose 0 (Circle and Ellipse are Fourier gaits; one built
+        without ``n_params`` is completed to the model's).
     impulse : (3,) float array
         Initial body-frame impulse.
     rtol, atol : float
@@ -84,11 +97,8 @@ def net_motion_gradient(
             "the printed fields have no connection to differentiate; use the derived closed "
             "form (printed=False)"
         )
+    gait = model_fourier(gait, m.n_params)
     theta = fourier_coefficients(gait)
-    if gait.n_params != m.n_params:
-        raise _arrays.InputError(
-            f"the gait has {gait.n_params} shape parameters, the model {m.n_params}"
-        )
     p0 = _arrays.real_array(impulse, "impulse", (1,))
     if p0.shape != (3,):
         raise _arrays.InputError(f"impulse must have 3 entries, got shape {p0.shape}")

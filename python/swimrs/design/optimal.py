@@ -12,7 +12,7 @@ from .. import _arrays, _clients, _core, _ranges
 from ..gaits import Fourier
 from ..model import Model
 from .efficiency import COSTS, WALL, Constraint, Efficiency, check_direction, parse_bounds
-from .gradient import fourier_coefficients, net_motion_gradient
+from .gradient import fourier_coefficients, model_fourier, net_motion_gradient
 from .monitor import Halt, Monitor
 from .results import GaitOptimum as GaitOptimum
 
@@ -135,6 +135,7 @@ def optimize_gait(
     rng = np.random.default_rng(_ranges.integer(seed, "seed"))
     first = None
     if start is not None:
+        start = model_fourier(start, n)
         first = fourier_coefficients(start)
         if start.n_params != n or start.cos.shape[0] != h or start.period != T:
             raise _arrays.InputError(

@@ -77,8 +77,16 @@ LAZY = (
 
 
 def __getattr__(name: str) -> object:
+    """The subpackages of :data:`LAZY`, imported on first use (PEP 562): after
+    ``import swimrs``, ``swimrs.control`` and ``swimrs.design`` work without an import of
+    their own."""
     if name in LAZY:
         import importlib
 
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'swimrs' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    """The public names, the lazy subpackages among them (for tab completion)."""
+    return sorted(set(__all__) | set(LAZY) | {"analysis", "fluid", "gauge", "phases"})

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core, _ranges
+from ._display import short, summary_html
 
 #: Largest number of complex coefficients ``m`` of the conformal family (the core's limit).
 MAX_COEFFICIENTS = int(_core.LIMITS["max_coefficients"])
@@ -92,6 +93,14 @@ class Shape:
         x, y = self._core.centroid(self._s(s))
         return complex(x, y)
 
+    def _rows(self) -> list[tuple[str, Any]]:
+        """``(name, value)`` pairs of the notebook summary (:meth:`_repr_html_`)."""
+        return [("n_params", self.n_params)]
+
+    def _repr_html_(self) -> str:
+        """A summary table of the family for Jupyter."""
+        return summary_html(type(self).__name__, [(k, short(v, 120)) for k, v in self._rows()])
+
 
 class ConformalShape(Shape):
     """The paper's conformal family, eqs. (3.4), external_conformal_map and (deformation).
@@ -162,8 +171,20 @@ class ConformalShape(Shape):
         out[..., 3] = e * a[..., 2]
         return out
 
+    def _rows(self) -> list[tuple[str, Any]]:
+        return [
+            ("m", self.m),
+            ("n_params", self.n_params),
+            ("normalize_area", self.normalize_area),
+            ("parameters", "(a_1, b_1, ..., a_m, b_m), c_k = a_k + i b_k"),
+        ]
+
     def __repr__(self) -> str:
         return f"ConformalShape(m={self.m}, normalize_area={self.normalize_area})"
+
+
+#: Modes a :class:`RadialShape`'s ``repr`` lists in full.
+REPR_MODES = 8
 
 
 class RadialShape(Shape):
@@ -214,8 +235,17 @@ class RadialShape(Shape):
         """``min_sigma F(sigma, s)`` (admissible above 0)."""
         return self._core.min_radius(self._s(s))
 
+    def _rows(self) -> list[tuple[str, Any]]:
+        modes = ", ".join(f"{kind} {k}σ" for kind, k in self.modes)
+        return [("modes", modes), ("eps", self.eps), ("n_params", self.n_params)]
+
     def __repr__(self) -> str:
-        return f"RadialShape(modes={self.modes!r}, eps={self.eps!r})"
+        if len(self.modes) <= REPR_MODES:
+            modes = repr(self.modes)
+        else:  # a long family: its first modes and their number
+            head = ", ".join(repr(m) for m in self.modes[:3])
+            modes = f"[{head}, ... {len(self.modes)} modes]"
+        return f"RadialShape(modes={modes}, eps={self.eps!r})"
 
 
 class SwimrsWarning(UserWarning):
@@ -334,6 +364,14 @@ class CurveShape(Shape):
 
     def __reduce__(self) -> Any:
         return (CurveShape, (self.points, self.corners))
+
+    def _rows(self) -> list[tuple[str, Any]]:
+        return [
+            ("points", len(self.points)),
+            ("corners", "none (smooth)" if self.corners is None else len(self.corners)),
+            ("area", self.area()),
+            ("data_tail", self.data_tail),
+        ]
 
     def __repr__(self) -> str:
         c = "" if self.corners is None else f", {len(self.corners)} corners"

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _arrays, _core, _ranges, fluid, geometry
 from ._core import ControlSystem as _ControlSystem
 from ._core import Swimmer as _CoreSwimmer
+from ._display import short, summary_html
 from ._progress import progress_bar
 from .gaits import GaitLike
 from .model import Model
@@ -503,6 +504,23 @@ class Swimmer(Model):
             f"Swimmer({self.shape!r}, mass={self.mass}, fluid_density={self.fluid_density}, "
             f"body={self.body!r}, solver={self.solver!r}, solver_tol={self.solver_tol!r})"
         )
+
+    def _repr_html_(self) -> str:
+        """A summary table of the model for Jupyter."""
+        nb, mb = self.n_boundary, self._args[8]
+        rows = [
+            ("shape", repr(self.shape)),
+            ("n_params", self.n_params),
+            ("mass", self.mass),
+            ("fluid_density", self.fluid_density),
+            ("body", self.body),
+            ("solver", self.solver),
+            ("solver_tol", self.solver_tol),
+            ("n_boundary", "adaptive" if nb is None else nb),
+            ("max_boundary", "default" if mb is None else mb),
+            ("monopole", self.monopole),
+        ]
+        return summary_html("Swimmer", [(k, short(v, 120)) for k, v in rows])
 
 
 def added_mass(

@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _arrays, _files, _ranges
+from .._display import repr_line, short, summary_html
 from ..model import Model
 from .symbolic import SymbolicSystem
 
@@ -21,7 +22,7 @@ if TYPE_CHECKING:
 ControlModel = Model | SymbolicSystem
 
 
-@dataclass
+@dataclass(repr=False)
 class Scan:
     """What every rank scan has (:class:`ScanResult`, :class:`ScanSummary`): its settings, the
     rank :attr:`histogram`, the :meth:`quantiles` of ``sigma_min / sigma_max``, the
@@ -86,8 +87,51 @@ class Scan:
         """Writes the scan (see the subclass), atomically; returns the path written."""
         raise NotImplementedError
 
+    def _rows(self) -> list[tuple[str, Any]]:
+        q = self.quantiles((0.0, 0.5))
+        return [
+            ("n", self.n),
+            ("dim", self.dim),
+            ("depth", self.depth),
+            ("impulse", self.impulse),
+            ("histogram", self.histogram),
+            ("min_ratio", q[0.0]),
+            ("median_ratio", q[0.5]),
+        ]
 
-@dataclass
+    def __repr__(self) -> str:
+        return repr_line(type(self).__name__, self._rows())
+
+    def _repr_html_(self) -> str:
+        """A summary table: the settings, the rank histogram and quantiles of
+        ``sigma_min / sigma_max``."""
+        quant = ", ".join(f"{q:g}: {v:.3g}" for q, v in self.quantiles().items())
+        rows = [
+            ("states", short(self.n)),
+            ("state", short(", ".join(self.names), 120)),
+            ("low", short(self.low)),
+            ("high", short(self.high)),
+            ("depth", short(self.depth)),
+            ("impulse", self.impulse),
+            ("algebra", self.algebra),
+            ("tol", short(self.tol)),
+            ("seed", short(self.seed)),
+            ("states of each rank", _histogram_text(self.histogram, self.n)),
+            ("quantiles of sigma_min / sigma_max", quant),
+        ]
+        return summary_html(f"{type(self).__name__}: rank scan of {self.n} states", rows)
+
+
+def _histogram_text(histogram: dict[int, int], n: int | None = None) -> str:
+    """``"rank 6: 980, rank 5: 20"`` (highest rank first; with ``n``, percentages)."""
+    parts = []
+    for rank, count in sorted(histogram.items(), reverse=True):
+        share = f" ({100 * count / n:.3g} %)" if n else ""
+        parts.append(f"rank {rank}: {count}{share}")
+    return ", ".join(parts)
+
+
+@dataclass(repr=False)
 class ScanResult(Scan):
     """A Monte Carlo rank scan (see :func:`rank_scan`).
 
@@ -213,7 +257,7 @@ RATIO_BINS_PER_DECADE = 1000
 RATIO_FLOOR = 1e-20
 
 
-@dataclass
+@dataclass(repr=False)
 class ScanSummary(Scan):
     """A rank scan kept as a summary (``rank_scan(..., keep="summary")``): the rank histogram,
     the distribution of ``sigma_min / sigma_max`` as a histogram of its logarithm (quantiles to

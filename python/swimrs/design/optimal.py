@@ -235,6 +235,9 @@ class _Start:
         scale = self.scale / harmonic
 
         seen: dict[bytes, float] = {}
+        # with a monitor, the best admissible point evaluated: what a stop returns (SLSQP's
+        # start, the previous order's optimum, is the first)
+        best: list[Any] = [-np.inf, None]
 
         def negative_efficiency(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
             eta, grad = eff(theta)
@@ -242,18 +245,17 @@ class _Start:
             if self.monitor is not None:
                 seen.clear()
                 seen[theta.tobytes()] = eta
+                if eta > best[0] and constraint.ok(theta):
+                    best[:] = [eta, theta.copy()]
             return -eta, -grad
 
         def objective(theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
             return walled(*outer(theta), lambda: negative_efficiency(theta))
 
-        last = [theta0]
-
         def watch(xk: NDArray[np.float64]) -> None:
             """SLSQP's callback (legacy signature: every SciPy >= 1.10 calls it so)."""
             assert self.monitor is not None
             theta = xk * scale
-            last[0] = theta
             eta = seen.get(theta.tobytes())
             if eta is None:  # not the last point evaluated (SLSQP's line search went on)
                 eta = eff(theta)[0] if outer.ok(theta) else float("nan")
@@ -288,7 +290,10 @@ class _Start:
             )
         except Halt:
             res = OptimizeResult(
-                x=last[0] / scale, success=False, message="stopped by the callback", nit=-1
+                x=(theta0 if best[1] is None else best[1]) / scale,
+                success=False,
+                message="stopped by the callback",
+                nit=-1,
             )
         return constraint.feasible(res.x * scale), res, eff, constraint
 

@@ -204,3 +204,49 @@ def test_extreme_integers(case: str, extreme_sweeps: dict[str, dict[str, str]]) 
     bad = {v: o for v, o in extreme_sweeps[case].items() if o not in ALLOWED}
     assert not bad, f"{case}: {bad}"
     assert len(extreme_sweeps[case]) == len(EXTREME)
+
+
+# ---- circles and ellipses without period and n_params -----------------------------------------
+
+
+def test_circle_defaults_are_the_full_call():
+    short, full = gaits.Circle((0, 2), 0.3), gaits.Circle((0, 2), 0.3, 2 * np.pi, 3)
+    assert short.period == 2 * np.pi and short.inferred_n and not full.inferred_n
+    assert short.n_params == 3  # the fewest the plane needs
+    t = np.linspace(0, 7, 29)
+    np.testing.assert_array_equal(short(t)[0], full(t)[0])
+    np.testing.assert_array_equal(short.acceleration(t), full.acceleration(t))
+
+
+def test_a_model_completes_a_circle_to_its_n():
+    sw = swimrs.Swimmer(swimrs.ConformalShape(2))  # n = 4
+    short = gaits.Circle((1, 2), 0.05, phase=0.3)
+    full = gaits.Circle((1, 2), 0.05, 2 * np.pi, 4, phase=0.3)
+    a, b = sw.simulate(short, 2.0), sw.simulate(full, 2.0)
+    np.testing.assert_array_equal(a.pose, b.pose)
+    assert a.shape.shape[1] == 4 and np.all(a.shape[:, [0, 3]] == 0)
+    done = gaits.as_gait(short, 4)
+    assert type(done) is gaits.Circle and done.n_params == 4 and done.phase == 0.3
+    assert gaits.as_gait(gaits.Ellipse((0, 1), (0.1, 0.2)), 5).n_params == 5
+
+
+def test_positional_calls_and_explicit_sizes_are_unchanged():
+    g = gaits.Circle((0, 1), 0.1, 1.0, 3, [0.1, 0.0, 0.0], 0.5)
+    assert (g.period, g.n_params, g.inferred_n) == (1.0, 3, False)
+    with pytest.raises(swimrs.InputError, match="gait has 3 shape parameters, the model 2"):
+        gaits.as_gait(g, 2)
+    with pytest.raises(swimrs.InputError, match="cannot be resized"):
+        g.with_n_params(5)
+    centred = gaits.Ellipse((0, 1), (0.1, 0.2), center=[0.0, 0.0, 0.5])
+    assert centred.n_params == 3 and not centred.inferred_n  # n from the center
+    with pytest.raises(swimrs.InputError, match="the model has 3"):
+        gaits.as_gait(gaits.Circle((0, 4), 0.1), 3)
+    with pytest.raises(swimrs.InputError, match=r"plane=\(0, 9223372036854775808\)"):
+        gaits.Circle((0, 2**63), 0.1)
+
+
+def test_an_inferred_circle_pickles_as_one():
+    import pickle
+
+    g = pickle.loads(pickle.dumps(gaits.Circle((0, 1), 0.2)))
+    assert g.inferred_n and gaits.as_gait(g, 3).n_params == 3

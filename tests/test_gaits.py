@@ -250,3 +250,9 @@ def test_an_inferred_circle_pickles_as_one():
 
     g = pickle.loads(pickle.dumps(gaits.Circle((0, 1), 0.2)))
     assert g.inferred_n and gaits.as_gait(g, 3).n_params == 3
+
+
+def test_circle_repr_stays_short():
+    assert repr(gaits.Circle((0, 1), 0.5)) == "Circle(plane=(0, 1), radius=0.5, period=%r)" % (
+        2 * np.pi
+    )

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import ast
 import re
+import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -306,3 +307,31 @@ def test_private_names_deferred_imports_and_long_files_are_found(tmp_path):
     ]
     assert found["long"] == [f"c.py: {MAX_LINES + 3} lines"]
     assert found["cycle"] == []
+
+
+SUBPACKAGES = ("control", "design", "fluid", "geometry", "plotting", "paper", "gaits")
+
+
+def test_subpackages_are_attributes_after_import_swimrs():
+    code = (
+        "import sys, swimrs\n"
+        "assert 'swimrs.control' not in sys.modules and 'sympy' not in sys.modules\n"
+        f"for name in {SUBPACKAGES!r}:\n"
+        "    mod = getattr(swimrs, name)\n"
+        "    assert mod is sys.modules['swimrs.' + name], name\n"
+        "assert callable(swimrs.design.plan) and callable(swimrs.control.rank_scan)\n"
+        "try:\n"
+        "    swimrs.nothing\n"
+        "except AttributeError as e:\n"
+        "    assert 'nothing' in str(e)\n"
+        "else:\n"
+        "    raise SystemExit('no AttributeError')\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+def test_dir_lists_the_lazy_subpackages():
+    names = dir(swimrs)
+    for name in SUBPACKAGES + ("Swimmer", "Trajectory"):
+        assert name in names
+    assert names == sorted(names) and "_sys" not in names

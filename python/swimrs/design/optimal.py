@@ -38,27 +38,30 @@ def optimize_gait(
     progress: bool | None = None,
     callback: Callable[[OptimizeResult], object] | None = None,
 ) -> GaitOptimum:
-    """The Fourier stroke of ``order`` harmonics that moves furthest in ``direction`` per cost.
+    r"""The Fourier stroke of ``order`` harmonics that moves furthest in ``direction`` per cost.
 
-    Maximises the efficiency ``eta = w . net / C`` (:func:`gait_efficiency`) over the
-    coefficients with SciPy's SLSQP [Kraft] and the exact gradient: ``net`` and its Jacobian from
+    Maximises the efficiency :math:`\eta = w \cdot \Delta q / C` (:func:`gait_efficiency`;
+    :math:`\Delta q` the net motion of a period, :math:`C` the cost) over the coefficients with
+    SciPy's SLSQP [Kraft] and the exact gradient: ``net`` and its Jacobian from
     :func:`net_motion_gradient`, the cost's gradient from the Fourier basis (and the exact
     ``dG`` for ``"energy"``). Admissibility is a constraint, never a crash: the boundary
-    function of the family (``|p(sigma)| <= 1 - margin`` conformal, ``F(sigma) >= margin`` radial)
-    at sampled angles and times, with its exact gradient; a trial point outside it gets a steep
-    finite wall instead of a simulation; the result is checked exactly at 512 times.
+    function of the family (:math:`|p(\sigma)| \le 1 - \mathrm{margin}` conformal,
+    :math:`F(\sigma) \ge \mathrm{margin}` radial) at sampled angles and times, with its exact
+    gradient; a trial point outside it gets a steep finite wall instead of a simulation; the
+    result is checked exactly at 512 times.
 
     Parameters
     ----------
     model : Swimmer or paper.ClosedFormModel
     direction : {"x", "y", "theta"} or (3,) weight ``w`` on the net motion ``(dx, dy, dtheta)``
     cost : {"euclidean_length", "metric_length", "energy"}
-        ``C = oint |s'| dt`` (length in parameter space), ``C = oint sqrt(s'^T G s') dt``
-        (length in the kinetic shape metric ``G`` of :meth:`Model.shape_metric`), or
-        ``C = sqrt(T oint s'^T G s' dt)`` (the metric's energy normalised by the period
-        ``T``, scale-free as in Hatton's inertial costs; by Cauchy–Schwarz it is at least the
-        metric length, with equality at constant metric speed). The metric costs need the
-        exact ``dG``: the spectral solver.
+        :math:`C = \oint |\dot s|\,dt` (length in parameter space),
+        :math:`C = \oint \sqrt{\dot s^T G \dot s}\,dt` (length in the kinetic shape metric
+        :math:`G` of :meth:`Model.shape_metric`), or
+        :math:`C = \sqrt{T \oint \dot s^T G \dot s\,dt}` (the metric's energy normalised by
+        the period :math:`T`, scale-free as in Hatton's inertial costs; by Cauchy–Schwarz it is
+        at least the metric length, with equality at constant metric speed). The metric costs
+        need the exact ``dG``: the spectral solver.
     order : int
         Harmonics ``H`` (1 to 16).
     period : float

@@ -41,14 +41,15 @@ def plan(
 ) -> Plan:
     r"""A shape stroke from rest shape to rest shape that carries the swimmer from ``start`` to
     ``target`` in time ``t_end``, minimising a cost (method: the notes of
-    ``swimrs._planning``: a guess from the curvature, Newton with the exact Jacobian of the
+    :mod:`swimrs.design.planning`: a guess from the curvature, Newton with the exact Jacobian of the
     final pose, SLSQP on the cost with the target as a constraint, Newton again).
 
     Parameters
     ----------
     model : Swimmer, paper.ClosedFormModel or control.SymbolicSystem
         For a SymbolicSystem the unknowns are its controls ``u(t)`` (a Fourier series over
-        ``[0, t_end]``), ``target`` and ``start`` are states and the cost is ``int |u|^2 dt``.
+        ``[0, t_end]``), ``target`` and ``start`` are states and the cost is
+        :math:`\int_0^T |u|^2\,dt`.
     target : (3,) float array
         The lab-frame pose ``(d1, d2, theta)`` at ``t_end``.
     start : (3,) float array
@@ -62,9 +63,10 @@ def plan(
     rest_shape : (n,) float array
         ``s(0) = s(t_end)`` (default 0, the family's rest shape).
     cost : {"energy", "euclidean_energy"}, optional
-        ``int s'^T G s' dt`` (the shape metric, :meth:`Model.shape_metric`; the spectral
-        solver only, which has its exact derivative) or ``int |s'|^2 dt``. Default: ``"energy"``
-        where the model has it, else ``"euclidean_energy"`` (``Plan.cost_kind`` says which).
+        :math:`\int_0^T \dot s^T G \dot s\,dt` (the shape metric,
+        :meth:`Model.shape_metric`; the spectral solver only, which has its exact derivative)
+        or :math:`\int_0^T |\dot s|^2\,dt`. Default: ``"energy"`` where the model has it,
+        else ``"euclidean_energy"`` (``Plan.cost_kind`` says which).
     bounds : optional
         ``n`` pairs ``(lo_i, hi_i)`` on ``s_i(t)`` (as :func:`optimize_gait`).
     order : int

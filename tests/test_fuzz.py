@@ -43,7 +43,7 @@ from hypothesis.extra import numpy as hnp
 import swimrs
 from swimrs import analysis, control, design, fluid, gauge, geometry, paper, phases, testing
 from swimrs import gaits as G
-from swimrs import trajectory as T
+from swimrs import _simulate as T
 
 #: Examples per target in the loaded profile (cheap targets take more, see ``Target.weight``).
 BASE = settings.default.max_examples

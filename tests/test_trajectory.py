@@ -64,7 +64,8 @@ def test_output_times_are_counted_before_allocating():
 
 def test_empty_trajectory():
     tr = swimrs.Trajectory(np.zeros(0), np.zeros((0, 8)), np.zeros((0, 2)), period=1.0)
-    assert repr(tr) == "Trajectory(0 times, n=2)" and len(tr) == 0
+    assert repr(tr) == "Trajectory(times=0, n=2)" and len(tr) == 0
+    assert "invariant drift" not in tr._repr_html_()  # nothing to measure on no times
     assert tr.pose.shape == (0, 3) and tr.spatial_impulse.shape == (0, 2)
     with pytest.raises(swimrs.InputError, match="net_motion needs .* it is empty"):
         tr.net_motion()

@@ -41,9 +41,9 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import swimrs
+from swimrs import _simulate as T
 from swimrs import analysis, control, design, fluid, gauge, geometry, paper, phases, testing
 from swimrs import gaits as G
-from swimrs import _simulate as T
 
 #: Examples per target in the loaded profile (cheap targets take more, see ``Target.weight``).
 BASE = settings.default.max_examples

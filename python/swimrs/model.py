@@ -352,7 +352,8 @@ class Model:
         fixed_step : bool
             Fixed steps with any method (convergence studies).
         progress : bool, optional
-            tqdm bar over simulated time (default: on a terminal, shown after two seconds).
+            tqdm bar over simulated time (default: on a terminal or in a Jupyter kernel, shown
+            after two seconds).
             Ctrl-C stops the run within a fraction of a second either way.
         phases : bool
             Also integrate the dynamic and geometric phases (``Trajectory.phases``).
@@ -451,7 +452,7 @@ class Model:
         rtol, atol, method, t_eval, max_steps, step, fixed_step, dense_output
             As :meth:`simulate`.
         progress : bool, optional
-            tqdm bar (default: shown for 64+ items on a terminal).
+            tqdm bar (default: shown for 64+ items on a terminal or in a Jupyter kernel).
 
         Returns
         -------

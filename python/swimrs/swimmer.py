@@ -26,16 +26,18 @@ def _boundary_nodes(n: Any, name: str) -> int | None:
 
 
 def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Any]:
-    """A progress bar for a batch; by default shown for big batches on a terminal."""
+    """A progress bar for a batch; by default shown for big batches on a terminal or in a
+    Jupyter kernel."""
     return progress_bar(total, progress, total >= _BATCH_PROGRESS_MIN, desc, "shape")
 
 
 class Swimmer(Model):
-    """A deformable body in an unbounded 2-D ideal fluid.
+    r"""A deformable body in an unbounded 2-D ideal fluid.
 
     The kinetic energy of body plus fluid is eq. (3.38), kinetic_energy1,
-    ``T = (1/2)(xi^T M_r xi + 2 xi^T N s' + s'^T M_d s')`` over the body-frame velocity
-    ``xi = (d1*', d2*', theta')`` and the shape velocity ``s'``.
+    :math:`T = \tfrac12(\xi^T M_r \xi + 2 \xi^T N \dot s + \dot s^T M_d \dot s)` over the
+    body-frame velocity :math:`\xi = (\dot d_1^*, \dot d_2^*, \dot\theta)` and the shape
+    velocity :math:`\dot s`.
 
     Parameters
     ----------
@@ -211,7 +213,8 @@ class Swimmer(Model):
             One shape, or a batch (evaluated in parallel, GIL released; identical to
             one-at-a-time calls). Omit for a static curve.
         progress : bool, optional
-            Progress bar for batches (default: shown for large batches on a terminal).
+            Progress bar for batches (default: shown for large batches on a terminal or in a
+            Jupyter kernel).
 
         Returns
         -------
@@ -233,7 +236,8 @@ class Swimmer(Model):
         return full[:, :3, :3], full[:, :3, 3:], full[:, 3:, 3:]
 
     def connection(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
-        """Local connection ``A(s) = M_r^-1 N`` of eq. (3.40), Ham1: ``xi = M_r^-1 p - A s'``.
+        r"""Local connection :math:`A(s) = M_r^{-1} N` of eq. (3.40), Ham1:
+        :math:`\xi = M_r^{-1} p - A \dot s`.
 
         Parameters
         ----------
@@ -294,15 +298,18 @@ class Swimmer(Model):
         raise _arrays.InputError(f"order={o} must be 1 or 2")
 
     def curvature(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
-        """Curvature of the connection, ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` (the paper's
-        section *Curvature of the connection*), exact.
+        r"""Curvature of the connection,
+        :math:`F_{ij} = \partial_i A_j - \partial_j A_i - [A_i, A_j]` (the paper's section
+        *Curvature of the connection*), exact.
 
-        Conventions: ``A_i`` is column ``i`` of ``A`` (``xi = M_r^-1 p - A s'``) read as
-        ``(v1, v2, w)`` in se(2); ``[(v, w), (v', w')] = (w J v' - w' J v, 0)`` with
-        ``J(v1, v2) = (-v2, v1)`` (the matrix commutator). For a small closed stroke with
-        ``p = 0`` the net motion is ``-(1/2) F_ij oint ds^i ds^j + O(r^3)``, e.g.
-        ``-F[:, i, j] * pi r^2`` for a counter-clockwise circle of radius ``r`` in the plane
-        ``(i, j)`` through the base point.
+        Conventions: :math:`A_i` is column ``i`` of :math:`A`
+        (:math:`\xi = M_r^{-1} p - A \dot s`) read as :math:`(v_1, v_2, \omega)` in se(2);
+        :math:`[(v, \omega), (v', \omega')] = (\omega J v' - \omega' J v, 0)` with
+        :math:`J(v_1, v_2) = (-v_2, v_1)` (the matrix commutator). For a small closed stroke
+        with :math:`p = 0` the net motion is
+        :math:`-\tfrac12 F_{ij} \oint ds^i\, ds^j + O(r^3)`, e.g. ``-F[:, i, j] * pi r^2``
+        for a counter-clockwise circle of radius ``r`` in the plane ``(i, j)`` through the base
+        point.
 
         Parameters
         ----------
@@ -394,9 +401,10 @@ class Swimmer(Model):
     def geometric_phase(
         self, gait: GaitLike, order: int = 3, printed: bool = False
     ) -> NDArray[np.float64]:
-        """Curvature prediction of the net motion of a small closed stroke with ``p = 0``,
-        ``exp(-(1/2) F_ij I_ij + (1/3)(F_ij,k + [A_i, F_jk]) I_ijk)`` about ``s(0)`` (see
-        :mod:`swimrs.geometry`; ``printed=True`` uses the paper's sign ``- [A_i, F_jk]``)."""
+        r"""Curvature prediction of the net motion of a small closed stroke with :math:`p = 0`,
+        :math:`\exp(-\tfrac12 F_{ij} I_{ij} + \tfrac13 (F_{ij,k} + [A_i, F_{jk}]) I_{ijk})`
+        about :math:`s(0)` (see :mod:`swimrs.geometry`; ``printed=True`` uses the paper's sign
+        :math:`-[A_i, F_{jk}]`)."""
         return geometry.geometric_phase(self, gait, order, printed)
 
     def shape_metric(

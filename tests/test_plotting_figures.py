@@ -1,6 +1,6 @@
 """The figures, checked through their artist trees (what a new user saw):
 readable drift axes, one period of a stroke with its sense, labelled colour bars, math-text axis
-labels, a magnified inset where the path is small beside the body."""
+labels (the figures' visual checks are in test_plotting_visual.py)."""
 
 from __future__ import annotations
 
@@ -87,16 +87,6 @@ def test_rank_map_axes_are_math_text():
     )
     ax = fig.axes[0]
     assert ax.get_xlabel() == "$s_{2}$" and ax.get_ylabel() == "$s_{3}$"
-
-
-def test_small_paths_get_a_magnified_inset():
-    cf = paper.ClosedFormModel()
-    tr = cf.simulate(gaits.Circle((0, 1), 0.5, T, 3), T)
-    fig = plotting.plot_path(tr, cf.shape)
-    ax = fig.axes[0]
-    assert len(ax.child_axes) == 1 and "magnified" in ax.child_axes[0].get_title()
-    assert ax.child_axes[0].collections[0].get_array().size == len(tr.t) - 1
-    assert _colorbar_labels(fig) == ["$t$"]
 
 
 def test_design_figures():
@@ -219,12 +209,3 @@ def test_cli_animates_the_fluid(tmp_path):
     assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "s.gif")]) == 0
     with Image.open(tmp_path / "s.gif") as im:
         assert im.n_frames == 3
-
-
-def test_path_of_several_strokes_numbers_their_ends():
-    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(eps=0.1))
-    tr = sw.simulate(gaits.Circle((0, 1), 1.0, T, 3), 3 * T)
-    fig = plotting.plot_path(tr, sw.shape)
-    inset = fig.axes[0].child_axes[0]
-    assert "stroke ends" in inset.get_title()
-    assert [t.get_text() for t in inset.texts] == ["1", "2", "3"]

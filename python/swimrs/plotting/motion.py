@@ -7,9 +7,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import _ranges
+from .._arrays import InputError
 from ..shapes import Shape
 from ..trajectory import Trajectory
-from .base import check_axes, new_axes
+from .base import check_axes, figure_of, new_axes, num, run_words, stroke_words, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -17,16 +18,177 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+#: A path whose extent is below this fraction of the body's size is rounding, not motion: far
+#: below the integrators' tolerances, and where the translation vanishes exactly (a stroke
+#: whose connection has no translation, such as a pure rotation) rounding leaves ~1e-16. Such
+#: a path is not magnified; the figure says "no net translation" instead.
+STILL = 1e-9
+#: A path whose extent is below this fraction of the body's size is drawn again, magnified, in
+#: a second panel: beside the body it is a dot under the outlines.
+SMALL = 0.25
+
+
+def path_shape(traj: Trajectory, shape: Shape | None) -> Shape:
+    """``shape``, or the shape family of the model that simulated ``traj``."""
+    if shape is None:
+        model = getattr(traj, "model", None)
+        shape = getattr(model, "shape", None)
+    if not isinstance(shape, Shape):
+        raise InputError(
+            "the path needs the swimmer's shape family: pass shape= (model.shape), or a "
+            f"trajectory that knows its model; got shape={shape!r}"
+        )
+    return shape
+
+
+def _outline(shape: Shape, s: Any, nodes: int = 200) -> Any:
+    return shape.boundary(s, nodes) if shape.n_params else shape.boundary(None, nodes)
+
+
+def body_size(traj: Trajectory, shape: Shape) -> float:
+    """The width of the body at the first output time."""
+    b = _outline(shape, traj.shape[0], 64)
+    return float(max(np.ptp(b.real), np.ptp(b.imag)))
+
+
+def _periods(traj: Trajectory) -> int:
+    """Whole periods of the stroke in the trajectory's span (0 without a period)."""
+    if not traj.period:
+        return 0
+    return int(np.floor((traj.t[-1] - traj.t[0]) / traj.period * (1 + 1e-12)))
+
+
+def _outline_indices(traj: Trajectory, outlines: int) -> Any:
+    """Output times at which to draw the body: over several periods the start of each period
+    (at most ``outlines`` of them), so that the body is seen where the stroke repeats and the
+    outlines do not tangle; otherwise ``outlines`` evenly spaced times."""
+    t = traj.t
+    k = _periods(traj)
+    if k >= 2 and traj.period:
+        marks = t[0] + traj.period * np.arange(k + 1)
+        idx = np.unique(np.argmin(np.abs(t[None, :] - marks[:, None]), axis=1))
+        if len(idx) > outlines:
+            idx = idx[np.linspace(0, len(idx) - 1, outlines).round().astype(int)]
+        return np.unique(idx)
+    return np.unique(np.linspace(0, len(t) - 1, outlines).round().astype(int))
+
+
+def draw_path(ax: Any, traj: Trajectory, shape: Shape, outlines: int) -> Any:
+    """The path coloured by time, the body and its heading at a few instants, the start and
+    the end marked, a legend that names them; returns the path's ``LineCollection``."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+
+    d = traj.pose[:, :2]
+    t = traj.t
+    lc = LineCollection(list(np.stack([d[:-1], d[1:]], axis=1)), cmap="viridis", linewidths=2.2)
+    lc.set_array(t[:-1])
+    lc.norm.autoscale(t)
+    ax.add_collection(lc)
+    cmap, norm = lc.cmap, lc.norm
+    tick = 0.3 * body_size(traj, shape)
+    idx = _outline_indices(traj, outlines)
+    for k in idx:
+        th = traj.pose[k, 2]
+        c = d[k, 0] + 1j * d[k, 1]
+        w = c + np.exp(1j * th) * _outline(shape, traj.shape[k])
+        w = np.append(w, w[0])
+        ax.plot(w.real, w.imag, color=cmap(norm(t[k])), lw=1.1, alpha=0.85)
+        head = c + np.exp(1j * th) * tick
+        ax.plot([c.real, head.real], [c.imag, head.imag], color=cmap(norm(t[k])), lw=1.4)
+    ax.plot(*d[0], "o", color="k", ms=5, zorder=5)
+    ax.plot(*d[-1], "s", color="k", ms=4, mfc="w", zorder=5)
+    what = "body at the start of each period" if _periods(traj) >= 2 else "body outline"
+    handles = [
+        Line2D([], [], color="0.4", lw=2.2, label="path of the body frame"),
+        Line2D([], [], color="0.4", lw=1.1, label=f"{what} (colour: $t$)"),
+        Line2D([], [], color="0.4", lw=1.4, label="heading tick: the body's $x$ axis"),
+        Line2D([], [], marker="o", color="k", ls="none", ms=5, label="start"),
+        Line2D([], [], marker="s", color="k", mfc="w", ls="none", ms=4, label="end"),
+    ]
+    ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.85)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.margins(0.08, 0.3)  # room above for the legend
+    ax.set_xlabel("$d_1$")
+    ax.set_ylabel("$d_2$")
+    return lc
+
+
+def path_extent(traj: Trajectory) -> float:
+    """The larger side of the path's bounding box."""
+    d = traj.pose[:, :2]
+    return float(max(np.ptp(d[:, 0]), np.ptp(d[:, 1])))
+
+
+def _no_translation(traj: Trajectory) -> str:
+    """The words in place of a magnified path of rounding noise."""
+    turn = float(traj.pose[-1, 2] - traj.pose[0, 2])
+    return (
+        f"no net translation: the path stays within $10^{{{np.log10(STILL):.0f}}}$ body sizes "
+        f"(rounding)\nnet rotation $\\Delta\\theta$ = {num(turn)}"
+    )
+
+
+def draw_magnified(ax: Any, traj: Trajectory, size: float, fontsize: float = 9) -> None:
+    """The path alone, magnified to its own size, coloured by time, with the end of each
+    period marked and numbered (the net motion per stroke)."""
+    from matplotlib.collections import LineCollection
+
+    d, t = traj.pose[:, :2], traj.t
+    extent = path_extent(traj)
+    lc = LineCollection(list(np.stack([d[:-1], d[1:]], axis=1)), cmap="viridis", linewidths=1.8)
+    lc.set_array(t[:-1])
+    ax.add_collection(lc)
+    ax.plot(*d[0], "ko", ms=4)
+    for k in range(1, _periods(traj) + 1):
+        j = int(np.argmin(np.abs(t - (t[0] + k * (traj.period or 0.0)))))
+        ax.plot(*d[j], "o", color="C3", ms=4, zorder=5)
+        ax.annotate(str(k), d[j], xytext=(3, 3), textcoords="offset points", fontsize=7)
+    if min(np.ptp(d[:, 0]), np.ptp(d[:, 1])) < 0.05 * extent:
+        # a path along a line: equal axes would squash it to a strip
+        lo = d.mean(axis=0) - 0.6 * extent
+        ax.set_xlim(lo[0], lo[0] + 1.2 * extent)
+        ax.set_ylim(lo[1], lo[1] + 1.2 * extent)
+    else:
+        ax.autoscale_view()
+        ax.margins(0.15)
+    ax.set_aspect("equal")
+    ax.ticklabel_format(useOffset=False)
+    ax.tick_params(labelsize=7)
+    ax.set_xlabel("$d_1$")
+    ax.set_ylabel("$d_2$")
+    marks = " (red: end of each period)" if _periods(traj) else ""
+    ax.set_title(f"the path magnified {size / extent:.3g}x{marks}", fontsize=fontsize)
+
 
 def plot_path(
     traj: Trajectory,
-    shape: Shape,
+    shape: Shape | None = None,
     ax: Axes | None = None,
     outlines: int = 10,
     title: str | None = None,
 ) -> Figure:
-    """The path of the body frame's origin coloured by time, with the body drawn at
-    ``outlines`` instants (fixed frame).
+    """The path of the body frame's origin coloured by time, with the body and its heading
+    drawn at ``outlines`` instants (fixed frame; over several periods, at the start of each
+    period, at most ``outlines`` of them).
+
+    A path smaller than :data:`SMALL` times the body's size is drawn again, magnified, in a
+    second panel (an inset in the corner of ``ax`` when ``ax`` is given); a path smaller than
+    :data:`STILL` times the body's size is rounding, and the figure says "no net translation"
+    instead.
+
+    Parameters
+    ----------
+    traj : Trajectory
+    shape : Shape, optional
+        The swimmer's shape family; default: the shape of the model that simulated ``traj``
+        (``traj.model.shape``).
+    ax : matplotlib Axes, optional
+    outlines : int
+        How many times the body is drawn.
+    title : str, optional
+        Default: what the trajectory is (model, stroke, impulse) in words.
 
     Example
     -------
@@ -42,80 +204,31 @@ def plot_path(
     >>> fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()
     ('$d_1$', '$d_2$')
     """
-    from matplotlib.collections import LineCollection
-
-    fig, ax = new_axes(ax, figsize=(6.5, 5))
-    d = traj.pose[:, :2]
-    t = traj.t
-    seg = list(np.stack([d[:-1], d[1:]], axis=1))
-    lc = LineCollection(seg, cmap="viridis", linewidths=2)
-    lc.set_array(t[:-1])
-    ax.add_collection(lc)
-    cmap = lc.cmap
-    norm = lc.norm
-    norm.autoscale(t)
-    for k in np.linspace(0, len(t) - 1, max(_ranges.integer(outlines, "outlines"), 2)).astype(int):
-        b = shape.boundary(traj.shape[k], 200) if shape.n_params else shape.boundary(None, 200)
-        th = traj.pose[k, 2]
-        w = d[k, 0] + 1j * d[k, 1] + np.exp(1j * th) * b
-        w = np.append(w, w[0])
-        ax.plot(w.real, w.imag, color=cmap(norm(t[k])), lw=1.0, alpha=0.8)
-        head = d[k, 0] + 1j * d[k, 1] + np.exp(1j * th) * 0.3
-        ax.plot([d[k, 0], head.real], [d[k, 1], head.imag], color=cmap(norm(t[k])), lw=0.8)
-    ax.plot(*d[0], "o", color="k", ms=4, label="start")
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.set_xlabel("$d_1$")
-    ax.set_ylabel("$d_2$")
-    fig.colorbar(lc, ax=ax, label="$t$")
-    ax.set_title(title or "path of the body frame and body outlines")
-    ax.legend(loc="lower left", fontsize=8)
-    _path_inset(ax, d, t, shape, traj)
-    return fig
-
-
-def _path_inset(ax: Any, d: Any, t: Any, shape: Shape, traj: Trajectory) -> None:
-    """Where the path is small beside the body (the outlines pile up), a panel beside the
-    figure shows the path magnified, coloured by time, with its scale and the end of each
-    stroke marked and numbered (several strokes show the net motion per stroke)."""
-    from matplotlib.collections import LineCollection
-
-    body = shape.boundary(traj.shape[0], 64) if shape.n_params else shape.boundary(None, 64)
-    size = float(np.ptp(body.real))
-    extent = float(max(np.ptp(d[:, 0]), np.ptp(d[:, 1])))
-    if not 0 < extent < 0.25 * size:
-        return
-    fig = ax.figure
-    w, h = fig.get_size_inches()
-    fig.set_size_inches(w * 1.75, h)
-    # right of the main panel and its colour bar
-    inset = ax.inset_axes([1.42, 0.05, 0.9, 0.9])
-    seg = list(np.stack([d[:-1], d[1:]], axis=1))
-    lc = LineCollection(seg, cmap="viridis", linewidths=1.5)
-    lc.set_array(t[:-1])
-    inset.add_collection(lc)
-    inset.plot(*d[0], "ko", ms=3)
-    if traj.period:
-        ends = np.arange(1, int(np.floor((t[-1] - t[0]) / traj.period * (1 + 1e-12))) + 1)
-        for k in ends:
-            j = int(np.argmin(np.abs(t - (t[0] + k * traj.period))))
-            inset.plot(*d[j], "o", color="C3", ms=3.5, zorder=5)
-            inset.annotate(str(k), d[j], xytext=(3, 3), textcoords="offset points", fontsize=7)
-    narrow = min(np.ptp(d[:, 0]), np.ptp(d[:, 1])) < 0.05 * extent
-    if narrow:  # a path along a line: equal axes would squash it to a strip
-        lo = d.mean(axis=0) - 0.6 * extent
-        inset.set_xlim(lo[0], lo[0] + 1.2 * extent)
-        inset.set_ylim(lo[1], lo[1] + 1.2 * extent)
+    shape = path_shape(traj, shape)
+    n_out = max(_ranges.integer(outlines, "outlines"), 2)
+    size = body_size(traj, shape)
+    extent = path_extent(traj)
+    still = extent < STILL * size
+    small = not still and extent < SMALL * size
+    ax = check_axes(ax)
+    given = ax is not None
+    if ax is None:
+        if small:
+            fig, (ax, mx) = subplots(1, 2, figsize=(11.5, 5), constrained_layout=True)
+        else:
+            fig, ax = subplots(figsize=(6.5, 5), constrained_layout=True)
     else:
-        inset.autoscale_view()
-        inset.margins(0.15)
-    inset.set_aspect("equal")
-    inset.ticklabel_format(useOffset=False)
-    inset.tick_params(labelsize=7)
-    inset.set_xlabel("$d_1$", fontsize=8)
-    inset.set_ylabel("$d_2$", fontsize=8)
-    marks = ", stroke ends numbered" if traj.period else ""
-    inset.set_title(f"path magnified {size / extent:.3g}x{marks}", fontsize=8)
+        fig = figure_of(ax)
+        mx = ax.inset_axes((0.6, 0.06, 0.37, 0.37)) if small else None
+    lc = draw_path(ax, traj, shape, n_out)
+    fig.colorbar(lc, ax=ax, label="$t$")
+    words = title or "path and body outlines\n" + run_words(traj)
+    if still:
+        words += "\n" + _no_translation(traj)
+    ax.set_title(words, fontsize=9)
+    if small:
+        draw_magnified(mx, traj, size, fontsize=7 if given else 9)
+    return fig
 
 
 def _first_period(traj: Trajectory, period: float | None) -> tuple[Any, Any, float | None]:
@@ -171,7 +284,8 @@ def plot_stroke(
     ax.set_ylabel(f"$s_{j + 1}$")
     ax.set_aspect("equal", adjustable="datalim")
     fig.colorbar(sc, ax=ax, label="$t / T$ (first period)" if T else "$t$")
-    ax.set_title("the stroke in shape space" + (f" (period $T$ = {T:.4g})" if T else ""))
+    what = stroke_words(getattr(traj, "gait", None))
+    ax.set_title(f"{what}\n(shape space" + (f", period $T$ = {T:.4g})" if T else ")"), fontsize=9)
     ax.legend(loc="best", fontsize=8)
     return fig
 
@@ -211,28 +325,33 @@ def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Figur
     >>> fig.axes[1].get_yscale()
     'log'
     """
-    import matplotlib.pyplot as plt
-
     fig: Any
     ax = check_axes(ax, 2)
     if ax is None:
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True, constrained_layout=True)
+        fig, (a1, a2) = subplots(2, 1, figsize=(6.5, 5.5), sharex=True, constrained_layout=True)
     else:
-        fig, a1, a2 = ax[0].figure, ax[0], ax[1]
-    for i in range(3):
-        a1.plot(traj.t, traj.impulse[:, i], label=f"$p_{i + 1}$")
+        fig, a1, a2 = figure_of(ax[0]), ax[0], ax[1]
+    # components that coincide (p2 = p3 = 0 throughout) stay visible: lines, dashes, markers
+    every = max(len(traj.t) // 12, 1)
+    styles: tuple[dict[str, Any], ...] = (
+        {"ls": "-"},
+        {"ls": "--", "lw": 2.0},
+        {"ls": ":", "marker": "o"},
+    )
+    for i, style in enumerate(styles):
+        a1.plot(traj.t, traj.impulse[:, i], label=f"$p_{i + 1}$", markevery=every, ms=4, **style)
     a1.set_ylabel("body-frame impulse $p$")
     a1.legend(fontsize=8, loc="best")
     d_sp, d_ang, floor, what = _drift(traj)
     a2.semilogy(traj.t, np.maximum(d_sp, floor), label=r"spatial impulse $R(\theta)(p_1, p_2)$")
-    a2.semilogy(traj.t, np.maximum(d_ang, floor), label="angular impulse")
+    a2.semilogy(traj.t, np.maximum(d_ang, floor), "--", lw=2.0, label="angular impulse")
     a2.axhline(floor, color="0.5", ls=":", lw=1.0, label="rounding level")
     top = max(float(d_sp.max()), float(d_ang.max()), floor)
     a2.set_ylim(floor / 3, top * 30)
     a2.set_xlabel("$t$")
     a2.set_ylabel(f"largest drift so far\n{what}")
     a2.legend(fontsize=8, loc="upper left")
-    a1.set_title("impulse, and the conservation of the invariants")
+    a1.set_title("impulse, and the conservation of the invariants\n" + run_words(traj), fontsize=9)
     out: Figure = fig
     return out
 
@@ -257,19 +376,28 @@ def plot_invariant_drift(trajectories: Mapping[str, Trajectory], ax: Axes | None
     >>> fig.axes[0].get_yscale()
     'log'
     """
+    runs = dict(trajectories)
+    if not runs:
+        raise InputError("trajectories must name at least one Trajectory")
     fig, ax = new_axes(ax, figsize=(6.5, 4))
     floor = float(np.finfo(float).eps)
     top = floor
-    for label, tr in dict(trajectories).items():
+    styles = ("-", "--", "-.", ":")
+    for k, (label, tr) in enumerate(runs.items()):
         d_sp, d_ang, fl, _ = _drift(tr)
         worst = np.maximum(d_sp, d_ang)
         floor = max(floor, fl)
         top = max(top, float(worst.max()))
-        ax.semilogy(tr.t, np.maximum(worst, fl), label=label)
+        ax.semilogy(tr.t, np.maximum(worst, fl), styles[k % 4], lw=1.6, label=label)
     ax.axhline(floor, color="0.5", ls=":", lw=1.0, label="rounding level")
     ax.set_ylim(floor / 3, top * 30)
     ax.set_xlabel("$t$")
     ax.set_ylabel("largest invariant drift so far\n(relative to $|p(0)|$)")
-    ax.set_title("conservation of the spatial and angular impulse, by model")
+    first = next(iter(runs.values()))
+    ax.set_title(
+        "conservation of the spatial and angular impulse, by model\n"
+        + run_words(first, with_model=False),
+        fontsize=9,
+    )
     ax.legend(fontsize=8, loc="best")
     return fig

@@ -94,12 +94,15 @@ def test_design_figures():
     opt = design.optimize_gait(cf, order=1, margin=0.3, maxiter=30)
     fig = plotting.plot_gait_optimum(cf, opt)
     ax = fig.axes[0]
-    assert "efficiency" in ax.get_title() and _colorbar_labels(fig)[0].startswith(r"$w \cdot F")
+    # the closed form's curvature is constant on the slice: one flat colour, its value in words
+    bars = _colorbar_labels(fig)
+    assert "efficiency" in ax.get_title()
+    assert "constant on this slice" in ax.get_title() if not bars else bars[0].startswith("$w")
     assert len(ax.texts) >= 4 and ax.get_xlabel().startswith("$s_")
     p = design.plan(cf, (0.01, 0.0, 0.005), impulse=(0.2, 0.1, 0.05), order=2, optimize=False)
     fig = plotting.plot_plan(p, cf.shape)
     panels = [a for a in fig.axes if a.get_label() != "<colorbar>"]
-    assert len(panels) == 3 and all(a.get_title() for a in panels)
+    assert len(panels) == 4 and all(a.get_title() for a in panels)
     labels = [ln.get_label() for ln in panels[1].lines]
     assert any("target" in lb for lb in labels) and any("drift" in lb for lb in labels)
 

@@ -13,8 +13,8 @@ from ..gaits import check_plane
 from ..model import Model as _Model
 from ..shapes import ConformalShape, Shape
 from ..trajectory import Trajectory
-from .base import new_axes
-from .motion import plot_path
+from .base import impulse_words, model_words, new_axes, num, stroke_words, subplots, triple
+from .motion import draw_path, path_shape
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -53,6 +53,8 @@ def _slice(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[An
 
 
 _LABELS = ("$x$", "$y$", r"$\theta$")
+_ROW = ("x", "y", r"\theta")
+_NET = (r"\Delta x", r"\Delta y", r"\Delta\theta")
 
 
 def plot_curvature_map(
@@ -83,8 +85,6 @@ def plot_curvature_map(
     >>> fig.axes[0].get_xlabel()
     '$s_1$'
     """
-    import matplotlib.pyplot as plt
-
     model = _arrays.model(model)
     base, (i, j), extent, n = map_args(base, plane, extent, n, model.n_params)
     xx, yy, pts = _slice(base, (i, j), extent, n)
@@ -92,7 +92,7 @@ def plot_curvature_map(
     f = np.full((len(pts), 3), np.nan)
     if inside.any():
         f[inside] = model.curvature(pts[inside])[:, :, i, j]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(13, 4), constrained_layout=True)
     exact = pred = stroke = None
     if gait is not None:
         if gait.period is None:
@@ -101,14 +101,14 @@ def plot_curvature_map(
         pred = model.geometric_phase(gait, order=2)
         ts = np.linspace(0, gait.period, 400)
         stroke = gait(ts)[0]
-    scale = np.nanmax(np.abs(f)) if np.isfinite(f).any() else 1.0
+    big = np.nanmax(np.abs(f)) if np.isfinite(f).any() else 1.0
     for c, ax in enumerate(axes):
         z = f[:, c].reshape(xx.shape)
         lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
-        vanishes = lim <= 1e-12 * scale
+        vanishes = lim <= 1e-12 * big
         if vanishes:  # zero up to rounding: do not paint the rounding noise
             z = np.where(np.isfinite(z), 0.0, np.nan)
-            lim = scale
+            lim = big
         label = rf"$F_{{{i + 1}{j + 1}}}$, {_LABELS[c]} component"
         if vanishes:
             ax.pcolormesh(
@@ -139,8 +139,13 @@ def plot_curvature_map(
         if stroke is not None and exact is not None and pred is not None:
             ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.2)
             ax.plot(stroke[0, i], stroke[0, j], "ko", ms=3)
-            title += f"\nnet motion: integrated {exact[c]:.3e}, curvature {pred[c]:.3e}"
+            scale = float(np.abs(exact).max())
+            title += (
+                f"\nnet motion: integrated {num(exact[c], scale)}, curvature {num(pred[c], scale)}"
+            )
         ax.set_title(title, fontsize=9)
+    what = model_words(model) + (f", {stroke_words(gait)}" if gait is not None else "")
+    fig.suptitle(f"curvature of {what}", fontsize=10)
     return fig
 
 
@@ -164,9 +169,13 @@ def plot_rank_map(
     labels: Sequence[str] | None = None,
 ) -> Figure:
     """``log10(sigma_min / sigma_max)`` of the bracket matrix (``swimrs.control``) over the
-    slice of state space through ``base`` spanned by the coordinates ``plane`` — one panel per
-    model, white contour where the rank drops below the dimension. Singular sets of the rank
-    condition show up as dark curves.
+    slice of state space through ``base`` spanned by the coordinates ``plane``, one panel per
+    model, smoothly shaded. Singular sets of the rank condition show up as dark curves, and a
+    white contour draws them: where the brackets are as many as the states (depth 1, zero
+    impulse), the zero set of the determinant of the unit-column bracket matrix, which changes
+    sign across the singular set (a grid seldom lands on it, so the ratio alone shows it
+    broken); otherwise the level :data:`NEAR_SINGULAR` of the ratio. Points of the grid where
+    the rank does drop are marked; the title says the rank found, in words.
 
     Example
     -------
@@ -180,8 +189,6 @@ def plot_rank_map(
     >>> fig.axes[0].get_xlabel()
     '$s_{2}$'
     """
-    import matplotlib.pyplot as plt
-
     from .. import control  # sympy
 
     mlist: list[ControlModel]
@@ -212,24 +219,67 @@ def plot_rank_map(
     pts = np.repeat(b[None, :], n * n, axis=0)
     pts[:, plane[0]] = xx.ravel()
     pts[:, plane[1]] = yy.ravel()
-    fig, axes = plt.subplots(
+    fig, axes = subplots(
         1, len(models), figsize=(5.6 * len(models), 4.4), squeeze=False, constrained_layout=True
     )
     names = control.state_names(len(b) - (6 if impulse == "free" else 3), impulse)
+    level = float(np.log10(NEAR_SINGULAR))
     for ax, model, label in zip(axes[0], models, labels, strict=True):
         ranks, sv = control.lie_ranks(model, pts, depth=depth, impulse=impulse)
         ratio = np.log10(np.maximum(sv[:, -1] / sv[:, 0], 1e-17)).reshape(xx.shape)
-        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="auto", vmin=-4, vmax=0)
-        full = (ranks == len(b)).reshape(xx.shape).astype(float)
-        if full.min() < 1:
-            ax.contour(xx, yy, full, levels=[0.5], colors="w", linewidths=1.2)
+        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="gouraud", vmin=-4, vmax=0)
         fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\log_{10}\,\sigma_{min}/\sigma_{max}$")
+        det = _bracket_determinant(model, pts, depth, impulse)
+        if det is not None and det.min() < 0 < det.max():
+            ax.contour(xx, yy, det.reshape(xx.shape), levels=[0.0], colors="w", linewidths=1.2)
+            ax.plot([], [], "-", color="w", lw=1.2, label="singular set: det of the brackets = 0")
+        elif det is None and ratio.min() < level < ratio.max():
+            ax.contour(xx, yy, ratio, levels=[level], colors="w", linewidths=1.2)
+            what = rf"$\sigma_{{min}}/\sigma_{{max}}$ = {NEAR_SINGULAR:g}"
+            ax.plot([], [], "-", color="w", lw=1.2, label=what)
+        low = (ranks < len(b)).reshape(xx.shape)
+        if low.any():
+            ax.plot(xx[low], yy[low], "c.", ms=3, label="rank below the dimension")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right", fontsize=7, facecolor="0.3", labelcolor="w")
         ax.set_xlabel(_math_name(names[plane[0]]))
         ax.set_ylabel(_math_name(names[plane[1]]))
         ax.set_aspect("equal")
-        hist = {int(k): int(v) for k, v in zip(*np.unique(ranks, return_counts=True), strict=True)}
-        ax.set_title(f"{label}\ndepth {depth}, ranks {hist}", fontsize=9)
+        ax.set_title(f"{label}\n{_rank_words(ranks, len(b), depth)}", fontsize=9)
     return fig
+
+
+#: The singular-value ratio of the rank map's white contour, where the brackets outnumber the
+#: states (no determinant to change sign).
+NEAR_SINGULAR = 1e-2
+
+
+def _bracket_determinant(model: Any, pts: Any, depth: int, impulse: str) -> Any:
+    """The determinant of the unit-column bracket matrix at each point, ``(k,)``, where the
+    bracket words are as many as the states; ``None`` otherwise."""
+    from .. import control
+
+    cols = []
+    for q in pts:
+        b = np.array(list(control.lie_brackets(model, q, depth=depth, impulse=impulse).values()))
+        if b.shape[0] != b.shape[1]:
+            return None
+        norms = np.linalg.norm(b, axis=1)
+        cols.append(b / np.where(norms > 0, norms, 1.0)[:, None])
+    return np.linalg.det(np.array(cols))
+
+
+def _rank_words(ranks: Any, dim: int, depth: int) -> str:
+    """The ranks of a map in words: full everywhere, or how many points fall short."""
+    brackets = f"brackets to depth {depth}"
+    short = int(np.count_nonzero(ranks < dim))
+    if short == 0:
+        return f"{brackets}: full rank {dim} at all {len(ranks)} points"
+    lowest = int(ranks.min())
+    return (
+        f"{brackets}: full rank {dim} except at {short} of {len(ranks)} points "
+        f"(rank down to {lowest})"
+    )
 
 
 def plot_connection_field(
@@ -250,8 +300,6 @@ def plot_connection_field(
     >>> len(fig.axes) >= 1
     True
     """
-    import matplotlib.pyplot as plt
-
     model = _arrays.model(model)
     base, (i, j), extent, n = map_args(base, plane, extent, n, model.n_params)
     xx, yy, pts = _slice(base, (i, j), extent, n)
@@ -259,16 +307,35 @@ def plot_connection_field(
     a = np.full((len(pts), 3, model.n_params), np.nan)
     if inside.any():
         a[inside] = model.connection(pts[inside])
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    big = float(np.nanmax(np.abs(a[:, :, [i, j]]))) if np.isfinite(a).any() else 0.0
     for c, ax in enumerate(axes):
         u, v = a[:, c, i].reshape(xx.shape), a[:, c, j].reshape(xx.shape)
         mag = np.hypot(u, v)
-        q = ax.quiver(xx, yy, u, v, mag, cmap="viridis")
-        fig.colorbar(q, ax=ax, shrink=0.85)
+        top = float(np.nanmax(mag)) if np.isfinite(mag).any() else 0.0
+        pad = extent / max(n - 1, 1)  # half an arrow beyond the grid
+        ax.set_xlim(xx.min() - pad, xx.max() + pad)
+        ax.set_ylim(yy.min() - pad, yy.max() + pad)
+        if top <= 1e-12 * big or top == 0:  # zero up to rounding: no arrows of noise
+            ax.set_facecolor("0.8")
+            ax.text(
+                0.5,
+                0.5,
+                f"the {_LABELS[c]} row of $A$\nvanishes on this slice",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=9,
+            )
+        else:
+            q = ax.quiver(xx, yy, u, v, mag, cmap="viridis")
+            label = rf"$|(A_{{{_ROW[c]}{i + 1}}}, A_{{{_ROW[c]}{j + 1}}})|$"
+            fig.colorbar(q, ax=ax, shrink=0.85, label=label)
         ax.set_aspect("equal")
         ax.set_xlabel(f"$s_{i + 1}$")
         ax.set_ylabel(f"$s_{j + 1}$")
         ax.set_title(f"connection $A$, {_LABELS[c]} row", fontsize=9)
+    fig.suptitle(f"the connection of {model_words(model)} on the slice", fontsize=10)
     return fig
 
 
@@ -301,12 +368,13 @@ def plot_gait_family(
             f"shape {net.shape}"
         )
     fig, ax = new_axes(ax, figsize=(6, 4))
-    for c, name in enumerate(("dx", "dy", r"d$\theta$")):
+    for c, (name, style) in enumerate(zip(_NET, ("o-", "s--", "^:"), strict=True)):
         y = np.abs(net[:, c])
         if np.any(y > 0):
-            ax.loglog(p, np.maximum(y, np.finfo(float).tiny), "o-", label=f"|{name}|")
+            ax.loglog(p, np.maximum(y, np.finfo(float).tiny), style, label=f"$|{name}|$")
     ax.set_xlabel(label)
     ax.set_ylabel("net motion per cycle")
+    ax.set_title(f"net motion per cycle over a family of strokes ({len(p)} strokes)", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     return fig
@@ -356,6 +424,28 @@ def _main_plane(gait: Any) -> tuple[int, int]:
     return i, j
 
 
+def _shade(fig: Any, ax: Any, xx: Any, yy: Any, z: Any, name: str) -> str:
+    """``z`` in colour with a colour bar labelled ``name``: a diverging scale centred on 0
+    where it changes sign, a sequential one where it does not; one flat colour (and the words
+    returned for the title) where it is constant on the slice."""
+    finite = z[np.isfinite(z)]
+    if finite.size == 0:
+        return "no admissible shape on this slice"
+    lo, hi = float(finite.min()), float(finite.max())
+    top = max(abs(lo), abs(hi))
+    if hi - lo <= 1e-9 * top:
+        flat = np.where(np.isfinite(z), 0.35, np.nan)
+        ax.pcolormesh(xx, yy, flat, cmap="Greys", vmin=0, vmax=1, shading="gouraud")
+        return f"{name} = {num(0.5 * (lo + hi))}, constant on this slice"
+    if lo < 0 < hi:
+        kw: dict[str, Any] = {"cmap": "RdBu_r", "vmin": -top, "vmax": top}
+    else:
+        kw = {"cmap": "Reds" if hi > 0 else "Blues_r", "vmin": lo, "vmax": hi}
+    im = ax.pcolormesh(xx, yy, z, shading="gouraud", **kw)
+    fig.colorbar(im, ax=ax, shrink=0.9, label=name + "$(s)$")
+    return ""
+
+
 def plot_gait_optimum(
     model: Model, optimum: GaitOptimum, plane: tuple[int, int] | None = None, n: int = 41
 ) -> Figure:
@@ -379,11 +469,10 @@ def plot_gait_optimum(
     >>> 'efficiency' in fig.axes[0].get_title()
     True
     """
-    import matplotlib.pyplot as plt
-
     g = optimum.gait
-    n = g.n_params
-    if n < 2:
+    dims = g.n_params
+    n = _ranges.integer(n, "n.map", "n")
+    if dims < 2:
         raise InputError("plot_gait_optimum needs two shape parameters to span a slice")
     if plane is None:
         i, j = _main_plane(g)
@@ -391,9 +480,9 @@ def plot_gait_optimum(
         try:
             i, j = (int(x) for x in plane)
         except (TypeError, ValueError):
-            raise InputError(f"plane={plane!r} must be two indices in 0..{n - 1}") from None
-        if not (0 <= i < n and 0 <= j < n and i != j):
-            raise InputError(f"plane={plane!r} must be two different indices in 0..{n - 1}")
+            raise InputError(f"plane={plane!r} must be two indices in 0..{dims - 1}") from None
+        if not (0 <= i < dims and 0 <= j < dims and i != j):
+            raise InputError(f"plane={plane!r} must be two different indices in 0..{dims - 1}")
     ts = np.linspace(0, g.period, 400)
     stroke = g(ts)[0]
     span = max(np.ptp(stroke[:, i]), np.ptp(stroke[:, j]))
@@ -404,11 +493,9 @@ def plot_gait_optimum(
     f = np.full(len(pts), np.nan)
     if inside.any():
         f[inside] = np.einsum("c,kc->k", w, _curvatures(model, pts[inside])[:, :, i, j])
-    fig, ax = plt.subplots(figsize=(6.2, 5.2), constrained_layout=True)
-    z = f.reshape(xx.shape)
-    lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
-    im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
-    fig.colorbar(im, ax=ax, shrink=0.9, label=rf"$w \cdot F_{{{i + 1}{j + 1}}}(s)$")
+    fig, ax = subplots(figsize=(6.2, 5.2), constrained_layout=True)
+    name = rf"$w \cdot F_{{{i + 1}{j + 1}}}$"
+    constant = _shade(fig, ax, xx, yy, f.reshape(xx.shape), name)
     ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.6, label="optimal stroke")
     for k in range(0, 400, 50):  # direction of traversal
         ax.annotate(
@@ -421,21 +508,95 @@ def plot_gait_optimum(
     ax.set_xlabel(f"$s_{i + 1}$")
     ax.set_ylabel(f"$s_{j + 1}$")
     ax.set_aspect("equal")
-    net = optimum.net
     ax.set_title(
-        f"optimal gait: efficiency {optimum.efficiency:.4g}\n"
-        rf"net $(\Delta x, \Delta y, \Delta\theta)$ = ({net[0]:.3g}, {net[1]:.3g}, {net[2]:.3g})",
-        fontsize=10,
+        f"optimal gait of {model_words(model)}: efficiency {num(optimum.efficiency, digits=4)}\n"
+        rf"net motion $(\Delta x, \Delta y, \Delta\theta)$ = {triple(optimum.net)}"
+        + (f"\n{constant}" if constant else ""),
+        fontsize=9,
     )
     ax.legend(loc="lower right", fontsize=8)
     return fig
 
 
-def plot_plan(plan: Plan, shape: Shape, outlines: int = 6) -> Figure:
-    """A point-to-point plan (:func:`swimrs.design.plan`), in three panels: the body at
+#: The costs of a plan, in words.
+COST_WORDS = {
+    "energy": "stroke energy (the shape metric)",
+    "euclidean_energy": "stroke energy (Euclidean in shape space)",
+}
+
+
+def _heading(ax: Any, pose: Any, length: float, colour: str) -> Any:
+    """An arrow from the pose's position along its heading; returns the arrow's tip."""
+    x0, y0, th = (float(v) for v in pose)
+    tip = np.array([x0 + length * np.cos(th), y0 + length * np.sin(th)])
+    ax.annotate(
+        "",
+        xy=tuple(tip),
+        xytext=(x0, y0),
+        arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.6},
+        zorder=4,
+    )
+    return tip
+
+
+def _zoomed_plan(ax: Any, plan: Plan) -> None:
+    """The planned path at its own scale: start, end and target with their headings, and
+    the drift of the rest shape held when there is impulse; limits that hold them all."""
+    tr = plan.trajectory
+    d = tr.pose[:, :2]
+    drift = bool(np.any(plan.impulse))
+    pts = np.vstack([d, plan.target[None, :2]] + [plan.drift[None, :2]] * drift)
+    size = max(float(np.ptp(pts[:, 0])), float(np.ptp(pts[:, 1])), 1e-12)
+    ax.plot(d[:, 0], d[:, 1], "-", color="C0", lw=1.8, label="path of the body frame")
+    ax.plot(*d[0], "ko", ms=5, label="start")
+    tips = [_heading(ax, tr.pose[-1], 0.15 * size, "C0")]
+    tips.append(_heading(ax, plan.target, 0.15 * size, "crimson"))
+    ax.plot(*plan.target[:2], "x", color="crimson", ms=10, mew=2, label="target (arrow: heading)")
+    if drift:
+        ax.plot(*plan.drift[:2], "+", color="0.4", ms=12, mew=2, label="drift (rest shape held)")
+    box = np.vstack([pts, *tips])
+    lo, hi = box.min(axis=0), box.max(axis=0)
+    pad = 0.12 * max(float(np.max(hi - lo)), 1e-12)
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$d_1$")
+    ax.set_ylabel("$d_2$")
+    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    ax.set_title(f"the path, zoomed: final pose error {plan.error:.1e}", fontsize=9)
+
+
+def _pose_over_time(ax: Any, plan: Plan) -> None:
+    """The pose's components over time, each with its target as a dashed line."""
+    tr = plan.trajectory
+    names = ("$d_1$", "$d_2$", r"$\theta$")
+    for k in range(3):
+        ax.plot(tr.t, tr.pose[:, k], color=f"C{k}", lw=1.6, label=names[k])
+        ax.axhline(plan.target[k], color=f"C{k}", ls="--", lw=1.0)
+    ax.plot([], [], "--", color="0.4", lw=1.0, label="target")
+    ax.set_xlabel("$t$")
+    ax.set_ylabel("pose (fixed frame)")
+    ax.legend(loc="best", fontsize=7, ncol=2)
+    cost = COST_WORDS.get(plan.cost_kind, plan.cost_kind.replace("_", " "))
+    ax.set_title(f"the pose reaches the target\n{cost}: {num(plan.cost, digits=4)}", fontsize=9)
+
+
+def plot_plan(plan: Plan, shape: Shape | None = None, outlines: int = 6) -> Figure:
+    """A point-to-point plan (:func:`swimrs.design.plan`) in four panels: the body at
     ``outlines`` instants along the path (true scale); the path alone, zoomed to its size,
-    with the start, the target pose (marker and heading) and, with impulse, the drift of the
-    rest shape held; the shape parameters over time.
+    with the start, the target pose (marker and heading arrow) and, with impulse, the drift
+    of the rest shape held; the shape parameters over time; the pose over time beside the
+    target.
+
+    Parameters
+    ----------
+    plan : swimrs.design.Plan
+        A swimmer's plan (a :class:`~swimrs.control.SymbolicSystem` has no body to draw).
+    shape : Shape, optional
+        The swimmer's shape family; default: the shape of the model that simulated the plan
+        (``plan.trajectory.model.shape``).
+    outlines : int
+        How many times the body is drawn.
 
     Example
     -------
@@ -447,56 +608,37 @@ def plot_plan(plan: Plan, shape: Shape, outlines: int = 6) -> Figure:
     >>> from swimrs import design
     >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
     >>> fig = plotting.plot_plan(p, cf.shape)
-    >>> len(fig.axes) >= 3
-    True
+    >>> len([a for a in fig.axes if a.get_label() != '<colorbar>'])
+    4
     """
-    import matplotlib.pyplot as plt
-
     if not isinstance(plan.trajectory, Trajectory):
         raise InputError(
             "plot_plan draws a swimmer's plan; a SymbolicSystem's plan has states "
             "(plan.trajectory.t, plan.trajectory.state) to plot as you like"
         )
-    fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(16, 4.8), constrained_layout=True)
     tr = plan.trajectory
-    plot_path(tr, shape, ax=ax, outlines=outlines, title="the body along the planned path")
-    d = tr.pose[:, :2]
-    pts = np.vstack(
-        [d, plan.target[None, :2]] + ([plan.drift[None, :2]] * bool(np.any(plan.impulse)))
-    )
-    size = max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1e-12)
-    cx.plot(d[:, 0], d[:, 1], "-", color="C0", lw=1.8, label="path of the body frame")
-    cx.plot(*d[0], "ko", ms=5, label="start")
-    for pose, colour, what in ((tr.pose[-1], "C0", None), (plan.target, "crimson", "target")):
-        x0, y0, th0 = pose
-        cx.quiver(
-            x0,
-            y0,
-            0.15 * size * np.cos(th0),
-            0.15 * size * np.sin(th0),
-            angles="xy",
-            scale_units="xy",
-            scale=1.0,
-            color=colour,
-            width=0.006,
-        )
-        if what:
-            cx.plot(x0, y0, "x", color=colour, ms=10, mew=2, label=f"{what} (heading arrow)")
-    if np.any(plan.impulse):
-        cx.plot(*plan.drift[:2], "+", color="gray", ms=12, mew=2, label="drift (rest shape held)")
-    cx.set_aspect("equal")
-    cx.margins(0.15)
-    cx.set_xlabel("$d_1$")
-    cx.set_ylabel("$d_2$")
-    cx.legend(loc="best", fontsize=8)
-    cx.set_title(
-        f"the path, zoomed: final pose error {plan.error:.1e}\n{plan.cost_kind} {plan.cost:.4g}",
-        fontsize=10,
-    )
+    shape = path_shape(tr, shape)
+    n_out = max(_ranges.integer(outlines, "outlines"), 2)
+    fig, axes = subplots(2, 2, figsize=(11, 8.5), constrained_layout=True)
+    (ax, cx), (bx, px) = axes
+    lc = draw_path(ax, tr, shape, n_out)
+    fig.colorbar(lc, ax=ax, label="$t$", shrink=0.9)
+    ax.plot(*plan.target[:2], "x", color="crimson", ms=9, mew=2, zorder=6)
+    ax.set_title("the body along the planned path (true scale)", fontsize=9)
+    _zoomed_plan(cx, plan)
+    styles = ("-", "--", "-.", ":")
     for k in range(tr.shape.shape[1]):
-        bx.plot(tr.t, tr.shape[:, k], label=f"$s_{k + 1}$")
+        bx.plot(tr.t, tr.shape[:, k], styles[k % 4], lw=1.5, label=f"$s_{{{k + 1}}}$")
     bx.set_xlabel("$t$")
     bx.set_ylabel("shape parameters $s(t)$")
-    bx.set_title("the stroke: rest shape to rest shape", fontsize=10)
-    bx.legend(loc="best", fontsize=8)
+    bx.set_title("the stroke: rest shape to rest shape", fontsize=9)
+    bx.legend(loc="best", fontsize=7)
+    _pose_over_time(px, plan)
+    model = getattr(tr, "model", None)
+    who = f" of {model_words(model)}" if model is not None else ""
+    fig.suptitle(
+        f"a plan{who}: to the pose {triple(plan.target)} in $t$ = {num(plan.t_end, digits=4)}, "
+        f"{impulse_words(plan.impulse)}",
+        fontsize=10,
+    )
     return fig

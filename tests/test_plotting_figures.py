@@ -165,7 +165,7 @@ def test_flow_figure_shows_pressure_streamlines_and_the_body():
     sw, tr = _fluid_run()
     fig = plotting.plot_flow(sw, tr, tr.t[3], n=40)
     ax = fig.axes[0]
-    assert ax.get_xlabel() == "$x$ (lab)" and ax.get_ylabel() == "$y$ (lab)"
+    assert ax.get_xlabel() == "$d_1$" and ax.get_ylabel() == "$d_2$"
     assert _colorbar_labels(fig) == [r"$p - p_\infty$"]
     mesh = [c for c in ax.collections if isinstance(c, QuadMesh)][0]
     vals = np.asarray(mesh.get_array())

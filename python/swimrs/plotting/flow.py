@@ -12,7 +12,7 @@ from .. import _ranges
 from .. import fluid as _fluid
 from .._animation import FIELDS as FIELDS
 from .._animation import LABELS, field_grid, field_kind, field_values
-from .base import check_axes
+from .base import check_axes, figure_of, model_words, num, run_words, subplots
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -21,11 +21,6 @@ if TYPE_CHECKING:
 
     from ..model import Model
     from ..trajectory import Trajectory
-
-
-def _g(v: float, scale: float) -> str:
-    """``v`` to 3 digits, 0 when it is rounding beside ``scale``."""
-    return f"{0.0 if abs(v) < 1e-12 * scale else v:.3g}"
 
 
 def _outline(flow: _fluid.Flow) -> Any:
@@ -68,10 +63,8 @@ def plot_flow(
     ...                  t_eval=[0.0, 0.5, 1.0])
     >>> fig = plotting.plot_flow(sw, tr, 0.5, n=24)
     >>> fig.axes[0].get_xlabel()
-    '$x$ (lab)'
+    '$d_1$'
     """
-    import matplotlib.pyplot as plt
-
     kind = field_kind(fluid)
     nn = _ranges.integer(n, "n.field")
     rc = _ranges.real(reach, "reach")
@@ -86,9 +79,9 @@ def plot_flow(
     fig: Any
     ax = check_axes(ax)
     if ax is None:
-        fig, ax = plt.subplots(figsize=(6.5, 5.5))
+        fig, ax = subplots(figsize=(6.5, 5.5), constrained_layout=True)
     else:
-        fig = ax.figure
+        fig = figure_of(ax)
     vel = field_values(f, "streamlines", pts, shape)
     if kind in ("pressure", "speed"):
         val = field_values(f, kind, pts, shape)
@@ -106,12 +99,15 @@ def plot_flow(
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$ (lab)")
-    ax.set_ylabel("$y$ (lab)")
+    # the fixed (lab) frame, in which the body frame's origin is at d = (d1, d2)
+    ax.set_xlabel("$d_1$")
+    ax.set_ylabel("$d_2$")
     fx, fy, tq = f.force()
-    sc = max(abs(fx), abs(fy), abs(tq), 1e-300)
+    sc = max(abs(fx), abs(fy), abs(tq))
+    what = kind if kind in ("pressure", "speed") else "streamlines"
     ax.set_title(
-        f"flow at $t$ = {float(t):.3g}: $F$ = ({_g(fx, sc)}, {_g(fy, sc)}), torque {_g(tq, sc)}",
+        f"{what} of the fluid around {model_words(model)} at $t$ = {num(t)} (fixed frame)\n"
+        f"force of the fluid $F$ = ({num(fx, sc)}, {num(fy, sc)}), torque {num(tq, sc)}",
         fontsize=9,
     )
     out: Figure = fig
@@ -141,8 +137,6 @@ def plot_forces(
     >>> fig.axes[1].get_yscale()
     'log'
     """
-    import matplotlib.pyplot as plt
-
     tt = traj.t if times is None else np.atleast_1d(np.asarray(times, dtype=float))
     if times is None and len(tt) > 60:
         tt = tt[np.linspace(0, len(tt) - 1, 60).round().astype(int)]
@@ -150,12 +144,16 @@ def plot_forces(
     rate = np.atleast_2d(_fluid.body_momentum_rate(model, traj, tt))
     ax = check_axes(ax)
     if ax is None:
-        fig, (a1, a2) = plt.subplots(
-            2, 1, figsize=(6.5, 5.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+        fig, (a1, a2) = subplots(
+            2,
+            1,
+            figsize=(6.5, 5.5),
+            sharex=True,
+            gridspec_kw={"height_ratios": [2, 1]},
+            constrained_layout=True,
         )
     else:
-        fig_any: Any = ax.figure
-        fig, a1 = fig_any, ax
+        fig, a1 = figure_of(ax), ax
         a2 = a1.twinx()
     names = ("$F_x$", "$F_y$", r"$\tau$")
     for k in range(3):
@@ -164,7 +162,11 @@ def plot_forces(
     a1.plot([], [], "o", color="0.3", ms=3, mfc="none", label="body momentum rate")
     a1.set_ylabel("force, torque")
     a1.legend(fontsize=7, ncol=2)
-    a1.set_title("pressure force = rate of change of the body's momentum")
+    a1.set_title(
+        "pressure force = rate of change of the body's momentum\n"
+        f"{model_words(model)}, {run_words(traj, with_model=False)}",
+        fontsize=9,
+    )
     scale = max(float(np.abs(rate).max()), 1e-300)
     diff = np.abs(force - rate).max(axis=1) / scale
     a2.semilogy(tt, np.maximum(diff, 1e-17), color="k", lw=1.0)

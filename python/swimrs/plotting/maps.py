@@ -227,7 +227,9 @@ def plot_rank_map(
     for ax, model, label in zip(axes[0], models, labels, strict=True):
         ranks, sv = control.lie_ranks(model, pts, depth=depth, impulse=impulse)
         ratio = np.log10(np.maximum(sv[:, -1] / sv[:, 0], 1e-17)).reshape(xx.shape)
-        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="gouraud", vmin=-4, vmax=0)
+        # a decade at least, four at most: a model without singular states is not a blank panel
+        low_end = max(-4.0, min(-1.0, float(np.floor(ratio.min()))))
+        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="gouraud", vmin=low_end, vmax=0)
         fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\log_{10}\,\sigma_{min}/\sigma_{max}$")
         det = _bracket_determinant(model, pts, depth, impulse)
         if det is not None and det.min() < 0 < det.max():

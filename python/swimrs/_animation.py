@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from pathlib import Path
 
     from matplotlib.animation import FuncAnimation
+    from numpy.typing import ArrayLike
 
     from .fluid import Flow
     from .model import Model
@@ -28,6 +29,43 @@ if TYPE_CHECKING:
 
 #: Largest number of frames of an animation.
 MAX_FRAMES = int(_ranges.RANGES["frames"].high or 0)
+
+
+#: Resolution of the frames written (dots per inch of a 5-inch figure): 400 pixels across.
+DPI = 80
+#: Colours of a GIF, one palette shared by every frame: no flicker between frames, and the
+#: parts of a frame that do not change are not written again.
+GIF_COLOURS = 96
+
+
+def gif_writer(fps: int) -> Any:
+    """A Pillow GIF writer that quantises every frame to one shared palette of
+    :data:`GIF_COLOURS` colours (taken from the first, middle and last frames) without
+    dithering: a smooth animation of 60 frames stays under a megabyte."""
+    from matplotlib.animation import PillowWriter
+    from PIL import Image
+
+    class SharedPalette(PillowWriter):
+        def finish(self) -> None:
+            grabbed: list[Any] = getattr(self, "_frames")  # noqa: B009 (PillowWriter's frames)
+            frames = [f.convert("RGB") for f in grabbed]
+            picks = [frames[0], frames[len(frames) // 2], frames[-1]]
+            w, h = picks[0].size
+            mosaic = Image.new("RGB", (w, h * len(picks)))
+            for k, f in enumerate(picks):
+                mosaic.paste(f, (0, h * k))
+            palette = mosaic.quantize(GIF_COLOURS, method=Image.Quantize.MEDIANCUT)
+            out = [f.quantize(palette=palette, dither=Image.Dither.NONE) for f in frames]
+            out[0].save(
+                self.outfile,
+                save_all=True,
+                append_images=out[1:],
+                duration=int(round(1000 / self.fps)),
+                loop=0,
+                optimize=False,
+            )
+
+    return SharedPalette(fps=fps)
 
 
 #: The fields an animation or a snapshot can show.
@@ -90,6 +128,7 @@ def animate(
     fluid: str | None = None,
     model: Model | None = None,
     grid: int = 64,
+    target: ArrayLike | None = None,
 ) -> Path:
     """An animation of the swimmer: the body outline at ``frames`` evenly spaced output times,
     its heading, and the trail of the body frame's origin, on fixed axes that hold the whole
@@ -118,6 +157,9 @@ def animate(
     model : swimrs.Swimmer, optional
     grid : int
         Field points across the frame (16 to 256).
+    target : (3,) float array, optional
+        A pose ``(d1, d2, theta)`` to draw (a cross and its heading), such as the target of
+        a plan (:func:`swimrs.design.plan`).
 
     Returns
     -------
@@ -155,16 +197,12 @@ def animate(
     rate = _ranges.integer(fps, "fps")
     if suffix == ".mp4" and not mpl_animation.writers.is_available("ffmpeg"):
         raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
-    fig, anim = build(traj, shape, frames, rate, trail, fluid, model, grid)
-    writer: Any = (
-        mpl_animation.PillowWriter(fps=rate)
-        if suffix == ".gif"
-        else mpl_animation.FFMpegWriter(fps=rate)
-    )
+    fig, anim = build(traj, shape, frames, rate, trail, fluid, model, grid, target)
+    writer: Any = gif_writer(rate) if suffix == ".gif" else mpl_animation.FFMpegWriter(fps=rate)
     # written beside the target under another name, then renamed: no partial file is left
     tmp = out.with_name(f".{out.name}.partial{suffix}")
     try:
-        anim.save(str(tmp), writer=writer)
+        anim.save(str(tmp), writer=writer, dpi=DPI)
         tmp.replace(out)
     except OSError as e:
         raise _arrays.InputError(f"cannot write {str(out)!r}: {e.strerror or e}") from None
@@ -183,6 +221,7 @@ def animation(
     fluid: str | None = None,
     model: Model | None = None,
     grid: int = 64,
+    target: ArrayLike | None = None,
 ) -> FuncAnimation:
     """The animation :func:`animate` writes, as a ``matplotlib.animation.FuncAnimation`` (for
     notebooks and galleries: ``anim.to_jshtml()``, or ``anim.save`` with a writer of your
@@ -200,7 +239,7 @@ def animation(
     ('FuncAnimation', True)
     """
     rate = _ranges.integer(fps, "fps")
-    anim: FuncAnimation = build(traj, shape, frames, rate, trail, fluid, model, grid)[1]
+    anim: FuncAnimation = build(traj, shape, frames, rate, trail, fluid, model, grid, target)[1]
     return anim
 
 
@@ -213,6 +252,7 @@ def build(
     fluid: str | None,
     model: Any,
     grid: int,
+    target: ArrayLike | None = None,
 ) -> tuple[Any, Any]:
     """The figure and the ``FuncAnimation`` of :func:`animate` (inputs checked here)."""
     import matplotlib.pyplot as plt
@@ -246,11 +286,19 @@ def build(
         shape.boundary(traj.shape[k], 200) if shape.n_params else shape.boundary(None, 200)
         for k in idx
     ]
+    goal = None
+    if target is not None:
+        goal = _arrays.finite(_arrays.real_array(target, "target", (1,)), "target")
+        if goal.shape != (3,):
+            raise _arrays.InputError(
+                f"target must be a pose (d1, d2, theta), got shape {goal.shape}"
+            )
     d = traj.pose[:, :2]
     reach = max(float(np.abs(b).max()) for b in outline)
     # with the fluid, room for the flow around the body (2.5 body sizes)
     margin = 2.5 if kind is not None else 1.15
-    lo, hi = d.min(axis=0) - margin * reach, d.max(axis=0) + margin * reach
+    held = d if goal is None else np.vstack([d, goal[None, :2]])
+    lo, hi = held.min(axis=0) - margin * reach, held.max(axis=0) + margin * reach
     fig, ax = plt.subplots(figsize=(5.8 if kind in ("speed", "pressure") else 5, 5))
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
@@ -278,6 +326,11 @@ def build(
 
         fill = Polygon(np.zeros((3, 2)), closed=True, color="0.85", zorder=3)
         ax.add_patch(fill)
+    if goal is not None:
+        tip = goal[:2] + 0.3 * reach * np.array([np.cos(goal[2]), np.sin(goal[2])])
+        ax.plot(*goal[:2], "x", color="crimson", ms=10, mew=2, zorder=6, label="target")
+        ax.plot([goal[0], tip[0]], [goal[1], tip[1]], "--", color="crimson", lw=1.4, zorder=6)
+        ax.legend(loc="upper right", fontsize=8)
     (body,) = ax.plot([], [], color="C0", lw=1.8, zorder=4)
     (head,) = ax.plot([], [], color="C3", lw=1.2, zorder=5)
     (path_line,) = ax.plot([], [], color="0.4", lw=1.0)

@@ -28,6 +28,14 @@ DEMO_CONFIG: dict[str, Any] = {
 }
 
 
+#: The demo's models in the legends of its figures.
+_MODEL_WORDS = {
+    "full": "full model",
+    "closed-form": "closed form (derived)",
+    "printed": "closed form (the paper's printed fields)",
+}
+
+
 def _matrix(name: str, a: np.ndarray) -> str:
     rows = [" ".join(f"{v: .6e}" for v in row) for row in np.atleast_2d(a)]
     pad = " " * (len(name) + 3)
@@ -81,6 +89,7 @@ def _figures(
 ) -> int:
     """The demo's strokes, table and figures in ``outdir``."""
     from .. import paper, plotting
+    from ..plotting.base import run_words
 
     shape = sw.shape
     T = cfg["period"]
@@ -118,13 +127,16 @@ def _figures(
             continue
         pl = f"s{plane[0] + 1}s{plane[1] + 1}"
         tag = f"{pl}_{'p0' if not any(imp) else 'p'}"
-        title = f"stroke in (s{plane[0] + 1}, s{plane[1] + 1}), p(0) = {imp}"
+        run = run_words(tr, with_model=False)
+        title = f"path and body outlines over {cfg['periods']} periods, {sw.label}\n{run}"
         output.savefig(plotting.plot_path(tr, shape, title=title), outdir / f"path_{tag}.png")
         if not any(imp):  # the stroke in shape space is the same whatever the impulse
             output.savefig(plotting.plot_stroke(tr, plane), outdir / f"stroke_{pl}.png")
         else:
-            output.savefig(plotting.plot_invariants(tr), outdir / f"invariants_{tag}.png")
-            compare = {m: runs[(plane, imp, m)] for m in models}
+            title = f"impulse and the conservation of the invariants, {sw.label}\n{run}"
+            fig = plotting.plot_invariants(tr, title=title)
+            output.savefig(fig, outdir / f"invariants_{tag}.png")
+            compare = {_MODEL_WORDS[m]: runs[(plane, imp, m)] for m in models}
             output.savefig(
                 plotting.plot_invariant_drift(compare), outdir / f"drift_models_{tag}.png"
             )
@@ -185,7 +197,7 @@ def _demo_design(sw: Swimmer, cf: Any, outdir: Path) -> None:
         f"(0.01, -0.005, 0.01) reached with final pose error {p.error:.1e} (re-simulated)"
     )
     output.savefig(plotting.plot_plan(p, sw.shape), outdir / "plan_full.png")
-    p.trajectory.animate(outdir / "plan_full.gif", sw.shape, frames=40, fps=15)
+    plotting.animate(p.trajectory, sw.shape, outdir / "plan_full.gif", target=p.target)
 
 
 def _demo_fluid(sw: Swimmer, outdir: Path, period: float) -> None:
@@ -196,7 +208,7 @@ def _demo_fluid(sw: Swimmer, outdir: Path, period: float) -> None:
     imp = (0.2, 0.1, 0.05)
     g = gaits.Circle((0, 1), 1.0, period, 3)
     tr = sw.simulate(
-        g, period, impulse=imp, rtol=1e-12, atol=1e-14, t_eval=np.linspace(0, period, 31)
+        g, period, impulse=imp, rtol=1e-12, atol=1e-14, t_eval=np.linspace(0, period, 37)
     )
     force = fluid.hydrodynamic_force(sw, tr, tr.t)
     rate = fluid.body_momentum_rate(sw, tr, tr.t)
@@ -205,6 +217,7 @@ def _demo_fluid(sw: Swimmer, outdir: Path, period: float) -> None:
         f"\nFluid (swimrs.fluid): stroke s1-s2, p(0) = {imp}: pressure force and torque vs the "
         f"body's momentum rate over one stroke, max relative difference {rel:.1e}"
     )
-    output.savefig(plotting.plot_flow(sw, tr, float(tr.t[7])), outdir / "flow_pressure.png")
+    output.savefig(plotting.plot_flow(sw, tr, float(tr.t[9])), outdir / "flow_pressure.png")
     output.savefig(plotting.plot_forces(sw, tr), outdir / "forces_full.png")
-    tr.animate(outdir / "swim_pressure.gif", frames=24, fps=12, fluid="pressure", model=sw)
+    # every output time at 20 frames a second: smooth, and under a megabyte with the pressure
+    tr.animate(outdir / "swim_pressure.gif", frames=len(tr.t), fps=20, fluid="pressure", model=sw)

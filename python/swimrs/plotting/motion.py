@@ -305,11 +305,14 @@ def _drift(traj: Trajectory) -> tuple[Any, Any, float, str]:
     return d_sp, d_ang, floor, what
 
 
-def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Figure:
+def plot_invariants(
+    traj: Trajectory, ax: Sequence[Axes] | None = None, title: str | None = None
+) -> Figure:
     """The body-frame impulse, and the largest drift so far of the spatial impulse
     ``R(theta)(p1, p2)`` and the angular impulse ``p3 + d x R(theta)(p1, p2)`` (relative to the
     impulse), on a log axis down to the rounding level: values below it are drawn on it, so
     an exactly conserved invariant is a line on the floor, not a comb of clamped zeros.
+    ``title`` (default) says what the trajectory is: model, stroke and impulse in words.
 
     Example
     -------
@@ -351,16 +354,21 @@ def plot_invariants(traj: Trajectory, ax: Sequence[Axes] | None = None) -> Figur
     a2.set_xlabel("$t$")
     a2.set_ylabel(f"largest drift so far\n{what}")
     a2.legend(fontsize=8, loc="upper left")
-    a1.set_title("impulse, and the conservation of the invariants\n" + run_words(traj), fontsize=9)
+    a1.set_title(
+        title or "impulse, and the conservation of the invariants\n" + run_words(traj), fontsize=9
+    )
     out: Figure = fig
     return out
 
 
-def plot_invariant_drift(trajectories: Mapping[str, Trajectory], ax: Axes | None = None) -> Figure:
+def plot_invariant_drift(
+    trajectories: Mapping[str, Trajectory], ax: Axes | None = None, title: str | None = None
+) -> Figure:
     """The largest drift so far of the invariants (the worse of spatial and angular impulse,
     relative to the impulse) of several models on one log axis: ``{label: Trajectory}``. The
     models derived from the equations of motion stay at the rounding level; the paper's
-    printed fields, whose impulse rows contradict them, drift.
+    printed fields, whose impulse rows contradict them, drift. ``title`` (default) says the
+    stroke and the impulse of the first trajectory in words.
 
     Example
     -------
@@ -395,7 +403,8 @@ def plot_invariant_drift(trajectories: Mapping[str, Trajectory], ax: Axes | None
     ax.set_ylabel("largest invariant drift so far\n(relative to $|p(0)|$)")
     first = next(iter(runs.values()))
     ax.set_title(
-        "conservation of the spatial and angular impulse, by model\n"
+        title
+        or "conservation of the spatial and angular impulse, by model\n"
         + run_words(first, with_model=False),
         fontsize=9,
     )

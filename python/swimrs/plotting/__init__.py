@@ -2,7 +2,17 @@
 maps over shape space (:mod:`.maps`), the fluid (:mod:`.flow`) and animations
 (:mod:`.animation`).
 
-Every function returns the matplotlib ``Figure`` and draws into ``ax`` when one is given.
+Every function returns the matplotlib ``Figure`` and draws into ``ax`` when one is given. The
+figures share one visual language: their titles say what they show (model, stroke, impulse) in
+words, the fixed frame's axes are :math:`d_1, d_2` and shape space's :math:`s_i, s_j`,
+every colour mapped from data has a labelled colour bar, and nothing is drawn outside the
+figure (``fig.savefig`` without ``bbox_inches="tight"`` keeps it all).
+
+In a script, ``plt.show()`` shows the figures as usual. In Jupyter, with the inline backend, a
+figure made by these functions is not kept in pyplot's list of open figures: a call as a cell's
+last expression shows its figure once (as the value of the cell), not twice (once by the inline
+backend at the end of the cell, once as the value). A figure assigned to a name is shown by
+``display(fig)`` or by ending the cell with ``fig``.
 
 Example
 -------

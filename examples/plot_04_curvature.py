@@ -14,9 +14,22 @@ import numpy as np
 import swimrs
 from swimrs import gaits, plotting
 
+# %%
+# The curvature over a slice
+# --------------------------
+# ``plot_curvature_map`` evaluates ``F_12`` (one panel per component x, y, theta) on the slice
+# of shape space spanned by ``s_1, s_2`` through the round shape. The small stroke is drawn on
+# top; each title compares its net motion, integrated, with the curvature's prediction.
+
 sw = swimrs.Swimmer(swimrs.ConformalShape(m=2), mass=1.0, fluid_density=1.0)
 stroke = gaits.Circle((0, 1), 0.05, 2 * np.pi, 4)
 fig = plotting.plot_curvature_map(sw, np.zeros(4), (0, 1), extent=0.15, n=31, gait=stroke)
+
+# %%
+# The small-loop law
+# ------------------
+# For circles of radius ``r`` the prediction's relative error should fall like ``r`` (the next
+# order of the expansion): the fitted slope on the log-log axes says so.
 
 radii = np.array([0.1, 0.05, 0.025, 0.0125])
 F = sw.curvature(np.zeros(4))
@@ -31,4 +44,4 @@ fig2, ax = plt.subplots(figsize=(5.5, 4), constrained_layout=True)
 ax.loglog(radii, errors, "o-")
 ax.set_xlabel("stroke radius $r$")
 ax.set_ylabel("relative error of $-\\frac{1}{2} F \\cdot$ area")
-ax.set_title(f"the small-loop law: the error falls like $r^{{{slope:.2f}}}$")
+_ = ax.set_title(f"the small-loop law: the error falls like $r^{{{slope:.2f}}}$")

@@ -11,7 +11,14 @@ on the circle.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from swimrs import control, paper
+from swimrs import control, paper, plotting
+
+# %%
+# The scan
+# --------
+# 20,000 random states ``(d1, d2, theta, s1, s2, s3)`` of the closed-form model with zero
+# impulse; at each, the rank of the depth-1 brackets and the ratio of the smallest to the
+# largest singular value. ``most_singular`` picks the states closest to losing rank.
 
 cf = paper.ClosedFormModel(mass=1.0, fluid_density=1.0, eps=0.1)
 res = control.rank_scan(
@@ -28,8 +35,15 @@ radius = np.sqrt(1.0 / (2 * np.pi * 0.1**2 * 1.0))
 worst = res.most_singular(200)
 print(res.histogram, "circle radius", radius)
 
-fig, ax = plt.subplots(figsize=(5, 5))
-ax.scatter(res.states[:, 4], res.states[:, 5], s=1, c=np.log10(res.ratio), cmap="viridis")
+# %%
+# Where the scan is singular
+# --------------------------
+# Each point is a sampled state, projected on ``(s2, s3)`` and coloured by its ratio; the red
+# points, the 200 most singular, sit on the derived circle (dashed), not at the origin.
+
+fig, ax = plt.subplots(figsize=(5.6, 5), constrained_layout=True)
+sc = ax.scatter(res.states[:, 4], res.states[:, 5], s=1, c=np.log10(res.ratio), cmap="viridis")
+fig.colorbar(sc, ax=ax, shrink=0.85, label=r"$\log_{10}\,\sigma_{min}/\sigma_{max}$")
 ax.scatter(worst[:, 4], worst[:, 5], s=6, color="C3", label="200 most singular states")
 th = np.linspace(0, 2 * np.pi, 200)
 ax.plot(radius * np.cos(th), radius * np.sin(th), "k--", lw=1, label="derived circle")
@@ -37,4 +51,14 @@ ax.set_aspect("equal")
 ax.set_xlabel("$s_2$")
 ax.set_ylabel("$s_3$")
 ax.legend(fontsize=8, loc="lower left")
-ax.set_title("depth-1 brackets, closed form, p = 0")
+_ = ax.set_title("depth-1 brackets of the closed-form model, zero impulse")
+
+# %%
+# The same on a grid
+# ------------------
+# ``plot_rank_map`` evaluates the ratio on a slice through one state; its white contour is
+# where the determinant of the brackets changes sign: the circle itself.
+
+fig2 = plotting.plot_rank_map(
+    cf, (0.0, 0.0, 0.3, 0.5, 0.0, 0.0), extent=5.0, n=61, labels=["closed form, zero impulse"]
+)

@@ -1,6 +1,6 @@
 """Figures (matplotlib): the path with body outlines, the stroke in shape space, the invariants,
-maps over shape space (:mod:`.maps`), the fluid (:mod:`.flow`) and animations
-(:mod:`.animation`).
+maps over shape space (:mod:`.maps`), optimal gaits and plans (:mod:`.design`), the fluid
+(:mod:`.flow`) and animations (:mod:`.animation`).
 
 Every function returns the matplotlib ``Figure`` and draws into ``ax`` when one is given. The
 figures share one visual language: their titles say what they show (model, stroke, impulse) in
@@ -31,14 +31,13 @@ from __future__ import annotations
 
 from .animation import MAX_FRAMES as MAX_FRAMES
 from .animation import animate, animation
+from .design import MAP_EDGE as MAP_EDGE
+from .design import plot_gait_optimum, plot_plan
 from .flow import plot_flow, plot_forces
-from .maps import MAP_EDGE as MAP_EDGE
 from .maps import (
     plot_connection_field,
     plot_curvature_map,
     plot_gait_family,
-    plot_gait_optimum,
-    plot_plan,
     plot_rank_map,
 )
 from .motion import plot_invariant_drift, plot_invariants, plot_path, plot_stroke

@@ -155,6 +155,7 @@ def animate(
         or the pressure or the speed in colour (one colour scale for all frames, labelled)
         with the streamlines over it. Needs ``model``, the swimmer that simulated ``traj``.
     model : swimrs.Swimmer, optional
+        Default: ``traj.model``, where the trajectory records its model.
     grid : int
         Field points across the frame (16 to 256).
     target : (3,) float array, optional
@@ -259,6 +260,8 @@ def build(
     from matplotlib import animation as mpl_animation
 
     kind = field_kind(fluid)
+    if model is None:  # the model that simulated the trajectory, where it says so
+        model = getattr(traj, "model", None)
     if kind is not None and model is None:
         raise _arrays.InputError(
             f"fluid={kind!r} needs model= (the swimrs.Swimmer that simulated the trajectory)"

@@ -293,6 +293,7 @@ def test_plan_animation_draws_the_target(tmp_path, plan):
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     assert x0 < x < x1 and y0 < y < y1
     assert "<script" in anim.to_jshtml()
+    check_figure(anim._fig)  # its last frame
     out = plotting.animate(plan.trajectory, CF.shape, tmp_path / "p.gif", frames=4, fps=25)
     n, duration, _ = _frames(out)
     assert n == 4 and duration == 40

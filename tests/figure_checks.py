@@ -124,7 +124,7 @@ def _mapped(fig) -> bool:
             if a is None:
                 continue
             a = np.ma.masked_invalid(np.ma.asarray(a, dtype=float)).compressed()
-            if a.size > 1 and np.ptp(a) > 0:
+            if a.size > 1 and np.ptp(a) > 1e-9 * np.abs(a).max():  # not constant to rounding
                 return True
     return False
 

@@ -214,7 +214,10 @@ def test_gait_optimum_maps_the_requested_grid():
     (mesh,) = [c for c in ax.collections if isinstance(c, QuadMesh)]
     values = np.ma.masked_invalid(np.asarray(mesh.get_array(), dtype=float))
     assert values.shape == (21, 21) and values.count() > 0.5 * values.size
+    # the colour ends on the smooth edge of the shapes mapped, not on the grid's staircase
+    assert mesh.get_clip_path() is not None
     assert "the closed-form model" in ax.get_title() and "efficiency" in ax.get_title()
+    assert "constant on this slice" in ax.get_title()  # the closed form's F_12 is
 
 
 def test_plan_is_a_readable_two_by_two_with_the_target_inside(plan):

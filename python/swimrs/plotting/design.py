@@ -46,17 +46,34 @@ def _curvatures(model: Any, pts: Any) -> Any:
 
 
 #: Shapes of a map closer than this to the edge of the admissible set (1 - T-norm, or min F)
-#: are left blank: the exterior solve needs thousands of nodes there.
+#: are left out of the map: the exterior solve needs thousands of nodes there.
 MAP_EDGE = 0.1
 
 
-def _inside(shape: Any, pts: Any) -> Any:
-
+def _margin(shape: Any, pts: Any) -> Any:
+    """How far inside the mapped part of the admissible set each shape is, ``(k,)``, positive
+    inside: ``1 - MAP_EDGE - T-norm`` (conformal), ``min F - MAP_EDGE`` (radial), else
+    ``+1`` or ``-1`` from admissibility. Its zero level is the map's smooth edge."""
     if isinstance(shape, ConformalShape):
-        return np.array([shape.t_norm(p) < 1 - MAP_EDGE for p in pts])
+        return np.array([1 - MAP_EDGE - shape.t_norm(p) for p in pts])
     if hasattr(shape, "min_radius"):
-        return np.array([shape.min_radius(p) > MAP_EDGE for p in pts])
-    return np.array([shape.is_admissible(p) for p in pts])
+        return np.array([shape.min_radius(p) - MAP_EDGE for p in pts])
+    return np.array([1.0 if shape.is_admissible(p) else -1.0 for p in pts])
+
+
+def _widened(z: Any) -> Any:
+    """``z`` (2-D) with each blank (NaN) point next to a value (8 neighbours) given their mean:
+    the shaded cells then reach across the edge, where the edge's contour clips them."""
+    out = z.copy()
+    pad = np.pad(z, 1, constant_values=np.nan)
+    rows, cols = z.shape
+    near = np.stack(
+        [pad[1 + a : 1 + a + rows, 1 + b : 1 + b + cols] for a in (-1, 0, 1) for b in (-1, 0, 1)]
+    )
+    count = np.isfinite(near).sum(axis=0)
+    ring = ~np.isfinite(z) & (count > 0)
+    out[ring] = np.nansum(near, axis=0)[ring] / count[ring]
+    return out
 
 
 def _main_plane(gait: Any) -> tuple[int, int]:
@@ -66,26 +83,40 @@ def _main_plane(gait: Any) -> tuple[int, int]:
     return i, j
 
 
-def _shade(fig: Any, ax: Any, xx: Any, yy: Any, z: Any, name: str) -> str:
+def _shade(fig: Any, ax: Any, xx: Any, yy: Any, z: Any, margin: Any, name: str) -> str:
     """``z`` in colour with a colour bar labelled ``name``: a diverging scale centred on 0
     where it changes sign, a sequential one where it does not; one flat colour (and the words
-    returned for the title) where it is constant on the slice."""
+    returned for the title) where it is constant on the slice. The colour stops at the zero
+    level of ``margin`` (the edge of the mapped shapes), drawn as a thin line, not at the
+    grid's staircase."""
+    from matplotlib.patches import PathPatch
+
     finite = z[np.isfinite(z)]
     if finite.size == 0:
         return "no admissible shape on this slice"
     lo, hi = float(finite.min()), float(finite.max())
     top = max(abs(lo), abs(hi))
+    constant = ""
     if hi - lo <= 1e-9 * top:
         flat = np.where(np.isfinite(z), 0.35, np.nan)
-        ax.pcolormesh(xx, yy, flat, cmap="Greys", vmin=0, vmax=1, shading="gouraud")
-        return f"{name} = {num(0.5 * (lo + hi))}, constant on this slice"
-    if lo < 0 < hi:
-        kw: dict[str, Any] = {"cmap": "RdBu_r", "vmin": -top, "vmax": top}
+        mesh = ax.pcolormesh(
+            xx, yy, _widened(flat), cmap="Greys", vmin=0, vmax=1, shading="gouraud"
+        )
+        constant = f"{name} = {num(0.5 * (lo + hi))}, constant on this slice"
     else:
-        kw = {"cmap": "Reds" if hi > 0 else "Blues_r", "vmin": lo, "vmax": hi}
-    im = ax.pcolormesh(xx, yy, z, shading="gouraud", **kw)
-    fig.colorbar(im, ax=ax, shrink=0.9, label=name + "$(s)$")
-    return ""
+        if lo < 0 < hi:
+            kw: dict[str, Any] = {"cmap": "RdBu_r", "vmin": -top, "vmax": top}
+        else:
+            kw = {"cmap": "Reds" if hi > 0 else "Blues_r", "vmin": lo, "vmax": hi}
+        mesh = ax.pcolormesh(xx, yy, _widened(z), shading="gouraud", **kw)
+        fig.colorbar(mesh, ax=ax, shrink=0.9, label=name + "$(s)$")
+    if margin.min() < 0 < margin.max():
+        region = ax.contourf(xx, yy, margin, levels=[0.0, float(margin.max())], alpha=0.0)
+        mesh.set_clip_path(PathPatch(region.get_paths()[0], transform=ax.transData))
+        region.remove()
+        ax.contour(xx, yy, margin, levels=[0.0], colors="0.45", linewidths=0.8)
+        ax.plot([], [], "-", color="0.45", lw=0.8, label="edge of the shapes mapped")
+    return constant
 
 
 def plot_gait_optimum(
@@ -130,14 +161,15 @@ def plot_gait_optimum(
     span = max(np.ptp(stroke[:, i]), np.ptp(stroke[:, j]))
     extent = 0.75 * span
     xx, yy, pts = slice_grid(g.mean, (i, j), extent, n)
-    inside = _inside(model.shape, pts)
+    margin = _margin(model.shape, pts)
+    inside = margin > 0
     w = np.asarray(getattr(optimum, "direction", (1.0, 0.0, 0.0)), dtype=float)
     f = np.full(len(pts), np.nan)
     if inside.any():
         f[inside] = np.einsum("c,kc->k", w, _curvatures(model, pts[inside])[:, :, i, j])
     fig, ax = subplots(figsize=(6.2, 5.2), constrained_layout=True)
     name = rf"$w \cdot F_{{{i + 1}{j + 1}}}$"
-    constant = _shade(fig, ax, xx, yy, f.reshape(xx.shape), name)
+    constant = _shade(fig, ax, xx, yy, f.reshape(xx.shape), margin.reshape(xx.shape), name)
     ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.6, label="optimal stroke")
     for k in range(0, 400, 50):  # direction of traversal
         ax.annotate(
@@ -151,7 +183,8 @@ def plot_gait_optimum(
     ax.set_ylabel(f"$s_{j + 1}$")
     ax.set_aspect("equal")
     ax.set_title(
-        f"optimal gait of {model_words(model)}: efficiency {num(optimum.efficiency, digits=4)}\n"
+        f"optimal gait over the curvature of {model_words(model)}\n"
+        f"efficiency {num(optimum.efficiency, digits=4)}, "
         rf"net motion $(\Delta x, \Delta y, \Delta\theta)$ = {triple(optimum.net)}"
         + (f"\n{constant}" if constant else ""),
         fontsize=9,

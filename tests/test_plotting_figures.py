@@ -193,6 +193,7 @@ def test_fluid_animation_has_the_requested_frames(tmp_path):
     out = tr.animate(tmp_path / "f.gif", frames=4, fps=5, fluid="speed", model=sw)
     with Image.open(out) as im:
         assert im.n_frames == 4
+    tr.model = None  # a trajectory that does not say which model simulated it
     with pytest.raises(swimrs.InputError, match="model="):
         tr.animate(tmp_path / "g.gif", sw.shape, frames=2, fluid="pressure")
     with pytest.raises(swimrs.InputError, match="fluid"):

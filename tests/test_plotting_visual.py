@@ -116,14 +116,17 @@ def test_path_of_several_periods_draws_a_few_outlines_and_numbers_the_periods():
 def test_path_takes_the_shape_from_the_model_or_says_what_it_needs():
     tr = CF.simulate(gaits.Circle((0, 1), 1.0, T, 3), T, impulse=(0.5, 0, 0))
     tr.model = CF  # what simulate records
-    check_figure(plotting.plot_path(tr))
-    del tr.model
+    fig = plotting.plot_path(tr)
+    check_figure(fig)
+    assert "the closed-form model" in fig.axes[0].get_title()
+    tr.model = None
     with pytest.raises(swimrs.InputError, match="shape="):
         plotting.plot_path(tr)
 
 
 def test_path_in_a_given_axes_keeps_its_inset_inside():
     tr = CF.simulate(gaits.Circle((0, 1), 0.5, T, 3), T)
+    tr.model = CF  # the longest title: model, stroke and impulse
     fig, ax = plt.subplots(figsize=(5, 4), constrained_layout=True)
     plotting.plot_path(tr, CF.shape, ax=ax)
     check_figure(fig)
@@ -139,6 +142,7 @@ def test_stroke_figure():
 
 def test_invariants_show_every_component_and_name_the_run():
     tr = CF.simulate(gaits.Circle((0, 1), 1.0, T, 3), T, impulse=(0.5, 0, 0))
+    tr.model = CF
     fig = plotting.plot_invariants(tr)
     check_figure(fig)
     a1 = fig.axes[0]

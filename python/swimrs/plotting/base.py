@@ -3,6 +3,7 @@ words its titles are made of (the model, the stroke, the impulse, numbers withou
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -124,9 +125,31 @@ def impulse_words(p: Any) -> str:
     return f"initial impulse $p(0)$ = {triple(p)}"
 
 
+#: Characters (as read, math markup left out) of a line of a title's words.
+LINE = 52
+
+
+def _shown(text: str) -> int:
+    """The characters of ``text`` a reader sees: math markup (``$``, ``\\``, braces, ``_``,
+    ``^``) left out."""
+    return len(re.sub(r"[$\\{}_^]", "", text))
+
+
+def lines(parts: Any) -> str:
+    """Phrases joined by ", ", broken into lines of at most :data:`LINE` characters read, so
+    that a title fits above a panel of the package's figures."""
+    out: list[str] = []
+    for part in parts:
+        if out and _shown(out[-1]) + 2 + _shown(part) <= LINE:
+            out[-1] += ", " + part
+        else:
+            out.append(part)
+    return "\n".join(out)
+
+
 def run_words(traj: Any, with_model: bool = True) -> str:
     """What a trajectory is, in words: its model (when it knows it and ``with_model``), its
-    stroke (when it knows it) and its initial impulse."""
+    stroke (when it knows it) and its initial impulse, in lines that fit a title."""
     parts = []
     model = getattr(traj, "model", None)
     if model is not None and with_model:
@@ -135,4 +158,4 @@ def run_words(traj: Any, with_model: bool = True) -> str:
     if gait is not None:
         parts.append(stroke_words(gait))
     parts.append(impulse_words(traj.impulse[0]))
-    return ", ".join(parts)
+    return lines(parts)

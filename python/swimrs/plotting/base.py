@@ -147,10 +147,11 @@ def lines(parts: Any) -> str:
     return "\n".join(out)
 
 
-def run_words(traj: Any, with_model: bool = True) -> str:
+def run_words(traj: Any, with_model: bool = True, first: str | None = None) -> str:
     """What a trajectory is, in words: its model (when it knows it and ``with_model``), its
-    stroke (when it knows it) and its initial impulse, in lines that fit a title."""
-    parts = []
+    stroke (when it knows it) and its initial impulse, after ``first`` (a heading or the
+    model's name), in lines that fit a title."""
+    parts = [] if first is None else [first]
     model = getattr(traj, "model", None)
     if model is not None and with_model:
         parts.append(model_words(model))

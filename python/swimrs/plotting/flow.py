@@ -164,7 +164,7 @@ def plot_forces(
     a1.legend(fontsize=7, ncol=2)
     a1.set_title(
         "pressure force = rate of change of the body's momentum\n"
-        f"{model_words(model)}, {run_words(traj, with_model=False)}",
+        + run_words(traj, with_model=False, first=model_words(model)),
         fontsize=9,
     )
     scale = max(float(np.abs(rate).max()), 1e-300)

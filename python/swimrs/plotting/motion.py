@@ -222,7 +222,7 @@ def plot_path(
         mx = ax.inset_axes((0.6, 0.06, 0.37, 0.37)) if small else None
     lc = draw_path(ax, traj, shape, n_out)
     fig.colorbar(lc, ax=ax, label="$t$")
-    words = title or "path and body outlines\n" + run_words(traj)
+    words = title or run_words(traj, first="path and body outlines")
     if still:
         words += "\n" + _no_translation(traj)
     ax.set_title(words, fontsize=9)
@@ -355,7 +355,8 @@ def plot_invariants(
     a2.set_ylabel(f"largest drift so far\n{what}")
     a2.legend(fontsize=8, loc="upper left")
     a1.set_title(
-        title or "impulse, and the conservation of the invariants\n" + run_words(traj), fontsize=9
+        title or run_words(traj, first="impulse and the conservation of the invariants"),
+        fontsize=9,
     )
     out: Figure = fig
     return out

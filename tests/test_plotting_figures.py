@@ -1,6 +1,6 @@
 """The figures, checked through their artist trees (what a new user saw):
 readable drift axes, one period of a stroke with its sense, labelled colour bars, math-text axis
-labels, a magnified inset where the path is small beside the body."""
+labels (the figures' visual checks are in test_plotting_visual.py)."""
 
 from __future__ import annotations
 
@@ -89,27 +89,20 @@ def test_rank_map_axes_are_math_text():
     assert ax.get_xlabel() == "$s_{2}$" and ax.get_ylabel() == "$s_{3}$"
 
 
-def test_small_paths_get_a_magnified_inset():
-    cf = paper.ClosedFormModel()
-    tr = cf.simulate(gaits.Circle((0, 1), 0.5, T, 3), T)
-    fig = plotting.plot_path(tr, cf.shape)
-    ax = fig.axes[0]
-    assert len(ax.child_axes) == 1 and "magnified" in ax.child_axes[0].get_title()
-    assert ax.child_axes[0].collections[0].get_array().size == len(tr.t) - 1
-    assert _colorbar_labels(fig) == ["$t$"]
-
-
 def test_design_figures():
     cf = paper.ClosedFormModel()
     opt = design.optimize_gait(cf, order=1, margin=0.3, maxiter=30)
     fig = plotting.plot_gait_optimum(cf, opt)
     ax = fig.axes[0]
-    assert "efficiency" in ax.get_title() and _colorbar_labels(fig)[0].startswith(r"$w \cdot F")
+    # the closed form's curvature is constant on the slice: one flat colour, its value in words
+    bars = _colorbar_labels(fig)
+    assert "efficiency" in ax.get_title()
+    assert "constant on this slice" in ax.get_title() if not bars else bars[0].startswith("$w")
     assert len(ax.texts) >= 4 and ax.get_xlabel().startswith("$s_")
     p = design.plan(cf, (0.01, 0.0, 0.005), impulse=(0.2, 0.1, 0.05), order=2, optimize=False)
     fig = plotting.plot_plan(p, cf.shape)
     panels = [a for a in fig.axes if a.get_label() != "<colorbar>"]
-    assert len(panels) == 3 and all(a.get_title() for a in panels)
+    assert len(panels) == 4 and all(a.get_title() for a in panels)
     labels = [ln.get_label() for ln in panels[1].lines]
     assert any("target" in lb for lb in labels) and any("drift" in lb for lb in labels)
 
@@ -172,7 +165,7 @@ def test_flow_figure_shows_pressure_streamlines_and_the_body():
     sw, tr = _fluid_run()
     fig = plotting.plot_flow(sw, tr, tr.t[3], n=40)
     ax = fig.axes[0]
-    assert ax.get_xlabel() == "$x$ (lab)" and ax.get_ylabel() == "$y$ (lab)"
+    assert ax.get_xlabel() == "$d_1$" and ax.get_ylabel() == "$d_2$"
     assert _colorbar_labels(fig) == [r"$p - p_\infty$"]
     mesh = [c for c in ax.collections if isinstance(c, QuadMesh)][0]
     vals = np.asarray(mesh.get_array())
@@ -200,6 +193,7 @@ def test_fluid_animation_has_the_requested_frames(tmp_path):
     out = tr.animate(tmp_path / "f.gif", frames=4, fps=5, fluid="speed", model=sw)
     with Image.open(out) as im:
         assert im.n_frames == 4
+    tr.model = None  # a trajectory that does not say which model simulated it
     with pytest.raises(swimrs.InputError, match="model="):
         tr.animate(tmp_path / "g.gif", sw.shape, frames=2, fluid="pressure")
     with pytest.raises(swimrs.InputError, match="fluid"):
@@ -219,12 +213,3 @@ def test_cli_animates_the_fluid(tmp_path):
     assert cli.main(["animate", str(cfg), "--out", str(tmp_path / "s.gif")]) == 0
     with Image.open(tmp_path / "s.gif") as im:
         assert im.n_frames == 3
-
-
-def test_path_of_several_strokes_numbers_their_ends():
-    sw = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(eps=0.1))
-    tr = sw.simulate(gaits.Circle((0, 1), 1.0, T, 3), 3 * T)
-    fig = plotting.plot_path(tr, sw.shape)
-    inset = fig.axes[0].child_axes[0]
-    assert "stroke ends" in inset.get_title()
-    assert [t.get_text() for t in inset.texts] == ["1", "2", "3"]

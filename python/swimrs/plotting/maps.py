@@ -1,5 +1,5 @@
-"""Maps over shape space: curvature, rank, the connection field, gait families, optimal gaits and
-plans."""
+"""Maps over shape space and state space: the curvature, the rank of the brackets, the
+connection field; and the net motion over a family of strokes."""
 
 from __future__ import annotations
 
@@ -8,13 +8,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import _arrays, _ranges
-from .._core import InputError, SolverError
+from .._core import InputError
 from ..gaits import check_plane
 from ..model import Model as _Model
-from ..shapes import ConformalShape, Shape
-from ..trajectory import Trajectory
-from .base import new_axes
-from .motion import plot_path
+from .base import model_words, new_axes, num, stroke_words, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -24,7 +21,6 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
     from ..control import ControlModel
-    from ..design import GaitOptimum, Plan
     from ..gaits import Gait
     from ..model import Model
     from ..swimmer import Swimmer
@@ -42,7 +38,9 @@ def map_args(
     return b, (i, j), _ranges.real(extent, "extent"), _ranges.integer(n, "n.map", "n")
 
 
-def _slice(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[Any, Any, Any]:
+def slice_grid(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[Any, Any, Any]:
+    """The ``n x n`` grid of the slice through ``base`` spanned by the coordinates ``plane``,
+    ``extent`` either side: its two coordinate arrays ``(n, n)`` and its points ``(n*n, dim)``."""
     b = np.asarray(base, dtype=float)
     u = np.linspace(-extent, extent, n)
     uu, vv = np.meshgrid(u, u, indexing="xy")
@@ -53,6 +51,8 @@ def _slice(base: Any, plane: tuple[int, int], extent: float, n: int) -> tuple[An
 
 
 _LABELS = ("$x$", "$y$", r"$\theta$")
+_ROW = ("x", "y", r"\theta")
+_NET = (r"\Delta x", r"\Delta y", r"\Delta\theta")
 
 
 def plot_curvature_map(
@@ -83,16 +83,14 @@ def plot_curvature_map(
     >>> fig.axes[0].get_xlabel()
     '$s_1$'
     """
-    import matplotlib.pyplot as plt
-
     model = _arrays.model(model)
     base, (i, j), extent, n = map_args(base, plane, extent, n, model.n_params)
-    xx, yy, pts = _slice(base, (i, j), extent, n)
+    xx, yy, pts = slice_grid(base, (i, j), extent, n)
     inside = np.array([model.shape.is_admissible(p) for p in pts])
     f = np.full((len(pts), 3), np.nan)
     if inside.any():
         f[inside] = model.curvature(pts[inside])[:, :, i, j]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(13, 4), constrained_layout=True)
     exact = pred = stroke = None
     if gait is not None:
         if gait.period is None:
@@ -101,14 +99,14 @@ def plot_curvature_map(
         pred = model.geometric_phase(gait, order=2)
         ts = np.linspace(0, gait.period, 400)
         stroke = gait(ts)[0]
-    scale = np.nanmax(np.abs(f)) if np.isfinite(f).any() else 1.0
+    big = np.nanmax(np.abs(f)) if np.isfinite(f).any() else 1.0
     for c, ax in enumerate(axes):
         z = f[:, c].reshape(xx.shape)
         lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
-        vanishes = lim <= 1e-12 * scale
+        vanishes = lim <= 1e-12 * big
         if vanishes:  # zero up to rounding: do not paint the rounding noise
             z = np.where(np.isfinite(z), 0.0, np.nan)
-            lim = scale
+            lim = big
         label = rf"$F_{{{i + 1}{j + 1}}}$, {_LABELS[c]} component"
         if vanishes:
             ax.pcolormesh(
@@ -139,8 +137,13 @@ def plot_curvature_map(
         if stroke is not None and exact is not None and pred is not None:
             ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.2)
             ax.plot(stroke[0, i], stroke[0, j], "ko", ms=3)
-            title += f"\nnet motion: integrated {exact[c]:.3e}, curvature {pred[c]:.3e}"
+            scale = float(np.abs(exact).max())
+            title += (
+                f"\nnet motion: integrated {num(exact[c], scale)}, curvature {num(pred[c], scale)}"
+            )
         ax.set_title(title, fontsize=9)
+    what = model_words(model) + (f", {stroke_words(gait)}" if gait is not None else "")
+    fig.suptitle(f"curvature of {what}", fontsize=10)
     return fig
 
 
@@ -164,9 +167,13 @@ def plot_rank_map(
     labels: Sequence[str] | None = None,
 ) -> Figure:
     """``log10(sigma_min / sigma_max)`` of the bracket matrix (``swimrs.control``) over the
-    slice of state space through ``base`` spanned by the coordinates ``plane`` — one panel per
-    model, white contour where the rank drops below the dimension. Singular sets of the rank
-    condition show up as dark curves.
+    slice of state space through ``base`` spanned by the coordinates ``plane``, one panel per
+    model, smoothly shaded. Singular sets of the rank condition show up as dark curves, and a
+    white contour draws them: where the brackets are as many as the states (depth 1, zero
+    impulse), the zero set of the determinant of the unit-column bracket matrix, which changes
+    sign across the singular set (a grid seldom lands on it, so the ratio alone shows it
+    broken); otherwise the level :data:`NEAR_SINGULAR` of the ratio. Points of the grid where
+    the rank does drop are marked; the title says the rank found, in words.
 
     Example
     -------
@@ -180,8 +187,6 @@ def plot_rank_map(
     >>> fig.axes[0].get_xlabel()
     '$s_{2}$'
     """
-    import matplotlib.pyplot as plt
-
     from .. import control  # sympy
 
     mlist: list[ControlModel]
@@ -212,24 +217,69 @@ def plot_rank_map(
     pts = np.repeat(b[None, :], n * n, axis=0)
     pts[:, plane[0]] = xx.ravel()
     pts[:, plane[1]] = yy.ravel()
-    fig, axes = plt.subplots(
+    fig, axes = subplots(
         1, len(models), figsize=(5.6 * len(models), 4.4), squeeze=False, constrained_layout=True
     )
     names = control.state_names(len(b) - (6 if impulse == "free" else 3), impulse)
+    level = float(np.log10(NEAR_SINGULAR))
     for ax, model, label in zip(axes[0], models, labels, strict=True):
         ranks, sv = control.lie_ranks(model, pts, depth=depth, impulse=impulse)
         ratio = np.log10(np.maximum(sv[:, -1] / sv[:, 0], 1e-17)).reshape(xx.shape)
-        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="auto", vmin=-4, vmax=0)
-        full = (ranks == len(b)).reshape(xx.shape).astype(float)
-        if full.min() < 1:
-            ax.contour(xx, yy, full, levels=[0.5], colors="w", linewidths=1.2)
+        # a decade at least, four at most: a model without singular states is not a blank panel
+        low_end = max(-4.0, min(-1.0, float(np.floor(ratio.min()))))
+        im = ax.pcolormesh(xx, yy, ratio, cmap="magma", shading="gouraud", vmin=low_end, vmax=0)
         fig.colorbar(im, ax=ax, shrink=0.85, label=r"$\log_{10}\,\sigma_{min}/\sigma_{max}$")
+        det = _bracket_determinant(model, pts, depth, impulse)
+        if det is not None and det.min() < 0 < det.max():
+            ax.contour(xx, yy, det.reshape(xx.shape), levels=[0.0], colors="w", linewidths=1.2)
+            ax.plot([], [], "-", color="w", lw=1.2, label="singular set: det of the brackets = 0")
+        elif det is None and ratio.min() < level < ratio.max():
+            ax.contour(xx, yy, ratio, levels=[level], colors="w", linewidths=1.2)
+            what = rf"$\sigma_{{min}}/\sigma_{{max}}$ = {NEAR_SINGULAR:g}"
+            ax.plot([], [], "-", color="w", lw=1.2, label=what)
+        low = (ranks < len(b)).reshape(xx.shape)
+        if low.any():
+            ax.plot(xx[low], yy[low], "c.", ms=3, label="rank below the dimension")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right", fontsize=7, facecolor="0.3", labelcolor="w")
         ax.set_xlabel(_math_name(names[plane[0]]))
         ax.set_ylabel(_math_name(names[plane[1]]))
         ax.set_aspect("equal")
-        hist = {int(k): int(v) for k, v in zip(*np.unique(ranks, return_counts=True), strict=True)}
-        ax.set_title(f"{label}\ndepth {depth}, ranks {hist}", fontsize=9)
+        ax.set_title(f"{label}\n{_rank_words(ranks, len(b), depth)}", fontsize=9)
     return fig
+
+
+#: The singular-value ratio of the rank map's white contour, where the brackets outnumber the
+#: states (no determinant to change sign).
+NEAR_SINGULAR = 1e-2
+
+
+def _bracket_determinant(model: Any, pts: Any, depth: int, impulse: str) -> Any:
+    """The determinant of the unit-column bracket matrix at each point, ``(k,)``, where the
+    bracket words are as many as the states; ``None`` otherwise."""
+    from .. import control
+
+    cols = []
+    for q in pts:
+        b = np.array(list(control.lie_brackets(model, q, depth=depth, impulse=impulse).values()))
+        if b.shape[0] != b.shape[1]:
+            return None
+        norms = np.linalg.norm(b, axis=1)
+        cols.append(b / np.where(norms > 0, norms, 1.0)[:, None])
+    return np.linalg.det(np.array(cols))
+
+
+def _rank_words(ranks: Any, dim: int, depth: int) -> str:
+    """The ranks of a map in words: full everywhere, or how many points fall short."""
+    brackets = f"brackets to depth {depth}"
+    short = int(np.count_nonzero(ranks < dim))
+    if short == 0:
+        return f"{brackets}: full rank {dim} at all {len(ranks)} points"
+    lowest = int(ranks.min())
+    return (
+        f"{brackets}: full rank {dim} except at {short} of {len(ranks)} points "
+        f"(rank down to {lowest})"
+    )
 
 
 def plot_connection_field(
@@ -250,25 +300,42 @@ def plot_connection_field(
     >>> len(fig.axes) >= 1
     True
     """
-    import matplotlib.pyplot as plt
-
     model = _arrays.model(model)
     base, (i, j), extent, n = map_args(base, plane, extent, n, model.n_params)
-    xx, yy, pts = _slice(base, (i, j), extent, n)
+    xx, yy, pts = slice_grid(base, (i, j), extent, n)
     inside = np.array([model.shape.is_admissible(p) for p in pts])
     a = np.full((len(pts), 3, model.n_params), np.nan)
     if inside.any():
         a[inside] = model.connection(pts[inside])
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    fig, axes = subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    big = float(np.nanmax(np.abs(a[:, :, [i, j]]))) if np.isfinite(a).any() else 0.0
     for c, ax in enumerate(axes):
         u, v = a[:, c, i].reshape(xx.shape), a[:, c, j].reshape(xx.shape)
         mag = np.hypot(u, v)
-        q = ax.quiver(xx, yy, u, v, mag, cmap="viridis")
-        fig.colorbar(q, ax=ax, shrink=0.85)
+        top = float(np.nanmax(mag)) if np.isfinite(mag).any() else 0.0
+        pad = extent / max(n - 1, 1)  # half an arrow beyond the grid
+        ax.set_xlim(xx.min() - pad, xx.max() + pad)
+        ax.set_ylim(yy.min() - pad, yy.max() + pad)
+        if top <= 1e-12 * big or top == 0:  # zero up to rounding: no arrows of noise
+            ax.set_facecolor("0.8")
+            ax.text(
+                0.5,
+                0.5,
+                f"the {_LABELS[c]} row of $A$\nvanishes on this slice",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=9,
+            )
+        else:
+            q = ax.quiver(xx, yy, u, v, mag, cmap="viridis")
+            label = rf"$|(A_{{{_ROW[c]}{i + 1}}}, A_{{{_ROW[c]}{j + 1}}})|$"
+            fig.colorbar(q, ax=ax, shrink=0.85, label=label)
         ax.set_aspect("equal")
         ax.set_xlabel(f"$s_{i + 1}$")
         ax.set_ylabel(f"$s_{j + 1}$")
         ax.set_title(f"connection $A$, {_LABELS[c]} row", fontsize=9)
+    fig.suptitle(f"the connection of {model_words(model)} on the slice", fontsize=10)
     return fig
 
 
@@ -301,202 +368,13 @@ def plot_gait_family(
             f"shape {net.shape}"
         )
     fig, ax = new_axes(ax, figsize=(6, 4))
-    for c, name in enumerate(("dx", "dy", r"d$\theta$")):
+    for c, (name, style) in enumerate(zip(_NET, ("o-", "s--", "^:"), strict=True)):
         y = np.abs(net[:, c])
         if np.any(y > 0):
-            ax.loglog(p, np.maximum(y, np.finfo(float).tiny), "o-", label=f"|{name}|")
+            ax.loglog(p, np.maximum(y, np.finfo(float).tiny), style, label=f"$|{name}|$")
     ax.set_xlabel(label)
     ax.set_ylabel("net motion per cycle")
+    ax.set_title(f"net motion per cycle over a family of strokes ({len(p)} strokes)", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
-    return fig
-
-
-def _curvatures(model: Any, pts: Any) -> Any:
-    """``model.curvature`` at many shapes, ``(k, 3, n, n)`` (batched where the model batches);
-    a shape the exterior solve cannot resolve to its tolerance is left blank (NaN)."""
-
-    n = model.n_params
-    out = np.full((len(pts), 3, n, n), np.nan)
-    for a in range(0, len(pts), 64):  # batches; one point at a time in a batch that fails
-        chunk = pts[a : a + 64]
-        try:
-            out[a : a + len(chunk)] = model.curvature(chunk)
-            continue
-        except SolverError:
-            pass
-        except ValueError:  # a model that takes one shape at a time
-            pass
-        for k, p in enumerate(chunk):
-            try:
-                out[a + k] = model.curvature(p)
-            except SolverError:
-                pass
-    return out
-
-
-#: Shapes of a map closer than this to the edge of the admissible set (1 - T-norm, or min F)
-#: are left blank: the exterior solve needs thousands of nodes there.
-MAP_EDGE = 0.1
-
-
-def _inside(shape: Any, pts: Any) -> Any:
-
-    if isinstance(shape, ConformalShape):
-        return np.array([shape.t_norm(p) < 1 - MAP_EDGE for p in pts])
-    if hasattr(shape, "min_radius"):
-        return np.array([shape.min_radius(p) > MAP_EDGE for p in pts])
-    return np.array([shape.is_admissible(p) for p in pts])
-
-
-def _main_plane(gait: Any) -> tuple[int, int]:
-    """The two shape parameters the stroke moves most (its widest plane)."""
-    amp = np.abs(gait.cos).sum(axis=0) + np.abs(gait.sin).sum(axis=0)
-    i, j = sorted(int(k) for k in np.argsort(-amp)[:2])
-    return i, j
-
-
-def plot_gait_optimum(
-    model: Model, optimum: GaitOptimum, plane: tuple[int, int] | None = None, n: int = 41
-) -> Figure:
-    """The optimal loop of :func:`swimrs.design.optimize_gait` over the curvature it exploits:
-    ``w . F_ij`` (the optimised direction's component of the curvature, ``w`` the direction's
-    weight) on the slice of shape space through the loop's mean spanned by ``s_i, s_j``
-    (default: the stroke's widest plane), the loop with arrows in its sense of traversal, the
-    net motion and the efficiency in the title (the picture of GeometricSystemPlotter's gait
-    optimiser, on the exact model).
-
-    Example
-    -------
-    >>> import matplotlib
-    >>> matplotlib.use('Agg')
-    >>> import swimrs
-    >>> from swimrs import paper, plotting
-    >>> cf = paper.ClosedFormModel()
-    >>> from swimrs import design
-    >>> opt = design.optimize_gait(cf, 'x', order=1, margin=0.3, maxiter=20)
-    >>> fig = plotting.plot_gait_optimum(cf, opt)
-    >>> 'efficiency' in fig.axes[0].get_title()
-    True
-    """
-    import matplotlib.pyplot as plt
-
-    g = optimum.gait
-    n = g.n_params
-    if n < 2:
-        raise InputError("plot_gait_optimum needs two shape parameters to span a slice")
-    if plane is None:
-        i, j = _main_plane(g)
-    else:
-        try:
-            i, j = (int(x) for x in plane)
-        except (TypeError, ValueError):
-            raise InputError(f"plane={plane!r} must be two indices in 0..{n - 1}") from None
-        if not (0 <= i < n and 0 <= j < n and i != j):
-            raise InputError(f"plane={plane!r} must be two different indices in 0..{n - 1}")
-    ts = np.linspace(0, g.period, 400)
-    stroke = g(ts)[0]
-    span = max(np.ptp(stroke[:, i]), np.ptp(stroke[:, j]))
-    extent = 0.75 * span
-    xx, yy, pts = _slice(g.mean, (i, j), extent, n)
-    inside = _inside(model.shape, pts)
-    w = np.asarray(getattr(optimum, "direction", (1.0, 0.0, 0.0)), dtype=float)
-    f = np.full(len(pts), np.nan)
-    if inside.any():
-        f[inside] = np.einsum("c,kc->k", w, _curvatures(model, pts[inside])[:, :, i, j])
-    fig, ax = plt.subplots(figsize=(6.2, 5.2), constrained_layout=True)
-    z = f.reshape(xx.shape)
-    lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
-    im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
-    fig.colorbar(im, ax=ax, shrink=0.9, label=rf"$w \cdot F_{{{i + 1}{j + 1}}}(s)$")
-    ax.plot(stroke[:, i], stroke[:, j], "k-", lw=1.6, label="optimal stroke")
-    for k in range(0, 400, 50):  # direction of traversal
-        ax.annotate(
-            "",
-            xy=(stroke[k + 1, i], stroke[k + 1, j]),
-            xytext=(stroke[k, i], stroke[k, j]),
-            arrowprops={"arrowstyle": "-|>", "color": "k", "lw": 1.2},
-        )
-    ax.plot(stroke[0, i], stroke[0, j], "ko", ms=4)
-    ax.set_xlabel(f"$s_{i + 1}$")
-    ax.set_ylabel(f"$s_{j + 1}$")
-    ax.set_aspect("equal")
-    net = optimum.net
-    ax.set_title(
-        f"optimal gait: efficiency {optimum.efficiency:.4g}\n"
-        rf"net $(\Delta x, \Delta y, \Delta\theta)$ = ({net[0]:.3g}, {net[1]:.3g}, {net[2]:.3g})",
-        fontsize=10,
-    )
-    ax.legend(loc="lower right", fontsize=8)
-    return fig
-
-
-def plot_plan(plan: Plan, shape: Shape, outlines: int = 6) -> Figure:
-    """A point-to-point plan (:func:`swimrs.design.plan`), in three panels: the body at
-    ``outlines`` instants along the path (true scale); the path alone, zoomed to its size,
-    with the start, the target pose (marker and heading) and, with impulse, the drift of the
-    rest shape held; the shape parameters over time.
-
-    Example
-    -------
-    >>> import matplotlib
-    >>> matplotlib.use('Agg')
-    >>> import swimrs
-    >>> from swimrs import paper, plotting
-    >>> cf = paper.ClosedFormModel()
-    >>> from swimrs import design
-    >>> p = design.plan(cf, (0.01, 0.0, 0.0), order=1, optimize=False)
-    >>> fig = plotting.plot_plan(p, cf.shape)
-    >>> len(fig.axes) >= 3
-    True
-    """
-    import matplotlib.pyplot as plt
-
-    if not isinstance(plan.trajectory, Trajectory):
-        raise InputError(
-            "plot_plan draws a swimmer's plan; a SymbolicSystem's plan has states "
-            "(plan.trajectory.t, plan.trajectory.state) to plot as you like"
-        )
-    fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(16, 4.8), constrained_layout=True)
-    tr = plan.trajectory
-    plot_path(tr, shape, ax=ax, outlines=outlines, title="the body along the planned path")
-    d = tr.pose[:, :2]
-    pts = np.vstack(
-        [d, plan.target[None, :2]] + ([plan.drift[None, :2]] * bool(np.any(plan.impulse)))
-    )
-    size = max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1e-12)
-    cx.plot(d[:, 0], d[:, 1], "-", color="C0", lw=1.8, label="path of the body frame")
-    cx.plot(*d[0], "ko", ms=5, label="start")
-    for pose, colour, what in ((tr.pose[-1], "C0", None), (plan.target, "crimson", "target")):
-        x0, y0, th0 = pose
-        cx.quiver(
-            x0,
-            y0,
-            0.15 * size * np.cos(th0),
-            0.15 * size * np.sin(th0),
-            angles="xy",
-            scale_units="xy",
-            scale=1.0,
-            color=colour,
-            width=0.006,
-        )
-        if what:
-            cx.plot(x0, y0, "x", color=colour, ms=10, mew=2, label=f"{what} (heading arrow)")
-    if np.any(plan.impulse):
-        cx.plot(*plan.drift[:2], "+", color="gray", ms=12, mew=2, label="drift (rest shape held)")
-    cx.set_aspect("equal")
-    cx.margins(0.15)
-    cx.set_xlabel("$d_1$")
-    cx.set_ylabel("$d_2$")
-    cx.legend(loc="best", fontsize=8)
-    cx.set_title(
-        f"the path, zoomed: final pose error {plan.error:.1e}\n{plan.cost_kind} {plan.cost:.4g}",
-        fontsize=10,
-    )
-    for k in range(tr.shape.shape[1]):
-        bx.plot(tr.t, tr.shape[:, k], label=f"$s_{k + 1}$")
-    bx.set_xlabel("$t$")
-    bx.set_ylabel("shape parameters $s(t)$")
-    bx.set_title("the stroke: rest shape to rest shape", fontsize=10)
-    bx.legend(loc="best", fontsize=8)
     return fig

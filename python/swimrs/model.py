@@ -17,10 +17,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _clients, _core, _ranges
+from . import _arrays, _ranges
 from ._core import ControlSystem, InputError, SolverError
 from ._dense import Event
-from ._simulate import check_common, gait_list, output_times, per_item
+from ._simulate import CLIENT_CHUNKS as CLIENT_CHUNKS
+from ._simulate import on_client as _on_client
 from ._simulate import simulate as _simulate
 from ._simulate import simulate_many as _simulate_many
 from .gaits import GaitLike, as_gait
@@ -543,59 +544,3 @@ class Model:
             fixed_step=fixed_step,
             progress=progress,
         )
-
-
-#: Chunks an ensemble is split into on a client.
-CLIENT_CHUNKS = 8
-
-
-def _on_client(client: Any, model: Model, gaits: Any, t_end: float, kw: dict[str, Any]) -> Any:
-    """:meth:`Model.simulate_many` in chunks on ``client`` (item ``i`` of every per-item
-    argument goes to the chunk holding item ``i``)."""
-    _clients.check_client(client)
-    glist = gait_list(gaits)
-    raw = {k: _arrays.numeric(kw.pop(k), k) for k in ("impulses", "poses") if kw.get(k) is not None}
-    k = max([len(glist)] + [len(v) for v in raw.values() if np.ndim(v) == 2])
-    # the checks of the call without a client, on the whole ensemble
-    items = {name: per_item(v, name, k) for name, v in raw.items()}
-    if len(glist) not in (1, k) or any(len(v) != k for v in items.values()):
-        raise _arrays.InputError(
-            f"gaits ({len(glist)}) and {', '.join(f'{n} ({len(v)})' for n, v in items.items())}"
-            " must have one entry per item (a single gait is shared)"
-        )
-    kw.setdefault("progress", False)
-    if kw.get("t_eval") is None:
-        # the whole ensemble's output times (one chunk's gaits may share a period the others
-        # do not)
-        te = check_common(t_end, kw.get("rtol", 1e-10), kw.get("atol", 1e-12))[0]
-        periods = {as_gait(g, model.n_params).period for g in glist}
-        period = periods.pop() if len(periods) == 1 else None
-        kw["t_eval"] = output_times(te, period, None, 1 + 6 + 2 * model.n_params, k)
-    edges = np.linspace(0, k, min(CLIENT_CHUNKS, k) + 1).astype(int)
-    futures = []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        part = glist if len(glist) == 1 else glist[a:b]
-        extra = {name: v[a:b] for name, v in items.items()}
-        futures.append(_clients.submit(client, _chunk, model, part, t_end, extra, kw))
-    out: list[Trajectory] = []
-    for a, f in zip(edges[:-1], futures, strict=True):
-        try:
-            out += _clients.result(f)
-        except _core.IntegrationError as e:
-            _clients.cancel(futures)
-            err: Any = e  # the core sets ``index`` on the exception
-            if getattr(err, "index", None) is not None:
-                err.index += int(a)
-            raise
-        except BaseException:
-            _clients.cancel(futures)
-            raise
-    return out
-
-
-def _chunk(
-    model: Model, gaits: Any, t_end: float, extra: dict[str, Any], kw: dict[str, Any]
-) -> Any:
-    """One chunk of :func:`_on_client` (module level, and models pickle by their
-    constructors' arguments: process-based clients can run it)."""
-    return model.simulate_many(gaits, t_end, **extra, **kw)

@@ -206,7 +206,8 @@ class Ellipse(Fourier):
     Parameters
     ----------
     plane : (int, int)
-        Indices of the two shape parameters that move.
+        Indices of the two shape parameters that move, counted from 0 as Python counts: the
+        figures' :math:`(s_1, s_2)` plane is ``plane=(0, 1)``, :math:`(s_2, s_3)` is ``(1, 2)``.
     radii : (float, float)
         Semi-axes ``a`` (along ``s_i``) and ``b`` (along ``s_j``), ``> 0`` and ``<= 1e100``.
     period : float

@@ -330,8 +330,8 @@ class Swimmer(Model):
                 bar.close()
 
     def fluid_flux(self, s: ArrayLike | None = None) -> NDArray[np.float64]:
-        """Net flux ``oint V.n ds`` (rate of area change) of each unit generalized velocity
-        ``(x, y, rotation, s_1..s_n)``, shape ``(3 + n,)``; the rigid entries vanish."""
+        r"""Net flux :math:`\oint V \cdot n \, ds` (rate of area change) of each unit generalized
+        velocity ``(x, y, rotation, s_1..s_n)``, shape ``(3 + n,)``; the rigid entries vanish."""
         a, batched = self._params(s)
         if batched:
             raise _arrays.InputError("fluid_flux takes one shape of shape (n,)")
@@ -503,7 +503,7 @@ class Swimmer(Model):
 
     def control_core(self, free: bool) -> tuple[_ControlSystem, bool]:
         """The fields of Ham_reconstr with exact Jacobians from the shape derivatives of ``A``
-        and ``M_r^-1`` (see :class:`swimrs.model.Model`)."""
+        and :math:`M_r^{-1}` (see :class:`swimrs.model.Model`)."""
         free_ = bool(_arrays.boolean(free, "free"))
         return _core.ControlSystem.from_swimmer(self._core, free_), True
 

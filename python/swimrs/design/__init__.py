@@ -3,8 +3,8 @@ optimal gaits (:mod:`.efficiency`, :mod:`.optimal`) and point-to-point planning 
 on :mod:`.planning` and :mod:`.symbolic_plan`).
 
 :func:`net_motion_gradient` integrates the motion of one period of a Fourier stroke together with
-its forward sensitivities (the variational equations of Ham_reconstr, in Rust, with the exact
-shape derivatives of ``A`` and ``M_r^-1``), so the derivative of the net motion with respect to
+its forward sensitivities (the variational equations of Ham_reconstr, in Rust, with the exact shape
+derivatives of :math:`A` and :math:`M_r^{-1}`), so the derivative of the net motion with respect to
 every Fourier coefficient is exact to the integrator's tolerance: the building block of gait
 optimisation and point-to-point planning.
 """

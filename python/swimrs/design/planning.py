@@ -156,7 +156,8 @@ class _Reduced:
         return z
 
     def euclidean_energy(self, z: _F) -> tuple[float, _F]:
-        """``int_0^T |s'|^2 dt = (T/2) sum_h (h w)^2 (|cos_h|^2 + |sin_h|^2)``, exactly."""
+        r""":math:`\int_0^T |\dot s|^2 dt = \tfrac T2 \sum_h (h\omega)^2 (|c_h|^2 + |s_h|^2)`
+        over the cosine and sine coefficients :math:`c_h, s_h`, exactly."""
         w = 2 * np.pi / self.period
         k = np.repeat(np.arange(1, self.h + 1), self.n)
         d = 0.5 * self.period * (np.concatenate([k, k]) * w) ** 2
@@ -166,8 +167,9 @@ class _Reduced:
 def newton(
     residual: Any, z0: _F, admissible: Any, tol: float, maxiter: int, report: Any = None
 ) -> tuple[_F, _F, _F, list[float]]:
-    """Levenberg–Marquardt with minimum-norm steps ``dz = -J^T (J J^T + lam I)^-1 r`` on an
-    underdetermined ``r(z) = 0``; inadmissible or unresolvable trial points are rejected.
+    r"""Levenberg–Marquardt with minimum-norm steps
+    :math:`\delta z = -J^T (J J^T + \lambda I)^{-1} r` on an underdetermined ``r(z) = 0``;
+    inadmissible or unresolvable trial points are rejected.
     ``report(z, |r|)``, when given, is called after each accepted step; it returns ``True``
     to stop there (the residual only decreases: the last point is the best)."""
     z = z0

@@ -118,7 +118,7 @@ def plan_symbolic(
     d = t_end * np.concatenate([np.ones(m), 0.5 * np.ones(2 * order * m)])
 
     def cost_fn(theta: _F) -> tuple[float, _F]:
-        """``int_0^T |u|^2 dt``, exactly."""
+        r""":math:`\int_0^T |u|^2 \, dt`, exactly."""
         return float(d @ theta**2), 2 * d * theta
 
     def optimality(theta: _F) -> float:

@@ -202,7 +202,7 @@ def _mu() -> sp.Expr:
 def printed_fields() -> tuple[sp.Matrix, list[sp.Matrix]]:
     """The Mason–Burdick fields exactly as printed in control_eq_p (body frame): drift ``f`` and
     ``g_1, g_2, g_3`` over ``(d1*', d2*', theta', p1', p2', p3', s1', s2', s3')``, with the
-    printed ``eps^2`` on every row of ``g_i`` and ``Minv_p`` standing for ``M_r^-1 p``.
+    printed ``eps^2`` on every row of ``g_i`` and ``Minv_p`` standing for :math:`M_r^{-1} p`.
 
     Example
     -------
@@ -370,10 +370,10 @@ class ClosedFormModel(Model):
         return out
 
     def control_system(self, impulse: str = "free", symbolic: bool = False) -> SymbolicSystem:
-        """The model as a :class:`swimrs.control.SymbolicSystem` (eqs. (4.9), control_eq2 /
+        r"""The model as a :class:`swimrs.control.SymbolicSystem` (eqs. (4.9), control_eq2 /
         control_eq_p2: spatial-frame translations, state ``(d1, d2, theta, [p,] s)``).
 
-        Derived (default): drift ``xi = M_r(s)^-1 p`` and ``g_i`` from ``xi = -A_i`` through
+        Derived (default): drift :math:`\xi = M_r(s)^{-1} p` and ``g_i`` from ``xi = -A_i`` through
         Ham_reconstr. ``printed=True``: the printed rows (translation rows rotated by
         ``R(theta)``), with ``s' = u`` as in :meth:`simulate`. ``symbolic=True`` keeps ``M``,
         ``rho``, ``eps`` as symbols (for exact brackets; not compilable).

@@ -49,7 +49,7 @@ def _fields(with_p: bool) -> dict[str, sp.Matrix]:
 
 
 def _drift() -> sp.Matrix:
-    """control_eq_p2's drift, ``V = M_r^-1 p`` left as symbols."""
+    """control_eq_p2's drift, :math:`V = M_r^{-1} p` left as symbols."""
     v1, v2, v3 = V
     p1, p2, _ = P
     return sp.Matrix(_rot(v1, v2, v3) + [v3 * p2, v3 * p1, v2 * p1 - v1 * p2, 0, 0, 0])

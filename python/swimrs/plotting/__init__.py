@@ -4,7 +4,9 @@ maps over shape space (:mod:`.maps`), optimal gaits and plans (:mod:`.design`), 
 
 Every function returns the matplotlib ``Figure`` and draws into ``ax`` when one is given. The
 figures share one visual language: their titles say what they show (model, stroke, impulse) in
-words, the fixed frame's axes are :math:`d_1, d_2` and shape space's :math:`s_i, s_j`,
+words, the fixed frame's axes are :math:`d_1, d_2` and shape space's :math:`s_i, s_j` (the
+paper's names, counted from 1, while ``plane=(0, 1)`` counts from 0 as Python does: it is the
+:math:`(s_1, s_2)` plane),
 every colour mapped from data has a labelled colour bar, and nothing is drawn outside the
 figure (``fig.savefig`` without ``bbox_inches="tight"`` keeps it all).
 

@@ -63,13 +63,14 @@ def plot_curvature_map(
     n: int = 61,
     gait: Gait | None = None,
 ) -> Figure:
-    """Heat maps of the three components of ``F_ij`` (``(i, j) = plane``) over the slice of
+    r"""Heat maps of the three components of ``F_ij`` (``(i, j) = plane``) over the slice of
     shape space through ``base`` spanned by ``s_i`` and ``s_j`` (like the constraint-curvature
     plots of geometric-mechanics toolkits), smoothly shaded, each colour bar labelled with its
     component. With ``gait``, the stroke is drawn on top and each title gives its net motion:
     "integrated" by simulating the stroke, "curvature" the second-order prediction
-    ``-(1/2) F_ij I_ij`` from the curvature at the stroke's start (:mod:`swimrs.geometry`). A
-    component that vanishes on the slice (to rounding) is grey, without a colour bar.
+    :math:`-\tfrac12 F_{ij} I_{ij}` from the curvature at the stroke's start
+    (:mod:`swimrs.geometry`). A component that vanishes on the slice (to rounding) is grey,
+    without a colour bar.
 
     Example
     -------

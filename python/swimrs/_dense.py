@@ -51,29 +51,21 @@ class Dense:
     def degree(self) -> int:
         return int(self.c.shape[1] - 1)
 
-    def __call__(self, t: _F) -> _F:
-        """The state at times ``t`` (k,) inside the steps: (k, dim)."""
+    def __call__(self, t: _F, columns: int | None = None) -> _F:
+        """The state at times ``t`` (k,) inside the steps: (k, dim), or the first ``columns``
+        columns of the polynomials (the phases beside the state, for instance)."""
         i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.c) - 1)
         x = (t - self.t[i]) / (self.t[i + 1] - self.t[i])
-        c = self.c[i, :, : self.dim]
-        y = c[:, -1].copy()
-        for m in range(self.degree - 1, -1, -1):
-            y = y * x[:, None] + c[:, m]
-        return np.asarray(y, dtype=np.float64)
-
-    def truncated(self, t_end: float) -> Dense:
-        """The steps that start before ``t_end`` (a run ended by an event)."""
-        keep = int(np.searchsorted(self.t, t_end, side="left"))
-        keep = max(keep, 1)
-        out = Dense.__new__(Dense)
-        out.t, out.c, out.dim = self.t[: keep + 1], self.c[:keep], self.dim
-        return out
+        return horner(self.c[i, :, : self.dim if columns is None else columns], x)
 
 
-def _polyval(c: _F, x: float) -> _F:
-    y = c[-1].copy()
-    for m in range(len(c) - 2, -1, -1):
-        y = y * x + c[m]
+def horner(c: _F, x: Any) -> _F:
+    r""":math:`\sum_m c_m x^m` by Horner's rule: ``c`` (..., degree + 1, m) and ``x`` of the
+    leading shape; result (..., m)."""
+    xx = np.asarray(x, dtype=np.float64)[..., None]
+    y = c[..., -1, :].copy()
+    for m in range(c.shape[-2] - 2, -1, -1):
+        y = y * xx + c[..., m, :]
     return np.asarray(y, dtype=np.float64)
 
 
@@ -142,7 +134,7 @@ class EventWatch:
         h = t1 - t0
         hits: list[tuple[float, int, _F]] = []
         for i in range(len(self.events)):
-            g0, g1 = self.g[i], self._value(i, t1, _polyval(c, 1.0))
+            g0, g1 = self.g[i], self._value(i, t1, horner(c, 1.0))
             self.g[i] = g1
             up, down = g0 <= 0 <= g1, g0 >= 0 >= g1
             d = self.direction[i]
@@ -152,10 +144,10 @@ class EventWatch:
                 continue
 
             def f(x: float, i: int = i) -> float:
-                return self._value(i, t0 + x * h, _polyval(c, x))
+                return self._value(i, t0 + x * h, horner(c, x))
 
             x = 1.0 if g1 == 0 else float(brentq(f, 0.0, 1.0, xtol=4 * np.finfo(float).eps))
-            hits.append((t0 + x * h, i, _polyval(c, x)))
+            hits.append((t0 + x * h, i, horner(c, x)))
         stop = False
         for t, i, y in sorted(hits, key=lambda r: r[0]):
             if self.t_stop is not None:

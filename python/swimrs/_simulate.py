@@ -174,7 +174,7 @@ def simulate(
     dn = None if raw_dense is None else Dense(raw_dense[0], raw_dense[1], dim)
     if watch is not None and watch.t_stop is not None and dn is not None:
         # a terminal event: the run ends at its time, the last output time
-        t, y = _end_at(float(watch.t_stop), t, y, dn, ph)
+        t, y = _end_at(float(watch.t_stop), t, y, dn)
     extra = y[:, dim:] if ph else None
     traj = Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra, dn if dense else None)
     traj.gait = g
@@ -190,14 +190,12 @@ def _dense_flag(dense_output: Any, method: Any) -> bool:
     return str(method) in DENSE_BY_DEFAULT if flag is None else bool(flag)
 
 
-def _end_at(t_stop: float, t: _F, y: _F, dense: Dense, phases: bool) -> tuple[_F, _F]:
+def _end_at(t_stop: float, t: _F, y: _F, dense: Dense) -> tuple[_F, _F]:
     """Output times up to a terminal event at ``t_stop``, which becomes the last."""
     keep = t < t_stop
     t, y = t[keep], y[keep]
-    full = Dense.__new__(Dense)
-    full.t, full.c, full.dim = dense.t, dense.c, dense.c.shape[2]
-    row = full(np.array([t_stop]))
-    return np.append(t, t_stop), np.vstack([y, row[:, : y.shape[1]]])
+    row = dense(np.array([t_stop]), columns=y.shape[1])
+    return np.append(t, t_stop), np.vstack([y, row])
 
 
 def gait_list(

@@ -269,7 +269,7 @@ def test_bad_input_is_a_swimrs_error(closed, radial):
         lambda: control.lie_rank(closed, [0, 0, 0, 30.0, 0, 0]),
         lambda: control.lie_rank(radial, [0, 0, 0, 30.0, 0, 0], depth=1),
         lambda: control.rank_scan(radial, 5, [0, 0, 0, 25, 0, 0], [0, 0, 0, 30, 0, 0], depth=1),
-        lambda: control.lie_rank(radial, np.zeros(6), depth=3),
+        lambda: control.lie_rank(radial, np.zeros(6), depth=8),
         lambda: control.vector_fields("a swimmer", np.zeros(6)),
         lambda: SymbolicSystem(sp.symbols("x y"), [[sp.Symbol("k"), 0]]).core(),
     ]

@@ -188,8 +188,8 @@ def test_derivatives_through_the_general_nystrom_solver_match_the_spectral_ones(
 def test_derivative_errors():
     curve = swimrs.Swimmer(swimrs.CurveShape(np.exp(2j * np.pi * np.arange(16) / 16)))
     assert curve.curvature(np.zeros(0)).shape == (3, 0, 0)  # no shape parameters, no curvature
-    with pytest.raises(swimrs.InputError, match="order=3"):
-        swimrs.Swimmer(swimrs.ConformalShape(1)).connection_derivatives([0.1, 0.0], order=3)
+    with pytest.raises(swimrs.InputError, match="order=8"):
+        swimrs.Swimmer(swimrs.ConformalShape(1)).connection_derivatives([0.1, 0.0], order=8)
     with pytest.raises(swimrs.ShapeError, match="T-norm"):
         swimrs.Swimmer(swimrs.ConformalShape(1)).curvature([1.5, 0.0])
 

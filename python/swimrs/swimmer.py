@@ -163,15 +163,15 @@ class Swimmer(Model):
 
     def solver_info(self, s: ArrayLike | None = None, order: int = 0) -> dict[str, object]:
         """What the exterior solve of the mass matrices at ``s`` does (``order=0``), or that of
-        their exact shape derivatives to ``order`` 1 or 2 (:meth:`connection_derivatives`,
-        :meth:`curvature`), which holds the derivatives to the tolerance too and so may use more
-        nodes.
+        their exact shape derivatives to ``order`` 1 to 7 (:meth:`connection_derivatives`,
+        :meth:`curvature`, brackets), which holds the derivatives to the tolerance too and so
+        may use more nodes.
 
         Parameters
         ----------
         s : (n,) float array
             One shape (omit for a static curve).
-        order : {0, 1, 2}
+        order : int, 0 <= order <= 7
 
         Returns
         -------
@@ -181,7 +181,8 @@ class Swimmer(Model):
             of the mass matrix), ``tol``, ``strip`` (the half-width ``eta`` of the strip of
             analyticity of the boundary parametrisation, which sets the convergence rate
             ``exp(-2 eta N)``; ``None`` when unknown) and ``tried`` (``(N, estimate)`` of every
-            solve made).
+            solve made); for ``order >= 3`` also ``order_estimates``, the estimated relative
+            error of the Taylor coefficients of each degree ``0..order``.
 
         Raises
         ------
@@ -266,14 +267,16 @@ class Swimmer(Model):
 
         Spectral solver: dual and hyper-dual numbers through the exact Laurent arithmetic.
         Nyström solvers (star, bie): implicit differentiation of the discretised equations,
-        ``A dpsi = db - dA psi`` (and the second-order analogue) with the one LU, at the
-        resolution the value's error estimate chose. First and second order for every family
-        with shape parameters.
+        ``A dpsi = db - dA psi`` (and the second-order analogue) with the one LU. Orders 3 to 7:
+        truncated Taylor series along a lattice of directions, solved order by order with the
+        one LU (``A_0 psi_k = b_k - sum_j A_j psi_{k-j}``) and interpolated to the multivariate
+        derivatives. Every order is held to ``solver_tol`` (the resolution grows until each
+        degree's estimate meets it; :meth:`solver_info` with the same ``order`` reports them).
 
         Parameters
         ----------
         s : (n,) or (k, n) float array
-        order : {1, 2}
+        order : int, 1 <= order <= 7
         progress : bool, optional
             Progress bar for batches.
 
@@ -281,6 +284,7 @@ class Swimmer(Model):
         -------
         order 1: (n, 3, n) array ``dA[k] = dA/ds_k`` (batch: (k, n, 3, n))
         order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l`` (batch: (k, n, n, 3, n))
+        order K: ``K`` axes of length n, then (3, n): ``d^K A / ds_l1 ... ds_lK``
         """
         a, batched = self._params(s)
         o = _ranges.integer(order, "order.connection")
@@ -295,7 +299,8 @@ class Swimmer(Model):
             return self._core.connection_derivatives(a)[1]
         if o == 2:
             return self._core.connection_second_derivatives(a)
-        raise _arrays.InputError(f"order={o} must be 1 or 2")
+        out: NDArray[np.float64] = self._core.connection_derivatives_batch(a[None, :], o, None)
+        return out[0]
 
     def curvature(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
         r"""Curvature of the connection,

@@ -50,6 +50,9 @@ pub mod fluid {
 
 /// The mass stage: mass matrices, connection, their exact derivatives.
 pub mod mass {
+    pub use crate::mass::jets::{
+        connection_derivative_tensor, rigid_jets, rigid_row_jets, RigidJets, RowJet,
+    };
     pub use crate::mass::{
         added_mass, connection, connection_into, fluid_form, mass_form_derivatives, mass_form_into,
         mass_matrices, rigid_rows_jet, rigid_taylor, solver_info,

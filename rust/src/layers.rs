@@ -12,6 +12,8 @@ pub const FLOORS: &[&str] = &[
     "memory",
     "scalar",
     "dual",
+    "series",
+    "jet",
     "cancel",
     "batch",
     "shape",

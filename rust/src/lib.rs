@@ -11,7 +11,8 @@
 //! a test that reads the sources):
 //!
 //! 1. ground floor: [`error`], [`limits`] (every size limit), [`memory`] (the solvers' memory
-//!    budget), [`scalar`], [`dual`], [`cancel`], [`batch`];
+//!    budget), [`scalar`], [`dual`], [`series`] and [`jet`] (univariate and multivariate Taylor
+//!    arithmetic), [`cancel`], [`batch`];
 //! 2. [`shape`]: families, admissibility, boundary samples, the conformal map's inverse;
 //! 3. [`quadrature`]: grids and the polar tables of star-shaped boundaries;
 //! 4. [`fluid`]: the exterior solvers on boundary data (spectral, star-shaped and general
@@ -42,6 +43,7 @@ pub mod fluid;
 pub mod gait;
 pub mod geometry;
 pub mod integrate;
+pub mod jet;
 pub mod limits;
 pub mod mass;
 pub mod memory;
@@ -49,6 +51,7 @@ pub mod model;
 pub mod paper;
 pub mod quadrature;
 pub mod scalar;
+pub mod series;
 pub mod shape;
 
 #[cfg(feature = "python")]

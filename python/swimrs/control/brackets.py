@@ -304,7 +304,7 @@ def lie_rank(
     q : (dim,) float array
         State (see :func:`vector_fields`).
     depth : int
-        Brackets of up to ``depth + 1`` fields; ``>= 1`` (the full swimmer: ``<= 2``).
+        Brackets of up to ``depth + 1`` fields; ``1 <= depth <= 7``.
     impulse : {"zero", "free"}
         Ignored for a :class:`SymbolicSystem`.
     tol : float, optional

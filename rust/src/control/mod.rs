@@ -13,16 +13,16 @@
 //! identically vanishing bracket must not count).
 
 pub mod bracket;
-pub mod jet;
+pub use crate::jet;
 pub mod scan;
 pub mod svd;
 pub mod swimmer;
 pub mod tape;
 
 use crate::error::{require_finite, require_len, Error, Result};
+use crate::jet::JetSpace;
 use crate::shape::Shape;
 use bracket::Word;
-use jet::JetSpace;
 use nalgebra::DMatrix;
 use tape::Tape;
 
@@ -86,7 +86,7 @@ pub struct Workspace {
     pub words: Vec<Word>,
     /// Level of each word.
     pub level: Vec<usize>,
-    tables: Vec<[jet::MulTable; 2]>,
+    tables: Vec<[crate::jet::MulTable; 2]>,
     regs: Vec<f64>,
     inputs: Vec<f64>,
     work: Vec<f64>,
@@ -102,8 +102,7 @@ pub fn check_depth(depth: usize, max: usize) -> Result<()> {
     if depth == 0 || depth > max {
         return Err(Error::Input(format!(
             "depth={depth} is out of range: 1 <= depth <= {max} for this model (depth d takes \
-             brackets of up to d + 1 fields; the full swimmer has exact shape derivatives to \
-             second order)"
+             brackets of up to d + 1 fields)"
         )));
     }
     Ok(())

@@ -8,14 +8,16 @@
 //!
 //! With `impulse = "zero"` the invariant set `p = 0` has the driftless system on
 //! `(d1, d2, theta, s)`: the same `g_i` without the impulse rows. `A` and `M_r^-1` enter the
-//! tape as input jets built from their exact shape derivatives (`mass::rigid_taylor`), so
-//! brackets to depth 2 are exact.
+//! tape as input jets built from their exact shape derivatives: `mass::rigid_taylor` to order 2,
+//! the multivariate jets of `mass::jets` above, so brackets of every depth up to
+//! `limits::MAX_ORDER` are exact.
 
-use super::jet::JetSpace;
 use super::tape::{Op, Tape};
 use super::Source;
 use crate::error::Result;
+use crate::jet::{monomials, JetSpace};
 use crate::model::Swimmer;
+use std::collections::HashMap;
 
 /// The full swimmer as a control system.
 #[derive(Clone, Debug)]
@@ -123,6 +125,61 @@ impl SwimmerFields {
     }
 }
 
+impl SwimmerFields {
+    /// The input jets to any order `r` from the multivariate jets of `A` and `M_r^-1`
+    /// ([`crate::mass::jets`]), their monomials placed among the tape's jet variables.
+    fn prepare_jets(
+        &self,
+        q: &[f64],
+        space: &JetSpace,
+        r: usize,
+        inputs: &mut [f64],
+    ) -> Result<()> {
+        let n = self.model.n_params();
+        let j = crate::mass::jets::rigid_jets(&self.model, &q[self.offset..], r)?;
+        let index: HashMap<Vec<u8>, usize> = monomials(space.nvars, space.order)
+            .into_iter()
+            .enumerate()
+            .map(|(i, m)| (m, i))
+            .collect();
+        let vars: Vec<usize> = (0..n)
+            .map(|l| {
+                self.tape
+                    .vars
+                    .binary_search(&(self.offset + l))
+                    .unwrap_or(0)
+            })
+            .collect();
+        let place: Vec<usize> = monomials(n, r)
+            .iter()
+            .map(|m| {
+                let mut e = vec![0u8; space.nvars];
+                for (l, &v) in vars.iter().enumerate() {
+                    e[v] += m[l];
+                }
+                index[&e]
+            })
+            .collect();
+        let nc = space.ncoef;
+        let mut put = |slot: usize, c: &[f64]| {
+            let out = &mut inputs[slot * nc..(slot + 1) * nc];
+            out[..space.len(r)].fill(0.0);
+            for (&k, v) in place.iter().zip(c) {
+                out[k] = *v;
+            }
+        };
+        for (slot, c) in j.a.iter().enumerate() {
+            put(slot, c);
+        }
+        if self.free {
+            for (k, c) in j.minv.iter().enumerate() {
+                put(3 * n + k, c);
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Writes the jet `v + sum_l d[l] x_l + (1/2) sum_lm d2[l m] x_l x_m` (over the jet variables
 /// `vars[l]`) into `out`.
 fn taylor_jet(
@@ -160,12 +217,15 @@ impl Source for SwimmerFields {
         self.free
     }
     fn max_depth(&self) -> usize {
-        2
+        crate::limits::MAX_ORDER
     }
     fn n_inputs(&self) -> usize {
         3 * self.model.n_params() + if self.free { 9 } else { 0 }
     }
     fn prepare(&self, q: &[f64], space: &JetSpace, r: usize, inputs: &mut [f64]) -> Result<()> {
+        if r > 2 {
+            return self.prepare_jets(q, space, r, inputs);
+        }
         let n = self.model.n_params();
         let t = crate::mass::rigid_taylor(&self.model, &q[self.offset..], r)?;
         let nc = space.ncoef;

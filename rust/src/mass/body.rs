@@ -23,7 +23,7 @@ pub fn add_body_form(sw: &Swimmer, s: &[f64], out: &mut [f64]) {
 }
 
 /// The rigid rows (3 x d) of the body form over any scalar.
-fn body_rows_t<T: Scalar>(sw: &Swimmer, s: &[T]) -> Vec<T> {
+pub(crate) fn body_rows_t<T: Scalar>(sw: &Swimmer, s: &[T]) -> Vec<T> {
     let d = 3 + sw.n_params();
     match &sw.shape {
         Shape::Conformal(f) => {

@@ -31,7 +31,7 @@ use crate::shape::conformal::ConformalMap;
 use crate::shape::{BoundarySamples, Radial, Shape};
 
 /// The estimate of the exact spectral solve: rounding in sums of `m + 2` Fourier terms.
-fn spectral_info(m: usize, tol: f64) -> SolverInfo {
+pub(crate) fn spectral_info(m: usize, tol: f64) -> SolverInfo {
     SolverInfo {
         method: "spectral",
         n: m + 2,
@@ -102,7 +102,7 @@ pub fn margin(sw: &Swimmer, s: &[f64]) -> String {
 
 /// Fewest nodes that resolve the shape's bandwidth: four per wavenumber of the boundary, or
 /// the sample count of a curve.
-fn bandwidth_nodes(sw: &Swimmer) -> usize {
+pub(crate) fn bandwidth_nodes(sw: &Swimmer) -> usize {
     let k = match &sw.shape {
         Shape::Conformal(f) => f.m + 1,
         Shape::Radial(f) => f.max_wavenumber(),
@@ -112,7 +112,7 @@ fn bandwidth_nodes(sw: &Swimmer) -> usize {
 }
 
 /// The rate-based estimate's safety factor for the shape's highest wavenumber.
-fn safety(sw: &Swimmer) -> f64 {
+pub(crate) fn safety(sw: &Swimmer) -> f64 {
     let k = match &sw.shape {
         Shape::Conformal(f) => f.m + 1,
         Shape::Radial(f) => f.max_wavenumber(),
@@ -125,7 +125,7 @@ fn safety(sw: &Swimmer) -> f64 {
     }
 }
 
-fn strip(sw: &Swimmer, s: &[f64]) -> Option<f64> {
+pub(crate) fn strip(sw: &Swimmer, s: &[f64]) -> Option<f64> {
     match &sw.shape {
         Shape::Conformal(f) => strip::conformal(f, s),
         Shape::Radial(f) => strip::radial(f, s),
@@ -404,7 +404,7 @@ fn differentiated_rows(
 }
 
 /// The general Nyström system of the rigid fields over any scalar.
-fn bie_system_t<T: Scalar>(sw: &Swimmer, s: &[T], n: usize) -> Result<System<T>> {
+pub(crate) fn bie_system_t<T: Scalar>(sw: &Swimmer, s: &[T], n: usize) -> Result<System<T>> {
     let b = match &sw.shape {
         Shape::Radial(f) => f.samples_t(s, n),
         Shape::Conformal(f) => f.samples_t(s, n),
@@ -450,7 +450,7 @@ pub fn mass_form_derivatives(sw: &Swimmer, s: &[f64]) -> Result<(Vec<f64>, Vec<V
 }
 
 /// The fluid form of the conformal family over any scalar (spectral, exact).
-fn spectral_form<T: Scalar>(sw: &Swimmer, s: &[T]) -> Vec<T> {
+pub(crate) fn spectral_form<T: Scalar>(sw: &Swimmer, s: &[T]) -> Vec<T> {
     let normalize = matches!(&sw.shape, Shape::Conformal(f) if f.normalize_area);
     let d = 3 + s.len();
     let mut out = vec![T::zero(); d * d];
@@ -508,7 +508,7 @@ fn velocity_fields<T: Scalar>(b: &BoundarySamples<T>) -> Vec<Vec<Cx<T>>> {
 }
 
 /// The three rigid potentials of an `f64` system.
-fn rigid_potentials(sys: &System<f64>, lu: &DenseLu) -> Vec<Vec<f64>> {
+pub(crate) fn rigid_potentials(sys: &System<f64>, lu: &DenseLu) -> Vec<Vec<f64>> {
     let mut x = sys.rhs[..3 * sys.m].to_vec();
     lu.solve_many(&mut x);
     x.chunks_exact(sys.m).map(|c| c.to_vec()).collect()

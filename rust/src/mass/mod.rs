@@ -11,6 +11,7 @@
 
 pub mod body;
 pub mod fluid;
+pub mod jets;
 pub mod taylor;
 
 pub use body::add_body_form;

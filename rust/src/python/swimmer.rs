@@ -125,12 +125,21 @@ impl Swimmer {
         order: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = vec1(&s);
-        let info = detach(py, || match order {
-            0 => mass::solver_info(&self.inner, &s),
-            1 | 2 => mass::rigid_taylor(&self.inner, &s, order as usize).map(|t| t.info),
-            _ => Err(Error::Input(format!("order={order} must be 0, 1 or 2"))),
+        let max = crate::api::limits::MAX_ORDER as i64;
+        let (info, per_degree) = detach(py, || match order {
+            0 => mass::solver_info(&self.inner, &s).map(|i| (i, None)),
+            1 | 2 => mass::rigid_taylor(&self.inner, &s, order as usize).map(|t| (t.info, None)),
+            3.. if order <= max => mass::rigid_jets(&self.inner, &s, order as usize)
+                .map(|j| (j.info, Some(j.estimates))),
+            _ => Err(Error::Input(format!(
+                "order={order} is out of range: 0 <= order <= {max}"
+            ))),
         })?;
-        info_dict(py, &info)
+        let d = info_dict(py, &info)?;
+        if let Some(e) = per_degree {
+            d.set_item("order_estimates", e)?;
+        }
+        Ok(d)
     }
 
     /// Number of shape parameters.
@@ -325,7 +334,35 @@ impl Swimmer {
                 )?;
                 array(py, vec![k, n, n, 3, n], d)
             }
-            _ => Err(Error::Input(format!("order={order} must be 1 or 2")).into()),
+            3.. if order <= crate::api::limits::MAX_ORDER as i64 => {
+                let o = order as usize;
+                let width = n.pow(o as u32) * 3 * n;
+                let d = run_rows(
+                    py,
+                    "connection derivatives",
+                    &rows,
+                    n,
+                    width,
+                    progress,
+                    |r, out| {
+                        out.copy_from_slice(&mass::connection_derivative_tensor(
+                            &self.inner,
+                            r,
+                            o,
+                        )?);
+                        Ok(())
+                    },
+                )?;
+                let mut dims = vec![k];
+                dims.extend(std::iter::repeat_n(n, o));
+                dims.extend([3, n]);
+                array(py, dims, d)
+            }
+            _ => Err(Error::Input(format!(
+                "order={order} is out of range: 1 <= order <= {}",
+                crate::api::limits::MAX_ORDER
+            ))
+            .into()),
         }
     }
 

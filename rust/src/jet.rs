@@ -32,7 +32,8 @@ pub struct JetSpace {
     quad: Vec<(u32, f64)>,
 }
 
-fn monomials(nvars: usize, order: usize) -> Vec<Vec<u8>> {
+/// The exponents of the monomials of `nvars` variables to `order`, in graded order.
+pub(crate) fn monomials(nvars: usize, order: usize) -> Vec<Vec<u8>> {
     let mut out = vec![vec![0u8; nvars]];
     let mut prev = vec![vec![0u8; nvars]];
     for _ in 0..order {

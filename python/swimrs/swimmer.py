@@ -157,6 +157,13 @@ class Swimmer(Model):
         return self._core.n_boundary
 
     @property
+    def local_model(self) -> dict[str, object] | None:
+        """The certified Chebyshev box model of the rigid rows last built by the design functions
+        (``method``, box ``lo``/``hi``, ``degrees`` per axis, ``terms`` per row, ``estimate``,
+        ``tol``); ``{"failed": (lo, hi)}`` where none was certified; ``None`` before."""
+        return self._core.local_model
+
+    @property
     def solver_tol(self) -> float:
         """Relative tolerance of the exterior solves."""
         return self._core.solver_tol
@@ -299,8 +306,8 @@ class Swimmer(Model):
             return self._core.connection_derivatives(a)[1]
         if o == 2:
             return self._core.connection_second_derivatives(a)
-        out: NDArray[np.float64] = self._core.connection_derivatives_batch(a[None, :], o, None)
-        return out[0]
+        out: NDArray[np.float64] = self._core.connection_derivatives_batch(a[None, :], o, None)[0]
+        return out
 
     def curvature(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
         r"""Curvature of the connection,

@@ -36,7 +36,7 @@ pub mod shape {
 
 /// A swimmer's options.
 pub mod model {
-    pub use crate::model::{BodyModel, Swimmer};
+    pub use crate::model::{BodyModel, LocalBox, Swimmer};
 }
 
 /// The exterior solvers' options and reports, the boundary flow, dense solves.
@@ -107,5 +107,7 @@ pub mod control {
 
 /// Stroke sensitivities for design.
 pub mod design {
-    pub use crate::design::{initial_state, FourierStroke, RigidJet, Sensitivity};
+    pub use crate::design::{
+        initial_state, local_model, FourierStroke, Local, RigidJet, Sensitivity,
+    };
 }

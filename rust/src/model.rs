@@ -55,7 +55,21 @@ pub struct Swimmer {
     pub monopole: Monopole,
     /// The fluid form of a static curve (the same at every instant), made on first use.
     pub(crate) static_fluid: StaticFluid,
+    /// The last certified box model of the rigid rows (`crate::mass::local`), shared by clones.
+    pub local: LocalCache,
 }
+
+/// What a box model of the rigid rows last was: a model, or a box where none could be certified.
+#[derive(Clone, Debug)]
+pub enum LocalBox {
+    /// A certified model.
+    Model(std::sync::Arc<crate::quadrature::chebyshev::ChebBox>),
+    /// The box `(lo, hi)` where none could be certified.
+    Failed(Vec<f64>, Vec<f64>),
+}
+
+/// The swimmer's box-model cache.
+pub type LocalCache = std::sync::Arc<std::sync::Mutex<Option<LocalBox>>>;
 
 /// The once-computed fluid form and solver report of a static curve.
 pub(crate) type StaticFluid = std::sync::Arc<std::sync::OnceLock<Result<FluidSolve>>>;
@@ -111,6 +125,7 @@ impl Swimmer {
             tol,
             monopole,
             static_fluid: Default::default(),
+            local: Default::default(),
         })
     }
 

@@ -59,8 +59,16 @@ def net_motion_gradient(
     rtol: float = 1e-12,
     atol: float = 1e-14,
     max_steps: int = 1_000_000,
+    local: bool = True,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Net motion of one period and its exact gradient in the Fourier coefficients.
+
+    For the full swimmer of the radial family (up to three parameters) the rigid rows come,
+    with ``local=True``, from a certified Chebyshev model on a box around the stroke
+    (:attr:`swimrs.Swimmer.local_model` describes it): built once from error-controlled
+    solves, checked against direct solves, held to ``solver_tol``, reused by every later
+    stroke inside the box and replaced when a stroke leaves it. Where none can be certified
+    the exterior solve serves.
 
     Parameters
     ----------
@@ -72,6 +80,8 @@ def net_motion_gradient(
         Initial body-frame impulse.
     rtol, atol : float
         Tolerances of the Dormand–Prince integration of motion and sensitivities together.
+    local : bool
+        Use the certified box model of the rigid rows where it exists (default).
 
     Returns
     -------
@@ -111,6 +121,7 @@ def net_motion_gradient(
         _ranges.real(rtol, "rtol"),
         _ranges.real(atol, "atol"),
         _ranges.integer(max_steps, "max_steps"),
+        _arrays.boolean(local, "local"),
     )
     final = y[-1]
     jac = final[6:].reshape(6, len(theta))

@@ -280,3 +280,37 @@ fn connection_jets_equal_the_second_order_taylor_data_and_converge() {
     let slope = (errs[0] / errs[1]).log2();
     assert!((slope - 6.0).abs() < 0.5, "{errs:?}");
 }
+
+#[test]
+fn the_box_model_meets_solver_tol_off_its_grid_and_refuses_inadmissible_boxes() {
+    use super::local::{exact_rows, model_rows, rows_model};
+    let sw = swimmer(
+        Shape::Radial(Radial::mason_burdick(0.1).unwrap()),
+        "auto",
+        None,
+    );
+    let (lo, hi) = ([-1.55, -1.55, -0.05], [1.55, 1.55, 0.05]);
+    let model = rows_model(&sw, &lo, &hi)
+        .unwrap()
+        .expect("a certified model");
+    assert!(model.degrees[2] < model.degrees[0], "{:?}", model.degrees);
+    let mut worst = (0.0f64, 0.0f64);
+    for i in 0..12 {
+        let t = i as f64 / 12.0;
+        let s = [
+            lo[0] + (hi[0] - lo[0]) * ((0.37 + 0.618 * t * 12.0) % 1.0),
+            lo[1] + (hi[1] - lo[1]) * ((0.11 + 0.414 * t * 12.0) % 1.0),
+            lo[2] + (hi[2] - lo[2]) * ((0.73 + 0.732 * t * 12.0) % 1.0),
+        ];
+        let (got, want) = (model_rows(&model, &s), exact_rows(&sw, &s).unwrap());
+        worst.0 = worst.0.max(max_rel(&got.value, &want.value));
+        for k in 0..3 {
+            worst.1 = worst.1.max(max_rel(&got.d1[k], &want.d1[k]));
+        }
+    }
+    assert!(worst.0 < sw.tol && worst.1 < 100.0 * sw.tol, "{worst:?}");
+    // eps s = 12 for the first mode puts the boundary through the origin: no model
+    assert!(rows_model(&sw, &[-12.0, 0.0, 0.0], &[1.0, 0.1, 0.1])
+        .unwrap()
+        .is_none());
+}

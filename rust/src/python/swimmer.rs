@@ -142,6 +142,36 @@ impl Swimmer {
         Ok(d)
     }
 
+    /// The certified box model of the rigid rows the design functions last built (`lo`, `hi`,
+    /// `degree`, `estimate`, `terms`), `{"failed": (lo, hi)}` where none could be, or None.
+    #[getter]
+    fn local_model<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let cache = self
+            .inner
+            .local
+            .lock()
+            .map_err(|_| Error::Solver("internal: the box-model cache was poisoned".into()))?;
+        let Some(entry) = cache.clone() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        match entry {
+            model::LocalBox::Model(m) => {
+                d.set_item("method", "chebyshev")?;
+                d.set_item("lo", m.lo.clone())?;
+                d.set_item("hi", m.hi.clone())?;
+                d.set_item("degrees", m.degrees.clone())?;
+                d.set_item("terms", m.terms())?;
+                d.set_item("estimate", m.estimate)?;
+                d.set_item("tol", self.inner.tol)?;
+            }
+            model::LocalBox::Failed(lo, hi) => {
+                d.set_item("failed", (lo, hi))?;
+            }
+        }
+        Ok(Some(d))
+    }
+
     /// Number of shape parameters.
     #[getter]
     fn n_params(&self) -> usize {

@@ -1,9 +1,11 @@
 //! What the solvers integrate with: periodic trapezoid grids with their cached trigonometric
-//! tables ([`grid`]) and star-shaped boundaries tabulated on them ([`polar`]).
+//! tables ([`grid`]), star-shaped boundaries tabulated on them ([`polar`]) and Chebyshev
+//! interpolation on boxes ([`chebyshev`]).
 //!
 //! The room sits between the shapes and the fluid: it may read a shape's parameters, and the
 //! exterior solvers read its tables; it never solves anything.
 
+pub mod chebyshev;
 pub mod fourier;
 pub mod grid;
 pub mod polar;

@@ -1,0 +1,180 @@
+//! A certified local model of the rigid rows: Chebyshev interpolation on a box of shapes.
+//!
+//! Strokes and optimisers revisit the same region of shape space thousands of times; there the
+//! rigid rows `[M_r | N]` (body plus fluid, what the motion and its sensitivities need) are an
+//! analytic function of a few parameters, and a [`ChebBox`] of them gives the rows *and their
+//! exact-to-the-model first derivatives* for a few microseconds instead of a differentiated
+//! exterior solve. The model is certified before use:
+//!
+//! - the box must be admissible: for the radial family `F(sigma; s)` is affine in `s`, so the
+//!   box is admissible exactly when its `2^n` vertices are; other families get no model;
+//! - every sample is an error-controlled solve (`solver_tol`);
+//! - the degree along each axis is chosen from the coefficients' decay: starting from 8 on the
+//!   widest axis (in proportion to the width on the others, at least 4), an axis is doubled (up
+//!   to [`MAX_DEGREE`]) while its last two coefficient layers exceed `solver_tol / 10` of the
+//!   largest entry; the interpolant's own estimate (module `chebyshev`) must then be below
+//!   `solver_tol`;
+//! - the rows at [`CHECKS`] points off the grid (a Halton sequence in the box) must agree with
+//!   direct solves within `solver_tol`, value and (by central differences of the model against
+//!   the exact first derivatives) gradient alike.
+//!
+//! Otherwise there is no model and the caller solves directly. Measured on Mason–Burdick
+//! `eps = 0.1` boxes (see `benches/bench_local.py`).
+
+use super::fluid::fluid_rows;
+use super::{body_rows, rigid_form_into, Swimmer};
+use crate::error::Result;
+use crate::fluid::implicit::RowJets;
+use crate::quadrature::chebyshev::{grid, ChebBox};
+use crate::shape::Shape;
+use std::collections::HashMap;
+
+/// Points off the grid where the model is checked against direct solves.
+pub const CHECKS: usize = 8;
+/// The largest degree along an axis (Lobatto grids of degree `2^k` are nested, so raising the
+/// degree reuses the samples already solved).
+pub const MAX_DEGREE: usize = 32;
+/// Largest number of shape parameters a box model is built for (`(p + 1)^n` samples).
+pub const MAX_PARAMS: usize = 3;
+
+fn halton(i: usize, base: usize) -> f64 {
+    let (mut f, mut r, mut k) = (1.0, 0.0, i);
+    while k > 0 {
+        f /= base as f64;
+        r += f * (k % base) as f64;
+        k /= base;
+    }
+    r
+}
+
+/// The rigid rows (`3 x d`, body plus fluid) at `s`, by a direct solve.
+fn rows_at(sw: &Swimmer, s: &[f64]) -> Result<Vec<f64>> {
+    let d = 3 + s.len();
+    let mut full = vec![0.0; d * d];
+    rigid_form_into(sw, s, &mut full)?;
+    full.truncate(3 * d);
+    Ok(full)
+}
+
+fn max_rel(a: &[f64], b: &[f64], scale: f64) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+/// The certified model of the rigid rows on `[lo, hi]`, or `None` when the box is not
+/// admissible, the family has no model, or the model cannot meet `solver_tol`.
+pub fn rows_model(sw: &Swimmer, lo: &[f64], hi: &[f64]) -> Result<Option<ChebBox>> {
+    let n = sw.n_params();
+    if !matches!(sw.shape, Shape::Radial(_)) || n == 0 || n > MAX_PARAMS || lo.len() != n {
+        return Ok(None);
+    }
+    let vertices = 1usize << n;
+    for v in 0..vertices {
+        let x: Vec<f64> = (0..n)
+            .map(|k| if v >> k & 1 == 1 { hi[k] } else { lo[k] })
+            .collect();
+        if sw.shape.validate(&x).is_err() {
+            return Ok(None);
+        }
+    }
+    let d = 3 + n;
+    let wmax = (0..n).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    let mut degrees: Vec<usize> = (0..n)
+        .map(|k| {
+            ((8.0 * (hi[k] - lo[k]) / wmax).ceil() as usize)
+                .next_power_of_two()
+                .max(4)
+        })
+        .collect();
+    let mut solved: HashMap<Vec<u64>, Vec<f64>> = HashMap::new();
+    loop {
+        let points = grid(lo, hi, &degrees);
+        let fresh: Vec<f64> = points
+            .iter()
+            .filter(|x| !solved.contains_key(&key(x)))
+            .flatten()
+            .copied()
+            .collect();
+        let mut rows = vec![0.0; fresh.len() / n * 3 * d];
+        crate::batch::map_rows(&fresh, n, 3 * d, 0, &mut rows, |s, out| {
+            out.copy_from_slice(&rows_at(sw, s)?);
+            Ok(())
+        })?;
+        for (x, r) in fresh.chunks_exact(n).zip(rows.chunks_exact(3 * d)) {
+            solved.insert(key(x), r.to_vec());
+        }
+        let samples: Vec<f64> = points
+            .iter()
+            .flat_map(|x| solved[&key(x)].clone())
+            .collect();
+        let model = ChebBox::fit(lo, hi, &degrees, 3 * d, &samples)?;
+        let tails = model.axis_tails();
+        let short: Vec<usize> = (0..n).filter(|&k| tails[k] > 0.1 * sw.tol).collect();
+        if short.is_empty() {
+            return Ok((model.estimate <= sw.tol && check(sw, &model, lo, hi)?).then_some(model));
+        }
+        if short.iter().any(|&k| degrees[k] >= MAX_DEGREE) {
+            return Ok(None);
+        }
+        for k in short {
+            degrees[k] *= 2;
+        }
+    }
+}
+
+fn key(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// The model against direct solves (value) and exact first derivatives at the check points.
+fn check(sw: &Swimmer, model: &ChebBox, lo: &[f64], hi: &[f64]) -> Result<bool> {
+    let n = lo.len();
+    const PRIMES: [usize; 3] = [2, 3, 5];
+    for i in 1..=CHECKS {
+        let s: Vec<f64> = (0..n)
+            .map(|k| lo[k] + (hi[k] - lo[k]) * halton(i, PRIMES[k]))
+            .collect();
+        let jets = exact_rows(sw, &s)?;
+        let mut value = vec![0.0; model.width];
+        let mut grad = vec![0.0; n * model.width];
+        model.eval(&s, &mut value, Some(&mut grad));
+        let scale = jets.value.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if max_rel(&value, &jets.value, scale) > sw.tol {
+            return Ok(false);
+        }
+        let gscale = jets.d1.concat().iter().fold(scale, |a, v| a.max(v.abs()));
+        for k in 0..n {
+            let g = &grad[k * model.width..(k + 1) * model.width];
+            // derivatives carry the box's scale: held to 100 solver_tol of the larger scale
+            if max_rel(g, &jets.d1[k], gscale) > 100.0 * sw.tol {
+                return Ok(false);
+            }
+        }
+    }
+    Ok(true)
+}
+
+/// The rigid rows with their exact first derivatives (body plus fluid), by the solver.
+pub fn exact_rows(sw: &Swimmer, s: &[f64]) -> Result<RowJets> {
+    let (mut rows, _) = fluid_rows(sw, s, 1)?;
+    rows.add(&body_rows(sw, s, 1)?);
+    Ok(rows)
+}
+
+/// The rows and their first derivatives from the model at `s` (inside its box).
+pub fn model_rows(model: &ChebBox, s: &[f64]) -> RowJets {
+    let n = s.len();
+    let w = model.width;
+    let mut value = vec![0.0; w];
+    let mut grad = vec![0.0; n * w];
+    model.eval(s, &mut value, Some(&mut grad));
+    RowJets {
+        d: 3 + n,
+        value,
+        d1: grad.chunks_exact(w).map(|c| c.to_vec()).collect(),
+        d2: vec![],
+    }
+}

@@ -313,7 +313,11 @@ class Efficiency:
         return abs(full - half.cost(theta)[0]) / max(abs(full), np.finfo(float).tiny)
 
     def __call__(self, theta: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-        net, jac = net_motion_gradient(self.model, self.gait(theta), impulse=self.impulse)
+        # rtol 1e-10: 2.7x fewer right-hand sides than 1e-12, the gradient within 7e-12 of it
+        # relative (measured on Mason-Burdick eps 0.1, benches/bench_jets.py)
+        net, jac = net_motion_gradient(
+            self.model, self.gait(theta), impulse=self.impulse, rtol=1e-10, atol=1e-12
+        )
         c, dc = self.cost(theta)
         if not c > 0:
             raise _arrays.InputError(

@@ -330,7 +330,12 @@ class _Stage:
         key = z.tobytes()
         if key not in self.cache:
             self.cache.clear()
-            net, jac = net_motion_gradient(self.m, self.red.gait(z), impulse=self.impulse)
+            # rtol 1e-10: 2.7x fewer right-hand sides than 1e-12 for a net motion within 4e-13
+            # of it (measured on Mason-Burdick eps 0.1); the plan's error comes from the
+            # re-simulation at 1e-12 below, checked against tol
+            net, jac = net_motion_gradient(
+                self.m, self.red.gait(z), impulse=self.impulse, rtol=1e-10, atol=1e-12
+            )
             self.cache[key] = (net, jac @ self.red.e)
         return self.cache[key]
 

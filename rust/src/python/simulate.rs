@@ -511,7 +511,7 @@ pub fn simulate_many<'py>(
 /// ([`crate::api::design`]) integrated with the motion. Returns the final `(pose, impulse)` (6,), the
 /// sensitivities (6, P) and the integrator's statistics.
 #[pyfunction]
-#[pyo3(signature = (model, harmonics, period, theta, impulse, rtol, atol, max_steps))]
+#[pyo3(signature = (model, harmonics, period, theta, impulse, rtol, atol, max_steps, local=false))]
 pub fn stroke_sensitivity<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
@@ -522,17 +522,29 @@ pub fn stroke_sensitivity<'py>(
     rtol: f64,
     atol: f64,
     max_steps: i64,
+    local: bool,
 ) -> PyResult<Output<'py>> {
-    use crate::api::design::{initial_state, FourierStroke, RigidJet, Sensitivity};
+    use crate::api::design::Sensitivity;
+    use crate::api::design::{initial_state, local_model, FourierStroke, Local, RigidJet};
     let m = dynamics(model)?;
+    let n = match &m {
+        Model::Full(s) => RigidJet::n_params(s),
+        Model::Closed(c) => RigidJet::n_params(c),
+    };
+    let stroke = FourierStroke::new(n, harmonics, period, vec1(&theta))?;
+    let boxed;
     let jet: &dyn RigidJet = match &m {
+        Model::Full(s) if local => {
+            let model = py.detach(|| crate::api::run::on_pool(|| local_model(s, &stroke)))?;
+            boxed = Local { sw: s, model };
+            &boxed
+        }
         Model::Full(s) => s,
         Model::Closed(c) => c,
     };
-    let stroke = FourierStroke::new(jet.n_params(), harmonics, period, vec1(&theta))?;
     let p0 = [impulse.0, impulse.1, impulse.2];
     crate::api::error::require_finite("impulse", &p0)?;
-    let opts = options("dopri5", rtol, atol, max_steps, None, false, false)?;
+    let opts = options("dop853", rtol, atol, max_steps, None, false, false)?;
     let np = stroke.n_coefficients();
     let y0 = initial_state(p0, np);
     let dim = y0.len();

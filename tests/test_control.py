@@ -340,7 +340,8 @@ def test_any_bracket_word(closed, conformal):
     ab = control.lie_bracket(conformal, qc, "[[f,g1],g2]")
     ba = control.lie_bracket(conformal, qc, "[g2,[f,g1]]")
     assert np.abs(ab + ba).max() <= 1e-9 * np.abs(ab).max()
-    for bad in ("[g1,g9]", "[g1,g2", "g1]", "[g1;g2]", "[[g1,g2],[g1,[g2,[g1,g3]]]]"):
+    too_deep = "[g1,[g2,[g1,[g2,[g1,[g2,[g1,[g2,g3]]]]]]]]"  # depth 9 > 7
+    for bad in ("[g1,g9]", "[g1,g2", "g1]", "[g1;g2]", too_deep):
         with pytest.raises(swimrs.InputError):
             control.lie_bracket(conformal, qc, bad)
 

@@ -88,8 +88,8 @@ def test_static_curve_takes_no_parameters():
             "n_boundary",
             "between 16 and 8192",
         ),
-        (lambda v: SW1.solver_info(np.zeros(2), order=v), "order", "between 0 and 2"),
-        (lambda v: SW1.connection_derivatives(np.zeros(2), order=v), "order", "between 1 and 2"),
+        (lambda v: SW1.solver_info(np.zeros(2), order=v), "order", "between 0 and 7"),
+        (lambda v: SW1.connection_derivatives(np.zeros(2), order=v), "order", "between 1 and 7"),
     ],
 )
 def test_huge_integers_name_the_argument_and_range(call, name, rng, v):

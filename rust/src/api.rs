@@ -108,6 +108,6 @@ pub mod control {
 /// Stroke sensitivities for design.
 pub mod design {
     pub use crate::design::{
-        initial_state, local_model, FourierStroke, Local, RigidJet, Sensitivity,
+        along_stroke, initial_state, local_model, FourierStroke, Local, RigidJet, Sensitivity,
     };
 }

@@ -57,6 +57,8 @@ pub struct Swimmer {
     pub(crate) static_fluid: StaticFluid,
     /// The last certified box model of the rigid rows (`crate::mass::local`), shared by clones.
     pub local: LocalCache,
+    /// Which path served the last stroke's sensitivities (`design::Local::path`).
+    pub last_path: std::sync::Arc<std::sync::Mutex<(&'static str, usize)>>,
 }
 
 /// What a box model of the rigid rows last was: a model, or a box where none could be certified.
@@ -126,6 +128,7 @@ impl Swimmer {
             monopole,
             static_fluid: Default::default(),
             local: Default::default(),
+            last_path: Default::default(),
         })
     }
 

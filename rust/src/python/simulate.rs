@@ -524,8 +524,9 @@ pub fn stroke_sensitivity<'py>(
     max_steps: i64,
     local: bool,
 ) -> PyResult<Output<'py>> {
+    use crate::api::design::RigidJet;
     use crate::api::design::Sensitivity;
-    use crate::api::design::{initial_state, local_model, FourierStroke, Local, RigidJet};
+    use crate::api::design::{along_stroke, initial_state, local_model, FourierStroke, Local};
     let m = dynamics(model)?;
     let n = match &m {
         Model::Full(s) => RigidJet::n_params(s),
@@ -535,8 +536,24 @@ pub fn stroke_sensitivity<'py>(
     let boxed;
     let jet: &dyn RigidJet = match &m {
         Model::Full(s) if local => {
-            let model = py.detach(|| crate::api::run::on_pool(|| local_model(s, &stroke)))?;
-            boxed = Local { sw: s, model };
+            let (model, along) = py.detach(|| {
+                crate::api::run::on_pool(|| {
+                    let model = local_model(s, &stroke)?;
+                    let along = match model {
+                        Some(_) => None,
+                        None => along_stroke(s, &stroke)?,
+                    };
+                    crate::error::Result::Ok((model, along))
+                })
+            })?;
+            boxed = Local {
+                sw: s,
+                model,
+                along,
+            };
+            if let Ok(mut last) = s.last_path.lock() {
+                *last = boxed.path();
+            }
             &boxed
         }
         Model::Full(s) => s,

@@ -169,6 +169,10 @@ impl Swimmer {
                 d.set_item("failed", (lo, hi))?;
             }
         }
+        if let Ok(last) = self.inner.last_path.lock() {
+            d.set_item("last_path", last.0)?;
+            d.set_item("last_size", last.1)?;
+        }
         Ok(Some(d))
     }
 

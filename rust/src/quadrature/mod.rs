@@ -1,6 +1,6 @@
 //! What the solvers integrate with: periodic trapezoid grids with their cached trigonometric
-//! tables ([`grid`]), star-shaped boundaries tabulated on them ([`polar`]) and Chebyshev
-//! interpolation on boxes ([`chebyshev`]).
+//! tables ([`grid`]), star-shaped boundaries tabulated on them ([`polar`]), Chebyshev
+//! interpolation on boxes ([`chebyshev`]) and trigonometric interpolation in time ([`periodic`]).
 //!
 //! The room sits between the shapes and the fluid: it may read a shape's parameters, and the
 //! exterior solvers read its tables; it never solves anything.
@@ -8,4 +8,5 @@
 pub mod chebyshev;
 pub mod fourier;
 pub mod grid;
+pub mod periodic;
 pub mod polar;

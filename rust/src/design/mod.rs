@@ -16,15 +16,14 @@
 //! derivatives of `A` and `M_r^-1` ([`RigidJet`]).
 
 use crate::error::{Error, Result};
-use crate::fluid::resolution::SolverInfo;
 use crate::integrate::System;
-use crate::mass::taylor::RigidTaylor;
-use crate::model::{LocalBox, Swimmer};
+use crate::model::Swimmer;
 use crate::paper::ClosedForm;
-use crate::quadrature::chebyshev::ChebBox;
 use nalgebra::{DMatrix, Matrix3, Vector3};
+
+mod local;
+pub use local::{along_stroke, local_model, Local};
 use std::f64::consts::PI;
-use std::sync::Arc;
 
 /// `A(s)` (3 x n), `M_r^-1(s)` and their first shape derivatives.
 pub struct Jet {
@@ -44,9 +43,14 @@ pub trait RigidJet: Sync {
     fn n_params(&self) -> usize;
     /// The jet at `s`.
     fn jet(&self, s: &[f64]) -> Result<Jet>;
+    /// The jet at `s = s(t)` of the stroke being integrated (a model along the stroke reads
+    /// `t`; the default solves at `s`).
+    fn jet_at(&self, _t: f64, s: &[f64]) -> Result<Jet> {
+        self.jet(s)
+    }
 }
 
-fn mat3(m: &DMatrix<f64>) -> Matrix3<f64> {
+pub(crate) fn mat3(m: &DMatrix<f64>) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| m[(i, j)])
 }
 
@@ -172,107 +176,6 @@ impl FourierStroke {
     }
 }
 
-/// The full swimmer with its rigid rows from a certified box model ([`crate::mass::local`])
-/// where the shape lies in the box, from the exterior solve elsewhere.
-pub struct Local<'a> {
-    /// The swimmer.
-    pub sw: &'a Swimmer,
-    /// The model, if one could be certified around the stroke.
-    pub model: Option<Arc<ChebBox>>,
-}
-
-impl RigidJet for Local<'_> {
-    fn n_params(&self) -> usize {
-        self.sw.n_params()
-    }
-
-    fn jet(&self, s: &[f64]) -> Result<Jet> {
-        match &self.model {
-            Some(m) if m.contains(s) => {
-                let rows = crate::mass::local::model_rows(m, s);
-                let info = SolverInfo {
-                    method: "chebyshev",
-                    n: m.terms(),
-                    estimate: m.estimate,
-                    tol: self.sw.tol,
-                    strip: None,
-                    tried: vec![],
-                };
-                let t = RigidTaylor::from_rows(&rows, s.len(), info)?;
-                Ok(Jet {
-                    minv: mat3(&t.minv),
-                    dminv: t.dminv.iter().map(mat3).collect(),
-                    a: t.a,
-                    da: t.da,
-                })
-            }
-            _ => self.sw.jet(s),
-        }
-    }
-}
-
-/// The box around a stroke's path: its bounding box (sampled at 256 instants) widened by a
-/// quarter of its extent and 0.05 on each side, so that the neighbouring strokes an optimiser
-/// tries fall inside.
-fn stroke_box(stroke: &FourierStroke) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
-    let n = stroke.n;
-    let (mut lo, mut hi) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
-    for k in 0..256 {
-        let (s, _) = stroke.eval(stroke.period * k as f64 / 256.0);
-        for i in 0..n {
-            lo[i] = lo[i].min(s[i]);
-            hi[i] = hi[i].max(s[i]);
-        }
-    }
-    // the sampled hull misses at most the curvature between samples: 1 % of the extent
-    let pad = |a: f64, b: f64, f: f64, c: f64| f * (b - a) + c;
-    let inner_lo = lo
-        .iter()
-        .zip(&hi)
-        .map(|(a, b)| a - pad(*a, *b, 0.01, 1e-9))
-        .collect();
-    let inner_hi = lo
-        .iter()
-        .zip(&hi)
-        .map(|(a, b)| b + pad(*a, *b, 0.01, 1e-9))
-        .collect();
-    let outer_lo = lo
-        .iter()
-        .zip(&hi)
-        .map(|(a, b)| a - pad(*a, *b, 0.25, 0.05))
-        .collect();
-    let outer_hi = lo
-        .iter()
-        .zip(&hi)
-        .map(|(a, b)| b + pad(*a, *b, 0.25, 0.05))
-        .collect();
-    (inner_lo, inner_hi, outer_lo, outer_hi)
-}
-
-fn inside(lo: &[f64], hi: &[f64], blo: &[f64], bhi: &[f64]) -> bool {
-    (0..lo.len()).all(|i| blo[i] <= lo[i] && hi[i] <= bhi[i])
-}
-
-/// The swimmer's box model around `stroke`: the cached one when the stroke lies in it, else a
-/// new one on the widened box (`None` where none can be certified; that box is remembered so
-/// that strokes inside it do not retry).
-pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<ChebBox>>> {
-    let (lo, hi, wide_lo, wide_hi) = stroke_box(stroke);
-    let poisoned = |_| Error::Solver("internal: the box-model cache was poisoned".into());
-    let mut cache = sw.local.lock().map_err(poisoned)?;
-    match &*cache {
-        Some(LocalBox::Model(m)) if inside(&lo, &hi, &m.lo, &m.hi) => return Ok(Some(m.clone())),
-        Some(LocalBox::Failed(a, b)) if inside(&lo, &hi, a, b) => return Ok(None),
-        _ => {}
-    }
-    let model = crate::mass::local::rows_model(sw, &wide_lo, &wide_hi)?.map(Arc::new);
-    *cache = Some(match &model {
-        Some(m) => LocalBox::Model(m.clone()),
-        None => LocalBox::Failed(wide_lo, wide_hi),
-    });
-    Ok(model)
-}
-
 /// The motion and its sensitivities: state `(q (6), J (6 x P) row-major)`.
 pub struct Sensitivity<'a> {
     /// The model.
@@ -291,7 +194,7 @@ impl System for Sensitivity<'_> {
         let (n, np) = (st.n, st.n_coefficients());
         let (s, ds) = st.eval(t);
         let (b, db) = st.basis(t);
-        let jet = self.model.jet(&s)?;
+        let jet = self.model.jet_at(t, &s)?;
         let p = Vector3::new(y[3], y[4], y[5]);
         let u = nalgebra::DVector::from_column_slice(&ds);
         let au = &jet.a * &u;

@@ -1,0 +1,270 @@
+//! The rigid rows of a stroke's right-hand sides without an exterior solve per evaluation:
+//! a certified Chebyshev box of shapes ([`crate::mass::local`]) reused by every stroke inside
+//! it, else a trigonometric interpolant in time of the rows and their first shape derivatives
+//! along the one stroke ([`along_stroke`]), else the solve.
+//!
+//! Along a stroke `s(t)` of period `T` the rows `[M_r | N](s(t))` and their shape derivatives
+//! are periodic analytic functions of `t`: sampled by error-controlled solves at `m`
+//! equispaced times (in parallel), `m` doubled from 32 to [`MAX_SAMPLES`] until the estimate
+//! of [`crate::quadrature::periodic`] is below `solver_tol / 10` (values, relative to their
+//! largest entry) and `solver_tol` (derivatives, relative to the larger of the two scales).
+//! It pays when `m` is below the integrator's right-hand sides (hundreds at rtol 1e-10).
+
+use super::{mat3, FourierStroke, Jet, RigidJet};
+use crate::error::{Error, Result};
+use crate::fluid::resolution::SolverInfo;
+use crate::mass::taylor::RigidTaylor;
+use crate::model::{LocalBox, Swimmer};
+use crate::quadrature::chebyshev::ChebBox;
+use crate::quadrature::periodic::Periodic;
+use std::sync::Arc;
+
+/// The most samples per period of an along-stroke model.
+pub const MAX_SAMPLES: usize = 512;
+
+/// The full swimmer with its rigid rows from a certified box model where the shape lies in the
+/// box, else from a model along the stroke, else from the exterior solve.
+pub struct Local<'a> {
+    /// The swimmer.
+    pub sw: &'a Swimmer,
+    /// The box model, if one could be certified around the stroke.
+    pub model: Option<Arc<ChebBox>>,
+    /// The model along the stroke, if one was built (where no box could be).
+    pub along: Option<Periodic>,
+}
+
+impl Local<'_> {
+    /// Which path serves the stroke: `"chebyshev"`, `"along_stroke"` or `"solve"`, and the box's
+    /// coefficients per row or the samples per period.
+    pub fn path(&self) -> (&'static str, usize) {
+        match (&self.model, &self.along) {
+            (Some(m), _) => ("chebyshev", m.terms()),
+            (None, Some(p)) => ("along_stroke", p.m),
+            _ => ("solve", 0),
+        }
+    }
+}
+
+fn jet_of_rows(rows: &crate::fluid::implicit::RowJets, n: usize, info: SolverInfo) -> Result<Jet> {
+    let t = RigidTaylor::from_rows(rows, n, info)?;
+    Ok(Jet {
+        minv: mat3(&t.minv),
+        dminv: t.dminv.iter().map(mat3).collect(),
+        a: t.a,
+        da: t.da,
+    })
+}
+
+impl RigidJet for Local<'_> {
+    fn n_params(&self) -> usize {
+        self.sw.n_params()
+    }
+
+    fn jet(&self, s: &[f64]) -> Result<Jet> {
+        match &self.model {
+            Some(m) if m.contains(s) => {
+                let rows = crate::mass::local::model_rows(m, s);
+                let info = SolverInfo {
+                    method: "chebyshev",
+                    n: m.terms(),
+                    estimate: m.estimate,
+                    tol: self.sw.tol,
+                    strip: None,
+                    tried: vec![],
+                };
+                jet_of_rows(&rows, s.len(), info)
+            }
+            _ => self.sw.jet(s),
+        }
+    }
+
+    fn jet_at(&self, t: f64, s: &[f64]) -> Result<Jet> {
+        match (&self.model, &self.along) {
+            (Some(m), _) if m.contains(s) => self.jet(s),
+            (_, Some(p)) => {
+                let n = s.len();
+                let d = 3 + n;
+                let mut v = vec![0.0; p.width];
+                p.eval(t, &mut v);
+                let rows = crate::fluid::implicit::RowJets {
+                    d,
+                    value: v[..3 * d].to_vec(),
+                    d1: v[3 * d..].chunks_exact(3 * d).map(|c| c.to_vec()).collect(),
+                    d2: vec![],
+                };
+                let info = SolverInfo {
+                    method: "along_stroke",
+                    n: p.m,
+                    estimate: 0.0,
+                    tol: self.sw.tol,
+                    strip: None,
+                    tried: vec![],
+                };
+                jet_of_rows(&rows, n, info)
+            }
+            _ => self.jet(s),
+        }
+    }
+}
+
+/// The box around a stroke's path: its bounding box (sampled at 256 instants) widened by a
+/// quarter of its extent and 0.05 on each side, so that the neighbouring strokes an optimiser
+/// tries fall inside.
+fn stroke_box(stroke: &FourierStroke) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = stroke.n;
+    let (mut lo, mut hi) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
+    for k in 0..256 {
+        let (s, _) = stroke.eval(stroke.period * k as f64 / 256.0);
+        for i in 0..n {
+            lo[i] = lo[i].min(s[i]);
+            hi[i] = hi[i].max(s[i]);
+        }
+    }
+    // the sampled hull misses at most the curvature between samples: 1 % of the extent
+    let pad = |a: f64, b: f64, f: f64, c: f64| f * (b - a) + c;
+    let inner_lo = lo
+        .iter()
+        .zip(&hi)
+        .map(|(a, b)| a - pad(*a, *b, 0.01, 1e-9))
+        .collect();
+    let inner_hi = lo
+        .iter()
+        .zip(&hi)
+        .map(|(a, b)| b + pad(*a, *b, 0.01, 1e-9))
+        .collect();
+    let outer_lo = lo
+        .iter()
+        .zip(&hi)
+        .map(|(a, b)| a - pad(*a, *b, 0.25, 0.05))
+        .collect();
+    let outer_hi = lo
+        .iter()
+        .zip(&hi)
+        .map(|(a, b)| b + pad(*a, *b, 0.25, 0.05))
+        .collect();
+    (inner_lo, inner_hi, outer_lo, outer_hi)
+}
+
+fn inside(lo: &[f64], hi: &[f64], blo: &[f64], bhi: &[f64]) -> bool {
+    (0..lo.len()).all(|i| blo[i] <= lo[i] && hi[i] <= bhi[i])
+}
+
+/// The swimmer's box model around `stroke`: the cached one when the stroke lies in it, else a
+/// new one on the widened box (`None` where none can be certified; that box is remembered so
+/// that strokes inside it do not retry).
+pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<ChebBox>>> {
+    let (lo, hi, wide_lo, wide_hi) = stroke_box(stroke);
+    let poisoned = |_| Error::Solver("internal: the box-model cache was poisoned".into());
+    let mut cache = sw.local.lock().map_err(poisoned)?;
+    match &*cache {
+        Some(LocalBox::Model(m)) if inside(&lo, &hi, &m.lo, &m.hi) => return Ok(Some(m.clone())),
+        Some(LocalBox::Failed(a, b)) if inside(&lo, &hi, a, b) => return Ok(None),
+        _ => {}
+    }
+    let model = crate::mass::local::rows_model(sw, &wide_lo, &wide_hi)?.map(Arc::new);
+    *cache = Some(match &model {
+        Some(m) => LocalBox::Model(m.clone()),
+        None => LocalBox::Failed(wide_lo, wide_hi),
+    });
+    Ok(model)
+}
+
+/// The model of the rigid rows and their first shape derivatives along `stroke` (module docs),
+/// or `None` when [`MAX_SAMPLES`] samples do not meet the estimate.
+pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Periodic>> {
+    let n = sw.n_params();
+    let d = 3 + n;
+    let width = 3 * d * (1 + n);
+    let period = stroke.period;
+    let mut m = 32;
+    let mut samples: Vec<f64> = vec![];
+    loop {
+        // the odd multiples of T/m are new; the even ones are the previous samples
+        let fresh: Vec<usize> = (0..m)
+            .filter(|k| samples.is_empty() || k % 2 == 1)
+            .collect();
+        let shapes: Vec<f64> = fresh
+            .iter()
+            .flat_map(|&k| stroke.eval(period * k as f64 / m as f64).0)
+            .collect();
+        let mut rows = vec![0.0; fresh.len() * width];
+        crate::batch::map_rows(&shapes, n, width, 0, &mut rows, |s, out| {
+            let j = crate::mass::local::exact_rows(sw, s)?;
+            out[..3 * d].copy_from_slice(&j.value);
+            for (k, dk) in j.d1.iter().enumerate() {
+                out[3 * d * (1 + k)..3 * d * (2 + k)].copy_from_slice(dk);
+            }
+            Ok(())
+        })?;
+        let mut all = vec![0.0; m * width];
+        for (i, &k) in fresh.iter().enumerate() {
+            all[k * width..(k + 1) * width].copy_from_slice(&rows[i * width..(i + 1) * width]);
+        }
+        if !samples.is_empty() {
+            for k in 0..m / 2 {
+                all[2 * k * width..(2 * k + 1) * width]
+                    .copy_from_slice(&samples[k * width..(k + 1) * width]);
+            }
+        }
+        samples = all;
+        let model = Periodic::fit(period, width, &samples);
+        let big = |r: std::ops::Range<usize>| {
+            samples
+                .chunks_exact(width)
+                .flat_map(|c| c[r.clone()].iter())
+                .fold(0.0f64, |a, v| a.max(v.abs()))
+        };
+        let (vs, gs) = (big(0..3 * d), big(3 * d..width));
+        let ok = model.estimate(0..3 * d, vs) <= 0.1 * sw.tol
+            && model.estimate(3 * d..width, vs.max(gs)) <= sw.tol;
+        if ok {
+            return Ok(Some(model));
+        }
+        if m >= MAX_SAMPLES {
+            return Ok(None);
+        }
+        m *= 2;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::{Radial, Shape};
+
+    #[test]
+    fn the_model_along_a_stroke_meets_solver_tol_between_its_samples() {
+        let shape = Shape::Radial(Radial::mason_burdick(0.1).unwrap());
+        let sw = crate::model::test_swimmer(shape, "auto", None);
+        // one harmonic, amplitude 2 in s2: outside the box the optimisers' neighbours share
+        let theta = vec![0.1, 0.0, -0.1, 0.5, 2.0, 0.3, 0.2, 0.0, 0.6];
+        let stroke = FourierStroke::new(3, 1, 2.0, theta).unwrap();
+        let model = along_stroke(&sw, &stroke)
+            .unwrap()
+            .expect("a certified model");
+        let (d, width) = (6, model.width);
+        let mut worst = (0.0f64, 0.0f64);
+        for i in 0..7 {
+            let t = 2.0 * (0.05 + 0.13 * i as f64);
+            let mut v = vec![0.0; width];
+            model.eval(t, &mut v);
+            let exact = crate::mass::local::exact_rows(&sw, &stroke.eval(t).0).unwrap();
+            let scale = exact.value.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let dv = v[..3 * d]
+                .iter()
+                .zip(&exact.value)
+                .map(|(a, b)| (a - b).abs());
+            worst.0 = worst.0.max(dv.fold(0.0, f64::max) / scale);
+            for k in 0..3 {
+                let got = &v[3 * d * (1 + k)..3 * d * (2 + k)];
+                let dg = got.iter().zip(&exact.d1[k]).map(|(a, b)| (a - b).abs());
+                worst.1 = worst.1.max(dg.fold(0.0, f64::max) / scale);
+            }
+        }
+        assert!(
+            worst.0 < sw.tol && worst.1 < 10.0 * sw.tol,
+            "{worst:?} with m {}",
+            model.m
+        );
+    }
+}

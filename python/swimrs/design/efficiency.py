@@ -254,6 +254,10 @@ class Efficiency:
         times: int = COST_TIMES,
     ) -> None:
         self.model, self.w, self.cost_kind, self.impulse = model, w, cost, impulse
+        #: tolerance of the net motion's integration: 1e-12 for a result, 1e-10 inside an
+        #: optimiser (2.7x fewer right-hand sides, the gradient within 7e-12 relative of 1e-12,
+        #: measured on Mason-Burdick eps 0.1; benches/bench_jets.py)
+        self.rtol = 1e-12
         self.n, self.h, self.period = model.n_params, harmonics, period
         if self.n < 1:
             raise _arrays.InputError(

@@ -228,6 +228,7 @@ class _Start:
         from scipy.optimize import OptimizeResult, minimize
 
         eff = Efficiency(self.model, self.w, self.cost, order, self.period, self.impulse)
+        eff.rtol = 1e-10  # inside the optimiser; the result is re-evaluated at 1e-12
         constraint = Constraint(self.model, order, self.period, self.margin, self.bounds)
         # the wall stands at half the margin: between it and the constraint SLSQP's line search
         # sees the smooth efficiency (a wall at the constraint itself made it creep along the
@@ -321,13 +322,19 @@ class _Start:
                 break
         g = eff.gait(theta)
         constraint.check(g)
-        eta, _ = eff(theta)
+        # the result at rtol 1e-12 (the optimiser's objective integrates at 1e-10)
         net, _ = net_motion_gradient(eff.model, g, impulse=self.impulse)
+        cost = eff.cost(theta)[0]
+        if not cost > 0:
+            raise _arrays.InputError(
+                f"the optimum does not move (its {eff.cost_kind} is {cost}): its efficiency is "
+                "undefined; give the start non-zero harmonics"
+            )
         return GaitOptimum(
             gait=g,
-            efficiency=eta,
+            efficiency=float(eff.w @ net) / cost,
             net=net,
-            cost=eff.cost(theta)[0],
+            cost=cost,
             cost_estimate=eff.cost_estimate(theta),
             history=np.array(history),
             success=bool(res.success),

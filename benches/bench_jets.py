@@ -8,7 +8,8 @@ Run:  python benches/bench_jets.py
    the differentiated exterior solve: one stroke's net motion and its exact gradient
    (``design.net_motion_gradient``, 4 harmonics) with the model and without it, and the
    baseline a user would write, central differences over ``holonomy`` (2 P simulations);
-   the largest differences of the net motion and the Jacobian between the three.
+   the largest differences of the net motion and the Jacobian between the three; a stroke too
+   large for a box, served by the model along the stroke, against the solve.
 3. Design on the full model: ``design.plan(sw, (0.02, 0, 0))`` and
    ``design.optimize_gait(sw, "x", order=2)`` with defaults.
 
@@ -115,6 +116,30 @@ def local() -> None:
     )
 
 
+def along() -> None:
+    """A stroke too large for a certified box (amplitude 6 in s2, eps s = 0.6): the rows come
+    from the model along the stroke."""
+    g = gaits.Fourier(
+        2 * np.pi, np.zeros(3), np.array([[1.0, 6.0, 0.5]]), np.array([[0.5, 0.0, 1.0]])
+    )
+    sw = swimmer()
+    t_a, (net_a, jac_a) = best(lambda: design.net_motion_gradient(sw, g, rtol=1e-10, atol=1e-12), 1)
+    info = sw.local_model
+    t_d, (net_d, jac_d) = best(
+        lambda: design.net_motion_gradient(sw, g, rtol=1e-10, atol=1e-12, local=False), 1
+    )
+    dnet = np.abs(net_a - net_d).max()
+    djac = np.abs(jac_a - jac_d).max() / np.abs(jac_d).max()
+    print()
+    print("| large stroke (no box), H=1, rtol 1e-10 | time | |dnet| | |dJ|/|J| |")
+    print("|---|---|---|---|")
+    print(
+        f"| model along the stroke ({info['last_size']} samples) | {t_a:.2f} s | "
+        f"{dnet:.1e} | {djac:.1e} |"
+    )
+    print(f"| exterior solve at every right-hand side | {t_d:.2f} s | | |")
+
+
 def design_runs() -> None:
     import scipy.optimize  # noqa: F401  (imports outside the timings)
     import sympy  # noqa: F401
@@ -126,7 +151,7 @@ def design_runs() -> None:
     t, p = best(lambda: design.plan(sw, (0.02, 0, 0)), 1)
     print(f"| plan(sw, (0.02, 0, 0)) | {t:.1f} s | error {p.error:.1e}, cost {p.cost:.4f} |")
     sw = swimmer()
-    budget = 120.0
+    budget = 300.0
     t0 = time.perf_counter()
 
     def enough(_r) -> None:
@@ -144,6 +169,7 @@ def design_runs() -> None:
 def main() -> None:
     jets()
     local()
+    along()
     design_runs()
 
 

@@ -7,7 +7,7 @@
 //! out exact (to rounding) with no step size. Truncation bookkeeping: a jet whose coefficients
 //! are exact up to degree `r` gives, after `d/d delta_b`, a jet exact up to degree `r - 1`, and
 //! products never move garbage above degree `r` below it — so the Lie brackets of
-//! [`super::bracket`] can run every level in the same space.
+//! the control room's `bracket` module can run every level in the same space.
 
 /// Monomial tables of the jets of order `order` in `nvars` variables.
 #[derive(Clone, Debug)]

@@ -30,7 +30,16 @@ pub struct Local<'a> {
     /// The box model, if one could be certified around the stroke.
     pub model: Option<Arc<ChebBox>>,
     /// The model along the stroke, if one was built (where no box could be).
-    pub along: Option<Periodic>,
+    pub along: Option<AlongStroke>,
+}
+
+/// A certified model of the rigid rows and their first shape derivatives along one stroke.
+#[derive(Clone, Debug)]
+pub struct AlongStroke {
+    /// The interpolant: `3 d` rows, then `n` blocks of `3 d` derivatives.
+    pub model: Periodic,
+    /// Its estimated relative error (the larger of the values' and the derivatives').
+    pub estimate: f64,
 }
 
 impl Local<'_> {
@@ -39,7 +48,7 @@ impl Local<'_> {
     pub fn path(&self) -> (&'static str, usize) {
         match (&self.model, &self.along) {
             (Some(m), _) => ("chebyshev", m.terms()),
-            (None, Some(p)) => ("along_stroke", p.m),
+            (None, Some(p)) => ("along_stroke", p.model.m),
             _ => ("solve", 0),
         }
     }
@@ -81,7 +90,8 @@ impl RigidJet for Local<'_> {
     fn jet_at(&self, t: f64, s: &[f64]) -> Result<Jet> {
         match (&self.model, &self.along) {
             (Some(m), _) if m.contains(s) => self.jet(s),
-            (_, Some(p)) => {
+            (_, Some(a)) => {
+                let p = &a.model;
                 let n = s.len();
                 let d = 3 + n;
                 let mut v = vec![0.0; p.width];
@@ -95,7 +105,7 @@ impl RigidJet for Local<'_> {
                 let info = SolverInfo {
                     method: "along_stroke",
                     n: p.m,
-                    estimate: 0.0,
+                    estimate: a.estimate,
                     tol: self.sw.tol,
                     strip: None,
                     tried: vec![],
@@ -171,7 +181,7 @@ pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<Ch
 
 /// The model of the rigid rows and their first shape derivatives along `stroke` (module docs),
 /// or `None` when [`MAX_SAMPLES`] samples do not meet the estimate.
-pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Periodic>> {
+pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<AlongStroke>> {
     let n = sw.n_params();
     let d = 3 + n;
     let width = 3 * d * (1 + n);
@@ -215,10 +225,15 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Perio
                 .fold(0.0f64, |a, v| a.max(v.abs()))
         };
         let (vs, gs) = (big(0..3 * d), big(3 * d..width));
-        let ok = model.estimate(0..3 * d, vs) <= 0.1 * sw.tol
-            && model.estimate(3 * d..width, vs.max(gs)) <= sw.tol;
-        if ok {
-            return Ok(Some(model));
+        let (ev, eg) = (
+            model.estimate(0..3 * d, vs),
+            model.estimate(3 * d..width, vs.max(gs)),
+        );
+        if ev <= 0.1 * sw.tol && eg <= sw.tol {
+            return Ok(Some(AlongStroke {
+                model,
+                estimate: ev.max(eg),
+            }));
         }
         if m >= MAX_SAMPLES {
             return Ok(None);
@@ -239,9 +254,11 @@ mod tests {
         // one harmonic, amplitude 2 in s2: outside the box the optimisers' neighbours share
         let theta = vec![0.1, 0.0, -0.1, 0.5, 2.0, 0.3, 0.2, 0.0, 0.6];
         let stroke = FourierStroke::new(3, 1, 2.0, theta).unwrap();
-        let model = along_stroke(&sw, &stroke)
+        let along = along_stroke(&sw, &stroke)
             .unwrap()
             .expect("a certified model");
+        assert!(along.estimate <= sw.tol, "{}", along.estimate);
+        let model = along.model;
         let (d, width) = (6, model.width);
         let mut worst = (0.0f64, 0.0f64);
         for i in 0..7 {

@@ -21,8 +21,8 @@ use crate::model::Swimmer;
 use crate::paper::ClosedForm;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-mod local;
-pub use local::{along_stroke, local_model, Local};
+pub mod local;
+pub use local::{along_stroke, local_model, AlongStroke, Local};
 use std::f64::consts::PI;
 
 /// `A(s)` (3 x n), `M_r^-1(s)` and their first shape derivatives.

@@ -543,7 +543,7 @@ pub fn stroke_sensitivity<'py>(
                         Some(_) => None,
                         None => along_stroke(s, &stroke)?,
                     };
-                    crate::error::Result::Ok((model, along))
+                    crate::api::error::Result::Ok((model, along))
                 })
             })?;
             boxed = Local {

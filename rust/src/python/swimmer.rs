@@ -388,7 +388,7 @@ impl Swimmer {
                     },
                 )?;
                 let mut dims = vec![k];
-                dims.extend(std::iter::repeat_n(n, o));
+                dims.extend(std::iter::repeat(n).take(o));
                 dims.extend([3, n]);
                 array(py, dims, d)
             }

@@ -99,7 +99,10 @@ def local() -> None:
         f"{t_build:.2f} s"
     )
     print()
-    print("| net motion + gradient, H=4, P=27 (MB eps 0.1) | time | vs FD | |dnet| | |dJ|/|J| |")
+    print(
+        "| net motion + gradient, H=4, P=27 (MB eps 0.1) | time | vs FD | max abs dnet "
+        "| max abs dJ / max abs J |"
+    )
     print("|---|---|---|---|---|")
     rows = [
         ("local model, rtol 1e-10", t_loc, net_l, jac_l),
@@ -131,7 +134,9 @@ def along() -> None:
     dnet = np.abs(net_a - net_d).max()
     djac = np.abs(jac_a - jac_d).max() / np.abs(jac_d).max()
     print()
-    print("| large stroke (no box), H=1, rtol 1e-10 | time | |dnet| | |dJ|/|J| |")
+    print(
+        "| large stroke (no box), H=1, rtol 1e-10 | time | max abs dnet | max abs dJ / max abs J |"
+    )
     print("|---|---|---|---|")
     print(
         f"| model along the stroke ({info['last_size']} samples) | {t_a:.2f} s | "

@@ -21,38 +21,14 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from bench_design import best, fd_gradient  # the same baseline and timer
 
 import swimrs
 from swimrs import control, design, gaits
 
 
-def best(f, repeat: int) -> tuple[float, object]:
-    out, times = None, []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = f()
-        times.append(time.perf_counter() - t)
-    return min(times), out
-
-
 def swimmer() -> swimrs.Swimmer:
     return swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
-
-
-def fd_gradient(model, g: gaits.Fourier, h: float = 1e-6) -> np.ndarray:
-    theta = design.fourier_coefficients(g)
-    n, k = g.n_params, g.cos.size
-    cols = []
-    for j in range(len(theta)):
-        e = np.zeros_like(theta)
-        e[j] = h
-
-        def at(v: np.ndarray) -> np.ndarray:
-            mean, cos, sin = v[:n], v[n : n + k].reshape(-1, n), v[n + k :].reshape(-1, n)
-            return model.holonomy(gaits.Fourier(g.period, mean, cos, sin), rtol=1e-12)
-
-        cols.append((at(theta + e) - at(theta - e)) / (2 * h))
-    return np.array(cols).T
 
 
 def jets() -> None:

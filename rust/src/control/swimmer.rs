@@ -126,6 +126,18 @@ impl SwimmerFields {
 }
 
 impl SwimmerFields {
+    /// The jet-variable index of each shape parameter.
+    fn jet_vars(&self, n: usize) -> Vec<usize> {
+        (0..n)
+            .map(|l| {
+                self.tape
+                    .vars
+                    .binary_search(&(self.offset + l))
+                    .unwrap_or(0)
+            })
+            .collect()
+    }
+
     /// The input jets to any order `r` from the multivariate jets of `A` and `M_r^-1`
     /// ([`crate::mass::jets`]), their monomials placed among the tape's jet variables.
     fn prepare_jets(
@@ -142,14 +154,7 @@ impl SwimmerFields {
             .enumerate()
             .map(|(i, m)| (m, i))
             .collect();
-        let vars: Vec<usize> = (0..n)
-            .map(|l| {
-                self.tape
-                    .vars
-                    .binary_search(&(self.offset + l))
-                    .unwrap_or(0)
-            })
-            .collect();
+        let vars = self.jet_vars(n);
         let place: Vec<usize> = monomials(n, r)
             .iter()
             .map(|m| {
@@ -229,15 +234,7 @@ impl Source for SwimmerFields {
         let n = self.model.n_params();
         let t = crate::mass::rigid_taylor(&self.model, &q[self.offset..], r)?;
         let nc = space.ncoef;
-        // jet-variable index of each shape parameter
-        let vars: Vec<usize> = (0..n)
-            .map(|l| {
-                self.tape
-                    .vars
-                    .binary_search(&(self.offset + l))
-                    .unwrap_or(0)
-            })
-            .collect();
+        let vars = self.jet_vars(n);
         let mut d = vec![0.0; n];
         let mut d2 = vec![0.0; n * n];
         let mut put = |slot: usize, v: f64, d: &[f64], d2: &[f64]| {

@@ -199,7 +199,7 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Along
             .collect();
         let mut rows = vec![0.0; fresh.len() * width];
         crate::batch::map_rows(&shapes, n, width, 0, &mut rows, |s, out| {
-            let j = crate::mass::local::exact_rows(sw, s)?;
+            let j = crate::mass::rigid_rows_jet(sw, s)?;
             out[..3 * d].copy_from_slice(&j.value);
             for (k, dk) in j.d1.iter().enumerate() {
                 out[3 * d * (1 + k)..3 * d * (2 + k)].copy_from_slice(dk);
@@ -265,7 +265,7 @@ mod tests {
             let t = 2.0 * (0.05 + 0.13 * i as f64);
             let mut v = vec![0.0; width];
             model.eval(t, &mut v);
-            let exact = crate::mass::local::exact_rows(&sw, &stroke.eval(t).0).unwrap();
+            let exact = crate::mass::rigid_rows_jet(&sw, &stroke.eval(t).0).unwrap();
             let scale = exact.value.iter().fold(0.0f64, |a, x| a.max(x.abs()));
             let dv = v[..3 * d]
                 .iter()

@@ -21,8 +21,7 @@
 //! Otherwise there is no model and the caller solves directly. Measured on Mason–Burdick
 //! `eps = 0.1` boxes (see `benches/bench_local.py`).
 
-use super::fluid::fluid_rows;
-use super::{body_rows, rigid_form_into, Swimmer};
+use super::{rigid_form_into, Swimmer};
 use crate::error::Result;
 use crate::fluid::implicit::RowJets;
 use crate::quadrature::chebyshev::{grid, ChebBox};
@@ -137,7 +136,7 @@ fn check(sw: &Swimmer, model: &ChebBox, lo: &[f64], hi: &[f64]) -> Result<bool> 
         let s: Vec<f64> = (0..n)
             .map(|k| lo[k] + (hi[k] - lo[k]) * halton(i, PRIMES[k]))
             .collect();
-        let jets = exact_rows(sw, &s)?;
+        let jets = super::rigid_rows_jet(sw, &s)?;
         let mut value = vec![0.0; model.width];
         let mut grad = vec![0.0; n * model.width];
         model.eval(&s, &mut value, Some(&mut grad));
@@ -155,13 +154,6 @@ fn check(sw: &Swimmer, model: &ChebBox, lo: &[f64], hi: &[f64]) -> Result<bool> 
         }
     }
     Ok(true)
-}
-
-/// The rigid rows with their exact first derivatives (body plus fluid), by the solver.
-pub fn exact_rows(sw: &Swimmer, s: &[f64]) -> Result<RowJets> {
-    let (mut rows, _) = fluid_rows(sw, s, 1)?;
-    rows.add(&body_rows(sw, s, 1)?);
-    Ok(rows)
 }
 
 /// The rows and their first derivatives from the model at `s` (inside its box).

@@ -283,7 +283,8 @@ fn connection_jets_equal_the_second_order_taylor_data_and_converge() {
 
 #[test]
 fn the_box_model_meets_solver_tol_off_its_grid_and_refuses_inadmissible_boxes() {
-    use super::local::{exact_rows, model_rows, rows_model};
+    use super::local::{model_rows, rows_model};
+    use super::rigid_rows_jet;
     let sw = swimmer(
         Shape::Radial(Radial::mason_burdick(0.1).unwrap()),
         "auto",
@@ -302,7 +303,7 @@ fn the_box_model_meets_solver_tol_off_its_grid_and_refuses_inadmissible_boxes() 
             lo[1] + (hi[1] - lo[1]) * ((0.11 + 0.414 * t * 12.0) % 1.0),
             lo[2] + (hi[2] - lo[2]) * ((0.73 + 0.732 * t * 12.0) % 1.0),
         ];
-        let (got, want) = (model_rows(&model, &s), exact_rows(&sw, &s).unwrap());
+        let (got, want) = (model_rows(&model, &s), rigid_rows_jet(&sw, &s).unwrap());
         worst.0 = worst.0.max(max_rel(&got.value, &want.value));
         for k in 0..3 {
             worst.1 = worst.1.max(max_rel(&got.d1[k], &want.d1[k]));

@@ -108,7 +108,8 @@ def stroke_benchmark() -> None:
     print("|---|---|---|---|---|---|")
     for name, dt, err, nev in rows:
         print(
-            f"| {name} | {dt * 1e3:.2f} ms | {err:.1e} | {nev} | {dt_np / dt:.1f}× | "
+            f"| {name} | {dt * 1e3:.2f} ms | {'—' if np.isnan(err) else f'{err:.1e}'} | {nev} | "
+            f"{dt_np / dt:.1f}× | "
             f"{dt / dt_conf:.1f}× |"
         )
 

@@ -25,11 +25,16 @@ g = gaits.Circle((0, 1), 1.0, 2 * np.pi, 3)
 print("ready", flush=True)
 try:
     if what == "ensemble":
-        sw.simulate_many([g] * 400, 2 * np.pi, progress=False)
+        # the rows are tabulated along the one stroke: each item is an integration only
+        sw.simulate_many([g] * 400, 400 * np.pi, progress=False, t_eval=[400 * np.pi],
+                         dense_output=False)
     elif what == "ensemble_two_long_items":
-        swimrs.Swimmer(mb).simulate_many([g, g], 400 * np.pi, progress=False)
+        long = 4e4 * np.pi  # 2e4 periods of the tabulated stroke
+        swimrs.Swimmer(mb).simulate_many([g, g], long, progress=False, t_eval=[long],
+                                         dense_output=False)
     elif what == "single":
-        sw.simulate(g, 400 * np.pi, progress=False)
+        long = 4e4 * np.pi  # 2e4 periods of the tabulated stroke
+        sw.simulate(g, long, progress=False, t_eval=[long], dense_output=False)
     elif what == "callable_gait":
         cf = swimrs.Swimmer(swimrs.ConformalShape(2))
         f = lambda t: ([0.1 * np.cos(t), 0.1 * np.sin(t), 0, 0],

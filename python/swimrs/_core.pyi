@@ -242,7 +242,7 @@ class ControlSystem:
     ) -> _F: ...
 
 _Output = tuple[_F, _F, tuple[int, int, int]]
-_Traced = tuple[_F, _F, tuple[int, int, int], tuple[_F, _F] | None]
+_Traced = tuple[_F, _F, tuple[int, int, int], tuple[_F, _F] | None, tuple[str, int, float]]
 
 def simulate(
     model: Swimmer | ClosedForm,

@@ -145,7 +145,7 @@ def simulate(
     # appears only for runs longer than two seconds (unless progress=True)
     bar, cb = progress_bar(t_out[-1], progress, True, "t", "", delay=0.0 if progress else 2.0)
     try:
-        t, y, (steps, rej, nev), raw_dense = _core.simulate(
+        t, y, (steps, rej, nev), raw_dense, path = _core.simulate(
             core_model,
             g._target,
             q0,
@@ -178,6 +178,7 @@ def simulate(
     extra = y[:, dim:] if ph else None
     traj = Trajectory(t, y[:, :dim], g(t)[1], g.period, stats, extra, dn if dense else None)
     traj.gait = g
+    traj.solver_info = rows_info(path, core_model)
     if watch is not None:
         traj.t_events, traj.y_events = watch.results()
         traj.status = 0 if watch.t_stop is None else 1
@@ -286,13 +287,27 @@ def simulate_many(
         if bar is not None:
             bar.close()
     out = []
-    for i, (t, y, (steps, rej, nev), raw) in enumerate(res):
+    for i, (t, y, (steps, rej, nev), raw, path) in enumerate(res):
         g = glist[i if len(glist) > 1 else 0]
         stats = {"steps": steps, "rejected": rej, "evaluations": nev}
         dn = None if raw is None else Dense(raw[0], raw[1], 6 + n)
         out.append(Trajectory(t, y, g(t)[1], g.period, stats, None, dn))
         out[-1].gait = g
+        out[-1].solver_info = rows_info(path, core_model)
     return out
+
+
+def rows_info(path: tuple[str, int, float], core_model: Any) -> dict[str, Any]:
+    """``Trajectory.solver_info`` from the core's ``(method, samples, estimate)``."""
+    method, samples, estimate = path
+    if method != "along_stroke":
+        return {"method": method}
+    return {
+        "method": method,
+        "samples": samples,
+        "estimate": estimate,
+        "tol": core_model.solver_tol,
+    }
 
 
 #: Chunks an ensemble is split into on a client.

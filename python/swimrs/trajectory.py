@@ -57,6 +57,13 @@ class Trajectory:
         fluid functions (:mod:`swimrs.fluid`) need it for the shape acceleration ``s''``.
     model : Model or None
         The model that simulated it (set by ``simulate``; not saved by :meth:`save`).
+    solver_info : dict or None
+        Where the run's mass matrices came from (set by ``simulate``; not saved):
+        ``{"method": "along_stroke", "samples": m, "estimate": e, "tol": solver_tol}`` when the
+        rows were tabulated along a Fourier stroke (``m`` error-controlled solves per period, a
+        trigonometric interpolant of estimated relative error ``e <= solver_tol``),
+        ``{"method": "solve"}`` (one exterior solve per right-hand side) or
+        ``{"method": "closed_form"}``.
     dense : swimrs._dense.Dense or None
         The integrator's continuous extension (see :meth:`__call__`), kept by default for
         ``"dopri5"`` and ``"rk4"`` and with ``dense_output=True`` for ``"dop853"``.
@@ -123,6 +130,7 @@ class Trajectory:
         self.stats = _stats(stats)
         self.gait: Gait | None = None
         self.model: Model | None = None
+        self.solver_info: dict[str, Any] | None = None
         if dense is not None and not isinstance(dense, Dense):
             raise _arrays.InputError(
                 f"dense must be a Dense or None, got {_arrays.describe(dense)}"

@@ -74,6 +74,7 @@ pub mod integrate {
 
 /// The equations of motion.
 pub mod dynamics {
+    pub use crate::dynamics::along::{tabulate, RowsAlong, Tabulated};
     pub use crate::dynamics::{invariants, Driven, Dynamics, PhaseSplit};
 }
 

@@ -5,7 +5,7 @@
 //!
 //! Along a stroke `s(t)` of period `T` the rows `[M_r | N](s(t))` and their shape derivatives
 //! are periodic analytic functions of `t`: sampled by error-controlled solves at `m`
-//! equispaced times (in parallel), `m` doubled from 32 to [`MAX_SAMPLES`] until the estimate
+//! equispaced times (in parallel), `m` doubled from `max(32, 8 H)` to [`MAX_SAMPLES`] until the estimate
 //! of [`crate::quadrature::periodic`] is below `solver_tol / 10` (values, relative to their
 //! largest entry) and `solver_tol` (derivatives, relative to the larger of the two scales).
 //! It pays when `m` is below the integrator's right-hand sides (hundreds at rtol 1e-10).
@@ -16,7 +16,7 @@ use crate::fluid::resolution::SolverInfo;
 use crate::mass::taylor::RigidTaylor;
 use crate::model::{LocalBox, Swimmer};
 use crate::quadrature::chebyshev::ChebBox;
-use crate::quadrature::periodic::Periodic;
+use crate::quadrature::periodic::{adaptive, largest, Periodic};
 use std::sync::Arc;
 
 /// The most samples per period of an along-stroke model.
@@ -185,19 +185,9 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Along
     let n = sw.n_params();
     let d = 3 + n;
     let width = 3 * d * (1 + n);
-    let period = stroke.period;
-    let mut m = 32;
-    let mut samples: Vec<f64> = vec![];
-    loop {
-        // the odd multiples of T/m are new; the even ones are the previous samples
-        let fresh: Vec<usize> = (0..m)
-            .filter(|k| samples.is_empty() || k % 2 == 1)
-            .collect();
-        let shapes: Vec<f64> = fresh
-            .iter()
-            .flat_map(|&k| stroke.eval(period * k as f64 / m as f64).0)
-            .collect();
-        let mut rows = vec![0.0; fresh.len() * width];
+    let sample = |times: &[f64]| -> Result<Vec<f64>> {
+        let shapes: Vec<f64> = times.iter().flat_map(|&t| stroke.eval(t).0).collect();
+        let mut rows = vec![0.0; times.len() * width];
         crate::batch::map_rows(&shapes, n, width, 0, &mut rows, |s, out| {
             let j = crate::mass::rigid_rows_jet(sw, s)?;
             out[..3 * d].copy_from_slice(&j.value);
@@ -206,40 +196,24 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Along
             }
             Ok(())
         })?;
-        let mut all = vec![0.0; m * width];
-        for (i, &k) in fresh.iter().enumerate() {
-            all[k * width..(k + 1) * width].copy_from_slice(&rows[i * width..(i + 1) * width]);
-        }
-        if !samples.is_empty() {
-            for k in 0..m / 2 {
-                all[2 * k * width..(2 * k + 1) * width]
-                    .copy_from_slice(&samples[k * width..(k + 1) * width]);
-            }
-        }
-        samples = all;
-        let model = Periodic::fit(period, width, &samples);
-        let big = |r: std::ops::Range<usize>| {
-            samples
-                .chunks_exact(width)
-                .flat_map(|c| c[r.clone()].iter())
-                .fold(0.0f64, |a, v| a.max(v.abs()))
-        };
-        let (vs, gs) = (big(0..3 * d), big(3 * d..width));
+        Ok(rows)
+    };
+    let accept = |model: &Periodic, samples: &[f64]| {
+        let (vs, gs) = (
+            largest(samples, width, 0..3 * d),
+            largest(samples, width, 3 * d..width),
+        );
         let (ev, eg) = (
             model.estimate(0..3 * d, vs),
             model.estimate(3 * d..width, vs.max(gs)),
         );
-        if ev <= 0.1 * sw.tol && eg <= sw.tol {
-            return Ok(Some(AlongStroke {
-                model,
-                estimate: ev.max(eg),
-            }));
-        }
-        if m >= MAX_SAMPLES {
-            return Ok(None);
-        }
-        m *= 2;
-    }
+        (ev <= 0.1 * sw.tol && eg <= sw.tol).then_some(ev.max(eg))
+    };
+    let m0 = (8 * stroke.harmonics)
+        .next_power_of_two()
+        .clamp(32, MAX_SAMPLES);
+    let fit = adaptive(stroke.period, width, m0, MAX_SAMPLES, sample, accept)?;
+    Ok(fit.map(|(model, estimate)| AlongStroke { model, estimate }))
 }
 
 #[cfg(test)]

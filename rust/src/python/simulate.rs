@@ -5,11 +5,12 @@ use super::errors::{InputError, IntegrationError};
 use super::runner::{chunks, keep, output_size, to_py, Job};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
-use crate::api::dynamics::{Driven, Dynamics, PhaseSplit};
+use crate::api::dynamics::{tabulate, Driven, Dynamics, PhaseSplit, Tabulated};
 use crate::api::error::{Error, Result};
 use crate::api::gait::{self, Interpolation, Stroke};
 use crate::api::integrate::{self, check_times, DenseOutput, Failure, Method, Options, Solution};
 use crate::api::paper::{self, Printed};
+use crate::api::run::on_pool;
 use crate::api::shape;
 use numpy::ndarray::Array2;
 use numpy::ndarray::Array3;
@@ -268,12 +269,17 @@ fn output<'py>(py: Python<'py>, sol: Solution, dim: usize) -> PyResult<Output<'p
 /// (steps, degree + 1, dim) of `y(t_i + x h_i) = sum_m c[i, m] x^m`.
 type Dense<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray3<f64>>);
 
-/// A trajectory's arrays: [`Output`] and its dense output when kept.
+/// Which path gave a run its mass matrices: `"along_stroke"` (`dynamics::along`, with the
+/// samples per period and its estimate), `"solve"` or `"closed_form"`.
+type RowsPath = (&'static str, usize, f64);
+
+/// A trajectory's arrays: [`Output`], its dense output when kept, and its [`RowsPath`].
 type Traced<'py> = (
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray2<f64>>,
     (usize, usize, usize),
     Option<Dense<'py>>,
+    RowsPath,
 );
 
 fn dense_to_py<'py>(py: Python<'py>, d: DenseOutput, dim: usize) -> PyResult<Dense<'py>> {
@@ -283,14 +289,19 @@ fn dense_to_py<'py>(py: Python<'py>, d: DenseOutput, dim: usize) -> PyResult<Den
     Ok((PyArray1::from_vec(py, d.t), c.into_pyarray(py)))
 }
 
-fn traced<'py>(py: Python<'py>, mut sol: Solution, dim: usize) -> PyResult<Traced<'py>> {
+fn traced<'py>(
+    py: Python<'py>,
+    mut sol: Solution,
+    dim: usize,
+    path: RowsPath,
+) -> PyResult<Traced<'py>> {
     let dense = sol.dense.take();
     let (t, y, stats) = output(py, sol, dim)?;
     let dense = match dense {
         Some(d) => Some(dense_to_py(py, d, dim)?),
         None => None,
     };
-    Ok((t, y, stats, dense))
+    Ok((t, y, stats, dense, path))
 }
 
 fn failure_to_py(py: Python<'_>, f: Failure, dim: usize, index: Option<usize>) -> PyErr {
@@ -377,8 +388,7 @@ pub fn simulate<'py>(
             out.is_truthy(py).map_err(keep)
         })
     };
-    let run = |stroke: &dyn Stroke| {
-        let model = dynm;
+    let run = |model: &dyn Dynamics, stroke: &dyn Stroke| {
         let go = |sys: &dyn integrate::System| {
             if on_step.is_some() {
                 integrate::integrate_hooked(sys, 0.0, &q0, &t_out, &opts, &monitor, &hook)
@@ -392,6 +402,10 @@ pub fn simulate<'py>(
             go(&Driven { model, stroke })
         }
     };
+    let mut path: RowsPath = ("solve", 0, f64::NAN);
+    if matches!(m, Model::Closed(_)) {
+        path.0 = "closed_form";
+    }
     let result = if let Ok(g) = gait.cast::<Gait>() {
         let stroke = &g.get().inner;
         if stroke.n_params() != dynm.n_params() {
@@ -402,20 +416,32 @@ pub fn simulate<'py>(
             ))
             .into());
         }
-        py.detach(|| crate::api::run::on_pool(|| run(stroke)))
+        // the rows tabulated along a Fourier stroke, where that pays (`dynamics::along`)
+        let tab = match &m {
+            Model::Full(sw) => py.detach(|| on_pool(|| tabulate(sw, stroke, t_end)))?,
+            Model::Closed(_) => None,
+        };
+        if let Some(t) = &tab {
+            path = (t.path().0, t.path().1, t.rows.estimate);
+        }
+        let model: &dyn Dynamics = match &tab {
+            Some(t) => t,
+            None => dynm,
+        };
+        py.detach(|| on_pool(|| run(model, stroke)))
     } else if gait.is_callable() {
         let stroke = PyStroke {
             f: gait.clone().unbind(),
             n: dynm.n_params(),
         };
-        py.detach(|| crate::api::run::on_pool(|| run(&stroke)))
+        py.detach(|| on_pool(|| run(dynm, &stroke)))
     } else {
         return Err(
             Error::Input("gait must be a swimrs gait or a callable t -> (s, s')".into()).into(),
         );
     };
     match result {
-        Ok(sol) => traced(py, sol, dim),
+        Ok(sol) => traced(py, sol, dim, path),
         Err(f) => Err(failure_to_py(py, *f, dim, None)),
     }
 }
@@ -472,14 +498,40 @@ pub fn simulate_many<'py>(
             .map_err(|e| Error::Input(format!("item {i}: {e}")))?;
     }
     output_size("ensemble of trajectories", &[k, t_out.len(), dim])?;
+    // each stroke's rows tabulated where that pays, as `simulate` does (so that each item
+    // equals its serial run bitwise)
+    let t_end = t_out.last().copied().unwrap_or(0.0);
+    let tabs: Vec<Option<Tabulated<'_>>> = match &m {
+        Model::Full(sw) => py.detach(|| {
+            on_pool(|| {
+                strokes
+                    .iter()
+                    .map(|g| tabulate(sw, g, t_end))
+                    .collect::<Result<Vec<_>>>()
+            })
+        })?,
+        Model::Closed(_) => strokes.iter().map(|_| None).collect(),
+    };
+    let paths: Vec<RowsPath> = tabs
+        .iter()
+        .map(|t| match (t, &m) {
+            (Some(t), _) => (t.path().0, t.path().1, t.rows.estimate),
+            (None, Model::Full(_)) => ("solve", 0, f64::NAN),
+            (None, Model::Closed(_)) => ("closed_form", 0, f64::NAN),
+        })
+        .collect();
     let mut sols: Vec<Solution> = Vec::with_capacity(k);
     let mut failed: Option<(usize, Box<Failure>)> = None;
     let run = chunks(py, k, progress, |start, m| {
         let part = crate::api::run::map_items(start, m, |i| {
-            let stroke = &strokes[if strokes.len() == 1 { 0 } else { i }];
+            let j = if strokes.len() == 1 { 0 } else { i };
+            let model: &dyn Dynamics = match &tabs[j] {
+                Some(t) => t,
+                None => dynm,
+            };
             let sys = Driven {
-                model: dynm,
-                stroke,
+                model,
+                stroke: &strokes[j],
             };
             integrate::integrate(&sys, 0.0, &q[i * dim..(i + 1) * dim], &t_out, &opts)
         });
@@ -500,8 +552,9 @@ pub fn simulate_many<'py>(
     }
     run?;
     let mut out = Vec::with_capacity(k);
-    for sol in sols {
-        out.push(traced(py, sol, dim)?);
+    for (i, sol) in sols.into_iter().enumerate() {
+        let j = if strokes.len() == 1 { 0 } else { i };
+        out.push(traced(py, sol, dim, paths[j])?);
     }
     Ok(out)
 }

@@ -11,6 +11,8 @@
 //! The spatial impulse `R(theta)(p1, p2)` and the angular impulse `p3 + d x R(theta)(p1, p2)`
 //! are constant along every motion; with `p(0) = 0` the motion is purely geometric.
 
+pub mod along;
+
 use crate::error::{Error, Result};
 use crate::gait::Stroke;
 use crate::integrate::System;
@@ -25,6 +27,16 @@ pub trait Dynamics: Sync {
     /// integral is the dynamic phase, eqs. theta_dyn_phase / state_dyn_phase) and the geometric
     /// `-A(s) s'`.
     fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)>;
+    /// The same at time `t` of the stroke driving the motion: a model tabulated along the
+    /// stroke ([`along::Tabulated`]) reads its mass matrices at `t`; the others ignore it.
+    fn velocity_parts_at(
+        &self,
+        _t: f64,
+        q: &[f64],
+        u: &[f64],
+    ) -> Result<(Vector3<f64>, Vector3<f64>)> {
+        self.velocity_parts(q, u)
+    }
     /// Writes `q'` given the two velocity parts (eq. Ham_reconstr; a model whose impulse rows
     /// differ, like the paper's printed fields, overrides this).
     fn rhs_from_parts(
@@ -109,7 +121,9 @@ impl System for Driven<'_> {
 
     fn rhs(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
         let u = shape_rate(self.stroke, self.model.n_params(), t)?;
-        self.model.state_rhs(q, &u, dq)
+        let (dynamic, geometric) = self.model.velocity_parts_at(t, q, &u)?;
+        self.model.rhs_from_parts(q, &dynamic, &geometric, &u, dq);
+        Ok(())
     }
 }
 
@@ -133,7 +147,7 @@ impl System for PhaseSplit<'_> {
         let u = shape_rate(self.stroke, n, t)?;
         let core = 6 + n;
         // one evaluation of the mass matrices serves the motion and both phases
-        let (dynamic, geometric) = self.model.velocity_parts(&q[..core], &u)?;
+        let (dynamic, geometric) = self.model.velocity_parts_at(t, &q[..core], &u)?;
         self.model
             .rhs_from_parts(&q[..core], &dynamic, &geometric, &u, &mut dq[..core]);
         let (sn, cs) = q[2].sin_cos();

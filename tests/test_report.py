@@ -135,3 +135,12 @@ def test_scan_command_writes_npz_and_json(tmp_path):
 
 def test_printed_module_keeps_mu_symbolic():
     assert MU in printed.PrintedPaper().det_p0.free_symbols
+
+
+def test_the_drift_theorem_gains_the_full_models_depth_3_rank():
+    # the closed form is a truncation at eps^2 that does not hold at depth 3
+    # (docs/paper-findings.md); the full model's depth-3 brackets still give 9 - 3
+    (c,) = report.check_claims(settings=QUICK, only=["theorem_drift"])
+    rows = [r for r in c.evidence if "random states | 3 | 3 | strong" in r]
+    assert len(rows) == 1 and "ranks [6]" in rows[0], c.evidence
+    assert "depth 3 on the full model leave the rank at [6]" in c.instead

@@ -42,7 +42,23 @@ pub struct AlongStroke {
     pub estimate: f64,
 }
 
-impl Local<'_> {
+impl<'a> Local<'a> {
+    /// The path for `stroke`: the swimmer's box model where one is (or can be) certified around
+    /// it, else the model along the stroke, else the solve; recorded in the swimmer's
+    /// `last_path`.
+    pub fn for_stroke(sw: &'a Swimmer, stroke: &FourierStroke) -> Result<Self> {
+        let model = local_model(sw, stroke)?;
+        let along = match model {
+            Some(_) => None,
+            None => along_stroke(sw, stroke)?,
+        };
+        let local = Local { sw, model, along };
+        if let Ok(mut last) = sw.last_path.lock() {
+            *last = local.path();
+        }
+        Ok(local)
+    }
+
     /// Which path serves the stroke: `"chebyshev"`, `"along_stroke"` or `"solve"`, and the box's
     /// coefficients per row or the samples per period.
     pub fn path(&self) -> (&'static str, usize) {

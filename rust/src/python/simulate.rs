@@ -579,7 +579,7 @@ pub fn stroke_sensitivity<'py>(
 ) -> PyResult<Output<'py>> {
     use crate::api::design::RigidJet;
     use crate::api::design::Sensitivity;
-    use crate::api::design::{along_stroke, initial_state, local_model, FourierStroke, Local};
+    use crate::api::design::{initial_state, FourierStroke, Local};
     let m = dynamics(model)?;
     let n = match &m {
         Model::Full(s) => RigidJet::n_params(s),
@@ -589,24 +589,7 @@ pub fn stroke_sensitivity<'py>(
     let boxed;
     let jet: &dyn RigidJet = match &m {
         Model::Full(s) if local => {
-            let (model, along) = py.detach(|| {
-                crate::api::run::on_pool(|| {
-                    let model = local_model(s, &stroke)?;
-                    let along = match model {
-                        Some(_) => None,
-                        None => along_stroke(s, &stroke)?,
-                    };
-                    crate::api::error::Result::Ok((model, along))
-                })
-            })?;
-            boxed = Local {
-                sw: s,
-                model,
-                along,
-            };
-            if let Ok(mut last) = s.last_path.lock() {
-                *last = boxed.path();
-            }
+            boxed = py.detach(|| on_pool(|| Local::for_stroke(s, &stroke)))?;
             &boxed
         }
         Model::Full(s) => s,

@@ -144,6 +144,12 @@ def theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
                 if not explained and isinstance(res, control.ScanResult):
                     r = control.lie_rank(model, res.states[0], depth=2, impulse="free")
                     explained = r.explanation
+    depth3 = _depth3_ranks(cfg)
+    if depth3:
+        c.evidence.append(
+            f"| full Mason-Burdick (star Nyström), random states | 3 | 3 | strong | ranks "
+            f"{sorted(depth3)} | | |"
+        )
     c.verdict = verdict(ok)
     c.evidence.append("")
     c.evidence.append("Derived and full models: " + (explained or "full rank") + ".")
@@ -159,7 +165,28 @@ def theorem_drift(pp: PrintedPaper, cfg: Settings) -> Claim:
             f"algebra has rank {sorted(printed_ranks.get('strong', set()))}, reached only through "
             "the printed drift and impulse rows that break the conservation laws."
         )
+        if depth3:
+            c.instead += (
+                f" Brackets of depth 3 on the full model leave the rank at {sorted(depth3)}: the "
+                "bound is the conservation laws, not the depth (the closed form, a truncation at "
+                "eps^2, is not trusted at depth 3)."
+            )
     return c
+
+
+def _depth3_ranks(cfg: Settings) -> set[int]:
+    """The strong accessibility rank at depth 3 of the full model (the closed form's
+    truncation does not hold there: docs/paper-findings.md) at three random states with
+    impulse; empty without the full model."""
+    full = [m for label, m, _ in _models(cfg) if label.startswith("full")]
+    if not full:
+        return set()
+    rng = np.random.default_rng(cfg.seed + 3)
+    states = [np.r_[rng.uniform(-1, 1, 6), rng.uniform(-2, 2, 3)] for _ in range(3)]
+    return {
+        control.lie_rank(full[0], q, depth=3, impulse="free", algebra="strong").rank
+        for q in states
+    }
 
 
 def singular_sets(pp: PrintedPaper, cfg: Settings) -> Claim:

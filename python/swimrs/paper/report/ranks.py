@@ -184,8 +184,7 @@ def _depth3_ranks(cfg: Settings) -> set[int]:
     rng = np.random.default_rng(cfg.seed + 3)
     states = [np.r_[rng.uniform(-1, 1, 6), rng.uniform(-2, 2, 3)] for _ in range(3)]
     return {
-        control.lie_rank(full[0], q, depth=3, impulse="free", algebra="strong").rank
-        for q in states
+        control.lie_rank(full[0], q, depth=3, impulse="free", algebra="strong").rank for q in states
     }
 
 

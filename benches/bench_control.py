@@ -85,7 +85,9 @@ def closed_form_case(label, impulse, depth, n, threads_note):
     )
 
 
-def full_case(n, model="ConformalShape(2)", depth=2, label="full conformal m=2", kwargs=""):
+def full_case(
+    n, model="ConformalShape(2)", depth=2, label="full conformal m=2", kwargs="", scan=""
+):
     if model.startswith("ConformalShape"):
         dim = 10
         lo, hi = -0.1 * np.ones(dim), 0.1 * np.ones(dim)
@@ -101,12 +103,13 @@ def full_case(n, model="ConformalShape(2)", depth=2, label="full conformal m=2",
             "import numpy as np, time; from swimrs import ConformalShape, RadialShape, Swimmer,"
             f" control; sw=Swimmer({model}{kwargs});"
             f"lo=np.array({lo.tolist()}); hi=np.array({hi.tolist()});"
-            f"control.rank_scan(sw, 50, lo, hi, depth={depth}, impulse='free', progress=False);"
+            f"control.rank_scan(sw, 50, lo, hi, depth={depth}, impulse='free',"
+            f" progress=False{scan});"
             "best=1e9\n"
             "for _ in range(3):\n"
             "    t=time.perf_counter()\n"
             f"    r=control.rank_scan(sw, {n}, lo, hi, depth={depth}, impulse='free',"
-            " progress=False)\n"
+            f" progress=False{scan})\n"
             "    best=min(best, time.perf_counter()-t)\n"
             "print(best, r.histogram)"
         )
@@ -148,6 +151,11 @@ def main():
     loose = label + ", solver_tol 1e-9"
     full_case(2 * a.n_full, mb, 1, loose, ", solver_tol=1e-9")
     full_case(a.n_full, mb, 2, loose, ", solver_tol=1e-9")
+    # the certified box model of the rigid rows on the scan's shape box (built by the warm-up
+    # scan, then cached on the swimmer; the default from 20000 states)
+    boxed = label + ", box model (local=True)"
+    full_case(20 * a.n_full, mb, 1, boxed, scan=", local=True")
+    full_case(10 * a.n_full, mb, 2, boxed, scan=", local=True")
 
 
 if __name__ == "__main__":

@@ -239,6 +239,7 @@ class ControlSystem:
         tol: float,
         progress: _Progress = None,
         strong: bool = True,
+        local: bool = False,
     ) -> _F: ...
 
 _Output = tuple[_F, _F, tuple[int, int, int]]

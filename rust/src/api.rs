@@ -53,6 +53,7 @@ pub mod mass {
     pub use crate::mass::jets::{
         connection_derivative_tensor, rigid_jets, rigid_row_jets, RigidJets, RowJet,
     };
+    pub use crate::mass::local::{cached_model, second_derivative_error, SECOND_TOL};
     pub use crate::mass::{
         added_mass, connection, connection_into, fluid_form, mass_form_derivatives, mass_form_into,
         mass_matrices, rigid_rows_jet, rigid_taylor, solver_info,
@@ -101,7 +102,7 @@ pub mod paper {
 /// Brackets, rank and scans.
 pub mod control {
     pub use crate::control::bracket::Word;
-    pub use crate::control::swimmer::SwimmerFields;
+    pub use crate::control::swimmer::{BoxedFields, SwimmerFields};
     pub use crate::control::tape::{Op, Tape};
     pub use crate::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
 }

@@ -30,10 +30,12 @@ def scan_chunk(
     count: int,
     tol: float,
     strong: bool,
+    local: bool = False,
 ) -> NDArray[np.float64]:
     """One chunk of a scan (run on a Dask worker)."""
+    core = system(model, impulse).core
     return np.asarray(
-        system(model, impulse).core.scan(depth, low, high, seed, start, count, tol, None, strong),
+        core.scan(depth, low, high, seed, start, count, tol, None, strong, local),
         dtype=np.float64,
     )
 
@@ -55,6 +57,7 @@ def scan_on_cluster(
     count: int,
     size: int,
     take: Any,
+    local: bool = False,
 ) -> None:
     """Chunks of the scan on Dask workers, at most :data:`CLUSTER_WINDOW` in flight, results
     taken in the order of their first state."""
@@ -66,7 +69,7 @@ def scan_on_cluster(
         if first is None:
             return False
         m = min(size, count - first)
-        args = (model, impulse, d, lo, hi, s, first, m, t, strong)
+        args = (model, impulse, d, lo, hi, s, first, m, t, strong, local)
         pending.append((first, _clients.submit(client, scan_chunk, *args)))
         return True
 

@@ -23,6 +23,9 @@ if TYPE_CHECKING:
 #: What the control functions take: a swimmer model or a symbolic control-affine system.
 ControlModel = Model | SymbolicSystem
 
+#: From this many states a scan of the full swimmer at depth 1 uses the box model by default.
+LOCAL_MIN_STATES = 20_000
+
 
 def rank_scan(
     model: ControlModel,
@@ -40,6 +43,7 @@ def rank_scan(
     keep: str = "all",
     most_singular: int = 10,
     stream: str | Path | None = None,
+    local: bool | None = None,
 ) -> ScanResult | ScanSummary:
     r"""Ranks at ``n`` states drawn uniformly in the box ``[low, high]``.
 
@@ -72,6 +76,15 @@ def rank_scan(
     stream : str or path, optional
         A directory: every chunk's rows ``(state, rank, singular values)`` are also written
         there as ``rows_<first state>.npz`` (atomically), whatever ``keep``.
+    local : bool or None
+        For the full swimmer of the radial family at ``depth=1``: take ``A``, ``M_r^-1`` and
+        their first shape derivatives from a certified Chebyshev model of the rigid rows on
+        the scan's shape box (built once, then cached on the swimmer: see
+        ``Swimmer.local_model``; values within ``solver_tol``, first derivatives within 100
+        ``solver_tol`` at its off-grid checks) instead of a differentiated exterior solve per
+        state; where no model can be certified on the box the solve serves. ``None``: when
+        ``n >= 20000`` (the model costs a few thousand solves). The flag is the same for every
+        chunk, so results stay bit-identical across chunkings and clusters.
 
     Returns
     -------
@@ -108,6 +121,8 @@ def rank_scan(
         k = int(bad[0])
         raise _arrays.InputError(f"low[{k}]={lo[k]} > high[{k}]={hi[k]}: the box needs low <= high")
     s = _ranges.integer(seed, "seed.scan")
+    loc = _arrays.boolean(local, "local", allow_none=True)
+    use_box = bool(count >= LOCAL_MIN_STATES if loc is None else loc)
     size = _ranges.integer(chunk, "chunk")
     out_dir = _stream_dir(stream)
     if client is not None:
@@ -135,15 +150,17 @@ def rank_scan(
 
     try:
         if client is None and not summary and out_dir is None:
-            take(0, sysm.core.scan(d, lo, hi, s, 0, count, t, update, strong))
+            take(0, sysm.core.scan(d, lo, hi, s, 0, count, t, update, strong, use_box))
         elif client is None:
             for first in range(0, count, size):
                 m = min(size, count - first)
-                take(first, sysm.core.scan(d, lo, hi, s, first, m, t, None, strong))
+                take(first, sysm.core.scan(d, lo, hi, s, first, m, t, None, strong, use_box))
                 if update is not None:
                     update(first + m, count)
         else:
-            scan_on_cluster(client, model, impulse, d, lo, hi, s, t, strong, count, size, take)
+            scan_on_cluster(
+                client, model, impulse, d, lo, hi, s, t, strong, count, size, take, use_box
+            )
             if update is not None:
                 update(count, count)
     finally:

@@ -15,9 +15,13 @@
 use super::tape::{Op, Tape};
 use super::Source;
 use crate::error::Result;
+use crate::fluid::resolution::SolverInfo;
 use crate::jet::{monomials, JetSpace};
+use crate::mass::taylor::RigidTaylor;
 use crate::model::Swimmer;
+use crate::quadrature::chebyshev::ChebBox;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// The full swimmer as a control system.
 #[derive(Clone, Debug)]
@@ -231,8 +235,26 @@ impl Source for SwimmerFields {
         if r > 2 {
             return self.prepare_jets(q, space, r, inputs);
         }
-        let n = self.model.n_params();
         let t = crate::mass::rigid_taylor(&self.model, &q[self.offset..], r)?;
+        self.fill_taylor(&t, space, r, inputs);
+        Ok(())
+    }
+}
+
+impl SwimmerFields {
+    /// The swimmer.
+    pub fn swimmer(&self) -> &Swimmer {
+        &self.model
+    }
+
+    /// Index of the first shape parameter in the state.
+    pub fn offset(&self) -> usize {
+        self.offset
+    }
+
+    /// The input jets to order `r <= 2` from the value and derivatives of `A` and `M_r^-1`.
+    fn fill_taylor(&self, t: &RigidTaylor, space: &JetSpace, r: usize, inputs: &mut [f64]) {
+        let n = self.model.n_params();
         let nc = space.ncoef;
         let vars = self.jet_vars(n);
         let mut d = vec![0.0; n];
@@ -280,6 +302,56 @@ impl Source for SwimmerFields {
                 }
             }
         }
+    }
+}
+
+/// The full swimmer's control system with its input jets from a certified box model of the
+/// rigid rows (`mass::local`) where the shape lies in the box: to order 1, and to order 2 when
+/// `second`; higher orders and shapes outside from the solve. The box's values meet
+/// `solver_tol` and its first derivatives 100 `solver_tol` at its off-grid checks; `second` is
+/// for a box whose second derivatives met `mass::local::SECOND_TOL` `solver_tol` there.
+pub struct BoxedFields<'a> {
+    /// The swimmer's system.
+    pub fields: &'a SwimmerFields,
+    /// The box model.
+    pub model: Arc<ChebBox>,
+    /// Whether the box serves the second-order jets too.
+    pub second: bool,
+}
+
+impl Source for BoxedFields<'_> {
+    fn tape(&self) -> &Tape {
+        self.fields.tape()
+    }
+    fn drift(&self) -> bool {
+        self.fields.drift()
+    }
+    fn max_depth(&self) -> usize {
+        self.fields.max_depth()
+    }
+    fn n_inputs(&self) -> usize {
+        self.fields.n_inputs()
+    }
+    fn prepare(&self, q: &[f64], space: &JetSpace, r: usize, inputs: &mut [f64]) -> Result<()> {
+        let s = &q[self.fields.offset..];
+        if r > 1 + self.second as usize || !self.model.contains(s) {
+            return self.fields.prepare(q, space, r, inputs);
+        }
+        let rows = if r == 2 {
+            crate::mass::local::model_rows2(&self.model, s)
+        } else {
+            crate::mass::local::model_rows(&self.model, s)
+        };
+        let info = SolverInfo {
+            method: "chebyshev",
+            n: self.model.terms(),
+            estimate: self.model.estimate,
+            tol: self.fields.model.tol,
+            strip: None,
+            tried: vec![],
+        };
+        let t = RigidTaylor::from_rows(&rows, s.len(), info)?;
+        self.fields.fill_taylor(&t, space, r, inputs);
         Ok(())
     }
 }

@@ -11,10 +11,10 @@
 //! It pays when `m` is below the integrator's right-hand sides (hundreds at rtol 1e-10).
 
 use super::{mat3, FourierStroke, Jet, RigidJet};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::fluid::resolution::SolverInfo;
 use crate::mass::taylor::RigidTaylor;
-use crate::model::{LocalBox, Swimmer};
+use crate::model::Swimmer;
 use crate::quadrature::chebyshev::ChebBox;
 use crate::quadrature::periodic::{adaptive, largest, Periodic};
 use std::sync::Arc;
@@ -171,28 +171,12 @@ fn stroke_box(stroke: &FourierStroke) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>
     (inner_lo, inner_hi, outer_lo, outer_hi)
 }
 
-fn inside(lo: &[f64], hi: &[f64], blo: &[f64], bhi: &[f64]) -> bool {
-    (0..lo.len()).all(|i| blo[i] <= lo[i] && hi[i] <= bhi[i])
-}
-
 /// The swimmer's box model around `stroke`: the cached one when the stroke lies in it, else a
 /// new one on the widened box (`None` where none can be certified; that box is remembered so
 /// that strokes inside it do not retry).
 pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<ChebBox>>> {
     let (lo, hi, wide_lo, wide_hi) = stroke_box(stroke);
-    let poisoned = |_| Error::Solver("internal: the box-model cache was poisoned".into());
-    let mut cache = sw.local.lock().map_err(poisoned)?;
-    match &*cache {
-        Some(LocalBox::Model(m)) if inside(&lo, &hi, &m.lo, &m.hi) => return Ok(Some(m.clone())),
-        Some(LocalBox::Failed(a, b)) if inside(&lo, &hi, a, b) => return Ok(None),
-        _ => {}
-    }
-    let model = crate::mass::local::rows_model(sw, &wide_lo, &wide_hi)?.map(Arc::new);
-    *cache = Some(match &model {
-        Some(m) => LocalBox::Model(m.clone()),
-        None => LocalBox::Failed(wide_lo, wide_hi),
-    });
-    Ok(model)
+    crate::mass::local::cached_model(sw, &lo, &hi, &wide_lo, &wide_hi)
 }
 
 /// The model of the rigid rows and their first shape derivatives along `stroke` (module docs),

@@ -346,9 +346,14 @@ pub(crate) fn fluid_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<(RowJe
 /// The rigid rows `[M_r | N]` (3 x d, row-major, body plus fluid) and their exact first
 /// shape derivatives, at the resolution the fluid rows' estimate accepts.
 pub fn rigid_rows_jet(sw: &Swimmer, s: &[f64]) -> Result<RowJets> {
+    rigid_rows_to(sw, s, 1)
+}
+
+/// The rigid rows and their exact shape derivatives to `order <= 2`.
+pub fn rigid_rows_to(sw: &Swimmer, s: &[f64], order: usize) -> Result<RowJets> {
     sw.shape.validate(s)?;
-    let (mut rows, _) = fluid_rows(sw, s, 1)?;
-    rows.add(&body_rows(sw, s, 1)?);
+    let (mut rows, _) = fluid_rows(sw, s, order)?;
+    rows.add(&body_rows(sw, s, order)?);
     Ok(rows)
 }
 

@@ -22,11 +22,13 @@
 //! `eps = 0.1` boxes (see `benches/bench_local.py`).
 
 use super::{rigid_form_into, Swimmer};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::fluid::implicit::RowJets;
+use crate::model::LocalBox;
 use crate::quadrature::chebyshev::{grid, ChebBox};
 use crate::shape::Shape;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// Points off the grid where the model is checked against direct solves.
 pub const CHECKS: usize = 8;
@@ -156,6 +158,36 @@ fn check(sw: &Swimmer, model: &ChebBox, lo: &[f64], hi: &[f64]) -> Result<bool> 
     Ok(true)
 }
 
+fn inside(lo: &[f64], hi: &[f64], blo: &[f64], bhi: &[f64]) -> bool {
+    lo.len() == blo.len() && (0..lo.len()).all(|i| blo[i] <= lo[i] && hi[i] <= bhi[i])
+}
+
+/// The swimmer's box model for shapes in `[lo, hi]`: the cached one when it holds the box,
+/// else a new one built on `[build_lo, build_hi]` (which must hold `[lo, hi]`), cached in the
+/// swimmer's `local`; `None` where none can be certified (that box is remembered, so that
+/// boxes inside it do not retry).
+pub fn cached_model(
+    sw: &Swimmer,
+    lo: &[f64],
+    hi: &[f64],
+    build_lo: &[f64],
+    build_hi: &[f64],
+) -> Result<Option<Arc<ChebBox>>> {
+    let poisoned = |_| Error::Solver("internal: the box-model cache was poisoned".into());
+    let mut cache = sw.local.lock().map_err(poisoned)?;
+    match &*cache {
+        Some(LocalBox::Model(m)) if inside(lo, hi, &m.lo, &m.hi) => return Ok(Some(m.clone())),
+        Some(LocalBox::Failed(a, b)) if inside(lo, hi, a, b) => return Ok(None),
+        _ => {}
+    }
+    let model = rows_model(sw, build_lo, build_hi)?.map(Arc::new);
+    *cache = Some(match &model {
+        Some(m) => LocalBox::Model(m.clone()),
+        None => LocalBox::Failed(build_lo.to_vec(), build_hi.to_vec()),
+    });
+    Ok(model)
+}
+
 /// The rows and their first derivatives from the model at `s` (inside its box).
 pub fn model_rows(model: &ChebBox, s: &[f64]) -> RowJets {
     let n = s.len();
@@ -168,5 +200,56 @@ pub fn model_rows(model: &ChebBox, s: &[f64]) -> RowJets {
         value,
         d1: grad.chunks_exact(w).map(|c| c.to_vec()).collect(),
         d2: vec![],
+    }
+}
+
+/// The largest relative error of the model's second derivatives at the [`CHECKS`] off-grid
+/// points, against the exact second-order rows (relative to the largest value, first or
+/// second derivative there). Scans that need the Hessian of the rows use the model only where
+/// this is within [`SECOND_TOL`] `solver_tol`.
+pub fn second_derivative_error(sw: &Swimmer, model: &ChebBox) -> Result<f64> {
+    let n = model.lo.len();
+    const PRIMES: [usize; 3] = [2, 3, 5];
+    let mut worst = 0.0f64;
+    for i in 1..=CHECKS {
+        let s: Vec<f64> = (0..n)
+            .map(|k| model.lo[k] + (model.hi[k] - model.lo[k]) * halton(i, PRIMES[k]))
+            .collect();
+        let exact = super::rigid_rows_to(sw, &s, 2)?;
+        let got = model_rows2(model, &s);
+        let scale = exact
+            .d1
+            .iter()
+            .chain(&exact.d2)
+            .flatten()
+            .chain(&exact.value)
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        for k in 0..n {
+            for l in k..n {
+                worst = worst.max(max_rel(&got.d2[k * n + l], &exact.d2[k * n + l], scale));
+            }
+        }
+    }
+    Ok(worst / sw.tol)
+}
+
+/// How many `solver_tol` the second derivatives of a box model may miss by at its checks
+/// (spectral differentiation loses about `p^2` per derivative; 13 was measured on the
+/// Mason–Burdick box `[-1, 1]^3`).
+pub const SECOND_TOL: f64 = 1e3;
+
+/// The rows and their first and second derivatives from the model at `s` (inside its box).
+pub fn model_rows2(model: &ChebBox, s: &[f64]) -> RowJets {
+    let n = s.len();
+    let w = model.width;
+    let mut value = vec![0.0; w];
+    let mut grad = vec![0.0; n * w];
+    let mut hess = vec![0.0; n * n * w];
+    model.eval2(s, &mut value, &mut grad, &mut hess);
+    RowJets {
+        d: 3 + n,
+        value,
+        d1: grad.chunks_exact(w).map(|c| c.to_vec()).collect(),
+        d2: hess.chunks_exact(w).map(|c| c.to_vec()).collect(),
     }
 }

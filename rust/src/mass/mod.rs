@@ -18,7 +18,7 @@ pub mod taylor;
 pub use body::add_body_form;
 pub(crate) use body::body_rows;
 pub(crate) use fluid::{add_fluid_form, allow_flux, bie_level, boundary_fields, fluid_rows};
-pub use fluid::{fluid_form, margin, mass_form_derivatives, rigid_rows_jet};
+pub use fluid::{fluid_form, margin, mass_form_derivatives, rigid_rows_jet, rigid_rows_to};
 pub use taylor::rigid_taylor;
 
 use crate::error::{require_finite_result, Error, Result};

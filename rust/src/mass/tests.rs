@@ -315,3 +315,55 @@ fn the_box_model_meets_solver_tol_off_its_grid_and_refuses_inadmissible_boxes() 
         .unwrap()
         .is_none());
 }
+
+#[test]
+fn the_box_models_second_derivatives_match_the_exact_ones_off_its_grid() {
+    use super::local::{model_rows2, rows_model, second_derivative_error, SECOND_TOL};
+    let sw = swimmer(
+        Shape::Radial(Radial::mason_burdick(0.1).unwrap()),
+        "auto",
+        None,
+    );
+    let (lo, hi) = ([-1.0; 3], [1.0; 3]);
+    let model = rows_model(&sw, &lo, &hi)
+        .unwrap()
+        .expect("a certified model");
+    let checked = second_derivative_error(&sw, &model).unwrap();
+    assert!(checked <= SECOND_TOL, "{checked:.1e} solver_tol");
+    // at other points than the check's, against the exact second-order rows
+    let mut worst = 0.0f64;
+    for i in 0..6 {
+        let s = [
+            -0.83 + 0.31 * i as f64,
+            0.57 - 0.23 * i as f64,
+            0.11 * i as f64 - 0.4,
+        ];
+        let got = model_rows2(&model, &s);
+        let want = super::rigid_rows_to(&sw, &s, 2).unwrap();
+        // the model's value and gradient are eval's; its Hessian is symmetric
+        let first = super::local::model_rows(&model, &s);
+        assert_eq!(got.value, first.value);
+        // relative to the largest value or derivative there, as the check measures
+        let scale = want
+            .d1
+            .iter()
+            .chain(&want.d2)
+            .flatten()
+            .chain(&want.value)
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        for k in 0..3 {
+            for l in k..3 {
+                let (g, w) = (&got.d2[k * 3 + l], &want.d2[k * 3 + l]);
+                let e = g
+                    .iter()
+                    .zip(w)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
+                worst = worst.max(e / scale);
+                assert_eq!(got.d2[k * 3 + l], got.d2[l * 3 + k]);
+            }
+        }
+    }
+    assert!(worst < SECOND_TOL * sw.tol, "{worst:.1e}");
+    println!("second derivatives: checks {checked:.1e} solver_tol, elsewhere {worst:.1e}");
+}

@@ -4,10 +4,12 @@
 use super::runner::{chunked, detach};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
-use crate::api::control::SwimmerFields;
 use crate::api::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
+use crate::api::control::{BoxedFields, SwimmerFields};
 use crate::api::control::{Op, Tape};
 use crate::api::error::Error;
+use crate::api::mass::{cached_model, second_derivative_error, SECOND_TOL};
+use crate::api::run::on_pool;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -269,7 +271,11 @@ impl ControlSystem {
 
     /// Scan states `start..start + count` (rows `(state, rank, singular values)`), GIL released,
     /// in chunks of under a second with Ctrl-C checks and `progress(done, total)` between them.
-    #[pyo3(signature = (depth, low, high, seed, start, count, tol, progress=None, strong=true))]
+    /// With `local` (the full radial swimmer at depth 1 or 2), the input jets come from the
+    /// swimmer's certified box model of the rigid rows on the scan's shape box where one can be
+    /// certified (`mass::local`; at depth 2 its second derivatives checked too), else from the
+    /// solve.
+    #[pyo3(signature = (depth, low, high, seed, start, count, tol, progress=None, strong=true, local=false))]
     fn scan<'py>(
         &self,
         py: Python<'py>,
@@ -282,16 +288,45 @@ impl ControlSystem {
         tol: f64,
         progress: Option<&Bound<'py, PyAny>>,
         strong: bool,
+        local: bool,
     ) -> PyResult<Mat<'py>> {
         let (low, high) = (super::convert::vec1(&low), super::convert::vec1(&high));
         let dim = self.dim();
         check_depth(depth, self.max_depth())?;
         check_tol(tol)?;
         scan::check_box(&low, &high, dim)?;
+        let boxed = match &self.src {
+            Src::Swimmer(f) if local && depth <= 2 => {
+                let k = f.offset();
+                let (lo, hi) = (&low[k..], &high[k..]);
+                let sw = f.swimmer();
+                py.detach(|| {
+                    on_pool(|| -> crate::api::error::Result<Option<BoxedFields<'_>>> {
+                        let Some(model) = cached_model(sw, lo, hi, lo, hi)? else {
+                            return Ok(None);
+                        };
+                        // depth 2 needs the rows' Hessian: the box serves it where its
+                        // second derivatives pass their check, else the solve serves all
+                        let second =
+                            depth == 2 && second_derivative_error(sw, &model)? <= SECOND_TOL;
+                        Ok((depth == 1 || second).then_some(BoxedFields {
+                            fields: f,
+                            model,
+                            second,
+                        }))
+                    })
+                })?
+            }
+            _ => None,
+        };
+        let src: &dyn Source = match &boxed {
+            Some(b) => b,
+            None => self.src.get(),
+        };
         let w = scan::row_width(dim);
         let out = chunked(py, "rank scan", count, w, progress, |first, _, out| {
             scan::scan(
-                self.src.get(),
+                src,
                 depth,
                 strong,
                 &low,

@@ -226,6 +226,66 @@ impl ChebBox {
         (t, dt)
     }
 
+    /// `T_j`, `d/ds T_j` and `d²/ds² T_j` of `x(s_d)`, `j = 0..=p_d`, by the differentiated
+    /// three-term recurrence (`T_j' = 2 T_{j-1} + 2x T_{j-1}' - T_{j-2}'`, and once more).
+    fn basis2(&self, d: usize, s: f64) -> [Vec<f64>; 3] {
+        let p = self.degrees[d];
+        let r = 0.5 * (self.hi[d] - self.lo[d]);
+        let x = ((s - 0.5 * (self.lo[d] + self.hi[d])) / r).clamp(-1.0, 1.0);
+        let (mut t, mut dt, mut ddt) = (vec![0.0; p + 1], vec![0.0; p + 1], vec![0.0; p + 1]);
+        t[0] = 1.0;
+        t[1] = x;
+        dt[1] = 1.0;
+        for j in 2..=p {
+            t[j] = 2.0 * x * t[j - 1] - t[j - 2];
+            dt[j] = 2.0 * t[j - 1] + 2.0 * x * dt[j - 1] - dt[j - 2];
+            ddt[j] = 4.0 * dt[j - 1] + 2.0 * x * ddt[j - 1] - ddt[j - 2];
+        }
+        for j in 0..=p {
+            dt[j] /= r;
+            ddt[j] /= r * r;
+        }
+        [t, dt, ddt]
+    }
+
+    /// The value (`width`), the gradient (`n` blocks of `width`) and the Hessian (`n * n`
+    /// blocks, `d²/ds_k ds_l` at `k * n + l`) at `s` in the box: the sum-factorised contraction
+    /// of [`ChebBox::eval`] carrying every derivative multi-index of order at most two.
+    pub fn eval2(&self, s: &[f64], value: &mut [f64], grad: &mut [f64], hess: &mut [f64]) {
+        let (n, w) = (self.lo.len(), self.width);
+        // (derivative count per axis so far, partially contracted array)
+        let mut parts: Vec<(Vec<u8>, Vec<f64>)> = vec![(vec![0; n], self.coef.clone())];
+        let mut len = self.coef.len();
+        for d in 0..n {
+            let basis = self.basis2(d, s[d]);
+            len /= self.degrees[d] + 1;
+            let mut next = Vec::with_capacity(parts.len() * 2);
+            for (m, a) in &parts {
+                let order: u8 = m.iter().sum();
+                for (k, b) in basis.iter().enumerate().take(3 - order as usize) {
+                    let mut out = vec![0.0; len];
+                    contract(a, b, &mut out);
+                    let mut mk = m.clone();
+                    mk[d] += k as u8;
+                    next.push((mk, out));
+                }
+            }
+            parts = next;
+        }
+        for (m, a) in &parts {
+            let axes: Vec<usize> = (0..n).flat_map(|k| vec![k; m[k] as usize]).collect();
+            match axes[..] {
+                [] => value[..w].copy_from_slice(a),
+                [k] => grad[k * w..(k + 1) * w].copy_from_slice(a),
+                [k, l] => {
+                    hess[(k * n + l) * w..(k * n + l + 1) * w].copy_from_slice(a);
+                    hess[(l * n + k) * w..(l * n + k + 1) * w].copy_from_slice(a);
+                }
+                _ => {}
+            }
+        }
+    }
+
     /// The value (`width`) and, with `grad`, the gradient (`n` blocks of `width`, `d/ds_k`) at
     /// `s` in the box.
     pub fn eval(&self, s: &[f64], value: &mut [f64], grad: Option<&mut [f64]>) {
@@ -307,6 +367,51 @@ mod tests {
             errs[2] < 1e-7 && errs[2] < 1e-2 * errs[1] && errs[1] < 1e-2 * errs[0],
             "{errs:?}"
         );
+    }
+
+    #[test]
+    fn the_hessian_of_the_interpolant_converges_to_the_functions() {
+        // f = 1 / (3 - x - y z): its exact value, gradient and Hessian at off-grid points
+        let f = |x: &[f64]| 1.0 / (3.0 - x[0] - x[1] * x[2]);
+        let (lo, hi) = ([-1.0, -1.0, 0.0], [1.0, 1.0, 1.0]);
+        let mut errs = vec![];
+        for p in [8usize, 16, 32] {
+            let deg = [p, p, p];
+            let samples: Vec<f64> = grid(&lo, &hi, &deg).iter().map(|x| f(x)).collect();
+            let b = ChebBox::fit(&lo, &hi, &deg, 1, &samples).unwrap();
+            let mut e = 0.0f64;
+            for k in 0..20 {
+                let x = [
+                    -1.0 + 2.0 * ((k as f64 * 0.618) % 1.0),
+                    -1.0 + 2.0 * ((k as f64 * 0.414) % 1.0),
+                    (k as f64 * 0.732) % 1.0,
+                ];
+                let (mut v, mut g, mut h) = ([0.0], [0.0; 3], [0.0; 9]);
+                b.eval2(&x, &mut v, &mut g, &mut h);
+                // the same value and gradient as eval
+                let (mut v1, mut g1) = ([0.0], [0.0; 3]);
+                b.eval(&x, &mut v1, Some(&mut g1));
+                assert!(
+                    (v[0] - v1[0]).abs() < 1e-15 && (0..3).all(|i| (g[i] - g1[i]).abs() < 1e-13)
+                );
+                let dd = 3.0 - x[0] - x[1] * x[2];
+                let u = [1.0, x[2], x[1]]; // -d(dd)/dx_i
+                                           // d2 f = 2 u_i u_j / dd^3 + (d2 of -dd)_ij / dd^2; -dd has x1 x2 only
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let mixed = if (i, j) == (1, 2) || (i, j) == (2, 1) {
+                            1.0
+                        } else {
+                            0.0
+                        };
+                        let want = 2.0 * u[i] * u[j] / dd.powi(3) + mixed / (dd * dd);
+                        e = e.max((h[i * 3 + j] - want).abs());
+                    }
+                }
+            }
+            errs.push(e);
+        }
+        assert!(errs[2] < 1e-9 && errs[1] < 1e-2 * errs[0], "{errs:?}");
     }
 
     #[test]

@@ -48,8 +48,10 @@ impl<'a> Local<'a> {
     /// `last_path`.
     pub fn for_stroke(sw: &'a Swimmer, stroke: &FourierStroke) -> Result<Self> {
         let model = local_model(sw, stroke)?;
-        let along = match model {
-            Some(_) => None,
+        let along = match &model {
+            // the box's rows sampled along the stroke: the integrator then reads an interpolant
+            // in time (microseconds) instead of evaluating the box (tens of microseconds)
+            Some(m) => along_box(sw, stroke, m)?,
             None => along_stroke(sw, stroke)?,
         };
         let local = Local { sw, model, along };
@@ -105,7 +107,6 @@ impl RigidJet for Local<'_> {
 
     fn jet_at(&self, t: f64, s: &[f64]) -> Result<Jet> {
         match (&self.model, &self.along) {
-            (Some(m), _) if m.contains(s) => self.jet(s),
             (_, Some(a)) => {
                 let p = &a.model;
                 let n = s.len();
@@ -119,7 +120,11 @@ impl RigidJet for Local<'_> {
                     d2: vec![],
                 };
                 let info = SolverInfo {
-                    method: "along_stroke",
+                    method: if self.model.is_some() {
+                        "chebyshev_along_stroke"
+                    } else {
+                        "along_stroke"
+                    },
                     n: p.m,
                     estimate: a.estimate,
                     tol: self.sw.tol,
@@ -182,6 +187,29 @@ pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<Ch
 /// The model of the rigid rows and their first shape derivatives along `stroke` (module docs),
 /// or `None` when [`MAX_SAMPLES`] samples do not meet the estimate.
 pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<AlongStroke>> {
+    along_with(sw, stroke, 0.0, |s| crate::mass::rigid_rows_jet(sw, s))
+}
+
+/// The same from the box model `model` (which holds the stroke): samples are evaluations of
+/// the box, and the estimate is the box's plus the interpolant's.
+pub fn along_box(
+    sw: &Swimmer,
+    stroke: &FourierStroke,
+    model: &ChebBox,
+) -> Result<Option<AlongStroke>> {
+    along_with(sw, stroke, model.estimate, |s| {
+        Ok(crate::mass::local::model_rows(model, s))
+    })
+}
+
+/// The model along `stroke` from `rows(s)` (the rows and their first derivatives), whose own
+/// error is `base`.
+fn along_with(
+    sw: &Swimmer,
+    stroke: &FourierStroke,
+    base: f64,
+    rows_of: impl Fn(&[f64]) -> Result<crate::fluid::implicit::RowJets> + Sync,
+) -> Result<Option<AlongStroke>> {
     let n = sw.n_params();
     let d = 3 + n;
     let width = 3 * d * (1 + n);
@@ -189,7 +217,7 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Along
         let shapes: Vec<f64> = times.iter().flat_map(|&t| stroke.eval(t).0).collect();
         let mut rows = vec![0.0; times.len() * width];
         crate::batch::map_rows(&shapes, n, width, 0, &mut rows, |s, out| {
-            let j = crate::mass::rigid_rows_jet(sw, s)?;
+            let j = rows_of(s)?;
             out[..3 * d].copy_from_slice(&j.value);
             for (k, dk) in j.d1.iter().enumerate() {
                 out[3 * d * (1 + k)..3 * d * (2 + k)].copy_from_slice(dk);
@@ -213,7 +241,10 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Along
         .next_power_of_two()
         .clamp(32, MAX_SAMPLES);
     let fit = adaptive(stroke.period, width, m0, MAX_SAMPLES, sample, accept)?;
-    Ok(fit.map(|(model, estimate)| AlongStroke { model, estimate }))
+    Ok(fit.map(|(model, estimate)| AlongStroke {
+        model,
+        estimate: estimate + base,
+    }))
 }
 
 #[cfg(test)]

@@ -12,8 +12,10 @@
 //! - the degree along each axis is chosen from the coefficients' decay: starting from 8 on the
 //!   widest axis (in proportion to the width on the others, at least 4), an axis is doubled (up
 //!   to [`MAX_DEGREE`]) while its last two coefficient layers exceed `solver_tol / 10` of the
-//!   largest entry; the interpolant's own estimate (module `chebyshev`) must then be below
-//!   `solver_tol`;
+//!   largest entry, and the box is refused early when the decay measured so far predicts a
+//!   degree above `1.25 MAX_DEGREE` or the grid would pass [`MAX_POINTS`] solves; the
+//!   interpolant's own estimate (module `chebyshev`) must
+//!   then be below `solver_tol`;
 //! - the rows at [`CHECKS`] points off the grid (a Halton sequence in the box) must agree with
 //!   direct solves within `solver_tol`, value and (by central differences of the model against
 //!   the exact first derivatives) gradient alike.
@@ -35,6 +37,10 @@ pub const CHECKS: usize = 8;
 /// The largest degree along an axis (Lobatto grids of degree `2^k` are nested, so raising the
 /// degree reuses the samples already solved).
 pub const MAX_DEGREE: usize = 32;
+/// The most grid points (solves) of a box: an optimiser's strokes near the edge of the
+/// admissible set asked for `33 × 33 × 17 = 18,513` (7 s on 2 cores) for a box that then
+/// failed, or served one stroke, where the model along each stroke costs about 0.15 s.
+pub const MAX_POINTS: usize = 12_000;
 /// Largest number of shape parameters a box model is built for (`(p + 1)^n` samples).
 pub const MAX_PARAMS: usize = 3;
 
@@ -117,13 +123,35 @@ pub fn rows_model(sw: &Swimmer, lo: &[f64], hi: &[f64]) -> Result<Option<ChebBox
         if short.is_empty() {
             return Ok((model.estimate <= sw.tol && check(sw, &model, lo, hi)?).then_some(model));
         }
-        if short.iter().any(|&k| degrees[k] >= MAX_DEGREE) {
+        if short.iter().any(|&k| {
+            degrees[k] >= MAX_DEGREE || needed_degree(degrees[k], tails[k], sw.tol) > LIMIT
+        }) {
             return Ok(None);
         }
         for k in short {
             degrees[k] *= 2;
         }
+        // past MAX_POINTS solves the model along each stroke is the cheaper path
+        if degrees.iter().map(|p| p + 1).product::<usize>() > MAX_POINTS {
+            return Ok(None);
+        }
     }
+}
+
+/// Past this predicted degree a box is refused before its next doubling (a quarter above
+/// [`MAX_DEGREE`]: the prediction is a model, and an axis that would just make it is kept).
+const LIMIT: f64 = 1.25 * MAX_DEGREE as f64;
+
+/// The degree an axis needs for its tail to reach `solver_tol / 10`, if its coefficients keep
+/// decaying at the rate measured from the largest one (1, relative) to its tail at degree `p`:
+/// `p ln(tol / 10) / ln(tail)`. A box that would need more than [`LIMIT`] is refused at once
+/// instead of after solving up to [`MAX_DEGREE`] (which on the Mason–Burdick strokes near the
+/// edge of the admissible set cost 6–8 s of solves for a box that then failed).
+fn needed_degree(p: usize, tail: f64, tol: f64) -> f64 {
+    if !(tail > 0.0 && tail < 1.0) {
+        return if tail >= 1.0 { f64::INFINITY } else { 0.0 };
+    }
+    p as f64 * (0.1 * tol).ln() / tail.ln()
 }
 
 fn key(x: &[f64]) -> Vec<u64> {

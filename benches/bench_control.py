@@ -156,6 +156,8 @@ def main():
     boxed = label + ", box model (local=True)"
     full_case(20 * a.n_full, mb, 1, boxed, scan=", local=True")
     full_case(10 * a.n_full, mb, 2, boxed, scan=", local=True")
+    # depth 3: the jets of the exterior solve at every state (the box serves orders <= 2)
+    full_case(max(a.n_full // 20, 10), mb, 3, label)
 
 
 if __name__ == "__main__":

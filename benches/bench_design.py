@@ -85,23 +85,30 @@ def main() -> None:
 
 def optimizer_bench() -> None:
     """optimize_gait (exact gradients) against the same SLSQP with SciPy's finite-difference
-    gradients over simulations (holonomy), the same start, constraint and tolerance."""
+    gradients over simulations (holonomy), the same start, constraint and tolerance: the
+    conformal m=2 swimmer at order 4 (margin 0.3), the full Mason-Burdick one at order 1
+    (margin 0.5)."""
+    optimizer_case(swimrs.Swimmer(swimrs.ConformalShape(2)), "conformal m=2", 4, 0.3)
+    mb = swimrs.Swimmer(swimrs.RadialShape.mason_burdick(0.1))
+    optimizer_case(mb, "Mason-Burdick full model", 1, 0.5)
+
+
+def optimizer_case(model, label: str, h: int, margin: float) -> None:
     from scipy.optimize import minimize
 
     print()
     print(
-        "| 4th-order gait optimisation, conformal m=2, direction x | time | efficiency "
-        "| evaluations |"
+        f"| order-{h} gait optimisation, {label}, direction x, margin {margin} | time "
+        "| efficiency | evaluations |"
     )
     print("|---|---|---|---|")
-    model = swimrs.Swimmer(swimrs.ConformalShape(2))
-    n, h = model.n_params, 4
+    n = model.n_params
     # the random start optimize_gait draws for seed 0 (its first start), which it optimises by
     # continuation in the order; the baseline gets the same start, shrunk into the sampled set
-    feasible = design.Constraint(model, h, 2 * np.pi, 0.3, None).feasible
-    theta0 = design.optimal._random_start(np.random.default_rng(0), n * (1 + 2 * h), n, 1 - 0.3)
+    feasible = design.Constraint(model, h, 2 * np.pi, margin, None).feasible
+    theta0 = design.optimal._random_start(np.random.default_rng(0), n * (1 + 2 * h), n, 1 - margin)
     t = time.perf_counter()
-    res = design.optimize_gait(model, "x", order=h, margin=0.3, seed=0)
+    res = design.optimize_gait(model, "x", order=h, margin=margin, seed=0)
     te = time.perf_counter() - t
     print(f"| exact gradients (swimrs) | {te:.1f} s | {res.efficiency:.8f} | {len(res.history)} |")
 
@@ -110,8 +117,8 @@ def optimizer_bench() -> None:
     )
     calls = [0]
 
-    cons = _constraint_of(model, h)
-    outer = design.Constraint(model, h, 2 * np.pi, 0.15, None)
+    cons = _constraint_of(model, h, margin)
+    outer = design.Constraint(model, h, 2 * np.pi, 0.5 * margin, None)
 
     def value(theta: np.ndarray) -> float:
         calls[0] += 1
@@ -136,9 +143,9 @@ def optimizer_bench() -> None:
     print(f"\nspeed-up {tf / te:.1f}×, efficiencies differ by {abs(res.efficiency - eta_fd):.1e}")
 
 
-def _constraint_of(model, h: int) -> dict:
-    """The sampled admissibility constraint optimize_gait uses (margin 0.3)."""
-    c = design.Constraint(model, h, 2 * np.pi, 0.3, None)
+def _constraint_of(model, h: int, margin: float) -> dict:
+    """The sampled admissibility constraint optimize_gait uses."""
+    c = design.Constraint(model, h, 2 * np.pi, margin, None)
     return {"type": "ineq", "fun": lambda theta: c(theta)[0]}
 
 

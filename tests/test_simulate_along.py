@@ -48,9 +48,12 @@ def test_the_tabulated_stroke_agrees_with_the_solve_at_every_step(
     kw = dict(impulse=impulse, rtol=1e-11, atol=1e-13, method="dop853", t_eval=[g.period])
     tab = sw.simulate(g, g.period, **kw)
     info = tab.solver_info
-    assert info is not None and info["method"] == "along_stroke", info
-    assert info["estimate"] <= info["tol"] == sw.solver_tol
-    assert 16 <= info["samples"] <= 256
+    # tabulated, or (where 256 samples do not certify the interpolant: the samples' noise
+    # summed over the top of the band) solved at every step; never uncertified
+    assert info is not None and info["method"] in ("along_stroke", "solve"), info
+    if info["method"] == "along_stroke":
+        assert info["estimate"] <= info["tol"] == sw.solver_tol
+        assert 16 <= info["samples"] <= 256
     direct = sw.simulate(as_callable(g), g.period, **kw)
     assert direct.solver_info == {"method": "solve"}
     # the two right-hand sides differ by at most solver_tol (1e-12) relative; the integrations
@@ -59,6 +62,10 @@ def test_the_tabulated_stroke_agrees_with_the_solve_at_every_step(
     assert np.abs(tab.state[-1] - direct.state[-1]).max() <= 2e-10 * scale
     # the spatial impulse is conserved by the tabulated run as by any
     assert max(tab.invariant_drift().values()) <= 1e-10
+    # the notebook summary says where the mass matrices came from
+    if info["method"] == "along_stroke":
+        assert f"along_stroke ({info['samples']} samples" in tab._repr_html_()
+    assert 'mass matrices</th><td style="text-align:left">solve</td>' in direct._repr_html_()
 
 
 def test_ensembles_equal_their_serial_runs_bitwise_and_report_their_path() -> None:

@@ -11,6 +11,8 @@ a child a thread pool of its own (``batch::on_pool``).
 from __future__ import annotations
 
 import multiprocessing
+import signal
+import threading
 import time
 from collections.abc import Callable, Iterable
 from typing import Any
@@ -43,27 +45,61 @@ _interrupted_at: float | None = None
 DRAIN = 2.0
 
 
+#: Whether this worker process's main thread is inside a job (:class:`Guarded`).
+_in_job = False
+
+
+def _worker_sigint(signum: int, frame: Any) -> None:
+    """A worker process's SIGINT handler: inside a job, ``KeyboardInterrupt`` as usual (the
+    core's long work stops by its own flag); between jobs only the time is noted. Between jobs
+    the executor may be writing a result to its pipe, and an exception there would cut the
+    message short and leave the caller's executor waiting for its end forever (found when a
+    Ctrl-C reached a pool of workers sending 6 MB results)."""
+    global _interrupted_at
+    _interrupted_at = time.monotonic()
+    if _in_job:
+        raise KeyboardInterrupt
+
+
+def _guard_worker_signals() -> None:
+    """Installs :func:`_worker_sigint` in a worker process's main thread, once (where Python's
+    default handler is in place: a handler of the user's is left alone)."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, _worker_sigint)
+
+
 class Guarded:
     """A job as a worker process runs it: a Ctrl-C reaches every process of the terminal's
     group, so a worker interrupted in one job would otherwise start the jobs already queued
     for it (minutes of work the caller no longer waits for, and an exit that waits for them);
     for :data:`DRAIN` seconds after an interrupt a worker process refuses its queued jobs at
-    once. Threads of the caller's own process are never refused."""
+    once, and an interrupt between jobs is noted instead of raised (:func:`_worker_sigint`).
+    Threads of the caller's own process are never refused."""
 
     def __init__(self, fn: Callable[..., Any]) -> None:
         self.fn = fn
 
     def __call__(self, *args: Any) -> Any:
-        global _interrupted_at
+        global _interrupted_at, _in_job
         worker = multiprocessing.parent_process() is not None
+        if worker:
+            _guard_worker_signals()
         if worker and _interrupted_at is not None and time.monotonic() - _interrupted_at < DRAIN:
             raise KeyboardInterrupt("an earlier job of this worker was interrupted")
+        main = threading.current_thread() is threading.main_thread()
+        if main:
+            _in_job = True
         try:
             return self.fn(*args)
         except KeyboardInterrupt:
             if worker:
                 _interrupted_at = time.monotonic()
             raise
+        finally:
+            if main:
+                _in_job = False
 
 
 def submit(client: Any, fn: Callable[..., Any], *args: Any) -> Any:

@@ -442,6 +442,12 @@ class Trajectory:
         if full:
             dense = "none" if self.dense is None else f"degree {self.dense.degree} polynomials"
             rows.append(("dense output", dense))
+        if full and self.solver_info is not None:
+            info = self.solver_info
+            where = str(info.get("method"))
+            if where == "along_stroke":
+                where += f" ({info['samples']} samples, estimate {info['estimate']:.1e})"
+            rows.append(("mass matrices", where))
         if self.status:
             rows.append(("ended by", f"a terminal event at t={self.t[-1]:g}"))
         return rows
@@ -451,8 +457,8 @@ class Trajectory:
         return _display.repr_line("Trajectory", self._summary(False))
 
     def _repr_html_(self) -> str:
-        """A summary table for Jupyter (with the net motion, the invariants' drift and the
-        solver's statistics)."""
+        """A summary table for Jupyter (with the net motion, the invariants' drift, the
+        solver's statistics and where the mass matrices came from)."""
         rows = [(name, _display.short(v, 80)) for name, v in self._summary(True)]
         return _display.summary_html("Trajectory", rows)
 

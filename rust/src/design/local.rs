@@ -16,7 +16,7 @@ use crate::fluid::resolution::SolverInfo;
 use crate::mass::taylor::RigidTaylor;
 use crate::model::Swimmer;
 use crate::quadrature::chebyshev::ChebBox;
-use crate::quadrature::periodic::{adaptive, largest, Periodic};
+use crate::quadrature::periodic::{adaptive, largest, lebesgue, Periodic};
 use std::sync::Arc;
 
 /// The most samples per period of an along-stroke model.
@@ -187,11 +187,16 @@ pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<Ch
 /// The model of the rigid rows and their first shape derivatives along `stroke` (module docs),
 /// or `None` when [`MAX_SAMPLES`] samples do not meet the estimate.
 pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<AlongStroke>> {
-    along_with(sw, stroke, 0.0, |s| crate::mass::rigid_rows_jet(sw, s))
+    // solved to solver_tol / 8: the interpolant may amplify the samples' errors by its
+    // Lebesgue constant between them (as for the strokes, `dynamics::along`)
+    let tight = crate::dynamics::along::tighter(sw);
+    along_with(sw, stroke, tight.tol, |s| {
+        crate::mass::rigid_rows_jet(&tight, s)
+    })
 }
 
 /// The same from the box model `model` (which holds the stroke): samples are evaluations of
-/// the box, and the estimate is the box's plus the interpolant's.
+/// the box, whose estimate is their error.
 pub fn along_box(
     sw: &Swimmer,
     stroke: &FourierStroke,
@@ -203,7 +208,8 @@ pub fn along_box(
 }
 
 /// The model along `stroke` from `rows(s)` (the rows and their first derivatives), whose own
-/// error is `base`.
+/// error is at most `base`: its estimate is the interpolant's plus the Lebesgue constant times
+/// `base`, and must be below `solver_tol`.
 fn along_with(
     sw: &Swimmer,
     stroke: &FourierStroke,
@@ -235,16 +241,15 @@ fn along_with(
             model.estimate(0..3 * d, vs),
             model.estimate(3 * d..width, vs.max(gs)),
         );
-        (ev <= 0.1 * sw.tol && eg <= sw.tol).then_some(ev.max(eg))
+        // the samples' own errors, amplified between them, count against solver_tol
+        let samples = lebesgue(model.m) * base;
+        (ev <= 0.1 * sw.tol && eg + samples <= sw.tol).then_some(ev.max(eg) + samples)
     };
     let m0 = (8 * stroke.harmonics)
         .next_power_of_two()
         .clamp(32, MAX_SAMPLES);
     let fit = adaptive(stroke.period, width, m0, MAX_SAMPLES, sample, accept)?;
-    Ok(fit.map(|(model, estimate)| AlongStroke {
-        model,
-        estimate: estimate + base,
-    }))
+    Ok(fit.map(|(model, estimate)| AlongStroke { model, estimate }))
 }
 
 #[cfg(test)]

@@ -5,7 +5,11 @@
 //! `m` equispaced times (in parallel) and replaced by their trigonometric interpolant
 //! ([`crate::quadrature::periodic`]), `m` doubled from [`first_samples`] to [`MAX_SAMPLES`] until the
 //! estimate (the top quarter of the spectrum, relative to the rows' largest entry) is below
-//! `solver_tol / 10`. The integrator's right-hand side then costs an interpolant evaluation
+//! `solver_tol / 10`. The samples are solved to `solver_tol / 8` ([`SAMPLE_TOL`]): between
+//! samples the interpolant can amplify their errors by its Lebesgue constant
+//! ([`crate::quadrature::periodic::lebesgue`], under 4.6 at 256 samples), so the reported
+//! estimate is the interpolant's plus that constant times the samples', and must be below
+//! `solver_tol`. The integrator's right-hand side then costs an interpolant evaluation
 //! and a 3 x 3 Cholesky instead of an exterior solve: it pays once `m` is below the
 //! right-hand sides of the run (about 200 per period at rtol 1e-10).
 //!
@@ -21,11 +25,21 @@ use crate::fluid::resolution::SolverInfo;
 use crate::gait::{Gait, Stroke};
 use crate::mass::Rigid;
 use crate::model::Swimmer;
-use crate::quadrature::periodic::{adaptive, largest, Periodic};
+use crate::quadrature::periodic::{adaptive, largest, lebesgue, Periodic};
 use nalgebra::Vector3;
 
 /// The most samples per period (beyond it the solve per right-hand side is cheaper).
 pub const MAX_SAMPLES: usize = 256;
+
+/// The samples are solved to `solver_tol / SAMPLE_TOL`.
+pub const SAMPLE_TOL: f64 = 8.0;
+
+/// The swimmer with `solver_tol / SAMPLE_TOL` (no tighter than the solvers allow).
+pub fn tighter(sw: &Swimmer) -> Swimmer {
+    let mut tight = sw.clone();
+    tight.tol = (sw.tol / SAMPLE_TOL).max(crate::limits::MIN_SOLVER_TOL);
+    tight
+}
 
 /// The rigid rows of a swimmer along one periodic stroke.
 #[derive(Clone, Debug)]
@@ -34,7 +48,8 @@ pub struct RowsAlong {
     pub model: Periodic,
     /// Shape parameters.
     pub n: usize,
-    /// The estimated relative error: the interpolant's and the samples' solves', the larger.
+    /// The estimated relative error: the interpolant's plus the Lebesgue constant times the
+    /// samples' solves'.
     pub estimate: f64,
     /// The swimmer's `solver_tol`.
     pub tol: f64,
@@ -44,10 +59,13 @@ impl RowsAlong {
     /// The rows of a swimmer along `stroke` (period `period`) from `m0` samples up, or `None`
     /// when [`MAX_SAMPLES`] samples do not meet the estimate (module docs).
     pub fn fit(sw: &Swimmer, stroke: &dyn Stroke, period: f64, m0: usize) -> Result<Option<Self>> {
+        // the samples are solved to SAMPLE_TOL solver_tol: interpolation amplifies their errors
+        // by at most the Lebesgue constant (under 4.6 for 256 samples) between them
+        let tight = tighter(sw);
         let n = sw.n_params();
         let d = 3 + n;
         let width = 3 * d;
-        let mut solves = 0.0f64;
+        let solves = std::cell::Cell::new(0.0f64);
         let sample = |times: &[f64]| -> Result<Vec<f64>> {
             let mut shapes = vec![0.0; times.len() * n];
             let mut rate = vec![0.0; n];
@@ -58,7 +76,7 @@ impl RowsAlong {
             let mut rows = vec![0.0; times.len() * (width + 1)];
             crate::batch::map_rows(&shapes, n, width + 1, 0, &mut rows, |s, out| {
                 let mut full = vec![0.0; d * d];
-                let info = crate::mass::rigid_form_into(sw, s, &mut full)?;
+                let info = crate::mass::rigid_form_into(&tight, s, &mut full)?;
                 out[..width].copy_from_slice(&full[..width]);
                 out[width] = info.estimate;
                 Ok(())
@@ -66,19 +84,21 @@ impl RowsAlong {
             let mut values = Vec::with_capacity(times.len() * width);
             for r in rows.chunks_exact(width + 1) {
                 values.extend_from_slice(&r[..width]);
-                solves = solves.max(r[width]);
+                solves.set(solves.get().max(r[width]));
             }
             Ok(values)
         };
         let accept = |model: &Periodic, samples: &[f64]| {
             let e = model.estimate(0..width, largest(samples, width, 0..width));
-            (e <= 0.1 * sw.tol).then_some(e)
+            // the samples' own errors, amplified between them, count against solver_tol
+            let total = e + lebesgue(model.m) * solves.get();
+            (e <= 0.1 * sw.tol && total <= sw.tol).then_some(total)
         };
         let fit = adaptive(period, width, m0, MAX_SAMPLES, sample, accept)?;
-        Ok(fit.map(|(model, e)| RowsAlong {
+        Ok(fit.map(|(model, estimate)| RowsAlong {
             model,
             n,
-            estimate: e.max(solves),
+            estimate,
             tol: sw.tol,
         }))
     }

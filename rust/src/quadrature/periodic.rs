@@ -161,6 +161,13 @@ where
     }
 }
 
+/// A bound of the Lebesgue constant of equispaced trigonometric interpolation at `m` points,
+/// `1 + (2/pi) ln m` (Zygmund, *Trigonometric Series*, ch. X): errors `<= e` in the samples
+/// give errors `<= lebesgue(m) e` between them.
+pub fn lebesgue(m: usize) -> f64 {
+    1.0 + 2.0 / PI * (m.max(1) as f64).ln()
+}
+
 /// The largest rate of decay trusted by [`rate_tail`].
 pub const MAX_RATE: f64 = 0.5;
 

@@ -268,6 +268,30 @@ mod tests {
     }
 
     #[test]
+    fn the_lebesgue_bound_holds_for_the_interpolant_as_fitted() {
+        // the cardinal functions: the interpolant of each unit sample (identity samples),
+        // their absolute sum maximised over a fine grid of times
+        for m in [16usize, 32, 64, 128, 256] {
+            let mut eye = vec![0.0; m * m];
+            for k in 0..m {
+                eye[k * m + k] = 1.0;
+            }
+            let p = Periodic::fit(2.0 * PI, m, &eye);
+            let mut v = vec![0.0; m];
+            let mut worst = 0.0f64;
+            for i in 0..(8 * m) {
+                p.eval(2.0 * PI * (i as f64 + 0.5) / (8 * m) as f64, &mut v);
+                worst = worst.max(v.iter().map(|x| x.abs()).sum());
+            }
+            let bound = lebesgue(m);
+            assert!(
+                worst <= bound && worst >= 0.6 * bound,
+                "m {m}: Lebesgue constant {worst:.3} against the bound {bound:.3}"
+            );
+        }
+    }
+
+    #[test]
     fn an_analytic_periodic_function_is_interpolated_and_its_estimate_bounds_the_error() {
         // f(t) = 1 / (1.5 - cos t), coefficients ~ (1.5 - sqrt(1.25))^k = 0.382^k
         let f = |t: f64| [1.0 / (1.5 - t.cos()), (2.0 * t).sin() / (1.5 - t.cos())];

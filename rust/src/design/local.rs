@@ -16,7 +16,7 @@ use crate::fluid::resolution::SolverInfo;
 use crate::mass::taylor::RigidTaylor;
 use crate::model::Swimmer;
 use crate::quadrature::chebyshev::ChebBox;
-use crate::quadrature::periodic::{adaptive, largest, lebesgue, Periodic};
+use crate::quadrature::periodic::{adaptive, first_samples, largest, lebesgue, Periodic};
 use std::sync::Arc;
 
 /// The most samples per period of an along-stroke model.
@@ -245,9 +245,7 @@ fn along_with(
         let samples = lebesgue(model.m) * base;
         (ev <= 0.1 * sw.tol && eg + samples <= sw.tol).then_some(ev.max(eg) + samples)
     };
-    let m0 = (8 * stroke.harmonics)
-        .next_power_of_two()
-        .clamp(32, MAX_SAMPLES);
+    let m0 = first_samples(stroke.harmonics, 32, MAX_SAMPLES);
     let fit = adaptive(stroke.period, width, m0, MAX_SAMPLES, sample, accept)?;
     Ok(fit.map(|(model, estimate)| AlongStroke { model, estimate }))
 }

@@ -25,7 +25,7 @@ use crate::fluid::resolution::SolverInfo;
 use crate::gait::{Gait, Stroke};
 use crate::mass::Rigid;
 use crate::model::Swimmer;
-use crate::quadrature::periodic::{adaptive, largest, lebesgue, Periodic};
+use crate::quadrature::periodic::{self, adaptive, largest, lebesgue, Periodic};
 use nalgebra::Vector3;
 
 /// The most samples per period (beyond it the solve per right-hand side is cheaper).
@@ -128,9 +128,9 @@ pub struct Tabulated<'a> {
 }
 
 impl Tabulated<'_> {
-    /// Which path serves the run and its size: `("along_stroke", m)`.
-    pub fn path(&self) -> (&'static str, usize) {
-        ("along_stroke", self.rows.model.m)
+    /// Which path serves the run, its size and its estimate: `("along_stroke", m, estimate)`.
+    pub fn path(&self) -> (&'static str, usize, f64) {
+        ("along_stroke", self.rows.model.m, self.rows.estimate)
     }
 }
 
@@ -153,11 +153,10 @@ impl Dynamics for Tabulated<'_> {
     }
 }
 
-/// The first number of samples for a stroke of `harmonics` harmonics: a band of at least
-/// four times its harmonics (the rows, nonlinear in the shape, hold its multiples), at least
-/// 16, a power of two; no estimate from samples can see content aliased onto the band.
+/// The first number of samples for a stroke of `harmonics` harmonics
+/// ([`periodic::first_samples`] from 16).
 pub fn first_samples(harmonics: usize) -> usize {
-    (8 * harmonics).next_power_of_two().clamp(16, MAX_SAMPLES)
+    periodic::first_samples(harmonics, 16, MAX_SAMPLES)
 }
 
 /// The tabulated swimmer for a run of `sw` under `gait` to `t_end`, where it pays: a Fourier

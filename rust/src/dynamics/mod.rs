@@ -49,9 +49,9 @@ pub trait Dynamics: Sync {
     ) {
         reconstruction(q, &(dynamic + geometric), u, dq);
     }
-    /// Writes `q'` for the state `q` and the shape rate `u`.
-    fn state_rhs(&self, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
-        let (dynamic, geometric) = self.velocity_parts(q, u)?;
+    /// Writes `q'` for the state `q` and the shape rate `u` at time `t` of the stroke.
+    fn state_rhs_at(&self, t: f64, q: &[f64], u: &[f64], dq: &mut [f64]) -> Result<()> {
+        let (dynamic, geometric) = self.velocity_parts_at(t, q, u)?;
         self.rhs_from_parts(q, &dynamic, &geometric, u, dq);
         Ok(())
     }
@@ -121,9 +121,7 @@ impl System for Driven<'_> {
 
     fn rhs(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
         let u = shape_rate(self.stroke, self.model.n_params(), t)?;
-        let (dynamic, geometric) = self.model.velocity_parts_at(t, q, &u)?;
-        self.model.rhs_from_parts(q, &dynamic, &geometric, &u, dq);
-        Ok(())
+        self.model.state_rhs_at(t, q, &u, dq)
     }
 }
 

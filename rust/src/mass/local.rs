@@ -158,14 +158,22 @@ fn key(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
 }
 
+/// The [`CHECKS`] off-grid check points in `[lo, hi]` (a Halton sequence in up to 3 axes).
+fn check_points(lo: &[f64], hi: &[f64]) -> Vec<Vec<f64>> {
+    const PRIMES: [usize; 3] = [2, 3, 5];
+    (1..=CHECKS)
+        .map(|i| {
+            (0..lo.len())
+                .map(|k| lo[k] + (hi[k] - lo[k]) * halton(i, PRIMES[k]))
+                .collect()
+        })
+        .collect()
+}
+
 /// The model against direct solves (value) and exact first derivatives at the check points.
 fn check(sw: &Swimmer, model: &ChebBox, lo: &[f64], hi: &[f64]) -> Result<bool> {
     let n = lo.len();
-    const PRIMES: [usize; 3] = [2, 3, 5];
-    for i in 1..=CHECKS {
-        let s: Vec<f64> = (0..n)
-            .map(|k| lo[k] + (hi[k] - lo[k]) * halton(i, PRIMES[k]))
-            .collect();
+    for s in check_points(lo, hi) {
         let jets = super::rigid_rows_jet(sw, &s)?;
         let mut value = vec![0.0; model.width];
         let mut grad = vec![0.0; n * model.width];
@@ -237,12 +245,8 @@ pub fn model_rows(model: &ChebBox, s: &[f64]) -> RowJets {
 /// this is within [`SECOND_TOL`] `solver_tol`.
 pub fn second_derivative_error(sw: &Swimmer, model: &ChebBox) -> Result<f64> {
     let n = model.lo.len();
-    const PRIMES: [usize; 3] = [2, 3, 5];
     let mut worst = 0.0f64;
-    for i in 1..=CHECKS {
-        let s: Vec<f64> = (0..n)
-            .map(|k| model.lo[k] + (model.hi[k] - model.lo[k]) * halton(i, PRIMES[k]))
-            .collect();
+    for s in check_points(&model.lo, &model.hi) {
         let exact = super::rigid_rows_to(sw, &s, 2)?;
         let got = model_rows2(model, &s);
         let scale = exact

@@ -422,7 +422,7 @@ pub fn simulate<'py>(
             Model::Closed(_) => None,
         };
         if let Some(t) = &tab {
-            path = (t.path().0, t.path().1, t.rows.estimate);
+            path = t.path();
         }
         let model: &dyn Dynamics = match &tab {
             Some(t) => t,
@@ -515,7 +515,7 @@ pub fn simulate_many<'py>(
     let paths: Vec<RowsPath> = tabs
         .iter()
         .map(|t| match (t, &m) {
-            (Some(t), _) => (t.path().0, t.path().1, t.rows.estimate),
+            (Some(t), _) => t.path(),
             (None, Model::Full(_)) => ("solve", 0, f64::NAN),
             (None, Model::Closed(_)) => ("closed_form", 0, f64::NAN),
         })

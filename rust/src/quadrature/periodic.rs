@@ -161,6 +161,14 @@ where
     }
 }
 
+/// The first number of samples for a stroke of `harmonics` harmonics: a band of at least
+/// four times its harmonics (a function nonlinear in the shape holds its multiples), at least
+/// `floor`, a power of two, at most `max_m`; no estimate from samples can see content aliased
+/// onto the band.
+pub fn first_samples(harmonics: usize, floor: usize, max_m: usize) -> usize {
+    (8 * harmonics).next_power_of_two().clamp(floor, max_m)
+}
+
 /// A bound of the Lebesgue constant of equispaced trigonometric interpolation at `m` points,
 /// `1 + (2/pi) ln m` (Zygmund, *Trigonometric Series*, ch. X): errors `<= e` in the samples
 /// give errors `<= lebesgue(m) e` between them.

@@ -17,9 +17,16 @@
 //! (a total or hyperbolic degree) was measured to save under a fifth of the terms at
 //! `solver_tol = 1e-12` while the summed dropped mass exceeded the tolerance. Evaluation is
 //! sum-factorised (contract the first, slowest axis, then the next, each with `T_j` and `T_j'`), value
-//! and gradient in about `2 prod (p_d + 1) width` multiply-adds, contiguous over `width`.
+//! and gradient in about `2 prod (p_d + 1) width` multiply-adds, contiguous over `width`. The
+//! first contraction, nearly all of them, is one matrix product of the coefficients (as laid
+//! out, a column-major `len x (p_0 + 1)` matrix) with the weights `[T_j, T_j']`, by faer's
+//! kernels (FMA where the CPU has it); it runs at about twice the rate of the plain loop.
 
 use crate::error::{Error, Result};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
+use std::borrow::Cow;
+use std::cell::RefCell;
 use std::f64::consts::PI;
 
 /// A Chebyshev interpolant of a `width`-vector function on `[lo, hi]`.
@@ -97,28 +104,53 @@ fn dct_axis(data: &mut [f64], p: usize, stride: usize) {
     }
 }
 
-/// `out[r] = sum_j w[j] a[j * len + r]`, `len = out.len()`: contracts the slowest axis of `a`
-/// (a streaming multiply-add over contiguous blocks).
-fn contract(a: &[f64], w: &[f64], out: &mut [f64]) {
-    out.fill(0.0);
-    for (wj, block) in w.iter().zip(a.chunks_exact(out.len())) {
-        for (x, y) in out.iter_mut().zip(block) {
-            *x += wj * y;
+/// Below this many entries of `a`, [`contract_into`] runs its own loop; from it, one
+/// matrix product (faer's kernels, picked at run time for the CPU: FMA where it has it).
+const PRODUCT_FROM: usize = 4096;
+
+/// Writes to `dst` (resized to `k * len`, block `i` for weight `i`)
+/// `dst[i * len + r] = sum_j ws[i][j] a[j * len + r]`, `len = a.len() / p`: contracts the
+/// slowest axis of `a` with each of the `k` weight vectors (of length `p`). That is the product
+/// `A W` of the `len x p` column-major `A` (`a` as laid out) and the `p x k` matrix `W` of the
+/// weights, one pass over `a` for all of them. Returns `len`.
+fn contract_into(a: &[f64], ws: &[&[f64]], dst: &mut Vec<f64>) -> usize {
+    let (k, p) = (ws.len(), ws.first().map_or(1, |w| w.len()));
+    let len = a.len() / p;
+    dst.resize(len * k, 0.0);
+    if a.len() < PRODUCT_FROM {
+        for (w, out) in ws.iter().zip(dst.chunks_exact_mut(len)) {
+            out.fill(0.0);
+            for (wj, block) in w.iter().zip(a.chunks_exact(len)) {
+                for (x, y) in out.iter_mut().zip(block) {
+                    *x += wj * y;
+                }
+            }
         }
+        return len;
     }
+    let weights: Vec<f64> = ws.concat();
+    matmul(
+        MatMut::from_column_major_slice_mut(&mut dst[..], len, k),
+        Accum::Replace,
+        MatRef::from_column_major_slice(a, len, p),
+        MatRef::from_column_major_slice(&weights, p, k),
+        1.0,
+        Par::Seq,
+    );
+    len
 }
 
-/// [`contract`] with two weight vectors in one pass over `a`: `out` with `w`, `dout` with `dw`.
-fn contract2(a: &[f64], w: &[f64], dw: &[f64], out: &mut [f64], dout: &mut [f64]) {
-    out.fill(0.0);
-    dout.fill(0.0);
-    let len = out.len();
-    for ((wj, dwj), block) in w.iter().zip(dw).zip(a.chunks_exact(len)) {
-        for ((x, y), z) in out.iter_mut().zip(dout.iter_mut()).zip(block) {
-            *x += wj * z;
-            *y += dwj * z;
-        }
-    }
+/// [`contract_into`] into fresh vectors, one per weight.
+fn contract_all(a: &[f64], ws: &[&[f64]]) -> Vec<Vec<f64>> {
+    let mut dst = vec![];
+    let len = contract_into(a, ws, &mut dst);
+    dst.chunks_exact(len.max(1)).map(<[f64]>::to_vec).collect()
+}
+
+thread_local! {
+    /// The first axis's contraction, the large one, reused across evaluations on a thread
+    /// (no allocation, no page faults per point).
+    static FIRST: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
 impl ChebBox {
@@ -253,37 +285,45 @@ impl ChebBox {
     /// of [`ChebBox::eval`] carrying every derivative multi-index of order at most two.
     pub fn eval2(&self, s: &[f64], value: &mut [f64], grad: &mut [f64], hess: &mut [f64]) {
         let (n, w) = (self.lo.len(), self.width);
-        // (derivative count per axis so far, partially contracted array)
-        let mut parts: Vec<(Vec<u8>, Vec<f64>)> = vec![(vec![0; n], self.coef.clone())];
-        let mut len = self.coef.len();
-        for d in 0..n {
-            let basis = self.basis2(d, s[d]);
-            len /= self.degrees[d] + 1;
-            let mut next = Vec::with_capacity(parts.len() * 2);
+        FIRST.with(|cell| {
+            let mut first = cell.borrow_mut();
+            let basis = self.basis2(0, s[0]);
+            let len = contract_into(&self.coef, &[&basis[0], &basis[1], &basis[2]], &mut first);
+            // (derivative count per axis so far, partially contracted array)
+            let mut parts: Vec<(Vec<u8>, Cow<'_, [f64]>)> = (0..3)
+                .map(|k| {
+                    let mut m = vec![0; n];
+                    m[0] = k as u8;
+                    (m, Cow::Borrowed(&first[k * len..(k + 1) * len]))
+                })
+                .collect();
+            for d in 1..n {
+                let basis = self.basis2(d, s[d]);
+                let mut next = Vec::with_capacity(parts.len() * 2);
+                for (m, a) in &parts {
+                    let order = m.iter().sum::<u8>() as usize;
+                    let ws: Vec<&[f64]> = basis[..3 - order].iter().map(|b| &b[..]).collect();
+                    for (k, out) in contract_all(a, &ws).into_iter().enumerate() {
+                        let mut mk = m.clone();
+                        mk[d] += k as u8;
+                        next.push((mk, Cow::Owned(out)));
+                    }
+                }
+                parts = next;
+            }
             for (m, a) in &parts {
-                let order: u8 = m.iter().sum();
-                for (k, b) in basis.iter().enumerate().take(3 - order as usize) {
-                    let mut out = vec![0.0; len];
-                    contract(a, b, &mut out);
-                    let mut mk = m.clone();
-                    mk[d] += k as u8;
-                    next.push((mk, out));
+                let axes: Vec<usize> = (0..n).flat_map(|k| vec![k; m[k] as usize]).collect();
+                match axes[..] {
+                    [] => value[..w].copy_from_slice(a),
+                    [k] => grad[k * w..(k + 1) * w].copy_from_slice(a),
+                    [k, l] => {
+                        hess[(k * n + l) * w..(k * n + l + 1) * w].copy_from_slice(a);
+                        hess[(l * n + k) * w..(l * n + k + 1) * w].copy_from_slice(a);
+                    }
+                    _ => {}
                 }
             }
-            parts = next;
-        }
-        for (m, a) in &parts {
-            let axes: Vec<usize> = (0..n).flat_map(|k| vec![k; m[k] as usize]).collect();
-            match axes[..] {
-                [] => value[..w].copy_from_slice(a),
-                [k] => grad[k * w..(k + 1) * w].copy_from_slice(a),
-                [k, l] => {
-                    hess[(k * n + l) * w..(k * n + l + 1) * w].copy_from_slice(a);
-                    hess[(l * n + k) * w..(l * n + k + 1) * w].copy_from_slice(a);
-                }
-                _ => {}
-            }
-        }
+        });
     }
 
     /// The value (`width`) and, with `grad`, the gradient (`n` blocks of `width`, `d/ds_k`) at
@@ -291,38 +331,44 @@ impl ChebBox {
     pub fn eval(&self, s: &[f64], value: &mut [f64], grad: Option<&mut [f64]>) {
         let (n, w) = (self.lo.len(), self.width);
         let want_grad = grad.is_some();
-        // parts[0] is the value, parts[1 + k] the derivative along axis k, as the axes from the
-        // first (slowest) up to the current one are contracted
-        let mut len = self.coef.len();
-        let mut parts: Vec<Option<Vec<f64>>> = vec![None; n + 1];
-        for d in 0..n {
-            let (t, dt) = self.basis(d, s[d]);
-            len /= self.degrees[d] + 1;
-            let mut next: Vec<Option<Vec<f64>>> = vec![None; n + 1];
-            let src0 = parts[0].as_deref().unwrap_or(&self.coef);
-            let mut out = vec![0.0; len];
+        FIRST.with(|cell| {
+            let mut first = cell.borrow_mut();
+            let (t, dt) = self.basis(0, s[0]);
+            let weights: &[&[f64]] = if want_grad { &[&t, &dt] } else { &[&t] };
+            let len = contract_into(&self.coef, weights, &mut first);
+            // parts[0] is the value, parts[1 + k] the derivative along axis k, as the axes
+            // from the first (slowest) up to the current one are contracted
+            let mut parts: Vec<Option<Cow<'_, [f64]>>> = vec![None; n + 1];
+            parts[0] = Some(Cow::Borrowed(&first[..len]));
             if want_grad {
-                let mut g = vec![0.0; len];
-                contract2(src0, &t, &dt, &mut out, &mut g);
-                next[1 + d] = Some(g);
-                for k in 0..d {
-                    let src = parts[1 + k].as_deref().expect("contracted above");
-                    let mut g = vec![0.0; len];
-                    contract(src, &t, &mut g);
-                    next[1 + k] = Some(g);
+                parts[1] = Some(Cow::Borrowed(&first[len..2 * len]));
+            }
+            for d in 1..n {
+                let (t, dt) = self.basis(d, s[d]);
+                let mut next: Vec<Option<Cow<'_, [f64]>>> = vec![None; n + 1];
+                let src0 = parts[0].as_deref().expect("contracted above");
+                if want_grad {
+                    let [out, g]: [Vec<f64>; 2] = contract_all(src0, &[&t, &dt])
+                        .try_into()
+                        .expect("two weights, two outputs");
+                    next[0] = Some(Cow::Owned(out));
+                    next[1 + d] = Some(Cow::Owned(g));
+                    for k in 0..d {
+                        let src = parts[1 + k].as_deref().expect("contracted above");
+                        next[1 + k] = contract_all(src, &[&t]).pop().map(Cow::Owned);
+                    }
+                } else {
+                    next[0] = contract_all(src0, &[&t]).pop().map(Cow::Owned);
                 }
-            } else {
-                contract(src0, &t, &mut out);
+                parts = next;
             }
-            next[0] = Some(out);
-            parts = next;
-        }
-        value[..w].copy_from_slice(parts[0].as_deref().expect("n >= 1"));
-        if let Some(g) = grad {
-            for k in 0..n {
-                g[k * w..(k + 1) * w].copy_from_slice(parts[1 + k].as_deref().expect("n >= 1"));
+            value[..w].copy_from_slice(parts[0].as_deref().expect("n >= 1"));
+            if let Some(g) = grad {
+                for k in 0..n {
+                    g[k * w..(k + 1) * w].copy_from_slice(parts[1 + k].as_deref().expect("n >= 1"));
+                }
             }
-        }
+        });
     }
 }
 

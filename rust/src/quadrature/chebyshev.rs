@@ -377,6 +377,34 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_product_contraction_equals_the_plain_sum() {
+        // a 17 x 5202 block (the box's first axis) through the product, against the plain
+        // sum of w_j a_j in order, to rounding relative to the sum of the magnitudes
+        let (p, len) = (17usize, 5202usize);
+        let a: Vec<f64> = (0..p * len)
+            .map(|i| ((i * 7919) % 1009) as f64 / 1009.0 - 0.5)
+            .collect();
+        let w: Vec<f64> = (0..p).map(|j| (0.3 * j as f64).cos()).collect();
+        let dw: Vec<f64> = (0..p).map(|j| j as f64 * (0.3 * j as f64).sin()).collect();
+        assert!(a.len() >= PRODUCT_FROM);
+        let mut dst = vec![];
+        assert_eq!(contract_into(&a, &[&w, &dw], &mut dst), len);
+        for (k, wt) in [&w, &dw].iter().enumerate() {
+            for r in (0..len).step_by(97) {
+                let want: f64 = (0..p).map(|j| wt[j] * a[j * len + r]).sum();
+                let scale: f64 = (0..p).map(|j| (wt[j] * a[j * len + r]).abs()).sum();
+                assert!((dst[k * len + r] - want).abs() <= 1e-15 * scale.max(1.0));
+            }
+        }
+        // below the threshold the loop serves, with the same layout
+        let small = &a[..p * 100];
+        let mut dst2 = vec![];
+        assert_eq!(contract_into(small, &[&w], &mut dst2), 100);
+        let want: f64 = (0..p).map(|j| w[j] * small[j * 100 + 7]).sum();
+        assert!((dst2[7] - want).abs() < 1e-14);
+    }
+
+    #[test]
     fn an_analytic_function_and_its_gradient_converge_geometrically() {
         // f(x, y, z) = 1 / (3 - x - y z), analytic near [-1, 1]^2 x [0, 1]
         let f = |x: &[f64]| 1.0 / (3.0 - x[0] - x[1] * x[2]);

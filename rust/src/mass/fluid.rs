@@ -13,6 +13,7 @@
 
 use super::body::{body_rows, rows_by_passes};
 use super::mass_form_into;
+use super::multi::{Assemble, Passes};
 use super::Swimmer;
 use crate::dual::{Dual, HyperDual};
 use crate::error::{Error, Result};
@@ -358,36 +359,59 @@ pub fn rigid_rows_to(sw: &Swimmer, s: &[f64], order: usize) -> Result<RowJets> {
 }
 
 /// The rigid rows and their derivatives at `nodes` nodes, by implicit differentiation of the
-/// swimmer's Nyström solver.
+/// swimmer's Nyström solver; the derivative systems from one multi-direction pass where it
+/// applies ([`Passes`]), else one pass per direction or pair.
 fn rows_at(sw: &Swimmer, s: &[f64], order: usize, nodes: usize) -> Result<RowJets> {
     let n = sw.n_params();
-    match (sw.solver, &sw.shape) {
-        (SolverKind::Star, Shape::Radial(f)) => {
-            let g = grid(nodes)?;
-            let value = star::rigid_system(&g, &Polar::of_radial(f, s, &g))?;
-            differentiated_rows(
-                sw,
-                &value,
-                n,
-                order,
-                |k| star::rigid_system(&g, &Polar::of_radial(f, &implicit::seed_dual(s, k), &g)),
-                |k, l| {
-                    let sk = implicit::seed_hyper(s, k, l);
-                    star::rigid_system(&g, &Polar::of_radial(f, &sk, &g))
-                },
-            )
-        }
-        _ => {
+    let asm = match (sw.solver, &sw.shape) {
+        (SolverKind::Star, Shape::Radial(f)) => Assembler {
+            sw,
+            nodes,
+            star: Some((f, grid(nodes)?)),
+        },
+        _ => Assembler {
+            sw,
+            nodes,
+            star: None,
+        },
+    };
+    let value = match &asm.star {
+        Some((f, g)) => star::rigid_system(g, &Polar::of_radial(f, s, g))?,
+        None => {
             let b = sw.shape.samples(s, nodes);
-            let value = bie::system(&b, &velocity_fields(&b))?;
-            differentiated_rows(
-                sw,
-                &value,
-                n,
-                order,
-                |k| bie_system_t(sw, &implicit::seed_dual(s, k), nodes),
-                |k, l| bie_system_t(sw, &implicit::seed_hyper(s, k, l), nodes),
-            )
+            bie::system(&b, &velocity_fields(&b))?
+        }
+    };
+    let passes = Passes::new(&asm, s, order, value.m)?;
+    differentiated_rows(
+        sw,
+        &value,
+        n,
+        order,
+        |k| match passes.as_ref().and_then(|p| p.dual(k)) {
+            Some(sys) => Ok(sys),
+            None => asm.system(&implicit::seed_dual(s, k)),
+        },
+        |k, l| match passes.as_ref().and_then(|p| p.hyper(k, l, n)) {
+            Some(sys) => Ok(sys),
+            None => asm.system(&implicit::seed_hyper(s, k, l)),
+        },
+    )
+}
+
+/// The swimmer's Nyström system at `nodes` nodes over any scalar: the star system of a radial
+/// shape (`star`, with its grid), else the general one.
+struct Assembler<'a> {
+    sw: &'a Swimmer,
+    nodes: usize,
+    star: Option<(&'a Radial, std::sync::Arc<crate::quadrature::grid::Grid>)>,
+}
+
+impl Assemble for Assembler<'_> {
+    fn system<T: Scalar>(&self, s: &[T]) -> Result<System<T>> {
+        match &self.star {
+            Some((f, g)) => star::rigid_system(g, &Polar::of_radial(f, s, g)),
+            None => bie_system_t(self.sw, s, self.nodes),
         }
     }
 }

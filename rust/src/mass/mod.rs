@@ -13,6 +13,7 @@ pub mod body;
 pub mod fluid;
 pub mod jets;
 pub mod local;
+pub mod multi;
 pub mod taylor;
 
 pub use body::add_body_form;

@@ -314,6 +314,7 @@ pub(crate) fn fluid_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<(RowJe
         return Ok((rows, spectral_info(f.m, sw.tol)));
     }
     let body = body_rows(sw, s, order)?;
+    let mut previous: Option<(usize, RowJets)> = None;
     let method = if sw.solver == SolverKind::Star {
         "star"
     } else {
@@ -333,7 +334,12 @@ pub(crate) fn fluid_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<(RowJe
             let bytes = memory::nystrom_bytes(nodes, scalar, d);
             let _mem = memory::reserve("the differentiated exterior solve", nodes, bytes)?;
             let fine = rows_at(sw, s, order, nodes)?;
-            let half = rows_at(sw, s, order, nodes / 2)?;
+            // a level at twice the last one compares with the last one's rows (the same solve)
+            let half = match previous.take() {
+                Some((n, rows)) if 2 * n == nodes => rows,
+                _ => rows_at(sw, s, order, nodes / 2)?,
+            };
+            previous = Some((nodes, fine.clone()));
             let m = Measured {
                 safety: safety(sw),
                 constant: 100f64.powi(1 + order as i32),

@@ -350,6 +350,7 @@ pub fn rigid_row_jets(
         _ => {
             let space = JetSpace::new(n, order);
             let st = strip(sw, s);
+            let mut previous: Option<(usize, Vec<Vec<f64>>)> = None;
             let method = if sw.solver == SolverKind::Star {
                 "star"
             } else {
@@ -368,7 +369,12 @@ pub fn rigid_row_jets(
                     let bytes = memory::nystrom_bytes(nodes, scalar, d);
                     let _mem = memory::reserve("the differentiated exterior solve", nodes, bytes)?;
                     let fine = nystrom_jet_at(sw, s, order, nodes)?;
-                    let half = nystrom_jet_at(sw, s, order, nodes / 2)?;
+                    // a level at twice the last one compares with the last one's jets
+                    let half = match previous.take() {
+                        Some((n, jets)) if 2 * n == nodes => jets,
+                        _ => nystrom_jet_at(sw, s, order, nodes / 2)?,
+                    };
+                    previous = Some((nodes, fine.clone()));
                     // the degree whose estimate is largest sets the level's measurement
                     let mut worst = (f64::NEG_INFINITY, Measured::half(0.0));
                     let mut est = Vec::with_capacity(order + 1);

@@ -2,9 +2,13 @@
 //!
 //! A [`Dual`] `v + d e` with `e^2 = 0` carries one directional derivative; a [`HyperDual`]
 //! `v + a e1 + b e2 + c e1 e2` with `e1^2 = e2^2 = 0` carries two first derivatives and the mixed
-//! second derivative. Both implement [`Scalar`], so the spectral solver and the body integrals,
-//! written once over a `Scalar`, give the derivatives of the mass matrices with respect to the
-//! shape exactly (to rounding), with no step size to choose.
+//! second derivative. [`Duals`] and [`Hypers`] carry every direction at once (the `N` first
+//! derivatives, and the `N (N + 1) / 2` second ones), so that one pass through generic code
+//! replaces a pass per direction or pair; their arithmetic is that of [`Dual`] and
+//! [`HyperDual`] operation for operation, so the results agree bitwise. All implement
+//! [`Scalar`], so the spectral solver and the body integrals, written once over a `Scalar`,
+//! give the derivatives of the mass matrices with respect to the shape exactly (to rounding),
+//! with no step size to choose.
 
 use crate::scalar::Scalar;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -231,17 +235,6 @@ pub struct Duals<const N: usize> {
     pub d: [f64; N],
 }
 
-impl<const N: usize> Duals<N> {
-    /// `f(self)` for a scalar function with value `f0` and derivative `f1`.
-    #[inline]
-    fn chain(self, f0: f64, f1: f64) -> Self {
-        Duals {
-            v: f0,
-            d: self.d.map(|x| f1 * x),
-        }
-    }
-}
-
 impl<const N: usize> Add for Duals<N> {
     type Output = Self;
     #[inline]
@@ -323,12 +316,19 @@ impl<const N: usize> Scalar for Duals<N> {
     fn value(self) -> f64 {
         self.v
     }
+    // as Dual's, operation for operation (bitwise the same derivatives)
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
-        self.chain(r, 0.5 / r)
+        Duals {
+            v: r,
+            d: self.d.map(|x| x / (2.0 * r)),
+        }
     }
     fn ln(self) -> Self {
-        self.chain(self.v.ln(), 1.0 / self.v)
+        Duals {
+            v: self.v.ln(),
+            d: self.d.map(|x| x / self.v),
+        }
     }
 }
 
@@ -345,9 +345,19 @@ pub struct Hypers<const N: usize, const H: usize> {
     pub h: [f64; H],
 }
 
+/// The index of the pair `(k, l)`, `k <= l`, of `n` directions in the upper triangle taken row
+/// by row: the order of [`Hypers::h`].
+pub const fn pair_index(k: usize, l: usize, n: usize) -> usize {
+    k * n - k * (k + 1) / 2 + l
+}
+
 impl<const N: usize, const H: usize> Hypers<N, H> {
     /// The pairs `(k, l)`, `k <= l`, in the order of [`Hypers::h`].
-    pub const fn pairs() -> [(usize, usize); H] {
+    pub const PAIRS: [(usize, usize); H] = Self::pairs();
+
+    /// The pairs, computed (`H` must be `N (N + 1) / 2`: checked when compiled).
+    const fn pairs() -> [(usize, usize); H] {
+        assert!(H == N * (N + 1) / 2, "H must be N (N + 1) / 2");
         let mut out = [(0, 0); H];
         let (mut k, mut l, mut i) = (0, 0, 0);
         while i < H {
@@ -364,13 +374,13 @@ impl<const N: usize, const H: usize> Hypers<N, H> {
 
     /// The index of `(k, l)` (`k <= l`) in [`Hypers::h`].
     pub const fn pair(k: usize, l: usize) -> usize {
-        k * N - k * (k + 1) / 2 + l
+        pair_index(k, l, N)
     }
 
     /// `f(self)` for a scalar function with value `f0` and derivatives `f1`, `f2`.
     #[inline]
     fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
-        let p = Self::pairs();
+        let p = Self::PAIRS;
         Hypers {
             v: f0,
             d: self.d.map(|x| f1 * x),
@@ -410,7 +420,7 @@ impl<const N: usize, const H: usize> Mul for Hypers<N, H> {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
-        let p = Self::pairs();
+        let p = Self::PAIRS;
         Hypers {
             v: self.v * o.v,
             d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]),
@@ -530,7 +540,7 @@ mod tests {
             d: std::array::from_fn(|k| if j == k { 1.0 } else { 0.0 }),
             h: [0.0; 6],
         }));
-        assert_eq!(Hypers::<3, 6>::pairs()[Hypers::<3, 6>::pair(1, 2)], (1, 2));
+        assert_eq!(Hypers::<3, 6>::PAIRS[Hypers::<3, 6>::pair(1, 2)], (1, 2));
         for k in 0..3 {
             let one = g(&seed(k));
             assert!((multi.d[k] - one.d).abs() <= 1e-15 * one.d.abs().max(1.0));

@@ -336,7 +336,7 @@ pub(crate) fn fluid_rows(sw: &Swimmer, s: &[f64], order: usize) -> Result<(RowJe
             let fine = rows_at(sw, s, order, nodes)?;
             // a level at twice the last one compares with the last one's rows (the same solve)
             let half = match previous.take() {
-                Some((n, rows)) if 2 * n == nodes => rows,
+                Some((last, rows)) if 2 * last == nodes => rows,
                 _ => rows_at(sw, s, order, nodes / 2)?,
             };
             previous = Some((nodes, fine.clone()));

@@ -371,7 +371,7 @@ pub fn rigid_row_jets(
                     let fine = nystrom_jet_at(sw, s, order, nodes)?;
                     // a level at twice the last one compares with the last one's jets
                     let half = match previous.take() {
-                        Some((n, jets)) if 2 * n == nodes => jets,
+                        Some((last, jets)) if 2 * last == nodes => jets,
                         _ => nystrom_jet_at(sw, s, order, nodes / 2)?,
                     };
                     previous = Some((nodes, fine.clone()));

@@ -8,18 +8,19 @@
 //! one assembly with wider arithmetic. For up to [`MAX_DIRECTIONS`] parameters and systems
 //! within [`MAX_BYTES`]; beyond, the caller keeps its passes.
 
-use crate::dual::{Dual, Duals, HyperDual, Hypers};
+use crate::dual::{pair_index, Dual, Duals, HyperDual, Hypers};
 use crate::error::{Error, Result};
 use crate::fluid::implicit::System;
 use crate::memory::{self, Reservation};
 use crate::scalar::Scalar;
+use std::cell::RefCell;
 
 /// The most shape parameters served by one pass (the radial families' modes; beyond, the
 /// per-direction passes).
 pub const MAX_DIRECTIONS: usize = 4;
 
-/// The largest multi-direction matrix assembled at once (bytes); larger systems keep the
-/// per-direction passes, whose memory is that of one [`HyperDual`] system.
+/// The largest memory the one pass takes (bytes: the wide system and its split systems);
+/// larger systems keep the per-direction passes, which assemble one system at a time.
 pub const MAX_BYTES: usize = 64 << 20;
 
 /// Something that assembles the Nyström system over any scalar at a shape.
@@ -31,14 +32,15 @@ pub trait Assemble {
 /// The derivative systems a pass list needs, from one multi-direction assembly: at order 1
 /// the `n` [`Dual`] systems (`d/ds_k`), at order 2 the [`HyperDual`] systems of the pairs
 /// `k <= l` (row by row of the upper triangle). They hold their memory's reservation.
+/// Each system is handed out once, by move ([`Passes::dual`], [`Passes::hyper`]).
 pub struct Passes {
     systems: Systems,
     _mem: Reservation,
 }
 
 enum Systems {
-    First(Vec<System<Dual>>),
-    Second(Vec<System<HyperDual>>),
+    First(RefCell<Vec<Option<System<Dual>>>>),
+    Second(RefCell<Vec<Option<System<HyperDual>>>>),
 }
 
 impl Passes {
@@ -68,38 +70,49 @@ impl Passes {
             Err(Error::Memory(_)) => return Ok(None),
             Err(e) => return Err(e),
         };
+        let one =
+            |v: Vec<System<Dual>>| Systems::First(RefCell::new(v.into_iter().map(Some).collect()));
+        let two = |v: Vec<System<HyperDual>>| {
+            Systems::Second(RefCell::new(v.into_iter().map(Some).collect()))
+        };
         let systems = match (order, n) {
-            (1, 1) => Systems::First(first::<1>(asm, s)?),
-            (1, 2) => Systems::First(first::<2>(asm, s)?),
-            (1, 3) => Systems::First(first::<3>(asm, s)?),
-            (1, _) => Systems::First(first::<4>(asm, s)?),
-            (_, 1) => Systems::Second(second::<1, 1>(asm, s)?),
-            (_, 2) => Systems::Second(second::<2, 3>(asm, s)?),
-            (_, 3) => Systems::Second(second::<3, 6>(asm, s)?),
-            _ => Systems::Second(second::<4, 10>(asm, s)?),
+            (1, 1) => one(first::<1>(asm, s)?),
+            (1, 2) => one(first::<2>(asm, s)?),
+            (1, 3) => one(first::<3>(asm, s)?),
+            (1, 4) => one(first::<4>(asm, s)?),
+            (2, 1) => two(second::<1, 1>(asm, s)?),
+            (2, 2) => two(second::<2, 3>(asm, s)?),
+            (2, 3) => two(second::<3, 6>(asm, s)?),
+            (2, 4) => two(second::<4, 10>(asm, s)?),
+            _ => return Ok(None),
         };
         Ok(Some(Passes { systems, _mem: mem }))
     }
 
-    /// The [`Dual`] system along `k` (order 1).
+    /// The [`Dual`] system along `k` (order 1), once (`None` after, or at order 2).
     pub fn dual(&self, k: usize) -> Option<System<Dual>> {
         match &self.systems {
-            Systems::First(v) => v.get(k).cloned(),
+            Systems::First(v) => v.borrow_mut().get_mut(k).and_then(Option::take),
             Systems::Second(_) => None,
         }
     }
 
-    /// The [`HyperDual`] system of the pair `(k, l)`, `k <= l`, of `n` parameters (order 2).
+    /// The [`HyperDual`] system of the pair `(k, l)`, `k <= l`, of `n` parameters (order 2),
+    /// once (`None` after, or at order 1).
     pub fn hyper(&self, k: usize, l: usize, n: usize) -> Option<System<HyperDual>> {
         match &self.systems {
-            Systems::Second(v) => v.get(k * n - k * (k + 1) / 2 + l).cloned(),
+            Systems::Second(v) => v
+                .borrow_mut()
+                .get_mut(pair_index(k, l, n))
+                .and_then(Option::take),
             Systems::First(_) => None,
         }
     }
 }
 
-/// `s` seeded along every direction: `d_k s_j = delta_jk`.
+/// `s` seeded along every direction: `d_k s_j = delta_jk` (`s` has `N` parameters).
 fn seed_first<const N: usize>(s: &[f64]) -> Vec<Duals<N>> {
+    debug_assert_eq!(s.len(), N);
     (0..N)
         .map(|j| Duals {
             v: s[j],
@@ -108,6 +121,7 @@ fn seed_first<const N: usize>(s: &[f64]) -> Vec<Duals<N>> {
         .collect()
 }
 
+/// The `N` [`Dual`] systems `d/ds_k` from one assembly on [`Duals`].
 fn first<const N: usize>(asm: &impl Assemble, s: &[f64]) -> Result<Vec<System<Dual>>> {
     let sys = asm.system(&seed_first::<N>(s))?;
     Ok((0..N)
@@ -115,6 +129,7 @@ fn first<const N: usize>(asm: &impl Assemble, s: &[f64]) -> Result<Vec<System<Du
         .collect())
 }
 
+/// The [`HyperDual`] systems of the `H` pairs `k <= l` from one assembly on [`Hypers`].
 fn second<const N: usize, const H: usize>(
     asm: &impl Assemble,
     s: &[f64],
@@ -128,7 +143,7 @@ fn second<const N: usize, const H: usize>(
         })
         .collect();
     let sys = asm.system(&x)?;
-    Ok(Hypers::<N, H>::pairs()
+    Ok(Hypers::<N, H>::PAIRS
         .iter()
         .enumerate()
         .map(|(i, &(k, l))| {
@@ -222,7 +237,7 @@ mod tests {
                     let want = Toy.system(&seed_hyper(&s, k, l)).unwrap();
                     let got = second.hyper(k, l, n).unwrap();
                     let e = close(&got, &want, |x| vec![x.v, x.a, x.b, x.c]);
-                    assert!(e < 1e-14, "n={n} ({k}, {l}): {e}");
+                    assert_eq!(e, 0.0, "n={n} ({k}, {l}): {e}");
                 }
             }
             assert!(first.hyper(0, 0, n).is_none() && second.dual(0).is_none());

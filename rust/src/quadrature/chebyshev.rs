@@ -149,7 +149,9 @@ fn contract_all(a: &[f64], ws: &[&[f64]]) -> Vec<Vec<f64>> {
 
 thread_local! {
     /// The first axis's contraction, the large one, reused across evaluations on a thread
-    /// (no allocation, no page faults per point).
+    /// (its buffer is not allocated and faulted in again per point). Borrowed for the whole
+    /// of an evaluation: nothing inside may run rayon work (the product is `Par::Seq`), which
+    /// could steal another evaluation onto this thread while it is borrowed.
     static FIRST: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
@@ -393,7 +395,9 @@ mod tests {
             for r in (0..len).step_by(97) {
                 let want: f64 = (0..p).map(|j| wt[j] * a[j * len + r]).sum();
                 let scale: f64 = (0..p).map(|j| (wt[j] * a[j * len + r]).abs()).sum();
-                assert!((dst[k * len + r] - want).abs() <= 1e-15 * scale.max(1.0));
+                // two summation orders of p terms differ by at most about 2 p eps of the scale
+                let tol = 2.0 * p as f64 * f64::EPSILON * scale.max(1.0);
+                assert!((dst[k * len + r] - want).abs() <= tol);
             }
         }
         // below the threshold the loop serves, with the same layout

@@ -262,7 +262,12 @@ class _Start:
             theta = xk * scale
             eta = seen.get(theta.tobytes())
             if eta is None:  # not the last point evaluated (SLSQP's line search went on)
-                eta = eff(theta)[0] if outer.ok(theta) else float("nan")
+                eta = float("nan")
+                if outer.ok(theta):
+                    try:
+                        eta = eff(theta)[0]
+                    except (_core.SolverError, _core.IntegrationError):
+                        pass  # a stroke the objective would have walled off: reported as nan
             if self.monitor.report(
                 f"order {order}, efficiency {eta:.4g}",
                 x=theta,

@@ -11,7 +11,7 @@
 //! It pays when `m` is below the integrator's right-hand sides (hundreds at rtol 1e-10).
 
 use super::{mat3, FourierStroke, Jet, RigidJet};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::fluid::resolution::SolverInfo;
 use crate::mass::taylor::RigidTaylor;
 use crate::model::Swimmer;
@@ -185,13 +185,27 @@ pub fn local_model(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Arc<Ch
 }
 
 /// The model of the rigid rows and their first shape derivatives along `stroke` (module docs),
-/// or `None` when [`MAX_SAMPLES`] samples do not meet the estimate.
+/// or `None` when [`MAX_SAMPLES`] samples do not meet the estimate. A sample that cannot be
+/// solved to the tighter tolerance (a shape near the edge whose solve hits the rounding floor
+/// or the node limit at `solver_tol / 8`) raises, saying so and what to do: the solve per
+/// right-hand side at that resolution would cost minutes per stroke.
 pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<AlongStroke>> {
     // solved to solver_tol / 8: the interpolant may amplify the samples' errors by its
     // Lebesgue constant between them (as for the strokes, `dynamics::along`)
     let tight = crate::dynamics::along::tighter(sw);
     along_with(sw, stroke, tight.tol, |s| {
         crate::mass::rigid_rows_jet(&tight, s)
+    })
+    .map_err(|e| match e {
+        Error::Solver(msg) => Error::Solver(format!(
+            "the model along the stroke solves its samples to solver_tol/{} = {:.1e} (the \
+             interpolant between them may amplify their errors), and a sample cannot be: \
+             {msg}; raise solver_tol, or pass local=False for a solve at every right-hand \
+             side (slow at this resolution)",
+            crate::dynamics::along::SAMPLE_TOL,
+            tight.tol
+        )),
+        other => other,
     })
 }
 

@@ -35,26 +35,31 @@ pub struct HyperDual {
     pub c: f64,
 }
 
+/// `+=`, `-=`, `*=` from `+`, `-`, `*`, for a type with optional generics:
+/// `assign_ops!(Dual)`, `assign_ops!([const N: usize] Duals<N>)`.
 macro_rules! assign_ops {
-    ($t:ty) => {
-        impl AddAssign for $t {
+    ([$($g:tt)*] $t:ty) => {
+        impl<$($g)*> AddAssign for $t {
             #[inline]
             fn add_assign(&mut self, o: Self) {
                 *self = *self + o;
             }
         }
-        impl SubAssign for $t {
+        impl<$($g)*> SubAssign for $t {
             #[inline]
             fn sub_assign(&mut self, o: Self) {
                 *self = *self - o;
             }
         }
-        impl MulAssign for $t {
+        impl<$($g)*> MulAssign for $t {
             #[inline]
             fn mul_assign(&mut self, o: Self) {
                 *self = *self * o;
             }
         }
+    };
+    ($t:ty) => {
+        assign_ops!([] $t);
     };
 }
 
@@ -290,24 +295,7 @@ impl<const N: usize> Neg for Duals<N> {
         }
     }
 }
-impl<const N: usize> AddAssign for Duals<N> {
-    #[inline]
-    fn add_assign(&mut self, o: Self) {
-        *self = *self + o;
-    }
-}
-impl<const N: usize> SubAssign for Duals<N> {
-    #[inline]
-    fn sub_assign(&mut self, o: Self) {
-        *self = *self - o;
-    }
-}
-impl<const N: usize> MulAssign for Duals<N> {
-    #[inline]
-    fn mul_assign(&mut self, o: Self) {
-        *self = *self * o;
-    }
-}
+assign_ops!([const N: usize] Duals<N>);
 
 impl<const N: usize> Scalar for Duals<N> {
     fn from_f64(x: f64) -> Self {
@@ -450,24 +438,7 @@ impl<const N: usize, const H: usize> Neg for Hypers<N, H> {
         }
     }
 }
-impl<const N: usize, const H: usize> AddAssign for Hypers<N, H> {
-    #[inline]
-    fn add_assign(&mut self, o: Self) {
-        *self = *self + o;
-    }
-}
-impl<const N: usize, const H: usize> SubAssign for Hypers<N, H> {
-    #[inline]
-    fn sub_assign(&mut self, o: Self) {
-        *self = *self - o;
-    }
-}
-impl<const N: usize, const H: usize> MulAssign for Hypers<N, H> {
-    #[inline]
-    fn mul_assign(&mut self, o: Self) {
-        *self = *self * o;
-    }
-}
+assign_ops!([const N: usize, const H: usize] Hypers<N, H>);
 
 impl<const N: usize, const H: usize> Scalar for Hypers<N, H> {
     fn from_f64(x: f64) -> Self {

@@ -63,6 +63,20 @@ macro_rules! assign_ops {
     };
 }
 
+/// `sqrt` and its first two derivatives at `v`, for the second-order chain rule of
+/// [`HyperDual`] and [`Hypers`].
+#[inline]
+fn sqrt_taylor(v: f64) -> (f64, f64, f64) {
+    let r = v.sqrt();
+    (r, 0.5 / r, -0.25 / (r * v))
+}
+
+/// `ln` and its first two derivatives at `v` (as [`sqrt_taylor`]).
+#[inline]
+fn ln_taylor(v: f64) -> (f64, f64, f64) {
+    (v.ln(), 1.0 / v, -1.0 / (v * v))
+}
+
 impl Add for Dual {
     type Output = Self;
     #[inline]
@@ -221,11 +235,12 @@ impl Scalar for HyperDual {
         self.v
     }
     fn sqrt(self) -> Self {
-        let r = self.v.sqrt();
-        self.chain(r, 0.5 / r, -0.25 / (r * self.v))
+        let (f0, f1, f2) = sqrt_taylor(self.v);
+        self.chain(f0, f1, f2)
     }
     fn ln(self) -> Self {
-        self.chain(self.v.ln(), 1.0 / self.v, -1.0 / (self.v * self.v))
+        let (f0, f1, f2) = ln_taylor(self.v);
+        self.chain(f0, f1, f2)
     }
 }
 
@@ -452,11 +467,12 @@ impl<const N: usize, const H: usize> Scalar for Hypers<N, H> {
         self.v
     }
     fn sqrt(self) -> Self {
-        let r = self.v.sqrt();
-        self.chain(r, 0.5 / r, -0.25 / (r * self.v))
+        let (f0, f1, f2) = sqrt_taylor(self.v);
+        self.chain(f0, f1, f2)
     }
     fn ln(self) -> Self {
-        self.chain(self.v.ln(), 1.0 / self.v, -1.0 / (self.v * self.v))
+        let (f0, f1, f2) = ln_taylor(self.v);
+        self.chain(f0, f1, f2)
     }
 }
 

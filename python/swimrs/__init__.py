@@ -21,7 +21,8 @@ from ._core import (
 )
 from .model import Model, NoBoundaryError
 from .shapes import ConformalShape, CurveShape, RadialShape, Shape, SwimrsWarning
-from .swimmer import Swimmer, added_mass
+from .bodies import added_mass
+from .swimmer import Swimmer
 from .trajectory import Trajectory
 
 # the geometry room's modules under their former top-level names

@@ -21,6 +21,7 @@ __all__ = [
     "ControlSystem",
     "Gait",
     "added_mass",
+    "added_mass_bodies",
     "lu_solve",
     "exterior_cauchy",
     "Flow",
@@ -125,6 +126,14 @@ def added_mass(
     solver_tol: float = 1e-12,
     max_boundary: int | None = None,
     corners: list[int] | None = None,
+) -> tuple[_F, dict[str, object]]: ...
+def added_mass_bodies(
+    bodies: list[tuple[_C, list[int] | None]],
+    container: tuple[_C, list[int] | None] | None,
+    fluid_density: float,
+    n_boundary: int | None = None,
+    solver_tol: float = 1e-12,
+    max_boundary: int | None = None,
 ) -> tuple[_F, dict[str, object]]: ...
 def lu_solve(a: _F, b: _F) -> _F: ...
 def exterior_cauchy(

@@ -278,6 +278,23 @@ class SwimrsWarning(UserWarning):
 DATA_TAIL_WARN = 1e-6
 
 
+def _complex_point(p: Any, name: str) -> complex:
+    """A point given as a complex number or an ``(x, y)`` pair."""
+    v = np.asarray(p)
+    if v.shape == (2,) and np.isrealobj(v):
+        z = complex(float(v[0]), float(v[1]))
+    elif v.shape == ():
+        try:
+            z = complex(v.item())
+        except (TypeError, ValueError):
+            raise _arrays.InputError(f"{name} must be a complex number or (x, y), got {p!r}") from None
+    else:
+        raise _arrays.InputError(f"{name} must be a complex number or (x, y), got {p!r}")
+    if not (np.isfinite(z.real) and np.isfinite(z.imag) and abs(z) <= 1e100):
+        raise _arrays.InputError(f"{name}={p!r} must be finite (|{name}| <= 1e100)")
+    return z
+
+
 def closed_samples(points: ArrayLike, name: str = "points") -> NDArray[np.complex128]:
     """Curve samples without a repeated closing point: ``linspace(0, 2 pi, n)`` with the endpoint
     repeats the first point; it is dropped with a :class:`SwimrsWarning`."""
@@ -347,6 +364,7 @@ class CurveShape(Shape):
                     f"corners must be a list of indices, got {corners!r}"
                 ) from None
         self._core = _core.Shape.curve(self.points, True, self.corners)
+        self._analytic: str | None = None
         if self.data_tail > DATA_TAIL_WARN:
             warnings.warn(
                 f"the {len(self.points)} samples do not resolve the curve as a smooth one: its "
@@ -364,6 +382,42 @@ class CurveShape(Shape):
         orientation): straight edges, every vertex a corner."""
         v = closed_samples(vertices, "vertices")
         return cls(v, corners=range(len(v)))
+
+    @classmethod
+    def circle(cls, r: float, centre: complex | Sequence[float] = 0) -> CurveShape:
+        """The circle of radius ``r`` about ``centre`` (complex, or ``(x, y)``).
+
+        Exact: the curve is the trigonometric interpolant of 16 samples of
+        ``centre + r e^{it}``, which is the circle itself (to rounding)."""
+        return cls.ellipse(r, r, centre)
+
+    @classmethod
+    def ellipse(
+        cls, a: float, b: float, centre: complex | Sequence[float] = 0, angle: float = 0.0
+    ) -> CurveShape:
+        """The ellipse of semi-axes ``a`` (along the direction ``angle``, in radians from the
+        x-axis) and ``b`` about ``centre`` (complex, or ``(x, y)``).
+
+        Exact: ``centre + e^{i angle} (a cos t + i b sin t)`` has bandwidth one, so the
+        trigonometric interpolant of its 16 samples is the ellipse (to rounding), and the
+        solver's nodes are equispaced in ``t`` (denser at the ends of the major axis).
+
+        >>> import numpy as np, swimrs
+        >>> e = swimrs.CurveShape.ellipse(2.0, 0.5, centre=(1, -1), angle=np.pi / 6)
+        >>> bool(abs(e.area() - np.pi) < 1e-13)
+        True
+        """
+        a = _arrays.scale(a, "a")
+        b = _arrays.scale(b, "b")
+        phi = _arrays.real(angle, "angle", -1e6, 1e6)
+        c = _complex_point(centre, "centre")
+        t = 2 * np.pi * np.arange(16) / 16
+        pts = c + np.exp(1j * phi) * (a * np.cos(t) + 1j * b * np.sin(t))
+        shape = cls(pts)
+        shape._analytic = f"ellipse(a={a!r}, b={b!r}, centre={c!r}, angle={phi!r})"
+        if a == b:
+            shape._analytic = f"circle(r={a!r}, centre={c!r})"
+        return shape
 
     @property
     def data_tail(self) -> float:
@@ -384,5 +438,7 @@ class CurveShape(Shape):
         ]
 
     def __repr__(self) -> str:
+        if self._analytic is not None:
+            return f"CurveShape.{self._analytic}"
         c = "" if self.corners is None else f", {len(self.corners)} corners"
         return f"CurveShape(<{len(self.points)} points{c}>)"

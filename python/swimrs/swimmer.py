@@ -14,7 +14,7 @@ from ._display import short, summary_html
 from ._progress import progress_bar
 from .gaits import GaitLike
 from .model import Model
-from .shapes import CurveShape, Shape, closed_samples
+from .shapes import CurveShape, Shape
 from .trajectory import Trajectory
 
 _BATCH_PROGRESS_MIN = 20_000
@@ -542,59 +542,3 @@ class Swimmer(Model):
         ]
         return summary_html("Swimmer", [(k, short(v, 120)) for k, v in rows])
 
-
-def added_mass(
-    shape_or_points: CurveShape | ArrayLike,
-    fluid_density: float = 1.0,
-    n_boundary: int | None = None,
-    solver_tol: float = 1e-12,
-    return_info: bool = False,
-    max_boundary: int | None = None,
-) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, object]]:
-    """Fluid added-mass matrix of a static closed curve, about the origin of its coordinates.
-
-    Parameters
-    ----------
-    shape_or_points : CurveShape, or (N,) complex or (N, 2) float array
-        A curve (smooth, with corners, or a polygon: see :class:`CurveShape`), or smooth boundary
-        samples equispaced in a periodic parameter (8 to 8192 points).
-    fluid_density : float
-        ``rho``: 0, or between ``1e-100`` and ``1e100``.
-    n_boundary : int, optional
-        Fix the number of nodes the curve is resampled to (default: chosen from the error
-        estimate, starting at the number of points).
-    solver_tol : float
-        Relative tolerance (see :class:`Swimmer`).
-    return_info : bool
-        Also return the solver's report (see :meth:`Swimmer.solver_info`).
-    max_boundary : int, optional
-        Largest number of nodes the adaptive resolution may use (default 4096).
-
-    Returns
-    -------
-    (3, 3) float array
-        Quadratic form of the fluid kinetic energy over ``(v_x, v_y, omega)``; with
-        ``return_info``, the pair ``(matrix, info)``.
-
-    Example
-    -------
-    >>> import numpy as np, swimrs
-    >>> t = 2 * np.pi * np.arange(128) / 128
-    >>> m = swimrs.added_mass(2 * np.cos(t) + 1j * np.sin(t))  # semi-axes 2 (x), 1 (y)
-    >>> np.allclose(np.diag(m), [np.pi, 4 * np.pi, np.pi * 9 / 8])
-    True
-    """
-    if isinstance(shape_or_points, CurveShape):
-        pts, corners = shape_or_points.points, shape_or_points.corners
-    else:
-        pts, corners = closed_samples(shape_or_points), None
-    info_too = _arrays.boolean(return_info, "return_info")
-    m, info = _core.added_mass(
-        pts,
-        _ranges.scale(fluid_density, "fluid_density", zero=True),
-        _boundary_nodes(n_boundary, "n_boundary"),
-        _ranges.real(solver_tol, "solver_tol"),
-        _boundary_nodes(max_boundary, "max_boundary"),
-        corners,
-    )
-    return (m, info) if info_too else m

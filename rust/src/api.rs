@@ -53,6 +53,7 @@ pub mod mass {
     pub use crate::mass::jets::{
         connection_derivative_tensor, rigid_jets, rigid_row_jets, RigidJets, RowJet,
     };
+    pub use crate::fluid::bodies::added_mass as added_mass_bodies;
     pub use crate::mass::local::{cached_model, second_derivative_error, SECOND_TOL};
     pub use crate::mass::{
         added_mass, connection, connection_into, fluid_form, mass_form_derivatives, mass_form_into,

@@ -41,15 +41,15 @@ pub struct BieSolution {
 }
 
 /// Node data shared by the kernels, over any scalar.
-struct Nodes<'a, T = f64> {
-    b: &'a BoundarySamples<T>,
-    speed: Vec<T>,
-    normal: Vec<Cx<T>>,
-    w: f64,
+pub(super) struct Nodes<'a, T = f64> {
+    pub(super) b: &'a BoundarySamples<T>,
+    pub(super) speed: Vec<T>,
+    pub(super) normal: Vec<Cx<T>>,
+    pub(super) w: f64,
 }
 
 impl<'a, T: Scalar> Nodes<'a, T> {
-    fn new(b: &'a BoundarySamples<T>) -> Self {
+    pub(super) fn new(b: &'a BoundarySamples<T>) -> Self {
         let speed: Vec<T> = b.dx.iter().map(|d| d.norm_sqr().sqrt()).collect();
         // a node exactly on a corner of a graded mesh has zero speed (and zero weight)
         let normal =
@@ -72,7 +72,7 @@ impl<'a, T: Scalar> Nodes<'a, T> {
     }
 
     /// Neumann data `g_q(t_j) = V_q(t_j) . n(t_j)` of boundary velocity fields.
-    fn neumann_data(&self, velocity: &[Vec<Cx<T>>]) -> Vec<Vec<T>> {
+    pub(super) fn neumann_data(&self, velocity: &[Vec<Cx<T>>]) -> Vec<Vec<T>> {
         velocity
             .iter()
             .map(|v| {
@@ -97,16 +97,16 @@ impl<'a, T: Scalar> Nodes<'a, T> {
 /// The three discretised operators (row-major `N x N`), built in one pass over the pairs
 /// `i < j` (one logarithm per pair: `log(4 sin^2((t_i - t_j)/2))` and Kress's weights depend on
 /// `i - j` only), over any scalar.
-struct Kernels<T> {
+pub(super) struct Kernels<T> {
     /// `(1/2) I - K` (double layer).
-    dl: Vec<T>,
+    pub(super) dl: Vec<T>,
     /// `S`, with `(S g)(x_i) ~ sum_j S_ij g_j` for `\oint Phi(x_i, y) g ds_y`.
-    sl: Vec<T>,
+    pub(super) sl: Vec<T>,
     /// `(1/2) I + K'` (adjoint double layer), when asked for.
-    adj: Option<Vec<T>>,
+    pub(super) adj: Option<Vec<T>>,
 }
 
-fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>> {
+pub(super) fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<Kernels<T>> {
     let n = nodes.b.len();
     let (sp, nr) = (&nodes.speed, &nodes.normal);
     let k = |v: f64| T::from_f64(v);

@@ -16,6 +16,7 @@
 //! finite rest, or refuse.
 
 pub mod bie;
+pub mod bodies;
 pub mod dense;
 pub mod field;
 pub mod flow;

@@ -3,6 +3,7 @@
 //! Thin wrappers: borrow the arrays, copy the small inputs, release the GIL around real work,
 //! call the core, convert the result or map the error ([`errors`]).
 
+mod bodies;
 mod control;
 mod convert;
 mod errors;
@@ -27,6 +28,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<shape::Shape>()?;
     m.add_class::<swimmer::Swimmer>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
+    m.add_function(wrap_pyfunction!(bodies::added_mass_bodies, m)?)?;
     m.add_function(wrap_pyfunction!(swimmer::lu_solve, m)?)?;
     m.add_function(wrap_pyfunction!(swimmer::exterior_cauchy, m)?)?;
     m.add_class::<flow::Flow>()?;

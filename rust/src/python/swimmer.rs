@@ -44,7 +44,7 @@ pub struct Swimmer {
     pub(crate) inner: model::Swimmer,
 }
 
-fn resolution(n: Option<i64>, max: Option<i64>, curve: bool) -> Result<Resolution> {
+pub(super) fn resolution(n: Option<i64>, max: Option<i64>, curve: bool) -> Result<Resolution> {
     let max = max.unwrap_or(if curve {
         crate::api::limits::DEFAULT_MAX_CURVE
     } else {

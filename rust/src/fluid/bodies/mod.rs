@@ -1,0 +1,151 @@
+//! Several bodies in one fluid, optionally inside a fixed container: the multiply connected
+//! exterior Neumann problem, error-controlled.
+//!
+//! The method is the one-body Nyström boundary integral equation on the union of the boundary
+//! components ([`system`]): it is a second-kind equation, injective for any number of bodies,
+//! exponentially convergent on smooth curves, and it keeps the corner grading of each component.
+//! Each component has its own number of nodes; all of them grow together by one factor. The
+//! error estimate compares the `(3K, 3K)` matrix with the one computed on half the nodes of every
+//! component ([`super::resolution::adapt`]), and the first resolution already resolves every gap
+//! ([`geometry::first_sizes`]), so the estimate sees the nearby body. When the tolerance cannot
+//! be met within `max_boundary` nodes per component the solve fails with [`Error::Solver`] naming
+//! the closest approach.
+
+pub mod geometry;
+pub mod system;
+
+use super::resolution::{self, adapt, check_tol, Measured, Resolution, SolverInfo};
+use crate::error::{Error, Result};
+use crate::limits::{MAX_NODES, MIN_BOUNDARY};
+use crate::memory;
+use crate::shape::{BoundarySamples, Curve};
+use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
+use system::{reversed, Component};
+
+/// The most bodies in one solve.
+pub const MAX_BODIES: usize = 64;
+
+/// The fluid added-mass matrix `(3K, 3K)` (row-major) of the static curves `bodies` over
+/// `(v_x, v_y, omega)` of each body in turn (rotation about the coordinates' origin), in the
+/// fluid outside them and inside `container` if given, with what the solve did. With
+/// `Resolution::Fixed(n)` every component has `n` nodes.
+pub fn added_mass(
+    bodies: &[Curve],
+    container: Option<&Curve>,
+    rho: f64,
+    res: Resolution,
+    tol: f64,
+) -> Result<(Vec<f64>, SolverInfo)> {
+    let tol = check_tol(tol)?;
+    if bodies.is_empty() || bodies.len() > MAX_BODIES {
+        return Err(Error::Input(format!(
+            "added_mass needs between 1 and {MAX_BODIES} bodies, got {}",
+            bodies.len()
+        )));
+    }
+    let curves: Vec<&Curve> = bodies.iter().chain(container).collect();
+    let wall = container.map(|_| bodies.len());
+    let base: Vec<usize> = curves
+        .iter()
+        .map(|c| resolution::round8(c.len() as f64, MIN_BOUNDARY.max(16), MAX_NODES))
+        .collect();
+    // where the components are, on samples fine enough to place them
+    let probe: Vec<BoundarySamples> = curves
+        .iter()
+        .zip(&base)
+        .map(|(c, &b)| c.samples((4 * b).max(256)))
+        .collect();
+    let refs: Vec<&BoundarySamples> = probe.iter().collect();
+    check_disjoint(&refs, wall)?;
+    let near = approaches(&refs);
+    let first = first_sizes(&refs, &base, &near);
+    let closest = |near: &[Approach]| -> String {
+        match near.iter().min_by(|x, y| x.gap.total_cmp(&y.gap)) {
+            Some(ap) => format!(
+                "closest approach {:.3e} between {} and {}",
+                ap.gap,
+                name(ap.a, wall),
+                name(ap.b, wall)
+            ),
+            None => "one body".into(),
+        }
+    };
+    // the level `n` is the number of nodes of the component that needs the most; the others
+    // scale with it
+    let biggest = first.iter().cloned().fold(0.0, f64::max);
+    if let Resolution::Auto { max } = res {
+        if biggest > max as f64 {
+            return Err(Error::Solver(format!(
+                "the bodies are too close for max_boundary={max}: resolving the {} needs about \
+                 {} nodes on one component; raise max_boundary or move the bodies apart",
+                closest(&near),
+                biggest.ceil()
+            )));
+        }
+    }
+    let sizes = |n: usize| -> Vec<usize> {
+        match res {
+            Resolution::Fixed(_) => vec![n; curves.len()],
+            Resolution::Auto { .. } => first
+                .iter()
+                .map(|&f| resolution::round8(f * n as f64 / biggest, 16, MAX_NODES))
+                .collect(),
+        }
+    };
+    let solve = |sizes: &[usize]| -> Result<Vec<f64>> {
+        let parts: Vec<Component> = curves
+            .iter()
+            .zip(sizes.iter().copied())
+            .enumerate()
+            .map(|(k, (c, m))| {
+                let b = c.samples(m);
+                let wall = Some(k) == wall;
+                let samples = if wall { reversed(b) } else { b };
+                Component { samples, wall }
+            })
+            .collect();
+        system::form(&parts, rho)
+    };
+    let d = 3 * bodies.len();
+    adapt(
+        res,
+        tol,
+        resolution::round8(biggest, 16, MAX_NODES),
+        None,
+        1.0,
+        "bie-bodies",
+        || closest(&near),
+        |n| {
+            // the comparison level has exactly half the nodes of every component
+            let fine_sizes = sizes(n);
+            let half_sizes: Vec<usize> = fine_sizes.iter().map(|m| m / 2).collect();
+            let total: usize = fine_sizes.iter().sum();
+            let _mem = memory::reserve(
+                "the many-body boundary-integral solve",
+                total,
+                memory::nystrom_bytes(total, 8, d),
+            )?;
+            let fine = solve(&fine_sizes)?;
+            let coarse = solve(&half_sizes)?;
+            let scale = fine.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let diff = fine
+                .iter()
+                .zip(&coarse)
+                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+            let half = if scale > 0.0 { diff / scale } else { diff };
+            Ok((fine, Measured::half(half)))
+        },
+    )
+    .map(|(form, mut info)| {
+        info.n = sizes(info.n).iter().sum();
+        info.tried = info
+            .tried
+            .iter()
+            .map(|&(n, e)| (sizes(n).iter().sum(), e))
+            .collect();
+        (form, info)
+    })
+}
+
+#[cfg(test)]
+mod tests;

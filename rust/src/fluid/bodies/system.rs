@@ -1,0 +1,177 @@
+//! The Nyström system of the exterior Neumann problem for several bodies (and a fixed wall).
+//!
+//! The fluid occupies the region outside every body (and inside the container, when there is
+//! one). With `n` the normal of each boundary component pointing into the fluid, Green's
+//! representation of the potential is the same as for one body ([`super::super::bie`]):
+//!
+//! `(1/2) psi(x) - \oint_Gamma d_{n_y} Phi(x, y) psi(y) ds_y = - \oint_Gamma Phi(x, y) g(y) ds_y`,
+//!
+//! with `Gamma` the union of the components. Each component's own block is the one-body
+//! discretisation (Kress's logarithmic splitting for the single layer, the curvature limit on the
+//! diagonal of the double layer). The blocks between two components have smooth kernels and take
+//! the plain trapezoid rule; they are peaked on the scale of the gap, which the resolution must
+//! see (see [`super::geometry`]).
+//!
+//! **Circulation.** `psi` is single-valued, so the potential solved for has zero circulation
+//! around every body: Kelvin's theorem for a fluid started from rest (the policy; a circulation
+//! would add a multivalued harmonic function per body). Without a container the operator
+//! `(1/2) I - K` is injective for any number of bodies: a null vector would make the double-layer
+//! potential of `psi` vanish inside every body, hence have zero Neumann data and decay outside,
+//! hence vanish in the fluid too, so `psi` (its jump) would be zero.
+//!
+//! **Container.** The container's samples are traversed clockwise, so that its normal points
+//! into the fluid like the bodies'. In the bounded fluid the Neumann problem fixes `psi` up to a
+//! constant, and `(1/2) I - K` has the constants as null space. The rank-one term
+//! `1 (w |x'|)^T / L` over the container's nodes (its mean value) removes it and picks the
+//! solution with zero mean on the wall; the energy `-rho \oint psi g ds` does not depend on the
+//! constant, because every body's rigid data has zero flux.
+
+use super::super::bie::{kernels, Kernels, Nodes};
+use super::super::dense::{lu_solve_in_place, parallelism};
+use crate::error::{require_finite_result, Result};
+use crate::memory;
+use crate::scalar::Cx;
+use crate::shape::BoundarySamples;
+use std::f64::consts::PI;
+
+/// One boundary component at one resolution.
+pub struct Component {
+    /// Its samples (a container's traversed clockwise: the normal into the fluid).
+    pub samples: BoundarySamples,
+    /// Whether it is the fixed container (no unknown velocity, zero Neumann data).
+    pub wall: bool,
+}
+
+/// The samples of a container, traversed clockwise: node `j` is the counter-clockwise node
+/// `(N - j) mod N`, `x'` changes sign and `x''` does not.
+pub fn reversed(b: BoundarySamples) -> BoundarySamples {
+    let n = b.len();
+    let at = |j: usize| (n - j) % n;
+    BoundarySamples {
+        x: (0..n).map(|j| b.x[at(j)]).collect(),
+        dx: (0..n).map(|j| -b.dx[at(j)]).collect(),
+        ddx: (0..n).map(|j| b.ddx[at(j)]).collect(),
+        shape_velocity: Vec::new(),
+        anchors: b
+            .anchors
+            .as_ref()
+            .map(|a| (0..n).map(|j| a[at(j)]).collect()),
+    }
+}
+
+/// The fluid kinetic-energy form `(3K, 3K)` (row-major, density included) over
+/// `(v_x, v_y, omega)` of each body in turn, rotation about the coordinates' origin, from one
+/// solve on the given components.
+pub fn form(parts: &[Component], rho: f64) -> Result<Vec<f64>> {
+    let nodes: Vec<Nodes<'_>> = parts.iter().map(|p| Nodes::new(&p.samples)).collect();
+    let offsets: Vec<usize> = parts
+        .iter()
+        .scan(0, |acc, p| {
+            let at = *acc;
+            *acc += p.samples.len();
+            Some(at)
+        })
+        .collect();
+    let total: usize = parts.iter().map(|p| p.samples.len()).sum();
+    let bodies: Vec<usize> = (0..parts.len()).filter(|&k| !parts[k].wall).collect();
+    let nf = 3 * bodies.len();
+    // the rigid fields of body k live on its nodes only: 1, i, i x (rotation about the origin)
+    let data: Vec<Vec<Vec<f64>>> = bodies
+        .iter()
+        .map(|&k| {
+            let b = &parts[k].samples;
+            let fields = vec![
+                vec![Cx::real(1.0); b.len()],
+                vec![Cx::i(); b.len()],
+                b.x.iter().map(|x| x.mul_i()).collect(),
+            ];
+            nodes[k].neumann_data(&fields)
+        })
+        .collect();
+    let what = "the many-body boundary integral equation";
+    let mut a = memory::mat(what, total, total, |_, _| 0.0)?;
+    let mut rhs = memory::mat(what, total, nf, |_, _| 0.0)?;
+    for (ka, pa) in nodes.iter().enumerate() {
+        let (oa, na) = (offsets[ka], pa.b.len());
+        // the component's own block, as for one body
+        let Kernels { dl, sl, .. } = kernels(pa, false)?;
+        for i in 0..na {
+            for j in 0..na {
+                a[(oa + i, oa + j)] = dl[i * na + j];
+            }
+        }
+        if let Some(f) = bodies.iter().position(|&k| k == ka) {
+            for q in 0..3 {
+                for i in 0..na {
+                    let s: f64 = (0..na).map(|j| sl[i * na + j] * data[f][q][j]).sum();
+                    rhs[(oa + i, 3 * f + q)] = -s;
+                }
+            }
+        }
+        // the blocks of the other components acting on this one's nodes
+        for (kb, pb) in nodes.iter().enumerate() {
+            if kb == ka {
+                continue;
+            }
+            crate::cancel::check()?;
+            let (ob, nb) = (offsets[kb], pb.b.len());
+            let c = pb.w / (2.0 * PI);
+            let field = bodies.iter().position(|&k| k == kb);
+            for i in 0..na {
+                let xi = pa.b.x[i];
+                let mut acc = [0.0; 3];
+                for j in 0..nb {
+                    let d = xi - pb.b.x[j];
+                    let r2 = d.norm_sqr();
+                    a[(oa + i, ob + j)] = -c * d.dot(pb.normal[j]) * pb.speed[j] / r2;
+                    if let Some(f) = field {
+                        // S_ij = w Phi(x_i, y_j) |y_j'|, Phi = -log(r) / (2 pi)
+                        let s = -pb.w * r2.ln() / (4.0 * PI) * pb.speed[j];
+                        for (q, acc) in acc.iter_mut().enumerate() {
+                            *acc += s * data[f][q][j];
+                        }
+                    }
+                }
+                if let Some(f) = field {
+                    for (q, acc) in acc.iter().enumerate() {
+                        rhs[(oa + i, 3 * f + q)] = -acc;
+                    }
+                }
+            }
+        }
+    }
+    if let Some(kw) = parts.iter().position(|p| p.wall) {
+        // the rank-one term that fixes the constant: the container's mean value
+        let (ow, pw) = (offsets[kw], &nodes[kw]);
+        let length: f64 = pw.speed.iter().sum::<f64>() * pw.w;
+        for j in 0..pw.b.len() {
+            let m = pw.w * pw.speed[j] / length;
+            for i in 0..total {
+                a[(i, ow + j)] += m;
+            }
+        }
+    }
+    lu_solve_in_place(&mut a, &mut rhs, parallelism(total), what)?;
+    // K_pq = -rho \oint psi_p g_q ds over the bodies (the wall's data is zero)
+    let mut out = vec![0.0; nf * nf];
+    for p in 0..nf {
+        for (f, &k) in bodies.iter().enumerate() {
+            let (ok, nd) = (offsets[k], &nodes[k]);
+            for q in 0..3 {
+                let e: f64 = (0..nd.b.len())
+                    .map(|j| rhs[(ok + j, p)] * data[f][q][j] * nd.speed[j])
+                    .sum();
+                out[p * nf + 3 * f + q] = -rho * nd.w * e;
+            }
+        }
+    }
+    for p in 0..nf {
+        for q in 0..p {
+            let m = 0.5 * (out[p * nf + q] + out[q * nf + p]);
+            out[p * nf + q] = m;
+            out[q * nf + p] = m;
+        }
+    }
+    require_finite_result("the many-body added-mass matrix", &out)?;
+    Ok(out)
+}

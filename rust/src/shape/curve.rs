@@ -185,30 +185,28 @@ impl Curve {
             Kind::Corners(p) => return p.samples(n, shift),
             Kind::Smooth(coef) => coef,
         };
-        let half = (self.n / 2) as i64;
-        let mut out = BoundarySamples {
-            x: Vec::with_capacity(n),
-            dx: Vec::with_capacity(n),
-            ddx: Vec::with_capacity(n),
-            shape_velocity: Vec::new(),
-            anchors: None,
-        };
-        for j in 0..n {
-            let t = 2.0 * PI * j as f64 / n as f64;
-            let (mut x, mut dx, mut ddx) = (Cx::zero(), Cx::zero(), Cx::zero());
-            for (idx, &c) in coef.iter().enumerate() {
-                let k = idx as i64 - half;
-                let kf = k as f64;
-                let w = c * Cx::cis(kf * t);
-                x += w;
-                dx += w.mul_i().scale(kf);
-                ddx += w.scale(-kf * kf);
-            }
-            out.x.push(x - shift);
-            out.dx.push(dx);
-            out.ddx.push(ddx);
+        let t: Vec<f64> = (0..n).map(|j| 2.0 * PI * j as f64 / n as f64).collect();
+        let mut out = smooth_at(coef, self.n, &t);
+        for x in &mut out.x {
+            *x = *x - shift;
         }
         out
+    }
+
+    /// A smooth curve and its two derivatives at the parameter values `t` (in `[0, 2 pi)`, the
+    /// parameter of the samples given), like [`Curve::samples`]; `None` for a curve with
+    /// corners (its parametrisation is the graded one of [`Curve::samples`]).
+    pub fn samples_at(&self, t: &[f64]) -> Option<BoundarySamples> {
+        let Kind::Smooth(coef) = &self.kind else {
+            return None;
+        };
+        let mut out = smooth_at(coef, self.n, t);
+        if self.recentred {
+            for x in &mut out.x {
+                *x = *x - self.centroid;
+            }
+        }
+        Some(out)
     }
 
     /// Kinetic-energy form of a uniform rigid body of mass `mass` bounded by the curve, about its
@@ -226,6 +224,33 @@ impl Curve {
             mass * self.gyration,
         ]
     }
+}
+
+/// The trigonometric interpolant with coefficients `coef` (of `n` samples) and its two
+/// derivatives at the parameter values `t`.
+fn smooth_at(coef: &[Cx<f64>], n: usize, t: &[f64]) -> BoundarySamples {
+    let half = (n / 2) as i64;
+    let mut out = BoundarySamples {
+        x: Vec::with_capacity(t.len()),
+        dx: Vec::with_capacity(t.len()),
+        ddx: Vec::with_capacity(t.len()),
+        shape_velocity: Vec::new(),
+        anchors: None,
+    };
+    for &t in t {
+        let (mut x, mut dx, mut ddx) = (Cx::zero(), Cx::zero(), Cx::zero());
+        for (idx, &c) in coef.iter().enumerate() {
+            let kf = (idx as i64 - half) as f64;
+            let w = c * Cx::cis(kf * t);
+            x += w;
+            dx += w.mul_i().scale(kf);
+            ddx += w.scale(-kf * kf);
+        }
+        out.x.push(x);
+        out.dx.push(dx);
+        out.ddx.push(ddx);
+    }
+    out
 }
 
 /// Checks the samples (count, finite, enclosing area, simple) and orders them counter-clockwise

@@ -9,6 +9,7 @@
 //! `delta / 2` at its closest point, so that the `N/2` level has spacing `delta` and the
 //! comparison of the two measures the near-field error instead of missing it on both.
 
+use super::refine::Map;
 use crate::error::{Error, Result};
 use crate::scalar::Cx;
 use crate::shape::BoundarySamples;
@@ -127,15 +128,23 @@ pub fn check_disjoint(parts: &[&BoundarySamples], wall: Option<usize>) -> Result
 }
 
 /// The first number of nodes of each component: its own `base[k]`, raised so that the node
-/// spacing `2 pi |x'| / N` at each closest approach is at most half the gap.
-pub fn first_sizes(parts: &[&BoundarySamples], base: &[usize], near: &[Approach]) -> Vec<f64> {
+/// spacing `2 pi |x'| sigma' / N` at each closest approach is at most half the gap (`sigma'`
+/// the spacing factor of the component's map there, 1 without one).
+pub fn first_sizes(
+    parts: &[&BoundarySamples],
+    base: &[usize],
+    near: &[Approach],
+    maps: &[Option<Map>],
+) -> Vec<f64> {
     let mut n: Vec<f64> = base.iter().map(|&b| b as f64).collect();
     for ap in near {
         for (k, j) in [(ap.a, ap.at_a), (ap.b, ap.at_b)] {
             let b = parts[k];
             // the speed in the parameter of the samples given (2 pi periodic)
             let speed = b.dx[j].abs();
-            n[k] = n[k].max(4.0 * PI * speed / ap.gap);
+            let t = 2.0 * PI * j as f64 / b.len() as f64;
+            let factor = maps[k].as_ref().map_or(1.0, |m| m.density_at(t));
+            n[k] = n[k].max(4.0 * PI * speed * factor / ap.gap);
         }
     }
     n
@@ -166,7 +175,7 @@ mod tests {
         assert_eq!(near.len(), 1);
         assert!((near[0].gap - 0.1).abs() < 1e-14, "{near:?}");
         assert_eq!((near[0].at_a, near[0].at_b), (0, 32));
-        let n = first_sizes(&[&a, &b], &[16, 16], &near);
+        let n = first_sizes(&[&a, &b], &[16, 16], &near, &[None, None]);
         assert!((n[0] - 40.0 * PI).abs() < 1e-9 && n[0] == n[1], "{n:?}");
         assert!(check_disjoint(&[&a, &b], None).is_ok());
         let c = circle(Cx::real(-0.5), 1.0, 64);

@@ -12,6 +12,7 @@
 //! the closest approach.
 
 pub mod geometry;
+pub mod refine;
 pub mod system;
 
 use super::resolution::{self, adapt, check_tol, Measured, Resolution, SolverInfo};
@@ -20,6 +21,8 @@ use crate::limits::{MAX_NODES, MIN_BOUNDARY};
 use crate::memory;
 use crate::shape::{BoundarySamples, Curve};
 use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
+use refine::{Focus, Map};
+use std::f64::consts::PI;
 use system::{reversed, Component};
 
 /// The most bodies in one solve.
@@ -58,7 +61,8 @@ pub fn added_mass(
     let refs: Vec<&BoundarySamples> = probe.iter().collect();
     check_disjoint(&refs, wall)?;
     let near = approaches(&refs);
-    let first = first_sizes(&refs, &base, &near);
+    let maps = focus_maps(&curves, &probe, &near);
+    let first = first_sizes(&refs, &base, &near, &maps);
     let closest = |near: &[Approach]| -> String {
         match near.iter().min_by(|x, y| x.gap.total_cmp(&y.gap)) {
             Some(ap) => format!(
@@ -98,7 +102,10 @@ pub fn added_mass(
             .zip(sizes.iter().copied())
             .enumerate()
             .map(|(k, (c, m))| {
-                let b = c.samples(m);
+                let b = match &maps[k] {
+                    Some(map) => map.samples(c, m).unwrap_or_else(|| c.samples(m)),
+                    None => c.samples(m),
+                };
                 let wall = Some(k) == wall;
                 let samples = if wall { reversed(b) } else { b };
                 Component { samples, wall }
@@ -116,9 +123,9 @@ pub fn added_mass(
         "bie-bodies",
         || closest(&near),
         |n| {
-            // the comparison level has exactly half the nodes of every component
+            // the comparison levels have exactly a half and a quarter of the nodes of every
+            // component
             let fine_sizes = sizes(n);
-            let half_sizes: Vec<usize> = fine_sizes.iter().map(|m| m / 2).collect();
             let total: usize = fine_sizes.iter().sum();
             let _mem = memory::reserve(
                 "the many-body boundary-integral solve",
@@ -126,14 +133,28 @@ pub fn added_mass(
                 memory::nystrom_bytes(total, 8, d),
             )?;
             let fine = solve(&fine_sizes)?;
-            let coarse = solve(&half_sizes)?;
             let scale = fine.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            let diff = fine
-                .iter()
-                .zip(&coarse)
-                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
-            let half = if scale > 0.0 { diff / scale } else { diff };
-            Ok((fine, Measured::half(half)))
+            let error_of = |div: usize| -> Result<f64> {
+                let level: Vec<usize> = fine_sizes.iter().map(|m| m / div).collect();
+                let coarse = solve(&level)?;
+                let diff = fine
+                    .iter()
+                    .zip(&coarse)
+                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                Ok(if scale > 0.0 { diff / scale } else { diff })
+            };
+            let half = error_of(2)?;
+            // the N/4 level measures the rate (geometric on smooth curves with or without a map)
+            let quarter = if fine_sizes.iter().all(|&m| m >= 32) {
+                Some(error_of(4)?)
+            } else {
+                None
+            };
+            let m = Measured {
+                quarter,
+                ..Measured::half(half)
+            };
+            Ok((fine, m))
         },
     )
     .map(|(form, mut info)| {
@@ -145,6 +166,39 @@ pub fn added_mass(
             .collect();
         (form, info)
     })
+}
+
+/// The reparametrisation of each smooth component that clusters its nodes at its closest
+/// approaches to the others ([`refine`]), located precisely by alternating nearest-point
+/// searches from the probe's closest nodes.
+fn focus_maps(curves: &[&Curve], probe: &[BoundarySamples], near: &[Approach]) -> Vec<Option<Map>> {
+    let mut foci: Vec<Vec<Focus>> = vec![Vec::new(); curves.len()];
+    for ap in near {
+        let param = |k: usize, j: usize| 2.0 * PI * j as f64 / probe[k].len() as f64;
+        let (mut ta, mut tb) = (param(ap.a, ap.at_a), param(ap.b, ap.at_b));
+        let (ha, hb) = (2.0 * PI / probe[ap.a].len() as f64, 2.0 * PI / probe[ap.b].len() as f64);
+        let (mut ya, mut yb) = (probe[ap.a].x[ap.at_a], probe[ap.b].x[ap.at_b]);
+        let mut gap = ap.gap;
+        for _ in 0..3 {
+            if let Some((t, _)) = refine::nearest(curves[ap.a], yb, ta, ha) {
+                ta = t;
+                ya = curves[ap.a].samples_at(&[t]).map_or(ya, |b| b.x[0]);
+            }
+            if let Some((t, d)) = refine::nearest(curves[ap.b], ya, tb, hb) {
+                (tb, gap) = (t, d);
+                yb = curves[ap.b].samples_at(&[t]).map_or(yb, |b| b.x[0]);
+            }
+        }
+        for (k, t) in [(ap.a, ta), (ap.b, tb)] {
+            if let Some(b) = curves[k].samples_at(&[t]) {
+                foci[k].push(Focus {
+                    t,
+                    delta: gap / b.dx[0].abs(),
+                });
+            }
+        }
+    }
+    foci.iter().map(|f| Map::new(f)).collect()
 }
 
 #[cfg(test)]

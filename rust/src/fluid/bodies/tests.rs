@@ -83,3 +83,4 @@ fn overlapping_bodies_and_bad_counts_are_refused() {
         "{e}"
     );
 }
+

@@ -76,7 +76,7 @@ def test_the_multipole_oracle_converges_and_gives_one_circle_its_added_mass() ->
 @pytest.mark.parametrize("gap", [10.0, 3.0, 1.0, 0.3, 0.1])
 def test_two_cylinders_agree_with_multipole_collocation(gap: float) -> None:
     centres, radii = two_circles(gap, 0.7)
-    shapes = [CurveShape.circle(r, centre=c) for c, r in zip(centres, radii)]
+    shapes = [CurveShape.circle(r, centre=c) for c, r in zip(centres, radii, strict=False)]
     m, info = swimrs.added_mass(shapes, RHO, return_info=True)
     order = int(np.ceil(30 / np.log(1 + np.sqrt(gap)))) + 20
     ref = multipole_added_mass(centres, radii, order)
@@ -87,7 +87,7 @@ def test_two_cylinders_agree_with_multipole_collocation(gap: float) -> None:
 
 def test_three_cylinders_off_a_line_agree_with_multipole_collocation() -> None:
     centres, radii = [0.0, 2.6 + 0.4j, -0.5 + 2.4j], [1.0, 0.8, 0.6]
-    shapes = [CurveShape.circle(r, centre=c) for c, r in zip(centres, radii)]
+    shapes = [CurveShape.circle(r, centre=c) for c, r in zip(centres, radii, strict=False)]
     m = swimrs.added_mass(shapes, RHO)
     ref = multipole_added_mass(centres, radii, 120)
     assert m.shape == (9, 9)
@@ -141,3 +141,35 @@ def test_bad_body_lists_are_refused_clearly() -> None:
         swimrs.added_mass([one, np.exp(1j * np.linspace(0, 6, 32))])
     with pytest.raises(swimrs.SolverError, match="closest approach"):
         swimrs.added_mass([one, CurveShape.circle(1.0, centre=2 + 1e-7)], max_boundary=256)
+
+
+def _near_touching(gap: float, side: bool) -> list[CurveShape]:
+    # two links of length 1 and aspect 0.1: tip to tip along x, or side by side
+    a, b = 0.5, 0.05
+    if side:
+        return [
+            CurveShape.ellipse(a, b, centre=(0, -(b + gap / 2))),
+            CurveShape.ellipse(a, b, centre=(0, b + gap / 2)),
+        ]
+    return [
+        CurveShape.ellipse(a, b, centre=(-(a + gap / 2), 0)),
+        CurveShape.ellipse(a, b, centre=(a + gap / 2, 0)),
+    ]
+
+
+@pytest.mark.parametrize("side", [False, pytest.param(True, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("gap", [1e-1, 1e-2, 1e-3])
+def test_near_touching_links_are_resolved_within_the_estimate_or_refused(
+    gap: float, side: bool
+) -> None:
+    shapes = _near_touching(gap, side)
+    try:
+        m, info = swimrs.added_mass(shapes, RHO, return_info=True)
+    except swimrs.SolverError as e:
+        assert "closest approach" in str(e)
+        return
+    # the reference: every link on as many nodes as both had together (twice as fine)
+    n_ref = int(info["n"])  # type: ignore[call-overload]
+    ref = swimrs.added_mass(shapes, RHO, n_boundary=n_ref, solver_tol=1e-10, max_boundary=8192)
+    err = np.abs(m - ref).max() / np.abs(ref).max()
+    assert err <= info["estimate"] + 1e-14, (gap, err, info)

@@ -19,9 +19,10 @@ from ._core import (
     SwimrsError,
     __version__,
 )
+from .bodies import added_mass
+from .chain import ChainShape, ChainSwimmer
 from .model import Model, NoBoundaryError
 from .shapes import ConformalShape, CurveShape, RadialShape, Shape, SwimrsWarning
-from .bodies import added_mass
 from .swimmer import Swimmer
 from .trajectory import Trajectory
 
@@ -50,6 +51,8 @@ __all__ = [
     "Trajectory",
     "__version__",
     "added_mass",
+    "ChainShape",
+    "ChainSwimmer",
     "gaits",
     "geometry",
     "memory_budget",

@@ -22,6 +22,7 @@ __all__ = [
     "Gait",
     "added_mass",
     "added_mass_bodies",
+    "Chain",
     "lu_solve",
     "exterior_cauchy",
     "Flow",
@@ -188,6 +189,27 @@ class Gait:
     @property
     def period(self) -> float | None: ...
     def eval(self, t: _F) -> tuple[_F, _F]: ...
+
+@final
+class Chain:
+    def __new__(
+        cls,
+        links: list[tuple[_C, list[int] | None, tuple[float, float], tuple[float, float], float]],
+        frame_: str,
+        fluid_density: float,
+        interaction: bool,
+        n_boundary: int | None = None,
+        solver_tol: float = 1e-12,
+        max_boundary: int | None = None,
+        margin: float = 0.0,
+    ) -> Chain: ...
+    @property
+    def n_params(self) -> int: ...
+    def mass_matrices(self, s: _F) -> tuple[_F, _F, _F]: ...
+    def connection(self, s: _F) -> _F: ...
+    def links_added_mass(self, s: _F) -> tuple[_F, dict[str, object]]: ...
+    def solver_info(self, s: _F) -> dict[str, object]: ...
+    def poses(self, s: _F) -> tuple[_C, _F]: ...
 
 @final
 class ClosedForm:

@@ -163,7 +163,7 @@ class ConformalShape(Shape):
     def coefficients(self, s: ArrayLike) -> NDArray[np.complex128]:
         """The complex coefficients :math:`c_k = a_k + i b_k`, shape ``(m,)``."""
         a = _arrays.finite(self._s(s), "shape parameter s")
-        return a[0::2] + 1j * a[1::2]
+        return np.asarray(a[0::2] + 1j * a[1::2], dtype=np.complex128)
 
     @staticmethod
     def from_mason_burdick(s: ArrayLike, eps: float) -> NDArray[np.float64]:
@@ -287,7 +287,9 @@ def _complex_point(p: Any, name: str) -> complex:
         try:
             z = complex(v.item())
         except (TypeError, ValueError):
-            raise _arrays.InputError(f"{name} must be a complex number or (x, y), got {p!r}") from None
+            raise _arrays.InputError(
+                f"{name} must be a complex number or (x, y), got {p!r}"
+            ) from None
     else:
         raise _arrays.InputError(f"{name} must be a complex number or (x, y), got {p!r}")
     if not (np.isfinite(z.real) and np.isfinite(z.imag) and abs(z) <= 1e100):

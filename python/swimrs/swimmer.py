@@ -14,7 +14,7 @@ from ._display import short, summary_html
 from ._progress import progress_bar
 from .gaits import GaitLike
 from .model import Model
-from .shapes import CurveShape, Shape
+from .shapes import Shape
 from .trajectory import Trajectory
 
 _BATCH_PROGRESS_MIN = 20_000
@@ -95,6 +95,14 @@ class Swimmer(Model):
     _core: _CoreSwimmer
     has_boundary = True
     label = "the full model"
+
+    def __new__(cls, shape: Any = None, *args: Any, **kwargs: Any) -> Any:
+        # an articulated chain is its own model (swimrs.chain.ChainSwimmer)
+        from .chain import ChainShape, ChainSwimmer
+
+        if cls is Swimmer and isinstance(shape, ChainShape):
+            return ChainSwimmer(shape, *args, **kwargs)
+        return super().__new__(cls)
 
     def __init__(
         self,
@@ -541,4 +549,3 @@ class Swimmer(Model):
             ("monopole", self.monopole),
         ]
         return summary_html("Swimmer", [(k, short(v, 120)) for k, v in rows])
-

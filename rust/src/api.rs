@@ -30,6 +30,7 @@ pub mod run {
 
 /// Shape families.
 pub mod shape {
+    pub use crate::shape::chain::{Chain, Frame, Link};
     pub use crate::shape::radial::Mode;
     pub use crate::shape::{Conformal, Curve, Radial, Shape};
 }
@@ -50,10 +51,11 @@ pub mod fluid {
 
 /// The mass stage: mass matrices, connection, their exact derivatives.
 pub mod mass {
+    pub use crate::fluid::bodies::added_mass as added_mass_bodies;
+    pub use crate::mass::chain::ChainModel;
     pub use crate::mass::jets::{
         connection_derivative_tensor, rigid_jets, rigid_row_jets, RigidJets, RowJet,
     };
-    pub use crate::fluid::bodies::added_mass as added_mass_bodies;
     pub use crate::mass::local::{cached_model, second_derivative_error, SECOND_TOL};
     pub use crate::mass::{
         added_mass, connection, connection_into, fluid_form, mass_form_derivatives, mass_form_into,

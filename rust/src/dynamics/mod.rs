@@ -106,6 +106,16 @@ impl Dynamics for Swimmer {
     }
 }
 
+impl Dynamics for crate::mass::chain::ChainModel {
+    fn n_params(&self) -> usize {
+        crate::mass::chain::ChainModel::n_params(self)
+    }
+
+    fn velocity_parts(&self, q: &[f64], u: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>)> {
+        Ok(self.rigid(&q[6..])?.velocity_parts(&q[3..6], u))
+    }
+}
+
 /// A swimmer model driven by a stroke, as a first-order system for the integrators.
 pub struct Driven<'a> {
     /// The model.

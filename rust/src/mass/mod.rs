@@ -10,6 +10,7 @@
 //! [`taylor`] carries `A` and `M_r^-1` with their exact shape derivatives.
 
 pub mod body;
+pub mod chain;
 pub mod fluid;
 pub mod jets;
 pub mod local;

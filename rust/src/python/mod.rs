@@ -4,6 +4,7 @@
 //! call the core, convert the result or map the error ([`errors`]).
 
 mod bodies;
+mod chain;
 mod control;
 mod convert;
 mod errors;
@@ -27,6 +28,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(set_memory_budget, m)?)?;
     m.add_class::<shape::Shape>()?;
     m.add_class::<swimmer::Swimmer>()?;
+    m.add_class::<chain::Chain>()?;
     m.add_function(wrap_pyfunction!(swimmer::added_mass, m)?)?;
     m.add_function(wrap_pyfunction!(bodies::added_mass_bodies, m)?)?;
     m.add_function(wrap_pyfunction!(swimmer::lu_solve, m)?)?;

@@ -207,12 +207,16 @@ fn dynamics(model: &Bound<'_, PyAny>) -> PyResult<Model> {
     if let Ok(cf) = model.cast::<ClosedForm>() {
         return Ok(Model::Closed(cf.get().inner.clone()));
     }
+    if let Ok(ch) = model.cast::<super::chain::Chain>() {
+        return Ok(Model::Chain(ch.get().inner.clone()));
+    }
     Err(Error::Input("model must be a Swimmer or a paper.ClosedFormModel".into()).into())
 }
 
 enum Model {
     Full(crate::api::model::Swimmer),
     Closed(paper::ClosedForm),
+    Chain(crate::api::mass::ChainModel),
 }
 
 impl Model {
@@ -220,6 +224,7 @@ impl Model {
         match self {
             Model::Full(s) => s,
             Model::Closed(c) => c,
+            Model::Chain(c) => c,
         }
     }
 }
@@ -419,7 +424,7 @@ pub fn simulate<'py>(
         // the rows tabulated along a Fourier stroke, where that pays (`dynamics::along`)
         let tab = match &m {
             Model::Full(sw) => py.detach(|| on_pool(|| tabulate(sw, stroke, t_end)))?,
-            Model::Closed(_) => None,
+            Model::Closed(_) | Model::Chain(_) => None,
         };
         if let Some(t) = &tab {
             path = t.path();
@@ -510,13 +515,13 @@ pub fn simulate_many<'py>(
                     .collect::<Result<Vec<_>>>()
             })
         })?,
-        Model::Closed(_) => strokes.iter().map(|_| None).collect(),
+        Model::Closed(_) | Model::Chain(_) => strokes.iter().map(|_| None).collect(),
     };
     let paths: Vec<RowsPath> = tabs
         .iter()
         .map(|t| match (t, &m) {
             (Some(t), _) => t.path(),
-            (None, Model::Full(_)) => ("solve", 0, f64::NAN),
+            (None, Model::Full(_) | Model::Chain(_)) => ("solve", 0, f64::NAN),
             (None, Model::Closed(_)) => ("closed_form", 0, f64::NAN),
         })
         .collect();
@@ -584,6 +589,7 @@ pub fn stroke_sensitivity<'py>(
     let n = match &m {
         Model::Full(s) => RigidJet::n_params(s),
         Model::Closed(c) => RigidJet::n_params(c),
+        Model::Chain(c) => Dynamics::n_params(c),
     };
     let stroke = FourierStroke::new(n, harmonics, period, vec1(&theta))?;
     let boxed;
@@ -594,6 +600,14 @@ pub fn stroke_sensitivity<'py>(
         }
         Model::Full(s) => s,
         Model::Closed(c) => c,
+        Model::Chain(_) => {
+            return Err(Error::Input(
+                "stroke sensitivities need the shape derivatives of the mass matrices, which \
+                 articulated chains do not provide yet"
+                    .into(),
+            )
+            .into())
+        }
     };
     let p0 = [impulse.0, impulse.1, impulse.2];
     crate::api::error::require_finite("impulse", &p0)?;

@@ -6,6 +6,7 @@
 //! point, its first two `t`-derivatives and the boundary velocity for a unit rate of each shape
 //! parameter ([`BoundarySamples`]) — all a boundary-integral solver needs.
 
+pub mod chain;
 pub mod conformal;
 pub mod curve;
 pub mod inverse;

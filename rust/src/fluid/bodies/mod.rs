@@ -12,6 +12,7 @@
 //! the closest approach.
 
 pub mod geometry;
+pub mod placed;
 pub mod refine;
 pub mod system;
 
@@ -21,6 +22,7 @@ use crate::limits::{MAX_NODES, MIN_BOUNDARY};
 use crate::memory;
 use crate::shape::{BoundarySamples, Curve};
 use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
+pub use placed::Placed;
 use refine::{Focus, Map};
 use std::f64::consts::PI;
 use system::{reversed, Component};
@@ -39,6 +41,18 @@ pub fn added_mass(
     res: Resolution,
     tol: f64,
 ) -> Result<(Vec<f64>, SolverInfo)> {
+    let placed: Vec<Placed<'_>> = bodies.iter().map(Placed::fixed).collect();
+    added_mass_placed(&placed, container, rho, res, tol)
+}
+
+/// [`added_mass`] of curves placed by rigid motions (the links of a chain).
+pub fn added_mass_placed(
+    bodies: &[Placed<'_>],
+    container: Option<&Curve>,
+    rho: f64,
+    res: Resolution,
+    tol: f64,
+) -> Result<(Vec<f64>, SolverInfo)> {
     let tol = check_tol(tol)?;
     if bodies.is_empty() || bodies.len() > MAX_BODIES {
         return Err(Error::Input(format!(
@@ -46,7 +60,11 @@ pub fn added_mass(
             bodies.len()
         )));
     }
-    let curves: Vec<&Curve> = bodies.iter().chain(container).collect();
+    let curves: Vec<Placed<'_>> = bodies
+        .iter()
+        .copied()
+        .chain(container.map(Placed::fixed))
+        .collect();
     let wall = container.map(|_| bodies.len());
     let base: Vec<usize> = curves
         .iter()
@@ -171,20 +189,27 @@ pub fn added_mass(
 /// The reparametrisation of each smooth component that clusters its nodes at its closest
 /// approaches to the others ([`refine`]), located precisely by alternating nearest-point
 /// searches from the probe's closest nodes.
-fn focus_maps(curves: &[&Curve], probe: &[BoundarySamples], near: &[Approach]) -> Vec<Option<Map>> {
+fn focus_maps(
+    curves: &[Placed<'_>],
+    probe: &[BoundarySamples],
+    near: &[Approach],
+) -> Vec<Option<Map>> {
     let mut foci: Vec<Vec<Focus>> = vec![Vec::new(); curves.len()];
     for ap in near {
         let param = |k: usize, j: usize| 2.0 * PI * j as f64 / probe[k].len() as f64;
         let (mut ta, mut tb) = (param(ap.a, ap.at_a), param(ap.b, ap.at_b));
-        let (ha, hb) = (2.0 * PI / probe[ap.a].len() as f64, 2.0 * PI / probe[ap.b].len() as f64);
+        let (ha, hb) = (
+            2.0 * PI / probe[ap.a].len() as f64,
+            2.0 * PI / probe[ap.b].len() as f64,
+        );
         let (mut ya, mut yb) = (probe[ap.a].x[ap.at_a], probe[ap.b].x[ap.at_b]);
         let mut gap = ap.gap;
         for _ in 0..3 {
-            if let Some((t, _)) = refine::nearest(curves[ap.a], yb, ta, ha) {
+            if let Some((t, _)) = refine::nearest(&curves[ap.a], yb, ta, ha) {
                 ta = t;
                 ya = curves[ap.a].samples_at(&[t]).map_or(ya, |b| b.x[0]);
             }
-            if let Some((t, d)) = refine::nearest(curves[ap.b], ya, tb, hb) {
+            if let Some((t, d)) = refine::nearest(&curves[ap.b], ya, tb, hb) {
                 (tb, gap) = (t, d);
                 yb = curves[ap.b].samples_at(&[t]).map_or(yb, |b| b.x[0]);
             }

@@ -18,8 +18,9 @@
 //! instead of `delta_t`. Every formula of the Nyström method holds in the new parameter (`x~' = x' sigma'`,
 //! `x~'' = x'' sigma'^2 + x' sigma''`), and the error estimate compares levels on the same map.
 
+use super::placed::Placed;
 use crate::scalar::Cx;
-use crate::shape::{BoundarySamples, Curve};
+use crate::shape::BoundarySamples;
 use std::f64::consts::PI;
 
 /// `C(8, 4 + k) / 256`, `k = 0..4`: the Fourier coefficients of `cos^8(u/2)`.
@@ -162,7 +163,7 @@ impl Map {
     }
 
     /// The curve sampled at `n` nodes equispaced in `tau`; `None` for a curve with corners.
-    pub fn samples(&self, curve: &Curve, n: usize) -> Option<BoundarySamples> {
+    pub fn samples(&self, curve: &Placed<'_>, n: usize) -> Option<BoundarySamples> {
         let maps: Vec<(f64, f64, f64)> = (0..n)
             .map(|j| self.eval(2.0 * PI * j as f64 / n as f64))
             .collect();
@@ -179,7 +180,7 @@ impl Map {
 
 /// The parameter of the point of a smooth `curve` nearest to `y`, near `t` (golden-section
 /// search over two node spacings `h` either side), with the distance.
-pub fn nearest(curve: &Curve, y: Cx<f64>, t: f64, h: f64) -> Option<(f64, f64)> {
+pub fn nearest(curve: &Placed<'_>, y: Cx<f64>, t: f64, h: f64) -> Option<(f64, f64)> {
     let dist = |s: f64| curve.samples_at(&[s]).map(|b| (b.x[0] - y).abs());
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut lo, mut hi) = (t - 2.0 * h, t + 2.0 * h);
@@ -202,10 +203,19 @@ mod tests {
     #[test]
     fn the_map_is_a_periodic_diffeomorphism_with_its_foci_in_place() {
         for foci in [
-            vec![Focus { t: 0.3, delta: 1e-3 }],
+            vec![Focus {
+                t: 0.3,
+                delta: 1e-3,
+            }],
             vec![
-                Focus { t: 0.3, delta: 1e-2 },
-                Focus { t: 3.5, delta: 2e-3 },
+                Focus {
+                    t: 0.3,
+                    delta: 1e-2,
+                },
+                Focus {
+                    t: 3.5,
+                    delta: 2e-3,
+                },
             ],
         ] {
             let map = Map::new(&foci).unwrap();

@@ -22,7 +22,14 @@ fn a_cylinder_in_a_circular_tank_has_the_closed_form_added_mass() {
         )
         .unwrap();
         let exact = 1.5 * PI * a * a * (b * b + a * a) / (b * b - a * a);
-        for (k, want) in [(0, exact), (4, exact), (8, 0.0), (1, 0.0), (2, 0.0), (5, 0.0)] {
+        for (k, want) in [
+            (0, exact),
+            (4, exact),
+            (8, 0.0),
+            (1, 0.0),
+            (2, 0.0),
+            (5, 0.0),
+        ] {
             assert!(
                 (m[k] - want).abs() <= 1e-12 * exact,
                 "a={a} b={b} entry {k}: {} vs {want} ({info:?})",
@@ -35,13 +42,22 @@ fn a_cylinder_in_a_circular_tank_has_the_closed_form_added_mass() {
 
 #[test]
 fn far_apart_bodies_tend_to_their_single_matrices_like_the_inverse_square() {
-    let one = added_mass(&[circle(Cx::zero(), 1.0)], None, 1.0, Resolution::AUTO, 1e-12)
-        .unwrap()
-        .0;
+    let one = added_mass(
+        &[circle(Cx::zero(), 1.0)],
+        None,
+        1.0,
+        Resolution::AUTO,
+        1e-12,
+    )
+    .unwrap()
+    .0;
     assert!((one[0] - PI).abs() < 1e-12 && (one[4] - PI).abs() < 1e-12);
     let coupling = |d: f64| {
         let (m, _) = added_mass(
-            &[circle(Cx::real(-d / 2.0), 1.0), circle(Cx::real(d / 2.0), 1.0)],
+            &[
+                circle(Cx::real(-d / 2.0), 1.0),
+                circle(Cx::real(d / 2.0), 1.0),
+            ],
             None,
             1.0,
             Resolution::AUTO,
@@ -54,7 +70,10 @@ fn far_apart_bodies_tend_to_their_single_matrices_like_the_inverse_square() {
     for d in [20.0, 40.0, 80.0] {
         let c = coupling(d);
         let lead = 2.0 * PI / (d * d);
-        assert!((c.abs() - lead).abs() < 3.0 * lead / (d * d), "d={d}: {c} vs {lead}");
+        assert!(
+            (c.abs() - lead).abs() < 3.0 * lead / (d * d),
+            "d={d}: {c} vs {lead}"
+        );
     }
 }
 
@@ -83,4 +102,3 @@ fn overlapping_bodies_and_bad_counts_are_refused() {
         "{e}"
     );
 }
-

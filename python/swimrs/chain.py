@@ -1,0 +1,246 @@
+"""Articulated swimmers: rigid links joined by revolute joints, the shape being the joint angles.
+
+A :class:`ChainShape` is ``K`` links, each a :class:`CurveShape` in its own frame with two joint
+points; ``s`` are the ``K - 1`` relative joint angles. ``swimrs.Swimmer(chain, ...)`` makes a
+:class:`ChainSwimmer`, whose mass matrices come from the exact added mass of the links in one
+fluid (``interaction=True``: the multiply connected exterior problem, zero circulation around
+every link) or from each link's own added mass moved to its pose (``interaction=False``: the
+isolated-link model of GeometricSystemPlotter and Kanso et al.).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _arrays, _core, _ranges
+from .model import Model
+from .shapes import CurveShape, _complex_point
+
+__all__ = ["ChainShape", "ChainSwimmer"]
+
+
+class ChainShape:
+    """An articulated chain of rigid links (``K >= 2``; ``n = K - 1`` joint angles).
+
+    Parameters
+    ----------
+    links : sequence of CurveShape
+        Each link's boundary in its own frame.
+    joints : sequence of (prev, next)
+        Each link's two joint points in its frame (complex or ``(x, y)``): ``prev`` joins the
+        previous link's ``next``. The first link's ``prev`` and the last one's ``next`` are unused.
+
+    Example
+    -------
+    >>> import swimrs
+    >>> chain = swimrs.ChainShape.ellipses(n_links=3)
+    >>> chain.n_params, len(chain.links)
+    (2, 3)
+    """
+
+    def __init__(self, links: Sequence[CurveShape], joints: Sequence[Any]) -> None:
+        if len(links) < 2 or any(not isinstance(c, CurveShape) for c in links):
+            raise _arrays.InputError(
+                f"links must be a list of at least 2 CurveShape, got {links!r}"
+            )
+        if len(joints) != len(links):
+            raise _arrays.InputError(
+                f"joints must give (prev, next) for each of the {len(links)} links, "
+                f"got {len(joints)}"
+            )
+        self.links = list(links)
+        self.joints = [
+            (_complex_point(j[0], f"joints[{k}][0]"), _complex_point(j[1], f"joints[{k}][1]"))
+            for k, j in enumerate(joints)
+        ]
+        self._desc: str | None = None
+
+    @classmethod
+    def ellipses(
+        cls,
+        n_links: int = 3,
+        length: float = 1.0,
+        aspect: float = 0.1,
+        separation: float = 0.1,
+    ) -> ChainShape:
+        """GeometricSystemPlotter's chain: link ``j`` an ellipse of semi-axes ``length/2`` and
+        ``aspect * length/2``, the tips of neighbours ``separation`` apart along the chain at zero
+        joint angles (the joints halfway between the tips)."""
+        k = _arrays.integer(n_links, "n_links", 2, 64)
+        ll = _arrays.scale(length, "length")
+        asp = _arrays.real(aspect, "aspect", 0.0, 1.0, open_low=True)
+        sep = _arrays.real(separation, "separation", 0.0, 1e6, open_low=True)
+        a, b = ll / 2, asp * ll / 2
+        link = CurveShape.ellipse(a, b)
+        tip = a + sep / 2
+        shape = cls([link] * k, [(-tip, tip)] * k)
+        shape._desc = (
+            f"ChainShape.ellipses(n_links={k}, length={ll!r}, aspect={asp!r}, separation={sep!r})"
+        )
+        return shape
+
+    @property
+    def n_params(self) -> int:
+        """Number of joint angles ``K - 1``."""
+        return len(self.links) - 1
+
+    def areas(self) -> NDArray[np.float64]:
+        """The links' areas (K,)."""
+        return np.array([c.area() for c in self.links])
+
+    def __repr__(self) -> str:
+        return self._desc or f"ChainShape(<{len(self.links)} links>)"
+
+
+def _frame(frame: Any, k: int) -> str:
+    if isinstance(frame, str):
+        if frame in ("centre", "center"):
+            return "centre"
+        raise _arrays.InputError(f'frame={frame!r} must be "centre" or a link index 0..{k - 1}')
+    return str(_arrays.integer(frame, "frame", 0, k - 1))
+
+
+class ChainSwimmer(Model):
+    """An articulated chain swimming in an unbounded 2-D ideal fluid (made by
+    ``swimrs.Swimmer(chain, ...)``).
+
+    Parameters
+    ----------
+    shape : ChainShape
+    mass : float
+        Total mass, shared by the links in proportion to their areas unless ``link_masses``.
+    fluid_density : float
+    frame : "centre" or int
+        The body frame: the links' centre of mass with their mean orientation (GSP's
+        ``com-mean``), or the centroid and orientation of link ``k``.
+    interaction : bool
+        ``True``: the links interact through the fluid (the exact multiply connected problem);
+        ``False``: each link's own added mass (the isolated-link model).
+    link_masses : sequence of float, optional
+    n_boundary, solver_tol, max_boundary
+        As for :class:`Swimmer` (``n_boundary`` fixes the nodes of every link).
+    margin : float
+        The smallest gap allowed between two links (default 0: any positive gap); closer shapes
+        raise :class:`ShapeError` naming the pair and the gap.
+
+    Example
+    -------
+    >>> import numpy as np, swimrs
+    >>> sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), interaction=False)
+    >>> sw.connection([0.3, -0.2]).shape
+    (3, 2)
+    """
+
+    has_boundary = False
+    label = "the chain model"
+    shape: ChainShape  # type: ignore[assignment]
+
+    def __init__(
+        self,
+        shape: ChainShape,
+        mass: float = 1.0,
+        fluid_density: float = 1.0,
+        frame: str | int = "centre",
+        interaction: bool = True,
+        link_masses: Sequence[float] | None = None,
+        n_boundary: int | None = None,
+        solver_tol: float = 1e-12,
+        max_boundary: int | None = None,
+        margin: float = 0.0,
+    ) -> None:
+        if not isinstance(shape, ChainShape):
+            raise _arrays.InputError(f"shape must be a ChainShape, got {shape!r}")
+        self.shape = shape
+        self.mass = _ranges.scale(mass, "mass")
+        self.fluid_density = _ranges.scale(fluid_density, "fluid_density", zero=True)
+        self.interaction = _arrays.boolean(interaction, "interaction")
+        k = len(shape.links)
+        self.frame = _frame(frame, k)
+        if link_masses is None:
+            areas = shape.areas()
+            masses = self.mass * areas / areas.sum()
+        else:
+            if len(link_masses) != k:
+                raise _arrays.InputError(f"link_masses must have {k} entries, got {link_masses!r}")
+            masses = np.array(
+                [_arrays.scale(m, f"link_masses[{i}]") for i, m in enumerate(link_masses)]
+            )
+            self.mass = float(masses.sum())
+        self.link_masses = masses
+        links = [
+            (c.points, c.corners, (p.real, p.imag), (q.real, q.imag), float(m))
+            for c, (p, q), m in zip(shape.links, shape.joints, masses, strict=False)
+        ]
+        self._core = _core.Chain(
+            links,
+            self.frame,
+            self.fluid_density,
+            self.interaction,
+            None if n_boundary is None else _ranges.integer(n_boundary, "n_boundary"),
+            _ranges.real(solver_tol, "solver_tol"),
+            None if max_boundary is None else _ranges.integer(max_boundary, "max_boundary"),
+            _arrays.real(margin, "margin", 0.0, 1e100),
+        )
+        self.n_params = k - 1
+
+    def _s(self, s: ArrayLike) -> NDArray[np.float64]:
+        a, batched = _arrays.shape_params(s, self.n_params)
+        if batched:
+            raise _arrays.InputError(f"s must be one shape of shape ({self.n_params},)")
+        return a
+
+    def mass_matrices(
+        self, s: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``(M_r (3, 3), N (3, n), M_d (n, n))`` at the joint angles ``s`` (n,), body plus
+        fluid."""
+        return self._core.mass_matrices(self._s(s))  # type: ignore[no-any-return]
+
+    def connection(self, s: ArrayLike) -> NDArray[np.float64]:
+        """The local connection ``A(s) = M_r^-1 N`` (3, n)."""
+        return self._core.connection(self._s(s))  # type: ignore[no-any-return]
+
+    def links_added_mass(self, s: ArrayLike) -> NDArray[np.float64]:
+        """The links' fluid added mass (3K, 3K) at ``s`` over ``(v_x, v_y, omega)`` of each link
+        about the body frame's origin."""
+        return self._core.links_added_mass(self._s(s))[0]  # type: ignore[no-any-return]
+
+    def solver_info(self, s: ArrayLike) -> dict[str, object]:
+        """What the exterior solve at ``s`` did (method, nodes, estimate, tolerance)."""
+        return self._core.solver_info(self._s(s))  # type: ignore[no-any-return]
+
+    def poses(self, s: ArrayLike) -> tuple[NDArray[np.complex128], NDArray[np.float64]]:
+        """The links' frame origins (K,) complex and orientations (K,) in the body frame."""
+        return self._core.poses(self._s(s))  # type: ignore[no-any-return]
+
+    def boundaries(self, s: ArrayLike, n: int = 128) -> list[NDArray[np.complex128]]:
+        """Each link's boundary (n,) complex at ``s`` in the body frame (for plots)."""
+        at, angle = self.poses(s)
+        t = 2 * np.pi * np.arange(n) / n
+        out = []
+        for c, q, phi in zip(self.shape.links, at, angle, strict=False):
+            coef = np.fft.fft(c.points) / len(c.points)
+            k = np.fft.fftfreq(len(c.points), 1.0 / len(c.points))
+            z = (coef[None, :] * np.exp(1j * np.outer(t, k))).sum(1)
+            out.append(q + np.exp(1j * phi) * z)
+        return out
+
+    def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
+        raise _arrays.InputError(
+            "the curvature of a chain needs the shape derivatives of its mass matrices, which "
+            "chains do not provide yet"
+        )
+
+    def control_core(self, free: bool) -> Any:
+        raise _arrays.InputError(
+            "control fields of a chain need the shape derivatives of its mass matrices, which "
+            "chains do not provide yet"
+        )
+
+    def __repr__(self) -> str:
+        on = "interacting" if self.interaction else "isolated links"
+        return f"Swimmer({self.shape!r}, mass={self.mass!r}, frame={self.frame!r}, {on})"

@@ -1,0 +1,158 @@
+//! `_core.Chain`: an articulated swimmer (rigid links, revolute joints) in the fluid.
+
+use super::convert::{array, complex_array, points, vec1};
+use super::runner::detach;
+use super::shape::make_curve;
+use super::swimmer::{info_dict, resolution};
+use crate::api::error::{Error, Result};
+use crate::api::fluid::SolverInfo;
+use crate::api::mass::ChainModel;
+use crate::api::scalar::Cx;
+use crate::api::shape::{Chain as CoreChain, Frame, Link};
+use numpy::{Complex64, PyArray1, PyArrayDyn, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A link as given: samples, corner indices, the two joints `(x, y)` and its mass.
+type LinkArgs<'py> = (
+    PyReadonlyArray1<'py, Complex64>,
+    Option<Vec<i64>>,
+    (f64, f64),
+    (f64, f64),
+    f64,
+);
+
+type Poses<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>);
+
+type Blocks<'py> = (
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+);
+
+/// An articulated chain swimmer: links, body frame, fluid and solver options.
+#[pyclass(module = "swimrs._core", frozen)]
+pub struct Chain {
+    pub(crate) inner: ChainModel,
+}
+
+fn frame(name: &str) -> Result<Frame> {
+    if name == "centre" || name == "center" {
+        return Ok(Frame::Centre);
+    }
+    name.parse::<usize>().map(Frame::Link).map_err(|_| {
+        Error::Input(format!(
+            "frame={name:?} must be \"centre\" or the index of a link"
+        ))
+    })
+}
+
+#[pymethods]
+impl Chain {
+    /// Builds the chain model; `frame` is `"centre"` or a link index (as a string).
+    #[new]
+    #[pyo3(signature = (links, frame_, fluid_density, interaction, n_boundary=None, solver_tol=1e-12, max_boundary=None, margin=0.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new<'py>(
+        links: Vec<LinkArgs<'py>>,
+        frame_: &str,
+        fluid_density: f64,
+        interaction: bool,
+        n_boundary: Option<i64>,
+        solver_tol: f64,
+        max_boundary: Option<i64>,
+        margin: f64,
+    ) -> PyResult<Self> {
+        let links = links
+            .into_iter()
+            .map(|(p, c, prev, next, mass)| -> Result<Link> {
+                let joint = |z: (f64, f64)| Cx::new(z.0, z.1);
+                Ok(Link {
+                    curve: make_curve(&points(&p), false, c)?,
+                    prev: joint(prev),
+                    next: joint(next),
+                    mass,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let chain = CoreChain::new(links, frame(frame_)?)?;
+        let res = resolution(n_boundary, max_boundary, true)?;
+        let inner = ChainModel::new(chain, fluid_density, interaction, res, solver_tol, margin)?;
+        Ok(Chain { inner })
+    }
+
+    /// Number of joint angles.
+    #[getter]
+    fn n_params(&self) -> usize {
+        self.inner.n_params()
+    }
+
+    /// `(M_r, N, M_d)` at `s` (n,).
+    fn mass_matrices<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Blocks<'py>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let d = 3 + n;
+        let (full, _) = detach(py, || self.inner.mass_form(&s))?;
+        let block = |r: std::ops::Range<usize>, c: std::ops::Range<usize>| -> Vec<f64> {
+            r.flat_map(|i| c.clone().map(move |j| (i, j)))
+                .map(|(i, j)| full[i * d + j])
+                .collect()
+        };
+        Ok((
+            array(py, (3, 3), block(0..3, 0..3))?,
+            array(py, (3, n), block(0..3, 3..d))?,
+            array(py, (n, n), block(3..d, 3..d))?,
+        ))
+    }
+
+    /// The local connection `A(s) = M_r^-1 N` (3, n).
+    fn connection<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let a = detach(py, || -> Result<Vec<f64>> {
+            let mut a = vec![0.0; 3 * n];
+            self.inner.rigid(&s)?.connection_into(&mut a);
+            Ok(a)
+        })?;
+        array(py, (3, n), a)
+    }
+
+    /// The links' (3K, 3K) added mass at `s` about the body frame's origin, and the report.
+    fn links_added_mass<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>)> {
+        let s = vec1(&s);
+        let k = self.inner.chain.links.len();
+        let (m, info): (Vec<f64>, SolverInfo) = detach(py, || self.inner.links_added_mass(&s))?;
+        Ok((array(py, (3 * k, 3 * k), m)?, info_dict(py, &info)?))
+    }
+
+    /// What the exterior solve at `s` did.
+    fn solver_info<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let s = vec1(&s);
+        let (_, info) = detach(py, || self.inner.links_added_mass(&s))?;
+        info_dict(py, &info)
+    }
+
+    /// The links' poses in the body frame at `s`: frame origins (K,) complex, angles (K,).
+    fn poses<'py>(&self, py: Python<'py>, s: PyReadonlyArray1<'py, f64>) -> PyResult<Poses<'py>> {
+        let s = vec1(&s);
+        self.inner.chain.validate(&s)?;
+        let p = self.inner.chain.poses(&s);
+        Ok((complex_array(py, &p.at), PyArray1::from_vec(py, p.angle)))
+    }
+}

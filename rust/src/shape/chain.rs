@@ -1,0 +1,317 @@
+//! Articulated bodies: rigid links joined by revolute joints, the shape being the joint angles.
+//!
+//! Link `k` is a static closed curve in its own frame with two joint points, `prev` (towards
+//! link `k - 1`) and `next` (towards link `k + 1`). With the relative joint angles `s` the links'
+//! poses in the frame of link 0 are
+//!
+//! `theta_0 = 0`, `p_0 = 0`, `theta_{k+1} = theta_k + s_k`,
+//! `p_{k+1} = p_k + e^{i theta_k} next_k - e^{i theta_{k+1}} prev_{k+1}`,
+//!
+//! (a point `y` of link `k`'s frame sits at `p_k + e^{i theta_k} y`). The body frame is then
+//! placed at a reference pose `(r, theta_r)`: the centre of mass of the links with their mean
+//! orientation (`Frame::Centre`, GeometricSystemPlotter's `com-mean`) or the centroid and
+//! orientation of one link (`Frame::Link`). In the body frame link `k` has the pose
+//! `(q_k, phi_k) = (e^{-i theta_r} (p_k - r), theta_k - theta_r)`.
+//!
+//! A unit rate of joint `j` moves link `k` rigidly: every point `x` of it (body coordinates)
+//! with `v_kj + i w_kj x`, `w_kj = d phi_k / d s_j`, `v_kj = d q_k / d s_j - i w_kj q_k`. Together
+//! with the body frame's own motion `(v_x, v_y, omega)` (velocity `v + i omega x` of every link)
+//! these make the `(3K, 3 + n)` matrix [`Poses::fields`] that maps the generalised velocity to
+//! each link's rigid motion about the body frame's origin.
+
+use super::curve::Curve;
+use crate::error::{Error, Result};
+use crate::scalar::Cx;
+
+/// One rigid link: its curve (in its own frame) and its two joint points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// The boundary, in the link's frame.
+    pub curve: Curve,
+    /// The joint towards the previous link (unused for the first).
+    pub prev: Cx<f64>,
+    /// The joint towards the next link (unused for the last).
+    pub next: Cx<f64>,
+    /// The link's mass.
+    pub mass: f64,
+}
+
+/// Where the body frame of a chain sits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Frame {
+    /// The links' centre of mass, with their mean orientation.
+    Centre,
+    /// The centroid and orientation of link `k`.
+    Link(usize),
+}
+
+/// An articulated chain of `K >= 2` links (`K - 1` shape parameters).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    /// The links, in order.
+    pub links: Vec<Link>,
+    /// The body frame.
+    pub frame: Frame,
+}
+
+/// The links' poses in the body frame at one shape and their rates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Poses {
+    /// `q_k`: where the origin of link `k`'s frame sits.
+    pub at: Vec<Cx<f64>>,
+    /// `phi_k`: the link's orientation.
+    pub angle: Vec<f64>,
+    /// `d q_k / d s_j` (`[k][j]`).
+    pub d_at: Vec<Vec<Cx<f64>>>,
+    /// `d phi_k / d s_j`.
+    pub d_angle: Vec<Vec<f64>>,
+}
+
+impl Chain {
+    /// Checks the links (at least two, positive masses) and the frame.
+    pub fn new(links: Vec<Link>, frame: Frame) -> Result<Self> {
+        if links.len() < 2 {
+            return Err(Error::Input(format!(
+                "a chain needs at least 2 links, got {}",
+                links.len()
+            )));
+        }
+        if let Some(k) = links
+            .iter()
+            .position(|l| !(l.mass.is_finite() && l.mass > 0.0))
+        {
+            return Err(Error::Input(format!(
+                "link {k}'s mass {} must be finite and > 0",
+                links[k].mass
+            )));
+        }
+        if let Frame::Link(k) = frame {
+            if k >= links.len() {
+                return Err(Error::Input(format!(
+                    "frame={k} must name a link, between 0 and {}",
+                    links.len() - 1
+                )));
+            }
+        }
+        Ok(Chain { links, frame })
+    }
+
+    /// Number of shape parameters (joint angles).
+    pub fn n_params(&self) -> usize {
+        self.links.len() - 1
+    }
+
+    /// Total mass.
+    pub fn mass(&self) -> f64 {
+        self.links.iter().map(|l| l.mass).sum()
+    }
+
+    /// Checks the length and finiteness of `s` (the gap between links is checked where the
+    /// boundary is sampled).
+    pub fn validate(&self, s: &[f64]) -> Result<()> {
+        let n = self.n_params();
+        if s.len() != n {
+            return Err(Error::Input(format!(
+                "a chain of {} links has {n} joint angles, got {} values",
+                self.links.len(),
+                s.len()
+            )));
+        }
+        if let Some(i) = s.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Input(format!(
+                "joint angle s[{i}]={} is not finite",
+                s[i]
+            )));
+        }
+        Ok(())
+    }
+
+    /// The links' poses in the body frame and their derivatives (see the module docs).
+    pub fn poses(&self, s: &[f64]) -> Poses {
+        let (k_links, n) = (self.links.len(), self.n_params());
+        // in link 0's frame
+        let mut theta = vec![0.0; k_links];
+        let mut p = vec![Cx::zero(); k_links];
+        let mut dtheta = vec![vec![0.0; n]; k_links];
+        let mut dp = vec![vec![Cx::zero(); n]; k_links];
+        for k in 0..k_links - 1 {
+            theta[k + 1] = theta[k] + s[k];
+            let (a, b) = (Cx::cis(theta[k]), Cx::cis(theta[k + 1]));
+            let (next, prev) = (self.links[k].next, self.links[k + 1].prev);
+            p[k + 1] = p[k] + a * next - b * prev;
+            for j in 0..n {
+                dtheta[k + 1][j] = dtheta[k][j] + if j == k { 1.0 } else { 0.0 };
+                dp[k + 1][j] = dp[k][j] + (a * next).mul_i().scale(dtheta[k][j])
+                    - (b * prev).mul_i().scale(dtheta[k + 1][j]);
+            }
+        }
+        // the reference pose and its derivatives
+        let centroid = |k: usize| p[k] + Cx::cis(theta[k]) * self.links[k].curve.centroid();
+        let d_centroid = |k: usize, j: usize| {
+            dp[k][j]
+                + (Cx::cis(theta[k]) * self.links[k].curve.centroid())
+                    .mul_i()
+                    .scale(dtheta[k][j])
+        };
+        let (r, th, dr, dth): (Cx<f64>, f64, Vec<Cx<f64>>, Vec<f64>) = match self.frame {
+            Frame::Centre => {
+                let m = self.mass();
+                let mut r = Cx::zero();
+                for (k, l) in self.links.iter().enumerate() {
+                    r += centroid(k).scale(l.mass / m);
+                }
+                let th = theta.iter().sum::<f64>() / k_links as f64;
+                let dr = (0..n)
+                    .map(|j| {
+                        let mut acc = Cx::zero();
+                        for (k, l) in self.links.iter().enumerate() {
+                            acc += d_centroid(k, j).scale(l.mass / m);
+                        }
+                        acc
+                    })
+                    .collect();
+                let dth = (0..n)
+                    .map(|j| dtheta.iter().map(|d| d[j]).sum::<f64>() / k_links as f64)
+                    .collect();
+                (r, th, dr, dth)
+            }
+            Frame::Link(f) => (
+                centroid(f),
+                theta[f],
+                (0..n).map(|j| d_centroid(f, j)).collect(),
+                dtheta[f].clone(),
+            ),
+        };
+        let back = Cx::cis(-th);
+        let at: Vec<Cx<f64>> = p.iter().map(|pk| back * (*pk - r)).collect();
+        let angle: Vec<f64> = theta.iter().map(|t| t - th).collect();
+        let d_at = (0..k_links)
+            .map(|k| {
+                (0..n)
+                    .map(|j| back * (dp[k][j] - dr[j]) - at[k].mul_i().scale(dth[j]))
+                    .collect()
+            })
+            .collect();
+        let d_angle = (0..k_links)
+            .map(|k| (0..n).map(|j| dtheta[k][j] - dth[j]).collect())
+            .collect();
+        Poses {
+            at,
+            angle,
+            d_at,
+            d_angle,
+        }
+    }
+
+    /// The kinetic-energy form of the links (row-major `(3 + n)^2`) over `(v_x, v_y, omega, s')`:
+    /// `sum_k J_k^T diag(m_k, m_k, I_k) J_k`, `J_k` the velocity of link `k`'s centroid and its
+    /// angular velocity, `I_k` its moment of inertia about its centroid (uniform density).
+    pub fn body_form(&self, poses: &Poses) -> Vec<f64> {
+        let n = self.n_params();
+        let d = 3 + n;
+        let mut out = vec![0.0; d * d];
+        for (k, l) in self.links.iter().enumerate() {
+            let rot = Cx::cis(poses.angle[k]);
+            let c = poses.at[k] + rot * l.curve.centroid();
+            // rows (V_x, V_y, Omega) of the centroid's velocity, one column per velocity
+            let mut jac = vec![[0.0; 3]; d];
+            jac[0] = [1.0, 0.0, 0.0];
+            jac[1] = [0.0, 1.0, 0.0];
+            jac[2] = [-c.im, c.re, 1.0];
+            for j in 0..n {
+                let w = poses.d_angle[k][j];
+                let v = poses.d_at[k][j] + (rot * l.curve.centroid()).mul_i().scale(w);
+                jac[3 + j] = [v.re, v.im, w];
+            }
+            let diag = [l.mass, l.mass, l.curve.body_form(l.mass)[8]];
+            for a in 0..d {
+                for b in 0..d {
+                    out[a * d + b] += (0..3).map(|r| jac[a][r] * diag[r] * jac[b][r]).sum::<f64>();
+                }
+            }
+        }
+        out
+    }
+}
+
+impl Poses {
+    /// The `(3K) x (3 + n)` matrix (row-major) of each link's rigid motion `(v_x, v_y, omega)`
+    /// about the body frame's origin per unit generalised velocity `(v_x, v_y, omega, s')`.
+    pub fn fields(&self) -> Vec<f64> {
+        let (k_links, n) = (self.at.len(), self.d_at.first().map_or(0, |v| v.len()));
+        let d = 3 + n;
+        let mut out = vec![0.0; 3 * k_links * d];
+        for k in 0..k_links {
+            let row = |r: usize| (3 * k + r) * d;
+            out[row(0)] = 1.0;
+            out[row(1) + 1] = 1.0;
+            out[row(2) + 2] = 1.0;
+            for j in 0..n {
+                let w = self.d_angle[k][j];
+                let v = self.d_at[k][j] - self.at[k].mul_i().scale(w);
+                out[row(0) + 3 + j] = v.re;
+                out[row(1) + 3 + j] = v.im;
+                out[row(2) + 3 + j] = w;
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn ellipse_link(a: f64, b: f64, gap: f64) -> Link {
+        let pts: Vec<Cx<f64>> = (0..16)
+            .map(|j| {
+                let t = 2.0 * PI * j as f64 / 16.0;
+                Cx::new(a * t.cos(), b * t.sin())
+            })
+            .collect();
+        Link {
+            curve: Curve::new(&pts, false).unwrap(),
+            prev: Cx::real(-a - gap / 2.0),
+            next: Cx::real(a + gap / 2.0),
+            mass: PI * a * b,
+        }
+    }
+
+    #[test]
+    fn poses_and_their_rates_agree_with_differences() {
+        for frame in [Frame::Centre, Frame::Link(1), Frame::Link(0)] {
+            let chain = Chain::new(vec![ellipse_link(0.5, 0.05, 0.1); 3], frame).unwrap();
+            let s = [0.4, -0.7];
+            let p = chain.poses(&s);
+            for j in 0..2 {
+                let h = 1e-6;
+                let mut sp = s;
+                sp[j] += h;
+                let mut sm = s;
+                sm[j] -= h;
+                let (pp, pm) = (chain.poses(&sp), chain.poses(&sm));
+                for k in 0..3 {
+                    let fd = (pp.at[k] - pm.at[k]).scale(0.5 / h);
+                    assert!((fd - p.d_at[k][j]).abs() < 1e-8, "{frame:?} {k} {j}");
+                    let fa = (pp.angle[k] - pm.angle[k]) / (2.0 * h);
+                    assert!((fa - p.d_angle[k][j]).abs() < 1e-8);
+                }
+            }
+            // joints coincide
+            for k in 0..2 {
+                let a = p.at[k] + Cx::cis(p.angle[k]) * chain.links[k].next;
+                let b = p.at[k + 1] + Cx::cis(p.angle[k + 1]) * chain.links[k + 1].prev;
+                assert!((a - b).abs() < 1e-14);
+            }
+        }
+        // the centre frame: the centre of mass at the origin, mean angle zero
+        let chain = Chain::new(vec![ellipse_link(0.5, 0.05, 0.1); 3], Frame::Centre).unwrap();
+        let p = chain.poses(&[0.4, -0.7]);
+        let mut com = Cx::zero();
+        for k in 0..3 {
+            com += p.at[k] + Cx::cis(p.angle[k]) * chain.links[k].curve.centroid();
+        }
+        assert!(com.abs() < 1e-14 && p.angle.iter().sum::<f64>().abs() < 1e-14);
+    }
+}

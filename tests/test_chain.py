@@ -1,0 +1,148 @@
+"""Articulated chains: the isolated-link model against Lamb's coefficients assembled here, the
+interaction's far-apart limit, the scallop theorem, impulse conservation, clear errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import swimrs
+from swimrs import gaits
+
+RHO = 1.2
+
+
+def lamb_chain_form(
+    s: np.ndarray, n_links: int, length: float, aspect: float, sep: float, mass: float
+) -> np.ndarray:
+    """The full (3 + n)^2 form of GSP's ellipse chain with isolated links, written from Lamb's
+    added masses (``rho pi b^2``, ``rho pi a^2``, ``rho pi (a^2 - b^2)^2 / 8`` in the link's axes
+    about its centre) and the links' masses and inertias, the kinematics differentiated by the
+    complex step (exact to rounding)."""
+    a, b = length / 2, aspect * length / 2
+    tip = a + sep / 2
+    n = n_links - 1
+    m_k = mass / n_links
+
+    def poses(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # link frames in link 0's frame, then the centre-of-mass, mean-angle frame
+        th = np.concatenate([[0.0], np.cumsum(s)]).astype(s.dtype)
+        x = [np.zeros(2, dtype=s.dtype)]
+        for k in range(n):
+            e0 = np.array([np.cos(th[k]), np.sin(th[k])])
+            e1 = np.array([np.cos(th[k + 1]), np.sin(th[k + 1])])
+            x.append(x[k] + tip * e0 + tip * e1)
+        xs = np.array(x)
+        r, tr = xs.mean(0), th.mean()
+        rot = np.array([[np.cos(tr), np.sin(tr)], [-np.sin(tr), np.cos(tr)]])
+        return (xs - r) @ rot.T, th - tr, np.array([tr])
+
+    s = np.asarray(s, dtype=float)
+    c, phi, _ = poses(s)
+    dc = np.zeros((n_links, 2, n))
+    dphi = np.zeros((n_links, n))
+    for j in range(n):
+        h = 1e-30
+        sc = s.astype(complex)
+        sc[j] += 1j * h
+        cc, pc, _ = poses(sc)
+        dc[:, :, j] = cc.imag / h
+        dphi[:, j] = pc.imag / h
+    d = 3 + n
+    out = np.zeros((d, d))
+    fluid = RHO * np.pi * np.array([b**2, a**2, (a**2 - b**2) ** 2 / 8])
+    body = np.array([m_k, m_k, m_k * (a**2 + b**2) / 4])
+    for k in range(n_links):
+        # (U_x, U_y, Omega) of link k's centre per unit (v_x, v_y, omega, s')
+        jac = np.zeros((3, d))
+        jac[0, 0] = jac[1, 1] = jac[2, 2] = 1.0
+        jac[0, 2], jac[1, 2] = -c[k, 1], c[k, 0]
+        jac[:2, 3:] = dc[k]
+        jac[2, 3:] = dphi[k]
+        rot = np.array([[np.cos(phi[k]), np.sin(phi[k])], [-np.sin(phi[k]), np.cos(phi[k])]])
+        local = jac.copy()
+        local[:2] = rot @ jac[:2]
+        out += local.T @ np.diag(fluid) @ local + jac.T @ np.diag(body) @ jac
+    return out
+
+
+def full_form(sw: swimrs.ChainSwimmer, s: np.ndarray) -> np.ndarray:
+    mr, nn, md = sw.mass_matrices(s)
+    return np.block([[mr, nn], [nn.T, md]])
+
+
+@pytest.mark.parametrize("n_links", [2, 3, 5])
+def test_isolated_links_equal_lambs_matrices(n_links: int) -> None:
+    chain = swimrs.ChainShape.ellipses(n_links, length=1.0, aspect=0.1, separation=0.1)
+    sw = swimrs.Swimmer(chain, mass=2.0, fluid_density=RHO, interaction=False)
+    rng = np.random.default_rng(n_links)
+    for _ in range(3):
+        s = rng.uniform(-1.0, 1.0, n_links - 1)
+        got, want = full_form(sw, s), lamb_chain_form(s, n_links, 1.0, 0.1, 0.1, 2.0)
+        assert np.abs(got - want).max() < 1e-13 * np.abs(want).max(), (s, got - want)
+
+
+def test_the_interaction_vanishes_as_the_links_move_apart() -> None:
+    s = np.array([0.5, -0.4])
+    diffs = []
+    for sep in (0.5, 2.0, 8.0):
+        chain = swimrs.ChainShape.ellipses(3, aspect=0.2, separation=sep)
+        on = swimrs.Swimmer(chain, fluid_density=RHO, interaction=True).links_added_mass(s)
+        off = swimrs.Swimmer(chain, fluid_density=RHO, interaction=False).links_added_mass(s)
+        diffs.append(np.abs(on - off).max() / np.abs(off).max())
+    assert diffs[0] > diffs[1] > diffs[2]
+    # the coupling of two links a distance d apart decays like d^-2
+    assert diffs[2] < 0.01 and diffs[1] / diffs[2] > 8, diffs
+
+
+@pytest.mark.parametrize("interaction", [False, pytest.param(True, marks=pytest.mark.slow)])
+def test_a_two_link_chain_returns_to_its_start_after_every_stroke(interaction: bool) -> None:
+    # the scallop theorem: one shape variable, zero impulse, any periodic stroke
+    sw = swimrs.Swimmer(
+        swimrs.ChainShape.ellipses(2, aspect=0.15, separation=0.2),
+        fluid_density=RHO,
+        interaction=interaction,
+    )
+    g = gaits.Fourier(2 * np.pi, mean=[0.3], cos=[[0.6], [0.2]], sin=[[0.1], [-0.3]])
+    tr = sw.simulate(g, 2 * np.pi, rtol=1e-12, atol=1e-14)
+    assert np.abs(tr.pose[-1]).max() < 1e-12, tr.pose[-1]
+    assert np.abs(tr.pose).max() > 1e-3  # it did move within the stroke
+
+
+def test_a_three_link_chain_swims_and_conserves_its_impulse() -> None:
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=False)
+    g = gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
+    net = sw.holonomy(g)
+    assert abs(net[0]) > 1e-3  # a loop in the joint angles swims
+    tr = sw.simulate(g, 2 * np.pi, impulse=(0.05, -0.02, 0.01), rtol=1e-11, atol=1e-13)
+    drift = tr.invariant_drift()
+    assert drift["spatial_impulse"] < 1e-9 and drift["angular_impulse"] < 1e-9, drift
+
+
+def test_chains_refuse_bad_input_clearly() -> None:
+    chain = swimrs.ChainShape.ellipses(3, separation=0.1)
+    with pytest.raises(swimrs.ShapeError, match="links 0 and 1"):
+        swimrs.Swimmer(chain, margin=0.05).connection([2.5, 0.0])
+    with pytest.raises(swimrs.ShapeError, match="the links overlap.*link 0"):
+        swimrs.Swimmer(chain).connection([3.1, 0.0])
+    with pytest.raises(swimrs.InputError, match="frame"):
+        swimrs.Swimmer(chain, frame=3)
+    with pytest.raises(swimrs.InputError, match="n_links"):
+        swimrs.ChainShape.ellipses(1)
+    with pytest.raises(swimrs.InputError, match="not provide yet"):
+        swimrs.Swimmer(chain).curvature([0.1, 0.2])
+
+
+@pytest.mark.slow
+def test_the_interaction_changes_the_net_motion_of_a_stroke_but_not_its_symmetry() -> None:
+    # GSP's three-link swimmer, one loop in the joint angles: the links' interaction through
+    # the fluid changes the net displacement; both models keep the net rotation zero (the loop is
+    # symmetric under the chain's reversal), and far-apart links recover the isolated model
+    g = gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
+    nets = {}
+    for inter in (False, True):
+        sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=inter)
+        nets[inter] = sw.holonomy(g, rtol=1e-10, atol=1e-12)
+    assert abs(nets[True][2]) < 1e-9 and abs(nets[False][2]) < 1e-9
+    rel = abs(nets[True][0] - nets[False][0]) / abs(nets[False][0])
+    assert 0.02 < rel < 0.5, nets

@@ -136,3 +136,45 @@ def radial_mass(
         kf[:, 3:, 3:] += dens[:, None, None] * gram - mass * vbar
         out[a : a + chunk] = kf
     return out
+
+
+def links_added_mass(
+    at: np.ndarray, angle: np.ndarray, a: float, b: float, rho: float, n: int = 256
+) -> np.ndarray:
+    """The (3K, 3K) added mass of K ellipses (semi-axes a, b in their frames, placed at ``at``
+    (K,) complex with orientations ``angle``) in one fluid, about the origin: a dense Nyström
+    solve on n nodes per ellipse (Kress's splitting on each ellipse's own block, the trapezoid
+    rule between ellipses), ``numpy.linalg.solve``."""
+    k = len(at)
+    t = 2 * np.pi * np.arange(n) / n
+    w = 2 * np.pi / n
+    rot = np.exp(1j * np.asarray(angle))[:, None]
+    x = (at[:, None] + rot * (a * np.cos(t) + 1j * b * np.sin(t))).ravel()
+    dx = (rot * (-a * np.sin(t) + 1j * b * np.cos(t))).ravel()
+    ddx = (rot * (-a * np.cos(t) - 1j * b * np.sin(t))).ravel()
+    speed = np.abs(dx)
+    nrm = -1j * dx / speed
+    big = k * n
+    comp = np.repeat(np.arange(k), n)
+    same = comp[:, None] == comp[None, :]
+    ii, jj = np.meshgrid(np.arange(big), np.arange(big), indexing="ij")
+    off = ii != jj
+    d = x[:, None] - x[None, :]
+    d2 = np.where(off, np.abs(d) ** 2, 1.0)
+    diag = np.real(np.conj(ddx) * (-1j * dx)) / (4 * np.pi * speed**2)
+    kdl = np.real(np.conj(d) * nrm[None, :]) * speed[None, :] / (2 * np.pi * d2)
+    kdl = np.where(off, kdl, 0) + np.diag(diag)
+    r = _kress_weights(n)
+    rw = r[(ii - jj) % n]
+    sin2 = np.where(off & same, 4 * np.sin(np.pi * (ii - jj) / n) ** 2, 1.0)
+    logd = np.where(same, np.log(d2 / sin2), np.log(d2))
+    logd = np.where(off, logd, np.log(speed**2)[:, None] * np.eye(big))
+    sl = np.where(same, -(rw + w * logd), -w * logd) * speed[None, :] / (4 * np.pi)
+    vel = np.zeros((3 * k, big), complex)
+    for c in range(k):
+        on = comp == c
+        vel[3 * c, on], vel[3 * c + 1, on], vel[3 * c + 2, on] = 1, 1j, 1j * x[on]
+    g = np.real(np.conj(vel) * nrm[None, :])
+    psi = np.linalg.solve(0.5 * np.eye(big) - w * kdl, -sl @ g.T)
+    m = -rho * w * np.einsum("jp,qj,j->pq", psi, g, speed)
+    return 0.5 * (m + m.T)

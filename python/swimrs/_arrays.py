@@ -304,3 +304,20 @@ def choice(x: Any, name: str, options: tuple[str, ...]) -> str:
     if not isinstance(x, str) or x not in options:
         raise InputError(f"{name}={describe(x)} must be one of {options}")
     return x
+
+
+def point(p: Any, name: str) -> complex:
+    """A point given as a complex number or an ``(x, y)`` pair, finite (``|p| <= 1e100``)."""
+    v = np.asarray(p)
+    if v.shape == (2,) and np.isrealobj(v):
+        z = complex(float(v[0]), float(v[1]))
+    elif v.shape == ():
+        try:
+            z = complex(v.item())
+        except (TypeError, ValueError):
+            raise InputError(f"{name} must be a complex number or (x, y), got {p!r}") from None
+    else:
+        raise InputError(f"{name} must be a complex number or (x, y), got {p!r}")
+    if not (np.isfinite(z.real) and np.isfinite(z.imag) and abs(z) <= 1e100):
+        raise InputError(f"{name}={p!r} must be finite (|{name}| <= 1e100)")
+    return z

@@ -146,6 +146,14 @@ RANGES: dict[str, Range] = {
     "extent": _r(0.0, HUGE, "half-width of a map's slice", open_low=True),
     "n.map": _i(3, 401, "grid points per side of a map"),
     "outlines": _i(0, 1000, "body outlines drawn along a path"),
+    # many bodies and chains
+    "length": _r(TINY, HUGE, "a length (semi-axis, radius, link length)"),
+    "angle": _r(-1e6, 1e6, "an angle in radians"),
+    "aspect": _r(0.0, 1.0, "minor over major axis of a link", open_low=True),
+    "separation": _r(0.0, HUGE, "gap between the tips of neighbouring links", open_low=True),
+    "n_links": _i(2, 64, "links of a chain"),
+    "margin.chain": _r(0.0, HUGE, "smallest gap allowed between two links"),
+    "link_mass": _r(TINY, HUGE, "mass of one link"),
 }
 
 

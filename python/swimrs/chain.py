@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core, _ranges
 from .model import Model
-from .shapes import CurveShape, _complex_point
+from .shapes import CurveShape
 
 __all__ = ["ChainShape", "ChainSwimmer"]
 
@@ -54,7 +54,7 @@ class ChainShape:
             )
         self.links = list(links)
         self.joints = [
-            (_complex_point(j[0], f"joints[{k}][0]"), _complex_point(j[1], f"joints[{k}][1]"))
+            (_arrays.point(j[0], f"joints[{k}][0]"), _arrays.point(j[1], f"joints[{k}][1]"))
             for k, j in enumerate(joints)
         ]
         self._desc: str | None = None
@@ -70,10 +70,10 @@ class ChainShape:
         """GeometricSystemPlotter's chain: link ``j`` an ellipse of semi-axes ``length/2`` and
         ``aspect * length/2``, the tips of neighbours ``separation`` apart along the chain at zero
         joint angles (the joints halfway between the tips)."""
-        k = _arrays.integer(n_links, "n_links", 2, 64)
-        ll = _arrays.scale(length, "length")
-        asp = _arrays.real(aspect, "aspect", 0.0, 1.0, open_low=True)
-        sep = _arrays.real(separation, "separation", 0.0, 1e6, open_low=True)
+        k = _ranges.integer(n_links, "n_links")
+        ll = _ranges.real(length, "length")
+        asp = _ranges.real(aspect, "aspect")
+        sep = _ranges.real(separation, "separation")
         a, b = ll / 2, asp * ll / 2
         link = CurveShape.ellipse(a, b)
         tip = a + sep / 2
@@ -101,7 +101,7 @@ def _frame(frame: Any, k: int) -> str:
         if frame in ("centre", "center"):
             return "centre"
         raise _arrays.InputError(f'frame={frame!r} must be "centre" or a link index 0..{k - 1}')
-    return str(_arrays.integer(frame, "frame", 0, k - 1))
+    return str(_arrays.integer(frame, "frame", 0, k - 1))  # an index
 
 
 class ChainSwimmer(Model):
@@ -167,7 +167,10 @@ class ChainSwimmer(Model):
             if len(link_masses) != k:
                 raise _arrays.InputError(f"link_masses must have {k} entries, got {link_masses!r}")
             masses = np.array(
-                [_arrays.scale(m, f"link_masses[{i}]") for i, m in enumerate(link_masses)]
+                [
+                    _ranges.real(m, "link_mass", f"link_masses[{i}]")
+                    for i, m in enumerate(link_masses)
+                ]
             )
             self.mass = float(masses.sum())
         self.link_masses = masses
@@ -183,7 +186,7 @@ class ChainSwimmer(Model):
             None if n_boundary is None else _ranges.integer(n_boundary, "n_boundary"),
             _ranges.real(solver_tol, "solver_tol"),
             None if max_boundary is None else _ranges.integer(max_boundary, "max_boundary"),
-            _arrays.real(margin, "margin", 0.0, 1e100),
+            _ranges.real(margin, "margin.chain", "margin"),
         )
         self.n_params = k - 1
 

@@ -278,25 +278,6 @@ class SwimrsWarning(UserWarning):
 DATA_TAIL_WARN = 1e-6
 
 
-def _complex_point(p: Any, name: str) -> complex:
-    """A point given as a complex number or an ``(x, y)`` pair."""
-    v = np.asarray(p)
-    if v.shape == (2,) and np.isrealobj(v):
-        z = complex(float(v[0]), float(v[1]))
-    elif v.shape == ():
-        try:
-            z = complex(v.item())
-        except (TypeError, ValueError):
-            raise _arrays.InputError(
-                f"{name} must be a complex number or (x, y), got {p!r}"
-            ) from None
-    else:
-        raise _arrays.InputError(f"{name} must be a complex number or (x, y), got {p!r}")
-    if not (np.isfinite(z.real) and np.isfinite(z.imag) and abs(z) <= 1e100):
-        raise _arrays.InputError(f"{name}={p!r} must be finite (|{name}| <= 1e100)")
-    return z
-
-
 def closed_samples(points: ArrayLike, name: str = "points") -> NDArray[np.complex128]:
     """Curve samples without a repeated closing point: ``linspace(0, 2 pi, n)`` with the endpoint
     repeats the first point; it is dropped with a :class:`SwimrsWarning`."""
@@ -409,10 +390,10 @@ class CurveShape(Shape):
         >>> bool(abs(e.area() - np.pi) < 1e-13)
         True
         """
-        a = _arrays.scale(a, "a")
-        b = _arrays.scale(b, "b")
-        phi = _arrays.real(angle, "angle", -1e6, 1e6)
-        c = _complex_point(centre, "centre")
+        a = _ranges.real(a, "length", "a")
+        b = _ranges.real(b, "length", "b")
+        phi = _ranges.real(angle, "angle")
+        c = _arrays.point(centre, "centre")
         t = 2 * np.pi * np.arange(16) / 16
         pts = c + np.exp(1j * phi) * (a * np.cos(t) + 1j * b * np.sin(t))
         shape = cls(pts)

@@ -12,6 +12,7 @@ from ._core import ControlSystem as _ControlSystem
 from ._core import Swimmer as _CoreSwimmer
 from ._display import short, summary_html
 from ._progress import progress_bar
+from .chain import ChainShape, ChainSwimmer
 from .gaits import GaitLike
 from .model import Model
 from .shapes import Shape
@@ -98,8 +99,6 @@ class Swimmer(Model):
 
     def __new__(cls, shape: Any = None, *args: Any, **kwargs: Any) -> Any:
         # an articulated chain is its own model (swimrs.chain.ChainSwimmer)
-        from .chain import ChainShape, ChainSwimmer
-
         if cls is Swimmer and isinstance(shape, ChainShape):
             return ChainSwimmer(shape, *args, **kwargs)
         return super().__new__(cls)

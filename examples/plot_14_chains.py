@@ -1,0 +1,65 @@
+"""
+Articulated swimmers: three links, with and without their interaction
+====================================================================
+
+GeometricSystemPlotter's three-link swimmer (``sysf_three_link_HighRe``): ellipse links of length
+1 and aspect 0.1 whose tips are 0.1 apart at zero joint angles, the body frame at the centre of
+mass with the mean orientation. GSP gives each link the added mass it would have alone (with
+``fluid_density*(a^2-b^2)^2`` for the rotation, 8/π times Lamb's value; swimrs' isolated model
+is Lamb's). swimrs can also solve the links together, in one fluid, with zero circulation around
+each: ``interaction=True``. The figure shows how much the interaction changes the local
+connection along a line of shapes.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import swimrs
+
+chain = swimrs.ChainShape.ellipses(n_links=3, length=1.0, aspect=0.1, separation=0.1)
+models = {
+    "isolated links (GSP, Lamb)": swimrs.Swimmer(chain, interaction=False),
+    "links interacting": swimrs.Swimmer(chain, interaction=True),
+}
+
+# %%
+# The chain at one shape
+# ----------------------
+# ``boundaries(s)`` gives each link's outline in the body frame; the joints sit halfway between
+# neighbouring tips.
+
+s0 = np.array([0.8, -0.6])
+fig, ax = plt.subplots(figsize=(6, 3), constrained_layout=True)
+for b in models["links interacting"].boundaries(s0):
+    ax.fill(b.real, b.imag, alpha=0.5)
+ax.plot(0, 0, "k+", ms=12, label="body frame origin (centre of mass)")
+ax.set_aspect("equal")
+ax.set_title(f"GSP's three-link swimmer at s = {tuple(s0)}")
+ax.legend(loc="lower right", fontsize=8)
+
+# %%
+# The local connection along a line of shapes
+# -------------------------------------------
+# ``A(s) = M_r^-1 N``: the body velocity per unit joint rate is ``-A(s) s'``. Along
+# ``s = (sigma, 0.5)`` the two models differ most in the lateral and rotational components.
+
+sig = np.linspace(-1.5, 1.5, 31)
+fig, axes = plt.subplots(1, 3, figsize=(11, 3.4), constrained_layout=True, sharex=True)
+names = ["$A_{x,1}$", "$A_{y,1}$", r"$A_{\theta,1}$"]
+for (label, sw), style in zip(models.items(), ("--", "-"), strict=True):
+    a = np.array([sw.connection([x, 0.5]) for x in sig])
+    for i, axi in enumerate(axes):
+        axi.plot(sig, a[:, i, 0], style, label=label)
+for axi, name in zip(axes, names, strict=True):
+    axi.set_xlabel(r"$s_1$ (with $s_2 = 0.5$)")
+    axi.set_title(name)
+axes[0].legend(fontsize=8)
+
+# %%
+# What the interaction changes in a stroke
+# ----------------------------------------
+# One loop of radius 0.6 in the joint angles: the net displacement per period.
+
+g = swimrs.gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
+for label, sw in models.items():
+    print(f"{label:28s} net motion per period: {np.round(sw.holonomy(g, rtol=1e-8), 5)}")

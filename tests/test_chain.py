@@ -130,7 +130,9 @@ def test_chains_refuse_bad_input_clearly() -> None:
     with pytest.raises(swimrs.InputError, match="n_links"):
         swimrs.ChainShape.ellipses(1)
     with pytest.raises(swimrs.InputError, match="not provide yet"):
-        swimrs.Swimmer(chain).curvature([0.1, 0.2])
+        swimrs.Swimmer(chain).control_core(True)
+    with pytest.raises(swimrs.InputError, match="first derivatives"):
+        swimrs.Swimmer(chain).connection_derivatives([0.1, 0.2], order=2)
 
 
 @pytest.mark.slow
@@ -146,3 +148,45 @@ def test_the_interaction_changes_the_net_motion_of_a_stroke_but_not_its_symmetry
     assert abs(nets[True][2]) < 1e-9 and abs(nets[False][2]) < 1e-9
     rel = abs(nets[True][0] - nets[False][0]) / abs(nets[False][0])
     assert 0.02 < rel < 0.5, nets
+
+
+@pytest.mark.parametrize("interaction", [False, True])
+def test_mass_matrix_derivatives_agree_with_differences(interaction: bool) -> None:
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=interaction)
+    s = np.array([0.4, -0.3])
+    dm = sw.mass_matrix_derivatives(s)
+    da = sw.connection_derivatives(s)
+    for q in range(2):
+        h = 1e-3
+        e = np.zeros(2)
+        e[q] = h
+        # fourth-order central differences: error about h^4 f^(5) ~ 1e-12
+        fd = -full_form(sw, s + 2 * e) + 8 * full_form(sw, s + e)
+        fd -= 8 * full_form(sw, s - e) - full_form(sw, s - 2 * e)
+        fd /= 12 * h
+        assert np.abs(fd - dm[q]).max() < 1e-10 * np.abs(dm[q]).max()
+        c = [sw.connection(s + k * e) for k in (-2, -1, 1, 2)]
+        fa = (c[0] - 8 * c[1] + 8 * c[2] - c[3]) / (12 * h)
+        assert np.abs(fa - da[q]).max() < 1e-10 * np.abs(da[q]).max()
+    # the curvature from them: F_01 = d_0 A_1 - d_1 A_0 - [A_0, A_1]
+    a, f = sw.connection(s), sw.curvature(s)
+    br = np.array(
+        [-a[2, 0] * a[1, 1] + a[2, 1] * a[1, 0], a[2, 0] * a[0, 1] - a[2, 1] * a[0, 0], 0.0]
+    )
+    assert np.allclose(f[:, 0, 1], da[0][:, 1] - da[1][:, 0] - br, rtol=0, atol=1e-14)
+    assert np.allclose(f[:, 1, 0], -f[:, 0, 1], rtol=0, atol=1e-15)
+
+
+def test_small_loops_of_a_three_link_chain_obey_the_curvature_law() -> None:
+    # net motion = exp(-F area) + O(r^3) about the loop's start
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=False)
+    s0 = np.array([0.4, -0.3])
+    radii = np.array([0.2, 0.1, 0.05])
+    rem = []
+    for r in radii:
+        c = s0.copy()
+        c[0] -= r
+        g = gaits.Circle((0, 1), r, 2 * np.pi, 2, center=c)
+        rem.append(np.abs(sw.holonomy(g, rtol=1e-12, atol=1e-15) - sw.geometric_phase(g)).max())
+    slope = np.polyfit(np.log(radii), np.log(rem), 1)[0]
+    assert 2.7 < slope < 3.3, (slope, rem)

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core, _ranges
+from . import _arrays, _core, _ranges, geometry
+from .gaits import GaitLike
 from .model import Model
 from .shapes import CurveShape
 
@@ -233,15 +234,34 @@ class ChainSwimmer(Model):
         return out
 
     def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
-        raise _arrays.InputError(
-            "the curvature of a chain needs the shape derivatives of its mass matrices, which "
-            "chains do not provide yet"
-        )
+        """The curvature ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) at ``s``, from the
+        exact derivatives of the mass matrices (implicit differentiation of the many-body solve,
+        held to ``solver_tol`` like the matrices)."""
+        return self._core.curvature(self._s(s))  # type: ignore[no-any-return]
+
+    def connection_derivatives(self, s: ArrayLike, order: int = 1) -> NDArray[np.float64]:
+        """``dA/ds_q`` (n, 3, n) at ``s``: ``[q]`` is the derivative along joint ``q`` (chains
+        provide ``order=1``)."""
+        if _ranges.integer(order, "order.connection") != 1:
+            raise _arrays.InputError(
+                f"order={order}: chains provide the first derivatives of the connection only"
+            )
+        return self._core.connection_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
+
+    def geometric_phase(self, gait: GaitLike, order: int = 2) -> NDArray[np.float64]:
+        r"""Curvature prediction of the net motion of a small closed stroke with :math:`p = 0`,
+        :math:`\exp(-\tfrac12 F_{ij} I_{ij})` about :math:`s(0)` (see :mod:`swimrs.geometry`;
+        chains provide ``order=2``)."""
+        return geometry.geometric_phase(self, gait, order)
+
+    def mass_matrix_derivatives(self, s: ArrayLike) -> NDArray[np.float64]:
+        """The full mass matrix ``(3 + n, 3 + n)`` derivatives along each joint, (n, d, d)."""
+        return self._core.mass_form_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
 
     def control_core(self, free: bool) -> Any:
         raise _arrays.InputError(
-            "control fields of a chain need the shape derivatives of its mass matrices, which "
-            "chains do not provide yet"
+            "control fields and brackets of a chain need its mass matrices' derivatives to any "
+            "order (the fields' Jacobians), which chains do not provide yet"
         )
 
     def __repr__(self) -> str:

@@ -94,7 +94,7 @@ pub mod flow {
 
 /// The curvature of the connection.
 pub mod geometry {
-    pub use crate::geometry::curvature;
+    pub use crate::geometry::{chain_curvature, curvature};
 }
 
 /// The paper's closed-form model.

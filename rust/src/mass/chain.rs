@@ -14,7 +14,7 @@ use super::Rigid;
 use crate::error::{Error, Result};
 use crate::fluid::bodies::geometry::approaches;
 use crate::fluid::bodies::refine::nearest;
-use crate::fluid::bodies::{added_mass, added_mass_placed, Placed};
+use crate::fluid::bodies::{added_mass, added_mass_derivatives, added_mass_placed, Motion, Placed};
 use crate::fluid::resolution::{check_tol, Resolution, SolverInfo};
 use crate::scalar::Cx;
 use crate::shape::chain::{Chain, Poses};
@@ -131,14 +131,9 @@ impl ChainModel {
         Ok((poses, placed))
     }
 
-    /// The `(3K, 3K)` added mass of the links at `s` about the body frame's origin.
-    pub fn links_added_mass(&self, s: &[f64]) -> Result<(Vec<f64>, SolverInfo)> {
-        let (poses, placed) = self.placed(s)?;
-        if self.interaction {
-            return added_mass_placed(&placed, None, self.rho, self.resolution, self.tol);
-        }
-        let (own, info) = self
-            .isolated
+    /// Each link's own added mass in its frame (solved once, cached), with the worst report.
+    fn isolated(&self) -> Result<(Vec<[f64; 9]>, SolverInfo)> {
+        self.isolated
             .get_or_init(|| {
                 let mut worst: Option<SolverInfo> = None;
                 let mut out = Vec::new();
@@ -157,24 +152,55 @@ impl ChainModel {
                 }
                 Ok((out, worst.expect("a chain has links")))
             })
-            .clone()?;
-        let k_links = own.len();
+            .clone()
+    }
+
+    /// The isolated links' `(3K, 3K)` added mass at the poses and, along each joint, its
+    /// derivative: `M_k = T_k^T M_k^own T_k`, `dM_k = dT_k^T M T_k + T_k^T M dT_k`.
+    fn isolated_placed(&self, poses: &Poses, derivatives: bool) -> Result<IsolatedPlaced> {
+        let (own, info) = self.isolated()?;
+        let (k_links, n) = (own.len(), self.n_params());
         let d = 3 * k_links;
         let mut m = vec![0.0; d * d];
+        let mut dm = vec![vec![0.0; d * d]; if derivatives { n } else { 0 }];
+        let sandwich =
+            |out: &mut [f64], k: usize, l: &[[f64; 3]; 3], own: &[f64; 9], r: &[[f64; 3]; 3]| {
+                for a in 0..3 {
+                    for b in 0..3 {
+                        let mut acc = 0.0;
+                        for i in 0..3 {
+                            for j in 0..3 {
+                                acc += l[i][a] * own[3 * i + j] * r[j][b];
+                            }
+                        }
+                        out[(3 * k + a) * d + 3 * k + b] += acc;
+                    }
+                }
+            };
         for (k, own) in own.iter().enumerate() {
             let t = to_link(poses.at[k], poses.angle[k]);
-            for a in 0..3 {
-                for b in 0..3 {
-                    let mut acc = 0.0;
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            acc += t[i][a] * own[3 * i + j] * t[j][b];
-                        }
-                    }
-                    m[(3 * k + a) * d + 3 * k + b] = acc;
-                }
+            sandwich(&mut m, k, &t, own, &t);
+            for (q, dm) in dm.iter_mut().enumerate() {
+                let dt = to_link_rate(
+                    poses.at[k],
+                    poses.angle[k],
+                    poses.d_at[k][q],
+                    poses.d_angle[k][q],
+                );
+                sandwich(dm, k, &dt, own, &t);
+                sandwich(dm, k, &t, own, &dt);
             }
         }
+        Ok((m, dm, info))
+    }
+
+    /// The `(3K, 3K)` added mass of the links at `s` about the body frame's origin.
+    pub fn links_added_mass(&self, s: &[f64]) -> Result<(Vec<f64>, SolverInfo)> {
+        let (poses, placed) = self.placed(s)?;
+        if self.interaction {
+            return added_mass_placed(&placed, None, self.rho, self.resolution, self.tol);
+        }
+        let (m, _, info) = self.isolated_placed(&poses, false)?;
         Ok((m, info))
     }
 
@@ -183,25 +209,82 @@ impl ChainModel {
         let (m, info) = self.links_added_mass(s)?;
         let poses = self.chain.poses(s);
         let f = poses.fields();
-        let (rows, d) = (3 * self.chain.links.len(), 3 + self.n_params());
         let mut out = self.chain.body_form(&poses);
-        for a in 0..d {
-            for b in 0..d {
-                let mut acc = 0.0;
-                for i in 0..rows {
-                    let fi = f[i * d + a];
-                    if fi == 0.0 {
-                        continue;
-                    }
-                    for j in 0..rows {
-                        acc += fi * m[i * rows + j] * f[j * d + b];
-                    }
-                }
-                out[a * d + b] += acc;
-            }
-        }
+        add_sandwich(&mut out, &f, &m, &f, 3 + self.n_params());
         crate::error::require_finite_result("the chain's mass matrix", &out)?;
         Ok((out, info))
+    }
+
+    /// The full form at `s` and its exact derivatives along each joint angle (`F^T M F` by the
+    /// product rule: the kinematics analytically, `M` by implicit differentiation or, for
+    /// isolated links, analytically).
+    pub fn mass_form_derivatives(
+        &self,
+        s: &[f64],
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>, SolverInfo)> {
+        let (poses, placed) = self.placed(s)?;
+        let n = self.n_params();
+        let (m, dm, info) = if self.interaction {
+            let motions: Vec<Vec<Motion>> = (0..n)
+                .map(|q| {
+                    (0..placed.len())
+                        .map(|k| {
+                            let (v, w) = poses.motion(k, q);
+                            Motion { v, w }
+                        })
+                        .collect()
+                })
+                .collect();
+            added_mass_derivatives(&placed, &motions, self.rho, self.resolution, self.tol)?
+        } else {
+            self.isolated_placed(&poses, true)?
+        };
+        let d = 3 + n;
+        let f = poses.fields();
+        let mut value = self.chain.body_form(&poses);
+        add_sandwich(&mut value, &f, &m, &f, d);
+        let mut out = Vec::with_capacity(n);
+        for (q, dmq) in dm.iter().enumerate() {
+            let df = poses.fields_derivative(q);
+            let mut dq = self.chain.body_form_derivative(&poses, q);
+            add_sandwich(&mut dq, &df, &m, &f, d);
+            add_sandwich(&mut dq, &f, &m, &df, d);
+            add_sandwich(&mut dq, &f, dmq, &f, d);
+            crate::error::require_finite_result("the chain's mass matrix derivative", &dq)?;
+            out.push(dq);
+        }
+        crate::error::require_finite_result("the chain's mass matrix", &value)?;
+        Ok((value, out, info))
+    }
+
+    /// The connection `A` (3 x n, row-major) and its derivatives `dA/ds_q`:
+    /// `dA = M_r^-1 (dN - dM_r A)`.
+    pub fn connection_derivatives(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        let (full, d1, info) = self.mass_form_derivatives(s)?;
+        let n = self.n_params();
+        let d = 3 + n;
+        let rigid = Rigid::new(&full, n, info)?;
+        let mut a = vec![0.0; 3 * n];
+        rigid.connection_into(&mut a);
+        let da = d1
+            .iter()
+            .map(|dq| {
+                let mut out = vec![0.0; 3 * n];
+                for j in 0..n {
+                    let mut rhs = nalgebra::Vector3::zeros();
+                    for r in 0..3 {
+                        let dmr_a: f64 = (0..3).map(|c| dq[r * d + c] * a[c * n + j]).sum();
+                        rhs[r] = dq[r * d + 3 + j] - dmr_a;
+                    }
+                    let x = rigid.solve(rhs);
+                    for r in 0..3 {
+                        out[r * n + j] = x[r];
+                    }
+                }
+                out
+            })
+            .collect();
+        Ok((a, da))
     }
 
     /// `M_r` and `N` at `s`, factored once.
@@ -209,6 +292,54 @@ impl ChainModel {
         let (full, info) = self.mass_form(s)?;
         Rigid::new(&full, self.n_params(), info)
     }
+}
+
+type IsolatedPlaced = (Vec<f64>, Vec<Vec<f64>>, SolverInfo);
+
+/// `out += L^T M R` (`L`, `R` row-major `rows x d`, `M` row-major `rows x rows`).
+fn add_sandwich(out: &mut [f64], l: &[f64], m: &[f64], r: &[f64], d: usize) {
+    let rows = l.len() / d;
+    // M R first (rows x d), then L^T (M R)
+    let mut mr = vec![0.0; rows * d];
+    for i in 0..rows {
+        for j in 0..rows {
+            let mij = m[i * rows + j];
+            if mij != 0.0 {
+                for b in 0..d {
+                    mr[i * d + b] += mij * r[j * d + b];
+                }
+            }
+        }
+    }
+    for i in 0..rows {
+        for a in 0..d {
+            let lia = l[i * d + a];
+            if lia != 0.0 {
+                for b in 0..d {
+                    out[a * d + b] += lia * mr[i * d + b];
+                }
+            }
+        }
+    }
+}
+
+/// The rate of [`to_link`] when `q` and `phi` change at `dq`, `dphi`.
+fn to_link_rate(q: Cx<f64>, phi: f64, dq: Cx<f64>, dphi: f64) -> [[f64; 3]; 3] {
+    let (sn, cs) = phi.sin_cos();
+    let (dsn, dcs) = (cs * dphi, -sn * dphi);
+    [
+        [
+            dcs,
+            dsn,
+            dcs * -q.im + cs * -dq.im + dsn * q.re + sn * dq.re,
+        ],
+        [
+            -dsn,
+            dcs,
+            -dsn * -q.im - sn * -dq.im + dcs * q.re + cs * dq.re,
+        ],
+        [0.0, 0.0, 0.0],
+    ]
 }
 
 /// `T` with `(u, w)_link = T (v, omega)`: the motion `v + i omega x` seen at the link frame's

@@ -125,6 +125,45 @@ impl Chain {
         array(py, (3, n), a)
     }
 
+    /// The connection (3, n) and its exact derivatives (n, 3, n), `[q]` along joint `q`.
+    fn connection_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let (a, da) = detach(py, || self.inner.connection_derivatives(&s))?;
+        Ok((array(py, (3, n), a)?, array(py, (n, 3, n), da.concat())?))
+    }
+
+    /// The full mass form (d, d) and its exact derivatives (n, d, d), `d = 3 + n`.
+    fn mass_form_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let d = 3 + n;
+        let (v, d1, _) = detach(py, || self.inner.mass_form_derivatives(&s))?;
+        Ok((array(py, (d, d), v)?, array(py, (n, d, d), d1.concat())?))
+    }
+
+    /// The curvature of the connection (3, n, n) at `s`.
+    fn curvature<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let f = detach(py, || {
+            crate::api::geometry::chain_curvature(&self.inner, &s)
+        })?;
+        array(py, (3, n, n), f)
+    }
+
     /// The links' (3K, 3K) added mass at `s` about the body frame's origin, and the report.
     fn links_added_mass<'py>(
         &self,

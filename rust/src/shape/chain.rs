@@ -65,6 +65,8 @@ pub struct Poses {
     pub d_at: Vec<Vec<Cx<f64>>>,
     /// `d phi_k / d s_j`.
     pub d_angle: Vec<Vec<f64>>,
+    /// `d^2 q_k / d s_a d s_b` (`[k][a * n + b]`; the angles are linear in `s`).
+    pub dd_at: Vec<Vec<Cx<f64>>>,
 }
 
 impl Chain {
@@ -182,10 +184,44 @@ impl Chain {
                 dtheta[f].clone(),
             ),
         };
+        // second derivatives (theta and theta_r are linear in s)
+        let mut ddp = vec![vec![Cx::zero(); n * n]; k_links];
+        for k in 0..k_links - 1 {
+            let (a, b) = (Cx::cis(theta[k]), Cx::cis(theta[k + 1]));
+            let (next, prev) = (self.links[k].next, self.links[k + 1].prev);
+            for x in 0..n {
+                for y in 0..n {
+                    let t0 = dtheta[k][x] * dtheta[k][y];
+                    let t1 = dtheta[k + 1][x] * dtheta[k + 1][y];
+                    ddp[k + 1][x * n + y] =
+                        ddp[k][x * n + y] - (a * next).scale(t0) + (b * prev).scale(t1);
+                }
+            }
+        }
+        let dd_centroid = |k: usize, xy: usize, x: usize, y: usize| {
+            let c = Cx::cis(theta[k]) * self.links[k].curve.centroid();
+            ddp[k][xy] - c.scale(dtheta[k][x] * dtheta[k][y])
+        };
+        let ddr: Vec<Cx<f64>> = (0..n * n)
+            .map(|xy| {
+                let (x, y) = (xy / n, xy % n);
+                match self.frame {
+                    Frame::Centre => {
+                        let m = self.mass();
+                        let mut acc = Cx::zero();
+                        for (k, l) in self.links.iter().enumerate() {
+                            acc += dd_centroid(k, xy, x, y).scale(l.mass / m);
+                        }
+                        acc
+                    }
+                    Frame::Link(f) => dd_centroid(f, xy, x, y),
+                }
+            })
+            .collect();
         let back = Cx::cis(-th);
         let at: Vec<Cx<f64>> = p.iter().map(|pk| back * (*pk - r)).collect();
         let angle: Vec<f64> = theta.iter().map(|t| t - th).collect();
-        let d_at = (0..k_links)
+        let d_at: Vec<Vec<Cx<f64>>> = (0..k_links)
             .map(|k| {
                 (0..n)
                     .map(|j| back * (dp[k][j] - dr[j]) - at[k].mul_i().scale(dth[j]))
@@ -195,11 +231,26 @@ impl Chain {
         let d_angle = (0..k_links)
             .map(|k| (0..n).map(|j| dtheta[k][j] - dth[j]).collect())
             .collect();
+        // q = B D, B = e^{-i theta_r}, D = p - r: q_ab = B D_ab - i th_b B D_a - i th_a q_b
+        let dd_at = (0..k_links)
+            .map(|k| {
+                (0..n * n)
+                    .map(|xy| {
+                        let (x, y) = (xy / n, xy % n);
+                        let da = back * (dp[k][x] - dr[x]);
+                        back * (ddp[k][xy] - ddr[xy])
+                            - da.mul_i().scale(dth[y])
+                            - d_at[k][y].mul_i().scale(dth[x])
+                    })
+                    .collect()
+            })
+            .collect();
         Poses {
             at,
             angle,
             d_at,
             d_angle,
+            dd_at,
         }
     }
 
@@ -234,7 +285,66 @@ impl Chain {
     }
 }
 
+impl Chain {
+    /// The derivative of [`Chain::body_form`] along joint `q`.
+    pub fn body_form_derivative(&self, poses: &Poses, q: usize) -> Vec<f64> {
+        let n = self.n_params();
+        let d = 3 + n;
+        let mut out = vec![0.0; d * d];
+        for (k, l) in self.links.iter().enumerate() {
+            let rc = Cx::cis(poses.angle[k]) * l.curve.centroid();
+            let c = poses.at[k] + rc;
+            let wq = poses.d_angle[k][q];
+            let dc = poses.d_at[k][q] + rc.mul_i().scale(wq);
+            let mut jac = vec![[0.0; 3]; d];
+            let mut djac = vec![[0.0; 3]; d];
+            jac[0] = [1.0, 0.0, 0.0];
+            jac[1] = [0.0, 1.0, 0.0];
+            jac[2] = [-c.im, c.re, 1.0];
+            djac[2] = [-dc.im, dc.re, 0.0];
+            for j in 0..n {
+                let w = poses.d_angle[k][j];
+                let v = poses.d_at[k][j] + rc.mul_i().scale(w);
+                let dv = poses.dd_at[k][j * n + q] - rc.scale(w * wq);
+                jac[3 + j] = [v.re, v.im, w];
+                djac[3 + j] = [dv.re, dv.im, 0.0];
+            }
+            let diag = [l.mass, l.mass, l.curve.body_form(l.mass)[8]];
+            for a in 0..d {
+                for b in 0..d {
+                    out[a * d + b] += (0..3)
+                        .map(|r| (djac[a][r] * jac[b][r] + jac[a][r] * djac[b][r]) * diag[r])
+                        .sum::<f64>();
+                }
+            }
+        }
+        out
+    }
+}
+
 impl Poses {
+    /// The derivative of [`Poses::fields`] along joint `q`.
+    pub fn fields_derivative(&self, q: usize) -> Vec<f64> {
+        let (k_links, n) = (self.at.len(), self.d_at.first().map_or(0, |v| v.len()));
+        let d = 3 + n;
+        let mut out = vec![0.0; 3 * k_links * d];
+        for k in 0..k_links {
+            for j in 0..n {
+                let w = self.d_angle[k][j];
+                let dv = self.dd_at[k][j * n + q] - self.d_at[k][q].mul_i().scale(w);
+                out[(3 * k) * d + 3 + j] = dv.re;
+                out[(3 * k + 1) * d + 3 + j] = dv.im;
+            }
+        }
+        out
+    }
+
+    /// The rigid motions of the links along joint `q` (about the origin): `v + i w x`.
+    pub fn motion(&self, k: usize, q: usize) -> (Cx<f64>, f64) {
+        let w = self.d_angle[k][q];
+        (self.d_at[k][q] - self.at[k].mul_i().scale(w), w)
+    }
+
     /// The `(3K) x (3 + n)` matrix (row-major) of each link's rigid motion `(v_x, v_y, omega)`
     /// about the body frame's origin per unit generalised velocity `(v_x, v_y, omega, s')`.
     pub fn fields(&self) -> Vec<f64> {
@@ -296,6 +406,30 @@ mod tests {
                     assert!((fd - p.d_at[k][j]).abs() < 1e-8, "{frame:?} {k} {j}");
                     let fa = (pp.angle[k] - pm.angle[k]) / (2.0 * h);
                     assert!((fa - p.d_angle[k][j]).abs() < 1e-8);
+                }
+            }
+            for a in 0..2 {
+                let h = 1e-6;
+                let mut sp = s;
+                sp[a] += h;
+                let mut sm = s;
+                sm[a] -= h;
+                let (pp, pm) = (chain.poses(&sp), chain.poses(&sm));
+                for k in 0..3 {
+                    for b in 0..2 {
+                        let fd = (pp.d_at[k][b] - pm.d_at[k][b]).scale(0.5 / h);
+                        assert!((fd - p.dd_at[k][b * 2 + a]).abs() < 1e-7, "{frame:?}");
+                    }
+                }
+                let (bp, bm) = (chain.body_form(&pp), chain.body_form(&pm));
+                let db = chain.body_form_derivative(&p, a);
+                let (fp, fm) = (pp.fields(), pm.fields());
+                let df = p.fields_derivative(a);
+                for i in 0..bp.len() {
+                    assert!(((bp[i] - bm[i]) / (2.0 * h) - db[i]).abs() < 1e-7);
+                }
+                for i in 0..fp.len() {
+                    assert!(((fp[i] - fm[i]) / (2.0 * h) - df[i]).abs() < 1e-7);
                 }
             }
             // joints coincide

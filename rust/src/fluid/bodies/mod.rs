@@ -11,6 +11,7 @@
 //! be met within `max_boundary` nodes per component the solve fails with [`Error::Solver`] naming
 //! the closest approach.
 
+pub mod derivative;
 pub mod geometry;
 pub mod placed;
 pub mod refine;
@@ -21,6 +22,7 @@ use crate::error::{Error, Result};
 use crate::limits::{MAX_NODES, MIN_BOUNDARY};
 use crate::memory;
 use crate::shape::{BoundarySamples, Curve};
+pub use derivative::Motion;
 use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
 pub use placed::Placed;
 use refine::{Focus, Map};
@@ -53,6 +55,40 @@ pub fn added_mass_placed(
     res: Resolution,
     tol: f64,
 ) -> Result<(Vec<f64>, SolverInfo)> {
+    let (mut parts, info) = adaptive(bodies, container, res, tol, |c| {
+        Ok(vec![system::form(c, rho)?])
+    })?;
+    Ok((parts.swap_remove(0), info))
+}
+
+/// [`added_mass_placed`] (no container) and its exact derivatives along the rigid motions
+/// `motions[q][k]` of the bodies ([`derivative`]); the estimate holds every derivative to the
+/// tolerance too (each relative to its own largest entry).
+pub fn added_mass_derivatives(
+    bodies: &[Placed<'_>],
+    motions: &[Vec<Motion>],
+    rho: f64,
+    res: Resolution,
+    tol: f64,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>, SolverInfo)> {
+    let (mut parts, info) = adaptive(bodies, None, res, tol, |c| {
+        let (v, d) = derivative::form_derivatives(c, rho, motions)?;
+        Ok(std::iter::once(v).chain(d).collect())
+    })?;
+    let value = parts.remove(0);
+    Ok((value, parts, info))
+}
+
+/// The adaptive resolution shared by the solves: `eval` gives the parts (the matrix, its
+/// derivatives) on the components at one resolution; the estimate is the largest relative
+/// difference of any part from its value on half (and a quarter) of the nodes.
+fn adaptive(
+    bodies: &[Placed<'_>],
+    container: Option<&Curve>,
+    res: Resolution,
+    tol: f64,
+    eval: impl Fn(&[Component]) -> Result<Vec<Vec<f64>>>,
+) -> Result<(Vec<Vec<f64>>, SolverInfo)> {
     let tol = check_tol(tol)?;
     if bodies.is_empty() || bodies.len() > MAX_BODIES {
         return Err(Error::Input(format!(
@@ -114,7 +150,7 @@ pub fn added_mass_placed(
                 .collect(),
         }
     };
-    let solve = |sizes: &[usize]| -> Result<Vec<f64>> {
+    let solve = |sizes: &[usize]| -> Result<Vec<Vec<f64>>> {
         let parts: Vec<Component> = curves
             .iter()
             .zip(sizes.iter().copied())
@@ -129,7 +165,7 @@ pub fn added_mass_placed(
                 Component { samples, wall }
             })
             .collect();
-        system::form(&parts, rho)
+        eval(&parts)
     };
     let d = 3 * bodies.len();
     adapt(
@@ -151,15 +187,25 @@ pub fn added_mass_placed(
                 memory::nystrom_bytes(total, 8, d),
             )?;
             let fine = solve(&fine_sizes)?;
-            let scale = fine.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             let error_of = |div: usize| -> Result<f64> {
                 let level: Vec<usize> = fine_sizes.iter().map(|m| m / div).collect();
                 let coarse = solve(&level)?;
-                let diff = fine
+                Ok(fine
                     .iter()
                     .zip(&coarse)
-                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
-                Ok(if scale > 0.0 { diff / scale } else { diff })
+                    .map(|(f, c)| {
+                        let scale = f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                        let diff = f
+                            .iter()
+                            .zip(c)
+                            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                        if scale > 0.0 {
+                            diff / scale
+                        } else {
+                            diff
+                        }
+                    })
+                    .fold(0.0, f64::max))
             };
             let half = error_of(2)?;
             // the N/4 level measures the rate (geometric on smooth curves with or without a map)

@@ -32,7 +32,11 @@ use crate::error::{require_finite_result, Result};
 use crate::memory;
 use crate::scalar::Cx;
 use crate::shape::BoundarySamples;
+use faer::Mat;
 use std::f64::consts::PI;
+
+/// What the solve is called in messages.
+pub const WHAT: &str = "the many-body boundary integral equation";
 
 /// One boundary component at one resolution.
 pub struct Component {
@@ -59,10 +63,38 @@ pub fn reversed(b: BoundarySamples) -> BoundarySamples {
     }
 }
 
-/// The fluid kinetic-energy form `(3K, 3K)` (row-major, density included) over
-/// `(v_x, v_y, omega)` of each body in turn, rotation about the coordinates' origin, from one
-/// solve on the given components.
-pub fn form(parts: &[Component], rho: f64) -> Result<Vec<f64>> {
+/// The assembled system of one resolution: `a psi = rhs` with one column per rigid field of
+/// each body, and what the energy and its derivatives need.
+pub(in crate::fluid) struct Assembled<'p> {
+    /// The node data of each component.
+    pub nodes: Vec<Nodes<'p>>,
+    /// Where each component's nodes start.
+    pub offsets: Vec<usize>,
+    /// The components that are bodies (not the wall), in order.
+    pub bodies: Vec<usize>,
+    /// `data[f][q][j]`: Neumann data of rigid field `q` of body `bodies[f]` at its node `j`.
+    pub data: Vec<Vec<Vec<f64>>>,
+    /// The matrix `(1/2) I - K` (plus the wall's rank-one term).
+    pub a: Mat<f64>,
+    /// The right-hand sides `-S g`.
+    pub rhs: Mat<f64>,
+    /// Each component's own single-layer block (row-major), which rigid motions leave alone.
+    pub self_sl: Vec<Vec<f64>>,
+}
+
+/// The rigid fields' Neumann data `V.n` on body `b`: `V = 1, i, i x`.
+pub(in crate::fluid) fn rigid_data(nodes: &Nodes<'_>) -> Vec<Vec<f64>> {
+    let b = nodes.b;
+    let fields = vec![
+        vec![Cx::real(1.0); b.len()],
+        vec![Cx::i(); b.len()],
+        b.x.iter().map(|x| x.mul_i()).collect(),
+    ];
+    nodes.neumann_data(&fields)
+}
+
+/// Assembles the system on the given components.
+pub(in crate::fluid) fn assemble(parts: &[Component]) -> Result<Assembled<'_>> {
     let nodes: Vec<Nodes<'_>> = parts.iter().map(|p| Nodes::new(&p.samples)).collect();
     let offsets: Vec<usize> = parts
         .iter()
@@ -76,21 +108,10 @@ pub fn form(parts: &[Component], rho: f64) -> Result<Vec<f64>> {
     let bodies: Vec<usize> = (0..parts.len()).filter(|&k| !parts[k].wall).collect();
     let nf = 3 * bodies.len();
     // the rigid fields of body k live on its nodes only: 1, i, i x (rotation about the origin)
-    let data: Vec<Vec<Vec<f64>>> = bodies
-        .iter()
-        .map(|&k| {
-            let b = &parts[k].samples;
-            let fields = vec![
-                vec![Cx::real(1.0); b.len()],
-                vec![Cx::i(); b.len()],
-                b.x.iter().map(|x| x.mul_i()).collect(),
-            ];
-            nodes[k].neumann_data(&fields)
-        })
-        .collect();
-    let what = "the many-body boundary integral equation";
-    let mut a = memory::mat(what, total, total, |_, _| 0.0)?;
-    let mut rhs = memory::mat(what, total, nf, |_, _| 0.0)?;
+    let data: Vec<Vec<Vec<f64>>> = bodies.iter().map(|&k| rigid_data(&nodes[k])).collect();
+    let mut a = memory::mat(WHAT, total, total, |_, _| 0.0)?;
+    let mut rhs = memory::mat(WHAT, total, nf, |_, _| 0.0)?;
+    let mut self_sl = Vec::with_capacity(nodes.len());
     for (ka, pa) in nodes.iter().enumerate() {
         let (oa, na) = (offsets[ka], pa.b.len());
         // the component's own block, as for one body
@@ -108,6 +129,7 @@ pub fn form(parts: &[Component], rho: f64) -> Result<Vec<f64>> {
                 }
             }
         }
+        self_sl.push(sl);
         // the blocks of the other components acting on this one's nodes
         for (kb, pb) in nodes.iter().enumerate() {
             if kb == ka {
@@ -151,27 +173,60 @@ pub fn form(parts: &[Component], rho: f64) -> Result<Vec<f64>> {
             }
         }
     }
-    lu_solve_in_place(&mut a, &mut rhs, parallelism(total), what)?;
-    // K_pq = -rho \oint psi_p g_q ds over the bodies (the wall's data is zero)
-    let mut out = vec![0.0; nf * nf];
-    for p in 0..nf {
-        for (f, &k) in bodies.iter().enumerate() {
-            let (ok, nd) = (offsets[k], &nodes[k]);
-            for q in 0..3 {
-                let e: f64 = (0..nd.b.len())
-                    .map(|j| rhs[(ok + j, p)] * data[f][q][j] * nd.speed[j])
-                    .sum();
-                out[p * nf + 3 * f + q] = -rho * nd.w * e;
+    Ok(Assembled {
+        nodes,
+        offsets,
+        bodies,
+        data,
+        a,
+        rhs,
+        self_sl,
+    })
+}
+
+impl Assembled<'_> {
+    /// `K_pq = -rho \oint psi_p g_q ds` over the bodies (the wall's data is zero), with `psi`
+    /// the solution columns and `data` the Neumann data (values or their derivatives), not
+    /// symmetrised.
+    pub fn energy(&self, psi: &Mat<f64>, data: &[Vec<Vec<f64>>], rho: f64) -> Vec<f64> {
+        let nf = 3 * self.bodies.len();
+        let mut out = vec![0.0; nf * nf];
+        for p in 0..nf {
+            for (f, &k) in self.bodies.iter().enumerate() {
+                let (ok, nd) = (self.offsets[k], &self.nodes[k]);
+                for q in 0..3 {
+                    let e: f64 = (0..nd.b.len())
+                        .map(|j| psi[(ok + j, p)] * data[f][q][j] * nd.speed[j])
+                        .sum();
+                    out[p * nf + 3 * f + q] = -rho * nd.w * e;
+                }
             }
         }
+        out
     }
-    for p in 0..nf {
+}
+
+/// Symmetrises a square row-major matrix in place.
+pub fn symmetrise(m: &mut [f64], n: usize) {
+    for p in 0..n {
         for q in 0..p {
-            let m = 0.5 * (out[p * nf + q] + out[q * nf + p]);
-            out[p * nf + q] = m;
-            out[q * nf + p] = m;
+            let v = 0.5 * (m[p * n + q] + m[q * n + p]);
+            m[p * n + q] = v;
+            m[q * n + p] = v;
         }
     }
+}
+
+/// The fluid kinetic-energy form `(3K, 3K)` (row-major, density included) over
+/// `(v_x, v_y, omega)` of each body in turn, rotation about the coordinates' origin, from one
+/// solve on the given components.
+pub fn form(parts: &[Component], rho: f64) -> Result<Vec<f64>> {
+    let mut sys = assemble(parts)?;
+    let total = sys.a.nrows();
+    let mut psi = std::mem::replace(&mut sys.rhs, Mat::new());
+    lu_solve_in_place(&mut sys.a, &mut psi, parallelism(total), WHAT)?;
+    let mut out = sys.energy(&psi, &sys.data, rho);
+    symmetrise(&mut out, 3 * sys.bodies.len());
     require_finite_result("the many-body added-mass matrix", &out)?;
     Ok(out)
 }

@@ -102,3 +102,52 @@ fn overlapping_bodies_and_bad_counts_are_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn derivatives_under_rigid_motions_agree_with_differences() {
+    // body 1 of two ellipses translates and turns; its matrix moves with it
+    let pts = |c: Cx<f64>| -> Vec<Cx<f64>> {
+        (0..16)
+            .map(|j| {
+                let t = 2.0 * PI * j as f64 / 16.0;
+                c + Cx::new(0.8 * t.cos(), 0.3 * t.sin())
+            })
+            .collect()
+    };
+    let (a, b) = (
+        Curve::new(&pts(Cx::zero()), false).unwrap(),
+        Curve::new(&pts(Cx::zero()), false).unwrap(),
+    );
+    let place = |h: f64| {
+        vec![
+            Placed::fixed(&a),
+            Placed {
+                curve: &b,
+                at: Cx::new(1.9 + 0.3 * h, 0.4 - 0.2 * h),
+                angle: 0.5 + 0.7 * h,
+            },
+        ]
+    };
+    // d/dh of the placement: at' = (0.3, -0.2), angle' = 0.7; as a motion about the origin
+    let at = Cx::new(1.9, 0.4);
+    let motion = vec![vec![
+        Motion { v: Cx::zero(), w: 0.0 },
+        Motion {
+            v: Cx::new(0.3, -0.2) - at.mul_i().scale(0.7),
+            w: 0.7,
+        },
+    ]];
+    let res = Resolution::Fixed(256);
+    let (m, dm, _) = added_mass_derivatives(&place(0.0), &motion, 1.0, res, 1e-12).unwrap();
+    let mut fd = vec![0.0; m.len()];
+    for (k, w) in [(-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0)] {
+        let h = 1e-3;
+        let (mk, _) = added_mass_placed(&place(k * h), None, 1.0, res, 1e-12).unwrap();
+        for (f, v) in fd.iter_mut().zip(&mk) {
+            *f += w * v / (12.0 * h);
+        }
+    }
+    let scale = dm[0].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let err = fd.iter().zip(&dm[0]).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    assert!(scale > 0.1 && err < 1e-10 * scale, "{err} {scale}");
+}

@@ -129,8 +129,6 @@ def test_chains_refuse_bad_input_clearly() -> None:
         swimrs.Swimmer(chain, frame=3)
     with pytest.raises(swimrs.InputError, match="n_links"):
         swimrs.ChainShape.ellipses(1)
-    with pytest.raises(swimrs.InputError, match="not provide yet"):
-        swimrs.Swimmer(chain).control_core(True)
     with pytest.raises(swimrs.InputError, match="first derivatives"):
         swimrs.Swimmer(chain).connection_derivatives([0.1, 0.2], order=2)
 
@@ -190,3 +188,42 @@ def test_small_loops_of_a_three_link_chain_obey_the_curvature_law() -> None:
         rem.append(np.abs(sw.holonomy(g, rtol=1e-12, atol=1e-15) - sw.geometric_phase(g)).max())
     slope = np.polyfit(np.log(radii), np.log(rem), 1)[0]
     assert 2.7 < slope < 3.3, (slope, rem)
+
+
+@pytest.mark.parametrize("interaction", [False, True])
+def test_chain_brackets_at_depth_one_and_the_rank(interaction: bool) -> None:
+    from swimrs import control
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=interaction)
+    s = np.array([0.4, -0.3])
+    q = np.r_[0.1, -0.2, 0.3, s]  # (d1, d2, theta, s): the impulse-free system
+    # [g1, g2] against differences of the fields along each other
+    a = sw.connection(s)
+    da = sw.connection_derivatives(s)
+    br = control.lie_bracket(sw, q, "[g1,g2]", impulse="zero")
+    c, sn = np.cos(q[2]), np.sin(q[2])
+    rot = np.array([[c, -sn, 0], [sn, c, 0], [0, 0, 1]])
+
+    def g(i: int, qq: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        cc, ss = np.cos(qq[2]), np.sin(qq[2])
+        r = np.array([[cc, -ss, 0], [ss, cc, 0], [0, 0, 1]])
+        out = np.zeros(5)
+        out[:3] = r @ (-xi)
+        out[3 + i] = 1.0
+        return out
+
+    # the bracket [g1, g2] = Dg2 g1 - Dg1 g2; g_i depends on theta (through R) and s (through A)
+    def jac(i: int) -> np.ndarray:
+        j = np.zeros((5, 5))
+        xi = a[:, i]
+        j[:3, 2] = rot @ np.array([[0, -1, 0], [1, 0, 0], [0, 0, 0]]) @ (-xi)
+        for m in range(2):
+            j[:3, 3 + m] = rot @ (-da[m][:, i])
+        return j
+
+    want = jac(1) @ g(0, q, a[:, 0]) - jac(0) @ g(1, q, a[:, 1])
+    assert np.allclose(br, want, rtol=0, atol=1e-12 * np.abs(want).max())
+    r = control.lie_rank(sw, q, depth=1, impulse="zero")
+    assert r.rank == 3  # g1, g2, [g1, g2] on (d, theta, s): rank 3 of 5 at depth 1
+    with pytest.raises(swimrs.InputError, match="depth|order"):
+        control.lie_rank(sw, q, depth=2, impulse="zero")

@@ -258,11 +258,12 @@ class ChainSwimmer(Model):
         """The full mass matrix ``(3 + n, 3 + n)`` derivatives along each joint, (n, d, d)."""
         return self._core.mass_form_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
 
-    def control_core(self, free: bool) -> Any:
-        raise _arrays.InputError(
-            "control fields and brackets of a chain need its mass matrices' derivatives to any "
-            "order (the fields' Jacobians), which chains do not provide yet"
-        )
+    def control_core(self, free: bool) -> tuple[Any, bool]:
+        """The fields of Ham_reconstr with exact Jacobians from the first shape derivatives of
+        ``A`` and :math:`M_r^{-1}`: brackets to depth 1 (deeper ones need the chain's second
+        derivatives, not provided yet, and are refused)."""
+        free_ = bool(_arrays.boolean(free, "free"))
+        return _core.ControlSystem.from_chain(self._core, free_), True
 
     def __repr__(self) -> str:
         on = "interacting" if self.interaction else "isolated links"

@@ -105,6 +105,7 @@ pub mod paper {
 /// Brackets, rank and scans.
 pub mod control {
     pub use crate::control::bracket::Word;
+    pub use crate::control::chain::ChainFields;
     pub use crate::control::swimmer::{BoxedFields, SwimmerFields};
     pub use crate::control::tape::{Op, Tape};
     pub use crate::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};

@@ -13,6 +13,7 @@
 //! identically vanishing bracket must not count).
 
 pub mod bracket;
+pub mod chain;
 pub use crate::jet;
 pub mod scan;
 pub mod svd;

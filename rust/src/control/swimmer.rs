@@ -68,6 +68,55 @@ impl Builder {
     }
 }
 
+/// The tape of the fields of eq. (4.2) for `n` shape parameters, with inputs `A` (`3 n`) and,
+/// when `free`, `M_r^-1` (9), and the index of the first shape parameter in the state.
+pub(crate) fn fields_tape(n: usize, free: bool) -> Result<(Tape, usize)> {
+    let offset = if free { 6 } else { 3 };
+    let dim = offset + n;
+    let mut b = Builder(Vec::new());
+    let th = b.op(Op::Var(2));
+    let c = b.op(Op::Cos(th));
+    let sn = b.op(Op::Sin(th));
+    let one = b.op(Op::Const(1.0));
+    let mut fields = Vec::new();
+    let p = if free {
+        let p: Vec<u32> = (0..3).map(|k| b.op(Op::Var(3 + k))).collect();
+        let p = [p[0], p[1], p[2]];
+        let mut v = [0u32; 3];
+        for (k, vk) in v.iter_mut().enumerate() {
+            let m: Vec<u32> = (0..3)
+                .map(|l| {
+                    let e = b.op(Op::Input(3 * n + 3 * k + l));
+                    b.mul(e, p[l])
+                })
+                .collect();
+            let t = b.add(m[0], m[1]);
+            *vk = b.add(t, m[2]);
+        }
+        let mut f = b.rows(v, c, sn, Some(p));
+        f.resize(dim, None);
+        fields.push(f);
+        Some(p)
+    } else {
+        None
+    };
+    for i in 0..n {
+        let w: Vec<u32> = (0..3)
+            .map(|k| {
+                let a = b.op(Op::Input(k * n + i));
+                b.op(Op::Neg(a))
+            })
+            .collect();
+        let mut g = b.rows([w[0], w[1], w[2]], c, sn, p);
+        g.resize(dim, None);
+        g[offset + i] = Some(one);
+        fields.push(g);
+    }
+    let shape_vars: Vec<usize> = (offset..dim).collect();
+    let tape = Tape::new(b.0, dim, fields, &shape_vars)?;
+    Ok((tape, offset))
+}
+
 impl SwimmerFields {
     /// The control system of `model`; `free`: the impulse is a state (drift), otherwise `p = 0`.
     pub fn new(model: Swimmer, free: bool) -> Result<Self> {
@@ -77,49 +126,7 @@ impl SwimmerFields {
                 "the shape family has no parameters (a static curve): there are no controls".into(),
             ));
         }
-        let offset = if free { 6 } else { 3 };
-        let dim = offset + n;
-        let mut b = Builder(Vec::new());
-        let th = b.op(Op::Var(2));
-        let c = b.op(Op::Cos(th));
-        let sn = b.op(Op::Sin(th));
-        let one = b.op(Op::Const(1.0));
-        let mut fields = Vec::new();
-        let p = if free {
-            let p: Vec<u32> = (0..3).map(|k| b.op(Op::Var(3 + k))).collect();
-            let p = [p[0], p[1], p[2]];
-            let mut v = [0u32; 3];
-            for (k, vk) in v.iter_mut().enumerate() {
-                let m: Vec<u32> = (0..3)
-                    .map(|l| {
-                        let e = b.op(Op::Input(3 * n + 3 * k + l));
-                        b.mul(e, p[l])
-                    })
-                    .collect();
-                let t = b.add(m[0], m[1]);
-                *vk = b.add(t, m[2]);
-            }
-            let mut f = b.rows(v, c, sn, Some(p));
-            f.resize(dim, None);
-            fields.push(f);
-            Some(p)
-        } else {
-            None
-        };
-        for i in 0..n {
-            let w: Vec<u32> = (0..3)
-                .map(|k| {
-                    let a = b.op(Op::Input(k * n + i));
-                    b.op(Op::Neg(a))
-                })
-                .collect();
-            let mut g = b.rows([w[0], w[1], w[2]], c, sn, p);
-            g.resize(dim, None);
-            g[offset + i] = Some(one);
-            fields.push(g);
-        }
-        let shape_vars: Vec<usize> = (offset..dim).collect();
-        let tape = Tape::new(b.0, dim, fields, &shape_vars)?;
+        let (tape, offset) = fields_tape(n, free)?;
         Ok(SwimmerFields {
             model,
             tape,
@@ -191,7 +198,7 @@ impl SwimmerFields {
 
 /// Writes the jet `v + sum_l d[l] x_l + (1/2) sum_lm d2[l m] x_l x_m` (over the jet variables
 /// `vars[l]`) into `out`.
-fn taylor_jet(
+pub(crate) fn taylor_jet(
     space: &JetSpace,
     vars: &[usize],
     v: f64,

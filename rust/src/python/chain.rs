@@ -24,6 +24,9 @@ type LinkArgs<'py> = (
 
 type Poses<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>);
 
+/// Two arrays: a value and its derivatives.
+type Pair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
 type Blocks<'py> = (
     Bound<'py, PyArrayDyn<f64>>,
     Bound<'py, PyArrayDyn<f64>>,
@@ -130,7 +133,7 @@ impl Chain {
         &self,
         py: Python<'py>,
         s: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    ) -> PyResult<Pair<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
         let (a, da) = detach(py, || self.inner.connection_derivatives(&s))?;
@@ -142,7 +145,7 @@ impl Chain {
         &self,
         py: Python<'py>,
         s: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    ) -> PyResult<Pair<'py>> {
         let s = vec1(&s);
         let n = self.inner.n_params();
         let d = 3 + n;

@@ -5,7 +5,7 @@ use super::runner::{chunked, detach};
 use super::shape::Shape;
 use super::swimmer::Swimmer;
 use crate::api::control::{check_depth, check_tol, rank, scan, Source, TapeSource, Workspace};
-use crate::api::control::{BoxedFields, SwimmerFields};
+use crate::api::control::{BoxedFields, ChainFields, SwimmerFields};
 use crate::api::control::{Op, Tape};
 use crate::api::error::Error;
 use crate::api::mass::{cached_model, second_derivative_error, SECOND_TOL};
@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 enum Src {
     Tape(TapeSource),
     Swimmer(SwimmerFields),
+    Chain(ChainFields),
 }
 
 impl Src {
@@ -24,6 +25,7 @@ impl Src {
         match self {
             Src::Tape(t) => t,
             Src::Swimmer(s) => s,
+            Src::Chain(c) => c,
         }
     }
 }
@@ -102,6 +104,14 @@ impl ControlSystem {
     fn from_swimmer(model: &Swimmer, free: bool) -> PyResult<Self> {
         Ok(ControlSystem {
             src: Src::Swimmer(SwimmerFields::new(model.inner.clone(), free)?),
+        })
+    }
+
+    /// An articulated chain; `free`: impulse in the state (drift), else `p = 0`.
+    #[staticmethod]
+    fn from_chain(model: &super::chain::Chain, free: bool) -> PyResult<Self> {
+        Ok(ControlSystem {
+            src: Src::Chain(ChainFields::new(model.inner.clone(), free)?),
         })
     }
 

@@ -73,7 +73,7 @@ fn bump(u: f64) -> (f64, f64, f64) {
 }
 
 impl Map {
-    /// The map for these foci (the nearest first; at most two, at least [`SEPARATION`] apart),
+    /// The map for these foci (the nearest first; at most two, at least 2 radians apart),
     /// or `None` when none needs refining.
     pub fn new(foci: &[Focus]) -> Option<Map> {
         let mut sorted: Vec<Focus> = foci

@@ -131,7 +131,10 @@ fn derivatives_under_rigid_motions_agree_with_differences() {
     // d/dh of the placement: at' = (0.3, -0.2), angle' = 0.7; as a motion about the origin
     let at = Cx::new(1.9, 0.4);
     let motion = vec![vec![
-        Motion { v: Cx::zero(), w: 0.0 },
+        Motion {
+            v: Cx::zero(),
+            w: 0.0,
+        },
         Motion {
             v: Cx::new(0.3, -0.2) - at.mul_i().scale(0.7),
             w: 0.7,
@@ -148,6 +151,9 @@ fn derivatives_under_rigid_motions_agree_with_differences() {
         }
     }
     let scale = dm[0].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    let err = fd.iter().zip(&dm[0]).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    let err = fd
+        .iter()
+        .zip(&dm[0])
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
     assert!(scale > 0.1 && err < 1e-10 * scale, "{err} {scale}");
 }

@@ -56,6 +56,28 @@ for axi, name in zip(axes, names, strict=True):
 axes[0].legend(fontsize=8)
 
 # %%
+# The curvature of the connection
+# -------------------------------
+# The x-component of ``F_12`` over the joint angles: a small loop around ``s`` moves the chain
+# by about ``-F_12 * area`` (the curvature law). Both maps come from exact shape derivatives of
+# the mass matrices (for interacting links, implicit differentiation of the many-body solve).
+
+grid = np.linspace(-1.6, 1.6, 11)
+fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True, sharey=True)
+maps = {}
+for (label, sw), axi in zip(models.items(), axes, strict=True):
+    f = np.array([[sw.curvature([x, y])[0, 0, 1] for x in grid] for y in grid])
+    maps[label] = f
+lim = max(np.abs(f).max() for f in maps.values())
+for (label, f), axi in zip(maps.items(), axes, strict=True):
+    im = axi.pcolormesh(grid, grid, f, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
+    axi.set_title(f"$F_{{12}}^x$, {label}")
+    axi.set_xlabel("$s_1$")
+    axi.set_aspect("equal")
+axes[0].set_ylabel("$s_2$")
+fig.colorbar(im, ax=axes, shrink=0.8)
+
+# %%
 # What the interaction changes in a stroke
 # ----------------------------------------
 # One loop of radius 0.6 in the joint angles: the net displacement per period.

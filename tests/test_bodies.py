@@ -73,7 +73,7 @@ def test_the_multipole_oracle_converges_and_gives_one_circle_its_added_mass() ->
     assert np.abs(lo - hi).max() < 1e-13 * np.abs(hi).max()
 
 
-@pytest.mark.parametrize("gap", [10.0, 3.0, 1.0, 0.3, 0.1])
+@pytest.mark.parametrize("gap", [10.0, 3.0, 1.0, 0.3, 0.1, 0.03, 0.01])
 def test_two_cylinders_agree_with_multipole_collocation(gap: float) -> None:
     centres, radii = two_circles(gap, 0.7)
     shapes = [CurveShape.circle(r, centre=c) for c, r in zip(centres, radii, strict=False)]
@@ -173,3 +173,43 @@ def test_near_touching_links_are_resolved_within_the_estimate_or_refused(
     ref = swimrs.added_mass(shapes, RHO, n_boundary=n_ref, solver_tol=1e-10, max_boundary=8192)
     err = np.abs(m - ref).max() / np.abs(ref).max()
     assert err <= info["estimate"] + 1e-14, (gap, err, info)
+
+
+@pytest.mark.parametrize(
+    "shape",
+    [
+        CurveShape.polygon([1 - 1j, 1 + 1j, -1 + 1j, -1 - 1j]),
+        CurveShape(
+            np.exp(2j * np.pi * np.arange(64) / 64)
+            * (1 + 0.2 * np.cos(3 * 2 * np.pi * np.arange(64) / 64))
+        ),
+    ],
+)
+def _wavy(k: int, amp: float) -> CurveShape:
+    t = 2 * np.pi * np.arange(256) / 256
+    return CurveShape(np.exp(1j * t) * (1 + 0.2 * np.cos(2 * t) + amp * np.cos(k * t)))
+
+
+@pytest.mark.parametrize("shape", [_wavy(12, 1 / 60), _wavy(23, 1 / 134)])
+def test_a_wavy_body_beside_a_circle_meets_its_estimate(shape: CurveShape) -> None:
+    # a wavenumber above the resonant one: the estimate must not trust a measured rate
+    shapes = [shape, CurveShape.circle(0.5, centre=(2.0, 0.3))]
+    m, info = swimrs.added_mass(shapes, RHO, return_info=True)
+    ref = swimrs.added_mass(shapes, RHO, n_boundary=int(info["n"]), solver_tol=1e-10)  # type: ignore[call-overload]
+    assert np.abs(m - ref).max() <= info["estimate"] * np.abs(ref).max() + 1e-15  # type: ignore[operator]
+
+
+def test_one_body_through_the_many_body_path_equals_the_one_body_solver(shape: CurveShape) -> None:
+    one, info1 = swimrs.added_mass(shape, RHO, return_info=True)
+    many, info2 = swimrs.added_mass([shape], RHO, return_info=True)
+    assert info2["method"] == "bie-bodies" and info1["method"] != "bie-bodies"
+    tol = max(info1["estimate"], info2["estimate"])  # type: ignore[type-var]
+    assert np.abs(one - many).max() <= 2 * tol * np.abs(one).max()
+
+
+def test_a_square_and_a_circle_far_apart_decouple() -> None:
+    square = CurveShape.polygon([1 - 1j, 1 + 1j, -1 + 1j, -1 - 1j])
+    alone = swimrs.added_mass(square, RHO)
+    for d in (20.0, 40.0):
+        m = swimrs.added_mass([square, CurveShape.circle(0.5, centre=(d, 0.0))], RHO)
+        assert np.abs(m[:3, :3] - alone).max() < 20 / d**2 * np.abs(alone).max()

@@ -133,7 +133,6 @@ def test_chains_refuse_bad_input_clearly() -> None:
         swimrs.Swimmer(chain).connection_derivatives([0.1, 0.2], order=2)
 
 
-@pytest.mark.slow
 def test_the_interaction_changes_the_net_motion_of_a_stroke_but_not_its_symmetry() -> None:
     # GSP's three-link swimmer, one loop in the joint angles: the links' interaction through
     # the fluid changes the net displacement; both models keep the net rotation zero (the loop is
@@ -227,3 +226,32 @@ def test_chain_brackets_at_depth_one_and_the_rank(interaction: bool) -> None:
     assert r.rank == 3  # g1, g2, [g1, g2] on (d, theta, s): rank 3 of 5 at depth 1
     with pytest.raises(swimrs.InputError, match="depth|order"):
         control.lie_rank(sw, q, depth=2, impulse="zero")
+
+
+def test_the_stroke_tabulated_along_its_period_equals_the_solve_per_step() -> None:
+    # a Fourier gait tabulates the rows along the stroke; the same stroke as a callable solves
+    # at every right-hand side: two paths, one answer
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=False)
+    g = gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
+    tab = sw.simulate(g, 2 * np.pi, impulse=(0.02, 0.0, 0.01), rtol=1e-11, atol=1e-13)
+    assert tab.solver_info["method"] == "along_stroke"
+    f = gaits.FunctionGait(lambda t: (g(t)[0], g(t)[1]), 2, period=2 * np.pi)
+    solve = sw.simulate(f, 2 * np.pi, impulse=(0.02, 0.0, 0.01), rtol=1e-11, atol=1e-13)
+    assert solve.solver_info["method"] == "solve"
+    assert np.abs(tab.pose[-1] - solve.pose[-1]).max() < 1e-10
+
+
+def test_the_interacting_chain_equals_an_independent_numpy_nystrom_assembly() -> None:
+    # benches/bench_bodies.py's baseline: kinematics by the complex step, the links' added mass
+    # by a dense NumPy Nystrom solve at 256 nodes per link (Kress's splitting), F^T M F + body
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
+    import bench_bodies
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=1.0, interaction=True)
+    for s in (np.array([0.3, -0.2]), np.array([-1.1, 0.7])):
+        want = bench_bodies.chain_form(s, 256)
+        got = full_form(sw, s)
+        assert np.abs(got - want).max() < 1e-12 * np.abs(want).max()

@@ -41,6 +41,42 @@ pub fn tighter(sw: &Swimmer) -> Swimmer {
     tight
 }
 
+/// A model whose rigid rows `[M_r | N]` can be tabulated along a stroke: the full swimmer and
+/// an articulated chain.
+pub trait Rows: Dynamics {
+    /// Its `solver_tol`.
+    fn tol(&self) -> f64;
+    /// The rigid rows (`3 (3 + n)`, row-major) at `s`, solved to `solver_tol / SAMPLE_TOL`,
+    /// and the solve's estimate.
+    fn tight_rows(&self, s: &[f64], out: &mut [f64]) -> Result<f64>;
+}
+
+impl Rows for Swimmer {
+    fn tol(&self) -> f64 {
+        self.tol
+    }
+    fn tight_rows(&self, s: &[f64], out: &mut [f64]) -> Result<f64> {
+        let tight = tighter(self);
+        let d = 3 + self.n_params();
+        let mut full = vec![0.0; d * d];
+        let info = crate::mass::rigid_form_into(&tight, s, &mut full)?;
+        out.copy_from_slice(&full[..3 * d]);
+        Ok(info.estimate)
+    }
+}
+
+impl Rows for crate::mass::chain::ChainModel {
+    fn tol(&self) -> f64 {
+        self.tol
+    }
+    fn tight_rows(&self, s: &[f64], out: &mut [f64]) -> Result<f64> {
+        let tight = self.with_tol((self.tol / SAMPLE_TOL).max(crate::limits::MIN_SOLVER_TOL))?;
+        let (full, info) = tight.mass_form(s)?;
+        out.copy_from_slice(&full[..out.len()]);
+        Ok(info.estimate)
+    }
+}
+
 /// The rigid rows of a swimmer along one periodic stroke.
 #[derive(Clone, Debug)]
 pub struct RowsAlong {
@@ -58,10 +94,9 @@ pub struct RowsAlong {
 impl RowsAlong {
     /// The rows of a swimmer along `stroke` (period `period`) from `m0` samples up, or `None`
     /// when [`MAX_SAMPLES`] samples do not meet the estimate (module docs).
-    pub fn fit(sw: &Swimmer, stroke: &dyn Stroke, period: f64, m0: usize) -> Result<Option<Self>> {
+    pub fn fit(sw: &dyn Rows, stroke: &dyn Stroke, period: f64, m0: usize) -> Result<Option<Self>> {
         // the samples are solved to SAMPLE_TOL solver_tol: interpolation amplifies their errors
         // by at most the Lebesgue constant (under 4.6 for 256 samples) between them
-        let tight = tighter(sw);
         let n = sw.n_params();
         let d = 3 + n;
         let width = 3 * d;
@@ -75,10 +110,7 @@ impl RowsAlong {
             // each sample's rows, then its solve's estimate in the last slot
             let mut rows = vec![0.0; times.len() * (width + 1)];
             crate::batch::map_rows(&shapes, n, width + 1, 0, &mut rows, |s, out| {
-                let mut full = vec![0.0; d * d];
-                let info = crate::mass::rigid_form_into(&tight, s, &mut full)?;
-                out[..width].copy_from_slice(&full[..width]);
-                out[width] = info.estimate;
+                out[width] = sw.tight_rows(s, &mut out[..width])?;
                 Ok(())
             })?;
             let mut values = Vec::with_capacity(times.len() * width);
@@ -92,14 +124,14 @@ impl RowsAlong {
             let e = model.estimate(0..width, largest(samples, width, 0..width));
             // the samples' own errors, amplified between them, count against solver_tol
             let total = e + lebesgue(model.m) * solves.get();
-            (e <= 0.1 * sw.tol && total <= sw.tol).then_some(total)
+            (e <= 0.1 * sw.tol() && total <= sw.tol()).then_some(total)
         };
         let fit = adaptive(period, width, m0, MAX_SAMPLES, sample, accept)?;
         Ok(fit.map(|(model, estimate)| RowsAlong {
             model,
             n,
             estimate,
-            tol: sw.tol,
+            tol: sw.tol(),
         }))
     }
 
@@ -122,7 +154,7 @@ impl RowsAlong {
 /// The full swimmer whose rigid rows are read from a [`RowsAlong`] at the stroke's time.
 pub struct Tabulated<'a> {
     /// The swimmer (for calls without a time).
-    pub sw: &'a Swimmer,
+    pub sw: &'a dyn Rows,
     /// Its rows along the stroke driving the motion.
     pub rows: RowsAlong,
 }
@@ -163,7 +195,7 @@ pub fn first_samples(harmonics: usize) -> usize {
 /// gait (analytic, so the interpolant converges geometrically) and a run of at least half a
 /// period. `None` where it does not apply or no interpolant meets the estimate; an error of a
 /// sample other than a cancellation also gives `None` (the run meets it, or not, by itself).
-pub fn tabulate<'a>(sw: &'a Swimmer, gait: &Gait, t_end: f64) -> Result<Option<Tabulated<'a>>> {
+pub fn tabulate<'a>(sw: &'a dyn Rows, gait: &Gait, t_end: f64) -> Result<Option<Tabulated<'a>>> {
     let Gait::Fourier { period, cos, .. } = gait else {
         return Ok(None);
     };

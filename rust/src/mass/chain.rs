@@ -76,6 +76,14 @@ impl ChainModel {
         self.chain.n_params()
     }
 
+    /// The same model held to another `solver_tol` (its cached solves are not shared).
+    pub fn with_tol(&self, tol: f64) -> Result<Self> {
+        let mut out = self.clone();
+        out.tol = check_tol(tol)?;
+        out.isolated = Arc::default();
+        Ok(out)
+    }
+
     /// The links placed at `s`, after checking `s` and the gaps between the links.
     fn placed(&self, s: &[f64]) -> Result<(Poses, Vec<Placed<'_>>)> {
         self.chain.validate(s)?;

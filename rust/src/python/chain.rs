@@ -90,6 +90,12 @@ impl Chain {
         self.inner.n_params()
     }
 
+    /// The relative tolerance of the exterior solves.
+    #[getter]
+    fn solver_tol(&self) -> f64 {
+        self.inner.tol
+    }
+
     /// `(M_r, N, M_d)` at `s` (n,).
     fn mass_matrices<'py>(
         &self,

@@ -424,7 +424,8 @@ pub fn simulate<'py>(
         // the rows tabulated along a Fourier stroke, where that pays (`dynamics::along`)
         let tab = match &m {
             Model::Full(sw) => py.detach(|| on_pool(|| tabulate(sw, stroke, t_end)))?,
-            Model::Closed(_) | Model::Chain(_) => None,
+            Model::Chain(c) => py.detach(|| on_pool(|| tabulate(c, stroke, t_end)))?,
+            Model::Closed(_) => None,
         };
         if let Some(t) = &tab {
             path = t.path();
@@ -515,7 +516,15 @@ pub fn simulate_many<'py>(
                     .collect::<Result<Vec<_>>>()
             })
         })?,
-        Model::Closed(_) | Model::Chain(_) => strokes.iter().map(|_| None).collect(),
+        Model::Chain(c) => py.detach(|| {
+            on_pool(|| {
+                strokes
+                    .iter()
+                    .map(|g| tabulate(c, g, t_end))
+                    .collect::<Result<Vec<_>>>()
+            })
+        })?,
+        Model::Closed(_) => strokes.iter().map(|_| None).collect(),
     };
     let paths: Vec<RowsPath> = tabs
         .iter()

@@ -141,6 +141,24 @@ impl Curve {
         }
     }
 
+    /// The largest wavenumber `|k| >= 2` of a smooth curve's trigonometric interpolant whose
+    /// coefficient exceeds `rel` times the largest (1 for an ellipse; 0 with corners).
+    pub fn max_wavenumber(&self, rel: f64) -> usize {
+        match &self.kind {
+            Kind::Smooth(coef) => {
+                let half = (self.n / 2) as i64;
+                let big = coef.iter().map(|c| c.abs()).fold(0.0, f64::max);
+                coef.iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.abs() > rel * big)
+                    .map(|(i, _)| (i as i64 - half).unsigned_abs() as usize)
+                    .max()
+                    .unwrap_or(0)
+            }
+            Kind::Corners(_) => 0,
+        }
+    }
+
     /// Samples of the trapezoid rule that is exact for the moments of the interpolant of a smooth
     /// curve (the second moment's integrand has bandwidth `2 N`); curves with corners use the
     /// exact Gauss rule of their arcs instead ([`Piecewise::moments`]), this size only for

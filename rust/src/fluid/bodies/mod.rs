@@ -168,6 +168,13 @@ fn adaptive(
         eval(&parts)
     };
     let d = 3 * bodies.len();
+    let graded = curves.iter().any(|c| c.curve.corners() > 0);
+    // a measured rate only where the one-body measurements trust it: graded meshes (with their
+    // least reduction) and smooth curves without a wavenumber above the resonant one, whose
+    // uneven convergence lets a lucky coarse level fake a rate (`resolution`)
+    let rate = curves.iter().all(|c| {
+        c.curve.corners() > 0 || c.curve.max_wavenumber(1e-8) <= resolution::RESONANT_WAVENUMBER
+    });
     adapt(
         res,
         tol,
@@ -209,13 +216,20 @@ fn adaptive(
             };
             let half = error_of(2)?;
             // the N/4 level measures the rate (geometric on smooth curves with or without a map)
-            let quarter = if fine_sizes.iter().all(|&m| m >= 32) {
+            let quarter = if rate && fine_sizes.iter().all(|&m| m >= 32) {
                 Some(error_of(4)?)
             } else {
                 None
             };
+            // on graded meshes (corners) the convergence is algebraic and irregular: the
+            // measured rate may claim at most the reduction the one-body solver allows there
             let m = Measured {
                 quarter,
+                min_reduction: if graded {
+                    resolution::GRADED_REDUCTION
+                } else {
+                    0.0
+                },
                 ..Measured::half(half)
             };
             Ok((fine, m))

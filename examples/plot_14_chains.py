@@ -34,7 +34,7 @@ for b in models["links interacting"].boundaries(s0):
     ax.fill(b.real, b.imag, alpha=0.5)
 ax.plot(0, 0, "k+", ms=12, label="body frame origin (centre of mass)")
 ax.set_aspect("equal")
-ax.set_title(f"GSP's three-link swimmer at s = {tuple(s0)}")
+ax.set_title(f"GSP's three-link swimmer at s = ({s0[0]:g}, {s0[1]:g})")
 ax.legend(loc="lower right", fontsize=8)
 
 # %%
@@ -65,7 +65,7 @@ axes[0].legend(fontsize=8)
 grid = np.linspace(-1.6, 1.6, 11)
 fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True, sharey=True)
 maps = {}
-for (label, sw), axi in zip(models.items(), axes, strict=True):
+for label, sw in models.items():
     f = np.array([[sw.curvature([x, y])[0, 0, 1] for x in grid] for y in grid])
     maps[label] = f
 lim = max(np.abs(f).max() for f in maps.values())
@@ -84,4 +84,5 @@ fig.colorbar(im, ax=axes, shrink=0.8)
 
 g = swimrs.gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
 for label, sw in models.items():
-    print(f"{label:28s} net motion per period: {np.round(sw.holonomy(g, rtol=1e-8), 5)}")
+    net = np.round(sw.holonomy(g, rtol=1e-8), 5) + 0.0  # + 0.0: no "-0."
+    print(f"{label:28s} net motion per period: {net}")

@@ -175,16 +175,6 @@ def test_near_touching_links_are_resolved_within_the_estimate_or_refused(
     assert err <= info["estimate"] + 1e-14, (gap, err, info)
 
 
-@pytest.mark.parametrize(
-    "shape",
-    [
-        CurveShape.polygon([1 - 1j, 1 + 1j, -1 + 1j, -1 - 1j]),
-        CurveShape(
-            np.exp(2j * np.pi * np.arange(64) / 64)
-            * (1 + 0.2 * np.cos(3 * 2 * np.pi * np.arange(64) / 64))
-        ),
-    ],
-)
 def _wavy(k: int, amp: float) -> CurveShape:
     t = 2 * np.pi * np.arange(256) / 256
     return CurveShape(np.exp(1j * t) * (1 + 0.2 * np.cos(2 * t) + amp * np.cos(k * t)))
@@ -199,6 +189,16 @@ def test_a_wavy_body_beside_a_circle_meets_its_estimate(shape: CurveShape) -> No
     assert np.abs(m - ref).max() <= info["estimate"] * np.abs(ref).max() + 1e-15  # type: ignore[operator]
 
 
+@pytest.mark.parametrize(
+    "shape",
+    [
+        CurveShape.polygon([1 - 1j, 1 + 1j, -1 + 1j, -1 - 1j]),
+        CurveShape(
+            np.exp(2j * np.pi * np.arange(64) / 64)
+            * (1 + 0.2 * np.cos(3 * 2 * np.pi * np.arange(64) / 64))
+        ),
+    ],
+)
 def test_one_body_through_the_many_body_path_equals_the_one_body_solver(shape: CurveShape) -> None:
     one, info1 = swimrs.added_mass(shape, RHO, return_info=True)
     many, info2 = swimrs.added_mass([shape], RHO, return_info=True)

@@ -255,3 +255,26 @@ def test_the_interacting_chain_equals_an_independent_numpy_nystrom_assembly() ->
         want = bench_bodies.chain_form(s, 256)
         got = full_form(sw, s)
         assert np.abs(got - want).max() < 1e-12 * np.abs(want).max()
+
+
+@pytest.mark.parametrize("interaction", [False, pytest.param(True, marks=pytest.mark.slow)])
+def test_the_net_motion_gradient_of_a_chain_stroke_agrees_with_differences(
+    interaction: bool,
+) -> None:
+    from swimrs import design
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=interaction)
+    g = gaits.Fourier(2 * np.pi, mean=[0.1, -0.1], cos=[[0.5, 0.0]], sin=[[0.0, 0.5]])
+    net, jac = design.net_motion_gradient(sw, g)
+    assert np.allclose(net, sw.holonomy(g), rtol=0, atol=1e-10)
+    h = 1e-4
+    for col in (0, 2, 5):  # a mean, a cosine and a sine coefficient
+        theta = design.fourier_coefficients(g)
+        nets = []
+        for k in (-1, 1):
+            th = theta.copy()
+            th[col] += k * h
+            gk = gaits.Fourier(2 * np.pi, th[:2], th[2:4].reshape(1, 2), th[4:].reshape(1, 2))
+            nets.append(sw.holonomy(gk, rtol=1e-12, atol=1e-14))
+        fd = (nets[1] - nets[0]) / (2 * h)
+        assert np.abs(fd - jac[:, col]).max() < 1e-7, (col, fd, jac[:, col])

@@ -70,6 +70,35 @@ impl RigidJet for Swimmer {
     }
 }
 
+impl RigidJet for crate::mass::chain::ChainModel {
+    fn n_params(&self) -> usize {
+        crate::mass::chain::ChainModel::n_params(self)
+    }
+
+    /// From the chain's exact first derivatives: `d M_r^-1 = -M_r^-1 dM_r M_r^-1`.
+    fn jet(&self, s: &[f64]) -> Result<Jet> {
+        let n = crate::mass::chain::ChainModel::n_params(self);
+        let d = 3 + n;
+        let (full, d1, _) = self.mass_form_derivatives(s)?;
+        let (a, da) = self.connection_derivatives(s)?;
+        let minv = Matrix3::from_fn(|i, j| full[i * d + j])
+            .try_inverse()
+            .ok_or_else(|| Error::Solver("M_r of the chain is singular at this shape".into()))?;
+        Ok(Jet {
+            a: DMatrix::from_row_slice(3, n, &a),
+            minv,
+            da: da
+                .iter()
+                .map(|x| DMatrix::from_row_slice(3, n, x))
+                .collect(),
+            dminv: d1
+                .iter()
+                .map(|dq| -minv * Matrix3::from_fn(|i, j| dq[i * d + j]) * minv)
+                .collect(),
+        })
+    }
+}
+
 impl RigidJet for ClosedForm {
     fn n_params(&self) -> usize {
         self.n

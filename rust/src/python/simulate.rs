@@ -609,14 +609,7 @@ pub fn stroke_sensitivity<'py>(
         }
         Model::Full(s) => s,
         Model::Closed(c) => c,
-        Model::Chain(_) => {
-            return Err(Error::Input(
-                "stroke sensitivities need the shape derivatives of the mass matrices, which \
-                 articulated chains do not provide yet"
-                    .into(),
-            )
-            .into())
-        }
+        Model::Chain(c) => c,
     };
     let p0 = [impulse.0, impulse.1, impulse.2];
     crate::api::error::require_finite("impulse", &p0)?;

@@ -278,3 +278,26 @@ def test_the_net_motion_gradient_of_a_chain_stroke_agrees_with_differences(
             nets.append(sw.holonomy(gk, rtol=1e-12, atol=1e-14))
         fd = (nets[1] - nets[0]) / (2 * h)
         assert np.abs(fd - jac[:, col]).max() < 1e-7, (col, fd, jac[:, col])
+
+
+def test_a_chain_path_and_animation_draw_every_link(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from swimrs import plotting
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=False)
+    tr = sw.simulate(
+        gaits.Circle((0, 1), 0.6, 2 * np.pi, 2), 4 * np.pi, t_eval=np.linspace(0, 4 * np.pi, 40)
+    )
+    out = sw.outline(tr.shape[0], 32)
+    assert out.shape == (3 * 34,) and np.isnan(out[33]) and np.isnan(out[-1])
+    at, angle = sw.poses(tr.shape[0])
+    assert np.allclose(out[:32].mean(), at[0], atol=1e-12)  # link 0 about its centre
+    fig = plotting.plot_path(tr)
+    lines = [ln for ln in fig.axes[0].lines if np.isnan(ln.get_xdata().astype(float)).sum() == 3]
+    assert lines  # each outline drawn holds the three links, separated by nan
+    tr.animate(tmp_path / "chain.gif", frames=4)
+    assert (tmp_path / "chain.gif").stat().st_size > 1000
+    with pytest.raises(swimrs.InputError, match="chain"):
+        tr.animate(tmp_path / "x.gif", fluid="speed", frames=2)

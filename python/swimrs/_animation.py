@@ -267,7 +267,13 @@ def build(
             f"fluid={kind!r} needs model= (the swimrs.Swimmer that simulated the trajectory)"
         )
     if shape is None and model is not None:
-        shape = getattr(model, "shape", None)
+        # a chain draws all its links (ChainSwimmer.outline_shape)
+        shape = getattr(model, "outline_shape", None) or getattr(model, "shape", None)
+    if kind is not None and hasattr(model, "outline_shape"):
+        raise _arrays.InputError(
+            f"fluid={kind!r}: the fluid around an articulated chain is not available yet; "
+            "animate without fluid="
+        )
     if not isinstance(shape, Shape):
         raise _arrays.InputError(
             f"shape must be the swimmer's shape family (model.shape), got {_arrays.describe(shape)}"
@@ -297,7 +303,7 @@ def build(
                 f"target must be a pose (d1, d2, theta), got shape {goal.shape}"
             )
     d = traj.pose[:, :2]
-    reach = max(float(np.abs(b).max()) for b in outline)
+    reach = max(float(np.nanmax(np.abs(b))) for b in outline)
     # with the fluid, room for the flow around the body (2.5 body sizes)
     margin = 2.5 if kind is not None else 1.15
     held = d if goal is None else np.vstack([d, goal[None, :2]])

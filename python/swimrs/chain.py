@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _arrays, _core, _ranges, geometry
 from .gaits import GaitLike
 from .model import Model
-from .shapes import CurveShape
+from .shapes import CurveShape, Shape
 
 __all__ = ["ChainShape", "ChainSwimmer"]
 
@@ -95,6 +95,23 @@ class ChainShape:
 
     def __repr__(self) -> str:
         return self._desc or f"ChainShape(<{len(self.links)} links>)"
+
+
+class _ChainOutline(Shape):
+    """The links of a chain swimmer as one drawable outline (see ``ChainSwimmer.outline``)."""
+
+    def __init__(self, sw: ChainSwimmer) -> None:
+        self._sw = sw
+
+    @property
+    def n_params(self) -> int:
+        return self._sw.n_params
+
+    def boundary(self, s: ArrayLike | None = None, n: int = 256) -> NDArray[np.complex128]:
+        return self._sw.outline(np.zeros(0) if s is None else s, max(16, n // 2))
+
+    def __repr__(self) -> str:
+        return f"outline of {self._sw!r}"
 
 
 def _frame(frame: Any, k: int) -> str:
@@ -232,6 +249,21 @@ class ChainSwimmer(Model):
             z = (coef[None, :] * np.exp(1j * np.outer(t, k))).sum(1)
             out.append(q + np.exp(1j * phi) * z)
         return out
+
+    def outline(self, s: ArrayLike, n: int = 128) -> NDArray[np.complex128]:
+        """All links' boundaries at ``s`` in the body frame as one complex array for drawing:
+        each link closed, the links separated (and the array ended) by ``nan``, where a plotted
+        line breaks."""
+        parts = []
+        for b in self.boundaries(s, n):
+            parts.extend([b, b[:1], np.array([np.nan + 0j])])
+        return np.concatenate(parts)
+
+    @property
+    def outline_shape(self) -> Shape:
+        """A :class:`Shape` whose ``boundary(s, n)`` is :meth:`outline`: what the path plots and
+        animations draw for a chain (all links, in this swimmer's body frame)."""
+        return _ChainOutline(self)
 
     def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
         """The curvature ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) at ``s``, from the

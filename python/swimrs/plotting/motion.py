@@ -32,7 +32,8 @@ def path_shape(traj: Trajectory, shape: Shape | None) -> Shape:
     """``shape``, or the shape family of the model that simulated ``traj``."""
     if shape is None:
         model = getattr(traj, "model", None)
-        shape = getattr(model, "shape", None)
+        # a chain draws all its links (ChainSwimmer.outline_shape)
+        shape = getattr(model, "outline_shape", None) or getattr(model, "shape", None)
     if not isinstance(shape, Shape):
         raise InputError(
             "the path needs the swimmer's shape family: pass shape= (model.shape), or a "
@@ -48,7 +49,7 @@ def _outline(shape: Shape, s: Any, nodes: int = 200) -> Any:
 def body_size(traj: Trajectory, shape: Shape) -> float:
     """The width of the body at the first output time."""
     b = _outline(shape, traj.shape[0], 64)
-    return float(max(np.ptp(b.real), np.ptp(b.imag)))
+    return float(max(np.nanmax(b.real) - np.nanmin(b.real), np.nanmax(b.imag) - np.nanmin(b.imag)))
 
 
 def _periods(traj: Trajectory) -> int:

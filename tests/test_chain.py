@@ -301,3 +301,15 @@ def test_a_chain_path_and_animation_draw_every_link(tmp_path) -> None:  # type: 
     assert (tmp_path / "chain.gif").stat().st_size > 1000
     with pytest.raises(swimrs.InputError, match="chain"):
         tr.animate(tmp_path / "x.gif", fluid="speed", frames=2)
+
+
+@pytest.mark.parametrize("interaction", [False, True])
+def test_batches_equal_single_calls_bitwise(interaction: bool) -> None:
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=interaction)
+    s = np.random.default_rng(5).uniform(-1.0, 1.0, (6, 2))
+    mr, nn, md = sw.mass_matrices(s)
+    a = sw.connection(s)
+    for k in range(len(s)):
+        one = sw.mass_matrices(s[k])
+        assert np.array_equal(mr[k], one[0]) and np.array_equal(nn[k], one[1])
+        assert np.array_equal(md[k], one[2]) and np.array_equal(a[k], sw.connection(s[k]))

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _arrays, _core, _ranges, geometry
+from ._progress import progress_bar
 from .gaits import GaitLike
 from .model import Model
 from .shapes import CurveShape, Shape
@@ -215,15 +216,34 @@ class ChainSwimmer(Model):
         return a
 
     def mass_matrices(
-        self, s: ArrayLike
+        self, s: ArrayLike, progress: bool | None = None
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """``(M_r (3, 3), N (3, n), M_d (n, n))`` at the joint angles ``s`` (n,), body plus
-        fluid."""
-        return self._core.mass_matrices(self._s(s))  # type: ignore[no-any-return]
+        fluid; for a batch ``s`` (k, n) the blocks get a leading axis ``k`` (parallel over
+        shapes, equal to single calls bitwise)."""
+        a, batched = _arrays.shape_params(s, self.n_params)
+        if not batched:
+            return self._core.mass_matrices(a)  # type: ignore[no-any-return]
+        bar, cb = progress_bar(len(a), progress, len(a) >= 64, "mass matrices", "shape")
+        try:
+            full = self._core.mass_matrices_batch(a, cb)
+        finally:
+            if bar is not None:
+                bar.close()
+        return full[:, :3, :3], full[:, :3, 3:], full[:, 3:, 3:]
 
-    def connection(self, s: ArrayLike) -> NDArray[np.float64]:
-        """The local connection ``A(s) = M_r^-1 N`` (3, n)."""
-        return self._core.connection(self._s(s))  # type: ignore[no-any-return]
+    def connection(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
+        """The local connection ``A(s) = M_r^-1 N`` (3, n); for a batch ``s`` (k, n), (k, 3, n)
+        in parallel over shapes."""
+        a, batched = _arrays.shape_params(s, self.n_params)
+        if not batched:
+            return self._core.connection(a)  # type: ignore[no-any-return]
+        bar, cb = progress_bar(len(a), progress, len(a) >= 64, "connections", "shape")
+        try:
+            return self._core.connection_batch(a, cb)  # type: ignore[no-any-return]
+        finally:
+            if bar is not None:
+                bar.close()
 
     def links_added_mass(self, s: ArrayLike) -> NDArray[np.float64]:
         """The links' fluid added mass (3K, 3K) at ``s`` over ``(v_x, v_y, omega)`` of each link

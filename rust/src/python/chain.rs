@@ -1,7 +1,7 @@
 //! `_core.Chain`: an articulated swimmer (rigid links, revolute joints) in the fluid.
 
-use super::convert::{array, complex_array, points, vec1};
-use super::runner::detach;
+use super::convert::{array, complex_array, points, shape_rows, vec1};
+use super::runner::{detach, run_rows};
 use super::shape::make_curve;
 use super::swimmer::{info_dict, resolution};
 use crate::api::error::{Error, Result};
@@ -9,7 +9,7 @@ use crate::api::fluid::SolverInfo;
 use crate::api::mass::ChainModel;
 use crate::api::scalar::Cx;
 use crate::api::shape::{Chain as CoreChain, Frame, Link};
-use numpy::{Complex64, PyArray1, PyArrayDyn, PyReadonlyArray1};
+use numpy::{Complex64, PyArray1, PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -116,6 +116,41 @@ impl Chain {
             array(py, (3, n), block(0..3, 3..d))?,
             array(py, (n, n), block(3..d, 3..d))?,
         ))
+    }
+
+    /// Full mass matrices (k, 3 + n, 3 + n) for a batch `s` (k, n), in parallel over shapes.
+    #[pyo3(signature = (s, progress=None))]
+    fn mass_matrices_batch<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray2<'py, f64>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.n_params();
+        let (rows, k) = shape_rows(&s, n)?;
+        let d = 3 + n;
+        let full = run_rows(py, "mass matrices", &rows, n, d * d, progress, |r, out| {
+            out.copy_from_slice(&self.inner.mass_form(r)?.0);
+            Ok(())
+        })?;
+        array(py, (k, d, d), full)
+    }
+
+    /// The local connection (k, 3, n) for a batch `s` (k, n), in parallel over shapes.
+    #[pyo3(signature = (s, progress=None))]
+    fn connection_batch<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray2<'py, f64>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.n_params();
+        let (rows, k) = shape_rows(&s, n)?;
+        let a = run_rows(py, "connections", &rows, n, 3 * n, progress, |r, out| {
+            self.inner.rigid(r)?.connection_into(out);
+            Ok(())
+        })?;
+        array(py, (k, 3, n), a)
     }
 
     /// The local connection `A(s) = M_r^-1 N` (3, n).

@@ -1,6 +1,6 @@
 """
 Articulated swimmers: three links, with and without their interaction
-====================================================================
+=====================================================================
 
 GeometricSystemPlotter's three-link swimmer (``sysf_three_link_HighRe``): ellipse links of length
 1 and aspect 0.1 whose tips are 0.1 apart at zero joint angles, the body frame at the centre of

@@ -161,7 +161,7 @@ def optimize_gait(
                     break
     else:
         _clients.check_client(client)
-        if progress or callback is not None:
+        if _arrays.boolean(progress, "progress", allow_none=True) or callback is not None:
             raise _arrays.InputError(
                 "progress and callback run in this process: not with a client (each start "
                 "runs on the client's workers)"

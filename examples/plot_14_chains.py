@@ -35,7 +35,7 @@ for b in models["links interacting"].boundaries(s0):
 ax.plot(0, 0, "k+", ms=12, label="body frame origin (centre of mass)")
 ax.set_aspect("equal")
 ax.set_title(f"GSP's three-link swimmer at s = ({s0[0]:g}, {s0[1]:g})")
-ax.legend(loc="lower right", fontsize=8)
+_ = ax.legend(loc="lower right", fontsize=8)
 
 # %%
 # The local connection along a line of shapes
@@ -53,7 +53,7 @@ for (label, sw), style in zip(models.items(), ("--", "-"), strict=True):
 for axi, name in zip(axes, names, strict=True):
     axi.set_xlabel(r"$s_1$ (with $s_2 = 0.5$)")
     axi.set_title(name)
-axes[0].legend(fontsize=8)
+_ = axes[0].legend(fontsize=8)
 
 # %%
 # The curvature of the connection

@@ -3,7 +3,7 @@
 Run:  python benches/bench_interrupt.py [--repeat 3]
 
 Runs the cases of tests/test_core_interrupt.py in child interpreters, sends SIGINT 1.5 s into the
-work and prints a Markdown table of the time from the signal to the child's exit (median and
+work (5 s for the later solve case) and prints a Markdown table of the time from the signal to the child's exit (median and
 largest of ``--repeat`` runs). The test asserts a generous bound; this prints the measured
 figures the README reports. (The fuzz suite's outcome counts come from
 ``SWIMRS_FUZZ_TALLY=tally.json pytest tests/test_fuzz.py``.)
@@ -32,7 +32,7 @@ spec.loader.exec_module(ti)
 def latency(case: str) -> float:
     p = subprocess.Popen([sys.executable, "-c", ti.SCRIPT, case], stdout=subprocess.PIPE, text=True)
     assert p.stdout is not None and p.stdout.readline().strip() == "ready"
-    time.sleep(1.5)
+    time.sleep(ti.DELAY.get(case, 1.5))
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
     out, _ = p.communicate(timeout=120)

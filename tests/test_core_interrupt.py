@@ -1,8 +1,8 @@
 """Ctrl-C stops every kind of long work within a second, inside long items too.
 
 Each case runs in a child interpreter that prints ``ready``, starts the work and exits 3 on
-``KeyboardInterrupt``; the parent sends SIGINT after 1.5 s and measures how long the child takes
-to stop. The long single items (two 45 s strokes of an ensemble, a depth-7 bracket rank, one
+``KeyboardInterrupt``; the parent sends SIGINT after 1.5 s (5 s for the later solve) and
+measures how long the child takes to stop. The long single items (two 45 s strokes of an ensemble, a depth-7 bracket rank, one
 boundary solve at N = 8192, a callable gait) check the cancellation flag inside the item.
 """
 
@@ -49,7 +49,7 @@ try:
                           progress=False)
     elif what == "lie_rank_depth_7":
         control.lie_rank(paper.ClosedFormModel(), np.full(9, 0.1), depth=7, impulse="free")
-    elif what == "one_solve_n_8192":
+    elif what.startswith("one_solve_n_8192"):
         swimrs.Swimmer(mb, solver="bie", n_boundary=8192).mass_matrices([0.1, 0.2, 0.0])
     elif what == "derivative_batch":
         sw.connection_derivatives(np.zeros((20000, 3)), order=2, progress=False)
@@ -71,7 +71,12 @@ CASES = [
     "scan_summary",
     "lie_rank_depth_7",
     "one_solve_n_8192",
+    "one_solve_n_8192_later",
 ]
+
+#: seconds from ``ready`` to the signal; the later solve case is signalled in its LU or its
+#: equilibrium density (how far it has got depends on the machine: every phase checks)
+DELAY = {"one_solve_n_8192_later": 5.0}
 
 
 #: the fast lane keeps one long call and one batch; each case costs a child and 1.5 s of work
@@ -84,7 +89,7 @@ FAST_CASES = {"single", "batch"}
 def test_ctrl_c_stops_within_a_second(what):
     p = subprocess.Popen([sys.executable, "-c", SCRIPT, what], stdout=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "ready"
-    time.sleep(1.5)
+    time.sleep(DELAY.get(what, 1.5))
     assert p.poll() is None, "the work ended before the signal: make it longer"
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)

@@ -8,13 +8,13 @@
 /// The rooms in order, ground floor first. `python` (the binding) and `lib` sit on top.
 pub const FLOORS: &[&str] = &[
     "error",
+    "cancel",
     "limits",
     "memory",
     "scalar",
     "dual",
     "series",
     "jet",
-    "cancel",
     "batch",
     "shape",
     "quadrature",

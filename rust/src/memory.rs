@@ -172,17 +172,27 @@ pub fn copy<T: Clone>(what: &str, v: &[T]) -> Result<Vec<T>> {
     Ok(out)
 }
 
-/// A `rows x cols` faer matrix with entries `f(i, j)`, allocated fallibly.
+/// Entries of [`mat`] written between two Ctrl-C checks (8 MiB of doubles).
+const MAT_CHUNK: usize = 1 << 20;
+
+/// A `rows x cols` faer matrix with entries `f(i, j)`, allocated fallibly. It is filled in
+/// column chunks with a Ctrl-C check ([`crate::cancel`]) before each: filling a fresh matrix
+/// touches every page of it, about a second per gigabyte.
 pub fn mat(
     what: &str,
     rows: usize,
     cols: usize,
-    f: impl FnMut(usize, usize) -> f64,
+    mut f: impl FnMut(usize, usize) -> f64,
 ) -> Result<faer::Mat<f64>> {
     let mut m = faer::Mat::<f64>::new();
     m.try_reserve(rows, cols)
         .map_err(|_| refused(what, rows.saturating_mul(cols).saturating_mul(8)))?;
-    m.resize_with(rows, cols, f);
+    let step = (MAT_CHUNK / rows.max(1)).max(1);
+    m.resize_with(rows, 0, &mut f);
+    for c in (0..cols).step_by(step) {
+        crate::cancel::check()?;
+        m.resize_with(rows, (c + step).min(cols), &mut f);
+    }
     Ok(m)
 }
 

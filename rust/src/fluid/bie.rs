@@ -17,7 +17,7 @@
 //! `g = g_perp + Q omega` has energy `E(g_perp) + infinity`; the finite part is the one the
 //! spectral solver keeps when it drops its `n = 0` term, so the two solvers agree.
 
-use super::dense::lu_solve_in_place;
+use super::dense::{lu_solve_in_place, tiled};
 use super::implicit::System;
 use crate::error::{require_finite_result, Result};
 use crate::memory;
@@ -157,8 +157,11 @@ pub(super) fn kernels<T: Scalar>(nodes: &Nodes<'_, T>, adjoint: bool) -> Result<
     Ok(Kernels { dl, sl, adj })
 }
 
+/// The row-major `n x n` matrix `v` as a faer matrix, copied tile by tile ([`tiled`]).
 fn to_mat(v: &[f64], n: usize) -> Result<Mat<f64>> {
-    memory::mat("the boundary integral equation", n, n, |i, j| v[i * n + j])
+    let mut a = memory::mat("the boundary integral equation", n, n, |_, _| 0.0)?;
+    tiled(n, |i, j| a[(i, j)] = v[i * n + j])?;
+    Ok(a)
 }
 
 /// The assembled Nyström system `((1/2) I - K) psi = -S g_perp`, one column per field.
@@ -207,7 +210,7 @@ pub fn assemble(
     let project = has_flux && !rigid_only;
     let Kernels { dl, sl, adj } = kernels(&nodes, project)?;
     if let Some(adj) = adj {
-        let omega = equilibrium_density(to_mat(&adj, n)?, &nodes, par)?;
+        let omega = equilibrium_density(&adj, &nodes, par)?;
         for (gq, fq) in g.iter_mut().zip(&flux) {
             for (a, o) in gq.iter_mut().zip(&omega) {
                 *a -= fq * o;
@@ -215,8 +218,17 @@ pub fn assemble(
         }
     }
     let nsolve = if rigid_only { 3.min(g.len()) } else { g.len() };
-    let gm = memory::mat("the Neumann data", n, nsolve, |i, q| g[q][i])?;
-    let rhs = -(&to_mat(&sl, n)? * &gm);
+    // rhs = -S g, row by row over the row-major single layer (no second N x N copy)
+    let mut rhs = memory::mat("the right-hand sides", n, nsolve, |_, _| 0.0)?;
+    for i in 0..n {
+        if i % 256 == 0 {
+            crate::cancel::check()?;
+        }
+        let row = &sl[i * n..(i + 1) * n];
+        for (q, gq) in g.iter().take(nsolve).enumerate() {
+            rhs[(i, q)] = -row.iter().zip(gq).map(|(s, g)| s * g).sum::<f64>();
+        }
+    }
     Ok(BieSystem {
         matrix: to_mat(&dl, n)?,
         rhs,
@@ -285,12 +297,7 @@ pub fn system<T: Scalar>(b: &BoundarySamples<T>, velocity: &[Vec<Cx<T>>]) -> Res
     let g = nodes.neumann_data(velocity);
     let Kernels { dl, sl, .. } = kernels(&nodes, false)?;
     let mut matrix = memory::zeros("the boundary integral equation", n * n, T::zero())?;
-    for i in 0..n {
-        for j in 0..n {
-            matrix[j * n + i] = dl[i * n + j];
-        }
-    }
-    crate::cancel::check()?;
+    tiled(n, |i, j| matrix[j * n + i] = dl[i * n + j])?;
     let mut rhs = vec![T::zero(); 3 * n];
     for q in 0..3 {
         crate::cancel::check()?;
@@ -317,16 +324,18 @@ pub fn system<T: Scalar>(b: &BoundarySamples<T>, velocity: &[Vec<Cx<T>>]) -> Res
 }
 
 /// Equilibrium density: `((1/2) I + K') omega = 0`, `\oint omega ds = 1`, by a bordered system.
-fn equilibrium_density(adj: Mat<f64>, nodes: &Nodes<'_>, par: Par) -> Result<Vec<f64>> {
+/// `adj` is `(1/2) I + K'`, row-major.
+fn equilibrium_density(adj: &[f64], nodes: &Nodes<'_>, par: Par) -> Result<Vec<f64>> {
     let n = nodes.b.len();
     let mut a = memory::mat("the equilibrium density", n + 1, n + 1, |i, j| {
         match (i < n, j < n) {
-            (true, true) => adj[(i, j)],
+            (true, true) => 0.0,
             (true, false) => 1.0,
             (false, true) => nodes.w * nodes.speed[j],
             (false, false) => 0.0,
         }
     })?;
+    tiled(n, |i, j| a[(i, j)] = adj[i * n + j])?;
     let mut rhs = Mat::from_fn(n + 1, 1, |i, _| if i == n { 1.0 } else { 0.0 });
     lu_solve_in_place(&mut a, &mut rhs, par, "equilibrium density")?;
     Ok((0..n).map(|i| rhs[(i, 0)]).collect())

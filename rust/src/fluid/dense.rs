@@ -38,13 +38,34 @@ pub fn lu_solve_in_place(a: &mut Mat<f64>, rhs: &mut Mat<f64>, par: Par, what: &
     Ok(())
 }
 
+/// Edge of the tiles of [`tiled`]: a 64 x 64 tile of doubles is 32 KiB, in the first-level cache.
+const TILE: usize = 64;
+
+/// Visits every `(i, j)` of an `n x n` matrix tile by tile, with a Ctrl-C check
+/// ([`crate::cancel`]) before every row of tiles. A copy between row-major and column-major
+/// storage in plain loop order reads or writes with a stride of `n`: at `N = 8192` that runs at
+/// memory latency, seconds without a check; tile by tile it runs at memory bandwidth.
+pub fn tiled(n: usize, mut visit: impl FnMut(usize, usize)) -> Result<()> {
+    for i0 in (0..n).step_by(TILE) {
+        crate::cancel::check()?;
+        for j0 in (0..n).step_by(TILE) {
+            for i in i0..(i0 + TILE).min(n) {
+                for j in j0..(j0 + TILE).min(n) {
+                    visit(i, j);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Systems from this size on are factored in column panels with a Ctrl-C check between the
 /// pieces of work ([`crate::cancel`]); one piece takes well under a second at `N = 8192`.
 pub const BLOCKED_LU_MIN: usize = 1024;
 /// Panel width of the blocked LU.
 const PANEL: usize = 128;
 /// Columns of the trailing update between two cancellation checks.
-const UPDATE_COLUMNS: usize = 1024;
+const UPDATE_COLUMNS: usize = 512;
 
 /// LU with partial pivoting in place, `P a = L U` with row `i` of `P a` row `perm[i]` of `a`
 /// (faer's convention, so faer's solve applies): faer's LU below [`BLOCKED_LU_MIN`], above it a

@@ -27,7 +27,7 @@
 //! constant, because every body's rigid data has zero flux.
 
 use super::super::bie::{kernels, Kernels, Nodes};
-use super::super::dense::{lu_solve_in_place, parallelism};
+use super::super::dense::{lu_solve_in_place, parallelism, tiled};
 use crate::error::{require_finite_result, Result};
 use crate::memory;
 use crate::scalar::Cx;
@@ -116,11 +116,7 @@ pub(in crate::fluid) fn assemble(parts: &[Component]) -> Result<Assembled<'_>> {
         let (oa, na) = (offsets[ka], pa.b.len());
         // the component's own block, as for one body
         let Kernels { dl, sl, .. } = kernels(pa, false)?;
-        for i in 0..na {
-            for j in 0..na {
-                a[(oa + i, oa + j)] = dl[i * na + j];
-            }
-        }
+        tiled(na, |i, j| a[(oa + i, oa + j)] = dl[i * na + j])?;
         if let Some(f) = bodies.iter().position(|&k| k == ka) {
             for q in 0..3 {
                 for i in 0..na {
@@ -135,11 +131,13 @@ pub(in crate::fluid) fn assemble(parts: &[Component]) -> Result<Assembled<'_>> {
             if kb == ka {
                 continue;
             }
-            crate::cancel::check()?;
             let (ob, nb) = (offsets[kb], pb.b.len());
             let c = pb.w / (2.0 * PI);
             let field = bodies.iter().position(|&k| k == kb);
             for i in 0..na {
+                if i % 64 == 0 {
+                    crate::cancel::check()?;
+                }
                 let xi = pa.b.x[i];
                 let mut acc = [0.0; 3];
                 for j in 0..nb {

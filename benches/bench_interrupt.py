@@ -2,11 +2,11 @@
 
 Run:  python benches/bench_interrupt.py [--repeat 3]
 
-Runs the cases of tests/test_core_interrupt.py in child interpreters, sends SIGINT 1.5 s into the
-work (5 s for the later solve case) and prints a Markdown table of the time from the signal to the child's exit (median and
-largest of ``--repeat`` runs). The test asserts a generous bound; this prints the measured
-figures the README reports. (The fuzz suite's outcome counts come from
-``SWIMRS_FUZZ_TALLY=tally.json pytest tests/test_fuzz.py``.)
+Runs the cases of tests/test_core_interrupt.py in child interpreters, sends SIGINT 1.5 s into
+the work (5 s for the later solve case) and prints a Markdown table of the time from the signal
+to the child's exit (median and largest of ``--repeat`` runs). The test asserts a generous
+bound; this prints the measured figures the README reports. (The fuzz suite's outcome counts
+come from ``SWIMRS_FUZZ_TALLY=tally.json pytest tests/test_fuzz.py``.)
 """
 
 from __future__ import annotations

@@ -2,8 +2,9 @@
 
 Each case runs in a child interpreter that prints ``ready``, starts the work and exits 3 on
 ``KeyboardInterrupt``; the parent sends SIGINT after 1.5 s (5 s for the later solve) and
-measures how long the child takes to stop. The long single items (two 45 s strokes of an ensemble, a depth-7 bracket rank, one
-boundary solve at N = 8192, a callable gait) check the cancellation flag inside the item.
+measures how long the child takes to stop. The long single items (two 45 s strokes of an
+ensemble, a depth-7 bracket rank, one boundary solve at N = 8192, a callable gait) check the
+cancellation flag inside the item.
 """
 
 from __future__ import annotations

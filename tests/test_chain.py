@@ -257,7 +257,7 @@ def test_the_interacting_chain_equals_an_independent_numpy_nystrom_assembly() ->
         assert np.abs(got - want).max() < 1e-12 * np.abs(want).max()
 
 
-@pytest.mark.parametrize("interaction", [False, pytest.param(True, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("interaction", [False, True])
 def test_the_net_motion_gradient_of_a_chain_stroke_agrees_with_differences(
     interaction: bool,
 ) -> None:
@@ -278,6 +278,25 @@ def test_the_net_motion_gradient_of_a_chain_stroke_agrees_with_differences(
             nets.append(sw.holonomy(gk, rtol=1e-12, atol=1e-14))
         fd = (nets[1] - nets[0]) / (2 * h)
         assert np.abs(fd - jac[:, col]).max() < 1e-7, (col, fd, jac[:, col])
+
+
+@pytest.mark.parametrize("interaction", [False, True])
+def test_the_gradient_along_the_stroke_equals_the_gradient_solving_at_every_step(
+    interaction: bool,
+) -> None:
+    # two paths of the stroke sensitivities: the chain's rows and their exact derivatives
+    # interpolated in time along the stroke (local=True), and the solve at every right-hand side
+    from swimrs import design
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=interaction)
+    g = gaits.Fourier(2 * np.pi, mean=[0.1, -0.1], cos=[[0.4, 0.0]], sin=[[0.0, 0.4]])
+    net, jac = design.net_motion_gradient(sw, g, local=True, rtol=1e-11, atol=1e-13)
+    if not interaction:  # the solve per step costs minutes with interaction
+        net0, jac0 = design.net_motion_gradient(sw, g, local=False, rtol=1e-11, atol=1e-13)
+        assert np.abs(net - net0).max() < 1e-10
+        assert np.abs(jac - jac0).max() < 1e-9
+    # and against the simulated stroke (tabulated by the dynamics' own path)
+    assert np.abs(net - sw.holonomy(g, rtol=1e-12, atol=1e-14)).max() < 1e-10
 
 
 def test_a_chain_path_and_animation_draw_every_link(tmp_path) -> None:  # type: ignore[no-untyped-def]
@@ -313,3 +332,65 @@ def test_batches_equal_single_calls_bitwise(interaction: bool) -> None:
         one = sw.mass_matrices(s[k])
         assert np.array_equal(mr[k], one[0]) and np.array_equal(nn[k], one[1])
         assert np.array_equal(md[k], one[2]) and np.array_equal(a[k], sw.connection(s[k]))
+
+
+@pytest.mark.parametrize("interaction", [False, True])
+@pytest.mark.parametrize("frame", ["centre", 0])
+def test_the_pressure_force_equals_the_rate_of_the_links_momentum(interaction, frame) -> None:
+    # the pressure on every link (unsteady Bernoulli, the exact rate of the many-body potential)
+    # against the Kirchhoff equations' body acceleration through the links' own momentum: two
+    # routes that share only the boundary solve's potentials; with impulse, so the chain also
+    # coasts, and in a link's frame the torque carries the moving origin's v_O x P
+    sw = swimrs.Swimmer(
+        swimrs.ChainShape.ellipses(3),
+        fluid_density=RHO,
+        interaction=interaction,
+        frame=frame,
+    )
+    g = gaits.Circle((0, 1), 0.5, 2 * np.pi, 2, center=(0.2, -0.1))
+    tr = sw.simulate(g, 2.0, impulse=(0.05, -0.02, 0.01), t_eval=[0.4, 1.3], rtol=1e-10)
+    got = sw.hydrodynamic_force(tr, tr.t, tol=1e-10)
+    want = swimrs.fluid.body_momentum_rate(sw, tr, tr.t)
+    links = sw.link_forces(tr, tr.t, tol=1e-10)
+    scale = np.abs(links).max()
+    assert scale > 1e-2  # the links feel forces well above the net
+    assert np.abs(got - want).max() < 1e-11 * scale, (got, want)
+    # the per-link forces sum to the total (body frame turned to the lab)
+    theta = tr.pose[:, 2]
+    total = links.sum(axis=1)
+    lab = (total[:, 0] + 1j * total[:, 1]) * np.exp(1j * theta)
+    assert np.abs(lab - (got[:, 0] + 1j * got[:, 1])).max() < 1e-14 * scale
+    assert np.abs(total[:, 2] - got[:, 2]).max() < 1e-14 * scale
+
+
+def test_the_pressure_on_a_link_at_rest_in_a_fluid_at_rest_vanishes_and_bad_input_is_refused():
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(2), fluid_density=RHO, interaction=True)
+    g = gaits.Fourier(2 * np.pi, mean=[0.3], cos=[[0.0]], sin=[[0.0]])
+    tr = sw.simulate(g, 1.0, t_eval=[0.5])
+    assert np.abs(sw.link_forces(tr, 0.5)).max() < 1e-13
+    with pytest.raises(swimrs.InputError, match="tol"):
+        sw.hydrodynamic_force(tr, 0.5, tol=2.0)
+    with pytest.raises(swimrs.InputError, match="chain"):
+        swimrs.fluid.link_forces(swimrs.Swimmer(swimrs.ConformalShape(1)), tr, 0.5)
+
+
+def test_an_optimal_chain_gait_stays_in_the_default_box_and_its_efficiency_checks() -> None:
+    from swimrs import design
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), interaction=False)
+    best = design.optimize_gait(sw, "x", order=1, maxiter=100, progress=False)
+    assert best.success
+    s = best.gait(np.linspace(0, best.gait.period, 4096))[0]
+    assert np.abs(s).max() <= np.pi / 2 * (1 + 1e-3)  # the default box, to BOX_TOLERANCE
+    eta, _ = design.gait_efficiency(sw, best.gait)
+    assert abs(eta - best.efficiency) < 1e-10
+    # a small loop in the middle of the box moves the chain less per unit length
+    small = gaits.Fourier(2 * np.pi, mean=[0, 0], cos=[[0.3, 0]], sin=[[0, 0.3]])
+    assert design.gait_efficiency(sw, small)[0] < best.efficiency
+
+
+def test_check_shape_names_the_links_that_overlap() -> None:
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), interaction=False, margin=0.02)
+    sw.check_shape([0.5, -0.5])
+    with pytest.raises(swimrs.ShapeError, match="link"):
+        sw.check_shape([2.6, 2.6])

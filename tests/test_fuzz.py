@@ -961,6 +961,22 @@ for _fn in ("fluid_velocity", "fluid_potential", "stream_function", "pressure"):
             weight=0.4,
         )
     )
+SW_CHAIN2 = swimrs.Swimmer(swimrs.ChainShape.ellipses(2), interaction=False)
+TR_CHAIN2 = SW_CHAIN2.simulate(
+    G.Fourier(TWO_PI, mean=[0.2], cos=[[0.3]], sin=[[0.0]]), 1.0, t_eval=np.linspace(0, 1, 3)
+)
+add(
+    Target(
+        "fluid.link_forces",
+        fluid.link_forces,
+        {
+            "model": st.just(SW_CHAIN2),
+            "traj": st.just(TR_CHAIN2),
+            "t": st.sampled_from([float(t) for t in TR_CHAIN2.t]),
+        },
+        weight=0.4,
+    )
+)
 add(
     Target("fluid.hydrodynamic_force", fluid.hydrodynamic_force, FLUID_VALID, weight=0.4),
     Target("fluid.body_momentum_rate", fluid.body_momentum_rate, FLUID_VALID, weight=0.4),

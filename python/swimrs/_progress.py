@@ -12,9 +12,11 @@ from __future__ import annotations
 import importlib.util
 import sys
 from collections.abc import Callable
-from typing import Any
+from typing import Any, TypeVar
 
 from . import _arrays
+
+R = TypeVar("R")
 
 
 def in_notebook() -> bool:
@@ -54,21 +56,39 @@ def progress_bar(
     auto: bool,
     desc: str,
     unit: str,
-    delay: float = 0.0,
+    quiet_delay: float = 0.0,
 ) -> tuple[Any, Callable[[Any, Any], None] | None]:
     """A tqdm bar and the callback ``(done, total)`` the core calls, or ``(None, None)``.
 
-    ``progress=None`` shows the bar when ``auto`` holds and :func:`interactive` does;
+    ``progress=None`` shows the bar when ``auto`` holds and :func:`interactive` does, after
+    ``quiet_delay`` seconds (short work stays quiet); ``progress=True`` shows it at once;
     ``total=None`` counts without an end (iterations of an optimiser).
     """
-    show = _arrays.boolean(progress, "progress", allow_none=True)
-    if show is None:
-        show = auto and interactive()
+    asked = _arrays.boolean(progress, "progress", allow_none=True)
+    show = auto and interactive() if asked is None else asked
     if not show:
         return None, None
+    delay = quiet_delay if asked is None else 0.0
     bar = bar_class()(total=total, desc=desc, unit=unit, delay=delay)
 
     def update(done: Any, _total: Any) -> None:
         bar.update(done - bar.n)
 
     return bar, update
+
+
+def with_progress(
+    work: Callable[[Callable[[Any, Any], None] | None], R],
+    total: int,
+    progress: bool | None,
+    auto: bool,
+    desc: str,
+    unit: str = "shape",
+) -> R:
+    """``work(callback)`` under the bar of :func:`progress_bar`, closed however it ends."""
+    bar, cb = progress_bar(total, progress, auto, desc, unit)
+    try:
+        return work(cb)
+    finally:
+        if bar is not None:
+            bar.close()

@@ -143,8 +143,7 @@ def simulate(
     q0 = initial_state(n, g, pose, impulse)
     watch = EventWatch(evs, 6 + n, 0.0, q0) if evs else None
     # appears only for runs longer than two seconds (unless progress=True)
-    show = _arrays.boolean(progress, "progress", allow_none=True)  # checked before it is read
-    bar, cb = progress_bar(t_out[-1], show, True, "t", "", delay=0.0 if show else 2.0)
+    bar, cb = progress_bar(t_out[-1], progress, True, "t", "", quiet_delay=2.0)
     try:
         t, y, (steps, rej, nev), raw_dense, path = _core.simulate(
             core_model,

@@ -16,11 +16,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _arrays, _core, _ranges, geometry
-from ._progress import progress_bar
+from . import _arrays, _core, _ranges, fluid, geometry
+from ._progress import with_progress
 from .gaits import GaitLike
 from .model import Model
 from .shapes import CurveShape, Shape
+from .trajectory import Trajectory
+
+#: batches from this many shapes show a progress bar by default (each is milliseconds)
+_BATCH_PROGRESS_MIN = 64
 
 __all__ = ["ChainShape", "ChainSwimmer"]
 
@@ -224,12 +228,13 @@ class ChainSwimmer(Model):
         a, batched = _arrays.shape_params(s, self.n_params)
         if not batched:
             return self._core.mass_matrices(a)  # type: ignore[no-any-return]
-        bar, cb = progress_bar(len(a), progress, len(a) >= 64, "mass matrices", "shape")
-        try:
-            full = self._core.mass_matrices_batch(a, cb)
-        finally:
-            if bar is not None:
-                bar.close()
+        full = with_progress(
+            lambda cb: self._core.mass_matrices_batch(a, cb),
+            len(a),
+            progress,
+            len(a) >= _BATCH_PROGRESS_MIN,
+            "mass matrices",
+        )
         return full[:, :3, :3], full[:, :3, 3:], full[:, 3:, 3:]
 
     def connection(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
@@ -238,17 +243,23 @@ class ChainSwimmer(Model):
         a, batched = _arrays.shape_params(s, self.n_params)
         if not batched:
             return self._core.connection(a)  # type: ignore[no-any-return]
-        bar, cb = progress_bar(len(a), progress, len(a) >= 64, "connections", "shape")
-        try:
-            return self._core.connection_batch(a, cb)  # type: ignore[no-any-return]
-        finally:
-            if bar is not None:
-                bar.close()
+        return with_progress(  # type: ignore[no-any-return]
+            lambda cb: self._core.connection_batch(a, cb),
+            len(a),
+            progress,
+            len(a) >= _BATCH_PROGRESS_MIN,
+            "connections",
+        )
 
     def links_added_mass(self, s: ArrayLike) -> NDArray[np.float64]:
         """The links' fluid added mass (3K, 3K) at ``s`` over ``(v_x, v_y, omega)`` of each link
         about the body frame's origin."""
         return self._core.links_added_mass(self._s(s))[0]  # type: ignore[no-any-return]
+
+    def check_shape(self, s: ArrayLike) -> None:
+        """Raises :class:`swimrs.ShapeError` (naming the links and their gap) unless the joint
+        angles ``s`` keep every two links apart by at least the swimmer's ``margin``."""
+        self._core.check_shape(self._s(s))
 
     def solver_info(self, s: ArrayLike) -> dict[str, object]:
         """What the exterior solve at ``s`` did (method, nodes, estimate, tolerance)."""
@@ -284,6 +295,32 @@ class ChainSwimmer(Model):
         """A :class:`Shape` whose ``boundary(s, n)`` is :meth:`outline`: what the path plots and
         animations draw for a chain (all links, in this swimmer's body frame)."""
         return _ChainOutline(self)
+
+    def hydrodynamic_force(
+        self,
+        traj: Trajectory,
+        t: ArrayLike | None = None,
+        gait: GaitLike | None = None,
+        tol: float = 1e-10,
+    ) -> NDArray[np.float64]:
+        """``(F_x, F_y, torque)`` of the fluid on the chain from the pressure on its links
+        (unsteady Bernoulli with the exact rate of the potential, nothing differenced in time):
+        (3,) for a scalar ``t``, (k, 3) for an array (default: the output times); force in the
+        lab frame, torque about the body frame's origin. Along a motion of the equations it
+        equals the rate of change of the links' own momentum
+        (:func:`swimrs.fluid.body_momentum_rate`)."""
+        return fluid.hydrodynamic_force(self, traj, t, gait, tol)
+
+    def link_forces(
+        self,
+        traj: Trajectory,
+        t: ArrayLike | None = None,
+        gait: GaitLike | None = None,
+        tol: float = 1e-10,
+    ) -> NDArray[np.float64]:
+        """Each link's ``(F_x, F_y, torque)`` from the pressure: (K, 3) or (k, K, 3), body-frame
+        components, torques about the body frame's origin (:func:`swimrs.fluid.link_forces`)."""
+        return fluid.link_forces(self, traj, t, gait, tol)
 
     def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
         """The curvature ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` (3, n, n) at ``s``, from the

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -11,7 +12,7 @@ from . import _arrays, _core, _ranges, fluid, geometry
 from ._core import ControlSystem as _ControlSystem
 from ._core import Swimmer as _CoreSwimmer
 from ._display import short, summary_html
-from ._progress import progress_bar
+from ._progress import with_progress
 from .chain import ChainShape, ChainSwimmer
 from .gaits import GaitLike
 from .model import Model
@@ -19,6 +20,7 @@ from .shapes import Shape
 from .trajectory import Trajectory
 
 _BATCH_PROGRESS_MIN = 20_000
+R = TypeVar("R")
 BOUNDARY_NODES = _arrays.BOUNDARY_NODES
 
 
@@ -26,10 +28,10 @@ def _boundary_nodes(n: Any, name: str) -> int | None:
     return None if n is None else _ranges.integer(n, name)
 
 
-def _progress(total: int, progress: bool | None, desc: str) -> tuple[Any, Any]:
-    """A progress bar for a batch; by default shown for big batches on a terminal or in a
-    Jupyter kernel."""
-    return progress_bar(total, progress, total >= _BATCH_PROGRESS_MIN, desc, "shape")
+def _batch(work: Callable[[Any], R], total: int, progress: bool | None, desc: str) -> R:
+    """``work(callback)`` under a progress bar for a batch; by default shown for big batches on
+    a terminal or in a Jupyter kernel."""
+    return with_progress(work, total, progress, total >= _BATCH_PROGRESS_MIN, desc)
 
 
 class Swimmer(Model):
@@ -241,12 +243,9 @@ class Swimmer(Model):
         a, batched = self._params(s)
         if not batched:
             return self._core.mass_matrices(a)
-        bar, cb = _progress(a.shape[0], progress, "mass matrices")
-        try:
-            full = self._core.mass_matrices_batch(a, cb)
-        finally:
-            if bar is not None:
-                bar.close()
+        full = _batch(
+            lambda cb: self._core.mass_matrices_batch(a, cb), len(a), progress, "mass matrices"
+        )
         # views into one (k, 3 + n, 3 + n) array, written in place by the core
         return full[:, :3, :3], full[:, :3, 3:], full[:, 3:, 3:]
 
@@ -267,12 +266,7 @@ class Swimmer(Model):
         a, batched = self._params(s)
         if not batched:
             return self._core.connection(a)
-        bar, cb = _progress(a.shape[0], progress, "connection")
-        try:
-            return self._core.connection_batch(a, cb)
-        finally:
-            if bar is not None:
-                bar.close()
+        return _batch(lambda cb: self._core.connection_batch(a, cb), len(a), progress, "connection")
 
     def connection_derivatives(
         self, s: ArrayLike, order: int = 1, progress: bool | None = None
@@ -303,12 +297,12 @@ class Swimmer(Model):
         a, batched = self._params(s)
         o = _ranges.integer(order, "order.connection")
         if batched:
-            bar, cb = _progress(a.shape[0], progress, "connection derivatives")
-            try:
-                return self._core.connection_derivatives_batch(a, o, cb)
-            finally:
-                if bar is not None:
-                    bar.close()
+            return _batch(
+                lambda cb: self._core.connection_derivatives_batch(a, o, cb),
+                len(a),
+                progress,
+                "connection derivatives",
+            )
         if o == 1:
             return self._core.connection_derivatives(a)[1]
         if o == 2:
@@ -341,12 +335,7 @@ class Swimmer(Model):
         a, batched = self._params(s)
         if not batched:
             return self._core.curvature(a)
-        bar, cb = _progress(a.shape[0], progress, "curvature")
-        try:
-            return self._core.curvature_batch(a, cb)
-        finally:
-            if bar is not None:
-                bar.close()
+        return _batch(lambda cb: self._core.curvature_batch(a, cb), len(a), progress, "curvature")
 
     def fluid_flux(self, s: ArrayLike | None = None) -> NDArray[np.float64]:
         r"""Net flux :math:`\oint V \cdot n \, ds` (rate of area change) of each unit generalized
@@ -432,15 +421,20 @@ class Swimmer(Model):
         a, batched = self._params(s)
         o = _ranges.integer(order, "order.curvature")
         rows = a if batched else a[None]
-        bar, cb = _progress(len(rows), progress, "shape metric")
-        try:
-            if o == 0:
-                full = self._core.mass_matrices_batch(rows, cb)[:, None]
-            else:
-                full = self._core.mass_matrices_derivatives_batch(rows, cb)
-        finally:
-            if bar is not None:
-                bar.close()
+        if o == 0:
+            full = _batch(
+                lambda cb: self._core.mass_matrices_batch(rows, cb)[:, None],
+                len(rows),
+                progress,
+                "shape metric",
+            )
+        else:
+            full = _batch(
+                lambda cb: self._core.mass_matrices_derivatives_batch(rows, cb),
+                len(rows),
+                progress,
+                "shape metric",
+            )
         mr, nn, md = full[:, 0, :3, :3], full[:, 0, :3, 3:], full[:, 0, 3:, 3:]
         conn = np.linalg.solve(mr, nn)  # A = M_r^-1 N, (k, 3, n)
         metric = np.asarray(md - np.einsum("kai,kaj->kij", nn, conn), dtype=np.float64)

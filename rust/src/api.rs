@@ -87,6 +87,10 @@ pub mod flow {
     pub use crate::flow::field::Quantity;
     pub use crate::flow::instant::{instant, Instant};
     pub use crate::flow::kinematics::{body_momentum_rate, kinematics, Motion};
+    /// The fluid of an articulated chain: kinematics, momentum rate, pressure force.
+    pub mod chain {
+        pub use crate::flow::chain::{body_momentum_rate, kinematics, pressure_force};
+    }
     pub use crate::flow::potential::{
         bie_system, boundary_potential, laurent_field, potential, FieldMethod,
     };
@@ -114,6 +118,7 @@ pub mod control {
 /// Stroke sensitivities for design.
 pub mod design {
     pub use crate::design::{
-        along_stroke, initial_state, local_model, FourierStroke, Local, RigidJet, Sensitivity,
+        along_chain, along_stroke, initial_state, local_model, ChainLocal, FourierStroke, Local,
+        RigidJet, Sensitivity,
     };
 }

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _arrays, _core
+from ..chain import ChainShape
 from ..gaits import Fourier
 from ..model import Model
 from ..shapes import ConformalShape, RadialShape
@@ -36,6 +37,9 @@ COSTS = ("euclidean_length", "metric_length", "energy")
 #: Angles of the boundary function in the sampled admissibility constraint (the result is
 #: checked exactly; the margin absorbs what the samples miss between them).
 CONSTRAINT_ANGLES = 48
+#: The default box on a chain's joint angles, ``|s_i| <= CHAIN_BOUND`` (radians), where no
+#: ``bounds`` are given: inside it GSP's ellipse chains keep their links apart.
+CHAIN_BOUND = 0.5 * np.pi
 #: Objective value outside the sampled admissible set (efficiencies are far below it).
 WALL = 1e3
 
@@ -86,6 +90,10 @@ def _edge_rows(shape: Any, n_sigma: int) -> tuple[str, NDArray[Any]]:
             np.cos(k * sigma) if kind == "cos" else np.sin(k * sigma) for kind, k in shape.modes
         ]
         return "radial", shape.eps * np.stack(cols, axis=1)
+    if isinstance(shape, ChainShape):
+        # the links' clearance is not linear in the joint angles: a box on them instead
+        # (CHAIN_BOUND by default), the clearance checked exactly on the result
+        return "chain", np.zeros((0, len(shape.links) - 1))
     raise _arrays.InputError(
         "optimize_gait and plan need a conformal or radial shape family (the admissible set "
         "of a static curve has no shape parameters to move)"
@@ -148,6 +156,10 @@ class Constraint:
         m_t = max(CONSTRAINT_TIMES, CONSTRAINT_TIMES_PER_HARMONIC * harmonics)
         self.basis = _Basis(self.n, harmonics, period, np.arange(m_t) * period / m_t)
         self.lo, self.hi = parse_bounds(bounds, self.n)
+        if self.kind == "chain":
+            self.lo = np.where(np.isfinite(self.lo), self.lo, -CHAIN_BOUND)
+            self.hi = np.where(np.isfinite(self.hi), self.hi, CHAIN_BOUND)
+        self.model: Any = model  # a ChainSwimmer checks its shapes exactly (check)
         self.p_count = self.n * (1 + 2 * harmonics)
         m_box = BOX_TIMES_PER_HARMONIC * harmonics
         self.box = _Basis(self.n, harmonics, period, np.arange(m_box) * period / m_box).b
@@ -187,7 +199,7 @@ class Constraint:
 
     def ok(self, theta: NDArray[np.float64]) -> bool:
         """Whether the sampled constraint holds (values only, no Jacobian)."""
-        return bool(min(v.min() for v in self._values(theta)[1]) >= 0)
+        return bool(min(v.min(initial=np.inf) for v in self._values(theta)[1]) >= 0)
 
     def feasible(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
         """``theta`` scaled toward zero, as little as needed, until the sampled constraint
@@ -222,6 +234,16 @@ class Constraint:
             worst = max(self.shape.t_norm(x) for x in s[::8])
         elif isinstance(self.shape, RadialShape):
             worst = max(1 - self.shape.min_radius(x) for x in s[::8])
+        elif isinstance(self.shape, ChainShape):
+            worst = 0.0
+            for x in s[::8]:
+                try:
+                    self.model.check_shape(x)
+                except _core.ShapeError as e:
+                    raise _core.SolverError(
+                        f"the stroke leaves the chain's admissible set between the sampled "
+                        f"times ({e}); tighten bounds"
+                    ) from None
         else:
             raise _core.InputError("gait design needs the conformal or the radial family")
         if worst > 1 - self.margin / 2:

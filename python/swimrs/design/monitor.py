@@ -45,10 +45,7 @@ class Monitor:
                 f"callback must be callable (or None), got {_arrays.describe(callback)}"
             )
         self.callback: Callable[[Any], object] | None = callback
-        show = _arrays.boolean(progress, "progress", allow_none=True)  # checked before use
-        self.bar, _ = progress_bar(
-            None, show, True, desc, "it", delay=0.0 if show else QUIET_SECONDS
-        )
+        self.bar, _ = progress_bar(None, progress, True, desc, "it", quiet_delay=QUIET_SECONDS)
         self.nit = 0
         self.stopped = False
 

@@ -85,6 +85,7 @@ from .motion import (
     fluid_velocity,
     hydrodynamic_force,
     kinematics,
+    link_forces,
     pressure,
     stream_function,
 )
@@ -102,6 +103,7 @@ __all__ = [
     "fluid_velocity",
     "hydrodynamic_force",
     "kinematics",
+    "link_forces",
     "pressure",
     "stream_function",
 ]

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _arrays, _core
+from .. import _arrays, _core, _ranges
 from ..gaits import as_gait
 from ..trajectory import Trajectory
 from .instant import BoundaryPressure, Flow, Kinematics, swimmer_core
@@ -29,6 +29,7 @@ __all__ = [
     "fluid_velocity",
     "hydrodynamic_force",
     "kinematics",
+    "link_forces",
     "pressure",
     "stream_function",
 ]
@@ -118,15 +119,27 @@ def _gait_of(model: Any, traj: Trajectory, gait: Any) -> Any:
     return as_gait(g, int(model.n_params))
 
 
+def _chain_core(model: Any) -> _core.Chain | None:
+    """The core of an articulated chain (whose links' pressure, forces and kinematics the core
+    computes, without one boundary), or ``None``."""
+    core = getattr(model, "_core", None)
+    return core if isinstance(core, _core.Chain) else None
+
+
 def _kinematics(model: Any, traj: Trajectory, inst: _Instant, gait: Any) -> Kinematics:
     """:func:`kinematics` at an instant (an output time or a time of the dense output)."""
-    core = swimmer_core(model, "the fluid field")
+    chain = _chain_core(model)
+    core = swimmer_core(model, "the fluid field") if chain is None else None
     g = _gait_of(model, traj, gait)
     n = int(model.n_params)
     s = inst.state[6 : 6 + n]
     sd = inst.s_dot if inst.s_dot is not None else np.asarray(g(inst.t)[1], dtype=float)
     sdd = np.asarray(g.acceleration(inst.t), dtype=float)
-    xi, xid = _core.flow_kinematics(core, s, sd, sdd, inst.state[3:6])
+    p = inst.state[3:6]
+    if core is not None:
+        xi, xid = _core.flow_kinematics(core, s, sd, sdd, p)
+    elif chain is not None:
+        xi, xid = (np.asarray(v, dtype=np.float64) for v in chain.flow_kinematics(s, sd, sdd, p))
     return Kinematics(s, sd, sdd, xi, xid, inst.state[0:3])
 
 
@@ -334,7 +347,14 @@ def hydrodynamic_force(
     >>> F = fluid.hydrodynamic_force(sw, tr, tr.t)
     >>> bool(np.allclose(F, fluid.body_momentum_rate(sw, tr, tr.t), atol=1e-12))
     True
+
+    For an articulated chain (:class:`swimrs.ChainSwimmer`) the force is the sum over its links
+    of the pressure on each, the torque about the body frame's origin (the centre of mass for
+    ``frame="centre"``); :func:`link_forces` gives each link's share.
     """
+    chain = _chain_core(model)
+    if chain is not None:
+        return _chain_each(model, chain, traj, t, gait, lambda k: _chain_force(chain, k, tol)[0])
     return np.asarray(
         _each(
             model, traj, t, lambda f: f.force(), gait, tol, values=(3, "3 force and torque values")
@@ -366,6 +386,16 @@ def body_momentum_rate(
     >>> fluid.body_momentum_rate(sw, tr, 0.5).shape
     (3,)
     """
+    chain = _chain_core(model)
+    if chain is not None:
+        return _chain_each(
+            model,
+            chain,
+            traj,
+            t,
+            gait,
+            lambda k: chain.body_momentum_rate(k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose),
+        )
     core = swimmer_core(model, "the body's momentum rate")
     insts, scalar = _instants(traj, t)
     out = []
@@ -373,3 +403,51 @@ def body_momentum_rate(
         k = _kinematics(model, traj, inst, gait)
         out.append(_core.body_momentum_rate(core, k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose))
     return np.array(out[0]) if scalar else np.array(out)
+
+
+def _chain_each(model: Any, chain: Any, traj: Any, t: Any, gait: Any, fn: Any) -> _F:
+    """``fn(kinematics)`` of a chain at each time ``t`` of ``traj``, stacked."""
+    insts, scalar = _instants(traj, t)
+    out = [np.asarray(fn(_kinematics(model, traj, inst, gait)), dtype=np.float64) for inst in insts]
+    return out[0] if scalar else np.array(out)
+
+
+def _chain_force(chain: _core.Chain, k: Kinematics, tol: float) -> tuple[_F, _F, dict[str, Any]]:
+    """The pressure force on a chain at the instant ``k``: ``(F_x, F_y, torque)`` (lab force,
+    torque about the body frame's origin), each link's ``(F_x, F_y, torque)`` (K, 3) in the body
+    frame, and what the solve did (``tol`` the boundary quadrature's relative accuracy)."""
+    tol_ = _ranges.real(tol, "tol.flow")
+    total, links, info = chain.pressure_force(k.s, k.s_dot, k.s_ddot, k.xi, k.xi_dot, k.pose, tol_)
+    return np.asarray(total, dtype=np.float64), np.asarray(links), dict(info)
+
+
+def link_forces(
+    model: Model,
+    traj: Trajectory,
+    t: ArrayLike | None = None,
+    gait: GaitLike | None = None,
+    tol: float = 1e-10,
+) -> _F:
+    """The fluid's ``(F_x, F_y, torque)`` on each link of an articulated chain from the
+    pressure: (K, 3) for a scalar ``t``, (k, K, 3) for an array (default: the output times);
+    body-frame components, torques about the body frame's origin. Their sum, the force turned to
+    the lab, is :func:`hydrodynamic_force`.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> import swimrs
+    >>> from swimrs import fluid, gaits
+    >>> sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(n_links=2), interaction=False)
+    >>> g = gaits.Fourier(2 * np.pi, mean=[0.3], cos=[[0.5]], sin=[[0.0]])
+    >>> tr = sw.simulate(g, 1.0, t_eval=[0.0, 0.5])
+    >>> fluid.link_forces(sw, tr, 0.5).shape
+    (2, 3)
+    """
+    chain = _chain_core(model)
+    if chain is None:
+        raise _arrays.InputError(
+            f"link_forces needs an articulated chain (a swimrs.ChainSwimmer), got "
+            f"{_arrays.describe(model)}"
+        )
+    return _chain_each(model, chain, traj, t, gait, lambda k: _chain_force(chain, k, tol)[1])

@@ -56,8 +56,8 @@ impl Source for ChainFields {
         let n = self.model.n_params();
         let d = 3 + n;
         let s = &q[self.offset..];
-        let (full, d1, _) = self.model.mass_form_derivatives(s)?;
-        let (a, da) = self.model.connection_derivatives(s)?;
+        let (full, d1, info) = self.model.mass_form_derivatives(s)?;
+        let (a, da) = self.model.connection_derivatives_from(&full, &d1, info)?;
         let vars: Vec<usize> = (0..n)
             .map(|l| {
                 self.tape

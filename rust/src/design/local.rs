@@ -13,6 +13,8 @@
 use super::{mat3, FourierStroke, Jet, RigidJet};
 use crate::error::{Error, Result};
 use crate::fluid::resolution::SolverInfo;
+use crate::limits::MIN_SOLVER_TOL;
+use crate::mass::chain::ChainModel;
 use crate::mass::taylor::RigidTaylor;
 use crate::model::Swimmer;
 use crate::quadrature::chebyshev::ChebBox;
@@ -108,34 +110,106 @@ impl RigidJet for Local<'_> {
     fn jet_at(&self, t: f64, s: &[f64]) -> Result<Jet> {
         match (&self.model, &self.along) {
             (_, Some(a)) => {
-                let p = &a.model;
-                let n = s.len();
-                let d = 3 + n;
-                let mut v = vec![0.0; p.width];
-                p.eval(t, &mut v);
-                let rows = crate::fluid::implicit::RowJets {
-                    d,
-                    value: v[..3 * d].to_vec(),
-                    d1: v[3 * d..].chunks_exact(3 * d).map(|c| c.to_vec()).collect(),
-                    d2: vec![],
+                let method = if self.model.is_some() {
+                    "chebyshev_along_stroke"
+                } else {
+                    "along_stroke"
                 };
-                let info = SolverInfo {
-                    method: if self.model.is_some() {
-                        "chebyshev_along_stroke"
-                    } else {
-                        "along_stroke"
-                    },
-                    n: p.m,
-                    estimate: a.estimate,
-                    tol: self.sw.tol,
-                    strip: None,
-                    tried: vec![],
-                };
-                jet_of_rows(&rows, n, info)
+                a.jet_at(t, s.len(), self.sw.tol, method)
             }
             _ => self.jet(s),
         }
     }
+}
+
+impl AlongStroke {
+    /// The jet at time `t` of the stroke from the interpolant (`n` shape parameters).
+    fn jet_at(&self, t: f64, n: usize, tol: f64, method: &'static str) -> Result<Jet> {
+        let p = &self.model;
+        let d = 3 + n;
+        let mut v = vec![0.0; p.width];
+        p.eval(t, &mut v);
+        let rows = crate::fluid::implicit::RowJets {
+            d,
+            value: v[..3 * d].to_vec(),
+            d1: v[3 * d..].chunks_exact(3 * d).map(|c| c.to_vec()).collect(),
+            d2: vec![],
+        };
+        let info = SolverInfo {
+            method,
+            n: p.m,
+            estimate: self.estimate,
+            tol,
+            strip: None,
+            tried: vec![],
+        };
+        jet_of_rows(&rows, n, info)
+    }
+}
+
+/// An articulated chain with its rigid rows along one stroke from an interpolant in time
+/// ([`along_chain`]) where one meets `solver_tol`, else from the many-body solve.
+pub struct ChainLocal<'a> {
+    /// The chain.
+    pub chain: &'a ChainModel,
+    /// The model along the stroke, if one was built.
+    pub along: Option<AlongStroke>,
+}
+
+impl<'a> ChainLocal<'a> {
+    /// The path for `stroke`: the model along it where one meets the tolerance, else the solve.
+    pub fn for_stroke(chain: &'a ChainModel, stroke: &FourierStroke) -> Result<Self> {
+        Ok(ChainLocal {
+            chain,
+            along: along_chain(chain, stroke)?,
+        })
+    }
+
+    /// `"along_stroke"` and the samples per period, or `"solve"` and 0.
+    pub fn path(&self) -> (&'static str, usize) {
+        match &self.along {
+            Some(p) => ("along_stroke", p.model.m),
+            None => ("solve", 0),
+        }
+    }
+}
+
+impl RigidJet for ChainLocal<'_> {
+    fn n_params(&self) -> usize {
+        self.chain.n_params()
+    }
+
+    fn jet(&self, s: &[f64]) -> Result<Jet> {
+        self.chain.jet(s)
+    }
+
+    fn jet_at(&self, t: f64, s: &[f64]) -> Result<Jet> {
+        match &self.along {
+            Some(a) => a.jet_at(t, s.len(), self.chain.tol, "along_stroke"),
+            None => self.chain.jet(s),
+        }
+    }
+}
+
+/// The model of a chain's rigid rows and their first shape derivatives along `stroke` (as
+/// [`along_stroke`]: samples solved to `solver_tol / SAMPLE_TOL`, with exact derivatives by
+/// implicit differentiation of the many-body solve), or `None` when [`MAX_SAMPLES`] samples do
+/// not meet the estimate.
+pub fn along_chain(chain: &ChainModel, stroke: &FourierStroke) -> Result<Option<AlongStroke>> {
+    let n = chain.n_params();
+    let d = 3 + n;
+    let tight_tol = (chain.tol / crate::dynamics::along::SAMPLE_TOL).max(MIN_SOLVER_TOL);
+    let tight = chain.with_tol(tight_tol)?;
+    along_with((n, chain.tol), stroke, tight_tol, |s| {
+        let (full, d1, _) = tight.mass_form_derivatives(s)?;
+        Ok(crate::fluid::implicit::RowJets {
+            d,
+            value: full[..3 * d].to_vec(),
+            d1: d1.iter().map(|x| x[..3 * d].to_vec()).collect(),
+            d2: vec![],
+        })
+    })
+    .map_err(|e| sample_error(e, tight_tol))
 }
 
 /// The box around a stroke's path: its bounding box (sampled at 256 instants) widened by a
@@ -193,20 +267,25 @@ pub fn along_stroke(sw: &Swimmer, stroke: &FourierStroke) -> Result<Option<Along
     // solved to solver_tol / 8: the interpolant may amplify the samples' errors by its
     // Lebesgue constant between them (as for the strokes, `dynamics::along`)
     let tight = crate::dynamics::along::tighter(sw);
-    along_with(sw, stroke, tight.tol, |s| {
+    along_with((sw.n_params(), sw.tol), stroke, tight.tol, |s| {
         crate::mass::rigid_rows_jet(&tight, s)
     })
-    .map_err(|e| match e {
+    .map_err(|e| sample_error(e, tight.tol))
+}
+
+/// A sample's `SolverError` explained (the samples are solved to `solver_tol / SAMPLE_TOL`).
+fn sample_error(e: Error, tight: f64) -> Error {
+    match e {
         Error::Solver(msg) => Error::Solver(format!(
             "the model along the stroke solves its samples to solver_tol/{} = {:.1e} (the \
              interpolant between them may amplify their errors), and a sample cannot be: \
              {msg}; raise solver_tol, or pass local=False for a solve at every right-hand \
              side (slow at this resolution)",
             crate::dynamics::along::SAMPLE_TOL,
-            tight.tol
+            tight
         )),
         other => other,
-    })
+    }
 }
 
 /// The same from the box model `model` (which holds the stroke): samples are evaluations of
@@ -216,7 +295,7 @@ pub fn along_box(
     stroke: &FourierStroke,
     model: &ChebBox,
 ) -> Result<Option<AlongStroke>> {
-    along_with(sw, stroke, model.estimate, |s| {
+    along_with((sw.n_params(), sw.tol), stroke, model.estimate, |s| {
         Ok(crate::mass::local::model_rows(model, s))
     })
 }
@@ -225,12 +304,11 @@ pub fn along_box(
 /// error is at most `base`: its estimate is the interpolant's plus the Lebesgue constant times
 /// `base`, and must be below `solver_tol`.
 fn along_with(
-    sw: &Swimmer,
+    (n, tol): (usize, f64),
     stroke: &FourierStroke,
     base: f64,
     rows_of: impl Fn(&[f64]) -> Result<crate::fluid::implicit::RowJets> + Sync,
 ) -> Result<Option<AlongStroke>> {
-    let n = sw.n_params();
     let d = 3 + n;
     let width = 3 * d * (1 + n);
     let sample = |times: &[f64]| -> Result<Vec<f64>> {
@@ -257,7 +335,7 @@ fn along_with(
         );
         // the samples' own errors, amplified between them, count against solver_tol
         let samples = lebesgue(model.m) * base;
-        (ev <= 0.1 * sw.tol && eg + samples <= sw.tol).then_some(ev.max(eg) + samples)
+        (ev <= 0.1 * tol && eg + samples <= tol).then_some(ev.max(eg) + samples)
     };
     let m0 = first_samples(stroke.harmonics, 32, MAX_SAMPLES);
     let fit = adaptive(stroke.period, width, m0, MAX_SAMPLES, sample, accept)?;

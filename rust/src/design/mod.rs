@@ -22,7 +22,7 @@ use crate::paper::ClosedForm;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 pub mod local;
-pub use local::{along_stroke, local_model, AlongStroke, Local};
+pub use local::{along_chain, along_stroke, local_model, AlongStroke, ChainLocal, Local};
 use std::f64::consts::PI;
 
 /// `A(s)` (3 x n), `M_r^-1(s)` and their first shape derivatives.
@@ -79,8 +79,8 @@ impl RigidJet for crate::mass::chain::ChainModel {
     fn jet(&self, s: &[f64]) -> Result<Jet> {
         let n = crate::mass::chain::ChainModel::n_params(self);
         let d = 3 + n;
-        let (full, d1, _) = self.mass_form_derivatives(s)?;
-        let (a, da) = self.connection_derivatives(s)?;
+        let (full, d1, info) = self.mass_form_derivatives(s)?;
+        let (a, da) = self.connection_derivatives_from(&full, &d1, info)?;
         let minv = Matrix3::from_fn(|i, j| full[i * d + j])
             .try_inverse()
             .ok_or_else(|| Error::Solver("M_r of the chain is singular at this shape".into()))?;

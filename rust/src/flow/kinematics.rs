@@ -93,7 +93,7 @@ pub fn kinematics(
     pose: [f64; 3],
 ) -> Result<Motion> {
     let n = sw.n_params();
-    let mut m = Motion {
+    let check = Motion {
         s: s.to_vec(),
         s_dot: s_dot.to_vec(),
         s_ddot: s_ddot.to_vec(),
@@ -101,10 +101,17 @@ pub fn kinematics(
         xi_dot: [0.0; 3],
         pose,
     };
-    m.check(n)?;
+    check.check(n)?;
     require_finite("impulse", &p)?;
-    let j = crate::mass::rigid_rows_jet(sw, s)?;
-    let (mr, nn) = split(&j, n);
+    kinematics_from(&crate::mass::rigid_rows_jet(sw, s)?, check, p)
+}
+
+/// [`kinematics`] from the rigid rows `j` (value and first shape derivatives) at the shape of
+/// `m` (checked), whose `xi` and `xi_dot` it fills.
+pub fn kinematics_from(j: &RowJets, mut m: Motion, p: [f64; 3]) -> Result<Motion> {
+    let (s_dot, s_ddot) = (m.s_dot.as_slice(), m.s_ddot.as_slice());
+    let n = j.d - 3;
+    let (mr, nn) = split(j, n);
     let n_times = |v: &[f64]| Vector3::from_fn(|r, _| (0..n).map(|k| nn[r * n + k] * v[k]).sum());
     let xi = body_velocity(&mr, &n_times(s_dot), &p)?;
     // p' from the reconstruction equation's impulse rows
@@ -114,7 +121,7 @@ pub fn kinematics(
     reconstruction(&q, &xi, s_dot, &mut dq);
     // (M_r' xi + N' s') = (d rows / ds . s') (xi, s')
     let u: Vec<f64> = xi.iter().chain(s_dot).copied().collect();
-    let rhs = Vector3::new(dq[3], dq[4], dq[5]) - rate_times(&j, s_dot, &u) - n_times(s_ddot);
+    let rhs = Vector3::new(dq[3], dq[4], dq[5]) - rate_times(j, s_dot, &u) - n_times(s_ddot);
     let xi_dot = body_velocity(&mr, &Vector3::zeros(), rhs.as_slice())?;
     m.xi = [xi[0], xi[1], xi[2]];
     m.xi_dot = [xi_dot[0], xi_dot[1], xi_dot[2]];
@@ -127,14 +134,23 @@ pub fn kinematics(
 /// the equations of motion this equals the pressure force and torque.
 pub fn body_momentum_rate(sw: &Swimmer, m: &Motion) -> Result<[f64; 3]> {
     m.check(sw.n_params())?;
-    let j = crate::mass::body_rows(sw, &m.s, 1)?;
+    Ok(body_momentum_rate_from(
+        &crate::mass::body_rows(sw, &m.s, 1)?,
+        m,
+    ))
+}
+
+/// [`body_momentum_rate`] from the body's rows `j` (value and first shape derivatives), the
+/// angular part about the body frame's origin `O` as it stands: `L_O'` (add `v_O x P` for the
+/// torque about a moving `O` that is not the centre of mass).
+pub fn body_momentum_rate_from(j: &RowJets, m: &Motion) -> [f64; 3] {
     let (u, du) = (m.u(), m.du());
-    let mom = rows_times(&j, &u);
-    let dmom = rows_times(&j, &du) + rate_times(&j, &m.s_dot, &u);
+    let mom = rows_times(j, &u);
+    let dmom = rows_times(j, &du) + rate_times(j, &m.s_dot, &u);
     let lin = crate::scalar::Cx::new(dmom[0], dmom[1])
         + crate::scalar::Cx::new(mom[0], mom[1])
             .mul_i()
             .scale(m.xi[2]);
     let lab = lin * crate::scalar::Cx::cis(m.pose[2]);
-    Ok([lab.re, lab.im, dmom[2]])
+    [lab.re, lab.im, dmom[2]]
 }

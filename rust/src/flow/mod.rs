@@ -7,6 +7,7 @@
 //! and below the analyses; the exterior solvers themselves are in [`crate::fluid`] and take the
 //! boundary as data.
 
+pub mod chain;
 pub mod field;
 pub mod instant;
 pub mod kinematics;

@@ -12,9 +12,12 @@
 
 use super::Rigid;
 use crate::error::{Error, Result};
-use crate::fluid::bodies::geometry::approaches;
+use crate::fluid::bodies::geometry::{approaches, check_disjoint};
+use crate::fluid::bodies::pressure::BodiesMotion;
 use crate::fluid::bodies::refine::nearest;
-use crate::fluid::bodies::{added_mass, added_mass_derivatives, added_mass_placed, Motion, Placed};
+use crate::fluid::bodies::{
+    added_mass, added_mass_derivatives, added_mass_placed, body_forces_placed, Motion, Noun, Placed,
+};
 use crate::fluid::resolution::{check_tol, Resolution, SolverInfo};
 use crate::scalar::Cx;
 use crate::shape::chain::{Chain, Poses};
@@ -84,6 +87,12 @@ impl ChainModel {
         Ok(out)
     }
 
+    /// Fails with [`Error::Shape`] unless `s` is admissible: the joint angles in range and
+    /// every two links at least `margin` apart.
+    pub fn check_shape(&self, s: &[f64]) -> Result<()> {
+        self.placed(s).map(|_| ())
+    }
+
     /// The links placed at `s`, after checking `s` and the gaps between the links.
     fn placed(&self, s: &[f64]) -> Result<(Poses, Vec<Placed<'_>>)> {
         self.chain.validate(s)?;
@@ -102,11 +111,8 @@ impl ChainModel {
         // a probe of 128 nodes per link places them; the closest pair's gap is then refined
         let probe: Vec<_> = placed.iter().map(|p| p.samples(PROBE)).collect();
         let refs: Vec<_> = probe.iter().collect();
-        crate::fluid::bodies::geometry::check_disjoint(&refs, None).map_err(|e| match e {
-            Error::Shape(m) => Error::Shape(format!(
-                "at s={s:?}: {}",
-                m.replace("bodies", "links").replace("body ", "link ")
-            )),
+        check_disjoint(&refs, None, Noun::Link).map_err(|e| match e {
+            Error::Shape(m) => Error::Shape(format!("at s={s:?}: {m}")),
             e => e,
         })?;
         let h = 2.0 * std::f64::consts::PI / PROBE as f64;
@@ -171,17 +177,14 @@ impl ChainModel {
         let d = 3 * k_links;
         let mut m = vec![0.0; d * d];
         let mut dm = vec![vec![0.0; d * d]; if derivatives { n } else { 0 }];
+        // link k's block: out[k, k] += L^T M_k^own R
         let sandwich =
             |out: &mut [f64], k: usize, l: &[[f64; 3]; 3], own: &[f64; 9], r: &[[f64; 3]; 3]| {
-                for a in 0..3 {
-                    for b in 0..3 {
-                        let mut acc = 0.0;
-                        for i in 0..3 {
-                            for j in 0..3 {
-                                acc += l[i][a] * own[3 * i + j] * r[j][b];
-                            }
-                        }
-                        out[(3 * k + a) * d + 3 * k + b] += acc;
+                let mut block = [0.0; 9];
+                add_sandwich(&mut block, l.as_flattened(), own, r.as_flattened(), 3);
+                for (a, row) in block.chunks_exact(3).enumerate() {
+                    for (b, v) in row.iter().enumerate() {
+                        out[(3 * k + a) * d + 3 * k + b] += v;
                     }
                 }
             };
@@ -205,17 +208,33 @@ impl ChainModel {
     /// The `(3K, 3K)` added mass of the links at `s` about the body frame's origin.
     pub fn links_added_mass(&self, s: &[f64]) -> Result<(Vec<f64>, SolverInfo)> {
         let (poses, placed) = self.placed(s)?;
+        self.links_added_mass_at(&poses, &placed)
+    }
+
+    /// [`Self::links_added_mass`] of links already placed ([`Self::placed`]).
+    fn links_added_mass_at(
+        &self,
+        poses: &Poses,
+        placed: &[Placed<'_>],
+    ) -> Result<(Vec<f64>, SolverInfo)> {
         if self.interaction {
-            return added_mass_placed(&placed, None, self.rho, self.resolution, self.tol);
+            return added_mass_placed(
+                placed,
+                None,
+                self.rho,
+                self.resolution,
+                self.tol,
+                Noun::Link,
+            );
         }
-        let (m, _, info) = self.isolated_placed(&poses, false)?;
+        let (m, _, info) = self.isolated_placed(poses, false)?;
         Ok((m, info))
     }
 
     /// The full kinetic-energy form (row-major `(3 + n)^2`), body plus fluid, at `s`.
     pub fn mass_form(&self, s: &[f64]) -> Result<(Vec<f64>, SolverInfo)> {
-        let (m, info) = self.links_added_mass(s)?;
-        let poses = self.chain.poses(s);
+        let (poses, placed) = self.placed(s)?;
+        let (m, info) = self.links_added_mass_at(&poses, &placed)?;
         let f = poses.fields();
         let mut out = self.chain.body_form(&poses);
         add_sandwich(&mut out, &f, &m, &f, 3 + self.n_params());
@@ -243,7 +262,14 @@ impl ChainModel {
                         .collect()
                 })
                 .collect();
-            added_mass_derivatives(&placed, &motions, self.rho, self.resolution, self.tol)?
+            added_mass_derivatives(
+                &placed,
+                &motions,
+                self.rho,
+                self.resolution,
+                self.tol,
+                Noun::Link,
+            )?
         } else {
             self.isolated_placed(&poses, true)?
         };
@@ -269,9 +295,20 @@ impl ChainModel {
     /// `dA = M_r^-1 (dN - dM_r A)`.
     pub fn connection_derivatives(&self, s: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
         let (full, d1, info) = self.mass_form_derivatives(s)?;
+        self.connection_derivatives_from(&full, &d1, info)
+    }
+
+    /// [`Self::connection_derivatives`] from the form and its derivatives
+    /// ([`Self::mass_form_derivatives`]), for callers that need both (one derivative solve).
+    pub fn connection_derivatives_from(
+        &self,
+        full: &[f64],
+        d1: &[Vec<f64>],
+        info: SolverInfo,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
         let n = self.n_params();
         let d = 3 + n;
-        let rigid = Rigid::new(&full, n, info)?;
+        let rigid = Rigid::new(full, n, info)?;
         let mut a = vec![0.0; 3 * n];
         rigid.connection_into(&mut a);
         let da = d1
@@ -293,6 +330,76 @@ impl ChainModel {
             })
             .collect();
         Ok((a, da))
+    }
+
+    /// `(F_x, F_y, tau)` of the fluid on each link (`3K`, body-frame components, torque about
+    /// the body frame's origin) from the pressure, at shape `s` moving with the generalized
+    /// velocity `u = (xi, s')` and acceleration `du = (xi', s'')`, the boundary quadrature held
+    /// to `tol` ([`crate::fluid::bodies::pressure`]). Isolated links each feel their own fluid.
+    pub fn link_forces(
+        &self,
+        s: &[f64],
+        u: &[f64],
+        du: &[f64],
+        tol: f64,
+    ) -> Result<(Vec<f64>, SolverInfo)> {
+        let (poses, placed) = self.placed(s)?;
+        let (n, k_links) = (self.n_params(), placed.len());
+        let d = 3 + n;
+        crate::error::require_len("u", u, d)?;
+        crate::error::require_len("du", du, d)?;
+        let s_dot = &u[3..];
+        let f = poses.fields();
+        let times = |m: &[f64], v: &[f64]| -> Vec<f64> {
+            (0..3 * k_links)
+                .map(|r| (0..d).map(|c| m[r * d + c] * v[c]).sum())
+                .collect()
+        };
+        let w = times(&f, u);
+        let mut dw = times(&f, du);
+        for (q, sq) in s_dot.iter().enumerate() {
+            for (a, b) in dw.iter_mut().zip(times(&poses.fields_derivative(q), u)) {
+                *a += sq * b;
+            }
+        }
+        let rate: Vec<Motion> = (0..k_links)
+            .map(|k| {
+                s_dot.iter().enumerate().fold(
+                    Motion {
+                        v: Cx::real(0.0),
+                        w: 0.0,
+                    },
+                    |acc, (q, sq)| {
+                        let (v, w) = poses.motion(k, q);
+                        Motion {
+                            v: acc.v + v.scale(*sq),
+                            w: acc.w + w * sq,
+                        }
+                    },
+                )
+            })
+            .collect();
+        let solve = |bodies: &[Placed<'_>], range: std::ops::Range<usize>| {
+            let m = BodiesMotion {
+                w: w[3 * range.start..3 * range.end].to_vec(),
+                dw: dw[3 * range.start..3 * range.end].to_vec(),
+                rate: rate[range].to_vec(),
+            };
+            body_forces_placed(bodies, &m, self.rho, self.resolution, tol, Noun::Link)
+        };
+        if self.interaction {
+            return solve(&placed, 0..k_links);
+        }
+        let mut out = Vec::with_capacity(3 * k_links);
+        let mut worst: Option<SolverInfo> = None;
+        for k in 0..k_links {
+            let (fk, info) = solve(&placed[k..k + 1], k..k + 1)?;
+            out.extend(fk);
+            if worst.as_ref().map_or(true, |w| info.estimate > w.estimate) {
+                worst = Some(info);
+            }
+        }
+        Ok((out, worst.expect("a chain has links")))
     }
 
     /// `M_r` and `N` at `s`, factored once.

@@ -5,6 +5,8 @@ use super::runner::{detach, run_rows};
 use super::shape::make_curve;
 use super::swimmer::{info_dict, resolution};
 use crate::api::error::{Error, Result};
+use crate::api::flow::chain as flow_chain;
+use crate::api::flow::Motion;
 use crate::api::fluid::SolverInfo;
 use crate::api::mass::ChainModel;
 use crate::api::scalar::Cx;
@@ -21,6 +23,9 @@ type LinkArgs<'py> = (
     (f64, f64),
     f64,
 );
+
+/// The chain's force, each link's force and the solve's report.
+type Forces<'py> = ([f64; 3], Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>);
 
 type Poses<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>);
 
@@ -231,11 +236,91 @@ impl Chain {
         info_dict(py, &info)
     }
 
+    /// Fails with `ShapeError` unless `s` keeps the links apart by the margin.
+    fn check_shape(&self, py: Python<'_>, s: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let s = vec1(&s);
+        detach(py, || self.inner.check_shape(&s))
+    }
+
+    /// `(xi, xi_dot)` of a free chain with impulse `p` at `(s, s_dot, s_ddot)` (eq. (3.44)).
+    fn flow_kinematics(
+        &self,
+        py: Python<'_>,
+        s: PyReadonlyArray1<'_, f64>,
+        s_dot: PyReadonlyArray1<'_, f64>,
+        s_ddot: PyReadonlyArray1<'_, f64>,
+        p: [f64; 3],
+    ) -> PyResult<([f64; 3], [f64; 3])> {
+        let (s, sd, sdd) = (vec1(&s), vec1(&s_dot), vec1(&s_ddot));
+        let m = detach(py, || {
+            flow_chain::kinematics(&self.inner, &s, &sd, &sdd, p, [0.0; 3])
+        })?;
+        Ok((m.xi, m.xi_dot))
+    }
+
+    /// The rate of change of the links' own momentum `(F_x, F_y, torque)` (lab force, torque
+    /// about the body frame's origin) at an instant of a motion.
+    #[allow(clippy::too_many_arguments)]
+    fn body_momentum_rate(
+        &self,
+        py: Python<'_>,
+        s: PyReadonlyArray1<'_, f64>,
+        s_dot: PyReadonlyArray1<'_, f64>,
+        s_ddot: PyReadonlyArray1<'_, f64>,
+        xi: [f64; 3],
+        xi_dot: [f64; 3],
+        pose: [f64; 3],
+    ) -> PyResult<[f64; 3]> {
+        let m = motion(&s, &s_dot, &s_ddot, xi, xi_dot, pose);
+        let out = detach(py, || flow_chain::body_momentum_rate(&self.inner, &m))?;
+        Ok(out)
+    }
+
+    /// The pressure force on the chain `(F_x, F_y, torque)` (lab force, torque about the body
+    /// frame's origin), the force and torque on each link (K, 3) in body-frame components, and
+    /// what the solve did.
+    #[allow(clippy::too_many_arguments)]
+    fn pressure_force<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+        s_dot: PyReadonlyArray1<'py, f64>,
+        s_ddot: PyReadonlyArray1<'py, f64>,
+        xi: [f64; 3],
+        xi_dot: [f64; 3],
+        pose: [f64; 3],
+        tol: f64,
+    ) -> PyResult<Forces<'py>> {
+        let m = motion(&s, &s_dot, &s_ddot, xi, xi_dot, pose);
+        let (total, links, info) = detach(py, || flow_chain::pressure_force(&self.inner, &m, tol))?;
+        let k = links.len() / 3;
+        Ok((total, array(py, (k, 3), links)?, info_dict(py, &info)?))
+    }
+
     /// The links' poses in the body frame at `s`: frame origins (K,) complex, angles (K,).
     fn poses<'py>(&self, py: Python<'py>, s: PyReadonlyArray1<'py, f64>) -> PyResult<Poses<'py>> {
         let s = vec1(&s);
         self.inner.chain.validate(&s)?;
         let p = self.inner.chain.poses(&s);
         Ok((complex_array(py, &p.at), PyArray1::from_vec(py, p.angle)))
+    }
+}
+
+/// The motion at an instant, from the arrays as given (checked by the core).
+fn motion(
+    s: &PyReadonlyArray1<'_, f64>,
+    s_dot: &PyReadonlyArray1<'_, f64>,
+    s_ddot: &PyReadonlyArray1<'_, f64>,
+    xi: [f64; 3],
+    xi_dot: [f64; 3],
+    pose: [f64; 3],
+) -> Motion {
+    Motion {
+        s: vec1(s),
+        s_dot: vec1(s_dot),
+        s_ddot: vec1(s_ddot),
+        xi,
+        xi_dot,
+        pose,
     }
 }

@@ -593,7 +593,7 @@ pub fn stroke_sensitivity<'py>(
 ) -> PyResult<Output<'py>> {
     use crate::api::design::RigidJet;
     use crate::api::design::Sensitivity;
-    use crate::api::design::{initial_state, FourierStroke, Local};
+    use crate::api::design::{initial_state, ChainLocal, FourierStroke, Local};
     let m = dynamics(model)?;
     let n = match &m {
         Model::Full(s) => RigidJet::n_params(s),
@@ -601,11 +601,15 @@ pub fn stroke_sensitivity<'py>(
         Model::Chain(c) => Dynamics::n_params(c),
     };
     let stroke = FourierStroke::new(n, harmonics, period, vec1(&theta))?;
-    let boxed;
+    let (boxed, chained);
     let jet: &dyn RigidJet = match &m {
         Model::Full(s) if local => {
             boxed = py.detach(|| on_pool(|| Local::for_stroke(s, &stroke)))?;
             &boxed
+        }
+        Model::Chain(c) if local => {
+            chained = py.detach(|| on_pool(|| ChainLocal::for_stroke(c, &stroke)))?;
+            &chained
         }
         Model::Full(s) => s,
         Model::Closed(c) => c,

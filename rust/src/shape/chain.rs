@@ -258,67 +258,70 @@ impl Chain {
     /// `sum_k J_k^T diag(m_k, m_k, I_k) J_k`, `J_k` the velocity of link `k`'s centroid and its
     /// angular velocity, `I_k` its moment of inertia about its centroid (uniform density).
     pub fn body_form(&self, poses: &Poses) -> Vec<f64> {
-        let n = self.n_params();
-        let d = 3 + n;
+        let d = 3 + self.n_params();
         let mut out = vec![0.0; d * d];
-        for (k, l) in self.links.iter().enumerate() {
-            let rot = Cx::cis(poses.angle[k]);
-            let c = poses.at[k] + rot * l.curve.centroid();
-            // rows (V_x, V_y, Omega) of the centroid's velocity, one column per velocity
-            let mut jac = vec![[0.0; 3]; d];
-            jac[0] = [1.0, 0.0, 0.0];
-            jac[1] = [0.0, 1.0, 0.0];
-            jac[2] = [-c.im, c.re, 1.0];
-            for j in 0..n {
-                let w = poses.d_angle[k][j];
-                let v = poses.d_at[k][j] + (rot * l.curve.centroid()).mul_i().scale(w);
-                jac[3 + j] = [v.re, v.im, w];
-            }
-            let diag = [l.mass, l.mass, l.curve.body_form(l.mass)[8]];
-            for a in 0..d {
-                for b in 0..d {
-                    out[a * d + b] += (0..3).map(|r| jac[a][r] * diag[r] * jac[b][r]).sum::<f64>();
-                }
-            }
+        for k in 0..self.links.len() {
+            let (jac, diag) = self.centroid_jacobian(poses, k);
+            add_weighted_gram(&mut out, &jac, &diag, &jac);
         }
         out
     }
-}
 
-impl Chain {
-    /// The derivative of [`Chain::body_form`] along joint `q`.
+    /// The derivative of [`Chain::body_form`] along joint `q` (product rule on `J_k`).
     pub fn body_form_derivative(&self, poses: &Poses, q: usize) -> Vec<f64> {
-        let n = self.n_params();
-        let d = 3 + n;
+        let d = 3 + self.n_params();
         let mut out = vec![0.0; d * d];
-        for (k, l) in self.links.iter().enumerate() {
-            let rc = Cx::cis(poses.angle[k]) * l.curve.centroid();
-            let c = poses.at[k] + rc;
-            let wq = poses.d_angle[k][q];
-            let dc = poses.d_at[k][q] + rc.mul_i().scale(wq);
-            let mut jac = vec![[0.0; 3]; d];
-            let mut djac = vec![[0.0; 3]; d];
-            jac[0] = [1.0, 0.0, 0.0];
-            jac[1] = [0.0, 1.0, 0.0];
-            jac[2] = [-c.im, c.re, 1.0];
-            djac[2] = [-dc.im, dc.re, 0.0];
-            for j in 0..n {
-                let w = poses.d_angle[k][j];
-                let v = poses.d_at[k][j] + rc.mul_i().scale(w);
-                let dv = poses.dd_at[k][j * n + q] - rc.scale(w * wq);
-                jac[3 + j] = [v.re, v.im, w];
-                djac[3 + j] = [dv.re, dv.im, 0.0];
-            }
-            let diag = [l.mass, l.mass, l.curve.body_form(l.mass)[8]];
-            for a in 0..d {
-                for b in 0..d {
-                    out[a * d + b] += (0..3)
-                        .map(|r| (djac[a][r] * jac[b][r] + jac[a][r] * djac[b][r]) * diag[r])
-                        .sum::<f64>();
-                }
-            }
+        for k in 0..self.links.len() {
+            let (jac, diag) = self.centroid_jacobian(poses, k);
+            let djac = self.centroid_jacobian_derivative(poses, k, q);
+            add_weighted_gram(&mut out, &djac, &diag, &jac);
+            add_weighted_gram(&mut out, &jac, &diag, &djac);
         }
         out
+    }
+
+    /// `J_k`: for each of the `3 + n` velocities, the rows `(V_x, V_y, Omega)` of link `k`'s
+    /// centroid velocity and angular velocity; and `diag(m_k, m_k, I_k)`.
+    fn centroid_jacobian(&self, poses: &Poses, k: usize) -> (Vec<[f64; 3]>, [f64; 3]) {
+        let (n, l) = (self.n_params(), &self.links[k]);
+        let rc = Cx::cis(poses.angle[k]) * l.curve.centroid();
+        let c = poses.at[k] + rc;
+        let mut jac = vec![[0.0; 3]; 3 + n];
+        jac[0] = [1.0, 0.0, 0.0];
+        jac[1] = [0.0, 1.0, 0.0];
+        jac[2] = [-c.im, c.re, 1.0];
+        for j in 0..n {
+            let w = poses.d_angle[k][j];
+            let v = poses.d_at[k][j] + rc.mul_i().scale(w);
+            jac[3 + j] = [v.re, v.im, w];
+        }
+        (jac, [l.mass, l.mass, l.curve.body_form(l.mass)[8]])
+    }
+
+    /// `dJ_k / ds_q` (the angular rates are linear in the joint rates: their rows vanish).
+    fn centroid_jacobian_derivative(&self, poses: &Poses, k: usize, q: usize) -> Vec<[f64; 3]> {
+        let n = self.n_params();
+        let rc = Cx::cis(poses.angle[k]) * self.links[k].curve.centroid();
+        let wq = poses.d_angle[k][q];
+        let dc = poses.d_at[k][q] + rc.mul_i().scale(wq);
+        let mut djac = vec![[0.0; 3]; 3 + n];
+        djac[2] = [-dc.im, dc.re, 0.0];
+        for j in 0..n {
+            let w = poses.d_angle[k][j];
+            let dv = poses.dd_at[k][j * n + q] - rc.scale(w * wq);
+            djac[3 + j] = [dv.re, dv.im, 0.0];
+        }
+        djac
+    }
+}
+
+/// `out[a][b] += sum_r l[a][r] w[r] r[b][r]` (row-major `d x d`, `d = l.len()`).
+fn add_weighted_gram(out: &mut [f64], l: &[[f64; 3]], w: &[f64; 3], r: &[[f64; 3]]) {
+    let d = l.len();
+    for a in 0..d {
+        for b in 0..d {
+            out[a * d + b] += (0..3).map(|i| l[a][i] * w[i] * r[b][i]).sum::<f64>();
+        }
     }
 }
 

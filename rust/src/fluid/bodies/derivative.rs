@@ -13,7 +13,7 @@
 //! `A dpsi = d(rhs) - dA psi` and `dK = -rho \oint (dpsi g + psi dg) ds`: the derivative of the
 //! discrete form itself (the nodes ride with their bodies), exact to rounding.
 
-use super::system::{assemble, symmetrise, Component, WHAT};
+use super::system::{assemble, symmetrise, Assembled, Component, WHAT};
 use crate::error::{require_finite_result, Result};
 use crate::fluid::dense::{parallelism, Lu};
 use crate::scalar::Cx;
@@ -48,96 +48,7 @@ pub fn form_derivatives(
     let mut out = Vec::with_capacity(motions.len());
     for motion in motions {
         crate::cancel::check()?;
-        // node velocities and normal rates of every component
-        let u: Vec<Vec<Cx<f64>>> = sys
-            .nodes
-            .iter()
-            .zip(motion)
-            .map(|(nd, m)| nd.b.x.iter().map(|x| m.v + x.mul_i().scale(m.w)).collect())
-            .collect();
-        let dn: Vec<Vec<Cx<f64>>> = sys
-            .nodes
-            .iter()
-            .zip(motion)
-            .map(|(nd, m)| nd.normal.iter().map(|n| n.mul_i().scale(m.w)).collect())
-            .collect();
-        // the data's derivative: V.dn + dV.n with V = 1, i, i x and dV = 0, 0, i u
-        let ddata: Vec<Vec<Vec<f64>>> = sys
-            .bodies
-            .iter()
-            .map(|&k| {
-                let nd = &sys.nodes[k];
-                let (one, i) = (Cx::real(1.0), Cx::i());
-                let n = nd.b.len();
-                vec![
-                    (0..n).map(|j| one.dot(dn[k][j])).collect(),
-                    (0..n).map(|j| i.dot(dn[k][j])).collect(),
-                    (0..n)
-                        .map(|j| {
-                            nd.b.x[j].mul_i().dot(dn[k][j]) + u[k][j].mul_i().dot(nd.normal[j])
-                        })
-                        .collect(),
-                ]
-            })
-            .collect();
-        // r = d(rhs) - dA psi, rhs = -S g
-        let mut r = Mat::<f64>::zeros(total, nf);
-        for (ka, pa) in sys.nodes.iter().enumerate() {
-            let oa = sys.offsets[ka];
-            let na = pa.b.len();
-            if let Some(f) = sys.bodies.iter().position(|&k| k == ka) {
-                // the own block: S fixed, the data moves
-                let sl = &sys.self_sl[ka];
-                for q in 0..3 {
-                    for i in 0..na {
-                        let s: f64 = (0..na).map(|j| sl[i * na + j] * ddata[f][q][j]).sum();
-                        r[(oa + i, 3 * f + q)] -= s;
-                    }
-                }
-            }
-            for (kb, pb) in sys.nodes.iter().enumerate() {
-                if kb == ka {
-                    continue;
-                }
-                let (ob, nb) = (sys.offsets[kb], pb.b.len());
-                let c = pb.w / (2.0 * PI);
-                let field = sys.bodies.iter().position(|&k| k == kb);
-                for i in 0..na {
-                    let (xi, ui) = (pa.b.x[i], u[ka][i]);
-                    let mut acc = vec![0.0; nf];
-                    let mut srow = [0.0; 3];
-                    for j in 0..nb {
-                        let d = xi - pb.b.x[j];
-                        let dd = ui - u[kb][j];
-                        let r2 = d.norm_sqr();
-                        let (dnj, ddot) = (d.dot(pb.normal[j]), d.dot(dd));
-                        let da = -c
-                            * pb.speed[j]
-                            * ((dd.dot(pb.normal[j]) + d.dot(dn[kb][j])) / r2
-                                - 2.0 * dnj * ddot / (r2 * r2));
-                        for (p, acc) in acc.iter_mut().enumerate() {
-                            *acc += da * psi[(ob + j, p)];
-                        }
-                        if let Some(f) = field {
-                            let s = -pb.w * r2.ln() / (4.0 * PI) * pb.speed[j];
-                            let ds = -pb.w * pb.speed[j] * ddot / (2.0 * PI * r2);
-                            for (q, srow) in srow.iter_mut().enumerate() {
-                                *srow += ds * sys.data[f][q][j] + s * ddata[f][q][j];
-                            }
-                        }
-                    }
-                    for (p, acc) in acc.iter().enumerate() {
-                        r[(oa + i, p)] -= acc;
-                    }
-                    if let Some(f) = field {
-                        for (q, srow) in srow.iter().enumerate() {
-                            r[(oa + i, 3 * f + q)] -= srow;
-                        }
-                    }
-                }
-            }
-        }
-        lu.solve(&mut r);
+        let (r, ddata) = potential_rate(&sys, &lu, &psi, motion);
         let mut dk = sys.energy(&r, &sys.data, rho);
         let dk2 = sys.energy(&psi, &ddata, rho);
         for (a, b) in dk.iter_mut().zip(&dk2) {
@@ -151,4 +62,106 @@ pub fn form_derivatives(
         require_finite_result("the many-body added mass's derivative", d)?;
     }
     Ok((value, out))
+}
+
+/// The rate of the rigid fields' potentials `dpsi` (one column per field, every node, riding
+/// with its body) and of their Neumann data `dg` when the components move by `motion` (one per
+/// component), from the factored system: `A dpsi = d(rhs) - dA psi`.
+pub(in crate::fluid) fn potential_rate(
+    sys: &Assembled<'_>,
+    lu: &Lu,
+    psi: &Mat<f64>,
+    motion: &[Motion],
+) -> (Mat<f64>, Vec<Vec<Vec<f64>>>) {
+    let total = psi.nrows();
+    let nf = 3 * sys.bodies.len();
+    // node velocities and normal rates of every component
+    let u: Vec<Vec<Cx<f64>>> = sys
+        .nodes
+        .iter()
+        .zip(motion)
+        .map(|(nd, m)| nd.b.x.iter().map(|x| m.v + x.mul_i().scale(m.w)).collect())
+        .collect();
+    let dn: Vec<Vec<Cx<f64>>> = sys
+        .nodes
+        .iter()
+        .zip(motion)
+        .map(|(nd, m)| nd.normal.iter().map(|n| n.mul_i().scale(m.w)).collect())
+        .collect();
+    // the data's derivative: V.dn + dV.n with V = 1, i, i x and dV = 0, 0, i u
+    let ddata: Vec<Vec<Vec<f64>>> = sys
+        .bodies
+        .iter()
+        .map(|&k| {
+            let nd = &sys.nodes[k];
+            let (one, i) = (Cx::real(1.0), Cx::i());
+            let n = nd.b.len();
+            vec![
+                (0..n).map(|j| one.dot(dn[k][j])).collect(),
+                (0..n).map(|j| i.dot(dn[k][j])).collect(),
+                (0..n)
+                    .map(|j| nd.b.x[j].mul_i().dot(dn[k][j]) + u[k][j].mul_i().dot(nd.normal[j]))
+                    .collect(),
+            ]
+        })
+        .collect();
+    // r = d(rhs) - dA psi, rhs = -S g
+    let mut r = Mat::<f64>::zeros(total, nf);
+    for (ka, pa) in sys.nodes.iter().enumerate() {
+        let oa = sys.offsets[ka];
+        let na = pa.b.len();
+        if let Some(f) = sys.bodies.iter().position(|&k| k == ka) {
+            // the own block: S fixed, the data moves
+            let sl = &sys.self_sl[ka];
+            for q in 0..3 {
+                for i in 0..na {
+                    let s: f64 = (0..na).map(|j| sl[i * na + j] * ddata[f][q][j]).sum();
+                    r[(oa + i, 3 * f + q)] -= s;
+                }
+            }
+        }
+        for (kb, pb) in sys.nodes.iter().enumerate() {
+            if kb == ka {
+                continue;
+            }
+            let (ob, nb) = (sys.offsets[kb], pb.b.len());
+            let c = pb.w / (2.0 * PI);
+            let field = sys.bodies.iter().position(|&k| k == kb);
+            for i in 0..na {
+                let (xi, ui) = (pa.b.x[i], u[ka][i]);
+                let mut acc = vec![0.0; nf];
+                let mut srow = [0.0; 3];
+                for j in 0..nb {
+                    let d = xi - pb.b.x[j];
+                    let dd = ui - u[kb][j];
+                    let r2 = d.norm_sqr();
+                    let (dnj, ddot) = (d.dot(pb.normal[j]), d.dot(dd));
+                    let da = -c
+                        * pb.speed[j]
+                        * ((dd.dot(pb.normal[j]) + d.dot(dn[kb][j])) / r2
+                            - 2.0 * dnj * ddot / (r2 * r2));
+                    for (p, acc) in acc.iter_mut().enumerate() {
+                        *acc += da * psi[(ob + j, p)];
+                    }
+                    if let Some(f) = field {
+                        let s = -pb.w * r2.ln() / (4.0 * PI) * pb.speed[j];
+                        let ds = -pb.w * pb.speed[j] * ddot / (2.0 * PI * r2);
+                        for (q, srow) in srow.iter_mut().enumerate() {
+                            *srow += ds * sys.data[f][q][j] + s * ddata[f][q][j];
+                        }
+                    }
+                }
+                for (p, acc) in acc.iter().enumerate() {
+                    r[(oa + i, p)] -= acc;
+                }
+                if let Some(f) = field {
+                    for (q, srow) in srow.iter().enumerate() {
+                        r[(oa + i, 3 * f + q)] -= srow;
+                    }
+                }
+            }
+        }
+    }
+    lu.solve(&mut r);
+    (r, ddata)
 }

@@ -30,12 +30,39 @@ pub struct Approach {
     pub at_b: usize,
 }
 
-/// The name of component `k` in messages (`body k`, or `the container` for the wall).
-pub fn name(k: usize, wall: Option<usize>) -> String {
+/// What the components are called in messages: bodies of an array, or links of a chain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Noun {
+    /// `body k`, `the bodies`.
+    Body,
+    /// `link k`, `the links`.
+    Link,
+}
+
+impl Noun {
+    /// The singular.
+    pub fn one(self) -> &'static str {
+        match self {
+            Noun::Body => "body",
+            Noun::Link => "link",
+        }
+    }
+
+    /// The plural.
+    pub fn many(self) -> &'static str {
+        match self {
+            Noun::Body => "bodies",
+            Noun::Link => "links",
+        }
+    }
+}
+
+/// The name of component `k` in messages (`body k` or `link k`, `the container` for the wall).
+pub fn name(k: usize, wall: Option<usize>, noun: Noun) -> String {
     if Some(k) == wall {
         "the container".into()
     } else {
-        format!("body {k}")
+        format!("{} {k}", noun.one())
     }
 }
 
@@ -82,8 +109,8 @@ fn inside(poly: &[Cx<f64>], p: Cx<f64>) -> bool {
 }
 
 /// Fails with [`Error::Shape`] unless the bodies are disjoint (no node of one inside another)
-/// and, with a container (`wall`), every body lies inside it.
-pub fn check_disjoint(parts: &[&BoundarySamples], wall: Option<usize>) -> Result<()> {
+/// and, with a container (`wall`), every body lies inside it; the message calls them `noun`.
+pub fn check_disjoint(parts: &[&BoundarySamples], wall: Option<usize>, noun: Noun) -> Result<()> {
     for a in 0..parts.len() {
         for b in 0..parts.len() {
             if a == b {
@@ -107,14 +134,15 @@ pub fn check_disjoint(parts: &[&BoundarySamples], wall: Option<usize>) -> Result
                 let whom = if want_inside {
                     String::new()
                 } else {
-                    format!(" {}", name(b, wall))
+                    format!(" {}", name(b, wall, noun))
                 };
+                let many = noun.many();
                 return Err(Error::Shape(format!(
-                    "the bodies overlap: the point ({:.6}, {:.6}) of {} {how}{whom}; bodies must \
+                    "the {many} overlap: the point ({:.6}, {:.6}) of {} {how}{whom}; {many} must \
                      be disjoint closed curves{}",
                     p.re,
                     p.im,
-                    name(a, wall),
+                    name(a, wall, noun),
                     if wall.is_some() {
                         " inside the container"
                     } else {
@@ -177,13 +205,15 @@ mod tests {
         assert_eq!((near[0].at_a, near[0].at_b), (0, 32));
         let n = first_sizes(&[&a, &b], &[16, 16], &near, &[None, None]);
         assert!((n[0] - 40.0 * PI).abs() < 1e-9 && n[0] == n[1], "{n:?}");
-        assert!(check_disjoint(&[&a, &b], None).is_ok());
+        assert!(check_disjoint(&[&a, &b], None, Noun::Body).is_ok());
         let c = circle(Cx::real(-0.5), 1.0, 64);
-        let e = check_disjoint(&[&a, &c], None).unwrap_err().to_string();
+        let e = check_disjoint(&[&a, &c], None, Noun::Body)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("body 0 lies inside body 1"), "{e}");
         let tank = circle(Cx::zero(), 2.0, 64);
-        assert!(check_disjoint(&[&a, &tank], Some(1)).is_err());
+        assert!(check_disjoint(&[&a, &tank], Some(1), Noun::Body).is_err());
         let small = circle(Cx::real(0.2), 0.5, 64);
-        assert!(check_disjoint(&[&small, &tank], Some(1)).is_ok());
+        assert!(check_disjoint(&[&small, &tank], Some(1), Noun::Body).is_ok());
     }
 }

@@ -14,6 +14,7 @@
 pub mod derivative;
 pub mod geometry;
 pub mod placed;
+pub mod pressure;
 pub mod refine;
 pub mod system;
 
@@ -23,6 +24,7 @@ use crate::limits::{MAX_NODES, MIN_BOUNDARY};
 use crate::memory;
 use crate::shape::{BoundarySamples, Curve};
 pub use derivative::Motion;
+pub use geometry::Noun;
 use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
 pub use placed::Placed;
 use refine::{Focus, Map};
@@ -44,18 +46,20 @@ pub fn added_mass(
     tol: f64,
 ) -> Result<(Vec<f64>, SolverInfo)> {
     let placed: Vec<Placed<'_>> = bodies.iter().map(Placed::fixed).collect();
-    added_mass_placed(&placed, container, rho, res, tol)
+    added_mass_placed(&placed, container, rho, res, tol, Noun::Body)
 }
 
-/// [`added_mass`] of curves placed by rigid motions (the links of a chain).
+/// [`added_mass`] of curves placed by rigid motions (the links of a chain), called `noun` in
+/// messages.
 pub fn added_mass_placed(
     bodies: &[Placed<'_>],
     container: Option<&Curve>,
     rho: f64,
     res: Resolution,
     tol: f64,
+    noun: Noun,
 ) -> Result<(Vec<f64>, SolverInfo)> {
-    let (mut parts, info) = adaptive(bodies, container, res, tol, |c| {
+    let (mut parts, info) = adaptive(bodies, container, res, tol, noun, |c| {
         Ok(vec![system::form(c, rho)?])
     })?;
     Ok((parts.swap_remove(0), info))
@@ -70,13 +74,31 @@ pub fn added_mass_derivatives(
     rho: f64,
     res: Resolution,
     tol: f64,
+    noun: Noun,
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>, SolverInfo)> {
-    let (mut parts, info) = adaptive(bodies, None, res, tol, |c| {
+    let (mut parts, info) = adaptive(bodies, None, res, tol, noun, |c| {
         let (v, d) = derivative::form_derivatives(c, rho, motions)?;
         Ok(std::iter::once(v).chain(d).collect())
     })?;
     let value = parts.remove(0);
     Ok((value, parts, info))
+}
+
+/// `(F_x, F_y, tau)` of the fluid on each of the bodies placed (no container) while they move
+/// by `m` ([`pressure`]), at the resolution the estimate accepts: the `3K` values are compared
+/// with those on half (and a quarter) of the nodes, relative to the largest of them.
+pub fn body_forces_placed(
+    bodies: &[Placed<'_>],
+    m: &pressure::BodiesMotion,
+    rho: f64,
+    res: Resolution,
+    tol: f64,
+    noun: Noun,
+) -> Result<(Vec<f64>, SolverInfo)> {
+    let (mut parts, info) = adaptive(bodies, None, res, tol, noun, |c| {
+        Ok(vec![pressure::body_forces(c, rho, m)?])
+    })?;
+    Ok((parts.swap_remove(0), info))
 }
 
 /// The adaptive resolution shared by the solves: `eval` gives the parts (the matrix, its
@@ -87,12 +109,14 @@ fn adaptive(
     container: Option<&Curve>,
     res: Resolution,
     tol: f64,
+    noun: Noun,
     eval: impl Fn(&[Component]) -> Result<Vec<Vec<f64>>>,
 ) -> Result<(Vec<Vec<f64>>, SolverInfo)> {
     let tol = check_tol(tol)?;
     if bodies.is_empty() || bodies.len() > MAX_BODIES {
         return Err(Error::Input(format!(
-            "added_mass needs between 1 and {MAX_BODIES} bodies, got {}",
+            "added_mass needs between 1 and {MAX_BODIES} {}, got {}",
+            noun.many(),
             bodies.len()
         )));
     }
@@ -113,7 +137,7 @@ fn adaptive(
         .map(|(c, &b)| c.samples((4 * b).max(256)))
         .collect();
     let refs: Vec<&BoundarySamples> = probe.iter().collect();
-    check_disjoint(&refs, wall)?;
+    check_disjoint(&refs, wall, noun)?;
     let near = approaches(&refs);
     let maps = focus_maps(&curves, &probe, &near);
     let first = first_sizes(&refs, &base, &near, &maps);
@@ -122,10 +146,10 @@ fn adaptive(
             Some(ap) => format!(
                 "closest approach {:.3e} between {} and {}",
                 ap.gap,
-                name(ap.a, wall),
-                name(ap.b, wall)
+                name(ap.a, wall, noun),
+                name(ap.b, wall, noun)
             ),
-            None => "one body".into(),
+            None => format!("one {}", noun.one()),
         }
     };
     // the level `n` is the number of nodes of the component that needs the most; the others

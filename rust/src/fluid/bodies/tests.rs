@@ -141,11 +141,12 @@ fn derivatives_under_rigid_motions_agree_with_differences() {
         },
     ]];
     let res = Resolution::Fixed(256);
-    let (m, dm, _) = added_mass_derivatives(&place(0.0), &motion, 1.0, res, 1e-12).unwrap();
+    let (m, dm, _) =
+        added_mass_derivatives(&place(0.0), &motion, 1.0, res, 1e-12, Noun::Body).unwrap();
     let mut fd = vec![0.0; m.len()];
     for (k, w) in [(-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0)] {
         let h = 1e-3;
-        let (mk, _) = added_mass_placed(&place(k * h), None, 1.0, res, 1e-12).unwrap();
+        let (mk, _) = added_mass_placed(&place(k * h), None, 1.0, res, 1e-12, Noun::Body).unwrap();
         for (f, v) in fd.iter_mut().zip(&mk) {
             *f += w * v / (12.0 * h);
         }

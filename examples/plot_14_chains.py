@@ -78,6 +78,32 @@ axes[0].set_ylabel("$s_2$")
 fig.colorbar(im, ax=axes, shrink=0.8)
 
 # %%
+# The flow between the links
+# --------------------------
+# ``fluid_velocity`` around the interacting chain at one instant of a stroke (started from
+# rest): the sum of one Cauchy integral per link of its boundary velocity, accurate up to the
+# links, ``NaN`` inside them (drawn over by the links). The speed is coloured, the
+# streamlines drawn in the lab frame.
+
+stroke = swimrs.gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
+sw_on = models["links interacting"]
+tr = sw_on.simulate(stroke, 1.0, t_eval=[1.0])
+X, Y = np.meshgrid(np.linspace(-2.2, 2.2, 89), np.linspace(-1.4, 1.4, 57))
+v = sw_on.fluid_velocity(tr, 1.0, (X + 1j * Y).ravel()).reshape(X.shape)
+fig, ax = plt.subplots(figsize=(8, 4.2), constrained_layout=True)
+speed = np.abs(v)
+top = np.nanpercentile(speed, 99)  # the tips' peaks would flatten the rest
+im = ax.pcolormesh(X, Y, np.nan_to_num(speed), cmap="viridis", vmax=top, shading="gouraud")
+ax.streamplot(X, Y, v.real, v.imag, color="w", density=1.2, linewidth=0.6, arrowsize=0.7)
+d1, d2, th = tr.pose[0]
+for b in sw_on.boundaries(tr.shape[0]):
+    lab = complex(d1, d2) + np.exp(1j * th) * b
+    ax.fill(lab.real, lab.imag, color="0.85", ec="k", lw=0.8)
+ax.set_aspect("equal")
+ax.set_title(f"fluid speed and streamlines around the interacting chain, t = {tr.t[0]:g}")
+fig.colorbar(im, ax=ax, shrink=0.8, label="|u| (clipped at its 99th percentile)")
+
+# %%
 # What the interaction changes in a stroke
 # ----------------------------------------
 # One loop of radius 0.6 in the joint angles: the net displacement per period.

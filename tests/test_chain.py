@@ -394,3 +394,39 @@ def test_check_shape_names_the_links_that_overlap() -> None:
     sw.check_shape([0.5, -0.5])
     with pytest.raises(swimrs.ShapeError, match="link"):
         sw.check_shape([2.6, 2.6])
+
+
+@pytest.mark.slow
+def test_the_field_around_an_interacting_chain_meets_every_links_normal_velocity() -> None:
+    # the sum of one Cauchy integral per link, evaluated a hair outside each link (the boundary
+    # limit extrapolated), against the normal velocity of the link's material points by central
+    # differences in time of their lab positions along the trajectory (an independent route: no
+    # potential involved; it fails unless every link's integral carries the others' flow)
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=True)
+    g = gaits.Circle((0, 1), 0.5, 2 * np.pi, 2, center=(0.2, -0.1))
+    tr = sw.simulate(g, 1.0, impulse=(0.05, 0.0, 0.01), rtol=1e-12, atol=1e-14, dense_output=True)
+    t0, h, delta = 0.6, 1e-4, 1e-7
+
+    def lab_points(t: float, k: int, local: np.ndarray) -> np.ndarray:
+        q = tr(np.array([t]))[0]
+        at, angle = sw.poses(q[6:8])
+        return complex(q[0], q[1]) + np.exp(1j * q[2]) * (at[k] + np.exp(1j * angle[k]) * local)
+
+    for k, link in enumerate(sw.shape.links):
+        z = np.asarray(link.boundary(None, 64))  # the link in its own frame
+        dz = np.fft.ifft(1j * np.fft.fftfreq(64, 1 / 64) * np.fft.fft(z))
+        q = tr(np.array([t0]))[0]
+        _, angle = sw.poses(q[6:8])
+        n_lab = np.exp(1j * (q[2] + angle[k])) * (-1j * dz / np.abs(dz))
+        x = lab_points(t0, k, z)
+        ub = (lab_points(t0 + h, k, z) - lab_points(t0 - h, k, z)) / (2 * h)
+        # the boundary limit by Richardson's extrapolation from delta and 2 delta off the link
+        v = [sw.fluid_velocity(tr, t0, x + f * delta * n_lab) for f in (1, 2)]
+        got = np.real(np.conj(n_lab) * (2 * v[0] - v[1]))
+        want = np.real(np.conj(n_lab) * ub)
+        assert np.abs(got - want).max() < 1e-8 * np.abs(ub).max(), (k, np.abs(got - want).max())
+    # inside a link: NaN; isolated links have no one field
+    assert np.isnan(sw.fluid_velocity(tr, t0, [lab_points(t0, 1, np.array([0j]))[0]])[0])
+    off = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), interaction=False)
+    with pytest.raises(swimrs.InputError, match="isolated"):
+        off.fluid_velocity(off.simulate(g, 1.0, t_eval=[0.5]), 0.5, [5.0 + 0j])

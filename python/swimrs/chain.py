@@ -311,6 +311,21 @@ class ChainSwimmer(Model):
         (:func:`swimrs.fluid.body_momentum_rate`)."""
         return fluid.hydrodynamic_force(self, traj, t, gait, tol)
 
+    def fluid_velocity(
+        self,
+        traj: Trajectory,
+        t: ArrayLike,
+        points: ArrayLike,
+        frame: str = "lab",
+        gait: GaitLike | None = None,
+    ) -> NDArray[np.complex128]:
+        """Fluid velocity ``u + i v`` at field points around the chain (interaction only):
+        (P,) complex for a scalar ``t``, (k, P) for an array; ``points`` and the velocity in
+        ``frame``; ``NaN`` inside a link. The sum of one Cauchy integral per link of its
+        boundary velocity (close evaluation near each link), the values held to 1e-10 by
+        comparing them on half and a quarter of the nodes."""
+        return fluid.fluid_velocity(self, traj, t, points, frame, gait)
+
     def link_forces(
         self,
         traj: Trajectory,

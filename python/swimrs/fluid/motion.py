@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _arrays, _core, _ranges
 from ..gaits import as_gait
 from ..trajectory import Trajectory
-from .instant import BoundaryPressure, Flow, Kinematics, swimmer_core
+from .instant import FRAMES, BoundaryPressure, Flow, Kinematics, swimmer_core
 
 if TYPE_CHECKING:
     from ..gaits import GaitLike
@@ -225,10 +225,37 @@ def fluid_velocity(
     >>> fluid.fluid_velocity(sw, tr, tr.t, [3.0 + 0j]).shape
     (3, 1)
     """
+    chain = _chain_core(model)
+    if chain is not None:
+        return _chain_velocity(model, chain, traj, t, points, frame, gait)
     return np.asarray(
         _each(model, traj, t, lambda f: f.velocity(points, frame), gait, values=_size(points, 2)),
         dtype=np.complex128,
     )
+
+
+def _chain_velocity(
+    model: Any, chain: Any, traj: Any, t: Any, points: Any, frame: Any, gait: Any
+) -> _C:
+    """:func:`fluid_velocity` around an interacting chain: the sum of one Cauchy integral per
+    link (``rust/src/fluid/bodies/pressure.rs``), the values at the points held to 1e-10
+    (compared on half and a quarter of the nodes)."""
+    body = _arrays.choice(frame, "frame", FRAMES) == "body"
+    p = _arrays.points(points)
+    if not np.all(np.isfinite(p)):
+        raise _arrays.InputError("points must be finite")
+    insts, scalar = _instants(traj, t)
+    _arrays.check_output(2 * len(p) * len(insts), f"the field at {len(p)} points")
+    out = []
+    for inst in insts:
+        k = _kinematics(model, traj, inst, gait)
+        d1, d2, th = k.pose
+        rot = np.exp(1j * th)
+        x = p if body else np.asarray((p - complex(d1, d2)) / rot, dtype=np.complex128)
+        u = np.concatenate([k.xi, k.s_dot])
+        v, _info = chain.fluid_velocity(k.s, u, x, 1e-10)
+        out.append(np.asarray(v if body else rot * v, dtype=np.complex128))
+    return out[0] if scalar else np.array(out)
 
 
 def fluid_potential(

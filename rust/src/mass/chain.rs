@@ -16,7 +16,8 @@ use crate::fluid::bodies::geometry::{approaches, check_disjoint};
 use crate::fluid::bodies::pressure::BodiesMotion;
 use crate::fluid::bodies::refine::nearest;
 use crate::fluid::bodies::{
-    added_mass, added_mass_derivatives, added_mass_placed, body_forces_placed, Motion, Noun, Placed,
+    added_mass, added_mass_derivatives, added_mass_placed, body_field_placed, body_forces_placed,
+    Motion, Noun, Placed,
 };
 use crate::fluid::resolution::{check_tol, Resolution, SolverInfo};
 use crate::scalar::Cx;
@@ -400,6 +401,35 @@ impl ChainModel {
             }
         }
         Ok((out, worst.expect("a chain has links")))
+    }
+
+    /// The fluid velocity `u + i v` (body-frame components) at `points` (body frame) around
+    /// the links at `s` moving with `u = (xi, s')`, `NaN` inside a link, held to `tol`
+    /// ([`crate::fluid::bodies::body_field_placed`]). Only with interaction: isolated links
+    /// each have their own fluid, and no field between them.
+    pub fn field(
+        &self,
+        s: &[f64],
+        u: &[f64],
+        points: &[Cx<f64>],
+        tol: f64,
+    ) -> Result<(Vec<Cx<f64>>, SolverInfo)> {
+        if !self.interaction {
+            return Err(Error::Input(
+                "the isolated-link model (interaction=False) gives each link its own fluid: \
+                 there is no one field around the chain; use interaction=True"
+                    .into(),
+            ));
+        }
+        let (poses, placed) = self.placed(s)?;
+        let d = 3 + self.n_params();
+        crate::error::require_len("u", u, d)?;
+        crate::error::require_finite("u", u)?;
+        let f = poses.fields();
+        let w: Vec<f64> = (0..3 * placed.len())
+            .map(|r| (0..d).map(|c| f[r * d + c] * u[c]).sum())
+            .collect();
+        body_field_placed(&placed, &w, points, self.resolution, tol, Noun::Link)
     }
 
     /// `M_r` and `N` at `s`, factored once.

@@ -297,6 +297,23 @@ impl Chain {
         Ok((total, array(py, (k, 3), links)?, info_dict(py, &info)?))
     }
 
+    /// The fluid velocity `u + i v` (P,) complex, body-frame components, at `points` (body
+    /// frame) around the links at `s` moving with `u = (xi, s')`; `NaN` inside a link. Also
+    /// what the solve did.
+    fn fluid_velocity<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+        u: PyReadonlyArray1<'py, f64>,
+        pts: PyReadonlyArray1<'py, Complex64>,
+        tol: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<Complex64>>, Bound<'py, PyDict>)> {
+        let (s, u) = (vec1(&s), vec1(&u));
+        let x = points(&pts);
+        let (v, info) = detach(py, || self.inner.field(&s, &u, &x, tol))?;
+        Ok((complex_array(py, &v), info_dict(py, &info)?))
+    }
+
     /// The links' poses in the body frame at `s`: frame origins (K,) complex, angles (K,).
     fn poses<'py>(&self, py: Python<'py>, s: PyReadonlyArray1<'py, f64>) -> PyResult<Poses<'py>> {
         let s = vec1(&s);

@@ -77,6 +77,33 @@ pub fn wavenumber(k: usize, n: usize) -> f64 {
     }
 }
 
+/// The trigonometric interpolant of the periodic samples `v` (`N` nodes) at `m >= N`
+/// equispaced nodes (zero padding; the Nyquist mode of even `N` split evenly, so real data stay
+/// real): exact for trigonometric polynomials of degree below `N / 2`.
+pub fn upsample(v: &[Cx<f64>], m: usize) -> Vec<Cx<f64>> {
+    let n = v.len();
+    if m <= n || n == 0 {
+        return v.to_vec();
+    }
+    let c = dft(v);
+    let mut out = vec![Cx::zero(); m];
+    let half = n / 2;
+    for (k, ck) in c.iter().enumerate() {
+        if n % 2 == 0 && k == half {
+            out[half] += ck.scale(0.5);
+            out[m - half] += ck.scale(0.5);
+        } else if k < n.div_ceil(2) {
+            out[k] = *ck;
+        } else {
+            out[m - (n - k)] = *ck;
+        }
+    }
+    idft(&out)
+        .into_iter()
+        .map(|z| z.scale(m as f64 / n as f64))
+        .collect()
+}
+
 /// `dv/dsigma` of real periodic samples (the Nyquist mode of even `N` dropped).
 pub fn derivative(v: &[f64]) -> Vec<f64> {
     let n = v.len();
@@ -166,6 +193,16 @@ mod tests {
             for (a, b) in back.iter().zip(&v) {
                 assert!((*a - *b).abs() < 1e-13, "n={n}");
             }
+        }
+    }
+
+    #[test]
+    fn upsampling_is_exact_for_a_trigonometric_polynomial() {
+        let f = |t: f64| Cx::new((3.0 * t).cos() + 0.5 * (2.0 * t).sin(), t.sin());
+        let v: Vec<Cx<f64>> = (0..16).map(|j| f(2.0 * PI * j as f64 / 16.0)).collect();
+        let up = upsample(&v, 64);
+        for (j, u) in up.iter().enumerate() {
+            assert!((*u - f(2.0 * PI * j as f64 / 64.0)).abs() < 1e-14);
         }
     }
 

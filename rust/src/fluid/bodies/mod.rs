@@ -22,6 +22,7 @@ use super::resolution::{self, adapt, check_tol, Measured, Resolution, SolverInfo
 use crate::error::{Error, Result};
 use crate::limits::{MAX_NODES, MIN_BOUNDARY};
 use crate::memory;
+use crate::scalar::Cx;
 use crate::shape::{BoundarySamples, Curve};
 pub use derivative::Motion;
 pub use geometry::Noun;
@@ -99,6 +100,35 @@ pub fn body_forces_placed(
         Ok(vec![pressure::body_forces(c, rho, m)?])
     })?;
     Ok((parts.swap_remove(0), info))
+}
+
+/// The fluid velocity `u + i v` at `points` (frame components; `NaN` inside a body) around the
+/// bodies placed (no container) moving with the velocities `w` ([`pressure::body_field`]), at
+/// the resolution the estimate accepts: the values at the points compared with those on half
+/// (and a quarter) of the nodes, relative to the largest of them.
+pub fn body_field_placed(
+    bodies: &[Placed<'_>],
+    w: &[f64],
+    points: &[Cx<f64>],
+    res: Resolution,
+    tol: f64,
+    noun: Noun,
+) -> Result<(Vec<Cx<f64>>, SolverInfo)> {
+    let (parts, info) = adaptive(bodies, None, res, tol, noun, |c| {
+        pressure::body_field(c, w, points)
+    })?;
+    let field = parts[0]
+        .chunks_exact(2)
+        .zip(&parts[1])
+        .map(|(v, &inside)| {
+            if inside != 0.0 {
+                Cx::new(f64::NAN, f64::NAN)
+            } else {
+                Cx::new(v[0], v[1])
+            }
+        })
+        .collect();
+    Ok((field, info))
 }
 
 /// The adaptive resolution shared by the solves: `eval` gives the parts (the matrix, its

@@ -36,13 +36,8 @@ pub fn form_derivatives(
     rho: f64,
     motions: &[Vec<Motion>],
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
-    let mut sys = assemble(parts)?;
-    let total = sys.a.nrows();
+    let (sys, lu, psi) = factored(parts)?;
     let nf = 3 * sys.bodies.len();
-    let a = std::mem::replace(&mut sys.a, Mat::new());
-    let lu = Lu::new(a, parallelism(total), WHAT)?;
-    let mut psi = sys.rhs.clone();
-    lu.solve(&mut psi);
     let mut value = sys.energy(&psi, &sys.data, rho);
     symmetrise(&mut value, nf);
     let mut out = Vec::with_capacity(motions.len());
@@ -62,6 +57,18 @@ pub fn form_derivatives(
         require_finite_result("the many-body added mass's derivative", d)?;
     }
     Ok((value, out))
+}
+
+/// The system on the components, its one factorisation and the rigid fields' potentials
+/// (one column per field, every node); the system's matrix is moved into the factorisation.
+pub(in crate::fluid) fn factored(parts: &[Component]) -> Result<(Assembled<'_>, Lu, Mat<f64>)> {
+    let mut sys = assemble(parts)?;
+    let total = sys.a.nrows();
+    let a = std::mem::replace(&mut sys.a, Mat::new());
+    let lu = Lu::new(a, parallelism(total), WHAT)?;
+    let mut psi = sys.rhs.clone();
+    lu.solve(&mut psi);
+    Ok((sys, lu, psi))
 }
 
 /// The rate of the rigid fields' potentials `dpsi` (one column per field, every node, riding

@@ -25,10 +25,9 @@
 //! panels near the curve), whose value is `h_inf` plus that integral for any smooth boundary
 //! data: the sum subtracts each `h_inf`.
 
-use super::derivative::{potential_rate, Motion};
-use super::system::{assemble, Component, WHAT};
+use super::derivative::{factored, potential_rate, Motion};
+use super::system::Component;
 use crate::error::{require_finite_result, Error, Result};
-use crate::fluid::dense::{parallelism, Lu};
 use crate::fluid::field::Exterior;
 use crate::quadrature::fourier;
 use crate::scalar::Cx;
@@ -64,12 +63,7 @@ pub fn body_forces(parts: &[Component], rho: f64, m: &BodiesMotion) -> Result<Ve
             m.rate.len()
         )));
     }
-    let mut sys = assemble(parts)?;
-    let total = sys.a.nrows();
-    let a = std::mem::replace(&mut sys.a, Mat::new());
-    let lu = Lu::new(a, parallelism(total), WHAT)?;
-    let mut psi = sys.rhs.clone();
-    lu.solve(&mut psi);
+    let (sys, lu, psi) = factored(parts)?;
     let (dpsi, _) = potential_rate(&sys, &lu, &psi, &m.rate);
     let mut out = vec![0.0; nf];
     for (f, &k) in sys.bodies.iter().enumerate() {
@@ -142,12 +136,7 @@ pub fn body_field(parts: &[Component], w: &[f64], points: &[Cx<f64>]) -> Result<
             w.len()
         )));
     }
-    let mut sys = assemble(parts)?;
-    let total = sys.a.nrows();
-    let a = std::mem::replace(&mut sys.a, Mat::new());
-    let lu = Lu::new(a, parallelism(total), WHAT)?;
-    let mut psi = sys.rhs.clone();
-    lu.solve(&mut psi);
+    let (sys, _, psi) = factored(parts)?;
     let np = points.len();
     let mut sum = vec![Cx::zero(); np];
     let mut on_boundary: Vec<Option<Cx<f64>>> = vec![None; np];

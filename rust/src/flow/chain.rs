@@ -12,7 +12,7 @@
 //! centre of mass (`frame = "centre"`) `v_O x P = 0`.
 
 use super::kinematics::{body_momentum_rate_from, kinematics_from, Motion};
-use crate::error::{require_finite, Result};
+use crate::error::Result;
 use crate::fluid::implicit::RowJets;
 use crate::fluid::resolution::SolverInfo;
 use crate::mass::chain::ChainModel;
@@ -38,16 +38,7 @@ pub fn kinematics(
     p: [f64; 3],
     pose: [f64; 3],
 ) -> Result<Motion> {
-    let m = Motion {
-        s: s.to_vec(),
-        s_dot: s_dot.to_vec(),
-        s_ddot: s_ddot.to_vec(),
-        xi: [0.0; 3],
-        xi_dot: [0.0; 3],
-        pose,
-    };
-    m.check(model.n_params())?;
-    require_finite("impulse", &p)?;
+    let m = Motion::checked((s, s_dot, s_ddot), pose, p, model.n_params())?;
     let (full, d1, _) = model.mass_form_derivatives(s)?;
     kinematics_from(&jets(full, d1, 3 + model.n_params()), m, p)
 }

@@ -40,6 +40,27 @@ impl Motion {
         self.xi_dot.iter().chain(&self.s_ddot).copied().collect()
     }
 
+    /// The shape's motion at `pose` with the body at rest (`xi`, `xi_dot` still to be filled),
+    /// checked for `n` shape parameters, with a finite impulse `p`.
+    pub fn checked(
+        (s, s_dot, s_ddot): (&[f64], &[f64], &[f64]),
+        pose: [f64; 3],
+        p: [f64; 3],
+        n: usize,
+    ) -> Result<Self> {
+        let m = Motion {
+            s: s.to_vec(),
+            s_dot: s_dot.to_vec(),
+            s_ddot: s_ddot.to_vec(),
+            xi: [0.0; 3],
+            xi_dot: [0.0; 3],
+            pose,
+        };
+        m.check(n)?;
+        require_finite("impulse", &p)?;
+        Ok(m)
+    }
+
     /// Checks the lengths (`n` shape parameters) and that every entry is finite.
     pub fn check(&self, n: usize) -> Result<()> {
         for (name, v) in [
@@ -92,18 +113,8 @@ pub fn kinematics(
     p: [f64; 3],
     pose: [f64; 3],
 ) -> Result<Motion> {
-    let n = sw.n_params();
-    let check = Motion {
-        s: s.to_vec(),
-        s_dot: s_dot.to_vec(),
-        s_ddot: s_ddot.to_vec(),
-        xi: [0.0; 3],
-        xi_dot: [0.0; 3],
-        pose,
-    };
-    check.check(n)?;
-    require_finite("impulse", &p)?;
-    kinematics_from(&crate::mass::rigid_rows_jet(sw, s)?, check, p)
+    let m = Motion::checked((s, s_dot, s_ddot), pose, p, sw.n_params())?;
+    kinematics_from(&crate::mass::rigid_rows_jet(sw, s)?, m, p)
 }
 
 /// [`kinematics`] from the rigid rows `j` (value and first shape derivatives) at the shape of

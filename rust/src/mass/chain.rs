@@ -351,11 +351,7 @@ impl ChainModel {
         crate::error::require_len("du", du, d)?;
         let s_dot = &u[3..];
         let f = poses.fields();
-        let times = |m: &[f64], v: &[f64]| -> Vec<f64> {
-            (0..3 * k_links)
-                .map(|r| (0..d).map(|c| m[r * d + c] * v[c]).sum())
-                .collect()
-        };
+        let times = |m: &[f64], v: &[f64]| mat_vec(m, v, d);
         let w = times(&f, u);
         let mut dw = times(&f, du);
         for (q, sq) in s_dot.iter().enumerate() {
@@ -426,9 +422,7 @@ impl ChainModel {
         crate::error::require_len("u", u, d)?;
         crate::error::require_finite("u", u)?;
         let f = poses.fields();
-        let w: Vec<f64> = (0..3 * placed.len())
-            .map(|r| (0..d).map(|c| f[r * d + c] * u[c]).sum())
-            .collect();
+        let w = mat_vec(&f, u, d);
         body_field_placed(&placed, &w, points, self.resolution, tol, Noun::Link)
     }
 
@@ -440,6 +434,13 @@ impl ChainModel {
 }
 
 type IsolatedPlaced = (Vec<f64>, Vec<Vec<f64>>, SolverInfo);
+
+/// `M v` for `M` row-major with `cols` columns (the links' velocities `F u`).
+fn mat_vec(m: &[f64], v: &[f64], cols: usize) -> Vec<f64> {
+    m.chunks_exact(cols)
+        .map(|row| row.iter().zip(v).map(|(a, b)| a * b).sum())
+        .collect()
+}
 
 /// `out += L^T M R` (`L`, `R` row-major `rows x d`, `M` row-major `rows x rows`).
 fn add_sandwich(out: &mut [f64], l: &[f64], m: &[f64], r: &[f64], d: usize) {

@@ -3,6 +3,8 @@ interaction's far-apart limit, the scallop theorem, impulse conservation, clear 
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -129,8 +131,8 @@ def test_chains_refuse_bad_input_clearly() -> None:
         swimrs.Swimmer(chain, frame=3)
     with pytest.raises(swimrs.InputError, match="n_links"):
         swimrs.ChainShape.ellipses(1)
-    with pytest.raises(swimrs.InputError, match="first derivatives"):
-        swimrs.Swimmer(chain).connection_derivatives([0.1, 0.2], order=2)
+    with pytest.raises(swimrs.InputError, match="order=3 must be between 1 and 2"):
+        swimrs.Swimmer(chain).connection_derivatives([0.1, 0.2], order=3)
 
 
 def test_the_interaction_changes_the_net_motion_of_a_stroke_but_not_its_symmetry() -> None:
@@ -175,18 +177,24 @@ def test_mass_matrix_derivatives_agree_with_differences(interaction: bool) -> No
 
 
 def test_small_loops_of_a_three_link_chain_obey_the_curvature_law() -> None:
-    # net motion = exp(-F area) + O(r^3) about the loop's start
+    # net motion = exp(-F area) + O(r^3) about the loop's start; with the third-order term
+    # (the curvature's derivative, from the second derivatives of A) the remainder is O(r^4)
     sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=False)
     s0 = np.array([0.4, -0.3])
     radii = np.array([0.2, 0.1, 0.05])
-    rem = []
+    rem2, rem3 = [], []
     for r in radii:
         c = s0.copy()
         c[0] -= r
         g = gaits.Circle((0, 1), r, 2 * np.pi, 2, center=c)
-        rem.append(np.abs(sw.holonomy(g, rtol=1e-12, atol=1e-15) - sw.geometric_phase(g)).max())
-    slope = np.polyfit(np.log(radii), np.log(rem), 1)[0]
-    assert 2.7 < slope < 3.3, (slope, rem)
+        net = sw.holonomy(g, rtol=1e-12, atol=1e-15)
+        rem2.append(np.abs(net - sw.geometric_phase(g, order=2)).max())
+        rem3.append(np.abs(net - sw.geometric_phase(g, order=3)).max())
+    slope2 = np.polyfit(np.log(radii), np.log(rem2), 1)[0]
+    slope3 = np.polyfit(np.log(radii), np.log(rem3), 1)[0]
+    # measured 2026-12-25: 2.92 and 4.11
+    assert 2.7 < slope2 < 3.3, (slope2, rem2)
+    assert 3.7 < slope3 < 4.4, (slope3, rem3)
 
 
 @pytest.mark.parametrize("interaction", [False, True])
@@ -224,8 +232,58 @@ def test_chain_brackets_at_depth_one_and_the_rank(interaction: bool) -> None:
     assert np.allclose(br, want, rtol=0, atol=1e-12 * np.abs(want).max())
     r = control.lie_rank(sw, q, depth=1, impulse="zero")
     assert r.rank == 3  # g1, g2, [g1, g2] on (d, theta, s): rank 3 of 5 at depth 1
+    # depth 2 (the second derivatives of A) spans the whole state: controllable
+    assert control.lie_rank(sw, q, depth=2, impulse="zero").rank == 5
     with pytest.raises(swimrs.InputError, match="depth|order"):
-        control.lie_rank(sw, q, depth=2, impulse="zero")
+        control.lie_rank(sw, q, depth=3, impulse="zero")
+
+
+@pytest.mark.parametrize("interaction", [False, True])
+def test_chain_second_derivatives_equal_differences_of_the_first(interaction: bool) -> None:
+    # the exact d2A (kinematics to third order, the many-body solve differentiated twice)
+    # against fourth-order differences of the exact dA, and d2 of the full form likewise
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=interaction)
+    s, h = np.array([0.4, -0.3]), 1e-3
+    d2a = sw.connection_derivatives(s, order=2)
+    d2m = sw.mass_matrix_derivatives(s, order=2)
+    assert np.array_equal(d2a[0, 1], d2a[1, 0]) and np.array_equal(d2m[0, 1], d2m[1, 0])
+    for q in range(2):
+        e = np.zeros(2)
+        e[q] = h
+        c = [sw.connection_derivatives(s + k * e) for k in (-2, -1, 1, 2)]
+        m = [sw.mass_matrix_derivatives(s + k * e) for k in (-2, -1, 1, 2)]
+        fa = (c[0] - 8 * c[1] + 8 * c[2] - c[3]) / (12 * h)
+        fm = (m[0] - 8 * m[1] + 8 * m[2] - m[3]) / (12 * h)
+        # measured 2026-12-25: 3e-12 relative at most
+        assert np.abs(fa - d2a[:, q]).max() < 1e-10 * np.abs(d2a).max()
+        assert np.abs(fm - d2m[:, q]).max() < 1e-10 * np.abs(d2m).max()
+    with pytest.raises(swimrs.InputError, match="order"):
+        sw.connection_derivatives(s, order=3)
+
+
+def test_a_depth_two_chain_bracket_equals_differences_of_the_depth_one_fields() -> None:
+    # [g1, [g1, g2]] = D[g1, g2] g1 - Dg1 [g1, g2], the Jacobians by differences of the exact
+    # depth-1 fields (interacting links, zero impulse)
+    from swimrs import control
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=True)
+    q = np.r_[0.1, -0.2, 0.3, 0.4, -0.3]
+
+    def g1(x: np.ndarray) -> np.ndarray:
+        return np.asarray(control.lie_bracket(sw, x, "g1", impulse="zero"))
+
+    def b12(x: np.ndarray) -> np.ndarray:
+        return np.asarray(control.lie_bracket(sw, x, "[g1,g2]", impulse="zero"))
+
+    def along(f: Any, x: np.ndarray, v: np.ndarray, h: float = 1e-3) -> np.ndarray:
+        return (-f(x + 2 * h * v) + 8 * f(x + h * v) - 8 * f(x - h * v) + f(x - 2 * h * v)) / (
+            12 * h
+        )
+
+    want = along(b12, q, g1(q)) - along(g1, q, b12(q))
+    got = control.lie_bracket(sw, q, "[g1,[g1,g2]]", impulse="zero")
+    # measured 2026-12-25: 3e-12 relative
+    assert np.abs(got - want).max() < 1e-9 * np.abs(want).max()
 
 
 def test_the_stroke_tabulated_along_its_period_equals_the_solve_per_step() -> None:

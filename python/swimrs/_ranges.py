@@ -113,6 +113,7 @@ RANGES: dict[str, Range] = {
     "order.solver_info": _i(0, 7, "derivative order whose solve is reported"),
     "order.curvature": _i(0, 1, "derivatives of the curvature"),
     "order.connection": _i(1, 7, "derivatives of the connection"),
+    "order.chain_connection": _i(1, 2, "derivatives of a chain's connection"),
     "order.fourier": _i(1, 16, "Fourier harmonics of a designed stroke"),
     "order.expansion": _i(2, 3, "order of the small-stroke expansion"),
     "panels": _i(1, 10_000, "Gauss panels per period"),

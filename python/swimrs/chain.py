@@ -344,28 +344,56 @@ class ChainSwimmer(Model):
         return self._core.curvature(self._s(s))  # type: ignore[no-any-return]
 
     def connection_derivatives(self, s: ArrayLike, order: int = 1) -> NDArray[np.float64]:
-        """``dA/ds_q`` (n, 3, n) at ``s``: ``[q]`` is the derivative along joint ``q`` (chains
-        provide ``order=1``)."""
-        if _ranges.integer(order, "order.connection") != 1:
-            raise _arrays.InputError(
-                f"order={order}: chains provide the first derivatives of the connection only"
-            )
-        return self._core.connection_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
+        """Exact joint-angle derivatives of the connection at ``s``.
 
-    def geometric_phase(self, gait: GaitLike, order: int = 2) -> NDArray[np.float64]:
+        The full form ``B + F^T M F`` is differentiated by the product rule: the kinematics
+        analytically (the poses are sums of exponentials in the joint angles), the links' added
+        mass ``M`` by implicit differentiation of the many-body solve, once or twice with its one
+        LU (or, for isolated links, from Lamb's matrices moved to the poses). Held to
+        ``solver_tol`` like the matrices: the estimate compares every derivative across
+        resolutions too.
+
+        Parameters
+        ----------
+        s : (n,) float array
+        order : int, 1 or 2
+
+        Returns
+        -------
+        order 1: (n, 3, n) array ``dA[q] = dA/ds_q``
+        order 2: (n, n, 3, n) array ``d2A[k, l] = d^2 A / ds_k ds_l``
+        """
+        o = _ranges.integer(order, "order.chain_connection")
+        if o == 1:
+            return self._core.connection_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
+        return self._core.connection_second_derivatives(self._s(s))  # type: ignore[no-any-return]
+
+    def geometric_phase(
+        self, gait: GaitLike, order: int = 3, printed: bool = False
+    ) -> NDArray[np.float64]:
         r"""Curvature prediction of the net motion of a small closed stroke with :math:`p = 0`,
-        :math:`\exp(-\tfrac12 F_{ij} I_{ij})` about :math:`s(0)` (see :mod:`swimrs.geometry`;
-        chains provide ``order=2``)."""
-        return geometry.geometric_phase(self, gait, order)
+        :math:`\exp(-\tfrac12 F_{ij} I_{ij} + \tfrac13 (F_{ij,k} + [A_i, F_{jk}]) I_{ijk})`
+        about :math:`s(0)`, as for :meth:`swimrs.Swimmer.geometric_phase` (``order=2`` drops
+        the third-order term; see :mod:`swimrs.geometry`)."""
+        return geometry.geometric_phase(self, gait, order, printed)
 
-    def mass_matrix_derivatives(self, s: ArrayLike) -> NDArray[np.float64]:
-        """The full mass matrix ``(3 + n, 3 + n)`` derivatives along each joint, (n, d, d)."""
-        return self._core.mass_form_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
+    def mass_matrix_derivatives(self, s: ArrayLike, order: int = 1) -> NDArray[np.float64]:
+        """Exact joint-angle derivatives of the full mass matrix ``(d, d)``, ``d = 3 + n``.
+
+        Returns
+        -------
+        order 1: (n, d, d) array, ``[q]`` along joint ``q``
+        order 2: (n, n, d, d) array, ``[k, l]`` the second derivative along joints ``k``, ``l``
+        """
+        o = _ranges.integer(order, "order.chain_connection")
+        if o == 1:
+            return self._core.mass_form_derivatives(self._s(s))[1]  # type: ignore[no-any-return]
+        return self._core.mass_form_second_derivatives(self._s(s))  # type: ignore[no-any-return]
 
     def control_core(self, free: bool) -> tuple[Any, bool]:
-        """The fields of Ham_reconstr with exact Jacobians from the first shape derivatives of
-        ``A`` and :math:`M_r^{-1}`: brackets to depth 1 (deeper ones need the chain's second
-        derivatives, not provided yet, and are refused)."""
+        """The fields of Ham_reconstr with exact Jacobians from the first and second shape
+        derivatives of ``A`` and :math:`M_r^{-1}`: brackets to depth 2 (deeper ones are
+        refused)."""
         free_ = bool(_arrays.boolean(free, "free"))
         return _core.ControlSystem.from_chain(self._core, free_), True
 

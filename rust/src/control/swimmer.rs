@@ -261,52 +261,66 @@ impl SwimmerFields {
 
     /// The input jets to order `r <= 2` from the value and derivatives of `A` and `M_r^-1`.
     fn fill_taylor(&self, t: &RigidTaylor, space: &JetSpace, r: usize, inputs: &mut [f64]) {
-        let n = self.model.n_params();
-        let nc = space.ncoef;
-        let vars = self.jet_vars(n);
-        let mut d = vec![0.0; n];
-        let mut d2 = vec![0.0; n * n];
-        let mut put = |slot: usize, v: f64, d: &[f64], d2: &[f64]| {
-            taylor_jet(
-                space,
-                &vars,
-                v,
-                d,
-                d2,
-                r,
-                &mut inputs[slot * nc..(slot + 1) * nc],
-            );
-        };
-        for i in 0..3 {
-            for j in 0..n {
+        let vars = self.jet_vars(self.model.n_params());
+        fill_taylor(t, space, &vars, self.free, r, inputs);
+    }
+}
+
+/// The input jets to order `r <= 2` of the fields' tape from the value and derivatives of `A`
+/// (slots `i * n + j`) and, with a `free` impulse, of `M_r^-1` (slots `3 n + 3 k + l`), the
+/// shape parameters being the tape's jet variables `vars`.
+pub(crate) fn fill_taylor(
+    t: &RigidTaylor,
+    space: &JetSpace,
+    vars: &[usize],
+    free: bool,
+    r: usize,
+    inputs: &mut [f64],
+) {
+    let n = vars.len();
+    let nc = space.ncoef;
+    let mut d = vec![0.0; n];
+    let mut d2 = vec![0.0; n * n];
+    let mut put = |slot: usize, v: f64, d: &[f64], d2: &[f64]| {
+        taylor_jet(
+            space,
+            vars,
+            v,
+            d,
+            d2,
+            r,
+            &mut inputs[slot * nc..(slot + 1) * nc],
+        );
+    };
+    for i in 0..3 {
+        for j in 0..n {
+            if r >= 1 {
+                for l in 0..n {
+                    d[l] = t.da[l][(i, j)];
+                }
+            }
+            if r >= 2 {
+                for lm in 0..n * n {
+                    d2[lm] = t.d2a[lm][(i, j)];
+                }
+            }
+            put(i * n + j, t.a[(i, j)], &d, &d2);
+        }
+    }
+    if free {
+        for k in 0..3 {
+            for l in 0..3 {
                 if r >= 1 {
-                    for l in 0..n {
-                        d[l] = t.da[l][(i, j)];
+                    for m in 0..n {
+                        d[m] = t.dminv[m][(k, l)];
                     }
                 }
                 if r >= 2 {
                     for lm in 0..n * n {
-                        d2[lm] = t.d2a[lm][(i, j)];
+                        d2[lm] = t.d2minv[lm][(k, l)];
                     }
                 }
-                put(i * n + j, t.a[(i, j)], &d, &d2);
-            }
-        }
-        if self.free {
-            for k in 0..3 {
-                for l in 0..3 {
-                    if r >= 1 {
-                        for m in 0..n {
-                            d[m] = t.dminv[m][(k, l)];
-                        }
-                    }
-                    if r >= 2 {
-                        for lm in 0..n * n {
-                            d2[lm] = t.d2minv[lm][(k, l)];
-                        }
-                    }
-                    put(3 * n + 3 * k + l, t.minv[(k, l)], &d, &d2);
-                }
+                put(3 * n + 3 * k + l, t.minv[(k, l)], &d, &d2);
             }
         }
     }

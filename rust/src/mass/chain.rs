@@ -17,11 +17,14 @@ use crate::fluid::bodies::pressure::BodiesMotion;
 use crate::fluid::bodies::refine::nearest;
 use crate::fluid::bodies::{
     added_mass, added_mass_derivatives, added_mass_placed, body_field_placed, body_forces_placed,
-    Motion, Noun, Placed,
+    Acceleration, AddedMassJets, Motion, Noun, Pair, Placed,
 };
+use crate::fluid::implicit::RowJets;
 use crate::fluid::resolution::{check_tol, Resolution, SolverInfo};
+use crate::mass::taylor::RigidTaylor;
 use crate::scalar::Cx;
 use crate::shape::chain::{Chain, Poses};
+use crate::shape::chain_series::PoseSeries;
 use std::sync::{Arc, OnceLock};
 
 /// Nodes per link of the probe that checks where the links are.
@@ -170,14 +173,21 @@ impl ChainModel {
             .clone()
     }
 
-    /// The isolated links' `(3K, 3K)` added mass at the poses and, along each joint, its
-    /// derivative: `M_k = T_k^T M_k^own T_k`, `dM_k = dT_k^T M T_k + T_k^T M dT_k`.
-    fn isolated_placed(&self, poses: &Poses, derivatives: bool) -> Result<IsolatedPlaced> {
+    /// The isolated links' `(3K, 3K)` added mass at the poses and its derivatives to `order`
+    /// along the joints: `M_k = T_k^T M_k^own T_k`, `dM_k = dT_k^T M T_k + T_k^T M dT_k`, and
+    /// the same product rule once more along each pair `a <= b` (the angles are linear in `s`).
+    fn isolated_placed(&self, poses: &Poses, order: usize) -> Result<AddedMassJets> {
         let (own, info) = self.isolated()?;
         let (k_links, n) = (own.len(), self.n_params());
         let d = 3 * k_links;
         let mut m = vec![0.0; d * d];
-        let mut dm = vec![vec![0.0; d * d]; if derivatives { n } else { 0 }];
+        let mut dm = vec![vec![0.0; d * d]; if order >= 1 { n } else { 0 }];
+        let pairs: Vec<(usize, usize)> = if order >= 2 {
+            (0..n).flat_map(|a| (a..n).map(move |b| (a, b))).collect()
+        } else {
+            vec![]
+        };
+        let mut dm2 = vec![vec![0.0; d * d]; pairs.len()];
         // link k's block: out[k, k] += L^T M_k^own R
         let sandwich =
             |out: &mut [f64], k: usize, l: &[[f64; 3]; 3], own: &[f64; 9], r: &[[f64; 3]; 3]| {
@@ -190,20 +200,25 @@ impl ChainModel {
                 }
             };
         for (k, own) in own.iter().enumerate() {
-            let t = to_link(poses.at[k], poses.angle[k]);
+            let (q, phi) = (poses.at[k], poses.angle[k]);
+            let t = to_link(q, phi);
             sandwich(&mut m, k, &t, own, &t);
-            for (q, dm) in dm.iter_mut().enumerate() {
-                let dt = to_link_rate(
-                    poses.at[k],
-                    poses.angle[k],
-                    poses.d_at[k][q],
-                    poses.d_angle[k][q],
-                );
-                sandwich(dm, k, &dt, own, &t);
-                sandwich(dm, k, &t, own, &dt);
+            let dt: Vec<[[f64; 3]; 3]> = (0..dm.len())
+                .map(|a| to_link_rate(q, phi, poses.d_at[k][a], poses.d_angle[k][a]))
+                .collect();
+            for (dm, dt) in dm.iter_mut().zip(&dt) {
+                sandwich(dm, k, dt, own, &t);
+                sandwich(dm, k, &t, own, dt);
+            }
+            for (dm2, &(a, b)) in dm2.iter_mut().zip(&pairs) {
+                let jet = |i: usize| (poses.d_at[k][i], poses.d_angle[k][i]);
+                let tab = to_link_second(q, phi, jet(a), jet(b), poses.dd_at[k][a * n + b]);
+                for (l, r) in [(&tab, &t), (&dt[a], &dt[b]), (&dt[b], &dt[a]), (&t, &tab)] {
+                    sandwich(dm2, k, l, own, r);
+                }
             }
         }
-        Ok((m, dm, info))
+        Ok((m, dm, dm2, info))
     }
 
     /// The `(3K, 3K)` added mass of the links at `s` about the body frame's origin.
@@ -228,7 +243,7 @@ impl ChainModel {
                 Noun::Link,
             );
         }
-        let (m, _, info) = self.isolated_placed(poses, false)?;
+        let (m, _, _, info) = self.isolated_placed(poses, 0)?;
         Ok((m, info))
     }
 
@@ -250,9 +265,33 @@ impl ChainModel {
         &self,
         s: &[f64],
     ) -> Result<(Vec<f64>, Vec<Vec<f64>>, SolverInfo)> {
+        let j = self.mass_form_jets(s, 1)?;
+        Ok((j.value, j.d1, j.info))
+    }
+
+    /// The full form at `s` (row-major `(3 + n)^2`) and its exact derivatives to `order <= 2`
+    /// along the joint angles: `Phi = B + F^T M F` differentiated by the product rule, the
+    /// kinematics `B`, `F` analytically ([`PoseSeries`] for the third derivatives of the poses
+    /// that `F_ab` needs), `M` by implicit differentiation of the exterior solve (its second
+    /// derivatives along each pair of joints, [`crate::fluid::bodies::derivative`]) or, for
+    /// isolated links, from `T_k^T M_k^own T_k`.
+    pub fn mass_form_jets(&self, s: &[f64], order: usize) -> Result<FormJets> {
+        if order > 2 {
+            return Err(Error::Input(format!(
+                "order={order}: a chain's exact shape derivatives are built to order 2"
+            )));
+        }
         let (poses, placed) = self.placed(s)?;
         let n = self.n_params();
-        let (m, dm, info) = if self.interaction {
+        let pairs: Vec<(usize, usize)> = if order >= 2 {
+            (0..n).flat_map(|a| (a..n).map(move |b| (a, b))).collect()
+        } else {
+            vec![]
+        };
+        let (m, dm, dm2, info) = if order == 0 {
+            let (m, info) = self.links_added_mass_at(&poses, &placed)?;
+            (m, vec![], vec![], info)
+        } else if self.interaction {
             let motions: Vec<Vec<Motion>> = (0..n)
                 .map(|q| {
                     (0..placed.len())
@@ -263,33 +302,92 @@ impl ChainModel {
                         .collect()
                 })
                 .collect();
+            let second: Vec<Pair> = pairs
+                .iter()
+                .map(|&(a, b)| Pair {
+                    a,
+                    b,
+                    accel: (0..placed.len())
+                        .map(|k| Acceleration {
+                            at: poses.at[k],
+                            ddq: poses.dd_at[k][a * n + b],
+                            ddphi: 0.0,
+                        })
+                        .collect(),
+                })
+                .collect();
             added_mass_derivatives(
                 &placed,
                 &motions,
+                &second,
                 self.rho,
                 self.resolution,
                 self.tol,
                 Noun::Link,
             )?
         } else {
-            self.isolated_placed(&poses, true)?
+            self.isolated_placed(&poses, order)?
         };
         let d = 3 + n;
         let f = poses.fields();
         let mut value = self.chain.body_form(&poses);
         add_sandwich(&mut value, &f, &m, &f, d);
-        let mut out = Vec::with_capacity(n);
+        crate::error::require_finite_result("the chain's mass matrix", &value)?;
+        let df: Vec<Vec<f64>> = (0..dm.len()).map(|q| poses.fields_derivative(q)).collect();
+        let mut d1 = Vec::with_capacity(n);
         for (q, dmq) in dm.iter().enumerate() {
-            let df = poses.fields_derivative(q);
             let mut dq = self.chain.body_form_derivative(&poses, q);
-            add_sandwich(&mut dq, &df, &m, &f, d);
-            add_sandwich(&mut dq, &f, &m, &df, d);
+            add_sandwich(&mut dq, &df[q], &m, &f, d);
+            add_sandwich(&mut dq, &f, &m, &df[q], d);
             add_sandwich(&mut dq, &f, dmq, &f, d);
             crate::error::require_finite_result("the chain's mass matrix derivative", &dq)?;
-            out.push(dq);
+            d1.push(dq);
         }
-        crate::error::require_finite_result("the chain's mass matrix", &value)?;
-        Ok((value, out, info))
+        let mut d2 = vec![vec![]; if order >= 2 { n * n } else { 0 }];
+        if order >= 2 {
+            let series = PoseSeries::new(&self.chain, s);
+            for (&(a, b), dmab) in pairs.iter().zip(&dm2) {
+                let fab = self.chain.fields_second_derivative(&series, a, b);
+                let mut out = self.chain.body_form_second_derivative(&series, a, b);
+                let (fa, fb, ma, mb) = (&df[a], &df[b], &dm[a], &dm[b]);
+                for (l, mm, r) in [
+                    (&fab, &m, &f),
+                    (&f, &m, &fab),
+                    (fa, &m, fb),
+                    (fb, &m, fa),
+                    (fa, mb, &f),
+                    (&f, mb, fa),
+                    (fb, ma, &f),
+                    (&f, ma, fb),
+                    (&f, dmab, &f),
+                ] {
+                    add_sandwich(&mut out, l, mm, r, d);
+                }
+                crate::error::require_finite_result("the chain's second mass derivative", &out)?;
+                d2[b * n + a] = out.clone();
+                d2[a * n + b] = out;
+            }
+        }
+        Ok(FormJets {
+            value,
+            d1,
+            d2,
+            info,
+        })
+    }
+
+    /// `A(s)`, `M_r(s)^-1` and their exact shape derivatives to `order <= 2`
+    /// ([`RigidTaylor`]): what the curvature and the brackets of the control fields need.
+    pub fn rigid_taylor(&self, s: &[f64], order: usize) -> Result<RigidTaylor> {
+        let j = self.mass_form_jets(s, order)?;
+        let rows = |m: &[f64]| m[..3 * (3 + self.n_params())].to_vec();
+        let jets = RowJets {
+            d: 3 + self.n_params(),
+            value: rows(&j.value),
+            d1: j.d1.iter().map(|m| rows(m)).collect(),
+            d2: j.d2.iter().map(|m| rows(m)).collect(),
+        };
+        RigidTaylor::from_rows(&jets, self.n_params(), j.info)
     }
 
     /// The connection `A` (3 x n, row-major) and its derivatives `dA/ds_q`:
@@ -433,7 +531,18 @@ impl ChainModel {
     }
 }
 
-type IsolatedPlaced = (Vec<f64>, Vec<Vec<f64>>, SolverInfo);
+/// The full form of a chain and its exact derivatives ([`ChainModel::mass_form_jets`]).
+#[derive(Clone, Debug)]
+pub struct FormJets {
+    /// The form, row-major `(3 + n)^2`.
+    pub value: Vec<f64>,
+    /// Its derivative along each joint (empty at order 0).
+    pub d1: Vec<Vec<f64>>,
+    /// Its second derivatives at `a * n + b` (empty below order 2).
+    pub d2: Vec<Vec<f64>>,
+    /// What the exterior solve did.
+    pub info: SolverInfo,
+}
 
 /// `M v` for `M` row-major with `cols` columns (the links' velocities `F u`).
 fn mat_vec(m: &[f64], v: &[f64], cols: usize) -> Vec<f64> {
@@ -469,33 +578,46 @@ fn add_sandwich(out: &mut [f64], l: &[f64], m: &[f64], r: &[f64], d: usize) {
     }
 }
 
-/// The rate of [`to_link`] when `q` and `phi` change at `dq`, `dphi`.
-fn to_link_rate(q: Cx<f64>, phi: f64, dq: Cx<f64>, dphi: f64) -> [[f64; 3]; 3] {
-    let (sn, cs) = phi.sin_cos();
-    let (dsn, dcs) = (cs * dphi, -sn * dphi);
+/// The map `(v, omega) -> (u, w)` of [`to_link`] and its derivatives, from the corresponding
+/// derivative of `E = e^{-i phi}`, of `E i q` and of the constant corner: the columns are
+/// `E`, `E i` and `E i q` (real and imaginary rows), the last row `(0, 0, corner)`.
+fn link_map(e: Cx<f64>, eiq: Cx<f64>, corner: f64) -> [[f64; 3]; 3] {
+    let ei = e.mul_i();
     [
-        [
-            dcs,
-            dsn,
-            dcs * -q.im + cs * -dq.im + dsn * q.re + sn * dq.re,
-        ],
-        [
-            -dsn,
-            dcs,
-            -dsn * -q.im - sn * -dq.im + dcs * q.re + cs * dq.re,
-        ],
-        [0.0, 0.0, 0.0],
+        [e.re, ei.re, eiq.re],
+        [e.im, ei.im, eiq.im],
+        [0.0, 0.0, corner],
     ]
+}
+
+/// The rate of [`to_link`] when `q` and `phi` change at `dq`, `dphi`:
+/// `E_a = -i phi_a E`, `(E i q)_a = E_a i q + E i q_a`.
+fn to_link_rate(q: Cx<f64>, phi: f64, dq: Cx<f64>, dphi: f64) -> [[f64; 3]; 3] {
+    let e = Cx::cis(-phi);
+    let ea = e.mul_i().scale(-dphi);
+    link_map(ea, ea * q.mul_i() + e * dq.mul_i(), 0.0)
+}
+
+/// The second derivative of [`to_link`] along `a`, `b` with `(q_a, phi_a)`, `(q_b, phi_b)`,
+/// `q_ab` (and `phi_ab = 0`): `E_ab = -phi_a phi_b E`,
+/// `(E i q)_ab = E_ab i q + E_a i q_b + E_b i q_a + E i q_ab`.
+fn to_link_second(
+    q: Cx<f64>,
+    phi: f64,
+    (qa, pa): (Cx<f64>, f64),
+    (qb, pb): (Cx<f64>, f64),
+    qab: Cx<f64>,
+) -> [[f64; 3]; 3] {
+    let e = Cx::cis(-phi);
+    let (ea, eb) = (e.mul_i().scale(-pa), e.mul_i().scale(-pb));
+    let eab = e.scale(-pa * pb);
+    let eiq = eab * q.mul_i() + ea * qb.mul_i() + eb * qa.mul_i() + e * qab.mul_i();
+    link_map(eab, eiq, 0.0)
 }
 
 /// `T` with `(u, w)_link = T (v, omega)`: the motion `v + i omega x` seen at the link frame's
 /// origin `q`, in its axes rotated by `phi`: `u = e^{-i phi} (v + i omega q)`, `w = omega`.
 fn to_link(q: Cx<f64>, phi: f64) -> [[f64; 3]; 3] {
-    let (sn, cs) = phi.sin_cos();
-    // R^T = [[cs, sn], [-sn, cs]]; i q = (-q_y, q_x)
-    [
-        [cs, sn, cs * -q.im + sn * q.re],
-        [-sn, cs, -sn * -q.im + cs * q.re],
-        [0.0, 0.0, 1.0],
-    ]
+    let e = Cx::cis(-phi);
+    link_map(e, e * q.mul_i(), 1.0)
 }

@@ -186,6 +186,36 @@ impl Chain {
         Ok((array(py, (3, n), a)?, array(py, (n, 3, n), da.concat())?))
     }
 
+    /// Exact second derivatives of the connection `d2A[k, l] = d^2 A / d s_k d s_l`
+    /// (n, n, 3, n).
+    fn connection_second_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let d2 = detach(py, || self.inner.rigid_taylor(&s, 2))?.d2a;
+        let flat = d2
+            .iter()
+            .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
+            .collect();
+        array(py, (n, n, 3, n), flat)
+    }
+
+    /// The full mass form's exact second derivatives (n, n, d, d), `d = 3 + n`.
+    fn mass_form_second_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = vec1(&s);
+        let n = self.inner.n_params();
+        let d = 3 + n;
+        let j = detach(py, || self.inner.mass_form_jets(&s, 2))?;
+        array(py, (n, n, d, d), j.d2.concat())
+    }
+
     /// The full mass form (d, d) and its exact derivatives (n, d, d), `d = 3 + n`.
     fn mass_form_derivatives<'py>(
         &self,

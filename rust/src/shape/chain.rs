@@ -295,7 +295,13 @@ impl Chain {
             let v = poses.d_at[k][j] + rc.mul_i().scale(w);
             jac[3 + j] = [v.re, v.im, w];
         }
-        (jac, [l.mass, l.mass, l.curve.body_form(l.mass)[8]])
+        (jac, self.link_inertia(k))
+    }
+
+    /// `diag(m_k, m_k, I_k)`: link `k`'s mass and its moment of inertia about its centroid.
+    pub(super) fn link_inertia(&self, k: usize) -> [f64; 3] {
+        let l = &self.links[k];
+        [l.mass, l.mass, l.curve.body_form(l.mass)[8]]
     }
 
     /// `dJ_k / ds_q` (the angular rates are linear in the joint rates: their rows vanish).
@@ -316,7 +322,7 @@ impl Chain {
 }
 
 /// `out[a][b] += sum_r l[a][r] w[r] r[b][r]` (row-major `d x d`, `d = l.len()`).
-fn add_weighted_gram(out: &mut [f64], l: &[[f64; 3]], w: &[f64; 3], r: &[[f64; 3]]) {
+pub(super) fn add_weighted_gram(out: &mut [f64], l: &[[f64; 3]], w: &[f64; 3], r: &[[f64; 3]]) {
     let d = l.len();
     for a in 0..d {
         for b in 0..d {

@@ -7,6 +7,7 @@
 //! parameter ([`BoundarySamples`]) — all a boundary-integral solver needs.
 
 pub mod chain;
+pub mod chain_series;
 pub mod conformal;
 pub mod curve;
 pub mod inverse;

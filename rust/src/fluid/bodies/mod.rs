@@ -24,7 +24,7 @@ use crate::limits::{MAX_NODES, MIN_BOUNDARY};
 use crate::memory;
 use crate::scalar::Cx;
 use crate::shape::{BoundarySamples, Curve};
-pub use derivative::Motion;
+pub use derivative::{Acceleration, Motion, Pair};
 pub use geometry::Noun;
 use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
 pub use placed::Placed;
@@ -66,24 +66,31 @@ pub fn added_mass_placed(
     Ok((parts.swap_remove(0), info))
 }
 
-/// [`added_mass_placed`] (no container) and its exact derivatives along the rigid motions
-/// `motions[q][k]` of the bodies ([`derivative`]); the estimate holds every derivative to the
-/// tolerance too (each relative to its own largest entry).
+/// [`added_mass_placed`] (no container), its exact derivatives along the rigid motions
+/// `motions[q][k]` of the bodies and its second derivatives along each of `pairs`
+/// ([`derivative`]); the estimate holds every derivative to the tolerance too (each relative to
+/// its own largest entry).
 pub fn added_mass_derivatives(
     bodies: &[Placed<'_>],
     motions: &[Vec<Motion>],
+    pairs: &[Pair],
     rho: f64,
     res: Resolution,
     tol: f64,
     noun: Noun,
-) -> Result<(Vec<f64>, Vec<Vec<f64>>, SolverInfo)> {
+) -> Result<AddedMassJets> {
     let (mut parts, info) = adaptive(bodies, None, res, tol, noun, |c| {
-        let (v, d) = derivative::form_derivatives(c, rho, motions)?;
-        Ok(std::iter::once(v).chain(d).collect())
+        let (v, d, d2) = derivative::form_derivatives(c, rho, motions, pairs)?;
+        Ok(std::iter::once(v).chain(d).chain(d2).collect())
     })?;
+    let second = parts.split_off(1 + motions.len());
     let value = parts.remove(0);
-    Ok((value, parts, info))
+    Ok((value, parts, second, info))
 }
+
+/// The added mass, its first derivatives and its second derivatives along the pairs asked for,
+/// with what the solve did ([`added_mass_derivatives`]).
+pub type AddedMassJets = (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>, SolverInfo);
 
 /// `(F_x, F_y, tau)` of the fluid on each of the bodies placed (no container) while they move
 /// by `m` ([`pressure`]), at the resolution the estimate accepts: the `3K` values are compared

@@ -141,8 +141,8 @@ fn derivatives_under_rigid_motions_agree_with_differences() {
         },
     ]];
     let res = Resolution::Fixed(256);
-    let (m, dm, _) =
-        added_mass_derivatives(&place(0.0), &motion, 1.0, res, 1e-12, Noun::Body).unwrap();
+    let (m, dm, _, _) =
+        added_mass_derivatives(&place(0.0), &motion, &[], 1.0, res, 1e-12, Noun::Body).unwrap();
     let mut fd = vec![0.0; m.len()];
     for (k, w) in [(-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0)] {
         let h = 1e-3;
@@ -157,4 +157,136 @@ fn derivatives_under_rigid_motions_agree_with_differences() {
         .zip(&dm[0])
         .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
     assert!(scale > 0.1 && err < 1e-10 * scale, "{err} {scale}");
+}
+
+#[test]
+fn second_derivatives_along_a_curved_path_agree_with_differences_of_the_first() {
+    // three ellipses; bodies 1 and 2 move along a path curved in (h1, h2), so that q_ab != 0 and
+    // the angles' rates multiply: every term of the second derivative is exercised
+    let ell = |a: f64, b: f64| -> Curve {
+        let pts: Vec<Cx<f64>> = (0..16)
+            .map(|j| Cx::cis(2.0 * PI * j as f64 / 16.0))
+            .map(|z| Cx::new(a * z.re, b * z.im))
+            .collect();
+        Curve::new(&pts, false).unwrap()
+    };
+    let curves = [ell(0.8, 0.3), ell(0.6, 0.2), ell(0.5, 0.25)];
+    // pose of body k at h: q_k(h), phi_k(h) (phi linear in h, q quadratic)
+    type Pose = (Cx<f64>, f64, [Cx<f64>; 2], [f64; 2], [Cx<f64>; 4]);
+    let pose = |k: usize, h: [f64; 2]| -> Pose {
+        let (c0, ca, cb, caa, cab, cbb) = match k {
+            0 => (
+                Cx::zero(),
+                Cx::zero(),
+                Cx::zero(),
+                Cx::zero(),
+                Cx::zero(),
+                Cx::zero(),
+            ),
+            1 => (
+                Cx::new(1.9, 0.4),
+                Cx::new(0.3, -0.2),
+                Cx::new(0.1, 0.25),
+                Cx::new(0.2, 0.1),
+                Cx::new(-0.15, 0.3),
+                Cx::new(0.05, -0.2),
+            ),
+            _ => (
+                Cx::new(-0.6, 1.5),
+                Cx::new(-0.1, 0.2),
+                Cx::new(0.3, 0.0),
+                Cx::new(0.0, -0.1),
+                Cx::new(0.2, 0.1),
+                Cx::new(0.1, 0.1),
+            ),
+        };
+        let (w0, wa, wb) = match k {
+            0 => (0.0, 0.0, 0.0),
+            1 => (0.5, 0.7, -0.4),
+            _ => (-0.3, 0.2, 0.6),
+        };
+        let q = c0
+            + ca.scale(h[0])
+            + cb.scale(h[1])
+            + caa.scale(0.5 * h[0] * h[0])
+            + cab.scale(h[0] * h[1])
+            + cbb.scale(0.5 * h[1] * h[1]);
+        let qa = ca + caa.scale(h[0]) + cab.scale(h[1]);
+        let qb = cb + cab.scale(h[0]) + cbb.scale(h[1]);
+        (
+            q,
+            w0 + wa * h[0] + wb * h[1],
+            [qa, qb],
+            [wa, wb],
+            [caa, cab, cab, cbb],
+        )
+    };
+    let res = Resolution::Fixed(192);
+    let eval = |h: [f64; 2], second: bool| {
+        let poses: Vec<Pose> = (0..3).map(|k| pose(k, h)).collect();
+        let placed: Vec<Placed<'_>> = (0..3)
+            .map(|k| Placed {
+                curve: &curves[k],
+                at: poses[k].0,
+                angle: poses[k].1,
+            })
+            .collect();
+        let motions: Vec<Vec<Motion>> = (0..2)
+            .map(|a| {
+                poses
+                    .iter()
+                    .map(|p| Motion {
+                        v: p.2[a] - p.0.mul_i().scale(p.3[a]),
+                        w: p.3[a],
+                    })
+                    .collect()
+            })
+            .collect();
+        let pairs: Vec<Pair> = if second {
+            [(0, 0), (0, 1), (1, 1)]
+                .iter()
+                .map(|&(a, b)| Pair {
+                    a,
+                    b,
+                    accel: poses
+                        .iter()
+                        .map(|p| Acceleration {
+                            at: p.0,
+                            ddq: p.4[2 * a + b],
+                            ddphi: 0.0,
+                        })
+                        .collect(),
+                })
+                .collect()
+        } else {
+            vec![]
+        };
+        let (_, d1, d2, _) =
+            added_mass_derivatives(&placed, &motions, &pairs, 1.0, res, 1e-12, Noun::Body).unwrap();
+        (d1, d2)
+    };
+    let (_, d2) = eval([0.0, 0.0], true);
+    let h = 1e-3;
+    for (pi, &(a, b)) in [(0, 0), (0, 1), (1, 1)].iter().enumerate() {
+        // fourth-order differences along b of the exact first derivative along a
+        let mut fd = vec![0.0; d2[pi].len()];
+        for (m, w) in [(-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0)] {
+            let mut at = [0.0; 2];
+            at[b] = m * h;
+            let (d1, _) = eval(at, false);
+            for (f, v) in fd.iter_mut().zip(&d1[a]) {
+                *f += w * v / (12.0 * h);
+            }
+        }
+        let scale = d2[pi].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = fd
+            .iter()
+            .zip(&d2[pi])
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        // measured: 4e-12, 5e-13, 5e-13 relative (the differences' own error)
+        assert!(
+            scale > 0.01 && err < 1e-10 * scale,
+            "({a}, {b}): {err:.2e} of {scale:.2e}"
+        );
+    }
 }

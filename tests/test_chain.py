@@ -234,6 +234,9 @@ def test_chain_brackets_at_depth_one_and_the_rank(interaction: bool) -> None:
     assert r.rank == 3  # g1, g2, [g1, g2] on (d, theta, s): rank 3 of 5 at depth 1
     # depth 2 (the second derivatives of A) spans the whole state: controllable
     assert control.lie_rank(sw, q, depth=2, impulse="zero").rank == 5
+    box = ([-1, -1, -3, -1, -1], [1, 1, 3, 1, 1])
+    scan = control.rank_scan(sw, 5, *box, depth=2, impulse="zero", progress=False)
+    assert isinstance(scan, control.ScanResult) and scan.ranks.min() == 5
     with pytest.raises(swimrs.InputError, match="depth|order"):
         control.lie_rank(sw, q, depth=3, impulse="zero")
 
@@ -376,8 +379,24 @@ def test_a_chain_path_and_animation_draw_every_link(tmp_path) -> None:  # type: 
     assert lines  # each outline drawn holds the three links, separated by nan
     tr.animate(tmp_path / "chain.gif", frames=4)
     assert (tmp_path / "chain.gif").stat().st_size > 1000
-    with pytest.raises(swimrs.InputError, match="chain"):
+    with pytest.raises(swimrs.InputError, match="interaction=True"):
         tr.animate(tmp_path / "x.gif", fluid="speed", frames=2)
+
+
+def test_an_interacting_chain_animates_with_the_fluid_between_its_links(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from PIL import Image
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=True)
+    tr = sw.simulate(gaits.Circle((0, 1), 0.6, 2 * np.pi, 2), 1.0, t_eval=[0.0, 0.5, 1.0])
+    out = tr.animate(tmp_path / "f.gif", frames=3, fluid="speed", grid=24)
+    with Image.open(out) as im:
+        assert im.n_frames == 3
+    with pytest.raises(swimrs.InputError, match="pressure.*link_forces"):
+        tr.animate(tmp_path / "p.gif", frames=3, fluid="pressure")
+    assert not (tmp_path / "p.gif").exists()
 
 
 @pytest.mark.parametrize("interaction", [False, True])
@@ -488,3 +507,33 @@ def test_the_field_around_an_interacting_chain_meets_every_links_normal_velocity
     off = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), interaction=False)
     with pytest.raises(swimrs.InputError, match="isolated"):
         off.fluid_velocity(off.simulate(g, 1.0, t_eval=[0.5]), 0.5, [5.0 + 0j])
+
+
+def test_chains_of_links_that_are_not_ellipses() -> None:
+    # an egg-shaped and a peanut-shaped link: the scallop theorem for the two-link chain with
+    # and without interaction, and the exact second derivatives of a three-link chain of them
+    # against differences of the exact first ones
+    t = 2 * np.pi * np.arange(64) / 64
+    egg = swimrs.CurveShape(
+        0.5 * np.cos(t) + 0.04 * np.cos(2 * t) + 1j * (0.08 * np.sin(t) + 0.02 * np.sin(2 * t))
+    )
+    pea = swimrs.CurveShape(0.45 * np.cos(t) + 1j * (0.1 - 0.04 * np.cos(2 * t)) * np.sin(t))
+    two = swimrs.ChainShape([egg, pea], [(-0.56, 0.56), (-0.5, 0.5)])
+    g = gaits.Fourier(2 * np.pi, mean=[0.3], cos=[[0.6], [0.2]], sin=[[0.1], [-0.3]])
+    for interaction in (False, True):
+        sw = swimrs.Swimmer(two, fluid_density=RHO, interaction=interaction)
+        tr = sw.simulate(g, 2 * np.pi, rtol=1e-12, atol=1e-14)
+        # measured 2026-12-25: 3e-15 and 2e-15
+        assert np.abs(tr.pose[-1]).max() < 1e-12, tr.pose[-1]
+        assert np.abs(tr.pose).max() > 1e-2
+    three = swimrs.ChainShape([egg, pea, egg], [(-0.56, 0.56), (-0.5, 0.5), (-0.56, 0.56)])
+    sw = swimrs.Swimmer(three, fluid_density=RHO, interaction=True)
+    s, h = np.array([0.4, -0.3]), 1e-3
+    d2 = sw.connection_derivatives(s, order=2)
+    for q in range(2):
+        e = np.zeros(2)
+        e[q] = h
+        c = [sw.connection_derivatives(s + k * e) for k in (-2, -1, 1, 2)]
+        fd = (c[0] - 8 * c[1] + 8 * c[2] - c[3]) / (12 * h)
+        # measured 2026-12-25: 2.1e-12 and 1.4e-12 relative
+        assert np.abs(fd - d2[:, q]).max() < 1e-10 * np.abs(d2).max()

@@ -154,6 +154,8 @@ def animate(
         The lab-frame flow at each frame (:mod:`swimrs.fluid`): streamlines of the velocity,
         or the pressure or the speed in colour (one colour scale for all frames, labelled)
         with the streamlines over it. Needs ``model``, the swimmer that simulated ``traj``.
+        Around an articulated chain (``interaction=True``): the speed and the streamlines
+        (:meth:`swimrs.ChainSwimmer.fluid_velocity`); its pressure field is not available.
     model : swimrs.Swimmer, optional
         Default: ``traj.model``, where the trajectory records its model.
     grid : int
@@ -269,11 +271,19 @@ def build(
     if shape is None and model is not None:
         # a chain draws all its links (ChainSwimmer.outline_shape)
         shape = getattr(model, "outline_shape", None) or getattr(model, "shape", None)
-    if kind is not None and hasattr(model, "outline_shape"):
-        raise _arrays.InputError(
-            f"fluid={kind!r}: the fluid around an articulated chain is not available yet; "
-            "animate without fluid="
-        )
+    chain = hasattr(model, "outline_shape")
+    if kind is not None and chain:
+        if kind == "pressure":
+            raise _arrays.InputError(
+                "fluid='pressure': the pressure field around an articulated chain is not "
+                "available (the pressure force on each link is: ChainSwimmer.link_forces); "
+                "use fluid='speed' or 'streamlines'"
+            )
+        if not getattr(model, "interaction", False):
+            raise _arrays.InputError(
+                f"fluid={kind!r}: isolated links (interaction=False) have no one fluid to draw; "
+                "use a Swimmer with interaction=True"
+            )
     if not isinstance(shape, Shape):
         raise _arrays.InputError(
             f"shape must be the swimmer's shape family (model.shape), got {_arrays.describe(shape)}"
@@ -318,7 +328,11 @@ def build(
     if kind is not None:
         ng = _ranges.integer(grid, "grid")
         gx, gy, pts = field_grid(lo, hi, ng)
-        fields = flow_frames(model, traj, idx, kind, pts, (len(gy), len(gx)))
+        size = (len(gy), len(gx))
+        if chain:
+            fields = chain_frames(model, traj, idx, kind, pts, size)
+        else:
+            fields = flow_frames(model, traj, idx, kind, pts, size)
         if kind in ("speed", "pressure"):
             vals = np.array([f[0] for f in fields])
             if kind == "pressure":
@@ -329,12 +343,14 @@ def build(
             mesh = ax.pcolormesh(gx, gy, vals[0], shading="gouraud", **norm_kw)
             fig.colorbar(mesh, ax=ax, label=LABELS[kind])
         stream: list[Any] = []
-    fill = None
+    fills: list[Any] = []
     if kind is not None:
         from matplotlib.patches import Polygon
 
-        fill = Polygon(np.zeros((3, 2)), closed=True, color="0.85", zorder=3)
-        ax.add_patch(fill)
+        # one patch per closed piece of the outline (a chain's links are separated by NaN)
+        for _ in pieces(outline[0]):
+            fills.append(Polygon(np.zeros((3, 2)), closed=True, color="0.85", zorder=3))
+            ax.add_patch(fills[-1])
     if goal is not None:
         tip = goal[:2] + 0.3 * reach * np.array([np.cos(goal[2]), np.sin(goal[2])])
         ax.plot(*goal[:2], "x", color="crimson", ms=10, mew=2, zorder=6, label="target")
@@ -351,8 +367,8 @@ def build(
         w = x0 + 1j * y0 + np.exp(1j * th) * outline[f]
         w = np.append(w, w[0])
         body.set_data(w.real, w.imag)
-        if fill is not None:
-            fill.set_xy(np.column_stack([w.real, w.imag]))
+        for fill, piece in zip(fills, pieces(w), strict=False):
+            fill.set_xy(np.column_stack([piece.real, piece.imag]))
         tip = x0 + 1j * y0 + np.exp(1j * th) * 0.3 * reach
         head.set_data([x0, tip.real], [y0, tip.imag])
         if draw_trail:
@@ -378,6 +394,44 @@ def build(
         fig, draw, frames=len(idx), blit=False, interval=1000.0 / rate
     )
     return fig, anim
+
+
+def pieces(w: Any) -> list[Any]:
+    """The closed pieces of an outline: the runs of finite points between NaN separators."""
+    finite = np.isfinite(w)
+    edges = np.flatnonzero(np.diff(np.r_[0, finite.astype(int), 0]))
+    return [w[a:b] for a, b in zip(edges[::2], edges[1::2], strict=True) if b - a >= 3]
+
+
+def fill_inside(val: Any, passes: int = 200) -> Any:
+    """A 2-D field with its NaN cells (inside the bodies) filled from their finite
+    neighbours, pass by pass, so that smooth shading does not bleed into the fluid; the
+    bodies are drawn over them."""
+    out = np.array(val, dtype=float)
+    for _ in range(passes):
+        bad = ~np.isfinite(out)
+        if not bad.any():
+            break
+        pad = np.pad(out, 1, constant_values=np.nan)
+        near = np.stack([pad[:-2, 1:-1], pad[2:, 1:-1], pad[1:-1, :-2], pad[1:-1, 2:]])
+        count = np.isfinite(near).sum(0)
+        total = np.where(np.isfinite(near), near, 0.0).sum(0)
+        grow = bad & (count > 0)
+        out[grow] = total[grow] / count[grow]
+    return out
+
+
+def chain_frames(
+    model: Any, traj: Trajectory, idx: Any, kind: str, pts: Any, shape: tuple[int, int]
+) -> list[tuple[Any, Any]]:
+    """Per frame: the speed (or None) and the lab velocity on the grid around an interacting
+    chain (:meth:`swimrs.ChainSwimmer.fluid_velocity`, all frames in one call)."""
+    vel = np.asarray(model.fluid_velocity(traj, traj.t[idx], pts, "lab"))
+    out = []
+    for v in vel:
+        grid = v.reshape(shape)
+        out.append((fill_inside(np.abs(grid)) if kind == "speed" else None, grid))
+    return out
 
 
 def flow_frames(

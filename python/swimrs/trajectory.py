@@ -197,13 +197,16 @@ class Trajectory:
         fps: int = 20,
         fluid: str | None = None,
         model: Model | None = None,
+        grid: int = 64,
     ) -> Path:
         """An animated GIF (or MP4 with ffmpeg) of the body along the motion, with the fluid
         around it (``fluid="streamlines" | "pressure" | "speed"``, which needs ``model``, the
-        swimmer that simulated it): see :func:`swimrs.plotting.animate` (``shape`` is the
-        swimmer's family, ``model.shape``)."""
+        swimmer that simulated it, on ``grid`` field points across): see
+        :func:`swimrs.plotting.animate` (``shape`` is the swimmer's family, ``model.shape``)."""
 
-        out: Path = animate(self, shape, path, frames=frames, fps=fps, fluid=fluid, model=model)
+        out: Path = animate(
+            self, shape, path, frames=frames, fps=fps, fluid=fluid, model=model, grid=grid
+        )
         return out
 
     def _require_times(self, what: str) -> None:

@@ -394,9 +394,9 @@ def test_an_interacting_chain_animates_with_the_fluid_between_its_links(tmp_path
     out = tr.animate(tmp_path / "f.gif", frames=3, fluid="speed", grid=24)
     with Image.open(out) as im:
         assert im.n_frames == 3
-    with pytest.raises(swimrs.InputError, match="pressure.*link_forces"):
-        tr.animate(tmp_path / "p.gif", frames=3, fluid="pressure")
-    assert not (tmp_path / "p.gif").exists()
+    out = tr.animate(tmp_path / "p.gif", frames=2, fluid="pressure", grid=16)
+    with Image.open(out) as im:
+        assert im.n_frames == 2
 
 
 @pytest.mark.parametrize("interaction", [False, True])
@@ -537,3 +537,42 @@ def test_chains_of_links_that_are_not_ellipses() -> None:
         fd = (c[0] - 8 * c[1] + 8 * c[2] - c[3]) / (12 * h)
         # measured 2026-12-25: 2.1e-12 and 1.4e-12 relative
         assert np.abs(fd - d2[:, q]).max() < 1e-10 * np.abs(d2).max()
+
+
+def test_the_flow_around_an_interacting_chain_obeys_its_own_calculus() -> None:
+    # potential and stream function against the velocity (fourth-order differences in space),
+    # and the pressure's d phi / dt at fixed lab points against differences in time of the
+    # potential along the dense output: three independent checks of one Cauchy-sum field
+    from swimrs import fluid
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=True)
+    g = gaits.Circle((0, 1), 0.6, 2 * np.pi, 2)
+    tr = sw.simulate(
+        g, 1.0, t_eval=[0.0, 0.5, 1.0], impulse=(0.02, -0.01, 0.01), rtol=1e-12, atol=1e-14
+    )
+    pts = np.array([1.3 + 0.6j, -0.4 - 0.5j, 0.2 + 0.35j, 2.5 - 1.0j])
+    u = fluid.fluid_velocity(sw, tr, 0.5, pts)
+    p = fluid.pressure(sw, tr, 0.5, pts)
+    h = 1e-3
+    steps = np.array([-2.0, -1.0, 1.0, 2.0])
+    weights = np.array([1.0, -8.0, 8.0, -1.0]) / (12 * h)
+    phi_t = weights @ fluid.fluid_potential(sw, tr, 0.5 + h * steps, pts)
+    want = -p / RHO - 0.5 * np.abs(u) ** 2  # Bernoulli, p = 0 at infinity
+    # measured 2026-12-25: 2.3e-11 relative
+    assert np.abs(phi_t - want).max() < 1e-9 * np.abs(want).max()
+    for f, grad in (
+        (fluid.fluid_potential, lambda fx, fy: fx + 1j * fy),  # u + i v = phi_x + i phi_y
+        (fluid.stream_function, lambda fx, fy: fy - 1j * fx),  # u = psi_y, v = -psi_x
+    ):
+        fx = sum(w * f(sw, tr, 0.5, pts + k * h) for k, w in zip(steps, weights, strict=True))
+        fy = sum(w * f(sw, tr, 0.5, pts + 1j * k * h) for k, w in zip(steps, weights, strict=True))
+        assert np.abs(grad(fx, fy) - u).max() < 1e-9 * np.abs(u).max()
+    # inside a link: NaN; the lab and body frames agree on a scalar
+    inside = sw.poses(tr.shape[1])[0][1]
+    d1, d2, th = tr.pose[1]
+    lab = complex(d1, d2) + np.exp(1j * th) * inside
+    assert np.isnan(fluid.pressure(sw, tr, 0.5, [lab])[0])
+    body = (pts - complex(d1, d2)) / np.exp(1j * th)
+    assert np.allclose(fluid.pressure(sw, tr, 0.5, body, frame="body"), p, rtol=0, atol=1e-14)
+    with pytest.raises(swimrs.InputError, match="link_forces"):
+        fluid.pressure(sw, tr, 0.5)

@@ -154,8 +154,8 @@ def animate(
         The lab-frame flow at each frame (:mod:`swimrs.fluid`): streamlines of the velocity,
         or the pressure or the speed in colour (one colour scale for all frames, labelled)
         with the streamlines over it. Needs ``model``, the swimmer that simulated ``traj``.
-        Around an articulated chain (``interaction=True``): the speed and the streamlines
-        (:meth:`swimrs.ChainSwimmer.fluid_velocity`); its pressure field is not available.
+        Around an articulated chain (``interaction=True``) the same three, from
+        :func:`swimrs.fluid.fluid_velocity` and :func:`swimrs.fluid.pressure`.
     model : swimrs.Swimmer, optional
         Default: ``traj.model``, where the trajectory records its model.
     grid : int
@@ -273,12 +273,6 @@ def build(
         shape = getattr(model, "outline_shape", None) or getattr(model, "shape", None)
     chain = hasattr(model, "outline_shape")
     if kind is not None and chain:
-        if kind == "pressure":
-            raise _arrays.InputError(
-                "fluid='pressure': the pressure field around an articulated chain is not "
-                "available (the pressure force on each link is: ChainSwimmer.link_forces); "
-                "use fluid='speed' or 'streamlines'"
-            )
         if not getattr(model, "interaction", False):
             raise _arrays.InputError(
                 f"fluid={kind!r}: isolated links (interaction=False) have no one fluid to draw; "
@@ -424,13 +418,21 @@ def fill_inside(val: Any, passes: int = 200) -> Any:
 def chain_frames(
     model: Any, traj: Trajectory, idx: Any, kind: str, pts: Any, shape: tuple[int, int]
 ) -> list[tuple[Any, Any]]:
-    """Per frame: the speed (or None) and the lab velocity on the grid around an interacting
-    chain (:meth:`swimrs.ChainSwimmer.fluid_velocity`, all frames in one call)."""
-    vel = np.asarray(model.fluid_velocity(traj, traj.t[idx], pts, "lab"))
+    """Per frame: the speed or the pressure (or None) and the lab velocity on the grid around
+    an interacting chain (:meth:`swimrs.ChainSwimmer.fluid_velocity` and
+    :meth:`swimrs.ChainSwimmer.fluid_pressure`, all frames in one call each)."""
+    times = traj.t[idx]
+    vel = np.asarray(model.fluid_velocity(traj, times, pts, "lab"))
+    p = np.asarray(model.fluid_pressure(traj, times, pts, "lab")) if kind == "pressure" else None
     out = []
-    for v in vel:
+    for f, v in enumerate(vel):
         grid = v.reshape(shape)
-        out.append((fill_inside(np.abs(grid)) if kind == "speed" else None, grid))
+        val = None
+        if kind == "speed":
+            val = fill_inside(np.abs(grid))
+        elif p is not None:
+            val = fill_inside(p[f].reshape(shape))
+        out.append((val, grid))
     return out
 
 

@@ -326,6 +326,24 @@ class ChainSwimmer(Model):
         comparing them on half and a quarter of the nodes."""
         return fluid.fluid_velocity(self, traj, t, points, frame, gait)
 
+    def fluid_pressure(
+        self,
+        traj: Trajectory,
+        t: ArrayLike,
+        points: ArrayLike,
+        frame: str = "lab",
+        gait: GaitLike | None = None,
+    ) -> NDArray[np.float64]:
+        """Pressure at field points around the chain (interaction only), zero at infinity:
+        (P,) for a scalar ``t``, (k, P) for an array; ``points`` in ``frame``; ``NaN`` inside a
+        link. ``p = -rho (d phi / dt + |u|^2 / 2)``, with ``d phi / dt`` at the fixed lab points
+        a sum of one Cauchy integral per link of its exact boundary values (see
+        :func:`swimrs.fluid.pressure`), held to 1e-10."""
+        out: NDArray[np.float64] = np.asarray(
+            fluid.pressure(self, traj, t, points, frame, gait), dtype=np.float64
+        )
+        return out
+
     def link_forces(
         self,
         traj: Trajectory,

@@ -258,6 +258,32 @@ def _chain_velocity(
     return out[0] if scalar else np.array(out)
 
 
+def _chain_scalar(
+    model: Any, chain: Any, traj: Any, t: Any, points: Any, frame: Any, gait: Any, which: int
+) -> _F:
+    """The potential (``which=1``), stream function (2) or pressure (3) at points around an
+    interacting chain: ``W = phi + i psi`` and ``dW/dt`` at the fixed lab points as sums of one
+    Cauchy integral per link (``rust/src/fluid/bodies/pressure.rs``; zero at infinity),
+    ``p = -rho (d phi / dt + |u|^2 / 2)``, held to 1e-10 (compared on half and a quarter of
+    the nodes)."""
+    body = _arrays.choice(frame, "frame", FRAMES) == "body"
+    p = _arrays.points(points)
+    if not np.all(np.isfinite(p)):
+        raise _arrays.InputError("points must be finite")
+    insts, scalar = _instants(traj, t)
+    _arrays.check_output(len(p) * len(insts), f"the field at {len(p)} points")
+    out = []
+    for inst in insts:
+        k = _kinematics(model, traj, inst, gait)
+        d1, d2, th = k.pose
+        x = p if body else np.asarray((p - complex(d1, d2)) / np.exp(1j * th), np.complex128)
+        u = np.concatenate([k.xi, k.s_dot])
+        du = np.concatenate([k.xi_dot, k.s_ddot])
+        flow = chain.fluid_flow(k.s, u, du, x, 1e-10)
+        out.append(np.asarray(flow[which], dtype=np.float64))
+    return out[0] if scalar else np.array(out)
+
+
 def fluid_potential(
     model: Model,
     traj: Trajectory,
@@ -278,7 +304,12 @@ def fluid_potential(
     ...                  t_eval=[0.0, 0.5, 1.0])
     >>> fluid.fluid_potential(sw, tr, 0.5, [3.0 + 0j, 0.0 + 0j]).shape  # NaN inside the body
     (2,)
+
+    Around an interacting chain: the potential of the links' motion, zero at infinity.
     """
+    chain = _chain_core(model)
+    if chain is not None:
+        return _chain_scalar(model, chain, traj, t, points, frame, gait, 1)
     return np.asarray(
         _each(model, traj, t, lambda f: f.potential(points, frame), gait, values=_size(points, 1)),
         dtype=float,
@@ -305,7 +336,12 @@ def stream_function(
     ...                  t_eval=[0.0, 0.5, 1.0])
     >>> fluid.stream_function(sw, tr, 0.5, [3.0 + 0j]).shape
     (1,)
+
+    Around an interacting chain: the stream function with the gauge zero at infinity.
     """
+    chain = _chain_core(model)
+    if chain is not None:
+        return _chain_scalar(model, chain, traj, t, points, frame, gait, 2)
     out = _each(
         model, traj, t, lambda f: f.stream_function(points, frame), gait, values=_size(points, 1)
     )
@@ -335,7 +371,18 @@ def pressure(
     >>> nodes, p = fluid.pressure(sw, tr, 0.5)
     >>> nodes.shape == p.shape
     True
+
+    Around an interacting chain: the pressure at points (zero at infinity); the pressure on
+    the links is in :func:`link_forces`, and ``points=None`` is refused.
     """
+    chain = _chain_core(model)
+    if chain is not None:
+        if points is None:
+            raise _arrays.InputError(
+                "pressure(points=None): a chain has no one boundary; give points, or use "
+                "link_forces for the pressure force on each link"
+            )
+        return _chain_scalar(model, chain, traj, t, points, frame, gait, 3)
     if points is None:
         pairs: BoundaryPressure | list[BoundaryPressure] = _each(
             model,

@@ -16,8 +16,8 @@ use crate::fluid::bodies::geometry::{approaches, check_disjoint};
 use crate::fluid::bodies::pressure::BodiesMotion;
 use crate::fluid::bodies::refine::nearest;
 use crate::fluid::bodies::{
-    added_mass, added_mass_derivatives, added_mass_placed, body_field_placed, body_forces_placed,
-    Acceleration, AddedMassJets, Motion, Noun, Pair, Placed,
+    added_mass, added_mass_derivatives, added_mass_placed, body_field_placed, body_flow_placed,
+    body_forces_placed, Acceleration, AddedMassJets, BodyFlow, Motion, Noun, Pair, Placed,
 };
 use crate::fluid::implicit::RowJets;
 use crate::fluid::resolution::{check_tol, Resolution, SolverInfo};
@@ -443,37 +443,8 @@ impl ChainModel {
         tol: f64,
     ) -> Result<(Vec<f64>, SolverInfo)> {
         let (poses, placed) = self.placed(s)?;
-        let (n, k_links) = (self.n_params(), placed.len());
-        let d = 3 + n;
-        crate::error::require_len("u", u, d)?;
-        crate::error::require_len("du", du, d)?;
-        let s_dot = &u[3..];
-        let f = poses.fields();
-        let times = |m: &[f64], v: &[f64]| mat_vec(m, v, d);
-        let w = times(&f, u);
-        let mut dw = times(&f, du);
-        for (q, sq) in s_dot.iter().enumerate() {
-            for (a, b) in dw.iter_mut().zip(times(&poses.fields_derivative(q), u)) {
-                *a += sq * b;
-            }
-        }
-        let rate: Vec<Motion> = (0..k_links)
-            .map(|k| {
-                s_dot.iter().enumerate().fold(
-                    Motion {
-                        v: Cx::real(0.0),
-                        w: 0.0,
-                    },
-                    |acc, (q, sq)| {
-                        let (v, w) = poses.motion(k, q);
-                        Motion {
-                            v: acc.v + v.scale(*sq),
-                            w: acc.w + w * sq,
-                        }
-                    },
-                )
-            })
-            .collect();
+        let k_links = placed.len();
+        let BodiesMotion { w, dw, rate } = links_motion(&poses, u, du)?;
         let solve = |bodies: &[Placed<'_>], range: std::ops::Range<usize>| {
             let m = BodiesMotion {
                 w: w[3 * range.start..3 * range.end].to_vec(),
@@ -524,6 +495,47 @@ impl ChainModel {
         body_field_placed(&placed, &w, points, self.resolution, tol, Noun::Link)
     }
 
+    /// The flow at `points` (body frame) around the interacting links at `s` moving with
+    /// `u = (xi, s')` and accelerating with `du = (xi', s'')`: the velocity `u + i v` (body-frame
+    /// components), the potential and the stream function (zero at infinity) and the pressure
+    /// `p = -rho (d phi / dt + |u|^2 / 2)` at the fixed lab points (zero at infinity), each
+    /// `NaN` inside a link ([`crate::fluid::bodies::body_flow_placed`]).
+    pub fn flow(
+        &self,
+        s: &[f64],
+        u: &[f64],
+        du: &[f64],
+        points: &[Cx<f64>],
+        tol: f64,
+    ) -> Result<(BodyFlow, Vec<f64>, SolverInfo)> {
+        if !self.interaction {
+            return Err(Error::Input(
+                "the isolated-link model (interaction=False) gives each link its own fluid: \
+                 there is no one field around the chain; use interaction=True"
+                    .into(),
+            ));
+        }
+        let (poses, placed) = self.placed(s)?;
+        let m = links_motion(&poses, u, du)?;
+        let (flow, info) = body_flow_placed(
+            &placed,
+            &m.w,
+            Some((&m.dw, &m.rate)),
+            points,
+            self.resolution,
+            tol,
+            Noun::Link,
+        )?;
+        let rate = flow.potential_rate.as_deref().unwrap_or(&[]);
+        let pressure = flow
+            .velocity
+            .iter()
+            .zip(rate)
+            .map(|(v, r)| -self.rho * (r + 0.5 * v.norm_sqr()))
+            .collect();
+        Ok((flow, pressure, info))
+    }
+
     /// `M_r` and `N` at `s`, factored once.
     pub fn rigid(&self, s: &[f64]) -> Result<Rigid> {
         let (full, info) = self.mass_form(s)?;
@@ -542,6 +554,45 @@ pub struct FormJets {
     pub d2: Vec<Vec<f64>>,
     /// What the exterior solve did.
     pub info: SolverInfo,
+}
+
+/// The links' rigid velocities `w = F u`, their rates `w' = F du + F' u` and the rates of
+/// their poses relative to the frame, at poses moving with `u = (xi, s')`, `du = (xi', s'')`.
+fn links_motion(poses: &Poses, u: &[f64], du: &[f64]) -> Result<BodiesMotion> {
+    let n = poses.d_angle.first().map_or(0, |v| v.len());
+    let d = 3 + n;
+    crate::error::require_len("u", u, d)?;
+    crate::error::require_len("du", du, d)?;
+    crate::error::require_finite("u", u)?;
+    crate::error::require_finite("du", du)?;
+    let s_dot = &u[3..];
+    let f = poses.fields();
+    let times = |m: &[f64], v: &[f64]| mat_vec(m, v, d);
+    let w = times(&f, u);
+    let mut dw = times(&f, du);
+    for (q, sq) in s_dot.iter().enumerate() {
+        for (a, b) in dw.iter_mut().zip(times(&poses.fields_derivative(q), u)) {
+            *a += sq * b;
+        }
+    }
+    let rate: Vec<Motion> = (0..poses.at.len())
+        .map(|k| {
+            s_dot.iter().enumerate().fold(
+                Motion {
+                    v: Cx::real(0.0),
+                    w: 0.0,
+                },
+                |acc, (q, sq)| {
+                    let (v, w) = poses.motion(k, q);
+                    Motion {
+                        v: acc.v + v.scale(*sq),
+                        w: acc.w + w * sq,
+                    }
+                },
+            )
+        })
+        .collect();
+    Ok(BodiesMotion { w, dw, rate })
 }
 
 /// `M v` for `M` row-major with `cols` columns (the links' velocities `F u`).

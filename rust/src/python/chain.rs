@@ -29,6 +29,15 @@ type Forces<'py> = ([f64; 3], Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyDict>);
 
 type Poses<'py> = (Bound<'py, PyArray1<Complex64>>, Bound<'py, PyArray1<f64>>);
 
+/// Velocity, potential, stream function, pressure at points, and the solve's report.
+type FlowArrays<'py> = (
+    Bound<'py, PyArray1<Complex64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyDict>,
+);
+
 /// Two arrays: a value and its derivatives.
 type Pair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
 
@@ -342,6 +351,31 @@ impl Chain {
         let x = points(&pts);
         let (v, info) = detach(py, || self.inner.field(&s, &u, &x, tol))?;
         Ok((complex_array(py, &v), info_dict(py, &info)?))
+    }
+
+    /// The flow at `points` (body frame) around the links at `s` moving with `u = (xi, s')`,
+    /// `du = (xi', s'')`: velocity (P,) complex (body-frame components), potential, stream
+    /// function and pressure (P,) each (`NaN` inside a link), and what the solve did.
+    fn fluid_flow<'py>(
+        &self,
+        py: Python<'py>,
+        s: PyReadonlyArray1<'py, f64>,
+        u: PyReadonlyArray1<'py, f64>,
+        du: PyReadonlyArray1<'py, f64>,
+        pts: PyReadonlyArray1<'py, Complex64>,
+        tol: f64,
+    ) -> PyResult<FlowArrays<'py>> {
+        let (s, u, du) = (vec1(&s), vec1(&u), vec1(&du));
+        let x = points(&pts);
+        let (flow, pressure, info) = detach(py, || self.inner.flow(&s, &u, &du, &x, tol))?;
+        let np = x.len();
+        Ok((
+            complex_array(py, &flow.velocity),
+            array(py, (np,), flow.potential)?,
+            array(py, (np,), flow.stream)?,
+            array(py, (np,), pressure)?,
+            info_dict(py, &info)?,
+        ))
     }
 
     /// The links' poses in the body frame at `s`: frame origins (K,) complex, angles (K,).

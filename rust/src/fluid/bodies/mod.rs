@@ -111,8 +111,7 @@ pub fn body_forces_placed(
 
 /// The fluid velocity `u + i v` at `points` (frame components; `NaN` inside a body) around the
 /// bodies placed (no container) moving with the velocities `w` ([`pressure::body_field`]), at
-/// the resolution the estimate accepts: the values at the points compared with those on half
-/// (and a quarter) of the nodes, relative to the largest of them.
+/// the resolution the estimate accepts ([`body_flow_placed`]).
 pub fn body_field_placed(
     bodies: &[Placed<'_>],
     w: &[f64],
@@ -121,21 +120,62 @@ pub fn body_field_placed(
     tol: f64,
     noun: Noun,
 ) -> Result<(Vec<Cx<f64>>, SolverInfo)> {
+    let (flow, info) = body_flow_placed(bodies, w, None, points, res, tol, noun)?;
+    Ok((flow.velocity, info))
+}
+
+/// The flow at points around moving bodies ([`body_flow_placed`]); `NaN` inside a body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyFlow {
+    /// `u + i v`, frame components.
+    pub velocity: Vec<Cx<f64>>,
+    /// The potential `phi` (zero at infinity).
+    pub potential: Vec<f64>,
+    /// The stream function `psi` (zero at infinity).
+    pub stream: Vec<f64>,
+    /// `d phi / dt` at the fixed lab points, when the rates were given.
+    pub potential_rate: Option<Vec<f64>>,
+}
+
+/// The velocity, potential, stream function and (given the rates `(w', m)` of
+/// [`pressure::BodiesMotion`]) `d phi / dt` at `points` around the bodies placed (no
+/// container) moving with the velocities `w` ([`pressure::body_field`]), at the resolution the
+/// estimate accepts: every part at the points compared with its values on half (and a quarter)
+/// of the nodes, relative to its largest value.
+pub fn body_flow_placed(
+    bodies: &[Placed<'_>],
+    w: &[f64],
+    rates: Option<(&[f64], &[Motion])>,
+    points: &[Cx<f64>],
+    res: Resolution,
+    tol: f64,
+    noun: Noun,
+) -> Result<(BodyFlow, SolverInfo)> {
     let (parts, info) = adaptive(bodies, None, res, tol, noun, |c| {
-        pressure::body_field(c, w, points)
+        pressure::body_field(c, w, rates, points)
     })?;
-    let field = parts[0]
-        .chunks_exact(2)
-        .zip(&parts[1])
-        .map(|(v, &inside)| {
-            if inside != 0.0 {
+    let inside = |p: usize| parts[1][p] != 0.0;
+    let real = |k: usize| -> Vec<f64> {
+        (0..points.len())
+            .map(|p| if inside(p) { f64::NAN } else { parts[k][p] })
+            .collect()
+    };
+    let velocity = (0..points.len())
+        .map(|p| {
+            if inside(p) {
                 Cx::new(f64::NAN, f64::NAN)
             } else {
-                Cx::new(v[0], v[1])
+                Cx::new(parts[0][2 * p], parts[0][2 * p + 1])
             }
         })
         .collect();
-    Ok((field, info))
+    let flow = BodyFlow {
+        velocity,
+        potential: real(2),
+        stream: real(3),
+        potential_rate: rates.map(|_| real(4)),
+    };
+    Ok((flow, info))
 }
 
 /// The adaptive resolution shared by the solves: `eval` gives the parts (the matrix, its

@@ -119,81 +119,160 @@ fn boundary_potential(
 }
 
 /// The fluid velocity `u + i v` (frame components) at `points` while the bodies move with the
-/// velocities `w` (`3K`), as two parts for the resolution's comparison: the values
-/// `(re, im)` per point (zero inside a body) and a mask (1 inside a body, else 0). A point
-/// within `1e-13` of the curve's size from a node takes the boundary value there.
-pub fn body_field(parts: &[Component], w: &[f64], points: &[Cx<f64>]) -> Result<Vec<Vec<f64>>> {
+/// velocities `w` (`3K`), as parts for the resolution's comparison: the values `(re, im)` per
+/// point (zero inside a body), a mask (1 inside a body, else 0), the potential `phi` and the
+/// stream function `psi` (`W = phi + i psi`, `W(inf) = 0`) and, given the rates `(w', m)` of
+/// [`BodiesMotion`], `d phi / dt` at the fixed lab points. A point within `1e-13` of the
+/// curve's size from a node takes the boundary velocity there.
+///
+/// `W` is single-valued (zero circulation and flux), so it is a sum of one Cauchy integral per
+/// body like `W'`, of its boundary values `phi + i int (U.n) ds`; the unknown constant of the
+/// stream function on each body does not contribute outside it. At a fixed lab point
+/// `dW/dt` is analytic and decays too; on the boundary it is the rate riding with the node less
+/// `W' U` (`U` the node's velocity): `(d/dt) phi_b + i int (d/dt)(U.n) ds - W' U`.
+pub fn body_field(
+    parts: &[Component],
+    w: &[f64],
+    rates: Option<(&[f64], &[Motion])>,
+    points: &[Cx<f64>],
+) -> Result<Vec<Vec<f64>>> {
     if parts.iter().any(|p| p.wall) {
         return Err(Error::Input(
             "the field around bodies in a container is not provided".into(),
         ));
     }
     let nf = 3 * parts.len();
-    if w.len() != nf {
+    if w.len() != nf || rates.is_some_and(|(dw, m)| dw.len() != nf || m.len() != parts.len()) {
         return Err(Error::Input(format!(
-            "the velocities of {} bodies need 3 entries each, got {}",
+            "the velocities of {} bodies need 3 entries each (and as many rates), got {}",
             parts.len(),
             w.len()
         )));
     }
-    let (sys, _, psi) = factored(parts)?;
+    let (sys, lu, psi) = factored(parts)?;
+    let dpsi = rates.map(|(_, m)| potential_rate(&sys, &lu, &psi, m).0);
     let np = points.len();
-    let mut sum = vec![Cx::zero(); np];
+    let columns = if rates.is_some() { 3 } else { 2 };
+    let mut sum = vec![vec![Cx::zero(); np]; columns];
     let mut on_boundary: Vec<Option<Cx<f64>>> = vec![None; np];
     for f in 0..sys.bodies.len() {
         crate::cancel::check()?;
-        let nd = &sys.nodes[sys.bodies[f]];
-        let (_, phi_u) = boundary_potential(&sys, &psi, w, f);
+        let (o, nd) = (sys.offsets[sys.bodies[f]], &sys.nodes[sys.bodies[f]]);
+        let n = nd.b.len();
+        let (phi, phi_u) = boundary_potential(&sys, &psi, w, f);
         let (v, om) = (Cx::new(w[3 * f], w[3 * f + 1]), w[3 * f + 2]);
+        let ub: Vec<Cx<f64>> = nd.b.x.iter().map(|x| v + x.mul_i().scale(om)).collect();
         // u - i v on the boundary: conj(tau) (psi_tau + i psi_n)
-        let h: Vec<Cx<f64>> = (0..nd.b.len())
+        let h: Vec<Cx<f64>> = (0..n)
             .map(|j| {
                 let sp = nd.speed[j];
                 if sp == 0.0 {
                     return Cx::zero();
                 }
                 let tau = nd.b.dx[j].scale(1.0 / sp);
-                let pn = (v + nd.b.x[j].mul_i().scale(om)).dot(nd.normal[j]);
-                tau.conj() * Cx::new(phi_u[j] / sp, pn)
+                tau.conj() * Cx::new(phi_u[j] / sp, ub[j].dot(nd.normal[j]))
             })
             .collect();
+        // the stream function along the boundary: int (U.n) ds in the nodes' parameter
+        let flux: Vec<f64> = (0..n)
+            .map(|j| ub[j].dot(nd.normal[j]) * nd.speed[j])
+            .collect();
+        let stream = periodic_integral(&flux);
+        let mut data = vec![
+            h.clone(),
+            (0..n)
+                .map(|j| Cx::new(phi[j], stream[j]))
+                .collect::<Vec<_>>(),
+        ];
+        if let (Some((dw, m)), Some(dpsi)) = (rates, &dpsi) {
+            let at = |j: usize, x: &Mat<f64>, w: &[f64]| -> f64 {
+                (0..nf).map(|c| w[c] * x[(o + j, c)]).sum()
+            };
+            let (dv, dom, rel) = (Cx::new(dw[3 * f], dw[3 * f + 1]), dw[3 * f + 2], m[f]);
+            // (d/dt)(U.n) riding with the node: U' = v' + i w' x + i w x_rel', n' = i w_rel n
+            let dflux: Vec<f64> = (0..n)
+                .map(|j| {
+                    let (x, nrm) = (nd.b.x[j], nd.normal[j]);
+                    let x_rel = rel.v + x.mul_i().scale(rel.w);
+                    let du = dv + x.mul_i().scale(dom) + x_rel.mul_i().scale(om);
+                    (du.dot(nrm) + ub[j].dot(nrm.mul_i().scale(rel.w))) * nd.speed[j]
+                })
+                .collect();
+            let dstream = periodic_integral(&dflux);
+            data.push(
+                (0..n)
+                    .map(|j| {
+                        let rate = at(j, &psi, dw) + at(j, dpsi, w);
+                        Cx::new(rate, dstream[j]) - h[j] * ub[j]
+                    })
+                    .collect(),
+            );
+        }
         let size = nd.b.x.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1.0);
         // the curve and the data on at least FIELD_NODES nodes (their trigonometric
         // interpolants: no information added), so that a thin link's interior reference point
         // and the barycentric sums are resolved at every level of the estimate
         // FIELD_NODES <= MAX_BOUNDARY
-        let m = (2 * h.len())
+        let m = (2 * n)
             .next_power_of_two()
             .clamp(FIELD_NODES, crate::limits::MAX_BOUNDARY)
-            .max(h.len());
+            .max(n);
         let (xu, dxu) = (
             fourier::upsample(&nd.b.x, m),
             fourier::upsample(&nd.b.dx, m),
         );
         let inside = area_centroid(&xu);
-        let ex = Exterior::new(&xu, &dxu, &[fourier::upsample(&h, m)], inside)?;
-        let vals = ex.eval(points)?.swap_remove(0);
-        for (p, (acc, val)) in sum.iter_mut().zip(vals).enumerate() {
+        let up: Vec<Vec<Cx<f64>>> = data.iter().map(|d| fourier::upsample(d, m)).collect();
+        let ex = Exterior::new(&xu, &dxu, &up, inside)?;
+        let vals = ex.eval(points)?;
+        for (c, col) in vals.into_iter().enumerate() {
+            for (acc, val) in sum[c].iter_mut().zip(col) {
+                *acc += val - ex.h_inf[c];
+            }
+        }
+        for (p, ob) in on_boundary.iter_mut().enumerate() {
             let (j, d) = crate::shape::nearest_node(&nd.b.x, points[p]);
             if d <= 1e-13 * size {
-                on_boundary[p] = Some(h[j]);
+                *ob = Some(h[j]);
             }
-            *acc += val - ex.h_inf[0];
         }
     }
-    let mut values = vec![0.0; 2 * np];
-    let mut mask = vec![0.0; np];
+    let mut out = vec![
+        vec![0.0; 2 * np],
+        vec![0.0; np],
+        vec![0.0; np],
+        vec![0.0; np],
+    ];
+    if rates.is_some() {
+        out.push(vec![0.0; np]);
+    }
     for p in 0..np {
-        let z = on_boundary[p].unwrap_or(sum[p]);
-        if z.re.is_finite() && z.im.is_finite() {
+        let z = on_boundary[p].unwrap_or(sum[0][p]);
+        let potential = sum[1][p];
+        let rate = if rates.is_some() { sum[2][p].re } else { 0.0 };
+        let finite = [z.re, z.im, potential.re, potential.im, rate];
+        if finite.iter().all(|v| v.is_finite()) {
             // u + i v
-            values[2 * p] = z.re;
-            values[2 * p + 1] = -z.im;
+            out[0][2 * p] = z.re;
+            out[0][2 * p + 1] = -z.im;
+            out[2][p] = potential.re;
+            out[3][p] = potential.im;
+            if rates.is_some() {
+                out[4][p] = rate;
+            }
         } else {
-            mask[p] = 1.0;
+            out[1][p] = 1.0;
         }
     }
-    Ok(vec![values, mask])
+    Ok(out)
+}
+
+/// `int_0^sigma v` of real periodic samples whose mean is (to rounding) zero: the mean, the
+/// trapezoid rule's flux, is removed so that the integral is periodic.
+fn periodic_integral(v: &[f64]) -> Vec<f64> {
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let centred: Vec<f64> = v.iter().map(|x| x - mean).collect();
+    fourier::cumulative(&centred)
 }
 
 /// The area centroid of the polygon through `x` (the shoelace formula; inside a convex body,

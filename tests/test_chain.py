@@ -576,3 +576,29 @@ def test_the_flow_around_an_interacting_chain_obeys_its_own_calculus() -> None:
     assert np.allclose(fluid.pressure(sw, tr, 0.5, body, frame="body"), p, rtol=0, atol=1e-14)
     with pytest.raises(swimrs.InputError, match="link_forces"):
         fluid.pressure(sw, tr, 0.5)
+
+
+def test_the_flow_on_a_link_takes_the_boundary_values() -> None:
+    # a point on a link's curve: velocity, potential and pressure are the boundary values, the
+    # limits of the values just outside; the stream function (whose constant on each link is
+    # not computed) is NaN there
+    from swimrs import fluid
+
+    sw = swimrs.Swimmer(swimrs.ChainShape.ellipses(3), fluid_density=RHO, interaction=True)
+    tr = sw.simulate(gaits.Circle((0, 1), 0.6, 2 * np.pi, 2), 1.0, t_eval=[0.0, 0.5, 1.0])
+    s = tr.shape[1]
+    y = sw.boundaries(s, 64)[2][5]  # body frame, on link 2
+    at, angle = sw.poses(s)
+    # the outward normal of the ellipse at y, in the body frame
+    local = (y - at[2]) * np.exp(-1j * angle[2])
+    a, b = 0.5, 0.05
+    n = (local.real / a**2 + 1j * local.imag / b**2) * np.exp(1j * angle[2])
+    n /= abs(n)
+    pts = np.array([y, y + 1e-7 * n])
+    u = fluid.fluid_velocity(sw, tr, 0.5, pts, frame="body")
+    phi = fluid.fluid_potential(sw, tr, 0.5, pts, frame="body")
+    p = fluid.pressure(sw, tr, 0.5, pts, frame="body")
+    psi = fluid.stream_function(sw, tr, 0.5, pts, frame="body")
+    for v in (u, phi, p):
+        assert np.all(np.isfinite(v)) and abs(v[0] - v[1]) < 1e-5 * np.abs(v).max()
+    assert np.isnan(psi[0]) and np.isfinite(psi[1])

@@ -367,7 +367,8 @@ class ChainSwimmer(Model):
         The full form ``B + F^T M F`` is differentiated by the product rule: the kinematics
         analytically (the poses are sums of exponentials in the joint angles), the links' added
         mass ``M`` by implicit differentiation of the many-body solve, once or twice with its one
-        LU (or, for isolated links, from Lamb's matrices moved to the poses). Held to
+        LU (or, for isolated links, from each link's own added mass, solved once in its own
+        frame, moved to the poses). Held to
         ``solver_tol`` like the matrices: the estimate compares every derivative across
         resolutions too.
 

@@ -2,7 +2,7 @@
 //! and `M_r^-1` as input jets to second order (their exact first and second shape derivatives,
 //! [`crate::mass::chain::ChainModel::rigid_taylor`]), so brackets up to depth 2 are exact.
 
-use super::swimmer::{fields_tape, fill_taylor};
+use super::swimmer::{fields_tape, fill_taylor, jet_vars};
 use super::tape::Tape;
 use super::Source;
 use crate::error::{Error, Result};
@@ -56,14 +56,7 @@ impl Source for ChainFields {
         }
         let n = self.model.n_params();
         let t = self.model.rigid_taylor(&q[self.offset..], r)?;
-        let vars: Vec<usize> = (0..n)
-            .map(|l| {
-                self.tape
-                    .vars
-                    .binary_search(&(self.offset + l))
-                    .unwrap_or(0)
-            })
-            .collect();
+        let vars = jet_vars(&self.tape, self.offset, n);
         fill_taylor(&t, space, &vars, self.free, r, inputs);
         Ok(())
     }

@@ -139,14 +139,7 @@ impl SwimmerFields {
 impl SwimmerFields {
     /// The jet-variable index of each shape parameter.
     fn jet_vars(&self, n: usize) -> Vec<usize> {
-        (0..n)
-            .map(|l| {
-                self.tape
-                    .vars
-                    .binary_search(&(self.offset + l))
-                    .unwrap_or(0)
-            })
-            .collect()
+        jet_vars(&self.tape, self.offset, n)
     }
 
     /// The input jets to any order `r` from the multivariate jets of `A` and `M_r^-1`
@@ -264,6 +257,13 @@ impl SwimmerFields {
         let vars = self.jet_vars(self.model.n_params());
         fill_taylor(t, space, &vars, self.free, r, inputs);
     }
+}
+
+/// The tape's jet variables of the `n` shape parameters, which start at `offset` in the state.
+pub(crate) fn jet_vars(tape: &Tape, offset: usize, n: usize) -> Vec<usize> {
+    (0..n)
+        .map(|l| tape.vars.binary_search(&(offset + l)).unwrap_or(0))
+        .collect()
 }
 
 /// The input jets to order `r <= 2` of the fields' tape from the value and derivatives of `A`

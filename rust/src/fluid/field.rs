@@ -292,8 +292,7 @@ impl Exterior {
                 }
                 let (sg, y0, dy0) = self.nearest(p, jb);
                 let r = p - y0;
-                let scale = dy0.abs();
-                if r.abs() <= 1e-14 * scale.max(y0.abs()) {
+                if self.touches(r, y0, dy0) {
                     return Ok(self.coef_h.iter().map(|c| trig(c, sg)[0]).collect());
                 }
                 // outward normal of a counter-clockwise curve: -i x'
@@ -310,6 +309,32 @@ impl Exterior {
 
     /// A point of the fluid near the curve: Gauss–Legendre on the far panels, Helsing–Ojala on
     /// the near ones, the branch of the logarithms fixed by the winding number.
+    /// Whether `p - y0 = r` (`y0` the nearest curve point, `dy0` the tangent there) puts `p`
+    /// on the curve, where [`Self::eval`] returns the data's interpolant instead of the
+    /// integral.
+    fn touches(&self, r: Cx<f64>, y0: Cx<f64>, dy0: Cx<f64>) -> bool {
+        r.abs() <= 1e-14 * dy0.abs().max(y0.abs())
+    }
+
+    /// For each point, whether it lies on the curve ([`Self::eval`] returns the boundary
+    /// data's interpolant there, not `h_inf` plus the Cauchy integral).
+    pub fn on_curve(&self, points: &[Cx<f64>]) -> Vec<bool> {
+        points
+            .iter()
+            .map(|&p| {
+                if !(p.re.is_finite() && p.im.is_finite()) {
+                    return false;
+                }
+                let (jb, best) = nearest_node(&self.x, p);
+                if 2.0 * PI * best / self.dy[jb].abs() >= 40.0 {
+                    return false;
+                }
+                let (_, y0, dy0) = self.nearest(p, jb);
+                self.touches(p - y0, y0, dy0)
+            })
+            .collect()
+    }
+
     fn near(&self, p: Cx<f64>) -> Vec<Cx<f64>> {
         let nf = self.coef_h.len();
         let mut sum = vec![Cx::zero(); nf];

@@ -182,11 +182,7 @@ impl ChainModel {
         let d = 3 * k_links;
         let mut m = vec![0.0; d * d];
         let mut dm = vec![vec![0.0; d * d]; if order >= 1 { n } else { 0 }];
-        let pairs: Vec<(usize, usize)> = if order >= 2 {
-            (0..n).flat_map(|a| (a..n).map(move |b| (a, b))).collect()
-        } else {
-            vec![]
-        };
+        let pairs = upper_pairs(n, order);
         let mut dm2 = vec![vec![0.0; d * d]; pairs.len()];
         // link k's block: out[k, k] += L^T M_k^own R
         let sandwich =
@@ -283,11 +279,7 @@ impl ChainModel {
         }
         let (poses, placed) = self.placed(s)?;
         let n = self.n_params();
-        let pairs: Vec<(usize, usize)> = if order >= 2 {
-            (0..n).flat_map(|a| (a..n).map(move |b| (a, b))).collect()
-        } else {
-            vec![]
-        };
+        let pairs = upper_pairs(n, order);
         let (m, dm, dm2, info) = if order == 0 {
             let (m, info) = self.links_added_mass_at(&poses, &placed)?;
             (m, vec![], vec![], info)
@@ -479,13 +471,7 @@ impl ChainModel {
         points: &[Cx<f64>],
         tol: f64,
     ) -> Result<(Vec<Cx<f64>>, SolverInfo)> {
-        if !self.interaction {
-            return Err(Error::Input(
-                "the isolated-link model (interaction=False) gives each link its own fluid: \
-                 there is no one field around the chain; use interaction=True"
-                    .into(),
-            ));
-        }
+        self.one_fluid()?;
         let (poses, placed) = self.placed(s)?;
         let d = 3 + self.n_params();
         crate::error::require_len("u", u, d)?;
@@ -508,13 +494,7 @@ impl ChainModel {
         points: &[Cx<f64>],
         tol: f64,
     ) -> Result<(BodyFlow, Vec<f64>, SolverInfo)> {
-        if !self.interaction {
-            return Err(Error::Input(
-                "the isolated-link model (interaction=False) gives each link its own fluid: \
-                 there is no one field around the chain; use interaction=True"
-                    .into(),
-            ));
-        }
+        self.one_fluid()?;
         let (poses, placed) = self.placed(s)?;
         let m = links_motion(&poses, u, du)?;
         let (flow, info) = body_flow_placed(
@@ -526,7 +506,10 @@ impl ChainModel {
             tol,
             Noun::Link,
         )?;
-        let rate = flow.potential_rate.as_deref().unwrap_or(&[]);
+        let rate = flow
+            .potential_rate
+            .as_deref()
+            .ok_or_else(|| Error::Solver("the flow's potential rate was not computed".into()))?;
         let pressure = flow
             .velocity
             .iter()
@@ -534,6 +517,19 @@ impl ChainModel {
             .map(|(v, r)| -self.rho * (r + 0.5 * v.norm_sqr()))
             .collect();
         Ok((flow, pressure, info))
+    }
+
+    /// Fails unless the links share one fluid (`interaction`): the isolated-link model gives
+    /// each link its own, so there is no one field around the chain.
+    fn one_fluid(&self) -> Result<()> {
+        if self.interaction {
+            return Ok(());
+        }
+        Err(Error::Input(
+            "the isolated-link model (interaction=False) gives each link its own fluid: there \
+             is no one field around the chain; use interaction=True"
+                .into(),
+        ))
     }
 
     /// `M_r` and `N` at `s`, factored once.
@@ -554,6 +550,15 @@ pub struct FormJets {
     pub d2: Vec<Vec<f64>>,
     /// What the exterior solve did.
     pub info: SolverInfo,
+}
+
+/// The pairs of joints `a <= b` whose second derivatives `order` asks for (none below 2), in
+/// the order the solve and the isolated links both use.
+fn upper_pairs(n: usize, order: usize) -> Vec<(usize, usize)> {
+    if order < 2 {
+        return vec![];
+    }
+    (0..n).flat_map(|a| (a..n).map(move |b| (a, b))).collect()
 }
 
 /// The links' rigid velocities `w = F u`, their rates `w' = F du + F' u` and the rates of

@@ -17,8 +17,9 @@
 //! same factorisation.
 
 use super::system::{assemble, symmetrise, Assembled, Component, WHAT};
-use crate::error::{require_finite_result, Result};
+use crate::error::{require_finite_result, Error, Result};
 use crate::fluid::dense::{parallelism, Lu};
+use crate::memory;
 use crate::scalar::Cx;
 use faer::Mat;
 use std::f64::consts::PI;
@@ -67,11 +68,42 @@ pub fn form_derivatives(
     motions: &[Vec<Motion>],
     pairs: &[Pair],
 ) -> Result<FormJets> {
+    let k = parts.len();
+    if let Some(m) = motions.iter().find(|m| m.len() != k) {
+        return Err(Error::Input(format!(
+            "a motion of {k} components needs {k} rigid motions, got {}",
+            m.len()
+        )));
+    }
+    if let Some(p) = pairs
+        .iter()
+        .find(|p| p.a >= motions.len() || p.b >= motions.len() || p.accel.len() != k)
+    {
+        return Err(Error::Input(format!(
+            "a pair of directions ({}, {}) needs indices below {} and {k} accelerations, got {}",
+            p.a,
+            p.b,
+            motions.len(),
+            p.accel.len()
+        )));
+    }
     let (sys, lu, psi) = factored(parts)?;
     let nf = 3 * sys.bodies.len();
+    // the first rates are kept for the pairs: one (total x 3K) matrix per direction
+    let _mem = if pairs.is_empty() {
+        None
+    } else {
+        let total = psi.nrows();
+        let bytes = (motions.len() * total * nf + pairs.len() * nf * nf) * 8;
+        Some(memory::reserve(
+            "the many-body second derivatives",
+            total,
+            bytes,
+        )?)
+    };
     let mut value = sys.energy(&psi, &sys.data, rho);
     symmetrise(&mut value, nf);
-    let mut first = Vec::with_capacity(motions.len());
+    let mut first = Vec::with_capacity(if pairs.is_empty() { 0 } else { motions.len() });
     let mut out = Vec::with_capacity(motions.len());
     for motion in motions {
         crate::cancel::check()?;
@@ -81,7 +113,9 @@ pub fn form_derivatives(
         add(&mut dk, &sys.energy(&psi, &rates.ddata, rho));
         symmetrise(&mut dk, nf);
         out.push(dk);
-        first.push((rates, r));
+        if !pairs.is_empty() {
+            first.push((rates, r));
+        }
     }
     let mut second = Vec::with_capacity(pairs.len());
     for pair in pairs {

@@ -29,6 +29,7 @@ pub use geometry::Noun;
 use geometry::{approaches, check_disjoint, first_sizes, name, Approach};
 pub use placed::Placed;
 use refine::{Focus, Map};
+use std::cell::RefCell;
 use std::f64::consts::PI;
 use system::{reversed, Component};
 
@@ -131,7 +132,7 @@ pub struct BodyFlow {
     pub velocity: Vec<Cx<f64>>,
     /// The potential `phi` (zero at infinity).
     pub potential: Vec<f64>,
-    /// The stream function `psi` (zero at infinity).
+    /// The stream function `psi` (zero at infinity; `NaN` on a body's curve too).
     pub stream: Vec<f64>,
     /// `d phi / dt` at the fixed lab points, when the rates were given.
     pub potential_rate: Option<Vec<f64>>,
@@ -177,6 +178,9 @@ pub fn body_flow_placed(
     };
     Ok((flow, info))
 }
+
+/// One resolution's sizes (nodes per component) and the parts solved there.
+type Solved = (Vec<usize>, Vec<Vec<f64>>);
 
 /// The adaptive resolution shared by the solves: `eval` gives the parts (the matrix, its
 /// derivatives) on the components at one resolution; the estimate is the largest relative
@@ -251,7 +255,7 @@ fn adaptive(
                 .collect(),
         }
     };
-    let solve = |sizes: &[usize]| -> Result<Vec<Vec<f64>>> {
+    let solve_once = |sizes: &[usize]| -> Result<Vec<Vec<f64>>> {
         let parts: Vec<Component> = curves
             .iter()
             .zip(sizes.iter().copied())
@@ -267,6 +271,17 @@ fn adaptive(
             })
             .collect();
         eval(&parts)
+    };
+    // every level compares with half and a quarter of its nodes, which the levels below
+    // solved already when the ladder doubles: each set of sizes is solved once
+    let solved: RefCell<Vec<Solved>> = RefCell::new(Vec::new());
+    let solve = |sizes: &[usize]| -> Result<Vec<Vec<f64>>> {
+        if let Some((_, parts)) = solved.borrow().iter().find(|(s, _)| s == sizes) {
+            return Ok(parts.clone());
+        }
+        let parts = solve_once(sizes)?;
+        solved.borrow_mut().push((sizes.to_vec(), parts.clone()));
+        Ok(parts)
     };
     let d = 3 * bodies.len();
     let graded = curves.iter().any(|c| c.curve.corners() > 0);

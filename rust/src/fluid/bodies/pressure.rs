@@ -122,8 +122,9 @@ fn boundary_potential(
 /// velocities `w` (`3K`), as parts for the resolution's comparison: the values `(re, im)` per
 /// point (zero inside a body), a mask (1 inside a body, else 0), the potential `phi` and the
 /// stream function `psi` (`W = phi + i psi`, `W(inf) = 0`) and, given the rates `(w', m)` of
-/// [`BodiesMotion`], `d phi / dt` at the fixed lab points. A point within `1e-13` of the
-/// curve's size from a node takes the boundary velocity there.
+/// [`BodiesMotion`], `d phi / dt` at the fixed lab points. On a curve (or within `1e-13` of its
+/// size from a node) the values are the boundary data there; the stream function is unknown
+/// there (its constant on each body is not computed): `NaN`.
 ///
 /// `W` is single-valued (zero circulation and flux), so it is a sum of one Cauchy integral per
 /// body like `W'`, of its boundary values `phi + i int (U.n) ds`; the unknown constant of the
@@ -154,7 +155,7 @@ pub fn body_field(
     let np = points.len();
     let columns = if rates.is_some() { 3 } else { 2 };
     let mut sum = vec![vec![Cx::zero(); np]; columns];
-    let mut on_boundary: Vec<Option<Cx<f64>>> = vec![None; np];
+    let mut on_boundary: Vec<Option<Vec<Cx<f64>>>> = vec![None; np];
     for f in 0..sys.bodies.len() {
         crate::cancel::check()?;
         let (o, nd) = (sys.offsets[sys.bodies[f]], &sys.nodes[sys.bodies[f]]);
@@ -225,15 +226,19 @@ pub fn body_field(
         let up: Vec<Vec<Cx<f64>>> = data.iter().map(|d| fourier::upsample(d, m)).collect();
         let ex = Exterior::new(&xu, &dxu, &up, inside)?;
         let vals = ex.eval(points)?;
-        for (c, col) in vals.into_iter().enumerate() {
+        for (c, col) in vals.iter().enumerate() {
             for (acc, val) in sum[c].iter_mut().zip(col) {
-                *acc += val - ex.h_inf[c];
+                *acc += *val - ex.h_inf[c];
             }
         }
-        for (p, ob) in on_boundary.iter_mut().enumerate() {
+        // on this body's curve the values are the boundary data themselves (the whole field
+        // there, not this body's share of it): the velocity, potential and rate exactly; the
+        // stream function only up to the body's unknown constant
+        for (p, on) in ex.on_curve(points).into_iter().enumerate() {
             let (j, d) = crate::shape::nearest_node(&nd.b.x, points[p]);
-            if d <= 1e-13 * size {
-                *ob = Some(h[j]);
+            if on || d <= 1e-13 * size {
+                let at = |c: usize| if on { vals[c][p] } else { data[c][j] };
+                on_boundary[p] = Some((0..columns).map(at).collect());
             }
         }
     }
@@ -247,9 +252,12 @@ pub fn body_field(
         out.push(vec![0.0; np]);
     }
     for p in 0..np {
-        let z = on_boundary[p].unwrap_or(sum[0][p]);
-        let potential = sum[1][p];
-        let rate = if rates.is_some() { sum[2][p].re } else { 0.0 };
+        let here: Vec<Cx<f64>> = match &on_boundary[p] {
+            Some(b) => b.clone(),
+            None => sum.iter().map(|col| col[p]).collect(),
+        };
+        let (z, potential) = (here[0], here[1]);
+        let rate = if rates.is_some() { here[2].re } else { 0.0 };
         let finite = [z.re, z.im, potential.re, potential.im, rate];
         if finite.iter().all(|v| v.is_finite()) {
             // u + i v
@@ -259,6 +267,11 @@ pub fn body_field(
             out[3][p] = potential.im;
             if rates.is_some() {
                 out[4][p] = rate;
+            }
+            if on_boundary[p].is_some() {
+                // on a curve the stream function is not known: NaN, which the resolution's
+                // comparison passes over
+                out[3][p] = f64::NAN;
             }
         } else {
             out[1][p] = 1.0;

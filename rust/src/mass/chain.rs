@@ -245,13 +245,8 @@ impl ChainModel {
 
     /// The full kinetic-energy form (row-major `(3 + n)^2`), body plus fluid, at `s`.
     pub fn mass_form(&self, s: &[f64]) -> Result<(Vec<f64>, SolverInfo)> {
-        let (poses, placed) = self.placed(s)?;
-        let (m, info) = self.links_added_mass_at(&poses, &placed)?;
-        let f = poses.fields();
-        let mut out = self.chain.body_form(&poses);
-        add_sandwich(&mut out, &f, &m, &f, 3 + self.n_params());
-        crate::error::require_finite_result("the chain's mass matrix", &out)?;
-        Ok((out, info))
+        let j = self.mass_form_jets(s, 0)?;
+        Ok((j.value, j.info))
     }
 
     /// The full form at `s` and its exact derivatives along each joint angle (`F^T M F` by the

@@ -1,6 +1,6 @@
 //! `_core.Chain`: an articulated swimmer (rigid links, revolute joints) in the fluid.
 
-use super::convert::{array, complex_array, points, shape_rows, vec1};
+use super::convert::{array, complex_array, points, row_major, shape_rows, vec1};
 use super::runner::{detach, run_rows};
 use super::shape::make_curve;
 use super::swimmer::{info_dict, resolution};
@@ -205,11 +205,7 @@ impl Chain {
         let s = vec1(&s);
         let n = self.inner.n_params();
         let d2 = detach(py, || self.inner.rigid_taylor(&s, 2))?.d2a;
-        let flat = d2
-            .iter()
-            .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
-            .collect();
-        array(py, (n, n, 3, n), flat)
+        array(py, (n, n, 3, n), row_major(&d2))
     }
 
     /// The full mass form's exact second derivatives (n, n, d, d), `d = 3 + n`.

@@ -38,6 +38,16 @@ pub fn complex_array<'py>(py: Python<'py>, v: &[Cx<f64>]) -> Bound<'py, PyArray1
     PyArray1::from_vec(py, v.iter().map(|c| Complex64::new(c.re, c.im)).collect())
 }
 
+/// Matrices flattened one after another, each row-major (for a NumPy array of them).
+pub fn row_major(ms: &[nalgebra::DMatrix<f64>]) -> Vec<f64> {
+    ms.iter()
+        .flat_map(|m| {
+            let c = m.ncols();
+            (0..m.len()).map(move |k| m[(k / c, k % c)])
+        })
+        .collect()
+}
+
 /// A flat row-major vector as an n-dimensional NumPy array of `shape`.
 pub fn array<'py, D: IntoDimension>(
     py: Python<'py>,

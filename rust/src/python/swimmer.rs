@@ -1,7 +1,7 @@
 //! `_core.Swimmer` and `_core.added_mass`.
 
 use super::convert::{
-    array, complex_array, complex_rows, points, real_rows, rows2, shape_rows, vec1,
+    array, complex_array, complex_rows, points, real_rows, row_major, rows2, shape_rows, vec1,
 };
 use super::runner::{detach, run_rows};
 use super::shape::Shape;
@@ -289,11 +289,7 @@ impl Swimmer {
         crate::api::error::require_len("shape parameter s", &s, n)?;
         let t = detach(py, || mass::rigid_taylor(&self.inner, &s, 1))?;
         let (a, da) = (t.a, t.da);
-        let flat_a = (0..3 * n).map(|k| a[(k / n, k % n)]).collect();
-        let flat_da = da
-            .iter()
-            .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
-            .collect();
+        let (flat_a, flat_da) = (row_major(std::slice::from_ref(&a)), row_major(&da));
         Ok((array(py, (3, n), flat_a)?, array(py, (n, 3, n), flat_da)?))
     }
 
@@ -307,11 +303,7 @@ impl Swimmer {
         let n = self.inner.n_params();
         crate::api::error::require_len("shape parameter s", &s, n)?;
         let d2 = detach(py, || mass::rigid_taylor(&self.inner, &s, 2))?.d2a;
-        let flat = d2
-            .iter()
-            .flat_map(|m| (0..3 * n).map(move |k| m[(k / n, k % n)]))
-            .collect();
-        array(py, (n, n, 3, n), flat)
+        array(py, (n, n, 3, n), row_major(&d2))
     }
 
     /// Exact connection derivatives for a batch (k, n): order 1 gives (k, n, 3, n), order 2

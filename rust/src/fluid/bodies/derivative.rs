@@ -16,7 +16,7 @@
 //! ([`Acceleration`]; `A psi_ab = -(S g)_ab - A_a psi_b - A_b psi_a - A_ab psi`), with the
 //! same factorisation.
 
-use super::system::{assemble, symmetrise, Assembled, Component, WHAT};
+use super::system::{assemble, own_block, symmetrise, Assembled, Component, WHAT};
 use crate::error::{require_finite_result, Error, Result};
 use crate::fluid::dense::{parallelism, Lu};
 use crate::memory;
@@ -108,7 +108,7 @@ pub fn form_derivatives(
     for motion in motions {
         crate::cancel::check()?;
         let rates = Rates::new(&sys, motion);
-        let r = rate_solve(&sys, &lu, &psi, &rates);
+        let r = rate_solve(&sys, &lu, &psi, &rates)?;
         let mut dk = sys.energy(&r, &sys.data, rho);
         add(&mut dk, &sys.energy(&psi, &rates.ddata, rho));
         symmetrise(&mut dk, nf);
@@ -175,10 +175,10 @@ pub(in crate::fluid) fn potential_rate(
     lu: &Lu,
     psi: &Mat<f64>,
     motion: &[Motion],
-) -> (Mat<f64>, Vec<Vec<Vec<f64>>>) {
+) -> Result<(Mat<f64>, Data)> {
     let rates = Rates::new(sys, motion);
-    let r = rate_solve(sys, lu, psi, &rates);
-    (r, rates.ddata)
+    let r = rate_solve(sys, lu, psi, &rates)?;
+    Ok((r, rates.ddata))
 }
 
 /// Every component's node velocities `u = v + i w x`, normal rates `dn = i w n` and rigid
@@ -246,49 +246,66 @@ fn rigid_data_rate(
 }
 
 /// `dpsi` with `A dpsi = d(rhs) - dA psi`, `rhs = -S g`, under the rates.
-fn rate_solve(sys: &Assembled<'_>, lu: &Lu, psi: &Mat<f64>, rates: &Rates) -> Mat<f64> {
-    let total = psi.nrows();
-    let nf = 3 * sys.bodies.len();
+fn rate_solve(sys: &Assembled<'_>, lu: &Lu, psi: &Mat<f64>, rates: &Rates) -> Result<Mat<f64>> {
     let Rates { u, dn, ddata } = rates;
+    let mut r = rate_rhs(sys, ddata, |ka, kb, i, field, acc, srow| {
+        let (pa, pb) = (&sys.nodes[ka], &sys.nodes[kb]);
+        let (ob, c) = (sys.offsets[kb], pb.w / (2.0 * PI));
+        let (xi, ui) = (pa.b.x[i], u[ka][i]);
+        for j in 0..pb.b.len() {
+            let d = xi - pb.b.x[j];
+            let dd = ui - u[kb][j];
+            let r2 = d.norm_sqr();
+            let (dnj, ddot) = (d.dot(pb.normal[j]), d.dot(dd));
+            let da = -c
+                * pb.speed[j]
+                * ((dd.dot(pb.normal[j]) + d.dot(dn[kb][j])) / r2 - 2.0 * dnj * ddot / (r2 * r2));
+            for (p, acc) in acc.iter_mut().enumerate() {
+                *acc += da * psi[(ob + j, p)];
+            }
+            if let Some(f) = field {
+                let s = -pb.w * r2.ln() / (4.0 * PI) * pb.speed[j];
+                let ds = -pb.w * pb.speed[j] * ddot / (2.0 * PI * r2);
+                for (q, srow) in srow.iter_mut().enumerate() {
+                    *srow += ds * sys.data[f][q][j] + s * ddata[f][q][j];
+                }
+            }
+        }
+    })?;
+    lu.solve(&mut r);
+    Ok(r)
+}
+
+/// The right-hand side `r` (every node, one column per field) of a rate solve: each body's own
+/// (motion-invariant) block gives `-S_kk g'` (`g'` = `ddata`), and for each row `i` of a
+/// component `ka` and each other component `kb`, `row(ka, kb, i, field, acc, srow)` sums that
+/// row of the block into `acc` (subtracted from every field's column) and `srow` (subtracted
+/// from the columns of `kb`'s own fields; `field` is `kb`'s body index, if it is a body). A
+/// cancellation check every 64 rows.
+fn rate_rhs(
+    sys: &Assembled<'_>,
+    ddata: &Data,
+    mut row: impl FnMut(usize, usize, usize, Option<usize>, &mut [f64], &mut [f64; 3]),
+) -> Result<Mat<f64>> {
+    let total: usize = sys.nodes.iter().map(|nd| nd.b.len()).sum();
+    let nf = 3 * sys.bodies.len();
     let mut r = Mat::<f64>::zeros(total, nf);
+    let mut acc = vec![0.0; nf];
     for (ka, pa) in sys.nodes.iter().enumerate() {
         let oa = sys.offsets[ka];
         let na = pa.b.len();
         if let Some(f) = sys.bodies.iter().position(|&k| k == ka) {
-            // the own block: S fixed, the data moves
             own_block(&mut r, &sys.self_sl[ka], oa, na, f, &ddata[f]);
         }
-        for (kb, pb) in sys.nodes.iter().enumerate() {
-            if kb == ka {
-                continue;
-            }
-            let (ob, nb) = (sys.offsets[kb], pb.b.len());
-            let c = pb.w / (2.0 * PI);
+        for kb in (0..sys.nodes.len()).filter(|&kb| kb != ka) {
             let field = sys.bodies.iter().position(|&k| k == kb);
             for i in 0..na {
-                let (xi, ui) = (pa.b.x[i], u[ka][i]);
-                let mut acc = vec![0.0; nf];
-                let mut srow = [0.0; 3];
-                for j in 0..nb {
-                    let d = xi - pb.b.x[j];
-                    let dd = ui - u[kb][j];
-                    let r2 = d.norm_sqr();
-                    let (dnj, ddot) = (d.dot(pb.normal[j]), d.dot(dd));
-                    let da = -c
-                        * pb.speed[j]
-                        * ((dd.dot(pb.normal[j]) + d.dot(dn[kb][j])) / r2
-                            - 2.0 * dnj * ddot / (r2 * r2));
-                    for (p, acc) in acc.iter_mut().enumerate() {
-                        *acc += da * psi[(ob + j, p)];
-                    }
-                    if let Some(f) = field {
-                        let s = -pb.w * r2.ln() / (4.0 * PI) * pb.speed[j];
-                        let ds = -pb.w * pb.speed[j] * ddot / (2.0 * PI * r2);
-                        for (q, srow) in srow.iter_mut().enumerate() {
-                            *srow += ds * sys.data[f][q][j] + s * ddata[f][q][j];
-                        }
-                    }
+                if i % 64 == 0 {
+                    crate::cancel::check()?;
                 }
+                acc.fill(0.0);
+                let mut srow = [0.0; 3];
+                row(ka, kb, i, field, &mut acc, &mut srow);
                 for (p, acc) in acc.iter().enumerate() {
                     r[(oa + i, p)] -= acc;
                 }
@@ -300,18 +317,7 @@ fn rate_solve(sys: &Assembled<'_>, lu: &Lu, psi: &Mat<f64>, rates: &Rates) -> Ma
             }
         }
     }
-    lu.solve(&mut r);
-    r
-}
-
-/// `r[own rows, field f] -= S_kk g` for a body's own (motion-invariant) single-layer block.
-fn own_block(r: &mut Mat<f64>, sl: &[f64], oa: usize, na: usize, f: usize, g: &[Vec<f64>]) {
-    for (q, g) in g.iter().enumerate() {
-        for i in 0..na {
-            let s: f64 = (0..na).map(|j| sl[i * na + j] * g[j]).sum();
-            r[(oa + i, 3 * f + q)] -= s;
-        }
-    }
+    Ok(r)
 }
 
 /// The second rate `psi_ab` along the pair and the data's `g_ab`, from the factored system:
@@ -327,8 +333,6 @@ fn second_rate(
     (rb, pb, mb): (&Rates, &Mat<f64>, &[Motion]),
     accel: &[Acceleration],
 ) -> Result<(Mat<f64>, Data)> {
-    let total = psi.nrows();
-    let nf = 3 * sys.bodies.len();
     // x_ab and n_ab of every node
     let factor: Vec<Cx<f64>> = accel
         .iter()
@@ -366,76 +370,46 @@ fn second_rate(
             rigid_data_rate(&nd.b.x, &nd.normal, &nab[k], &xab[k], Some(cross))
         })
         .collect();
-    let mut r = Mat::<f64>::zeros(total, nf);
-    for (ka, qa) in sys.nodes.iter().enumerate() {
-        let oa = sys.offsets[ka];
-        let na = qa.b.len();
-        if let Some(f) = sys.bodies.iter().position(|&k| k == ka) {
-            own_block(&mut r, &sys.self_sl[ka], oa, na, f, &ddata[f]);
-        }
-        for (kb, qb) in sys.nodes.iter().enumerate() {
-            if kb == ka {
-                continue;
+    let mut r = rate_rhs(sys, &ddata, |ka, kb, i, field, acc, srow| {
+        let (qa, qb) = (&sys.nodes[ka], &sys.nodes[kb]);
+        let (ob, c) = (sys.offsets[kb], qb.w / (2.0 * PI));
+        for j in 0..qb.b.len() {
+            let d = qa.b.x[i] - qb.b.x[j];
+            let da = ra.u[ka][i] - ra.u[kb][j];
+            let db = rb.u[ka][i] - rb.u[kb][j];
+            let dab = xab[ka][i] - xab[kb][j];
+            let (n, na_, nb_, nab_) = (qb.normal[j], ra.dn[kb][j], rb.dn[kb][j], nab[kb][j]);
+            let p = d.dot(n);
+            let p_a = da.dot(n) + d.dot(na_);
+            let p_b = db.dot(n) + d.dot(nb_);
+            let p_ab = dab.dot(n) + da.dot(nb_) + db.dot(na_) + d.dot(nab_);
+            let q = d.norm_sqr();
+            let (q_a, q_b) = (2.0 * d.dot(da), 2.0 * d.dot(db));
+            let q_ab = 2.0 * (da.dot(db) + d.dot(dab));
+            let (q2, q3) = (q * q, q * q * q);
+            let k = -c * qb.speed[j];
+            let a_a = k * (p_a / q - p * q_a / q2);
+            let a_b = k * (p_b / q - p * q_b / q2);
+            let a_ab = k
+                * (p_ab / q - (p_a * q_b + p_b * q_a) / q2 - p * q_ab / q2
+                    + 2.0 * p * q_a * q_b / q3);
+            for (p, acc) in acc.iter_mut().enumerate() {
+                *acc += a_a * pb[(ob + j, p)] + a_b * pa[(ob + j, p)] + a_ab * psi[(ob + j, p)];
             }
-            let (ob, nb) = (sys.offsets[kb], qb.b.len());
-            let c = qb.w / (2.0 * PI);
-            let field = sys.bodies.iter().position(|&k| k == kb);
-            let mut acc = vec![0.0; nf];
-            for i in 0..na {
-                if i % 64 == 0 {
-                    crate::cancel::check()?;
-                }
-                acc.fill(0.0);
-                let mut srow = [0.0; 3];
-                for j in 0..nb {
-                    let d = qa.b.x[i] - qb.b.x[j];
-                    let da = ra.u[ka][i] - ra.u[kb][j];
-                    let db = rb.u[ka][i] - rb.u[kb][j];
-                    let dab = xab[ka][i] - xab[kb][j];
-                    let (n, na_, nb_, nab_) =
-                        (qb.normal[j], ra.dn[kb][j], rb.dn[kb][j], nab[kb][j]);
-                    let p = d.dot(n);
-                    let p_a = da.dot(n) + d.dot(na_);
-                    let p_b = db.dot(n) + d.dot(nb_);
-                    let p_ab = dab.dot(n) + da.dot(nb_) + db.dot(na_) + d.dot(nab_);
-                    let q = d.norm_sqr();
-                    let (q_a, q_b) = (2.0 * d.dot(da), 2.0 * d.dot(db));
-                    let q_ab = 2.0 * (da.dot(db) + d.dot(dab));
-                    let (q2, q3) = (q * q, q * q * q);
-                    let k = -c * qb.speed[j];
-                    let a_a = k * (p_a / q - p * q_a / q2);
-                    let a_b = k * (p_b / q - p * q_b / q2);
-                    let a_ab = k
-                        * (p_ab / q - (p_a * q_b + p_b * q_a) / q2 - p * q_ab / q2
-                            + 2.0 * p * q_a * q_b / q3);
-                    for (p, acc) in acc.iter_mut().enumerate() {
-                        *acc +=
-                            a_a * pb[(ob + j, p)] + a_b * pa[(ob + j, p)] + a_ab * psi[(ob + j, p)];
-                    }
-                    if let Some(f) = field {
-                        let ks = -qb.w * qb.speed[j] / (4.0 * PI);
-                        let s = ks * q.ln();
-                        let (s_a, s_b) = (ks * q_a / q, ks * q_b / q);
-                        let s_ab = ks * (q_ab / q - q_a * q_b / q2);
-                        for (qq, srow) in srow.iter_mut().enumerate() {
-                            *srow += s_ab * sys.data[f][qq][j]
-                                + s_a * rb.ddata[f][qq][j]
-                                + s_b * ra.ddata[f][qq][j]
-                                + s * ddata[f][qq][j];
-                        }
-                    }
-                }
-                for (p, acc) in acc.iter().enumerate() {
-                    r[(oa + i, p)] -= acc;
-                }
-                if let Some(f) = field {
-                    for (q, srow) in srow.iter().enumerate() {
-                        r[(oa + i, 3 * f + q)] -= srow;
-                    }
+            if let Some(f) = field {
+                let ks = -qb.w * qb.speed[j] / (4.0 * PI);
+                let s = ks * q.ln();
+                let (s_a, s_b) = (ks * q_a / q, ks * q_b / q);
+                let s_ab = ks * (q_ab / q - q_a * q_b / q2);
+                for (qq, srow) in srow.iter_mut().enumerate() {
+                    *srow += s_ab * sys.data[f][qq][j]
+                        + s_a * rb.ddata[f][qq][j]
+                        + s_b * ra.ddata[f][qq][j]
+                        + s * ddata[f][qq][j];
                 }
             }
         }
-    }
+    })?;
     lu.solve(&mut r);
     Ok((r, ddata))
 }

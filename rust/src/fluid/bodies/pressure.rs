@@ -64,19 +64,14 @@ pub fn body_forces(parts: &[Component], rho: f64, m: &BodiesMotion) -> Result<Ve
         )));
     }
     let (sys, lu, psi) = factored(parts)?;
-    let (dpsi, _) = potential_rate(&sys, &lu, &psi, &m.rate);
+    let (dpsi, _) = potential_rate(&sys, &lu, &psi, &m.rate)?;
     let mut out = vec![0.0; nf];
     for (f, &k) in sys.bodies.iter().enumerate() {
         crate::cancel::check()?;
-        let (o, nd) = (sys.offsets[k], &sys.nodes[k]);
+        let nd = &sys.nodes[k];
         let n = nd.b.len();
-        let at = |j: usize, x: &Mat<f64>, w: &[f64]| -> f64 {
-            (0..nf).map(|c| w[c] * x[(o + j, c)]).sum()
-        };
         let (_, phi_u) = boundary_potential(&sys, &psi, &m.w, f);
-        let rate: Vec<f64> = (0..n)
-            .map(|j| at(j, &psi, &m.dw) + at(j, &dpsi, &m.w))
-            .collect();
+        let rate = riding_rate(&sys, (&psi, &dpsi), (&m.w, &m.dw), f);
         let (v, om) = (Cx::new(m.w[3 * f], m.w[3 * f + 1]), m.w[3 * f + 2]);
         let mut acc = [0.0; 3];
         for j in 0..n {
@@ -101,6 +96,23 @@ pub fn body_forces(parts: &[Component], rho: f64, m: &BodiesMotion) -> Result<Ve
 
 /// The fewest nodes per body the field's Cauchy integrals run on.
 const FIELD_NODES: usize = 1024;
+
+/// `(d/dt) psi_b = sum_c (w'_c psi_c + w_c dpsi_c)` at body `f`'s nodes: the rate of the
+/// boundary potential riding with the nodes.
+fn riding_rate(
+    sys: &super::system::Assembled<'_>,
+    (psi, dpsi): (&Mat<f64>, &Mat<f64>),
+    (w, dw): (&[f64], &[f64]),
+    f: usize,
+) -> Vec<f64> {
+    let (o, nd) = (sys.offsets[sys.bodies[f]], &sys.nodes[sys.bodies[f]]);
+    let at = |j: usize, x: &Mat<f64>, w: &[f64]| -> f64 {
+        (0..w.len()).map(|c| w[c] * x[(o + j, c)]).sum()
+    };
+    (0..nd.b.len())
+        .map(|j| at(j, psi, dw) + at(j, dpsi, w))
+        .collect()
+}
 
 /// The boundary potential `psi = sum_c w_c psi_c` of body `f` and its parameter derivative.
 fn boundary_potential(
@@ -151,14 +163,16 @@ pub fn body_field(
         )));
     }
     let (sys, lu, psi) = factored(parts)?;
-    let dpsi = rates.map(|(_, m)| potential_rate(&sys, &lu, &psi, m).0);
+    let dpsi = rates
+        .map(|(_, m)| potential_rate(&sys, &lu, &psi, m).map(|(r, _)| r))
+        .transpose()?;
     let np = points.len();
     let columns = if rates.is_some() { 3 } else { 2 };
     let mut sum = vec![vec![Cx::zero(); np]; columns];
     let mut on_boundary: Vec<Option<Vec<Cx<f64>>>> = vec![None; np];
     for f in 0..sys.bodies.len() {
         crate::cancel::check()?;
-        let (o, nd) = (sys.offsets[sys.bodies[f]], &sys.nodes[sys.bodies[f]]);
+        let nd = &sys.nodes[sys.bodies[f]];
         let n = nd.b.len();
         let (phi, phi_u) = boundary_potential(&sys, &psi, w, f);
         let (v, om) = (Cx::new(w[3 * f], w[3 * f + 1]), w[3 * f + 2]);
@@ -186,9 +200,7 @@ pub fn body_field(
                 .collect::<Vec<_>>(),
         ];
         if let (Some((dw, m)), Some(dpsi)) = (rates, &dpsi) {
-            let at = |j: usize, x: &Mat<f64>, w: &[f64]| -> f64 {
-                (0..nf).map(|c| w[c] * x[(o + j, c)]).sum()
-            };
+            let rate = riding_rate(&sys, (&psi, dpsi), (w, dw), f);
             let (dv, dom, rel) = (Cx::new(dw[3 * f], dw[3 * f + 1]), dw[3 * f + 2], m[f]);
             // (d/dt)(U.n) riding with the node: U' = v' + i w' x + i w x_rel', n' = i w_rel n
             let dflux: Vec<f64> = (0..n)
@@ -202,10 +214,7 @@ pub fn body_field(
             let dstream = periodic_integral(&dflux);
             data.push(
                 (0..n)
-                    .map(|j| {
-                        let rate = at(j, &psi, dw) + at(j, dpsi, w);
-                        Cx::new(rate, dstream[j]) - h[j] * ub[j]
-                    })
+                    .map(|j| Cx::new(rate[j], dstream[j]) - h[j] * ub[j])
                     .collect(),
             );
         }

@@ -118,12 +118,7 @@ pub(in crate::fluid) fn assemble(parts: &[Component]) -> Result<Assembled<'_>> {
         let Kernels { dl, sl, .. } = kernels(pa, false)?;
         tiled(na, |i, j| a[(oa + i, oa + j)] = dl[i * na + j])?;
         if let Some(f) = bodies.iter().position(|&k| k == ka) {
-            for q in 0..3 {
-                for i in 0..na {
-                    let s: f64 = (0..na).map(|j| sl[i * na + j] * data[f][q][j]).sum();
-                    rhs[(oa + i, 3 * f + q)] = -s;
-                }
-            }
+            own_block(&mut rhs, &sl, oa, na, f, &data[f]);
         }
         self_sl.push(sl);
         // the blocks of the other components acting on this one's nodes
@@ -201,6 +196,24 @@ impl Assembled<'_> {
             }
         }
         out
+    }
+}
+
+/// `r[own rows, field f] -= S_kk g` for a body's own single-layer block (the
+/// right-hand side `-S g` and its rates: rigid motions leave the block alone).
+pub(super) fn own_block(
+    r: &mut Mat<f64>,
+    sl: &[f64],
+    oa: usize,
+    na: usize,
+    f: usize,
+    g: &[Vec<f64>],
+) {
+    for (q, g) in g.iter().enumerate() {
+        for i in 0..na {
+            let s: f64 = (0..na).map(|j| sl[i * na + j] * g[j]).sum();
+            r[(oa + i, 3 * f + q)] -= s;
+        }
     }
 }
 

@@ -32,6 +32,7 @@ MODULES = [
     "swimrs.paper",
     "swimrs.plotting",
     "swimrs.report",
+    "swimrs.spatial",
     "swimrs.testing",
 ]
 

@@ -62,6 +62,7 @@ __all__ = [
     "plotting",
     "set_memory_budget",
     "set_output_limit",
+    "spatial",
 ]
 
 
@@ -76,6 +77,7 @@ LAZY = (
     "plotting",
     "printed",
     "report",
+    "spatial",
     "testing",
 )
 

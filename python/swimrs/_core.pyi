@@ -38,6 +38,13 @@ __all__ = [
     "simulate",
     "simulate_many",
     "stroke_sensitivity",
+    "spatial_ellipsoid",
+    "spatial_ellipsoid_star",
+    "spatial_kirchhoff",
+    "spatial_lamb",
+    "spatial_star_added_mass",
+    "spatial_star_moments",
+    "spatial_star_radius",
 ]
 
 __version__: str
@@ -342,3 +349,32 @@ def simulate_many(
     progress: _Progress = None,
     dense: bool = False,
 ) -> list[_Traced]: ...
+
+# three dimensions (swimrs.spatial)
+def spatial_ellipsoid(axes: list[float], fluid_density: float, mass: float) -> tuple[_F, _F]: ...
+def spatial_lamb(ratio: float) -> tuple[float, float, float]: ...
+def spatial_star_added_mass(
+    modes: list[tuple[int, int]],
+    eps: float,
+    s: list[float],
+    fluid_density: float,
+    solver_tol: float,
+    max_degree: int,
+) -> tuple[_F, dict[str, Any], float, tuple[float, float, float], _F]: ...
+def spatial_star_moments(
+    modes: list[tuple[int, int]], eps: float, s: list[float]
+) -> tuple[float, tuple[float, float, float], _F]: ...
+def spatial_star_radius(
+    modes: list[tuple[int, int]], eps: float, s: list[float], theta: list[float], phi: list[float]
+) -> list[float]: ...
+def spatial_ellipsoid_star(
+    axes: list[float], fluid_density: float, solver_tol: float, max_degree: int
+) -> tuple[_F, dict[str, Any]]: ...
+def spatial_kirchhoff(
+    mass_matrix: list[float],
+    y0: list[float],
+    t: list[float],
+    rtol: float,
+    atol: float,
+    max_steps: int,
+) -> tuple[_F, tuple[int, int, int]]: ...

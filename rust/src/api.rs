@@ -122,3 +122,16 @@ pub mod design {
         RigidJet, Sensitivity,
     };
 }
+
+/// Three dimensions: ellipsoids, near-spherical bodies, their exterior solve, Kirchhoff.
+pub mod spatial {
+    pub use crate::fluid::resolution::check_tol as check_solver_tol;
+    pub use crate::spatial::ellipsoid::{
+        added_mass as ellipsoid_added_mass, body_mass as ellipsoid_body_mass, check_axes,
+        lamb_coefficients,
+    };
+    pub use crate::spatial::gauss::{integrate, Options, Report};
+    pub use crate::spatial::rigid::{invariants, Kirchhoff, M6};
+    pub use crate::spatial::star::{added_mass, Info, Star};
+    pub use crate::spatial::surface::{EllipsoidSurface, Spherical};
+}

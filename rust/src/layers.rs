@@ -29,6 +29,7 @@ pub const FLOORS: &[&str] = &[
     "paper",
     "control",
     "design",
+    "spatial",
     "api",
     "python",
     "lib",

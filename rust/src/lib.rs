@@ -24,7 +24,9 @@
 //! 9. [`geometry`], [`paper`], [`control`], [`design`]: curvature, the closed-form model,
 //!    brackets and scans, stroke sensitivities.
 //!
-//! 10. [`api`]: the facade, the only path by which a front end reaches the rooms.
+//! 10. [`spatial`]: three dimensions: ellipsoids (Lamb, Carlson), near-spherical bodies and
+//!     their exterior solve, Kirchhoff's equations on SE(3);
+//! 11. [`api`]: the facade, the only path by which a front end reaches the rooms.
 //!
 //! Only `python` (behind the `python` feature) knows about Python, and it names only [`api`]. Sources are cited by the short
 //! keys of the documentation's references page (`docs/references.md`: \[ZC\], \[Kress\], \[HO\],
@@ -53,6 +55,7 @@ pub mod quadrature;
 pub mod scalar;
 pub mod series;
 pub mod shape;
+pub mod spatial;
 
 #[cfg(feature = "python")]
 mod python;

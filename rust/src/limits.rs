@@ -26,6 +26,14 @@ pub const MAX_BOUNDARY: usize = MAX_NODES;
 pub const DEFAULT_MAX_CURVE: usize = 4096;
 /// Largest polynomial degree whose roots the strip-width estimate computes.
 pub const MAX_DEGREE: usize = 256;
+/// Largest multipole degree `L` of the 3-D star-shaped solver (`(L + 1)^2` unknowns).
+pub const MAX_DEGREE_3D: usize = 64;
+/// Default cap of the 3-D solver's adaptive degree.
+pub const DEFAULT_DEGREE_3D: usize = 40;
+/// Most spherical-harmonic modes of a near-spherical 3-D family, and their largest degree.
+pub const MAX_MODES_3D: usize = 64;
+/// Largest degree `l` of a near-spherical mode.
+pub const MAX_MODE_DEGREE_3D: usize = 24;
 /// Largest jet order of a tape evaluation (the series buffers).
 pub const MAX_ORDER: usize = 7;
 /// Smallest positive physical scale (a mass, a density, an amplitude).

@@ -1,0 +1,87 @@
+"""The NumPy/SciPy code a user would write for the 3-D added mass of a near-spherical body:
+exterior multipoles ``r^-(l+1) Y_lm`` fitted to the Neumann data by dense least squares
+(``numpy.linalg.lstsq``) on a Gauss–Legendre x equispaced grid, with SciPy's spherical
+harmonics (``scipy.special.sph_harm_y``, complex, with the Condon–Shortley phase: a convention
+independent of swimrs' own real harmonics). A second, independent implementation of swimrs'
+star-shaped solve, for the benchmark and the tests.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import sph_harm_y
+
+
+def real_harmonics(lmax: int, th: np.ndarray, ph: np.ndarray):
+    """Real orthonormal ``Y_lm`` (no Condon–Shortley phase) for ``l <= lmax`` and their
+    ``theta``, ``phi`` derivatives: three arrays ``((lmax+1)^2, len(th))`` in swimrs' order
+    ``l^2 + l + m``."""
+    ls, ms = [], []
+    for lv in range(lmax + 1):
+        for mv in range(-lv, lv + 1):
+            ls.append(lv)
+            ms.append(mv)
+    ls, ms = np.array(ls), np.array(ms)
+    y, dy = sph_harm_y(ls[:, None], np.abs(ms)[:, None], th[None, :], ph[None, :], diff_n=1)
+    sign = ((-1.0) ** np.abs(ms))[:, None] * np.where(ms == 0, 1.0, np.sqrt(2.0))[:, None]
+    pick = (ms >= 0)[:, None]
+
+    def part(z):
+        return sign * np.where(pick, z.real, z.imag)
+
+    return part(y), part(dy[..., 0]), part(dy[..., 1])
+
+
+def star_radius(modes, eps, s, th, ph):
+    """``r, r_theta, r_phi`` of ``r = 1 + eps sum s_j Y_j``."""
+    lmax = max(lv for lv, _ in modes)
+    y, yt, yp = real_harmonics(lmax, th, ph)
+    idx = [lv * lv + lv + mv for lv, mv in modes]
+    c = eps * np.asarray(s, float)
+    return 1.0 + c @ y[idx], c @ yt[idx], c @ yp[idx]
+
+
+def grid(lmax: int):
+    nt = -(-3 * (lmax + 1) // 2) + 2
+    x, w = np.polynomial.legendre.leggauss(nt)
+    nph = 2 * nt
+    th, ph = np.meshgrid(np.arccos(x), 2 * np.pi * np.arange(nph) / nph, indexing="ij")
+    wt = np.outer(w, np.full(nph, 2 * np.pi / nph))
+    return th.ravel(), ph.ravel(), wt.ravel()
+
+
+def centre(modes, eps, s, n: int = 64):
+    """Volume and centre of mass of the uniform solid, by a fine product grid."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    th, ph = np.meshgrid(np.arccos(x), 2 * np.pi * np.arange(2 * n) / (2 * n), indexing="ij")
+    wt = np.outer(w, np.full(2 * n, np.pi / n)).ravel()
+    th, ph = th.ravel(), ph.ravel()
+    r = star_radius(modes, eps, s, th, ph)[0]
+    e = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], 1)
+    v = np.sum(wt * r**3 / 3)
+    return v, (wt * r**4 / 4) @ e / v
+
+
+def added_mass(modes, eps, s, lmax: int, rho: float = 1.0, centre_at=None) -> np.ndarray:
+    """The (6, 6) added mass about ``centre_at`` (default the centre of mass) at degree
+    ``lmax``."""
+    th, ph, w = grid(lmax)
+    r, rt, rp = star_radius(modes, eps, s, th, ph)
+    st, ct, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
+    er = np.stack([st * cp, st * sp, ct], 1)
+    et = np.stack([ct * cp, ct * sp, -st], 1)
+    ep = np.stack([-sp, cp, 0 * sp], 1)
+    nvec = (r**2)[:, None] * er - (r * rt)[:, None] * et - (r * rp / st)[:, None] * ep
+    x = r[:, None] * er
+    c = centre(modes, eps, s)[1] if centre_at is None else np.asarray(centre_at, float)
+    nn = np.linalg.norm(nvec, axis=1)
+    y, yt, yp = real_harmonics(lmax, th, ph)
+    lv = np.concatenate([np.full(2 * k + 1, k) for k in range(lmax + 1)])[:, None]
+    dn = r ** (-(lv + 2)) * (-(lv + 1) * r**2 * y - r * rt * yt - r * (rp / st) * yp / st)
+    val = r ** (-(lv + 1)) * y
+    g = np.concatenate([nvec, np.cross(x - c, nvec)], 1)
+    sw = np.sqrt(w / nn)
+    coef, *_ = np.linalg.lstsq(dn.T * sw[:, None], g * sw[:, None], rcond=None)
+    phi = val.T @ coef
+    k = -rho * (phi * w[:, None]).T @ g
+    return 0.5 * (k + k.T)

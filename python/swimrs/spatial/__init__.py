@@ -1,0 +1,36 @@
+"""Three dimensions: rigid and near-spherical bodies in an unbounded 3-D ideal fluid.
+
+The paper's first perspective [ZC, § 6]: the same geometry on SE(3). This subpackage mirrors
+the planar API:
+
+- shapes: :class:`EllipsoidShape` (semi-axes as the shape parameters; Lamb's added masses
+  through Carlson's ``R_D``, exact) and :class:`SphericalShape` (``r = 1 + eps sum s_j Y_j``,
+  real spherical harmonics, the 3-D Mason–Burdick family);
+- :func:`added_mass`: the (6, 6) fluid added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)``,
+  from Lamb's formulas or from the star-shaped exterior solve (multipoles, error-controlled);
+- :class:`Swimmer`: body + fluid mass matrix and the motion of the rigid body by Kirchhoff's
+  equations (:meth:`Swimmer.simulate`), integrated on SE(3) by a Gauss–Legendre method that
+  keeps the energy and the Casimirs ``|P|^2``, ``P . Pi`` to rounding.
+
+Example
+-------
+>>> from swimrs import spatial
+>>> sw = spatial.Swimmer(spatial.EllipsoidShape(), mass=1.0)
+>>> tr = sw.simulate([3.0, 1.0, 1.0], 60.0, impulse=[1.0, 1e-3, 0, 0, 0, 0])
+>>> bool(abs(tr.impulse[:, 1]).max() > 0.5)  # the Munk moment turns the spheroid broadside
+True
+"""
+
+from .mass import added_mass, lamb_coefficients
+from .shapes import EllipsoidShape, SpatialShape, SphericalShape
+from .swimmer import SpatialTrajectory, Swimmer
+
+__all__ = [
+    "EllipsoidShape",
+    "SpatialShape",
+    "SpatialTrajectory",
+    "SphericalShape",
+    "Swimmer",
+    "added_mass",
+    "lamb_coefficients",
+]

@@ -1,0 +1,139 @@
+"""The (6, 6) added mass of a body in an unbounded 3-D ideal fluid."""
+
+from __future__ import annotations
+
+from typing import Any, Literal, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _arrays, _core, _ranges
+from .shapes import EllipsoidShape, SpatialShape, SphericalShape
+
+METHODS = ("auto", "lamb", "star")
+
+
+def _solve(
+    shape: SpatialShape,
+    s: NDArray[np.float64],
+    rho: float,
+    method: str,
+    solver_tol: float,
+    max_degree: int,
+) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    if isinstance(shape, EllipsoidShape):
+        if method in ("auto", "lamb"):
+            f, _ = _core.spatial_ellipsoid(s.tolist(), rho, 1.0)
+            m = np.diag(np.asarray(f))
+            return m, {"method": "lamb", "n": 0, "estimate": 0.0, "tol": solver_tol, "tried": []}
+        m, info = _core.spatial_ellipsoid_star(s.tolist(), rho, solver_tol, max_degree)
+        return np.asarray(m), dict(info)
+    if isinstance(shape, SphericalShape):
+        if method == "lamb":
+            raise _arrays.InputError("method='lamb' is for EllipsoidShape; use 'star' or 'auto'")
+        m, info, *_ = _core.spatial_star_added_mass(
+            shape.modes, shape.eps, s.tolist(), rho, solver_tol, max_degree
+        )
+        return np.asarray(m), dict(info)
+    raise _arrays.InputError(
+        f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
+    )
+
+
+@overload
+def added_mass(
+    shape: SpatialShape,
+    s: ArrayLike | None = ...,
+    fluid_density: float = ...,
+    *,
+    method: str = ...,
+    solver_tol: float = ...,
+    max_degree: int = ...,
+    return_info: Literal[False] = ...,
+) -> NDArray[np.float64]: ...
+@overload
+def added_mass(
+    shape: SpatialShape,
+    s: ArrayLike | None = ...,
+    fluid_density: float = ...,
+    *,
+    method: str = ...,
+    solver_tol: float = ...,
+    max_degree: int = ...,
+    return_info: Literal[True],
+) -> tuple[NDArray[np.float64], dict[str, Any]]: ...
+def added_mass(
+    shape: SpatialShape,
+    s: ArrayLike | None = None,
+    fluid_density: float = 1.0,
+    *,
+    method: str = "auto",
+    solver_tol: float = 1e-12,
+    max_degree: int = 40,
+    return_info: bool = False,
+) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, Any]]:
+    """The fluid's (6, 6) added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)`` about the body
+    frame's origin (the centre of mass; the ellipsoid's centre).
+
+    Parameters
+    ----------
+    shape : EllipsoidShape or SphericalShape
+    s : array_like, shape (n_params,), optional
+        Shape parameters; default the unit sphere's (``(1, 1, 1)`` for an ellipsoid, zeros for
+        a near-spherical family).
+    fluid_density : float
+    method : {"auto", "lamb", "star"}
+        ``"lamb"``: Lamb's formulas through Carlson's ``R_D`` (ellipsoids, exact); ``"star"``:
+        the exterior multipole solve outside a star-shaped surface, adaptive in the degree
+        until two successive degrees agree to ``solver_tol``; ``"auto"``: Lamb for an
+        ellipsoid, the solve otherwise.
+    solver_tol : float
+        Relative accuracy of the matrix (max-norm over its largest entry) the solve must reach.
+    max_degree : int
+        The largest multipole degree ``L`` tried (``(L + 1)^2`` unknowns); ``SolverError`` if
+        ``solver_tol`` is not reached below it.
+    return_info : bool
+        Also return what the solve did: ``method``, ``n`` (the degree), ``estimate``, ``tol``,
+        ``tried`` (every ``(degree, estimate)``).
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+        Symmetric positive semi-definite (and ``info``, a dict, with ``return_info``).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import spatial
+    >>> m = spatial.added_mass(spatial.EllipsoidShape(), [1.0, 1.0, 1.0])
+    >>> bool(np.allclose(m, np.diag([2 * np.pi / 3] * 3 + [0.0] * 3), atol=1e-15))
+    True
+    """
+    if not isinstance(shape, SpatialShape):
+        raise _arrays.InputError(
+            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
+        )
+    if s is None:
+        s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
+    a = shape.validate(s)
+    rho = _ranges.scale(fluid_density, "fluid_density", zero=True)
+    method = _arrays.choice(method, "method", METHODS)
+    tol = _ranges.real(solver_tol, "solver_tol")
+    deg = _ranges.integer(max_degree, "max_degree")
+    m, info = _solve(shape, a, rho, method, tol, deg)
+    return (m, info) if return_info else m
+
+
+def lamb_coefficients(ratio: float) -> tuple[float, float, float]:
+    """Lamb's coefficients ``(k1, k2, k')`` of a prolate spheroid with axis ratio ``ratio``
+    [Lamb, § 373]: the added mass along and across the axis over the displaced mass, and about
+    a transverse axis over the displaced fluid's moment of inertia.
+
+    Example
+    -------
+    >>> from swimrs import spatial
+    >>> [round(k, 5) for k in spatial.lamb_coefficients(2.0)]
+    [0.21002, 0.70421, 0.23942]
+    """
+    r = _ranges.real(ratio, "ratio.prolate", "ratio")
+    return _core.spatial_lamb(r)

@@ -1,0 +1,222 @@
+//! `_core.spatial_*`: three dimensions (ellipsoids, near-spherical bodies, Kirchhoff).
+
+use super::convert::array;
+use super::runner::detach;
+use crate::api::error::{require_finite, Error, Result};
+use crate::api::spatial as sp;
+use numpy::PyArrayDyn;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
+/// The added mass, the solve's report, the volume, the centre and the unit inertia.
+type StarOut<'py> = (Arr<'py>, Bound<'py, PyDict>, f64, [f64; 3], Arr<'py>);
+
+fn info_dict<'py>(py: Python<'py>, info: &sp::Info) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("method", info.method)?;
+    d.set_item("n", info.n)?;
+    d.set_item("estimate", info.estimate)?;
+    d.set_item("tol", info.tol)?;
+    d.set_item("tried", info.tried.clone())?;
+    Ok(d)
+}
+
+fn flat(m: &sp::M6) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+fn density(rho: f64) -> Result<f64> {
+    if rho.is_finite() && rho >= 0.0 {
+        Ok(rho)
+    } else {
+        Err(Error::Input(format!(
+            "fluid_density={rho} must be finite and >= 0"
+        )))
+    }
+}
+
+/// Lamb's added masses `(m_x, m_y, m_z, m_rot,x, m_rot,y, m_rot,z)` of the ellipsoid with
+/// semi-axes `axes` about its centre, and the uniform solid's own `(M, M, M, I_x, I_y, I_z)`.
+#[pyfunction]
+pub fn spatial_ellipsoid<'py>(
+    py: Python<'py>,
+    axes: Vec<f64>,
+    fluid_density: f64,
+    mass: f64,
+) -> PyResult<(Arr<'py>, Arr<'py>)> {
+    let axes = sp::check_axes(&axes)?;
+    let rho = density(fluid_density)?;
+    require_finite("mass", &[mass])?;
+    let f = sp::ellipsoid_added_mass(axes, rho);
+    let b = sp::ellipsoid_body_mass(axes, mass);
+    Ok((array(py, 6, f.to_vec())?, array(py, 6, b.to_vec())?))
+}
+
+/// Lamb's `(k1, k2, k')` of the prolate spheroid with axis ratio `ratio >= 1`.
+#[pyfunction]
+pub fn spatial_lamb(ratio: f64) -> PyResult<(f64, f64, f64)> {
+    let k = sp::lamb_coefficients(ratio)?;
+    Ok((k[0], k[1], k[2]))
+}
+
+fn degree(max_degree: i64) -> Result<usize> {
+    let hi = crate::api::limits::MAX_DEGREE_3D as i64;
+    if (8..=hi).contains(&max_degree) {
+        Ok(max_degree as usize)
+    } else {
+        Err(Error::Input(format!(
+            "max_degree={max_degree} must be in [8, {hi}]"
+        )))
+    }
+}
+
+/// The 6x6 fluid added mass of the near-spherical body `r = 1 + eps sum s_j Y_j` about its
+/// centre of mass (axes of the parametrisation), what the solve did, the volume, the centre and
+/// the unit-mass solid's inertia tensor about the centre.
+#[pyfunction]
+#[pyo3(signature = (modes, eps, s, fluid_density, solver_tol, max_degree))]
+pub fn spatial_star_added_mass<'py>(
+    py: Python<'py>,
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    s: Vec<f64>,
+    fluid_density: f64,
+    solver_tol: f64,
+    max_degree: i64,
+) -> PyResult<StarOut<'py>> {
+    let rho = density(fluid_density)?;
+    let tol = sp::check_solver_tol(solver_tol)?;
+    let max = degree(max_degree)?;
+    let (m, info, v, c, inertia) = detach(py, || {
+        let sf = sp::Spherical::new(&modes, eps, &s)?;
+        let (v, c, inertia) = sf.moments();
+        let (m, info) = sp::added_mass(&sf, c, rho, tol, max)?;
+        Ok((m, info, v, c, inertia))
+    })?;
+    let inertia: Vec<f64> = inertia.iter().flatten().copied().collect();
+    Ok((
+        array(py, (6, 6), flat(&m))?,
+        info_dict(py, &info)?,
+        v,
+        c,
+        array(py, (3, 3), inertia)?,
+    ))
+}
+
+/// The volume, centre of mass and unit-mass inertia tensor of a near-spherical body; raises
+/// `ShapeError` where `min r <= 0`.
+#[pyfunction]
+pub fn spatial_star_moments<'py>(
+    py: Python<'py>,
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    s: Vec<f64>,
+) -> PyResult<(f64, [f64; 3], Arr<'py>)> {
+    let sf = sp::Spherical::new(&modes, eps, &s)?;
+    let (v, c, inertia) = sf.moments();
+    let inertia: Vec<f64> = inertia.iter().flatten().copied().collect();
+    Ok((v, c, array(py, (3, 3), inertia)?))
+}
+
+/// `r(theta, phi)` of a near-spherical body at the given angles.
+#[pyfunction]
+pub fn spatial_star_radius(
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    s: Vec<f64>,
+    theta: Vec<f64>,
+    phi: Vec<f64>,
+) -> PyResult<Vec<f64>> {
+    use crate::api::spatial::Star;
+    let sf = sp::Spherical::new(&modes, eps, &s)?;
+    require_finite("theta", &theta)?;
+    require_finite("phi", &phi)?;
+    Ok(theta
+        .iter()
+        .zip(&phi)
+        .map(|(t, p)| sf.radius(*t, *p).0)
+        .collect())
+}
+
+/// The ellipsoid's 6x6 added mass through the star-shaped solver (the second method), and what
+/// the solve did.
+#[pyfunction]
+pub fn spatial_ellipsoid_star<'py>(
+    py: Python<'py>,
+    axes: Vec<f64>,
+    fluid_density: f64,
+    solver_tol: f64,
+    max_degree: i64,
+) -> PyResult<(Arr<'py>, Bound<'py, PyDict>)> {
+    let axes = sp::check_axes(&axes)?;
+    let rho = density(fluid_density)?;
+    let tol = sp::check_solver_tol(solver_tol)?;
+    let max = degree(max_degree)?;
+    let (m, info) = detach(py, || {
+        sp::added_mass(&sp::EllipsoidSurface { axes }, [0.0; 3], rho, tol, max)
+    })?;
+    Ok((array(py, (6, 6), flat(&m))?, info_dict(py, &info)?))
+}
+
+/// Kirchhoff's equations from the state `y0 = (P, Pi, q, X)` (13 numbers) with the 6x6 mass
+/// matrix `mass_matrix` (row-major): the states at the times `t` (increasing), and the
+/// integrator's report `(steps, rejected, rhs)`.
+#[pyfunction]
+#[pyo3(signature = (mass_matrix, y0, t, rtol, atol, max_steps))]
+pub fn spatial_kirchhoff<'py>(
+    py: Python<'py>,
+    mass_matrix: Vec<f64>,
+    y0: Vec<f64>,
+    t: Vec<f64>,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+) -> PyResult<(Arr<'py>, (usize, usize, usize))> {
+    crate::api::error::require_len("mass_matrix", &mass_matrix, 36)?;
+    crate::api::error::require_len("y0", &y0, 13)?;
+    require_finite("y0", &y0)?;
+    require_finite("t", &t)?;
+    let m: sp::M6 = std::array::from_fn(|i| std::array::from_fn(|j| mass_matrix[6 * i + j]));
+    let n = t.len();
+    let (ys, rep) = detach(py, || {
+        let kir = sp::Kirchhoff::new(&m)?;
+        let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<()> {
+            kir.rate(y, dy);
+            Ok(())
+        };
+        let h0 = if n > 1 {
+            (t[n - 1] - t[0]).abs() / 100.0
+        } else {
+            1.0
+        };
+        sp::integrate(
+            &mut f,
+            &y0,
+            &t,
+            h0.max(1e-6),
+            sp::Options {
+                rtol,
+                atol,
+                max_steps,
+            },
+        )
+    })?;
+    let flat: Vec<f64> = ys.into_iter().flatten().collect();
+    Ok((
+        array(py, (n, 13), flat)?,
+        (rep.steps, rep.rejected, rep.rhs),
+    ))
+}
+
+/// Registers the functions.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(spatial_ellipsoid, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_lamb, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_star_added_mass, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_ellipsoid_star, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_star_moments, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_star_radius, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_kirchhoff, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,21 @@
+//! Three dimensions: bodies in an unbounded 3-D ideal fluid (the paper's first perspective).
+//!
+//! - [`carlson`]: Carlson's `R_D` over any [`crate::scalar::Scalar`];
+//! - [`ellipsoid`]: Lamb's added masses of an ellipsoid, exact (`R_D`), with exact derivatives;
+//! - [`harmonics`]: real spherical harmonics and Gauss–Legendre nodes;
+//! - [`surface`]: the star-shaped surfaces: near-spherical `r = 1 + eps sum s_j Y_j`, ellipsoids;
+//! - [`star`]: the exterior Neumann solve outside a star-shaped surface (multipoles, least
+//!   squares), adaptive in the degree with its error estimate;
+//! - [`rigid`]: SE(3) poses, Kirchhoff's equations and their invariants;
+//! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants.
+
+pub mod carlson;
+pub mod ellipsoid;
+pub mod gauss;
+pub mod harmonics;
+pub mod rigid;
+pub mod star;
+pub mod surface;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,193 @@
+use super::ellipsoid::{added_mass as lamb, body_mass, lamb_coefficients};
+use super::gauss::{integrate, Options};
+use super::rigid::{invariants, Kirchhoff, M6};
+use super::star::added_mass;
+use super::surface::{EllipsoidSurface, Spherical};
+use std::f64::consts::PI;
+
+fn diag(d: [f64; 6]) -> M6 {
+    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d[i] } else { 0.0 }))
+}
+
+#[test]
+fn the_sphere_has_half_the_displaced_mass_and_no_rotational_term() {
+    let m = lamb([1.0, 1.0, 1.0], 1.0);
+    let half = 2.0 * PI / 3.0;
+    for i in 0..3 {
+        assert!((m[i] - half).abs() < 1e-15 * half);
+        assert!(m[3 + i].abs() < 1e-15);
+    }
+    let (k, info) = added_mass(
+        &EllipsoidSurface { axes: [1.0; 3] },
+        [0.0; 3],
+        1.0,
+        1e-12,
+        40,
+    )
+    .unwrap();
+    for i in 0..6 {
+        for j in 0..6 {
+            let e = if i == j && i < 3 { half } else { 0.0 };
+            assert!((k[i][j] - e).abs() < 1e-13, "{i} {j} {} {info:?}", k[i][j]);
+        }
+    }
+}
+
+#[test]
+fn lambs_printed_coefficients_of_prolate_spheroids() {
+    let printed = [
+        (1.5, [0.30375, 0.62208, 0.09512]),
+        (2.0, [0.21002, 0.70421, 0.23942]),
+        (3.0, [0.12197, 0.80390, 0.46568]),
+        (5.0, [0.05912, 0.89426, 0.69985]),
+        (10.0, [0.02071, 0.96023, 0.88354]),
+    ];
+    for (ratio, k) in printed {
+        let got = lamb_coefficients(ratio).unwrap();
+        for i in 0..3 {
+            assert!(
+                (got[i] - k[i]).abs() <= 0.5e-5,
+                "ratio {ratio}: k{i} = {} printed {}",
+                got[i],
+                k[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn triaxial_ellipsoids_through_the_star_solver_match_carlson() {
+    for axes in [[1.2, 1.0, 0.9], [1.0, 0.9, 1.1], [1.15, 0.95, 1.05]] {
+        let exact = lamb(axes, 1.0);
+        let (k, info) = added_mass(&EllipsoidSurface { axes }, [0.0; 3], 1.0, 1e-11, 48).unwrap();
+        eprintln!("{axes:?}: {info:?}");
+        let big = exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for i in 0..6 {
+            for j in 0..6 {
+                let e = if i == j { exact[i] } else { 0.0 };
+                assert!(
+                    (k[i][j] - e).abs() < 1e-10 * big,
+                    "{axes:?} {i} {j}: {} vs {e}; {info:?}",
+                    k[i][j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_near_spherical_body_converges_geometrically() {
+    let sf = Spherical::new(&[(2, 0), (3, 1), (3, -2)], 0.1, &[1.0, 0.7, -0.5]).unwrap();
+    let (_, c) = sf.volume_centre();
+    let (k, info) = added_mass(&sf, c, 1.0, 1e-11, 48).unwrap();
+    assert!(info.estimate <= 1e-11, "{info:?}");
+    for i in 0..6 {
+        for j in 0..6 {
+            assert!((k[i][j] - k[j][i]).abs() < 1e-12);
+        }
+    }
+    // the estimates fall at least 10x per level once converging
+    let e: Vec<f64> = info.tried.iter().skip(1).map(|t| t.1).collect();
+    for w in e.windows(2) {
+        assert!(w[1] < 0.3 * w[0], "{info:?}");
+    }
+}
+
+fn spheroid_body(ratio: f64, mass: f64) -> M6 {
+    let axes = [ratio, 1.0, 1.0];
+    let f = lamb(axes, 1.0);
+    let b = body_mass(axes, mass);
+    diag(std::array::from_fn(|i| f[i] + b[i]))
+}
+
+#[test]
+fn kirchhoff_keeps_energy_and_casimirs_over_100_time_units() {
+    // a triaxial body with a generic impulse: tumbling and drifting
+    let axes = [1.5, 1.0, 0.7];
+    let f = lamb(axes, 1.0);
+    let b = body_mass(axes, 2.0);
+    let mut m = diag(std::array::from_fn(|i| f[i] + b[i]));
+    m[0][4] = 0.3;
+    m[4][0] = 0.3; // a translation-rotation coupling, as a body off its centre has
+    let kir = Kirchhoff::new(&m).unwrap();
+    let y0 = [
+        0.8, -0.3, 0.5, 0.2, 0.7, -0.4, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
+    let t: Vec<f64> = (0..=20).map(|k| 5.0 * k as f64).collect();
+    let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| {
+        kir.rate(y, dy);
+        Ok(())
+    };
+    let opts = Options {
+        rtol: 1e-12,
+        atol: 1e-12,
+        max_steps: 1_000_000,
+    };
+    let (ys, rep) = integrate(&mut f, &y0, &t, 0.05, opts).unwrap();
+    let (c0, s0) = invariants(&y0);
+    let e0 = kir.energy(&y0[..6]);
+    for y in &ys {
+        let (c, s) = invariants(y);
+        assert!((kir.energy(&y[..6]) - e0).abs() < 1e-12 * e0);
+        assert!((c[0] - c0[0]).abs() < 1e-12 * c0[0]);
+        assert!((c[1] - c0[1]).abs() < 1e-12 * c0[0]);
+        assert!((c[2] - 1.0).abs() < 1e-12);
+        for i in 0..6 {
+            assert!(
+                (s[i] - s0[i]).abs() < 1e-9,
+                "spatial impulse {i}: {} vs {} ({rep:?})",
+                s[i],
+                s0[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_munk_moment_destabilises_axial_translation_at_the_linear_rate() {
+    let ratio = 3.0;
+    let m = spheroid_body(ratio, 0.5 * 4.0 * PI * ratio / 3.0);
+    let kir = Kirchhoff::new(&m).unwrap();
+    let p = 1.0;
+    let delta = 1e-9;
+    // sigma^2 = p^2 (1/m1 - 1/m2) / J2
+    let sigma = p * ((1.0 / m[0][0] - 1.0 / m[1][1]) / m[4][4]).sqrt();
+    let y0 = [
+        p, delta, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
+    let t_end = (1e-4 / delta).ln() / sigma; // delta cosh grows to about 1e-4
+    let t: Vec<f64> = (0..=10).map(|k| t_end * k as f64 / 10.0).collect();
+    let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| {
+        kir.rate(y, dy);
+        Ok(())
+    };
+    let opts = Options {
+        rtol: 1e-13,
+        atol: 1e-20,
+        max_steps: 1_000_000,
+    };
+    let (ys, _) = integrate(&mut f, &y0, &t, 0.01, opts).unwrap();
+    for (tk, y) in t.iter().zip(&ys) {
+        let lin = delta * (sigma * tk).cosh();
+        // P_2 = delta cosh(sigma t) to the linearisation's error O(delta^2 cosh^2)
+        assert!((y[1] - lin).abs() < 1e-5 * lin, "t={tk}: {} vs {lin}", y[1]);
+    }
+}
+
+#[test]
+fn a_spheres_moments_and_a_shifted_one() {
+    let sf = Spherical::new(&[(1, 0)], 0.0, &[1.0]).unwrap();
+    let (v, c, i) = sf.moments();
+    assert!((v - 4.0 * PI / 3.0).abs() < 1e-14);
+    assert!(c.iter().all(|x| x.abs() < 1e-15));
+    for a in 0..3 {
+        assert!((i[a][a] - 0.4).abs() < 1e-14); // 2/5 M R^2
+    }
+    // r = 1 + eps Y_10 is, to first order in eps, the unit sphere shifted along z by
+    // eps sqrt(3 / 4 pi): the centre moves by that much
+    let eps = 1e-4;
+    let sf = Spherical::new(&[(1, 0)], eps, &[1.0]).unwrap();
+    let (_, c, _) = sf.moments();
+    let shift = eps * (3.0 / (4.0 * PI)).sqrt();
+    assert!((c[2] - shift).abs() < 10.0 * eps * eps, "{c:?} {shift}");
+}

@@ -3,6 +3,8 @@ independent NumPy solve; the star-shaped solve's convergence; shapes and their e
 
 from __future__ import annotations
 
+import doctest
+import importlib
 import sys
 from pathlib import Path
 
@@ -145,6 +147,17 @@ def test_shapes_sample_their_surfaces():
     assert np.allclose(c, 0, atol=1e-15)  # Y_20 is symmetric about the origin
     i = shape.inertia([1.0], mass=2.0)
     assert np.allclose(i, i.T) and abs(i[0, 0] - i[1, 1]) < 1e-14
+
+
+@pytest.mark.parametrize(
+    "module",
+    ["swimrs.spatial", "swimrs.spatial.mass", "swimrs.spatial.shapes", "swimrs.spatial.swimmer"],
+)
+def test_every_example_of_the_subpackage_runs(module):
+    """The examples of the methods too (the docs suite runs the public names' own)."""
+    mod = importlib.import_module(module)
+    res = doctest.testmod(mod, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert res.attempted > 0 and res.failed == 0, res
 
 
 def test_bad_input_raises_clear_errors():

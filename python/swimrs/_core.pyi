@@ -42,6 +42,8 @@ __all__ = [
     "spatial_ellipsoid_star",
     "spatial_kirchhoff",
     "spatial_lamb",
+    "spatial_locked",
+    "spatial_stroke",
     "spatial_star_added_mass",
     "spatial_star_moments",
     "spatial_star_radius",
@@ -378,3 +380,28 @@ def spatial_kirchhoff(
     atol: float,
     max_steps: int,
 ) -> tuple[_F, tuple[int, int, int]]: ...
+def spatial_locked(
+    kind: str,
+    modes: list[tuple[int, int]],
+    eps: float,
+    s: list[float],
+    mass: float,
+    fluid_density: float,
+    solver_tol: float,
+    max_degree: int,
+) -> tuple[_F, _F, _F, dict[str, Any] | None]: ...
+def spatial_stroke(
+    kind: str,
+    modes: list[tuple[int, int]],
+    eps: float,
+    mass: float,
+    fluid_density: float,
+    solver_tol: float,
+    max_degree: int,
+    gait: Gait,
+    y0: list[float],
+    t: list[float],
+    rtol: float,
+    atol: float,
+    max_steps: int,
+) -> tuple[_F, _F, tuple[int, int, int], tuple[int, float]]: ...

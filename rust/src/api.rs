@@ -134,4 +134,5 @@ pub mod spatial {
     pub use crate::spatial::rigid::{invariants, Kirchhoff, M6};
     pub use crate::spatial::star::{added_mass, Info, Star};
     pub use crate::spatial::surface::{EllipsoidSurface, Spherical};
+    pub use crate::spatial::swimmer::{simulate_stroke, Family, Locked, SpatialModel, Tabulation};
 }

@@ -51,9 +51,9 @@ class SpatialShape:
         Example
         -------
         >>> from swimrs import spatial
-        >>> x, y, z = spatial.EllipsoidShape().surface([2.0, 1.0, 1.0], n=8)
+        >>> x, y, z = spatial.EllipsoidShape().surface([2.0, 1.0, 1.0], n=9)
         >>> x.shape, round(float(x.max()), 12)
-        ((8, 17), 2.0)
+        ((9, 19), 2.0)
         """
         a = self.validate(s)
         n = _ranges.integer(n, "n.surface", "n")

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _arrays, _core, _ranges
+from .. import _arrays, _core, _ranges, gaits
 from .mass import added_mass
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 
@@ -59,7 +59,11 @@ class SpatialTrajectory:
     quaternion: NDArray[np.float64]
     position: NDArray[np.float64]
     mass_matrix: NDArray[np.float64]
-    report: dict[str, int] = field(default_factory=dict)
+    report: dict[str, Any] = field(default_factory=dict)
+    #: (n, n_params) the shape at each time (held fixed for a rigid body).
+    shape: NDArray[np.float64] | None = None
+    #: (n, 6) the body velocity along a stroke (``None``: a rigid body, ``M^-1 (P, Pi)``).
+    body_velocity: NDArray[np.float64] | None = None
 
     def __len__(self) -> int:
         return len(self.t)
@@ -71,12 +75,16 @@ class SpatialTrajectory:
 
     @property
     def velocity(self) -> NDArray[np.float64]:
-        """(n, 6) body-frame velocity ``(V, Omega) = M^-1 (P, Pi)``."""
+        """(n, 6) body-frame velocity ``(V, Omega)``: ``M^-1 (P, Pi)`` for a rigid body,
+        ``-A s' + M_r^-1 (P, Pi)`` along a stroke."""
+        if self.body_velocity is not None:
+            return self.body_velocity
         return np.asarray(np.linalg.solve(self.mass_matrix, self.impulse.T).T, dtype=float)
 
     @property
     def energy(self) -> NDArray[np.float64]:
-        """(n,) kinetic energy of body + fluid, ``(P, Pi) . (V, Omega) / 2``."""
+        """(n,) kinetic energy of the rigid body + fluid, ``(P, Pi) . (V, Omega) / 2`` (along a
+        stroke, the part of the locked motion at the first shape: not an invariant)."""
         return np.asarray(0.5 * np.einsum("ki,ki->k", self.impulse, self.velocity), dtype=float)
 
     @property
@@ -93,6 +101,27 @@ class SpatialTrajectory:
         rp = np.einsum("kij,kj->ki", r, self.impulse[:, :3])
         rpi = np.einsum("kij,kj->ki", r, self.impulse[:, 3:])
         return np.concatenate([rp, rpi + np.cross(self.position, rp)], -1)
+
+    def net_motion(self) -> NDArray[np.float64]:
+        """(6,) the motion from the first to the last time in the fixed frame: the
+        displacement of the body frame's origin and the rotation vector of ``R_end R_0^T``.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.EllipsoidShape(), fluid_density=0.0)
+        >>> tr = sw.simulate([1, 1, 1], 1.0, impulse=[0, 0, 0, 0, 0, 0.4 * np.pi / 2])
+        >>> np.round(tr.net_motion(), 12).tolist()  # a quarter turn about z
+        [0.0, 0.0, 0.0, 0.0, 0.0, 1.570796326795]
+        """
+        r = self.rotation
+        rel = r[-1] @ r[0].T
+        angle = float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
+        axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
+        norm = float(np.linalg.norm(axis))
+        rot = axis * (angle / norm) if norm > 1e-300 else np.zeros(3)
+        return np.concatenate([self.position[-1] - self.position[0], rot])
 
     def invariant_drift(self) -> dict[str, float]:
         """The largest change along the path, relative to the first value's scale, of the
@@ -114,8 +143,14 @@ class SpatialTrajectory:
         p = np.linalg.norm(self.impulse[0, :3])
         pi = np.linalg.norm(self.impulse[0, 3:])
         s = self.spatial_impulse
-        return {
-            "energy": rel(self.energy, abs(float(self.energy[0]))),
+        out = (
+            {}
+            if self.body_velocity is not None
+            else {
+                "energy": rel(self.energy, abs(float(self.energy[0]))),
+            }
+        )
+        return out | {
             "P.P": rel(c[:, 0], float(p * p)),
             "P.Pi": rel(c[:, 1], float(p * pi)),
             "|q|": rel(np.linalg.norm(self.quaternion, axis=1), 1.0),
@@ -162,6 +197,75 @@ class Swimmer:
             f"spatial.Swimmer({self.shape!r}, mass={self.mass}, fluid_density={self.fluid_density})"
         )
 
+    def _family(self) -> tuple[str, list[tuple[int, int]], float]:
+        if isinstance(self.shape, SphericalShape):
+            return "spherical", self.shape.modes, self.shape.eps
+        return "ellipsoid", [], 0.0
+
+    def _locked(self, s: ArrayLike) -> tuple[Any, Any, Any, dict[str, Any] | None]:
+        a = self.shape.validate(s)
+        kind, modes, eps = self._family()
+        return _core.spatial_locked(
+            kind,
+            modes,
+            eps,
+            a.tolist(),
+            self.mass,
+            self.fluid_density,
+            self.solver_tol,
+            self.max_degree,
+        )
+
+    def mass_matrices(self, s: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The locked mass matrix ``M_r`` (6, 6) of body + fluid and the coupling ``N``
+        (6, n_params) of the kinetic energy
+        ``T = xi^T M_r xi / 2 + xi^T N s' + s'^T M_d s' / 2``.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> m, n = sw.mass_matrices([0.0, 0.0])  # the unit sphere: no coupling
+        >>> n.shape, bool(np.abs(n).max() < 1e-14)
+        ((6, 2), True)
+        """
+        m, n, _, _ = self._locked(s)
+        return np.asarray(m), np.asarray(n)
+
+    def connection(self, s: ArrayLike) -> NDArray[np.float64]:
+        """The local connection ``A = M_r^-1 N`` (6, n_params): with zero impulse the body
+        moves with ``xi = (V, Omega) = -A s'`` in its own frame.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> a = sw.connection([0.5, 0.3])  # axisymmetric: only V_z
+        >>> bool(np.abs(np.delete(a, 2, axis=0)).max() < 1e-14), bool(abs(a[2, 0]) > 1e-4)
+        (True, True)
+        """
+        return np.asarray(self._locked(s)[2])
+
+    def solver_info(self, s: ArrayLike) -> dict[str, Any]:
+        """What the exterior solve at ``s`` did: ``method`` (``"star"``, or ``"lamb"`` for an
+        ellipsoid's closed form), ``n`` (the multipole degree), ``estimate``, ``tol``,
+        ``tried``.
+
+        Example
+        -------
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0)], 0.1))
+        >>> info = sw.solver_info([1.0])
+        >>> info["method"], info["estimate"] <= info["tol"]
+        ('star', True)
+        """
+        info = self._locked(s)[3]
+        if info is None:
+            return {"method": "lamb", "n": 0, "estimate": 0.0, "tol": self.solver_tol, "tried": []}
+        return dict(info)
+
     def added_mass(self, s: ArrayLike) -> NDArray[np.float64]:
         """The fluid's (6, 6) added mass about the body frame (see :func:`added_mass`).
 
@@ -206,34 +310,40 @@ class Swimmer:
 
     def simulate(
         self,
-        stroke: ArrayLike,
+        stroke: gaits.Gait | ArrayLike,
         t_end: float,
         *,
-        impulse: ArrayLike,
+        impulse: ArrayLike | None = None,
         pose: tuple[ArrayLike, ArrayLike] | None = None,
         t_eval: ArrayLike | None = None,
         rtol: float = 1e-12,
         atol: float = 1e-14,
         max_steps: int = 1_000_000,
     ) -> SpatialTrajectory:
-        """The motion of the rigid body of shape ``stroke`` (held fixed: Kirchhoff's
-        equations) from the body-frame impulse ``impulse = (P, Pi)``.
+        """The motion under the stroke ``stroke`` from the body-frame impulse ``impulse``.
+
+        With a shape held fixed (an array) the body is rigid and follows Kirchhoff's
+        equations; with a periodic stroke (:class:`swimrs.gaits.Fourier`) it swims:
+        ``xi = -A(s) s' + M_r(s)^-1 mu`` and ``mu = (P, Pi)`` follows Kirchhoff's equations,
+        so the spatial impulse is conserved. ``A(s(t))`` and ``M_r^-1(s(t))`` are tabulated
+        over one period by trigonometric interpolation until their estimate is below
+        ``max(rtol / 10, 10 solver_tol)`` (``report["samples"]``, ``report["estimate"]``).
 
         Parameters
         ----------
-        stroke : array_like, shape (n_params,)
-            The shape, held fixed.
+        stroke : array_like (n_params,) or gaits.Fourier
+            A shape held fixed, or a periodic stroke.
         t_end : float
-        impulse : array_like, shape (6,)
-            ``(P, Pi)`` in the body frame at ``t = 0``.
+        impulse : array_like, shape (6,), optional
+            ``(P, Pi)`` in the body frame at ``t = 0``; default zero (pure geometric motion).
         pose : (quaternion (4,), position (3,)), optional
             The initial pose; default the identity at the origin.
         t_eval : array_like, optional
             Output times in ``[0, t_end]``, increasing; default 201 equispaced times.
         rtol, atol : float
             Local error tolerances of the 4-stage Gauss–Legendre method (order 8, step
-            doubling). The energy, ``|P|^2``, ``P . Pi`` and ``|q|`` are kept to rounding
-            whatever the tolerance; the pose is as accurate as the tolerance.
+            doubling). The energy of a rigid body, ``|P|^2``, ``P . Pi`` and ``|q|`` are kept
+            to rounding whatever the tolerance.
         max_steps : int
 
         Returns
@@ -243,15 +353,17 @@ class Swimmer:
         Example
         -------
         >>> import numpy as np
-        >>> from swimrs import spatial
-        >>> sw = spatial.Swimmer(spatial.EllipsoidShape(), mass=1.0, fluid_density=0.0)
-        >>> tr = sw.simulate([1, 1, 1], 2.0, impulse=[1.0, 0, 0, 0, 0, 0])
-        >>> np.round(tr.position[-1], 12).tolist()  # a free ball: V = P / M
-        [2.0, 0.0, 0.0]
+        >>> from swimrs import gaits, spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> loop = gaits.Fourier(2 * np.pi, mean=[0.3, 0.2], cos=[[0.5, 0]], sin=[[0, 0.5]])
+        >>> tr = sw.simulate(loop, 2 * np.pi, t_eval=[0, 2 * np.pi])
+        >>> dz = tr.net_motion()[2]  # an axisymmetric swimmer moves along its axis
+        >>> bool(abs(dz) > 1e-3), bool(np.abs(np.delete(tr.net_motion(), 2)).max() < 1e-12)
+        (True, True)
         """
-        s = self.shape.validate(stroke)
         t_end = _ranges.real(t_end, "t_end")
-        mu = _arrays.finite(_arrays.real_array(impulse, "impulse", (1,)), "impulse")
+        mu = np.zeros(6) if impulse is None else _arrays.real_array(impulse, "impulse", (1,))
+        _arrays.finite(mu, "impulse")
         if mu.shape != (6,):
             raise _arrays.InputError(f"impulse must have 6 entries (P, Pi), got shape {mu.shape}")
         q0, x0 = _pose(pose)
@@ -259,20 +371,57 @@ class Swimmer:
         rtol = _ranges.real(rtol, "rtol")
         atol = _ranges.real(atol, "atol")
         steps = _ranges.integer(max_steps, "max_steps")
-        m = self.mass_matrix(s)
         y0 = np.concatenate([mu, q0, x0])
-        ys, (n_steps, rejected, rhs) = _core.spatial_kirchhoff(
-            m.ravel().tolist(), y0.tolist(), t.tolist(), rtol, atol, steps
-        )
+        if isinstance(stroke, gaits.Gait):
+            if not isinstance(stroke, gaits.Fourier):
+                raise _arrays.InputError(
+                    f"a 3-D stroke must be a periodic gaits.Fourier, got {type(stroke).__name__}"
+                )
+            if stroke.n_params != self.shape.n_params:
+                raise _arrays.InputError(
+                    f"the stroke has {stroke.n_params} shape parameters; the family has "
+                    f"{self.shape.n_params}"
+                )
+            kind, modes, eps = self._family()
+            ys, xi, (n_steps, rejected, rhs), (samples, est) = _core.spatial_stroke(
+                kind,
+                modes,
+                eps,
+                self.mass,
+                self.fluid_density,
+                self.solver_tol,
+                self.max_degree,
+                stroke._core,
+                y0.tolist(),
+                t.tolist(),
+                rtol,
+                atol,
+                steps,
+            )
+            shape = np.asarray(stroke(t)[0])
+            m = self.mass_matrix(shape[0])
+            report: dict[str, Any] = {"samples": samples, "estimate": est}
+            velocity: NDArray[np.float64] | None = np.asarray(xi)[dropped:]
+        else:
+            s = self.shape.validate(stroke)
+            m = self.mass_matrix(s)
+            ys, (n_steps, rejected, rhs) = _core.spatial_kirchhoff(
+                m.ravel().tolist(), y0.tolist(), t.tolist(), rtol, atol, steps
+            )
+            shape = np.tile(s, (len(t), 1))
+            report = {}
+            velocity = None
         ys = np.asarray(ys)[dropped:]
-        t = t[dropped:]
+        report.update(steps=n_steps, rejected=rejected, rhs=rhs)
         return SpatialTrajectory(
-            t=t,
+            t=t[dropped:],
             impulse=ys[:, :6],
             quaternion=ys[:, 6:10],
             position=ys[:, 10:],
             mass_matrix=m,
-            report={"steps": n_steps, "rejected": rejected, "rhs": rhs},
+            report=report,
+            shape=shape[dropped:],
+            body_velocity=velocity,
         )
 
 

@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 /// A gait evaluated in Rust.
 #[pyclass(module = "swimrs._core", frozen)]
 pub struct Gait {
-    inner: gait::Gait,
+    pub(super) inner: gait::Gait,
 }
 
 #[pymethods]

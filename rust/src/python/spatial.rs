@@ -10,6 +10,10 @@ use pyo3::types::PyDict;
 
 type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
 /// The added mass, the solve's report, the volume, the centre and the unit inertia.
+/// `M_r`, `N`, `A` and the solve's report.
+type LockedOut<'py> = (Arr<'py>, Arr<'py>, Arr<'py>, Option<Bound<'py, PyDict>>);
+/// The states, the integrator's counts and the tabulation.
+type StrokeOut<'py> = (Arr<'py>, Arr<'py>, (usize, usize, usize), (usize, f64));
 type StarOut<'py> = (Arr<'py>, Bound<'py, PyDict>, f64, [f64; 3], Arr<'py>);
 
 fn info_dict<'py>(py: Python<'py>, info: &sp::Info) -> PyResult<Bound<'py, PyDict>> {
@@ -209,6 +213,128 @@ pub fn spatial_kirchhoff<'py>(
     ))
 }
 
+fn model(
+    kind: &str,
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    mass: f64,
+    rho: f64,
+    tol: f64,
+    max_degree: i64,
+) -> Result<sp::SpatialModel> {
+    let family = match kind {
+        "ellipsoid" => sp::Family::Ellipsoid,
+        "spherical" => sp::Family::Spherical { modes, eps },
+        _ => {
+            return Err(Error::Input(format!(
+                "family {kind:?} must be \"ellipsoid\" or \"spherical\""
+            )))
+        }
+    };
+    require_finite("mass", &[mass])?;
+    Ok(sp::SpatialModel {
+        family,
+        mass,
+        rho: density(rho)?,
+        tol: sp::check_solver_tol(tol)?,
+        max_degree: degree(max_degree)?,
+    })
+}
+
+/// The locked mass matrix `M_r` (6, 6), the coupling `N` (6, n), the connection `A` (6, n) at
+/// `s`, and what the solve did (`None` for Lamb's closed form).
+#[pyfunction]
+#[pyo3(signature = (kind, modes, eps, s, mass, fluid_density, solver_tol, max_degree))]
+pub fn spatial_locked<'py>(
+    py: Python<'py>,
+    kind: &str,
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    s: Vec<f64>,
+    mass: f64,
+    fluid_density: f64,
+    solver_tol: f64,
+    max_degree: i64,
+) -> PyResult<LockedOut<'py>> {
+    let m = model(
+        kind,
+        modes,
+        eps,
+        mass,
+        fluid_density,
+        solver_tol,
+        max_degree,
+    )?;
+    require_finite("s", &s)?;
+    let n = s.len();
+    let l = detach(py, || m.locked(&s))?;
+    let info = l.info.as_ref().map(|i| info_dict(py, i)).transpose()?;
+    Ok((
+        array(py, (6, 6), flat(&l.mass))?,
+        array(py, (6, n), l.coupling)?,
+        array(py, (6, n), l.connection)?,
+        info,
+    ))
+}
+
+/// The motion along the periodic stroke `gait` from `y0 = (P, Pi, q, X)` at the times `t`
+/// (from 0): the states (n, 13), the body velocities (n, 6), the integrator's
+/// `(steps, rejected, rhs)` and the tabulation's `(samples per period, estimate)`.
+#[pyfunction]
+#[pyo3(signature = (kind, modes, eps, mass, fluid_density, solver_tol, max_degree, gait, y0, t, rtol, atol, max_steps))]
+pub fn spatial_stroke<'py>(
+    py: Python<'py>,
+    kind: &str,
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    mass: f64,
+    fluid_density: f64,
+    solver_tol: f64,
+    max_degree: i64,
+    gait: PyRef<'py, super::simulate::Gait>,
+    y0: Vec<f64>,
+    t: Vec<f64>,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+) -> PyResult<StrokeOut<'py>> {
+    let m = model(
+        kind,
+        modes,
+        eps,
+        mass,
+        fluid_density,
+        solver_tol,
+        max_degree,
+    )?;
+    crate::api::error::require_len("y0", &y0, 13)?;
+    require_finite("y0", &y0)?;
+    require_finite("t", &t)?;
+    let g = gait.inner.clone();
+    let n = t.len();
+    let (ys, xis, rep, tab) = detach(py, || {
+        sp::simulate_stroke(
+            &m,
+            &g,
+            &y0,
+            &t,
+            sp::Options {
+                rtol,
+                atol,
+                max_steps,
+            },
+        )
+    })?;
+    let flat: Vec<f64> = ys.into_iter().flatten().collect();
+    let xi: Vec<f64> = xis.into_iter().flatten().collect();
+    Ok((
+        array(py, (n, 13), flat)?,
+        array(py, (n, 6), xi)?,
+        (rep.steps, rep.rejected, rep.rhs),
+        (tab.samples, tab.estimate),
+    ))
+}
+
 /// Registers the functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(spatial_ellipsoid, m)?)?;
@@ -217,6 +343,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(spatial_ellipsoid_star, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_star_moments, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_star_radius, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_locked, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_stroke, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_kirchhoff, m)?)?;
     Ok(())
 }

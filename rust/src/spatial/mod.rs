@@ -7,7 +7,8 @@
 //! - [`star`]: the exterior Neumann solve outside a star-shaped surface (multipoles, least
 //!   squares), adaptive in the degree with its error estimate;
 //! - [`rigid`]: SE(3) poses, Kirchhoff's equations and their invariants;
-//! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants.
+//! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants;
+//! - [`swimmer`]: a deforming body: locked mass matrix, connection, motion along a stroke.
 
 pub mod carlson;
 pub mod ellipsoid;
@@ -16,6 +17,7 @@ pub mod harmonics;
 pub mod rigid;
 pub mod star;
 pub mod surface;
+pub mod swimmer;
 
 #[cfg(test)]
 mod tests;

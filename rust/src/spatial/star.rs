@@ -54,6 +54,10 @@ pub struct Node {
     pub n: [f64; 3],
     /// The product weight.
     pub w: f64,
+    /// The polar angle of the node on the parameter sphere.
+    pub theta: f64,
+    /// The azimuth of the node on the parameter sphere.
+    pub phi: f64,
 }
 
 /// The product grid with `nt` nodes in `cos theta` and `2 nt` in `phi`, with each ring's
@@ -92,6 +96,8 @@ fn grid(surface: &dyn Star, nt: usize, lmax: usize) -> Grid {
                 x: [r * er[0], r * er[1], r * er[2]],
                 n,
                 w: wt * 2.0 * std::f64::consts::PI / nph as f64,
+                theta: th,
+                phi: ph,
             });
             polar.push([r, rt, rps, th, ph]);
         }

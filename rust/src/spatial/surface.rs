@@ -108,6 +108,48 @@ impl Spherical {
     }
 }
 
+impl Spherical {
+    /// `d c / d s_j` of the centre of mass for each mode:
+    /// `(int r^3 dr_j e_r dOmega - c int r^2 dr_j dOmega) / V` with `dr_j = eps Y_j`... per unit
+    /// `s_j`; `eps` is the family's (the amplitudes are `eps s`).
+    pub fn centre_derivative(&self, eps: f64) -> Vec<[f64; 3]> {
+        let (v, c) = self.volume_centre();
+        let nt = (4 * self.lmax + 6) / 2 + 2;
+        let nph = 2 * nt;
+        let (xs, ws) = gauss_legendre(nt);
+        let n = (self.lmax + 1) * (self.lmax + 1);
+        let half = (self.lmax + 1) * (self.lmax + 2) / 2;
+        let (mut p, mut dp) = (vec![0.0; half], vec![0.0; half]);
+        let (mut y, mut yt, mut yp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut out = vec![[0.0; 3]; self.modes.len()];
+        let mut dv = vec![0.0; self.modes.len()];
+        for (x, w) in xs.iter().zip(&ws) {
+            let s = (1.0 - x * x).sqrt();
+            legendre(self.lmax, *x, s, &mut p, &mut dp);
+            for k in 0..nph {
+                let ph = 2.0 * std::f64::consts::PI * k as f64 / nph as f64;
+                real_harmonics(self.lmax, ph, &p, &dp, &mut y, &mut yt, &mut yp);
+                let r = self.radius(x.acos(), ph).0;
+                let dw = w * 2.0 * std::f64::consts::PI / nph as f64;
+                let e = [s * ph.cos(), s * ph.sin(), *x];
+                for (j, &(l, m)) in self.modes.iter().enumerate() {
+                    let dr = eps * y[super::harmonics::index(l, m)];
+                    dv[j] += dw * r * r * dr;
+                    for i in 0..3 {
+                        out[j][i] += dw * r.powi(3) * dr * e[i];
+                    }
+                }
+            }
+        }
+        for j in 0..out.len() {
+            for i in 0..3 {
+                out[j][i] = (out[j][i] - c[i] * dv[j]) / v;
+            }
+        }
+        out
+    }
+}
+
 impl Star for Spherical {
     fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
         let l = self.lmax;

@@ -191,3 +191,50 @@ fn a_spheres_moments_and_a_shifted_one() {
     let shift = eps * (3.0 / (4.0 * PI)).sqrt();
     assert!((c[2] - shift).abs() < 10.0 * eps * eps, "{c:?} {shift}");
 }
+
+#[test]
+fn the_connection_respects_the_families_symmetries() {
+    use super::swimmer::{Family, SpatialModel};
+    let model = |modes: Vec<(i64, i64)>| SpatialModel {
+        family: Family::Spherical { modes, eps: 0.1 },
+        mass: 1.0,
+        rho: 1.0,
+        tol: 1e-12,
+        max_degree: 40,
+    };
+    // the sphere: no coupling
+    let l = model(vec![(2, 0), (3, 0)]).locked(&[0.0, 0.0]).unwrap();
+    assert!(l.coupling.iter().all(|v| v.abs() < 1e-14));
+    // axisymmetric: only V_z
+    let l = model(vec![(2, 0), (3, 0)]).locked(&[0.5, 0.3]).unwrap();
+    for i in 0..6 {
+        for j in 0..2 {
+            let a = l.connection[i * 2 + j];
+            assert!(
+                if i == 2 {
+                    j == 1 || a.abs() > 1e-4
+                } else {
+                    a.abs() < 1e-13
+                },
+                "{i} {j} {a}"
+            );
+        }
+    }
+    // mirror-symmetric about the three coordinate planes: none
+    let l = model(vec![(2, 0), (4, 0), (2, 2)])
+        .locked(&[0.5, -0.3, 0.4])
+        .unwrap();
+    assert!(l.connection.iter().all(|v| v.abs() < 1e-14));
+    // the ellipsoid: Lamb's masses, no coupling
+    let e = SpatialModel {
+        family: Family::Ellipsoid,
+        mass: 2.0,
+        rho: 1.0,
+        tol: 1e-12,
+        max_degree: 40,
+    };
+    let l = e.locked(&[2.0, 1.0, 1.0]).unwrap();
+    let lamb = super::ellipsoid::added_mass([2.0, 1.0, 1.0], 1.0);
+    assert!((l.mass[0][0] - 2.0 - lamb[0]).abs() < 1e-14);
+    assert!(l.connection.iter().all(|v| *v == 0.0));
+}

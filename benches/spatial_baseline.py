@@ -85,3 +85,66 @@ def added_mass(modes, eps, s, lmax: int, rho: float = 1.0, centre_at=None) -> np
     phi = val.T @ coef
     k = -rho * (phi * w[:, None]).T @ g
     return 0.5 * (k + k.T)
+
+
+class Cached:
+    """The same solve with the harmonics on the grid computed once per degree (what a user
+    who calls it many times would write): the shape enters through ``r`` only. ``locked(s)``
+    gives ``M_r`` (body + fluid) and ``N`` for the uniform body of mass ``mass`` at its centre
+    of mass, with the shape data ``(eps Y_j e_r - dc/ds_j) . n``."""
+
+    def __init__(self, modes, eps, lmax, mass=1.0, rho=1.0):
+        self.modes, self.eps, self.lmax, self.mass, self.rho = modes, eps, lmax, mass, rho
+        self.th, self.ph, self.w = grid(lmax)
+        self.y, self.yt, self.yp = real_harmonics(lmax, self.th, self.ph)
+        self.lv = np.concatenate([np.full(2 * k + 1, k) for k in range(lmax + 1)])[:, None]
+        self.idx = [lv * lv + lv + mv for lv, mv in modes]
+        st, ct, sp, cp = np.sin(self.th), np.cos(self.th), np.sin(self.ph), np.cos(self.ph)
+        self.st = st
+        self.er = np.stack([st * cp, st * sp, ct], 1)
+        self.et = np.stack([ct * cp, ct * sp, -st], 1)
+        self.ep = np.stack([-sp, cp, 0 * sp], 1)
+        # a fine grid for the moments
+        x, w = np.polynomial.legendre.leggauss(48)
+        th, ph = np.meshgrid(np.arccos(x), np.pi * np.arange(96) / 48, indexing="ij")
+        self.mw = np.outer(w, np.full(96, np.pi / 48)).ravel()
+        th, ph = th.ravel(), ph.ravel()
+        self.me = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], 1)
+        self.my = real_harmonics(max(lv for lv, _ in modes), th, ph)[0][self.idx]
+
+    def moments(self, s):
+        c = self.eps * np.asarray(s, float)
+        r = 1 + c @ self.my
+        w, e = self.mw, self.me
+        v = np.sum(w * r**3 / 3)
+        cen = (w * r**4 / 4) @ e / v
+        io = np.einsum("q,qi,qj->ij", w * r**5 / 5, e, e)
+        inertia = (np.trace(io) * np.eye(3) - io) / v - (cen @ cen * np.eye(3) - np.outer(cen, cen))
+        dv = (w * r**2 * self.eps * self.my).sum(1)
+        dc = ((w * r**3 * self.eps * self.my) @ e - np.outer(dv, cen)) / v
+        return v, cen, inertia, dc
+
+    def locked(self, s):
+        c = self.eps * np.asarray(s, float)
+        r = 1 + c @ self.y[self.idx]
+        rt, rp = c @ self.yt[self.idx], c @ self.yp[self.idx]
+        nvec = (r**2)[:, None] * self.er - (r * rt)[:, None] * self.et
+        nvec -= (r * rp / self.st)[:, None] * self.ep
+        x = r[:, None] * self.er
+        _, cen, inertia, dc = self.moments(s)
+        nn = np.linalg.norm(nvec, axis=1)
+        lv = self.lv
+        dn = r ** (-(lv + 2)) * (
+            -(lv + 1) * r**2 * self.y - r * rt * self.yt - r * (rp / self.st) * self.yp / self.st
+        )
+        val = r ** (-(lv + 1)) * self.y
+        shape = self.eps * self.y[self.idx].T * (nvec * self.er).sum(1)[:, None] - nvec @ dc.T
+        g = np.concatenate([nvec, np.cross(x - cen, nvec), shape], 1)
+        sw = np.sqrt(self.w / nn)
+        coef, *_ = np.linalg.lstsq(dn.T * sw[:, None], g * sw[:, None], rcond=None)
+        k = -self.rho * ((val.T @ coef) * self.w[:, None]).T @ g
+        k = 0.5 * (k + k.T)
+        m = k[:6, :6].copy()
+        m[:3, :3] += self.mass * np.eye(3)
+        m[3:, 3:] += self.mass * inertia
+        return m, k[:6, 6:]

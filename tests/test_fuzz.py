@@ -42,7 +42,18 @@ from hypothesis.extra import numpy as hnp
 
 import swimrs
 from swimrs import _simulate as T
-from swimrs import analysis, control, design, fluid, gauge, geometry, paper, phases, testing
+from swimrs import (
+    analysis,
+    control,
+    design,
+    fluid,
+    gauge,
+    geometry,
+    paper,
+    phases,
+    spatial,
+    testing,
+)
 from swimrs import gaits as G
 
 #: Examples per target in the loaded profile (cheap targets take more, see ``Target.weight``).
@@ -1060,6 +1071,9 @@ def _closed(out: Any) -> Any:
 
 
 OPT = design.optimize_gait(CFM, "x", order=1, maxiter=3, n_starts=1)
+TR3 = spatial.Swimmer(spatial.EllipsoidShape()).simulate(
+    [2.0, 1.0, 1.0], 2.0, impulse=[1, 0.2, 0, 0, 0, 0.1], t_eval=np.linspace(0, 2, 5)
+)
 PLAN = design.plan(CFM, (0.01, 0.0, 0.0), optimize=False)
 PLOTS = {
     "plot_connection_field": (
@@ -1077,6 +1091,11 @@ PLOTS = {
     "plot_invariant_drift": {"trajectories": st.just({"closed form": TR})},
     "plot_invariants": {"traj": st.just(TR)},
     "plot_path": {"traj": st.just(TR), "shape": st.just(CFM.shape), "outlines": st.just(3)},
+    "plot_path_3d": {
+        "traj": st.just(TR3),
+        "shape": st.just(spatial.EllipsoidShape()),
+        "outlines": st.integers(0, 3),
+    },
     "plot_plan": {"plan": st.just(PLAN), "shape": st.just(CFM.shape), "outlines": st.just(3)},
     "plot_rank_map": (
         {"models": st.just(CFM), "base": vec(6), "extent": st.just(1.0), "n": st.just(5)}
@@ -1158,6 +1177,72 @@ add(
         "ScanResult.most_singular",
         control.rank_scan(CFM, 20, -np.ones(6), np.ones(6), progress=False).most_singular,
         {"k": st.integers(1, 30)},
+    ),
+)
+
+
+# three dimensions: small shapes and loose tolerances keep each call cheap
+ELL = spatial.EllipsoidShape()
+SPH = spatial.SphericalShape([(2, 0), (3, 1)], eps=0.05)
+SW3 = spatial.Swimmer(SPH, solver_tol=1e-8, max_degree=24)
+SW3E = spatial.Swimmer(ELL)
+axes3 = st.lists(st.floats(0.5, 2.0), min_size=3, max_size=3)
+sph_s = st.lists(st.floats(-1.0, 1.0), min_size=2, max_size=2)
+impulse6 = st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6)
+LOOP3 = G.Fourier(2 * np.pi, mean=[0.0, 0.0], cos=[[0.3, 0.0]], sin=[[0.0, 0.3]])
+add(
+    Target("spatial.EllipsoidShape.validate", ELL.validate, {"s": axes3}, weight=2),
+    Target("spatial.EllipsoidShape.surface", ELL.surface, {"s": axes3, "n": st.integers(4, 12)}),
+    Target(
+        "spatial.SphericalShape",
+        spatial.SphericalShape,
+        {"modes": st.just([(2, 0), (3, -1)]), "eps": st.floats(0.0, 0.2)},
+    ),
+    Target("spatial.SphericalShape.volume", SPH.volume, {"s": sph_s}),
+    Target("spatial.SphericalShape.inertia", SPH.inertia, {"s": sph_s, "mass": st.just(1.0)}),
+    Target(
+        "spatial.SphericalShape.radius",
+        SPH.radius,
+        {"s": sph_s, "theta": st.floats(0.0, 3.0), "phi": st.floats(0.0, 6.0)},
+    ),
+    Target(
+        "spatial.added_mass[ellipsoid]",
+        spatial.added_mass,
+        {"shape": st.just(ELL), "s": axes3, "method": st.just("lamb")},
+        weight=2,
+    ),
+    Target(
+        "spatial.added_mass[spherical]",
+        spatial.added_mass,
+        {"shape": st.just(SPH), "s": sph_s, "solver_tol": st.just(1e-8), "max_degree": st.just(24)},
+        weight=0.3,
+    ),
+    Target("spatial.lamb_coefficients", spatial.lamb_coefficients, {"ratio": st.floats(1.0, 20.0)}),
+    Target("spatial.Swimmer.connection", SW3.connection, {"s": sph_s}, weight=0.3),
+    Target(
+        "spatial.Swimmer.simulate[rigid]",
+        SW3E.simulate,
+        {
+            "stroke": axes3,
+            "t_end": st.floats(0.1, 3.0),
+            "impulse": impulse6,
+            "rtol": st.just(1e-8),
+            "atol": st.just(1e-10),
+        },
+        weight=0.5,
+    ),
+    Target("spatial.Swimmer.holonomy", SW3.holonomy, {"stroke": st.just(LOOP3)}, weight=0.2),
+    Target(
+        "spatial.Swimmer.phases",
+        SW3.phases,
+        {"stroke": st.just(LOOP3), "impulse": impulse6, "rtol": st.just(1e-6)},
+        weight=0.2,
+    ),
+    Target(
+        "spatial.Swimmer.simulate[stroke]",
+        SW3.simulate,
+        {"stroke": st.just(LOOP3), "t_end": st.floats(0.1, 7.0), "rtol": st.just(1e-6)},
+        weight=0.2,
     ),
 )
 

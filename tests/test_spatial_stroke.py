@@ -108,3 +108,45 @@ def test_a_stroke_needs_a_periodic_gait_of_the_familys_size():
     steps = gaits.Samples([0, 1], [[0, 0], [0.1, 0.1]])
     with pytest.raises(swimrs.InputError, match="periodic"):
         sw.simulate(steps, 1.0)
+
+
+def test_the_coupling_matches_an_independent_numpy_solve():
+    """benches/spatial_baseline.Cached: SciPy's harmonics, its own moments, centre derivative
+    and shape data; the same M_r and N to 1e-12."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
+    import spatial_baseline as sb
+
+    sw = spatial.Swimmer(GENERIC, mass=1.7)
+    m, n = sw.mass_matrices(S0)
+    ref = sb.Cached(GENERIC.modes, GENERIC.eps, sw.solver_info(S0)["n"], mass=1.7)
+    m2, n2 = ref.locked(S0)
+    assert np.abs(m - m2).max() < 1e-12 * np.abs(m).max()
+    assert np.abs(n - n2).max() < 1e-12 * np.abs(m).max()
+    assert np.abs(n).max() > 1e-3
+
+
+def test_the_dynamic_phase_of_an_axial_impulse_is_the_mean_locked_compliance():
+    """Axisymmetric, with the impulse P = (0, 0, p): V_z = -A_z s' + p (M_r^-1)_zz, rotation
+    none, so the dynamic phase is p int_0^T (M_r^-1)_zz(s(t)) dt (periodic trapezoid rule,
+    spectrally accurate) and the geometric phase is the holonomy."""
+    sw = spatial.Swimmer(AXIAL, mass=1.3)
+    stroke = loop([0.3, 0.2], 0.5)
+    p = 0.02
+    ph = sw.phases(stroke, [0, 0, p, 0, 0, 0])
+    assert np.allclose(ph["geometric"], sw.holonomy(stroke), atol=1e-14)
+    t = np.linspace(0, TWO_PI, 24, endpoint=False)
+    inv = [np.linalg.inv(sw.mass_matrices(s)[0])[2, 2] for s in stroke(t)[0]]
+    want = p * TWO_PI * np.mean(inv)
+    assert abs(ph["dynamic"][2] - want) < 1e-10 * want, (ph["dynamic"][2], want)
+    assert np.abs(np.delete(ph["dynamic"], 2)).max() < 1e-13
+    assert abs(ph["total"][2] - ph["geometric"][2] - ph["dynamic"][2]) < 1e-13
+
+
+def test_net_motion_reads_a_half_turn():
+    sw = spatial.Swimmer(spatial.EllipsoidShape(), fluid_density=0.0)
+    # I_x = 0.4 for the unit ball of unit mass: Omega_x = pi per unit time
+    tr = sw.simulate([1, 1, 1], 1.0, impulse=[0, 0, 0, 0.4 * np.pi, 0, 0], t_eval=[0, 1.0])
+    assert np.allclose(np.abs(tr.net_motion()), [0, 0, 0, np.pi, 0, 0], atol=1e-7)

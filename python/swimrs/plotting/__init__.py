@@ -43,6 +43,7 @@ from .maps import (
     plot_rank_map,
 )
 from .motion import plot_invariant_drift, plot_invariants, plot_path, plot_stroke
+from .spatial import plot_path_3d
 
 __all__ = [
     "animate",
@@ -56,6 +57,7 @@ __all__ = [
     "plot_invariant_drift",
     "plot_invariants",
     "plot_path",
+    "plot_path_3d",
     "plot_plan",
     "plot_rank_map",
     "plot_stroke",

@@ -120,8 +120,9 @@ def added_mass(
     method = _arrays.choice(method, "method", METHODS)
     tol = _ranges.real(solver_tol, "solver_tol")
     deg = _ranges.integer(max_degree, "max_degree")
+    want_info = _arrays.boolean(return_info, "return_info")
     m, info = _solve(shape, a, rho, method, tol, deg)
-    return (m, info) if return_info else m
+    return (m, info) if want_info else m
 
 
 def lamb_coefficients(ratio: float) -> tuple[float, float, float]:

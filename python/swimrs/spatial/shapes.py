@@ -109,7 +109,7 @@ class EllipsoidShape(SpatialShape):
         3.0
         """
         a, b, c = self.validate(s)
-        t, p = np.asarray(theta, dtype=float), np.asarray(phi, dtype=float)
+        t, p = _angles(theta, phi)
         f = (np.sin(t) * np.cos(p) / a) ** 2 + (np.sin(t) * np.sin(p) / b) ** 2
         return np.asarray(1.0 / np.sqrt(f + (np.cos(t) / c) ** 2))
 
@@ -124,6 +124,19 @@ class EllipsoidShape(SpatialShape):
         """
         self.validate(s)
         return np.zeros(3)
+
+
+def _angles(theta: Any, phi: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``theta``, ``phi`` as finite float arrays of one broadcast shape."""
+    t = _arrays.finite(np.asarray(_arrays.numeric(theta, "theta"), dtype=float), "theta")
+    p = _arrays.finite(np.asarray(_arrays.numeric(phi, "phi"), dtype=float), "phi")
+    try:
+        tb, pb = np.broadcast_arrays(t, p)
+    except ValueError:
+        raise _arrays.InputError(
+            f"theta and phi must broadcast together, got shapes {t.shape} and {p.shape}"
+        ) from None
+    return np.asarray(tb, dtype=float), np.asarray(pb, dtype=float)
 
 
 def _modes(modes: Any) -> list[tuple[int, int]]:
@@ -200,7 +213,7 @@ class SphericalShape(SpatialShape):
         True
         """
         a = self.validate(s)
-        t, p = np.broadcast_arrays(np.asarray(theta, float), np.asarray(phi, float))
+        t, p = _angles(theta, phi)
         _arrays.check_output(float(t.size), "radius samples")
         r = _core.spatial_star_radius(
             self.modes, self.eps, a.tolist(), np.ravel(t).tolist(), np.ravel(p).tolist()

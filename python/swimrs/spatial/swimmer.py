@@ -116,11 +116,7 @@ class SpatialTrajectory:
         [0.0, 0.0, 0.0, 0.0, 0.0, 1.570796326795]
         """
         r = self.rotation
-        rel = r[-1] @ r[0].T
-        angle = float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
-        axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
-        norm = float(np.linalg.norm(axis))
-        rot = axis * (angle / norm) if norm > 1e-300 else np.zeros(3)
+        rot = _rotation_vector(r[-1] @ r[0].T)
         return np.concatenate([self.position[-1] - self.position[0], rot])
 
     def invariant_drift(self) -> dict[str, float]:
@@ -308,6 +304,63 @@ class Swimmer:
         """The locked (6, 6) mass matrix of body + fluid, ``body_mass(s) + added_mass(s)``."""
         return self.body_mass(s) + self.added_mass(s)
 
+    def holonomy(self, stroke: gaits.Fourier, *, rtol: float = 1e-12) -> NDArray[np.float64]:
+        """The net motion of one period of ``stroke`` from rest (zero impulse): the geometric
+        phase, as ``(displacement (3), rotation vector (3))`` in the fixed frame from the
+        identity pose.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import gaits, spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> loop = gaits.Fourier(2 * np.pi, mean=[0.3, 0.2], cos=[[0.5, 0]], sin=[[0, 0.5]])
+        >>> h = sw.holonomy(loop)
+        >>> bool(h[2] < -1e-3), bool(np.abs(h[[0, 1, 3, 4, 5]]).max() < 1e-12)
+        (True, True)
+        """
+        if not isinstance(stroke, gaits.Fourier):
+            raise _arrays.InputError(
+                f"stroke must be a periodic gaits.Fourier, got {_arrays.describe(stroke)}"
+            )
+        tr = self.simulate(stroke, stroke.period, t_eval=[0.0, stroke.period], rtol=rtol)
+        return tr.net_motion()
+
+    def phases(
+        self, stroke: gaits.Fourier, impulse: ArrayLike, *, rtol: float = 1e-12
+    ) -> dict[str, NDArray[np.float64]]:
+        """One period of ``stroke`` with the body-frame impulse ``impulse`` at the start, split
+        into its geometric phase (the same stroke from rest) and the rest:
+        ``total = g_geo g_dyn`` in SE(3), each as ``(displacement (3), rotation vector (3))``
+        from the identity; ``g_dyn = g_geo^-1 g_total`` is the dynamic phase.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import gaits, spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> loop = gaits.Fourier(2 * np.pi, mean=[0.3, 0.2], cos=[[0.5, 0]], sin=[[0, 0.5]])
+        >>> ph = sw.phases(loop, [0, 0, 0.01, 0, 0, 0])
+        >>> sorted(ph), bool(ph["dynamic"][2] > 0.01)
+        (['dynamic', 'geometric', 'total'], True)
+        """
+        if not isinstance(stroke, gaits.Fourier):
+            raise _arrays.InputError(
+                f"stroke must be a periodic gaits.Fourier, got {_arrays.describe(stroke)}"
+            )
+        t = [0.0, stroke.period]
+        tot = self.simulate(stroke, stroke.period, impulse=impulse, t_eval=t, rtol=rtol)
+        geo = self.simulate(stroke, stroke.period, t_eval=t, rtol=rtol)
+        r_g, x_g = geo.rotation[-1], geo.position[-1]
+        r_t, x_t = tot.rotation[-1], tot.position[-1]
+        r_d = r_g.T @ r_t
+        x_d = r_g.T @ (x_t - x_g)
+        return {
+            "total": tot.net_motion(),
+            "geometric": geo.net_motion(),
+            "dynamic": np.concatenate([x_d, _rotation_vector(r_d)]),
+        }
+
     def simulate(
         self,
         stroke: gaits.Gait | ArrayLike,
@@ -423,6 +476,20 @@ class Swimmer:
             shape=shape[dropped:],
             body_velocity=velocity,
         )
+
+
+def _rotation_vector(rel: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The rotation vector (axis times angle in ``[0, pi]``) of a rotation matrix."""
+    angle = float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
+    axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
+    norm = float(np.linalg.norm(axis))
+    if norm > 1e-8 * max(angle, 1e-300) or angle < 1e-8:
+        return axis * (angle / norm) if norm > 0 else np.zeros(3)
+    # near a half turn: the axis from the symmetric part
+    b = (rel + np.eye(3)) / 2
+    k = int(np.argmax(np.diag(b)))
+    v = b[:, k] / np.sqrt(b[k, k])
+    return np.asarray(v * angle, dtype=float)
 
 
 def _pose(pose: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -1,0 +1,121 @@
+"""Benchmark: three dimensions — the added mass of a near-spherical body and one 3-D stroke,
+swimrs against the NumPy/SciPy code a user would otherwise write.
+
+Run:  python benches/bench_spatial.py [--shapes 5] [--stroke]
+
+Prints Markdown tables measured in this one run:
+
+- the (6, 6) added mass of near-spherical bodies with modes up to ``l = 8`` (random
+  coefficients, ``eps = 0.02``) to ``solver_tol = 1e-10``: swimrs (adaptive in the degree,
+  its estimate included) against ``spatial_baseline.added_mass`` (dense ``numpy.linalg.lstsq``
+  with SciPy's harmonics) at the degree swimrs accepted; the largest difference is printed;
+- with ``--stroke``: one loop of the axisymmetric swimmer ``(Y_20, Y_30)``, ``eps = 0.1``, at
+  rtol 1e-10 from rest, swimrs against SciPy's DOP853 with a NumPy right-hand side (the
+  cached-harmonics solve ``spatial_baseline.Cached`` at the degree swimrs uses, then
+  ``xi = -A s'`` and the quaternion's rate); the final poses are compared.
+
+Capytaine (constant panels, about 1 % on the sphere) is not installed here; it is an
+optional comparison, not part of this run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+import spatial_baseline as sb  # noqa: E402
+
+from swimrs import gaits, spatial  # noqa: E402
+
+MODES = [(2, 0), (3, 1), (4, -2), (5, 3), (6, 0), (7, -4), (8, 2), (8, -8)]
+
+
+def bench_added_mass(n_shapes: int) -> None:
+    rng = np.random.default_rng(1)
+    shape = spatial.SphericalShape(MODES, eps=0.02)
+    t_rs, t_np, diff, degrees, est = [], [], [], [], []
+    for _ in range(n_shapes):
+        s = rng.uniform(-1, 1, len(MODES))
+        t0 = time.perf_counter()
+        m, info = spatial.added_mass(shape, s, solver_tol=1e-10, return_info=True)
+        t_rs.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        ref = sb.added_mass(MODES, 0.02, s, info["n"])
+        t_np.append(time.perf_counter() - t0)
+        diff.append(np.abs(m - ref).max() / np.abs(m).max())
+        degrees.append(info["n"])
+        est.append(info["estimate"])
+    a, b = np.median(t_rs), np.median(t_np)
+    print(
+        "| added mass, near-spherical, modes to l = 8 (per shape) | swimrs | NumPy/SciPy | ratio |"
+    )
+    print("|---|---|---|---|")
+    print(
+        f"| {n_shapes} shapes, solver_tol 1e-10 (degree {min(degrees)}-{max(degrees)}, "
+        f"estimate <= {max(est):.1e}; NumPy at the accepted degree, max rel. diff "
+        f"{max(diff):.1e}) | {a * 1e3:.0f} ms | {b * 1e3:.0f} ms | {b / a:.1f}x |"
+    )
+
+
+def bench_stroke() -> None:
+    modes, eps = [(2, 0), (3, 0)], 0.1
+    sw = spatial.Swimmer(spatial.SphericalShape(modes, eps), solver_tol=1e-12)
+    period = 2 * np.pi
+    loop = gaits.Fourier(period, mean=[0.3, 0.2], cos=[[0.5, 0.0]], sin=[[0.0, 0.5]])
+    t0 = time.perf_counter()
+    tr = sw.simulate(loop, period, t_eval=[0, period], rtol=1e-10, atol=1e-12)
+    t_rs = time.perf_counter() - t0
+    degree = max(sw.solver_info(loop(t)[0])["n"] for t in np.linspace(0, period, 5))
+    base = sb.Cached(modes, eps, degree)
+    calls = [0]
+
+    def rhs(t, y):
+        calls[0] += 1
+        s, ds = loop(t)
+        m, n = base.locked(s)
+        xi = -np.linalg.solve(m, n @ ds)
+        q = y[:4]
+        w = xi[3:]
+        dq = 0.5 * np.array(
+            [
+                -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
+                q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
+                q[0] * w[1] + q[3] * w[0] - q[1] * w[2],
+                q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
+            ]
+        )
+        from swimrs.spatial.swimmer import rotation_matrices
+
+        return np.concatenate([dq, rotation_matrices(q) @ xi[:3]])
+
+    from scipy.integrate import solve_ivp
+
+    t0 = time.perf_counter()
+    sol = solve_ivp(
+        rhs, (0, period), [1, 0, 0, 0, 0, 0, 0], method="DOP853", rtol=1e-10, atol=1e-12
+    )
+    t_np = time.perf_counter() - t0
+    d = np.abs(sol.y[4:, -1] - tr.position[-1]).max()
+    print()
+    print("| one 3-D stroke, rtol 1e-10 | swimrs | SciPy DOP853 + NumPy | ratio |")
+    print("|---|---|---|---|")
+    print(
+        f"| axisymmetric loop, net dz = {tr.net_motion()[2]:.6e} (final position diff {d:.1e}) "
+        f"| {t_rs * 1e3:.0f} ms ({tr.report['samples']} solves, {tr.report['rhs']} rhs) "
+        f"| {t_np:.1f} s ({calls[0]} rhs) | {t_np / t_rs:.0f}x |"
+    )
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--shapes", type=int, default=5)
+    ap.add_argument("--stroke", action="store_true")
+    args = ap.parse_args()
+    bench_added_mass(args.shapes)
+    if args.stroke:
+        bench_stroke()

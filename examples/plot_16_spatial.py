@@ -1,0 +1,60 @@
+"""
+Three dimensions: Kirchhoff's tumbling spheroid and a near-spherical swimmer
+==========================================================================
+
+``swimrs.spatial`` carries the planar machinery to a body in a 3-D ideal fluid: Lamb's added
+masses of ellipsoids (exact, through Carlson's ``R_D``), the exterior solve outside
+near-spherical bodies ``r = 1 + eps sum s_j Y_lm`` with its error estimate, Kirchhoff's
+equations on SE(3), and swimming by shape changes with the local connection.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from swimrs import gaits, plotting, spatial
+
+# %%
+# The Munk moment
+# ---------------
+# A prolate spheroid translating along its axis is unstable: the fluid's moment turns it
+# broadside. Started with a tiny transverse impulse, it tumbles; the energy and the Casimirs
+# ``|P|^2``, ``P . Pi`` stay constant to rounding (the Gauss–Legendre integrator).
+
+sw = spatial.Swimmer(spatial.EllipsoidShape(), mass=1.0)
+tr = sw.simulate([3.0, 1.0, 1.0], 60.0, impulse=[1.0, 1e-3, 4e-4, 0, 0, 2e-4])
+print("largest drift of the invariants:", max(tr.invariant_drift().values()))
+fig = plotting.plot_path_3d(tr, sw.shape, outlines=5)
+
+# %%
+# The near-spherical solve converges geometrically
+# ------------------------------------------------
+# ``added_mass(..., return_info=True)`` reports every degree tried and the difference between
+# successive ones; the call raises ``SolverError`` if ``solver_tol`` is not reached.
+
+shape = spatial.SphericalShape([(2, 0), (3, 1), (3, -2)], eps=0.1)
+m, info = spatial.added_mass(shape, [1.0, 0.7, -0.5], solver_tol=1e-13, return_info=True)
+deg, est = zip(*[(n, e) for n, e in info["tried"] if np.isfinite(e)], strict=True)
+fig, ax = plt.subplots(figsize=(5, 3.4), constrained_layout=True)
+ax.semilogy(deg, est, "o-")
+ax.set_xlabel("multipole degree $L$")
+ax.set_ylabel("estimated relative error")
+ax.set_title("near-spherical added mass, modes to $l = 3$")
+
+# %%
+# Swimming along the axis
+# -----------------------
+# An axisymmetric family ``(Y_20, Y_30)`` swims along its axis by a loop in shape space; the
+# same stroke traversed back and forth (reciprocal) goes nowhere: the scallop theorem.
+
+swimmer = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], eps=0.1))
+loop = gaits.Fourier(2 * np.pi, mean=[0.3, 0.2], cos=[[0.5, 0.0]], sin=[[0.0, 0.5]])
+t = np.linspace(0, 2 * np.pi, 41)
+tr = swimmer.simulate(loop, 2 * np.pi, t_eval=t)
+fig, ax = plt.subplots(figsize=(5, 3.4), constrained_layout=True)
+ax.plot(t, tr.position[:, 2], label="loop")
+there = gaits.Fourier(2 * np.pi, mean=[0.3, 0.2], cos=[[0.5, 0.3]], sin=[[0.0, 0.0]])
+ax.plot(t, swimmer.simulate(there, 2 * np.pi, t_eval=t).position[:, 2], "--", label="reciprocal")
+ax.set_xlabel("$t$")
+ax.set_ylabel("$z$ of the centre of mass")
+ax.set_title("an axisymmetric 3-D swimmer over one stroke")
+_ = ax.legend()

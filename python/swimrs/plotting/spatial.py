@@ -1,0 +1,100 @@
+"""Figures of 3-D motion (:mod:`swimrs.spatial`): the body along its path on a matplotlib 3-D
+axes."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .. import _arrays, _ranges
+from ..spatial import SpatialShape, SpatialTrajectory
+from .base import figure_of, subplots
+
+
+def plot_path_3d(
+    traj: SpatialTrajectory,
+    shape: SpatialShape,
+    ax: Any | None = None,
+    outlines: int = 4,
+    title: str | None = None,
+) -> Figure:
+    """The path of the body frame's origin in the fixed frame (coloured by time) with the body's
+    surface drawn at ``outlines`` instants, each in its pose, and the body's first axis.
+
+    Parameters
+    ----------
+    traj : SpatialTrajectory
+        From :meth:`swimrs.spatial.Swimmer.simulate`.
+    shape : SpatialShape
+        The swimmer's shape family (the surfaces are ``shape.surface(traj.shape[k])``).
+    ax : matplotlib 3-D Axes, optional
+    outlines : int
+        How many times the body is drawn (0 to 50).
+    title : str, optional
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from swimrs import plotting, spatial
+    >>> sw = spatial.Swimmer(spatial.EllipsoidShape())
+    >>> tr = sw.simulate([2.0, 1.0, 1.0], 5.0, impulse=[1, 0.3, 0, 0, 0, 0.2])
+    >>> fig = plotting.plot_path_3d(tr, sw.shape, outlines=2)
+    >>> fig.axes[0].get_zlabel()
+    '$z$'
+    """
+    if not isinstance(traj, SpatialTrajectory):
+        raise _arrays.InputError(f"traj must be a SpatialTrajectory, got {_arrays.describe(traj)}")
+    if not isinstance(shape, SpatialShape):
+        raise _arrays.InputError(f"shape must be a SpatialShape, got {_arrays.describe(shape)}")
+    k = _ranges.integer(outlines, "outlines")
+    if k > 50:
+        raise _arrays.InputError(f"outlines={k} must be in [0, 50] for a 3-D figure")
+    if ax is None:
+        fig, ax = subplots(subplot_kw={"projection": "3d"}, figsize=(6.4, 5.6))
+    elif getattr(ax, "name", "") != "3d":
+        raise _arrays.InputError(f"ax must be a matplotlib 3-D Axes, got {_arrays.describe(ax)}")
+    else:
+        fig = figure_of(ax)
+    x = traj.position
+    t = traj.t
+    for i in range(len(t) - 1):
+        c = (t[i] - t[0]) / max(t[-1] - t[0], 1e-300)
+        ax.plot(
+            x[i : i + 2, 0],
+            x[i : i + 2, 1],
+            x[i : i + 2, 2],
+            color=(0.1, 0.3 + 0.5 * c, 0.9 - 0.6 * c),
+        )
+    rot = traj.rotation
+    shapes = traj.shape if traj.shape is not None else None
+    pts = [x]
+    for j in np.linspace(0, len(t) - 1, k).round().astype(int) if k else []:
+        s = shapes[j] if shapes is not None else None
+        if s is None:
+            break
+        sx, sy, sz = shape.surface(s, n=16)
+        p = np.stack([sx, sy, sz], -1) @ rot[j].T + x[j]
+        ax.plot_surface(p[..., 0], p[..., 1], p[..., 2], color="0.6", alpha=0.35, linewidth=0)
+        axis = rot[j] @ np.array([1.0, 0.0, 0.0]) * float(np.abs(sx).max())
+        ax.plot(*np.stack([x[j], x[j] + axis]).T, color="C3", lw=1.5)
+        pts.append(p.reshape(-1, 3))
+    allp = np.concatenate(pts)
+    centre = 0.5 * (allp.max(0) + allp.min(0))
+    half = 0.5 * float(np.max(allp.max(0) - allp.min(0))) or 1.0
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
+        setter(c - half, c + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$")
+    ax.set_zlabel("$z$")
+    net = traj.net_motion()
+    ax.set_title(
+        title
+        or f"path over t in [{t[0]:.3g}, {t[-1]:.3g}]: displacement "
+        f"{np.linalg.norm(net[:3]):.3g}, rotation {np.linalg.norm(net[3:]):.3g} rad",
+        fontsize=10,
+    )
+    return fig

@@ -1,6 +1,6 @@
 """
 Three dimensions: Kirchhoff's tumbling spheroid and a near-spherical swimmer
-==========================================================================
+============================================================================
 
 ``swimrs.spatial`` carries the planar machinery to a body in a 3-D ideal fluid: Lamb's added
 masses of ellipsoids (exact, through Carlson's ``R_D``), the exterior solve outside

@@ -1091,6 +1091,17 @@ PLOTS = {
     "plot_invariant_drift": {"trajectories": st.just({"closed form": TR})},
     "plot_invariants": {"traj": st.just(TR)},
     "plot_path": {"traj": st.just(TR), "shape": st.just(CFM.shape), "outlines": st.just(3)},
+    "animation_3d": {
+        "traj": st.just(TR3),
+        "shape": st.just(spatial.EllipsoidShape()),
+        "frames": st.integers(1, 3),
+    },
+    "animate_3d": {
+        "traj": st.just(TR3),
+        "shape": st.just(spatial.EllipsoidShape()),
+        "path": st.just(os.path.join(TMP, "fuzz3d.gif")),
+        "frames": st.integers(1, 3),
+    },
     "plot_path_3d": {
         "traj": st.just(TR3),
         "shape": st.just(spatial.EllipsoidShape()),

@@ -43,11 +43,13 @@ from .maps import (
     plot_rank_map,
 )
 from .motion import plot_invariant_drift, plot_invariants, plot_path, plot_stroke
-from .spatial import plot_path_3d
+from .spatial import animate_3d, animation_3d, plot_path_3d
 
 __all__ = [
     "animate",
+    "animate_3d",
     "animation",
+    "animation_3d",
     "plot_connection_field",
     "plot_curvature_map",
     "plot_flow",

@@ -1,14 +1,17 @@
 """Figures of 3-D motion (:mod:`swimrs.spatial`): the body along its path on a matplotlib 3-D
-axes."""
+axes (:func:`plot_path_3d`) and its animation (:func:`animation_3d`, :func:`animate_3d`)."""
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from .. import _arrays, _ranges
+from .._animation import DPI, gif_writer
 from ..spatial import SpatialShape, SpatialTrajectory
 from .base import figure_of, subplots
 
@@ -98,3 +101,117 @@ def plot_path_3d(
         fontsize=10,
     )
     return fig
+
+
+def _poses(traj: SpatialTrajectory, shape: SpatialShape, frames: int) -> tuple[Any, Any, Any]:
+    """The frame indices, the body's surface points in the fixed frame at each, and the axes'
+    limits that hold the whole motion."""
+    if not isinstance(traj, SpatialTrajectory):
+        raise _arrays.InputError(f"traj must be a SpatialTrajectory, got {_arrays.describe(traj)}")
+    if not isinstance(shape, SpatialShape):
+        raise _arrays.InputError(f"shape must be a SpatialShape, got {_arrays.describe(shape)}")
+    if len(traj.t) < 2 or traj.shape is None:
+        raise _arrays.InputError("the trajectory needs at least two output times to animate")
+    nf = min(_ranges.integer(frames, "frames"), len(traj.t))
+    idx = np.unique(np.linspace(0, len(traj.t) - 1, nf).round().astype(int))
+    rot = traj.rotation
+    bodies = []
+    for j in idx:
+        sx, sy, sz = shape.surface(traj.shape[j], n=16)
+        bodies.append(np.stack([sx, sy, sz], -1) @ rot[j].T + traj.position[j])
+    allp = np.concatenate([b.reshape(-1, 3) for b in bodies] + [traj.position])
+    centre = 0.5 * (allp.max(0) + allp.min(0))
+    half = 0.5 * float(np.max(allp.max(0) - allp.min(0))) or 1.0
+    return idx, bodies, (centre - half, centre + half)
+
+
+def animation_3d(
+    traj: SpatialTrajectory, shape: SpatialShape, frames: int = 40, fps: int = 20
+) -> Any:
+    """The motion as a ``matplotlib.animation.FuncAnimation``: the body's surface in its pose
+    at ``frames`` evenly spaced output times and the path of its origin so far, on fixed
+    axes that hold the whole motion.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from swimrs import plotting, spatial
+    >>> sw = spatial.Swimmer(spatial.EllipsoidShape())
+    >>> tr = sw.simulate([2.0, 1.0, 1.0], 3.0, impulse=[1, 0.3, 0, 0, 0, 0.2])
+    >>> anim = plotting.animation_3d(tr, sw.shape, frames=3)
+    >>> type(anim).__name__
+    'FuncAnimation'
+    """
+    return _build(traj, shape, frames, _ranges.integer(fps, "fps"))[1]
+
+
+def _build(traj: SpatialTrajectory, shape: SpatialShape, frames: int, rate: int) -> tuple[Any, Any]:
+    """The figure and the ``FuncAnimation`` of :func:`animation_3d`."""
+    from matplotlib import animation as mpl_animation
+
+    idx, bodies, (lo, hi) = _poses(traj, shape, frames)
+    fig, ax = subplots(subplot_kw={"projection": "3d"}, figsize=(5.6, 5.2))
+
+    def draw(k: int) -> list[Any]:
+        ax.cla()
+        j = idx[k]
+        p = bodies[k]
+        ax.plot_surface(p[..., 0], p[..., 1], p[..., 2], color="0.55", alpha=0.6, linewidth=0)
+        x = traj.position[: j + 1]
+        ax.plot(x[:, 0], x[:, 1], x[:, 2], color="C0")
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_zlim(lo[2], hi[2])
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_xlabel("$x$")
+        ax.set_ylabel("$y$")
+        ax.set_zlabel("$z$")
+        ax.set_title(f"t = {traj.t[j]:.3g}", fontsize=10)
+        return []
+
+    draw(0)
+    return fig, mpl_animation.FuncAnimation(fig, draw, frames=len(idx), interval=1000 / rate)
+
+
+def animate_3d(
+    traj: SpatialTrajectory,
+    shape: SpatialShape,
+    path: str | os.PathLike[str],
+    frames: int = 40,
+    fps: int = 20,
+) -> Path:
+    """Writes :func:`animation_3d` as a GIF (Pillow; written beside ``path`` and renamed, so a
+    failure leaves no partial file) and returns the path.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import os, tempfile
+    >>> from swimrs import plotting, spatial
+    >>> sw = spatial.Swimmer(spatial.EllipsoidShape())
+    >>> tr = sw.simulate([2.0, 1.0, 1.0], 3.0, impulse=[1, 0.3, 0, 0, 0, 0.2])
+    >>> out = plotting.animate_3d(tr, sw.shape, os.path.join(tempfile.mkdtemp(), "a.gif"), 3)
+    >>> out.name
+    'a.gif'
+    """
+    import matplotlib.pyplot as plt
+
+    if not isinstance(path, (str, os.PathLike)):
+        raise _arrays.InputError(f"path must be a file name, got {_arrays.describe(path)}")
+    out = Path(path)
+    if out.suffix.lower() != ".gif":
+        raise _arrays.InputError(f"path={str(path)!r} must end in .gif")
+    rate = _ranges.integer(fps, "fps")
+    fig, anim = _build(traj, shape, frames, rate)
+    tmp = out.with_name(f".{out.name}.partial.gif")
+    try:
+        anim.save(str(tmp), writer=gif_writer(rate), dpi=DPI)
+        tmp.replace(out)
+    except OSError as e:
+        raise _arrays.InputError(f"cannot write {str(out)!r}: {e.strerror or e}") from None
+    finally:
+        tmp.unlink(missing_ok=True)
+        plt.close(fig)
+    return out

@@ -56,11 +56,12 @@ fn lambs_printed_coefficients_of_prolate_spheroids() {
 }
 
 #[test]
-fn triaxial_ellipsoids_through_the_star_solver_match_carlson() {
-    for axes in [[1.2, 1.0, 0.9], [1.0, 0.9, 1.1], [1.15, 0.95, 1.05]] {
+fn a_triaxial_ellipsoid_through_the_star_solver_matches_carlson() {
+    // a gentle one, so that the debug build of `cargo test` stays quick; the Python suite
+    // (release) checks (1.2, 1, 0.9), (1, 0.9, 1.1), (1.15, 0.95, 1.05) to 1e-10
+    for axes in [[1.06, 1.0, 0.96]] {
         let exact = lamb(axes, 1.0);
-        let (k, info) = added_mass(&EllipsoidSurface { axes }, [0.0; 3], 1.0, 1e-11, 48).unwrap();
-        eprintln!("{axes:?}: {info:?}");
+        let (k, info) = added_mass(&EllipsoidSurface { axes }, [0.0; 3], 1.0, 1e-11, 36).unwrap();
         let big = exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         for i in 0..6 {
             for j in 0..6 {
@@ -79,8 +80,9 @@ fn triaxial_ellipsoids_through_the_star_solver_match_carlson() {
 fn a_near_spherical_body_converges_geometrically() {
     let sf = Spherical::new(&[(2, 0), (3, 1), (3, -2)], 0.1, &[1.0, 0.7, -0.5]).unwrap();
     let (_, c) = sf.volume_centre();
-    let (k, info) = added_mass(&sf, c, 1.0, 1e-11, 48).unwrap();
-    assert!(info.estimate <= 1e-11, "{info:?}");
+    // to 1e-9 (degree 20), so that the debug build stays quick; the Python suite goes to 1e-13
+    let (k, info) = added_mass(&sf, c, 1.0, 1e-9, 48).unwrap();
+    assert!(info.estimate <= 1e-9, "{info:?}");
     for i in 0..6 {
         for j in 0..6 {
             assert!((k[i][j] - k[j][i]).abs() < 1e-12);

@@ -319,10 +319,7 @@ class Swimmer:
         >>> bool(h[2] < -1e-3), bool(np.abs(h[[0, 1, 3, 4, 5]]).max() < 1e-12)
         (True, True)
         """
-        if not isinstance(stroke, gaits.Fourier):
-            raise _arrays.InputError(
-                f"stroke must be a periodic gaits.Fourier, got {_arrays.describe(stroke)}"
-            )
+        _periodic(stroke)
         tr = self.simulate(stroke, stroke.period, t_eval=[0.0, stroke.period], rtol=rtol)
         return tr.net_motion()
 
@@ -344,10 +341,7 @@ class Swimmer:
         >>> sorted(ph), bool(ph["dynamic"][2] > 0.01)
         (['dynamic', 'geometric', 'total'], True)
         """
-        if not isinstance(stroke, gaits.Fourier):
-            raise _arrays.InputError(
-                f"stroke must be a periodic gaits.Fourier, got {_arrays.describe(stroke)}"
-            )
+        _periodic(stroke)
         t = [0.0, stroke.period]
         tot = self.simulate(stroke, stroke.period, impulse=impulse, t_eval=t, rtol=rtol)
         geo = self.simulate(stroke, stroke.period, t_eval=t, rtol=rtol)
@@ -426,10 +420,7 @@ class Swimmer:
         steps = _ranges.integer(max_steps, "max_steps")
         y0 = np.concatenate([mu, q0, x0])
         if isinstance(stroke, gaits.Gait):
-            if not isinstance(stroke, gaits.Fourier):
-                raise _arrays.InputError(
-                    f"a 3-D stroke must be a periodic gaits.Fourier, got {type(stroke).__name__}"
-                )
+            _periodic(stroke)
             if stroke.n_params != self.shape.n_params:
                 raise _arrays.InputError(
                     f"the stroke has {stroke.n_params} shape parameters; the family has "
@@ -475,6 +466,15 @@ class Swimmer:
             report=report,
             shape=shape[dropped:],
             body_velocity=velocity,
+        )
+
+
+def _periodic(stroke: Any) -> None:
+    """Refuses a stroke that is not a periodic ``gaits.Fourier`` (the 3-D motion tabulates
+    the connection over one period)."""
+    if not isinstance(stroke, gaits.Fourier):
+        raise _arrays.InputError(
+            f"a 3-D stroke must be a periodic gaits.Fourier, got {_arrays.describe(stroke)}"
         )
 
 

@@ -1,7 +1,7 @@
 """Benchmark: three dimensions — the added mass of a near-spherical body and one 3-D stroke,
 swimrs against the NumPy/SciPy code a user would otherwise write.
 
-Run:  python benches/bench_spatial.py [--shapes 5] [--stroke]
+Run:  python benches/bench_spatial.py [--shapes 5] [--stroke] [--derivatives]
 
 Prints Markdown tables measured in this one run:
 
@@ -13,6 +13,10 @@ Prints Markdown tables measured in this one run:
   rtol 1e-10 from rest, swimrs against SciPy's DOP853 with a NumPy right-hand side (the
   cached-harmonics solve ``spatial_baseline.Cached`` at the degree swimrs uses, then
   ``xi = -A s'`` and the quaternion's rate); the final poses are compared.
+- with ``--derivatives``: the exact shape derivatives (8, 6, 6) of that added mass to
+  ``solver_tol = 1e-10`` against the central differences a user would take of swimrs's own
+  ``added_mass`` (16 solves, step ``1e-4``); the differences' error against the exact ones is
+  printed.
 
 Capytaine (constant panels, about 1 % on the sphere) is not installed here; it is an
 optional comparison, not part of this run.
@@ -111,11 +115,54 @@ def bench_stroke() -> None:
     )
 
 
+def bench_derivatives() -> None:
+    rng = np.random.default_rng(2)
+    shape = spatial.SphericalShape(MODES, eps=0.02)
+    s = rng.uniform(-1, 1, len(MODES))
+    h = 1e-4
+    t0 = time.perf_counter()
+    fd = np.stack(
+        [
+            (
+                spatial.added_mass(shape, s + h * e, solver_tol=1e-10)
+                - spatial.added_mass(shape, s - h * e, solver_tol=1e-10)
+            )
+            / (2 * h)
+            for e in np.eye(len(MODES))
+        ]
+    )
+    t_fd = time.perf_counter() - t0
+    print()
+    print(
+        "| shape derivatives (8, 6, 6) of the added mass, 8 modes to l = 8 | exact | "
+        "central differences (16 solves at 1e-10) | ratio |"
+    )
+    print("|---|---|---|---|")
+    ref = None
+    for tol in (1e-10, 1e-8):
+        t0 = time.perf_counter()
+        d, info = spatial.added_mass_derivatives(
+            shape, s, solver_tol=tol, max_degree=64, return_info=True
+        )
+        t_rs = time.perf_counter() - t0
+        ref = d if ref is None else ref
+        err = np.abs(fd - ref).max() / np.abs(ref).max()
+        own = np.abs(d - ref).max() / np.abs(ref).max()
+        print(
+            f"| solver_tol {tol:.0e} (degree {info['n']}, estimate {info['estimate']:.1e}, "
+            f"error {own:.1e}; the differences' error {err:.1e}) | {t_rs * 1e3:.0f} ms "
+            f"| {t_fd * 1e3:.0f} ms | {t_fd / t_rs:.1f}x |"
+        )
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--shapes", type=int, default=5)
     ap.add_argument("--stroke", action="store_true")
+    ap.add_argument("--derivatives", action="store_true")
     args = ap.parse_args()
     bench_added_mass(args.shapes)
     if args.stroke:
         bench_stroke()
+    if args.derivatives:
+        bench_derivatives()

@@ -13,6 +13,7 @@ import pytest
 
 import swimrs
 from conftest import run_child
+from swimrs import spatial
 
 MB = swimrs.RadialShape.mason_burdick(0.1)
 
@@ -113,3 +114,16 @@ def test_the_budget_follows_an_address_space_limit():
         2,
     )
     assert res.returncode == 0 and "returned" in res.stdout, res.stdout + res.stderr
+
+
+def test_a_3d_solve_above_the_budget_is_refused_with_3d_advice():
+    try:
+        swimrs.set_memory_budget(1 << 20)
+        with pytest.raises(swimrs.MemoryLimitError) as e:
+            spatial.added_mass(spatial.SphericalShape([(2, 0)], 0.1), [1.0])
+        msg = str(e.value)
+        assert "at degree L=" in msg and "max_degree" in msg, msg
+        assert "n_boundary" not in msg, msg
+    finally:
+        swimrs.set_memory_budget(None)
+    assert np.isfinite(spatial.added_mass(spatial.SphericalShape([(2, 0)], 0.1), [1.0])).all()

@@ -1228,8 +1228,27 @@ add(
         {"shape": st.just(SPH), "s": sph_s, "solver_tol": st.just(1e-8), "max_degree": st.just(24)},
         weight=0.3,
     ),
+    Target(
+        "spatial.added_mass_derivatives[ellipsoid]",
+        spatial.added_mass_derivatives,
+        {"shape": st.just(ELL), "s": axes3, "method": st.just("lamb")},
+    ),
+    Target(
+        "spatial.added_mass_derivatives[spherical]",
+        spatial.added_mass_derivatives,
+        {"shape": st.just(SPH), "s": sph_s, "solver_tol": st.just(1e-8), "max_degree": st.just(24)},
+        weight=0.3,
+    ),
     Target("spatial.lamb_coefficients", spatial.lamb_coefficients, {"ratio": st.floats(1.0, 20.0)}),
     Target("spatial.Swimmer.connection", SW3.connection, {"s": sph_s}, weight=0.3),
+    Target(
+        "spatial.Swimmer.connection_derivatives",
+        SW3.connection_derivatives,
+        {"s": sph_s},
+        weight=0.2,
+    ),
+    Target("spatial.Swimmer.mass_matrix_derivatives", SW3E.mass_matrix_derivatives, {"s": axes3}),
+    Target("spatial.Swimmer.curvature", SW3.curvature, {"s": sph_s}, weight=0.2),
     Target(
         "spatial.Swimmer.simulate[rigid]",
         SW3E.simulate,

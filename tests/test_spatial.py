@@ -93,6 +93,19 @@ def test_both_solvers_agree_on_triaxial_ellipsoids(axes):
     assert np.max(np.abs(star - lamb)) <= 1e-10 * np.max(np.abs(lamb)), info
 
 
+@pytest.mark.parametrize("size", [1e-5, 3e-2, 7e3, 1e5])
+def test_the_star_solve_holds_its_accuracy_at_any_size(size):
+    # Translation scales as size^3, the coupling as size^4, rotation as size^5: each block
+    # against Lamb, relative to the block's own scale.
+    axes = size * np.array([1.2, 1.0, 0.9])
+    lamb = spatial.added_mass(spatial.EllipsoidShape(), axes)
+    star = spatial.added_mass(spatial.EllipsoidShape(), axes, method="star")
+    for b in (slice(0, 3), slice(3, 6)):
+        ref = np.abs(lamb[b, b]).max()
+        assert np.abs(star[b, b] - lamb[b, b]).max() <= 1e-10 * ref, (size, b)
+    assert np.abs(star[:3, 3:]).max() <= 1e-10 * size**4
+
+
 def test_the_star_solve_matches_an_independent_numpy_solve():
     modes, eps, s = [(2, 0), (3, 1), (3, -2)], 0.05, [1.0, 0.7, -0.5]
     m, info = spatial.added_mass(spatial.SphericalShape(modes, eps), s, return_info=True)
@@ -151,13 +164,30 @@ def test_shapes_sample_their_surfaces():
 
 @pytest.mark.parametrize(
     "module",
-    ["swimrs.spatial", "swimrs.spatial.mass", "swimrs.spatial.shapes", "swimrs.spatial.swimmer"],
+    [
+        "swimrs.spatial",
+        "swimrs.spatial.mass",
+        "swimrs.spatial.shapes",
+        "swimrs.spatial.swimmer",
+        "swimrs.spatial.trajectory",
+    ],
 )
 def test_every_example_of_the_subpackage_runs(module):
     """The examples of the methods too (the docs suite runs the public names' own)."""
     mod = importlib.import_module(module)
     res = doctest.testmod(mod, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert res.attempted > 0 and res.failed == 0, res
+
+
+@pytest.mark.parametrize(("mode", "a"), [((8, 0), -0.87), ((7, 0), 0.95), ((5, 0), -1.1)])
+def test_a_dent_at_a_pole_is_not_admissible(mode, a):
+    # Y_l0 peaks at the poles, where a grid of Gauss rings has no node: r = 1 + a Y_l0(0)
+    # (and Y_l0(pi) = (-1)^l Y_l0(0)) is the true minimum, a little below zero here.
+    y0 = np.sqrt((2 * mode[0] + 1) / (4 * np.pi))
+    rmin = min(1 + a * y0, 1 + a * y0 * (-1) ** mode[0])
+    assert -0.05 < rmin < 0
+    with pytest.raises(swimrs.ShapeError, match=f"min r = {rmin:.6f}"):
+        spatial.SphericalShape([mode], eps=1.0).validate([a])
 
 
 def test_bad_input_raises_clear_errors():

@@ -8,7 +8,7 @@ import pytest
 
 import swimrs
 from swimrs import spatial
-from swimrs.spatial.swimmer import rotation_matrices
+from swimrs.spatial.trajectory import rotation_matrices
 
 
 def test_energy_and_casimirs_are_kept_to_1e_12_over_100_time_units():
@@ -87,3 +87,16 @@ def test_bad_input_raises_clear_errors():
         sw.simulate([2, 1, 0.5], 100.0, impulse=[1, 1, 1, 1, 1, 1], max_steps=2)
     with pytest.raises(swimrs.InputError, match="shape must be"):
         spatial.Swimmer("sphere")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("angle", [1e-9, 0.3, np.pi / 2, 3.0, np.pi - 1e-7, np.pi - 1e-12])
+def test_the_net_rotation_is_exact_at_every_angle_up_to_a_half_turn(angle):
+    # A unit sphere in vacuum (I = 2/5 about every axis) spun about a tilted axis turns
+    # uniformly: the net rotation vector is the axis times omega t, from tiny to a half turn.
+    sw = spatial.Swimmer(spatial.EllipsoidShape(), fluid_density=0.0)
+    axis = np.array([1.0, -2.0, 2.0]) / 3.0
+    tr = sw.simulate([1, 1, 1], 1.0, impulse=np.r_[np.zeros(3), 0.4 * angle * axis])
+    got = tr.net_motion()[3:]
+    # atan2 keeps the angle to rounding at every angle (arccos of the trace loses half the
+    # digits near 0 and pi), and the symmetric part gives the axis near a half turn.
+    assert np.abs(got - angle * axis).max() < 1e-11 * max(angle, 1e-3), (got, angle * axis)

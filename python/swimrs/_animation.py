@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from pathlib import Path
 
     from matplotlib.animation import FuncAnimation
+    from matplotlib.figure import Figure
     from numpy.typing import ArrayLike
 
     from .fluid import Flow
@@ -188,7 +189,6 @@ def animate(
     import os
     from pathlib import Path
 
-    import matplotlib.pyplot as plt
     from matplotlib import animation as mpl_animation
 
     if not isinstance(path, (str, os.PathLike)):
@@ -202,8 +202,15 @@ def animate(
         raise _arrays.InputError("writing .mp4 needs ffmpeg, which is not installed; use .gif")
     fig, anim = build(traj, shape, frames, rate, trail, fluid, model, grid, target)
     writer: Any = gif_writer(rate) if suffix == ".gif" else mpl_animation.FFMpegWriter(fps=rate)
-    # written beside the target under another name, then renamed: no partial file is left
-    tmp = out.with_name(f".{out.name}.partial{suffix}")
+    return save_atomic(fig, anim, out, writer)
+
+
+def save_atomic(fig: Figure, anim: Any, out: Path, writer: Any) -> Path:
+    """Writes ``anim`` to ``out`` beside it under another name, then renames it (no partial
+    file is left), and closes ``fig``; an unwritable path raises ``InputError``."""
+    import matplotlib.pyplot as plt
+
+    tmp = out.with_name(f".{out.name}.partial{out.suffix}")
     try:
         anim.save(str(tmp), writer=writer, dpi=DPI)
         tmp.replace(out)

@@ -42,7 +42,9 @@ __all__ = [
     "spatial_ellipsoid_star",
     "spatial_kirchhoff",
     "spatial_lamb",
+    "spatial_added_mass_jacobian",
     "spatial_locked",
+    "spatial_locked_jet",
     "spatial_stroke",
     "spatial_star_added_mass",
     "spatial_star_moments",
@@ -60,6 +62,8 @@ class IntegrationError(SwimrsError): ...
 class MemoryLimitError(SolverError): ...
 
 _F = NDArray[np.float64]
+# a 3-D swimmer: (kind, modes, eps, mass, fluid_density, solver_tol, max_degree)
+_Family = tuple[str, list[tuple[int, int]], float, float, float, float, int]
 _C = NDArray[np.complex128]
 _Progress = Callable[[int, int], object] | None
 
@@ -380,24 +384,25 @@ def spatial_kirchhoff(
     atol: float,
     max_steps: int,
 ) -> tuple[_F, tuple[int, int, int]]: ...
-def spatial_locked(
+def spatial_added_mass_jacobian(
     kind: str,
     modes: list[tuple[int, int]],
     eps: float,
     s: list[float],
-    mass: float,
     fluid_density: float,
     solver_tol: float,
     max_degree: int,
+) -> tuple[_F, _F, dict[str, Any] | None]: ...
+def spatial_locked_jet(
+    family: _Family,
+    s: list[float],
+) -> tuple[_F, _F, _F, _F, _F, _F, dict[str, Any] | None]: ...
+def spatial_locked(
+    family: _Family,
+    s: list[float],
 ) -> tuple[_F, _F, _F, dict[str, Any] | None]: ...
 def spatial_stroke(
-    kind: str,
-    modes: list[tuple[int, int]],
-    eps: float,
-    mass: float,
-    fluid_density: float,
-    solver_tol: float,
-    max_degree: int,
+    family: _Family,
     gait: Gait,
     y0: list[float],
     t: list[float],

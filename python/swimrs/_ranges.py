@@ -156,7 +156,11 @@ RANGES: dict[str, Range] = {
     "margin.chain": _r(0.0, HUGE, "smallest gap allowed between two links"),
     "link_mass": _r(TINY, HUGE, "mass of one link"),
     # three dimensions (swimrs.spatial)
-    "max_degree": _i(8, int(_L["max_degree_3d"]), "largest multipole degree of the 3-D solve"),
+    "max_degree": _i(
+        int(_L["min_degree_3d"]),
+        int(_L["max_degree_3d"]),
+        "largest multipole degree of the 3-D solve",
+    ),
     "l.spatial": _i(0, int(_L["max_mode_degree_3d"]), "degree l of a spherical-harmonic mode"),
     "n_modes.spatial": _i(1, int(_L["max_modes_3d"]), "modes of a near-spherical family"),
     "ratio.prolate": _r(1.0, HUGE, "axis ratio of a prolate spheroid"),

@@ -126,12 +126,14 @@ pub mod design {
 /// Three dimensions: ellipsoids, near-spherical bodies, their exterior solve, Kirchhoff.
 pub mod spatial {
     pub use crate::fluid::resolution::check_tol as check_solver_tol;
+    pub use crate::spatial::derivatives::{bracket, curvature, LockedJet};
     pub use crate::spatial::ellipsoid::{
-        added_mass as ellipsoid_added_mass, body_mass as ellipsoid_body_mass, check_axes,
-        lamb_coefficients,
+        added_mass as ellipsoid_added_mass, added_mass_jacobian as ellipsoid_jacobian,
+        body_mass as ellipsoid_body_mass, check_axes, lamb_coefficients,
     };
     pub use crate::spatial::gauss::{integrate, Options, Report};
     pub use crate::spatial::rigid::{invariants, Kirchhoff, M6};
+    pub use crate::spatial::sensitivity::{added_mass_jacobian, Varying};
     pub use crate::spatial::star::{added_mass, Info, Star};
     pub use crate::spatial::surface::{EllipsoidSurface, Spherical};
     pub use crate::spatial::swimmer::{simulate_stroke, Family, Locked, SpatialModel, Tabulation};

@@ -28,6 +28,8 @@ pub const DEFAULT_MAX_CURVE: usize = 4096;
 pub const MAX_DEGREE: usize = 256;
 /// Largest multipole degree `L` of the 3-D star-shaped solver (`(L + 1)^2` unknowns).
 pub const MAX_DEGREE_3D: usize = 64;
+/// The smallest `max_degree` of the 3-D solve: two degrees at least 4 apart from 8 up.
+pub const MIN_DEGREE_3D: usize = 12;
 /// Default cap of the 3-D solver's adaptive degree.
 pub const DEFAULT_DEGREE_3D: usize = 40;
 /// Most spherical-harmonic modes of a near-spherical 3-D family, and their largest degree.

@@ -106,6 +106,17 @@ impl Drop for Reservation {
 /// Reserves `bytes` of working memory for `what` on `n` nodes, or refuses with
 /// [`Error::Memory`] when the solves running now and this one would exceed the budget.
 pub fn reserve(what: &str, n: usize, bytes: usize) -> Result<Reservation> {
+    reserve_sized(
+        what,
+        &format!("on N={n} boundary nodes"),
+        bytes,
+        "lower max_boundary or n_boundary, or relax the tolerance",
+    )
+}
+
+/// [`reserve`] for a solve whose size is `size` (for example `"at degree L=40"`), with the
+/// advice `advice` on how to need less.
+pub fn reserve_sized(what: &str, size: &str, bytes: usize, advice: &str) -> Result<Reservation> {
     let mut cur = IN_USE.load(Ordering::Relaxed);
     let limit = if bytes < SMALL && cur < SMALL {
         budget()
@@ -122,9 +133,8 @@ pub fn reserve(what: &str, n: usize, bytes: usize) -> Result<Reservation> {
                 String::new()
             };
             return Err(Error::Memory(format!(
-                "{what} on N={n} boundary nodes needs {} of working memory{others}, above the \
-                 memory budget of {} ({why}); raise the budget with swimrs.set_memory_budget, \
-                 lower max_boundary or n_boundary, or relax the tolerance",
+                "{what} {size} needs {} of working memory{others}, above the memory budget of \
+                 {} ({why}); raise the budget with swimrs.set_memory_budget, {advice}",
                 show(bytes),
                 show(limit)
             )));

@@ -31,6 +31,20 @@ def check_axes(ax: Any, count: int = 1) -> Any:
     raise InputError(f"ax must be None or {want}, got {describe(ax)}")
 
 
+def check_instance(x: Any, cls: type, name: str) -> Any:
+    """``x`` if it is a ``cls``, else ``InputError`` naming ``name`` and what it got."""
+    if not isinstance(x, cls):
+        raise InputError(f"{name} must be a {cls.__name__}, got {describe(x)}")
+    return x
+
+
+def check_title(title: Any) -> str | None:
+    """A figure's title: a str or None."""
+    if title is not None and not isinstance(title, str):
+        raise InputError(f"title must be a str or None, got {describe(title)}")
+    return title
+
+
 def inline_backend() -> bool:
     """Whether pyplot draws into a Jupyter kernel's output (the inline backend)."""
     import matplotlib

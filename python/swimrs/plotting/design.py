@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import _ranges
+from .._arrays import describe
 from .._core import InputError, SolverError
 from ..shapes import ConformalShape, Shape
 from ..trajectory import Trajectory
@@ -286,6 +287,8 @@ def plot_plan(plan: Plan, shape: Shape | None = None, outlines: int = 6) -> Figu
     >>> len([a for a in fig.axes if a.get_label() != '<colorbar>'])
     4
     """
+    if not hasattr(plan, "trajectory") or not hasattr(plan, "target"):
+        raise InputError(f"plan must be a swimrs.design.Plan, got {describe(plan)}")
     if not isinstance(plan.trajectory, Trajectory):
         raise InputError(
             "plot_plan draws a swimmer's plan; a SymbolicSystem's plan has states "

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .. import _ranges
+from .. import _arrays, _ranges
 from .. import fluid as _fluid
 from .._animation import FIELDS as FIELDS
 from .._animation import LABELS, field_grid, field_kind, field_values
@@ -137,7 +137,11 @@ def plot_forces(
     >>> fig.axes[1].get_yscale()
     'log'
     """
-    tt = traj.t if times is None else np.atleast_1d(np.asarray(times, dtype=float))
+    tt = (
+        traj.t
+        if times is None
+        else np.atleast_1d(_arrays.finite(_arrays.real_array(times, "times", (0, 1)), "times"))
+    )
     if times is None and len(tt) > 60:
         tt = tt[np.linspace(0, len(tt) - 1, 60).round().astype(int)]
     force = np.atleast_2d(_fluid.hydrodynamic_force(model, traj, tt))

@@ -7,10 +7,21 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import _ranges
-from .._arrays import InputError
+from .._arrays import InputError, describe
+from ..gaits import check_plane
 from ..shapes import Shape
 from ..trajectory import Trajectory
-from .base import check_axes, figure_of, new_axes, num, run_words, stroke_words, subplots
+from .base import (
+    check_axes,
+    check_instance,
+    check_title,
+    figure_of,
+    new_axes,
+    num,
+    run_words,
+    stroke_words,
+    subplots,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -205,6 +216,8 @@ def plot_path(
     >>> fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()
     ('$d_1$', '$d_2$')
     """
+    check_instance(traj, Trajectory, "traj")
+    title = check_title(title)
     shape = path_shape(traj, shape)
     n_out = max(_ranges.integer(outlines, "outlines"), 2)
     size = body_size(traj, shape)
@@ -265,9 +278,10 @@ def plot_stroke(
     >>> fig.axes[0].get_xlabel()
     '$s_1$'
     """
+    check_instance(traj, Trajectory, "traj")
+    i, j = check_plane(dims, traj.shape.shape[1])
     fig, ax = new_axes(ax, figsize=(5, 4.5))
     t, s, T = _first_period(traj, period)
-    i, j = dims
     colour = (t - t[0]) / T if T else t
     sc = ax.scatter(s[:, i], s[:, j], c=colour, s=8, cmap="viridis", zorder=2)
     ax.plot(s[:, i], s[:, j], color="0.6", lw=0.8, zorder=1)
@@ -330,6 +344,8 @@ def plot_invariants(
     'log'
     """
     fig: Any
+    check_instance(traj, Trajectory, "traj")
+    title = check_title(title)
     ax = check_axes(ax, 2)
     if ax is None:
         fig, (a1, a2) = subplots(2, 1, figsize=(6.5, 5.5), sharex=True, constrained_layout=True)
@@ -386,7 +402,14 @@ def plot_invariant_drift(
     >>> fig.axes[0].get_yscale()
     'log'
     """
+    if not isinstance(trajectories, dict):
+        raise InputError(
+            f"trajectories must be a dict {{label: Trajectory}}, got {describe(trajectories)}"
+        )
     runs = dict(trajectories)
+    for label, tr in runs.items():
+        check_instance(tr, Trajectory, f"trajectories[{label!r}]")
+    title = check_title(title)
     if not runs:
         raise InputError("trajectories must name at least one Trajectory")
     fig, ax = new_axes(ax, figsize=(6.5, 4))

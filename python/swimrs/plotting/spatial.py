@@ -11,9 +11,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .. import _arrays, _ranges
-from .._animation import DPI, gif_writer
+from .._animation import gif_writer, save_atomic
 from ..spatial import SpatialShape, SpatialTrajectory
-from .base import figure_of, subplots
+from .base import check_title, figure_of, subplots
 
 
 def plot_path_3d(
@@ -52,6 +52,7 @@ def plot_path_3d(
         raise _arrays.InputError(f"traj must be a SpatialTrajectory, got {_arrays.describe(traj)}")
     if not isinstance(shape, SpatialShape):
         raise _arrays.InputError(f"shape must be a SpatialShape, got {_arrays.describe(shape)}")
+    title = check_title(title)
     k = _ranges.integer(outlines, "outlines")
     if k > 50:
         raise _arrays.InputError(f"outlines={k} must be in [0, 50] for a 3-D figure")
@@ -196,7 +197,6 @@ def animate_3d(
     >>> out.name
     'a.gif'
     """
-    import matplotlib.pyplot as plt
 
     if not isinstance(path, (str, os.PathLike)):
         raise _arrays.InputError(f"path must be a file name, got {_arrays.describe(path)}")
@@ -205,13 +205,4 @@ def animate_3d(
         raise _arrays.InputError(f"path={str(path)!r} must end in .gif")
     rate = _ranges.integer(fps, "fps")
     fig, anim = _build(traj, shape, frames, rate)
-    tmp = out.with_name(f".{out.name}.partial.gif")
-    try:
-        anim.save(str(tmp), writer=gif_writer(rate), dpi=DPI)
-        tmp.replace(out)
-    except OSError as e:
-        raise _arrays.InputError(f"cannot write {str(out)!r}: {e.strerror or e}") from None
-    finally:
-        tmp.unlink(missing_ok=True)
-        plt.close(fig)
-    return out
+    return save_atomic(fig, anim, out, gif_writer(rate))

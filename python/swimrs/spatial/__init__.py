@@ -7,7 +7,8 @@ the planar API:
   through Carlson's ``R_D``, exact) and :class:`SphericalShape` (``r = 1 + eps sum s_j Y_j``,
   real spherical harmonics, the 3-D Mason–Burdick family);
 - :func:`added_mass`: the (6, 6) fluid added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)``,
-  from Lamb's formulas or from the star-shaped exterior solve (multipoles, error-controlled);
+  from Lamb's formulas or from the star-shaped exterior solve (multipoles, error-controlled),
+  and :func:`added_mass_derivatives`, its exact shape derivatives by either;
 - :class:`Swimmer`: body + fluid mass matrix and the motion of the rigid body by Kirchhoff's
   equations (:meth:`Swimmer.simulate`), integrated on SE(3) by a Gauss–Legendre method that
   keeps the energy and the Casimirs ``|P|^2``, ``P . Pi`` to rounding.
@@ -21,9 +22,10 @@ Example
 True
 """
 
-from .mass import added_mass, lamb_coefficients
+from .mass import added_mass, added_mass_derivatives, lamb_coefficients
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
-from .swimmer import SpatialTrajectory, Swimmer
+from .swimmer import Swimmer
+from .trajectory import SpatialTrajectory
 
 __all__ = [
     "EllipsoidShape",
@@ -32,5 +34,6 @@ __all__ = [
     "SphericalShape",
     "Swimmer",
     "added_mass",
+    "added_mass_derivatives",
     "lamb_coefficients",
 ]

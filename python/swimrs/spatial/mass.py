@@ -138,3 +138,98 @@ def lamb_coefficients(ratio: float) -> tuple[float, float, float]:
     """
     r = _ranges.real(ratio, "ratio.prolate", "ratio")
     return _core.spatial_lamb(r)
+
+
+@overload
+def added_mass_derivatives(
+    shape: SpatialShape,
+    s: ArrayLike | None = ...,
+    fluid_density: float = ...,
+    *,
+    method: str = ...,
+    solver_tol: float = ...,
+    max_degree: int = ...,
+    return_info: Literal[False] = ...,
+) -> NDArray[np.float64]: ...
+@overload
+def added_mass_derivatives(
+    shape: SpatialShape,
+    s: ArrayLike | None = ...,
+    fluid_density: float = ...,
+    *,
+    method: str = ...,
+    solver_tol: float = ...,
+    max_degree: int = ...,
+    return_info: Literal[True],
+) -> tuple[NDArray[np.float64], dict[str, Any]]: ...
+def added_mass_derivatives(
+    shape: SpatialShape,
+    s: ArrayLike | None = None,
+    fluid_density: float = 1.0,
+    *,
+    method: str = "auto",
+    solver_tol: float = 1e-12,
+    max_degree: int = 40,
+    return_info: bool = False,
+) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, Any]]:
+    """Exact shape derivatives of :func:`added_mass`: ``(n_params, 6, 6)``, ``[j]`` along
+    ``s_j`` (the ellipsoid's semi-axes, or the near-spherical amplitudes, the frame's origin
+    moving with the centre of mass).
+
+    ``"lamb"`` differentiates Lamb's formulas by dual numbers through Carlson's ``R_D``; the
+    star solve differentiates its discrete least-squares solution exactly at each degree
+    (one QR per degree) and raises the degree until the matrix and its derivatives both agree
+    between two successive degrees to ``solver_tol`` (``info["estimate"]``, each relative to
+    its own largest entry), or raises ``SolverError``. The derivatives converge at the
+    matrix's rate with a larger constant: modes of degree 8 need ``max_degree`` about 60 for
+    ``solver_tol = 1e-10``, where the matrix needs 40.
+
+    Parameters
+    ----------
+    shape, s, fluid_density, method, solver_tol, max_degree, return_info
+        As :func:`added_mass`.
+
+    Returns
+    -------
+    ndarray, shape (n_params, 6, 6)
+        Each slice symmetric (and ``info`` with ``return_info``).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import spatial
+    >>> d = spatial.added_mass_derivatives(spatial.EllipsoidShape(), [1.0, 1.0, 1.0])
+    >>> # m_x is homogeneous of degree 3 in the semi-axes: sum_j a_j dm_x/da_j = 3 m_x = 2 pi
+    >>> bool(abs(d[:, 0, 0].sum() - 2 * np.pi) < 1e-14), d.shape
+    (True, (3, 6, 6))
+    """
+    if not isinstance(shape, SpatialShape):
+        raise _arrays.InputError(
+            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
+        )
+    if s is None:
+        s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
+    a = shape.validate(s)
+    rho = _ranges.scale(fluid_density, "fluid_density", zero=True)
+    method = _arrays.choice(method, "method", METHODS)
+    tol = _ranges.real(solver_tol, "solver_tol")
+    deg = _ranges.integer(max_degree, "max_degree")
+    want_info = _arrays.boolean(return_info, "return_info")
+    if isinstance(shape, SphericalShape):
+        if method == "lamb":
+            raise _arrays.InputError("method='lamb' is for EllipsoidShape; use 'star' or 'auto'")
+        kind, modes, eps = "spherical", shape.modes, shape.eps
+    elif isinstance(shape, EllipsoidShape):
+        kind, modes, eps = ("ellipsoid" if method == "star" else "lamb"), [], 0.0
+    else:
+        raise _arrays.InputError(
+            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
+        )
+    _, d, core_info = _core.spatial_added_mass_jacobian(kind, modes, eps, a.tolist(), rho, tol, deg)
+    info = (
+        dict(core_info)
+        if core_info is not None
+        else {"method": "lamb", "n": 0, "estimate": 0.0, "tol": tol, "tried": []}
+    )
+    out = np.asarray(d)
+    return (out, info) if want_info else out

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -11,147 +10,9 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _arrays, _core, _ranges, gaits
 from .mass import added_mass
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
+from .trajectory import SpatialTrajectory, rotation_matrices, rotation_vector
 
-
-def rotation_matrices(q: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) ``(w, x, y, z)``, body to
-    space.
-
-    Example
-    -------
-    >>> import numpy as np
-    >>> from swimrs.spatial.swimmer import rotation_matrices
-    >>> q = np.array([np.cos(np.pi / 4), 0.0, 0.0, np.sin(np.pi / 4)])  # 90 degrees about z
-    >>> np.round(rotation_matrices(q) @ [1.0, 0.0, 0.0], 12).tolist()
-    [0.0, 1.0, 0.0]
-    """
-    q = np.asarray(q, dtype=float)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        -2,
-    )
-
-
-@dataclass(frozen=True)
-class SpatialTrajectory:
-    """The motion of a body in 3-D: at each time ``t[k]`` the body-frame impulse
-    ``impulse[k] = (P, Pi)`` (6), the orientation ``quaternion[k]`` (4, body to space) and the
-    position ``position[k]`` (3) of the body frame's origin; ``mass_matrix`` is the (6, 6)
-    body + fluid matrix it moved with and ``report`` the integrator's counts.
-
-    Example
-    -------
-    >>> from swimrs import spatial
-    >>> sw = spatial.Swimmer(spatial.EllipsoidShape())
-    >>> tr = sw.simulate([2, 1, 1], 1.0, impulse=[1, 0, 0, 0, 0, 0], t_eval=[0.5, 1.0])
-    >>> len(tr), tr.position.shape, tr.rotation.shape
-    (2, (2, 3), (2, 3, 3))
-    """
-
-    t: NDArray[np.float64]
-    impulse: NDArray[np.float64]
-    quaternion: NDArray[np.float64]
-    position: NDArray[np.float64]
-    mass_matrix: NDArray[np.float64]
-    report: dict[str, Any] = field(default_factory=dict)
-    #: (n, n_params) the shape at each time (held fixed for a rigid body).
-    shape: NDArray[np.float64] | None = None
-    #: (n, 6) the body velocity along a stroke (``None``: a rigid body, ``M^-1 (P, Pi)``).
-    body_velocity: NDArray[np.float64] | None = None
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-    @property
-    def rotation(self) -> NDArray[np.float64]:
-        """(n, 3, 3) rotation matrices, body to space."""
-        return rotation_matrices(self.quaternion)
-
-    @property
-    def velocity(self) -> NDArray[np.float64]:
-        """(n, 6) body-frame velocity ``(V, Omega)``: ``M^-1 (P, Pi)`` for a rigid body,
-        ``-A s' + M_r^-1 (P, Pi)`` along a stroke."""
-        if self.body_velocity is not None:
-            return self.body_velocity
-        return np.asarray(np.linalg.solve(self.mass_matrix, self.impulse.T).T, dtype=float)
-
-    @property
-    def energy(self) -> NDArray[np.float64]:
-        """(n,) kinetic energy of the rigid body + fluid, ``(P, Pi) . (V, Omega) / 2`` (along a
-        stroke, the part of the locked motion at the first shape: not an invariant)."""
-        return np.asarray(0.5 * np.einsum("ki,ki->k", self.impulse, self.velocity), dtype=float)
-
-    @property
-    def casimirs(self) -> NDArray[np.float64]:
-        """(n, 2) the Casimirs ``|P|^2`` and ``P . Pi`` of Kirchhoff's equations."""
-        p, pi = self.impulse[:, :3], self.impulse[:, 3:]
-        return np.stack([np.einsum("ki,ki->k", p, p), np.einsum("ki,ki->k", p, pi)], -1)
-
-    @property
-    def spatial_impulse(self) -> NDArray[np.float64]:
-        """(n, 6) the impulse in the fixed frame, ``(R P, R Pi + X x R P)``: constant in
-        exact arithmetic."""
-        r = self.rotation
-        rp = np.einsum("kij,kj->ki", r, self.impulse[:, :3])
-        rpi = np.einsum("kij,kj->ki", r, self.impulse[:, 3:])
-        return np.concatenate([rp, rpi + np.cross(self.position, rp)], -1)
-
-    def net_motion(self) -> NDArray[np.float64]:
-        """(6,) the motion from the first to the last time in the fixed frame: the
-        displacement of the body frame's origin and the rotation vector of ``R_end R_0^T``.
-
-        Example
-        -------
-        >>> import numpy as np
-        >>> from swimrs import spatial
-        >>> sw = spatial.Swimmer(spatial.EllipsoidShape(), fluid_density=0.0)
-        >>> tr = sw.simulate([1, 1, 1], 1.0, impulse=[0, 0, 0, 0, 0, 0.4 * np.pi / 2])
-        >>> np.round(tr.net_motion(), 12).tolist()  # a quarter turn about z
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.570796326795]
-        """
-        r = self.rotation
-        rot = _rotation_vector(r[-1] @ r[0].T)
-        return np.concatenate([self.position[-1] - self.position[0], rot])
-
-    def invariant_drift(self) -> dict[str, float]:
-        """The largest change along the path, relative to the first value's scale, of the
-        energy, ``|P|^2``, ``P . Pi`` (over ``|P| |Pi|``), ``|q|`` and the spatial impulse.
-
-        Example
-        -------
-        >>> from swimrs import spatial
-        >>> sw = spatial.Swimmer(spatial.EllipsoidShape(), mass=1.0)
-        >>> tr = sw.simulate([2.0, 1.0, 0.8], 10.0, impulse=[1, 0.2, 0, 0, 0.1, 0.3])
-        >>> all(v < 1e-10 for v in tr.invariant_drift().values())
-        True
-        """
-
-        def rel(x: NDArray[np.float64], scale: float) -> float:
-            return float(np.max(np.abs(x - x[0])) / max(scale, np.finfo(float).tiny))
-
-        c = self.casimirs
-        p = np.linalg.norm(self.impulse[0, :3])
-        pi = np.linalg.norm(self.impulse[0, 3:])
-        s = self.spatial_impulse
-        out = (
-            {}
-            if self.body_velocity is not None
-            else {
-                "energy": rel(self.energy, abs(float(self.energy[0]))),
-            }
-        )
-        return out | {
-            "P.P": rel(c[:, 0], float(p * p)),
-            "P.Pi": rel(c[:, 1], float(p * pi)),
-            "|q|": rel(np.linalg.norm(self.quaternion, axis=1), 1.0),
-            "spatial impulse": rel(s, float(np.max(np.abs(s[0])))),
-        }
+__all__ = ["SpatialTrajectory", "Swimmer", "rotation_matrices", "rotation_vector"]
 
 
 class Swimmer:
@@ -193,24 +54,26 @@ class Swimmer:
             f"spatial.Swimmer({self.shape!r}, mass={self.mass}, fluid_density={self.fluid_density})"
         )
 
-    def _family(self) -> tuple[str, list[tuple[int, int]], float]:
-        if isinstance(self.shape, SphericalShape):
-            return "spherical", self.shape.modes, self.shape.eps
-        return "ellipsoid", [], 0.0
-
-    def _locked(self, s: ArrayLike) -> tuple[Any, Any, Any, dict[str, Any] | None]:
-        a = self.shape.validate(s)
-        kind, modes, eps = self._family()
-        return _core.spatial_locked(
+    def _family(self) -> tuple[str, list[tuple[int, int]], float, float, float, float, int]:
+        """The swimmer as the core takes it."""
+        kind, modes, eps = (
+            ("spherical", self.shape.modes, self.shape.eps)
+            if isinstance(self.shape, SphericalShape)
+            else ("ellipsoid", [], 0.0)
+        )
+        return (
             kind,
             modes,
             eps,
-            a.tolist(),
             self.mass,
             self.fluid_density,
             self.solver_tol,
             self.max_degree,
         )
+
+    def _locked(self, s: ArrayLike) -> tuple[Any, Any, Any, dict[str, Any] | None]:
+        a = self.shape.validate(s)
+        return _core.spatial_locked(self._family(), a.tolist())
 
     def mass_matrices(self, s: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The locked mass matrix ``M_r`` (6, 6) of body + fluid and the coupling ``N``
@@ -243,6 +106,59 @@ class Swimmer:
         (True, True)
         """
         return np.asarray(self._locked(s)[2])
+
+    def _jet(self, s: ArrayLike) -> tuple[Any, ...]:
+        return _core.spatial_locked_jet(self._family(), self.shape.validate(s).tolist())
+
+    def mass_matrix_derivatives(self, s: ArrayLike) -> NDArray[np.float64]:
+        """Exact shape derivatives of the locked mass matrix: ``(n_params, 6, 6)``, ``[i]``
+        along ``s_i`` (the fluid's by differentiating the exterior solve, the body's inertia
+        about its moving centre of mass by quadrature), each held to ``solver_tol``.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.EllipsoidShape(), mass=1.0, fluid_density=0.0)
+        >>> d = sw.mass_matrix_derivatives([1.0, 2.0, 3.0])  # I_x = M (b^2 + c^2) / 5
+        >>> bool(abs(d[1, 3, 3] - 2 * 2.0 / 5) < 1e-15), d.shape
+        (True, (3, 6, 6))
+        """
+        return np.asarray(self._jet(s)[3])
+
+    def connection_derivatives(self, s: ArrayLike) -> NDArray[np.float64]:
+        """Exact shape derivatives of the local connection:
+        ``dA[i] = dA / ds_i = M_r^-1 (dN_i - dM_r,i A)``, shape ``(n_params, 6, n_params)``.
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> da = sw.connection_derivatives([0.5, 0.3])  # axisymmetric: only V_z moves
+        >>> da.shape, bool(np.abs(np.delete(da, 2, axis=1)).max() < 1e-14)
+        ((2, 6, 2), True)
+        """
+        return np.asarray(self._jet(s)[4])
+
+    def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
+        r"""The curvature of the connection, exact: ``F[c, i, j]`` (6, n, n) with
+        :math:`F_{ij} = \partial_i A_j - \partial_j A_i - [A_i, A_j]` and the se(3) bracket
+        :math:`[(V_1, \Omega_1), (V_2, \Omega_2)] = (\Omega_1 \times V_2 - \Omega_2 \times
+        V_1, \Omega_1 \times \Omega_2)`. A small counterclockwise loop of radius ``r`` in the
+        plane ``(i, j)`` about ``s`` moves the body from rest by ``-F[:, i, j] pi r^2 + O(r^3)``
+        (as :math:`(X, \text{rotation vector})`).
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> f = sw.curvature([0.3, 0.2])
+        >>> bool(f[2, 0, 1] > 1e-3), bool(np.abs(f + f.transpose(0, 2, 1)).max() == 0)
+        (True, True)
+        """
+        return np.asarray(self._jet(s)[5])
 
     def solver_info(self, s: ArrayLike) -> dict[str, Any]:
         """What the exterior solve at ``s`` did: ``method`` (``"star"``, or ``"lamb"`` for an
@@ -352,7 +268,7 @@ class Swimmer:
         return {
             "total": tot.net_motion(),
             "geometric": geo.net_motion(),
-            "dynamic": np.concatenate([x_d, _rotation_vector(r_d)]),
+            "dynamic": np.concatenate([x_d, rotation_vector(r_d)]),
         }
 
     def simulate(
@@ -426,15 +342,8 @@ class Swimmer:
                     f"the stroke has {stroke.n_params} shape parameters; the family has "
                     f"{self.shape.n_params}"
                 )
-            kind, modes, eps = self._family()
             ys, xi, (n_steps, rejected, rhs), (samples, est) = _core.spatial_stroke(
-                kind,
-                modes,
-                eps,
-                self.mass,
-                self.fluid_density,
-                self.solver_tol,
-                self.max_degree,
+                self._family(),
                 stroke._core,
                 y0.tolist(),
                 t.tolist(),
@@ -476,20 +385,6 @@ def _periodic(stroke: Any) -> None:
         raise _arrays.InputError(
             f"a 3-D stroke must be a periodic gaits.Fourier, got {_arrays.describe(stroke)}"
         )
-
-
-def _rotation_vector(rel: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The rotation vector (axis times angle in ``[0, pi]``) of a rotation matrix."""
-    angle = float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
-    axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
-    norm = float(np.linalg.norm(axis))
-    if norm > 1e-8 * max(angle, 1e-300) or angle < 1e-8:
-        return axis * (angle / norm) if norm > 0 else np.zeros(3)
-    # near a half turn: the axis from the symmetric part
-    b = (rel + np.eye(3)) / 2
-    k = int(np.argmax(np.diag(b)))
-    v = b[:, k] / np.sqrt(b[k, k])
-    return np.asarray(v * angle, dtype=float)
 
 
 def _pose(pose: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

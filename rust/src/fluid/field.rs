@@ -86,30 +86,13 @@ fn trig(c: &[Cx<f64>], sigma: f64) -> [Cx<f64>; 3] {
     out
 }
 
-/// Nodes and weights of the 16-point Gauss–Legendre rule on `[-1, 1]` (Newton on `P_16`).
+/// Nodes and weights of the 16-point Gauss–Legendre rule on `[-1, 1]`, increasing.
 fn gauss_legendre() -> ([f64; GL], [f64; GL]) {
-    let (mut x, mut w) = ([0.0; GL], [0.0; GL]);
-    for i in 0..GL {
-        let mut t = (PI * (i as f64 + 0.75) / (GL as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, t);
-            for k in 2..=GL {
-                let p2 = ((2 * k - 1) as f64 * t * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = GL as f64 * (t * p1 - p0) / (t * t - 1.0);
-            let step = p1 / dp;
-            t -= step;
-            if step.abs() < 1e-16 {
-                break;
-            }
-        }
-        x[GL - 1 - i] = t;
-        w[GL - 1 - i] = 2.0 / ((1.0 - t * t) * dp * dp);
-    }
-    (x, w)
+    let (xs, ws) = crate::quadrature::legendre::gauss_legendre(GL);
+    (
+        std::array::from_fn(|i| xs[GL - 1 - i]),
+        std::array::from_fn(|i| ws[GL - 1 - i]),
+    )
 }
 
 /// Nodes per panel.

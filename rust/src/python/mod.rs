@@ -111,6 +111,7 @@ fn limits(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
     d.set_item("min_flow_tol", crate::api::limits::FLOW_TOL.0)?;
     d.set_item("max_flow_tol", crate::api::limits::FLOW_TOL.1)?;
     d.set_item("max_degree_3d", crate::api::limits::MAX_DEGREE_3D)?;
+    d.set_item("min_degree_3d", crate::api::limits::MIN_DEGREE_3D)?;
     d.set_item("default_degree_3d", crate::api::limits::DEFAULT_DEGREE_3D)?;
     d.set_item("max_modes_3d", crate::api::limits::MAX_MODES_3D)?;
     d.set_item("max_mode_degree_3d", crate::api::limits::MAX_MODE_DEGREE_3D)?;

@@ -9,11 +9,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
-/// The added mass, the solve's report, the volume, the centre and the unit inertia.
 /// `M_r`, `N`, `A` and the solve's report.
 type LockedOut<'py> = (Arr<'py>, Arr<'py>, Arr<'py>, Option<Bound<'py, PyDict>>);
 /// The states, the integrator's counts and the tabulation.
 type StrokeOut<'py> = (Arr<'py>, Arr<'py>, (usize, usize, usize), (usize, f64));
+/// The added mass, the solve's report, the volume, the centre and the unit inertia.
 type StarOut<'py> = (Arr<'py>, Bound<'py, PyDict>, f64, [f64; 3], Arr<'py>);
 
 fn info_dict<'py>(py: Python<'py>, info: &sp::Info) -> PyResult<Bound<'py, PyDict>> {
@@ -66,11 +66,12 @@ pub fn spatial_lamb(ratio: f64) -> PyResult<(f64, f64, f64)> {
 
 fn degree(max_degree: i64) -> Result<usize> {
     let hi = crate::api::limits::MAX_DEGREE_3D as i64;
-    if (8..=hi).contains(&max_degree) {
+    let lo = crate::api::limits::MIN_DEGREE_3D as i64;
+    if (lo..=hi).contains(&max_degree) {
         Ok(max_degree as usize)
     } else {
         Err(Error::Input(format!(
-            "max_degree={max_degree} must be in [8, {hi}]"
+            "max_degree={max_degree} must be in [{lo}, {hi}]"
         )))
     }
 }
@@ -213,16 +214,13 @@ pub fn spatial_kirchhoff<'py>(
     ))
 }
 
-fn model(
-    kind: &str,
-    modes: Vec<(i64, i64)>,
-    eps: f64,
-    mass: f64,
-    rho: f64,
-    tol: f64,
-    max_degree: i64,
-) -> Result<sp::SpatialModel> {
-    let family = match kind {
+/// A 3-D swimmer as Python passes it: `(kind, modes, eps, mass, fluid_density, solver_tol,
+/// max_degree)`.
+type FamilyArgs = (String, Vec<(i64, i64)>, f64, f64, f64, f64, i64);
+
+fn model(args: FamilyArgs) -> Result<sp::SpatialModel> {
+    let (kind, modes, eps, mass, rho, tol, max_degree) = args;
+    let family = match kind.as_str() {
         "ellipsoid" => sp::Family::Ellipsoid,
         "spherical" => sp::Family::Spherical { modes, eps },
         _ => {
@@ -244,27 +242,13 @@ fn model(
 /// The locked mass matrix `M_r` (6, 6), the coupling `N` (6, n), the connection `A` (6, n) at
 /// `s`, and what the solve did (`None` for Lamb's closed form).
 #[pyfunction]
-#[pyo3(signature = (kind, modes, eps, s, mass, fluid_density, solver_tol, max_degree))]
+#[pyo3(signature = (family, s))]
 pub fn spatial_locked<'py>(
     py: Python<'py>,
-    kind: &str,
-    modes: Vec<(i64, i64)>,
-    eps: f64,
+    family: FamilyArgs,
     s: Vec<f64>,
-    mass: f64,
-    fluid_density: f64,
-    solver_tol: f64,
-    max_degree: i64,
 ) -> PyResult<LockedOut<'py>> {
-    let m = model(
-        kind,
-        modes,
-        eps,
-        mass,
-        fluid_density,
-        solver_tol,
-        max_degree,
-    )?;
+    let m = model(family)?;
     require_finite("s", &s)?;
     let n = s.len();
     let l = detach(py, || m.locked(&s))?;
@@ -281,16 +265,10 @@ pub fn spatial_locked<'py>(
 /// (from 0): the states (n, 13), the body velocities (n, 6), the integrator's
 /// `(steps, rejected, rhs)` and the tabulation's `(samples per period, estimate)`.
 #[pyfunction]
-#[pyo3(signature = (kind, modes, eps, mass, fluid_density, solver_tol, max_degree, gait, y0, t, rtol, atol, max_steps))]
+#[pyo3(signature = (family, gait, y0, t, rtol, atol, max_steps))]
 pub fn spatial_stroke<'py>(
     py: Python<'py>,
-    kind: &str,
-    modes: Vec<(i64, i64)>,
-    eps: f64,
-    mass: f64,
-    fluid_density: f64,
-    solver_tol: f64,
-    max_degree: i64,
+    family: FamilyArgs,
     gait: PyRef<'py, super::simulate::Gait>,
     y0: Vec<f64>,
     t: Vec<f64>,
@@ -298,15 +276,7 @@ pub fn spatial_stroke<'py>(
     atol: f64,
     max_steps: usize,
 ) -> PyResult<StrokeOut<'py>> {
-    let m = model(
-        kind,
-        modes,
-        eps,
-        mass,
-        fluid_density,
-        solver_tol,
-        max_degree,
-    )?;
+    let m = model(family)?;
     crate::api::error::require_len("y0", &y0, 13)?;
     require_finite("y0", &y0)?;
     require_finite("t", &t)?;
@@ -336,7 +306,111 @@ pub fn spatial_stroke<'py>(
 }
 
 /// Registers the functions.
+/// The added mass (6, 6), its derivative along each shape parameter (n, 6, 6) and what the
+/// solve did (`None` for Lamb's closed form): `kind` `"lamb"` (the ellipsoid's semi-axes, dual
+/// numbers through Carlson), `"ellipsoid"` (the same through the star solve) or `"spherical"`
+/// (about the moving centre of mass).
+#[pyfunction]
+#[pyo3(signature = (kind, modes, eps, s, fluid_density, solver_tol, max_degree))]
+pub fn spatial_added_mass_jacobian<'py>(
+    py: Python<'py>,
+    kind: &str,
+    modes: Vec<(i64, i64)>,
+    eps: f64,
+    s: Vec<f64>,
+    fluid_density: f64,
+    solver_tol: f64,
+    max_degree: i64,
+) -> PyResult<(Arr<'py>, Arr<'py>, Option<Bound<'py, PyDict>>)> {
+    let rho = density(fluid_density)?;
+    let tol = sp::check_solver_tol(solver_tol)?;
+    let max = degree(max_degree)?;
+    require_finite("s", &s)?;
+    let (m, dm, info) = detach(py, || -> Result<(sp::M6, Vec<sp::M6>, Option<sp::Info>)> {
+        let diag = |d: [f64; 6]| -> sp::M6 {
+            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d[i] } else { 0.0 }))
+        };
+        match kind {
+            "lamb" => {
+                let axes = sp::check_axes(&s)?;
+                let d = sp::ellipsoid_jacobian(axes, rho);
+                let m = diag(sp::ellipsoid_added_mass(axes, rho));
+                Ok((m, d.iter().map(|x| diag(*x)).collect(), None))
+            }
+            "ellipsoid" => {
+                let sf = sp::EllipsoidSurface {
+                    axes: sp::check_axes(&s)?,
+                };
+                let (m, d, info) =
+                    sp::added_mass_jacobian(&sf, [0.0; 3], &[[0.0; 3]; 3], rho, tol, max)?;
+                Ok((m, d, Some(info)))
+            }
+            "spherical" => {
+                let sf = sp::Spherical::new(&modes, eps, &s)?;
+                let (_, c) = sf.volume_centre();
+                let dc = sf.centre_derivative(eps);
+                let (m, d, info) = sp::added_mass_jacobian(&sf, c, &dc, rho, tol, max)?;
+                Ok((m, d, Some(info)))
+            }
+            _ => Err(Error::Input(format!(
+                "kind {kind:?} must be \"lamb\", \"ellipsoid\" or \"spherical\""
+            ))),
+        }
+    })?;
+    let n = dm.len();
+    let info = info.as_ref().map(|i| info_dict(py, i)).transpose()?;
+    let flat_d: Vec<f64> = dm.iter().flat_map(flat).collect();
+    Ok((
+        array(py, (6, 6), flat(&m))?,
+        array(py, (n, 6, 6), flat_d)?,
+        info,
+    ))
+}
+
+/// `M_r`, `N`, `A` and their exact derivatives at `s`.
+type JetOut<'py> = (
+    Arr<'py>,
+    Arr<'py>,
+    Arr<'py>,
+    Arr<'py>,
+    Arr<'py>,
+    Arr<'py>,
+    Option<Bound<'py, PyDict>>,
+);
+
+/// `M_r` (6, 6), `N` (6, n), `A` (6, n), `dM_r` (n, 6, 6), `dA` (n, 6, n) (`[i]` along `s_i`),
+/// the curvature `F` (6, n, n) and what the solve did (`None` for Lamb's closed form).
+#[pyfunction]
+#[pyo3(signature = (family, s))]
+pub fn spatial_locked_jet<'py>(
+    py: Python<'py>,
+    family: FamilyArgs,
+    s: Vec<f64>,
+) -> PyResult<JetOut<'py>> {
+    let m = model(family)?;
+    require_finite("s", &s)?;
+    let n = s.len();
+    let jet = detach(py, || {
+        crate::api::error::require_len("s", &s, m.n_params())?;
+        m.locked_jet(&s)
+    })?;
+    let f = sp::curvature(&jet, n);
+    let l = &jet.locked;
+    let info = l.info.as_ref().map(|i| info_dict(py, i)).transpose()?;
+    Ok((
+        array(py, (6, 6), flat(&l.mass))?,
+        array(py, (6, n), l.coupling.clone())?,
+        array(py, (6, n), l.connection.clone())?,
+        array(py, (n, 6, 6), jet.dmass.iter().flat_map(flat).collect())?,
+        array(py, (n, 6, n), jet.dconnection.concat())?,
+        array(py, (6, n, n), f)?,
+        info,
+    ))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(spatial_locked_jet, m)?)?;
+    m.add_function(wrap_pyfunction!(spatial_added_mass_jacobian, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_ellipsoid, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_lamb, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_star_added_mass, m)?)?;

@@ -12,6 +12,7 @@
 //! All of it is generic over a [`Scalar`], so dual numbers give exact derivatives in `a, b, c`.
 
 use super::carlson::{rd, rd_dy};
+use crate::dual::Dual;
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
 
@@ -68,6 +69,17 @@ pub fn added_mass<T: Scalar>(axes: [T; 3], rho: f64) -> [T; 6] {
         out[3 + i] = v * T::from_f64(0.2) * d * d * j[i] / (two - (p + q) * j[i]);
     }
     out
+}
+
+/// `d(added mass)/d(semi-axis j)` for `j = 0, 1, 2`, exact (dual numbers through Carlson).
+pub fn added_mass_jacobian(axes: [f64; 3], rho: f64) -> [[f64; 6]; 3] {
+    std::array::from_fn(|j| {
+        let dual = std::array::from_fn(|i| Dual {
+            v: axes[i],
+            d: if i == j { 1.0 } else { 0.0 },
+        });
+        added_mass(dual, rho).map(|x| x.d)
+    })
 }
 
 /// The uniform solid ellipsoid's own mass matrix `(M, M, M, I_x, I_y, I_z)`,

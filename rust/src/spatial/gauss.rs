@@ -107,6 +107,9 @@ struct Stepper {
     rhs: usize,
 }
 
+/// The most fixed-point sweeps of the stage equations in one step.
+const MAX_SWEEPS: usize = 100;
+
 impl Stepper {
     /// One Gauss step of size `h` from `(t, y)` into `out`; `Ok(false)` if the stage iteration
     /// did not contract.
@@ -126,9 +129,11 @@ impl Stepper {
         }
         let scale = y.iter().map(|v| v.abs()).fold(1e-300_f64, f64::max);
         let mut last = f64::INFINITY;
-        let mut calm = 0;
-        for _ in 0..100 {
-            let mut change = 0.0_f64;
+        let (mut calm, mut worst) = (0, f64::INFINITY);
+        for _ in 0..MAX_SWEEPS {
+            // `change`: the largest update; `worst`: the largest relative to its own component
+            // (`|y_m| + |h k_m|`), so a small component converges to its own digits.
+            let (mut change, mut rel) = (0.0_f64, 0.0_f64);
             for i in 0..S {
                 for m in 0..n {
                     self.z[m] = y[m] + h * (0..S).map(|j| self.a[i][j] * self.k[j][m]).sum::<f64>();
@@ -136,14 +141,17 @@ impl Stepper {
                 sys.rate(t + self.c[i] * h, &self.z, &mut self.f)?;
                 self.rhs += 1;
                 for m in 0..n {
-                    change = change.max((h * (self.f[m] - self.k[i][m])).abs());
+                    let d = (h * (self.f[m] - self.k[i][m])).abs();
+                    change = change.max(d);
+                    rel = rel.max(d / (y[m].abs() + (h * self.f[m]).abs() + 1e-300));
                 }
                 self.k[i].copy_from_slice(&self.f);
             }
             if !change.is_finite() {
                 return Ok(false);
             }
-            if change <= 4.0 * f64::EPSILON * scale {
+            worst = rel;
+            if rel <= 4.0 * f64::EPSILON {
                 calm += 1;
                 if calm == 2 {
                     break;
@@ -152,6 +160,11 @@ impl Stepper {
                 return Ok(false);
             }
             last = change;
+        }
+        // Out of sweeps: accept a stage iteration stalled at rounding, reject (and so halve the
+        // step) one still moving.
+        if calm < 2 && worst > 64.0 * f64::EPSILON {
+            return Ok(false);
         }
         for m in 0..n {
             out[m] = y[m] + h * (0..S).map(|i| self.b[i] * self.k[i][m]).sum::<f64>();

@@ -2,19 +2,23 @@
 //!
 //! - [`carlson`]: Carlson's `R_D` over any [`crate::scalar::Scalar`];
 //! - [`ellipsoid`]: Lamb's added masses of an ellipsoid, exact (`R_D`), with exact derivatives;
-//! - [`harmonics`]: real spherical harmonics and Gauss–Legendre nodes;
+//! - [`harmonics`]: real spherical harmonics;
 //! - [`surface`]: the star-shaped surfaces: near-spherical `r = 1 + eps sum s_j Y_j`, ellipsoids;
 //! - [`star`]: the exterior Neumann solve outside a star-shaped surface (multipoles, least
 //!   squares), adaptive in the degree with its error estimate;
+//! - [`sensitivity`]: its exact first derivatives along the shape's parameters;
 //! - [`rigid`]: SE(3) poses, Kirchhoff's equations and their invariants;
 //! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants;
-//! - [`swimmer`]: a deforming body: locked mass matrix, connection, motion along a stroke.
+//! - [`swimmer`]: a deforming body: locked mass matrix, connection, motion along a stroke;
+//! - [`derivatives`]: their exact shape derivatives and the connection's curvature.
 
 pub mod carlson;
+pub mod derivatives;
 pub mod ellipsoid;
 pub mod gauss;
 pub mod harmonics;
 pub mod rigid;
+pub mod sensitivity;
 pub mod star;
 pub mod surface;
 pub mod swimmer;

@@ -20,27 +20,62 @@
 //! needs no monopole policy (the rigid motions have no flux, and their `c_00` is zero to the
 //! solve's accuracy).
 
-use super::harmonics::{gauss_legendre, legendre, real_harmonics};
+use super::harmonics::{legendre, real_harmonics};
 use super::rigid::{cross, M6};
 use crate::error::{Error, Result};
 use crate::memory;
+use crate::quadrature::legendre::gauss_legendre;
 use faer::linalg::solvers::SolveLstsq;
 
 /// A star-shaped closed surface about the origin.
 pub trait Star: Sync {
     /// `(r, dr/dtheta, dr/dphi)` at `(theta, phi)`, `0 < theta < pi`.
     fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64);
-    /// The smallest `r` on a fine grid, for admissibility checks.
+    /// The largest harmonic degree in `r` (a grid that resolves the surface needs about
+    /// `4 (band + 1)` rings); 16 unless the surface says.
+    fn band(&self) -> usize {
+        16
+    }
+    /// The smallest `r`, for admissibility checks: a product grid of `max(64, 4 (band + 1))`
+    /// Gauss–Legendre rings by twice as many meridians, both poles, then a local pattern search
+    /// from the four lowest grid points down to a step of `1e-12` rad.
     fn min_radius(&self) -> f64 {
-        let mut m = f64::INFINITY;
-        let (x, _) = gauss_legendre(64);
+        let nt = (4 * (self.band() + 1)).max(64);
+        let nph = 2 * nt;
+        let r = |t: f64, p: f64| self.radius(t.clamp(0.0, std::f64::consts::PI), p).0;
+        let mut low: Vec<(f64, f64, f64)> = vec![
+            (r(0.0, 0.0), 0.0, 0.0),
+            (r(std::f64::consts::PI, 0.0), std::f64::consts::PI, 0.0),
+        ];
+        let (x, _) = gauss_legendre(nt);
         for c in x {
-            for k in 0..128 {
-                let phi = 2.0 * std::f64::consts::PI * k as f64 / 128.0;
-                m = m.min(self.radius(c.acos(), phi).0);
+            let t = c.acos();
+            for k in 0..nph {
+                let p = 2.0 * std::f64::consts::PI * k as f64 / nph as f64;
+                low.push((r(t, p), t, p));
             }
         }
-        m
+        low.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best = low[0].0;
+        let h0 = std::f64::consts::PI / nt as f64;
+        for &(mut v, mut t, mut p) in low.iter().take(4) {
+            let mut h = h0;
+            while h > 1e-12 {
+                let mut moved = false;
+                for (dt, dp) in [(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)] {
+                    let w = r(t + dt, p + dp);
+                    if w < v {
+                        (v, t, p, moved) =
+                            (w, (t + dt).clamp(0.0, std::f64::consts::PI), p + dp, true);
+                    }
+                }
+                if !moved {
+                    h *= 0.5;
+                }
+            }
+            best = best.min(v);
+        }
+        best
     }
 }
 
@@ -62,15 +97,17 @@ pub struct Node {
 
 /// The product grid with `nt` nodes in `cos theta` and `2 nt` in `phi`, with each ring's
 /// Legendre tables at degree `lmax`.
-struct Grid {
-    nodes: Vec<Node>,
+pub(super) struct Grid {
+    pub(super) nodes: Vec<Node>,
     /// `(r, r_theta, r_phi / sin theta, theta, phi)` per node.
-    polar: Vec<[f64; 5]>,
-    rings: Vec<(Vec<f64>, Vec<f64>)>,
-    per_ring: usize,
+    pub(super) polar: Vec<[f64; 5]>,
+    /// Each ring's Legendre tables `(P_lm, dP_lm/dtheta)`.
+    pub(super) rings: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Nodes per ring.
+    pub(super) per_ring: usize,
 }
 
-fn grid(surface: &dyn Star, nt: usize, lmax: usize) -> Grid {
+pub(super) fn grid(surface: &dyn Star, nt: usize, lmax: usize) -> Grid {
     let nph = 2 * nt;
     let (xs, ws) = gauss_legendre(nt);
     let mut nodes = Vec::with_capacity(nt * nph);
@@ -128,14 +165,21 @@ pub fn form_at(
     let g = grid(surface, nt, lmax);
     let q = g.nodes.len();
     let p = (lmax + 1) * (lmax + 1);
-    let bytes = (2 * q * p + 2 * q * k + p * k) * 8;
-    let _hold = memory::reserve("the star-shaped 3-D solve", q, bytes)?;
+    // the matrix, faer's QR of it (a copy and its Householder blocks), the potentials; the data
+    // with the solve's copy of it and the weighted data; the solution
+    let bytes = (4 * q * p + 3 * q * k + p * k) * 8;
+    let _hold = memory::reserve_sized(
+        "the star-shaped 3-D solve",
+        &format!("at degree L={lmax} ({q} nodes, {p} multipoles)"),
+        bytes,
+        "lower max_degree or relax solver_tol",
+    )?;
     let mut a = memory::mat("the multipole matrix", q, p, |_, _| 0.0)?;
     let mut rhs = memory::mat("the Neumann data", q, k, |_, _| 0.0)?;
-    let mut vals = vec![0.0; q * p];
+    let mut vals = memory::zeros("the multipole potentials", q * p, 0.0)?;
     let (mut y, mut yt, mut yp) = (vec![0.0; p], vec![0.0; p], vec![0.0; p]);
     let mut col = vec![0.0; k];
-    let mut gw = vec![0.0; q * k];
+    let mut gw = memory::zeros("the weighted Neumann data", q * k, 0.0)?;
     for (iq, (node, pol)) in g.nodes.iter().zip(&g.polar).enumerate() {
         if iq % g.per_ring == 0 {
             crate::cancel::check()?;
@@ -187,25 +231,32 @@ pub fn form_at(
 /// What an adaptive 3-D solve did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Info {
-    /// `"star"` or `"sources"`.
+    /// The solver's name: `"star"`.
     pub method: &'static str,
-    /// The accepted resolution (multipole degree `L`, or sources per direction).
+    /// The accepted resolution (the multipole degree `L`).
     pub n: usize,
     /// Estimated relative error (max-norm over the largest entry).
     pub estimate: f64,
     /// The tolerance.
     pub tol: f64,
-    /// `(n, estimate)` of every level solved.
+    /// `(n, estimate)` of every degree solved; the first has no coarser one to compare with,
+    /// so its estimate is NaN.
     pub tried: Vec<(usize, f64)>,
 }
 
-/// The degrees tried by the adaptive solve, up to `max`.
+/// The degrees tried by the adaptive solve, up to `max` (at least 12): from `start` (kept in
+/// `[4, max - 4]`) by steps of about a quarter, rounded to multiples of 4, and no two successive
+/// degrees less than 4 apart (a short last step is merged into `max`), so every comparison
+/// measures the error of the coarser degree.
 pub fn ladder(start: usize, max: usize) -> Vec<usize> {
     let mut out = vec![];
-    let mut l = start.max(4);
+    let mut l = start.max(4).min(max.saturating_sub(4)).max(1);
     while l < max {
         out.push(l);
         l = (l + l / 4).max(l + 4).div_ceil(4) * 4;
+    }
+    if out.len() > 1 && max - out[out.len() - 1] < 4 {
+        out.pop();
     }
     out.push(max);
     out
@@ -225,8 +276,8 @@ pub fn difference(a: &[f64], b: &[f64], k: usize) -> f64 {
     d / big
 }
 
-/// The adaptive form: degrees from `start` until two successive ones agree to `tol`; returns
-/// the symmetrised finer form and what was done.
+/// The adaptive form: degrees from `max(start, band + 4)` until two successive ones agree to
+/// `tol`; returns the symmetrised finer form and what was done.
 pub fn adaptive_form(
     surface: &dyn Star,
     start: usize,
@@ -238,7 +289,7 @@ pub fn adaptive_form(
 ) -> Result<(Vec<f64>, Info)> {
     let mut tried = vec![];
     let mut prev: Option<Vec<f64>> = None;
-    for l in ladder(start, max) {
+    for l in ladder(start.max(surface.band() + 4), max) {
         let f = form_at(surface, l, k, rho, data)?;
         if let Some(pf) = &prev {
             let e = difference(&f, pf, k);
@@ -288,7 +339,38 @@ pub fn rigid_data(centre: [f64; 3]) -> impl Fn(&Node, &mut [f64]) {
     }
 }
 
-/// The 6x6 added mass about `centre`, adaptive.
+/// A star-shaped surface scaled by `1 / len`.
+struct Scaled<'a> {
+    surface: &'a dyn Star,
+    len: f64,
+}
+
+impl Star for Scaled<'_> {
+    fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
+        let (r, rt, rp) = self.surface.radius(theta, phi);
+        (r / self.len, rt / self.len, rp / self.len)
+    }
+    fn band(&self) -> usize {
+        self.surface.band()
+    }
+}
+
+/// The power of two nearest the surface's radius on the equator at `phi = 0`: the length the
+/// solves scale by.
+pub(super) fn unit_length(surface: &dyn Star) -> Result<f64> {
+    let r0 = surface.radius(0.5 * std::f64::consts::PI, 0.0).0;
+    if !(r0.is_finite() && r0 > 0.0) {
+        return Err(Error::Shape(format!(
+            "the surface's radius on the equator is {r0}; a star-shaped body needs r > 0"
+        )));
+    }
+    Ok(2f64.powi(r0.log2().round() as i32))
+}
+
+/// The 6x6 added mass about `centre`, adaptive. The solve runs on the surface scaled to size
+/// about 1 by a power of two `len` (so `r^-(l+1)` neither overflows nor underflows at any size)
+/// and the blocks are scaled back exactly: translation `len^3`, coupling `len^4`, rotation
+/// `len^5`.
 pub fn added_mass(
     surface: &dyn Star,
     centre: [f64; 3],
@@ -296,10 +378,13 @@ pub fn added_mass(
     tol: f64,
     max: usize,
 ) -> Result<(M6, Info)> {
-    let data = rigid_data(centre);
-    let (f, info) = adaptive_form(surface, 8, max, tol, 6, rho, &data)?;
+    let len = unit_length(surface)?;
+    let scaled = Scaled { surface, len };
+    let data = rigid_data(centre.map(|c| c / len));
+    let (f, info) = adaptive_form(&scaled, 8, max, tol, 6, rho, &data)?;
+    let pow = |i: usize| if i < 3 { len } else { len * len };
     Ok((
-        std::array::from_fn(|i| std::array::from_fn(|j| f[i * 6 + j])),
+        std::array::from_fn(|i| std::array::from_fn(|j| f[i * 6 + j] * len * pow(i) * pow(j))),
         info,
     ))
 }

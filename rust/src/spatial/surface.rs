@@ -6,10 +6,12 @@
 //! - [`EllipsoidSurface`]: `r = (sin^2 theta cos^2 phi / a^2 + sin^2 theta sin^2 phi / b^2 +
 //!   cos^2 theta / c^2)^(-1/2)`.
 
-use super::harmonics::{gauss_legendre, legendre, real_harmonics};
+use super::harmonics::{legendre, real_harmonics};
+use super::sensitivity::Varying;
 use super::star::Star;
 use crate::error::{Error, Result};
 use crate::limits::{MAX_MODES_3D, MAX_MODE_DEGREE_3D};
+use crate::quadrature::legendre::gauss_legendre;
 
 /// A near-spherical surface `r = 1 + eps sum_j s_j Y_{l_j m_j}`.
 #[derive(Clone, Debug)]
@@ -18,6 +20,8 @@ pub struct Spherical {
     pub modes: Vec<(usize, i64)>,
     /// `eps s_j`.
     pub amplitudes: Vec<f64>,
+    /// The family's `eps` (the shape parameters are the `s_j`).
+    pub eps: f64,
     lmax: usize,
 }
 
@@ -39,7 +43,7 @@ impl Spherical {
         }
         let mut out = vec![];
         for &(l, m) in modes {
-            if l < 0 || l as usize > MAX_MODE_DEGREE_3D || m.abs() > l {
+            if l < 0 || l as usize > MAX_MODE_DEGREE_3D || m.unsigned_abs() > l as u64 {
                 return Err(Error::Input(format!(
                     "mode (l={l}, m={m}) must have 0 <= l <= {MAX_MODE_DEGREE_3D} and |m| <= l"
                 )));
@@ -52,6 +56,7 @@ impl Spherical {
         let sf = Spherical {
             modes: out,
             amplitudes: s.iter().map(|v| eps * v).collect(),
+            eps,
             lmax,
         };
         let rmin = sf.min_radius();
@@ -108,7 +113,111 @@ impl Spherical {
     }
 }
 
+/// How the centre of mass and the inertia move with the `s_j`.
+#[derive(Clone, Debug)]
+pub struct MomentJet {
+    /// `dc / ds_i`.
+    pub dc: Vec<[f64; 3]>,
+    /// `d^2 c / ds_i ds_j`, `[i][j]`.
+    pub d2c: Vec<Vec<[f64; 3]>>,
+    /// `dI_C / ds_i` of the unit-mass inertia about the centre of mass.
+    pub di: Vec<[[f64; 3]; 3]>,
+}
+
 impl Spherical {
+    /// The centre's first and second derivatives and the inertia's first, with
+    /// `V = int r^3 / 3`, `C = int r^4 e_r / 4`, `I_O = int r^5 (1 - e_r e_r^T) / 5` over
+    /// `dOmega` and `dr_i = eps Y_i`: `c = C / V`,
+    /// `V dc_i = dC_i - c dV_i`,
+    /// `V d^2c_ij = d^2C_ij - dc_i dV_j - dc_j dV_i - c d^2V_ij`,
+    /// `dI_C,i = dI_O,i / V - I_O dV_i / V^2 - (2 c . dc_i 1 - dc_i c^T - c dc_i^T)`;
+    /// Gauss–Legendre exact for the degree `5 lmax + 2` as [`Spherical::moments`].
+    pub fn moment_jet(&self) -> MomentJet {
+        let n = self.modes.len();
+        let nt = (5 * self.lmax + 6) / 2 + 2;
+        let nph = 2 * nt;
+        let (xs, ws) = gauss_legendre(nt);
+        let (nh, half) = (
+            (self.lmax + 1) * (self.lmax + 1),
+            (self.lmax + 1) * (self.lmax + 2) / 2,
+        );
+        let (mut p, mut dp) = (vec![0.0; half], vec![0.0; half]);
+        let (mut y, mut yt, mut yp) = (vec![0.0; nh], vec![0.0; nh], vec![0.0; nh]);
+        let (mut v, mut c, mut io) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
+        let (mut dv, mut dcn, mut dio) = (vec![0.0; n], vec![[0.0; 3]; n], vec![[[0.0; 3]; 3]; n]);
+        let (mut d2v, mut d2cn) = (vec![vec![0.0; n]; n], vec![vec![[0.0; 3]; n]; n]);
+        let eps = self.eps;
+        for (x, w) in xs.iter().zip(&ws) {
+            let st = (1.0 - x * x).sqrt();
+            legendre(self.lmax, *x, st, &mut p, &mut dp);
+            for k in 0..nph {
+                let ph = 2.0 * std::f64::consts::PI * k as f64 / nph as f64;
+                real_harmonics(self.lmax, ph, &p, &dp, &mut y, &mut yt, &mut yp);
+                let r = self.radius(x.acos(), ph).0;
+                let dw = w * 2.0 * std::f64::consts::PI / nph as f64;
+                let e = [st * ph.cos(), st * ph.sin(), *x];
+                let proj = |i: usize, j: usize| if i == j { 1.0 } else { 0.0 } - e[i] * e[j];
+                v += dw * r.powi(3) / 3.0;
+                let dr: Vec<f64> = self
+                    .modes
+                    .iter()
+                    .map(|&(l, m)| eps * y[super::harmonics::index(l, m)])
+                    .collect();
+                for a in 0..3 {
+                    c[a] += dw * r.powi(4) / 4.0 * e[a];
+                    for b in 0..3 {
+                        io[a][b] += dw * r.powi(5) / 5.0 * proj(a, b);
+                    }
+                }
+                for i in 0..n {
+                    dv[i] += dw * r * r * dr[i];
+                    for a in 0..3 {
+                        dcn[i][a] += dw * r.powi(3) * dr[i] * e[a];
+                        for b in 0..3 {
+                            dio[i][a][b] += dw * r.powi(4) * dr[i] * proj(a, b);
+                        }
+                    }
+                    for j in 0..n {
+                        d2v[i][j] += dw * 2.0 * r * dr[i] * dr[j];
+                        for a in 0..3 {
+                            d2cn[i][j][a] += dw * 3.0 * r * r * dr[i] * dr[j] * e[a];
+                        }
+                    }
+                }
+            }
+        }
+        let c: [f64; 3] = c.map(|x| x / v);
+        let dc: Vec<[f64; 3]> = (0..n)
+            .map(|i| std::array::from_fn(|a| (dcn[i][a] - c[a] * dv[i]) / v))
+            .collect();
+        let d2c = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        std::array::from_fn(|a| {
+                            (d2cn[i][j][a] - dc[i][a] * dv[j] - dc[j][a] * dv[i] - c[a] * d2v[i][j])
+                                / v
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let di = (0..n)
+            .map(|i| {
+                let cdc = c[0] * dc[i][0] + c[1] * dc[i][1] + c[2] * dc[i][2];
+                std::array::from_fn(|a| {
+                    std::array::from_fn(|b| {
+                        let d = if a == b { 1.0 } else { 0.0 };
+                        dio[i][a][b] / v
+                            - io[a][b] * dv[i] / (v * v)
+                            - (2.0 * cdc * d - dc[i][a] * c[b] - c[a] * dc[i][b])
+                    })
+                })
+            })
+            .collect();
+        MomentJet { dc, d2c, di }
+    }
+
     /// `d c / d s_j` of the centre of mass for each mode:
     /// `(int r^3 dr_j e_r dOmega - c int r^2 dr_j dOmega) / V` with `dr_j = eps Y_j`... per unit
     /// `s_j`; `eps` is the family's (the amplitudes are `eps s`).
@@ -150,13 +259,21 @@ impl Spherical {
     }
 }
 
+/// The Legendre table's length at the largest mode degree.
+pub(super) const HALF: usize = (MAX_MODE_DEGREE_3D + 1) * (MAX_MODE_DEGREE_3D + 2) / 2;
+/// The harmonics' table length at the largest mode degree.
+pub(super) const FULL: usize = (MAX_MODE_DEGREE_3D + 1) * (MAX_MODE_DEGREE_3D + 1);
+
 impl Star for Spherical {
+    fn band(&self) -> usize {
+        self.lmax
+    }
     fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
         let l = self.lmax;
         let n = (l + 1) * (l + 1);
         let half = (l + 1) * (l + 2) / 2;
-        let (mut p, mut dp) = ([0.0; 325], [0.0; 325]);
-        let (mut y, mut yt, mut yp) = ([0.0; 625], [0.0; 625], [0.0; 625]);
+        let (mut p, mut dp) = ([0.0; HALF], [0.0; HALF]);
+        let (mut y, mut yt, mut yp) = ([0.0; FULL], [0.0; FULL], [0.0; FULL]);
         legendre(l, theta.cos(), theta.sin(), &mut p[..half], &mut dp[..half]);
         real_harmonics(
             l,
@@ -197,5 +314,64 @@ impl Star for EllipsoidSurface {
         let r = 1.0 / f.sqrt();
         let k = -0.5 * r / f;
         (r, k * ft, k * fp)
+    }
+}
+
+impl Varying for Spherical {
+    /// The parameters are the `s_j`: `dr / ds_j = eps Y_j`.
+    fn n_params(&self) -> usize {
+        self.modes.len()
+    }
+    fn radius_derivative(&self, theta: f64, phi: f64, j: usize) -> (f64, f64, f64) {
+        let (l, m) = self.modes[j];
+        let n = (l + 1) * (l + 1);
+        let half = (l + 1) * (l + 2) / 2;
+        let (mut p, mut dp) = ([0.0; HALF], [0.0; HALF]);
+        let (mut y, mut yt, mut yp) = ([0.0; FULL], [0.0; FULL], [0.0; FULL]);
+        legendre(l, theta.cos(), theta.sin(), &mut p[..half], &mut dp[..half]);
+        real_harmonics(
+            l,
+            phi,
+            &p[..half],
+            &dp[..half],
+            &mut y[..n],
+            &mut yt[..n],
+            &mut yp[..n],
+        );
+        let i = super::harmonics::index(l, m);
+        (self.eps * y[i], self.eps * yt[i], self.eps * yp[i])
+    }
+}
+
+impl Varying for EllipsoidSurface {
+    /// The parameters are the semi-axes: with `r = f^(-1/2)`,
+    /// `f = sin^2 theta (cos^2 phi / a^2 + sin^2 phi / b^2) + cos^2 theta / c^2`,
+    /// `dr = -r^3 df / 2` and `d r_theta = -(3/2) r^2 dr f_theta - r^3 d f_theta / 2`
+    /// (the same for `phi`).
+    fn n_params(&self) -> usize {
+        3
+    }
+    fn radius_derivative(&self, theta: f64, phi: f64, j: usize) -> (f64, f64, f64) {
+        let [a, b, c] = self.axes;
+        let (st, ct) = theta.sin_cos();
+        let (sp, cp) = phi.sin_cos();
+        let g = cp * cp / (a * a) + sp * sp / (b * b);
+        let f = st * st * g + ct * ct / (c * c);
+        let ft = 2.0 * st * ct * (g - 1.0 / (c * c));
+        let fp = st * st * 2.0 * sp * cp * (1.0 / (b * b) - 1.0 / (a * a));
+        // d/d(axis j) of g, 1/c^2 and 1/b^2 - 1/a^2
+        let (dg, dic2, dba) = match j {
+            0 => (-2.0 * cp * cp / a.powi(3), 0.0, 2.0 / a.powi(3)),
+            1 => (-2.0 * sp * sp / b.powi(3), 0.0, -2.0 / b.powi(3)),
+            _ => (0.0, -2.0 / c.powi(3), 0.0),
+        };
+        let df = st * st * dg + ct * ct * dic2;
+        let dft = 2.0 * st * ct * (dg - dic2);
+        let dfp = st * st * 2.0 * sp * cp * dba;
+        let r = 1.0 / f.sqrt();
+        let r3 = r * r * r;
+        let dr = -0.5 * r3 * df;
+        let d = |fx: f64, dfx: f64| -1.5 * r * r * dr * fx - 0.5 * r3 * dfx;
+        (dr, d(ft, dft), d(fp, dfp))
     }
 }

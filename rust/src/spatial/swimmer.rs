@@ -19,8 +19,8 @@
 
 use super::ellipsoid;
 use super::gauss::{integrate, Options, Report};
-use super::harmonics::{index, legendre, real_harmonics};
 use super::rigid::{rate_with, spd_inverse, M6};
+use super::sensitivity::Varying;
 use super::star::{adaptive_form, Info, Node};
 use super::surface::Spherical;
 use crate::error::{Error, Result};
@@ -98,38 +98,7 @@ impl SpatialModel {
                 let sf = Spherical::new(modes, *eps, s)?;
                 let (_, c, inertia) = sf.moments();
                 let dc = sf.centre_derivative(*eps);
-                let lmax = sf.modes.iter().map(|m| m.0).max().unwrap_or(0);
-                let which: Vec<usize> = sf.modes.iter().map(|&(l, m)| index(l, m)).collect();
-                let eps = *eps;
-                let data = move |node: &Node, out: &mut [f64]| {
-                    let y = [node.x[0] - c[0], node.x[1] - c[1], node.x[2] - c[2]];
-                    let rot = super::rigid::cross(y, node.n);
-                    out[..3].copy_from_slice(&node.n);
-                    out[3..6].copy_from_slice(&rot);
-                    let half = (lmax + 1) * (lmax + 2) / 2;
-                    let k = (lmax + 1) * (lmax + 1);
-                    let (mut p, mut dp) = ([0.0; 325], [0.0; 325]);
-                    let (mut yy, mut yt, mut yp) = ([0.0; 625], [0.0; 625], [0.0; 625]);
-                    let (st, ct) = node.theta.sin_cos();
-                    legendre(lmax, ct, st, &mut p[..half], &mut dp[..half]);
-                    real_harmonics(
-                        lmax,
-                        node.phi,
-                        &p[..half],
-                        &dp[..half],
-                        &mut yy[..k],
-                        &mut yt[..k],
-                        &mut yp[..k],
-                    );
-                    let r = (node.x[0] * node.x[0] + node.x[1] * node.x[1] + node.x[2] * node.x[2])
-                        .sqrt();
-                    let en =
-                        (node.x[0] * node.n[0] + node.x[1] * node.n[1] + node.x[2] * node.n[2]) / r;
-                    for (j, &w) in which.iter().enumerate() {
-                        let cn = dc[j][0] * node.n[0] + dc[j][1] * node.n[1] + dc[j][2] * node.n[2];
-                        out[6 + j] = eps * yy[w] * en - cn;
-                    }
-                };
+                let data = shape_data(&sf, c, &dc);
                 let k = 6 + n;
                 let (f, info) =
                     adaptive_form(&sf, 8, self.max_degree, self.tol, k, self.rho, &data)?;
@@ -147,6 +116,17 @@ impl SpatialModel {
                 (m, coupling, Some(info))
             }
         };
+        self.assemble(mass, coupling, info)
+    }
+
+    /// `M_r`, `M_r^-1`, `N` and `A = M_r^-1 N` from `M_r` and `N`.
+    pub(super) fn assemble(
+        &self,
+        mass: M6,
+        coupling: Vec<f64>,
+        info: Option<Info>,
+    ) -> Result<Locked> {
+        let n = self.n_params();
         let inverse = spd_inverse(&mass, "the locked mass matrix")?;
         let mut connection = vec![0.0; 6 * n];
         for i in 0..6 {
@@ -162,6 +142,31 @@ impl SpatialModel {
             info,
         })
     }
+}
+
+/// The Neumann data of the near-spherical family about its centre of mass `c`: the rigid
+/// motions `N`, `(x - c) x N`, then each shape velocity `(eps Y_j e_r - dc_j) . N` (the
+/// boundary's velocity in the body frame).
+pub(super) fn shape_data<'a>(
+    sf: &'a Spherical,
+    c: [f64; 3],
+    dc: &'a [[f64; 3]],
+) -> impl Fn(&Node, &mut [f64]) + Sync + 'a {
+    move |node: &Node, out: &mut [f64]| {
+        let y = [node.x[0] - c[0], node.x[1] - c[1], node.x[2] - c[2]];
+        out[..3].copy_from_slice(&node.n);
+        out[3..6].copy_from_slice(&super::rigid::cross(y, node.n));
+        let en = dot(node.x, node.n) / dot(node.x, node.x).sqrt();
+        for (j, d) in dc.iter().enumerate() {
+            let dr = sf.radius_derivative(node.theta, node.phi, j).0;
+            out[6 + j] = dr * en - dot(*d, node.n);
+        }
+    }
+}
+
+/// `a . b`.
+pub(super) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Most samples per period of a stroke's tabulation.

@@ -1,7 +1,7 @@
 use super::ellipsoid::{added_mass as lamb, body_mass, lamb_coefficients};
 use super::gauss::{integrate, Options};
 use super::rigid::{invariants, Kirchhoff, M6};
-use super::star::added_mass;
+use super::star::{added_mass, ladder, Star};
 use super::surface::{EllipsoidSurface, Spherical};
 use std::f64::consts::PI;
 
@@ -239,4 +239,98 @@ fn the_connection_respects_the_families_symmetries() {
     let lamb = super::ellipsoid::added_mass([2.0, 1.0, 1.0], 1.0);
     assert!((l.mass[0][0] - 2.0 - lamb[0]).abs() < 1e-14);
     assert!(l.connection.iter().all(|v| *v == 0.0));
+}
+
+#[test]
+fn the_ladder_compares_degrees_at_least_four_apart() {
+    for max in 12..=64 {
+        for start in [4, 8, 12, 20, 28, 60, 70] {
+            let l = ladder(start, max);
+            assert!(l.len() >= 2, "{start} {max} {l:?}");
+            assert_eq!(*l.last().unwrap(), max);
+            assert!(
+                l.windows(2).all(|w| w[1] >= w[0] + 4),
+                "{start} {max} {l:?}"
+            );
+        }
+    }
+    assert_eq!(ladder(8, 37), vec![8, 12, 16, 20, 28, 37]);
+}
+
+#[test]
+fn the_smallest_radius_finds_a_dent_at_a_pole() {
+    // Y_l0 peaks at the poles, beyond the last Gauss ring: r(0) = 1 - a sqrt((2l + 1) / 4 pi).
+    let s = Spherical::new(&[(6, 0)], 1.0, &[-0.5]).unwrap();
+    let y0 = (13.0 / (4.0 * PI)).sqrt();
+    assert!((s.min_radius() - (1.0 - 0.5 * y0)).abs() < 1e-14);
+    let e = Spherical::new(&[(8, 0)], 1.0, &[-0.87])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("min r = -0.0119"), "{e}");
+}
+
+#[test]
+fn the_star_solves_derivative_matches_lambs_exact_one() {
+    use crate::dual::Dual;
+    // light for the debug build of `cargo test`; the Python suite holds 1e-10 at 1.2 : 1 : 0.9
+    let axes = [1.1, 1.0, 0.95];
+    let sf = EllipsoidSurface { axes };
+    let (m, dm, info) =
+        super::sensitivity::added_mass_jacobian(&sf, [0.0; 3], &[[0.0; 3]; 3], 1.0, 1e-8, 40)
+            .unwrap();
+    assert!(info.estimate <= 1e-8, "{info:?}");
+    let exact = lamb(axes, 1.0);
+    for j in 0..3 {
+        let d = lamb(
+            std::array::from_fn(|i| Dual {
+                v: axes[i],
+                d: if i == j { 1.0 } else { 0.0 },
+            }),
+            1.0,
+        );
+        for i in 0..6 {
+            assert!((m[i][i] - exact[i]).abs() < 1e-8 * exact[0], "{i}");
+            assert!(
+                (dm[j][i][i] - d[i].d).abs() < 1e-7,
+                "{j} {i}: {} {}",
+                dm[j][i][i],
+                d[i].d
+            );
+        }
+    }
+}
+
+#[test]
+fn the_connections_derivative_matches_central_differences() {
+    use super::swimmer::{Family, SpatialModel};
+    let model = SpatialModel {
+        family: Family::Spherical {
+            modes: vec![(2, 1), (3, -2)],
+            eps: 0.1,
+        },
+        mass: 1.0,
+        rho: 1.0,
+        tol: 1e-10,
+        max_degree: 24,
+    };
+    let s0 = [0.3, -0.4];
+    let jet = model.locked_jet(&s0).unwrap();
+    let h = 1e-3;
+    for i in 0..2 {
+        let at = |d: f64| {
+            let mut s = s0;
+            s[i] += d;
+            model.locked(&s).unwrap().connection
+        };
+        let (p, m) = (at(h), at(-h));
+        for x in 0..12 {
+            let fd = (p[x] - m[x]) / (2.0 * h);
+            // the central difference's h^2 remainder bounds the agreement
+            assert!((jet.dconnection[i][x] - fd).abs() < 1e-6, "{i} {x}");
+        }
+    }
+    let f = super::derivatives::curvature(&jet, 2);
+    // F[c][0][1] = -F[c][1][0] exactly, and the loop in (s_0, s_1) moves the body
+    let big = (0..6).map(|c| f[c * 4 + 1].abs()).fold(0.0, f64::max);
+    assert!((0..6).all(|c| f[c * 4 + 1] == -f[c * 4 + 2]) && big > 1e-4, "{f:?}");
 }

@@ -58,3 +58,16 @@ ax.set_xlabel("$t$")
 ax.set_ylabel("$z$ of the centre of mass")
 ax.set_title("an axisymmetric 3-D swimmer over one stroke")
 _ = ax.legend()
+
+# %%
+# The curvature of the 3-D connection
+# -----------------------------------
+# ``Swimmer.curvature`` is exact: ``F_ij = d_i A_j - d_j A_i - [A_i, A_j]`` from the
+# differentiated exterior solve. On a slice of shape space of a family without symmetry every
+# component of the se(3)-valued curvature is alive; a small loop about a point moves the body
+# by ``-F pi r^2``.
+
+generic = spatial.Swimmer(
+    spatial.SphericalShape([(2, 1), (2, -1), (3, -2)], eps=0.15), solver_tol=1e-8
+)
+fig = plotting.plot_curvature_map_3d(generic, [0.3, -0.2, 0.4], (0, 1), extent=0.6, n=7)

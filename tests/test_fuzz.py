@@ -1102,6 +1102,16 @@ PLOTS = {
         "path": st.just(os.path.join(TMP, "fuzz3d.gif")),
         "frames": st.integers(1, 3),
     },
+    "plot_curvature_map_3d": {
+        "model": st.just(
+            spatial.Swimmer(
+                spatial.SphericalShape([(2, 0), (3, 1)], 0.05), solver_tol=1e-8, max_degree=24
+            )
+        ),
+        "base": vec(2),
+        "extent": st.just(0.3),
+        "n": st.just(3),
+    },
     "plot_path_3d": {
         "traj": st.just(TR3),
         "shape": st.just(spatial.EllipsoidShape()),
@@ -1249,6 +1259,40 @@ add(
     ),
     Target("spatial.Swimmer.mass_matrix_derivatives", SW3E.mass_matrix_derivatives, {"s": axes3}),
     Target("spatial.Swimmer.curvature", SW3.curvature, {"s": sph_s}, weight=0.2),
+    Target("spatial.Swimmer.locked_jet", SW3.locked_jet, {"s": sph_s}, weight=0.2),
+    Target(
+        "spatial.lie_brackets",
+        spatial.lie_brackets,
+        {
+            "sw": st.just(SW3),
+            "s": sph_s,
+            "impulse": st.none() | impulse6,
+            "depth": st.integers(1, 2),
+        },
+        weight=0.2,
+    ),
+    Target(
+        "spatial.lie_rank",
+        spatial.lie_rank,
+        {"sw": st.just(SW3), "s": sph_s, "impulse": st.none() | impulse6, "tol": st.just(1e-8)},
+        weight=0.2,
+    ),
+    Target(
+        "spatial.lie_rank_scan",
+        spatial.lie_rank_scan,
+        {
+            "sw": st.just(SW3),
+            "samples": st.lists(sph_s, min_size=1, max_size=2),
+            "progress": st.just(False),
+        },
+        weight=0.2,
+    ),
+    Target(
+        "spatial.Swimmer.curvature[batch]",
+        SW3.curvature,
+        {"s": st.lists(sph_s, min_size=1, max_size=3), "progress": st.just(False)},
+        weight=0.2,
+    ),
     Target(
         "spatial.Swimmer.simulate[rigid]",
         SW3E.simulate,

@@ -68,6 +68,25 @@ def test_a_near_spheres_derivatives_match_finite_differences():
         assert np.abs(d[j] - fd).max() <= 5e-11, j
 
 
+def test_a_derivative_that_vanishes_is_accepted_not_chased_into_rounding():
+    # a translation mode at the sphere moves nothing to first order: the derivatives are
+    # zero, judged against the matrix's scale times eps (not their own rounding noise)
+    d, info = spatial.added_mass_derivatives(
+        spatial.SphericalShape([(1, 0)], 0.1), return_info=True
+    )
+    assert np.abs(d).max() < 1e-14 and info["estimate"] <= 1e-12
+    sw = spatial.Swimmer(spatial.SphericalShape([(1, 0), (1, 1)], 0.1))
+    assert np.abs(sw.curvature([0.0, 0.0])).max() < 1e-15
+
+
+@pytest.mark.parametrize("size", [1.2e-30, 0.9e30])
+def test_ellipsoids_keep_finite_derivatives_across_the_admitted_sizes(size):
+    d = spatial.added_mass_derivatives(ELL, size * np.array([1.0, 1.1, 0.9]))
+    assert np.isfinite(d).all() and np.abs(d).max() > 0
+    with pytest.raises(swimrs.ShapeError, match=r"must be in \[1e-30, 1e\+30\]"):
+        spatial.added_mass_derivatives(ELL, [1e-200, 1.0, 1.0])
+
+
 def test_bad_input_raises_clear_errors():
     sh = spatial.SphericalShape([(2, 0)], 0.1)
     with pytest.raises(swimrs.InputError, match="method='lamb' is for EllipsoidShape"):

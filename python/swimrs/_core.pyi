@@ -43,6 +43,7 @@ __all__ = [
     "spatial_kirchhoff",
     "spatial_lamb",
     "spatial_added_mass_jacobian",
+    "spatial_curvature_batch",
     "spatial_locked",
     "spatial_locked_jet",
     "spatial_stroke",
@@ -393,6 +394,11 @@ def spatial_added_mass_jacobian(
     solver_tol: float,
     max_degree: int,
 ) -> tuple[_F, _F, dict[str, Any] | None]: ...
+def spatial_curvature_batch(
+    family: _Family,
+    s: _F,
+    progress: _Progress = None,
+) -> _F: ...
 def spatial_locked_jet(
     family: _Family,
     s: list[float],

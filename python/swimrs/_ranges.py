@@ -163,6 +163,7 @@ RANGES: dict[str, Range] = {
     ),
     "l.spatial": _i(0, int(_L["max_mode_degree_3d"]), "degree l of a spherical-harmonic mode"),
     "n_modes.spatial": _i(1, int(_L["max_modes_3d"]), "modes of a near-spherical family"),
+    "depth.spatial": _i(1, 2, "bracket depth of the 3-D swimmer (exact first derivatives)"),
     "ratio.prolate": _r(1.0, HUGE, "axis ratio of a prolate spheroid"),
     "n.surface": _i(4, 400, "surface grid points per direction of a 3-D figure"),
 }

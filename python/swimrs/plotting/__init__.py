@@ -43,7 +43,7 @@ from .maps import (
     plot_rank_map,
 )
 from .motion import plot_invariant_drift, plot_invariants, plot_path, plot_stroke
-from .spatial import animate_3d, animation_3d, plot_path_3d
+from .spatial import animate_3d, animation_3d, plot_curvature_map_3d, plot_path_3d
 
 __all__ = [
     "animate",
@@ -52,6 +52,7 @@ __all__ = [
     "animation_3d",
     "plot_connection_field",
     "plot_curvature_map",
+    "plot_curvature_map_3d",
     "plot_flow",
     "plot_forces",
     "plot_gait_family",

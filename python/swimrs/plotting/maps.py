@@ -50,6 +50,45 @@ def slice_grid(base: Any, plane: tuple[int, int], extent: float, n: int) -> tupl
     return uu + b[plane[0]], vv + b[plane[1]], pts
 
 
+def draw_component(
+    fig: Figure,
+    ax: Axes,
+    grid: tuple[Any, Any, Any],
+    label: str,
+    big: float,
+    one_sign: bool = False,
+) -> str:
+    """One component ``z`` of a map on ``grid = (xx, yy, z)``, smoothly shaded: grey with a
+    note where it vanishes to rounding (``|z| <= 1e-12 big``) or nothing was computed, else a
+    diverging map about zero, or with ``one_sign`` its own range where it keeps one sign; the
+    colour bar carries ``label``. Returns the label as drawn."""
+    xx, yy, z = grid
+    lim = float(np.nanmax(np.abs(z))) if np.isfinite(z).any() else 0.0
+    if not np.isfinite(z).any() or lim <= 1e-12 * big:
+        note = "vanishes on this slice" if np.isfinite(z).any() else "no shape solved here"
+        grey = np.where(np.isfinite(z), 0.5, np.nan)
+        ax.pcolormesh(xx, yy, grey, cmap="Greys", vmin=0, vmax=1, shading="gouraud")
+        ax.text(
+            0.5,
+            0.5,
+            f"{label}\n{note}",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize=9,
+        )
+        return label
+    lo, hi = float(np.nanmin(z)), float(np.nanmax(z))
+    if one_sign and lo * hi > 0:  # its own range, so its variation shows
+        label += " (one sign)"
+        cmap, vmin, vmax = ("Reds" if lo > 0 else "Blues_r"), lo, hi
+    else:
+        cmap, vmin, vmax = "RdBu_r", -lim, lim
+    im = ax.pcolormesh(xx, yy, z, cmap=cmap, vmin=vmin, vmax=vmax, shading="gouraud")
+    fig.colorbar(im, ax=ax, shrink=0.85, label=label)
+    return label
+
+
 _LABELS = ("$x$", "$y$", r"$\theta$")
 _ROW = ("x", "y", r"\theta")
 _NET = (r"\Delta x", r"\Delta y", r"\Delta\theta")
@@ -103,34 +142,8 @@ def plot_curvature_map(
     big = np.nanmax(np.abs(f)) if np.isfinite(f).any() else 1.0
     for c, ax in enumerate(axes):
         z = f[:, c].reshape(xx.shape)
-        lim = np.nanmax(np.abs(z)) if np.isfinite(z).any() else 1.0
-        vanishes = lim <= 1e-12 * big
-        if vanishes:  # zero up to rounding: do not paint the rounding noise
-            z = np.where(np.isfinite(z), 0.0, np.nan)
-            lim = big
         label = rf"$F_{{{i + 1}{j + 1}}}$, {_LABELS[c]} component"
-        if vanishes:
-            ax.pcolormesh(
-                xx,
-                yy,
-                np.where(np.isfinite(z), 0.5, np.nan),
-                cmap="Greys",
-                vmin=0,
-                vmax=1,
-                shading="gouraud",
-            )
-            ax.text(
-                0.5,
-                0.5,
-                f"{label}\nvanishes on this slice",
-                transform=ax.transAxes,
-                ha="center",
-                va="center",
-                fontsize=9,
-            )
-        else:
-            im = ax.pcolormesh(xx, yy, z, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="gouraud")
-            fig.colorbar(im, ax=ax, shrink=0.85, label=label)
+        draw_component(fig, ax, (xx, yy, z), label, big)
         ax.set_xlabel(f"$s_{i + 1}$")
         ax.set_ylabel(f"$s_{j + 1}$")
         ax.set_aspect("equal")
@@ -203,7 +216,17 @@ def plot_rank_map(
         )
     models = mlist
     impulse = _arrays.choice(impulse, "impulse", ("zero", "free"))
-    labels = labels or [type(m).__name__ for m in models]
+    if labels is None:
+        labels = [type(m).__name__ for m in models]
+    elif not (
+        isinstance(labels, (list, tuple))
+        and len(labels) == len(models)
+        and all(isinstance(x, str) for x in labels)
+    ):
+        raise InputError(
+            f"labels must be a list of {len(models)} str (one per model), got "
+            f"{_arrays.describe(labels)}"
+        )
     dims = {
         len(m.states)
         if isinstance(m, control.SymbolicSystem)

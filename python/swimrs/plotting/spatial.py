@@ -1,5 +1,6 @@
 """Figures of 3-D motion (:mod:`swimrs.spatial`): the body along its path on a matplotlib 3-D
-axes (:func:`plot_path_3d`) and its animation (:func:`animation_3d`, :func:`animate_3d`)."""
+axes (:func:`plot_path_3d`), its animation (:func:`animation_3d`, :func:`animate_3d`) and the
+curvature over slices of shape space (:func:`plot_curvature_map_3d`)."""
 
 from __future__ import annotations
 
@@ -9,11 +10,14 @@ from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
 
 from .. import _arrays, _ranges
 from .._animation import gif_writer, save_atomic
-from ..spatial import SpatialShape, SpatialTrajectory
+from .._core import ShapeError, SolverError
+from ..spatial import SpatialShape, SpatialTrajectory, Swimmer
 from .base import check_title, figure_of, subplots
+from .maps import draw_component, map_args, slice_grid
 
 
 def plot_path_3d(
@@ -206,3 +210,75 @@ def animate_3d(
     rate = _ranges.integer(fps, "fps")
     fig, anim = _build(traj, shape, frames, rate)
     return save_atomic(fig, anim, out, gif_writer(rate))
+
+
+_COMPONENTS = ("$V_x$", "$V_y$", "$V_z$", r"$\Omega_x$", r"$\Omega_y$", r"$\Omega_z$")
+
+
+def plot_curvature_map_3d(
+    model: Swimmer,
+    base: ArrayLike,
+    plane: tuple[int, int] = (0, 1),
+    extent: float = 0.5,
+    n: int = 21,
+    progress: bool | None = None,
+) -> Figure:
+    r"""Heat maps of the six components of the 3-D curvature ``F_ij`` (``(i, j) = plane``,
+    exact, :meth:`swimrs.spatial.Swimmer.curvature`) over the slice of shape space through
+    ``base`` spanned by ``s_i`` and ``s_j``, ``extent`` either side on an ``n x n`` grid:
+    translation above, rotation below, each with its colour bar (diverging about zero, or its
+    own range where the component has one sign on the slice). A small loop about a point
+    moves the body by ``-F pi r^2``; a component that vanishes on the slice (to rounding, e.g.
+    by a symmetry of the family) is grey. Shapes outside the admissible set, and any the solve
+    refuses (``SolverError``, counted in the title), are blank.
+
+    Example
+    -------
+    >>> import matplotlib
+    >>> matplotlib.use('Agg')
+    >>> from swimrs import plotting, spatial
+    >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1), solver_tol=1e-8)
+    >>> fig = plotting.plot_curvature_map_3d(sw, [0.0, 0.0], extent=0.5, n=3)
+    >>> fig.axes[0].get_xlabel(), len(fig.axes) >= 6
+    ('$s_{1}$', True)
+    """
+    if not isinstance(model, Swimmer):
+        raise _arrays.InputError(f"model must be a spatial.Swimmer, got {_arrays.describe(model)}")
+    b, (i, j), ext, size = map_args(base, plane, extent, n, model.shape.n_params)
+    xx, yy, pts = slice_grid(b, (i, j), ext, size)
+    inside = np.zeros(len(pts), dtype=bool)
+    for k, p in enumerate(pts):
+        try:
+            model.shape.validate(p)
+            inside[k] = True
+        except ShapeError:
+            pass
+    f = np.full((len(pts), 6), np.nan)
+    unsolved = 0
+    if inside.any():
+        try:
+            f[inside] = model.curvature(pts[inside], progress=progress)[:, :, i, j]
+        except SolverError:  # one shape the solve refuses: each alone, that one left blank
+            for q in np.flatnonzero(inside):
+                try:
+                    f[q] = model.curvature(pts[q])[:, i, j]
+                except SolverError:
+                    unsolved += 1
+    fig, axes = subplots(2, 3, figsize=(13, 7.5), constrained_layout=True)
+    big = float(np.nanmax(np.abs(f))) if np.isfinite(f).any() else 1.0
+    for c, ax in enumerate(axes.ravel()):
+        z = f[:, c].reshape(xx.shape)
+        label = f"$F_{{{i + 1}{j + 1}}}$, {_COMPONENTS[c]}"
+        label = draw_component(fig, ax, (xx, yy, z), label, big, one_sign=True)
+        ax.set_xlabel(f"$s_{{{i + 1}}}$")
+        ax.set_ylabel(f"$s_{{{j + 1}}}$")
+        ax.set_aspect("equal")
+        ax.set_title(f"{'translation' if c < 3 else 'rotation'}: {label}", fontsize=10)
+    fig.suptitle(
+        f"curvature of the 3-D connection on the slice $(s_{{{i + 1}}}, s_{{{j + 1}}})$ "
+        f"through ({', '.join(f'{v:.3g}' for v in b)}); a small loop moves the body by "
+        r"$-F\,\pi r^2$"
+        + (f" ({unsolved} shapes the solve refused are blank)" if unsolved else ""),
+        fontsize=11,
+    )
+    return fig

@@ -11,7 +11,9 @@ the planar API:
   and :func:`added_mass_derivatives`, its exact shape derivatives by either;
 - :class:`Swimmer`: body + fluid mass matrix and the motion of the rigid body by Kirchhoff's
   equations (:meth:`Swimmer.simulate`), integrated on SE(3) by a Gauss–Legendre method that
-  keeps the energy and the Casimirs ``|P|^2``, ``P . Pi`` to rounding.
+  keeps the energy and the Casimirs ``|P|^2``, ``P . Pi`` to rounding;
+- controllability: :func:`lie_brackets`, :func:`lie_rank`, :func:`lie_rank_scan` (fields and
+  brackets to depth 2 with exact Jacobians, with and without impulse).
 
 Example
 -------
@@ -22,6 +24,7 @@ Example
 True
 """
 
+from .control import lie_brackets, lie_rank, lie_rank_scan
 from .mass import added_mass, added_mass_derivatives, lamb_coefficients
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 from .swimmer import Swimmer
@@ -36,4 +39,7 @@ __all__ = [
     "added_mass",
     "added_mass_derivatives",
     "lamb_coefficients",
+    "lie_brackets",
+    "lie_rank",
+    "lie_rank_scan",
 ]

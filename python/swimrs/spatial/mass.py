@@ -40,6 +40,32 @@ def _solve(
     )
 
 
+def _inputs(
+    shape: Any,
+    s: ArrayLike | None,
+    fluid_density: Any,
+    method: Any,
+    solver_tol: Any,
+    max_degree: Any,
+    return_info: Any,
+) -> tuple[NDArray[np.float64], float, str, float, int, bool]:
+    """The checked arguments of :func:`added_mass` and :func:`added_mass_derivatives`."""
+    if not isinstance(shape, SpatialShape):
+        raise _arrays.InputError(
+            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
+        )
+    if s is None:
+        s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
+    return (
+        shape.validate(s),
+        _ranges.scale(fluid_density, "fluid_density", zero=True),
+        _arrays.choice(method, "method", METHODS),
+        _ranges.real(solver_tol, "solver_tol"),
+        _ranges.integer(max_degree, "max_degree"),
+        _arrays.boolean(return_info, "return_info"),
+    )
+
+
 @overload
 def added_mass(
     shape: SpatialShape,
@@ -94,7 +120,7 @@ def added_mass(
         ``solver_tol`` is not reached below it.
     return_info : bool
         Also return what the solve did: ``method``, ``n`` (the degree), ``estimate``, ``tol``,
-        ``tried`` (every ``(degree, estimate)``).
+        ``tried`` (every ``(degree, estimate)`` compared with the degree below it).
 
     Returns
     -------
@@ -109,18 +135,9 @@ def added_mass(
     >>> bool(np.allclose(m, np.diag([2 * np.pi / 3] * 3 + [0.0] * 3), atol=1e-15))
     True
     """
-    if not isinstance(shape, SpatialShape):
-        raise _arrays.InputError(
-            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
-        )
-    if s is None:
-        s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
-    a = shape.validate(s)
-    rho = _ranges.scale(fluid_density, "fluid_density", zero=True)
-    method = _arrays.choice(method, "method", METHODS)
-    tol = _ranges.real(solver_tol, "solver_tol")
-    deg = _ranges.integer(max_degree, "max_degree")
-    want_info = _arrays.boolean(return_info, "return_info")
+    a, rho, method, tol, deg, want_info = _inputs(
+        shape, s, fluid_density, method, solver_tol, max_degree, return_info
+    )
     m, info = _solve(shape, a, rho, method, tol, deg)
     return (m, info) if want_info else m
 
@@ -203,18 +220,9 @@ def added_mass_derivatives(
     >>> bool(abs(d[:, 0, 0].sum() - 2 * np.pi) < 1e-14), d.shape
     (True, (3, 6, 6))
     """
-    if not isinstance(shape, SpatialShape):
-        raise _arrays.InputError(
-            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
-        )
-    if s is None:
-        s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
-    a = shape.validate(s)
-    rho = _ranges.scale(fluid_density, "fluid_density", zero=True)
-    method = _arrays.choice(method, "method", METHODS)
-    tol = _ranges.real(solver_tol, "solver_tol")
-    deg = _ranges.integer(max_degree, "max_degree")
-    want_info = _arrays.boolean(return_info, "return_info")
+    a, rho, method, tol, deg, want_info = _inputs(
+        shape, s, fluid_density, method, solver_tol, max_degree, return_info
+    )
     if isinstance(shape, SphericalShape):
         if method == "lamb":
             raise _arrays.InputError("method='lamb' is for EllipsoidShape; use 'star' or 'auto'")

@@ -74,6 +74,10 @@ class SpatialShape:
         raise NotImplementedError  # pragma: no cover - abstract
 
 
+#: The smallest and largest semi-axis of an ellipsoid (``rho a^5`` stays a finite double).
+AXIS_MIN, AXIS_MAX = 1e-30, 1e30
+
+
 class EllipsoidShape(SpatialShape):
     """Ellipsoids ``x^2/a^2 + y^2/b^2 + z^2/c^2 = 1`` with the semi-axes ``s = (a, b, c)`` as
     the shape parameters; admissible while every semi-axis is positive. Mirror-symmetric about
@@ -97,6 +101,13 @@ class EllipsoidShape(SpatialShape):
         if len(bad):
             raise _core.ShapeError(
                 f"semi-axis s[{bad[0]}]={_arrays.fmt(float(s[bad[0]]))} must be > 0"
+            )
+        out = np.flatnonzero(~((s >= AXIS_MIN) & (s <= AXIS_MAX)))
+        if len(out):
+            raise _core.ShapeError(
+                f"semi-axis s[{out[0]}]={_arrays.fmt(float(s[out[0]]))} must be in "
+                f"[{AXIS_MIN:g}, {AXIS_MAX:g}] (the rotational added mass grows as the fifth "
+                "power of the size and must stay a finite double)"
             )
 
     def radius(self, s: ArrayLike, theta: ArrayLike, phi: ArrayLike) -> NDArray[np.float64]:

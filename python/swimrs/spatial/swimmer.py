@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _arrays, _core, _ranges, gaits
+from .._progress import with_progress
 from .mass import added_mass
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 from .trajectory import SpatialTrajectory, rotation_matrices, rotation_vector
@@ -110,6 +111,33 @@ class Swimmer:
     def _jet(self, s: ArrayLike) -> tuple[Any, ...]:
         return _core.spatial_locked_jet(self._family(), self.shape.validate(s).tolist())
 
+    def locked_jet(self, s: ArrayLike) -> dict[str, Any]:
+        """Everything one differentiated solve at ``s`` gives: ``mass`` ``M_r`` (6, 6),
+        ``coupling`` ``N`` (6, n), ``connection`` ``A`` (6, n), ``mass_derivatives`` (n, 6, 6),
+        ``connection_derivatives`` (n, 6, n), ``curvature`` (6, n, n) and ``info`` (what the
+        solve did).
+
+        Example
+        -------
+        >>> from swimrs import spatial
+        >>> sw = spatial.Swimmer(spatial.SphericalShape([(2, 0), (3, 0)], 0.1))
+        >>> jet = sw.locked_jet([0.3, 0.2])
+        >>> jet["connection_derivatives"].shape, jet["info"]["method"]
+        ((2, 6, 2), 'star')
+        """
+        m, n, a, dm, da, f, info = self._jet(s)
+        if info is None:
+            info = {"method": "lamb", "n": 0, "estimate": 0.0, "tol": self.solver_tol, "tried": []}
+        return {
+            "mass": np.asarray(m),
+            "coupling": np.asarray(n),
+            "connection": np.asarray(a),
+            "mass_derivatives": np.asarray(dm),
+            "connection_derivatives": np.asarray(da),
+            "curvature": np.asarray(f),
+            "info": dict(info),
+        }
+
     def mass_matrix_derivatives(self, s: ArrayLike) -> NDArray[np.float64]:
         """Exact shape derivatives of the locked mass matrix: ``(n_params, 6, 6)``, ``[i]``
         along ``s_i`` (the fluid's by differentiating the exterior solve, the body's inertia
@@ -141,13 +169,15 @@ class Swimmer:
         """
         return np.asarray(self._jet(s)[4])
 
-    def curvature(self, s: ArrayLike) -> NDArray[np.float64]:
+    def curvature(self, s: ArrayLike, progress: bool | None = None) -> NDArray[np.float64]:
         r"""The curvature of the connection, exact: ``F[c, i, j]`` (6, n, n) with
         :math:`F_{ij} = \partial_i A_j - \partial_j A_i - [A_i, A_j]` and the se(3) bracket
         :math:`[(V_1, \Omega_1), (V_2, \Omega_2)] = (\Omega_1 \times V_2 - \Omega_2 \times
         V_1, \Omega_1 \times \Omega_2)`. A small counterclockwise loop of radius ``r`` in the
         plane ``(i, j)`` about ``s`` moves the body from rest by ``-F[:, i, j] pi r^2 + O(r^3)``
-        (as :math:`(X, \text{rotation vector})`).
+        (as :math:`(X, \text{rotation vector})`). A batch ``s`` of shape ``(k, n)`` gives
+        ``(k, 6, n, n)``, in parallel over the shapes (each row the single call's, bitwise),
+        with a progress bar when ``progress`` (default: for 16 shapes or more on a terminal).
 
         Example
         -------
@@ -158,7 +188,19 @@ class Swimmer:
         >>> bool(f[2, 0, 1] > 1e-3), bool(np.abs(f + f.transpose(0, 2, 1)).max() == 0)
         (True, True)
         """
-        return np.asarray(self._jet(s)[5])
+        a, batched = _arrays.shape_params(s, self.shape.n_params)
+        if not batched:
+            return np.asarray(self._jet(a)[5])
+        show = _arrays.boolean(progress, "progress", allow_none=True)
+        return np.asarray(
+            with_progress(
+                lambda cb: _core.spatial_curvature_batch(self._family(), a, cb),
+                len(a),
+                show,
+                len(a) >= 16,
+                "3-D curvature",
+            )
+        )
 
     def solver_info(self, s: ArrayLike) -> dict[str, Any]:
         """What the exterior solve at ``s`` did: ``method`` (``"star"``, or ``"lamb"`` for an

@@ -1,10 +1,10 @@
 //! `_core.spatial_*`: three dimensions (ellipsoids, near-spherical bodies, Kirchhoff).
 
-use super::convert::array;
-use super::runner::detach;
+use super::convert::{array, shape_rows};
+use super::runner::{detach, run_rows};
 use crate::api::error::{require_finite, Error, Result};
 use crate::api::spatial as sp;
-use numpy::PyArrayDyn;
+use numpy::{PyArrayDyn, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -305,7 +305,6 @@ pub fn spatial_stroke<'py>(
     ))
 }
 
-/// Registers the functions.
 /// The added mass (6, 6), its derivative along each shape parameter (n, 6, 6) and what the
 /// solve did (`None` for Lamb's closed form): `kind` `"lamb"` (the ellipsoid's semi-axes, dual
 /// numbers through Carlson), `"ellipsoid"` (the same through the star solve) or `"spherical"`
@@ -348,7 +347,7 @@ pub fn spatial_added_mass_jacobian<'py>(
             "spherical" => {
                 let sf = sp::Spherical::new(&modes, eps, &s)?;
                 let (_, c) = sf.volume_centre();
-                let dc = sf.centre_derivative(eps);
+                let dc = sf.centre_derivative();
                 let (m, d, info) = sp::added_mass_jacobian(&sf, c, &dc, rho, tol, max)?;
                 Ok((m, d, Some(info)))
             }
@@ -408,7 +407,30 @@ pub fn spatial_locked_jet<'py>(
     ))
 }
 
+/// The curvature `F` (k, 6, n, n) at each row of `s` (k, n), in parallel over shapes, each row
+/// bitwise the single call's.
+#[pyfunction]
+#[pyo3(signature = (family, s, progress=None))]
+pub fn spatial_curvature_batch<'py>(
+    py: Python<'py>,
+    family: FamilyArgs,
+    s: PyReadonlyArray2<'py, f64>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Arr<'py>> {
+    let m = model(family)?;
+    let n = m.n_params();
+    let (rows, k) = shape_rows(&s, n)?;
+    require_finite("s", &rows)?;
+    let f = run_rows(py, "curvatures", &rows, n, 6 * n * n, progress, |r, out| {
+        out.copy_from_slice(&sp::curvature(&m.locked_jet(r)?, n));
+        Ok(())
+    })?;
+    array(py, (k, 6, n, n), f)
+}
+
+/// Registers the functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(spatial_curvature_batch, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_locked_jet, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_added_mass_jacobian, m)?)?;
     m.add_function(wrap_pyfunction!(spatial_ellipsoid, m)?)?;

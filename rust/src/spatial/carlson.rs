@@ -31,7 +31,11 @@ pub fn rd<T: Scalar>(x: T, y: T, z: T) -> T {
     let q = (R / 4.0).powf(-1.0 / 6.0) * spread;
     let mut scale = 1.0;
     let mut sum = T::zero();
-    while scale * q >= a.value().abs() {
+    // each step divides the spread by 4: 60 steps take any double's spread below its mean
+    // (the cap guards a mean that underflowed to zero)
+    let mut steps = 0;
+    while scale * q >= a.value().abs() && steps < 60 {
+        steps += 1;
         let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
         let lam = sx * sy + sx * sz + sy * sz;
         sum += k::<T>(scale) / (sz * (z + lam));

@@ -35,7 +35,10 @@ pub fn lamb_integrals<T: Scalar>(axes: [T; 3]) -> ([T; 3], [T; 3]) {
     (alpha, j)
 }
 
-/// Checks that the semi-axes are finite and positive.
+/// The smallest and largest semi-axis (`rho a^5` stays a finite double).
+pub const AXIS_RANGE: (f64, f64) = (1e-30, 1e30);
+
+/// Checks that the semi-axes are finite, positive and in [`AXIS_RANGE`].
 pub fn check_axes(axes: &[f64]) -> Result<[f64; 3]> {
     if axes.len() != 3 {
         return Err(Error::Input(format!(
@@ -47,6 +50,13 @@ pub fn check_axes(axes: &[f64]) -> Result<[f64; 3]> {
         if !(a.is_finite() && a > 0.0) {
             return Err(Error::Shape(format!(
                 "semi-axis {i} is {a}; semi-axes must be finite and > 0"
+            )));
+        }
+        if !(AXIS_RANGE.0..=AXIS_RANGE.1).contains(&a) {
+            return Err(Error::Shape(format!(
+                "semi-axis {i} is {a:e}; semi-axes must be in [{:e}, {:e}] (the rotational added \
+                 mass grows as the fifth power of the size)",
+                AXIS_RANGE.0, AXIS_RANGE.1
             )));
         }
     }

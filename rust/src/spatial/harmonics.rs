@@ -81,10 +81,79 @@ pub fn real_harmonics(
     }
 }
 
+/// `(Y_lm, dY_lm/dtheta, dY_lm/dphi)` of one harmonic at `(theta, phi)`, `0 < theta < pi`, by
+/// the recurrences of [`legendre`] for the one order `|m|` (`O(l)` work, the same values).
+pub fn single(l: usize, m: i64, theta: f64, phi: f64) -> (f64, f64, f64) {
+    let (s, x) = theta.sin_cos();
+    let am = m.unsigned_abs() as usize;
+    let mut pmm = (0.25 / PI).sqrt();
+    for k in 1..=am {
+        pmm *= ((2 * k + 1) as f64 / (2 * k) as f64).sqrt() * s;
+    }
+    // (P_{l-1,m}, P_lm) by the recurrence in l
+    let (mut below, mut p) = (0.0, pmm);
+    if l > am {
+        below = pmm;
+        p = ((2 * am + 3) as f64).sqrt() * x * pmm;
+        let mf = am as f64;
+        for k in am + 2..=l {
+            let lf = k as f64;
+            let a = ((4.0 * lf * lf - 1.0) / (lf * lf - mf * mf)).sqrt();
+            let b = (((lf - 1.0) * (lf - 1.0) - mf * mf) / (4.0 * (lf - 1.0) * (lf - 1.0) - 1.0))
+                .sqrt();
+            let next = a * (x * p - b * below);
+            below = p;
+            p = next;
+        }
+    }
+    let (lf, mf) = (l as f64, am as f64);
+    let lower = if l > am {
+        ((2.0 * lf + 1.0) / (2.0 * lf - 1.0) * (lf * lf - mf * mf)).sqrt() * below
+    } else {
+        0.0
+    };
+    let dp = (lf * x * p - lower) / s;
+    if am == 0 {
+        return (p, dp, 0.0);
+    }
+    let r2 = std::f64::consts::SQRT_2;
+    let (sn, cs) = (mf * phi).sin_cos();
+    let (pv, dv) = (r2 * p, r2 * dp);
+    if m > 0 {
+        (pv * cs, dv * cs, -mf * pv * sn)
+    } else {
+        (pv * sn, dv * sn, mf * pv * cs)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::quadrature::legendre::gauss_legendre;
+
+    #[test]
+    fn one_harmonic_is_the_tables_entry() {
+        let lmax = 12;
+        let half = (lmax + 1) * (lmax + 2) / 2;
+        let n = (lmax + 1) * (lmax + 1);
+        let (mut p, mut dp) = (vec![0.0; half], vec![0.0; half]);
+        let (mut y, mut yt, mut yp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for (th, ph) in [(0.3, 1.1), (1.7, -2.0), (3.0, 0.4)] {
+            legendre(lmax, f64::cos(th), f64::sin(th), &mut p, &mut dp);
+            real_harmonics(lmax, ph, &p, &dp, &mut y, &mut yt, &mut yp);
+            for l in 0..=lmax {
+                for m in -(l as i64)..=l as i64 {
+                    let (a, b, c) = single(l, m, th, ph);
+                    let i = index(l, m);
+                    assert!(
+                        (a - y[i]).abs() < 1e-14 && (b - yt[i]).abs() < 1e-12,
+                        "{l} {m}"
+                    );
+                    assert!((c - yp[i]).abs() < 1e-13, "{l} {m}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_harmonics_are_orthonormal_on_the_gauss_grid() {

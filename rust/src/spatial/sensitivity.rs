@@ -18,7 +18,7 @@
 
 use super::harmonics::real_harmonics;
 use super::rigid::{cross, M6};
-use super::star::{difference, grid, ladder, rings_for, Info, Node, Star};
+use super::star::{difference, grid, ladder, rings_for, Info, Node, Scaled, Star};
 use crate::error::{Error, Result};
 use crate::memory;
 use faer::linalg::solvers::SolveLstsq;
@@ -33,6 +33,12 @@ pub trait Varying: Star {
     fn n_params(&self) -> usize;
     /// `d(r, r_theta, r_phi) / dp_j` at `(theta, phi)`.
     fn radius_derivative(&self, theta: f64, phi: f64, j: usize) -> (f64, f64, f64);
+    /// How far the surface moves per unit parameter (relative to its size): the derivatives'
+    /// accuracy is judged against the form's largest entry times this, where they are smaller
+    /// (a derivative that vanishes exactly must not be asked for digits of rounding noise).
+    fn param_scale(&self) -> f64 {
+        1.0
+    }
 }
 
 /// How a node moves with one parameter: its point and its area-weighted normal.
@@ -88,6 +94,7 @@ pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Re
     let mut vals = memory::mat("the multipole potentials", q, p, |_, _| 0.0)?;
     let mut b = Mat::<f64>::zeros(q, k);
     let mut gw = Mat::<f64>::zeros(q, k);
+    let mut values = Mat::<f64>::zeros(q, k);
     let (mut y, mut yt, mut yp) = (vec![0.0; p], vec![0.0; p], vec![0.0; p]);
     let mut col = vec![0.0; k];
     let harmonics = |iq: usize, y: &mut [f64], yt: &mut [f64], yp: &mut [f64]| {
@@ -116,6 +123,7 @@ pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Re
         for j in 0..k {
             b[(iq, j)] = col[j] * scale;
             gw[(iq, j)] = col[j] * node.w;
+            values[(iq, j)] = col[j];
         }
     }
     let qr = a.qr();
@@ -164,14 +172,13 @@ pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Re
                 }
                 rl /= r;
             }
-            data(node, &mut col);
             let t = NodeTangent {
                 x: er.map(|e| dr * e),
                 n: dn,
             };
             tangent(node, &t, jp, &mut dcol);
             for j in 0..k {
-                db[(iq, j)] = dcol[j] * scale + col[j] * dscale;
+                db[(iq, j)] = dcol[j] * scale + values[(iq, j)] * dscale;
                 dgw[(iq, j)] = dcol[j] * node.w;
             }
         }
@@ -221,8 +228,9 @@ fn symmetric(f: &[f64], k: usize) -> Vec<f64> {
 }
 
 /// The adaptive form and its derivatives: degrees from `max(start, band + 4)` until the form
-/// and the derivatives (relative to the largest derivative entry) agree between two successive
-/// degrees to `tol`. `Info.estimate` is the larger of the two differences.
+/// and the derivatives (relative to the larger of their largest entry and the form's largest
+/// times [`Varying::param_scale`]) agree between two successive degrees to `tol`.
+/// `Info.estimate` is the larger of the two differences.
 pub fn adaptive_jacobian(
     surface: &dyn Varying,
     start: usize,
@@ -236,15 +244,16 @@ pub fn adaptive_jacobian(
     for l in ladder(start.max(surface.band() + 4), max) {
         let (f, d) = jacobian_at(surface, l, problem)?;
         let Some((pf, pd)) = &prev else {
-            tried.push((l, f64::NAN));
             prev = Some((f, d));
             continue;
         };
+        let big_f = f.iter().map(|v| v.abs()).fold(0.0_f64, f64::max);
         let big = d
             .iter()
             .flatten()
             .map(|v| v.abs())
-            .fold(f64::MIN_POSITIVE, f64::max);
+            .fold(big_f * surface.param_scale(), f64::max)
+            .max(f64::MIN_POSITIVE);
         let dd = d
             .iter()
             .zip(pd)
@@ -274,29 +283,17 @@ pub fn adaptive_jacobian(
     )))
 }
 
-/// A parametrised surface scaled by `1 / len` (its parameters unscaled).
-struct Scaled<'a> {
-    surface: &'a dyn Varying,
-    len: f64,
-}
-
-impl Star for Scaled<'_> {
-    fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
-        let (r, rt, rp) = self.surface.radius(theta, phi);
-        (r / self.len, rt / self.len, rp / self.len)
-    }
-    fn band(&self) -> usize {
-        self.surface.band()
-    }
-}
-
-impl Varying for Scaled<'_> {
+/// A scaled surface's parameters are unscaled: its radius moves by `1 / len` of the original's.
+impl<S: Varying + ?Sized> Varying for Scaled<'_, S> {
     fn n_params(&self) -> usize {
         self.surface.n_params()
     }
     fn radius_derivative(&self, theta: f64, phi: f64, j: usize) -> (f64, f64, f64) {
         let (r, rt, rp) = self.surface.radius_derivative(theta, phi, j);
         (r / self.len, rt / self.len, rp / self.len)
+    }
+    fn param_scale(&self) -> f64 {
+        self.surface.param_scale() / self.len
     }
 }
 

@@ -222,7 +222,10 @@ pub fn form_at(
     }
     if form.iter().any(|v| !v.is_finite()) {
         return Err(Error::Solver(format!(
-            "the star-shaped 3-D solve at degree L={lmax} is not finite"
+            "the star-shaped 3-D solve at degree L={lmax} is not finite: the body is too far from \
+             a sphere for exterior multipoles (min r = {:.3e} on the unit-size body); use a \
+             smaller deformation",
+            surface.min_radius()
         )));
     }
     Ok(form)
@@ -239,8 +242,8 @@ pub struct Info {
     pub estimate: f64,
     /// The tolerance.
     pub tol: f64,
-    /// `(n, estimate)` of every degree solved; the first has no coarser one to compare with,
-    /// so its estimate is NaN.
+    /// `(n, estimate)` of every degree compared with the one below it (the first degree solved
+    /// has none, so it is not listed).
     pub tried: Vec<(usize, f64)>,
 }
 
@@ -312,8 +315,6 @@ pub fn adaptive_form(
                     },
                 ));
             }
-        } else {
-            tried.push((l, f64::NAN));
         }
         prev = Some(f);
     }
@@ -340,12 +341,14 @@ pub fn rigid_data(centre: [f64; 3]) -> impl Fn(&Node, &mut [f64]) {
 }
 
 /// A star-shaped surface scaled by `1 / len`.
-struct Scaled<'a> {
-    surface: &'a dyn Star,
-    len: f64,
+pub(super) struct Scaled<'a, S: ?Sized> {
+    /// The surface.
+    pub(super) surface: &'a S,
+    /// The length it is divided by.
+    pub(super) len: f64,
 }
 
-impl Star for Scaled<'_> {
+impl<S: Star + ?Sized> Star for Scaled<'_, S> {
     fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
         let (r, rt, rp) = self.surface.radius(theta, phi);
         (r / self.len, rt / self.len, rp / self.len)
@@ -355,16 +358,25 @@ impl Star for Scaled<'_> {
     }
 }
 
-/// The power of two nearest the surface's radius on the equator at `phi = 0`: the length the
-/// solves scale by.
+/// The power of two nearest the mean radius over twelve directions (three latitudes by four
+/// meridians): the length the solves scale by (a dent in one direction does not set it).
 pub(super) fn unit_length(surface: &dyn Star) -> Result<f64> {
-    let r0 = surface.radius(0.5 * std::f64::consts::PI, 0.0).0;
-    if !(r0.is_finite() && r0 > 0.0) {
-        return Err(Error::Shape(format!(
-            "the surface's radius on the equator is {r0}; a star-shaped body needs r > 0"
-        )));
+    let pi = std::f64::consts::PI;
+    let mut sum = 0.0;
+    for t in [0.25 * pi, 0.5 * pi, 0.75 * pi] {
+        for k in 0..4 {
+            let r = surface.radius(t, 0.5 * pi * k as f64).0;
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::Shape(format!(
+                    "the surface's radius at theta = {t:.3}, phi = {:.3} is {r}; a star-shaped \
+                     body needs r > 0",
+                    0.5 * pi * k as f64
+                )));
+            }
+            sum += r;
+        }
     }
-    Ok(2f64.powi(r0.log2().round() as i32))
+    Ok(2f64.powi((sum / 12.0).log2().round() as i32))
 }
 
 /// The 6x6 added mass about `centre`, adaptive. The solve runs on the surface scaled to size

@@ -80,24 +80,15 @@ impl Spherical {
     /// about its centre of mass: `I_O = (1/V) int r^5 / 5 (1 - e_r e_r^T) dOmega`, then
     /// `I_C = I_O - (|c|^2 1 - c c^T)`; Gauss–Legendre exact for the degree `5 lmax + 2`.
     pub fn moments(&self) -> (f64, [f64; 3], [[f64; 3]; 3]) {
-        let nt = (5 * self.lmax + 6) / 2 + 2;
-        let nph = 2 * nt;
-        let (xs, ws) = gauss_legendre(nt);
         let (mut v, mut c, mut io) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
-        for (x, w) in xs.iter().zip(&ws) {
-            let s = (1.0 - x * x).sqrt();
-            for k in 0..nph {
-                let ph = 2.0 * std::f64::consts::PI * k as f64 / nph as f64;
-                let r = self.radius(x.acos(), ph).0;
-                let dw = w * 2.0 * std::f64::consts::PI / nph as f64;
-                v += dw * r.powi(3) / 3.0;
-                let e = [s * ph.cos(), s * ph.sin(), *x];
-                for i in 0..3 {
-                    c[i] += dw * r.powi(4) / 4.0 * e[i];
-                    for j in 0..3 {
-                        let d = if i == j { 1.0 } else { 0.0 };
-                        io[i][j] += dw * r.powi(5) / 5.0 * (d - e[i] * e[j]);
-                    }
+        for (e, th, ph, dw) in self.quadrature() {
+            let r = self.radius(th, ph).0;
+            v += dw * r.powi(3) / 3.0;
+            for i in 0..3 {
+                c[i] += dw * r.powi(4) / 4.0 * e[i];
+                for j in 0..3 {
+                    let d = if i == j { 1.0 } else { 0.0 };
+                    io[i][j] += dw * r.powi(5) / 5.0 * (d - e[i] * e[j]);
                 }
             }
         }
@@ -134,54 +125,34 @@ impl Spherical {
     /// Gauss–Legendre exact for the degree `5 lmax + 2` as [`Spherical::moments`].
     pub fn moment_jet(&self) -> MomentJet {
         let n = self.modes.len();
-        let nt = (5 * self.lmax + 6) / 2 + 2;
-        let nph = 2 * nt;
-        let (xs, ws) = gauss_legendre(nt);
-        let (nh, half) = (
-            (self.lmax + 1) * (self.lmax + 1),
-            (self.lmax + 1) * (self.lmax + 2) / 2,
-        );
-        let (mut p, mut dp) = (vec![0.0; half], vec![0.0; half]);
-        let (mut y, mut yt, mut yp) = (vec![0.0; nh], vec![0.0; nh], vec![0.0; nh]);
         let (mut v, mut c, mut io) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
         let (mut dv, mut dcn, mut dio) = (vec![0.0; n], vec![[0.0; 3]; n], vec![[[0.0; 3]; 3]; n]);
         let (mut d2v, mut d2cn) = (vec![vec![0.0; n]; n], vec![vec![[0.0; 3]; n]; n]);
-        let eps = self.eps;
-        for (x, w) in xs.iter().zip(&ws) {
-            let st = (1.0 - x * x).sqrt();
-            legendre(self.lmax, *x, st, &mut p, &mut dp);
-            for k in 0..nph {
-                let ph = 2.0 * std::f64::consts::PI * k as f64 / nph as f64;
-                real_harmonics(self.lmax, ph, &p, &dp, &mut y, &mut yt, &mut yp);
-                let r = self.radius(x.acos(), ph).0;
-                let dw = w * 2.0 * std::f64::consts::PI / nph as f64;
-                let e = [st * ph.cos(), st * ph.sin(), *x];
-                let proj = |i: usize, j: usize| if i == j { 1.0 } else { 0.0 } - e[i] * e[j];
-                v += dw * r.powi(3) / 3.0;
-                let dr: Vec<f64> = self
-                    .modes
-                    .iter()
-                    .map(|&(l, m)| eps * y[super::harmonics::index(l, m)])
-                    .collect();
+        for (e, th, ph, dw) in self.quadrature() {
+            let r = self.radius(th, ph).0;
+            let proj = |i: usize, j: usize| if i == j { 1.0 } else { 0.0 } - e[i] * e[j];
+            v += dw * r.powi(3) / 3.0;
+            let dr: Vec<f64> = (0..n)
+                .map(|i| self.radius_derivative(th, ph, i).0)
+                .collect();
+            for a in 0..3 {
+                c[a] += dw * r.powi(4) / 4.0 * e[a];
+                for b in 0..3 {
+                    io[a][b] += dw * r.powi(5) / 5.0 * proj(a, b);
+                }
+            }
+            for i in 0..n {
+                dv[i] += dw * r * r * dr[i];
                 for a in 0..3 {
-                    c[a] += dw * r.powi(4) / 4.0 * e[a];
+                    dcn[i][a] += dw * r.powi(3) * dr[i] * e[a];
                     for b in 0..3 {
-                        io[a][b] += dw * r.powi(5) / 5.0 * proj(a, b);
+                        dio[i][a][b] += dw * r.powi(4) * dr[i] * proj(a, b);
                     }
                 }
-                for i in 0..n {
-                    dv[i] += dw * r * r * dr[i];
+                for j in 0..n {
+                    d2v[i][j] += dw * 2.0 * r * dr[i] * dr[j];
                     for a in 0..3 {
-                        dcn[i][a] += dw * r.powi(3) * dr[i] * e[a];
-                        for b in 0..3 {
-                            dio[i][a][b] += dw * r.powi(4) * dr[i] * proj(a, b);
-                        }
-                    }
-                    for j in 0..n {
-                        d2v[i][j] += dw * 2.0 * r * dr[i] * dr[j];
-                        for a in 0..3 {
-                            d2cn[i][j][a] += dw * 3.0 * r * r * dr[i] * dr[j] * e[a];
-                        }
+                        d2cn[i][j][a] += dw * 3.0 * r * r * dr[i] * dr[j] * e[a];
                     }
                 }
             }
@@ -218,44 +189,26 @@ impl Spherical {
         MomentJet { dc, d2c, di }
     }
 
-    /// `d c / d s_j` of the centre of mass for each mode:
-    /// `(int r^3 dr_j e_r dOmega - c int r^2 dr_j dOmega) / V` with `dr_j = eps Y_j`... per unit
-    /// `s_j`; `eps` is the family's (the amplitudes are `eps s`).
-    pub fn centre_derivative(&self, eps: f64) -> Vec<[f64; 3]> {
-        let (v, c) = self.volume_centre();
-        let nt = (4 * self.lmax + 6) / 2 + 2;
+    /// `d c / d s_j` of the centre of mass for each mode (per unit `s_j`, the family's `eps`
+    /// included): [`MomentJet::dc`].
+    pub fn centre_derivative(&self) -> Vec<[f64; 3]> {
+        self.moment_jet().dc
+    }
+
+    /// The product Gauss–Legendre x equispaced grid exact for polynomials of degree
+    /// `5 lmax + 2` on the sphere: `(e_r, theta, phi, weight)` per node.
+    fn quadrature(&self) -> impl Iterator<Item = ([f64; 3], f64, f64, f64)> {
+        let nt = (5 * self.lmax + 6) / 2 + 2;
         let nph = 2 * nt;
         let (xs, ws) = gauss_legendre(nt);
-        let n = (self.lmax + 1) * (self.lmax + 1);
-        let half = (self.lmax + 1) * (self.lmax + 2) / 2;
-        let (mut p, mut dp) = (vec![0.0; half], vec![0.0; half]);
-        let (mut y, mut yt, mut yp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut out = vec![[0.0; 3]; self.modes.len()];
-        let mut dv = vec![0.0; self.modes.len()];
-        for (x, w) in xs.iter().zip(&ws) {
-            let s = (1.0 - x * x).sqrt();
-            legendre(self.lmax, *x, s, &mut p, &mut dp);
-            for k in 0..nph {
+        xs.into_iter().zip(ws).flat_map(move |(x, w)| {
+            let st = (1.0 - x * x).sqrt();
+            (0..nph).map(move |k| {
                 let ph = 2.0 * std::f64::consts::PI * k as f64 / nph as f64;
-                real_harmonics(self.lmax, ph, &p, &dp, &mut y, &mut yt, &mut yp);
-                let r = self.radius(x.acos(), ph).0;
                 let dw = w * 2.0 * std::f64::consts::PI / nph as f64;
-                let e = [s * ph.cos(), s * ph.sin(), *x];
-                for (j, &(l, m)) in self.modes.iter().enumerate() {
-                    let dr = eps * y[super::harmonics::index(l, m)];
-                    dv[j] += dw * r * r * dr;
-                    for i in 0..3 {
-                        out[j][i] += dw * r.powi(3) * dr * e[i];
-                    }
-                }
-            }
-        }
-        for j in 0..out.len() {
-            for i in 0..3 {
-                out[j][i] = (out[j][i] - c[i] * dv[j]) / v;
-            }
-        }
-        out
+                ([st * ph.cos(), st * ph.sin(), x], x.acos(), ph, dw)
+            })
+        })
     }
 }
 
@@ -322,24 +275,14 @@ impl Varying for Spherical {
     fn n_params(&self) -> usize {
         self.modes.len()
     }
+    /// `|eps|`: a unit `s_j` moves the unit sphere's surface by `eps Y_j`.
+    fn param_scale(&self) -> f64 {
+        self.eps.abs()
+    }
     fn radius_derivative(&self, theta: f64, phi: f64, j: usize) -> (f64, f64, f64) {
         let (l, m) = self.modes[j];
-        let n = (l + 1) * (l + 1);
-        let half = (l + 1) * (l + 2) / 2;
-        let (mut p, mut dp) = ([0.0; HALF], [0.0; HALF]);
-        let (mut y, mut yt, mut yp) = ([0.0; FULL], [0.0; FULL], [0.0; FULL]);
-        legendre(l, theta.cos(), theta.sin(), &mut p[..half], &mut dp[..half]);
-        real_harmonics(
-            l,
-            phi,
-            &p[..half],
-            &dp[..half],
-            &mut y[..n],
-            &mut yt[..n],
-            &mut yp[..n],
-        );
-        let i = super::harmonics::index(l, m);
-        (self.eps * y[i], self.eps * yt[i], self.eps * yp[i])
+        let (y, yt, yp) = super::harmonics::single(l, m, theta, phi);
+        (self.eps * y, self.eps * yt, self.eps * yp)
     }
 }
 

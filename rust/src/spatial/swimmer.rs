@@ -97,7 +97,7 @@ impl SpatialModel {
             Family::Spherical { modes, eps } => {
                 let sf = Spherical::new(modes, *eps, s)?;
                 let (_, c, inertia) = sf.moments();
-                let dc = sf.centre_derivative(*eps);
+                let dc = sf.centre_derivative();
                 let data = shape_data(&sf, c, &dc);
                 let k = 6 + n;
                 let (f, info) =

@@ -332,5 +332,8 @@ fn the_connections_derivative_matches_central_differences() {
     let f = super::derivatives::curvature(&jet, 2);
     // F[c][0][1] = -F[c][1][0] exactly, and the loop in (s_0, s_1) moves the body
     let big = (0..6).map(|c| f[c * 4 + 1].abs()).fold(0.0, f64::max);
-    assert!((0..6).all(|c| f[c * 4 + 1] == -f[c * 4 + 2]) && big > 1e-4, "{f:?}");
+    assert!(
+        (0..6).all(|c| f[c * 4 + 1] == -f[c * 4 + 2]) && big > 1e-4,
+        "{f:?}"
+    );
 }

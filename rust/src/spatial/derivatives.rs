@@ -79,8 +79,8 @@ impl SpatialModel {
     fn spherical_jet(&self, sf: &Spherical) -> Result<(Locked, Vec<M6>, Vec<Vec<f64>>)> {
         let n = self.n_params();
         let k = 6 + n;
-        let (_, c, inertia) = sf.moments();
         let jet = sf.moment_jet();
+        let (_, c, inertia) = jet.moments;
         let (dc, d2c) = (&jet.dc, &jet.d2c);
         let data = shape_data(sf, c, dc);
         let tangent = |node: &Node, t: &NodeTangent, i: usize, out: &mut [f64]| {

@@ -92,16 +92,21 @@ impl Spherical {
                 }
             }
         }
-        let c = [c[0] / v, c[1] / v, c[2] / v];
-        let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-        let inertia = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                let d = if i == j { 1.0 } else { 0.0 };
-                io[i][j] / v - (cc * d - c[i] * c[j])
-            })
-        });
-        (v, c, inertia)
+        centre_inertia(v, c, &io)
     }
+}
+
+/// `(V, c = C / V, I_C = I_O / V - (|c|^2 1 - c c^T))` from the integrals `V`, `C`, `I_O`.
+fn centre_inertia(v: f64, c: [f64; 3], io: &[[f64; 3]; 3]) -> (f64, [f64; 3], [[f64; 3]; 3]) {
+    let c = [c[0] / v, c[1] / v, c[2] / v];
+    let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    let inertia = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let d = if i == j { 1.0 } else { 0.0 };
+            io[i][j] / v - (cc * d - c[i] * c[j])
+        })
+    });
+    (v, c, inertia)
 }
 
 /// How the centre of mass and the inertia move with the `s_j`.
@@ -113,6 +118,8 @@ pub struct MomentJet {
     pub d2c: Vec<Vec<[f64; 3]>>,
     /// `dI_C / ds_i` of the unit-mass inertia about the centre of mass.
     pub di: Vec<[[f64; 3]; 3]>,
+    /// The volume, centre and unit-mass inertia themselves ([`Spherical::moments`]).
+    pub moments: (f64, [f64; 3], [[f64; 3]; 3]),
 }
 
 impl Spherical {
@@ -157,6 +164,7 @@ impl Spherical {
                 }
             }
         }
+        let moments = centre_inertia(v, c, &io);
         let c: [f64; 3] = c.map(|x| x / v);
         let dc: Vec<[f64; 3]> = (0..n)
             .map(|i| std::array::from_fn(|a| (dcn[i][a] - c[a] * dv[i]) / v))
@@ -186,7 +194,12 @@ impl Spherical {
                 })
             })
             .collect();
-        MomentJet { dc, d2c, di }
+        MomentJet {
+            dc,
+            d2c,
+            di,
+            moments,
+        }
     }
 
     /// `d c / d s_j` of the centre of mass for each mode (per unit `s_j`, the family's `eps`
@@ -255,15 +268,39 @@ pub struct EllipsoidSurface {
     pub axes: [f64; 3],
 }
 
-impl Star for EllipsoidSurface {
-    fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
+/// `f = r^-2 = sin^2 theta g + cos^2 theta / c^2`, `g = cos^2 phi / a^2 + sin^2 phi / b^2`,
+/// and its angular derivatives at one direction, with the direction's sines and cosines.
+struct EllipsoidForm {
+    st: f64,
+    ct: f64,
+    sp: f64,
+    cp: f64,
+    f: f64,
+    ft: f64,
+    fp: f64,
+}
+
+impl EllipsoidSurface {
+    fn form(&self, theta: f64, phi: f64) -> EllipsoidForm {
         let [a, b, c] = self.axes;
         let (st, ct) = theta.sin_cos();
         let (sp, cp) = phi.sin_cos();
         let g = cp * cp / (a * a) + sp * sp / (b * b);
-        let f = st * st * g + ct * ct / (c * c);
-        let ft = 2.0 * st * ct * (g - 1.0 / (c * c));
-        let fp = st * st * 2.0 * sp * cp * (1.0 / (b * b) - 1.0 / (a * a));
+        EllipsoidForm {
+            st,
+            ct,
+            sp,
+            cp,
+            f: st * st * g + ct * ct / (c * c),
+            ft: 2.0 * st * ct * (g - 1.0 / (c * c)),
+            fp: st * st * 2.0 * sp * cp * (1.0 / (b * b) - 1.0 / (a * a)),
+        }
+    }
+}
+
+impl Star for EllipsoidSurface {
+    fn radius(&self, theta: f64, phi: f64) -> (f64, f64, f64) {
+        let EllipsoidForm { f, ft, fp, .. } = self.form(theta, phi);
         let r = 1.0 / f.sqrt();
         let k = -0.5 * r / f;
         (r, k * ft, k * fp)
@@ -296,12 +333,15 @@ impl Varying for EllipsoidSurface {
     }
     fn radius_derivative(&self, theta: f64, phi: f64, j: usize) -> (f64, f64, f64) {
         let [a, b, c] = self.axes;
-        let (st, ct) = theta.sin_cos();
-        let (sp, cp) = phi.sin_cos();
-        let g = cp * cp / (a * a) + sp * sp / (b * b);
-        let f = st * st * g + ct * ct / (c * c);
-        let ft = 2.0 * st * ct * (g - 1.0 / (c * c));
-        let fp = st * st * 2.0 * sp * cp * (1.0 / (b * b) - 1.0 / (a * a));
+        let EllipsoidForm {
+            st,
+            ct,
+            sp,
+            cp,
+            f,
+            ft,
+            fp,
+        } = self.form(theta, phi);
         // d/d(axis j) of g, 1/c^2 and 1/b^2 - 1/a^2
         let (dg, dic2, dba) = match j {
             0 => (-2.0 * cp * cp / a.powi(3), 0.0, 2.0 / a.powi(3)),

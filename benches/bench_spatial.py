@@ -1,7 +1,7 @@
 """Benchmark: three dimensions — the added mass of a near-spherical body and one 3-D stroke,
 swimrs against the NumPy/SciPy code a user would otherwise write.
 
-Run:  python benches/bench_spatial.py [--shapes 5] [--stroke] [--derivatives]
+Run:  python benches/bench_spatial.py [--shapes 5] [--stroke] [--derivatives] [--sources]
 
 Prints Markdown tables measured in this one run:
 
@@ -17,6 +17,10 @@ Prints Markdown tables measured in this one run:
   ``solver_tol = 1e-10`` against the central differences a user would take of swimrs's own
   ``added_mass`` (16 solves, step ``1e-4``); the differences' error against the exact ones is
   printed.
+- with ``--sources``: the general source solve (a callable ellipsoid 1.5:1.2:1 and the
+  near-spherical body as a callable) to ``solver_tol = 1e-10`` against
+  ``spatial_baseline.sources_added_mass`` (FFT derivatives, ``numpy.linalg.lstsq``) at the
+  resolution swimrs accepted; errors against Lamb and against the star solve are printed.
 
 Capytaine (constant panels, about 1 % on the sphere) is not installed here; it is an
 optional comparison, not part of this run.
@@ -155,14 +159,66 @@ def bench_derivatives() -> None:
         )
 
 
+def bench_sources() -> None:
+    """The general source solve on two static surfaces against the NumPy baseline at the
+    resolution swimrs accepted (one solve, where swimrs's ladder solves every coarser one)."""
+    rng = np.random.default_rng(1)
+    sph = spatial.SphericalShape(MODES, eps=0.02)
+    s = rng.uniform(-1, 1, len(MODES))
+    c = sph.centre(s)
+
+    def star(u, v):
+        r = sph.radius(s, v, u)
+        return (
+            r * np.sin(v) * np.cos(u) - c[0],
+            r * np.sin(v) * np.sin(u) - c[1],
+            r * np.cos(v) - c[2],
+        )
+
+    egg = spatial.SurfaceShape(
+        lambda u, v: (1.5 * np.sin(v) * np.cos(u), 1.2 * np.sin(v) * np.sin(u), np.cos(v))
+    )
+    cases = [
+        ("ellipsoid 1.5:1.2:1 (callable)", egg, spatial.added_mass(ELL, [1.5, 1.2, 1.0])),
+        ("near-spherical, modes to l = 8", spatial.SurfaceShape(star), None),
+    ]
+    print()
+    print(
+        "| source solve of a static surface, solver_tol 1e-10 | swimrs (whole ladder) | "
+        "NumPy baseline (accepted N only) | ratio |"
+    )
+    print("|---|---|---|---|")
+    for name, shape, exact in cases:
+        t0 = time.perf_counter()
+        m, info = spatial.added_mass(shape, solver_tol=1e-10, return_info=True)
+        t_rs = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        ref = sb.sources_added_mass(shape.rows, info["n"])
+        t_np = time.perf_counter() - t0
+        if exact is None:
+            exact = spatial.added_mass(sph, s, solver_tol=1e-12)
+        err = np.abs(m - exact).max() / np.abs(exact).max()
+        err_np = np.abs(ref - exact).max() / np.abs(exact).max()
+        print(
+            f"| {name}: N = {info['n']}, estimate {info['estimate']:.1e}, error {err:.1e} "
+            f"(NumPy {err_np:.1e}) | {t_rs * 1e3:.0f} ms | {t_np * 1e3:.0f} ms "
+            f"| {t_np / t_rs:.1f}x |"
+        )
+
+
+ELL = spatial.EllipsoidShape()
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--shapes", type=int, default=5)
     ap.add_argument("--stroke", action="store_true")
     ap.add_argument("--derivatives", action="store_true")
+    ap.add_argument("--sources", action="store_true")
     args = ap.parse_args()
     bench_added_mass(args.shapes)
     if args.stroke:
         bench_stroke()
     if args.derivatives:
         bench_derivatives()
+    if args.sources:
+        bench_sources()

@@ -148,3 +148,68 @@ class Cached:
         m[:3, :3] += self.mass * np.eye(3)
         m[3:, 3:] += self.mass * inertia
         return m, k[:6, 6:]
+
+
+def fibonacci(m: int):
+    """``m`` Fibonacci points ``(u, v)`` of the parameter sphere."""
+    t = np.arange(m) + 0.5
+    return (np.pi * (1 + 5**0.5) * t) % (2 * np.pi), np.arccos(1 - 2 * t / m)
+
+
+def sources_added_mass(points, n: int, rho: float = 1.0) -> np.ndarray:
+    """The 6x6 added mass about the origin of the closed surface ``points(u, v) -> (k, 3)`` by
+    fundamental solutions at resolution ``n``, the way a NumPy user would write it: FFT
+    derivatives on the double Fourier sphere, ``n^2 / 4`` sources at Fibonacci points moved in
+    by ``0.8 / kappa`` (``kappa`` the largest principal curvature, from the same FFTs),
+    ``numpy.linalg.lstsq`` for the strengths."""
+    nu = 2 * n
+    u = np.pi * np.arange(nu) / n
+    v = np.pi * np.arange(n + 1) / n
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    x = points(uu.ravel(), vv.ravel()).reshape(nu, n + 1, 3)
+    d = np.concatenate([x, x[np.roll(np.arange(nu), -n), n - 1 : 0 : -1]], axis=1)
+    f = np.fft.fft2(d, axes=(0, 1))
+    k = np.fft.fftfreq(nu, 1 / nu)
+    k[n] = 0
+
+    def deriv(a: int, b: int) -> np.ndarray:
+        mult = (1j * k[:, None, None]) ** a * (1j * k[None, :, None]) ** b
+        return np.real(np.fft.ifft2(mult * f, axes=(0, 1)))
+
+    xu, xv, xuu, xuv, xvv = deriv(1, 0), deriv(0, 1), deriv(2, 0), deriv(1, 1), deriv(0, 2)
+    c = np.cross(xv, xu)[:, 1:n]
+    nh = c / np.linalg.norm(c, axis=-1, keepdims=True)
+    kk = np.arange(1, n, 2)
+    w = (4 / n) * np.sin(np.outer(v[1:n], kk)) @ (1 / kk) * (np.pi / n)
+    a = c * w[None, :, None]
+    pts = x[:, 1:n]
+    vol = np.sum(pts * a) / 3
+    if vol < 0:
+        a, nh = -a, -nh
+    ee, ff, gg = (np.sum(p * q, -1)[:, 1:n] for p, q in ((xu, xu), (xu, xv), (xv, xv)))
+    e2, f2, g2 = (np.sum(p[:, 1:n] * nh, -1) for p in (xuu, xuv, xvv))
+    det = ee * gg - ff**2
+    h = -(e2 * gg - 2 * f2 * ff + g2 * ee) / (2 * det)
+    kap = np.max(h + np.sqrt(np.maximum(h * h - (e2 * g2 - f2**2) / det, 0)))
+    # sources: the interpolant of the grid at the Fibonacci points (trigonometric, by FFT)
+    fu, fv = fibonacci(n * n // 4)
+    ph = np.exp(1j * (np.outer(fu, k)))
+    pv = np.exp(1j * (np.outer(fv, k)))
+    coef = f / (nu * nu)
+    p0 = np.real(np.einsum("ma,mb,abc->mc", ph, pv, coef))
+    pu = np.real(np.einsum("ma,mb,abc->mc", 1j * k * ph, pv, coef))
+    pvv = np.real(np.einsum("ma,mb,abc->mc", ph, 1j * k * pv, coef))
+    ns = np.cross(pvv, pu) * np.sign(vol)
+    ys = p0 - 0.8 / kap * ns / np.linalg.norm(ns, axis=-1, keepdims=True)
+    xs, aa = pts.reshape(-1, 3), a.reshape(-1, 3)
+    da = np.linalg.norm(aa, axis=1)
+    un = aa / da[:, None]
+    r = xs[:, None, :] - ys[None, :, :]
+    dist = np.linalg.norm(r, axis=2)
+    kmat = -np.einsum("ijk,ik->ij", r, un) / dist**3
+    g = np.concatenate([un, np.cross(xs, un)], axis=1)
+    sw = np.sqrt(da)[:, None]
+    q = np.linalg.lstsq(kmat * sw, g * sw, rcond=None)[0]
+    phi = (1 / dist) @ q
+    m = -rho * (phi * da[:, None]).T @ g
+    return 0.5 * (m + m.T)

@@ -4,7 +4,8 @@ Three dimensions: Kirchhoff's tumbling spheroid and a near-spherical swimmer
 
 ``swimrs.spatial`` carries the planar machinery to a body in a 3-D ideal fluid: Lamb's added
 masses of ellipsoids (exact, through Carlson's ``R_D``), the exterior solve outside
-near-spherical bodies ``r = 1 + eps sum s_j Y_lm`` with its error estimate, Kirchhoff's
+near-spherical bodies ``r = 1 + eps sum s_j Y_lm`` with its error estimate, a second solver
+for any smooth closed surface, Kirchhoff's
 equations on SE(3), and swimming by shape changes with the local connection.
 """
 
@@ -39,6 +40,44 @@ ax.semilogy(deg, est, "o-")
 ax.set_xlabel("multipole degree $L$")
 ax.set_ylabel("estimated relative error")
 ax.set_title("near-spherical added mass, modes to $l = 3$")
+
+# %%
+# Any smooth closed surface: the second solver
+# --------------------------------------------
+# ``SurfaceShape`` takes a vectorised callable ``X(u, v)`` (azimuth ``u``, polar angle ``v``):
+# here a bent body that is not star-shaped about its centroid's axis. ``added_mass`` solves the
+# exterior problem by fundamental solutions on the double Fourier sphere, raising the
+# resolution until two successive ones agree; the bend couples translation and rotation.
+
+
+def banana(u, v):
+    return (
+        np.sin(v) * np.cos(u) + 0.4 * np.cos(v) ** 2,
+        0.8 * np.sin(v) * np.sin(u),
+        1.3 * np.cos(v),
+    )
+
+
+body = spatial.SurfaceShape(banana, name="banana")
+m, info = spatial.added_mass(body, solver_tol=1e-10, return_info=True)
+print(f"resolution N = {info['n']}, estimate {info['estimate']:.1e}")
+print("coupling block (about the origin):\n", m[:3, 3:].round(4) + 0.0)
+fig = plt.figure(figsize=(8, 3.6), constrained_layout=True)
+ax = fig.add_subplot(1, 2, 1, projection="3d")
+x, y, z = body.surface(n=40)
+ax.plot_surface(x, y, z, color="tab:orange", alpha=0.8, linewidth=0)
+ax.set_box_aspect((np.ptp(x), np.ptp(y), np.ptp(z)))
+ax.view_init(elev=8, azim=-90)  # along y: the bend in the x-z plane
+ax.set_yticks([])
+ax.set_title("a bent body X(u, v)")
+ax2 = fig.add_subplot(1, 2, 2)
+res, est = zip(*info["tried"], strict=True)
+ax2.semilogy(res, est, "o-")
+ax2.axhline(1e-10, color="grey", lw=0.8, ls=":", label="solver_tol")
+ax2.legend()
+ax2.set_xlabel("resolution $N$ ($2N(N-1)$ nodes, $N^2/4$ sources)")
+ax2.set_ylabel("difference from the previous $N$")
+ax2.set_title("the source solve converges geometrically")
 
 # %%
 # Swimming along the axis

@@ -1211,6 +1211,50 @@ axes3 = st.lists(st.floats(0.5, 2.0), min_size=3, max_size=3)
 sph_s = st.lists(st.floats(-1.0, 1.0), min_size=2, max_size=2)
 impulse6 = st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6)
 LOOP3 = G.Fourier(2 * np.pi, mean=[0.0, 0.0], cos=[[0.3, 0.0]], sin=[[0.0, 0.3]])
+
+
+def _egg(u: Any, v: Any) -> Any:
+    return (1.2 * np.sin(v) * np.cos(u), np.sin(v) * np.sin(u), 0.9 * np.cos(v))
+
+
+EGG = spatial.SurfaceShape(_egg, name="egg")
+add(
+    Target("spatial.SurfaceShape", spatial.SurfaceShape, {"function": st.just(_egg)}),
+    Target(
+        "spatial.SurfaceShape.points",
+        EGG.points,
+        {"u": st.floats(0.0, 6.0), "v": st.floats(0.0, 3.0)},
+    ),
+    Target(
+        "spatial.SurfaceShape.rows",
+        EGG.rows,
+        {"u": st.just(np.zeros(3)), "v": st.just(np.linspace(0.0, 3.0, 3))},
+    ),
+    Target("spatial.SurfaceShape.surface", EGG.surface, {"n": st.integers(4, 12)}),
+    Target("spatial.SurfaceShape.moments", EGG.moments, {"solver_tol": st.just(1e-10)}),
+    Target(
+        "spatial.added_mass_derivatives[sources]",
+        spatial.added_mass_derivatives,
+        {
+            "shape": st.just(ELL),
+            "s": st.lists(st.floats(0.9, 1.2), min_size=3, max_size=3),
+            "method": st.just("sources"),
+            "solver_tol": st.just(1e-5),
+            "max_resolution": st.just(32),
+        },
+        weight=0.3,
+    ),
+    Target(
+        "spatial.added_mass[surface]",
+        spatial.added_mass,
+        {
+            "shape": st.just(EGG),
+            "solver_tol": st.just(1e-6),
+            "max_resolution": st.integers(24, 40),
+        },
+        weight=0.3,
+    ),
+)
 add(
     Target("spatial.EllipsoidShape.validate", ELL.validate, {"s": axes3}, weight=2),
     Target("spatial.EllipsoidShape.surface", ELL.surface, {"s": axes3, "n": st.integers(4, 12)}),

@@ -40,6 +40,9 @@ __all__ = [
     "stroke_sensitivity",
     "spatial_ellipsoid",
     "spatial_ellipsoid_star",
+    "spatial_sources_added_mass",
+    "spatial_sources_jacobian",
+    "spatial_surface_moments",
     "spatial_kirchhoff",
     "spatial_lamb",
     "spatial_added_mass_jacobian",
@@ -377,6 +380,28 @@ def spatial_star_radius(
 def spatial_ellipsoid_star(
     axes: list[float], fluid_density: float, solver_tol: float, max_degree: int
 ) -> tuple[_F, dict[str, Any]]: ...
+def spatial_sources_added_mass(
+    kind: str,
+    surface: Callable[[_F, _F], _F] | None,
+    modes: list[tuple[int, int]],
+    eps: float,
+    s: list[float],
+    fluid_density: float,
+    solver_tol: float,
+    max_resolution: int,
+) -> tuple[_F, dict[str, Any]]: ...
+def spatial_sources_jacobian(
+    kind: str,
+    modes: list[tuple[int, int]],
+    eps: float,
+    s: list[float],
+    fluid_density: float,
+    solver_tol: float,
+    max_resolution: int,
+) -> tuple[_F, _F, dict[str, Any]]: ...
+def spatial_surface_moments(
+    surface: Callable[[_F, _F], _F], n: int
+) -> tuple[float, float, list[float]]: ...
 def spatial_kirchhoff(
     mass_matrix: list[float],
     y0: list[float],

@@ -134,6 +134,13 @@ pub mod spatial {
     pub use crate::spatial::gauss::{integrate, Options, Report};
     pub use crate::spatial::rigid::{invariants, Kirchhoff, M6};
     pub use crate::spatial::sensitivity::{added_mass_jacobian, Varying};
+    pub use crate::spatial::source_jacobian::{
+        added_mass_jacobian as sources_added_mass_jacobian, SurfaceFamily, VaryingStarMap,
+    };
+    pub use crate::spatial::sources::{
+        added_mass as sources_added_mass, moments as surface_moments, EllipsoidMap, Parametric,
+        StarMap,
+    };
     pub use crate::spatial::star::{added_mass, Info, Star};
     pub use crate::spatial::surface::{EllipsoidSurface, Spherical};
     pub use crate::spatial::swimmer::{simulate_stroke, Family, Locked, SpatialModel, Tabulation};

@@ -32,6 +32,12 @@ pub const MAX_DEGREE_3D: usize = 64;
 pub const MIN_DEGREE_3D: usize = 12;
 /// Default cap of the 3-D solver's adaptive degree.
 pub const DEFAULT_DEGREE_3D: usize = 40;
+/// The smallest `max_resolution` of the 3-D source solve: two resolutions from 16 up.
+pub const MIN_RESOLUTION_3D: usize = 24;
+/// Largest resolution `N` of the 3-D source solve (`2N (N - 1)` nodes, `N^2 / 4` sources).
+pub const MAX_RESOLUTION_3D: usize = 128;
+/// Default cap of the 3-D source solve's adaptive resolution.
+pub const DEFAULT_RESOLUTION_3D: usize = 80;
 /// Most spherical-harmonic modes of a near-spherical 3-D family, and their largest degree.
 pub const MAX_MODES_3D: usize = 64;
 /// Largest degree `l` of a near-spherical mode.

@@ -9,8 +9,27 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _arrays, _core, _ranges
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
+from .surface import SurfaceShape
 
-METHODS = ("auto", "lamb", "star")
+METHODS = ("auto", "lamb", "star", "sources")
+
+
+def _sources(
+    shape: SpatialShape, s: NDArray[np.float64], rho: float, solver_tol: float, max_res: int
+) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """The source solve (the general second method) for any of the shapes."""
+    kind, fn, modes, eps = "callable", None, [], 0.0
+    if isinstance(shape, SurfaceShape):
+        fn = shape.rows
+    elif isinstance(shape, EllipsoidShape):
+        kind = "ellipsoid"
+    else:
+        assert isinstance(shape, SphericalShape)
+        kind, modes, eps = "spherical", shape.modes, shape.eps
+    m, info = _core.spatial_sources_added_mass(
+        kind, fn, modes, eps, s.tolist(), rho, solver_tol, max_res
+    )
+    return np.asarray(m), dict(info)
 
 
 def _solve(
@@ -20,7 +39,14 @@ def _solve(
     method: str,
     solver_tol: float,
     max_degree: int,
+    max_resolution: int = 80,
 ) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    if method == "sources" or isinstance(shape, SurfaceShape):
+        if method in ("lamb", "star"):
+            raise _arrays.InputError(
+                f"method={method!r} is not for a SurfaceShape; use 'sources' or 'auto'"
+            )
+        return _sources(shape, s, rho, solver_tol, max_resolution)
     if isinstance(shape, EllipsoidShape):
         if method in ("auto", "lamb"):
             f, _ = _core.spatial_ellipsoid(s.tolist(), rho, 1.0)
@@ -52,10 +78,13 @@ def _inputs(
     """The checked arguments of :func:`added_mass` and :func:`added_mass_derivatives`."""
     if not isinstance(shape, SpatialShape):
         raise _arrays.InputError(
-            f"shape must be an EllipsoidShape or a SphericalShape, got {_arrays.describe(shape)}"
+            "shape must be an EllipsoidShape, a SphericalShape or a SurfaceShape, got "
+            f"{_arrays.describe(shape)}"
         )
     if s is None:
         s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
+    elif isinstance(shape, SurfaceShape):
+        raise _arrays.InputError("a SurfaceShape has no shape parameters: leave s=None")
     return (
         shape.validate(s),
         _ranges.scale(fluid_density, "fluid_density", zero=True),
@@ -75,6 +104,7 @@ def added_mass(
     method: str = ...,
     solver_tol: float = ...,
     max_degree: int = ...,
+    max_resolution: int = ...,
     return_info: Literal[False] = ...,
 ) -> NDArray[np.float64]: ...
 @overload
@@ -86,6 +116,7 @@ def added_mass(
     method: str = ...,
     solver_tol: float = ...,
     max_degree: int = ...,
+    max_resolution: int = ...,
     return_info: Literal[True],
 ) -> tuple[NDArray[np.float64], dict[str, Any]]: ...
 def added_mass(
@@ -96,31 +127,39 @@ def added_mass(
     method: str = "auto",
     solver_tol: float = 1e-12,
     max_degree: int = 40,
+    max_resolution: int = 80,
     return_info: bool = False,
 ) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, Any]]:
     """The fluid's (6, 6) added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)`` about the body
-    frame's origin (the centre of mass; the ellipsoid's centre).
+    frame's origin (the centre of mass; the ellipsoid's centre; a :class:`SurfaceShape`'s
+    coordinates' origin).
 
     Parameters
     ----------
-    shape : EllipsoidShape or SphericalShape
+    shape : EllipsoidShape, SphericalShape or SurfaceShape
     s : array_like, shape (n_params,), optional
         Shape parameters; default the unit sphere's (``(1, 1, 1)`` for an ellipsoid, zeros for
-        a near-spherical family).
+        a near-spherical family; none for a :class:`SurfaceShape`).
     fluid_density : float
-    method : {"auto", "lamb", "star"}
+    method : {"auto", "lamb", "star", "sources"}
         ``"lamb"``: Lamb's formulas through Carlson's ``R_D`` (ellipsoids, exact); ``"star"``:
         the exterior multipole solve outside a star-shaped surface, adaptive in the degree
-        until two successive degrees agree to ``solver_tol``; ``"auto"``: Lamb for an
-        ellipsoid, the solve otherwise.
+        until two successive degrees agree to ``solver_tol``; ``"sources"``: the general
+        solver (fundamental solutions inside any smooth closed surface, on the double Fourier
+        sphere), adaptive in its resolution ``N`` the same way, the independent second method
+        for every shape; ``"auto"``: Lamb for an ellipsoid, the star solve for a near-spherical
+        body, the sources for a :class:`SurfaceShape`.
     solver_tol : float
         Relative accuracy of the matrix (max-norm over its largest entry) the solve must reach.
     max_degree : int
         The largest multipole degree ``L`` tried (``(L + 1)^2`` unknowns); ``SolverError`` if
         ``solver_tol`` is not reached below it.
+    max_resolution : int
+        The largest resolution ``N`` of the source solve (``2N (N - 1)`` nodes, ``N^2 / 4``
+        sources); ``SolverError`` if ``solver_tol`` is not reached below it.
     return_info : bool
-        Also return what the solve did: ``method``, ``n`` (the degree), ``estimate``, ``tol``,
-        ``tried`` (every ``(degree, estimate)`` compared with the degree below it).
+        Also return what the solve did: ``method``, ``n`` (the degree or the resolution),
+        ``estimate``, ``tol``, ``tried`` (every ``(n, estimate)`` compared with the one below).
 
     Returns
     -------
@@ -138,7 +177,8 @@ def added_mass(
     a, rho, method, tol, deg, want_info = _inputs(
         shape, s, fluid_density, method, solver_tol, max_degree, return_info
     )
-    m, info = _solve(shape, a, rho, method, tol, deg)
+    res = _ranges.integer(max_resolution, "max_resolution")
+    m, info = _solve(shape, a, rho, method, tol, deg, res)
     return (m, info) if want_info else m
 
 
@@ -166,6 +206,7 @@ def added_mass_derivatives(
     method: str = ...,
     solver_tol: float = ...,
     max_degree: int = ...,
+    max_resolution: int = ...,
     return_info: Literal[False] = ...,
 ) -> NDArray[np.float64]: ...
 @overload
@@ -177,6 +218,7 @@ def added_mass_derivatives(
     method: str = ...,
     solver_tol: float = ...,
     max_degree: int = ...,
+    max_resolution: int = ...,
     return_info: Literal[True],
 ) -> tuple[NDArray[np.float64], dict[str, Any]]: ...
 def added_mass_derivatives(
@@ -187,6 +229,7 @@ def added_mass_derivatives(
     method: str = "auto",
     solver_tol: float = 1e-12,
     max_degree: int = 40,
+    max_resolution: int = 80,
     return_info: bool = False,
 ) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, Any]]:
     """Exact shape derivatives of :func:`added_mass`: ``(n_params, 6, 6)``, ``[j]`` along
@@ -199,12 +242,14 @@ def added_mass_derivatives(
     between two successive degrees to ``solver_tol`` (``info["estimate"]``, each relative to
     its own largest entry), or raises ``SolverError``. The derivatives converge at the
     matrix's rate with a larger constant: modes of degree 8 need ``max_degree`` about 60 for
-    ``solver_tol = 1e-10``, where the matrix needs 40.
+    ``solver_tol = 1e-10``, where the matrix needs 40. ``"sources"`` differentiates the source
+    solve the same way (the sources held fixed, the nodes moving with the family; adaptive in
+    the resolution up to ``max_resolution``): the independent second method.
 
     Parameters
     ----------
-    shape, s, fluid_density, method, solver_tol, max_degree, return_info
-        As :func:`added_mass`.
+    shape, s, fluid_density, method, solver_tol, max_degree, max_resolution, return_info
+        As :func:`added_mass` (a :class:`SurfaceShape` has no parameters).
 
     Returns
     -------
@@ -223,6 +268,18 @@ def added_mass_derivatives(
     a, rho, method, tol, deg, want_info = _inputs(
         shape, s, fluid_density, method, solver_tol, max_degree, return_info
     )
+    if isinstance(shape, SurfaceShape):
+        raise _arrays.InputError(
+            "a SurfaceShape has no parameters, so no shape derivatives; use EllipsoidShape or "
+            "SphericalShape"
+        )
+    if method == "sources":
+        res = _ranges.integer(max_resolution, "max_resolution")
+        kind = "ellipsoid" if isinstance(shape, EllipsoidShape) else "spherical"
+        modes, eps = (shape.modes, shape.eps) if isinstance(shape, SphericalShape) else ([], 0.0)
+        _, d, core = _core.spatial_sources_jacobian(kind, modes, eps, a.tolist(), rho, tol, res)
+        out = np.asarray(d)
+        return (out, dict(core)) if want_info else out
     if isinstance(shape, SphericalShape):
         if method == "lamb":
             raise _arrays.InputError("method='lamb' is for EllipsoidShape; use 'star' or 'auto'")

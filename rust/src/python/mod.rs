@@ -13,6 +13,7 @@ mod runner;
 mod shape;
 mod simulate;
 mod spatial;
+mod surface;
 mod swimmer;
 
 use pyo3::prelude::*;
@@ -46,6 +47,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::stroke_sensitivity, m)?)?;
     spatial::register(m)?;
+    surface::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("LIMITS", limits(m.py())?)?;
     Ok(())
@@ -112,6 +114,8 @@ fn limits(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
     d.set_item("max_flow_tol", crate::api::limits::FLOW_TOL.1)?;
     d.set_item("max_degree_3d", crate::api::limits::MAX_DEGREE_3D)?;
     d.set_item("min_degree_3d", crate::api::limits::MIN_DEGREE_3D)?;
+    d.set_item("max_resolution_3d", crate::api::limits::MAX_RESOLUTION_3D)?;
+    d.set_item("min_resolution_3d", crate::api::limits::MIN_RESOLUTION_3D)?;
     d.set_item("default_degree_3d", crate::api::limits::DEFAULT_DEGREE_3D)?;
     d.set_item("max_modes_3d", crate::api::limits::MAX_MODES_3D)?;
     d.set_item("max_mode_degree_3d", crate::api::limits::MAX_MODE_DEGREE_3D)?;

@@ -16,7 +16,7 @@ type StrokeOut<'py> = (Arr<'py>, Arr<'py>, (usize, usize, usize), (usize, f64));
 /// The added mass, the solve's report, the volume, the centre and the unit inertia.
 type StarOut<'py> = (Arr<'py>, Bound<'py, PyDict>, f64, [f64; 3], Arr<'py>);
 
-fn info_dict<'py>(py: Python<'py>, info: &sp::Info) -> PyResult<Bound<'py, PyDict>> {
+pub(super) fn info_dict<'py>(py: Python<'py>, info: &sp::Info) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("method", info.method)?;
     d.set_item("n", info.n)?;
@@ -30,7 +30,7 @@ fn flat(m: &sp::M6) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
 
-fn density(rho: f64) -> Result<f64> {
+pub(super) fn density(rho: f64) -> Result<f64> {
     if rho.is_finite() && rho >= 0.0 {
         Ok(rho)
     } else {

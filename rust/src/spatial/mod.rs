@@ -6,6 +6,9 @@
 //! - [`surface`]: the star-shaped surfaces: near-spherical `r = 1 + eps sum s_j Y_j`, ellipsoids;
 //! - [`star`]: the exterior Neumann solve outside a star-shaped surface (multipoles, least
 //!   squares), adaptive in the degree with its error estimate;
+//! - [`spectral`], [`sources`]: the general solver outside any smooth closed surface `X(u, v)`
+//!   (the double Fourier sphere, fundamental solutions), adaptive with its error estimate, and
+//!   [`source_jacobian`], its exact first shape derivatives;
 //! - [`sensitivity`]: its exact first derivatives along the shape's parameters;
 //! - [`rigid`]: SE(3) poses, Kirchhoff's equations and their invariants;
 //! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants;
@@ -19,6 +22,9 @@ pub mod gauss;
 pub mod harmonics;
 pub mod rigid;
 pub mod sensitivity;
+pub mod source_jacobian;
+pub mod sources;
+pub mod spectral;
 pub mod star;
 pub mod surface;
 pub mod swimmer;

@@ -22,8 +22,8 @@ Prints Markdown tables measured in this one run:
   ``spatial_baseline.sources_added_mass`` (FFT derivatives, ``numpy.linalg.lstsq``) at the
   resolution swimrs accepted; errors against Lamb and against the star solve are printed.
 
-Capytaine (constant panels, about 1 % on the sphere) is not installed here; it is an
-optional comparison, not part of this run.
+Capytaine (constant panels, a few per cent on the sphere) is the optional comparison of
+``benches/bench_capytaine.py``, not part of this run.
 """
 
 from __future__ import annotations

@@ -190,3 +190,90 @@ def test_the_derivatives_of_every_pair_of_solvers_agree() -> None:
         ]
     )
     assert rel(fd, b) < 1e-7
+
+
+def sphere_map(theta, phi=lambda u, v: u):
+    """The unit sphere through a reparametrised polar angle ``theta(v)`` and azimuth."""
+
+    def f(u, v):
+        t, p = theta(v), phi(u, v)
+        return (np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t))
+
+    return spatial.SurfaceShape(f)
+
+
+def test_folds_covers_and_sizes_are_refused() -> None:
+    """The maps the last review found answered wrongly: a triple cover, a fold, a huge body."""
+    triple = sphere_map(lambda v: v, lambda u, v: 3 * u)
+    with pytest.raises(swimrs.ShapeError, match="3 times"):
+        spatial.added_mass(triple, solver_tol=1e-8)
+    with pytest.raises(swimrs.ShapeError, match="3 times"):
+        triple.moments(solver_tol=1e-8)
+    fold = sphere_map(lambda v: v + 0.6 * np.sin(2 * v))
+    with pytest.raises(swimrs.ShapeError, match="folds"):
+        fold.moments(solver_tol=1e-4)
+    with pytest.raises(swimrs.ShapeError, match="folds"):
+        spatial.added_mass(fold, solver_tol=1e-6, max_resolution=40)
+    with pytest.raises(swimrs.ShapeError, match="size"):
+        spatial.added_mass(ellipsoid(1.5e62, 1.2e62, 1e62))
+
+
+def test_a_map_not_smooth_on_the_sphere_is_not_under_reported() -> None:
+    """A twisted azimuth u + v is only finitely smooth at the poles: the Fourier tail enters
+    the estimate, so the call either meets its tolerance or raises."""
+    a, b, c = 1.5, 1.2, 1.0
+
+    def twisted(u, v):
+        w = u + v
+        return (a * np.sin(v) * np.cos(w), b * np.sin(v) * np.sin(w), c * np.cos(v))
+
+    exact = spatial.added_mass(spatial.EllipsoidShape(), [a, b, c])
+    try:
+        m, info = spatial.added_mass(
+            spatial.SurfaceShape(twisted), solver_tol=1e-6, return_info=True
+        )
+    except swimrs.SolverError as e:
+        assert "tail" in str(e)
+    else:
+        assert rel(m, exact) <= 1e-6, info
+
+
+def test_round_bodies_at_high_resolution_stay_finite() -> None:
+    """Deep sources in a sphere are numerically dependent past N = 40: they are thinned, the
+    ladder goes on, and an unreachable tolerance ends in SolverError naming the last
+    resolution, never in a non-finite solve."""
+
+    def rippled(u, v):
+        r = 1 + 0.002 * np.cos(12 * u) * np.sin(v) ** 12 + 0.001 * np.cos(v)
+        return (r * np.sin(v) * np.cos(u), r * np.sin(v) * np.sin(u), r * np.cos(v))
+
+    ripple = spatial.SurfaceShape(rippled)
+    try:
+        m = spatial.added_mass(ripple, solver_tol=1e-10, max_resolution=72)
+        assert np.isfinite(m).all()
+    except swimrs.SolverError as e:
+        assert "not finite" not in str(e) and "N=72" in str(e)
+    with pytest.raises(swimrs.SolverError, match="max_resolution=40"):
+        spatial.added_mass(ripple, solver_tol=1e-13, max_resolution=40)
+
+
+def test_points_keeps_a_last_axis_of_three() -> None:
+    """Exactly three points returned as one (3, 3) array are not transposed."""
+    f = lambda u, v: np.stack(  # noqa: E731
+        [np.sin(v) * np.cos(u), np.sin(v) * np.sin(u), np.cos(v)], -1
+    )
+    u, v = np.array([0.0, 1.0, 2.0]), np.array([0.5, 1.0, 1.5])
+    assert np.array_equal(spatial.SurfaceShape(f).points(u, v), f(u, v))
+
+
+def test_the_numpy_baseline_of_the_benchmark_agrees() -> None:
+    """benches/spatial_baseline.sources_added_mass (FFTs and numpy.linalg.lstsq, written apart
+    from the Rust solve) against Lamb at one resolution."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
+    import spatial_baseline as sb
+
+    exact = spatial.added_mass(spatial.EllipsoidShape(), [1.5, 1.2, 1.0])
+    assert rel(sb.sources_added_mass(ellipsoid(1.5, 1.2, 1.0).rows, 48), exact) < 1e-10

@@ -138,8 +138,8 @@ pub mod spatial {
         added_mass_jacobian as sources_added_mass_jacobian, SurfaceFamily, VaryingStarMap,
     };
     pub use crate::spatial::sources::{
-        added_mass as sources_added_mass, moments as surface_moments, EllipsoidMap, Parametric,
-        StarMap,
+        added_mass as sources_added_mass, moments as surface_moments, EllipsoidMap,
+        Moments as SurfaceMoments, Parametric, StarMap,
     };
     pub use crate::spatial::star::{added_mass, Info, Star};
     pub use crate::spatial::surface::{EllipsoidSurface, Spherical};

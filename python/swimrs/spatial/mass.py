@@ -243,7 +243,8 @@ def added_mass_derivatives(
     its own largest entry), or raises ``SolverError``. The derivatives converge at the
     matrix's rate with a larger constant: modes of degree 8 need ``max_degree`` about 60 for
     ``solver_tol = 1e-10``, where the matrix needs 40. ``"sources"`` differentiates the source
-    solve the same way (the sources held fixed, the nodes moving with the family; adaptive in
+    solve the same way, its sources frozen (so they are exact for the discrete solve and
+    converge to the true derivatives), the nodes moving with the family (adaptive in
     the resolution up to ``max_resolution``): the independent second method.
 
     Parameters

@@ -18,8 +18,13 @@ SurfaceFunction = Callable[[NDArray[np.float64], NDArray[np.float64]], Any]
 
 class SurfaceShape(SpatialShape):
     """A static closed surface ``X(u, v) = (x, y, z)`` on ``[0, 2 pi) x [0, pi]``: a smooth
-    map of the sphere, ``u`` the azimuth and ``v`` the polar angle (one point at each pole,
-    ``X(u, 0)`` and ``X(u, pi)`` independent of ``u``).
+    one-to-one map of the sphere, ``u`` the azimuth and ``v`` the polar angle (one point at
+    each pole, ``X(u, 0)`` and ``X(u, pi)`` independent of ``u``). Smooth means smooth as a
+    function on the sphere, ``X = F(sin v cos u, sin v sin u, cos v)`` with ``F`` smooth: a
+    reparametrised polar angle that is not odd at the poles, or a twist ``u + f(v)``, is only
+    finitely smooth there. The solvers check how well the grid resolves the map (its Fourier
+    tail enters every estimate), refuse a fold or a map covering the body more than once, and
+    raise ``SolverError`` rather than return an unresolved number.
 
     ``function(u, v)`` takes two float arrays of one shape and returns ``(x, y, z)`` (three
     arrays of that shape, or one array with a last axis of 3); it must be vectorised. The
@@ -90,7 +95,10 @@ class SurfaceShape(SpatialShape):
                 f"{self.name}: function(u, v) must return (x, y, z) arrays, got "
                 f"{_arrays.describe(out)}"
             ) from e
-        if x.shape == (3, *uu.shape):
+        # three arrays (a tuple or list, or an array of that layout) stack on a last axis; an
+        # array already of shape u.shape + (3,) is taken as it is
+        stacked = isinstance(out, (tuple, list)) or x.shape != (*uu.shape, 3)
+        if stacked and x.shape == (3, *uu.shape):
             x = np.moveaxis(x, 0, -1)
         if x.shape != (*uu.shape, 3):
             raise _arrays.InputError(
@@ -170,24 +178,30 @@ class SurfaceShape(SpatialShape):
         ...     lambda u, v: (np.sin(v) * np.cos(u), np.sin(v) * np.sin(u), np.cos(v) + 2.0)
         ... )
         >>> area, volume, c = ball.moments()
-        >>> round(area / np.pi, 12), round(volume / np.pi, 12), c.round(12).tolist()
+        >>> round(area / np.pi, 12), round(volume / np.pi, 12), (c.round(12) + 0.0).tolist()
         (4.0, 1.333333333333, [0.0, 0.0, 2.0])
         """
         tol = _ranges.real(solver_tol, "solver_tol")
         prev = None
-        diff = float("nan")
+        why = "no resolution compared"
         for n in range(16, int(_core.LIMITS["max_resolution_3d"]) + 1, 8):
-            area, volume, c = _core.spatial_surface_moments(self.rows, n)
+            area, volume, c, tail, fold = _core.spatial_surface_moments(self.rows, n)
             cur = np.array([area, volume, *c])
             if prev is not None:
                 size = np.array([area, volume] + [np.sqrt(area)] * 3)
                 diff = float(np.max(np.abs(cur - prev) / size))
-                if diff <= tol:
+                why = (
+                    f"at N={n} successive resolutions differ by {diff:.3e}, the map's Fourier "
+                    f"tail is {tail:.3e}"
+                )
+                if max(diff, tail) <= tol:
+                    if fold is not None:
+                        raise _core.ShapeError(f"{self.name}: {fold}")
                     return area, volume, np.asarray(c)
             prev = cur
         raise _core.SolverError(
-            f"{self.name}: the moments did not reach solver_tol={tol:g} (successive "
-            f"resolutions differ by {diff:.3e} at N={n}); relax solver_tol or smooth the surface"
+            f"{self.name}: the moments did not reach solver_tol={tol:g} ({why}); relax "
+            "solver_tol, or make X(u, v) smooth as a function on the sphere"
         )
 
     def volume(self, s: ArrayLike | None = None) -> float:

@@ -150,21 +150,22 @@ pub fn spatial_sources_jacobian<'py>(
 }
 
 /// The area, volume and centroid of the callable surface `points(u, v) -> (n, 3)` at
-/// resolution `n` (even, at least 8).
+/// resolution `n` (even, in `[8, 128]`), the map's Fourier tail, and where it folds (if it
+/// does).
 #[pyfunction]
 pub fn spatial_surface_moments(
     py: Python<'_>,
     surface: Py<PyAny>,
-    n: usize,
-) -> PyResult<(f64, f64, [f64; 3])> {
-    if n < 8 || n % 2 == 1 || n > MAX_RESOLUTION_3D {
+    n: i64,
+) -> PyResult<sp::SurfaceMoments> {
+    if n < 8 || n % 2 != 0 || n > MAX_RESOLUTION_3D as i64 {
         return Err(Error::Input(format!(
             "n={n} must be even and in [8, {MAX_RESOLUTION_3D}]"
         ))
         .into());
     }
     detach(py, move || {
-        sp::surface_moments(&PySurface { f: surface }, n)
+        sp::surface_moments(&PySurface { f: surface }, n as usize)
     })
 }
 

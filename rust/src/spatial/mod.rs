@@ -6,7 +6,7 @@
 //! - [`surface`]: the star-shaped surfaces: near-spherical `r = 1 + eps sum s_j Y_j`, ellipsoids;
 //! - [`star`]: the exterior Neumann solve outside a star-shaped surface (multipoles, least
 //!   squares), adaptive in the degree with its error estimate;
-//! - [`spectral`], [`sources`]: the general solver outside any smooth closed surface `X(u, v)`
+//! - [`spectral`], [`sampled`], [`sources`]: the general solver outside any smooth closed surface `X(u, v)`
 //!   (the double Fourier sphere, fundamental solutions), adaptive with its error estimate, and
 //!   [`source_jacobian`], its exact first shape derivatives;
 //! - [`sensitivity`]: its exact first derivatives along the shape's parameters;
@@ -21,6 +21,7 @@ pub mod ellipsoid;
 pub mod gauss;
 pub mod harmonics;
 pub mod rigid;
+pub mod sampled;
 pub mod sensitivity;
 pub mod source_jacobian;
 pub mod sources;

@@ -1,4 +1,5 @@
-//! Exact first shape derivatives of the source solve ([`super::sources`]).
+//! First shape derivatives of the source solve ([`super::sources`]): exact for the discrete
+//! solve with its sources frozen, converging to the true derivatives with the resolution.
 //!
 //! At a resolution the sources `y_s` are held fixed (any sources inside the body represent the
 //! same exterior field, so the exact solution's derivative does not depend on them) and the
@@ -16,7 +17,7 @@
 //! (`G = (a, x x a)`) moves by `dphi = sum_s dq_s / rho - q_s (t . dx) / rho^3` and `dG`.
 
 use super::rigid::{cross, M6};
-use super::sources::{grid_parameters, ladder, sample, sources, unit_length, Parametric};
+use super::sources::{adapt, fit, grid_parameters, sample, unit_length, Parametric, Rung};
 use super::spectral;
 use super::star::{difference, Info};
 use crate::error::{Error, Result};
@@ -96,6 +97,9 @@ impl SurfaceFamily for VaryingStarMap<'_> {
     }
 }
 
+/// A form and its derivative along each parameter, `6 x 6` row-major each.
+pub type Jacobian = (Vec<f64>, Vec<Vec<f64>>);
+
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
@@ -107,45 +111,33 @@ fn contract(rho: f64, phi: &Mat<f64>, g: &Mat<f64>) -> Vec<f64> {
 }
 
 /// The form at resolution `n` and its exact derivative along every parameter, on the family
-/// divided by `len`.
+/// divided by `len`, and the map's Fourier tail.
 pub fn jacobian_at(
     family: &dyn SurfaceFamily,
     n: usize,
     len: f64,
     rho: f64,
-) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+) -> Result<Rung<(Jacobian, f64)>> {
     let s = sample(family, n, len)?;
-    let (ys, _) = sources(&s)?;
+    // the fit reserves the matrix, its QR, and three more: potentials, dA, their motion
+    let fitted = match fit(&s, len, 3)?.done() {
+        Ok(f) => f,
+        Err(rung) => return Ok(rung),
+    };
+    let (ys, a, qr, b, sol) = (&fitted.ys, &fitted.a, &fitted.qr, &fitted.b, &fitted.sol);
     let (q, m, np) = (s.x.len(), ys.len(), family.n_params());
-    let bytes = (4 * q * m + 40 * q + 30 * m) * 8;
-    let _hold = memory::reserve_sized(
-        "the derivative of the 3-D source solve",
-        &format!("at resolution N={n} ({q} nodes, {m} sources)"),
-        bytes,
-        "lower max_resolution or relax solver_tol",
-    )?;
     let alpha: Vec<f64> = s.a.iter().map(|a| dot(*a, *a).sqrt()).collect();
     let gcol = |k: usize| -> [f64; 6] {
         let r = cross(s.x[k], s.a[k]);
         [s.a[k][0], s.a[k][1], s.a[k][2], r[0], r[1], r[2]]
     };
-    let entry = |k: usize, c: usize| {
-        let t: [f64; 3] = std::array::from_fn(|i| s.x[k][i] - ys[c][i]);
-        let r2 = dot(t, t);
-        -dot(t, s.a[k]) / (alpha[k].sqrt() * r2 * r2.sqrt())
-    };
-    crate::cancel::check()?;
-    let a = memory::mat("the source matrix", q, m, entry)?;
-    let b = Mat::<f64>::from_fn(q, 6, |k, j| gcol(k)[j] / alpha[k].sqrt());
     let big_g = Mat::<f64>::from_fn(q, 6, |k, j| gcol(k)[j]);
     let inv = memory::mat("the source potentials", q, m, |k, c| {
         let t: [f64; 3] = std::array::from_fn(|i| s.x[k][i] - ys[c][i]);
         1.0 / dot(t, t).sqrt()
     })?;
-    let qr = a.qr();
-    let sol = qr.solve_lstsq(&b);
-    let res = &b - &a * &sol;
-    let phi = &inv * &sol;
+    let res = b - a * sol;
+    let phi = &inv * sol;
     let form = contract(rho, &phi, &big_g);
     let r_factor = qr.thin_R();
     let (pu, pv) = grid_parameters(n);
@@ -208,7 +200,7 @@ pub fn jacobian_at(
         let mut x2 = dam.transpose() * &res;
         solve_lower_triangular_in_place(r_factor.transpose(), x2.as_mut(), Par::Seq);
         solve_upper_triangular_in_place(r_factor, x2.as_mut(), Par::Seq);
-        let u = &db - &dam * &sol;
+        let u = &db - &dam * sol;
         let dq = qr.solve_lstsq(&u) + x2;
         // dphi_k = sum_s dq_s / rho - q_s (t . dx) / rho^3
         let moved = memory::mat("the potentials' derivative", q, m, |k, c| {
@@ -216,7 +208,7 @@ pub fn jacobian_at(
             let r2 = dot(t, t);
             -dot(t, dx[k]) / (r2 * r2.sqrt())
         })?;
-        let dphi = &inv * &dq + &moved * &sol;
+        let dphi = &inv * &dq + &moved * sol;
         let mut d = contract(rho, &dphi, &big_g);
         for (x, v) in d.iter_mut().zip(contract(rho, &phi, &dbig)) {
             *x += v;
@@ -232,7 +224,7 @@ pub fn jacobian_at(
             "the derivative of the 3-D source solve at resolution N={n} is not finite"
         )));
     }
-    Ok((form, out))
+    Ok(Rung::Done(((form, out), s.tail)))
 }
 
 /// `(a + a^T) / 2` of a 6x6 form scaled back by `len`: translation `len^3`, coupling `len^4`,
@@ -255,23 +247,7 @@ pub fn added_mass_jacobian(
     max: usize,
 ) -> Result<(M6, Vec<M6>, Info)> {
     let len = unit_length(family)?;
-    let mut tried = vec![];
-    let mut prev: Option<(Vec<f64>, Vec<Vec<f64>>)> = None;
-    let mut last_err = None;
-    for n in ladder(max) {
-        let (f, d) = match jacobian_at(family, n, len, rho) {
-            Ok(x) => x,
-            Err(Error::Solver(m)) => {
-                last_err = Some(m);
-                prev = None;
-                continue;
-            }
-            Err(e) => return Err(e),
-        };
-        let Some((pf, pd)) = &prev else {
-            prev = Some((f, d));
-            continue;
-        };
+    let compare = |(f, d): &Jacobian, (pf, pd): &Jacobian| {
         let big_f = f.iter().map(|v| v.abs()).fold(0.0_f64, f64::max);
         let big = d
             .iter()
@@ -284,36 +260,20 @@ pub fn added_mass_jacobian(
             .zip(pd)
             .flat_map(|(x, y)| x.iter().zip(y))
             .fold(0.0_f64, |acc, (x, y)| acc.max((x - y).abs()));
-        let e = difference(&f, pf, 6).max(dd / big);
-        tried.push((n, e));
-        if e <= tol {
-            let info = Info {
-                method: "sources",
-                n,
-                estimate: e,
-                tol,
-                tried,
-            };
-            return Ok((
-                back(&f, len),
-                d.iter().map(|x| back(x, len)).collect(),
-                info,
-            ));
-        }
-        prev = Some((f, d));
-    }
-    let why = match (tried.last(), last_err) {
-        (Some(&(n, e)), _) => {
-            format!("at resolution N={n} two successive resolutions differ by {e:e}")
-        }
-        (None, Some(m)) => m,
-        (None, None) => "no resolution was tried".into(),
+        difference(f, pf, 6).max(dd / big)
     };
-    Err(Error::Solver(format!(
-        "the derivative of the 3-D source solve did not reach solver_tol={tol:e}: {why}; raise \
-         max_resolution (at most {}) or relax solver_tol",
-        crate::limits::MAX_RESOLUTION_3D
-    )))
+    let ((f, d), info) = adapt(
+        "the derivative of the 3-D source solve",
+        max,
+        tol,
+        |n| jacobian_at(family, n, len, rho),
+        compare,
+    )?;
+    Ok((
+        back(&f, len),
+        d.iter().map(|x| back(x, len)).collect(),
+        info,
+    ))
 }
 
 #[cfg(test)]

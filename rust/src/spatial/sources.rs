@@ -1,125 +1,34 @@
 //! The general 3-D solver: the exterior Neumann problem outside any smooth closed surface
-//! `X(u, v)` (a map of the sphere, [`super::spectral`]) by the method of fundamental solutions,
+//! `X(u, v)` (a map of the sphere, [`super::sampled`]) by the method of fundamental solutions,
 //! the independent second method beside [`super::star`].
 //!
-//! - **Geometry.** At resolution `N` the surface is sampled on the `2N x (N + 1)` grid of
-//!   [`super::spectral`]; its first and second derivatives are Fourier derivatives of the
-//!   continued grid, its area element `X_v x X_u` is integrated with the polar weights `W_j`
-//!   (exact for trigonometric polynomials of degree below `N`), and it is oriented by the sign
-//!   of its volume `V = (1/3) int X . n dS`.
+//! - **Geometry** ([`super::sampled`]): the `2N x (N + 1)` grid of the double Fourier sphere,
+//!   Fourier derivatives, the polar weights, the orientation from the sign of the volume.
 //! - **Sources.** `M = N^2 / 4` point sources `1 / |x - y_s|` sit at Fibonacci points of the
 //!   parameter sphere moved inward along the normal by `d = 0.8 / kappa`, `kappa` the surface's
-//!   largest convex principal curvature (so the offset surface does not fold); each must see
-//!   the surface under the full solid angle `4 pi` and lie at least `d / 2` from every node,
-//!   or the resolution is refused.
+//!   largest convex principal curvature (so the offset surface does not fold locally); each
+//!   must see the surface under the solid angle `4 pi` and lie at least `d / 2` from every
+//!   node, or the resolution is skipped as unresolved. Sources numerically dependent (the
+//!   smallest diagonal of `R` below `1e-11` of the largest: deep sources in a round body) are
+//!   thinned by thirds.
 //! - **Solve.** The strengths minimise `sum_k w_k |d phi / dn (x_k) - U . n_k|^2` (rows
 //!   weighted by the square roots of the area weights, one QR for the six rigid motions), and
 //!   the form is `K_ij = -rho int phi_i (U_j . n) dS` by the same quadrature.
-//! - **Control.** `N = 16, 24, ...` until two successive resolutions agree to `tol` (relative
-//!   max-norm, asymmetry included), else [`Error::Solver`]; the body is scaled to size about 1
-//!   by a power of two and the blocks are scaled back exactly, as in [`super::star`].
+//! - **Control** ([`adapt`]). `N = 16, 24, ...` until the larger of the difference between two
+//!   successive resolutions (relative max-norm, asymmetry included) and the map's Fourier tail
+//!   is at most `tol`, else [`Error::Solver`]; the body is scaled to size about 1 by a power of
+//!   two and the blocks are scaled back exactly, as in [`super::star`].
 
 use super::rigid::{cross, M6};
+pub use super::sampled::{
+    grid_parameters, sample, unit_length, EllipsoidMap, Parametric, Sampled, StarMap,
+};
 use super::spectral;
-use super::star::{difference, Info, Star};
+use super::star::{difference, Info};
 use crate::error::{Error, Result};
 use crate::memory;
 use faer::prelude::SolveLstsq;
 use std::f64::consts::PI;
-
-/// A closed surface given as a map of the sphere's angles.
-pub trait Parametric: Sync {
-    /// The points `X(u_k, v_k)`, `u` the azimuth, `v` the polar angle.
-    fn points(&self, u: &[f64], v: &[f64]) -> Result<Vec<[f64; 3]>>;
-}
-
-/// A star-shaped surface as a map of the sphere: `X = r(v, u) e_r(v, u) - centre`.
-pub struct StarMap<'a> {
-    /// The surface.
-    pub surface: &'a dyn Star,
-    /// The point subtracted (the body frame's origin).
-    pub centre: [f64; 3],
-}
-
-impl Parametric for StarMap<'_> {
-    fn points(&self, u: &[f64], v: &[f64]) -> Result<Vec<[f64; 3]>> {
-        Ok(u.iter()
-            .zip(v)
-            .map(|(&u, &v)| {
-                let r = self.surface.radius(v, u).0;
-                let (sv, cv) = v.sin_cos();
-                let (su, cu) = u.sin_cos();
-                [
-                    r * sv * cu - self.centre[0],
-                    r * sv * su - self.centre[1],
-                    r * cv - self.centre[2],
-                ]
-            })
-            .collect())
-    }
-}
-
-/// An ellipsoid in its affine parametrisation `(a sin v cos u, b sin v sin u, c cos v)` (which
-/// places nodes and sources more evenly on an elongated body than the radial one).
-pub struct EllipsoidMap(pub [f64; 3]);
-
-impl Parametric for EllipsoidMap {
-    fn points(&self, u: &[f64], v: &[f64]) -> Result<Vec<[f64; 3]>> {
-        let [a, b, c] = self.0;
-        Ok(u.iter()
-            .zip(v)
-            .map(|(&u, &v)| {
-                let (sv, cv) = v.sin_cos();
-                let (su, cu) = u.sin_cos();
-                [a * sv * cu, b * sv * su, c * cv]
-            })
-            .collect())
-    }
-}
-
-/// The area, volume and centroid of a closed surface at resolution `n` (spectral: exact for
-/// a trigonometric polynomial map of degree below `n`): `V = (1/3) int x . n dS`,
-/// `V c_i = (1/2) int x_i^2 n_i dS`.
-pub fn moments(surface: &dyn Parametric, n: usize) -> Result<(f64, f64, [f64; 3])> {
-    let len = unit_length(surface)?;
-    let s = sample(surface, n, len)?;
-    let mut area = 0.0;
-    let mut volume = 0.0;
-    let mut first = [0.0; 3];
-    for (x, a) in s.x.iter().zip(&s.a) {
-        area += norm(*a);
-        volume += dot(*x, *a) / 3.0;
-        for c in 0..3 {
-            first[c] += 0.5 * x[c] * x[c] * a[c];
-        }
-    }
-    Ok((
-        area * len * len,
-        volume * len.powi(3),
-        first.map(|f| f / volume * len),
-    ))
-}
-
-/// The surface at resolution `N`: the interior nodes with their outward area vectors, the
-/// continued grid (for interpolation) and the largest convex principal curvature.
-pub struct Sampled {
-    /// The nodes `x_k` (rows `0 < j < N`).
-    pub x: Vec<[f64; 3]>,
-    /// The outward area vectors `a_k = n_k dS_k`.
-    pub a: Vec<[f64; 3]>,
-    /// `(X_u, X_v)` at each node.
-    pub tangents: Vec<[[f64; 3]; 2]>,
-    /// Each node's quadrature weight times the orientation: `a_k = w_k X_v x X_u`.
-    pub weights: Vec<f64>,
-    /// The continued grid, `2N x 2N`.
-    pub grid: Vec<[f64; 3]>,
-    /// `+1` if `X_v x X_u` points out of the body, else `-1`.
-    pub orientation: f64,
-    /// The largest convex principal curvature.
-    pub kappa: f64,
-    /// The resolution.
-    pub n: usize,
-}
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -127,127 +36,6 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 
 fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
-}
-
-/// The grid's parameters `(u, v)` at resolution `n`: `2n x (n + 1)`, `v` fastest.
-pub fn grid_parameters(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let (nu, nv) = (2 * n, n + 1);
-    (0..nu * nv)
-        .map(|k| {
-            (
-                (k / nv) as f64 * PI / n as f64,
-                (k % nv) as f64 * PI / n as f64,
-            )
-        })
-        .unzip()
-}
-
-/// Samples `surface / len` at resolution `n` (even, at least 8).
-pub fn sample(surface: &dyn Parametric, n: usize, len: f64) -> Result<Sampled> {
-    let (nu, nv) = (2 * n, n + 1);
-    let (u, v) = grid_parameters(n);
-    let mut x = surface.points(&u, &v)?;
-    if x.len() != u.len() {
-        return Err(Error::Input(format!(
-            "the surface returned {} points for {} parameters",
-            x.len(),
-            u.len()
-        )));
-    }
-    for p in x.iter_mut() {
-        for c in p.iter_mut() {
-            *c /= len;
-        }
-    }
-    if let Some(k) = x.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err(Error::Input(format!(
-            "the surface at u = {:.6}, v = {:.6} is not finite: {:?}",
-            u[k],
-            v[k],
-            x[k].map(|c| c * len)
-        )));
-    }
-    for (j, name) in [(0, "0"), (n, "pi")] {
-        let spread = (0..nu)
-            .map(|i| norm(std::array::from_fn(|c| x[i * nv + j][c] - x[j][c])))
-            .fold(0.0, f64::max);
-        if spread > 1e-9 {
-            return Err(Error::Shape(format!(
-                "the surface's points at v = {name} spread over {:.3e}: X(u, v) must be a map of \
-                 the sphere (one point at each pole, v the polar angle)",
-                spread * len
-            )));
-        }
-    }
-    let d = spectral::continued(&x, n);
-    let (d1, d2) = (spectral::diff1(nu), spectral::diff2(nu));
-    let xu = spectral::apply(&d1, &d, nu, true);
-    let xv = spectral::apply(&d1, &d, nu, false);
-    let xuu = spectral::apply(&d2, &d, nu, true);
-    let xvv = spectral::apply(&d2, &d, nu, false);
-    let xuv = spectral::apply(&d1, &xu, nu, false);
-    let w = spectral::polar_weights(n);
-    let du = PI / n as f64;
-    let (mut xs, mut areas, mut tangents, mut weights) = (vec![], vec![], vec![], vec![]);
-    let mut volume = 0.0;
-    let mut curv = vec![];
-    for i in 0..nu {
-        for j in 1..n {
-            let g = i * nu + j;
-            let c = cross(xv[g], xu[g]);
-            let area = norm(c);
-            let nh = c.map(|t| t / area);
-            let (e, f, gg) = (dot(xuu[g], nh), dot(xuv[g], nh), dot(xvv[g], nh));
-            let (ee, ff, g2) = (dot(xu[g], xu[g]), dot(xu[g], xv[g]), dot(xv[g], xv[g]));
-            let det = ee * g2 - ff * ff;
-            // principal curvatures of -II against I (convex > 0 for the outward normal)
-            let h = -(e * g2 - 2.0 * f * ff + gg * ee) / (2.0 * det);
-            let k = (e * gg - f * f) / det;
-            curv.push((h, (h * h - k).max(0.0).sqrt()));
-            let a = c.map(|t| t * w[j] * du);
-            volume += dot(d[g], a) / 3.0;
-            xs.push(d[g]);
-            areas.push(a);
-            tangents.push([xu[g], xv[g]]);
-            weights.push(w[j] * du);
-        }
-    }
-    if !(volume.abs() > 1e-12) {
-        return Err(Error::Shape(format!(
-            "the surface encloses no volume ({:.3e}): it must be a closed surface X(u, v)",
-            volume * len.powi(3)
-        )));
-    }
-    let orientation = volume.signum();
-    if volume < 0.0 {
-        for a in areas.iter_mut() {
-            *a = a.map(|t| -t);
-        }
-        for w in weights.iter_mut() {
-            *w = -*w;
-        }
-    }
-    // with the outward normal the convex curvature is orientation * h + sqrt(h^2 - k)
-    let kappa = curv
-        .iter()
-        .map(|&(h, r)| orientation * h + r)
-        .fold(0.0, f64::max);
-    if !(kappa.is_finite() && kappa > 0.0) {
-        return Err(Error::Shape(format!(
-            "the surface's curvature is not finite (largest {:e}): X(u, v) must be smooth",
-            kappa / len
-        )));
-    }
-    Ok(Sampled {
-        x: xs,
-        a: areas,
-        tangents,
-        weights,
-        grid: d,
-        orientation,
-        kappa,
-        n,
-    })
 }
 
 /// The `m` Fibonacci points of the parameter sphere `(u, v)`.
@@ -264,18 +52,40 @@ pub fn fibonacci(m: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The sources of [`sample`]'s surface (module docs) and the offset `d`; refuses sources that
-/// do not see the solid angle `4 pi` or lie nearer than `d / 2` to a node.
-pub fn sources(s: &Sampled) -> Result<(Vec<[f64; 3]>, f64)> {
-    let m = s.n * s.n / 4;
+/// What one resolution gave: its result, or why it cannot be judged yet (a source the grid
+/// does not yet resolve, or a fold); the ladder goes on to the next resolution.
+pub enum Rung<T> {
+    /// The result.
+    Done(T),
+    /// Why not.
+    Unresolved(String),
+    /// The map folds at this resolution (a fold, or an edge sharper than the grid): where.
+    Folded(String),
+}
+
+impl<T> Rung<T> {
+    /// The result, or the rung that is not done as a rung of another type.
+    pub fn done<U>(self) -> std::result::Result<T, Rung<U>> {
+        match self {
+            Rung::Done(x) => Ok(x),
+            Rung::Unresolved(w) => Err(Rung::Unresolved(w)),
+            Rung::Folded(w) => Err(Rung::Folded(w)),
+        }
+    }
+}
+
+/// `m` sources of [`sample`]'s surface (module docs) and the offset `d`, each seeing the
+/// surface under the solid angle `4 pi` (within 10 %) from at least `d / 2` away; a source
+/// seeing `k != 1` full angles is a map that covers the surface `k` times ([`Error::Shape`]).
+pub fn sources(s: &Sampled, m: usize, len: f64) -> Result<Rung<(Vec<[f64; 3]>, f64)>> {
     let d = 0.8 / s.kappa;
     let nu = 2 * s.n;
     let mut out = Vec::with_capacity(m);
     for (u, v) in fibonacci(m) {
         let [p, pu, pv] = spectral::interpolate(&s.grid, nu, u, v);
         let c = cross(pv, pu);
-        let len = norm(c) * s.orientation;
-        out.push(std::array::from_fn(|k| p[k] - d * c[k] / len));
+        let l = norm(c) * s.orientation;
+        out.push(std::array::from_fn(|k| p[k] - d * c[k] / l));
     }
     for y in &out {
         crate::cancel::check()?;
@@ -288,69 +98,147 @@ pub fn sources(s: &Sampled) -> Result<(Vec<[f64; 3]>, f64)> {
             omega += dot(r, *a) / (dist * dist * dist);
         }
         let seen = omega / (4.0 * PI);
+        let k = seen.round();
+        if (seen - k).abs() < 0.1 && k != 1.0 && k != 0.0 && near >= 0.5 * d {
+            return Err(Error::Shape(format!(
+                "X(u, v) covers the body {k} times (a point inside sees {seen:.3} full solid \
+                 angles): it must be a one-to-one map of the sphere"
+            )));
+        }
         if !((seen - 1.0).abs() < 0.1 && near >= 0.5 * d) {
-            return Err(Error::Solver(format!(
-                "a source {d:.3e} inside the unit-size surface (at {y:.3?}) sees {seen:.3} of \
-                 the full solid angle and lies {near:.3e} from the nearest node at resolution \
-                 N={}: the surface is thinner than its curvature allows or is under-resolved",
-                s.n
+            return Ok(Rung::Unresolved(format!(
+                "at resolution N={} a source {:.3e} inside the surface (at {:.3?}) sees {seen:.3} \
+                 of the full solid angle (1 +- 0.1 needed) and lies {:.3e} from the nearest node \
+                 (at least {:.3e} needed): the surface is thinner or more sharply curved than the \
+                 grid resolves",
+                s.n,
+                d * len,
+                y.map(|c| c * len),
+                near * len,
+                0.5 * d * len
             )));
         }
     }
-    Ok((out, d))
+    Ok(Rung::Done((out, d)))
 }
 
-/// The fluid's form `K = -rho int phi_i (U_j . n) dS` for the six rigid motions about the origin,
-/// at resolution `n`, on the surface divided by `len`.
-pub fn form_at(surface: &dyn Parametric, n: usize, len: f64, rho: f64) -> Result<Vec<f64>> {
-    let s = sample(surface, n, len)?;
-    let (ys, _) = sources(&s)?;
-    let (q, m) = (s.x.len(), ys.len());
-    let bytes = (2 * q * m + 14 * q + 6 * m) * 8;
-    let _hold = memory::reserve_sized(
-        "the 3-D source solve",
-        &format!("at resolution N={n} ({q} nodes, {m} sources)"),
-        bytes,
-        "lower max_resolution or relax solver_tol",
-    )?;
-    let mut data = memory::zeros("the Neumann data", q * 6, 0.0)?;
-    let mut dw = memory::zeros("the area weights", q, 0.0)?;
-    for k in 0..q {
-        let area = norm(s.a[k]);
-        let nh = s.a[k].map(|t| t / area);
-        let rot = cross(s.x[k], nh);
-        data[k * 6..k * 6 + 3].copy_from_slice(&nh);
-        data[k * 6 + 3..k * 6 + 6].copy_from_slice(&rot);
-        dw[k] = area;
+/// The fitted sources at one resolution: the weighted least-squares system `A q = b` (rows
+/// `sqrt(alpha_k)`), its QR and solution.
+pub struct Fit {
+    /// The sources.
+    pub ys: Vec<[f64; 3]>,
+    /// The matrix.
+    pub a: faer::Mat<f64>,
+    /// Its QR.
+    pub qr: faer::linalg::solvers::Qr<f64>,
+    /// The data `(a, x x a) / sqrt(alpha)`.
+    pub b: faer::Mat<f64>,
+    /// The strengths.
+    pub sol: faer::Mat<f64>,
+    /// The memory reserved for the fit and the caller's `extra` matrices.
+    pub hold: memory::Reservation,
+}
+
+/// The smallest ratio of `R`'s diagonal entries the fit accepts before it drops sources.
+const RANK_RATIO: f64 = 1e-11;
+
+/// Fits `N^2 / 4` sources, or fewer (by thirds, at most four times) while `R`'s diagonal shows
+/// them numerically dependent (deep sources in a round body); `extra` further `q x m` matrices
+/// are reserved for the caller.
+pub fn fit(s: &Sampled, len: f64, extra: usize) -> Result<Rung<Fit>> {
+    if let Some(why) = &s.fold {
+        return Ok(Rung::Folded(why.clone()));
     }
-    let kernel = |k: usize, c: usize| {
-        let (x, y) = (s.x[k], ys[c]);
-        let r: [f64; 3] = std::array::from_fn(|t| x[t] - y[t]);
-        let dist = norm(r);
-        -dot(r, s.a[k]) / (norm(s.a[k]) * dist * dist * dist) * dw[k].sqrt()
+    let q = s.x.len();
+    let alpha: Vec<f64> = s.a.iter().map(|a| norm(*a)).collect();
+    let mut m = s.n * s.n / 4;
+    let mut ratio = 0.0;
+    for _ in 0..4 {
+        let ys = match sources(s, m, len)?.done() {
+            Ok((ys, _)) => ys,
+            Err(rung) => return Ok(rung),
+        };
+        let bytes = ((2 + extra) * q * m + 16 * q + 6 * m) * 8;
+        let hold = memory::reserve_sized(
+            "the 3-D source solve",
+            &format!("at resolution N={} ({q} nodes, {m} sources)", s.n),
+            bytes,
+            "lower max_resolution or relax solver_tol",
+        )?;
+        let a = memory::mat("the source matrix", q, m, |k, c| {
+            let r: [f64; 3] = std::array::from_fn(|t| s.x[k][t] - ys[c][t]);
+            let dist = norm(r);
+            -dot(r, s.a[k]) / (alpha[k].sqrt() * dist * dist * dist)
+        })?;
+        let b = memory::mat("the weighted data", q, 6, |k, j| {
+            let r = cross(s.x[k], s.a[k]);
+            [s.a[k][0], s.a[k][1], s.a[k][2], r[0], r[1], r[2]][j] / alpha[k].sqrt()
+        })?;
+        crate::cancel::check()?;
+        let qr = a.qr();
+        let r = qr.thin_R();
+        let diag: Vec<f64> = (0..m.min(q)).map(|i| r[(i, i)].abs()).collect();
+        let (lo, hi) = diag
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(l, h), &v| (l.min(v), h.max(v)));
+        ratio = lo / hi;
+        if ratio.is_finite() && ratio >= RANK_RATIO {
+            let sol = qr.solve_lstsq(&b);
+            if sol
+                .col_iter()
+                .flat_map(|c| c.iter().copied().collect::<Vec<_>>())
+                .all(f64::is_finite)
+            {
+                return Ok(Rung::Done(Fit {
+                    ys,
+                    a,
+                    qr,
+                    b,
+                    sol,
+                    hold,
+                }));
+            }
+        }
+        m = m * 2 / 3;
+    }
+    Err(Error::Solver(format!(
+        "the 3-D source solve at resolution N={} stays numerically rank-deficient with {m} \
+         sources (smallest over largest diagonal of R {ratio:.1e}, at least {RANK_RATIO:e} \
+         needed)",
+        s.n
+    )))
+}
+
+/// The fluid's form `K = -rho int phi_i (U_j . n) dS` for the six rigid motions about the
+/// origin at resolution `n`, on the surface divided by `len`, and the map's Fourier tail.
+pub fn form_at(
+    surface: &dyn Parametric,
+    n: usize,
+    len: f64,
+    rho: f64,
+) -> Result<Rung<(Vec<f64>, f64)>> {
+    let s = sample(surface, n, len)?;
+    let f = match fit(&s, len, 0)?.done() {
+        Ok(f) => f,
+        Err(rung) => return Ok(rung),
     };
-    crate::cancel::check()?;
-    let a = memory::mat("the source matrix", q, m, kernel)?;
-    let rhs = memory::mat("the weighted data", q, 6, |k, j| {
-        data[k * 6 + j] * dw[k].sqrt()
-    })?;
-    crate::cancel::check()?;
-    let sol = a.qr().solve_lstsq(&rhs);
     let mut form = vec![0.0; 36];
-    for k in 0..q {
+    for k in 0..s.x.len() {
         if k % 1024 == 0 {
             crate::cancel::check()?;
         }
         let mut phi = [0.0; 6];
-        for (c, y) in ys.iter().enumerate() {
+        for (c, y) in f.ys.iter().enumerate() {
             let inv = 1.0 / norm(std::array::from_fn(|t| s.x[k][t] - y[t]));
             for i in 0..6 {
-                phi[i] += sol[(c, i)] * inv;
+                phi[i] += f.sol[(c, i)] * inv;
             }
         }
+        let r = cross(s.x[k], s.a[k]);
+        let g = [s.a[k][0], s.a[k][1], s.a[k][2], r[0], r[1], r[2]];
         for i in 0..6 {
             for j in 0..6 {
-                form[i * 6 + j] -= rho * phi[i] * data[k * 6 + j] * dw[k];
+                form[i * 6 + j] -= rho * phi[i] * g[j];
             }
         }
     }
@@ -359,7 +247,7 @@ pub fn form_at(surface: &dyn Parametric, n: usize, len: f64, rho: f64) -> Result
             "the 3-D source solve at resolution N={n} is not finite"
         )));
     }
-    Ok(form)
+    Ok(Rung::Done((form, s.tail)))
 }
 
 /// The resolutions tried, `16, 24, ...` up to `max` (a multiple of 8, at least 24).
@@ -367,54 +255,44 @@ pub fn ladder(max: usize) -> Vec<usize> {
     (16..=max).step_by(8).collect()
 }
 
-/// The power of two nearest the root-mean-square distance of the coarsest grid's points
-/// (`16 x 9`) from their mean.
-pub fn unit_length(surface: &dyn Parametric) -> Result<f64> {
-    let (u, v): (Vec<f64>, Vec<f64>) = (0..16 * 9)
-        .map(|k| ((k / 9) as f64 * PI / 8.0, (k % 9) as f64 * PI / 8.0))
-        .unzip();
-    let x = surface.points(&u, &v)?;
-    let count = x.len().max(1) as f64;
-    let mean: [f64; 3] = std::array::from_fn(|c| x.iter().map(|p| p[c]).sum::<f64>() / count);
-    let spread = |p: &[f64; 3]| norm(std::array::from_fn(|c| p[c] - mean[c])).powi(2);
-    let rms = (x.iter().map(spread).sum::<f64>() / count).sqrt();
-    if !(rms.is_finite() && rms > 0.0) {
-        return Err(Error::Shape(format!(
-            "the surface's points lie within {rms:e} of one point (or are not finite): no \
-             closed surface"
-        )));
-    }
-    Ok(2f64.powi(rms.log2().round() as i32))
-}
-
-/// The 6x6 added mass about the coordinates' origin, adaptive in the resolution: the finer of
-/// the first two successive resolutions that agree to `tol`, symmetrised.
-pub fn added_mass(surface: &dyn Parametric, rho: f64, tol: f64, max: usize) -> Result<(M6, Info)> {
-    let len = unit_length(surface)?;
+/// The adaptive driver of the matrix and of its derivatives: `at(n)` at each resolution of the
+/// ladder (with the map's Fourier tail) until the estimate, the larger of `compare(new, old)`
+/// and the tail, is at most `tol`; else [`Error::Solver`] naming the last resolution's outcome.
+pub fn adapt<T>(
+    what: &str,
+    max: usize,
+    tol: f64,
+    mut at: impl FnMut(usize) -> Result<Rung<(T, f64)>>,
+    compare: impl Fn(&T, &T) -> f64,
+) -> Result<(T, Info)> {
     let mut tried = vec![];
-    let mut prev: Option<Vec<f64>> = None;
-    let mut last_err = None;
+    let mut prev: Option<T> = None;
+    let mut last = "no resolution was tried".to_string();
+    let mut folded = false;
     for n in ladder(max) {
-        let f = match form_at(surface, n, len, rho) {
-            Ok(f) => f,
-            // a coarse grid may not resolve the sources' solid angle: try the next one
-            Err(Error::Solver(m)) => {
-                last_err = Some(m);
+        let (f, tail) = match at(n)? {
+            Rung::Done(x) => x,
+            Rung::Unresolved(why) => {
+                (last, folded) = (why, false);
                 prev = None;
                 continue;
             }
-            Err(e) => return Err(e),
+            Rung::Folded(why) => {
+                (last, folded) = (why, true);
+                prev = None;
+                continue;
+            }
         };
+        folded = false;
         if let Some(pf) = &prev {
-            let e = difference(&f, pf, 6);
+            let e = compare(&f, pf).max(tail);
             tried.push((n, e));
+            last = format!(
+                "at resolution N={n} two successive resolutions differ by {:.3e} and the map's \
+                 Fourier tail is {tail:.3e}",
+                compare(&f, pf)
+            );
             if e <= tol {
-                let pow = |i: usize| if i < 3 { len } else { len * len };
-                let m: M6 = std::array::from_fn(|i| {
-                    std::array::from_fn(|j| {
-                        0.5 * (f[i * 6 + j] + f[j * 6 + i]) * len * pow(i) * pow(j)
-                    })
-                });
                 let info = Info {
                     method: "sources",
                     n,
@@ -422,23 +300,73 @@ pub fn added_mass(surface: &dyn Parametric, rho: f64, tol: f64, max: usize) -> R
                     tol,
                     tried,
                 };
-                return Ok((m, info));
+                return Ok((f, info));
             }
         }
         prev = Some(f);
     }
-    let why = match (tried.last(), last_err) {
-        (Some(&(n, e)), _) => {
-            format!("at resolution N={n} two successive resolutions differ by {e:e}")
-        }
-        (None, Some(m)) => m,
-        (None, None) => "no resolution was tried".into(),
+    if folded {
+        return Err(Error::Shape(last));
+    }
+    let cap = crate::limits::MAX_RESOLUTION_3D;
+    let advice = if max < cap {
+        format!("raise max_resolution (at most {cap}) or relax solver_tol")
+    } else {
+        "relax solver_tol: the body is beyond this solver at its largest resolution (too thin, \
+         too sharply curved, or X(u, v) not smooth as a function on the sphere)"
+            .to_string()
     };
     Err(Error::Solver(format!(
-        "the 3-D source solve did not reach solver_tol={tol:e}: {why}; raise max_resolution \
-         (at most {}) or relax solver_tol",
-        crate::limits::MAX_RESOLUTION_3D
+        "{what} did not reach solver_tol={tol:e} by max_resolution={max}: {last}; {advice}"
     )))
+}
+
+/// The 6x6 added mass about the coordinates' origin, adaptive in the resolution ([`adapt`]):
+/// the finer of the accepted pair, symmetrised and scaled back.
+pub fn added_mass(surface: &dyn Parametric, rho: f64, tol: f64, max: usize) -> Result<(M6, Info)> {
+    let len = unit_length(surface)?;
+    let (f, info) = adapt(
+        "the 3-D source solve",
+        max,
+        tol,
+        |n| form_at(surface, n, len, rho),
+        |a, b| difference(a, b, 6),
+    )?;
+    let pow = |i: usize| if i < 3 { len } else { len * len };
+    let m: M6 = std::array::from_fn(|i| {
+        std::array::from_fn(|j| 0.5 * (f[i * 6 + j] + f[j * 6 + i]) * len * pow(i) * pow(j))
+    });
+    Ok((m, info))
+}
+
+/// `(area, volume, centroid, the map's Fourier tail, where it folds)`.
+pub type Moments = (f64, f64, [f64; 3], f64, Option<String>);
+
+/// The area, volume and centroid of a closed surface at resolution `n` by the polar weights
+/// (spectrally accurate for a smooth map), and the map's Fourier tail; refuses a map that
+/// covers the body more than once (checked by sixteen interior points' solid angles) and says
+/// where it folds.
+pub fn moments(surface: &dyn Parametric, n: usize) -> Result<Moments> {
+    let len = unit_length(surface)?;
+    let s = sample(surface, n, len)?;
+    sources(&s, 16, len)?;
+    let mut area = 0.0;
+    let mut volume = 0.0;
+    let mut first = [0.0; 3];
+    for (x, a) in s.x.iter().zip(&s.a) {
+        area += norm(*a);
+        volume += dot(*x, *a) / 3.0;
+        for c in 0..3 {
+            first[c] += 0.5 * x[c] * x[c] * a[c];
+        }
+    }
+    Ok((
+        area * len * len,
+        volume * len.powi(3),
+        first.map(|f| f / volume * len),
+        s.tail,
+        s.fold,
+    ))
 }
 
 #[cfg(test)]

@@ -156,6 +156,59 @@ pub fn interpolate(d: &[[f64; 3]], nu: usize, u: f64, v: f64) -> [[f64; 3]; 3] {
     out
 }
 
+/// The largest 2-D Fourier coefficient of the continued grid `d` (`nu x nu`, `nu = 2N`) with a
+/// wavenumber of at least `N / 2` in either angle, over the largest coefficient: how well the
+/// grid resolves the map (algebraic for a map that is not smooth on the sphere, below rounding
+/// for a trigonometric polynomial of low degree).
+pub fn tail(d: &[[f64; 3]], nu: usize) -> f64 {
+    let h = 2.0 * PI / nu as f64;
+    let (cs, sn): (Vec<f64>, Vec<f64>) = (0..nu)
+        .map(|t| (t as f64 * h).sin_cos())
+        .map(|(s, c)| (c, s))
+        .unzip();
+    // along v for every row, then along u: F[k1][k2] = sum_i sum_j d_ij e^{-i (k1 u_i + k2 v_j)}
+    let mut g = vec![[[0.0; 2]; 3]; nu * nu];
+    for i in 0..nu {
+        for k2 in 0..nu {
+            let mut acc = [[0.0; 2]; 3];
+            for j in 0..nu {
+                let t = (k2 * j) % nu;
+                let p = d[i * nu + j];
+                for c in 0..3 {
+                    acc[c][0] += p[c] * cs[t];
+                    acc[c][1] -= p[c] * sn[t];
+                }
+            }
+            g[i * nu + k2] = acc;
+        }
+    }
+    let (mut big, mut top) = (0.0_f64, 0.0_f64);
+    let n = nu / 2;
+    let wave = |k: usize| if k < n { k } else { nu - k };
+    for k1 in 0..nu {
+        for k2 in 0..nu {
+            let mut acc = [[0.0; 2]; 3];
+            for i in 0..nu {
+                let t = (k1 * i) % nu;
+                let q = g[i * nu + k2];
+                for c in 0..3 {
+                    acc[c][0] += q[c][0] * cs[t] + q[c][1] * sn[t];
+                    acc[c][1] += q[c][1] * cs[t] - q[c][0] * sn[t];
+                }
+            }
+            let m = acc
+                .iter()
+                .map(|z| (z[0] * z[0] + z[1] * z[1]).sqrt())
+                .fold(0.0, f64::max);
+            big = big.max(m);
+            if wave(k1).max(wave(k2)) >= n / 2 {
+                top = top.max(m);
+            }
+        }
+    }
+    top / big.max(f64::MIN_POSITIVE)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import swimrs
-from swimrs import control, gaits
+from swimrs import _clients, control, gaits
 
 SW = swimrs.Swimmer(swimrs.ConformalShape(1))
 
@@ -116,3 +116,26 @@ def test_ctrl_c_stops_a_pooled_run_within_a_second(method: str) -> None:
     assert "interrupted" in out, out + err
     # generous for a noisy CI machine; the measured figure is in the README
     assert took < 5.0, f"{took:.2f} s"
+
+
+def test_a_ctrl_c_inside_a_lock_release_is_still_a_ctrl_c() -> None:
+    """CPython can turn a Ctrl-C that lands inside Condition.wait into "cannot release
+    un-acquired lock" (the KeyboardInterrupt as its context): the wait raises the Ctrl-C."""
+
+    class Racy:
+        def result(self, timeout=None):
+            try:
+                raise KeyboardInterrupt
+            except KeyboardInterrupt:
+                raise RuntimeError("cannot release un-acquired lock") from None
+
+    class Broken:
+        def result(self, timeout=None):
+            raise RuntimeError("something else")
+
+    racy = Racy()
+    # `from None` hides the cause but keeps the context, as CPython's own path does
+    with pytest.raises(KeyboardInterrupt):
+        _clients.result(racy)
+    with pytest.raises(RuntimeError, match="something else"):
+        _clients.result(Broken())

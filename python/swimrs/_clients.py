@@ -121,6 +121,12 @@ def result(fut: Any) -> Any:
             return fut.result(timeout=POLL)
         except TimeoutError:
             continue
+        except RuntimeError as e:
+            # CPython: a Ctrl-C landing inside Condition.wait's lock release surfaces as
+            # "cannot release un-acquired lock" with the KeyboardInterrupt as its context
+            if isinstance(e.__context__, KeyboardInterrupt):
+                raise KeyboardInterrupt from e
+            raise
         except Exception as e:
             # dask raises its own TimeoutError (a subclass on recent versions, not on old ones)
             if type(e).__name__ == "TimeoutError":

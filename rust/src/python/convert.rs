@@ -87,3 +87,14 @@ pub fn real_rows<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     array(py, (rows.len(), n), rows.concat())
 }
+
+/// `v` as a count in `[lo, hi]`, else an [`Error::Input`] naming `what` and the range.
+pub fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
+    if (lo..=hi).contains(&v) {
+        Ok(v as usize)
+    } else {
+        Err(Error::Input(format!(
+            "{what}={v} must be between {lo} and {hi}"
+        )))
+    }
+}

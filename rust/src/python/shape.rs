@@ -1,6 +1,6 @@
 //! `_core.Shape`: one class for the three shape families.
 
-use super::convert::{complex_array, points, vec1};
+use super::convert::{complex_array, count, points, vec1};
 use crate::api::error::{Error, Result};
 use crate::api::limits::MAX_SAMPLES;
 use crate::api::shape::Mode;
@@ -30,16 +30,6 @@ pub fn make_curve(
                 .collect::<Result<Vec<usize>>>()?;
             Curve::with_corners(pts, &idx, recentre)
         }
-    }
-}
-
-fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
-    if (lo..=hi).contains(&v) {
-        Ok(v as usize)
-    } else {
-        Err(Error::Input(format!(
-            "{what}={v} must be between {lo} and {hi}"
-        )))
     }
 }
 

@@ -1,6 +1,6 @@
 //! `_core.spatial_*`: three dimensions (ellipsoids, near-spherical bodies, Kirchhoff).
 
-use super::convert::{array, shape_rows};
+use super::convert::{array, count, shape_rows};
 use super::runner::{detach, run_rows};
 use crate::api::error::{require_finite, Error, Result};
 use crate::api::spatial as sp;
@@ -65,15 +65,13 @@ pub fn spatial_lamb(ratio: f64) -> PyResult<(f64, f64, f64)> {
 }
 
 fn degree(max_degree: i64) -> Result<usize> {
-    let hi = crate::api::limits::MAX_DEGREE_3D as i64;
-    let lo = crate::api::limits::MIN_DEGREE_3D as i64;
-    if (lo..=hi).contains(&max_degree) {
-        Ok(max_degree as usize)
-    } else {
-        Err(Error::Input(format!(
-            "max_degree={max_degree} must be in [{lo}, {hi}]"
-        )))
-    }
+    use crate::api::limits::{MAX_DEGREE_3D, MIN_DEGREE_3D};
+    count(
+        "max_degree",
+        max_degree,
+        MIN_DEGREE_3D as i64,
+        MAX_DEGREE_3D as i64,
+    )
 }
 
 /// The 6x6 fluid added mass of the near-spherical body `r = 1 + eps sum s_j Y_j` about its

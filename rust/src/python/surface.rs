@@ -1,6 +1,6 @@
 //! `_core.spatial_sources_*`: the general 3-D solver outside a closed surface `X(u, v)`.
 
-use super::convert::array;
+use super::convert::{array, count};
 use super::errors::InputError;
 use super::runner::{detach, keep};
 use super::spatial::{density, info_dict};
@@ -45,14 +45,12 @@ impl sp::Parametric for PySurface {
 }
 
 fn resolution(max_resolution: i64) -> Result<usize> {
-    let (lo, hi) = (MIN_RESOLUTION_3D as i64, MAX_RESOLUTION_3D as i64);
-    if (lo..=hi).contains(&max_resolution) {
-        Ok(max_resolution as usize)
-    } else {
-        Err(Error::Input(format!(
-            "max_resolution={max_resolution} must be in [{lo}, {hi}]"
-        )))
-    }
+    count(
+        "max_resolution",
+        max_resolution,
+        MIN_RESOLUTION_3D as i64,
+        MAX_RESOLUTION_3D as i64,
+    )
 }
 
 /// The 6x6 added mass about the coordinates' origin by the source solve, and its report:

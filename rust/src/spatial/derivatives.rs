@@ -9,11 +9,12 @@
 //! the curvature `F_ij = d_i A_j - d_j A_i - [A_i, A_j]` with the se(3) bracket
 //! `[(V1, W1), (V2, W2)] = (W1 x V2 - W2 x V1, W1 x W2)` \[ZC, § 4\].
 
+use super::rigid::dot;
 use super::rigid::{cross, M6};
 use super::sensitivity::{adaptive_jacobian, Data, NodeTangent, Varying};
 use super::star::Node;
 use super::surface::Spherical;
-use super::swimmer::{dot, shape_data, Family, Locked, SpatialModel};
+use super::swimmer::{shape_data, Family, Locked, SpatialModel};
 use crate::error::Result;
 
 /// The locked data at one shape and their derivatives.

@@ -2,7 +2,7 @@
 //! angle), sampled on the double Fourier sphere ([`super::spectral`]): nodes, outward area
 //! vectors, curvature, moments, and the checks that the map is one smooth cover of a surface.
 
-use super::rigid::cross;
+use super::rigid::{cross, dot, norm};
 use super::spectral;
 use super::star::Star;
 use crate::error::{Error, Result};
@@ -81,14 +81,6 @@ pub struct Sampled {
     pub fold: Option<String>,
     /// The resolution.
     pub n: usize,
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 /// The grid's parameters `(u, v)` at resolution `n`: `2n x (n + 1)`, `v` fastest.

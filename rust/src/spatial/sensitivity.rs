@@ -17,7 +17,7 @@
 //! between two successive degrees to the tolerance (each relative to its own largest entry).
 
 use super::harmonics::real_harmonics;
-use super::rigid::{cross, M6};
+use super::rigid::{cross, dot, norm, M6};
 use super::star::{difference, grid, ladder, rings_for, Info, Node, Scaled, Star};
 use crate::error::{Error, Result};
 use crate::memory;
@@ -210,14 +210,6 @@ fn contract(rho: f64, phi: &Mat<f64>, g: &Mat<f64>) -> Vec<f64> {
     let m = phi.transpose() * g;
     let k = phi.ncols();
     (0..k * k).map(|x| -rho * m[(x / k, x % k)]).collect()
-}
-
-fn norm(v: [f64; 3]) -> f64 {
-    dot(v, v).sqrt()
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// `(a + a^T) / 2` of a `k x k` form.

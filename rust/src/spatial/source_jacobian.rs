@@ -16,7 +16,7 @@
 //! [`super::sensitivity`]. The form `K_ij = -rho_f sum_k phi_i(x_k) G_j(k)`
 //! (`G = (a, x x a)`) moves by `dphi = sum_s dq_s / rho - q_s (t . dx) / rho^3` and `dG`.
 
-use super::rigid::{cross, M6};
+use super::rigid::{cross, dot, M6};
 use super::sources::{adapt, fit, grid_parameters, sample, unit_length, Parametric, Rung};
 use super::spectral;
 use super::star::{difference, Info};
@@ -99,10 +99,6 @@ impl SurfaceFamily for VaryingStarMap<'_> {
 
 /// A form and its derivative along each parameter, `6 x 6` row-major each.
 pub type Jacobian = (Vec<f64>, Vec<Vec<f64>>);
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
 
 /// `sum_k phi_ki G_kj`, `6 x 6` row-major, times `-rho`.
 fn contract(rho: f64, phi: &Mat<f64>, g: &Mat<f64>) -> Vec<f64> {

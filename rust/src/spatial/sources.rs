@@ -19,7 +19,7 @@
 //!   is at most `tol`, else [`Error::Solver`]; the body is scaled to size about 1 by a power of
 //!   two and the blocks are scaled back exactly, as in [`super::star`].
 
-use super::rigid::{cross, M6};
+use super::rigid::{cross, dot, norm, M6};
 pub use super::sampled::{
     grid_parameters, sample, unit_length, EllipsoidMap, Parametric, Sampled, StarMap,
 };
@@ -29,14 +29,6 @@ use crate::error::{Error, Result};
 use crate::memory;
 use faer::prelude::SolveLstsq;
 use std::f64::consts::PI;
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
 
 /// The `m` Fibonacci points of the parameter sphere `(u, v)`.
 pub fn fibonacci(m: usize) -> Vec<(f64, f64)> {

@@ -156,47 +156,48 @@ pub fn interpolate(d: &[[f64; 3]], nu: usize, u: f64, v: f64) -> [[f64; 3]; 3] {
     out
 }
 
+/// One direction of the 2-D DFT of `nu x nu` complex triples (`[re, im]` per component):
+/// `out[a][k] = sum_j x[a][j] e^{-i k t_j}` along the second index (`along_u = false`) or
+/// the same along the first.
+fn dft(x: &[[[f64; 2]; 3]], nu: usize, along_u: bool) -> Vec<[[f64; 2]; 3]> {
+    let (sn, cs): (Vec<f64>, Vec<f64>) = (0..nu)
+        .map(|t| (2.0 * PI * t as f64 / nu as f64).sin_cos())
+        .unzip();
+    let mut out = vec![[[0.0; 2]; 3]; nu * nu];
+    for a in 0..nu {
+        for k in 0..nu {
+            let mut acc = [[0.0; 2]; 3];
+            for j in 0..nu {
+                let t = (k * j) % nu;
+                let z = if along_u {
+                    x[j * nu + a]
+                } else {
+                    x[a * nu + j]
+                };
+                for c in 0..3 {
+                    acc[c][0] += z[c][0] * cs[t] + z[c][1] * sn[t];
+                    acc[c][1] += z[c][1] * cs[t] - z[c][0] * sn[t];
+                }
+            }
+            out[if along_u { k * nu + a } else { a * nu + k }] = acc;
+        }
+    }
+    out
+}
+
 /// The largest 2-D Fourier coefficient of the continued grid `d` (`nu x nu`, `nu = 2N`) with a
 /// wavenumber of at least `N / 2` in either angle, over the largest coefficient: how well the
 /// grid resolves the map (algebraic for a map that is not smooth on the sphere, below rounding
 /// for a trigonometric polynomial of low degree).
 pub fn tail(d: &[[f64; 3]], nu: usize) -> f64 {
-    let h = 2.0 * PI / nu as f64;
-    let (cs, sn): (Vec<f64>, Vec<f64>) = (0..nu)
-        .map(|t| (t as f64 * h).sin_cos())
-        .map(|(s, c)| (c, s))
-        .unzip();
-    // along v for every row, then along u: F[k1][k2] = sum_i sum_j d_ij e^{-i (k1 u_i + k2 v_j)}
-    let mut g = vec![[[0.0; 2]; 3]; nu * nu];
-    for i in 0..nu {
-        for k2 in 0..nu {
-            let mut acc = [[0.0; 2]; 3];
-            for j in 0..nu {
-                let t = (k2 * j) % nu;
-                let p = d[i * nu + j];
-                for c in 0..3 {
-                    acc[c][0] += p[c] * cs[t];
-                    acc[c][1] -= p[c] * sn[t];
-                }
-            }
-            g[i * nu + k2] = acc;
-        }
-    }
-    let (mut big, mut top) = (0.0_f64, 0.0_f64);
+    let complex: Vec<[[f64; 2]; 3]> = d.iter().map(|p| p.map(|c| [c, 0.0])).collect();
+    let f = dft(&dft(&complex, nu, false), nu, true);
     let n = nu / 2;
     let wave = |k: usize| if k < n { k } else { nu - k };
+    let (mut big, mut top) = (0.0_f64, 0.0_f64);
     for k1 in 0..nu {
         for k2 in 0..nu {
-            let mut acc = [[0.0; 2]; 3];
-            for i in 0..nu {
-                let t = (k1 * i) % nu;
-                let q = g[i * nu + k2];
-                for c in 0..3 {
-                    acc[c][0] += q[c][0] * cs[t] + q[c][1] * sn[t];
-                    acc[c][1] += q[c][1] * cs[t] - q[c][0] * sn[t];
-                }
-            }
-            let m = acc
+            let m = f[k1 * nu + k2]
                 .iter()
                 .map(|z| (z[0] * z[0] + z[1] * z[1]).sqrt())
                 .fold(0.0, f64::max);
@@ -238,5 +239,15 @@ mod tests {
         };
         assert!((q(1.0) - 2.0).abs() < 1e-14);
         assert!((q(3.0) - 2.0 / 3.0).abs() < 1e-14);
+        // the unit sphere's map is of degree 1: no tail; a mode of degree N/2 is all tail
+        let grid = |f: &dyn Fn(f64, f64) -> [f64; 3]| -> Vec<[f64; 3]> {
+            (0..nu * nu)
+                .map(|k| f((k / nu) as f64 * h, (k % nu) as f64 * h))
+                .collect()
+        };
+        let ball = grid(&|u, v| [v.sin() * u.cos(), v.sin() * u.sin(), v.cos()]);
+        assert!(tail(&ball, nu) < 1e-14);
+        let high = grid(&|u, v| [(4.0 * v).cos() + u.cos(), 0.0, 0.0]);
+        assert!((tail(&high, nu) - 1.0).abs() < 1e-12);
     }
 }

@@ -19,7 +19,7 @@
 
 use super::ellipsoid;
 use super::gauss::{integrate, Options, Report};
-use super::rigid::{rate_with, spd_inverse, M6};
+use super::rigid::{dot, rate_with, spd_inverse, M6};
 use super::sensitivity::Varying;
 use super::star::{adaptive_form, Info, Node};
 use super::surface::Spherical;
@@ -162,11 +162,6 @@ pub(super) fn shape_data<'a>(
             out[6 + j] = dr * en - dot(*d, node.n);
         }
     }
-}
-
-/// `a . b`.
-pub(super) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Most samples per period of a stroke's tabulation.

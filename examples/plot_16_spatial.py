@@ -45,9 +45,9 @@ ax.set_title("near-spherical added mass, modes to $l = 3$")
 # Any smooth closed surface: the second solver
 # --------------------------------------------
 # ``SurfaceShape`` takes a vectorised callable ``X(u, v)`` (azimuth ``u``, polar angle ``v``):
-# here a bent body that is not star-shaped about its centroid's axis. ``added_mass`` solves the
-# exterior problem by fundamental solutions on the double Fourier sphere, raising the
-# resolution until two successive ones agree; the bend couples translation and rotation.
+# here a bent, kidney-shaped body. ``added_mass`` solves the exterior problem by fundamental
+# solutions on the double Fourier sphere, raising the resolution until two successive ones
+# agree; the bend couples translation and rotation.
 
 
 def banana(u, v):

@@ -88,8 +88,8 @@ pub fn real_rows<'py>(
     array(py, (rows.len(), n), rows.concat())
 }
 
-/// `v` as a count in `[lo, hi]`, else an [`Error::Input`] naming `what` and the range.
-pub fn count(what: &str, v: i64, lo: i64, hi: i64) -> Result<usize> {
+/// `v` as a count in `[lo, hi]`, else an input error naming `what` and the range.
+pub fn count(what: &str, v: i64, lo: i64, hi: i64) -> crate::api::error::Result<usize> {
     if (lo..=hi).contains(&v) {
         Ok(v as usize)
     } else {

@@ -1,6 +1,6 @@
 """Benchmark (optional): the 3-D added mass against Capytaine's constant-panel BEM.
 
-Run:  python benches/bench_capytaine.py [--panels 10,20,40]
+Run:  python benches/bench_capytaine.py [--panels 10,20,40] [--mesh]
 
 Needs ``capytaine`` (an optional extra, not installed by the package or by CI); without it the
 script says so and exits 0. Capytaine solves the radiation problem with constant sources on
@@ -12,6 +12,11 @@ pole caps triangles).
 Prints a Markdown table: per body and mesh, the panels, Capytaine's time and its error
 (max-norm over the largest entry) against the swimrs solve at ``solver_tol = 1e-12`` (whose
 own error estimate is printed), and swimrs's time to 1e-10.
+
+With ``--mesh``: the panel solve of ``spatial.MeshShape`` (the polyhedron is the body) against
+Capytaine on the same polyhedron, its faces cut into four zero, one and two times (the same
+flat faces, smaller panels): Capytaine's values converge to the polyhedron's added mass, which
+swimrs extrapolates. Two independent panel codes on one body.
 """
 
 from __future__ import annotations
@@ -76,6 +81,66 @@ def capytaine_added_mass(m) -> np.ndarray:
     return out
 
 
+def _midpoint(v: list, index: dict, a: int, b: int) -> int:
+    p = tuple((np.array(v[a]) + np.array(v[b])) / 2)
+    if p not in index:
+        index[p] = len(v)
+        v.append(p)
+    return index[p]
+
+
+def refined(vertices: np.ndarray, faces: np.ndarray, times: int):
+    """The faces cut into four by their edges' midpoints ``times`` times (flat, so the same
+    polyhedron), as a Capytaine mesh of triangles (the fourth vertex repeated)."""
+    v, f = [tuple(p) for p in vertices], [tuple(t) for t in faces]
+    for _ in range(times):
+        index = {p: i for i, p in enumerate(v)}
+        nf = []
+        for a, b, c in f:
+            ab, bc, ca = (_midpoint(v, index, x, y) for x, y in ((a, b), (b, c), (c, a)))
+            nf += [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)]
+        f = nf
+    quads = np.array([(a, b, c, c) for a, b, c in f])
+    return cpt.Mesh(vertices=np.array(v), faces=quads)
+
+
+def main_mesh() -> None:
+    if cpt is None:
+        print("capytaine is not installed (pip install capytaine): nothing to compare")
+        return
+    cpt.set_logging("ERROR")
+    bodies = [
+        spatial.MeshShape.box((1.0, 1.0, 1.0)),
+        spatial.MeshShape.ellipsoid((1.0, 1.0, 1.0), 1),
+        spatial.MeshShape.ellipsoid((1.5, 1.2, 1.0), 2),
+    ]
+    print("| polyhedron | swimrs (estimate, time) | Capytaine panels | time | difference |")
+    print("|---|---|---|---|---|")
+    for body in bodies:
+        t0 = time.perf_counter()
+        ref, info = spatial.added_mass(body, return_info=True)
+        t_rs = time.perf_counter() - t0
+        levels = []
+        for k in range(3):
+            m = refined(body.vertices, body.faces, k)
+            t0 = time.perf_counter()
+            am = capytaine_added_mass(m)
+            levels.append(am)
+            t_c = time.perf_counter() - t0
+            err = np.abs(am - ref).max() / np.abs(ref).max()
+            print(
+                f"| {body.name}, {body.n_faces} faces | {info['estimate']:.1e} on "
+                f"{info['n']} panels, {t_rs:.2f} s | {m.nb_faces} | {t_c:.2f} s | {err:.1e} |"
+            )
+        # Capytaine's own three levels extrapolated as swimrs does (observed order)
+        a, b, c = levels
+        p = np.log2(np.linalg.norm(b - a) / np.linalg.norm(c - b))
+        ext = c + (c - b) / (2**p - 1)
+        err = np.abs(ext - ref).max() / np.abs(ref).max()
+        print(f"| {body.name} | | Capytaine extrapolated (order {p:.2f}) | | {err:.1e} |")
+        sys.stdout.flush()
+
+
 def main(panels: list[int]) -> None:
     if cpt is None:
         print("capytaine is not installed (pip install capytaine): nothing to compare")
@@ -114,4 +179,9 @@ def main(panels: list[int]) -> None:
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--panels", default="10,20,40")
-    main([int(x) for x in ap.parse_args().panels.split(",")])
+    ap.add_argument("--mesh", action="store_true", help="MeshShape against Capytaine")
+    args = ap.parse_args()
+    if args.mesh:
+        main_mesh()
+    else:
+        main([int(x) for x in args.panels.split(",")])

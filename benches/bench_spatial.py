@@ -1,7 +1,7 @@
 """Benchmark: three dimensions — the added mass of a near-spherical body and one 3-D stroke,
 swimrs against the NumPy/SciPy code a user would otherwise write.
 
-Run:  python benches/bench_spatial.py [--shapes 5] [--stroke] [--derivatives] [--sources]
+Run:  python benches/bench_spatial.py [--shapes 5] [--stroke] [--derivatives] [--sources] [--mesh]
 
 Prints Markdown tables measured in this one run:
 
@@ -21,6 +21,11 @@ Prints Markdown tables measured in this one run:
   near-spherical body as a callable) to ``solver_tol = 1e-10`` against
   ``spatial_baseline.sources_added_mass`` (FFT derivatives, ``numpy.linalg.lstsq``) at the
   resolution swimrs accepted; errors against Lamb and against the star solve are printed.
+
+- with ``--mesh``: the panel solve on a mesh (``spatial.MeshShape``: the unit cube's 12 faces
+  and a 320-face geodesic ellipsoid) at its default ``max_panels``, against
+  ``spatial_baseline.mesh_added_mass``, the same levels and extrapolation written in NumPy
+  (vectorised exact kernels, ``numpy.linalg.solve``); the difference is printed.
 
 Capytaine (constant panels, a few per cent on the sphere) is the optional comparison of
 ``benches/bench_capytaine.py``, not part of this run.
@@ -206,6 +211,27 @@ def bench_sources() -> None:
         )
 
 
+def bench_mesh() -> None:
+    """The panel solve on two meshes against the same computation in NumPy."""
+    print()
+    print("| panel solve on a mesh, default max_panels | swimrs | NumPy baseline | ratio |")
+    print("|---|---|---|---|")
+    for mesh in (spatial.MeshShape.box(), spatial.MeshShape.ellipsoid((1.5, 1.2, 1.0), 2)):
+        t0 = time.perf_counter()
+        m, info = spatial.added_mass(mesh, return_info=True)
+        t_rs = time.perf_counter() - t0
+        levels = len(info["tried"]) + 1
+        t0 = time.perf_counter()
+        ref = sb.mesh_added_mass(mesh.triangles(), levels)
+        t_np = time.perf_counter() - t0
+        diff = np.abs(m - ref).max() / np.abs(ref).max()
+        print(
+            f"| {mesh.name}, {mesh.n_faces} faces: {levels} levels to {info['n']} panels, order "
+            f"{info['order']:.2f}, estimate {info['estimate']:.1e}, difference {diff:.1e} | "
+            f"{t_rs:.2f} s | {t_np:.2f} s | {t_np / t_rs:.1f}x |"
+        )
+
+
 ELL = spatial.EllipsoidShape()
 
 if __name__ == "__main__":
@@ -214,6 +240,7 @@ if __name__ == "__main__":
     ap.add_argument("--stroke", action="store_true")
     ap.add_argument("--derivatives", action="store_true")
     ap.add_argument("--sources", action="store_true")
+    ap.add_argument("--mesh", action="store_true")
     args = ap.parse_args()
     bench_added_mass(args.shapes)
     if args.stroke:
@@ -222,3 +249,5 @@ if __name__ == "__main__":
         bench_derivatives()
     if args.sources:
         bench_sources()
+    if args.mesh:
+        bench_mesh()

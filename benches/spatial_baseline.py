@@ -213,3 +213,96 @@ def sources_added_mass(points, n: int, rho: float = 1.0) -> np.ndarray:
     phi = (1 / dist) @ q
     m = -rho * (phi * da[:, None]).T @ g
     return 0.5 * (m + m.T)
+
+
+def _panel_kernels(x: np.ndarray, tri: np.ndarray):
+    """Solid angles and single-layer integrals of the flat triangles ``tri`` (N, 3, 3) seen
+    from the points ``x`` (k, 3): two (k, N) arrays (van Oosterom–Strackee; Wilton et al.)."""
+    a, b, c = (tri[None, :, i, :] - x[:, None, :] for i in range(3))
+    la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
+    num = np.einsum("kni,kni->kn", a, np.cross(b, c))
+    den = la * lb * lc + (a * b).sum(-1) * lc + (a * c).sum(-1) * lb + (b * c).sum(-1) * la
+    omega = np.where(np.abs(num) <= 1e-14 * la * lb * lc, 0.0, -2 * np.arctan2(num, den))
+    e = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    n = e / np.linalg.norm(e, axis=-1, keepdims=True)
+    h = np.einsum("kni,ni->kn", x[:, None, :] - tri[None, :, 0, :], n)
+    ah = np.abs(h)
+    single = np.zeros_like(h)
+    for k in range(3):
+        p, q = tri[:, k], tri[:, (k + 1) % 3]
+        t = (q - p) / np.linalg.norm(q - p, axis=-1, keepdims=True)
+        u = np.cross(t, n)
+        px, qx = p[None] - x[:, None], q[None] - x[:, None]
+        pp = np.einsum("kni,ni->kn", px, u)
+        sm, sp = np.einsum("kni,ni->kn", px, t), np.einsum("kni,ni->kn", qx, t)
+        rm, rp = np.linalg.norm(px, axis=-1), np.linalg.norm(qx, axis=-1)
+        r02 = pp * pp + h * h
+        with np.errstate(divide="ignore", invalid="ignore"):
+            log = np.where(
+                sp + sm >= 0, np.log((rp + sp) / (rm + sm)), np.log((rm - sm) / (rp - sp))
+            )
+            at = np.arctan(pp * sp / (r02 + ah * rp)) - np.arctan(pp * sm / (r02 + ah * rm))
+        live = np.abs(pp) > 1e-14 * np.linalg.norm(q - p, axis=-1)[None]
+        single += np.where(live, pp * log - ah * at, 0.0)
+    return omega, single
+
+
+def panel_form(tri: np.ndarray, rho: float = 1.0, chunk: int = 256) -> np.ndarray:
+    """The constant-panel collocation form of ``swimrs``'s panel solve on the triangles
+    ``tri`` (N, 3, 3): ``(I/2 - D) phi = -S g``, ``M = -rho sum phi g A``, in NumPy."""
+    n = len(tri)
+    c = tri.mean(axis=1)
+    e = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    area = 0.5 * np.linalg.norm(e, axis=-1)
+    nn = e / (2 * area[:, None])
+    g = np.hstack([nn, np.cross(c, nn)])
+    k = np.empty((n, n))
+    rhs = np.empty((n, 6))
+    for i0 in range(0, n, chunk):
+        omega, single = _panel_kernels(c[i0 : i0 + chunk], tri)
+        rows = np.arange(i0, min(i0 + chunk, n))
+        omega[rows - i0, rows] = 0.0
+        k[i0 : i0 + chunk] = -omega / (4 * np.pi)
+        rhs[i0 : i0 + chunk] = -(single / (4 * np.pi)) @ g
+    k[np.arange(n), np.arange(n)] += 0.5
+    phi = np.linalg.solve(k, rhs)
+    return -rho * phi.T @ (g * area[:, None])
+
+
+def refine(tri: np.ndarray) -> np.ndarray:
+    """Each triangle cut into four by its edges' midpoints."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+    return np.concatenate(
+        [np.stack(t, axis=1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))]
+    )
+
+
+def mesh_added_mass(tri: np.ndarray, levels: int, rho: float = 1.0) -> np.ndarray:
+    """The panel forms on ``levels`` refinements and Richardson's extrapolant of the last
+    three with the observed order (in the Frobenius norm about the centroid, lengths in units
+    of ``sqrt(area / 4 pi)``, as swimrs measures it)."""
+    e = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    length = np.sqrt(0.5 * np.linalg.norm(e, axis=-1).sum() / (4 * np.pi))
+    v6 = np.einsum("ni,ni->n", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6
+    centroid = (v6[:, None] * tri.sum(axis=1) / 4).sum(0) / v6.sum() / length
+    t = tri / length
+    forms = []
+    for _ in range(levels):
+        forms.append(panel_form(t, 1.0))
+        t = refine(t)
+    cx = np.array(
+        [
+            [0, -centroid[2], centroid[1]],
+            [centroid[2], 0, -centroid[0]],
+            [-centroid[1], centroid[0], 0],
+        ]
+    )
+    y = np.eye(6)
+    y[:3, 3:] = cx
+    a, b, c = forms[-3:]
+    p = np.log2(np.linalg.norm(y.T @ (b - a) @ y) / np.linalg.norm(y.T @ (c - b) @ y))
+    m = c + (c - b) / (2**p - 1)
+    scale = np.array([length] * 3 + [length**2] * 3)
+    m = rho * length * np.outer(scale, scale) * m
+    return (m + m.T) / 2

@@ -5,7 +5,7 @@ Three dimensions: Kirchhoff's tumbling spheroid and a near-spherical swimmer
 ``swimrs.spatial`` carries the planar machinery to a body in a 3-D ideal fluid: Lamb's added
 masses of ellipsoids (exact, through Carlson's ``R_D``), the exterior solve outside
 near-spherical bodies ``r = 1 + eps sum s_j Y_lm`` with its error estimate, a second solver
-for any smooth closed surface, Kirchhoff's
+for any smooth closed surface, flat panels on a triangulated mesh, Kirchhoff's
 equations on SE(3), and swimming by shape changes with the local connection.
 """
 
@@ -78,6 +78,48 @@ ax2.legend()
 ax2.set_xlabel("resolution $N$ ($2N(N-1)$ nodes, $N^2/4$ sources)")
 ax2.set_ylabel("difference from the previous $N$")
 ax2.set_title("the source solve converges geometrically")
+
+# %%
+# A triangulated mesh: the polyhedron is the body
+# -----------------------------------------------
+# ``MeshShape`` takes vertices and faces (or ``MeshShape.read("body.stl")``, through meshio).
+# The panel solve refines the panels within the flat faces and extrapolates, with its estimate.
+# Geodesic meshes of the bent body above approach the smooth body's added mass at second order
+# in the edge length: the polyhedron's error, not the solver's (its estimates are the crosses).
+
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+
+faces, errors, estimates = [], [], []
+for level in (0, 1, 2):
+    mesh = spatial.MeshShape.from_surface(body, level)
+    mm, mi = spatial.added_mass(mesh, max_panels=max(1280, 16 * mesh.n_faces), return_info=True)
+    faces.append(mesh.n_faces)
+    errors.append(np.abs(mm - m).max() / np.abs(m).max())
+    estimates.append(mi["estimate"])
+    print(
+        f"{mesh.n_faces} faces: {mi['n']} panels, order {mi['order']:.2f}, "
+        f"estimate {mi['estimate']:.1e}, difference from the smooth body {errors[-1]:.1e}"
+    )
+fig = plt.figure(figsize=(8, 3.6), constrained_layout=True)
+ax = fig.add_subplot(1, 2, 1, projection="3d")
+tri = mesh.triangles()
+ax.add_collection3d(Poly3DCollection(tri, facecolor="tab:orange", edgecolor="k", lw=0.2))
+lo, hi = tri.reshape(-1, 3).min(0), tri.reshape(-1, 3).max(0)
+ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]))
+ax.set_box_aspect(hi - lo)
+ax.view_init(elev=8, azim=-90)
+ax.set_yticks([])
+ax.set_title(f"its geodesic mesh, {mesh.n_faces} faces")
+ax2 = fig.add_subplot(1, 2, 2)
+ax2.loglog(faces, errors, "o-", label="mesh vs smooth body")
+ax2.loglog(faces, estimates, "x", color="grey", ms=8, label="the panel solve's estimate")
+ax2.loglog(faces, errors[0] * (np.array(faces) / faces[0]) ** -1.0, "k:", label="second order")
+ax2.set_xticks(faces, [str(f) for f in faces])
+ax2.minorticks_off()
+ax2.set_xlabel("faces of the mesh")
+ax2.set_ylabel("relative difference")
+ax2.legend()
+ax2.set_title("the polyhedron converges to the surface")
 
 # %%
 # Swimming along the axis

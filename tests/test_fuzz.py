@@ -1255,6 +1255,40 @@ add(
         weight=0.3,
     ),
 )
+OCTA = spatial.MeshShape.ellipsoid((1.0, 0.8, 0.6), 0)
+add(
+    Target(
+        "spatial.MeshShape",
+        spatial.MeshShape,
+        {"vertices": st.just(OCTA.vertices), "faces": st.just(OCTA.faces)},
+    ),
+    Target(
+        "spatial.MeshShape.ellipsoid",
+        spatial.MeshShape.ellipsoid,
+        {"axes": axes3, "level": st.integers(0, 2)},
+    ),
+    Target("spatial.MeshShape.box", spatial.MeshShape.box, {"sides": axes3}),
+    Target(
+        "spatial.MeshShape.from_surface",
+        spatial.MeshShape.from_surface,
+        {"surface": st.just(EGG), "level": st.integers(0, 2)},
+    ),
+    Target("spatial.MeshShape.read", spatial.MeshShape.read, {"path": st.just("/nonexistent.stl")}),
+    Target("spatial.MeshShape.write", OCTA.write, {"path": st.just("/nonexistent/dir/o.stl")}),
+    Target("spatial.MeshShape.triangles", OCTA.triangles, {}),
+    Target("spatial.MeshShape.moments", OCTA.moments, {}),
+    Target("spatial.MeshShape.surface", OCTA.surface, {}),
+    Target(
+        "spatial.added_mass[mesh]",
+        spatial.added_mass,
+        {
+            "shape": st.just(OCTA),
+            "solver_tol": st.floats(1e-3, 0.9),
+            "max_panels": st.integers(320, 1280),
+        },
+        weight=0.3,
+    ),
+)
 add(
     Target("spatial.EllipsoidShape.validate", ELL.validate, {"s": axes3}, weight=2),
     Target("spatial.EllipsoidShape.surface", ELL.surface, {"s": axes3, "n": st.integers(4, 12)}),

@@ -40,6 +40,8 @@ __all__ = [
     "stroke_sensitivity",
     "spatial_ellipsoid",
     "spatial_ellipsoid_star",
+    "spatial_mesh_added_mass",
+    "spatial_mesh_check",
     "spatial_sources_added_mass",
     "spatial_sources_jacobian",
     "spatial_surface_moments",
@@ -399,6 +401,16 @@ def spatial_sources_jacobian(
     solver_tol: float,
     max_resolution: int,
 ) -> tuple[_F, _F, dict[str, Any]]: ...
+def spatial_mesh_check(
+    vertices: NDArray[np.float64], faces: NDArray[np.int64]
+) -> tuple[list[tuple[int, int, int]], bool, tuple[float, float, tuple[float, float, float]]]: ...
+def spatial_mesh_added_mass(
+    vertices: NDArray[np.float64],
+    faces: NDArray[np.int64],
+    fluid_density: float,
+    solver_tol: float,
+    max_panels: int,
+) -> tuple[_F, dict[str, Any]]: ...
 def spatial_surface_moments(
     surface: Callable[[_F, _F], _F], n: int
 ) -> tuple[float, float, list[float], float, str | None]: ...

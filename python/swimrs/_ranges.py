@@ -166,6 +166,12 @@ RANGES: dict[str, Range] = {
         int(_L["max_resolution_3d"]),
         "largest resolution N of the 3-D source solve (2N x (N + 1) nodes, N^2/4 sources)",
     ),
+    "max_panels": _i(
+        int(_L["min_panels"]),
+        int(_L["max_panels"]),
+        "most panels of the 3-D panel solve on a mesh (a dense N x N system)",
+    ),
+    "level.mesh": _i(0, 5, "times a geodesic mesh's faces are cut into four"),
     "l.spatial": _i(0, int(_L["max_mode_degree_3d"]), "degree l of a spherical-harmonic mode"),
     "n_modes.spatial": _i(1, int(_L["max_modes_3d"]), "modes of a near-spherical family"),
     "depth.spatial": _i(1, 2, "bracket depth of the 3-D swimmer (exact first derivatives)"),

@@ -132,6 +132,8 @@ pub mod spatial {
         body_mass as ellipsoid_body_mass, check_axes, lamb_coefficients,
     };
     pub use crate::spatial::gauss::{integrate, Options, Report};
+    pub use crate::spatial::mesh::{Mesh, MeshMoments};
+    pub use crate::spatial::panel_solve::{added_mass as mesh_added_mass, PanelInfo};
     pub use crate::spatial::rigid::{invariants, Kirchhoff, M6};
     pub use crate::spatial::sensitivity::{added_mass_jacobian, Varying};
     pub use crate::spatial::source_jacobian::{

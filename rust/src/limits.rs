@@ -38,6 +38,12 @@ pub const MIN_RESOLUTION_3D: usize = 24;
 pub const MAX_RESOLUTION_3D: usize = 128;
 /// Default cap of the 3-D source solve's adaptive resolution.
 pub const DEFAULT_RESOLUTION_3D: usize = 80;
+/// The smallest `max_panels` of the 3-D panel solve: a mesh of 4 faces refined twice.
+pub const MIN_PANELS: usize = 64;
+/// Largest panel count of the 3-D panel solve (a dense `N x N` system: 2 GiB at the cap).
+pub const MAX_PANELS: usize = 16384;
+/// Default cap of the 3-D panel solve's refinement.
+pub const DEFAULT_PANELS: usize = 8192;
 /// Most spherical-harmonic modes of a near-spherical 3-D family, and their largest degree.
 pub const MAX_MODES_3D: usize = 64;
 /// Largest degree `l` of a near-spherical mode.

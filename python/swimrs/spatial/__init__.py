@@ -6,10 +6,12 @@ the planar API:
 - shapes: :class:`EllipsoidShape` (semi-axes as the shape parameters; Lamb's added masses
   through Carlson's ``R_D``, exact) and :class:`SphericalShape` (``r = 1 + eps sum s_j Y_j``,
   real spherical harmonics, the 3-D Mason–Burdick family), and :class:`SurfaceShape` (any
-  smooth closed surface ``X(u, v)``, a map of the sphere, static);
+  smooth closed surface ``X(u, v)``, a map of the sphere, static) and :class:`MeshShape` (a
+  closed triangulated surface, read from a file by meshio; the polyhedron is the body);
 - :func:`added_mass`: the (6, 6) fluid added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)``,
   from Lamb's formulas, the star-shaped exterior solve (multipoles) or the general source
-  solve (fundamental solutions on the double Fourier sphere), each error-controlled,
+  solve (fundamental solutions on the double Fourier sphere), or flat panels on a mesh
+  (Richardson-extrapolated), each error-controlled,
   and :func:`added_mass_derivatives`, its exact shape derivatives by either;
 - :class:`Swimmer`: body + fluid mass matrix and the motion of the rigid body by Kirchhoff's
   equations (:meth:`Swimmer.simulate`), integrated on SE(3) by a Gauss–Legendre method that
@@ -28,6 +30,7 @@ True
 
 from .control import lie_brackets, lie_rank, lie_rank_scan
 from .mass import added_mass, added_mass_derivatives, lamb_coefficients
+from .mesh import MeshShape
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 from .surface import SurfaceShape
 from .swimmer import Swimmer
@@ -35,6 +38,7 @@ from .trajectory import SpatialTrajectory
 
 __all__ = [
     "EllipsoidShape",
+    "MeshShape",
     "SpatialShape",
     "SpatialTrajectory",
     "SphericalShape",

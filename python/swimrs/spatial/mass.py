@@ -8,10 +8,31 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _arrays, _core, _ranges
+from .mesh import MeshShape
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 from .surface import SurfaceShape
 
-METHODS = ("auto", "lamb", "star", "sources")
+METHODS = ("auto", "lamb", "star", "sources", "panels")
+
+#: The default ``solver_tol``: of the spectral solves, and of the panel solve on a mesh.
+SPECTRAL_TOL, PANEL_TOL = 1e-12, 1e-2
+
+
+def _panels(
+    shape: SpatialShape, method: str, rho: float, solver_tol: float, max_panels: int
+) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """The panel solve on a mesh (the only method for a :class:`MeshShape`)."""
+    if not isinstance(shape, MeshShape):
+        raise _arrays.InputError(
+            f"method='panels' is for a MeshShape, got {_arrays.describe(shape)}; use "
+            "MeshShape.ellipsoid or MeshShape.read for a mesh"
+        )
+    if method not in ("auto", "panels"):
+        raise _arrays.InputError(f"method={method!r} is not for a MeshShape; use 'panels'")
+    m, info = _core.spatial_mesh_added_mass(
+        shape.vertices, shape.faces, rho, solver_tol, max_panels
+    )
+    return np.asarray(m), dict(info)
 
 
 def _sources(
@@ -40,7 +61,10 @@ def _solve(
     solver_tol: float,
     max_degree: int,
     max_resolution: int = 80,
+    max_panels: int = 8192,
 ) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    if method == "panels" or isinstance(shape, MeshShape):
+        return _panels(shape, method, rho, solver_tol, max_panels)
     if method == "sources" or isinstance(shape, SurfaceShape):
         if method in ("lamb", "star"):
             raise _arrays.InputError(
@@ -78,13 +102,16 @@ def _inputs(
     """The checked arguments of :func:`added_mass` and :func:`added_mass_derivatives`."""
     if not isinstance(shape, SpatialShape):
         raise _arrays.InputError(
-            "shape must be an EllipsoidShape, a SphericalShape or a SurfaceShape, got "
+            "shape must be an EllipsoidShape, a SphericalShape, a SurfaceShape or a MeshShape, "
+            "got "
             f"{_arrays.describe(shape)}"
         )
     if s is None:
         s = np.ones(3) if isinstance(shape, EllipsoidShape) else np.zeros(shape.n_params)
-    elif isinstance(shape, SurfaceShape):
-        raise _arrays.InputError("a SurfaceShape has no shape parameters: leave s=None")
+    elif isinstance(shape, (SurfaceShape, MeshShape)):
+        raise _arrays.InputError(f"a {type(shape).__name__} has no shape parameters: leave s=None")
+    if solver_tol is None:
+        solver_tol = PANEL_TOL if isinstance(shape, MeshShape) else SPECTRAL_TOL
     return (
         shape.validate(s),
         _ranges.scale(fluid_density, "fluid_density", zero=True),
@@ -102,9 +129,10 @@ def added_mass(
     fluid_density: float = ...,
     *,
     method: str = ...,
-    solver_tol: float = ...,
+    solver_tol: float | None = ...,
     max_degree: int = ...,
     max_resolution: int = ...,
+    max_panels: int = ...,
     return_info: Literal[False] = ...,
 ) -> NDArray[np.float64]: ...
 @overload
@@ -114,9 +142,10 @@ def added_mass(
     fluid_density: float = ...,
     *,
     method: str = ...,
-    solver_tol: float = ...,
+    solver_tol: float | None = ...,
     max_degree: int = ...,
     max_resolution: int = ...,
+    max_panels: int = ...,
     return_info: Literal[True],
 ) -> tuple[NDArray[np.float64], dict[str, Any]]: ...
 def added_mass(
@@ -125,41 +154,52 @@ def added_mass(
     fluid_density: float = 1.0,
     *,
     method: str = "auto",
-    solver_tol: float = 1e-12,
+    solver_tol: float | None = None,
     max_degree: int = 40,
     max_resolution: int = 80,
+    max_panels: int = 8192,
     return_info: bool = False,
 ) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, Any]]:
     """The fluid's (6, 6) added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)`` about the body
-    frame's origin (the centre of mass; the ellipsoid's centre; a :class:`SurfaceShape`'s
-    coordinates' origin).
+    frame's origin (the centre of mass; the ellipsoid's centre; a :class:`SurfaceShape`'s or a
+    :class:`MeshShape`'s coordinates' origin).
 
     Parameters
     ----------
-    shape : EllipsoidShape, SphericalShape or SurfaceShape
+    shape : EllipsoidShape, SphericalShape, SurfaceShape or MeshShape
     s : array_like, shape (n_params,), optional
         Shape parameters; default the unit sphere's (``(1, 1, 1)`` for an ellipsoid, zeros for
         a near-spherical family; none for a :class:`SurfaceShape`).
     fluid_density : float
-    method : {"auto", "lamb", "star", "sources"}
+    method : {"auto", "lamb", "star", "sources", "panels"}
         ``"lamb"``: Lamb's formulas through Carlson's ``R_D`` (ellipsoids, exact); ``"star"``:
         the exterior multipole solve outside a star-shaped surface, adaptive in the degree
         until two successive degrees agree to ``solver_tol``; ``"sources"``: the general
         solver (fundamental solutions inside any smooth closed surface, on the double Fourier
         sphere), adaptive in its resolution ``N`` the same way, the independent second method
-        for every shape; ``"auto"``: Lamb for an ellipsoid, the star solve for a near-spherical
-        body, the sources for a :class:`SurfaceShape`.
-    solver_tol : float
-        Relative accuracy of the matrix (max-norm over its largest entry) the solve must reach.
+        for every smooth shape; ``"panels"``: flat panels on a :class:`MeshShape` (the
+        polyhedron is the body), refined within its faces and extrapolated (Richardson with
+        the observed order); ``"auto"``: Lamb for an ellipsoid, the star solve for a
+        near-spherical body, the sources for a :class:`SurfaceShape`, the panels for a mesh.
+    solver_tol : float, optional
+        Relative accuracy of the matrix (max-norm over its largest entry) the solve must reach;
+        default ``1e-12`` for the spectral solves and ``1e-2`` for the panel solve (whose
+        estimate, the size of the Richardson correction, is conservative: the errors measured
+        on the icosahedron are 5 to 15 times smaller).
     max_degree : int
         The largest multipole degree ``L`` tried (``(L + 1)^2`` unknowns); ``SolverError`` if
         ``solver_tol`` is not reached below it.
     max_resolution : int
         The largest resolution ``N`` of the source solve (``2N (N - 1)`` nodes, ``N^2 / 4``
         sources); ``SolverError`` if ``solver_tol`` is not reached below it.
+    max_panels : int
+        The most panels of the panel solve (a dense ``N x N`` system): the mesh's faces are cut
+        into four while they number at most ``max_panels``, and at least twice (a mesh of at
+        most ``max_panels / 16`` faces); ``SolverError`` otherwise.
     return_info : bool
         Also return what the solve did: ``method``, ``n`` (the degree or the resolution),
-        ``estimate``, ``tol``, ``tried`` (every ``(n, estimate)`` compared with the one below).
+        ``estimate``, ``tol``, ``tried`` (every ``(n, estimate)`` compared with the one below),
+        and for the panels ``order`` (the observed order of convergence in the panel size).
 
     Returns
     -------
@@ -178,7 +218,8 @@ def added_mass(
         shape, s, fluid_density, method, solver_tol, max_degree, return_info
     )
     res = _ranges.integer(max_resolution, "max_resolution")
-    m, info = _solve(shape, a, rho, method, tol, deg, res)
+    panels = _ranges.integer(max_panels, "max_panels")
+    m, info = _solve(shape, a, rho, method, tol, deg, res, panels)
     return (m, info) if want_info else m
 
 
@@ -250,7 +291,7 @@ def added_mass_derivatives(
     Parameters
     ----------
     shape, s, fluid_density, method, solver_tol, max_degree, max_resolution, return_info
-        As :func:`added_mass` (a :class:`SurfaceShape` has no parameters).
+        As :func:`added_mass` (a :class:`SurfaceShape` or :class:`MeshShape` has no parameters).
 
     Returns
     -------
@@ -269,11 +310,13 @@ def added_mass_derivatives(
     a, rho, method, tol, deg, want_info = _inputs(
         shape, s, fluid_density, method, solver_tol, max_degree, return_info
     )
-    if isinstance(shape, SurfaceShape):
+    if isinstance(shape, (SurfaceShape, MeshShape)):
         raise _arrays.InputError(
-            "a SurfaceShape has no parameters, so no shape derivatives; use EllipsoidShape or "
-            "SphericalShape"
+            f"a {type(shape).__name__} has no parameters, so no shape derivatives; use "
+            "EllipsoidShape or SphericalShape"
         )
+    if method == "panels":
+        raise _arrays.InputError("method='panels' is for a MeshShape, which has no derivatives")
     if method == "sources":
         res = _ranges.integer(max_resolution, "max_resolution")
         kind = "ellipsoid" if isinstance(shape, EllipsoidShape) else "spherical"

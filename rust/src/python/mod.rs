@@ -9,6 +9,7 @@ mod control;
 mod convert;
 mod errors;
 mod flow;
+mod mesh;
 mod runner;
 mod shape;
 mod simulate;
@@ -48,6 +49,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::stroke_sensitivity, m)?)?;
     spatial::register(m)?;
     surface::register(m)?;
+    mesh::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("LIMITS", limits(m.py())?)?;
     Ok(())
@@ -116,6 +118,8 @@ fn limits(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
     d.set_item("min_degree_3d", crate::api::limits::MIN_DEGREE_3D)?;
     d.set_item("max_resolution_3d", crate::api::limits::MAX_RESOLUTION_3D)?;
     d.set_item("min_resolution_3d", crate::api::limits::MIN_RESOLUTION_3D)?;
+    d.set_item("min_panels", crate::api::limits::MIN_PANELS)?;
+    d.set_item("max_panels", crate::api::limits::MAX_PANELS)?;
     d.set_item("default_degree_3d", crate::api::limits::DEFAULT_DEGREE_3D)?;
     d.set_item("max_modes_3d", crate::api::limits::MAX_MODES_3D)?;
     d.set_item("max_mode_degree_3d", crate::api::limits::MAX_MODE_DEGREE_3D)?;

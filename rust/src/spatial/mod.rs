@@ -9,6 +9,8 @@
 //! - [`spectral`], [`sampled`], [`sources`]: the general solver outside any smooth closed surface `X(u, v)`
 //!   (the double Fourier sphere, fundamental solutions), adaptive with its error estimate, and
 //!   [`source_jacobian`], its exact first shape derivatives;
+//! - [`mesh`], [`panels`], [`panel_solve`]: a closed triangulated surface, the exact flat-panel
+//!   integrals of the Laplace kernels, and the panel solve with Richardson extrapolation;
 //! - [`sensitivity`]: its exact first derivatives along the shape's parameters;
 //! - [`rigid`]: SE(3) poses, Kirchhoff's equations and their invariants;
 //! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants;
@@ -20,6 +22,9 @@ pub mod derivatives;
 pub mod ellipsoid;
 pub mod gauss;
 pub mod harmonics;
+pub mod mesh;
+pub mod panel_solve;
+pub mod panels;
 pub mod rigid;
 pub mod sampled;
 pub mod sensitivity;

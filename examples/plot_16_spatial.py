@@ -122,6 +122,19 @@ ax2.legend()
 ax2.set_title("the polyhedron converges to the surface")
 
 # %%
+# A rigid mesh body tumbles
+# -------------------------
+# ``Swimmer(mesh)`` is a rigid body: the added mass by the panel solve about its centroid,
+# the inertia of the uniform polyhedron, and Kirchhoff's equations. A flat box pushed along
+# its long side with a little spin turns broadside, as the spheroid did.
+
+flat = spatial.MeshShape.box((2.0, 1.0, 0.4))
+tumbler = spatial.Swimmer(flat, mass=0.8)
+tr = tumbler.simulate(None, 14.0, impulse=[1.0, 0.05, 0.0, 0.02, 0.0, 0.05])
+print("largest drift of the invariants:", max(tr.invariant_drift().values()))
+fig = plotting.plot_path_3d(tr, flat, outlines=6)
+
+# %%
 # Swimming along the axis
 # -----------------------
 # An axisymmetric family ``(Y_20, Y_30)`` swims along its axis by a loop in shape space; the

@@ -1276,6 +1276,7 @@ add(
     Target("spatial.MeshShape.read", spatial.MeshShape.read, {"path": st.just("/nonexistent.stl")}),
     Target("spatial.MeshShape.write", OCTA.write, {"path": st.just("/nonexistent/dir/o.stl")}),
     Target("spatial.MeshShape.triangles", OCTA.triangles, {}),
+    Target("spatial.MeshShape.inertia", OCTA.inertia, {"mass": st.floats(0.1, 10.0)}),
     Target("spatial.MeshShape.moments", OCTA.moments, {}),
     Target("spatial.MeshShape.surface", OCTA.surface, {}),
     Target(

@@ -161,8 +161,22 @@ def test_a_surface_passing_through_itself_is_refused() -> None:
     v = box.vertices.copy()
     v[7] = [-1.0, -0.2, 0.1]  # a corner pulled through the opposite faces
     mesh = spatial.MeshShape(v, box.faces)  # closed and oriented: only the solve can tell
-    with pytest.raises(swimrs.ShapeError, match="passes through itself near face 0"):
+    with pytest.raises(swimrs.ShapeError, match="passes through itself: faces 0 and 2 cross"):
         spatial.added_mass(mesh, max_panels=192, solver_tol=0.5)
+
+
+def test_far_from_the_origin_the_body_and_its_estimate_are_the_same() -> None:
+    box = spatial.MeshShape.box((1.0, 0.7, 0.4))
+    far = spatial.MeshShape(box.vertices + [3e6, -1e6, 2e6], box.faces)
+    near = spatial.Swimmer(box, max_panels=768, solver_tol=0.05)
+    moved = spatial.Swimmer(far, max_panels=768, solver_tol=0.05)
+    _, info = spatial.added_mass(box, max_panels=768, solver_tol=0.05, return_info=True)
+    _, far_info = spatial.added_mass(far, max_panels=768, solver_tol=0.05, return_info=True)
+    assert far_info["estimate"] == pytest.approx(info["estimate"], rel=1e-6)
+    # about the centroid, 3e6 away: the rounding of the coordinates, 1e-16 * 3e6 / 0.4
+    assert _rel(moved.mass_matrix([]), near.mass_matrix([])) < 1e-8
+    assert far.volume() == pytest.approx(box.volume(), rel=1e-9)
+    assert np.allclose(far.inertia(2.0), box.inertia(2.0), rtol=0, atol=1e-9)
 
 
 def test_bad_arguments_name_the_value_and_range() -> None:
@@ -184,10 +198,16 @@ def test_bad_arguments_name_the_value_and_range() -> None:
         spatial.added_mass_derivatives(mesh)
     with pytest.raises(swimrs.InputError, match=r"shape \(n, 3\)|shape \(\.\.\., 3\)"):
         spatial.MeshShape(v[:, :2], f)
-    with pytest.raises(swimrs.InputError, match="vertex 9"):
+    with pytest.raises(swimrs.InputError, match=r"faces\[8, 2\] = 9 is not .* \[0, 5\]"):
         spatial.MeshShape(v, np.vstack([f, [[0, 1, 9]]]))
     with pytest.raises(swimrs.InputError, match="integer"):
         spatial.MeshShape(v, f + 0.5)
+    with pytest.raises(swimrs.InputError, match="dtype bool"):
+        spatial.MeshShape(v, f > 2)
+    with pytest.raises(swimrs.InputError, match="is not a vertex index"):
+        spatial.MeshShape(v, np.vstack([f, [[0, 1, 2**63]]]).astype(np.uint64))
+    with pytest.raises(swimrs.InputError, match="at least 4 vertices"):
+        spatial.MeshShape(v[:3], f[:1])
     with pytest.raises(swimrs.InputError, match="level"):
         spatial.MeshShape.ellipsoid((1, 1, 1), 9)
     with pytest.raises(swimrs.InputError, match="cannot read"):
@@ -208,3 +228,26 @@ def test_a_numpy_implementation_of_the_same_solve_agrees_to_rounding() -> None:
     m, info = spatial.added_mass(body, max_panels=1280, solver_tol=0.5, return_info=True)
     ref = sb.mesh_added_mass(body.triangles(), len(info["tried"]) + 1)
     assert _rel(m, ref) < 1e-12
+
+
+def test_a_rigid_mesh_body_tumbles_by_kirchhoff_with_its_invariants_kept() -> None:
+    box = spatial.MeshShape.box((2.0, 1.0, 0.5))
+    # the inertia of the uniform box, exact: M (b^2 + c^2) / 12, ...
+    assert np.allclose(np.diag(box.inertia(12.0)), [1.25, 4.25, 5.0], rtol=0, atol=1e-13)
+    sw = spatial.Swimmer(box, mass=1.0, max_panels=768, solver_tol=0.05)
+    moved = spatial.Swimmer(
+        spatial.MeshShape(box.vertices + [0.3, -1.0, 2.0], box.faces),
+        mass=1.0,
+        max_panels=768,
+        solver_tol=0.05,
+    )
+    # about the centroid: the same body anywhere in the coordinates
+    assert _rel(moved.mass_matrix([]), sw.mass_matrix([])) < 1e-11
+    tr = sw.simulate(None, 100.0, impulse=[1.0, 0.2, 0.1, 0.05, -0.02, 0.01], rtol=1e-10)
+    drift = tr.invariant_drift()
+    assert max(drift["energy"], drift["P.P"], drift["P.Pi"]) < 1e-12, drift
+    assert drift["spatial impulse"] < 1e-8, drift
+    with pytest.raises(swimrs.InputError, match="rigid body"):
+        sw.connection([])
+    with pytest.raises(swimrs.InputError, match="rigid body"):
+        sw.curvature([])

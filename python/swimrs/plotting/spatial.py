@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike
 from .. import _arrays, _ranges
 from .._animation import gif_writer, save_atomic
 from .._core import ShapeError, SolverError
-from ..spatial import SpatialShape, SpatialTrajectory, Swimmer
+from ..spatial import MeshShape, SpatialShape, SpatialTrajectory, Swimmer
 from .base import check_title, figure_of, subplots
 from .maps import draw_component, map_args, slice_grid
 
@@ -83,10 +83,10 @@ def plot_path_3d(
         s = shapes[j] if shapes is not None else None
         if s is None:
             break
-        sx, sy, sz = shape.surface(s, n=16)
-        p = np.stack([sx, sy, sz], -1) @ rot[j].T + x[j]
-        ax.plot_surface(p[..., 0], p[..., 1], p[..., 2], color="0.6", alpha=0.35, linewidth=0)
-        axis = rot[j] @ np.array([1.0, 0.0, 0.0]) * float(np.abs(sx).max())
+        body = _body(shape, s)
+        p = body @ rot[j].T + x[j]
+        _draw(ax, shape, p, "0.6", 0.35)
+        axis = rot[j] @ np.array([1.0, 0.0, 0.0]) * float(np.abs(body[..., 0]).max())
         ax.plot(*np.stack([x[j], x[j] + axis]).T, color="C3", lw=1.5)
         pts.append(p.reshape(-1, 3))
     allp = np.concatenate(pts)
@@ -108,6 +108,25 @@ def plot_path_3d(
     return fig
 
 
+def _body(shape: SpatialShape, s: Any) -> Any:
+    """The body in its own frame: a ``(n, 2n + 1, 3)`` grid of the surface, or for a
+    :class:`MeshShape` its triangles ``(m, 3, 3)`` about the centroid (a rigid body's frame)."""
+    if isinstance(shape, MeshShape):
+        return shape.triangles() - shape.centre()
+    return np.stack(shape.surface(s, n=16), -1)
+
+
+def _draw(ax: Any, shape: SpatialShape, p: Any, color: str, alpha: float) -> None:
+    """Draws a body of :func:`_body` moved to the fixed frame."""
+    if isinstance(shape, MeshShape):
+        from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+        faces = Poly3DCollection(p, facecolor=color, edgecolor="0.3", linewidths=0.1, alpha=alpha)
+        ax.add_collection3d(faces)
+    else:
+        ax.plot_surface(p[..., 0], p[..., 1], p[..., 2], color=color, alpha=alpha, linewidth=0)
+
+
 def _poses(traj: SpatialTrajectory, shape: SpatialShape, frames: int) -> tuple[Any, Any, Any]:
     """The frame indices, the body's surface points in the fixed frame at each, and the axes'
     limits that hold the whole motion."""
@@ -122,8 +141,7 @@ def _poses(traj: SpatialTrajectory, shape: SpatialShape, frames: int) -> tuple[A
     rot = traj.rotation
     bodies = []
     for j in idx:
-        sx, sy, sz = shape.surface(traj.shape[j], n=16)
-        bodies.append(np.stack([sx, sy, sz], -1) @ rot[j].T + traj.position[j])
+        bodies.append(_body(shape, traj.shape[j]) @ rot[j].T + traj.position[j])
     allp = np.concatenate([b.reshape(-1, 3) for b in bodies] + [traj.position])
     centre = 0.5 * (allp.max(0) + allp.min(0))
     half = 0.5 * float(np.max(allp.max(0) - allp.min(0))) or 1.0
@@ -162,7 +180,7 @@ def _build(traj: SpatialTrajectory, shape: SpatialShape, frames: int, rate: int)
         ax.cla()
         j = idx[k]
         p = bodies[k]
-        ax.plot_surface(p[..., 0], p[..., 1], p[..., 2], color="0.55", alpha=0.6, linewidth=0)
+        _draw(ax, shape, p, "0.55", 0.6)
         x = traj.position[: j + 1]
         ax.plot(x[:, 0], x[:, 1], x[:, 2], color="C0")
         ax.set_xlim(lo[0], hi[0])

@@ -82,18 +82,10 @@ class MeshShape(SpatialShape):
         v = _arrays.vectors(vertices, "vertices", 3, 2)
         if v.ndim != 2:
             raise _arrays.InputError(f"vertices must have shape (n, 3), got shape {v.shape}")
-        f = _arrays.numeric(faces, "faces")
-        if f.ndim != 2 or f.shape[1:] != (3,):
-            raise _arrays.InputError(f"faces must have shape (m, 3), got shape {f.shape}")
-        if f.dtype.kind == "f":
-            if not (np.isfinite(f).all() and (f == np.round(f)).all()):
-                raise _arrays.InputError("faces must be integer vertex indices")
-        if f.size and (f.min() < 0 or f.max() >= len(v)):
-            bad = int(f.min()) if f.min() < 0 else int(f.max())
-            raise _arrays.InputError(
-                f"faces name vertex {bad}, but the {len(v)} vertices are numbered 0 to {len(v) - 1}"
-            )
-        fi = np.ascontiguousarray(f, dtype=np.int64)
+        if len(v) < 4:
+            raise _arrays.InputError(f"a closed surface has at least 4 vertices, got {len(v)}")
+        f = _face_indices(faces, len(v))
+        fi = f
         try:
             out, rev, (area, volume, c) = _core.spatial_mesh_check(np.ascontiguousarray(v), fi)
         except _core.ShapeError as e:
@@ -287,6 +279,30 @@ class MeshShape(SpatialShape):
         """
         return self.area, self._volume, np.array(self._centre, dtype=np.float64)
 
+    def inertia(self, mass: float = 1.0) -> NDArray[np.float64]:
+        """The (3, 3) inertia tensor of the uniform solid of mass ``mass`` about its centroid,
+        exact for the polyhedron (tetrahedra from the centroid:
+        ``∫ x x^T dV = det / 120 (a a^T + b b^T + c c^T + (a + b + c)(a + b + c)^T)``).
+
+        Example
+        -------
+        >>> import numpy as np
+        >>> from swimrs import spatial
+        >>> i = spatial.MeshShape.box((1.0, 2.0, 3.0)).inertia(12.0)  # M (b^2 + c^2) / 12
+        >>> np.diag(i).round(12).tolist()
+        [13.0, 10.0, 5.0]
+        """
+        m = _ranges.scale(mass, "mass")
+        # tetrahedra from the centroid: nothing cancels for a body far from the origin
+        tri = self.triangles() - self._centre
+        a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+        det = np.einsum("ni,ni->n", a, np.cross(b, c))
+        s = a + b + c
+        outer = sum(np.einsum("ni,nj->nij", x, x) for x in (a, b, c, s))
+        second = np.einsum("n,nij->ij", det / 120.0, outer)
+        out = (np.trace(second) * np.eye(3) - second) * (m / self._volume)
+        return np.asarray(0.5 * (out + out.T), dtype=np.float64)
+
     def volume(self, s: ArrayLike | None = None) -> float:
         """The enclosed volume (exact)."""
         self._no_params(s)
@@ -296,6 +312,30 @@ class MeshShape(SpatialShape):
         """The centroid of the enclosed volume (uniform density; exact)."""
         self._no_params(s)
         return np.array(self._centre, dtype=np.float64)
+
+
+def _face_indices(faces: Any, n: int) -> NDArray[np.int64]:
+    """``faces`` as an ``(m, 3)`` int64 array of indices into ``n`` vertices, or
+    ``InputError`` naming the first bad entry."""
+    try:
+        f = np.asarray(faces)
+    except Exception as e:  # ragged lists and the like
+        raise _arrays.InputError(f"faces must be an (m, 3) array of vertex indices: {e}") from None
+    if f.ndim != 2 or f.shape[1:] != (3,):
+        raise _arrays.InputError(f"faces must have shape (m, 3), got shape {f.shape}")
+    if f.dtype.kind not in "iuf" or f.dtype == np.bool_:
+        raise _arrays.InputError(
+            f"faces must be integer vertex indices in [0, {n - 1}], got an array of dtype {f.dtype}"
+        )
+    whole = np.isfinite(f) & (f == np.round(f)) if f.dtype.kind == "f" else np.ones(f.shape, bool)
+    inside = whole & (f >= 0) & (f <= n - 1)
+    if not inside.all():
+        k = tuple(int(x) for x in np.argwhere(~inside)[0])
+        raise _arrays.InputError(
+            f"faces[{k[0]}, {k[1]}] = {f[k].item()!r} is not a vertex index: it must be an "
+            f"integer in [0, {n - 1}]"
+        )
+    return np.ascontiguousarray(f, dtype=np.int64)
 
 
 def _path(path: Any) -> str:

@@ -9,7 +9,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _arrays, _core, _ranges, gaits
 from .._progress import with_progress
-from .mass import added_mass
+from .mass import PANEL_TOL, SPECTRAL_TOL, added_mass
+from .mesh import MeshShape
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 from .trajectory import SpatialTrajectory, rotation_matrices, rotation_vector
 
@@ -19,6 +20,11 @@ __all__ = ["SpatialTrajectory", "Swimmer", "rotation_matrices", "rotation_vector
 class Swimmer:
     """A body of the 3-D family ``shape`` with mass ``mass`` (uniform density) in a fluid of
     density ``fluid_density``: mass matrices and the motion.
+
+    A :class:`MeshShape` is a rigid body (no shape parameters, ``s = []``): its mass matrices
+    are taken about its centroid (axes as the mesh's), the added mass by the panel solve (once,
+    kept), the inertia exact for the polyhedron, and :meth:`simulate` integrates Kirchhoff's
+    equations; the shape-change methods (connection, curvature, strokes) raise ``InputError``.
 
     Example
     -------
@@ -36,19 +42,26 @@ class Swimmer:
         mass: float = 1.0,
         fluid_density: float = 1.0,
         *,
-        solver_tol: float = 1e-12,
+        solver_tol: float | None = None,
         max_degree: int = 40,
+        max_panels: int = 8192,
     ) -> None:
-        if not isinstance(shape, (EllipsoidShape, SphericalShape)):
+        if not isinstance(shape, (EllipsoidShape, SphericalShape, MeshShape)):
             raise _arrays.InputError(
-                f"shape must be an EllipsoidShape or a SphericalShape, got "
+                f"shape must be an EllipsoidShape, a SphericalShape or a MeshShape, got "
                 f"{_arrays.describe(shape)}"
             )
         self.shape = shape
         self.mass = _ranges.scale(mass, "mass")
         self.fluid_density = _ranges.scale(fluid_density, "fluid_density", zero=True)
+        #: Whether the body is rigid (a :class:`MeshShape`).
+        self.static = isinstance(shape, MeshShape)
+        if solver_tol is None:
+            solver_tol = PANEL_TOL if self.static else SPECTRAL_TOL
         self.solver_tol = _ranges.real(solver_tol, "solver_tol")
         self.max_degree = _ranges.integer(max_degree, "max_degree")
+        self.max_panels = _ranges.integer(max_panels, "max_panels")
+        self._rigid_added_mass: NDArray[np.float64] | None = None
 
     def __repr__(self) -> str:
         return (
@@ -57,6 +70,11 @@ class Swimmer:
 
     def _family(self) -> tuple[str, list[tuple[int, int]], float, float, float, float, int]:
         """The swimmer as the core takes it."""
+        if isinstance(self.shape, MeshShape):
+            raise _arrays.InputError(
+                f"{self.shape.name}: a MeshShape is a rigid body, with no shape parameters to "
+                "change; it has mass_matrix, added_mass, body_mass and simulate (Kirchhoff)"
+            )
         kind, modes, eps = (
             ("spherical", self.shape.modes, self.shape.eps)
             if isinstance(self.shape, SphericalShape)
@@ -230,6 +248,23 @@ class Swimmer:
         >>> round(float(sw.added_mass([1, 1, 1])[1, 1]), 12)
         4.188790204786
         """
+        if isinstance(self.shape, MeshShape):
+            self.shape.validate(s)
+            if self._rigid_added_mass is None:
+                # the same polyhedron about its centroid (no parallel-axis terms to undo)
+                centred = MeshShape(
+                    self.shape.vertices - self.shape.centre(),
+                    self.shape.faces,
+                    name=self.shape.name,
+                )
+                self._rigid_added_mass = added_mass(
+                    centred,
+                    None,
+                    self.fluid_density,
+                    solver_tol=self.solver_tol,
+                    max_panels=self.max_panels,
+                )
+            return np.array(self._rigid_added_mass)
         return added_mass(
             self.shape,
             s,
@@ -254,6 +289,8 @@ class Swimmer:
         if isinstance(self.shape, EllipsoidShape):
             _, b = _core.spatial_ellipsoid(a.tolist(), 0.0, self.mass)
             out[3:, 3:] = np.diag(np.asarray(b)[3:])
+        elif isinstance(self.shape, MeshShape):
+            out[3:, 3:] = self.shape.inertia(self.mass)
         else:
             out[3:, 3:] = self.shape.inertia(a, self.mass)
         return out
@@ -315,7 +352,7 @@ class Swimmer:
 
     def simulate(
         self,
-        stroke: gaits.Gait | ArrayLike,
+        stroke: gaits.Gait | ArrayLike | None,
         t_end: float,
         *,
         impulse: ArrayLike | None = None,
@@ -336,8 +373,9 @@ class Swimmer:
 
         Parameters
         ----------
-        stroke : array_like (n_params,) or gaits.Fourier
-            A shape held fixed, or a periodic stroke.
+        stroke : array_like (n_params,), gaits.Fourier or None
+            A shape held fixed, or a periodic stroke; ``None`` (or ``[]``) for a rigid
+            :class:`MeshShape`.
         t_end : float
         impulse : array_like, shape (6,), optional
             ``(P, Pi)`` in the body frame at ``t = 0``; default zero (pure geometric motion).
@@ -377,7 +415,10 @@ class Swimmer:
         atol = _ranges.real(atol, "atol")
         steps = _ranges.integer(max_steps, "max_steps")
         y0 = np.concatenate([mu, q0, x0])
+        if stroke is None and self.static:
+            stroke = []
         if isinstance(stroke, gaits.Gait):
+            self._family()  # a rigid body has no strokes
             _periodic(stroke)
             if stroke.n_params != self.shape.n_params:
                 raise _arrays.InputError(
@@ -398,6 +439,8 @@ class Swimmer:
             report: dict[str, Any] = {"samples": samples, "estimate": est}
             velocity: NDArray[np.float64] | None = np.asarray(xi)[dropped:]
         else:
+            if stroke is None:
+                raise _arrays.InputError("stroke=None is for a rigid MeshShape; give a shape s")
             s = self.shape.validate(stroke)
             m = self.mass_matrix(s)
             ys, (n_steps, rejected, rhs) = _core.spatial_kirchhoff(

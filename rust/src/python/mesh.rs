@@ -49,7 +49,7 @@ pub fn spatial_mesh_check<'py>(
 ) -> PyResult<(Vec<[usize; 3]>, bool, sp::MeshMoments)> {
     let m = mesh(&vertices, &faces)?;
     let moments = py.detach(|| m.moments());
-    Ok((m.faces.clone(), m.reversed, moments))
+    Ok((m.faces().to_vec(), m.reversed(), moments))
 }
 
 /// The 6x6 added mass about the coordinates' origin by the panel solve with Richardson

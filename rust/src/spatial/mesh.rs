@@ -11,16 +11,18 @@ use super::rigid::{cross, dot, norm, V3};
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 
-/// A checked, outward-oriented closed triangulated surface.
+/// A checked, outward-oriented closed triangulated surface (made only by [`Mesh::new`], so its
+/// faces name its vertices).
 #[derive(Clone, Debug)]
 pub struct Mesh {
-    /// Vertices.
-    pub vertices: Vec<V3>,
-    /// Faces, three vertex indices each, counter-clockwise seen from outside.
-    pub faces: Vec<[usize; 3]>,
-    /// Whether the faces given were oriented inward (and have been reversed).
-    pub reversed: bool,
+    vertices: Vec<V3>,
+    faces: Vec<[usize; 3]>,
+    reversed: bool,
 }
+
+/// The smallest and largest size of a mesh (the mean distance of its vertices from their
+/// centre): the rescaled solve and its `rho len^5` stay finite doubles.
+pub const SIZE_RANGE: (f64, f64) = (1e-30, 1e30);
 
 /// `(area, volume, centroid)` of a closed triangulated surface.
 pub type MeshMoments = (f64, f64, V3);
@@ -30,23 +32,50 @@ fn corners(v: &[V3], f: &[usize; 3]) -> [V3; 3] {
 }
 
 /// The area, the enclosed volume and the centroid of the enclosed solid, exactly (the
-/// divergence theorem on the flat faces: tetrahedra from the origin).
+/// divergence theorem on the flat faces: tetrahedra from the vertices' mean, so that a body
+/// far from the origin loses nothing to cancellation).
 pub fn moments(vertices: &[V3], faces: &[[usize; 3]]) -> MeshMoments {
+    let o = mean(vertices, faces);
     let (mut area, mut vol, mut c) = (0.0, 0.0, [0.0; 3]);
     for f in faces {
-        let [a, b, d] = corners(vertices, f);
-        let e = cross(
-            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-            [d[0] - a[0], d[1] - a[1], d[2] - a[2]],
-        );
-        area += 0.5 * norm(e);
+        let [a, b, d] = corners(vertices, f).map(|p| sub(p, o));
+        area += 0.5 * norm(cross(sub(b, a), sub(d, a)));
         let v6 = dot(a, cross(b, d)) / 6.0;
         vol += v6;
         for k in 0..3 {
             c[k] += v6 * (a[k] + b[k] + d[k]) / 4.0;
         }
     }
-    (area, vol, c.map(|x| x / vol))
+    (area, vol, std::array::from_fn(|k| o[k] + c[k] / vol))
+}
+
+/// The mean of the faces' vertices (each counted as often as faces name it).
+fn mean(vertices: &[V3], faces: &[[usize; 3]]) -> V3 {
+    let mut c = [0.0; 3];
+    for &i in faces.iter().flatten() {
+        for k in 0..3 {
+            c[k] += vertices[i][k];
+        }
+    }
+    let m = (3 * faces.len()).max(1) as f64;
+    c.map(|x| x / m)
+}
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// The mean distance of the faces' vertices from their mean (unused vertices ignored): the
+/// mesh's size, whatever the coordinates' origin.
+fn spread(vertices: &[V3], faces: &[[usize; 3]]) -> f64 {
+    let c = mean(vertices, faces);
+    let m = (3 * faces.len()).max(1) as f64;
+    faces
+        .iter()
+        .flatten()
+        .map(|&i| norm(sub(vertices[i], c)))
+        .sum::<f64>()
+        / m
 }
 
 fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -76,10 +105,6 @@ impl Mesh {
                 vertices[i]
             )));
         }
-        let mut size: f64 = 0.0;
-        for p in &vertices {
-            size = size.max(norm(*p));
-        }
         let mut edges: HashMap<(usize, usize), Vec<(usize, bool)>> = HashMap::new();
         for (k, f) in faces.iter().enumerate() {
             if let Some(&i) = f.iter().find(|&&i| i >= nv) {
@@ -99,22 +124,29 @@ impl Mesh {
                     .push((k, a < b));
             }
         }
-        let (area, _, _) = moments(&vertices, &faces);
-        let scale = area.max(size * size);
+        let size = spread(&vertices, &faces);
+        if !(SIZE_RANGE.0..=SIZE_RANGE.1).contains(&size) {
+            return Err(Error::Shape(format!(
+                "the mesh's size {size:.3e} (the mean distance of its vertices from their centre) \
+                 is outside [{:e}, {:e}]: rescale the coordinates",
+                SIZE_RANGE.0, SIZE_RANGE.1
+            )));
+        }
         for (k, f) in faces.iter().enumerate() {
             let [a, b, d] = corners(&vertices, f);
-            let e = cross(
-                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-                [d[0] - a[0], d[1] - a[1], d[2] - a[2]],
-            );
-            if 0.5 * norm(e) <= 1e-14 * scale {
+            let (ab, ad, bd) = (sub(b, a), sub(d, a), sub(d, b));
+            let twice = norm(cross(ab, ad));
+            let longest = norm(ab).max(norm(ad)).max(norm(bd));
+            // no area, or a sliver whose normal is lost to rounding
+            if twice <= 1e-14 * size * size || twice <= 1e-12 * longest * longest {
                 return Err(Error::Shape(format!(
-                    "face {k} {f:?} is degenerate (area {:.3e}, the surface's {area:.3e}): \
+                    "face {k} {f:?} is degenerate (area {:.3e}, longest edge {longest:.3e}): \
                      remove it or merge its vertices",
-                    0.5 * norm(e)
+                    0.5 * twice
                 )));
             }
         }
+        let (area, _, _) = moments(&vertices, &faces);
         let mut parent: Vec<usize> = (0..faces.len()).collect();
         let mut sorted: Vec<_> = edges.into_iter().collect();
         sorted.sort_unstable_by_key(|(e, _)| *e);
@@ -171,6 +203,54 @@ impl Mesh {
         })
     }
 
+    /// The vertices.
+    pub fn vertices(&self) -> &[V3] {
+        &self.vertices
+    }
+
+    /// The faces, outward (counter-clockwise seen from outside).
+    pub fn faces(&self) -> &[[usize; 3]] {
+        &self.faces
+    }
+
+    /// Whether the faces given were oriented inward (and have been reversed).
+    pub fn reversed(&self) -> bool {
+        self.reversed
+    }
+
+    /// The first pair of faces sharing no vertex that cross (an edge of one passes through the
+    /// other), or `None`: the surface passing through itself. Bounding boxes prune the pairs;
+    /// `O(m^2)` in the worst case, for the meshes the panel solve takes.
+    pub fn crossing(&self) -> Option<(usize, usize)> {
+        let t = self.triangles();
+        let boxes: Vec<(V3, V3)> = t
+            .iter()
+            .map(|x| {
+                let lo = std::array::from_fn(|k| x[0][k].min(x[1][k]).min(x[2][k]));
+                let hi = std::array::from_fn(|k| x[0][k].max(x[1][k]).max(x[2][k]));
+                (lo, hi)
+            })
+            .collect();
+        for i in 0..t.len() {
+            for j in i + 1..t.len() {
+                let (a, b) = (&boxes[i], &boxes[j]);
+                if (0..3).any(|k| a.1[k] < b.0[k] || b.1[k] < a.0[k]) {
+                    continue;
+                }
+                if self.faces[i].iter().any(|v| self.faces[j].contains(v)) {
+                    continue;
+                }
+                let pierces = |p: &[V3; 3], q: &[V3; 3]| {
+                    (0..3).any(|e| segment_hits(p[e], p[(e + 1) % 3], q))
+                };
+                if pierces(&t[i], &t[j]) || pierces(&t[j], &t[i]) {
+                    return Some((i, j));
+                }
+            }
+        }
+        None
+    }
+
     /// The faces as triangles of points.
     pub fn triangles(&self) -> Vec<[V3; 3]> {
         self.faces
@@ -183,6 +263,26 @@ impl Mesh {
     pub fn moments(&self) -> MeshMoments {
         moments(&self.vertices, &self.faces)
     }
+}
+
+/// Whether the segment `p q` passes through the triangle `t` (Möller–Trumbore, the ends and
+/// the triangle's edges included to rounding).
+fn segment_hits(p: V3, q: V3, t: &[V3; 3]) -> bool {
+    let d = sub(q, p);
+    let (e1, e2) = (sub(t[1], t[0]), sub(t[2], t[0]));
+    let h = cross(d, e2);
+    let det = dot(e1, h);
+    let scale = norm(d) * norm(e1) * norm(e2);
+    if det.abs() <= 1e-14 * scale {
+        return false; // parallel to the plane
+    }
+    let s = sub(p, t[0]);
+    let u = dot(s, h) / det;
+    let qv = cross(s, e1);
+    let v = dot(d, qv) / det;
+    let w = dot(e2, qv) / det;
+    let eps = 1e-12;
+    u >= -eps && v >= -eps && u + v <= 1.0 + eps && (-eps..=1.0 + eps).contains(&w)
 }
 
 /// Each triangle cut into four by its edges' midpoints: the same flat faces, panels half as
@@ -227,7 +327,7 @@ mod tests {
     fn refinement_keeps_the_polyhedron_and_inward_faces_are_reversed() {
         let (v, f) = octahedron();
         let m = Mesh::new(v.clone(), f.clone()).unwrap();
-        assert!(!m.reversed);
+        assert!(!m.reversed());
         let (area, vol, _) = m.moments();
         assert!((vol - 4.0 / 3.0).abs() < 1e-15 && (area - 4.0 * 3f64.sqrt()).abs() < 1e-14);
         let fine = refine(&refine(&m.triangles()));
@@ -235,7 +335,7 @@ mod tests {
         assert!((a - area).abs() < 1e-13 && fine.len() == 128);
         let inward: Vec<[usize; 3]> = f.iter().map(|t| [t[0], t[2], t[1]]).collect();
         let r = Mesh::new(v.clone(), inward).unwrap();
-        assert!(r.reversed && (r.moments().1 - vol).abs() < 1e-15);
+        assert!(r.reversed() && (r.moments().1 - vol).abs() < 1e-15);
         let open = Mesh::new(v, f[1..].to_vec()).unwrap_err().to_string();
         assert!(open.contains("belongs to no other face"), "{open}");
     }

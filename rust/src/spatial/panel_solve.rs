@@ -17,11 +17,14 @@
 //! levels only the size of the last correction, `|M_2 - M_1| / (2^p - 1)` (the error of
 //! `M_2`): both more than the error of the `M` returned.
 //!
-//! The solid angles also check the surface: from every centroid of the given faces, the rest
-//! of a closed surface that does not pass through itself subtends exactly `-2 pi`.
+//! The surface must not pass through itself: no two faces sharing no vertex may cross (an
+//! edge of one through the other), and from every panel's centroid, at every level, the rest
+//! of the surface must subtend exactly `-2 pi`. The solve runs about the centroid in units of
+//! `sqrt(area / 4 pi)`, so the estimate is the same wherever the body sits; the matrix is
+//! then taken about the origin exactly.
 
 use super::mesh::{refine, Mesh};
-use super::panels::{frame, single_layer, solid_angle};
+use super::panels::{frame, kernels, Panel};
 use super::rigid::{cross, M6, V3};
 use super::star::{difference, Info};
 use crate::error::{Error, Result};
@@ -37,9 +40,10 @@ const BLOCK: usize = 64;
 /// not pass through itself: the exact formula leaves rounding only.
 const ANGLE_TOL: f64 = 1e-6;
 
-/// The 6x6 form `-rho sum_i phi_k,i g_l,i A_i` (row-major) on the panels `t`; with `faces`,
-/// also the check that no centroid sees the surface under an angle other than `-2 pi`.
-pub fn form(t: &[[V3; 3]], rho: f64, faces: bool) -> Result<Vec<f64>> {
+/// The 6x6 form `-rho sum_i phi_k,i g_l,i A_i` (row-major) on the panels `t` of refinement
+/// `level` (panel `i` lies in face `i / 4^level`), with the check that no centroid sees the
+/// surface under an angle other than `-2 pi`.
+pub fn form(t: &[[V3; 3]], rho: f64, level: usize) -> Result<Vec<f64>> {
     let n = t.len();
     let frames: Vec<(V3, V3, f64)> = t.iter().map(frame).collect();
     let data: Vec<[f64; 6]> = frames
@@ -65,11 +69,12 @@ pub fn form(t: &[[V3; 3]], rho: f64, faces: bool) -> Result<Vec<f64>> {
             .map(|j| {
                 let mut d = vec![0.0; n];
                 let mut s = vec![0.0; n];
+                let panel = Panel::new(&t[j]);
                 for (i, (c, _, _)) in frames.iter().enumerate() {
-                    if i != j {
-                        d[i] = solid_angle(*c, &t[j]) / (4.0 * PI);
-                    }
-                    s[i] = single_layer(*c, &t[j]) / (4.0 * PI);
+                    let (omega, single) = kernels(*c, &panel);
+                    // the panel's own centroid is on its plane: no angle
+                    d[i] = if i == j { 0.0 } else { omega / (4.0 * PI) };
+                    s[i] = single / (4.0 * PI);
                 }
                 (d, s)
             })
@@ -86,14 +91,13 @@ pub fn form(t: &[[V3; 3]], rho: f64, faces: bool) -> Result<Vec<f64>> {
             }
         }
     }
-    if faces {
-        if let Some(i) = (0..n).find(|&i| (angle[i] + 0.5).abs() > ANGLE_TOL) {
-            return Err(Error::Shape(format!(
-                "the surface passes through itself near face {i}: the rest of it subtends \
-                 {:.3} pi from the face's centroid, not -2 pi",
-                4.0 * angle[i]
-            )));
-        }
+    if let Some(i) = (0..n).find(|&i| (angle[i] + 0.5).abs() > ANGLE_TOL) {
+        return Err(Error::Shape(format!(
+            "the surface passes through itself near face {}: the rest of it subtends {:.3} pi \
+             from a point of the face, not -2 pi",
+            i >> (2 * level),
+            4.0 * angle[i]
+        )));
     }
     for i in 0..n {
         k[(i, i)] += 0.5;
@@ -115,43 +119,17 @@ pub fn form(t: &[[V3; 3]], rho: f64, faces: bool) -> Result<Vec<f64>> {
     Ok(out)
 }
 
-/// The Frobenius norm of the form `f` taken about the point `c`, `Y^T f Y` with
-/// `Y = [[I, [c]x], [0, I]]` (a twist `(v, w)` about `c` is `(v + c x w, w)` about the
-/// origin): with `c` the centroid, the same for the mesh turned or moved, so the observed
-/// order and the extrapolant move with the body exactly.
-fn norm_about(f: &[f64], c: V3) -> f64 {
-    let mut y = [[0.0; 6]; 6];
-    for (i, row) in y.iter_mut().enumerate() {
-        row[i] = 1.0;
-    }
-    let cx = [[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]];
-    for i in 0..3 {
-        for j in 0..3 {
-            y[i][3 + j] = cx[i][j];
-        }
-    }
-    let mut sum = 0.0;
-    for i in 0..6 {
-        for j in 0..6 {
-            let mut v = 0.0;
-            for k in 0..6 {
-                for l in 0..6 {
-                    v += y[k][i] * f[k * 6 + l] * y[l][j];
-                }
-            }
-            sum += v * v;
-        }
-    }
-    sum.sqrt()
-}
-
 /// Richardson's extrapolant of three successive levels `a, b, c` and the observed order
-/// `p = log2(|b - a| / |c - b|)` (in [`norm_about`] the centroid `at`; infinite, and `c`
-/// itself, when `c = b`).
-fn extrapolate(a: &[f64], b: &[f64], c: &[f64], at: V3) -> (f64, Vec<f64>) {
+/// `p = log2(|b - a| / |c - b|)` in the Frobenius norm (the forms are about the centroid, so
+/// the order is the same for the body turned or moved); infinite, and `c` itself, when
+/// `c = b`.
+fn extrapolate(a: &[f64], b: &[f64], c: &[f64]) -> (f64, Vec<f64>) {
     let diff = |x: &[f64], y: &[f64]| -> f64 {
-        let d: Vec<f64> = x.iter().zip(y).map(|(p, q)| p - q).collect();
-        norm_about(&d, at)
+        x.iter()
+            .zip(y)
+            .map(|(p, q)| (p - q) * (p - q))
+            .sum::<f64>()
+            .sqrt()
     };
     let (d1, d2) = (diff(b, a), diff(c, b));
     if d2 == 0.0 {
@@ -160,6 +138,34 @@ fn extrapolate(a: &[f64], b: &[f64], c: &[f64], at: V3) -> (f64, Vec<f64>) {
     let p = (d1 / d2).log2();
     let w = 1.0 / (2f64.powf(p) - 1.0);
     (p, c.iter().zip(b).map(|(x, y)| x + w * (x - y)).collect())
+}
+
+/// The form `f` over twists about the centroid `c` taken about the origin: `Y^T f Y` with
+/// `Y = [[I, -[c]x], [0, I]]` (a twist `(v, w)` about the origin is `(v + w x c, w)` about
+/// `c`), symmetrised.
+fn about_origin(f: &[f64], c: V3) -> [[f64; 6]; 6] {
+    let mut y = [[0.0; 6]; 6];
+    for (i, row) in y.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    let cx = [[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]];
+    for i in 0..3 {
+        for j in 0..3 {
+            y[i][3 + j] = -cx[i][j];
+        }
+    }
+    let sym = |i: usize, j: usize| 0.5 * (f[i * 6 + j] + f[j * 6 + i]);
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let mut v = 0.0;
+            for k in 0..6 {
+                for l in 0..6 {
+                    v += y[k][i] * sym(k, l) * y[l][j];
+                }
+            }
+            v
+        })
+    })
 }
 
 /// What the extrapolated panel solve did: its report and the observed order `p`.
@@ -171,21 +177,29 @@ pub type PanelInfo = (Info, f64);
 pub fn added_mass(mesh: &Mesh, rho: f64, tol: f64, max_panels: usize) -> Result<(M6, PanelInfo)> {
     let (area, _, centroid) = mesh.moments();
     let len = (area / (4.0 * PI)).sqrt();
-    let at = centroid.map(|x| x / len);
+    // about the centroid in units of len: the estimate does not depend on the coordinates
     let scaled: Vec<[V3; 3]> = mesh
         .triangles()
         .iter()
-        .map(|t| t.map(|p| p.map(|x| x / len)))
+        .map(|t| t.map(|p| std::array::from_fn(|k| (p[k] - centroid[k]) / len)))
         .collect();
     let m = scaled.len();
+    let cap = crate::limits::MAX_PANELS;
     if 16 * m > max_panels {
+        let advice = if 16 * m > cap {
+            format!("give a mesh of at most {} faces", cap / 16)
+        } else {
+            format!("raise max_panels to {} (at most {cap})", 16 * m)
+        };
         return Err(Error::Solver(format!(
             "the panel solve's error estimate needs the mesh's {m} faces refined twice \
-             ({} panels), above max_panels={max_panels}; raise max_panels (at most {}) or give \
-             a mesh of at most {} faces",
-            16 * m,
-            crate::limits::MAX_PANELS,
-            max_panels / 16
+             ({} panels), above max_panels={max_panels}; {advice}",
+            16 * m
+        )));
+    }
+    if let Some((i, j)) = mesh.crossing() {
+        return Err(Error::Shape(format!(
+            "the surface passes through itself: faces {i} and {j} cross"
         )));
     }
     let mut levels = vec![scaled];
@@ -196,18 +210,26 @@ pub fn added_mass(mesh: &Mesh, rho: f64, tol: f64, max_panels: usize) -> Result<
     let mut forms: Vec<Vec<f64>> = vec![];
     let mut tried = vec![];
     for (l, t) in levels.iter().enumerate() {
-        let f = form(t, 1.0, l == 0)?;
+        let f = form(t, 1.0, l)?;
         if let Some(prev) = forms.last() {
             tried.push((t.len(), difference(&f, prev, 6)));
         }
         forms.push(f);
     }
     let extrapolants: Vec<(f64, Vec<f64>)> = (2..forms.len())
-        .map(|k| extrapolate(&forms[k - 2], &forms[k - 1], &forms[k], at))
+        .map(|k| extrapolate(&forms[k - 2], &forms[k - 1], &forms[k]))
         .collect();
     let q = forms.len();
     let (order, best) = extrapolants[q - 3].clone();
-    if !(0.5..=4.0).contains(&order) {
+    let finite = |f: &[f64]| f.iter().all(|v| v.is_finite());
+    if !extrapolants.iter().all(|(_, f)| finite(f)) {
+        return Err(Error::Solver(format!(
+            "the panel solve's extrapolation is not finite (successive refinements differ by \
+             {:?}): check the mesh",
+            tried.iter().map(|t| t.1).collect::<Vec<_>>()
+        )));
+    }
+    if order.is_finite() && !(0.5..=4.0).contains(&order) {
         return Err(Error::Solver(format!(
             "the panel solve does not converge regularly: successive refinements differ by \
              {:.3e} then {:.3e} (observed order {order:.2}, outside [0.5, 4]) up to {} panels; \
@@ -220,8 +242,10 @@ pub fn added_mass(mesh: &Mesh, rho: f64, tol: f64, max_panels: usize) -> Result<
     }
     let estimate = if q >= 4 {
         difference(&best, &extrapolants[q - 4].1, 6)
-    } else {
+    } else if order.is_finite() {
         tried[q - 2].1 / (2f64.powf(order) - 1.0)
+    } else {
+        0.0 // the last two levels agree exactly
     };
     let n = levels[q - 1].len();
     if estimate > tol {
@@ -233,11 +257,16 @@ pub fn added_mass(mesh: &Mesh, rho: f64, tol: f64, max_panels: usize) -> Result<
         )));
     }
     let pow = |i: usize| if i < 3 { len } else { len * len };
-    let out: M6 = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            0.5 * (best[i * 6 + j] + best[j * 6 + i]) * rho * len * pow(i) * pow(j)
-        })
-    });
+    let dimensional: Vec<f64> = (0..36)
+        .map(|x| best[x] * rho * len * pow(x / 6) * pow(x % 6))
+        .collect();
+    let out = about_origin(&dimensional, centroid);
+    if out.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(Error::Solver(format!(
+            "the panel solve's added mass overflows a double (size {len:.3e}, fluid density \
+             {rho:e})"
+        )));
+    }
     let info = Info {
         method: "panels",
         n,

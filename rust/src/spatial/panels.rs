@@ -21,59 +21,104 @@ fn sub(a: V3, b: V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-/// `∫_T (x - y) . n / |x - y|^3 dS_y`: the signed solid angle of `T` seen from `x`.
-pub fn solid_angle(x: V3, t: &[V3; 3]) -> f64 {
-    let (a, b, c) = (sub(t[0], x), sub(t[1], x), sub(t[2], x));
-    let (la, lb, lc) = (norm(a), norm(b), norm(c));
-    let num = dot(a, cross(b, c));
-    let den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
-    if num.abs() <= 1e-14 * la * lb * lc {
-        // on the triangle's plane (to rounding): no angle outside the triangle, and the
-        // principal value inside; atan2's branch at den < 0 would give ±2 pi
-        return 0.0;
-    }
-    -2.0 * num.atan2(den)
+/// A flat triangle with what the kernels need of it, made once per panel: the corners, the unit
+/// normal, and per edge `k` (from corner `k` to `k + 1`) its unit direction, its outward
+/// in-plane normal and its length.
+#[derive(Clone, Copy, Debug)]
+pub struct Panel {
+    v: [V3; 3],
+    n: V3,
+    t: [V3; 3],
+    u: [V3; 3],
+    len: [f64; 3],
 }
 
-/// `ln((R^+ + s^+) / (R^- + s^-))`, written so that neither end cancels: with
-/// `(R + s)(R - s) = R_0^2` at both ends, the ratio equals `(R^- - s^-) / (R^+ - s^+)`.
-fn edge_log(sm: f64, sp: f64, rm: f64, rp: f64) -> f64 {
-    if sp + sm >= 0.0 {
-        ((rp + sp) / (rm + sm)).ln()
+impl Panel {
+    /// The panel of the triangle `t` (not degenerate: [`super::mesh::Mesh`] checks).
+    pub fn new(t: &[V3; 3]) -> Self {
+        let e = cross(sub(t[1], t[0]), sub(t[2], t[0]));
+        let le = norm(e);
+        let n = e.map(|x| x / le);
+        let mut out = Panel {
+            v: *t,
+            n,
+            t: [[0.0; 3]; 3],
+            u: [[0.0; 3]; 3],
+            len: [0.0; 3],
+        };
+        for k in 0..3 {
+            let d = sub(t[(k + 1) % 3], t[k]);
+            let ld = norm(d);
+            out.t[k] = d.map(|x| x / ld);
+            out.u[k] = cross(out.t[k], n);
+            out.len[k] = ld;
+        }
+        out
+    }
+}
+
+/// `(∫_T (x - y) . n / |x - y|^3 dS_y, ∫_T dS_y / |x - y|)`: the signed solid angle under
+/// which `x` sees the panel, and the single layer (module docs), sharing the corners'
+/// offsets and distances.
+pub fn kernels(x: V3, p: &Panel) -> (f64, f64) {
+    let d = [sub(p.v[0], x), sub(p.v[1], x), sub(p.v[2], x)];
+    let r = [norm(d[0]), norm(d[1]), norm(d[2])];
+    let num = dot(d[0], cross(d[1], d[2]));
+    let omega = if num.abs() <= 1e-14 * r[0] * r[1] * r[2] {
+        // on the triangle's plane (to rounding): no angle outside the triangle, and the
+        // principal value inside; atan2's branch at den < 0 would give ±2 pi
+        0.0
     } else {
+        let den = r[0] * r[1] * r[2]
+            + dot(d[0], d[1]) * r[2]
+            + dot(d[0], d[2]) * r[1]
+            + dot(d[1], d[2]) * r[0];
+        -2.0 * num.atan2(den)
+    };
+    let h = -dot(d[0], p.n);
+    let ah = h.abs();
+    let mut single = 0.0;
+    for k in 0..3 {
+        let k1 = (k + 1) % 3;
+        let pp = dot(d[k], p.u[k]);
+        // an edge whose line passes through x's foot adds nothing (the factor P)
+        if pp.abs() <= 1e-14 * p.len[k] {
+            continue;
+        }
+        let (sm, sp) = (dot(d[k], p.t[k]), dot(d[k1], p.t[k]));
+        let (rm, rp) = (r[k], r[k1]);
+        let r02 = pp * pp + h * h;
+        single += pp * edge_log(sm, sp, rm, rp, r02);
+        if ah > 0.0 {
+            single -=
+                ah * ((pp * sp / (r02 + ah * rp)).atan() - (pp * sm / (r02 + ah * rm)).atan());
+        }
+    }
+    (omega, single)
+}
+
+/// `∫_T (x - y) . n / |x - y|^3 dS_y`: the signed solid angle of `T` seen from `x`.
+pub fn solid_angle(x: V3, t: &[V3; 3]) -> f64 {
+    kernels(x, &Panel::new(t)).0
+}
+
+/// `ln((R^+ + s^+) / (R^- + s^-))`, written so that no end cancels: with
+/// `(R + s)(R - s) = R_0^2` at both ends, the ratio is `(R^- - s^-) / (R^+ - s^+)` when both
+/// `s` are negative, and when the edge straddles the foot (`s^- < 0 <= s^+`) the lower end is
+/// `ln(R_0^2) - ln(R^- - s^-)`.
+fn edge_log(sm: f64, sp: f64, rm: f64, rp: f64, r02: f64) -> f64 {
+    if sm >= 0.0 {
+        ((rp + sp) / (rm + sm)).ln()
+    } else if sp <= 0.0 {
         ((rm - sm) / (rp - sp)).ln()
+    } else {
+        ((rp + sp) * (rm - sm)).ln() - r02.ln()
     }
 }
 
 /// `∫_T dS_y / |x - y|` in closed form (module docs).
 pub fn single_layer(x: V3, t: &[V3; 3]) -> f64 {
-    let e = cross(sub(t[1], t[0]), sub(t[2], t[0]));
-    let le = norm(e);
-    let n = [e[0] / le, e[1] / le, e[2] / le];
-    let h = dot(sub(x, t[0]), n);
-    let ah = h.abs();
-    let mut sum = 0.0;
-    for k in 0..3 {
-        let (p, q) = (t[k], t[(k + 1) % 3]);
-        let d = sub(q, p);
-        let ld = norm(d);
-        let tt = [d[0] / ld, d[1] / ld, d[2] / ld];
-        let u = cross(tt, n);
-        let (px, qx) = (sub(p, x), sub(q, x));
-        let pp = dot(px, u);
-        // an edge whose line passes through x's foot adds nothing (the factor P)
-        if pp.abs() <= 1e-14 * ld {
-            continue;
-        }
-        let (sm, sp) = (dot(px, tt), dot(qx, tt));
-        let (rm, rp) = (norm(px), norm(qx));
-        let r02 = pp * pp + h * h;
-        sum += pp * edge_log(sm, sp, rm, rp);
-        if ah > 0.0 {
-            sum -= ah * ((pp * sp / (r02 + ah * rp)).atan() - (pp * sm / (r02 + ah * rm)).atan());
-        }
-    }
-    sum
+    kernels(x, &Panel::new(t)).1
 }
 
 /// The centroid, the unit normal and the area of a triangle.

@@ -1245,6 +1245,22 @@ add(
         weight=0.3,
     ),
     Target(
+        "spatial.added_mass_hessian",
+        spatial.added_mass_hessian,
+        {"shape": st.just(ELL), "s": st.lists(st.floats(0.9, 1.2), min_size=3, max_size=3)},
+    ),
+    Target(
+        "spatial.added_mass_hessian[star]",
+        spatial.added_mass_hessian,
+        {
+            "shape": st.just(SPH),
+            "s": sph_s,
+            "solver_tol": st.just(1e-6),
+            "max_degree": st.just(24),
+        },
+        weight=0.3,
+    ),
+    Target(
         "spatial.added_mass[surface]",
         spatial.added_mass,
         {

@@ -40,6 +40,7 @@ __all__ = [
     "stroke_sensitivity",
     "spatial_ellipsoid",
     "spatial_ellipsoid_star",
+    "spatial_added_mass_hessian",
     "spatial_mesh_added_mass",
     "spatial_mesh_check",
     "spatial_sources_added_mass",
@@ -401,6 +402,15 @@ def spatial_sources_jacobian(
     solver_tol: float,
     max_resolution: int,
 ) -> tuple[_F, _F, dict[str, Any]]: ...
+def spatial_added_mass_hessian(
+    kind: str,
+    modes: list[tuple[int, int]],
+    eps: float,
+    s: list[float],
+    fluid_density: float,
+    solver_tol: float,
+    max_degree: int,
+) -> tuple[_F, _F, _F, dict[str, Any] | None]: ...
 def spatial_mesh_check(
     vertices: NDArray[np.float64], faces: NDArray[np.int64]
 ) -> tuple[list[tuple[int, int, int]], bool, tuple[float, float, tuple[float, float, float]]]: ...

@@ -128,10 +128,12 @@ pub mod spatial {
     pub use crate::fluid::resolution::check_tol as check_solver_tol;
     pub use crate::spatial::derivatives::{bracket, curvature, LockedJet};
     pub use crate::spatial::ellipsoid::{
-        added_mass as ellipsoid_added_mass, added_mass_jacobian as ellipsoid_jacobian,
-        body_mass as ellipsoid_body_mass, check_axes, lamb_coefficients,
+        added_mass as ellipsoid_added_mass, added_mass_hessian as ellipsoid_hessian,
+        added_mass_jacobian as ellipsoid_jacobian, body_mass as ellipsoid_body_mass, check_axes,
+        lamb_coefficients,
     };
     pub use crate::spatial::gauss::{integrate, Options, Report};
+    pub use crate::spatial::hessian::{added_mass_hessian, AddedMassHessian};
     pub use crate::spatial::mesh::{Mesh, MeshMoments};
     pub use crate::spatial::panel_solve::{added_mass as mesh_added_mass, PanelInfo};
     pub use crate::spatial::rigid::{invariants, Kirchhoff, M6};

@@ -11,8 +11,9 @@ the planar API:
 - :func:`added_mass`: the (6, 6) fluid added mass over ``(v_x, v_y, v_z, w_x, w_y, w_z)``,
   from Lamb's formulas, the star-shaped exterior solve (multipoles) or the general source
   solve (fundamental solutions on the double Fourier sphere), or flat panels on a mesh
-  (Richardson-extrapolated), each error-controlled,
-  and :func:`added_mass_derivatives`, its exact shape derivatives by either;
+  (Richardson-extrapolated), each error-controlled, and
+  :func:`added_mass_derivatives` and :func:`added_mass_hessian`, its exact first and second
+  shape derivatives;
 - :class:`Swimmer`: body + fluid mass matrix and the motion of the rigid body by Kirchhoff's
   equations (:meth:`Swimmer.simulate`), integrated on SE(3) by a Gauss–Legendre method that
   keeps the energy and the Casimirs ``|P|^2``, ``P . Pi`` to rounding;
@@ -29,7 +30,7 @@ True
 """
 
 from .control import lie_brackets, lie_rank, lie_rank_scan
-from .mass import added_mass, added_mass_derivatives, lamb_coefficients
+from .mass import added_mass, added_mass_derivatives, added_mass_hessian, lamb_coefficients
 from .mesh import MeshShape
 from .shapes import EllipsoidShape, SpatialShape, SphericalShape
 from .surface import SurfaceShape
@@ -46,6 +47,7 @@ __all__ = [
     "Swimmer",
     "added_mass",
     "added_mass_derivatives",
+    "added_mass_hessian",
     "lamb_coefficients",
     "lie_brackets",
     "lie_rank",

@@ -342,3 +342,94 @@ def added_mass_derivatives(
     )
     out = np.asarray(d)
     return (out, info) if want_info else out
+
+
+@overload
+def added_mass_hessian(
+    shape: SpatialShape,
+    s: ArrayLike | None = ...,
+    fluid_density: float = ...,
+    *,
+    method: str = ...,
+    solver_tol: float | None = ...,
+    max_degree: int = ...,
+    return_info: Literal[False] = ...,
+) -> NDArray[np.float64]: ...
+@overload
+def added_mass_hessian(
+    shape: SpatialShape,
+    s: ArrayLike | None = ...,
+    fluid_density: float = ...,
+    *,
+    method: str = ...,
+    solver_tol: float | None = ...,
+    max_degree: int = ...,
+    return_info: Literal[True],
+) -> tuple[NDArray[np.float64], dict[str, Any]]: ...
+def added_mass_hessian(
+    shape: SpatialShape,
+    s: ArrayLike | None = None,
+    fluid_density: float = 1.0,
+    *,
+    method: str = "auto",
+    solver_tol: float | None = None,
+    max_degree: int = 40,
+    return_info: bool = False,
+) -> NDArray[np.float64] | tuple[NDArray[np.float64], dict[str, Any]]:
+    """Exact second shape derivatives of :func:`added_mass`: ``(n_params, n_params, 6, 6)``,
+    ``[i, j]`` along ``s_i`` and ``s_j``.
+
+    ``"lamb"`` (an ellipsoid's default): Lamb's formulas through Carlson's ``R_D`` on nested
+    dual numbers, exact. ``"star"``: the multipole solve differentiated twice (the normal
+    equations of its least squares, every node's geometry and the data to second order, about
+    the moving centre of mass for a near-spherical body), exact for the discrete solve; the
+    degree rises until the matrix and both its derivatives agree between two successive degrees
+    to ``solver_tol`` (``info["estimate"]``; each derivative relative to the larger of its
+    largest entry and the matrix's times the parameters' scale).
+
+    Parameters
+    ----------
+    As :func:`added_mass_derivatives` (``method`` is ``"auto"``, ``"lamb"`` or ``"star"``).
+
+    Returns
+    -------
+    ndarray, shape (n_params, n_params, 6, 6)
+        Symmetric in ``(i, j)`` and in the last two axes (and ``info`` with ``return_info``).
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> from swimrs import spatial
+    >>> h = spatial.added_mass_hessian(spatial.EllipsoidShape(), [1.0, 1.0, 1.0])
+    >>> # m_x is homogeneous of degree 3: sum_ij a_i a_j d2m_x/da_i da_j = 6 m_x = 4 pi
+    >>> bool(abs(h[:, :, 0, 0].sum() - 4 * np.pi) < 1e-13), h.shape
+    (True, (3, 3, 6, 6))
+    """
+    a, rho, method, tol, deg, want_info = _inputs(
+        shape, s, fluid_density, method, solver_tol, max_degree, return_info
+    )
+    if isinstance(shape, (SurfaceShape, MeshShape)):
+        raise _arrays.InputError(
+            f"a {type(shape).__name__} has no parameters, so no shape derivatives; use "
+            "EllipsoidShape or SphericalShape"
+        )
+    if method in ("sources", "panels"):
+        raise _arrays.InputError(
+            f"method={method!r} has no second derivatives; use 'lamb' or 'star' ('auto')"
+        )
+    if isinstance(shape, SphericalShape):
+        if method == "lamb":
+            raise _arrays.InputError("method='lamb' is for EllipsoidShape; use 'star' or 'auto'")
+        kind, modes, eps = "spherical", shape.modes, shape.eps
+    else:
+        kind, modes, eps = ("ellipsoid" if method == "star" else "lamb"), [], 0.0
+    _, _, h, core_info = _core.spatial_added_mass_hessian(
+        kind, modes, eps, a.tolist(), rho, tol, deg
+    )
+    info = (
+        dict(core_info)
+        if core_info is not None
+        else {"method": "lamb", "n": 0, "estimate": 0.0, "tol": tol, "tried": []}
+    )
+    out = np.asarray(h)
+    return (out, info) if want_info else out

@@ -9,6 +9,7 @@ mod control;
 mod convert;
 mod errors;
 mod flow;
+mod hessian;
 mod mesh;
 mod runner;
 mod shape;
@@ -50,6 +51,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spatial::register(m)?;
     surface::register(m)?;
     mesh::register(m)?;
+    hessian::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("LIMITS", limits(m.py())?)?;
     Ok(())

@@ -64,7 +64,7 @@ pub fn spatial_lamb(ratio: f64) -> PyResult<(f64, f64, f64)> {
     Ok((k[0], k[1], k[2]))
 }
 
-fn degree(max_degree: i64) -> Result<usize> {
+pub(super) fn degree(max_degree: i64) -> Result<usize> {
     use crate::api::limits::{MAX_DEGREE_3D, MIN_DEGREE_3D};
     count(
         "max_degree",

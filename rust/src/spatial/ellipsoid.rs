@@ -11,7 +11,7 @@
 //! `b = c` (a spheroid about its axis: zero). `J_x` is `-(4/3) dR_D/dy` ([`super::carlson::rd_dy`]).
 //! All of it is generic over a [`Scalar`], so dual numbers give exact derivatives in `a, b, c`.
 
-use super::carlson::{rd, rd_dy};
+use super::carlson::{rd, rd_dy, Tangent};
 use crate::dual::Dual;
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
@@ -89,6 +89,26 @@ pub fn added_mass_jacobian(axes: [f64; 3], rho: f64) -> [[f64; 6]; 3] {
             d: if i == j { 1.0 } else { 0.0 },
         });
         added_mass(dual, rho).map(|x| x.d)
+    })
+}
+
+/// `d^2(added mass) / d(semi-axis i) d(semi-axis j)`, `[i][j]`, exact: a [`Tangent`] over
+/// dual numbers through Carlson's `R_D` (one derivative each).
+pub fn added_mass_hessian(axes: [f64; 3], rho: f64) -> [[[f64; 6]; 3]; 3] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let x = std::array::from_fn(|k| Tangent {
+                v: Dual {
+                    v: axes[k],
+                    d: if k == j { 1.0 } else { 0.0 },
+                },
+                d: Dual {
+                    v: if k == i { 1.0 } else { 0.0 },
+                    d: 0.0,
+                },
+            });
+            added_mass(x, rho).map(|t| t.d.d)
+        })
     })
 }
 

@@ -11,7 +11,8 @@
 //!   [`source_jacobian`], its exact first shape derivatives;
 //! - [`mesh`], [`panels`], [`panel_solve`]: a closed triangulated surface, the exact flat-panel
 //!   integrals of the Laplace kernels, and the panel solve with Richardson extrapolation;
-//! - [`sensitivity`]: its exact first derivatives along the shape's parameters;
+//! - [`sensitivity`], [`hessian`]: its exact first and second derivatives along the shape's
+//!   parameters;
 //! - [`rigid`]: SE(3) poses, Kirchhoff's equations and their invariants;
 //! - [`gauss`]: the Gauss–Legendre integrator that keeps the quadratic invariants;
 //! - [`swimmer`]: a deforming body: locked mass matrix, connection, motion along a stroke;
@@ -22,6 +23,7 @@ pub mod derivatives;
 pub mod ellipsoid;
 pub mod gauss;
 pub mod harmonics;
+pub mod hessian;
 pub mod mesh;
 pub mod panel_solve;
 pub mod panels;

@@ -18,7 +18,7 @@
 
 use super::harmonics::real_harmonics;
 use super::rigid::{cross, dot, norm, M6};
-use super::star::{difference, grid, ladder, rings_for, Info, Node, Scaled, Star};
+use super::star::{difference, grid, ladder, rings_for, Grid, Info, Node, Scaled, Star};
 use crate::error::{Error, Result};
 use crate::memory;
 use faer::linalg::solvers::SolveLstsq;
@@ -38,6 +38,17 @@ pub trait Varying: Star {
     /// (a derivative that vanishes exactly must not be asked for digits of rounding noise).
     fn param_scale(&self) -> f64 {
         1.0
+    }
+    /// `d^2 (r, r_theta, r_phi) / dp_i dp_j` at `(theta, phi)`, or `None` for a family that
+    /// does not give its second derivatives.
+    fn radius_second_derivative(
+        &self,
+        _theta: f64,
+        _phi: f64,
+        _i: usize,
+        _j: usize,
+    ) -> Option<(f64, f64, f64)> {
+        None
     }
 }
 
@@ -70,26 +81,32 @@ pub struct Data<'a> {
 }
 
 /// `(e_r, e_theta, e_phi)` at `(theta, phi)`.
-fn frame(theta: f64, phi: f64) -> [[f64; 3]; 3] {
+pub(super) fn frame(theta: f64, phi: f64) -> [[f64; 3]; 3] {
     let (s, c) = theta.sin_cos();
     let (sp, cp) = phi.sin_cos();
     [[s * cp, s * sp, c], [c * cp, c * sp, -s], [-sp, cp, 0.0]]
 }
 
-/// The form at degree `lmax` and its exact derivative along every parameter of `surface`.
-pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Result<FormJacobian> {
-    let (k, rho, data, tangent) = (problem.k, problem.rho, problem.value, problem.tangent);
-    let g = grid(surface, rings_for(lmax), lmax);
-    let (q, p, np) = (g.nodes.len(), (lmax + 1) * (lmax + 1), surface.n_params());
-    // the matrix, its QR (a copy and its blocks), the potentials and one derivative matrix;
-    // the data columns (data, residual, weighted data and their derivatives)
-    let bytes = (5 * q * p + 12 * q * k + 4 * p * k) * 8;
-    let _hold = memory::reserve_sized(
-        "the derivative of the star-shaped 3-D solve",
-        &format!("at degree L={lmax} ({q} nodes, {p} multipoles)"),
-        bytes,
-        "lower max_degree or relax solver_tol",
-    )?;
+/// The undifferentiated pieces of a solve at degree `lmax` on the grid `g`: the weighted
+/// multipole matrix `A`, the multipoles' potentials at the nodes, the weighted data `b`, the
+/// data times the quadrature weights, and the data themselves (`k` columns).
+pub(super) struct Base {
+    pub(super) a: Mat<f64>,
+    pub(super) vals: Mat<f64>,
+    pub(super) b: Mat<f64>,
+    pub(super) gw: Mat<f64>,
+    pub(super) values: Mat<f64>,
+}
+
+/// [`Base`]: rows scaled by `sqrt(w / |N|)`, the multipole `r^-(l+2) E` with
+/// `E = -(l+1) r^2 Y - r r_theta Y_theta - r r_phi Y_phi / sin^2 theta` (module docs).
+pub(super) fn base(
+    g: &Grid,
+    lmax: usize,
+    k: usize,
+    data: &dyn Fn(&Node, &mut [f64]),
+) -> Result<Base> {
+    let (q, p) = (g.nodes.len(), (lmax + 1) * (lmax + 1));
     let mut a = memory::mat("the multipole matrix", q, p, |_, _| 0.0)?;
     let mut vals = memory::mat("the multipole potentials", q, p, |_, _| 0.0)?;
     let mut b = Mat::<f64>::zeros(q, k);
@@ -97,15 +114,12 @@ pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Re
     let mut values = Mat::<f64>::zeros(q, k);
     let (mut y, mut yt, mut yp) = (vec![0.0; p], vec![0.0; p], vec![0.0; p]);
     let mut col = vec![0.0; k];
-    let harmonics = |iq: usize, y: &mut [f64], yt: &mut [f64], yp: &mut [f64]| {
-        let (pt, dpt) = &g.rings[iq / g.per_ring];
-        real_harmonics(lmax, g.polar[iq][4], pt, dpt, y, yt, yp);
-    };
     for iq in 0..q {
         if iq % g.per_ring == 0 {
             crate::cancel::check()?;
         }
-        harmonics(iq, &mut y, &mut yt, &mut yp);
+        let (pt, dpt) = &g.rings[iq / g.per_ring];
+        real_harmonics(lmax, g.polar[iq][4], pt, dpt, &mut y, &mut yt, &mut yp);
         let (node, [r, rt, rps, th, _]) = (&g.nodes[iq], g.polar[iq]);
         let s = th.sin();
         let scale = (node.w / norm(node.n)).sqrt();
@@ -126,6 +140,41 @@ pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Re
             values[(iq, j)] = col[j];
         }
     }
+    Ok(Base {
+        a,
+        vals,
+        b,
+        gw,
+        values,
+    })
+}
+
+/// The form at degree `lmax` and its exact derivative along every parameter of `surface`.
+pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Result<FormJacobian> {
+    let (k, rho, data, tangent) = (problem.k, problem.rho, problem.value, problem.tangent);
+    let g = grid(surface, rings_for(lmax), lmax);
+    let (q, p, np) = (g.nodes.len(), (lmax + 1) * (lmax + 1), surface.n_params());
+    // the matrix, its QR (a copy and its blocks), the potentials and one derivative matrix;
+    // the data columns (data, residual, weighted data and their derivatives)
+    let bytes = (5 * q * p + 12 * q * k + 4 * p * k) * 8;
+    let _hold = memory::reserve_sized(
+        "the derivative of the star-shaped 3-D solve",
+        &format!("at degree L={lmax} ({q} nodes, {p} multipoles)"),
+        bytes,
+        "lower max_degree or relax solver_tol",
+    )?;
+    let Base {
+        a,
+        vals,
+        b,
+        gw,
+        values,
+    } = base(&g, lmax, k, data)?;
+    let (mut y, mut yt, mut yp) = (vec![0.0; p], vec![0.0; p], vec![0.0; p]);
+    let harmonics = |iq: usize, y: &mut [f64], yt: &mut [f64], yp: &mut [f64]| {
+        let (pt, dpt) = &g.rings[iq / g.per_ring];
+        real_harmonics(lmax, g.polar[iq][4], pt, dpt, y, yt, yp);
+    };
     let qr = a.qr();
     let c = qr.solve_lstsq(&b);
     let res = &b - &a * &c;
@@ -206,14 +255,14 @@ pub fn jacobian_at(surface: &dyn Varying, lmax: usize, problem: &Data<'_>) -> Re
 }
 
 /// `-rho sum_q phi_qi g_qj`, `k x k` row-major.
-fn contract(rho: f64, phi: &Mat<f64>, g: &Mat<f64>) -> Vec<f64> {
+pub(super) fn contract(rho: f64, phi: &Mat<f64>, g: &Mat<f64>) -> Vec<f64> {
     let m = phi.transpose() * g;
     let k = phi.ncols();
     (0..k * k).map(|x| -rho * m[(x / k, x % k)]).collect()
 }
 
 /// `(a + a^T) / 2` of a `k x k` form.
-fn symmetric(f: &[f64], k: usize) -> Vec<f64> {
+pub(super) fn symmetric(f: &[f64], k: usize) -> Vec<f64> {
     (0..k * k)
         .map(|x| 0.5 * (f[x] + f[(x % k) * k + x / k]))
         .collect()
@@ -286,6 +335,16 @@ impl<S: Varying + ?Sized> Varying for Scaled<'_, S> {
     }
     fn param_scale(&self) -> f64 {
         self.surface.param_scale() / self.len
+    }
+    fn radius_second_derivative(
+        &self,
+        theta: f64,
+        phi: f64,
+        i: usize,
+        j: usize,
+    ) -> Option<(f64, f64, f64)> {
+        let (r, rt, rp) = self.surface.radius_second_derivative(theta, phi, i, j)?;
+        Some((r / self.len, rt / self.len, rp / self.len))
     }
 }
 

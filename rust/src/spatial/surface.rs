@@ -321,6 +321,16 @@ impl Varying for Spherical {
         let (y, yt, yp) = super::harmonics::single(l, m, theta, phi);
         (self.eps * y, self.eps * yt, self.eps * yp)
     }
+    /// `r` is linear in the `s_j`: no second derivatives.
+    fn radius_second_derivative(
+        &self,
+        _: f64,
+        _: f64,
+        _: usize,
+        _: usize,
+    ) -> Option<(f64, f64, f64)> {
+        Some((0.0, 0.0, 0.0))
+    }
 }
 
 impl Varying for EllipsoidSurface {
@@ -356,5 +366,52 @@ impl Varying for EllipsoidSurface {
         let dr = -0.5 * r3 * df;
         let d = |fx: f64, dfx: f64| -1.5 * r * r * dr * fx - 0.5 * r3 * dfx;
         (dr, d(ft, dft), d(fp, dfp))
+    }
+    /// With `u = (1/a^2, 1/b^2, 1/c^2)` the form is linear in `u`: `f = w . u`,
+    /// `f_theta = w_theta . u`, `f_phi = w_phi . u`, `du_k = -2 / a_k^3`,
+    /// `d^2 u_k = 6 / a_k^4`; then `r = G_0(f)`, `r_theta = G_1(f) f_theta` with
+    /// `G_0 = f^-1/2`, `G_1 = -f^-3/2 / 2`, differentiated twice by the chain rule.
+    fn radius_second_derivative(
+        &self,
+        theta: f64,
+        phi: f64,
+        i: usize,
+        j: usize,
+    ) -> Option<(f64, f64, f64)> {
+        let EllipsoidForm {
+            st,
+            ct,
+            sp,
+            cp,
+            f,
+            ft,
+            fp,
+        } = self.form(theta, phi);
+        let w = [st * st * cp * cp, st * st * sp * sp, ct * ct];
+        let wt = [
+            2.0 * st * ct * cp * cp,
+            2.0 * st * ct * sp * sp,
+            -2.0 * st * ct,
+        ];
+        let wp = [-2.0 * st * st * sp * cp, 2.0 * st * st * sp * cp, 0.0];
+        let a = self.axes;
+        let du = |k: usize| -2.0 / a[k].powi(3);
+        let d2u = |k: usize| {
+            if i == j && k == i {
+                6.0 / a[k].powi(4)
+            } else {
+                0.0
+            }
+        };
+        let (dfi, dfj, d2f) = (w[i] * du(i), w[j] * du(j), w[i] * d2u(i));
+        let g1 = -0.5 * f.powf(-1.5);
+        let (g0p, g0pp) = (g1, 0.75 * f.powf(-2.5));
+        let (g1p, g1pp) = (0.75 * f.powf(-2.5), -1.875 * f.powf(-3.5));
+        let d2r = g0pp * dfi * dfj + g0p * d2f;
+        let second = |fx: f64, wx: &[f64; 3]| {
+            let (dxi, dxj, d2x) = (wx[i] * du(i), wx[j] * du(j), wx[i] * d2u(i));
+            g1pp * dfi * dfj * fx + g1p * (d2f * fx + dfi * dxj + dfj * dxi) + g1 * d2x
+        };
+        Some((d2r, second(ft, &wt), second(fp, &wp)))
     }
 }

@@ -11,7 +11,8 @@
 //!   direction `t` and outward in-plane normal `u = t x n`, `P = (p - x) . u`,
 //!   `s^- = (p - x) . t`, `s^+ = (q - x) . t`, `R^± = |x - {p, q}|`, `R_0^2 = P^2 + h^2`:
 //!   `sum_edges P ln((R^+ + s^+) / (R^- + s^-)) - |h| [atan(P s^+ / (R_0^2 + |h| R^+))
-//!   - atan(P s^- / (R_0^2 + |h| R^-))]`.
+//!   - atan(P s^- / (R_0^2 + |h| R^-))]`, where the arctangents sum to the solid angle
+//!   `|Omega|` (so the two kernels share it).
 //!
 //! Both are exact for any `x`, on the plane or off it, inside the triangle or not.
 
@@ -89,12 +90,10 @@ pub fn kernels(x: V3, p: &Panel) -> (f64, f64) {
         let (rm, rp) = (r[k], r[k1]);
         let r02 = pp * pp + h * h;
         single += pp * edge_log(sm, sp, rm, rp, r02);
-        if ah > 0.0 {
-            single -=
-                ah * ((pp * sp / (r02 + ah * rp)).atan() - (pp * sm / (r02 + ah * rm)).atan());
-        }
     }
-    (omega, single)
+    // the edges' arctangent terms sum to the solid angle: sum_e [atan(P s^+ / (R_0^2 + |h|
+    // R^+)) - atan(P s^- / (R_0^2 + |h| R^-))] = |Omega|
+    (omega, single - ah * omega.abs())
 }
 
 /// `∫_T (x - y) . n / |x - y|^3 dS_y`: the signed solid angle of `T` seen from `x`.
